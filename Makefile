@@ -1,0 +1,30 @@
+# Thin wrapper over CMake. Every target installs missing Debian packages first (scripts/install-deps).
+BUILD_DIR ?= build
+MAKEFLAGS += --no-print-directory
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: all deps configure build test demo bench clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) $(CMAKE_FLAGS) > $(BUILD_DIR).configure.log 2>&1 || (cat $(BUILD_DIR).configure.log; exit 1)
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	@ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+demo: build
+	@$(BUILD_DIR)/bin/01_crane_shapers
+
+bench: build
+	@$(BUILD_DIR)/bin/inshape_bench
+
+clean:
+	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log

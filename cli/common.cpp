@@ -1,0 +1,67 @@
+#include "common.hpp"
+
+#include <fmt/format.h>
+
+namespace inshape::cli {
+
+void ModeOptions::add_to(CLI::App& app) {
+  auto* f = app.add_option("--frequency", frequency_hz, "mode frequency [Hz] (default 1, times then read in periods)");
+  auto* p = app.add_option("--period", period_s, "undamped period [s]");
+  auto* l = app.add_option("--cable-length", cable_length_m, "pendulum cable length [m]: f = sqrt(g/L)/(2 pi)");
+  f->excludes(p)->excludes(l);
+  p->excludes(l);
+  app.add_option("--damping", damping, "damping ratio, 0 <= zeta < 1")->capture_default_str();
+  app.add_option("--gravity", gravity, "gravity for --cable-length [m/s^2]")->capture_default_str();
+}
+
+Mode ModeOptions::mode() const {
+  if (cable_length_m) return Mode::from_cable_length(*cable_length_m, damping, gravity);
+  if (period_s) return Mode::from_period(*period_s, damping);
+  return Mode(frequency_hz.value_or(1.0), damping);
+}
+
+static nlohmann::json insensitivity_json(const Insensitivity& i) {
+  return {{"vtol", i.vtol}, {"width", i.width}, {"lower_hz", i.lower_hz}, {"upper_hz", i.upper_hz},
+          {"upper_capped", i.upper_capped}};
+}
+
+nlohmann::json report_json(const ShaperReport& r) {
+  return {{"frequency_hz", r.design.frequency_hz()},
+          {"damping", r.design.damping()},
+          {"period_s", r.design.period()},
+          {"amplitudes", r.shaper.amplitudes()},
+          {"times", r.shaper.times()},
+          {"impulses", r.shaper.size()},
+          {"duration", r.duration_s},
+          {"duration_periods", r.duration_periods},
+          {"sum", r.sum},
+          {"normalized_overtravel", r.normalized_overtravel},
+          {"residual_vibration_at_design", r.residual_vibration_at_design},
+          {"max_partial_sum", r.max_partial_sum},
+          {"min_partial_sum", r.min_partial_sum},
+          {"insensitivity", insensitivity_json(r.insensitivity)},
+          {"insensitivity_5pct", insensitivity_json(r.insensitivity_5pct)}};
+}
+
+std::string report_text(const ShaperReport& r, const std::string& title) {
+  std::string out = fmt::format("{}: mode {:.6g} Hz (period {:.6g} s), damping {:g}\n", title,
+                                r.design.frequency_hz(), r.design.period(), r.design.damping());
+  out += fmt::format("  {:>3}  {:>14}  {:>14}  {:>10}\n", "i", "amplitude", "time [s]", "t/tau");
+  for (std::size_t i = 0; i < r.shaper.size(); ++i)
+    out += fmt::format("  {:>3}  {:>14.10f}  {:>14.10f}  {:>10.6f}\n", i + 1, r.shaper[i].amplitude,
+                       r.shaper[i].time, r.shaper[i].time / r.design.period());
+  out += fmt::format("  duration               {:.6g} s = {:.6f} periods\n", r.duration_s, r.duration_periods);
+  out += fmt::format("  sum of amplitudes      {:.12g}\n", r.sum);
+  out += fmt::format("  overtravel xbar+       {:.6f} (seed eq 2)\n", r.normalized_overtravel);
+  out += fmt::format("  V at design            {:.3e} ({:.4f} %)\n", r.residual_vibration_at_design,
+                     100 * r.residual_vibration_at_design);
+  out += fmt::format("  I(5 %)                 {:.6f}  [{:.6g}, {:.6g}] Hz\n", r.insensitivity_5pct.width,
+                     r.insensitivity_5pct.lower_hz, r.insensitivity_5pct.upper_hz);
+  if (r.insensitivity.vtol != 0.05)
+    out += fmt::format("  I({:g} %)               {:.6f}  [{:.6g}, {:.6g}] Hz\n", 100 * r.insensitivity.vtol,
+                       r.insensitivity.width, r.insensitivity.lower_hz, r.insensitivity.upper_hz);
+  out += fmt::format("  partial sums           max {:.6g}, min {:.6g}\n", r.max_partial_sum, r.min_partial_sum);
+  return out;
+}
+
+}  // namespace inshape::cli

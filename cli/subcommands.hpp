@@ -1,0 +1,17 @@
+// Each subcommand registers itself on the app; its callback builds the whole output and hands it
+// to `emit`, which main() prints only when the command succeeded.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+#include "common.hpp"
+
+namespace inshape::cli {
+
+using Emit = std::function<void(Output)>;
+void add_design(CLI::App& app, Emit emit);
+void add_analyze(CLI::App& app, Emit emit);
+
+}  // namespace inshape::cli

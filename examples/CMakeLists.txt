@@ -1,0 +1,2 @@
+add_executable(01_crane_shapers 01_crane_shapers.cpp)
+target_link_libraries(01_crane_shapers PRIVATE inshape::inshape inshape_warnings)

@@ -1,0 +1,69 @@
+// inshape/families.hpp - the classic input-shaper families, with damping.
+//
+// Every function takes the design mode (frequency, damping) and returns a unit-sum Shaper with
+// t_1 = 0 and times in seconds. Closed forms are exact for any 0 <= zeta < 1; where the literature
+// gives only a curve fit, the fit is the starting point of a Newton solve of the family's defining
+// equations when those form a square system (EI, UM-ZV, UM-ZVD, UM-EI, SNA), or is returned as
+// published (two- and three-hump EI) inside its validity range. Outside a range: DesignError.
+// The source of each formula is cited where it is implemented (src/families/).
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "inshape/mode.hpp"
+#include "inshape/shaper.hpp"
+
+namespace inshape {
+
+// Zero Vibration (Smith 1957; Singer & Seering 1990): A = [1, K]/(1+K), t = [0, Td/2].
+Shaper zv(const Mode& mode);
+// ZV with `derivatives` zero derivatives of the vibration (ZV-D^n, Singer & Seering 1990):
+// A_i = C(n+1, i) K^i / (1+K)^(n+1), t_i = i Td/2. derivatives = 0: ZV, 1: ZVD, 2: ZVDD.
+Shaper zv_dn(const Mode& mode, int derivatives);
+inline Shaper zvd(const Mode& mode) { return zv_dn(mode, 1); }
+inline Shaper zvdd(const Mode& mode) { return zv_dn(mode, 2); }
+// Modified ZV with impulses 3/8 Td apart (Singhose, Seering & Singer 1996; as used in 3D-printer
+// firmware), exact with damping through K' = K^(3/4).
+Shaper mzv(const Mode& mode);
+// Extra Insensitive, 0 < vtol < 1 (Singhose, Seering & Singer 1994): V = vtol at the mode.
+Shaper ei(const Mode& mode, double vtol = 0.05);
+// Two-hump EI (Singhose, Seering & Singer 1994). Damped only for vtol = 0.05, 0 <= zeta <= 0.3.
+Shaper ei2(const Mode& mode, double vtol = 0.05);
+// Three-hump EI. Damped only for vtol = 0.05, 0 <= zeta <= 0.2.
+Shaper ei3(const Mode& mode, double vtol = 0.05);
+// Unity magnitude (Singhose, Singer & Seering 1997): A = [1, -1, 1].
+Shaper um_zv(const Mode& mode);
+// Unity-magnitude ZVD: A = [1, -1, 1, -1, 1].
+Shaper um_zvd(const Mode& mode);
+// Unity-magnitude EI (vtol = 0.05): A = [1, -1, 1, -1, 1].
+Shaper um_ei(const Mode& mode, double vtol = 0.05);
+// Specified Negative Amplitude ZV-type (Singhose et al. 2004): A = [(1+N)/2, -N, (1+N)/2] undamped,
+// 0 < negative <= 1 (N = 1 is UM-ZV).
+Shaper sna(const Mode& mode, double negative);
+
+// Parameters of a family chosen by name.
+struct FamilyOptions {
+  double vtol = 0.05;     // EI-type families
+  int derivatives = 2;    // zvdn
+  double negative = 0.5;  // sna
+};
+
+struct FamilyInfo {
+  std::string_view name;       // as on the command line: "zv", "ei2", ...
+  std::string_view title;      // "Zero Vibration"
+  std::string_view source;     // literature reference
+  double max_damping;          // largest zeta the family supports (exclusive 1 for closed forms)
+  bool uses_vtol;
+  bool uses_derivatives;
+  bool uses_negative;
+};
+
+// Every family inshape knows, in a stable order.
+std::span<const FamilyInfo> families();
+// Throws std::invalid_argument for an unknown name (the message lists the known ones).
+const FamilyInfo& family_info(std::string_view name);
+Shaper design_family(std::string_view name, const Mode& mode, const FamilyOptions& options = {});
+
+}  // namespace inshape

@@ -1,0 +1,43 @@
+// inshape/mode.hpp - a vibration mode: natural frequency and damping ratio.
+#pragma once
+
+namespace inshape {
+
+// Standard gravity [m/s^2] (CGPM 1901), the default for the pendulum form.
+inline constexpr double kStandardGravity = 9.80665;
+
+// One lightly damped second-order mode, w_n = 2*pi*frequency_hz, 0 <= damping < 1.
+// Conventions (shared/reference/shapers.md): tau = 2*pi/w_n is the undamped period, the one the
+// seed paper normalizes overtravel by (eq 2); Td = tau/sqrt(1 - zeta^2) the damped period.
+class Mode {
+ public:
+  // Throws std::invalid_argument unless frequency_hz is finite and > 0 and 0 <= damping < 1.
+  explicit Mode(double frequency_hz, double damping = 0.0);
+
+  static Mode from_frequency(double frequency_hz, double damping = 0.0) {
+    return Mode(frequency_hz, damping);
+  }
+  // Undamped period tau [s].
+  static Mode from_period(double period_s, double damping = 0.0);
+  // Small-angle pendulum: f = sqrt(g/L) / (2*pi), L the cable length [m] (to the payload's centre).
+  static Mode from_cable_length(double cable_length_m, double damping = 0.0,
+                                double gravity = kStandardGravity);
+
+  double frequency_hz() const { return frequency_hz_; }
+  double damping() const { return damping_; }
+  double omega() const;           // w_n [rad/s]
+  double damped_omega() const;    // w_d = w_n sqrt(1 - zeta^2) [rad/s]
+  double period() const;          // tau = 1/f [s]
+  double damped_period() const;   // Td = tau / sqrt(1 - zeta^2) [s]
+  // K = exp(-zeta*pi/sqrt(1 - zeta^2)): the decay over half a damped period.
+  double decay_per_half_period() const;
+
+  // The same damping at another frequency.
+  Mode with_frequency(double frequency_hz) const { return Mode(frequency_hz, damping_); }
+
+ private:
+  double frequency_hz_;
+  double damping_;
+};
+
+}  // namespace inshape

@@ -1,0 +1,121 @@
+#include "inshape/analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "detail/check.hpp"
+#include "detail/vibration.hpp"
+
+namespace inshape {
+
+// Singer & Seering (1990) percentage residual vibration, as a fraction.
+double residual_vibration(const Shaper& shaper, double omega, double zeta) {
+  detail::require_positive(omega, "frequency [rad/s]");
+  detail::require_range(zeta, "damping ratio", 0.0, 1.0, false, true);
+  return std::abs(detail::vibration_vector(shaper.impulses(), omega, zeta, shaper.duration()));
+}
+
+std::vector<double> residual_vibration(const Shaper& shaper, std::span<const double> frequencies_hz,
+                                       double zeta) {
+  std::vector<double> v;
+  v.reserve(frequencies_hz.size());
+  for (double f : frequencies_hz) {
+    detail::require_positive(f, "frequency [Hz]");
+    v.push_back(residual_vibration(shaper, 2.0 * std::numbers::pi * f, zeta));
+  }
+  return v;
+}
+
+static std::vector<double> linspace(double lo, double hi, int points) {
+  std::vector<double> x(static_cast<std::size_t>(points));
+  for (int i = 0; i < points; ++i) x[static_cast<std::size_t>(i)] = lo + (hi - lo) * i / (points - 1);
+  return x;
+}
+
+SensitivityCurve frequency_sensitivity(const Shaper& shaper, double f_lo, double f_hi, int points,
+                                       double zeta) {
+  detail::require_positive(f_lo, "lowest frequency [Hz]");
+  detail::require_positive(f_hi, "highest frequency [Hz]");
+  if (!(f_hi > f_lo))
+    detail::invalid(fmt::format("highest frequency ({} Hz) must exceed the lowest ({} Hz)", f_hi, f_lo));
+  if (points < 2) detail::invalid(fmt::format("curve points must be >= 2, got {}", points));
+  SensitivityCurve curve;
+  curve.parameter = linspace(f_lo, f_hi, points);
+  curve.vibration = residual_vibration(shaper, curve.parameter, zeta);
+  return curve;
+}
+
+SensitivityCurve damping_sensitivity(const Shaper& shaper, double frequency_hz, double zeta_lo,
+                                     double zeta_hi, int points) {
+  detail::require_positive(frequency_hz, "frequency [Hz]");
+  detail::require_range(zeta_lo, "lowest damping ratio", 0.0, 1.0, false, true);
+  detail::require_range(zeta_hi, "highest damping ratio", 0.0, 1.0, false, true);
+  if (!(zeta_hi > zeta_lo))
+    detail::invalid(fmt::format("highest damping ({}) must exceed the lowest ({})", zeta_hi, zeta_lo));
+  if (points < 2) detail::invalid(fmt::format("curve points must be >= 2, got {}", points));
+  SensitivityCurve curve;
+  curve.parameter = linspace(zeta_lo, zeta_hi, points);
+  const double omega = 2.0 * std::numbers::pi * frequency_hz;
+  for (double z : curve.parameter) curve.vibration.push_back(residual_vibration(shaper, omega, z));
+  return curve;
+}
+
+Insensitivity insensitivity(const Shaper& shaper, const Mode& design, double vtol) {
+  detail::require_range(vtol, "vibration tolerance", 0.0, 1.0, true, true);
+  const double f0 = design.frequency_hz();
+  const double zeta = design.damping();
+  const double limit = vtol * (1.0 + 1e-6);
+  auto inside = [&](double r) {
+    return residual_vibration(shaper, 2.0 * std::numbers::pi * f0 * r, zeta) <= limit;
+  };
+  Insensitivity result{vtol, f0, f0, 0.0, false};
+  if (!inside(1.0)) return result;
+
+  // Grid step in frequency ratio: sensitivity features are about 1/(duration in periods) wide.
+  const double periods = std::max(1.0, shaper.duration() * f0);
+  const double step = std::min(2e-3, 0.02 / periods);
+  constexpr double kUpperLimit = 10.0;
+  auto refine = [&](double in, double out) {  // bisection: `in` inside, `out` outside
+    for (int it = 0; it < 200 && std::abs(out - in) > 1e-12; ++it) {
+      const double mid = 0.5 * (in + out);
+      (inside(mid) ? in : out) = mid;
+    }
+    return in;
+  };
+
+  double r = 1.0;
+  while (r + step <= kUpperLimit && inside(r + step)) r += step;
+  double upper = kUpperLimit;
+  if (r + step <= kUpperLimit) upper = refine(r, r + step);
+  else result.upper_capped = true;
+
+  r = 1.0;
+  while (r - step > 0.0 && inside(r - step)) r -= step;
+  const double lower = r - step > 0.0 ? refine(r, r - step) : 0.0;
+
+  result.lower_hz = lower * f0;
+  result.upper_hz = upper * f0;
+  result.width = upper - lower;
+  return result;
+}
+
+ShaperReport report(const Shaper& shaper, const Mode& design, double vtol) {
+  return ShaperReport{
+      .shaper = shaper,
+      .design = design,
+      .duration_s = shaper.duration(),
+      .duration_periods = shaper.duration() / design.period(),
+      .sum = shaper.sum(),
+      .normalized_overtravel = shaper.normalized_overtravel(design.period()),
+      .residual_vibration_at_design = residual_vibration(shaper, design),
+      .max_partial_sum = shaper.max_partial_sum(),
+      .min_partial_sum = shaper.min_partial_sum(),
+      .insensitivity_5pct = insensitivity(shaper, design, 0.05),
+      .insensitivity = insensitivity(shaper, design, vtol),
+  };
+}
+
+}  // namespace inshape

@@ -1,0 +1,35 @@
+#include "inshape/mode.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "detail/check.hpp"
+
+namespace inshape {
+
+Mode::Mode(double frequency_hz, double damping) : frequency_hz_(frequency_hz), damping_(damping) {
+  detail::require_positive(frequency_hz, "frequency [Hz]");
+  detail::require_range(damping, "damping ratio", 0.0, 1.0, false, true);
+}
+
+Mode Mode::from_period(double period_s, double damping) {
+  detail::require_positive(period_s, "period [s]");
+  return Mode(1.0 / period_s, damping);
+}
+
+Mode Mode::from_cable_length(double cable_length_m, double damping, double gravity) {
+  detail::require_positive(cable_length_m, "cable length [m]");
+  detail::require_positive(gravity, "gravity [m/s^2]");
+  // Small-angle simple pendulum: w_n = sqrt(g/L).
+  return Mode(std::sqrt(gravity / cable_length_m) / (2.0 * std::numbers::pi), damping);
+}
+
+double Mode::omega() const { return 2.0 * std::numbers::pi * frequency_hz_; }
+double Mode::damped_omega() const { return omega() * std::sqrt(1.0 - damping_ * damping_); }
+double Mode::period() const { return 1.0 / frequency_hz_; }
+double Mode::damped_period() const { return period() / std::sqrt(1.0 - damping_ * damping_); }
+double Mode::decay_per_half_period() const {
+  return std::exp(-damping_ * std::numbers::pi / std::sqrt(1.0 - damping_ * damping_));
+}
+
+}  // namespace inshape

@@ -1,0 +1,219 @@
+#include "inshape/shaper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "detail/check.hpp"
+#include "detail/vibration.hpp"
+#include "inshape/mode.hpp"
+
+namespace inshape {
+
+Shaper::Shaper(std::vector<Impulse> impulses) : impulses_(std::move(impulses)) {
+  using detail::invalid;
+  if (impulses_.empty()) invalid("shaper: needs at least one impulse, got none");
+  double sum = 0.0, abs_sum = 0.0;
+  for (std::size_t i = 0; i < impulses_.size(); ++i) {
+    const Impulse& p = impulses_[i];
+    if (!std::isfinite(p.amplitude))
+      invalid(fmt::format("shaper: amplitude of impulse {} must be finite, got {}", i + 1, p.amplitude));
+    if (!std::isfinite(p.time))
+      invalid(fmt::format("shaper: time of impulse {} must be finite, got {}", i + 1, p.time));
+    if (p.time < 0.0)
+      invalid(fmt::format("shaper: time of impulse {} must be >= 0 s, got {}", i + 1, p.time));
+    if (i > 0 && p.time < impulses_[i - 1].time)
+      invalid(fmt::format("shaper: times must be non-decreasing, but impulse {} (t = {}) comes before "
+                          "impulse {} (t = {})", i + 1, p.time, i, impulses_[i - 1].time));
+    sum += p.amplitude;
+    abs_sum += std::abs(p.amplitude);
+  }
+  if (impulses_.front().time != 0.0)
+    invalid(fmt::format("shaper: the first impulse must be at t = 0 s, got t = {} (shift all times by "
+                        "-{})", impulses_.front().time, impulses_.front().time));
+  if (!(std::abs(sum) > 1e-12 * std::max(1.0, abs_sum)))
+    invalid(fmt::format("shaper: amplitudes must not sum to zero (sum = {}); a shaper passes a "
+                        "constant command with gain sum A_i", sum));
+}
+
+static std::vector<Impulse> zip(std::span<const double> amplitudes, std::span<const double> times) {
+  if (amplitudes.size() != times.size())
+    detail::invalid(fmt::format("shaper: {} amplitudes but {} times; they must pair up",
+                                amplitudes.size(), times.size()));
+  std::vector<Impulse> out(amplitudes.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {amplitudes[i], times[i]};
+  return out;
+}
+
+Shaper::Shaper(std::span<const double> amplitudes, std::span<const double> times)
+    : Shaper(zip(amplitudes, times)) {}
+
+std::vector<double> Shaper::amplitudes() const {
+  std::vector<double> a;
+  a.reserve(size());
+  for (const Impulse& p : impulses_) a.push_back(p.amplitude);
+  return a;
+}
+
+std::vector<double> Shaper::times() const {
+  std::vector<double> t;
+  t.reserve(size());
+  for (const Impulse& p : impulses_) t.push_back(p.time);
+  return t;
+}
+
+double Shaper::sum() const {
+  double s = 0.0;
+  for (const Impulse& p : impulses_) s += p.amplitude;
+  return s;
+}
+
+double Shaper::first_moment() const {
+  double m = 0.0;
+  for (const Impulse& p : impulses_) m += p.amplitude * p.time;
+  return m;
+}
+
+// Seed eq 2. t_1 = 0, so the sum from i = 2 equals the whole first moment.
+double Shaper::normalized_overtravel(double design_period) const {
+  detail::require_positive(design_period, "design period [s]");
+  return first_moment() / design_period;
+}
+
+// Seed eq 1.
+double Shaper::overtravel(double v_stop) const {
+  detail::require_finite(v_stop, "stop velocity [m/s]");
+  return v_stop * first_moment();
+}
+
+double Shaper::max_partial_sum() const {
+  double s = 0.0, best = -INFINITY;
+  for (const Impulse& p : impulses_) best = std::max(best, s += p.amplitude);
+  return best;
+}
+
+double Shaper::min_partial_sum() const {
+  double s = 0.0, best = INFINITY;
+  for (const Impulse& p : impulses_) best = std::min(best, s += p.amplitude);
+  return best;
+}
+
+Shaper Shaper::normalized() const {
+  const double s = sum();
+  std::vector<Impulse> out = impulses_;
+  for (Impulse& p : out) p.amplitude /= s;
+  return Shaper(std::move(out));
+}
+
+Shaper Shaper::convolve(const Shaper& other) const {
+  std::vector<Impulse> out;
+  out.reserve(size() * other.size());
+  for (const Impulse& a : impulses_)
+    for (const Impulse& b : other.impulses_) out.push_back({a.amplitude * b.amplitude, a.time + b.time});
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Impulse& x, const Impulse& y) { return x.time < y.time; });
+  return Shaper(std::move(out)).merged(1e-12);
+}
+
+Shaper Shaper::merged(double tolerance) const {
+  if (!std::isfinite(tolerance) || tolerance < 0.0)
+    detail::invalid(fmt::format("merge tolerance [s] must be a finite number >= 0, got {}", tolerance));
+  std::vector<Impulse> out;
+  std::size_t i = 0;
+  while (i < impulses_.size()) {
+    // A cluster: consecutive impulses each within `tolerance` of the previous one.
+    std::size_t j = i + 1;
+    while (j < impulses_.size() && impulses_[j].time - impulses_[j - 1].time <= tolerance) ++j;
+    double a = 0.0, moment = 0.0, abs_a = 0.0;
+    for (std::size_t k = i; k < j; ++k) {
+      a += impulses_[k].amplitude;
+      moment += impulses_[k].amplitude * impulses_[k].time;
+      abs_a += std::abs(impulses_[k].amplitude);
+    }
+    double t = impulses_[i].time;
+    if (i > 0 && std::abs(a) > 1e-9 * abs_a) t = std::clamp(moment / a, impulses_[i].time, impulses_[j - 1].time);
+    if (i == 0 || std::abs(a) > 1e-14) out.push_back({a, t});
+    i = j;
+  }
+  return Shaper(std::move(out));
+}
+
+Shaper Shaper::time_scaled(double factor) const {
+  detail::require_positive(factor, "time scale factor");
+  std::vector<Impulse> out = impulses_;
+  for (Impulse& p : out) p.time *= factor;
+  return Shaper(std::move(out));
+}
+
+Shaper Shaper::retuned(double from_hz, double to_hz) const {
+  detail::require_positive(from_hz, "design frequency [Hz]");
+  detail::require_positive(to_hz, "new frequency [Hz]");
+  return time_scaled(from_hz / to_hz);
+}
+
+Shaper Shaper::digitized(double sample_period, const Mode& mode, DigitizeMethod method) const {
+  detail::require_positive(sample_period, "sample period [s]");
+  const double ts = sample_period;
+  std::map<long long, double> samples;  // sample index -> amplitude
+  for (const Impulse& p : impulses_) {
+    const double position = p.time / ts;
+    if (position > 1e15) detail::invalid(fmt::format("sample period {} s is too small for a shaper of "
+                                                     "duration {} s", ts, duration()));
+    if (method == DigitizeMethod::kNearest) {
+      samples[std::llround(position)] += p.amplitude;
+      continue;
+    }
+    // Snap times within 1e-9 samples of the grid, so exact multiples are not split.
+    const double nearest = std::round(position);
+    const long long k = std::abs(position - nearest) < 1e-9 ? static_cast<long long>(nearest)
+                                                          : static_cast<long long>(std::floor(position));
+    const double f = std::abs(position - nearest) < 1e-9 ? 0.0 : position - static_cast<double>(k);
+    samples[k] += p.amplitude * (1.0 - f);
+    if (f > 0.0) samples[k + 1] += p.amplitude * f;
+  }
+
+  if (method == DigitizeMethod::kSplitKeepMode) {
+    if (ts > mode.damped_period() / 4)
+      detail::invalid(fmt::format("sample period {} s is too coarse to keep the vibration of the {} Hz mode "
+                                  "(use at most a quarter period, {} s)", ts, mode.frequency_hz(),
+                                  mode.damped_period() / 4));
+    // Restore sum A, sum A t and the vibration vector at the design mode by the minimum-norm change
+    // of the amplitudes on the occupied samples (at least four of them: add following samples).
+    while (samples.size() < 4) samples.emplace(samples.rbegin()->first + 1, 0.0);
+    const double t_ref = duration();
+    const auto target = detail::vibration_vector(impulses_, mode.omega(), mode.damping(), t_ref);
+    const double sigma = mode.omega() * mode.damping();
+    const double wd = mode.damped_omega();
+    const Eigen::Index m = static_cast<Eigen::Index>(samples.size());
+    Eigen::MatrixXd rows(4, m);
+    Eigen::VectorXd current(m);
+    Eigen::Index c = 0;
+    for (const auto& [k, a] : samples) {
+      const double t = static_cast<double>(k) * ts;
+      const double g = std::exp(sigma * (t - t_ref));
+      rows.col(c) << 1.0, t, g * std::cos(wd * t), g * std::sin(wd * t);
+      current(c++) = a;
+    }
+    Eigen::Vector4d wanted(sum(), first_moment(), target.real(), target.imag());
+    const Eigen::Vector4d residual = wanted - rows * current;
+    const Eigen::VectorXd delta = rows.completeOrthogonalDecomposition().solve(residual);
+    const Eigen::Vector4d after = wanted - rows * (current + delta);
+    const double scale = 1.0 + std::abs(first_moment());
+    if (after.cwiseAbs().maxCoeff() > 1e-9 * scale)
+      detail::invalid(fmt::format("sample period {} s is too coarse to keep the vibration of the {} Hz "
+                                  "mode (use at most a quarter period, {} s)", ts, mode.frequency_hz(),
+                                  mode.damped_period() / 4));
+    c = 0;
+    for (auto& [k, a] : samples) a += delta(c++);
+  }
+
+  std::vector<Impulse> out;
+  for (const auto& [k, a] : samples)
+    if (k == 0 || a != 0.0) out.push_back({a, static_cast<double>(k) * ts});
+  return Shaper(std::move(out));
+}
+
+}  // namespace inshape

@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(inshape_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE inshape::inshape GTest::gtest_main inshape_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+inshape_test(test_mode)
+inshape_test(test_shaper)
+inshape_test(test_families)
+inshape_test(test_analysis)
+
+if(INSHAPE_BUILD_CLI)
+  inshape_test(test_cli)
+  target_link_libraries(test_cli PRIVATE inshape_cli_core)
+  target_compile_definitions(test_cli PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
+  add_dependencies(test_cli inshape_cli)
+endif()
+
+# find_package(inshape) from an installed tree: install into the build dir, build a consumer.
+add_test(NAME package_consumer
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${CMAKE_BINARY_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/tests/package/run.cmake)

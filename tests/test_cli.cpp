@@ -1,0 +1,139 @@
+// The `inshape` command end to end: output, JSON keys, exit codes, errors on stderr only.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "parse.hpp"
+
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string err_file = testing::TempDir() + "inshape_cli_stderr.txt";
+  const std::string cmd = std::string(INSHAPE_CLI) + " " + args + " 2>" + err_file;
+  CliRun r{-1, {}, {}};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(Cli, DesignJson) {
+  const CliRun r = run_cli("design zv --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"family", "frequency_hz", "damping", "amplitudes", "times", "duration",
+                          "normalized_overtravel", "insensitivity", "residual_vibration_at_design"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["family"], "zv");
+  EXPECT_DOUBLE_EQ(j["frequency_hz"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["times"][1].get<double>(), 0.5);  // default 1 Hz: times in periods
+  EXPECT_NEAR(j["normalized_overtravel"].get<double>(), 0.25, 1e-12);
+  EXPECT_NEAR(j["insensitivity"]["width"].get<double>(), 0.0637, 1e-4);
+  EXPECT_DOUBLE_EQ(j["insensitivity"]["vtol"].get<double>(), 0.05);
+}
+
+TEST(Cli, DesignCraneAndOptions) {
+  CliRun r = run_cli("design ei --cable-length 5 --damping 0.05 --vtol 0.1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["frequency_hz"].get<double>(), std::sqrt(9.80665 / 5) / (2 * M_PI), 1e-12);
+  EXPECT_NEAR(j["residual_vibration_at_design"].get<double>(), 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(j["insensitivity"]["vtol"].get<double>(), 0.1);
+  r = run_cli("design zvdn --n 3 --period 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["amplitudes"].size(), 5u);
+  EXPECT_DOUBLE_EQ(j["duration"].get<double>(), 4.0);
+  r = run_cli("design sna --negative 0.3 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["amplitudes"][1].get<double>(), -0.3);
+  r = run_cli("design mzv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "overtravel xbar+       0.375000"));
+}
+
+TEST(Cli, AnalyzeSeedZvZo) {
+  const CliRun r = run_cli("analyze --amplitudes 0.8164,1,-0.8164 --times 0,0.6451,0.7902 --curve 0.9:1.1:21 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["normalized_overtravel"].get<double>(), 0.0, 1e-4);
+  EXPECT_NEAR(j["insensitivity"]["width"].get<double>(), 0.03, 0.003);
+  ASSERT_EQ(j["curve"]["vibration"].size(), 21u);
+  EXPECT_LT(j["curve"]["vibration"][10].get<double>(), 1e-4);
+  EXPECT_NEAR(j["max_partial_sum"].get<double>(), 1.8164, 1e-12);
+}
+
+TEST(Cli, ErrorsGoToStderrWithExitCodes) {
+  struct Case {
+    const char* args;
+    int code;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"design zz", 2, "unknown shaper family 'zz'"},
+      {"design zv --damping 1.2", 2, "damping ratio must be in [0, 1)"},
+      {"design zv --frequency -1", 2, "frequency [Hz] must be a finite number > 0"},
+      {"design zv --frequency 1 --period 2", 2, "excludes"},
+      {"design zv --frequency abc", 2, "--frequency"},
+      {"design ei --vtol 1.5", 2, "vibration tolerance must be in (0, 1)"},
+      {"design ei3 --damping 0.25", 1, "valid for damping ratio <= 0.2"},
+      {"design ei2 --damping 0.1 --vtol 0.1", 1, "only vtol = 0.05"},
+      {"design zvdn --n -2", 2, "zero derivatives must be in [0, 40]"},
+      {"analyze --amplitudes 1,x --times 0,1", 2, "--amplitudes element 2: 'x' is not a number"},
+      {"analyze --amplitudes 1,1 --times 0,1,2", 2, "2 amplitudes but 3 times"},
+      {"analyze --amplitudes 1,1 --times 0,nan", 2, "must be a finite number"},
+      {"analyze --amplitudes 1,1 --times 1,0", 2, "non-decreasing"},
+      {"analyze --amplitudes 1,-1 --times 0,1", 2, "must not sum to zero"},
+      {"analyze --amplitudes 1 --times 0 --curve 2:1:10", 2, "HI (1) must exceed LO (2)"},
+      {"analyze --times 0", 2, "--amplitudes is required"},
+      {"", 2, "subcommand"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run_cli(c.args);
+    EXPECT_EQ(r.exit_code, c.code) << c.args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args << " printed: " << r.out;
+    EXPECT_TRUE(contains(r.err, c.message)) << c.args << " said: " << r.err;
+  }
+}
+
+TEST(CliParse, NumbersListsAndRanges) {
+  using namespace inshape::cli;
+  EXPECT_EQ(parse_list("1, 2.5,-3,+4e-1", "--x"), (std::vector<double>{1, 2.5, -3, 0.4}));
+  EXPECT_THROW(parse_list("1,,2", "--x"), std::invalid_argument);
+  EXPECT_THROW(parse_list("1,2,", "--x"), std::invalid_argument);
+  EXPECT_THROW(parse_list("", "--x"), std::invalid_argument);
+  EXPECT_THROW(parse_list("1e999", "--x"), std::invalid_argument);
+  EXPECT_THROW(parse_list("0x10", "--x"), std::invalid_argument);
+  const Range r = parse_range("0.5:1.5:11", "--curve");
+  EXPECT_EQ(r.lo, 0.5);
+  EXPECT_EQ(r.hi, 1.5);
+  EXPECT_EQ(r.points, 11);
+  EXPECT_THROW(parse_range("0.5:1.5", "--curve"), std::invalid_argument);
+  EXPECT_THROW(parse_range("0.5:1.5:2.5", "--curve"), std::invalid_argument);
+  EXPECT_THROW(parse_range("0.5:1.5:1", "--curve"), std::invalid_argument);
+  EXPECT_THROW(parse_range("a:1.5:10", "--curve"), std::invalid_argument);
+}

@@ -1,0 +1,188 @@
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "inshape/analysis.hpp"
+#include "inshape/families.hpp"
+#include "inshape/shaper.hpp"
+
+using namespace inshape;
+
+namespace {
+
+std::string error_of(auto&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "<no std::invalid_argument thrown>";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+// A Zero Overtravel shaper with the shape of seed eq 6, its first amplitude chosen so that
+// sum_{i>=2} A_i t_i = 0 exactly: t2 - a t3 = 0.
+Shaper exact_zo_like(double period) {
+  const double t2 = 0.6451 * period, t3 = 0.7902 * period, a = t2 / t3;
+  return Shaper({{a, 0.0}, {1.0, t2}, {-a, t3}});
+}
+
+std::complex<double> mode_vector(const Shaper& s, const Mode& m) {
+  std::complex<double> z = 0.0;
+  for (const Impulse& p : s.impulses())
+    z += p.amplitude * std::exp(std::complex<double>(m.damping() * m.omega(), m.damped_omega()) * p.time);
+  return z;
+}
+
+}  // namespace
+
+TEST(Shaper, BasicQuantities) {
+  const Shaper s({{0.25, 0.0}, {0.5, 0.5}, {0.25, 1.0}});
+  EXPECT_EQ(s.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.duration(), 1.0);
+  EXPECT_DOUBLE_EQ(s.sum(), 1.0);
+  EXPECT_DOUBLE_EQ(s.first_moment(), 0.5);
+  EXPECT_DOUBLE_EQ(s.normalized_overtravel(2.0), 0.25);  // eq 2 with tau = 2 s
+  EXPECT_DOUBLE_EQ(s.overtravel(0.35), 0.35 * 0.5);      // eq 1
+  EXPECT_DOUBLE_EQ(s.max_partial_sum(), 1.0);
+  EXPECT_DOUBLE_EQ(s.min_partial_sum(), 0.25);
+  EXPECT_EQ(s.amplitudes(), (std::vector<double>{0.25, 0.5, 0.25}));
+  EXPECT_EQ(s.times(), (std::vector<double>{0.0, 0.5, 1.0}));
+}
+
+TEST(Shaper, PartialSumsOfNegativeShaper) {
+  const Shaper um({{1.0, 0.0}, {-1.0, 1.0 / 6}, {1.0, 1.0 / 3}});
+  EXPECT_DOUBLE_EQ(um.max_partial_sum(), 1.0);
+  EXPECT_DOUBLE_EQ(um.min_partial_sum(), 0.0);
+  const Shaper zo = exact_zo_like(1.0);
+  EXPECT_NEAR(zo.max_partial_sum(), 1.0 + 0.6451 / 0.7902, 1e-15);  // exceeds the unshaped speed
+}
+
+TEST(Shaper, RejectsBadData) {
+  EXPECT_TRUE(contains(error_of([] { Shaper(std::vector<Impulse>{}); }), "at least one impulse"));
+  EXPECT_TRUE(contains(error_of([] { Shaper({{NAN, 0.0}}); }), "amplitude of impulse 1 must be finite"));
+  EXPECT_TRUE(contains(error_of([] { Shaper({{1.0, 0.0}, {1.0, INFINITY}}); }), "time of impulse 2 must be finite"));
+  EXPECT_TRUE(contains(error_of([] { Shaper({{1.0, 0.0}, {1.0, -1.0}}); }), "time of impulse 2 must be >= 0"));
+  EXPECT_TRUE(contains(error_of([] { Shaper({{1.0, 0.0}, {1.0, 2.0}, {1.0, 1.0}}); }), "non-decreasing"));
+  EXPECT_TRUE(contains(error_of([] { Shaper({{1.0, 0.5}, {1.0, 1.0}}); }), "first impulse must be at t = 0"));
+  EXPECT_TRUE(contains(error_of([] { Shaper({{1.0, 0.0}, {-1.0, 1.0}}); }), "must not sum to zero"));
+  const double a[] = {1.0, 2.0}, t[] = {0.0};
+  EXPECT_TRUE(contains(error_of([&] { Shaper(a, t); }), "2 amplitudes but 1 times"));
+  const Shaper ok({{1.0, 0.0}});
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.normalized_overtravel(0.0); }), "design period"));
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.overtravel(NAN); }), "stop velocity"));
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.merged(-1.0); }), "merge tolerance"));
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.time_scaled(0.0); }), "time scale factor"));
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.digitized(0.0, Mode(1.0)); }), "sample period"));
+}
+
+TEST(Shaper, ConvolutionOfZvWithItselfIsZvd) {
+  // ZV * ZV = ZVD (Singer & Seering 1990), exactly, with damping too.
+  for (double zeta : {0.0, 0.1, 0.3}) {
+    const Mode m(0.7, zeta);
+    const Shaper conv = zv(m).convolve(zv(m));
+    const Shaper ref = zvd(m);
+    ASSERT_EQ(conv.size(), ref.size()) << "zeta " << zeta;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      EXPECT_NEAR(conv[i].amplitude, ref[i].amplitude, 1e-14);
+      EXPECT_NEAR(conv[i].time, ref[i].time, 1e-14);
+    }
+  }
+}
+
+TEST(Shaper, TwoModeConvolutionCancelsBothModes) {
+  const Mode m1(0.5, 0.02), m2(1.7, 0.05);
+  const Shaper two = zv(m1).convolve(zvd(m2));
+  EXPECT_EQ(two.size(), 6u);
+  EXPECT_NEAR(two.sum(), 1.0, 1e-14);
+  EXPECT_LT(residual_vibration(two, m1), 1e-14);
+  EXPECT_LT(residual_vibration(two, m2), 1e-14);
+  // The first moment of a convolution is the sum of the moments (unit-sum factors).
+  EXPECT_NEAR(two.first_moment(), zv(m1).first_moment() + zvd(m2).first_moment(), 1e-14);
+}
+
+TEST(Shaper, MergeKeepsSumAndMoment) {
+  const Shaper s({{0.2, 0.0}, {0.3, 1.0}, {0.1, 1.0005}, {0.4, 2.0}});
+  const Shaper m = s.merged(1e-3);
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_DOUBLE_EQ(m[1].amplitude, 0.4);
+  EXPECT_NEAR(m[1].time, (0.3 * 1.0 + 0.1 * 1.0005) / 0.4, 1e-15);
+  EXPECT_NEAR(m.sum(), s.sum(), 1e-15);
+  EXPECT_NEAR(m.first_moment(), s.first_moment(), 1e-15);
+  // Cancelling impulses vanish; the cluster at t = 0 stays at 0.
+  const Shaper c({{1.0, 0.0}, {0.5, 1.0}, {-0.5, 1.0}});
+  EXPECT_EQ(c.merged(1e-9).size(), 1u);
+  const Shaper z({{0.5, 0.0}, {0.5, 1e-6}, {1.0, 1.0}});
+  EXPECT_EQ(z.merged(1e-5)[0].time, 0.0);
+  EXPECT_EQ(z.merged(1e-5)[0].amplitude, 1.0);
+}
+
+TEST(Shaper, ScalingAndRetuning) {
+  const Mode slow(0.25, 0.1), fast(1.0, 0.1);
+  const Shaper retuned = ei(slow).retuned(0.25, 1.0);
+  const Shaper direct = ei(fast);
+  ASSERT_EQ(retuned.size(), direct.size());
+  for (std::size_t i = 0; i < direct.size(); ++i) {
+    EXPECT_NEAR(retuned[i].time, direct[i].time, 1e-12);
+    EXPECT_NEAR(retuned[i].amplitude, direct[i].amplitude, 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(zv(fast).time_scaled(4.0).duration(), zv(slow).duration());
+}
+
+// Digitizing (DigitizeMethod): kSplit keeps sum and first moment, kSplitKeepMode keeps the
+// vibration vector too. The sample period is not a divisor of any impulse time.
+TEST(Shaper, DigitizeSplitKeepsSumAndMomentButNotVibration) {
+  const Mode m(1.0, 0.05);
+  const Shaper s = zv(m);
+  const double ts = 0.013;
+  const Shaper d = s.digitized(ts, m, DigitizeMethod::kSplit);
+  EXPECT_NEAR(d.sum(), 1.0, 1e-14);
+  EXPECT_NEAR(d.first_moment(), s.first_moment(), 1e-14);
+  for (const Impulse& p : d.impulses())
+    EXPECT_NEAR(p.time / ts, std::round(p.time / ts), 1e-9);
+  // The pitfall of shapers.md: linear splitting leaves O((w Ts)^2) vibration.
+  const double v = residual_vibration(d, m);
+  const double wts = m.omega() * ts;
+  EXPECT_GT(v, 0.01 * wts * wts);
+  EXPECT_LT(v, wts * wts);
+}
+
+TEST(Shaper, DigitizeKeepModeKeepsVibrationSumAndMoment) {
+  for (double zeta : {0.0, 0.1, 0.3}) {
+    const Mode m(1.0, zeta);
+    for (const Shaper& s : {zv(m), ei(m), um_zv(m), exact_zo_like(1.0)}) {
+      for (double ts : {0.001, 0.013, 0.07}) {
+        const Shaper d = s.digitized(ts, m);
+        EXPECT_NEAR(d.sum(), s.sum(), 1e-12);
+        EXPECT_NEAR(d.first_moment(), s.first_moment(), 1e-12);
+        // The residual oscillation after both have ended is the same: equal vibration vectors
+        // sum A_i exp(sigma t_i) exp(j wd t_i) (V itself is referred to each shaper's own t_n).
+        EXPECT_NEAR(std::abs(mode_vector(d, m) - mode_vector(s, m)), 0.0, 1e-10) << "zeta " << zeta << " ts " << ts;
+        const double decay = std::exp(-zeta * m.omega() * (d.duration() - s.duration()));
+        EXPECT_NEAR(residual_vibration(d, m), residual_vibration(s, m) * decay, 1e-10);
+        for (const Impulse& p : d.impulses()) EXPECT_NEAR(p.time / ts, std::round(p.time / ts), 1e-9);
+      }
+    }
+  }
+}
+
+TEST(Shaper, DigitizedZeroOvertravelStaysZero) {
+  const Shaper zo = exact_zo_like(4.486);
+  ASSERT_NEAR(zo.first_moment(), 0.0, 1e-15);
+  const Mode m = Mode::from_period(4.486);
+  for (DigitizeMethod method : {DigitizeMethod::kSplit, DigitizeMethod::kSplitKeepMode})
+    for (double ts : {0.001, 0.01, 0.05})
+      EXPECT_NEAR(zo.digitized(ts, m, method).normalized_overtravel(4.486), 0.0, 1e-13);
+  // Rounding to the nearest sample does not keep it.
+  EXPECT_GT(std::abs(zo.digitized(0.05, m, DigitizeMethod::kNearest).normalized_overtravel(4.486)), 1e-4);
+}
+
+TEST(Shaper, DigitizeRejectsTooCoarseSampling) {
+  const Mode m(1.0);
+  EXPECT_TRUE(contains(error_of([&] { (void)mzv(m).digitized(0.5, m); }), "too coarse"));
+}
