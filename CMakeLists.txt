@@ -23,6 +23,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLoptCxx REQUIRED)   # cmake/FindNLoptCxx.cmake: Debian's libnlopt-cxx-dev
 find_package(Boost 1.74 REQUIRED)  # headers only (Odeint)
 find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # Warnings for our own targets only.
 add_library(inshape_warnings INTERFACE)
@@ -36,12 +37,16 @@ add_library(inshape SHARED
   src/families/positive.cpp
   src/families/negative.cpp
   src/families/registry.cpp
+  src/design/problem.cpp
+  src/design/designer.cpp
+  src/design/spec_json.cpp
+  src/design/zv_zo_fit.cpp
 )
 add_library(inshape::inshape ALIAS inshape)
 target_include_directories(inshape
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(inshape PRIVATE Eigen3::Eigen NLoptCxx::NLoptCxx Boost::headers fmt::fmt
+target_link_libraries(inshape PRIVATE Eigen3::Eigen NLoptCxx::NLoptCxx Boost::headers fmt::fmt nlohmann_json::nlohmann_json
                       $<BUILD_INTERFACE:inshape_warnings>)
 target_compile_features(inshape PUBLIC cxx_std_20)
 set_target_properties(inshape PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -74,3 +79,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/inshapeConfigVersio
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/inshapeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/inshapeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/inshape)
+
+# Regenerates the ZV-ZO curve fits (Table I): `make table1` at the top level.
+add_executable(inshape_fit_zv_zo scripts/fit_zv_zo.cpp)
+target_link_libraries(inshape_fit_zv_zo PRIVATE inshape::inshape Eigen3::Eigen fmt::fmt inshape_warnings)

@@ -4,7 +4,7 @@ MAKEFLAGS += --no-print-directory
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench table1 clean
 
 all: build
 
@@ -19,6 +19,10 @@ build: configure
 
 test: build
 	@ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+table1: build
+	@$(BUILD_DIR)/bin/inshape_fit_zv_zo $(CURDIR)
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
 demo: build
 	@$(BUILD_DIR)/bin/01_crane_shapers

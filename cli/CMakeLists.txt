@@ -1,5 +1,4 @@
 find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 
 # The subcommands as a library, so tests and fuzzers can reach the parsers without the binary.
 add_library(inshape_cli_core STATIC parse.cpp common.cpp design.cpp analyze.cpp)

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <inshape/analysis.hpp>
+#include <inshape/design.hpp>
 #include <inshape/families.hpp>
 
 int main() {
@@ -14,10 +15,12 @@ int main() {
   std::printf("Bridge crane, cable %.1f m: f = %.4f Hz, period tau = %.3f s, Vmax = %.2f m/s\n\n",
               cable_length, crane.frequency_hz(), crane.period(), v_max);
 
-  // Seed eq 6, typed in (the numerical designer computes it exactly).
-  const Shaper zv_zo({{0.8164, 0.0}, {1.0, 0.6451 * crane.period()}, {-0.8164, 0.7902 * crane.period()}});
+  // ZV-ZO from the certified numerical designer (seed eq 6 is its undamped solution).
+  const DesignResult zv_zo = design_zv_zo(crane);
+  const DesignResult si_zo = design_si_zo(crane, 0.06);
   const std::vector<std::pair<std::string, Shaper>> shapers{
-      {"ZV", zv(crane)}, {"ZVD", zvd(crane)}, {"EI", ei(crane)}, {"ZV-ZO (eq 6)", zv_zo}};
+      {"ZV", zv(crane)}, {"ZVD", zvd(crane)}, {"EI", ei(crane)}, {"ZV-ZO", zv_zo.shaper},
+      {"SI-ZO I=0.06", si_zo.shaper}};
 
   std::printf("%-13s %4s %10s %8s %10s %12s %8s\n", "shaper", "n", "duration", "xbar+", "x+ [m]",
               "V at mode", "I(5%)");
@@ -27,7 +30,9 @@ int main() {
                 r.normalized_overtravel, s.overtravel(v_max), r.residual_vibration_at_design,
                 r.insensitivity_5pct.width);
   }
-  std::printf("\nx+ is the distance the crane travels beyond an unshaped stop from Vmax (seed eq 1).\n");
+  std::printf("\nZV-ZO solved in %.1f ms (%d SLSQP starts), SI-ZO in %.1f ms (%d starts).\n",
+              1e3 * zv_zo.solve_time_s, zv_zo.starts_run, 1e3 * si_zo.solve_time_s, si_zo.starts_run);
+  std::printf("x+ is the distance the crane travels beyond an unshaped stop from Vmax (seed eq 1).\n");
   for (const auto& [name, s] : shapers) {
     std::printf("\n%s impulses (amplitude @ time):", name.c_str());
     for (const Impulse& p : s.impulses()) std::printf("  %.4f @ %.3f s", p.amplitude, p.time);

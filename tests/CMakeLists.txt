@@ -12,6 +12,7 @@ inshape_test(test_mode)
 inshape_test(test_shaper)
 inshape_test(test_families)
 inshape_test(test_analysis)
+inshape_test(test_design)
 
 if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli)

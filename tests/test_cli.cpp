@@ -87,6 +87,42 @@ TEST(Cli, AnalyzeSeedZvZo) {
   EXPECT_NEAR(j["max_partial_sum"].get<double>(), 1.8164, 1e-12);
 }
 
+TEST(Cli, NumericalDesigns) {
+  CliRun r = run_cli("design zv-zo --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["amplitudes"][0].get<double>(), 0.8164, 5e-5);
+  EXPECT_NEAR(j["times"][1].get<double>(), 0.6451, 5e-5);
+  EXPECT_NEAR(j["times"][2].get<double>(), 0.7902, 5e-5);
+  EXPECT_EQ(j["n"], 3);
+  EXPECT_TRUE(j["certification"]["certified"].get<bool>());
+  for (const char* key : {"solver", "solve_time_s", "bands", "impulse_table"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["solver"]["algorithm"], "NLopt LD_SLSQP");
+
+  r = run_cli("design si-zo --insensitivity 0.06 --n 4 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["amplitudes"].size(), 4u);
+  EXPECT_LE(j["bands"][0]["max_vibration"].get<double>(), 0.05 * (1 + 1e-6));
+  EXPECT_NEAR(j["normalized_overtravel"].get<double>(), 0.0, 1e-9);
+
+  r = run_cli("design ro --max-overtravel 0.1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["normalized_overtravel"].get<double>(), 0.1, 1e-7);
+
+  r = run_cli("design zv-zo --fit --damping 0.2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LT(nlohmann::json::parse(r.out)["residual_vibration_at_design"].get<double>(), 1e-7);
+
+  const std::string spec = testing::TempDir() + "inshape_spec.json";
+  std::ofstream(spec) << R"({"modes": [{"frequency_hz": 0.5}, {"frequency_hz": 1.5, "damping": 0.02}]})";
+  r = run_cli("design multi --spec " + spec + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["certification"]["vibration_at_modes"][1].get<double>(), 1e-9);
+  EXPECT_DOUBLE_EQ(j["frequency_hz"].get<double>(), 0.5);
+}
+
 TEST(Cli, ErrorsGoToStderrWithExitCodes) {
   struct Case {
     const char* args;
@@ -111,6 +147,10 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"analyze --amplitudes 1 --times 0 --curve 2:1:10", 2, "HI (1) must exceed LO (2)"},
       {"analyze --times 0", 2, "--amplitudes is required"},
       {"", 2, "subcommand"},
+      {"design si-zo", 2, "--insensitivity is required"},
+      {"design si --insensitivity 0.4 --n 3", 1, "needs at least 4 impulses"},
+      {"design multi --spec /nonexistent.json", 2, "cannot read '/nonexistent.json'"},
+      {"design zv-zo --fit --damping 0.35", 1, "fitted ZV-ZO covers damping ratio <= 0.3"},
   };
   for (const Case& c : cases) {
     const CliRun r = run_cli(c.args);

@@ -1,0 +1,685 @@
+// The certified multi-start designer (see design.hpp).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <random>
+
+#include <fmt/format.h>
+#include <nlopt.hpp>
+
+#include "design/problem.hpp"
+#include "detail/check.hpp"
+#include "detail/vibration.hpp"
+#include "inshape/error.hpp"
+#include "inshape/families.hpp"
+
+namespace inshape {
+
+using design_detail::BandSample;
+using design_detail::Problem;
+using design_detail::ZeroCondition;
+
+VibrationConstraint VibrationConstraint::zero_vibration(const Mode& mode, int derivatives) {
+  VibrationConstraint c;
+  c.mode = mode;
+  c.kind = Kind::kZeroVibration;
+  c.derivatives = derivatives;
+  return c;
+}
+
+VibrationConstraint VibrationConstraint::specified_insensitivity(const Mode& mode, double insensitivity,
+                                                                 double vtol) {
+  detail::require_range(insensitivity, "insensitivity I", 0.0, 2.0, true, true);
+  detail::require_range(vtol, "vibration tolerance", 0.0, 1.0, true, true);
+  VibrationConstraint c;
+  c.mode = mode;
+  c.kind = Kind::kSpecifiedInsensitivity;
+  c.vtol = vtol;
+  c.band_lo_hz = mode.frequency_hz() * (1.0 - insensitivity / 2);
+  c.band_hi_hz = mode.frequency_hz() * (1.0 + insensitivity / 2);
+  return c;
+}
+
+std::string to_string(AmplitudeClass a) {
+  switch (a) {
+    case AmplitudeClass::kPositive: return "positive";
+    case AmplitudeClass::kBounded: return "bounded";
+    case AmplitudeClass::kUnityMagnitude: return "unity";
+    case AmplitudeClass::kSpecifiedNegative: return "negative";
+  }
+  return "?";
+}
+
+std::string to_string(OvertravelConstraint o) {
+  switch (o) {
+    case OvertravelConstraint::kNone: return "none";
+    case OvertravelConstraint::kZero: return "zero";
+    case OvertravelConstraint::kAtMost: return "at-most";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kZeroTolerance = 1e-9;
+constexpr double kBandTolerance = 1e-6;  // relative to vtol
+constexpr double kOvertravelTolerance = 1e-9;
+constexpr int kBandGrid = 1200;
+constexpr int kDampingGrid = 9;
+constexpr int kMaxExchangeRounds = 30;
+
+// Deterministic uniform [0, 1) from the raw engine output (std distributions vary by library).
+struct Random {
+  std::mt19937_64 engine;
+  explicit Random(std::uint64_t seed) : engine(seed) {}
+  double uniform() { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+};
+
+void validate(const DesignSpec& spec) {
+  using detail::invalid;
+  if (spec.constraints.empty()) invalid("design: at least one vibration constraint (mode) is needed");
+  for (std::size_t i = 0; i < spec.constraints.size(); ++i) {
+    const VibrationConstraint& c = spec.constraints[i];
+    const std::string where = fmt::format("design: constraint {}", i + 1);
+    if (c.derivatives < 0 || c.derivatives > 6)
+      invalid(fmt::format("{}: derivatives must be in [0, 6], got {}", where, c.derivatives));
+    if (c.kind == VibrationConstraint::Kind::kSpecifiedInsensitivity) {
+      detail::require_range(c.vtol, where + ": vtol", 0.0, 1.0, true, true);
+      detail::require_positive(c.band_lo_hz, where + ": band low edge [Hz]");
+      detail::require_positive(c.band_hi_hz, where + ": band high edge [Hz]");
+      if (!(c.band_hi_hz > c.band_lo_hz))
+        invalid(fmt::format("{}: band high edge ({} Hz) must exceed the low edge ({} Hz)", where, c.band_hi_hz,
+                            c.band_lo_hz));
+    }
+    const bool range = c.damping_lo >= 0.0 || c.damping_hi >= 0.0;
+    if (range) {
+      detail::require_range(c.damping_lo, where + ": damping range low", 0.0, 1.0, false, true);
+      detail::require_range(c.damping_hi, where + ": damping range high", 0.0, 1.0, false, true);
+      if (!(c.damping_hi >= c.damping_lo))
+        invalid(fmt::format("{}: damping range high ({}) must be >= low ({})", where, c.damping_hi, c.damping_lo));
+    }
+  }
+  if (spec.overtravel == OvertravelConstraint::kAtMost)
+    detail::require_finite(spec.max_overtravel, "design: max overtravel");
+  if (spec.amplitudes == AmplitudeClass::kSpecifiedNegative)
+    detail::require_range(spec.negative_amplitude, "design: negative amplitude N", 0.0, 1.0, true, false);
+  if (spec.impulses != 0 && (spec.impulses < 2 || spec.impulses > 40))
+    invalid(fmt::format("design: number of impulses must be 0 (automatic) or in [2, 40], got {}", spec.impulses));
+  if (spec.max_impulses < 2 || spec.max_impulses > 40)
+    invalid(fmt::format("design: max impulses must be in [2, 40], got {}", spec.max_impulses));
+  detail::require_range(spec.improvement_threshold, "design: improvement threshold", 0.0, 1.0);
+  if (spec.objective == DesignObjective::kMinimumOvertravel)
+    detail::require_positive(spec.max_duration_s, "design: max duration [s] (needed by the minimum-overtravel objective)");
+  detail::require_range(spec.min_spacing_s, "design: minimum spacing [s]", 0.0, 1e9);
+  detail::require_range(spec.reference_period_s, "design: reference period [s]", 0.0, 1e9);
+  if (!std::isnan(spec.max_partial_sum)) detail::require_finite(spec.max_partial_sum, "design: max partial sum");
+  if (!std::isnan(spec.min_partial_sum)) detail::require_finite(spec.min_partial_sum, "design: min partial sum");
+  if (spec.starts < 1 || spec.starts > 10000)
+    invalid(fmt::format("design: starts must be in [1, 10000], got {}", spec.starts));
+  if ((spec.amplitudes == AmplitudeClass::kUnityMagnitude || spec.amplitudes == AmplitudeClass::kSpecifiedNegative) &&
+      spec.impulses != 0 && spec.impulses % 2 == 0)
+    invalid(fmt::format("design: {} amplitudes alternate and need an odd number of impulses, got {}",
+                        to_string(spec.amplitudes), spec.impulses));
+}
+
+// Everything about one spec that does not depend on n.
+struct Context {
+  const DesignSpec& spec;
+  double tau_ref;                // seconds
+  double longest_period;         // normalized
+  std::vector<BandSample> initial_samples;
+};
+
+// Coincident impulses act as one whose amplitude is their sum, which would escape the bounds of
+// eq 5 (two impulses of 1 and 0.8 at one instant are one impulse of 1.8). Unless the user sets a
+// spacing, classes with negative impulses keep impulses kDefaultSpacing periods apart.
+constexpr double kDefaultSpacing = 0.005;
+double effective_spacing(const DesignSpec& spec, double tau_ref) {
+  if (spec.min_spacing_s > 0 || spec.amplitudes == AmplitudeClass::kPositive) return spec.min_spacing_s;
+  return kDefaultSpacing * tau_ref;
+}
+
+std::vector<double> damping_values(const VibrationConstraint& c, int count) {
+  if (c.damping_lo < 0.0) return {c.mode.damping()};
+  if (c.damping_hi == c.damping_lo) return {c.damping_lo};
+  std::vector<double> z;
+  for (int i = 0; i < count; ++i) z.push_back(c.damping_lo + (c.damping_hi - c.damping_lo) * i / (count - 1));
+  return z;
+}
+
+Problem make_problem(const Context& ctx, int n) {
+  const DesignSpec& spec = ctx.spec;
+  Problem p;
+  p.n = n;
+  p.amplitude_variable.assign(static_cast<std::size_t>(n), -1);
+  p.fixed_amplitude.assign(static_cast<std::size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t ui = static_cast<std::size_t>(i);
+    switch (spec.amplitudes) {
+      case AmplitudeClass::kPositive:
+      case AmplitudeClass::kBounded:
+        p.amplitude_variable[ui] = p.free_amplitudes++;
+        p.lower.push_back(spec.amplitudes == AmplitudeClass::kPositive ? 0.0 : -1.0);
+        p.upper.push_back(1.0);
+        break;
+      case AmplitudeClass::kUnityMagnitude:
+        p.fixed_amplitude[ui] = i % 2 == 0 ? 1.0 : -1.0;
+        break;
+      case AmplitudeClass::kSpecifiedNegative:
+        if (i % 2 == 1) {
+          p.fixed_amplitude[ui] = -spec.negative_amplitude;
+        } else {
+          p.amplitude_variable[ui] = p.free_amplitudes++;
+          p.lower.push_back(0.0);
+          p.upper.push_back(1.0 + spec.negative_amplitude);
+        }
+        break;
+    }
+  }
+  p.sum_constraint = p.free_amplitudes > 0;
+  const double spacing = effective_spacing(spec, ctx.tau_ref) / ctx.tau_ref;
+  for (int k = 1; k < n; ++k) {
+    p.lower.push_back(spacing);
+    p.upper.push_back(std::max(10.0 * ctx.longest_period, 4.0 * spacing));
+  }
+  for (const VibrationConstraint& c : spec.constraints)
+    if (c.kind == VibrationConstraint::Kind::kZeroVibration)
+      for (double z : damping_values(c, 3))
+        p.zeros.push_back({2 * std::numbers::pi * c.mode.frequency_hz() * ctx.tau_ref, z, c.derivatives});
+  p.samples = ctx.initial_samples;
+  p.overtravel = spec.overtravel;
+  p.max_overtravel = spec.max_overtravel;
+  p.objective = spec.objective;
+  p.max_duration = spec.max_duration_s / ctx.tau_ref;
+  p.max_partial_sum = spec.max_partial_sum;
+  p.min_partial_sum = spec.min_partial_sum;
+  return p;
+}
+
+struct Certificate {
+  double violation = INFINITY;  // max over constraints of (residual / tolerance); <= 1 is certified
+  std::string worst;            // which constraint
+  std::vector<BandReport> bands;
+  std::vector<BandSample> worst_samples;  // band points above vtol, for the exchange
+  std::vector<double> vibration_at_modes;
+};
+
+double band_vibration(const std::vector<Impulse>& p, double omega, double zeta) {
+  return std::abs(detail::vibration_vector(p, omega, zeta, p.back().time));
+}
+
+// Normalized-time impulses checked against every constraint of the spec.
+Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
+  const DesignSpec& spec = ctx.spec;
+  Certificate cert;
+  cert.violation = 0.0;
+  auto note = [&](double v, const std::string& what) {
+    if (!(v <= cert.violation)) cert.violation = std::isfinite(v) ? v : INFINITY, cert.worst = what;
+  };
+  double sum = 0.0, moment = 0.0;
+  for (const Impulse& q : p) sum += q.amplitude, moment += q.amplitude * q.time;
+  note(std::abs(sum - 1.0) / 1e-12, "sum of amplitudes = 1");
+  if (spec.overtravel == OvertravelConstraint::kZero)
+    note(std::abs(moment) / kOvertravelTolerance, "zero overtravel (eq 4)");
+  if (spec.overtravel == OvertravelConstraint::kAtMost)
+    note((moment - spec.max_overtravel) / kOvertravelTolerance, "overtravel bound (eq 3)");
+  double partial = 0.0;
+  for (const Impulse& q : p) {
+    partial += q.amplitude;
+    if (!std::isnan(spec.max_partial_sum)) note((partial - spec.max_partial_sum) / 1e-9, "max partial sum");
+    if (!std::isnan(spec.min_partial_sum)) note((spec.min_partial_sum - partial) / 1e-9, "min partial sum");
+  }
+  if (spec.objective == DesignObjective::kMinimumOvertravel)
+    note((p.back().time - spec.max_duration_s / ctx.tau_ref) / (1e-9 * (1 + p.back().time)), "duration bound");
+  const double spacing = effective_spacing(spec, ctx.tau_ref) / ctx.tau_ref;
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if (spacing > 0) note((spacing - (p[i].time - p[i - 1].time)) / (1e-9 * spacing), "minimum spacing");
+  for (std::size_t c = 0; c < spec.constraints.size(); ++c) {
+    const VibrationConstraint& vc = spec.constraints[c];
+    const double omega0 = 2 * std::numbers::pi * vc.mode.frequency_hz() * ctx.tau_ref;
+    cert.vibration_at_modes.push_back(band_vibration(p, omega0, vc.mode.damping()));
+    if (vc.kind == VibrationConstraint::Kind::kZeroVibration) {
+      for (double z : damping_values(vc, kDampingGrid)) {
+        for (int k = 0; k <= vc.derivatives; ++k) {
+          std::complex<double> w = 0.0;
+          const double sigma = z * omega0, wd = omega0 * std::sqrt(1 - z * z);
+          for (const Impulse& q : p)
+            w += q.amplitude * std::pow(q.time, k) *
+                 std::exp(std::complex<double>(sigma * (q.time - p.back().time), wd * q.time));
+          note(std::abs(w) / kZeroTolerance, fmt::format("zero vibration at mode {} (derivative {})", c + 1, k));
+        }
+      }
+      continue;
+    }
+    // Dense grid, then golden-section refinement of each local maximum.
+    BandReport band{vc.band_lo_hz, vc.band_hi_hz, vc.mode.damping(), vc.mode.damping(), vc.vtol, 0.0};
+    const std::vector<double> zetas = damping_values(vc, kDampingGrid);
+    band.damping_lo = zetas.front(), band.damping_hi = zetas.back();
+    const double w_lo = 2 * std::numbers::pi * vc.band_lo_hz * ctx.tau_ref;
+    const double w_hi = 2 * std::numbers::pi * vc.band_hi_hz * ctx.tau_ref;
+    for (double z : zetas) {
+      std::vector<double> v(kBandGrid + 1);
+      for (int i = 0; i <= kBandGrid; ++i) v[static_cast<std::size_t>(i)] = band_vibration(p, w_lo + (w_hi - w_lo) * i / kBandGrid, z);
+      for (int i = 0; i <= kBandGrid; ++i) {
+        const std::size_t ui = static_cast<std::size_t>(i);
+        const bool peak = (i == 0 || v[ui] >= v[ui - 1]) && (i == kBandGrid || v[ui] >= v[ui + 1]);
+        if (!peak) continue;
+        double best_w = w_lo + (w_hi - w_lo) * i / kBandGrid, best_v = v[ui];
+        if (i > 0 && i < kBandGrid) {  // golden section on the bracketing cells
+          double a = w_lo + (w_hi - w_lo) * (i - 1) / kBandGrid, b = w_lo + (w_hi - w_lo) * (i + 1) / kBandGrid;
+          const double g = (std::sqrt(5.0) - 1) / 2;
+          double x1 = b - g * (b - a), x2 = a + g * (b - a);
+          double f1 = band_vibration(p, x1, z), f2 = band_vibration(p, x2, z);
+          for (int it = 0; it < 60; ++it) {
+            if (f1 > f2) b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = band_vibration(p, x1, z);
+            else a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = band_vibration(p, x2, z);
+          }
+          if (std::max(f1, f2) > best_v) best_v = std::max(f1, f2), best_w = f1 > f2 ? x1 : x2;
+        }
+        band.max_vibration = std::max(band.max_vibration, best_v);
+        if (best_v > vc.vtol * (1 + kBandTolerance / 4)) cert.worst_samples.push_back({best_w, z, vc.vtol});
+      }
+    }
+    note((band.max_vibration - vc.vtol) / (kBandTolerance * vc.vtol), fmt::format("band of mode {} (V <= {})", c + 1, vc.vtol));
+    cert.bands.push_back(band);
+  }
+  return cert;
+}
+
+struct Attempt {
+  std::vector<Impulse> impulses;  // normalized time
+  Certificate certificate;
+  std::string status;
+  int rounds = 0;
+  double objective = INFINITY;
+};
+
+std::string status_name(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "stopval reached";
+    case nlopt::FTOL_REACHED: return "ftol reached";
+    case nlopt::XTOL_REACHED: return "xtol reached";
+    case nlopt::MAXEVAL_REACHED: return "maxeval reached";
+    case nlopt::MAXTIME_REACHED: return "maxtime reached";
+    default: return fmt::format("nlopt result {}", static_cast<int>(r));
+  }
+}
+
+// Did the solver meet the constraints it was given (equalities and the current band samples)?
+bool meets_samples(const Problem& problem, const std::vector<double>& x) {
+  std::vector<double> eq(static_cast<std::size_t>(problem.equality_count()) + 1),
+      in(static_cast<std::size_t>(problem.inequality_count()) + 1);
+  problem.equalities(x.data(), eq.data(), nullptr);
+  problem.inequalities(x.data(), in.data(), nullptr);
+  for (int i = 0; i < problem.equality_count(); ++i)
+    if (std::abs(eq[static_cast<std::size_t>(i)]) > 1e-7) return false;
+  for (int i = 0; i < problem.inequality_count(); ++i)
+    if (in[static_cast<std::size_t>(i)] > 1e-5) return false;
+  return true;
+}
+
+struct Counters {
+  int runs = 0;
+  int certified = 0;
+  long evaluations = 0;
+};
+
+// One SLSQP start with the band exchange loop. The problem's sample set persists across starts.
+Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, Counters& counters) {
+  Attempt attempt;
+  const int dim = problem.dimension();
+  for (int round = 0; round <= kMaxExchangeRounds; ++round) {
+    nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(dim));
+    opt.set_lower_bounds(problem.lower);
+    opt.set_upper_bounds(problem.upper);
+    opt.set_min_objective(
+        [](unsigned, const double* xv, double* grad, void* data) {
+          return static_cast<Problem*>(data)->objective_value(xv, grad);
+        },
+        &problem);
+    const int me = problem.equality_count(), mi = problem.inequality_count();
+    if (me > 0)
+      opt.add_equality_mconstraint(
+          [](unsigned, double* result, unsigned, const double* xv, double* grad, void* data) {
+            static_cast<Problem*>(data)->equalities(xv, result, grad);
+          },
+          &problem, std::vector<double>(static_cast<std::size_t>(me), 1e-13));
+    if (mi > 0)
+      opt.add_inequality_mconstraint(
+          [](unsigned, double* result, unsigned, const double* xv, double* grad, void* data) {
+            static_cast<Problem*>(data)->inequalities(xv, result, grad);
+          },
+          &problem, std::vector<double>(static_cast<std::size_t>(mi), 1e-12));
+    opt.set_xtol_rel(1e-14);
+    opt.set_ftol_rel(1e-15);
+    opt.set_maxeval(3000);
+    for (std::size_t j = 0; j < x.size(); ++j) x[j] = std::clamp(x[j], problem.lower[j], problem.upper[j]);
+    double f = 0.0;
+    nlopt::result r = nlopt::FAILURE;
+    try {
+      r = opt.optimize(x, f);
+      attempt.status = status_name(r);
+    } catch (const nlopt::roundoff_limited&) {
+      attempt.status = "roundoff limited";
+    } catch (const std::exception& e) {
+      attempt.status = e.what();
+    }
+    counters.evaluations += opt.get_numevals();
+    ++counters.runs;
+    std::vector<double> a, t;
+    problem.decode(x.data(), a, t);
+    if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) break;
+    double s = 0.0;
+    for (double ai : a) s += ai;
+    if (!(std::abs(s) > 0.5)) break;
+    attempt.impulses.clear();
+    for (std::size_t i = 0; i < a.size(); ++i)
+      attempt.impulses.push_back({problem.sum_constraint ? a[i] / s : a[i], t[i]});
+    attempt.certificate = certify(ctx, attempt.impulses);
+    attempt.rounds = round;
+    attempt.objective = problem.objective_value(x.data(), nullptr);
+    if (attempt.certificate.violation <= 1.0) {
+      ++counters.certified;
+      return attempt;
+    }
+    // Only band violations between the samples are repaired by the exchange: if the solver did not
+    // even meet the constraints it was given, this start has failed.
+    if (attempt.certificate.worst.rfind("band", 0) != 0 || attempt.certificate.worst_samples.empty()) break;
+    if (!meets_samples(problem, x)) break;
+    // Add the (at most two) worst band points not already sampled.
+    std::vector<BandSample> worst = attempt.certificate.worst_samples;
+    std::sort(worst.begin(), worst.end(), [&](const BandSample& lhs, const BandSample& rhs) {
+      return band_vibration(attempt.impulses, lhs.omega, lhs.zeta) / lhs.vtol > band_vibration(attempt.impulses, rhs.omega, rhs.zeta) / rhs.vtol;
+    });
+    int added = 0;
+    for (const BandSample& b : worst) {
+      const bool known = std::any_of(problem.samples.begin(), problem.samples.end(), [&](const BandSample& q) {
+        return std::abs(q.omega - b.omega) < 1e-9 * b.omega && q.zeta == b.zeta;
+      });
+      if (known) continue;
+      problem.samples.push_back(b);
+      if (++added == 2) break;
+    }
+    if (added == 0) break;
+  }
+  return attempt;
+}
+
+// Start points: closed-form families of the same size, the previous n's best, random.
+std::vector<std::vector<double>> starting_points(const Context& ctx, const Problem& problem,
+                                                 const std::vector<Impulse>* previous, Random& random) {
+  const DesignSpec& spec = ctx.spec;
+  const int n = problem.n;
+  std::vector<std::vector<double>> points;
+  auto from_impulses = [&](const std::vector<Impulse>& p) {
+    if (static_cast<int>(p.size()) != n) return;
+    std::vector<double> x(static_cast<std::size_t>(problem.dimension()));
+    for (int i = 0; i < n; ++i) {
+      const int v = problem.amplitude_variable[static_cast<std::size_t>(i)];
+      if (v >= 0) x[static_cast<std::size_t>(v)] = p[static_cast<std::size_t>(i)].amplitude;
+    }
+    for (int k = 1; k < n; ++k)
+      x[static_cast<std::size_t>(problem.free_amplitudes + k - 1)] = p[static_cast<std::size_t>(k)].time - p[static_cast<std::size_t>(k) - 1].time;
+    points.push_back(std::move(x));
+  };
+  if (previous) {
+    std::vector<Impulse> grown = *previous;
+    const double tn = grown.back().time;
+    if (spec.amplitudes == AmplitudeClass::kUnityMagnitude || spec.amplitudes == AmplitudeClass::kSpecifiedNegative) {
+      const double neg = spec.amplitudes == AmplitudeClass::kUnityMagnitude ? 1.0 : spec.negative_amplitude;
+      grown.push_back({-neg, tn + 0.02});
+      grown.push_back({neg, tn + 0.04});
+    } else {
+      grown.push_back({0.0, tn + 0.05});
+    }
+    from_impulses(grown);
+  }
+  // The nearest closed forms, at the first mode (normalized time).
+  const VibrationConstraint& first = spec.constraints.front();
+  const Mode m(1.0 / (first.mode.period() / ctx.tau_ref), std::min(first.mode.damping(), 0.2));
+  const double v = first.kind == VibrationConstraint::Kind::kSpecifiedInsensitivity ? first.vtol : 0.05;
+  const auto try_family = [&](auto&& make) {
+    try {
+      from_impulses(make().impulses());
+    } catch (const std::exception&) {
+    }
+  };
+  try_family([&] { return zv(m); });
+  try_family([&] { return zvd(m); });
+  try_family([&] { return ei(m, v); });
+  try_family([&] { return mzv(m); });
+  try_family([&] { return um_zv(m); });
+  try_family([&] { return sna(m, spec.amplitudes == AmplitudeClass::kSpecifiedNegative ? spec.negative_amplitude : 0.5); });
+  try_family([&] { return zvdd(m); });
+  try_family([&] { return ei2(m); });
+  try_family([&] { return um_zvd(m); });
+  try_family([&] { return um_ei(m); });
+  try_family([&] { return ei3(m); });
+  try_family([&] { return zv_dn(m, n - 2); });
+  // Seed eq 6 (the published ZV-ZO) for zero-overtravel problems.
+  if (spec.overtravel != OvertravelConstraint::kNone && n == 3)
+    from_impulses({{0.8164, 0.0}, {1.0, 0.6451 * m.period()}, {-0.8164, 0.7902 * m.period()}});
+
+  const int random_starts = std::max(spec.starts - static_cast<int>(points.size()), spec.starts / 2);
+  for (int s = 0; s < random_starts; ++s) {
+    std::vector<double> x(static_cast<std::size_t>(problem.dimension()));
+    for (int i = 0; i < problem.free_amplitudes; ++i)
+      x[static_cast<std::size_t>(i)] = random.uniform(problem.lower[static_cast<std::size_t>(i)], problem.upper[static_cast<std::size_t>(i)]);
+    const double total = random.uniform(0.25, 0.8) * std::max(1, n - 1) * ctx.longest_period;
+    std::vector<double> parts(static_cast<std::size_t>(n - 1));
+    double sum = 0.0;
+    for (double& q : parts) q = -std::log(1.0 - random.uniform()) + 1e-3, sum += q;
+    for (int k = 1; k < n; ++k) x[static_cast<std::size_t>(problem.free_amplitudes + k - 1)] = total * parts[static_cast<std::size_t>(k - 1)] / sum;
+    points.push_back(std::move(x));
+  }
+  return points;
+}
+
+struct FixedResult {
+  std::optional<Attempt> best;      // certified
+  std::optional<Attempt> closest;   // smallest violation, when nothing certified
+};
+
+FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* previous, int starts, Counters& counters) {
+  Problem problem = make_problem(ctx, n);
+  Random random(ctx.spec.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(n));
+  DesignSpec local = ctx.spec;
+  local.starts = starts;
+  const Context local_ctx{local, ctx.tau_ref, ctx.longest_period, ctx.initial_samples};
+  FixedResult result;
+  // More equations than unknowns: generically infeasible (and SLSQP refuses the problem).
+  if (problem.equality_count() > problem.dimension()) return result;
+  for (std::vector<double>& x : starting_points(local_ctx, problem, previous, random)) {
+    Attempt a = run_start(ctx, problem, std::move(x), counters);
+    if (a.impulses.empty()) continue;
+    if (a.certificate.violation <= 1.0) {
+      if (!result.best || a.objective < result.best->objective - 1e-12) result.best = std::move(a);
+    } else if (!result.closest || a.certificate.violation < result.closest->certificate.violation) {
+      result.closest = std::move(a);
+    }
+  }
+  return result;
+}
+
+std::string describe(const DesignSpec& spec) {
+  std::string s = fmt::format("{} amplitudes", to_string(spec.amplitudes));
+  for (const VibrationConstraint& c : spec.constraints) {
+    if (c.kind == VibrationConstraint::Kind::kZeroVibration)
+      s += fmt::format(", V = 0 at {:.6g} Hz (zeta {}{})", c.mode.frequency_hz(), c.mode.damping(),
+                       c.derivatives ? fmt::format(", {} derivatives", c.derivatives) : "");
+    else
+      s += fmt::format(", V <= {} over [{:.6g}, {:.6g}] Hz (I = {:.4g})", c.vtol, c.band_lo_hz, c.band_hi_hz,
+                       (c.band_hi_hz - c.band_lo_hz) / c.mode.frequency_hz());
+  }
+  if (spec.overtravel == OvertravelConstraint::kZero) s += ", xbar+ = 0";
+  if (spec.overtravel == OvertravelConstraint::kAtMost) s += fmt::format(", xbar+ <= {}", spec.max_overtravel);
+  return s;
+}
+
+DesignResult finish(const Context& ctx, const Attempt& a, const Counters& counters, double seconds,
+                    std::vector<ImpulseCountRow> table) {
+  std::vector<Impulse> p = a.impulses;
+  for (Impulse& q : p) q.time *= ctx.tau_ref;
+  p.front().time = 0.0;
+  Shaper shaper(std::move(p));
+  const VibrationConstraint& first = ctx.spec.constraints.front();
+  const double vtol = first.kind == VibrationConstraint::Kind::kSpecifiedInsensitivity ? first.vtol : 0.05;
+  return DesignResult{
+      .shaper = shaper,
+      .impulses = static_cast<int>(shaper.size()),
+      .duration_s = shaper.duration(),
+      .normalized_overtravel = shaper.normalized_overtravel(ctx.tau_ref),
+      .reference_period_s = ctx.tau_ref,
+      .sum = shaper.sum(),
+      .vibration_at_modes = a.certificate.vibration_at_modes,
+      .bands = a.certificate.bands,
+      .insensitivity = insensitivity(shaper, first.mode, vtol),
+      .max_constraint_violation = a.certificate.violation,
+      .solver_status = a.status,
+      .algorithm = "NLopt LD_SLSQP",
+      .starts_run = counters.runs,
+      .certified_starts = counters.certified,
+      .exchange_rounds = a.rounds,
+      .evaluations = counters.evaluations,
+      .solve_time_s = seconds,
+      .impulse_table = std::move(table),
+  };
+}
+
+}  // namespace
+
+DesignResult design(const DesignSpec& spec) {
+  validate(spec);
+  const auto start_time = std::chrono::steady_clock::now();
+  const double tau_ref = spec.reference_period_s > 0 ? spec.reference_period_s : spec.constraints.front().mode.period();
+  Context ctx{spec, tau_ref, 0.0, {}};
+  for (const VibrationConstraint& c : spec.constraints) {
+    ctx.longest_period = std::max(ctx.longest_period, c.mode.period() / tau_ref);
+    if (c.kind != VibrationConstraint::Kind::kSpecifiedInsensitivity) continue;
+    for (double z : damping_values(c, 3))
+      for (int i = 0; i <= 10; ++i) {
+        const double f = c.band_lo_hz + (c.band_hi_hz - c.band_lo_hz) * i / 10.0;
+        ctx.initial_samples.push_back({2 * std::numbers::pi * f * tau_ref, z, c.vtol});
+      }
+  }
+  Counters counters;
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count(); };
+  const bool alternating = spec.amplitudes == AmplitudeClass::kUnityMagnitude || spec.amplitudes == AmplitudeClass::kSpecifiedNegative;
+  const int step = alternating ? 2 : 1;
+  int n_min = spec.overtravel == OvertravelConstraint::kZero ? 3 : (alternating ? 3 : 2);
+
+  if (spec.impulses > 0) {
+    FixedResult r = solve_fixed(ctx, spec.impulses, nullptr, spec.starts, counters);
+    if (r.best) return finish(ctx, *r.best, counters, elapsed(), {{spec.impulses, true, r.best->impulses.back().time * tau_ref}});
+    // Hint: the smallest larger n that works, with a lighter search.
+    std::string hint;
+    const std::vector<Impulse>* prev = nullptr;
+    for (int n = spec.impulses + step; n <= std::min(spec.impulses + 4 * step, 40); n += step) {
+      FixedResult probe = solve_fixed(ctx, n, prev, std::max(4, spec.starts / 2), counters);
+      if (probe.best) {
+        hint = fmt::format("; needs at least {} impulses", n);
+        break;
+      }
+    }
+    throw DesignError(fmt::format(
+        "design: no certified {}-impulse shaper for {} after {} starts{}{}", spec.impulses, describe(spec),
+        spec.starts,
+        r.closest ? fmt::format(" (closest: {} violated by {:.3g}x its tolerance)", r.closest->certificate.worst,
+                                r.closest->certificate.violation)
+                  : "",
+        hint));
+  }
+
+  std::vector<ImpulseCountRow> table;
+  std::optional<Attempt> best, previous;
+  std::optional<Attempt> closest;
+  for (int n = n_min; n <= spec.max_impulses; n += step) {
+    FixedResult r = solve_fixed(ctx, n, previous ? &previous->impulses : nullptr, spec.starts, counters);
+    if (!r.best) {
+      table.push_back({n, false, std::numeric_limits<double>::quiet_NaN()});
+      if (r.closest && (!closest || r.closest->certificate.violation < closest->certificate.violation)) closest = r.closest;
+      if (best) break;
+      continue;
+    }
+    table.push_back({n, true, r.best->impulses.back().time * tau_ref});
+    previous = r.best;
+    if (best) {
+      const double gain = (best->objective - r.best->objective) / best->objective;
+      if (gain > spec.improvement_threshold) best = r.best;
+      else break;
+    } else {
+      best = r.best;
+    }
+  }
+  if (!best)
+    throw DesignError(fmt::format("design: no certified shaper with up to {} impulses for {}{}", spec.max_impulses,
+                                  describe(spec),
+                                  closest ? fmt::format(" (closest: {} violated by {:.3g}x its tolerance)",
+                                                        closest->certificate.worst, closest->certificate.violation)
+                                          : ""));
+  return finish(ctx, *best, counters, elapsed(), std::move(table));
+}
+
+// ---- Named designs ------------------------------------------------------------------------------
+
+DesignResult design_zv_zo(const Mode& mode) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::zero_vibration(mode)};
+  spec.overtravel = OvertravelConstraint::kZero;
+  spec.amplitudes = AmplitudeClass::kBounded;
+  spec.impulses = 3;
+  return design(spec);
+}
+
+DesignResult design_si_zo(const Mode& mode, double insensitivity_width, double vtol, int impulses) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol)};
+  spec.overtravel = OvertravelConstraint::kZero;
+  spec.amplitudes = AmplitudeClass::kBounded;
+  spec.impulses = impulses;
+  return design(spec);
+}
+
+DesignResult design_reduced_overtravel(const Mode& mode, double max_overtravel, int impulses) {
+  detail::require_range(max_overtravel, "reduced overtravel: max xbar+", 0.0, 10.0);
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::zero_vibration(mode)};
+  spec.overtravel = OvertravelConstraint::kAtMost;
+  spec.max_overtravel = max_overtravel;
+  spec.amplitudes = AmplitudeClass::kBounded;
+  spec.impulses = impulses;
+  return design(spec);
+}
+
+DesignResult design_si(const Mode& mode, double insensitivity_width, double vtol, int impulses) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol)};
+  spec.amplitudes = AmplitudeClass::kPositive;
+  spec.impulses = impulses;
+  return design(spec);
+}
+
+DesignResult design_um_si(const Mode& mode, double insensitivity_width, double vtol, int impulses) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol)};
+  spec.amplitudes = AmplitudeClass::kUnityMagnitude;
+  spec.impulses = impulses;
+  return design(spec);
+}
+
+DesignResult design_sna(const Mode& mode, double negative, int impulses) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::zero_vibration(mode)};
+  spec.amplitudes = AmplitudeClass::kSpecifiedNegative;
+  spec.negative_amplitude = negative;
+  spec.impulses = impulses;
+  return design(spec);
+}
+
+}  // namespace inshape

@@ -1,0 +1,303 @@
+// The numerical designer: closed forms against the solver, the solver against dense checks.
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "inshape/analysis.hpp"
+#include "inshape/design.hpp"
+#include "inshape/error.hpp"
+#include "inshape/families.hpp"
+
+using namespace inshape;
+
+namespace {
+
+// Independent band check: largest V on a 20001-point grid over [lo, hi] Hz.
+double dense_max(const Shaper& s, double lo, double hi, double zeta) {
+  double peak = 0.0;
+  for (int i = 0; i <= 20000; ++i)
+    peak = std::max(peak, residual_vibration(s, 2 * std::numbers::pi * (lo + (hi - lo) * i / 20000.0), zeta));
+  return peak;
+}
+
+void expect_same_shaper(const Shaper& a, const Shaper& b, double tol) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a[i].amplitude, b[i].amplitude, tol) << "impulse " << i;
+    EXPECT_NEAR(a[i].time, b[i].time, tol) << "impulse " << i;
+  }
+}
+
+}  // namespace
+
+TEST(Design, ZvZoReproducesSeedEquation6) {
+  const DesignResult r = design_zv_zo(Mode(1.0));
+  ASSERT_EQ(r.impulses, 3);
+  const Shaper& s = r.shaper;
+  EXPECT_NEAR(s[0].amplitude, 0.8164, 5e-5);
+  EXPECT_NEAR(s[1].amplitude, 1.0, 5e-5);
+  EXPECT_NEAR(s[2].amplitude, -0.8164, 5e-5);
+  EXPECT_NEAR(s[1].time, 0.6451, 5e-5);
+  EXPECT_NEAR(s[2].time, 0.7902, 5e-5);
+  EXPECT_NEAR(s.sum(), 1.0, 1e-12);
+  EXPECT_NEAR(r.normalized_overtravel, 0.0, 1e-12);
+  EXPECT_LT(residual_vibration(s, Mode(1.0)), 1e-9);
+  EXPECT_NEAR(r.insensitivity.width, 0.03, 0.003);  // paper: I(5%) = 0.03
+  EXPECT_LE(r.max_constraint_violation, 1.0);
+}
+
+TEST(Design, ZvZoWithDampingAndAThoroughSearchAgrees) {
+  for (double zeta : {0.05, 0.1, 0.2, 0.3}) {
+    const Mode m(0.5, zeta);
+    const DesignResult r = design_zv_zo(m);
+    EXPECT_LT(residual_vibration(r.shaper, m), 1e-9) << zeta;
+    EXPECT_NEAR(r.shaper.normalized_overtravel(m.period()), 0.0, 1e-12);
+    for (const Impulse& p : r.shaper.impulses()) EXPECT_LE(std::abs(p.amplitude), 1.0 + 1e-12);
+    // Ten times the starts from another seed finds nothing shorter.
+    DesignSpec spec;
+    spec.constraints = {VibrationConstraint::zero_vibration(m)};
+    spec.overtravel = OvertravelConstraint::kZero;
+    spec.amplitudes = AmplitudeClass::kBounded;
+    spec.impulses = 3;
+    spec.starts = 240;
+    spec.seed = 12345;
+    EXPECT_NEAR(design(spec).duration_s, r.duration_s, 1e-7) << zeta;
+  }
+}
+
+TEST(Design, TableIFitMatchesTheSolver) {
+  for (double zeta = 0.0; zeta <= 0.3 + 1e-12; zeta += 0.0123) {
+    const Mode m(0.22, zeta);
+    const Shaper fit = zv_zo(m);
+    const Shaper solved = design_zv_zo(m).shaper;
+    ASSERT_EQ(fit.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(fit[i].time, solved[i].time, 1e-7 * m.period()) << zeta;
+      EXPECT_NEAR(fit[i].amplitude, solved[i].amplitude, 1e-7) << zeta;
+    }
+    EXPECT_NEAR(fit.sum(), 1.0, 1e-15);
+    EXPECT_NEAR(fit.normalized_overtravel(m.period()), 0.0, 1e-15);  // exact by construction
+    EXPECT_LT(residual_vibration(fit, m), 1e-7);
+  }
+  EXPECT_THROW(zv_zo(Mode(1.0, 0.31)), DesignError);
+}
+
+TEST(Design, SiZoBandsHoldOnADenseGrid) {
+  for (double width : {0.06, 0.40}) {
+    const Mode m(1.0);
+    const DesignResult r = design_si_zo(m, width);
+    ASSERT_EQ(r.bands.size(), 1u);
+    EXPECT_NEAR(r.bands[0].frequency_lo_hz, 1 - width / 2, 1e-12);
+    EXPECT_LE(dense_max(r.shaper, 1 - width / 2, 1 + width / 2, 0.0), 0.05 * (1 + 1e-6)) << width;
+    EXPECT_LE(r.bands[0].max_vibration, 0.05 * (1 + 1e-6));
+    EXPECT_NEAR(r.normalized_overtravel, 0.0, 1e-9);
+    EXPECT_GE(r.insensitivity.width, width - 1e-6);
+    for (const Impulse& p : r.shaper.impulses()) EXPECT_LE(std::abs(p.amplitude), 1.0 + 1e-12);
+    // The price of robustness (seed IV-B): longer than ZV-ZO.
+    EXPECT_GT(r.duration_s, design_zv_zo(m).duration_s);
+    // The automatic impulse count reports its trade-off table, durations non-increasing.
+    ASSERT_GE(r.impulse_table.size(), 2u);
+    double last = INFINITY;
+    for (const ImpulseCountRow& row : r.impulse_table)
+      if (row.feasible) {
+        EXPECT_LE(row.duration_s, last + 1e-9);
+        last = row.duration_s;
+      }
+  }
+  // SI-ZO I = 0.40 needs more impulses than I = 0.06.
+  EXPECT_GT(design_si_zo(Mode(1.0), 0.40).impulses, design_zv_zo(Mode(1.0)).impulses);
+}
+
+TEST(Design, SiZoFixedNIsReproducibleAcrossSeeds) {
+  const DesignResult a = design_si_zo(Mode(1.0), 0.06, 0.05, 4);
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::specified_insensitivity(Mode(1.0), 0.06)};
+  spec.overtravel = OvertravelConstraint::kZero;
+  spec.amplitudes = AmplitudeClass::kBounded;
+  spec.impulses = 4;
+  spec.starts = 200;
+  spec.seed = 99;
+  EXPECT_NEAR(design(spec).duration_s, a.duration_s, 1e-6);
+}
+
+TEST(Design, SolverReproducesClosedForms) {
+  const Mode m(1.0);
+  // SI at EI's own insensitivity, three positive impulses: the EI shaper.
+  {
+    const DesignResult r = design_si(m, 0.39945, 0.05, 3);
+    expect_same_shaper(r.shaper, ei(m), 2e-4);
+  }
+  // V = 0 with one zero derivative, positive, three impulses: ZVD.
+  {
+    DesignSpec spec;
+    spec.constraints = {VibrationConstraint::zero_vibration(Mode(1.0, 0.1), 1)};
+    spec.impulses = 3;
+    expect_same_shaper(design(spec).shaper, zvd(Mode(1.0, 0.1)), 1e-7);
+  }
+  // V = 0, unity magnitude, three impulses: UM-ZV (damped, against the Newton-solved family).
+  {
+    DesignSpec spec;
+    spec.constraints = {VibrationConstraint::zero_vibration(Mode(1.0, 0.2))};
+    spec.amplitudes = AmplitudeClass::kUnityMagnitude;
+    spec.impulses = 3;
+    expect_same_shaper(design(spec).shaper, um_zv(Mode(1.0, 0.2)), 1e-7);
+  }
+  // Specified negative amplitude ZV: solver against the family's Lagrange solve.
+  for (double zeta : {0.0, 0.15}) {
+    const Mode md(1.0, zeta);
+    expect_same_shaper(design_sna(md, 0.4).shaper, sna(md, 0.4), 1e-7);
+  }
+  // Positive ZV: two impulses.
+  {
+    DesignSpec spec;
+    spec.constraints = {VibrationConstraint::zero_vibration(Mode(0.3, 0.05))};
+    const DesignResult r = design(spec);
+    expect_same_shaper(r.shaper, zv(Mode(0.3, 0.05)), 1e-7);
+    EXPECT_EQ(r.impulse_table.front().impulses, 2);
+  }
+}
+
+TEST(Design, ReducedOvertravelSitsBetweenZvZoAndUnlimited) {
+  const Mode m(1.0);
+  const double zo = design_zv_zo(m).duration_s;
+  EXPECT_NEAR(design_reduced_overtravel(m, 0.0).duration_s, zo, 1e-7);
+  double previous = zo;
+  for (double x : {0.05, 0.1, 0.15}) {
+    const DesignResult r = design_reduced_overtravel(m, x);
+    EXPECT_LE(r.normalized_overtravel, x + 1e-9);
+    EXPECT_NEAR(r.normalized_overtravel, x, 1e-7);  // the bound is active
+    EXPECT_LT(r.duration_s, previous);
+    EXPECT_LT(residual_vibration(r.shaper, m), 1e-9);
+    previous = r.duration_s;
+  }
+}
+
+TEST(Design, TwoModesAndDampingRange) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::zero_vibration(Mode(0.4, 0.02)),
+                      VibrationConstraint::zero_vibration(Mode(1.3, 0.05))};
+  const DesignResult r = design(spec);
+  EXPECT_LT(residual_vibration(r.shaper, Mode(0.4, 0.02)), 1e-9);
+  EXPECT_LT(residual_vibration(r.shaper, Mode(1.3, 0.05)), 1e-9);
+  // No longer than convolving the two ZV shapers.
+  EXPECT_LE(r.duration_s, zv(Mode(0.4, 0.02)).convolve(zv(Mode(1.3, 0.05))).duration() + 1e-9);
+
+  DesignSpec ranged;
+  VibrationConstraint c = VibrationConstraint::specified_insensitivity(Mode(1.0, 0.05), 0.2);
+  c.damping_lo = 0.0, c.damping_hi = 0.15;
+  ranged.constraints = {c};
+  const DesignResult rr = design(ranged);
+  for (double z : {0.0, 0.03, 0.075, 0.11, 0.15})
+    EXPECT_LE(dense_max(rr.shaper, 0.9, 1.1, z), 0.05 * (1 + 1e-5)) << z;
+}
+
+TEST(Design, MinimumSpacingAndPartialSums) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::specified_insensitivity(Mode(1.0), 0.3)};
+  spec.overtravel = OvertravelConstraint::kZero;
+  spec.amplitudes = AmplitudeClass::kBounded;
+  spec.impulses = 5;
+  spec.min_spacing_s = 0.1;
+  spec.max_partial_sum = 1.5;
+  const DesignResult r = design(spec);
+  for (std::size_t i = 1; i < r.shaper.size(); ++i)
+    EXPECT_GE(r.shaper[i].time - r.shaper[i - 1].time, 0.1 * (1 - 1e-9));
+  EXPECT_LE(r.shaper.max_partial_sum(), 1.5 + 1e-9);
+}
+
+TEST(Design, MinimumOvertravelObjective) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::zero_vibration(Mode(1.0))};
+  spec.amplitudes = AmplitudeClass::kBounded;
+  spec.impulses = 3;
+  spec.objective = DesignObjective::kMinimumOvertravel;
+  spec.max_duration_s = 0.6;  // shorter than ZV-ZO (0.79): zero overtravel is out of reach
+  const DesignResult r = design(spec);
+  EXPECT_LE(r.duration_s, 0.6 + 1e-9);
+  EXPECT_GT(r.normalized_overtravel, 1e-3);
+  EXPECT_LT(r.normalized_overtravel, 0.25);  // better than ZV
+  spec.max_duration_s = 0.9;
+  EXPECT_NEAR(design(spec).normalized_overtravel, 0.0, 1e-6);
+}
+
+TEST(Design, DeterministicBitForBit) {
+  const DesignResult a = design_si_zo(Mode(0.7, 0.05), 0.1);
+  const DesignResult b = design_si_zo(Mode(0.7, 0.05), 0.1);
+  EXPECT_EQ(a.shaper, b.shaper);
+}
+
+TEST(Design, InfeasibleSpecsSayWhatAndHow) {
+  try {
+    design_si(Mode(1.0), 0.40, 0.05, 3);  // EI (I = 0.3994) is the best three positive impulses do
+    FAIL();
+  } catch (const DesignError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no certified 3-impulse shaper"), std::string::npos) << what;
+    EXPECT_NE(what.find("needs at least 4 impulses"), std::string::npos) << what;
+  }
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::zero_vibration(Mode(1.0))};
+  spec.overtravel = OvertravelConstraint::kZero;  // impossible with positive impulses
+  spec.max_impulses = 5;
+  spec.starts = 6;
+  EXPECT_THROW(design(spec), DesignError);
+}
+
+TEST(Design, RejectsBadSpecs) {
+  DesignSpec spec;
+  EXPECT_THROW(design(spec), std::invalid_argument);  // no constraint
+  spec.constraints = {VibrationConstraint::zero_vibration(Mode(1.0))};
+  spec.impulses = 1;
+  EXPECT_THROW(design(spec), std::invalid_argument);
+  spec.impulses = 4;
+  spec.amplitudes = AmplitudeClass::kUnityMagnitude;
+  EXPECT_THROW(design(spec), std::invalid_argument);  // alternating needs odd n
+  EXPECT_THROW(VibrationConstraint::specified_insensitivity(Mode(1.0), 0.0), std::invalid_argument);
+  EXPECT_THROW(VibrationConstraint::specified_insensitivity(Mode(1.0), 0.1, 1.0), std::invalid_argument);
+  EXPECT_THROW(design_reduced_overtravel(Mode(1.0), -0.1), std::invalid_argument);
+}
+
+TEST(DesignSpecJson, ParsesEveryField) {
+  const DesignSpec s = design_spec_from_json(R"({
+    "modes": [{"cable_length_m": 5, "damping": 0.01},
+              {"frequency_hz": 1.2, "constraint": "si", "insensitivity": 0.2, "vtol": 0.03,
+               "damping_range": [0.0, 0.1]}],
+    "overtravel": "at-most", "max_overtravel": 0.1, "amplitudes": "bounded", "impulses": "auto",
+    "max_impulses": 9, "improvement": 0.02, "min_spacing_s": 0.01, "starts": 8, "seed": 3,
+    "max_partial_sum": 1.9})");
+  ASSERT_EQ(s.constraints.size(), 2u);
+  EXPECT_NEAR(s.constraints[0].mode.period(), 4.48647, 1e-5);
+  EXPECT_EQ(s.constraints[1].kind, VibrationConstraint::Kind::kSpecifiedInsensitivity);
+  EXPECT_NEAR(s.constraints[1].band_hi_hz, 1.32, 1e-12);
+  EXPECT_EQ(s.constraints[1].damping_hi, 0.1);
+  EXPECT_EQ(s.overtravel, OvertravelConstraint::kAtMost);
+  EXPECT_EQ(s.max_overtravel, 0.1);
+  EXPECT_EQ(s.amplitudes, AmplitudeClass::kBounded);
+  EXPECT_EQ(s.impulses, 0);
+  EXPECT_EQ(s.max_impulses, 9);
+  EXPECT_EQ(s.starts, 8);
+  EXPECT_EQ(s.max_partial_sum, 1.9);
+}
+
+TEST(DesignSpecJson, ErrorsNameTheKey) {
+  auto message = [](const std::string& text) {
+    try {
+      design_spec_from_json(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("<accepted>");
+  };
+  EXPECT_NE(message("{").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(message("[]").find("top level must be a JSON object"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": []})").find("'modes' must be a non-empty array"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "overtavel": "zero"})").find("unknown key 'overtavel'"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "period_s": 1}]})").find("exactly one of"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": "1"}]})").find("modes[0].frequency_hz must be a number"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": -1}]})").find("frequency [Hz] must be a finite number > 0"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "constraint": "si"}]})").find("exactly one of insensitivity, band_hz"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "amplitudes": "weird"})").find("amplitudes must be"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "impulses": 2.5})").find("must be an integer"), std::string::npos);
+}
