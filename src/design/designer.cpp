@@ -356,9 +356,9 @@ Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, C
             static_cast<Problem*>(data)->inequalities(xv, result, grad);
           },
           &problem, std::vector<double>(static_cast<std::size_t>(mi), 1e-12));
-    opt.set_xtol_rel(1e-14);
-    opt.set_ftol_rel(1e-15);
-    opt.set_maxeval(3000);
+    opt.set_xtol_rel(1e-10);
+    opt.set_ftol_rel(1e-11);
+    opt.set_maxeval(1000);
     for (std::size_t j = 0; j < x.size(); ++j) x[j] = std::clamp(x[j], problem.lower[j], problem.upper[j]);
     double f = 0.0;
     nlopt::result r = nlopt::FAILURE;

@@ -1,0 +1,38 @@
+// Benchmarks of the numerical designer and the Table I fast path (make bench).
+#include <benchmark/benchmark.h>
+
+#include "inshape/design.hpp"
+
+using namespace inshape;
+
+static void BM_DesignZvZo(benchmark::State& state) {
+  const Mode m(0.2229, 0.0);
+  for (auto _ : state) benchmark::DoNotOptimize(design_zv_zo(m));
+}
+BENCHMARK(BM_DesignZvZo)->Unit(benchmark::kMillisecond);
+
+static void BM_ZvZoFit(benchmark::State& state) {
+  const Mode m(0.2229, 0.1);
+  for (auto _ : state) benchmark::DoNotOptimize(zv_zo(m));
+}
+BENCHMARK(BM_ZvZoFit);
+
+static void BM_DesignSiZo006(benchmark::State& state) {
+  const Mode m(0.2229, 0.0);
+  for (auto _ : state) benchmark::DoNotOptimize(design_si_zo(m, 0.06, 0.05, static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_DesignSiZo006)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond);
+
+static void BM_DesignSiZo040(benchmark::State& state) {
+  const Mode m(0.2229, 0.0);
+  for (auto _ : state) benchmark::DoNotOptimize(design_si_zo(m, 0.40, 0.05, static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_DesignSiZo040)->Arg(7)->Arg(0)->Unit(benchmark::kMillisecond);
+
+static void BM_DesignTwoModeSi(benchmark::State& state) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::specified_insensitivity(Mode(0.2229, 0.0), 0.2),
+                      VibrationConstraint::specified_insensitivity(Mode(0.7, 0.02), 0.2)};
+  for (auto _ : state) benchmark::DoNotOptimize(design(spec));
+}
+BENCHMARK(BM_DesignTwoModeSi)->Unit(benchmark::kMillisecond);
