@@ -37,6 +37,8 @@ add_library(inshape SHARED
   src/families/positive.cpp
   src/families/negative.cpp
   src/families/registry.cpp
+  src/command.cpp
+  src/filter.cpp
   src/design/problem.cpp
   src/design/designer.cpp
   src/design/spec_json.cpp

@@ -13,6 +13,8 @@ inshape_test(test_shaper)
 inshape_test(test_families)
 inshape_test(test_analysis)
 inshape_test(test_design)
+inshape_test(test_command)
+inshape_test(test_filter)
 
 if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli)
