@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   auto emit = [&output](inshape::cli::Output o) { output = std::move(o); };
   inshape::cli::add_design(app, emit);
   inshape::cli::add_analyze(app, emit);
+  inshape::cli::add_shape(app, emit);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,5 +13,6 @@ namespace inshape::cli {
 using Emit = std::function<void(Output)>;
 void add_design(CLI::App& app, Emit emit);
 void add_analyze(CLI::App& app, Emit emit);
+void add_shape(CLI::App& app, Emit emit);
 
 }  // namespace inshape::cli

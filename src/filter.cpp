@@ -22,6 +22,7 @@ DigitalShaper DigitalShaper::from(const Shaper& shaper, double sample_period, co
     out.amplitude[i] = d[i].amplitude;
     out.delay[i] = static_cast<std::uint32_t>(k);
     out.max_delay = std::max(out.max_delay, out.delay[i]);
+    out.moment += out.amplitude[i] * k;
   }
   return out;
 }
@@ -54,7 +55,9 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   const double wanted = std::ceil(config.max_shaper_duration_s / ts_) + 4;
   if (wanted > 5e7) detail::invalid(fmt::format("filter: capacity of {} samples is too large", wanted));
   capacity_ = std::max<std::size_t>({shapers.accel.max_delay, shapers.decel.max_delay, static_cast<std::size_t>(wanted)});
-  ring_size_ = capacity_ + 2;
+  ring_size_ = 1;
+  while (ring_size_ < capacity_ + 2) ring_size_ *= 2;
+  ring_mask_ = ring_size_ - 1;
   accel_u_.assign(ring_size_, 0.0);
   decel_u_.assign(ring_size_, 0.0);
   accel_p_.assign(ring_size_, 0.0);
@@ -75,10 +78,10 @@ void OperatorFilter::reset() noexcept {
   pending_ = false;
 }
 
-// Ring access by absolute sample index; indices before the start read the zero-filled slots.
+// Ring access by absolute sample index. The ring is longer than any delay, so an index before the
+// start (negative: two's complement under the mask) lands on a slot not yet written, still zero.
 double OperatorFilter::value(const std::vector<double>& ring, std::int64_t index) const noexcept {
-  if (index < 0) return 0.0;
-  return ring[static_cast<std::size_t>(index % static_cast<std::int64_t>(ring_size_))];
+  return ring[static_cast<std::uint64_t>(index) & ring_mask_];
 }
 
 double OperatorFilter::shaped(const Pipeline& p, const std::vector<double>& u, std::int64_t k) const noexcept {
@@ -110,11 +113,13 @@ double OperatorFilter::future_sum(const Pipeline& p, const std::vector<double>& 
   const double pk = value(ps, k);
   double s = 0.0;
   if (!p.switching) {
+    // sum_j a_j ((P[k] - P[k - d_j]) - d_j U_f), with sum_j a_j = 1 and sum_j a_j d_j = moment.
+    double lagged = 0.0, gain = 0.0;
     for (std::size_t j = 0; j < p.active.taps; ++j) {
-      const double d = p.active.delay[j];
-      s += p.active.amplitude[j] * ((pk - value(ps, k - p.active.delay[j])) - d * final_level);
+      lagged += p.active.amplitude[j] * value(ps, k - p.active.delay[j]);
+      gain += p.active.amplitude[j];
     }
-    return s;
+    return gain * pk - lagged - p.active.moment * final_level;
   }
   const std::int64_t ks = p.switch_index;
   const double us = p.u_at_switch;
@@ -184,7 +189,7 @@ Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
   last_command_ = command;
 
   ++k_;
-  const std::size_t slot = static_cast<std::size_t>(k_ % static_cast<std::int64_t>(ring_size_));
+  const std::size_t slot = static_cast<std::uint64_t>(k_) & ring_mask_;
   accel_.level += d_accel;
   decel_.level += d_decel;
   accel_u_[slot] = accel_.level;

@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -123,6 +124,38 @@ TEST(Cli, NumericalDesigns) {
   EXPECT_DOUBLE_EQ(j["frequency_hz"].get<double>(), 0.5);
 }
 
+TEST(Cli, ShapeAnOperatorTrace) {
+  const std::string in = testing::TempDir() + "inshape_cmd.csv", out = testing::TempDir() + "inshape_shaped.csv";
+  std::ofstream(in) << "t,v\n0,0\n0.5,0.35\n20,0.35\n20.5,0\n40,0\n";
+  const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5 --position");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  std::ifstream shaped(out);
+  std::string header, line, last;
+  std::getline(shaped, header);
+  EXPECT_EQ(header, "t,v,x");
+  int rows = 0;
+  while (std::getline(shaped, line)) last = line, ++rows;
+  EXPECT_EQ(rows, 5);  // on the input's grid; the trace ends after the shaped command settles
+  // Final position: the ZO deceleration stops where the unshaped command does, less the ZV lag.
+  const double x = std::stod(last.substr(last.rfind(',') + 1));
+  const double lag = 0.35 * 0.25 * 2 * M_PI / std::sqrt(9.80665 / 5);
+  EXPECT_NEAR(x, 0.35 * 20.0 - lag, 0.35 * 0.01 * 2);
+  // Malformed input: exit 2, nothing written.
+  std::ofstream(in) << "t,v\n0,0\n1,abc\n";
+  const std::string untouched = testing::TempDir() + "inshape_untouched.csv";
+  std::remove(untouched.c_str());
+  const CliRun bad = run_cli("shape --input " + in + " --output " + untouched + " --sample-time 0.01");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_TRUE(contains(bad.err, ":3: velocity 'abc' is not a finite number")) << bad.err;
+  EXPECT_FALSE(std::ifstream(untouched).good());
+  // An output that cannot be written: exit 2, and no temporary left behind.
+  std::ofstream(in) << "t,v\n0,0\n1,0.1\n";
+  const CliRun unwritable = run_cli("shape --input " + in + " --output /nonexistent-dir/x.csv --sample-time 0.01");
+  EXPECT_EQ(unwritable.exit_code, 2);
+  EXPECT_TRUE(contains(unwritable.err, "cannot write '/nonexistent-dir/x.csv'")) << unwritable.err;
+}
+
 TEST(Cli, ErrorsGoToStderrWithExitCodes) {
   struct Case {
     const char* args;
@@ -151,6 +184,9 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"design si --insensitivity 0.4 --n 3", 1, "needs at least 4 impulses"},
       {"design multi --spec /nonexistent.json", 2, "cannot read '/nonexistent.json'"},
       {"design zv-zo --fit --damping 0.35", 1, "fitted ZV-ZO covers damping ratio <= 0.3"},
+      {"shape --input /nonexistent.csv --output - --sample-time 0.01", 2, "cannot read '/nonexistent.csv'"},
+      {"shape --input - --output - --sample-time 0 < /dev/null", 2, "--sample-time must be a finite number > 0"},
+      {"shape --input /dev/null --output /nonexistent-dir/x.csv --sample-time 0.01", 2, "empty input"},
   };
   for (const Case& c : cases) {
     const CliRun r = run_cli(c.args);

@@ -60,6 +60,7 @@ struct DigitalShaper {
   std::array<std::uint32_t, kMaxTaps> delay{};  // samples
   std::size_t taps = 0;
   std::uint32_t max_delay = 0;
+  double moment = 0.0;  // sum amplitude * delay [samples], for the predicted stop
   // Digitizes `shaper` for `mode` (kSplitKeepMode). Throws std::invalid_argument when it needs more
   // than kMaxTaps taps or the sampling is too coarse. Allocates: not for the real-time path.
   static DigitalShaper from(const Shaper& shaper, double sample_period, const Mode& mode);
@@ -130,7 +131,8 @@ class OperatorFilter {
   bool dual_;
   DriveLimits limits_;
   std::size_t capacity_;
-  std::size_t ring_size_;
+  std::size_t ring_size_;  // a power of two > capacity + 1, so ring indices are masks
+  std::uint64_t ring_mask_;
   Pipeline accel_, decel_;
   std::vector<double> accel_u_, decel_u_, accel_p_, decel_p_;  // U and prefix sums of U, rings
   std::int64_t k_ = -1;

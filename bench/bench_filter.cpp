@@ -1,0 +1,71 @@
+// The real-time filter: ns per sample against the number of impulses, single and dual mode, with
+// memcpy of the same stream as the physical floor (make bench; figures in docs/performance.md).
+#include <cstring>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "inshape/filter.hpp"
+
+using namespace inshape;
+
+namespace {
+
+constexpr std::size_t kBlock = 4096;
+constexpr double kTs = 0.001;
+
+// n impulses of equal amplitude on the sample grid (exactly n taps after digitizing), 50 ms apart.
+Shaper grid_shaper(int n) {
+  std::vector<Impulse> p;
+  for (int i = 0; i < n; ++i) p.push_back({1.0 / n, i * 50 * kTs});
+  return Shaper(p);
+}
+
+std::vector<double> stream() {
+  std::vector<double> u(kBlock);
+  for (std::size_t k = 0; k < kBlock; ++k) u[k] = (k / 512) % 2 ? 0.35 : -0.2 + 1e-4 * static_cast<double>(k % 512);
+  return u;
+}
+
+void run_filter(benchmark::State& state, bool dual) {
+  const int n = static_cast<int>(state.range(0));
+  FilterConfig c;
+  c.sample_period = kTs;
+  c.mode = Mode(0.2);
+  c.accel_shaper = grid_shaper(n);
+  if (dual) c.decel_shaper = grid_shaper(n);
+  OperatorFilter f(c);
+  const std::vector<double> u = stream();
+  std::vector<FilterOutput> out(kBlock);
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < kBlock; ++k) f.update(u[k], out[k]);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * kBlock));
+  state.counters["ns_per_sample"] = benchmark::Counter(static_cast<double>(state.iterations() * kBlock),
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+static void BM_FilterSingle(benchmark::State& state) { run_filter(state, false); }
+BENCHMARK(BM_FilterSingle)->Arg(3)->Arg(5)->Arg(9)->Arg(25);
+static void BM_FilterDual(benchmark::State& state) { run_filter(state, true); }
+BENCHMARK(BM_FilterDual)->Arg(3)->Arg(5)->Arg(9)->Arg(25);
+
+// The floor: copying the same stream (one double in, one FilterOutput-sized record out per sample).
+static void BM_MemcpyStream(benchmark::State& state) {
+  const std::vector<double> u = stream();
+  std::vector<FilterOutput> out(kBlock);
+  std::vector<FilterOutput> src(kBlock);
+  for (std::size_t k = 0; k < kBlock; ++k) src[k].velocity = u[k];
+  for (auto _ : state) {
+    std::memcpy(out.data(), src.data(), kBlock * sizeof(FilterOutput));
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_sample"] = benchmark::Counter(static_cast<double>(state.iterations() * kBlock),
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_MemcpyStream);
