@@ -23,6 +23,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLoptCxx REQUIRED)   # cmake/FindNLoptCxx.cmake: Debian's libnlopt-cxx-dev
 find_package(Boost 1.74 REQUIRED)  # headers only (Odeint)
 find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 # Warnings for our own targets only.
@@ -39,6 +40,8 @@ add_library(inshape SHARED
   src/families/registry.cpp
   src/command.cpp
   src/filter.cpp
+  src/crane.cpp
+  src/metrics.cpp
   src/design/problem.cpp
   src/design/designer.cpp
   src/design/spec_json.cpp
@@ -48,7 +51,7 @@ add_library(inshape::inshape ALIAS inshape)
 target_include_directories(inshape
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(inshape PRIVATE Eigen3::Eigen NLoptCxx::NLoptCxx Boost::headers fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(inshape PRIVATE Eigen3::Eigen NLoptCxx::NLoptCxx Boost::headers fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
                       $<BUILD_INTERFACE:inshape_warnings>)
 target_compile_features(inshape PUBLIC cxx_std_20)
 set_target_properties(inshape PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}

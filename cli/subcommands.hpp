@@ -14,5 +14,7 @@ using Emit = std::function<void(Output)>;
 void add_design(CLI::App& app, Emit emit);
 void add_analyze(CLI::App& app, Emit emit);
 void add_shape(CLI::App& app, Emit emit);
+void add_simulate(CLI::App& app, Emit emit);
+void add_sweep(CLI::App& app, Emit emit);
 
 }  // namespace inshape::cli

@@ -15,6 +15,7 @@ inshape_test(test_analysis)
 inshape_test(test_design)
 inshape_test(test_command)
 inshape_test(test_filter)
+inshape_test(test_crane)
 
 if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli)

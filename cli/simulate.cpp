@@ -1,0 +1,65 @@
+// `inshape simulate`: one stop-now scenario on the crane, its metrics and (optionally) time series.
+#include <fmt/format.h>
+
+#include "common.hpp"
+#include "crane_options.hpp"
+#include "subcommands.hpp"
+
+namespace inshape::cli {
+
+void write_atomically(const std::string& path, const std::string& text);  // shape.cpp
+
+nlohmann::json metrics_json(const Metrics& m) {
+  return {{"trolley_overtravel_final", m.trolley_overtravel_final},
+          {"trolley_overtravel_max", m.trolley_overtravel_max},
+          {"payload_overshoot_max", m.payload_overshoot_max},
+          {"payload_offset_final", m.payload_offset_final},
+          {"residual_amplitude", m.residual_amplitude},
+          {"max_swing_angle", m.max_swing_angle}};
+}
+
+void add_simulate(CLI::App& app, Emit emit) {
+  auto* cmd = app.add_subcommand("simulate", "simulate the paper's stop-now scenario on a bridge crane");
+  struct Args {
+    CraneOptions crane;
+    double ramp = 0.5;
+    std::string accel = "none", decel = "same", csv;
+    bool estop = false, json = false;
+  };
+  auto args = std::make_shared<Args>();
+  args->crane.add_to(*cmd);
+  cmd->add_option("--ramp-time", args->ramp, "velocity ramp time [s]")->capture_default_str();
+  cmd->add_option("--accel-shaper", args->accel, "acceleration shaper: none, a family, zv-zo, si-zo")->capture_default_str();
+  cmd->add_option("--decel-shaper", args->decel, "deceleration shaper ('same': the acceleration shaper)")->capture_default_str();
+  cmd->add_flag("--estop", args->estop, "unshaped deceleration (E-stop)");
+  cmd->add_option("--csv", args->csv, "write the time series t,v,trolley_x,payload_x,angle to this file");
+  cmd->add_flag("--json", args->json, "print one JSON object");
+  cmd->callback([args, emit] {
+    Scenario sc = args->crane.scenario();
+    sc.ramp_time = args->ramp;
+    const Mode mode = args->crane.design_mode();
+    sc.accel = crane_shaper(args->accel, mode);
+    if (args->estop) sc.decel.reset();
+    else sc.decel = args->decel == "same" ? sc.accel : crane_shaper(args->decel, mode);
+    sc.keep_trajectory = !args->csv.empty();
+    const Metrics m = run_scenario(sc);
+    if (!args->csv.empty()) {
+      std::string text = "t,v,trolley_x,payload_x,angle\n";
+      for (const Sample& s : m.trajectory)
+        text += fmt::format("{:.6f},{:.12g},{:.12g},{:.12g},{:.12g}\n", s.t, s.commanded_velocity, s.trolley_x, s.payload_x, s.angle);
+      write_atomically(args->csv, text);
+    }
+    if (args->json) {
+      emit({metrics_json(m).dump(2) + "\n"});
+      return;
+    }
+    std::string out = fmt::format("crane L = {} m ({:.4f} Hz), Vmax = {} m/s, ramp {} s, stop-now at {} s, model {}\n",
+                                  sc.crane.cable_length, pendulum_mode(sc.crane).frequency_hz(), sc.crane.max_velocity,
+                                  sc.ramp_time, sc.stop_time, args->crane.model);
+    const nlohmann::json j = metrics_json(m);
+    for (const auto& [key, value] : j.items()) out += fmt::format("  {:<26} {:.6f}\n", key, value.get<double>());
+    emit({out});
+  });
+}
+
+}  // namespace inshape::cli

@@ -1,0 +1,67 @@
+// `inshape sweep`: the paper's Fig. 7 / Fig. 9 tables over ramp time and shaper.
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "common.hpp"
+#include "crane_options.hpp"
+#include "parse.hpp"
+#include "subcommands.hpp"
+
+namespace inshape::cli {
+
+nlohmann::json metrics_json(const Metrics& m);  // simulate.cpp
+
+void add_sweep(CLI::App& app, Emit emit) {
+  auto* cmd = app.add_subcommand("sweep", "overtravel and overshoot against ramp time for several shapers (Figs. 7, 9)");
+  struct Args {
+    CraneOptions crane;
+    std::string ramps = "0:3:31", shapers = "unshaped,estop,zv,ei,zv-zo";
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  args->crane.add_to(*cmd);
+  cmd->add_option("--ramp-times", args->ramps, "LO:HI:N ramp times [s]")->capture_default_str();
+  cmd->add_option("--shapers", args->shapers, "comma-separated: unshaped, estop, zv-zo, si-zo or family names")->capture_default_str();
+  cmd->add_flag("--json", args->json, "print one JSON object");
+  cmd->callback([args, emit] {
+    const Range r = parse_range(args->ramps, "--ramp-times");
+    if (r.lo < 0) throw std::invalid_argument(fmt::format("--ramp-times: ramp times must be >= 0, got {}", r.lo));
+    std::vector<double> ramps;
+    for (int i = 0; i < r.points; ++i) ramps.push_back(r.lo + (r.hi - r.lo) * i / (r.points - 1));
+    std::vector<std::string> names;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = args->shapers.find(',', start);
+      names.push_back(args->shapers.substr(start, comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    Scenario base = args->crane.scenario();
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<SweepRow> rows = sweep(base, ramps, names);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (args->json) {
+      nlohmann::json j = {{"rows", nlohmann::json::array()}, {"elapsed_s", elapsed}};
+      for (const SweepRow& row : rows) {
+        nlohmann::json item = metrics_json(row.metrics);
+        item["ramp_time"] = row.ramp_time;
+        item["shaper"] = row.shaper;
+        j["rows"].push_back(item);
+      }
+      emit({j.dump(2) + "\n"});
+      return;
+    }
+    std::string out = "ramp_time,shaper,trolley_overtravel_final,trolley_overtravel_max,payload_overshoot_max,"
+                      "payload_offset_final,residual_amplitude,max_swing_angle\n";
+    for (const SweepRow& row : rows) {
+      const Metrics& m = row.metrics;
+      out += fmt::format("{:.6g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", row.ramp_time, row.shaper,
+                         m.trolley_overtravel_final, m.trolley_overtravel_max, m.payload_overshoot_max,
+                         m.payload_offset_final, m.residual_amplitude, m.max_swing_angle);
+    }
+    emit({out});
+  });
+}
+
+}  // namespace inshape::cli

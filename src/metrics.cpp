@@ -1,0 +1,95 @@
+#include "inshape/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "crane_detail.hpp"
+#include "detail/check.hpp"
+#include "inshape/command.hpp"
+#include "inshape/design.hpp"
+#include "inshape/families.hpp"
+
+namespace inshape {
+
+Metrics run_scenario(const Scenario& sc) {
+  detail::require_range(sc.ramp_time, "scenario: ramp time [s]", 0.0, 1e6);
+  detail::require_positive(sc.stop_time, "scenario: stop time [s]");
+  detail::require_positive(sc.settle_time, "scenario: settle time [s]");
+  if (!(sc.stop_time >= sc.ramp_time))
+    detail::invalid(fmt::format("scenario: the stop-now time ({} s) must come after the ramp ({} s)", sc.stop_time, sc.ramp_time));
+  const VelocityProfile command = VelocityProfile::trapezoid(0.0, sc.crane.max_velocity, sc.ramp_time, sc.stop_time);
+  const Shaper identity({{1.0, 0.0}});
+  const VelocityProfile shaped = shape_dual(command, sc.accel.value_or(identity), sc.decel.value_or(identity));
+  const double x_stop = shaped.position(sc.stop_time);
+  Metrics m{};
+  m.command_end_time = shaped.end_time();
+  SimulationOptions opt;
+  opt.output_period = sc.output_period;
+  opt.end_time = sc.stop_time + sc.settle_time;
+  opt.cable_length_profile = sc.cable_length_profile;
+  if (m.command_end_time >= opt.end_time)
+    detail::invalid(fmt::format("scenario: the settle time must outlast the shaped command (ends at {} s)", m.command_end_time));
+  const crane_detail::Extremes e = crane_detail::scan(sc.crane, sc.model, shaped, opt, sc.stop_time, m.command_end_time,
+                                                      sc.keep_trajectory ? &m.trajectory : nullptr);
+  m.trolley_overtravel_max = e.after_stop_trolley_max - x_stop;
+  m.payload_overshoot_max = e.after_stop_payload_max - x_stop;
+  m.residual_amplitude = e.residual_max;
+  m.max_swing_angle = std::asin(std::min(1.0, e.sin_angle_max));
+  m.trolley_overtravel_final = e.last_trolley - x_stop;
+  m.payload_offset_final = e.last_payload - x_stop;
+  return m;
+}
+
+std::pair<std::optional<Shaper>, std::optional<Shaper>> sweep_case(const std::string& name, const Mode& mode) {
+  if (name == "unshaped") return {std::nullopt, std::nullopt};
+  if (name == "estop") return {zv(mode), std::nullopt};
+  if (name == "zv-zo") return {zv(mode), mode.damping() <= 0.3 ? zv_zo(mode) : design_zv_zo(mode).shaper};
+  if (name == "si-zo") return {zv(mode), design_si_zo(mode, 0.06).shaper};
+  try {
+    const Shaper s = design_family(name, mode);
+    return {s, s};
+  } catch (const std::invalid_argument&) {
+    detail::invalid(fmt::format("sweep: unknown shaper case '{}' (unshaped, estop, zv-zo, si-zo or a family name)", name));
+  }
+}
+
+std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ramp_times,
+                            const std::vector<std::string>& shapers) {
+  const Mode mode = pendulum_mode(base.crane);
+  std::vector<std::pair<std::string, std::pair<std::optional<Shaper>, std::optional<Shaper>>>> cases;
+  for (const std::string& name : shapers) cases.push_back({name, sweep_case(name, mode)});
+  std::vector<SweepRow> rows;
+  for (double ramp : ramp_times)
+    for (const auto& [name, pair] : cases) rows.push_back({ramp, name, Metrics{}});
+  // The runs are independent: spread them over the cores (each thread takes every n-th row).
+  std::vector<std::exception_ptr> errors(std::max(1u, std::thread::hardware_concurrency()));
+  auto work = [&](std::size_t id, std::size_t stride) {
+    try {
+      for (std::size_t i = id; i < rows.size(); i += stride) {
+        Scenario sc = base;
+        sc.ramp_time = rows[i].ramp_time;
+        const auto& pair = cases[i % cases.size()].second;
+        sc.accel = pair.first;
+        sc.decel = pair.second;
+        sc.keep_trajectory = false;
+        rows[i].metrics = run_scenario(sc);
+      }
+    } catch (...) {
+      errors[id] = std::current_exception();
+    }
+  };
+  const std::size_t threads = std::min(errors.size(), rows.size());
+  std::vector<std::thread> pool;
+  for (std::size_t id = 1; id < threads; ++id) pool.emplace_back(work, id, threads);
+  work(0, std::max<std::size_t>(threads, 1));
+  for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  return rows;
+}
+
+}  // namespace inshape
