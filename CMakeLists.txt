@@ -15,6 +15,7 @@ option(INSHAPE_BUILD_CLI "Build the inshape command" ON)
 option(INSHAPE_BUILD_TESTS "Build the tests" ON)
 option(INSHAPE_BUILD_BENCH "Build the benchmarks" ON)
 option(INSHAPE_BUILD_EXAMPLES "Build the examples" ON)
+option(INSHAPE_BUILD_PYTHON "Build the Python module" ON)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -59,6 +60,9 @@ set_target_properties(inshape PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${
 
 if(INSHAPE_BUILD_CLI)
   add_subdirectory(cli)
+endif()
+if(INSHAPE_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(INSHAPE_BUILD_EXAMPLES)
   add_subdirectory(examples)

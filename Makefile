@@ -2,7 +2,9 @@
 BUILD_DIR ?= build
 MAKEFLAGS += --no-print-directory
 JOBS ?= $(shell nproc)
-CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+# Debian's interpreter: numpy, matplotlib and pytest come from Debian packages (not pyenv/pip).
+PYTHON ?= /usr/bin/python3
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
 .PHONY: all deps configure build test demo bench table1 clean
 
@@ -26,6 +28,9 @@ table1: build
 
 demo: build
 	@$(BUILD_DIR)/bin/01_crane_shapers
+	@echo
+	@echo "Writing the report (every figure of the paper, recomputed):"
+	@PYTHONPATH=$(BUILD_DIR)/python MPLBACKEND=Agg $(PYTHON) -m inshape.reproduce --out report
 
 bench: build
 	@$(BUILD_DIR)/bin/inshape_bench

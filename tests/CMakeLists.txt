@@ -28,3 +28,9 @@ endif()
 add_test(NAME package_consumer
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${CMAKE_BINARY_DIR}
                  -P ${PROJECT_SOURCE_DIR}/tests/package/run.cmake)
+
+if(INSHAPE_BUILD_PYTHON)
+  # pytest (Debian python3-pytest) on the module in the build tree.
+  add_test(NAME python_tests COMMAND ${Python_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/python -p no:cacheprovider)
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg" TIMEOUT 300)
+endif()

@@ -1,0 +1,116 @@
+"""The Python module: the same numbers as the C++ library, numpy in and out, errors mapped."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import inshape
+
+
+def test_zv_zo_design_reproduces_seed_eq6():
+    s = inshape.design("zv-zo")
+    assert isinstance(s.amplitudes, np.ndarray) and isinstance(s.times, np.ndarray)
+    np.testing.assert_allclose(s.amplitudes, [0.8164, 1.0, -0.8164], atol=5e-5)
+    np.testing.assert_allclose(s.times, [0.0, 0.6451, 0.7902], atol=5e-5)
+    assert abs(s.normalized_overtravel(1.0)) < 1e-12
+
+
+def test_damped_zv_zo_and_fit_agree():
+    solved = inshape.design("zv-zo", damping=0.1)
+    fit = inshape.design("zv-zo-fit", damping=0.1)
+    np.testing.assert_allclose(fit.times, solved.times, atol=1e-7)
+    assert inshape.residual_vibration(solved, [1.0], 0.1)[0] < 1e-9
+
+
+def test_families_by_name_with_crane_mode():
+    s = inshape.design("zv", cable_length=5.0)
+    period = inshape.mode(cable_length=5.0).period
+    assert s.times[1] == pytest.approx(period / 2, rel=1e-12)
+    assert set(["zv", "ei", "um-zv", "sna"]) <= set(inshape.family_names())
+    assert len(inshape.design("zvdn", derivatives=4)) == 6
+
+
+def test_vectorized_residual_vibration_matches_closed_form():
+    zvd = inshape.design("zvd")
+    r = np.linspace(0.1, 2.5, 57)
+    np.testing.assert_allclose(inshape.residual_vibration(zvd, r), np.abs(np.cos(np.pi * r / 2)) ** 2, atol=1e-13)
+
+
+def test_insensitivity_and_report():
+    m = inshape.Mode(1.0)
+    assert inshape.insensitivity(inshape.design("ei"), m)["width"] == pytest.approx(0.3994, abs=1e-4)
+    r = inshape.report(inshape.design("zv"), m)
+    assert r["normalized_overtravel"] == pytest.approx(0.25)
+
+
+def test_si_zo_result_is_certified():
+    r = inshape.design_result("si-zo", insensitivity=0.06)
+    assert r.bands[0]["max_vibration"] <= 0.05 * (1 + 1e-6)
+    assert abs(r.normalized_overtravel) < 1e-9
+    assert r.impulse_table[0][0] == 3
+
+
+def test_design_spec_dict():
+    r = inshape.design_spec({"modes": [{"frequency_hz": 0.5}, {"frequency_hz": 1.5}]})
+    assert max(r.vibration_at_modes) < 1e-9
+
+
+def test_errors_are_mapped_with_the_message():
+    with pytest.raises(ValueError, match=r"damping ratio must be in \[0, 1\)"):
+        inshape.design("zv", damping=1.2)
+    with pytest.raises(ValueError, match="unknown shaper family"):
+        inshape.family("bogus", inshape.Mode(1.0))
+    with pytest.raises(inshape.DesignError, match="valid for damping ratio <= 0.2"):
+        inshape.design("ei3", damping=0.25)
+    with pytest.raises(RuntimeError):
+        inshape.design_result("si", insensitivity=0.4, impulses=3)
+    with pytest.raises(ValueError, match="non-decreasing"):
+        inshape.Shaper([0.5, 0.3, 0.2], [0.0, 1.0, 0.5])
+
+
+def test_filter_per_sample_and_block_equal_and_stop_where_unshaped():
+    m = inshape.Mode.from_cable_length(5.0)
+    accel, decel = inshape.design("zv", cable_length=5.0), inshape.design("zv-zo-fit", cable_length=5.0)
+    u = np.concatenate([np.full(3000, 0.35), np.zeros(2000)])
+    block = inshape.OperatorFilter(0.01, m, accel, decel).update_block(u)
+    single = inshape.OperatorFilter(0.01, m, accel, decel)
+    per_sample = np.array([single.update(x)[0] for x in u])
+    np.testing.assert_allclose(block["velocity"], per_sample, atol=0)
+    overtravel = block["position"][-1] - block["position"][2999]
+    assert abs(overtravel) < 1e-9  # a ZO deceleration: no travel beyond the unshaped (step) stop
+    assert block["predicted_stop"][2999] == pytest.approx(block["position"][-1], abs=1e-9)
+
+
+def test_crane_sweep_matches_seed_eq1():
+    crane = inshape.CraneParameters()
+    rows = inshape.sweep(crane, [0.0, 1.0, 2.0], ["unshaped", "zv", "zv-zo"])
+    tau = inshape.pendulum_mode(crane).period
+    by = {(r["ramp_time"], r["shaper"]): r for r in rows}
+    for ramp in (0.0, 1.0, 2.0):
+        un = by[(ramp, "unshaped")]["trolley_overtravel_final"]
+        assert un == pytest.approx(0.35 * ramp / 2, abs=1e-9)
+        assert by[(ramp, "zv")]["trolley_overtravel_final"] - un == pytest.approx(0.25 * 0.35 * tau, abs=1e-9)
+        assert by[(ramp, "zv-zo")]["trolley_overtravel_final"] == pytest.approx(un, abs=1e-8)
+
+
+def test_simulate_returns_arrays():
+    out = inshape.simulate(inshape.CraneParameters(), inshape.VelocityProfile.trapezoid(0, 0.35, 1, 10), end_time=20)
+    assert set(out) == {"t", "v", "trolley_x", "payload_x", "angle"}
+    assert out["t"].shape == (20001,)
+    assert out["trolley_x"][-1] == pytest.approx(0.35 * 10, rel=1e-12)
+
+
+def test_report_writes_every_figure(tmp_path):
+    from inshape import reproduce
+    reproduce.main(["--out", str(tmp_path)])
+    html = (tmp_path / "index.html").read_text()
+    figures = sorted(os.listdir(tmp_path / "figures"))
+    assert len(figures) == 10
+    for name in figures:
+        assert f"figures/{name}" in html
+        assert (tmp_path / "figures" / name).stat().st_size > 10000
+    assert html.count("class='claim'") >= 18
+    for title in ("Fig. 1 ", "Figs. 2 and 5", "Fig. 6 ", "Fig. 7 ", "Fig. 8 ", "Fig. 9 ", "Fig. 10 ", "Fig. 11 ",
+                  "Fig. 12 ", "Table I", "Figs. 14-15"):
+        assert title in html
