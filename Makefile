@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test demo bench table1 clean
+.PHONY: all deps configure build test demo bench table1 sanitize fuzz clean
 
 all: build
 
@@ -35,5 +35,33 @@ demo: build
 bench: build
 	@$(BUILD_DIR)/bin/inshape_bench
 
+# The whole C++ test suite under AddressSanitizer + UndefinedBehaviorSanitizer, then the CLI under
+# valgrind's leak checker.
+SANITIZE_DIR ?= build-sanitize
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINSHAPE_SANITIZE=address,undefined \
+	  -DINSHAPE_BUILD_PYTHON=OFF -DINSHAPE_BUILD_BENCH=OFF > $(SANITIZE_DIR).configure.log 2>&1 || (cat $(SANITIZE_DIR).configure.log; exit 1)
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) -E package_consumer
+	@valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=3 \
+	  $(BUILD_DIR)/bin/inshape design si-zo --insensitivity 0.06 --json > /dev/null
+	@echo "sanitize: ASan+UBSan test suite and valgrind CLI run clean"
+
+# libFuzzer smoke runs (clang): FUZZ_SECONDS per target, seed corpus in fuzz/corpus/.
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 30
+fuzz: deps
+	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DINSHAPE_FUZZ=ON \
+	  -DINSHAPE_SANITIZE=fuzzer-no-link,address,undefined -DINSHAPE_BUILD_PYTHON=OFF -DINSHAPE_BUILD_BENCH=OFF \
+	  -DINSHAPE_BUILD_TESTS=OFF -DINSHAPE_BUILD_EXAMPLES=OFF > $(FUZZ_DIR).configure.log 2>&1 || (cat $(FUZZ_DIR).configure.log; exit 1)
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_design_spec fuzz_velocity_csv fuzz_impulses
+	@for t in design_spec velocity_csv impulses; do \
+	  mkdir -p $(FUZZ_DIR)/corpus/$$t && \
+	  $(FUZZ_DIR)/bin/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -artifact_prefix=$(FUZZ_DIR)/crash-$$t- \
+	    $(FUZZ_DIR)/corpus/$$t fuzz/corpus/$$t 2> $(FUZZ_DIR)/fuzz_$$t.log || { tail -40 $(FUZZ_DIR)/fuzz_$$t.log; exit 1; }; \
+	  echo "fuzz_$$t: $$(grep -c . $(FUZZ_DIR)/fuzz_$$t.log) log lines, no crash in $(FUZZ_SECONDS) s"; \
+	done
+
 clean:
-	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log
+	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log $(SANITIZE_DIR) $(SANITIZE_DIR).configure.log $(FUZZ_DIR) $(FUZZ_DIR).configure.log

@@ -76,7 +76,9 @@ Insensitivity insensitivity(const Shaper& shaper, const Mode& design, double vto
 
   // Grid step in frequency ratio: sensitivity features are about 1/(duration in periods) wide.
   const double periods = std::max(1.0, shaper.duration() * f0);
-  const double step = std::min(2e-3, 0.02 / periods);
+  // Floored at 1e-5 so that the scan stays bounded (at most 1e6 evaluations a side) for absurdly
+  // long shapers; beyond 2000 periods, features narrower than the step can be missed.
+  const double step = std::max(1e-5, std::min(2e-3, 0.02 / periods));
   constexpr double kUpperLimit = 10.0;
   auto refine = [&](double in, double out) {  // bisection: `in` inside, `out` outside
     for (int it = 0; it < 200 && std::abs(out - in) > 1e-12; ++it) {

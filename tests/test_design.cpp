@@ -291,6 +291,7 @@ TEST(DesignSpecJson, ErrorsNameTheKey) {
     return std::string("<accepted>");
   };
   EXPECT_NE(message("{").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(message("77e777").find("not valid JSON"), std::string::npos);  // found by fuzz_design_spec
   EXPECT_NE(message("[]").find("top level must be a JSON object"), std::string::npos);
   EXPECT_NE(message(R"({"modes": []})").find("'modes' must be a non-empty array"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "overtavel": "zero"})").find("unknown key 'overtavel'"), std::string::npos);

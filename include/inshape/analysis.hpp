@@ -43,7 +43,8 @@ struct Insensitivity {
   bool upper_capped; // true when V stayed below vtol up to the search limit (10x the mode)
 };
 // The contiguous frequency band around the design mode (at its damping) in which V <= vtol.
-// Edges are bracketed on a grid fine enough for the shaper's duration, then refined by bisection
+// Edges are bracketed on a grid fine enough for the shaper's duration (step 0.02 / duration in
+// periods, at most 2e-3 and at least 1e-5 of the mode frequency), then refined by bisection
 // to 1e-9 relative. V equal to vtol at the mode (EI shapers) counts as inside: the band test uses
 // V <= vtol * (1 + 1e-6). If V at the mode exceeds that, the width is 0 and both edges are the mode.
 // Throws std::invalid_argument unless 0 < vtol < 1.

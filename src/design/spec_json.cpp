@@ -72,7 +72,7 @@ DesignSpec design_spec_from_json(const std::string& json_text) {
   json j;
   try {
     j = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
     detail::invalid(fmt::format("design spec: not valid JSON: {}", e.what()));
   }
   if (!j.is_object()) detail::invalid("design spec: the top level must be a JSON object");
