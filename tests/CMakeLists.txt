@@ -16,6 +16,7 @@ inshape_test(test_design)
 inshape_test(test_command)
 inshape_test(test_filter)
 inshape_test(test_crane)
+inshape_test(test_properties)
 
 if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli)

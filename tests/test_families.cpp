@@ -66,8 +66,9 @@ INSTANTIATE_TEST_SUITE_P(
     Families, EveryFamily,
     testing::Values(FamilyCase{"zv", 0.0, 1e-12}, FamilyCase{"zvd", 0.0, 1e-12}, FamilyCase{"zvdd", 0.0, 1e-12},
                     FamilyCase{"zvdn", 0.0, 1e-12}, FamilyCase{"mzv", 0.0, 1e-12}, FamilyCase{"ei", 0.05, 1e-12},
-                    // Published V = 5 % fits: measured V at the mode is 0.085-0.11 % (two-hump) and
-                    // 4.43-4.97 % (three-hump) over the damping range.
+                    // Published V = 5 % fits: measured V at the mode is 0.085-0.11 % (two-hump) at
+                    // these dampings (up to 0.36 % in between, see test_properties) and 4.43-5.05 %
+                    // (three-hump) over the damping range.
                     FamilyCase{"ei2", 0.0, 1.5e-3}, FamilyCase{"ei3", 0.05, 7e-3},
                     FamilyCase{"um-zv", 0.0, 1e-12}, FamilyCase{"um-zvd", 0.0, 1e-12},
                     FamilyCase{"um-ei", 0.05, 1e-12}, FamilyCase{"sna", 0.0, 1e-12}),

@@ -29,9 +29,11 @@ inline Shaper zvdd(const Mode& mode) { return zv_dn(mode, 2); }
 Shaper mzv(const Mode& mode);
 // Extra Insensitive, 0 < vtol < 1 (Singhose, Seering & Singer 1994): V = vtol at the mode.
 Shaper ei(const Mode& mode, double vtol = 0.05);
-// Two-hump EI (Singhose, Seering & Singer 1994). Damped only for vtol = 0.05, 0 <= zeta <= 0.3.
+// Two-hump EI (Singhose, Seering & Singer 1994). Damped only for vtol = 0.05, 0 <= zeta <= 0.3;
+// the published fit leaves up to 0.36 % vibration at the mode (zero undamped).
 Shaper ei2(const Mode& mode, double vtol = 0.05);
-// Three-hump EI. Damped only for vtol = 0.05, 0 <= zeta <= 0.2.
+// Three-hump EI. Damped only for vtol = 0.05, 0 <= zeta <= 0.2; the fit gives V = 4.43-5.05 % at
+// the mode (5 % exactly undamped).
 Shaper ei3(const Mode& mode, double vtol = 0.05);
 // Unity magnitude (Singhose, Singer & Seering 1997): A = [1, -1, 1].
 Shaper um_zv(const Mode& mode);
