@@ -1,5 +1,7 @@
 // The real-time filter: ns per sample against the number of impulses, single and dual mode, with
 // memcpy of the same stream as the physical floor (make bench; figures in docs/performance.md).
+#include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <vector>
 
@@ -69,3 +71,39 @@ static void BM_MemcpyStream(benchmark::State& state) {
                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MemcpyStream);
+
+// Worst case per update: a long operator stream with a retune every 2000 samples (switches in
+// flight), each update timed on its own (steady_clock, ~20 ns of overhead included).
+static void BM_FilterWorstCaseUpdate(benchmark::State& state) {
+  FilterConfig c;
+  c.sample_period = kTs;
+  c.mode = Mode(0.2);
+  c.accel_shaper = grid_shaper(3);
+  c.decel_shaper = grid_shaper(3);
+  c.max_shaper_duration_s = 1.0;
+  OperatorFilter f(c);
+  const OperatorFilter::Prepared a = f.prepare(grid_shaper(3), grid_shaper(3), Mode(0.2));
+  const OperatorFilter::Prepared b = f.prepare(grid_shaper(5), grid_shaper(5), Mode(0.2));
+  const std::vector<double> u = stream();
+  FilterOutput out;
+  double worst = 0.0;
+  std::vector<double> times;
+  times.reserve(200000);
+  for (auto _ : state) {
+    times.clear();
+    for (std::size_t k = 0; k < 200000; ++k) {
+      if (k % 2000 == 0) f.retune((k / 2000) % 2 ? a : b);
+      const auto t0 = std::chrono::steady_clock::now();
+      f.update(u[k % kBlock], out);
+      const auto t1 = std::chrono::steady_clock::now();
+      times.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    }
+    benchmark::DoNotOptimize(out);
+  }
+  std::sort(times.begin(), times.end());
+  worst = times.back();
+  state.counters["median_ns"] = times[times.size() / 2];
+  state.counters["p99_99_ns"] = times[static_cast<std::size_t>(0.9999 * static_cast<double>(times.size()))];
+  state.counters["max_ns"] = worst;
+}
+BENCHMARK(BM_FilterWorstCaseUpdate)->Iterations(3)->Unit(benchmark::kMillisecond);

@@ -1,5 +1,6 @@
 // The `inshape` command end to end: output, JSON keys, exit codes, errors on stderr only.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -21,7 +22,10 @@ struct CliRun {
 };
 
 CliRun run_cli(const std::string& args) {
-  const std::string err_file = testing::TempDir() + "inshape_cli_stderr.txt";
+  // One file per call and process: ctest runs the tests of this binary in parallel processes.
+  static int calls = 0;
+  const std::string err_file = testing::TempDir() + "inshape_cli_stderr_" + std::to_string(getpid()) + "_" +
+                               std::to_string(++calls) + ".txt";
   const std::string cmd = std::string(INSHAPE_CLI) + " " + args + " 2>" + err_file;
   CliRun r{-1, {}, {}};
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -35,6 +39,7 @@ CliRun run_cli(const std::string& args) {
   std::stringstream ss;
   ss << in.rdbuf();
   r.err = ss.str();
+  std::remove(err_file.c_str());
   return r;
 }
 
@@ -115,7 +120,7 @@ TEST(Cli, NumericalDesigns) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_LT(nlohmann::json::parse(r.out)["residual_vibration_at_design"].get<double>(), 1e-7);
 
-  const std::string spec = testing::TempDir() + "inshape_spec.json";
+  const std::string spec = testing::TempDir() + "inshape_spec_" + std::to_string(getpid()) + ".json";
   std::ofstream(spec) << R"({"modes": [{"frequency_hz": 0.5}, {"frequency_hz": 1.5, "damping": 0.02}]})";
   r = run_cli("design multi --spec " + spec + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -125,7 +130,8 @@ TEST(Cli, NumericalDesigns) {
 }
 
 TEST(Cli, ShapeAnOperatorTrace) {
-  const std::string in = testing::TempDir() + "inshape_cmd.csv", out = testing::TempDir() + "inshape_shaped.csv";
+  const std::string in = testing::TempDir() + "inshape_cmd_" + std::to_string(getpid()) + ".csv",
+                    out = testing::TempDir() + "inshape_shaped_" + std::to_string(getpid()) + ".csv";
   std::ofstream(in) << "t,v\n0,0\n0.5,0.35\n20,0.35\n20.5,0\n40,0\n";
   const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5 --position");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -143,7 +149,7 @@ TEST(Cli, ShapeAnOperatorTrace) {
   EXPECT_NEAR(x, 0.35 * 20.0 - lag, 0.35 * 0.01 * 2);
   // Malformed input: exit 2, nothing written.
   std::ofstream(in) << "t,v\n0,0\n1,abc\n";
-  const std::string untouched = testing::TempDir() + "inshape_untouched.csv";
+  const std::string untouched = testing::TempDir() + "inshape_untouched_" + std::to_string(getpid()) + ".csv";
   std::remove(untouched.c_str());
   const CliRun bad = run_cli("shape --input " + in + " --output " + untouched + " --sample-time 0.01");
   EXPECT_EQ(bad.exit_code, 2);
