@@ -70,23 +70,43 @@ double Problem::objective_value(const double* x, double* gradient) const {
   return moment * moment;
 }
 
-void Problem::equalities(const double* x, double* values, double* gradient) const {
-  const int dim = dimension();
-  const std::size_t un = static_cast<std::size_t>(n);
-  std::vector<double> a, t;
-  decode(x, a, t);
-  const double tn = t[un - 1];
-  std::vector<double> d_a(un), d_t(un);
+namespace {
+
+// Writes constraint rows: the value, and the gradient from d/dA_i (d_a) and d/dt_i (d_t).
+struct Rows {
+  const Problem& problem;
+  double* values;
+  double* gradient;
+  std::vector<double> a, t, d_a, d_t;
   int row = 0;
-  auto emit = [&](double value) {
+  Rows(const Problem& p, const double* x, double* v, double* g) : problem(p), values(v), gradient(g) {
+    p.decode(x, a, t);
+    d_a.resize(a.size());
+    d_t.resize(a.size());
+  }
+  void emit(double value) {
     values[row] = value;
     if (gradient) {
+      const int dim = problem.dimension();
       double* g = gradient + static_cast<std::ptrdiff_t>(row) * dim;
       for (int j = 0; j < dim; ++j) g[j] = 0.0;
-      chain(d_a, d_t, g);
+      problem.chain(d_a, d_t, g);
     }
     ++row;
-  };
+  }
+};
+
+}  // namespace
+
+void Problem::equalities(const double* x, double* values, double* gradient) const {
+  const std::size_t un = static_cast<std::size_t>(n);
+  Rows rows(*this, x, values, gradient);
+  const std::vector<double>& a = rows.a;
+  const std::vector<double>& t = rows.t;
+  std::vector<double>& d_a = rows.d_a;
+  std::vector<double>& d_t = rows.d_t;
+  auto emit = [&](double value) { rows.emit(value); };
+  const double tn = t[un - 1];
 
   if (sum_constraint) {
     double s = 0.0;
@@ -128,22 +148,14 @@ void Problem::equalities(const double* x, double* values, double* gradient) cons
 }
 
 void Problem::inequalities(const double* x, double* values, double* gradient) const {
-  const int dim = dimension();
   const std::size_t un = static_cast<std::size_t>(n);
-  std::vector<double> a, t;
-  decode(x, a, t);
+  Rows rows(*this, x, values, gradient);
+  const std::vector<double>& a = rows.a;
+  const std::vector<double>& t = rows.t;
+  std::vector<double>& d_a = rows.d_a;
+  std::vector<double>& d_t = rows.d_t;
+  auto emit = [&](double value) { rows.emit(value); };
   const double tn = t[un - 1];
-  std::vector<double> d_a(un), d_t(un);
-  int row = 0;
-  auto emit = [&](double value) {
-    values[row] = value;
-    if (gradient) {
-      double* g = gradient + static_cast<std::ptrdiff_t>(row) * dim;
-      for (int j = 0; j < dim; ++j) g[j] = 0.0;
-      chain(d_a, d_t, g);
-    }
-    ++row;
-  };
   // V^2 / vtol^2 - 1 <= 0 at each band sample, V = |sum A_i exp(sigma (t_i - t_n)) exp(j wd t_i)|.
   for (const BandSample& b : samples) {
     const double sigma = b.zeta * b.omega, wd = b.omega * std::sqrt(1 - b.zeta * b.zeta);

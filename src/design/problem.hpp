@@ -47,7 +47,6 @@ struct Problem {
   void equalities(const double* x, double* values, double* gradient) const;
   void inequalities(const double* x, double* values, double* gradient) const;
 
- private:
   // Gradient with respect to (A_i, t_i) -> gradient with respect to x.
   void chain(const std::vector<double>& d_a, const std::vector<double>& d_t, double* row) const;
 };
