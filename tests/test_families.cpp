@@ -56,8 +56,7 @@ TEST_P(EveryFamily, UnitSumAndDesignVibrationOverDamping) {
     const Shaper s = design_family(c.name, m);
     EXPECT_NEAR(s.sum(), 1.0, 1e-12) << c.name << " zeta " << zeta;
     EXPECT_EQ(s[0].time, 0.0);
-    // Fits of the multi-hump EI shapers are exact only undamped.
-    const double tol = zeta == 0.0 ? 1e-12 : c.v_tolerance;
+    const double tol = c.v_tolerance;
     EXPECT_NEAR(residual_vibration(s, m), c.expected_v, tol) << c.name << " zeta " << zeta;
   }
 }
@@ -66,10 +65,7 @@ INSTANTIATE_TEST_SUITE_P(
     Families, EveryFamily,
     testing::Values(FamilyCase{"zv", 0.0, 1e-12}, FamilyCase{"zvd", 0.0, 1e-12}, FamilyCase{"zvdd", 0.0, 1e-12},
                     FamilyCase{"zvdn", 0.0, 1e-12}, FamilyCase{"mzv", 0.0, 1e-12}, FamilyCase{"ei", 0.05, 1e-12},
-                    // Published V = 5 % fits: measured V at the mode is 0.085-0.11 % (two-hump) at
-                    // these dampings (up to 0.36 % in between, see test_properties) and 4.43-5.05 %
-                    // (three-hump) over the damping range.
-                    FamilyCase{"ei2", 0.0, 1.5e-3}, FamilyCase{"ei3", 0.05, 7e-3},
+                    FamilyCase{"ei2", 0.0, 1e-12}, FamilyCase{"ei3", 0.05, 1e-12},
                     FamilyCase{"um-zv", 0.0, 1e-12}, FamilyCase{"um-zvd", 0.0, 1e-12},
                     FamilyCase{"um-ei", 0.05, 1e-12}, FamilyCase{"sna", 0.0, 1e-12}),
     [](const auto& param_info) {
@@ -137,15 +133,41 @@ TEST(Families, EiShapersPeakAtVtolAndTouchZeroOnBothSides) {
 }
 
 TEST(Families, MultiHumpFitsStayNearVtol) {
-  // shapers.md: the fitted multi-hump shapers peak slightly above Vtol (5.2-5.5 %).
+  // shapers.md: the published multi-hump fits peak slightly above Vtol (5.2-5.5 %), and miss the
+  // mode by up to 0.36 % (two-hump) / 4.43-5.05 % instead of 5 % (three-hump).
   for (double zeta : {0.05, 0.1, 0.2}) {
     const Mode m(1.0, zeta);
-    EXPECT_LT(peak_between_outer_zeros(ei2(m), m), 0.056) << zeta;
-    EXPECT_LT(peak_between_outer_zeros(ei3(m), m), 0.056) << zeta;
-    EXPECT_GT(peak_between_outer_zeros(ei2(m), m), 0.049) << zeta;  // the humps are there
+    EXPECT_LT(peak_between_outer_zeros(ei2_fit(m), m), 0.056) << zeta;
+    EXPECT_LT(peak_between_outer_zeros(ei3_fit(m), m), 0.056) << zeta;
+    EXPECT_GT(peak_between_outer_zeros(ei2_fit(m), m), 0.049) << zeta;  // the humps are there
   }
-  EXPECT_THROW(ei2(Mode(1.0, 0.1), 0.1), DesignError);  // no published fit for other tolerances
-  EXPECT_NO_THROW(ei2(Mode(1.0), 0.1));                 // the undamped closed form has any
+  EXPECT_THROW(ei2_fit(Mode(1.0, 0.1), 0.1), DesignError);  // no published fit for other tolerances
+}
+
+TEST(Families, MultiHumpSolvedExactly) {
+  // Ours: the multi-hump conditions solved exactly, for any tolerance the continuation reaches.
+  for (double zeta : {0.0, 0.05, 0.1, 0.2}) {
+    for (double vtol : {0.02, 0.05, 0.1}) {
+      const Mode m(1.0, zeta);
+      if (zeta == 0.2 && vtol == 0.1) {  // beyond the three-hump continuation: said, not hidden
+        EXPECT_THROW(ei3(m, vtol), DesignError);
+        continue;
+      }
+      const Shaper two = ei2(m, vtol), three = ei3(m, vtol);
+      EXPECT_LT(residual_vibration(two, m), 1e-12);
+      EXPECT_NEAR(residual_vibration(three, m), vtol, 1e-12);
+      for (const Shaper& s : {two, three}) {
+        EXPECT_LE(peak_between_outer_zeros(s, m), vtol * (1 + 1e-6)) << zeta << " " << vtol;
+        EXPECT_GT(peak_between_outer_zeros(s, m), vtol * (1 - 1e-3)) << zeta << " " << vtol;
+        for (const Impulse& p : s.impulses()) EXPECT_GT(p.amplitude, 0.0);
+      }
+      // More robust than the fit it replaces.
+      if (zeta > 0 && vtol == 0.05) {
+        EXPECT_GT(insensitivity(two, m).width, insensitivity(ei2_fit(m), m).width);
+      }
+    }
+  }
+  EXPECT_THROW(ei2(Mode(1.0, 0.3), 0.1), DesignError);  // the continuation's limit: said, not hidden
 }
 
 TEST(Families, UnityMagnitudeAmplitudesAreUnity) {
@@ -236,21 +258,21 @@ TEST(Pitfalls, MultiHumpFitTimesAreInTheUndampedPeriod) {
   // Scaling the fitted times by Td instead of tau leaves ~0.65 % at zeta = 0.2.
   const Mode m(1.0, 0.2);
   const double stretch = 1.0 / std::sqrt(1 - 0.04);
-  const double ours = residual_vibration(ei2(m), m);
-  const double buggy = residual_vibration(ei2(m).time_scaled(stretch), m);
+  const double ours = residual_vibration(ei2_fit(m), m);
+  const double buggy = residual_vibration(ei2_fit(m).time_scaled(stretch), m);
   EXPECT_LT(ours, 1e-3);
   EXPECT_GT(buggy, 5e-3);
-  EXPECT_LT(std::abs(residual_vibration(ei3(m), m) - 0.05), 7e-3);
-  EXPECT_GT(std::abs(residual_vibration(ei3(m).time_scaled(stretch), m) - 0.05),
-            std::abs(residual_vibration(ei3(m), m) - 0.05));
+  EXPECT_LT(std::abs(residual_vibration(ei3_fit(m), m) - 0.05), 7e-3);
+  EXPECT_GT(std::abs(residual_vibration(ei3_fit(m).time_scaled(stretch), m) - 0.05),
+            std::abs(residual_vibration(ei3_fit(m), m) - 0.05));
 }
 
 TEST(Pitfalls, CubicTermsOfTheFitsAreThere) {
   // A missing comma once turned a cubic fit into a quadratic. At zeta = 0.3 the cubic terms matter:
   // the two-hump fit stays below 0.11 % at the mode only with all four coefficients.
   const Mode m(1.0, 0.3);
-  EXPECT_LT(residual_vibration(ei2(m), m), 1.2e-3);
-  const Shaper s = ei2(m);
+  EXPECT_LT(residual_vibration(ei2_fit(m), m), 1.2e-3);
+  const Shaper s = ei2_fit(m);
   // t2 = 0.4989 + 0.1627 z - 0.54262 z^2 + 6.1618 z^3 (shapers.md), checked at z = 0.3.
   EXPECT_NEAR(s[1].time, 0.4989 + 0.1627 * 0.3 - 0.54262 * 0.09 + 6.1618 * 0.027, 1e-12);
 }

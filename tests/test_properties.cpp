@@ -35,10 +35,8 @@ std::complex<double> mode_vector(const Shaper& s, const Mode& m) {
   return z;
 }
 
-double expected_v(std::string_view family, double zeta) {
-  if (family == "ei" || family == "um-ei") return 0.05;
-  if (family == "ei3") return zeta == 0.0 ? 0.05 : -1.0;  // damped fit: checked loosely
-  return family == "ei2" && zeta > 0 ? -2.0 : 0.0;
+double expected_v(std::string_view family) {
+  return family == "ei" || family == "um-ei" || family == "ei3" ? 0.05 : 0.0;
 }
 
 }  // namespace
@@ -54,10 +52,7 @@ TEST(Properties, EveryFamilyOnRandomModes) {
       }
       const Shaper s = design_family(f.name, m);
       EXPECT_NEAR(s.sum(), 1.0, 1e-12) << f.name;
-      const double v = residual_vibration(s, m), want = expected_v(f.name, m.damping());
-      if (want >= 0) EXPECT_NEAR(v, want, 1e-9) << f.name << " " << m.frequency_hz() << " Hz zeta " << m.damping();
-      else if (want == -1.0) EXPECT_NEAR(v, 0.05, 7e-3) << f.name;
-      else EXPECT_LT(v, 4e-3) << f.name;  // the published two-hump fit: up to 0.36 % over 0..0.3
+      EXPECT_NEAR(residual_vibration(s, m), expected_v(f.name), 1e-9) << f.name << " " << m.frequency_hz() << " Hz zeta " << m.damping();
       // Times scale with the period at fixed damping.
       const Shaper unit = design_family(f.name, Mode(1.0, m.damping()));
       ASSERT_EQ(unit.size(), s.size());
@@ -183,7 +178,7 @@ TEST(Properties, NumericalEdgesNeverGiveNaN) {
         const ShaperReport rep = report(s, m);
         EXPECT_TRUE(std::isfinite(rep.residual_vibration_at_design) && std::isfinite(rep.insensitivity_5pct.width))
             << fam.name << " " << f << " Hz zeta " << zeta;
-        EXPECT_LE(rep.residual_vibration_at_design, 0.051) << fam.name << " " << f << " Hz zeta " << zeta;
+        EXPECT_LE(rep.residual_vibration_at_design, 0.05 + 1e-9) << fam.name << " " << f << " Hz zeta " << zeta;
       }
     }
   // Coincident impulses: analysis, digitizing and the filter all stay finite.

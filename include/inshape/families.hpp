@@ -3,8 +3,9 @@
 // Every function takes the design mode (frequency, damping) and returns a unit-sum Shaper with
 // t_1 = 0 and times in seconds. Closed forms are exact for any 0 <= zeta < 1; where the literature
 // gives only a curve fit, the fit is the starting point of a Newton solve of the family's defining
-// equations when those form a square system (EI, UM-ZV, UM-ZVD, UM-EI, SNA), or is returned as
-// published (two- and three-hump EI) inside its validity range. Outside a range: DesignError.
+// equations when those form a square system (EI, UM-ZV, UM-ZVD, UM-EI, SNA); the multi-hump EI are
+// solved by continuation in the damping from their closed forms. Outside a range, or when a solve
+// fails: DesignError, never a shaper that misses its conditions.
 // The source of each formula is cited where it is implemented (src/families/).
 #pragma once
 
@@ -29,12 +30,16 @@ inline Shaper zvdd(const Mode& mode) { return zv_dn(mode, 2); }
 Shaper mzv(const Mode& mode);
 // Extra Insensitive, 0 < vtol < 1 (Singhose, Seering & Singer 1994): V = vtol at the mode.
 Shaper ei(const Mode& mode, double vtol = 0.05);
-// Two-hump EI (Singhose, Seering & Singer 1994). Damped only for vtol = 0.05, 0 <= zeta <= 0.3;
-// the published fit leaves up to 0.36 % vibration at the mode (zero undamped).
+// Two-hump EI (Singhose, Seering & Singer 1994): V = 0 at the mode and at two outer frequencies,
+// V = vtol at the two humps between. Damped: solved exactly (families/multi_hump.hpp), zeta <= 0.3.
 Shaper ei2(const Mode& mode, double vtol = 0.05);
-// Three-hump EI. Damped only for vtol = 0.05, 0 <= zeta <= 0.2; the fit gives V = 4.43-5.05 % at
-// the mode (5 % exactly undamped).
+// Three-hump EI: V = vtol at the mode and at two side humps, zero at four frequencies. Damped:
+// solved exactly, zeta <= 0.2.
 Shaper ei3(const Mode& mode, double vtol = 0.05);
+// The published V = 5 % curve fits of the two- and three-hump EI (shapers.md), for comparison:
+// 0 <= zeta <= 0.3 / 0.2; they leave up to 0.36 % (two-hump) and 4.43-5.05 % (three-hump) at the mode.
+Shaper ei2_fit(const Mode& mode, double vtol = 0.05);
+Shaper ei3_fit(const Mode& mode, double vtol = 0.05);
 // Unity magnitude (Singhose, Singer & Seering 1997): A = [1, -1, 1].
 Shaper um_zv(const Mode& mode);
 // Unity-magnitude ZVD: A = [1, -1, 1, -1, 1].

@@ -6,6 +6,7 @@
 #include "detail/check.hpp"
 #include "families/common.hpp"
 #include "families/ei_type.hpp"
+#include "families/multi_hump.hpp"
 #include "inshape/families.hpp"
 
 namespace inshape {
@@ -97,7 +98,7 @@ void check_hump_fit(std::string_view name, const Mode& mode, double vtol, double
 // X = (V^2 (sqrt(1 - V^2) + 1))^(1/3), A1 = A4 = (3X^2 + 2X + 3V^2)/(16X), A2 = A3 = 1/2 - A1,
 // t = [0, 0.5, 1, 1.5] tau. Damped: the V = 5 % fit with times in the UNDAMPED period (scaling
 // them by Td is the firmware bug of shapers.md).
-Shaper ei2(const Mode& mode, double vtol) {
+Shaper ei2_fit(const Mode& mode, double vtol) {
   detail::require_range(vtol, "ei2: vibration tolerance", 0.0, 1.0, true, true);
   check_hump_fit("ei2", mode, vtol, 0.3);
   const double z = mode.damping();
@@ -120,7 +121,7 @@ Shaper ei2(const Mode& mode, double vtol) {
 // Three-hump EI. Undamped closed form: A1 = A5 = (1 + 3V + 2 sqrt(2(V^2 + V)))/16,
 // A2 = A4 = (1 - V)/4, A3 = 1 - 2(A1 + A2), t = [0, .5, 1, 1.5, 2] tau. Damped: the V = 5 % fit,
 // times in the undamped period, 0 <= zeta <= 0.2.
-Shaper ei3(const Mode& mode, double vtol) {
+Shaper ei3_fit(const Mode& mode, double vtol) {
   detail::require_range(vtol, "ei3: vibration tolerance", 0.0, 1.0, true, true);
   check_hump_fit("ei3", mode, vtol, 0.2);
   const double z = mode.damping();
@@ -145,5 +146,27 @@ Shaper ei3(const Mode& mode, double vtol) {
                      {a5 / s, poly({1.99960, -0.28231, 0.61536, 5.40450}, z)}},
                     mode);
 }
+
+namespace {
+
+// Exact damped multi-hump EI: the undamped closed form continued in zeta (families/multi_hump.hpp).
+Shaper multi_hump(std::string_view name, const Mode& mode, double vtol, int humps, double max_damping) {
+  detail::require_range(vtol, fmt::format("{}: vibration tolerance", name), 0.0, 1.0, true, true);
+  const double z = mode.damping();
+  const Shaper undamped = humps == 2 ? ei2_fit(Mode(1.0), vtol) : ei3_fit(Mode(1.0), vtol);
+  if (z == 0.0) return undamped.time_scaled(mode.period());
+  if (z > max_damping)
+    throw DesignError(fmt::format("{}: available for damping ratio <= {}, got {}", name, max_damping, z));
+  auto solved = solve_multi_hump(undamped.impulses(), z, vtol, humps);
+  if (!solved)
+    throw DesignError(fmt::format("{}: could not solve the {}-hump EI conditions for damping {} and vtol {}",
+                                  name, humps, z, vtol));
+  return in_seconds(std::move(*solved), mode);
+}
+
+}  // namespace
+
+Shaper ei2(const Mode& mode, double vtol) { return multi_hump("ei2", mode, vtol, 2, 0.3); }
+Shaper ei3(const Mode& mode, double vtol) { return multi_hump("ei3", mode, vtol, 3, 0.2); }
 
 }  // namespace inshape

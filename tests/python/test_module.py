@@ -61,7 +61,7 @@ def test_errors_are_mapped_with_the_message():
         inshape.design("zv", damping=1.2)
     with pytest.raises(ValueError, match="unknown shaper family"):
         inshape.family("bogus", inshape.Mode(1.0))
-    with pytest.raises(inshape.DesignError, match="valid for damping ratio <= 0.2"):
+    with pytest.raises(inshape.DesignError, match="damping ratio <= 0.2"):
         inshape.design("ei3", damping=0.25)
     with pytest.raises(RuntimeError):
         inshape.design_result("si", insensitivity=0.4, impulses=3)
