@@ -28,7 +28,7 @@ endif()
 # find_package(inshape) from an installed tree: install into the build dir, build a consumer.
 add_test(NAME package_consumer
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${CMAKE_BINARY_DIR}
-                 -P ${PROJECT_SOURCE_DIR}/tests/package/run.cmake)
+                 -DPYTHON=${Python_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/tests/package/run.cmake)
 
 if(INSHAPE_BUILD_PYTHON)
   # pytest (Debian python3-pytest) on the module in the build tree.

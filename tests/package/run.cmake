@@ -21,3 +21,14 @@ if(rc)
   message(FATAL_ERROR "the consumer failed: ${rc} ${out}")
 endif()
 message(STATUS "consumer: ${out}")
+
+# The Python package installs beside the library and imports from the prefix.
+if(PYTHON AND EXISTS ${prefix}/lib/python3/dist-packages/inshape)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/lib/python3/dist-packages
+                          ${PYTHON} -c "import inshape; s = inshape.design('zv'); assert abs(s.times[1] - 0.5) < 1e-12"
+                  RESULT_VARIABLE rc)
+  if(rc)
+    message(FATAL_ERROR "the installed Python package does not import: ${rc}")
+  endif()
+  message(STATUS "installed Python package imports")
+endif()
