@@ -22,6 +22,7 @@ DigitalShaper DigitalShaper::from(const Shaper& shaper, double sample_period, co
     out.amplitude[i] = d[i].amplitude;
     out.delay[i] = static_cast<std::uint32_t>(k);
     out.max_delay = std::max(out.max_delay, out.delay[i]);
+    out.gain += out.amplitude[i];
     out.moment += out.amplitude[i] * k;
   }
   return out;
@@ -31,6 +32,7 @@ DigitalShaper DigitalShaper::identity() {
   DigitalShaper out;
   out.taps = 1;
   out.amplitude[0] = 1.0;
+  out.gain = 1.0;
   return out;
 }
 
@@ -107,19 +109,15 @@ double OperatorFilter::shaped(const Pipeline& p, const std::vector<double>& u, s
 
 // sum_{m > k} (y_p[m] - U_final) when U stays at final_level after k: for a tap of delay d this is
 // the window sum of (U[i] - U_final) over i in (k - d, k], from prefix sums.
-double OperatorFilter::future_sum(const Pipeline& p, const std::vector<double>& u, const std::vector<double>& ps,
-                                  std::int64_t k, double final_level) const noexcept {
-  (void)u;
+double OperatorFilter::future_sum(const Pipeline& p, const std::vector<double>& ps, std::int64_t k,
+                                  double final_level) const noexcept {
   const double pk = value(ps, k);
   double s = 0.0;
   if (!p.switching) {
-    // sum_j a_j ((P[k] - P[k - d_j]) - d_j U_f), with sum_j a_j = 1 and sum_j a_j d_j = moment.
-    double lagged = 0.0, gain = 0.0;
-    for (std::size_t j = 0; j < p.active.taps; ++j) {
-      lagged += p.active.amplitude[j] * value(ps, k - p.active.delay[j]);
-      gain += p.active.amplitude[j];
-    }
-    return gain * pk - lagged - p.active.moment * final_level;
+    // sum_j a_j ((P[k] - P[k - d_j]) - d_j U_f) = gain P[k] - sum_j a_j P[k - d_j] - moment U_f.
+    double lagged = 0.0;
+    for (std::size_t j = 0; j < p.active.taps; ++j) lagged += p.active.amplitude[j] * value(ps, k - p.active.delay[j]);
+    return p.active.gain * pk - lagged - p.active.moment * final_level;
   }
   const std::int64_t ks = p.switch_index;
   const double us = p.u_at_switch;
@@ -214,10 +212,9 @@ Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
   // Release now: the command goes to 0 at the next sample, a decelerating change of -command.
   double future = 0.0;
   if (dual_) {
-    future = future_sum(accel_, accel_u_, accel_p_, k_, accel_.level) +
-             future_sum(decel_, decel_u_, decel_p_, k_, decel_.level - command);
+    future = future_sum(accel_, accel_p_, k_, accel_.level) + future_sum(decel_, decel_p_, k_, decel_.level - command);
   } else {
-    future = future_sum(accel_, accel_u_, accel_p_, k_, accel_.level - command);
+    future = future_sum(accel_, accel_p_, k_, accel_.level - command);
   }
   out.velocity = y;
   out.ideal_velocity = ideal;

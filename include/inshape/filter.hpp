@@ -60,6 +60,7 @@ struct DigitalShaper {
   std::array<std::uint32_t, kMaxTaps> delay{};  // samples
   std::size_t taps = 0;
   std::uint32_t max_delay = 0;
+  double gain = 0.0;    // sum of amplitudes, for the predicted stop
   double moment = 0.0;  // sum amplitude * delay [samples], for the predicted stop
   // Digitizes `shaper` for `mode` (kSplitKeepMode). Throws std::invalid_argument when it needs more
   // than kMaxTaps taps or the sampling is too coarse. Allocates: not for the real-time path.
@@ -123,8 +124,8 @@ class OperatorFilter {
   };
   double value(const std::vector<double>& ring, std::int64_t index) const noexcept;
   double shaped(const Pipeline& p, const std::vector<double>& u_ring, std::int64_t k) const noexcept;
-  double future_sum(const Pipeline& p, const std::vector<double>& u_ring, const std::vector<double>& p_ring,
-                    std::int64_t k, double final_level) const noexcept;
+  double future_sum(const Pipeline& p, const std::vector<double>& p_ring, std::int64_t k,
+                    double final_level) const noexcept;
   void start_switch(Pipeline& p, const DigitalShaper& next, std::int64_t k, const std::vector<double>& p_ring) noexcept;
 
   double ts_;

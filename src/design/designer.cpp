@@ -628,58 +628,51 @@ DesignResult design(const DesignSpec& spec) {
 
 // ---- Named designs ------------------------------------------------------------------------------
 
-DesignResult design_zv_zo(const Mode& mode) {
+namespace {
+
+// The named designs: one constraint on one mode, an overtravel rule and an amplitude class.
+DesignResult named(const VibrationConstraint& constraint, OvertravelConstraint overtravel, AmplitudeClass amplitudes,
+                   int impulses, double max_overtravel = 0.0, double negative = 0.5) {
   DesignSpec spec;
-  spec.constraints = {VibrationConstraint::zero_vibration(mode)};
-  spec.overtravel = OvertravelConstraint::kZero;
-  spec.amplitudes = AmplitudeClass::kBounded;
-  spec.impulses = 3;
+  spec.constraints = {constraint};
+  spec.overtravel = overtravel;
+  spec.max_overtravel = max_overtravel;
+  spec.amplitudes = amplitudes;
+  spec.negative_amplitude = negative;
+  spec.impulses = impulses;
   return design(spec);
 }
 
+}  // namespace
+
+DesignResult design_zv_zo(const Mode& mode) {
+  return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kZero, AmplitudeClass::kBounded, 3);
+}
+
 DesignResult design_si_zo(const Mode& mode, double insensitivity_width, double vtol, int impulses) {
-  DesignSpec spec;
-  spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol)};
-  spec.overtravel = OvertravelConstraint::kZero;
-  spec.amplitudes = AmplitudeClass::kBounded;
-  spec.impulses = impulses;
-  return design(spec);
+  return named(VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol), OvertravelConstraint::kZero,
+               AmplitudeClass::kBounded, impulses);
 }
 
 DesignResult design_reduced_overtravel(const Mode& mode, double max_overtravel, int impulses) {
   detail::require_range(max_overtravel, "reduced overtravel: max xbar+", 0.0, 10.0);
-  DesignSpec spec;
-  spec.constraints = {VibrationConstraint::zero_vibration(mode)};
-  spec.overtravel = OvertravelConstraint::kAtMost;
-  spec.max_overtravel = max_overtravel;
-  spec.amplitudes = AmplitudeClass::kBounded;
-  spec.impulses = impulses;
-  return design(spec);
+  return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kAtMost, AmplitudeClass::kBounded,
+               impulses, max_overtravel);
 }
 
 DesignResult design_si(const Mode& mode, double insensitivity_width, double vtol, int impulses) {
-  DesignSpec spec;
-  spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol)};
-  spec.amplitudes = AmplitudeClass::kPositive;
-  spec.impulses = impulses;
-  return design(spec);
+  return named(VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol), OvertravelConstraint::kNone,
+               AmplitudeClass::kPositive, impulses);
 }
 
 DesignResult design_um_si(const Mode& mode, double insensitivity_width, double vtol, int impulses) {
-  DesignSpec spec;
-  spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol)};
-  spec.amplitudes = AmplitudeClass::kUnityMagnitude;
-  spec.impulses = impulses;
-  return design(spec);
+  return named(VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol), OvertravelConstraint::kNone,
+               AmplitudeClass::kUnityMagnitude, impulses);
 }
 
 DesignResult design_sna(const Mode& mode, double negative, int impulses) {
-  DesignSpec spec;
-  spec.constraints = {VibrationConstraint::zero_vibration(mode)};
-  spec.amplitudes = AmplitudeClass::kSpecifiedNegative;
-  spec.negative_amplitude = negative;
-  spec.impulses = impulses;
-  return design(spec);
+  return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kNone, AmplitudeClass::kSpecifiedNegative,
+               impulses, 0.0, negative);
 }
 
 }  // namespace inshape
