@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test demo bench table1 sanitize fuzz clean
+.PHONY: all deps configure build test demo bench table1 sanitize fuzz soak clean
 
 all: build
 
@@ -34,6 +34,13 @@ demo: build
 
 bench: build
 	@$(BUILD_DIR)/bin/inshape_bench
+
+# 1e9 samples (~12 days at 1 kHz) of random jogging through the operator filter, position against
+# a reference built from the command alone; progress every 10 %, stops after SOAK_SECONDS.
+SOAK_SAMPLES ?= 1e9
+SOAK_SECONDS ?= 1800
+soak: build
+	@$(BUILD_DIR)/bin/inshape_soak --samples $(SOAK_SAMPLES) --seconds $(SOAK_SECONDS)
 
 # The whole C++ test suite under AddressSanitizer + UndefinedBehaviorSanitizer, then the CLI under
 # valgrind's leak checker.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include <fmt/format.h>
 
@@ -9,32 +10,76 @@
 
 namespace inshape {
 
+// ---- DigitalShaper -------------------------------------------------------------------------------
+
+DigitalShaper::DigitalShaper(std::span<const double> amplitudes, std::span<const std::uint32_t> delays) {
+  if (amplitudes.size() != delays.size())
+    detail::invalid(fmt::format("digital shaper: {} amplitudes but {} delays", amplitudes.size(), delays.size()));
+  if (amplitudes.empty() || amplitudes.size() > kMaxTaps)
+    detail::invalid(fmt::format("digital shaper: {} taps; allowed 1 to {}", amplitudes.size(), kMaxTaps));
+  taps_ = amplitudes.size();
+  std::copy(amplitudes.begin(), amplitudes.end(), amplitude_.begin());
+  std::copy(delays.begin(), delays.end(), delay_.begin());
+  finish();
+}
+
+void DigitalShaper::finish() {
+  gain_ = moment_ = abs_sum_ = 0.0;
+  max_delay_ = 0;
+  std::array<std::size_t, kMaxTaps> order{};
+  for (std::size_t i = 0; i < taps_; ++i) {
+    if (!std::isfinite(amplitude_[i]))
+      detail::invalid(fmt::format("digital shaper: amplitude {} is {}", i + 1, amplitude_[i]));
+    gain_ += amplitude_[i];
+    moment_ += amplitude_[i] * delay_[i];
+    abs_sum_ += std::abs(amplitude_[i]);
+    max_delay_ = std::max(max_delay_, delay_[i]);
+    order[i] = i;
+  }
+  if (std::abs(gain_ - 1.0) > kGainTolerance)
+    detail::invalid(fmt::format("digital shaper: the amplitudes sum to {:.17g}; they must sum to 1 (within {:g}), "
+                                "or the shaped command settles at {:.6g} x the command",
+                                gain_, kGainTolerance, gain_));
+  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(taps_),
+            [&](std::size_t a, std::size_t b) { return delay_[a] < delay_[b]; });
+  double partial = 0.0;
+  max_partial_ = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < taps_; ++i) {
+    partial += amplitude_[order[i]];
+    // Taps at the same delay act as one impulse.
+    if (i + 1 == taps_ || delay_[order[i + 1]] != delay_[order[i]]) max_partial_ = std::max(max_partial_, partial);
+  }
+}
+
 DigitalShaper DigitalShaper::from(const Shaper& shaper, double sample_period, const Mode& mode) {
+  if (std::abs(shaper.sum() - 1.0) > kGainTolerance)
+    detail::invalid(fmt::format("filter: the shaper's amplitudes sum to {:.17g}; a filter shaper must sum to 1 "
+                                "(within {:g}), or the output settles at that multiple of the command "
+                                "(Shaper::normalized() divides by the sum)",
+                                shaper.sum(), kGainTolerance));
   const Shaper d = shaper.digitized(sample_period, mode, DigitizeMethod::kSplitKeepMode);
   if (d.size() > kMaxTaps)
     detail::invalid(fmt::format("filter: the digitized shaper has {} taps, more than the {} a DigitalShaper holds",
                                 d.size(), kMaxTaps));
   DigitalShaper out;
-  out.taps = d.size();
+  out.taps_ = d.size();
   for (std::size_t i = 0; i < d.size(); ++i) {
     const double k = std::round(d[i].time / sample_period);
     if (k > 4e9) detail::invalid("filter: shaper longer than 4e9 samples");
-    out.amplitude[i] = d[i].amplitude;
-    out.delay[i] = static_cast<std::uint32_t>(k);
-    out.max_delay = std::max(out.max_delay, out.delay[i]);
-    out.gain += out.amplitude[i];
-    out.moment += out.amplitude[i] * k;
+    out.amplitude_[i] = d[i].amplitude;
+    out.delay_[i] = static_cast<std::uint32_t>(k);
   }
+  out.finish();
   return out;
 }
 
 DigitalShaper DigitalShaper::identity() {
-  DigitalShaper out;
-  out.taps = 1;
-  out.amplitude[0] = 1.0;
-  out.gain = 1.0;
-  return out;
+  const double a = 1.0;
+  const std::uint32_t d = 0;
+  return DigitalShaper(std::span<const double>(&a, 1), std::span<const std::uint32_t>(&d, 1));
 }
+
+// ---- construction --------------------------------------------------------------------------------
 
 OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std::optional<Shaper>& decel,
                                                  const Mode& mode) const {
@@ -44,7 +89,12 @@ OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std:
 }
 
 OperatorFilter::OperatorFilter(const FilterConfig& config)
-    : ts_(config.sample_period), dual_(config.decel_shaper.has_value() || config.estop), limits_(config.limits) {
+    : ts_(config.sample_period),
+      dual_(config.decel_shaper.has_value() || config.estop),
+      policy_(config.policy),
+      limits_(config.limits),
+      max_command_(config.max_command),
+      dip_return_fraction_(config.dip_return_fraction) {
   detail::require_positive(config.sample_period, "filter: sample period [s]");
   if (config.estop && config.decel_shaper)
     detail::invalid("filter: E-stop mode leaves the deceleration unshaped; give no deceleration shaper with it");
@@ -53,149 +103,236 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   if (!(limits_.max_acceleration > 0) || std::isnan(limits_.max_acceleration))
     detail::invalid(fmt::format("filter: max acceleration must be > 0, got {}", limits_.max_acceleration));
   detail::require_range(config.max_shaper_duration_s, "filter: max shaper duration [s]", 0.0, 1e7);
+  detail::require_range(config.max_command, "filter: max command", 0.0, 1e100, true);
+  detail::require_range(config.jitter_window_s, "filter: jitter window [s]", 0.0, 1e4);
+  detail::require_range(config.dip_return_fraction, "filter: dip return fraction", 0.0, 1.0);
+  if (config.policy != ChangePolicy::kPaper && config.policy != ChangePolicy::kBalanced)
+    detail::invalid("filter: unknown change policy");
   const Prepared shapers = prepare(config.accel_shaper, config.decel_shaper, config.mode);
   const double wanted = std::ceil(config.max_shaper_duration_s / ts_) + 4;
   if (wanted > 5e7) detail::invalid(fmt::format("filter: capacity of {} samples is too large", wanted));
-  capacity_ = std::max<std::size_t>({shapers.accel.max_delay, shapers.decel.max_delay, static_cast<std::size_t>(wanted)});
+  capacity_ = std::max<std::size_t>({shapers.accel.max_delay(), shapers.decel.max_delay(), static_cast<std::size_t>(wanted)});
+  // The jitter window looks back in the ring: at most the capacity.
+  jitter_window_ = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / ts_)),
+                                          static_cast<std::int64_t>(capacity_));
   ring_size_ = 1;
   while (ring_size_ < capacity_ + 2) ring_size_ *= 2;
   ring_mask_ = ring_size_ - 1;
-  accel_u_.assign(ring_size_, 0.0);
-  decel_u_.assign(ring_size_, 0.0);
-  accel_p_.assign(ring_size_, 0.0);
-  decel_p_.assign(ring_size_, 0.0);
+  for (Pipeline* p : {&accel_, &decel_}) {
+    p->u.assign(ring_size_, 0.0);
+    p->p.assign(ring_size_, 0.0);
+  }
   accel_.active = shapers.accel;
   decel_.active = shapers.decel;
+  reset();
 }
 
 void OperatorFilter::reset() noexcept {
-  std::fill(accel_u_.begin(), accel_u_.end(), 0.0);
-  std::fill(decel_u_.begin(), decel_u_.end(), 0.0);
-  std::fill(accel_p_.begin(), accel_p_.end(), 0.0);
-  std::fill(decel_p_.begin(), decel_p_.end(), 0.0);
-  accel_.switching = decel_.switching = false;
-  accel_.level = decel_.level = 0.0;
+  for (Pipeline* p : {&accel_, &decel_}) {
+    p->switching = false;
+    p->level = 0.0;
+    p->anchor_index = 0;  // everything before sample 0 reads 0
+    p->anchor_level = 0.0;
+  }
   k_ = -1;
-  last_command_ = last_output_ = position_ = 0.0;
-  pending_ = false;
+  steady_ = 0;
+  last_command_ = last_output_ = position_ = position_comp_ = peak_ = excess_ = 0.0;
+  last_clamp_ = -(std::int64_t(1) << 62);
+  prediction_status_ = Status::kOk;
+  busy_.store(pending_, std::memory_order_relaxed);
 }
 
-// Ring access by absolute sample index. The ring is longer than any delay, so an index before the
-// start (negative: two's complement under the mask) lands on a slot not yet written, still zero.
-double OperatorFilter::value(const std::vector<double>& ring, std::int64_t index) const noexcept {
-  return ring[static_cast<std::uint64_t>(index) & ring_mask_];
+bool OperatorFilter::valid_for(const DigitalShaper& s, std::size_t capacity) noexcept {
+  return s.taps() >= 1 && s.taps() <= DigitalShaper::kMaxTaps && s.max_delay() <= capacity &&
+         std::abs(s.gain() - 1.0) <= DigitalShaper::kGainTolerance;
 }
 
-double OperatorFilter::shaped(const Pipeline& p, const std::vector<double>& u, std::int64_t k) const noexcept {
+// ---- ring access ---------------------------------------------------------------------------------
+
+double OperatorFilter::u_at(const Pipeline& p, std::int64_t i) const noexcept {
+  return i < p.anchor_index ? p.anchor_level : p.u[static_cast<std::uint64_t>(i) & ring_mask_];
+}
+
+double OperatorFilter::p_at(const Pipeline& p, std::int64_t i) const noexcept {
+  return i < p.anchor_index ? static_cast<double>(i - p.anchor_index + 1) * p.anchor_level
+                            : p.p[static_cast<std::uint64_t>(i) & ring_mask_];
+}
+
+double OperatorFilter::shaped(const Pipeline& p, std::int64_t k) const noexcept {
   double y = 0.0;
+  const DigitalShaper& a = p.active;
   if (!p.switching) {
-    for (std::size_t j = 0; j < p.active.taps; ++j) y += p.active.amplitude[j] * value(u, k - p.active.delay[j]);
+    for (std::size_t j = 0; j < a.taps(); ++j) y += a.amplitude(j) * u_at(p, k - a.delay(j));
     return y;
   }
   // Changes up to the switch (U frozen at switch_index) finish through the retiring shaper; later
   // changes (U minus its frozen part) go through the active one.
   const std::int64_t ks = p.switch_index;
-  for (std::size_t j = 0; j < p.retiring.taps; ++j) {
-    const std::int64_t i = k - p.retiring.delay[j];
-    y += p.retiring.amplitude[j] * (i >= ks ? p.u_at_switch : value(u, i));
+  const DigitalShaper& r = p.retiring;
+  for (std::size_t j = 0; j < r.taps(); ++j) {
+    const std::int64_t i = k - r.delay(j);
+    y += r.amplitude(j) * (i >= ks ? p.u_at_switch : u_at(p, i));
   }
-  for (std::size_t j = 0; j < p.active.taps; ++j) {
-    const std::int64_t i = k - p.active.delay[j];
-    const double ui = value(u, i);
-    y += p.active.amplitude[j] * (ui - (i >= ks ? p.u_at_switch : ui));
+  for (std::size_t j = 0; j < a.taps(); ++j) {
+    const std::int64_t i = k - a.delay(j);
+    if (i >= ks) y += a.amplitude(j) * (u_at(p, i) - p.u_at_switch);
   }
   return y;
 }
 
-// sum_{m > k} (y_p[m] - U_final) when U stays at final_level after k: for a tap of delay d this is
-// the window sum of (U[i] - U_final) over i in (k - d, k], from prefix sums.
-double OperatorFilter::future_sum(const Pipeline& p, const std::vector<double>& ps, std::int64_t k,
-                                  double final_level) const noexcept {
-  const double pk = value(ps, k);
+OperatorFilter::View OperatorFilter::view(const Pipeline& p) const noexcept {
+  return {&p.active, &p.retiring, p.switching, p.switch_index, p.u_at_switch, p.p_at_switch};
+}
+
+// The pipeline as it will be when a retune starts at the next update (start_switch at k_).
+OperatorFilter::View OperatorFilter::next_view(const Pipeline& p, const DigitalShaper* next) const noexcept {
+  return {next, &p.active, true, k_, p.level, p_at(p, k_)};
+}
+
+// sum_{m > k} (y_p[m] - U_f) when U stays at U_f after k: for a tap of delay d this is the window sum
+// of (U[i] - U_f) over i in (k - d, k], from prefix sums (differences first, for precision).
+double OperatorFilter::future_sum(const Pipeline& p, const View& v, std::int64_t k, double final_level) const noexcept {
+  const double pk = p_at(p, k);
   double s = 0.0;
-  if (!p.switching) {
-    // sum_j a_j ((P[k] - P[k - d_j]) - d_j U_f) = gain P[k] - sum_j a_j P[k - d_j] - moment U_f.
-    double lagged = 0.0;
-    for (std::size_t j = 0; j < p.active.taps; ++j) lagged += p.active.amplitude[j] * value(ps, k - p.active.delay[j]);
-    return p.active.gain * pk - lagged - p.active.moment * final_level;
+  const DigitalShaper& a = *v.active;
+  if (!v.switching) {
+    for (std::size_t j = 0; j < a.taps(); ++j) s += a.amplitude(j) * (pk - p_at(p, k - a.delay(j)));
+    return s - a.moment() * final_level;
   }
-  const std::int64_t ks = p.switch_index;
-  const double us = p.u_at_switch;
+  const std::int64_t ks = v.switch_index;
+  const double us = v.u_at_switch;
   auto frozen_window = [&](std::uint32_t d) {  // sum of U[min(i, ks)] over i in (k - d, k]
     const std::int64_t lo = k + 1 - d;
     if (lo > ks) return d * us;
-    return (p.p_at_switch - value(ps, lo - 1)) + static_cast<double>(k - ks) * us;
+    return (v.p_at_switch - p_at(p, lo - 1)) + static_cast<double>(k - ks) * us;
   };
-  for (std::size_t j = 0; j < p.retiring.taps; ++j) {
-    const std::uint32_t d = p.retiring.delay[j];
-    s += p.retiring.amplitude[j] * (frozen_window(d) - d * us);
+  const DigitalShaper& r = *v.retiring;
+  for (std::size_t j = 0; j < r.taps(); ++j) {
+    const std::uint32_t d = r.delay(j);
+    s += r.amplitude(j) * (frozen_window(d) - d * us);
   }
-  for (std::size_t j = 0; j < p.active.taps; ++j) {
-    const std::uint32_t d = p.active.delay[j];
-    const double window = (pk - value(ps, k - d)) - frozen_window(d);
-    s += p.active.amplitude[j] * (window - d * (final_level - us));
+  for (std::size_t j = 0; j < a.taps(); ++j) {
+    const std::uint32_t d = a.delay(j);
+    const double window = (pk - p_at(p, k - d)) - frozen_window(d);
+    s += a.amplitude(j) * (window - d * (final_level - us));
   }
   return s;
 }
 
-void OperatorFilter::start_switch(Pipeline& p, const DigitalShaper& next, std::int64_t k,
-                                  const std::vector<double>& ps) noexcept {
+void OperatorFilter::start_switch(Pipeline& p, const DigitalShaper& next, std::int64_t k) noexcept {
+  // A switch in flight has ended before a new one starts (update() holds pending retunes), so the
+  // pipeline is the active shaper alone on U and the retiring one can be dropped.
   p.retiring = p.active;
   p.active = next;
   p.switching = true;
   p.switch_index = k;
   p.u_at_switch = p.level;
-  p.p_at_switch = value(ps, k);
+  p.p_at_switch = p_at(p, k);
 }
 
+// ---- retuning handoff (SPSC triple buffer) -------------------------------------------------------
+
 Status OperatorFilter::retune(const Prepared& shapers) noexcept {
-  if (shapers.accel.max_delay > capacity_ || shapers.decel.max_delay > capacity_ || shapers.accel.taps == 0 ||
-      shapers.decel.taps == 0)
-    return Status::kRetuneRejected;
-  pending_shapers_ = shapers;
-  pending_ = true;
-  return accel_.switching || decel_.switching ? Status::kRetunePending : Status::kOk;
+  if (!valid_for(shapers.accel, capacity_) || !valid_for(shapers.decel, capacity_)) return Status::kRetuneRejected;
+  slots_[back_] = shapers;
+  back_ = middle_.exchange(back_ | kFresh, std::memory_order_acq_rel) & ~kFresh;
+  return busy_.load(std::memory_order_relaxed) ? Status::kRetunePending : Status::kOk;
 }
+
+void OperatorFilter::take_handoff() noexcept {
+  if (!(middle_.load(std::memory_order_acquire) & kFresh)) return;
+  front_ = middle_.exchange(front_, std::memory_order_acq_rel) & ~kFresh;
+  pending_shapers_ = slots_[front_];
+  pending_ = true;
+}
+
+static std::uint32_t reach(bool switching, const DigitalShaper& retiring, const DigitalShaper& active) {
+  return switching ? std::max(retiring.max_delay(), active.max_delay()) : 0;
+}
+
+bool OperatorFilter::switch_starts_next() const noexcept {
+  if (!pending_) return false;
+  for (const Pipeline* p : {&accel_, &decel_})
+    if (p->switching && k_ - p->switch_index <= static_cast<std::int64_t>(reach(true, p->retiring, p->active)))
+      return false;
+  return true;
+}
+
+// ---- the update ----------------------------------------------------------------------------------
+
+namespace {
+double sign_of(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+}  // namespace
 
 Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
   Status status = Status::kOk;
   if (!std::isfinite(command)) {
     status |= Status::kInvalidCommand;
     command = last_command_;
+  } else if (std::abs(command) > max_command_) {
+    status |= Status::kCommandOutOfRange;
+    command = last_command_;
   }
+  take_handoff();
   // Switches in flight end once no tap can still see the frozen history.
   for (Pipeline* p : {&accel_, &decel_})
-    if (p->switching && k_ - p->switch_index > static_cast<std::int64_t>(std::max(p->retiring.max_delay, p->active.max_delay)))
+    if (p->switching && k_ - p->switch_index > static_cast<std::int64_t>(reach(true, p->retiring, p->active)))
       p->switching = false;
   if (pending_) {
     if (accel_.switching || decel_.switching) {
       status |= Status::kRetunePending;
     } else {
-      start_switch(accel_, pending_shapers_.accel, k_, accel_p_);
-      if (dual_) start_switch(decel_, pending_shapers_.decel, k_, decel_p_);
+      start_switch(accel_, pending_shapers_.accel, k_);
+      if (dual_) start_switch(decel_, pending_shapers_.decel, k_);
       pending_ = false;
+      steady_ = 0;
+    }
+  }
+  busy_.store(pending_ || accel_.switching || decel_.switching, std::memory_order_relaxed);
+
+  // Split the change between the pipelines (filter_config.hpp, ChangePolicy).
+  const double prev = last_command_;
+  double d_accel = 0.0, d_decel = 0.0;
+  if (!dual_) {
+    d_accel = command - prev;
+  } else {
+    double shrink = 0.0, grow = 0.0;  // the part of the change towards 0, and the part away from it
+    if (prev * command < 0.0) shrink = -prev, grow = command;
+    else if (std::abs(command) >= std::abs(prev)) grow = command - prev;
+    else shrink = command - prev;
+    d_accel = grow;
+    if (policy_ == ChangePolicy::kBalanced) {
+      split_balanced(prev, command, shrink, grow, d_accel, d_decel);
+    } else {
+      d_decel = shrink;
+    }
+  }
+  last_command_ = command;
+  ++k_;
+  steady_ = command == prev ? steady_ + 1 : 0;
+
+  const bool settled = steady_ > static_cast<std::int64_t>(capacity_) && !accel_.switching && !decel_.switching;
+  if (settled) {
+    // Every U in reach of a tap equals the current level: re-anchor both pipelines so the levels
+    // and prefix sums cannot drift over long runs, and the output is exactly the command. The
+    // anchor moves with k, so nothing is written while the command holds.
+    accel_.level = command;
+    decel_.level = 0.0;
+    for (Pipeline* p : {&accel_, &decel_}) {
+      p->anchor_index = k_ + 1;
+      p->anchor_level = p->level;
+    }
+  } else {
+    accel_.level += d_accel;
+    decel_.level += d_decel;
+    for (Pipeline* p : {&accel_, &decel_}) {
+      const std::size_t slot = static_cast<std::uint64_t>(k_) & ring_mask_;
+      p->u[slot] = p->level;
+      p->p[slot] = p_at(*p, k_ - 1) + p->level;
     }
   }
 
-  // Split the change: growing |v| accelerates, shrinking decelerates, a reversal does both.
-  const double prev = last_command_;
-  double d_accel = 0.0, d_decel = 0.0;
-  if (!dual_) d_accel = command - prev;
-  else if (prev * command < 0.0) d_decel = -prev, d_accel = command;
-  else if (std::abs(command) >= std::abs(prev)) d_accel = command - prev;
-  else d_decel = command - prev;
-  last_command_ = command;
-
-  ++k_;
-  const std::size_t slot = static_cast<std::uint64_t>(k_) & ring_mask_;
-  accel_.level += d_accel;
-  decel_.level += d_decel;
-  accel_u_[slot] = accel_.level;
-  decel_u_[slot] = decel_.level;
-  accel_p_[slot] = value(accel_p_, k_ - 1) + accel_.level;
-  decel_p_[slot] = value(decel_p_, k_ - 1) + decel_.level;
-
-  const double ideal = shaped(accel_, accel_u_, k_) + (dual_ ? shaped(decel_, decel_u_, k_) : 0.0);
+  const double ideal = settled ? command : shaped(accel_, k_) + (dual_ ? shaped(decel_, k_) : 0.0);
   double y = ideal;
   const double max_step = limits_.max_acceleration * ts_;
   if (std::abs(y - last_output_) > max_step * (1 + 1e-12)) {
@@ -206,23 +343,121 @@ Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
     status |= Status::kVelocityLimit;
     if (limits_.clamp) y = std::copysign(limits_.max_velocity, y);
   }
+  if (y != ideal) last_clamp_ = k_;
   last_output_ = y;
-  position_ += ts_ * y;
+  // Neumaier-compensated position: 1e9 samples of Ts y keep ~1e-15 relative error.
+  const double step = ts_ * y;
+  const double t = position_ + step;
+  position_comp_ += std::abs(position_) >= std::abs(step) ? (position_ - t) + step : (step - t) + position_;
+  position_ = t;
 
-  // Release now: the command goes to 0 at the next sample, a decelerating change of -command.
-  double future = 0.0;
-  if (dual_) {
-    future = future_sum(accel_, accel_p_, k_, accel_.level) + future_sum(decel_, decel_p_, k_, decel_.level - command);
-  } else {
-    future = future_sum(accel_, accel_p_, k_, accel_.level - command);
-  }
   out.velocity = y;
   out.ideal_velocity = ideal;
-  out.position = position_;
-  out.predicted_stop = position_ + ts_ * future;
+  out.position = position_ + position_comp_;
+  update_prediction_status(command, ideal);
+  out.predicted_stop = stop_from(command);
+  status |= prediction_status_;
   out.status = status;
   return status;
 }
+
+// The prediction assumes the output follows the ideal shaped command. Without clamping it does; with
+// clamping it is exact only if nothing clamps between now and the stop: flag it as an estimate when
+// something clamped within the shapers' reach, or when the release itself could clamp (bounded by the
+// sum of |amplitudes| of the shapers it enters).
+void OperatorFilter::update_prediction_status(double command, double ideal) noexcept {
+  prediction_status_ = Status::kOk;
+  if (!limits_.clamp) return;
+  const double gain = std::max(accel_.active.abs_sum(), decel_.active.abs_sum());
+  const bool recent = k_ - last_clamp_ <= static_cast<std::int64_t>(capacity_) + 1;
+  const bool release_may_clamp = std::abs(command) * gain > limits_.max_acceleration * ts_ ||
+                                 std::abs(ideal) + std::abs(command) * gain > limits_.max_velocity;
+  if (recent || release_may_clamp) prediction_status_ = Status::kPredictionEstimate;
+}
+
+double OperatorFilter::predicted_stop() noexcept {
+  take_handoff();
+  return stop_from(last_command_);
+}
+
+Status OperatorFilter::prediction_status() const noexcept { return prediction_status_; }
+
+// kBalanced (filter_config.hpp): the move's peak |u| P and the acceleration pipeline's excess e (its
+// level above what the move's peaks put there, along the direction of motion) decide.
+//  - A rise above P is a new acceleration: accelerate (the seed's rule).
+//  - A rise below P undoes a dip: back through the deceleration shaper the dip went through (a dip
+//    and its recovery are a pulse through one shaper: no lag, hence no bias) if the dip is younger
+//    than the jitter window and within dip_return_fraction x P; otherwise accelerate, and count it in
+//    e (a ZO shaper on a large rise would overshoot: seed IV-A).
+//  - A fall goes back through the acceleration shaper as far as e, and at least as far as the lag
+//    the acceleration pipeline still owes over the moment difference (the move's acceleration is still
+//    in flight: a stop then lands no short of "here + the unshaped stop", so a short jog never ends
+//    behind its start); the rest decelerates through the ZO shaper.
+// e and P are relative to fixed references (not sliding windows), so A stays within the jitter's
+// range of its reference: no ratchet, no drift. With no jitter e = 0 and the stop is the seed's.
+double OperatorFilter::owed_back(double s) const noexcept {
+  const bool next = switch_starts_next();
+  const View va = next ? next_view(accel_, &pending_shapers_.accel) : view(accel_);
+  const DigitalShaper& decel = next ? pending_shapers_.decel : decel_.active;
+  const double dm = va.active->moment() - decel.moment();
+  if (!(dm > 0.0)) return 0.0;
+  // Only the acceleration pipeline's lag counts: what the deceleration (ZO) pipeline has in flight
+  // is its own stop, which by design travels as far as the unshaped one.
+  return -s * future_sum(accel_, va, k_, accel_.level) / dm;
+}
+
+void OperatorFilter::split_balanced(double prev, double command, double shrink, double grow, double& d_accel,
+                                    double& d_decel) noexcept {
+  d_accel = d_decel = 0.0;
+  if (shrink != 0.0) {
+    const double s = sign_of(prev);
+    const double back = std::clamp(std::max(excess_, owed_back(s)), 0.0, std::abs(shrink));
+    excess_ -= back;
+    d_accel -= s * back;
+    d_decel += shrink + s * back;
+  }
+  if (prev * command <= 0.0) excess_ = peak_ = 0.0;  // at or through zero: a new move
+  if (grow != 0.0) {
+    const double s = sign_of(command);
+    const double from = std::abs(command) - std::abs(grow);  // |u| where the rise starts
+    const double above = std::max(0.0, std::abs(command) - std::max(from, peak_));
+    const double below = std::abs(grow) - above;
+    double back = 0.0;
+    if (below > 0.0) {
+      const double young_dip = s * (u_at(decel_, k_ - jitter_window_) - decel_.level);
+      const double dip = excess_ + peak_ - from;  // how far D is below its level at the peak
+      back = std::clamp(std::min({young_dip, dip, dip_return_fraction_ * peak_}), 0.0, below);
+      excess_ += below - back;
+    }
+    d_accel += s * (std::abs(grow) - back);
+    d_decel += s * back;
+  }
+  peak_ = std::max(peak_, std::abs(command));
+}
+
+// Release now: the command goes to 0 at the next sample. future_sum is linear in the final level
+// with slope -moment of the shaper new changes enter, so the split of the release only moves it.
+double OperatorFilter::stop_from(double command) const noexcept {
+  const bool next = switch_starts_next();
+  const View va = next ? next_view(accel_, &pending_shapers_.accel) : view(accel_);
+  const View vd = next ? next_view(decel_, &pending_shapers_.decel) : view(decel_);
+  double future = future_sum(accel_, va, k_, accel_.level);
+  double to_accel = -command, to_decel = 0.0;
+  if (dual_) {
+    future += future_sum(decel_, vd, k_, decel_.level);
+    const double back = policy_ == ChangePolicy::kBalanced && command != 0.0
+                            ? std::clamp(std::max(excess_, owed_back(sign_of(command))), 0.0, std::abs(command))
+                            : 0.0;
+    to_accel = -sign_of(command) * back;
+    to_decel = -command - to_accel;
+  }
+  future -= va.active->moment() * to_accel + (dual_ ? vd.active->moment() * to_decel : 0.0);
+  return position_ + position_comp_ + ts_ * future;
+}
+
+}  // namespace inshape
+
+namespace inshape {
 
 Status OperatorFilter::update(std::span<const double> commands, std::span<FilterOutput> out) noexcept {
   if (commands.size() != out.size()) return Status::kSizeMismatch;

@@ -17,6 +17,28 @@ inshape_test(test_command)
 inshape_test(test_filter)
 inshape_test(test_crane)
 inshape_test(test_properties)
+inshape_test(test_operator_input)
+
+# Long runs (issue: the operator filter on real operator input): random jogging in both directions,
+# position against a reference built from the command alone. CI runs 1e7 samples; `make soak` 1e9.
+add_executable(inshape_soak soak_filter.cpp)
+target_link_libraries(inshape_soak PRIVATE inshape::inshape inshape_warnings)
+target_include_directories(inshape_soak PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_test(NAME soak_filter_1e7 COMMAND inshape_soak --samples 10000000 --seconds 300)
+
+# The retune handoff under ThreadSanitizer: the filter's sources compiled with -fsanitize=thread into
+# one small program (the rest of the suite is not), a planner thread retuning while the control
+# thread updates. Skipped under other sanitizers (they do not combine with TSan).
+if(NOT INSHAPE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_executable(test_filter_tsan filter_tsan.cpp ${PROJECT_SOURCE_DIR}/src/filter.cpp
+                 ${PROJECT_SOURCE_DIR}/src/shaper.cpp ${PROJECT_SOURCE_DIR}/src/mode.cpp)
+  target_include_directories(test_filter_tsan PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(test_filter_tsan PRIVATE -fsanitize=thread -O1 -g)
+  target_link_options(test_filter_tsan PRIVATE -fsanitize=thread)
+  target_link_libraries(test_filter_tsan PRIVATE Eigen3::Eigen fmt::fmt Threads::Threads)
+  add_test(NAME filter_retune_tsan COMMAND test_filter_tsan)
+  set_tests_properties(filter_retune_tsan PROPERTIES ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+endif()
 
 if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli)

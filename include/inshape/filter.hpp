@@ -1,93 +1,58 @@
 // inshape/filter.hpp - the real-time operator filter (seed Section IV-A, used as a crane PLC would).
 //
 // Every sample the operator's velocity command goes in and the shaped command comes out. In dual
-// mode each change of the command is split into its accelerating part (|v| grows), shaped by the
-// acceleration shaper (ZV, EI, ...), and its decelerating part (|v| shrinks), shaped by the
-// deceleration shaper (ZV-ZO, SI-ZO, ...); a change that reverses the direction is split at zero
-// into both. Because each part is shaped by a shaper with zero vibration at the mode, so is their
-// sum; with a Zero Overtravel deceleration shaper a stop travels exactly as far as the unshaped one.
+// mode each change of the command goes through the acceleration shaper (ZV, EI, ...) or the
+// deceleration shaper (ZV-ZO, SI-ZO, ...); FilterConfig::policy decides which (filter_config.hpp:
+// the seed's literal rule, or the default that stays safe on jittery, quantized and short commands).
+// Because every part goes through a shaper with zero vibration at the mode, so does their sum; with
+// a Zero Overtravel deceleration shaper a stop travels exactly as far as the unshaped one.
 //
 // Real time: memory is allocated in the constructor only; update() is noexcept, allocates nothing,
 // costs O(taps) and reports problems in its Status. Off the real-time path (constructor,
 // prepare()), bad configuration throws std::invalid_argument.
 //
+// Threading: one control thread calls update(), predicted_stop() and reset(). retune() may be called
+// from one other thread (a planner that redesigns when the cable hoists) at the same time: it hands
+// the shapers over through a lock-free single-producer/single-consumer triple buffer, and update()
+// picks up the latest one. prepare() is const and may run on any thread. Nothing else is
+// thread-safe.
+//
 // Discrete-time conventions: the command is a zero-order-hold sequence u[k] at t = k Ts, u[-1] = 0;
 // shapers are put on the sample grid with Shaper::digitized (DigitizeMethod::kSplitKeepMode), so
-// the output is exactly the batch convolution of the sampled command (command.hpp
-// convolve_samples[_dual]); position[k] = position[k-1] + Ts velocity[k].
+// with ChangePolicy::kPaper the output is exactly the batch convolution of the sampled command
+// (command.hpp convolve_samples[_dual]); position[k] = position[k-1] + Ts velocity[k].
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
 
+#include "inshape/digital_shaper.hpp"
+#include "inshape/filter_config.hpp"
+#include "inshape/filter_output.hpp"
 #include "inshape/mode.hpp"
 #include "inshape/shaper.hpp"
+#include "inshape/status.hpp"
 
 namespace inshape {
 
-// Bit flags; kOk is no flag.
-enum class Status : std::uint32_t {
-  kOk = 0,
-  kVelocityLimit = 1u << 0,      // |shaped velocity| > max_velocity (clamped when limits.clamp)
-  kAccelerationLimit = 1u << 1,  // |change| / Ts > max_acceleration (clamped when limits.clamp)
-  kInvalidCommand = 1u << 2,     // NaN/inf command: the previous command is held instead
-  kRetunePending = 1u << 3,      // a retune waits for the switch in flight to finish
-  kRetuneRejected = 1u << 4,     // the new shapers do not fit the capacity: ignored
-  kSizeMismatch = 1u << 5,       // block update with input and output of different sizes
+namespace detail {
+// An atomic that copies its value: an OperatorFilter may be copied (a snapshot, from the control
+// thread while no retune() runs), e.g. to ask "what if the operator lets go now".
+template <class T>
+struct CopyableAtomic : std::atomic<T> {
+  using std::atomic<T>::atomic;
+  CopyableAtomic(const CopyableAtomic& o) : std::atomic<T>(o.load()) {}
+  CopyableAtomic& operator=(const CopyableAtomic& o) {
+    this->store(o.load());
+    return *this;
+  }
 };
-constexpr Status operator|(Status a, Status b) { return Status(std::uint32_t(a) | std::uint32_t(b)); }
-constexpr Status& operator|=(Status& a, Status b) { return a = a | b; }
-constexpr bool has(Status s, Status flag) { return (std::uint32_t(s) & std::uint32_t(flag)) != 0; }
-
-struct DriveLimits {
-  double max_velocity = std::numeric_limits<double>::infinity();
-  double max_acceleration = std::numeric_limits<double>::infinity();
-  // Clamp the output to the limits. The internal (ideal) shaped command is unchanged, so the output
-  // rejoins it once it is within limits again; while clamped, the command no longer cancels the
-  // vibration and the position falls behind the ideal one.
-  bool clamp = false;
-};
-
-// A shaper on the sample grid, in fixed storage (no allocation when applied).
-struct DigitalShaper {
-  static constexpr std::size_t kMaxTaps = 64;
-  std::array<double, kMaxTaps> amplitude{};
-  std::array<std::uint32_t, kMaxTaps> delay{};  // samples
-  std::size_t taps = 0;
-  std::uint32_t max_delay = 0;
-  double gain = 0.0;    // sum of amplitudes, for the predicted stop
-  double moment = 0.0;  // sum amplitude * delay [samples], for the predicted stop
-  // Digitizes `shaper` for `mode` (kSplitKeepMode). Throws std::invalid_argument when it needs more
-  // than kMaxTaps taps or the sampling is too coarse. Allocates: not for the real-time path.
-  static DigitalShaper from(const Shaper& shaper, double sample_period, const Mode& mode);
-  // The identity (one tap of 1 at delay 0): an unshaped pipeline, e.g. the E-stop deceleration.
-  static DigitalShaper identity();
-};
-
-struct FilterConfig {
-  double sample_period = 0.001;  // Ts [s]
-  Mode mode{1.0};                // the design mode, for digitizing
-  Shaper accel_shaper = Shaper({{1.0, 0.0}});
-  // Dual mode when set: this shaper for the decelerating changes. Unset: single mode, the
-  // acceleration shaper shapes every change.
-  std::optional<Shaper> decel_shaper;
-  bool estop = false;                  // dual mode with an unshaped deceleration (E-stop)
-  double max_shaper_duration_s = 0.0;  // capacity for retuning; 0: the given shapers' duration
-  DriveLimits limits;
-};
-
-struct FilterOutput {
-  double velocity = 0.0;        // shaped command (after clamping, if enabled)
-  double ideal_velocity = 0.0;  // shaped command before clamping
-  double position = 0.0;        // integral of velocity
-  double predicted_stop = 0.0;  // where the command comes to rest if the operator releases now
-  Status status = Status::kOk;
-};
+}  // namespace detail
 
 class OperatorFilter {
  public:
@@ -107,12 +72,21 @@ class OperatorFilter {
   };
   // Off the real-time path: digitize shapers for retune(). Throws std::invalid_argument.
   Prepared prepare(const Shaper& accel, const std::optional<Shaper>& decel, const Mode& mode) const;
+  // Checks the shapers (taps, unit gain, delays within the capacity: kRetuneRejected otherwise) and
+  // hands them to the control thread; kRetunePending when a switch is still in flight. noexcept,
+  // allocation-free; callable from one planning thread concurrently with update().
   Status retune(const Prepared& shapers) noexcept;
 
-  void reset() noexcept;  // back to rest at position 0
+  // Where the output comes to rest if the command is 0 from the next sample on, counting a retune
+  // handed over since the last update. Control thread only (it takes the handoff). O(taps).
+  double predicted_stop() noexcept;
+  Status prediction_status() const noexcept;  // kPredictionEstimate or kOk, for the last update
+
+  void reset() noexcept;  // back to rest at position 0 (a pending retune stays pending)
   double sample_period() const { return ts_; }
   std::size_t capacity_samples() const { return capacity_; }
   bool dual() const { return dual_; }
+  ChangePolicy policy() const { return policy_; }
 
  private:
   struct Pipeline {
@@ -121,25 +95,67 @@ class OperatorFilter {
     std::int64_t switch_index = 0;
     double u_at_switch = 0.0, p_at_switch = 0.0;
     double level = 0.0;  // accumulated changes U[k]
+    // Re-anchoring (long runs): for i < anchor_index, U[i] reads anchor_level and the prefix sum
+    // P[i] reads (i - anchor_index + 1) anchor_level, so that P[anchor_index - 1] = 0. Set when the
+    // pipeline has been constant longer than the capacity; keeps P small and the levels exact.
+    std::int64_t anchor_index = 0;
+    double anchor_level = 0.0;
+    std::vector<double> u, p;  // rings: U and prefix sums of U
   };
-  double value(const std::vector<double>& ring, std::int64_t index) const noexcept;
-  double shaped(const Pipeline& p, const std::vector<double>& u_ring, std::int64_t k) const noexcept;
-  double future_sum(const Pipeline& p, const std::vector<double>& p_ring, std::int64_t k,
-                    double final_level) const noexcept;
-  void start_switch(Pipeline& p, const DigitalShaper& next, std::int64_t k, const std::vector<double>& p_ring) noexcept;
+  // A view of a pipeline's shapers as they will be for the next change (with a virtual switch when
+  // a retune starts at the next update).
+  struct View {
+    const DigitalShaper* active;
+    const DigitalShaper* retiring;
+    bool switching;
+    std::int64_t switch_index;
+    double u_at_switch, p_at_switch;
+  };
+  double u_at(const Pipeline& p, std::int64_t i) const noexcept;
+  double p_at(const Pipeline& p, std::int64_t i) const noexcept;
+  double shaped(const Pipeline& p, std::int64_t k) const noexcept;
+  // sum_{m > k} (y_p[m] - final_level) when U stays at final_level after sample k.
+  double future_sum(const Pipeline& p, const View& v, std::int64_t k, double final_level) const noexcept;
+  View view(const Pipeline& p) const noexcept;
+  View next_view(const Pipeline& p, const DigitalShaper* next) const noexcept;
+  void start_switch(Pipeline& p, const DigitalShaper& next, std::int64_t k) noexcept;
+  void take_handoff() noexcept;
+  bool switch_starts_next() const noexcept;
+  double stop_from(double command) const noexcept;  // predicted stop for the current state
+  double owed_back(double s) const noexcept;  // kBalanced: accel lag still owed / moment difference
+  void split_balanced(double prev, double command, double shrink, double grow, double& d_accel,
+                      double& d_decel) noexcept;
+  void update_prediction_status(double command, double ideal) noexcept;
+  static bool valid_for(const DigitalShaper& s, std::size_t capacity) noexcept;
 
   double ts_;
   bool dual_;
+  ChangePolicy policy_;
   DriveLimits limits_;
+  double max_command_;
+  double dip_return_fraction_;
+  double peak_ = 0.0;    // kBalanced: the move's largest |command|
+  double excess_ = 0.0;  // kBalanced: acceleration level above what the move's peaks put there
   std::size_t capacity_;
-  std::size_t ring_size_;  // a power of two > capacity + 1, so ring indices are masks
+  std::int64_t jitter_window_;  // samples
+  std::size_t ring_size_;       // a power of two > capacity + 1, so ring indices are masks
   std::uint64_t ring_mask_;
   Pipeline accel_, decel_;
-  std::vector<double> accel_u_, decel_u_, accel_p_, decel_p_;  // U and prefix sums of U, rings
   std::int64_t k_ = -1;
-  double last_command_ = 0.0, last_output_ = 0.0, position_ = 0.0;
+  std::int64_t steady_ = 0;  // samples since the command last changed
+  double last_command_ = 0.0, last_output_ = 0.0;
+  double position_ = 0.0, position_comp_ = 0.0;  // Neumaier-compensated sum of Ts y
+  std::int64_t last_clamp_ = -(std::int64_t(1) << 62);  // sample of the last clamping
+  Status prediction_status_ = Status::kOk;
   bool pending_ = false;
   Prepared pending_shapers_;
+  // SPSC triple buffer for retune(): the producer writes slots_[back], then swaps it with the
+  // shared middle index (kFresh set); the consumer swaps a fresh middle with its own front.
+  static constexpr unsigned kFresh = 4;
+  std::array<Prepared, 3> slots_;
+  unsigned back_ = 0, front_ = 1;
+  detail::CopyableAtomic<unsigned> middle_{2};
+  detail::CopyableAtomic<bool> busy_{false};  // a switch in flight or pending, for retune()'s answer
 };
 
 }  // namespace inshape

@@ -1,0 +1,24 @@
+// inshape/status.hpp - the real-time path's result: bit flags, never an exception.
+#pragma once
+
+#include <cstdint>
+
+namespace inshape {
+
+// Bit flags; kOk is no flag. update() and retune() return them; FilterOutput carries them.
+enum class Status : std::uint32_t {
+  kOk = 0,
+  kVelocityLimit = 1u << 0,       // |shaped velocity| > max_velocity (clamped when limits.clamp)
+  kAccelerationLimit = 1u << 1,   // |change| / Ts > max_acceleration (clamped when limits.clamp)
+  kInvalidCommand = 1u << 2,      // NaN/inf command: the previous command is held instead
+  kRetunePending = 1u << 3,       // a retune waits for the switch in flight to finish
+  kRetuneRejected = 1u << 4,      // the new shapers do not fit the capacity or are not unit gain: ignored
+  kSizeMismatch = 1u << 5,        // block update with input and output of different sizes
+  kCommandOutOfRange = 1u << 6,   // |command| > max_command (would overflow the state): previous held
+  kPredictionEstimate = 1u << 7,  // predicted_stop is an estimate (clamping may change the real stop)
+};
+constexpr Status operator|(Status a, Status b) { return Status(std::uint32_t(a) | std::uint32_t(b)); }
+constexpr Status& operator|=(Status& a, Status b) { return a = a | b; }
+constexpr bool has(Status s, Status flag) { return (std::uint32_t(s) & std::uint32_t(flag)) != 0; }
+
+}  // namespace inshape

@@ -1,0 +1,153 @@
+// Realistic operator commands for the dual-mode filter (issue: "the operator filter on real operator
+// input"): shared by tests/test_operator_input.cpp and bench/operator_study.cpp, so the unit tests
+// assert the study's targets on the same seeded traces the study tabulates.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace inshape::traces {
+
+struct Trace {
+  std::string name;
+  double ts = 0.01;           // sample period [s]
+  std::vector<double> u;      // command samples
+  std::size_t hold_begin = 0, hold_end = 0;  // the hold (steady intent) the bias is measured over
+  std::size_t stop = 0;       // first sample of the final stop (the operator lets go)
+  double vmax = 1.0;
+};
+
+inline std::size_t samples(double seconds, double ts) { return static_cast<std::size_t>(std::llround(seconds / ts)); }
+
+// Ramp 0 -> v over `ramp` s, hold `hold` s with Gaussian jitter sigma (fraction of vmax) on every
+// sample, then the operator lets go (a step to 0), then `tail` s of rest (jitter continues when
+// at_rest_jitter).
+inline Trace jitter(double sigma, double ts, unsigned seed, double v = 0.5, double vmax = 0.5, double hold = 40.0,
+                    double tail = 30.0) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma * vmax);
+  Trace t;
+  t.name = "jitter " + std::to_string(sigma * 100).substr(0, 3) + "% @ " + std::to_string(int(std::lround(1 / ts))) + " Hz";
+  t.ts = ts;
+  t.vmax = vmax;
+  const std::size_t ramp = samples(1.0, ts);
+  for (std::size_t i = 0; i < ramp; ++i) t.u.push_back(v * double(i + 1) / double(ramp) + noise(rng));
+  t.hold_begin = t.u.size();
+  for (std::size_t i = 0; i < samples(hold, ts); ++i) t.u.push_back(v + noise(rng));
+  t.hold_end = t.stop = t.u.size();
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// A quantized joystick with `steps` levels per direction: the operator pushes to a level and holds
+// at the edge of it, so the reading chatters between it and the step below (toggles at random,
+// ~chatter_hz), then lets go through the steps.
+inline Trace quantized(int steps, double ts, unsigned seed, double vmax = 0.5, double lower_level = 0.6,
+                       double chatter_hz = 8.0, double hold = 40.0, double tail = 30.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const double q = vmax / steps;
+  const double lo = std::floor(lower_level * steps) * q, hi = lo + q;
+  Trace t;
+  t.name = "joystick " + std::to_string(steps) + " steps, chatter";
+  t.ts = ts;
+  t.vmax = vmax;
+  for (double level = q; level <= hi + 1e-12; level += q)  // the operator pushes through the steps
+    for (std::size_t i = 0; i < samples(0.15, ts); ++i) t.u.push_back(level);
+  t.hold_begin = t.u.size();
+  double cur = hi;  // and holds there; the reading chatters down to the step below
+  for (std::size_t i = 0; i < samples(hold, ts); ++i) {
+    if (uni(rng) < chatter_hz * ts) cur = cur == lo ? hi : lo;
+    t.u.push_back(cur);
+  }
+  t.hold_end = t.u.size();
+  for (double level = cur - q; level > 1e-12; level -= q)
+    for (std::size_t i = 0; i < samples(0.05, ts); ++i) t.u.push_back(level);
+  t.stop = t.u.size();
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// A jog: a step to v for `length` s, then release.
+inline Trace jog(double length, double ts, double v = 0.3, double vmax = 0.5, double tail = 30.0) {
+  Trace t;
+  t.name = "jog " + std::to_string(length).substr(0, 4) + " s";
+  t.ts = ts;
+  t.vmax = vmax;
+  t.u.assign(samples(length, ts), v);
+  t.hold_begin = 0;
+  t.hold_end = t.stop = t.u.size();
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// Inching: repeated microspeed taps (fraction of vmax) of `tap` s with `gap` s between them.
+inline Trace inching(double ts, double fraction = 0.05, double tap = 0.4, double gap = 0.6, int taps = 10,
+                     double vmax = 0.5, double tail = 30.0) {
+  Trace t;
+  t.name = "inching " + std::to_string(int(fraction * 100)) + "% taps";
+  t.ts = ts;
+  t.vmax = vmax;
+  for (int i = 0; i < taps; ++i) {
+    t.u.resize(t.u.size() + samples(tap, ts), fraction * vmax);
+    t.u.resize(t.u.size() + samples(gap, ts), 0.0);
+  }
+  t.hold_begin = t.hold_end = 0;  // no hold
+  t.stop = t.u.size() - samples(gap, ts);
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// A reversal: ramp to +v, hold, ramp straight through zero to -v, hold, stop.
+inline Trace reversal(double ts, double v = 0.5, double vmax = 0.5, double tail = 30.0) {
+  Trace t;
+  t.name = "reversal";
+  t.ts = ts;
+  t.vmax = vmax;
+  const std::size_t ramp = samples(1.0, ts);
+  for (std::size_t i = 0; i < ramp; ++i) t.u.push_back(v * double(i + 1) / double(ramp));
+  t.u.resize(t.u.size() + samples(20.0, ts), v);
+  for (std::size_t i = 0; i < 2 * ramp; ++i) t.u.push_back(v - v * double(i + 1) / double(ramp));
+  t.hold_begin = t.u.size();
+  t.u.resize(t.u.size() + samples(20.0, ts), -v);
+  t.hold_end = t.stop = t.u.size();
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// E-stop in the middle of a ramp: the operator ramps towards v over 4 s and lets go after 2 s.
+inline Trace estop_mid_ramp(double ts, double v = 0.5, double vmax = 0.5, double tail = 30.0) {
+  Trace t;
+  t.name = "stop mid-ramp";
+  t.ts = ts;
+  t.vmax = vmax;
+  const std::size_t ramp = samples(4.0, ts);
+  for (std::size_t i = 0; i < ramp / 2; ++i) t.u.push_back(v * double(i + 1) / double(ramp));
+  t.hold_begin = t.hold_end = 0;
+  t.stop = t.u.size();
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// The seed's clean trapezoid: ramp, long hold, ramp down.
+inline Trace trapezoid(double ts, double ramp_s = 1.0, double v = 0.5, double vmax = 0.5, double hold = 30.0,
+                       double tail = 30.0) {
+  Trace t;
+  t.name = "clean trapezoid";
+  t.ts = ts;
+  t.vmax = vmax;
+  const std::size_t ramp = std::max<std::size_t>(1, samples(ramp_s, ts));
+  for (std::size_t i = 0; i < ramp; ++i) t.u.push_back(v * double(i + 1) / double(ramp));
+  t.hold_begin = t.u.size();
+  t.u.resize(t.u.size() + samples(hold, ts), v);
+  t.hold_end = t.stop = t.u.size();
+  for (std::size_t i = 0; i < ramp; ++i) t.u.push_back(v - v * double(i + 1) / double(ramp));
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+}  // namespace inshape::traces

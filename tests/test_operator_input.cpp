@@ -1,0 +1,332 @@
+// The dual-mode filter on real operator input (jitter, quantized joysticks, short jogs, inching,
+// reversals, stops mid-ramp, long runs): the targets of docs/operator-input.md asserted on seeded
+// traces, the default policy against a brute-force implementation of its specification, and the
+// real-time contract (exact rest, huge commands, unit gain, predicted stop under clamping).
+#include <atomic>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "inshape/design.hpp"
+#include "inshape/families.hpp"
+#include "inshape/filter.hpp"
+#include "support/operator_metrics.hpp"
+#include "support/operator_traces.hpp"
+
+using namespace inshape;
+using namespace inshape::traces;
+
+namespace {
+
+const Mode kCrane12 = Mode::from_cable_length(12.0);
+const Mode kCrane5 = Mode::from_cable_length(5.0);
+
+FilterConfig config(const Mode& m, double ts, ChangePolicy policy) {
+  FilterConfig c;
+  c.sample_period = ts;
+  c.mode = m;
+  c.accel_shaper = zv(m);
+  c.decel_shaper = zv_zo(m);
+  c.policy = policy;
+  return c;
+}
+
+Metrics study(const Trace& t, const Mode& m, ChangePolicy policy) {
+  OperatorFilter f(config(m, t.ts, policy));
+  return measure(t, run_filter(f, t.u), m, std::max(zv(m).duration(), zv_zo(m).duration()));
+}
+
+// The ZO shaper's own return (max partial sum - 1, ~0.8164), of the digitized shaper the filter runs.
+double zo_return(const Mode& m, double ts) { return DigitalShaper::from(zv_zo(m), ts, m).max_partial_sum() - 1.0; }
+
+}  // namespace
+
+TEST(OperatorInput, JitterDuringAHoldLeavesNoBiasAndNoReverse) {
+  for (double ts : {0.01, 0.001})
+    for (double sigma : {0.002, 0.02})
+      for (const Mode& m : {kCrane12, kCrane5}) {
+        const Trace t = jitter(sigma, ts, 11);
+        const Metrics b = study(t, m, ChangePolicy::kBalanced);
+        SCOPED_TRACE(t.name);
+        EXPECT_LE(std::abs(b.hold_bias), 0.005);
+        EXPECT_EQ(b.hold_reverse, 0.0);
+        EXPECT_LE(b.residual, 0.10);
+        EXPECT_LE(b.stop_reverse, zo_return(m, ts) * (0.5 + 4 * sigma * 0.5));
+        EXPECT_GT(b.final_position, 0.0);
+        // The seed's literal rule is what the issue measured: a large bias.
+        const Metrics p = study(t, m, ChangePolicy::kPaper);
+        if (sigma >= 0.02) {
+          EXPECT_GT(std::abs(p.hold_bias), 0.05);
+        }
+      }
+}
+
+TEST(OperatorInput, QuantizedJoystickChatterIsAHold) {
+  for (int steps : {5, 32})
+    for (double ts : {0.01, 0.001}) {
+      const Trace t = quantized(steps, ts, 3, 0.5, 0.6, 8.0, 100.0);  // long hold: the chatter's state at the edges weighs ~1e-3
+      const Metrics b = study(t, kCrane12, ChangePolicy::kBalanced);
+      SCOPED_TRACE(t.name);
+      EXPECT_LE(std::abs(b.hold_bias), 0.005);
+      EXPECT_EQ(b.hold_reverse, 0.0);
+      EXPECT_LE(b.residual, 0.10);
+      EXPECT_GT(b.final_position, 0.0);
+      EXPECT_LE(b.stop_reverse, zo_return(kCrane12, ts) * 0.5 + 1e-12);
+    }
+}
+
+TEST(OperatorInput, AJogOfAnyLengthEndsOnTheCommandedSide) {
+  int paper_behind = 0;
+  for (double v : {0.3, -0.3})
+    for (const Mode& m : {kCrane12, kCrane5})
+      for (double length = 0.01; length < 8.0; length *= 1.09) {
+        Trace t = jog(length, 0.01, v);
+        const Metrics b = study(t, m, ChangePolicy::kBalanced);
+        EXPECT_GT(b.final_position * v, 0.0) << "jog " << length << " s at " << v;
+        // Never further than the command itself would go plus the acceleration shaper's lag.
+        EXPECT_LE(std::abs(b.final_position), std::abs(b.commanded) + 1e-12) << length;
+        EXPECT_LE(b.residual, 0.10) << length;
+        EXPECT_LE(b.stop_reverse, zo_return(m, 0.01) * std::abs(v) + 1e-12) << length;
+        paper_behind += study(t, m, ChangePolicy::kPaper).final_position * v < 0;
+      }
+  EXPECT_GT(paper_behind, 10);  // the defect the default policy removes
+}
+
+TEST(OperatorInput, CleanTrapezoidIsExactlyThePapersZeroOvertravel) {
+  for (double ramp : {0.0, 1.0, 3.0}) {
+    const Trace t = trapezoid(0.01, ramp);
+    OperatorFilter balanced(config(kCrane12, 0.01, ChangePolicy::kBalanced));
+    OperatorFilter paper(config(kCrane12, 0.01, ChangePolicy::kPaper));
+    const FilterRun b = run_filter(balanced, t.u), p = run_filter(paper, t.u);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < t.u.size(); ++k) worst = std::max(worst, std::abs(b.y[k] - p.y[k]));
+    EXPECT_LT(worst, 1e-12) << ramp;
+    const Metrics m = measure(t, b, kCrane12, zv_zo(kCrane12).duration());
+    EXPECT_NEAR(m.stop_error, 0.0, 1e-9) << ramp;  // stop overtravel = the unshaped command's
+    EXPECT_LE(m.residual, 1e-3) << ramp;
+  }
+}
+
+TEST(OperatorInput, InchingReversalAndStopMidRamp) {
+  for (double ts : {0.01, 0.001}) {
+    for (const Trace& t : {inching(ts), reversal(ts), estop_mid_ramp(ts)}) {
+      const Metrics b = study(t, kCrane12, ChangePolicy::kBalanced);
+      SCOPED_TRACE(t.name);
+      EXPECT_GT(b.final_position * b.motion_sign, 0.0);
+      EXPECT_LE(b.residual, 0.10);
+      EXPECT_LE(b.stop_reverse, zo_return(kCrane12, ts) * 0.5 + 1e-12);
+      if (t.hold_end > t.hold_begin) {
+        EXPECT_EQ(b.hold_reverse, 0.0);
+        EXPECT_LE(std::abs(b.hold_bias), 0.005);
+      }
+    }
+  }
+  // Inching taps each move forward: the crane never goes behind a tap's start.
+  const Trace t = inching(0.01);
+  OperatorFilter f(config(kCrane12, 0.01, ChangePolicy::kBalanced));
+  const FilterRun r = run_filter(f, t.u);
+  double low = 0.0;
+  for (std::size_t k = 0; k < r.x.size(); ++k) low = std::min(low, r.x[k]);
+  EXPECT_GE(low, 0.0);
+}
+
+// The default policy, implemented again from its specification by brute force: full histories of
+// both levels, the owed lag as an explicit sum of the future outputs with the levels held, the
+// window by direct lookup. Compared with the streaming filter on messy traces.
+TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecification) {
+  const Mode m = Mode::from_cable_length(2.0);
+  const double ts = 0.01;
+  const Shaper a = zv(m).digitized(ts, m), d = zv_zo(m).digitized(ts, m);
+  auto delays = [&](const Shaper& s) {
+    std::vector<long> out;
+    for (std::size_t i = 0; i < s.size(); ++i) out.push_back(std::lround(s[i].time / ts));
+    return out;
+  };
+  const std::vector<long> da = delays(a), dd = delays(d);
+  double ma = 0, md = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i].amplitude * double(da[i]);
+  for (std::size_t i = 0; i < d.size(); ++i) md += d[i].amplitude * double(dd[i]);
+  const long window = 25;  // 0.25 s
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.01);
+    std::uniform_real_distribution<double> level(-0.5, 0.5);
+    std::vector<double> u;
+    while (u.size() < 3000) {  // jogs, holds with jitter, reversals
+      const double target = rng() % 3 == 0 ? 0.0 : level(rng);
+      const int n = 5 + int(rng() % 150);
+      const bool jittery = rng() % 2;
+      for (int i = 0; i < n; ++i) u.push_back(target + (jittery ? noise(rng) : 0.0));
+    }
+    u.resize(u.size() + 400, 0.0);
+    const std::size_t n = u.size();
+    std::vector<double> A(n), D(n);
+    auto at = [](const std::vector<double>& v, long i) { return i < 0 ? 0.0 : v[std::size_t(i)]; };
+    auto y_of = [&](const Shaper& s, const std::vector<long>& del, const std::vector<double>& U, long k, long upto,
+                    double held) {
+      double y = 0;
+      for (std::size_t j = 0; j < s.size(); ++j) {
+        const long i = k - del[j];
+        y += s[j].amplitude * (i > upto ? held : at(U, i));
+      }
+      return y;
+    };
+    OperatorFilter f(config(m, ts, ChangePolicy::kBalanced));
+    FilterOutput o;
+    double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0;
+    const double rho = 0.25;
+    for (long k = 0; k < long(n); ++k) {
+      const double c = u[std::size_t(k)];
+      double grow = 0, shrink = 0;
+      if (prev * c < 0) shrink = -prev, grow = c;
+      else if (std::abs(c) >= std::abs(prev)) grow = c - prev;
+      else shrink = c - prev;
+      const double A0 = at(A, k - 1), D0 = at(D, k - 1);
+      double dA = 0, dD = 0;
+      if (shrink != 0) {
+        const double s = prev > 0 ? 1 : -1;
+        double owed = 0;  // sum over the future of (level - output) of the acceleration pipeline, level held
+        for (long mm = k; mm < k + 200; ++mm) owed += A0 - y_of(a, da, A, mm, k - 1, A0);
+        const double back = std::clamp(std::max(excess, s * owed / (ma - md)), 0.0, std::abs(shrink));
+        excess -= back;
+        dA -= s * back;
+        dD += shrink + s * back;
+      }
+      if (prev * c <= 0) excess = peak = 0;
+      if (grow != 0) {
+        const double s = c > 0 ? 1 : -1;
+        const double from = std::abs(c) - std::abs(grow);
+        const double above = std::max(0.0, std::abs(c) - std::max(from, peak));
+        const double below = std::abs(grow) - above;
+        double back = 0;
+        if (below > 0) {
+          const double young = s * (at(D, k - 1 - window) - D0);
+          back = std::clamp(std::min({young, excess + peak - from, rho * peak}), 0.0, below);
+          excess += below - back;
+        }
+        dA += s * (std::abs(grow) - back);
+        dD += s * back;
+      }
+      peak = std::max(peak, std::abs(c));
+      A[std::size_t(k)] = A0 + dA;
+      D[std::size_t(k)] = D0 + dD;
+      prev = c;
+      const double y = y_of(a, da, A, k, k, 0) + y_of(d, dd, D, k, k, 0);
+      f.update(c, o);
+      worst = std::max(worst, std::abs(o.velocity - y));
+    }
+    EXPECT_LT(worst, 1e-9) << "seed " << seed;
+  }
+}
+
+TEST(OperatorInput, AtRestAfterAnyHistoryTheOutputIsExactlyZero) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const Trace t = jitter(0.02, 0.01, seed, 0.4, 0.5, 20.0, 0.0);
+    for (ChangePolicy policy : {ChangePolicy::kBalanced, ChangePolicy::kPaper}) {
+      OperatorFilter f(config(kCrane12, 0.01, policy));
+      FilterOutput o;
+      for (double c : t.u) f.update(c, o);
+      for (std::size_t k = 0; k < f.capacity_samples() + 2; ++k) f.update(0.0, o);
+      const double rest = o.position;
+      for (int k = 0; k < 1000; ++k) {
+        f.update(0.0, o);
+        ASSERT_EQ(o.velocity, 0.0);
+        ASSERT_EQ(o.position, rest);
+        ASSERT_EQ(o.predicted_stop, rest);
+      }
+    }
+  }
+}
+
+TEST(OperatorInput, AHugeFiniteCommandIsRejectedAndHeld) {
+  OperatorFilter f(config(kCrane12, 0.01, ChangePolicy::kBalanced));
+  FilterOutput o;
+  for (int k = 0; k < 100; ++k) f.update(0.3, o);
+  const Status s = f.update(1e300, o);
+  EXPECT_TRUE(has(s, Status::kCommandOutOfRange));
+  EXPECT_TRUE(std::isfinite(o.velocity) && std::isfinite(o.position) && std::isfinite(o.predicted_stop));
+  for (int k = 0; k < 3000; ++k) f.update(-1e200, o);
+  for (int k = 0; k < 3000; ++k) f.update(0.0, o);
+  EXPECT_EQ(o.velocity, 0.0);
+  EXPECT_TRUE(std::isfinite(o.position));
+}
+
+TEST(OperatorInput, ShapersMustHaveUnitGain) {
+  const Shaper half({{0.45, 0.0}, {0.45, 1.0}});
+  FilterConfig c = config(kCrane12, 0.01, ChangePolicy::kBalanced);
+  c.decel_shaper = half;
+  EXPECT_THROW(OperatorFilter{c}, std::invalid_argument);
+  const double amps[] = {0.5, 0.4};
+  const std::uint32_t dels[] = {0, 10};
+  EXPECT_THROW(DigitalShaper(amps, dels), std::invalid_argument);
+  const double ok[] = {0.5, 0.5};
+  const DigitalShaper good(ok, dels);
+  EXPECT_EQ(good.taps(), 2u);
+  EXPECT_DOUBLE_EQ(good.moment(), 5.0);
+  const std::uint32_t far[] = {0, 1u << 30};
+  OperatorFilter f(config(kCrane12, 0.01, ChangePolicy::kBalanced));
+  EXPECT_EQ(f.retune({DigitalShaper(ok, far), DigitalShaper::identity()}), Status::kRetuneRejected);
+}
+
+TEST(OperatorInput, PredictedStopIsFlaggedWhenClampingCanChangeIt) {
+  FilterConfig c = config(kCrane12, 0.01, ChangePolicy::kBalanced);
+  c.limits.max_velocity = 0.5;
+  c.limits.max_acceleration = 0.2;
+  c.limits.clamp = true;
+  OperatorFilter f(c);
+  const Trace t = trapezoid(0.01, 0.5, 0.45, 0.5, 20.0, 0.0);
+  FilterOutput o;
+  int checked_exact = 0, flagged = 0;
+  for (std::size_t k = 0; k < t.u.size(); k += 1) {
+    f.update(t.u[k], o);
+    if (k % 211 != 0) continue;
+    OperatorFilter released = f;
+    FilterOutput r;
+    for (int i = 0; i < 3000; ++i) released.update(0.0, r);
+    if (has(o.status, Status::kPredictionEstimate)) {
+      ++flagged;
+    } else {
+      ++checked_exact;
+      EXPECT_NEAR(o.predicted_stop, r.position, 1e-9) << k;
+    }
+  }
+  EXPECT_GT(flagged, 0);
+  // Without clamping the prediction is never an estimate.
+  c.limits.clamp = false;
+  OperatorFilter plain(c);
+  for (double v : t.u) EXPECT_FALSE(has(plain.update(v, o), Status::kPredictionEstimate));
+}
+
+TEST(OperatorInput, RetuneFromAPlanningThread) {
+  FilterConfig c = config(kCrane12, 0.001, ChangePolicy::kBalanced);
+  c.max_shaper_duration_s = 10.0;
+  OperatorFilter f(c);
+  const Mode m2 = Mode::from_cable_length(10.0);
+  const OperatorFilter::Prepared a = f.prepare(zv(kCrane12), zv_zo(kCrane12), kCrane12);
+  const OperatorFilter::Prepared b = f.prepare(zv(m2), zv_zo(m2), m2);
+  std::atomic<bool> done{false};
+  std::thread planner([&] {
+    for (int i = 0; !done.load(); ++i) {
+      f.retune(i % 2 ? a : b);
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  });
+  const Trace t = jitter(0.01, 0.001, 5, 0.4, 0.5, 20.0, 20.0);
+  FilterOutput o;
+  double largest_step = 0.0, prev = 0.0;
+  for (std::size_t k = 0; k < t.u.size(); ++k) {
+    f.update(t.u[k], o);
+    ASSERT_TRUE(std::isfinite(o.velocity));
+    // Before the release (a step of 0.4 the ZO shaper passes on at 0.8164 x), the command changes
+    // by jitter only: a torn or stepping handoff would show as a jump.
+    if (k < t.stop) largest_step = std::max(largest_step, std::abs(o.velocity - prev));
+    prev = o.velocity;
+  }
+  done = true;
+  planner.join();
+  EXPECT_LT(largest_step, 0.1);
+  for (std::size_t k = 0; k < 25000; ++k) f.update(0.0, o);
+  EXPECT_EQ(o.velocity, 0.0);
+}
