@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test demo bench table1 sanitize fuzz soak clean
+.PHONY: all deps configure build test demo bench table1 sanitize fuzz soak operator-study clean
 
 all: build
 
@@ -34,6 +34,10 @@ demo: build
 
 bench: build
 	@$(BUILD_DIR)/bin/inshape_bench
+
+# Realistic operator traces through each change policy: the tables of docs/operator-input.md.
+operator-study: build
+	@$(BUILD_DIR)/bin/inshape_operator_study --doc docs/operator-input.md
 
 # 1e9 samples (~12 days at 1 kHz) of random jogging through the operator filter, position against
 # a reference built from the command alone; progress every 10 %, stops after SOAK_SECONDS.

@@ -412,7 +412,7 @@ void OperatorFilter::split_balanced(double prev, double command, double shrink, 
   if (shrink != 0.0) {
     const double s = sign_of(prev);
     const double back = std::clamp(std::max(excess_, owed_back(s)), 0.0, std::abs(shrink));
-    excess_ -= back;
+    excess_ = std::max(0.0, excess_ - back);
     d_accel -= s * back;
     d_decel += shrink + s * back;
   }

@@ -190,7 +190,7 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
         double owed = 0;  // sum over the future of (level - output) of the acceleration pipeline, level held
         for (long mm = k; mm < k + 200; ++mm) owed += A0 - y_of(a, da, A, mm, k - 1, A0);
         const double back = std::clamp(std::max(excess, s * owed / (ma - md)), 0.0, std::abs(shrink));
-        excess -= back;
+        excess = std::max(0.0, excess - back);
         dA -= s * back;
         dD += shrink + s * back;
       }

@@ -209,16 +209,29 @@ PYBIND11_MODULE(_inshape, m) {
 
   py::class_<OperatorFilter>(m, "OperatorFilter", "The real-time operator filter (filter.hpp).")
       .def(py::init([](double ts, const Mode& mode, const Shaper& accel, std::optional<Shaper> decel, bool estop,
-                       double max_duration, double vmax, double amax, bool clamp) {
+                       double max_duration, double vmax, double amax, bool clamp, const std::string& policy,
+                       double jitter_window, double dip_return_fraction) {
              FilterConfig c;
              c.sample_period = ts, c.mode = mode, c.accel_shaper = accel, c.decel_shaper = decel, c.estop = estop;
              c.max_shaper_duration_s = max_duration;
              c.limits = {vmax, amax, clamp};
+             if (policy == "balanced") c.policy = ChangePolicy::kBalanced;
+             else if (policy == "paper") c.policy = ChangePolicy::kPaper;
+             else throw std::invalid_argument("policy must be 'balanced' or 'paper', got '" + policy + "'");
+             c.jitter_window_s = jitter_window;
+             c.dip_return_fraction = dip_return_fraction;
              return OperatorFilter(c);
            }), py::arg("sample_period"), py::arg("mode"), py::arg("accel"), py::arg("decel") = std::nullopt,
            py::arg("estop") = false, py::arg("max_shaper_duration") = 0.0,
            py::arg("max_velocity") = std::numeric_limits<double>::infinity(),
-           py::arg("max_acceleration") = std::numeric_limits<double>::infinity(), py::arg("clamp") = false)
+           py::arg("max_acceleration") = std::numeric_limits<double>::infinity(), py::arg("clamp") = false,
+           py::arg("policy") = "balanced", py::arg("jitter_window") = FilterConfig{}.jitter_window_s,
+           py::arg("dip_return_fraction") = FilterConfig{}.dip_return_fraction)
+      .def("predicted_stop", &OperatorFilter::predicted_stop,
+           "Where the output comes to rest if the command is 0 from the next sample (counts a pending retune).")
+      .def_property_readonly("policy", [](const OperatorFilter& f) {
+        return std::string(f.policy() == ChangePolicy::kBalanced ? "balanced" : "paper");
+      })
       .def("update", [](OperatorFilter& f, double u) {
         FilterOutput o;
         f.update(u, o);

@@ -114,3 +114,24 @@ def test_report_writes_every_figure(tmp_path):
     for title in ("Fig. 1 ", "Figs. 2 and 5", "Fig. 6 ", "Fig. 7 ", "Fig. 8 ", "Fig. 9 ", "Fig. 10 ", "Fig. 11 ",
                   "Fig. 12 ", "Table I", "Figs. 14-15"):
         assert title in html
+
+
+def test_operator_filter_policy_on_a_jittery_hold():
+    # The issue's joystick log: 0.5 m/s with 5 mm/s of jitter at 100 Hz, 12 m cable, ZV / ZV-ZO.
+    import numpy as np
+    mode = inshape.Mode.from_cable_length(12.0)
+    rng = np.random.default_rng(4)
+    u = np.concatenate([np.linspace(0.005, 0.5, 100), 0.5 + 0.005 * rng.standard_normal(4000), np.zeros(3000)])
+    out = {}
+    for policy in ("balanced", "paper"):
+        f = inshape.OperatorFilter(0.01, mode, inshape.family("zv", mode), inshape.zv_zo_fit(mode), policy=policy)
+        assert f.policy == policy
+        out[policy] = f.update_block(u)
+    hold = slice(1100, 4100)
+    bias = {p: float(np.mean(out[p]["velocity"][hold] - u[hold])) for p in out}
+    assert abs(bias["balanced"]) < 0.0025  # 0.5 % of 0.5 m/s
+    assert bias["paper"] < -0.05           # what the issue measured
+    assert out["balanced"]["velocity"][hold].min() > 0  # no reverse velocity during the hold
+    assert out["balanced"]["position"][-1] > 0.0
+    with pytest.raises(ValueError):
+        inshape.OperatorFilter(0.01, mode, inshape.family("zv", mode), policy="fuzzy")

@@ -17,7 +17,7 @@ struct Metrics {
   double hold_bias = 0.0;       // mean(y - u) over the hold, after the acceleration transient [fraction of vmax]
   double hold_reverse = 0.0;    // worst velocity against the direction of motion during the hold [m/s]
   double stop_reverse = 0.0;    // worst velocity against the direction of motion after the stop [m/s]
-  double stop_speed = 0.0;      // |command| just before the stop [m/s]
+  double stop_speed = 0.0;      // |command| where the final deceleration begins (seed eq 1's V_stop) [m/s]
   double stop_error = 0.0;      // final - (position at the stop + the unshaped command's travel from there) [m]
   double final_position = 0.0;  // where the output came to rest [m]
   double commanded = 0.0;       // the unshaped command's travel [m]
@@ -78,12 +78,19 @@ inline Metrics measure(const Trace& t, const FilterRun& r, const Mode& mode, dou
     m.hold_bias = s * bias / double(t.hold_end - t.hold_begin - settle) / t.vmax;
     m.hold_reverse = worst;
   }
-  const double v_stop = t.stop > 0 ? t.u[t.stop - 1] : 0.0;
+  // Seed eq 1's V_stop: the speed where the deceleration begins (mean over the last 0.5 s, so that
+  // jitter on the last sample does not count).
+  double v_stop = 0.0;
+  {
+    const std::size_t n = std::min<std::size_t>(t.decel_begin, std::max<std::size_t>(1, samples(0.5, ts)));
+    for (std::size_t k = t.decel_begin - n; k < t.decel_begin; ++k) v_stop += t.u[k] / double(n);
+    if (t.decel_begin > 0 && t.hold_end <= t.hold_begin) v_stop = t.u[t.decel_begin - 1];  // jogs, ramps: the last value
+  }
   m.stop_speed = std::abs(v_stop);
   const double sv = v_stop > 0 ? 1.0 : -1.0;
   double unshaped_after = 0.0;
   for (std::size_t k = t.stop; k < t.u.size(); ++k) unshaped_after += ts * t.u[k];
-  for (std::size_t k = t.stop; k < t.u.size(); ++k) m.stop_reverse = std::max(m.stop_reverse, -sv * r.y[k]);
+  for (std::size_t k = t.decel_begin; k < t.u.size(); ++k) m.stop_reverse = std::max(m.stop_reverse, -sv * r.y[k]);
   const double at_stop = t.stop > 0 ? r.x[t.stop - 1] : 0.0;
   m.final_position = r.x.back();
   m.stop_error = m.final_position - (at_stop + unshaped_after);

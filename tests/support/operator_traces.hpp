@@ -18,6 +18,7 @@ struct Trace {
   std::vector<double> u;      // command samples
   std::size_t hold_begin = 0, hold_end = 0;  // the hold (steady intent) the bias is measured over
   std::size_t stop = 0;       // first sample of the final stop (the operator lets go)
+  std::size_t decel_begin = 0;  // where the final deceleration begins (stop, or earlier for a step-down)
   double vmax = 1.0;
 };
 
@@ -39,6 +40,7 @@ inline Trace jitter(double sigma, double ts, unsigned seed, double v = 0.5, doub
   t.hold_begin = t.u.size();
   for (std::size_t i = 0; i < samples(hold, ts); ++i) t.u.push_back(v + noise(rng));
   t.hold_end = t.stop = t.u.size();
+  if (t.decel_begin == 0) t.decel_begin = t.stop;
   t.u.resize(t.u.size() + samples(tail, ts), 0.0);
   return t;
 }
@@ -64,10 +66,11 @@ inline Trace quantized(int steps, double ts, unsigned seed, double vmax = 0.5, d
     if (uni(rng) < chatter_hz * ts) cur = cur == lo ? hi : lo;
     t.u.push_back(cur);
   }
-  t.hold_end = t.u.size();
+  t.hold_end = t.decel_begin = t.u.size();
   for (double level = cur - q; level > 1e-12; level -= q)
     for (std::size_t i = 0; i < samples(0.05, ts); ++i) t.u.push_back(level);
   t.stop = t.u.size();
+  if (t.decel_begin == 0) t.decel_begin = t.stop;
   t.u.resize(t.u.size() + samples(tail, ts), 0.0);
   return t;
 }
@@ -81,6 +84,7 @@ inline Trace jog(double length, double ts, double v = 0.3, double vmax = 0.5, do
   t.u.assign(samples(length, ts), v);
   t.hold_begin = 0;
   t.hold_end = t.stop = t.u.size();
+  if (t.decel_begin == 0) t.decel_begin = t.stop;
   t.u.resize(t.u.size() + samples(tail, ts), 0.0);
   return t;
 }
@@ -98,6 +102,7 @@ inline Trace inching(double ts, double fraction = 0.05, double tap = 0.4, double
   }
   t.hold_begin = t.hold_end = 0;  // no hold
   t.stop = t.u.size() - samples(gap, ts);
+  if (t.decel_begin == 0) t.decel_begin = t.stop;
   t.u.resize(t.u.size() + samples(tail, ts), 0.0);
   return t;
 }
@@ -115,6 +120,7 @@ inline Trace reversal(double ts, double v = 0.5, double vmax = 0.5, double tail 
   t.hold_begin = t.u.size();
   t.u.resize(t.u.size() + samples(20.0, ts), -v);
   t.hold_end = t.stop = t.u.size();
+  if (t.decel_begin == 0) t.decel_begin = t.stop;
   t.u.resize(t.u.size() + samples(tail, ts), 0.0);
   return t;
 }
@@ -129,6 +135,7 @@ inline Trace estop_mid_ramp(double ts, double v = 0.5, double vmax = 0.5, double
   for (std::size_t i = 0; i < ramp / 2; ++i) t.u.push_back(v * double(i + 1) / double(ramp));
   t.hold_begin = t.hold_end = 0;
   t.stop = t.u.size();
+  if (t.decel_begin == 0) t.decel_begin = t.stop;
   t.u.resize(t.u.size() + samples(tail, ts), 0.0);
   return t;
 }
@@ -146,6 +153,7 @@ inline Trace trapezoid(double ts, double ramp_s = 1.0, double v = 0.5, double vm
   t.u.resize(t.u.size() + samples(hold, ts), v);
   t.hold_end = t.stop = t.u.size();
   for (std::size_t i = 0; i < ramp; ++i) t.u.push_back(v - v * double(i + 1) / double(ramp));
+  if (t.decel_begin == 0) t.decel_begin = t.stop;
   t.u.resize(t.u.size() + samples(tail, ts), 0.0);
   return t;
 }
