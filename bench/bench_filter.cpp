@@ -29,9 +29,10 @@ std::vector<double> stream() {
   return u;
 }
 
-void run_filter(benchmark::State& state, bool dual) {
+void run_filter(benchmark::State& state, bool dual, ChangePolicy policy = ChangePolicy::kBalanced) {
   const int n = static_cast<int>(state.range(0));
   FilterConfig c;
+  c.policy = policy;
   c.sample_period = kTs;
   c.mode = Mode(0.2);
   c.accel_shaper = grid_shaper(n);
@@ -55,6 +56,9 @@ static void BM_FilterSingle(benchmark::State& state) { run_filter(state, false);
 BENCHMARK(BM_FilterSingle)->Arg(3)->Arg(5)->Arg(9)->Arg(25);
 static void BM_FilterDual(benchmark::State& state) { run_filter(state, true); }
 BENCHMARK(BM_FilterDual)->Arg(3)->Arg(5)->Arg(9)->Arg(25);
+// The seed's literal change rule, for the cost of the default policy's bookkeeping.
+static void BM_FilterDualPaper(benchmark::State& state) { run_filter(state, true, ChangePolicy::kPaper); }
+BENCHMARK(BM_FilterDualPaper)->Arg(3)->Arg(5)->Arg(9)->Arg(25);
 
 // The floor: copying the same stream (one double in, one FilterOutput-sized record out per sample).
 static void BM_MemcpyStream(benchmark::State& state) {
