@@ -129,12 +129,14 @@ TEST(Properties, StreamingEqualsBatchAndDualLeavesNoVibration) {
     }
     u.resize(u.size() + static_cast<std::size_t>(4 * m.period() / ts), 0.0);
     const Shaper accel = zv(m), decel = zv_zo(m), accel2 = zvd(m), decel2 = design_zv_zo(m).shaper;
+    for (ChangePolicy policy : {ChangePolicy::kPaper, ChangePolicy::kBalanced}) {
     FilterConfig cfg;
     cfg.sample_period = ts;
     cfg.mode = m;
     cfg.accel_shaper = accel;
     cfg.decel_shaper = decel;
     cfg.max_shaper_duration_s = 2 * m.damped_period();
+    cfg.policy = policy;
     OperatorFilter f(cfg), twin(cfg);
     const std::size_t retune_at = u.size() / 3;
     std::vector<double> y;
@@ -161,10 +163,13 @@ TEST(Properties, StreamingEqualsBatchAndDualLeavesNoVibration) {
       prev = y[k], prev_raw = u[k];
     }
     EXPECT_LT(std::abs(z), 1e-6 * (1 + std::abs(z_raw))) << m.frequency_hz() << " Hz, Ts " << ts;
-    // Before the retune, the stream equals the batch dual convolution.
-    const std::vector<double> head(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(retune_at));
-    const std::vector<double> batch = convolve_samples_dual(head, accel.digitized(ts, m), decel.digitized(ts, m), ts);
-    for (std::size_t k = 0; k < head.size(); ++k) ASSERT_NEAR(y[k], batch[k], 1e-12);
+    // Before the retune, the seed's rule streams exactly the batch dual convolution.
+    if (policy == ChangePolicy::kPaper) {
+      const std::vector<double> head(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(retune_at));
+      const std::vector<double> batch = convolve_samples_dual(head, accel.digitized(ts, m), decel.digitized(ts, m), ts);
+      for (std::size_t k = 0; k < head.size(); ++k) ASSERT_NEAR(y[k], batch[k], 1e-12);
+    }
+    }
   }
 }
 
