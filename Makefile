@@ -66,8 +66,8 @@ fuzz: deps
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DINSHAPE_FUZZ=ON \
 	  -DINSHAPE_SANITIZE=fuzzer-no-link,address,undefined -DINSHAPE_BUILD_PYTHON=OFF -DINSHAPE_BUILD_BENCH=OFF \
 	  -DINSHAPE_BUILD_TESTS=OFF -DINSHAPE_BUILD_EXAMPLES=OFF > $(FUZZ_DIR).configure.log 2>&1 || (cat $(FUZZ_DIR).configure.log; exit 1)
-	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_design_spec fuzz_velocity_csv fuzz_impulses
-	@for t in design_spec velocity_csv impulses; do \
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_design_spec fuzz_velocity_csv fuzz_impulses fuzz_filter
+	@for t in design_spec velocity_csv impulses filter; do \
 	  mkdir -p $(FUZZ_DIR)/corpus/$$t && \
 	  $(FUZZ_DIR)/bin/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -artifact_prefix=$(FUZZ_DIR)/crash-$$t- \
 	    $(FUZZ_DIR)/corpus/$$t fuzz/corpus/$$t 2> $(FUZZ_DIR)/fuzz_$$t.log || { tail -40 $(FUZZ_DIR)/fuzz_$$t.log; exit 1; }; \

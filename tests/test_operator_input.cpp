@@ -330,3 +330,37 @@ TEST(OperatorInput, RetuneFromAPlanningThread) {
   for (std::size_t k = 0; k < 25000; ++k) f.update(0.0, o);
   EXPECT_EQ(o.velocity, 0.0);
 }
+
+// The predicted stop counts a retune that is pending (held behind a switch in flight) or handed over
+// since the last update: checked against letting go for real, at every 37th sample of a jittery
+// move with retunes every 0.7 s (faster than a switch completes, so most are pending).
+TEST(OperatorInput, PredictedStopCountsPendingRetunes) {
+  const Mode m1 = Mode::from_cable_length(6.0), m2 = Mode::from_cable_length(4.0);
+  for (ChangePolicy policy : {ChangePolicy::kBalanced, ChangePolicy::kPaper}) {
+    FilterConfig c = config(m1, 0.01, policy);
+    c.max_shaper_duration_s = 10.0;
+    OperatorFilter f(c);
+    const OperatorFilter::Prepared a = f.prepare(zv(m1), zv_zo(m1), m1), b = f.prepare(ei(m2), zv_zo(m2), m2);
+    const Trace t = jitter(0.01, 0.01, 9, 0.4, 0.5, 20.0, 0.0);
+    FilterOutput o;
+    int checked = 0, while_pending = 0;
+    for (std::size_t k = 0; k < t.u.size(); ++k) {
+      if (k % 70 == 0) f.retune((k / 70) % 2 ? a : b);
+      const Status s = f.update(t.u[k], o);
+      if (k % 37 != 0) continue;
+      const bool after = k % 74 == 0;  // a retune issued between this update and the next
+      if (after) f.retune((k / 70) % 2 ? b : a);
+      OperatorFilter released = f;
+      FilterOutput r;
+      for (int i = 0; i < 2500; ++i) released.update(0.0, r);
+      if (!after) {
+        ASSERT_NEAR(o.predicted_stop, r.position, 1e-9) << k;
+      }
+      ASSERT_NEAR(f.predicted_stop(), r.position, 1e-9) << k;
+      ++checked;
+      while_pending += has(s, Status::kRetunePending);
+    }
+    EXPECT_GT(checked, 30);
+    EXPECT_GT(while_pending, 5);
+  }
+}
