@@ -46,6 +46,7 @@ add_library(inshape SHARED
   src/families/negative.cpp
   src/families/registry.cpp
   src/command.cpp
+  src/trace_csv.cpp
   src/filter.cpp
   src/crane.cpp
   src/metrics.cpp

@@ -1,10 +1,14 @@
 // The `inshape` command. Exit codes: 0 success; 2 usage or input error; 1 a valid request that
-// could not be met (e.g. a design outside a fit's range). Errors go to stderr, nothing to stdout.
+// could not be met (e.g. a design outside a fit's range, a failed write). Errors go to stderr, nothing to
+// stdout.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
 
 #include "inshape/error.hpp"
+#include "output.hpp"
 #include "subcommands.hpp"
 
 int main(int argc, char** argv) {
@@ -18,14 +22,23 @@ int main(int argc, char** argv) {
   inshape::cli::add_shape(app, emit);
   inshape::cli::add_simulate(app, emit);
   inshape::cli::add_sweep(app, emit);
+  // Help and version go through std::cout: a failed write there is an error too.
+  const auto printed = [](int code) {
+    if (std::cout.flush() && std::fflush(stdout) == 0) return code;
+    std::cerr << "inshape: failed: cannot write standard output: " << std::strerror(errno) << "\n";
+    return 1;
+  };
   try {
     app.parse(argc, argv);
+    // Every subcommand's stdout goes through the same writer as its files (output.hpp), which
+    // reports a failed write (`> /dev/full`, a closed pipe's EPIPE) instead of exiting 0.
+    inshape::cli::write_output("-", "", output.text);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return printed(app.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return printed(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return printed(app.exit(e));
   } catch (const CLI::ParseError& e) {
     std::cerr << "inshape: " << e.what() << "\n";
     return 2;
@@ -39,6 +52,5 @@ int main(int argc, char** argv) {
     std::cerr << "inshape: failed: " << e.what() << "\n";
     return 1;
   }
-  std::fwrite(output.text.data(), 1, output.text.size(), stdout);
-  return std::fflush(stdout) == 0 ? 0 : 1;
+  return 0;
 }

@@ -1,10 +1,16 @@
 // `inshape shape`: an operator's velocity trace through the real-time operator filter.
+//
+// The trace streams through: a row is read, the filter updated and a row written, so a 1e8-row
+// log runs in constant memory. Breakpoint profiles (a few corners) are shaped on the Ts grid,
+// sampled logs one output row per input row (README, `inshape shape`).
 #include <cmath>
-#include <cstdio>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
+#include <iterator>
+#include <map>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -13,6 +19,8 @@
 #include "inshape/design.hpp"
 #include "inshape/families.hpp"
 #include "inshape/filter.hpp"
+#include "inshape/trace_csv.hpp"
+#include "output.hpp"
 #include "subcommands.hpp"
 
 namespace inshape::cli {
@@ -24,43 +32,174 @@ Shaper named_shaper(const std::string& name, const Mode& mode, double vtol) {
   return design_family(name, mode, {vtol, 2, 0.5});
 }
 
-void write_atomically(const std::string& path, const std::string& text) {
-  if (path == "-") {
-    std::fwrite(text.data(), 1, text.size(), stdout);
-    return;
+namespace {
+
+enum class InputKind { kAuto, kBreakpoints, kSamples, kResample };
+
+struct ShapeArgs {
+  std::string input, output;
+  double sample_time = 0.0;
+  ModeOptions mode;
+  std::string accel = "zv", decel = "zv-zo";
+  bool estop = false, position = false;
+  double vtol = 0.05;
+  InputKind kind = InputKind::kAuto;
+  DuplicateTimes duplicates = DuplicateTimes::kError;
+  double spacing_tolerance = 0.1;  // fraction of Ts
+};
+
+// The one place the filter is configured from the options: a new filter setting (e.g. the
+// change-classification policy) is one add_option in add_shape and one line here.
+FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
+  FilterConfig config;
+  config.sample_period = a.sample_time;
+  config.mode = mode;
+  config.accel_shaper = named_shaper(a.accel, mode, a.vtol);
+  if (a.estop) {
+    config.estop = true;
+  } else if (a.decel != "same") {
+    config.decel_shaper = named_shaper(a.decel, mode, a.vtol);
   }
-  // Write a temporary file beside the target, then rename: never a half-written output.
-  const std::string tmp = path + ".tmp-inshape";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument(fmt::format("--output: cannot write '{}'", path));
-    out << text;
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error(fmt::format("--output: writing '{}' failed", path));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::invalid_argument(fmt::format("--output: cannot write '{}': {}", path, ec.message()));
-  }
+  return config;
 }
+
+// Rows the reader has already given, replayed before the rest of the input (the auto detection
+// looks at the first kWindow rows).
+class Rows {
+ public:
+  static constexpr std::size_t kWindow = 64;
+  explicit Rows(TraceCsvReader& reader) : reader_(reader) {
+    TraceRow row;
+    while (head_.size() < kWindow && reader_.next(row)) head_.push_back(row);
+  }
+  const std::vector<TraceRow>& head() const { return head_; }
+  bool next(TraceRow& row) {
+    if (i_ < head_.size()) {
+      row = head_[i_++];
+      return true;
+    }
+    return reader_.next(row);
+  }
+
+ private:
+  TraceCsvReader& reader_;
+  std::vector<TraceRow> head_;
+  std::size_t i_ = 0;
+};
+
+void note(const std::string& text) { std::cerr << "inshape shape: note: " << text << "\n"; }
+
+// --input-kind auto: one filter sample per row when the rows are Ts apart; a zero-order-hold
+// resampling when they are evenly spaced at another period (a log from another controller: a PLC
+// running at Ts sees the latest command at each tick); breakpoints otherwise. At least 16 evenly
+// spaced rows are needed to call them a log at another rate, so that a short profile with
+// evenly spaced corners (0,0 / 1,1 / 2,1 / 3,0) is still interpolated as the profile it is.
+InputKind detect(const std::vector<TraceRow>& head, const ShapeArgs& a, const std::string& source) {
+  if (head.size() < 2) return InputKind::kBreakpoints;
+  const double ts = a.sample_time, tol = a.spacing_tolerance;
+  bool at_ts = true, even = true;
+  const double mean = (head.back().time - head.front().time) / static_cast<double>(head.size() - 1);
+  for (std::size_t i = 1; i < head.size(); ++i) {
+    const double dt = head[i].time - head[i - 1].time;
+    at_ts = at_ts && std::abs(dt - ts) <= tol * ts;
+    even = even && std::abs(dt - mean) <= tol * mean;
+  }
+  if (at_ts) return InputKind::kSamples;
+  if (even && head.size() >= 16) {
+    note(fmt::format("{}: rows are evenly spaced at {:.6g} s, not the sample time {} s: resampled by zero-order "
+                     "hold on the {} s grid (--input-kind samples|breakpoints|resample to choose)",
+                     source, mean, ts, ts));
+    return InputKind::kResample;
+  }
+  if (head.size() >= 16)
+    note(fmt::format("{}: rows are not evenly spaced at the sample time {} s: read as breakpoints, linear between "
+                     "rows, shaped every {} s (--input-kind to choose)", source, ts, ts));
+  return InputKind::kBreakpoints;
+}
+
+struct Writer {
+  OutputFile& out;
+  bool position;
+  void row(double t, const FilterOutput& o) {
+    // Shortest round-trip formatting: every digit the double has, so epoch times survive.
+    if (position) fmt::format_to(std::back_inserter(out.buffer()), "{},{},{}\n", t, o.velocity, o.position);
+    else fmt::format_to(std::back_inserter(out.buffer()), "{},{}\n", t, o.velocity);
+    out.flush_if_full();
+  }
+};
+
+// t0 + k Ts. When 1/Ts is a whole rate (100 Hz, 1 kHz, 250 Hz) as k / rate, which IEEE division
+// rounds correctly, so that 1999 samples at 0.01 s print as 19.99, not 19.990000000000002.
+struct Grid {
+  double ts, rate;
+  explicit Grid(double sample_time) : ts(sample_time), rate(std::round(1.0 / sample_time)) {
+    if (!(rate >= 1.0 && std::abs(1.0 / sample_time - rate) <= 1e-9 * rate)) rate = 0.0;
+  }
+  double at(double t0, double k) const { return rate > 0.0 ? t0 + k / rate : t0 + k * ts; }
+};
+
+// Shapes the rows into `out`, one row at a time (constant memory).
+Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filter, double settle, Writer& w,
+           const std::string& source) {
+  const double ts = a.sample_time;
+  const Grid grid(ts);
+  Status status = Status::kOk;
+  FilterOutput o;
+  TraceRow first;
+  if (!rows.next(first)) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
+  // The shaped command has settled `settle` seconds after the trace's last change (the command
+  // is 0 before the first row).
+  double last_change = first.velocity != 0.0 ? first.time : -INFINITY;
+  if (kind == InputKind::kSamples) {
+    TraceRow prev = first, row;
+    status |= filter.update(first.velocity, o);
+    w.row(first.time, o);
+    while (rows.next(row)) {
+      const double dt = row.time - prev.time;
+      if (std::abs(dt - ts) > a.spacing_tolerance * ts)
+        throw std::invalid_argument(fmt::format(
+            "{}:{}: row is {:.6g} s after the previous one (line {}), not the sample time {} s (+-{} %); for a log with "
+            "gaps or jitter use --input-kind breakpoints (linear between rows) or resample (zero-order hold)",
+            source, row.line, dt, prev.line, ts, 100 * a.spacing_tolerance));
+      if (row.velocity != prev.velocity) last_change = row.time;
+      status |= filter.update(row.velocity, o);
+      w.row(row.time, o);
+      prev = row;
+    }
+    for (double j = 1;; ++j) {  // the tail on the Ts grid after the last row
+      const double t = grid.at(prev.time, j);
+      if (!(t <= last_change + settle)) break;
+      status |= filter.update(prev.velocity, o);
+      w.row(t, o);
+    }
+    return status;
+  }
+  // Breakpoints (linear between rows) or zero-order hold, on the grid t0 + k Ts.
+  TraceRow lo = first, hi;
+  bool more = rows.next(hi);
+  for (double k = 0;; ++k) {
+    const double t = grid.at(first.time, k);
+    while (more && hi.time <= t) {
+      if (hi.velocity != lo.velocity) last_change = hi.time;
+      lo = hi;
+      more = rows.next(hi);
+    }
+    if (!more && !(t <= std::max(lo.time, last_change + settle))) break;
+    double v = lo.velocity;
+    if (more && kind == InputKind::kBreakpoints)
+      v = lo.velocity + (hi.velocity - lo.velocity) * (t - lo.time) / (hi.time - lo.time);
+    status |= filter.update(v, o);
+    w.row(t, o);
+  }
+  return status;
+}
+
+}  // namespace
 
 void add_shape(CLI::App& app, Emit emit) {
   auto* cmd = app.add_subcommand("shape", "shape an operator's velocity trace (CSV t,v) with the real-time filter");
-  struct Args {
-    std::string input, output;
-    double sample_time = 0.0;
-    ModeOptions mode;
-    std::string accel = "zv", decel = "zv-zo";
-    bool estop = false, position = false;
-    double vtol = 0.05;
-  };
-  auto args = std::make_shared<Args>();
-  cmd->add_option("--input", args->input, "velocity trace CSV with header t,v ('-': stdin)")->required();
+  auto args = std::make_shared<ShapeArgs>();
+  cmd->add_option("--input", args->input, "velocity trace CSV with header t,v[,...] ('-': stdin)")->required();
   cmd->add_option("--output", args->output, "shaped CSV t,v[,x] ('-': stdout)")->required();
   cmd->add_option("--sample-time", args->sample_time, "filter sample period Ts [s]")->required();
   args->mode.add_to(*cmd);
@@ -71,49 +210,76 @@ void add_shape(CLI::App& app, Emit emit) {
   cmd->add_flag("--estop", args->estop, "leave the deceleration unshaped (E-stop)");
   cmd->add_flag("--position", args->position, "also write the position column x");
   cmd->add_option("--vtol", args->vtol, "vibration tolerance for EI-type shapers")->capture_default_str();
+  const std::map<std::string, InputKind> kinds = {{"auto", InputKind::kAuto},
+                                                  {"breakpoints", InputKind::kBreakpoints},
+                                                  {"samples", InputKind::kSamples},
+                                                  {"resample", InputKind::kResample}};
+  cmd->add_option("--input-kind", args->kind,
+                  "auto (default): samples when the rows are Ts apart, resample when evenly spaced at another "
+                  "period, else breakpoints; breakpoints: linear between rows, shaped every Ts; samples: one "
+                  "filter sample per row; resample: zero-order hold on the Ts grid")
+      ->transform(CLI::CheckedTransformer(kinds, CLI::ignore_case));
+  const std::map<std::string, DuplicateTimes> dups = {
+      {"error", DuplicateTimes::kError}, {"keep-last", DuplicateTimes::kKeepLast}, {"drop", DuplicateTimes::kDrop}};
+  cmd->add_option("--on-duplicate", args->duplicates, "a row repeating the previous time: error (default), "
+                                                      "keep-last (it replaces the earlier row) or drop (ignored)")
+      ->transform(CLI::CheckedTransformer(dups, CLI::ignore_case));
+  cmd->add_option("--spacing-tolerance", args->spacing_tolerance,
+                  "how far row spacing may stray from Ts and still count as one sample, as a fraction of Ts")
+      ->capture_default_str();
   cmd->callback([args, emit] {
-    if (!(args->sample_time > 0) || !std::isfinite(args->sample_time))
-      throw std::invalid_argument(fmt::format("--sample-time must be a finite number > 0, got {}", args->sample_time));
-    const Mode mode = args->mode.mode();
-    VelocityProfile trace = [&] {
-      if (args->input == "-") return read_velocity_csv(std::cin, "stdin");
-      std::ifstream in(args->input);
-      if (!in) throw std::invalid_argument(fmt::format("--input: cannot read '{}'", args->input));
-      return read_velocity_csv(in, args->input);
-    }();
-    FilterConfig config;
-    config.sample_period = args->sample_time;
-    config.mode = mode;
-    config.accel_shaper = named_shaper(args->accel, mode, args->vtol);
-    if (args->estop) {
-      config.estop = true;
-    } else if (args->decel != "same") {
-      config.decel_shaper = named_shaper(args->decel, mode, args->vtol);
-    }
+    const ShapeArgs& a = *args;
+    if (!(a.sample_time > 0) || !std::isfinite(a.sample_time))
+      throw std::invalid_argument(fmt::format("--sample-time must be a finite number > 0, got {}", a.sample_time));
+    if (!(a.spacing_tolerance > 0 && a.spacing_tolerance < 0.5))
+      throw std::invalid_argument(fmt::format("--spacing-tolerance must be in (0, 0.5), got {}", a.spacing_tolerance));
+    // No default mode here: shaping for a made-up 1 Hz would be silently wrong for a real crane.
+    if (!a.mode.frequency_hz && !a.mode.period_s && !a.mode.cable_length_m)
+      throw std::invalid_argument("shape: the mode to shape for is required: --frequency HZ, --period S or "
+                                  "--cable-length M (the crane's pendulum)");
+    const Mode mode = a.mode.mode();
+    const FilterConfig config = filter_config(a, mode);
     OperatorFilter filter(config);
-    const double ts = args->sample_time;
-    const double t0 = trace.start_time();
-    const double tail = config.accel_shaper.duration() + (config.decel_shaper ? config.decel_shaper->duration() : 0.0);
-    const double samples = std::ceil((trace.end_time() - t0 + tail) / ts) + 2;
-    if (samples > 1e8) throw std::invalid_argument(fmt::format("--sample-time {} s gives {} samples; at most 1e8", ts, samples));
-    std::vector<FilterOutput> out(static_cast<std::size_t>(samples));
-    for (std::size_t k = 0; k < out.size(); ++k) filter.update(trace.velocity(t0 + static_cast<double>(k) * ts), out[k]);
+    // The shaped command settles the shapers' total duration after the last change (one more Ts
+    // for the digitized impulses, which can fall one sample later than the continuous ones).
+    const double settle = config.accel_shaper.duration() + (config.decel_shaper ? config.decel_shaper->duration() : 0.0) +
+                          a.sample_time;
 
-    std::string text = args->position ? "t,v,x\n" : "t,v\n";
-    auto row = [&](double t) {
-      const auto k = std::min(out.size() - 1, static_cast<std::size_t>(std::floor((t - t0) / ts + 1e-9)));
-      text += args->position ? fmt::format("{:.9g},{:.12g},{:.12g}\n", t, out[k].velocity, out[k].position)
-                             : fmt::format("{:.9g},{:.12g}\n", t, out[k].velocity);
-    };
-    for (const VelocityPoint& p : trace.points()) row(p.time);
-    // The shaped command outlasts the trace's last change by up to the shapers' duration: if the
-    // trace ends before that, continue on the Ts grid until it has.
-    double last_change = t0;
-    const auto& pts = trace.points();
-    for (std::size_t i = 1; i < pts.size(); ++i)
-      if (pts[i].velocity != pts[i - 1].velocity) last_change = pts[i].time;
-    for (double t = trace.end_time() + ts; t <= last_change + tail + ts; t += ts) row(t);
-    write_atomically(args->output, text);
+    std::ifstream file;
+    const std::string source = a.input == "-" ? "stdin" : a.input;
+    if (a.input == "-") {
+      file.open("/dev/stdin", std::ios::binary);  // a filebuf: far faster than std::cin's stdio sync
+    } else {
+      std::error_code ec;
+      if (std::filesystem::is_directory(a.input, ec))
+        throw std::invalid_argument(fmt::format("--input: cannot read '{}': is a directory", a.input));
+      file.open(a.input, std::ios::binary);
+      if (!file) throw std::invalid_argument(fmt::format("--input: cannot read '{}'", a.input));
+    }
+    std::istream& in = file.is_open() ? static_cast<std::istream&>(file) : std::cin;
+    try {
+      TraceCsvReader reader(in, source, a.duplicates);
+      Rows rows(reader);
+      if (rows.head().empty()) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
+      const InputKind kind = a.kind == InputKind::kAuto ? detect(rows.head(), a, source) : a.kind;
+      // Input errors found above leave the output untouched; from here rows stream out (to a
+      // regular file through a temporary renamed at the end, so an error still leaves nothing).
+      OutputFile out(a.output, "--output");
+      out.write(a.position ? "t,v,x\n" : "t,v\n");
+      Writer w{out, a.position};
+      const Status status = run(rows, kind, a, filter, settle, w, source);
+      if (!file.is_open() ? std::cin.bad() : file.bad())
+        throw std::runtime_error(fmt::format("--input: reading '{}' failed", source));
+      out.commit();
+      if (reader.duplicates() > 0)
+        note(fmt::format("{}: {} row(s) repeating a time {}", source, reader.duplicates(),
+                         a.duplicates == DuplicateTimes::kKeepLast ? "replaced the earlier row" : "dropped"));
+      if (status != Status::kOk)
+        note(fmt::format("the filter raised status flags {:#x} (filter.hpp Status) on some samples",
+                         static_cast<std::uint32_t>(status)));
+    } catch (const DuplicateTimeError& e) {
+      throw std::invalid_argument(fmt::format("{}; --on-duplicate keep-last or drop accepts repeated times", e.what()));
+    }
     emit({});
   });
 }

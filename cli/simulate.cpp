@@ -3,11 +3,11 @@
 
 #include "common.hpp"
 #include "crane_options.hpp"
+#include "output.hpp"
 #include "subcommands.hpp"
 
 namespace inshape::cli {
 
-void write_atomically(const std::string& path, const std::string& text);  // shape.cpp
 
 nlohmann::json metrics_json(const Metrics& m) {
   return {{"trolley_overtravel_final", m.trolley_overtravel_final},
@@ -47,7 +47,7 @@ void add_simulate(CLI::App& app, Emit emit) {
       std::string text = "t,v,trolley_x,payload_x,angle\n";
       for (const Sample& s : m.trajectory)
         text += fmt::format("{:.6f},{:.12g},{:.12g},{:.12g},{:.12g}\n", s.t, s.commanded_velocity, s.trolley_x, s.payload_x, s.angle);
-      write_atomically(args->csv, text);
+      write_output(args->csv, "--csv", text);
     }
     if (args->json) {
       emit({metrics_json(m).dump(2) + "\n"});

@@ -1,12 +1,12 @@
 #include "inshape/command.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "detail/check.hpp"
+#include "inshape/trace_csv.hpp"
 
 namespace inshape {
 
@@ -119,39 +119,11 @@ std::vector<double> VelocityProfile::sample(double t0, double sample_period, std
   return u;
 }
 
-VelocityProfile read_velocity_csv(std::istream& in, const std::string& source) {
-  std::string line;
-  auto clean = [](std::string s) {
-    s.erase(std::remove_if(s.begin(), s.end(), [](char c) { return c == ' ' || c == '\t' || c == '\r'; }), s.end());
-    return s;
-  };
-  if (!std::getline(in, line)) detail::invalid(fmt::format("{}: empty input; expected a header line 't,v'", source));
-  if (clean(line) != "t,v")
-    detail::invalid(fmt::format("{}:1: expected the header 't,v', got '{}'", source, line.substr(0, 60)));
+VelocityProfile read_velocity_csv(std::istream& in, const std::string& source, DuplicateTimes duplicates) {
+  TraceCsvReader reader(in, source, duplicates);
   std::vector<VelocityPoint> points;
-  int number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    const std::string s = clean(line);
-    if (s.empty()) continue;
-    const std::size_t comma = s.find(',');
-    if (comma == std::string::npos || s.find(',', comma + 1) != std::string::npos)
-      detail::invalid(fmt::format("{}:{}: expected two values 'time,velocity', got '{}'", source, number, line.substr(0, 60)));
-    double values[2];
-    const std::string parts[2] = {s.substr(0, comma), s.substr(comma + 1)};
-    for (int k = 0; k < 2; ++k) {
-      const char* b = parts[k].data();
-      const char* e = b + parts[k].size();
-      if (b != e && *b == '+') ++b;
-      const auto [ptr, ec] = std::from_chars(b, e, values[k]);
-      if (parts[k].empty() || ec != std::errc() || ptr != e || !std::isfinite(values[k]))
-        detail::invalid(fmt::format("{}:{}: {} '{}' is not a finite number", source, number, k == 0 ? "time" : "velocity", parts[k]));
-    }
-    if (!points.empty() && !(values[0] > points.back().time))
-      detail::invalid(fmt::format("{}:{}: time {} must be greater than the previous time {}", source, number, values[0],
-                                  points.back().time));
-    points.push_back({values[0], values[1]});
-  }
+  TraceRow row;
+  while (reader.next(row)) points.push_back({row.time, row.velocity});
   if (points.empty()) detail::invalid(fmt::format("{}: no data rows after the header", source));
   return VelocityProfile(std::move(points));
 }

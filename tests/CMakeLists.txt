@@ -23,6 +23,10 @@ if(INSHAPE_BUILD_CLI)
   target_link_libraries(test_cli PRIVATE inshape_cli_core)
   target_compile_definitions(test_cli PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli inshape_cli)
+  inshape_test(test_cli_shape)
+  target_link_libraries(test_cli_shape PRIVATE fmt::fmt)
+  target_compile_definitions(test_cli_shape PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
+  add_dependencies(test_cli_shape inshape_cli)
 endif()
 
 # find_package(inshape) from an installed tree: install into the build dir, build a consumer.

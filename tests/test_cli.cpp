@@ -12,40 +12,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.hpp"
 #include "parse.hpp"
 
-namespace {
-
-struct CliRun {
-  int exit_code;
-  std::string out, err;
-};
-
-CliRun run_cli(const std::string& args) {
-  // One file per call and process: ctest runs the tests of this binary in parallel processes.
-  static int calls = 0;
-  const std::string err_file = testing::TempDir() + "inshape_cli_stderr_" + std::to_string(getpid()) + "_" +
-                               std::to_string(++calls) + ".txt";
-  const std::string cmd = std::string(INSHAPE_CLI) + " " + args + " 2>" + err_file;
-  CliRun r{-1, {}, {}};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  std::remove(err_file.c_str());
-  return r;
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-}  // namespace
+using inshape_test::CliRun;
+using inshape_test::contains;
+using inshape_test::run_cli;
 
 TEST(Cli, DesignJson) {
   const CliRun r = run_cli("design zv --json");
@@ -129,38 +101,7 @@ TEST(Cli, NumericalDesigns) {
   EXPECT_DOUBLE_EQ(j["frequency_hz"].get<double>(), 0.5);
 }
 
-TEST(Cli, ShapeAnOperatorTrace) {
-  const std::string in = testing::TempDir() + "inshape_cmd_" + std::to_string(getpid()) + ".csv",
-                    out = testing::TempDir() + "inshape_shaped_" + std::to_string(getpid()) + ".csv";
-  std::ofstream(in) << "t,v\n0,0\n0.5,0.35\n20,0.35\n20.5,0\n40,0\n";
-  const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5 --position");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(r.out.empty());
-  std::ifstream shaped(out);
-  std::string header, line, last;
-  std::getline(shaped, header);
-  EXPECT_EQ(header, "t,v,x");
-  int rows = 0;
-  while (std::getline(shaped, line)) last = line, ++rows;
-  EXPECT_EQ(rows, 5);  // on the input's grid; the trace ends after the shaped command settles
-  // Final position: the ZO deceleration stops where the unshaped command does, less the ZV lag.
-  const double x = std::stod(last.substr(last.rfind(',') + 1));
-  const double lag = 0.35 * 0.25 * 2 * M_PI / std::sqrt(9.80665 / 5);
-  EXPECT_NEAR(x, 0.35 * 20.0 - lag, 0.35 * 0.01 * 2);
-  // Malformed input: exit 2, nothing written.
-  std::ofstream(in) << "t,v\n0,0\n1,abc\n";
-  const std::string untouched = testing::TempDir() + "inshape_untouched_" + std::to_string(getpid()) + ".csv";
-  std::remove(untouched.c_str());
-  const CliRun bad = run_cli("shape --input " + in + " --output " + untouched + " --sample-time 0.01");
-  EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_TRUE(contains(bad.err, ":3: velocity 'abc' is not a finite number")) << bad.err;
-  EXPECT_FALSE(std::ifstream(untouched).good());
-  // An output that cannot be written: exit 2, and no temporary left behind.
-  std::ofstream(in) << "t,v\n0,0\n1,0.1\n";
-  const CliRun unwritable = run_cli("shape --input " + in + " --output /nonexistent-dir/x.csv --sample-time 0.01");
-  EXPECT_EQ(unwritable.exit_code, 2);
-  EXPECT_TRUE(contains(unwritable.err, "cannot write '/nonexistent-dir/x.csv'")) << unwritable.err;
-}
+// `inshape shape` and the output files of every subcommand: tests/test_cli_shape.cpp.
 
 TEST(Cli, ErrorsGoToStderrWithExitCodes) {
   struct Case {
@@ -190,9 +131,9 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"design si --insensitivity 0.4 --n 3", 1, "needs at least 4 impulses"},
       {"design multi --spec /nonexistent.json", 2, "cannot read '/nonexistent.json'"},
       {"design zv-zo --fit --damping 0.35", 1, "fitted ZV-ZO covers damping ratio <= 0.3"},
-      {"shape --input /nonexistent.csv --output - --sample-time 0.01", 2, "cannot read '/nonexistent.csv'"},
-      {"shape --input - --output - --sample-time 0 < /dev/null", 2, "--sample-time must be a finite number > 0"},
-      {"shape --input /dev/null --output /nonexistent-dir/x.csv --sample-time 0.01", 2, "empty input"},
+      {"shape --input /nonexistent.csv --output - --sample-time 0.01 --cable-length 5", 2, "cannot read '/nonexistent.csv'"},
+      {"shape --input - --output - --sample-time 0 --cable-length 5 < /dev/null", 2, "--sample-time must be a finite number > 0"},
+      {"shape --input /dev/null --output /nonexistent-dir/x.csv --sample-time 0.01 --frequency 1", 2, "empty input"},
       {"design zv --frequency nan", 2, "frequency [Hz] must be a finite number > 0"},
       {"design zv --frequency 0", 2, "frequency [Hz] must be a finite number > 0"},
       {"design zv --damping inf", 2, "damping ratio must be in [0, 1)"},
@@ -213,7 +154,13 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"simulate --csv /nonexistent-dir/x.csv", 2, "cannot write '/nonexistent-dir/x.csv'"},
       {"sweep --ramp-times 3:0:4", 2, "HI (0) must exceed LO (3)"},
       {"sweep --shapers zv,bogus", 2, "unknown shaper case 'bogus'"},
-      {"shape --input - --output - --sample-time 0.01 --accel-shaper bogus < /dev/null", 2, "empty input"},
+      {"shape --input - --output - --sample-time 0.01 --period 3 --accel-shaper bogus < /dev/null", 2, "unknown shaper family 'bogus'"},
+      {"shape --input - --output - --sample-time 0.01 < /dev/null", 2, "--frequency HZ, --period S or --cable-length M"},
+      {"shape --input /tmp --output - --sample-time 0.01 --frequency 1", 2, "cannot read '/tmp': is a directory"},
+      {"shape --input - --output - --sample-time 0.01 --frequency 1 --input-kind foo < /dev/null", 2, "--input-kind"},
+      {"shape --input - --output - --sample-time 0.01 --frequency 1 --on-duplicate foo < /dev/null", 2, "--on-duplicate"},
+      {"shape --input - --output - --sample-time 0.01 --frequency 1 --spacing-tolerance 0.5 < /dev/null", 2,
+       "--spacing-tolerance must be in (0, 0.5)"},
   };
   for (const Case& c : cases) {
     const CliRun r = run_cli(c.args);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "inshape/shaper.hpp"
+#include "inshape/trace_csv.hpp"
 
 namespace inshape {
 
@@ -48,10 +49,12 @@ class VelocityProfile {
   std::vector<VelocityPoint> points_;
 };
 
-// Reads an operator trace: CSV with a header line "t,v" and one "time,velocity" row per line;
-// times strictly increasing. Errors name the line number and the problem. `source` names the
-// input in messages.
-VelocityProfile read_velocity_csv(std::istream& in, const std::string& source);
+// Reads a whole operator trace (the format of trace_csv.hpp: header "t,v[,...]", one
+// "time,velocity[,...]" row per line, times strictly increasing). Errors name the line number and
+// the problem. `source` names the input in messages. For long logs read row by row with
+// TraceCsvReader instead.
+VelocityProfile read_velocity_csv(std::istream& in, const std::string& source,
+                                  DuplicateTimes duplicates = DuplicateTimes::kError);
 
 // Exact continuous-time shaping: sum_i A_i v(t - t_i).
 VelocityProfile shape(const VelocityProfile& command, const Shaper& shaper);

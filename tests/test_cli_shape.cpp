@@ -1,0 +1,484 @@
+// `inshape shape` end to end (grid, streaming, input formats) and the output files of every
+// subcommand (special files, symlinks, /dev/full, no partial files). Runs as root in CI, where
+// replacing /dev/null would succeed: the test checks it stays a character device.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "cli_run.hpp"
+#include "inshape/command.hpp"
+#include "inshape/design.hpp"
+#include "inshape/families.hpp"
+#include "inshape/mode.hpp"
+
+extern char** environ;
+
+namespace {
+
+using inshape_test::CliRun;
+using inshape_test::contains;
+using inshape_test::run_cli;
+using inshape_test::slurp;
+
+// A fresh directory per test and process (ctest runs tests in parallel).
+std::string temp_dir(const std::string& name) {
+  const std::string dir = testing::TempDir() + "inshape_shape_" + name + "_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+};
+
+Csv parse_csv(const std::string& text) {
+  Csv csv;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  for (std::size_t a = 0, b; a != std::string::npos; a = b == std::string::npos ? b : b + 1) {
+    b = line.find(',', a);
+    csv.header.push_back(line.substr(a, b == std::string::npos ? b : b - a));
+  }
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) row.push_back(std::stod(cell));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+// No temporary files left beside an output.
+bool no_temporaries(const std::string& dir) {
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (contains(e.path().filename().string(), ".inshape-")) return false;
+  return true;
+}
+
+const double kTs = 0.01;
+const inshape::Mode kCrane = inshape::Mode::from_cable_length(5.0);
+// ZV acceleration, ZV-ZO deceleration on the 0.01 s grid: the CLI's defaults, checked against the
+// batch convolution of the sampled command (command.hpp), an implementation independent of the
+// streaming filter.
+std::vector<double> reference(const std::vector<double>& u) {
+  return inshape::convolve_samples_dual(u, inshape::zv(kCrane).digitized(kTs, kCrane),
+                                        inshape::zv_zo(kCrane).digitized(kTs, kCrane), kTs);
+}
+
+}  // namespace
+
+TEST(CliShape, BreakpointProfileIsShapedOnTheGrid) {
+  const std::string dir = temp_dir("grid");
+  const std::string in = dir + "/cmd.csv", out = dir + "/out.csv";
+  std::ofstream(in) << "t,v\n0,0\n0.5,0.35\n20,0.35\n20.5,0\n40,0\n";
+  const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5 --position");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_TRUE(r.err.empty()) << r.err;  // a 5-row profile is breakpoints without a note
+  const Csv csv = parse_csv(slurp(out));
+  EXPECT_EQ(csv.header, (std::vector<std::string>{"t", "v", "x"}));
+  // Every Ts from 0 to the last row (40 s, later than the settled command): 4001 rows.
+  ASSERT_EQ(csv.rows.size(), 4001u);
+  const inshape::VelocityProfile profile({{0, 0}, {0.5, 0.35}, {20, 0.35}, {20.5, 0}, {40, 0}});
+  const std::vector<double> u = profile.sample(0.0, kTs, csv.rows.size());
+  const std::vector<double> y = reference(u);
+  double x = 0;
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    ASSERT_DOUBLE_EQ(csv.rows[k][0], static_cast<double>(k) * kTs) << k;
+    ASSERT_NEAR(csv.rows[k][1], y[k], 1e-12) << "t = " << csv.rows[k][0];
+    x += kTs * y[k];
+    ASSERT_NEAR(csv.rows[k][2], x, 1e-9) << k;
+  }
+  // The shaping is visible: 0.3 s into the ramp the ZV-shaped command is half the unshaped one's
+  // rise (impulse at tau/2 = 2.24 s still to come), and the stop travels as far as the unshaped
+  // one less the ZV lag (ZO deceleration, seed eq 2 with xbar+ = 0).
+  EXPECT_NEAR(csv.rows[30][1], 0.5 * profile.velocity(0.3), 1e-7);  // digitizing moves A1 by 5e-8
+  const double lag = 0.35 * 0.25 * kCrane.period();
+  EXPECT_NEAR(csv.rows.back()[2], 0.35 * 20.0 - lag, 0.35 * kTs * 2);
+  EXPECT_EQ(csv.rows.back()[1], 0.0);
+}
+
+TEST(CliShape, ShortProfileGetsTheTailUntilSettled) {
+  const std::string dir = temp_dir("tail");
+  const std::string in = dir + "/cmd.csv", out = dir + "/out.csv";
+  std::ofstream(in) << "t,v\n10,0\n10.5,0.2\n15,0.2\n15.5,0\n";  // ends at the last change
+  const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Csv csv = parse_csv(slurp(out));
+  const double settle = inshape::zv(kCrane).duration() + inshape::zv_zo(kCrane).duration() + kTs;
+  EXPECT_NEAR(csv.rows.back()[0], 15.5 + settle, kTs);
+  EXPECT_EQ(csv.rows.front()[0], 10.0);
+  EXPECT_NEAR(csv.rows.back()[1], 0.0, 1e-15);
+  // Settled well before the end: the last ZV-ZO impulse is at 0.79 periods, the ZV one at 0.5.
+  const std::size_t settled = static_cast<std::size_t>(std::round((15.5 + 0.8 * kCrane.period() + 0.02 - 10) / kTs));
+  for (std::size_t k = settled; k < csv.rows.size(); ++k) EXPECT_NEAR(csv.rows[k][1], 0.0, 1e-15) << csv.rows[k][0];
+}
+
+TEST(CliShape, SampledLogKeepsItsRowsAndEpochTimes) {
+  const std::string dir = temp_dir("samples");
+  const std::string in = dir + "/log.csv", out = dir + "/out.csv";
+  std::vector<double> u;
+  std::vector<std::string> times;
+  {
+    std::ofstream f(in);
+    f << "t,v\n";
+    for (int k = 0; k < 2500; ++k) {
+      const double v = k < 100 ? 0.0 : k < 150 ? 0.3 * (k - 100) / 50.0 : k < 1000 ? 0.3 : k < 1050 ? 0.3 * (1050 - k) / 50.0 : 0.0;
+      times.push_back(fmt::format("{:.3f}", 1765000000.123 + k * 0.01));
+      f << times.back() << "," << fmt::format("{}", v) << "\n";
+      u.push_back(v);
+    }
+  }
+  const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string text = slurp(out);
+  const Csv csv = parse_csv(text);
+  // One row per input row; the log ends 14.5 s after its last change (10.5 s), later than the
+  // shapers' 5.8 s, so no tail.
+  ASSERT_EQ(csv.rows.size(), 2500u);
+  const std::vector<double> y = reference(u);
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  for (std::size_t k = 0; k < 2500; ++k) {
+    std::getline(lines, line);
+    // The printed time is the input's time to the last digit (shortest round-trip formatting).
+    ASSERT_EQ(std::stod(line.substr(0, line.find(','))), std::stod(times[k])) << line;
+    ASSERT_NEAR(csv.rows[k][1], y[k], 1e-12) << k;
+  }
+  EXPECT_TRUE(contains(text, "\n1765000000.123,")) << "an epoch time lost digits";
+  EXPECT_TRUE(contains(text, "\n1765000025.113,"));
+}
+
+TEST(CliShape, ReadsItsOwnOutputBomCommentsAndCrlf) {
+  const std::string dir = temp_dir("formats");
+  const std::string in = dir + "/cmd.csv", messy = dir + "/messy.csv", out1 = dir + "/a.csv", out2 = dir + "/b.csv",
+                    out3 = dir + "/c.csv";
+  std::ofstream(in) << "t,v\n0,0\n0.5,0.35\n5,0.35\n5.5,0\n";
+  std::ofstream(messy, std::ios::binary) << "\xEF\xBB\xBF# exported by the PLC\r\nt, v\r\n\r\n0,0\r\n# ramp\r\n"
+                                            "  0.5 , 0.35\r\n5,0.35\r\n\r\n5.5,0\r\n";
+  const std::string common = " --sample-time 0.01 --cable-length 5 --position";
+  ASSERT_EQ(run_cli("shape --input " + in + " --output " + out1 + common).exit_code, 0);
+  const CliRun m = run_cli("shape --input " + messy + " --output " + out2 + common);
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_EQ(slurp(out1), slurp(out2));
+  // Its own output (t,v,x, on the Ts grid) as input: read as samples, one row per row; the
+  // velocity is shaped a second time, so it differs, but the row times are the same.
+  const CliRun again = run_cli("shape --input " + out1 + " --output " + out3 + common);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const Csv a = parse_csv(slurp(out1)), c = parse_csv(slurp(out3));
+  ASSERT_GE(c.rows.size(), a.rows.size());
+  for (std::size_t k = 0; k < a.rows.size(); ++k) ASSERT_EQ(c.rows[k][0], a.rows[k][0]);
+  EXPECT_GT(std::abs(c.rows[300][1] - a.rows[300][1]), 1e-3);
+  EXPECT_NEAR(c.rows.back()[1], 0.0, 1e-12);
+}
+
+TEST(CliShape, DuplicatesAndBadRows) {
+  const std::string dir = temp_dir("dups");
+  const std::string in = dir + "/cmd.csv", out = dir + "/out.csv";
+  std::ofstream(in) << "t,v\n0,0\n1,0.2\n1,0.3\n2,0.3\n";
+  const std::string common = " --output " + out + " --sample-time 0.01 --cable-length 5 --input-kind breakpoints";
+  CliRun r = run_cli("shape --input " + in + common);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, ":4: duplicate time 1 (line 3 has the same time); --on-duplicate keep-last or drop")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // keep-last: 0 -> 0.3 over 1 s; drop: 0 -> 0.2 over 1 s then a 1 s ramp to 0.3. At t = 0.5 the
+  // shaped commands differ by the ZV-shaped difference of the two ramps.
+  r = run_cli("shape --input " + in + common + " --on-duplicate keep-last");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "1 row(s) repeating a time replaced the earlier row")) << r.err;
+  const Csv keep = parse_csv(slurp(out));
+  r = run_cli("shape --input " + in + common + " --on-duplicate drop");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Csv drop = parse_csv(slurp(out));
+  ASSERT_GT(keep.rows.size(), 50u);
+  ASSERT_GT(drop.rows.size(), 50u);
+  // Before the ZV's second impulse (2.24 s); digitizing moves A1 = 0.5 by 5e-8.
+  EXPECT_NEAR(keep.rows[50][1], 0.5 * 0.3 * 0.5, 1e-7);
+  EXPECT_NEAR(drop.rows[50][1], 0.5 * 0.2 * 0.5, 1e-7);
+
+  struct Bad {
+    std::string text, message;
+  };
+  const Bad cases[] = {
+      {"t,v\n0,0\n2,1\n1,1\n", ":4: time 1 must be greater than the previous time 2 (line 3)"},
+      {"t,v\n0,0\n1,0.\x01\x7f\n", ":3: velocity '0.\\x01\\x7f' is not a finite number"},
+      {"t,v\n0,0\n1\xff\xfe,1\n", ":3: time '1\\xff\\xfe' is not a finite number"},
+      {"t\x1b[31m,v\n", ":1: expected the header 't,v' (further columns allowed), got 't\\x1b[31m,v'"},
+      {"t,v,x\n0,0\n", ":2: expected 3 values as in the header, got 2: '0,0'"},
+      {"t,v\n0,0,1\n", ":2: expected 2 values as in the header, got 3: '0,0,1'"},
+      {"# only a comment\n\n", "empty input; expected a header line 't,v'"},
+      {"t,v\n# nothing\n", "no data rows after the header"},
+      {std::string("t,v\n0,0\n") + std::string(70000, '1') + "\n", ":3: line longer than 65536 bytes"},
+  };
+  std::filesystem::remove(out);
+  for (const Bad& c : cases) {
+    std::ofstream(in, std::ios::binary) << c.text;
+    r = run_cli("shape --input " + in + common);
+    EXPECT_EQ(r.exit_code, 2) << c.message;
+    EXPECT_TRUE(contains(r.err, c.message)) << r.err;
+    EXPECT_FALSE(contains(r.err, "\x01")) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
+TEST(CliShape, InputKinds) {
+  const std::string dir = temp_dir("kinds");
+  const std::string in = dir + "/log.csv", out = dir + "/out.csv";
+  {  // a 1 kHz log, 0.3 s at 0.1 then 0
+    std::ofstream f(in);
+    f << "t,v\n";
+    for (int k = 0; k < 600; ++k) f << fmt::format("{},{}\n", 100 + k * 0.001, k < 300 ? 0.1 : 0.0);
+  }
+  const std::string common = " --output " + out + " --sample-time 0.01 --cable-length 5";
+  CliRun r = run_cli("shape --input " + in + common);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "evenly spaced at 0.001 s, not the sample time 0.01 s: resampled by zero-order hold"))
+      << r.err;
+  Csv csv = parse_csv(slurp(out));
+  // Zero-order hold on the 0.01 s grid from 100 s: the command is 0.1 for t < 100.3.
+  std::vector<double> u;
+  for (const auto& row : csv.rows) u.push_back(row[0] < 100.3 - 1e-9 ? 0.1 : 0.0);
+  std::vector<double> y = reference(u);
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    ASSERT_NEAR(csv.rows[k][0], 100 + static_cast<double>(k) * kTs, 1e-9);
+    ASSERT_NEAR(csv.rows[k][1], y[k], 1e-12) << k;
+  }
+  // The same log forced to one sample per row: an error naming the row.
+  std::filesystem::remove(out);
+  r = run_cli("shape --input " + in + common + " --input-kind samples");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, ":3: row is 0.001 s after the previous one (line 2)"));
+  EXPECT_TRUE(contains(r.err, "not the sample time 0.01 s (+-10 %)")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // A sampled log with a gap: samples until the gap, then the error.
+  {
+    std::ofstream f(in);
+    f << "t,v\n";
+    for (int k = 0; k < 100; ++k) f << fmt::format("{},{}\n", (k < 80 ? k : k + 5) * 0.01, 0.1);
+  }
+  r = run_cli("shape --input " + in + common);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, ":82: row is 0.06 s after the previous one (line 81)")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--input-kind breakpoints")) << r.err;
+  // ... read as breakpoints instead: the grid runs through the gap, linear across it.
+  r = run_cli("shape --input " + in + common + " --input-kind breakpoints");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  csv = parse_csv(slurp(out));
+  EXPECT_NEAR(csv.rows[85][0], 0.85, 1e-12);
+}
+
+// Peak memory of one run, from wait4(): the child's own maximum resident set.
+long peak_rss_kb(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid;
+  if (posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
+  int status = 0;
+  rusage usage{};
+  if (wait4(pid, &status, 0, &usage) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  return usage.ru_maxrss;
+}
+
+TEST(CliShape, StreamsInConstantMemory) {
+  const std::string dir = temp_dir("memory");
+  auto write_log = [&](const std::string& path, int rows) {
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs("t,v\n", f);
+    for (int k = 0; k < rows; ++k) std::fprintf(f, "%.3f,%.4f\n", 1765000000.0 + k * 0.001, 0.5 + 0.01 * std::sin(k * 0.37));
+    std::fclose(f);
+  };
+  write_log(dir + "/small.csv", 20000);
+  write_log(dir + "/big.csv", 2000000);
+  const auto run = [&](const std::string& input, const std::string& output) {
+    return peak_rss_kb({INSHAPE_CLI, "shape", "--input", input, "--output", output, "--sample-time", "0.001",
+                        "--cable-length", "12", "--position"});
+  };
+  const long small = run(dir + "/small.csv", "/dev/null");
+  const long big = run(dir + "/big.csv", "/dev/null");
+  const long big_file = run(dir + "/big.csv", dir + "/out.csv");
+  ASSERT_GT(small, 0);
+  ASSERT_GT(big, 0);
+  ASSERT_GT(big_file, 0);
+  // Holding the trace alone would take 2e6 x 16 bytes = 31 MB, the output text ~120 MB.
+  EXPECT_LT(big - small, 4096) << "peak RSS " << small << " kB for 2e4 rows, " << big << " kB for 2e6";
+  EXPECT_LT(big_file - small, 4096) << "peak RSS to a regular file " << big_file << " kB";
+  // Every row came through: header + 2e6 rows (the log is longer than the settling time).
+  std::ifstream out(dir + "/out.csv");
+  std::size_t lines = 0;
+  std::string line;
+  while (std::getline(out, line)) ++lines;
+  // The jitter changes the command on every row, so the tail after it is the whole settling time:
+  // ZV + ZV-ZO at 12 m (1.29 periods of 6.95 s) + one Ts.
+  const double settle = 1.2902 * inshape::Mode::from_cable_length(12.0).period() + 0.001;
+  EXPECT_NEAR(static_cast<double>(lines), 2000001.0 + settle / 0.001, 2.0);
+  std::cout << "peak RSS: " << small << " kB (2e4 rows), " << big << " kB (2e6 rows to /dev/null), " << big_file
+            << " kB (2e6 rows to a file)\n";
+  std::filesystem::remove_all(dir);
+}
+
+// ---- Output targets, for every subcommand ----
+
+TEST(CliOutput, SpecialFilesAreWrittenInPlace) {
+  const std::string dir = temp_dir("special");
+  const std::string in = dir + "/cmd.csv";
+  std::ofstream(in) << "t,v\n0,0\n0.5,0.35\n5,0.35\n5.5,0\n";
+  const std::string shape = "shape --input " + in + " --sample-time 0.01 --cable-length 5 --output ";
+  struct stat before {}, after {};
+  ASSERT_EQ(stat("/dev/null", &before), 0);
+  for (const std::string& args : {shape + "/dev/null", std::string("simulate --csv /dev/null")}) {
+    const CliRun r = run_cli(args);
+    ASSERT_EQ(r.exit_code, 0) << args << ": " << r.err;
+    ASSERT_EQ(stat("/dev/null", &after), 0);
+    EXPECT_TRUE(S_ISCHR(after.st_mode)) << args << " replaced /dev/null (running as uid " << getuid() << ")";
+    EXPECT_EQ(after.st_rdev, before.st_rdev);
+  }
+  EXPECT_TRUE(no_temporaries("/dev"));
+
+  // A FIFO: a reader in the background gets every row.
+  const std::string fifo = dir + "/fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] { received = slurp(fifo); });
+  const CliRun r = run_cli(shape + fifo);
+  if (r.exit_code != 0) close(open(fifo.c_str(), O_WRONLY | O_NONBLOCK));  // release the reader
+  reader.join();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  struct stat st {};
+  ASSERT_EQ(lstat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  const std::string file = dir + "/shaped.csv";
+  ASSERT_EQ(run_cli(shape + file).exit_code, 0);
+  EXPECT_EQ(received, slurp(file));
+  EXPECT_GT(received.size(), 1000u);
+
+  // /dev/fd/N and /dev/stdout: the descriptor the shell opened, written in place.
+  const std::string fd_file = dir + "/fd3.csv";
+  ASSERT_EQ(run_cli(shape + "/dev/fd/3 3>" + fd_file).exit_code, 0);
+  EXPECT_EQ(slurp(fd_file), slurp(file));
+  const CliRun to_stdout = run_cli(shape + "/dev/stdout");
+  ASSERT_EQ(to_stdout.exit_code, 0) << to_stdout.err;
+  EXPECT_EQ(to_stdout.out, slurp(file));
+  EXPECT_EQ(run_cli(shape + "-").out, slurp(file));
+  EXPECT_TRUE(no_temporaries(dir));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliOutput, SymlinkTargetIsReplacedAndTheLinkKept) {
+  const std::string dir = temp_dir("symlink");
+  std::filesystem::create_directories(dir + "/real");
+  const std::string in = dir + "/cmd.csv", target = dir + "/real/out.csv", link = dir + "/link.csv",
+                    link2 = dir + "/link2.csv";
+  std::ofstream(in) << "t,v\n0,0\n1,0.1\n";
+  std::ofstream(target) << "old\n";
+  ASSERT_EQ(chmod(target.c_str(), 0640), 0);
+  std::filesystem::create_symlink("real/out.csv", link);  // relative, resolved against the link's directory
+  std::filesystem::create_symlink(link, link2);          // a chain
+  const CliRun r = run_cli("shape --input " + in + " --sample-time 0.01 --frequency 0.5 --output " + link2);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_TRUE(std::filesystem::is_symlink(link2));
+  EXPECT_EQ(std::filesystem::read_symlink(link), "real/out.csv");
+  const std::string text = slurp(target);
+  EXPECT_EQ(text.substr(0, 4), "t,v\n");
+  struct stat st {};
+  ASSERT_EQ(stat(target.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0640u);
+  EXPECT_TRUE(no_temporaries(dir + "/real"));
+  EXPECT_TRUE(no_temporaries(dir));
+  // simulate --csv through the same helper.
+  ASSERT_EQ(run_cli("simulate --csv " + link).exit_code, 0);
+  EXPECT_EQ(slurp(target).substr(0, 6), "t,v,tr");
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  // A dangling link: the file is created where it points.
+  std::filesystem::remove(target);
+  ASSERT_EQ(run_cli("shape --input " + in + " --sample-time 0.01 --frequency 0.5 --output " + link).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(slurp(target).substr(0, 4), "t,v\n");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliOutput, ErrorsLeaveNoPartialFile) {
+  const std::string dir = temp_dir("partial");
+  const std::string in = dir + "/cmd.csv", out = dir + "/out.csv";
+  {  // a long log with a bad row near the end: rows have already streamed out when it is found
+    std::ofstream f(in);
+    f << "t,v\n";
+    for (int k = 0; k < 200000; ++k) f << fmt::format("{},{}\n", k * 0.01, k == 199990 ? "oops" : "0.1");
+  }
+  std::ofstream(out) << "previous result\n";
+  CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, ":199992: velocity 'oops' is not a finite number")) << r.err;
+  EXPECT_EQ(slurp(out), "previous result\n");
+  EXPECT_TRUE(no_temporaries(dir));
+  // Interrupted mid-stream (SIGTERM) while the input is still coming: the temporary existed, and
+  // is removed.
+  const std::string head = dir + "/head.csv";
+  {
+    std::ofstream f(head);
+    f << "t,v\n";
+    for (int k = 0; k < 100; ++k) f << k * 0.01 << ",0.1\n";
+  }
+  r = inshape_test::run_shell("(cat " + head + "; sleep 0.6) | " + INSHAPE_CLI + " shape --input - --output " + out +
+                              " --sample-time 0.01 --cable-length 5 & sleep 0.3; ls -a " + dir +
+                              " | grep -c inshape-; kill $!; wait");
+  EXPECT_EQ(r.out, "1\n") << "no temporary while running? " << r.err;
+  EXPECT_EQ(slurp(out), "previous result\n");
+  EXPECT_TRUE(no_temporaries(dir));
+  // A directory that cannot be written.
+  r = run_cli("shape --input " + in + " --output /proc/version/x --sample-time 0.01 --cable-length 5");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "--output: cannot write '/proc/version/x'")) << r.err;
+  r = run_cli("shape --input " + in + " --output " + dir + " --sample-time 0.01 --cable-length 5");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "is a directory")) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliOutput, FullDeviceIsAnErrorInEverySubcommand) {
+  const std::string dir = temp_dir("full");
+  const std::string in = dir + "/cmd.csv";
+  std::ofstream(in) << "t,v\n0,0\n0.5,0.35\n5,0.35\n5.5,0\n";
+  const std::string shape = "shape --input " + in + " --sample-time 0.01 --cable-length 5";
+  const std::string cases[] = {
+      "design zv > /dev/full",
+      "design zv-zo --json > /dev/full",
+      "analyze --amplitudes 0.5,0.5 --times 0,0.5 > /dev/full",
+      "simulate > /dev/full",
+      "simulate --csv /dev/full",
+      "sweep --ramp-times 0:1:2 --shapers zv > /dev/full",
+      shape + " --output - > /dev/full",
+      shape + " --output /dev/full",
+      shape + " --output /dev/stdout > /dev/full",
+      "--help > /dev/full",
+      "design --help > /dev/full",
+      "--version > /dev/full",
+  };
+  for (const std::string& args : cases) {
+    const CliRun r = run_cli(args);
+    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_TRUE(contains(r.err, "No space left on device")) << args << " said: " << r.err;
+  }
+  std::filesystem::remove_all(dir);
+}
