@@ -43,6 +43,7 @@ struct ShapeArgs {
   std::string accel = "zv", decel = "zv-zo";
   bool estop = false, position = false;
   double vtol = 0.05;
+  std::string kind_name = "auto", duplicates_name = "error";
   InputKind kind = InputKind::kAuto;
   DuplicateTimes duplicates = DuplicateTimes::kError;
   double spacing_tolerance = 0.1;  // fraction of Ts
@@ -128,21 +129,34 @@ struct Writer {
   }
 };
 
-// t0 + k Ts. When 1/Ts is a whole rate (100 Hz, 1 kHz, 250 Hz) as k / rate, which IEEE division
-// rounds correctly, so that 1999 samples at 0.01 s print as 19.99, not 19.990000000000002.
-struct Grid {
-  double ts, rate;
-  explicit Grid(double sample_time) : ts(sample_time), rate(std::round(1.0 / sample_time)) {
-    if (!(rate >= 1.0 && std::abs(1.0 / sample_time - rate) <= 1e-9 * rate)) rate = 0.0;
+// The grid t0 + k Ts, printed as a reader expects: when 1/Ts is a whole rate (100 Hz, 1 kHz) and
+// t0 a whole number of samples (0, or an epoch time in ms at 1 kHz), as (n0 + k) / rate, which IEEE
+// division rounds to the double nearest the decimal time, so that sample 1999 at 0.01 s prints as
+// 19.99, not 19.990000000000002. The two forms differ by an ulp at most.
+class Grid {
+ public:
+  Grid(double t0, double ts) : t0_(t0), ts_(ts), rate_(std::round(1.0 / ts)) {
+    if (!(rate_ >= 1.0 && std::abs(1.0 / ts - rate_) <= 1e-9 * rate_)) rate_ = 0.0;
+    if (rate_ > 0.0) {
+      const double n = t0 * rate_;
+      n0_ = std::round(n);
+      whole_ = std::abs(n - n0_) <= 4e-16 * std::abs(n) + 1e-9;
+    }
   }
-  double at(double t0, double k) const { return rate > 0.0 ? t0 + k / rate : t0 + k * ts; }
+  double at(double k) const {
+    if (rate_ > 0.0) return whole_ ? (n0_ + k) / rate_ : t0_ + k / rate_;
+    return t0_ + k * ts_;
+  }
+
+ private:
+  double t0_, ts_, rate_, n0_ = 0.0;
+  bool whole_ = false;
 };
 
 // Shapes the rows into `out`, one row at a time (constant memory).
 Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filter, double settle, Writer& w,
            const std::string& source) {
   const double ts = a.sample_time;
-  const Grid grid(ts);
   Status status = Status::kOk;
   FilterOutput o;
   TraceRow first;
@@ -166,8 +180,9 @@ Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filte
       w.row(row.time, o);
       prev = row;
     }
+    const Grid tail(prev.time, ts);
     for (double j = 1;; ++j) {  // the tail on the Ts grid after the last row
-      const double t = grid.at(prev.time, j);
+      const double t = tail.at(j);
       if (!(t <= last_change + settle)) break;
       status |= filter.update(prev.velocity, o);
       w.row(t, o);
@@ -177,8 +192,9 @@ Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filte
   // Breakpoints (linear between rows) or zero-order hold, on the grid t0 + k Ts.
   TraceRow lo = first, hi;
   bool more = rows.next(hi);
+  const Grid grid(first.time, ts);
   for (double k = 0;; ++k) {
-    const double t = grid.at(first.time, k);
+    const double t = grid.at(k);
     while (more && hi.time <= t) {
       if (hi.velocity != lo.velocity) last_change = hi.time;
       lo = hi;
@@ -197,7 +213,7 @@ Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filte
 }  // namespace
 
 void add_shape(CLI::App& app, Emit emit) {
-  auto* cmd = app.add_subcommand("shape", "shape an operator's velocity trace (CSV t,v) with the real-time filter");
+  auto* cmd = app.add_subcommand("shape", "shape an operator's velocity trace (CSV t,v) with the real-time filter (the mode is required)");
   auto args = std::make_shared<ShapeArgs>();
   cmd->add_option("--input", args->input, "velocity trace CSV with header t,v[,...] ('-': stdin)")->required();
   cmd->add_option("--output", args->output, "shaped CSV t,v[,x] ('-': stdout)")->required();
@@ -210,24 +226,29 @@ void add_shape(CLI::App& app, Emit emit) {
   cmd->add_flag("--estop", args->estop, "leave the deceleration unshaped (E-stop)");
   cmd->add_flag("--position", args->position, "also write the position column x");
   cmd->add_option("--vtol", args->vtol, "vibration tolerance for EI-type shapers")->capture_default_str();
-  const std::map<std::string, InputKind> kinds = {{"auto", InputKind::kAuto},
-                                                  {"breakpoints", InputKind::kBreakpoints},
-                                                  {"samples", InputKind::kSamples},
-                                                  {"resample", InputKind::kResample}};
-  cmd->add_option("--input-kind", args->kind,
-                  "auto (default): samples when the rows are Ts apart, resample when evenly spaced at another "
-                  "period, else breakpoints; breakpoints: linear between rows, shaped every Ts; samples: one "
-                  "filter sample per row; resample: zero-order hold on the Ts grid")
-      ->transform(CLI::CheckedTransformer(kinds, CLI::ignore_case));
-  const std::map<std::string, DuplicateTimes> dups = {
-      {"error", DuplicateTimes::kError}, {"keep-last", DuplicateTimes::kKeepLast}, {"drop", DuplicateTimes::kDrop}};
-  cmd->add_option("--on-duplicate", args->duplicates, "a row repeating the previous time: error (default), "
-                                                      "keep-last (it replaces the earlier row) or drop (ignored)")
-      ->transform(CLI::CheckedTransformer(dups, CLI::ignore_case));
+  cmd->add_option("--input-kind", args->kind_name,
+                  "auto: samples when the rows are Ts apart, resample when evenly spaced at another period, else "
+                  "breakpoints; breakpoints: linear between rows, shaped every Ts; samples: one filter sample per "
+                  "row; resample: zero-order hold on the Ts grid")
+      ->check(CLI::IsMember({"auto", "breakpoints", "samples", "resample"}))
+      ->capture_default_str();
+  cmd->add_option("--on-duplicate", args->duplicates_name,
+                  "a row repeating the previous time: error, keep-last (it replaces the earlier row) or drop (it is "
+                  "ignored)")
+      ->check(CLI::IsMember({"error", "keep-last", "drop"}))
+      ->capture_default_str();
   cmd->add_option("--spacing-tolerance", args->spacing_tolerance,
                   "how far row spacing may stray from Ts and still count as one sample, as a fraction of Ts")
       ->capture_default_str();
   cmd->callback([args, emit] {
+    const std::map<std::string, InputKind> kinds = {{"auto", InputKind::kAuto},
+                                                    {"breakpoints", InputKind::kBreakpoints},
+                                                    {"samples", InputKind::kSamples},
+                                                    {"resample", InputKind::kResample}};
+    const std::map<std::string, DuplicateTimes> dups = {
+        {"error", DuplicateTimes::kError}, {"keep-last", DuplicateTimes::kKeepLast}, {"drop", DuplicateTimes::kDrop}};
+    args->kind = kinds.at(args->kind_name);
+    args->duplicates = dups.at(args->duplicates_name);
     const ShapeArgs& a = *args;
     if (!(a.sample_time > 0) || !std::isfinite(a.sample_time))
       throw std::invalid_argument(fmt::format("--sample-time must be a finite number > 0, got {}", a.sample_time));
