@@ -26,7 +26,8 @@ nlohmann::json report_json(const ShaperReport& report);
 std::string report_text(const ShaperReport& report, const std::string& title);
 
 // A subcommand produces its whole output before anything is printed, so that an error leaves
-// stdout empty.
+// stdout empty (main() writes it through output.hpp). `shape` streams instead: it writes its rows
+// itself as they are made and emits nothing here.
 struct Output {
   std::string text;
 };
