@@ -102,6 +102,7 @@ OutputFile::OutputFile(const std::string& path, std::string option) : option_(st
     fd_ = STDOUT_FILENO;
     return;
   }
+  if (path.empty()) throw std::invalid_argument(fmt::format("{}: the file name is empty", what));
   const Resolved r = resolve(path, what);
   if (r.in_place) {
     if (r.dup_fd >= 0) {

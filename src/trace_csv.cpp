@@ -57,9 +57,14 @@ TraceCsvReader::TraceCsvReader(std::istream& in, std::string source, DuplicateTi
     throw std::invalid_argument(fmt::format("{}: empty input; expected a header line 't,v'", source_));
   std::string_view t, v;
   columns_ = split2(header, t, v);
-  if (columns_ < 2 || t != "t" || v != "v")
-    throw std::invalid_argument(fmt::format("{}:{}: expected the header 't,v' (further columns allowed), got '{}'",
-                                            source_, line_, escape_for_message(header)));
+  if (columns_ < 2 || t != "t" || v != "v") {
+    // The two mistakes an exported spreadsheet makes most: UTF-16 text and ';' separators.
+    const bool utf16 = header.substr(0, 2) == "\xFF\xFE" || header.substr(0, 2) == "\xFE\xFF";
+    const char* hint = utf16 ? " (UTF-16 text? save it as UTF-8)"
+                       : header.find(';') != std::string_view::npos ? " (the separator is ',', not ';')" : "";
+    throw std::invalid_argument(fmt::format("{}:{}: expected the header 't,v' (further columns allowed), got '{}'{}",
+                                            source_, line_, escape_for_message(header), hint));
+  }
 }
 
 bool TraceCsvReader::read_line(std::string_view& line) {

@@ -89,6 +89,11 @@ TEST(Command, CsvReaderAndItsErrors) {
   EXPECT_EQ(message("t,v\n0,0\n0,1\n"), "cmd.csv:3: duplicate time 0 (line 2 has the same time)");
   EXPECT_EQ(message("t,v\n0,0\n# c\n-1,1\n"), "cmd.csv:4: time -1 must be greater than the previous time 0 (line 2)");
   EXPECT_EQ(message("t,v\n0,0,1\n"), "cmd.csv:2: expected 2 values as in the header, got 3: '0,0,1'");
+  EXPECT_EQ(message("t;v\n0;1\n"), "cmd.csv:1: expected the header 't,v' (further columns allowed), got 't;v' "
+                                    "(the separator is ',', not ';')");
+  EXPECT_EQ(message(std::string("\xFF\xFEt\0,\0v\0\n\0", 10)),
+            "cmd.csv:1: expected the header 't,v' (further columns allowed), got '\\xff\\xfet\\x00,\\x00v\\x00' "
+            "(UTF-16 text? save it as UTF-8)");
   EXPECT_EQ(message("t,v\n0,\x01\n"), "cmd.csv:2: velocity '\\x01' is not a finite number");
   EXPECT_EQ(message("t,v\n"), "cmd.csv: no data rows after the header");
 }
