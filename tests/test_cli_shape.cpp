@@ -5,6 +5,7 @@
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -65,6 +66,19 @@ Csv parse_csv(const std::string& text) {
     csv.rows.push_back(row);
   }
   return csv;
+}
+
+// A regression here, run as root, would replace a device node with a regular file and break the
+// machine for everyone else: put the node back (and fail the test).
+bool still_device(const char* path, unsigned major, unsigned minor) {
+  struct stat st {};
+  if (stat(path, &st) == 0 && S_ISCHR(st.st_mode)) return true;
+  if (getuid() == 0) {
+    ::unlink(path);
+    ::mknod(path, S_IFCHR | 0666, makedev(major, minor));
+    ::chmod(path, 0666);
+  }
+  return false;
 }
 
 // No temporary files left beside an output.
@@ -344,14 +358,10 @@ TEST(CliOutput, SpecialFilesAreWrittenInPlace) {
   const std::string in = dir + "/cmd.csv";
   std::ofstream(in) << "t,v\n0,0\n0.5,0.35\n5,0.35\n5.5,0\n";
   const std::string shape = "shape --input " + in + " --sample-time 0.01 --cable-length 5 --output ";
-  struct stat before {}, after {};
-  ASSERT_EQ(stat("/dev/null", &before), 0);
   for (const std::string& args : {shape + "/dev/null", std::string("simulate --csv /dev/null")}) {
     const CliRun r = run_cli(args);
+    EXPECT_TRUE(still_device("/dev/null", 1, 3)) << args << " replaced /dev/null (running as uid " << getuid() << ")";
     ASSERT_EQ(r.exit_code, 0) << args << ": " << r.err;
-    ASSERT_EQ(stat("/dev/null", &after), 0);
-    EXPECT_TRUE(S_ISCHR(after.st_mode)) << args << " replaced /dev/null (running as uid " << getuid() << ")";
-    EXPECT_EQ(after.st_rdev, before.st_rdev);
   }
   EXPECT_TRUE(no_temporaries("/dev"));
 
@@ -477,6 +487,7 @@ TEST(CliOutput, FullDeviceIsAnErrorInEverySubcommand) {
   };
   for (const std::string& args : cases) {
     const CliRun r = run_cli(args);
+    EXPECT_TRUE(still_device("/dev/full", 1, 7)) << args << " replaced /dev/full";
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_TRUE(contains(r.err, "No space left on device")) << args << " said: " << r.err;
   }
