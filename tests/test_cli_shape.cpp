@@ -258,10 +258,10 @@ TEST(CliShape, DuplicatesAndBadRows) {
 TEST(CliShape, InputKinds) {
   const std::string dir = temp_dir("kinds");
   const std::string in = dir + "/log.csv", out = dir + "/out.csv";
-  {  // a 1 kHz log, 0.3 s at 0.1 then 0
+  {  // a 1 kHz log, 5 s at 0.1 (longer than the ZV's 2.24 s: a plain stop under any policy) then 0
     std::ofstream f(in);
     f << "t,v\n";
-    for (int k = 0; k < 600; ++k) f << fmt::format("{},{}\n", 100 + k * 0.001, k < 300 ? 0.1 : 0.0);
+    for (int k = 0; k < 8000; ++k) f << fmt::format("{},{}\n", 100 + k * 0.001, k < 5000 ? 0.1 : 0.0);
   }
   const std::string common = " --output " + out + " --sample-time 0.01 --cable-length 5";
   CliRun r = run_cli("shape --input " + in + common);
@@ -269,9 +269,9 @@ TEST(CliShape, InputKinds) {
   EXPECT_TRUE(contains(r.err, "evenly spaced at 0.001 s, not the sample time 0.01 s: resampled by zero-order hold"))
       << r.err;
   Csv csv = parse_csv(slurp(out));
-  // Zero-order hold on the 0.01 s grid from 100 s: the command is 0.1 for t < 100.3.
+  // Zero-order hold on the 0.01 s grid from 100 s: the command is 0.1 for t < 105.
   std::vector<double> u;
-  for (const auto& row : csv.rows) u.push_back(row[0] < 100.3 - 1e-9 ? 0.1 : 0.0);
+  for (const auto& row : csv.rows) u.push_back(row[0] < 105 - 1e-9 ? 0.1 : 0.0);
   std::vector<double> y = reference(u);
   for (std::size_t k = 0; k < csv.rows.size(); ++k) {
     ASSERT_NEAR(csv.rows[k][0], 100 + static_cast<double>(k) * kTs, 1e-9);
