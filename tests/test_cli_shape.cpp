@@ -450,9 +450,13 @@ TEST(CliOutput, ErrorsLeaveNoPartialFile) {
     f << "t,v\n";
     for (int k = 0; k < 100; ++k) f << k * 0.01 << ",0.1\n";
   }
-  r = inshape_test::run_shell("(cat " + head + "; sleep 0.6) | " + INSHAPE_CLI + " shape --input - --output " + out +
-                              " --sample-time 0.01 --cable-length 5 & sleep 0.3; ls -a " + dir +
-                              " | grep -c inshape-; kill $!; wait");
+  // Polls (at most 5 s each way) rather than sleeping a fixed time, so a loaded machine cannot
+  // make it flaky; the feeder's `sleep 5` keeps the input open and is left to end on its own.
+  const std::string poll = "for i in $(seq 100); do ls -a " + dir + " | grep -q inshape- ";
+  r = inshape_test::run_shell("(cat " + head + "; sleep 5) | " + INSHAPE_CLI + " shape --input - --output " + out +
+                              " --sample-time 0.01 --cable-length 5 > /dev/null 2>&1 & pid=$!; " + poll +
+                              "&& break; sleep 0.05; done; ls -a " + dir + " | grep -c inshape-; kill $pid; " + poll +
+                              "|| break; sleep 0.05; done");
   EXPECT_EQ(r.out, "1\n") << "no temporary while running? " << r.err;
   EXPECT_EQ(slurp(out), "previous result\n");
   EXPECT_TRUE(no_temporaries(dir));
