@@ -47,6 +47,8 @@ struct ShapeArgs {
   InputKind kind = InputKind::kAuto;
   DuplicateTimes duplicates = DuplicateTimes::kError;
   double spacing_tolerance = 0.1;  // fraction of Ts
+  std::string policy = "balanced";
+  double jitter_window = FilterConfig{}.jitter_window_s;
 };
 
 // The one place the filter is configured from the options: a new filter setting (e.g. the
@@ -56,6 +58,8 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   config.sample_period = a.sample_time;
   config.mode = mode;
   config.accel_shaper = named_shaper(a.accel, mode, a.vtol);
+  config.policy = a.policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
+  config.jitter_window_s = a.jitter_window;
   if (a.estop) {
     config.estop = true;
   } else if (a.decel != "same") {
@@ -236,6 +240,15 @@ void add_shape(CLI::App& app, Emit emit) {
                   "a row repeating the previous time: error, keep-last (it replaces the earlier row) or drop (it is "
                   "ignored)")
       ->check(CLI::IsMember({"error", "keep-last", "drop"}))
+      ->capture_default_str();
+  cmd->add_option("--policy", args->policy,
+                  "which shaper each change goes through in dual mode: balanced (safe on jittery, quantized and short "
+                  "commands; docs/operator-input.md) or paper (seed IV-A literally: |v| grows -> acceleration shaper)")
+      ->check(CLI::IsMember({"balanced", "paper"}))
+      ->capture_default_str();
+  cmd->add_option("--jitter-window", args->jitter_window,
+                  "balanced: a dip younger than this [s] is undone through the shaper it went through")
+      ->check(CLI::Range(0.0, 1e4))
       ->capture_default_str();
   cmd->add_option("--spacing-tolerance", args->spacing_tolerance,
                   "how far row spacing may stray from Ts and still count as one sample, as a fraction of Ts")
