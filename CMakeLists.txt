@@ -53,6 +53,12 @@ add_library(inshape SHARED
   src/design/designer.cpp
   src/design/spec_json.cpp
   src/design/zv_zo_fit.cpp
+  src/c_api.cpp
+  src/export/describe.cpp
+  src/export/print_c.cpp
+  src/export/print_st.cpp
+  src/export/print_json.cpp
+  src/export/shaper_names.cpp
 )
 add_library(inshape::inshape ALIAS inshape)
 target_include_directories(inshape

@@ -16,5 +16,6 @@ void add_analyze(CLI::App& app, Emit emit);
 void add_shape(CLI::App& app, Emit emit);
 void add_simulate(CLI::App& app, Emit emit);
 void add_sweep(CLI::App& app, Emit emit);
+void add_export(CLI::App& app, Emit emit);
 
 }  // namespace inshape::cli

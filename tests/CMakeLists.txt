@@ -55,5 +55,54 @@ add_test(NAME package_consumer
 if(INSHAPE_BUILD_PYTHON)
   # pytest (Debian python3-pytest) on the module in the build tree.
   add_test(NAME python_tests COMMAND ${Python_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/python -p no:cacheprovider)
-  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg" TIMEOUT 300)
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg;INSHAPE_C_LIBRARY=$<TARGET_FILE:inshape>;INSHAPE_CLI=$<$<BOOL:${INSHAPE_BUILD_CLI}>:$<TARGET_FILE:inshape_cli>>" TIMEOUT 300)
+endif()
+
+# ---- issue 14: the C API from C, and `inshape export` -------------------------------------------
+enable_language(C)
+# The C API from a strict C99 program.
+add_executable(test_c_api test_c_api.c)
+set_target_properties(test_c_api PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF LINKER_LANGUAGE C)
+target_compile_options(test_c_api PRIVATE -Wall -Wextra -Werror -pedantic)
+target_include_directories(test_c_api PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(test_c_api PRIVATE inshape m)
+add_test(NAME c_api COMMAND test_c_api)
+
+if(INSHAPE_BUILD_CLI)
+  # `inshape export --format c` for a few configurations, at build time; the generated C is compiled
+  # with the strict flags and linked into test_export_c, which compares it with the C++ filter.
+  # Keep the cases in sync with kCases in test_export_c.cpp.
+  set(INSHAPE_EXPORT_DIR ${CMAKE_CURRENT_BINARY_DIR}/export_c)
+  set(INSHAPE_EXPORT_SOURCES "")
+  function(inshape_export_case name)
+    add_custom_command(OUTPUT ${INSHAPE_EXPORT_DIR}/${name}.c ${INSHAPE_EXPORT_DIR}/${name}.h
+                       COMMAND inshape_cli export --format c --name ${name} --output ${INSHAPE_EXPORT_DIR} ${ARGN}
+                       DEPENDS inshape_cli VERBATIM)
+    set(INSHAPE_EXPORT_SOURCES ${INSHAPE_EXPORT_SOURCES} ${INSHAPE_EXPORT_DIR}/${name}.c PARENT_SCOPE)
+  endfunction()
+  inshape_export_case(exp_zv_zvzo --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --damping 0.02 --sample-time 0.002)
+  inshape_export_case(exp_ei_single --accel-shaper ei --frequency 0.8 --sample-time 0.004)
+  inshape_export_case(exp_zvd_estop --accel-shaper zvd --estop --cable-length 5 --sample-time 0.005)
+  inshape_export_case(exp_paper --accel-shaper zv --decel-shaper zv-zo --policy paper --frequency 1.2 --sample-time 0.001)
+  inshape_export_case(exp_window --accel-shaper zvd --decel-shaper zv-zo --frequency 0.3 --damping 0.1 --sample-time 0.01
+                      --jitter-window 0.5 --dip-return-fraction 0.4)
+  add_library(inshape_export_c STATIC ${INSHAPE_EXPORT_SOURCES})
+  set_target_properties(inshape_export_c PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(inshape_export_c PRIVATE -Wall -Wextra -Werror -pedantic -O2)
+  target_include_directories(inshape_export_c PUBLIC ${INSHAPE_EXPORT_DIR})
+  inshape_test(test_export_c)
+  target_link_libraries(test_export_c PRIVATE inshape_export_c m)
+  # The same files through the C compilers directly (gcc, and clang when installed).
+  find_program(INSHAPE_CLANG clang)
+  foreach(cc ${CMAKE_C_COMPILER} ${INSHAPE_CLANG})
+    get_filename_component(cc_name ${cc} NAME)
+    add_test(NAME export_c_strict_${cc_name}
+             COMMAND ${CMAKE_COMMAND} -DCC=${cc} -DDIR=${INSHAPE_EXPORT_DIR} -P ${PROJECT_SOURCE_DIR}/tests/export_compile.cmake)
+  endforeach()
+  # `inshape export` options and errors; ST/XML/JSON output (golden file, ST subset checker).
+  inshape_test(test_export)
+  target_link_libraries(test_export PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_export PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>"
+                             INSHAPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_export inshape_cli)
 endif()

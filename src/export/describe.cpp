@@ -1,0 +1,116 @@
+// The one description of a configured operator filter that every export printer reads.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "export/printers.hpp"
+#include "inshape/export.hpp"
+#include "inshape/filter.hpp"
+
+namespace inshape {
+
+namespace {
+
+TapTable taps_of(const DigitalShaper& s) {
+  TapTable t;
+  for (std::size_t i = 0; i < s.taps(); ++i) {
+    t.amplitude.push_back(s.amplitude(i));
+    t.delay.push_back(s.delay(i));
+  }
+  t.moment = s.moment();  // the value the C++ filter uses, bit for bit
+  return t;
+}
+
+void check_name(std::string_view name) {
+  bool ok = !name.empty() && name.size() <= 40 && !std::isdigit(static_cast<unsigned char>(name[0]));
+  for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  // ST identifiers may not contain "__" or end with "_" (IEC 61131-3 6.1.2).
+  ok = ok && name.find("__") == std::string_view::npos && name.back() != '_';
+  if (!ok)
+    throw std::invalid_argument(fmt::format("--name: '{}' is not usable as a C and Structured Text identifier "
+                                            "(1 to 40 letters, digits and single '_', not starting with a digit "
+                                            "or ending with '_')",
+                                            name));
+}
+
+}  // namespace
+
+FilterDescription describe_filter(const FilterConfig& config, std::string_view name, std::string_view accel_label,
+                                  std::string_view decel_label) {
+  check_name(name);
+  if (config.limits.clamp || std::isfinite(config.limits.max_velocity) || std::isfinite(config.limits.max_acceleration))
+    throw std::invalid_argument("export: drive limits are not exported (the drive clamps); leave them unset");
+  const OperatorFilter filter(config);  // validates exactly as the library does
+  const OperatorFilter::Prepared p = filter.prepare(config.accel_shaper, config.decel_shaper, config.mode);
+  FilterDescription d;
+  d.name = std::string(name);
+  d.sample_period = config.sample_period;
+  d.frequency_hz = config.mode.frequency_hz();
+  d.damping = config.mode.damping();
+  d.dual = filter.dual();
+  d.estop = config.estop;
+  d.policy = config.policy;
+  d.capacity = filter.capacity_samples();
+  // As OperatorFilter's constructor: the window in samples, at most the capacity; the ring a power
+  // of two >= capacity + 2.
+  d.jitter_window = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / config.sample_period)),
+                                           static_cast<std::int64_t>(d.capacity));
+  d.ring_size = 1;
+  while (d.ring_size < d.capacity + 2) d.ring_size *= 2;
+  d.dip_return_fraction = config.dip_return_fraction;
+  d.max_command = config.max_command;
+  d.accel = taps_of(p.accel);
+  if (d.dual) d.decel = taps_of(p.decel);
+  d.accel_label = std::string(accel_label);
+  d.decel_label = std::string(decel_label);
+  return d;
+}
+
+ExportFormat export_format_from_name(std::string_view name) {
+  if (name == "c") return ExportFormat::kC;
+  if (name == "st") return ExportFormat::kStructuredText;
+  if (name == "json") return ExportFormat::kJson;
+  throw std::invalid_argument(fmt::format("--format: '{}' is not one of c, st, json", name));
+}
+
+std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format) {
+  switch (format) {
+    case ExportFormat::kC:
+      return {{d.name + ".h", detail::print_c_header(d)}, {d.name + ".c", detail::print_c_source(d)}};
+    case ExportFormat::kStructuredText:
+      return {{d.name + ".st", detail::print_st(d)}, {d.name + ".xml", detail::print_plcopen_xml(d)}};
+    case ExportFormat::kJson:
+      return {{d.name + ".json", detail::print_json(d)}};
+  }
+  throw std::invalid_argument("export: unknown format");
+}
+
+}  // namespace inshape
+
+namespace inshape::detail {
+
+std::string describe_text(const FilterDescription& d, const char* p) {
+  const char* policy = d.policy == ChangePolicy::kBalanced ? "balanced (default)" : "paper (seed Section IV-A)";
+  std::string s;
+  s += fmt::format("{}Mode: {:.12g} Hz, damping {:.6g}; sample period Ts = {:.12g} s.\n", p, d.frequency_hz, d.damping,
+                   d.sample_period);
+  s += fmt::format("{}Acceleration shaper: {} ({} taps, longest delay {} samples).\n", p,
+                   d.accel_label.empty() ? "impulses" : d.accel_label, d.accel.amplitude.size(),
+                   d.accel.delay.empty() ? 0u : *std::max_element(d.accel.delay.begin(), d.accel.delay.end()));
+  if (d.estop)
+    s += fmt::format("{}Deceleration: unshaped (E-stop); change policy {}.\n", p, policy);
+  else if (d.dual)
+    s += fmt::format("{}Deceleration shaper: {} ({} taps); change policy {}.\n", p,
+                     d.decel_label.empty() ? "impulses" : d.decel_label, d.decel.amplitude.size(), policy);
+  else
+    s += fmt::format("{}Single mode: every change goes through the acceleration shaper.\n", p);
+  if (d.dual && d.policy == ChangePolicy::kBalanced)
+    s += fmt::format("{}Jitter window {} samples, dip return fraction {:.6g}.\n", p, d.jitter_window, d.dip_return_fraction);
+  s += fmt::format("{}Capacity {} samples, ring {} samples.\n", p, d.capacity, d.ring_size);
+  return s;
+}
+
+}  // namespace inshape::detail

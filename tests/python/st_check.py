@@ -1,0 +1,432 @@
+"""A checker and runner for the IEC 61131-3 Structured Text subset that `inshape export --format st` uses.
+
+No ST compiler is packaged for Debian, so the tests check the generated FUNCTION_BLOCK against the
+grammar of the subset it uses (IEC 61131-3 3rd ed., Part 3 section 7.3 "Structured Text"):
+
+  pou        := FUNCTION_BLOCK id var_block* stmt* END_FUNCTION_BLOCK
+  var_block  := (VAR_INPUT | VAR_OUTPUT | VAR [CONSTANT]) decl* END_VAR
+  decl       := id {',' id} ':' type [':=' init] ';'
+  type       := LREAL | BOOL | DWORD | DINT | LINT | ARRAY '[' int '..' int ']' OF elementary
+  stmt       := target ':=' expr ';' | IF expr THEN stmt* {ELSIF expr THEN stmt*} [ELSE stmt*] END_IF ';'
+              | FOR id ':=' expr TO expr DO stmt* END_FOR ';'
+  expr       := precedence of Table 71: OR < XOR < AND < (= <>) < (< > <= >=) < (+ -) < (* / MOD)
+                < unary (- NOT) < primary; primary := literal | id ['[' expr ']'] | call | '(' expr ')'
+
+and the semantic rules a strict compiler enforces: every name declared once; no assignment to
+inputs or constants; array subscripts only on arrays, with integer indices; strong typing (no
+implicit mixing of LREAL with integers or of LINT with DINT; untyped literals adapt); the standard
+functions ABS, MAX, MIN, LIMIT and the conversions LINT_TO_DINT, DINT_TO_LINT, LINT_TO_LREAL only.
+Real literals need a decimal point.
+
+It then translates the checked block into Python (IEEE doubles for LREAL, Python ints for the
+integer types) so the tests can run it against the C++ filter sample by sample.
+"""
+
+import re
+
+KEYWORDS = {
+    "FUNCTION_BLOCK", "END_FUNCTION_BLOCK", "VAR_INPUT", "VAR_OUTPUT", "VAR", "CONSTANT", "END_VAR", "ARRAY",
+    "OF", "IF", "THEN", "ELSIF", "ELSE", "END_IF", "FOR", "TO", "DO", "END_FOR", "AND", "OR", "XOR", "NOT",
+    "MOD", "TRUE", "FALSE",
+}
+ELEMENTARY = {"LREAL", "BOOL", "DWORD", "DINT", "LINT"}
+INTEGER = {"DINT", "LINT", "DWORD"}
+FUNCTIONS = {"ABS", "MAX", "MIN", "LIMIT", "LINT_TO_DINT", "DINT_TO_LINT", "LINT_TO_LREAL"}
+
+TOKEN = re.compile(r"""
+    (?P<ws>\s+) | (?P<comment>\(\*.*?\*\)) |
+    (?P<hex>16\#[0-9A-Fa-f_]+) |
+    (?P<real>\d+\.\d+(?:[Ee][+-]?\d+)?) |
+    (?P<int>\d+) |
+    (?P<id>[A-Za-z_][A-Za-z0-9_]*) |
+    (?P<op>:=|<=|>=|<>|\.\.|[-+*/=<>()\[\],;:])
+""", re.VERBOSE | re.DOTALL)
+
+
+class STError(Exception):
+    pass
+
+
+def tokenize(text):
+    pos, out = 0, []
+    while pos < len(text):
+        m = TOKEN.match(text, pos)
+        if not m:
+            line = text.count("\n", 0, pos) + 1
+            raise STError(f"line {line}: unexpected character {text[pos]!r}")
+        pos = m.end()
+        kind = m.lastgroup
+        if kind in ("ws", "comment"):
+            continue
+        line = text.count("\n", 0, m.start()) + 1
+        value = m.group()
+        if kind == "id":
+            if "__" in value or value.endswith("_"):
+                raise STError(f"line {line}: identifier {value!r} has '__' or a trailing '_'")
+            if value.upper() in KEYWORDS:
+                kind = "kw"
+                value = value.upper()
+        out.append((kind, value, line))
+    out.append(("eof", "", -1))
+    return out
+
+
+class Checker:
+    """Parses, type-checks and translates one FUNCTION_BLOCK."""
+
+    def __init__(self, text):
+        self.toks = tokenize(text)
+        self.i = 0
+        self.vars = {}  # name -> dict(kind, type, array(lo, hi) or None, init)
+        self.py = []    # translated body lines
+        self.counts = {"statements": 0, "if": 0, "for": 0, "calls": 0}
+        self.parse_pou()
+
+    # ---- token helpers
+    def peek(self, k=0):
+        return self.toks[self.i + k]
+
+    def take(self, value=None, kind=None):
+        t = self.toks[self.i]
+        if (value is not None and t[1] != value) or (kind is not None and t[0] != kind):
+            raise STError(f"line {t[2]}: expected {value or kind}, got {t[1]!r}")
+        self.i += 1
+        return t
+
+    def at(self, value):
+        return self.toks[self.i][1] == value
+
+    # ---- declarations
+    def parse_pou(self):
+        self.take("FUNCTION_BLOCK")
+        self.name = self.take(kind="id")[1]
+        while self.peek()[1] in ("VAR_INPUT", "VAR_OUTPUT", "VAR"):
+            self.parse_var_block()
+        body = self.parse_statements({"END_FUNCTION_BLOCK"}, 0)
+        self.take("END_FUNCTION_BLOCK")
+        self.take(kind="eof")
+        self.py = body
+
+    def parse_var_block(self):
+        kw = self.take()[1]
+        kind = {"VAR_INPUT": "input", "VAR_OUTPUT": "output", "VAR": "local"}[kw]
+        if kw == "VAR" and self.at("CONSTANT"):
+            self.take()
+            kind = "constant"
+        while not self.at("END_VAR"):
+            names = [self.take(kind="id")[1]]
+            while self.at(","):
+                self.take(",")
+                names.append(self.take(kind="id")[1])
+            self.take(":")
+            typ, arr = self.parse_type()
+            init = None
+            if self.at(":="):
+                self.take(":=")
+                init = self.parse_init(typ, arr)
+            elif kind == "constant":
+                raise STError(f"constant {names[0]} has no value")
+            self.take(";")
+            for n in names:
+                if n in self.vars or n.upper() in FUNCTIONS:
+                    raise STError(f"{n} declared twice")
+                self.vars[n] = {"kind": kind, "type": typ, "array": arr, "init": init}
+        self.take("END_VAR")
+
+    def parse_type(self):
+        if self.at("ARRAY"):
+            self.take("ARRAY")
+            self.take("[")
+            lo = int(self.take(kind="int")[1])
+            self.take("..")
+            hi = int(self.take(kind="int")[1])
+            self.take("]")
+            self.take("OF")
+            elem = self.take(kind="id")[1]
+            if elem not in ELEMENTARY or hi < lo:
+                raise STError(f"bad array type ARRAY[{lo}..{hi}] OF {elem}")
+            return elem, (lo, hi)
+        t = self.take(kind="id")
+        if t[1] not in ELEMENTARY:
+            raise STError(f"line {t[2]}: type {t[1]} is not in the subset {sorted(ELEMENTARY)}")
+        return t[1], None
+
+    def parse_literal(self, typ):
+        neg = 1
+        if self.at("-"):
+            self.take("-")
+            neg = -1
+        kind, value, line = self.take()
+        if typ == "LREAL":
+            if kind != "real":
+                raise STError(f"line {line}: LREAL value {value} needs a decimal point")
+            return neg * float(value)
+        if typ == "BOOL":
+            if value not in ("TRUE", "FALSE"):
+                raise STError(f"line {line}: bad BOOL {value}")
+            return value == "TRUE"
+        if kind == "int":
+            return neg * int(value)
+        if kind == "hex":
+            return neg * int(value[3:].replace("_", ""), 16)
+        raise STError(f"line {line}: bad {typ} literal {value}")
+
+    def parse_init(self, typ, arr):
+        if arr is None:
+            return self.parse_literal(typ)
+        self.take("[")
+        vals = [self.parse_literal(typ)]
+        while self.at(","):
+            self.take(",")
+            vals.append(self.parse_literal(typ))
+        self.take("]")
+        if len(vals) != arr[1] - arr[0] + 1:
+            raise STError(f"array initializer has {len(vals)} values for {arr[1] - arr[0] + 1} elements")
+        return vals
+
+    # ---- statements (translated to Python lines with indentation)
+    def parse_statements(self, stops, ind):
+        lines = []
+        while self.peek()[1] not in stops:
+            lines += self.parse_statement(ind)
+        return lines
+
+    def parse_statement(self, ind):
+        pad = "    " * ind
+        t = self.peek()
+        self.counts["statements"] += 1
+        if t[1] == "IF":
+            self.counts["if"] += 1
+            self.take("IF")
+            cond = self.expect_bool(self.parse_expr())
+            self.take("THEN")
+            out = [f"{pad}if {cond}:"] + (self.parse_statements({"ELSIF", "ELSE", "END_IF"}, ind + 1) or [pad + "    pass"])
+            while self.at("ELSIF"):
+                self.take("ELSIF")
+                cond = self.expect_bool(self.parse_expr())
+                self.take("THEN")
+                out += [f"{pad}elif {cond}:"] + (self.parse_statements({"ELSIF", "ELSE", "END_IF"}, ind + 1) or [pad + "    pass"])
+            if self.at("ELSE"):
+                self.take("ELSE")
+                out += [f"{pad}else:"] + (self.parse_statements({"END_IF"}, ind + 1) or [pad + "    pass"])
+            self.take("END_IF")
+            self.take(";")
+            return out
+        if t[1] == "FOR":
+            self.counts["for"] += 1
+            self.take("FOR")
+            var = self.take(kind="id")[1]
+            v = self.lookup(var, t[2])
+            if v["type"] not in ("DINT", "LINT") or v["array"] or v["kind"] in ("constant", "input"):
+                raise STError(f"line {t[2]}: FOR variable {var} must be a local integer")
+            self.take(":=")
+            lo = self.expect_type(self.parse_expr(), v["type"], t[2])
+            self.take("TO")
+            hi = self.expect_type(self.parse_expr(), v["type"], t[2])
+            self.take("DO")
+            body = self.parse_statements({"END_FOR"}, ind + 1) or [pad + "    pass"]
+            self.take("END_FOR")
+            self.take(";")
+            return [f"{pad}for s.{var} in range({lo}, ({hi}) + 1):"] + body
+        # assignment
+        name, line = self.take(kind="id")[1:]
+        v = self.lookup(name, line)
+        if v["kind"] in ("constant", "input"):
+            raise STError(f"line {line}: assignment to {v['kind']} {name}")
+        target = f"s.{name}"
+        if self.at("["):
+            if not v["array"]:
+                raise STError(f"line {line}: {name} is not an array")
+            self.take("[")
+            idx = self.expect_int(self.parse_expr(), line)
+            self.take("]")
+            target = f"s.{name}[({idx}) - {v['array'][0]}]"
+        elif v["array"]:
+            raise STError(f"line {line}: whole-array assignment to {name}")
+        self.take(":=")
+        value = self.expect_type(self.parse_expr(), v["type"], line)
+        self.take(";")
+        return [f"{pad}{target} = {value}"]
+
+    def lookup(self, name, line):
+        if name not in self.vars:
+            raise STError(f"line {line}: {name} is not declared")
+        return self.vars[name]
+
+    # ---- expressions: return (python_code, type); type "INT"/"REAL" for untyped literals
+    def expect_type(self, e, typ, line):
+        code, t = e
+        ok = t == typ or (t == "INT" and typ in INTEGER) or (t == "REAL" and typ == "LREAL")
+        if not ok:
+            raise STError(f"line {line}: {t} where {typ} is needed (no implicit conversion)")
+        return code
+
+    def expect_bool(self, e):
+        if e[1] != "BOOL":
+            raise STError(f"line {self.peek()[2]}: condition of type {e[1]}")
+        return e[0]
+
+    def expect_int(self, e, line):
+        if e[1] not in INTEGER | {"INT"}:
+            raise STError(f"line {line}: index of type {e[1]}")
+        return e[0]
+
+    @staticmethod
+    def unify(a, b, line, what):
+        ta, tb = a[1], b[1]
+        if ta == tb:
+            return ta
+        for lit, family in (("INT", INTEGER), ("REAL", {"LREAL"})):
+            if ta == lit and tb in family:
+                return tb
+            if tb == lit and ta in family:
+                return ta
+        raise STError(f"line {line}: {what} of {ta} and {tb}")
+
+    def parse_expr(self):
+        return self.binary(0)
+
+    LEVELS = [["OR"], ["XOR"], ["AND"], ["=", "<>"], ["<", ">", "<=", ">="], ["+", "-"], ["*", "/", "MOD"]]
+
+    def binary(self, level):
+        if level == len(self.LEVELS):
+            return self.unary()
+        left = self.binary(level + 1)
+        while self.peek()[1] in self.LEVELS[level]:
+            op, line = self.take()[1:3]
+            right = self.binary(level + 1)
+            t = self.unify(left, right, line, f"'{op}'")
+            if op in ("OR", "XOR", "AND"):
+                if t not in ("BOOL", "DWORD", "INT"):
+                    raise STError(f"line {line}: {op} on {t}")
+                py = {"OR": "or" if t == "BOOL" else "|", "XOR": "!=" if t == "BOOL" else "^",
+                      "AND": "and" if t == "BOOL" else "&"}[op]
+                left = (f"({left[0]} {py} {right[0]})", t)
+            elif op in ("=", "<>", "<", ">", "<=", ">="):
+                py = {"=": "==", "<>": "!="}.get(op, op)
+                left = (f"({left[0]} {py} {right[0]})", "BOOL")
+            else:
+                if t == "BOOL":
+                    raise STError(f"line {line}: arithmetic on BOOL")
+                if op == "MOD":
+                    if t not in INTEGER | {"INT"}:
+                        raise STError(f"line {line}: MOD on {t}")
+                    left = (f"_mod({left[0]}, {right[0]})", t)
+                elif op == "/":
+                    left = (f"({left[0]} / {right[0]})" if t in ("LREAL", "REAL") else f"_div({left[0]}, {right[0]})", t)
+                else:
+                    left = (f"({left[0]} {op} {right[0]})", t)
+        return left
+
+    def unary(self):
+        if self.at("-"):
+            line = self.take("-")[2]
+            code, t = self.unary()
+            if t == "BOOL":
+                raise STError(f"line {line}: negated BOOL")
+            return (f"(-{code})", t)
+        if self.at("NOT"):
+            line = self.take("NOT")[2]
+            code, t = self.unary()
+            if t != "BOOL":
+                raise STError(f"line {line}: NOT on {t}")
+            return (f"(not {code})", t)
+        return self.primary()
+
+    def primary(self):
+        kind, value, line = self.take()
+        if kind == "real":
+            return (repr(float(value)), "REAL")
+        if kind == "int":
+            return (value, "INT")
+        if kind == "hex":
+            return (str(int(value[3:].replace("_", ""), 16)), "INT")
+        if value in ("TRUE", "FALSE"):
+            return (str(value == "TRUE"), "BOOL")
+        if value == "(":
+            e = self.parse_expr()
+            self.take(")")
+            return (f"({e[0]})", e[1])
+        if kind != "id":
+            raise STError(f"line {line}: unexpected {value!r}")
+        if self.at("("):
+            return self.call(value, line)
+        v = self.lookup(value, line)
+        if self.at("["):
+            if not v["array"]:
+                raise STError(f"line {line}: {value} is not an array")
+            self.take("[")
+            idx = self.expect_int(self.parse_expr(), line)
+            self.take("]")
+            return (f"s.{value}[({idx}) - {v['array'][0]}]", v["type"])
+        if v["array"]:
+            raise STError(f"line {line}: array {value} used as a value")
+        return (f"s.{value}", v["type"])
+
+    def call(self, fn, line):
+        if fn not in FUNCTIONS:
+            raise STError(f"line {line}: {fn} is not a function of the subset")
+        self.counts["calls"] += 1
+        self.take("(")
+        args = [self.parse_expr()]
+        while self.at(","):
+            self.take(",")
+            args.append(self.parse_expr())
+        self.take(")")
+        arity = {"ABS": 1, "MAX": 2, "MIN": 2, "LIMIT": 3}.get(fn, 1)
+        if len(args) != arity:
+            raise STError(f"line {line}: {fn} takes {arity} arguments")
+        if fn in ("LINT_TO_DINT", "LINT_TO_LREAL"):
+            code = self.expect_type(args[0], "LINT", line)
+            return (f"_to_dint({code})", "DINT") if fn == "LINT_TO_DINT" else (f"float({code})", "LREAL")
+        if fn == "DINT_TO_LINT":
+            return (self.expect_type(args[0], "DINT", line), "LINT")
+        t = args[0][1]
+        for a in args[1:]:
+            t = self.unify((None, t), a, line, fn)
+        if t == "BOOL":
+            raise STError(f"line {line}: {fn} on BOOL")
+        codes = [a[0] for a in args]
+        if fn == "ABS":
+            return (f"abs({codes[0]})", t)
+        if fn == "MAX":  # IEC MAX/MIN on two values; ties return either (equal) value
+            return (f"_max({codes[0]}, {codes[1]})", t)
+        if fn == "MIN":
+            return (f"_min({codes[0]}, {codes[1]})", t)
+        return (f"_min(_max({codes[1]}, {codes[0]}), {codes[2]})", t)  # LIMIT(MN, IN, MX)
+
+    # ---- running
+    def instance(self):
+        """A Python object running the block: set inputs, call .run(), read outputs."""
+        src = ["def _body(s):"] + ["    " + line for line in self.py] + ["    pass"]
+        env = {
+            "_max": lambda a, b: b if a < b else a,   # std::max
+            "_min": lambda a, b: b if b < a else a,   # std::min
+            "_mod": lambda a, b: int(abs(a) % abs(b)) * (1 if a >= 0 else -1),  # truncating, as IEC/C
+            "_div": lambda a, b: int(a / b),
+            "_to_dint": self._to_dint,
+        }
+        exec("\n".join(src), env)  # noqa: S102 - our own checked translation
+        body = env["_body"]
+        vars_ = self.vars
+
+        class Instance:
+            def __init__(self):
+                for n, v in vars_.items():
+                    zero = {"LREAL": 0.0, "BOOL": False}.get(v["type"], 0)
+                    if v["array"]:
+                        size = v["array"][1] - v["array"][0] + 1
+                        setattr(self, n, list(v["init"]) if v["init"] is not None else [zero] * size)
+                    else:
+                        setattr(self, n, v["init"] if v["init"] is not None else zero)
+
+            def run(self):
+                body(self)
+
+        return Instance()
+
+    @staticmethod
+    def _to_dint(x):
+        if not -2**31 <= x < 2**31:
+            raise STError(f"LINT_TO_DINT overflow: {x}")
+        return x
