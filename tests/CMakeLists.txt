@@ -75,10 +75,17 @@ if(INSHAPE_BUILD_CLI)
   set(INSHAPE_EXPORT_DIR ${CMAKE_CURRENT_BINARY_DIR}/export_c)
   set(INSHAPE_EXPORT_SOURCES "")
   function(inshape_export_case name)
-    add_custom_command(OUTPUT ${INSHAPE_EXPORT_DIR}/${name}.c ${INSHAPE_EXPORT_DIR}/${name}.h
-                       COMMAND inshape_cli export --format c --name ${name} --output ${INSHAPE_EXPORT_DIR} ${ARGN}
+    set(dir ${INSHAPE_EXPORT_DIR})
+    add_custom_command(OUTPUT ${dir}/${name}.c ${dir}/${name}.h ${dir}/${name}_test.c
+                       COMMAND inshape_cli export --format c --name ${name} --output ${dir} ${ARGN}
                        DEPENDS inshape_cli VERBATIM)
-    set(INSHAPE_EXPORT_SOURCES ${INSHAPE_EXPORT_SOURCES} ${INSHAPE_EXPORT_DIR}/${name}.c PARENT_SCOPE)
+    set(INSHAPE_EXPORT_SOURCES ${INSHAPE_EXPORT_SOURCES} ${dir}/${name}.c PARENT_SCOPE)
+    # The exported test bench (golden vectors from the C++ filter), built and run as a user would.
+    add_executable(${name}_bench ${dir}/${name}.c ${dir}/${name}_test.c)
+    set_target_properties(${name}_bench PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+    target_compile_options(${name}_bench PRIVATE -Wall -Wextra -Werror -pedantic -O2)
+    target_link_libraries(${name}_bench PRIVATE m)
+    add_test(NAME export_bench_${name} COMMAND ${name}_bench)
   endfunction()
   inshape_export_case(exp_zv_zvzo --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --damping 0.02 --sample-time 0.002)
   inshape_export_case(exp_ei_single --accel-shaper ei --frequency 0.8 --sample-time 0.004)

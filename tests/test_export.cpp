@@ -142,7 +142,7 @@ TEST(Export, StructuredTextAndPlcOpenMatchGoldenFiles) {
                     "--name CraneSway --output " + dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const fs::path golden = fs::path(INSHAPE_SOURCE_DIR) / "tests" / "golden";
-  for (const char* f : {"CraneSway.st", "CraneSway.xml"}) {
+  for (const char* f : {"CraneSway.st", "CraneSway.xml", "CraneSway_test.st"}) {
     const std::string got = slurp(dir / f);
     ASSERT_FALSE(got.empty()) << f;
     if (std::getenv("INSHAPE_UPDATE_GOLDEN")) {

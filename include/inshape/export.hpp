@@ -27,6 +27,23 @@ struct TapTable {
   double moment = 0.0;               // sum amplitude * delay, in tap order (as DigitalShaper)
 };
 
+// The test bench shipped with every export: a realistic operator trace (accelerate in joystick
+// steps, hold with sensor jitter, stop, reverse, jog, rest), given as segments so the generated
+// bench can rebuild it, and the C++ filter's outputs at up to 400 checkpoints.
+struct BenchSegment {
+  double level;
+  std::int64_t samples;
+  bool jitter;  // + 0.01 when k % 7 == 3, - 0.01 when k % 11 == 5 (k counts from 0 over the trace)
+};
+struct TestBench {
+  std::vector<BenchSegment> segments;
+  std::vector<std::int64_t> check_sample;
+  std::vector<double> velocity, position, predicted_stop;  // at check_sample
+  std::int64_t samples = 0;
+};
+// The command of the bench at sample k of segment `seg` (the rule above).
+double bench_command(const BenchSegment& seg, std::int64_t k);
+
 struct FilterDescription {
   std::string name;          // C identifier / ST POU name
   double sample_period = 0;  // Ts [s]
@@ -40,6 +57,7 @@ struct FilterDescription {
   std::size_t ring_size = 0;  // a power of two >= capacity + 2
   TapTable accel, decel;      // decel: the identity tap for E-stop, empty in single mode
   std::string accel_label, decel_label;  // how the shapers were named (comments only)
+  TestBench bench;                       // computed by the C++ OperatorFilter
 };
 
 // Validates the configuration as OperatorFilter does (throws std::invalid_argument) and describes
@@ -54,7 +72,9 @@ struct ExportedFile {
   std::string contents;
 };
 enum class ExportFormat { kC, kStructuredText, kJson };
-// kC: NAME.h, NAME.c; kStructuredText: NAME.st, NAME.xml (PLCopen TC6 XML); kJson: NAME.json.
+// kC: NAME.h, NAME.c, NAME_test.c (the bench: exits non-zero on a mismatch beyond 1e-9);
+// kStructuredText: NAME.st, NAME.xml (PLCopen TC6 XML), NAME_test.st (PROGRAM NAME_TEST, the bench);
+// kJson: NAME.json.
 std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format);
 ExportFormat export_format_from_name(std::string_view name);  // "c", "st", "json"; throws otherwise
 

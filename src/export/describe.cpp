@@ -36,7 +36,41 @@ void check_name(std::string_view name) {
                                             name));
 }
 
+TestBench make_bench(const FilterConfig& config, const FilterDescription& d) {
+  const auto c = static_cast<std::int64_t>(d.capacity);
+  const std::int64_t step = std::max<std::int64_t>(1, c / 8);
+  TestBench b;
+  b.segments = {{0.0, 5, false},   {0.25, step, false}, {0.5, step, false},   {0.75, step, false},
+                {1.0, 2 * c, true}, {0.0, c + 10, false}, {-0.6, c, true},     {0.6, c, false},
+                {0.0, c / 2 + 1, false}, {0.3, std::max<std::int64_t>(2, c / 10), false}, {0.0, c + 10, false}};
+  OperatorFilter f(config);
+  for (const auto& s : b.segments) b.samples += s.samples;
+  const std::int64_t every = std::max<std::int64_t>(1, (b.samples + 399) / 400);
+  FilterOutput o;
+  std::int64_t k = 0;
+  for (const auto& s : b.segments)
+    for (std::int64_t i = 0; i < s.samples; ++i, ++k) {
+      f.update(bench_command(s, k), o);
+      if (k % every == every - 1 || k + 1 == b.samples) {
+        b.check_sample.push_back(k);
+        b.velocity.push_back(o.velocity);
+        b.position.push_back(o.position);
+        b.predicted_stop.push_back(o.predicted_stop);
+      }
+    }
+  return b;
+}
+
 }  // namespace
+
+double bench_command(const BenchSegment& seg, std::int64_t k) {
+  double u = seg.level;
+  if (seg.jitter) {
+    if (k % 7 == 3) u += 0.01;
+    if (k % 11 == 5) u -= 0.01;
+  }
+  return u;
+}
 
 FilterDescription describe_filter(const FilterConfig& config, std::string_view name, std::string_view accel_label,
                                   std::string_view decel_label) {
@@ -66,6 +100,7 @@ FilterDescription describe_filter(const FilterConfig& config, std::string_view n
   if (d.dual) d.decel = taps_of(p.decel);
   d.accel_label = std::string(accel_label);
   d.decel_label = std::string(decel_label);
+  d.bench = make_bench(config, d);
   return d;
 }
 
@@ -79,9 +114,13 @@ ExportFormat export_format_from_name(std::string_view name) {
 std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format) {
   switch (format) {
     case ExportFormat::kC:
-      return {{d.name + ".h", detail::print_c_header(d)}, {d.name + ".c", detail::print_c_source(d)}};
+      return {{d.name + ".h", detail::print_c_header(d)},
+              {d.name + ".c", detail::print_c_source(d)},
+              {d.name + "_test.c", detail::print_c_bench(d)}};
     case ExportFormat::kStructuredText:
-      return {{d.name + ".st", detail::print_st(d)}, {d.name + ".xml", detail::print_plcopen_xml(d)}};
+      return {{d.name + ".st", detail::print_st(d)},
+              {d.name + ".xml", detail::print_plcopen_xml(d)},
+              {d.name + "_test.st", detail::print_st_bench(d)}};
     case ExportFormat::kJson:
       return {{d.name + ".json", detail::print_json(d)}};
   }

@@ -27,7 +27,7 @@ import re
 KEYWORDS = {
     "FUNCTION_BLOCK", "END_FUNCTION_BLOCK", "VAR_INPUT", "VAR_OUTPUT", "VAR", "CONSTANT", "END_VAR", "ARRAY",
     "OF", "IF", "THEN", "ELSIF", "ELSE", "END_IF", "FOR", "TO", "DO", "END_FOR", "AND", "OR", "XOR", "NOT",
-    "MOD", "TRUE", "FALSE",
+    "MOD", "TRUE", "FALSE", "PROGRAM", "END_PROGRAM",
 }
 ELEMENTARY = {"LREAL", "BOOL", "DWORD", "DINT", "LINT"}
 INTEGER = {"DINT", "LINT", "DWORD"}
@@ -39,7 +39,7 @@ TOKEN = re.compile(r"""
     (?P<real>\d+\.\d+(?:[Ee][+-]?\d+)?) |
     (?P<int>\d+) |
     (?P<id>[A-Za-z_][A-Za-z0-9_]*) |
-    (?P<op>:=|<=|>=|<>|\.\.|[-+*/=<>()\[\],;:])
+    (?P<op>:=|<=|>=|<>|\.\.|[-+*/=<>()\[\],;:.])
 """, re.VERBOSE | re.DOTALL)
 
 
@@ -74,7 +74,8 @@ def tokenize(text):
 class Checker:
     """Parses, type-checks and translates one FUNCTION_BLOCK."""
 
-    def __init__(self, text):
+    def __init__(self, text, blocks=None):
+        self.blocks = {b.name: b for b in (blocks or [])}  # FUNCTION_BLOCK types a PROGRAM may instantiate
         self.toks = tokenize(text)
         self.i = 0
         self.vars = {}  # name -> dict(kind, type, array(lo, hi) or None, init)
@@ -98,12 +99,17 @@ class Checker:
 
     # ---- declarations
     def parse_pou(self):
-        self.take("FUNCTION_BLOCK")
+        self.pou = self.take()[1]
+        if self.pou not in ("FUNCTION_BLOCK", "PROGRAM"):
+            raise STError(f"expected FUNCTION_BLOCK or PROGRAM, got {self.pou}")
         self.name = self.take(kind="id")[1]
         while self.peek()[1] in ("VAR_INPUT", "VAR_OUTPUT", "VAR"):
+            if self.pou == "PROGRAM" and self.peek()[1] != "VAR":
+                raise STError("the PROGRAM subset has VAR blocks only")
             self.parse_var_block()
-        body = self.parse_statements({"END_FUNCTION_BLOCK"}, 0)
-        self.take("END_FUNCTION_BLOCK")
+        end = "END_" + self.pou
+        body = self.parse_statements({end}, 0)
+        self.take(end)
         self.take(kind="eof")
         self.py = body
 
@@ -121,6 +127,8 @@ class Checker:
             self.take(":")
             typ, arr = self.parse_type()
             init = None
+            if typ in self.blocks and (self.at(":=") or kind != "local"):
+                raise STError(f"block instance {names[0]} must be a plain VAR without initial value")
             if self.at(":="):
                 self.take(":=")
                 init = self.parse_init(typ, arr)
@@ -147,6 +155,8 @@ class Checker:
                 raise STError(f"bad array type ARRAY[{lo}..{hi}] OF {elem}")
             return elem, (lo, hi)
         t = self.take(kind="id")
+        if t[1] in self.blocks:
+            return t[1], None
         if t[1] not in ELEMENTARY:
             raise STError(f"line {t[2]}: type {t[1]} is not in the subset {sorted(ELEMENTARY)}")
         return t[1], None
@@ -228,9 +238,11 @@ class Checker:
             self.take("END_FOR")
             self.take(";")
             return [f"{pad}for s.{var} in range({lo}, ({hi}) + 1):"] + body
-        # assignment
+        # assignment, or a call of a block instance
         name, line = self.take(kind="id")[1:]
         v = self.lookup(name, line)
+        if v["type"] in self.blocks:
+            return self.fb_call(name, self.blocks[v["type"]], line, pad)
         if v["kind"] in ("constant", "input"):
             raise STError(f"line {line}: assignment to {v['kind']} {name}")
         target = f"s.{name}"
@@ -361,7 +373,34 @@ class Checker:
             return (f"s.{value}[({idx}) - {v['array'][0]}]", v["type"])
         if v["array"]:
             raise STError(f"line {line}: array {value} used as a value")
+        if v["type"] in self.blocks:
+            self.take(".")
+            member = self.take(kind="id")[1]
+            mv = self.blocks[v["type"]].vars.get(member)
+            if mv is None or mv["kind"] != "output":
+                raise STError(f"line {line}: {member} is not an output of {v['type']}")
+            return (f"s.{value}.{member}", mv["type"])
         return (f"s.{value}", v["type"])
+
+    def fb_call(self, inst, block, line, pad):
+        """inst(Input := expr, ...); -- formal call with inputs only."""
+        self.counts["calls"] += 1
+        self.take("(")
+        out = []
+        seen = set()
+        while not self.at(")"):
+            pname = self.take(kind="id")[1]
+            pv = block.vars.get(pname)
+            if pv is None or pv["kind"] != "input" or pname in seen:
+                raise STError(f"line {line}: {pname} is not an input of {block.name} (or given twice)")
+            seen.add(pname)
+            self.take(":=")
+            out.append(f"{pad}s.{inst}.{pname} = {self.expect_type(self.parse_expr(), pv['type'], line)}")
+            if not self.at(")"):
+                self.take(",")
+        self.take(")")
+        self.take(";")
+        return out + [f"{pad}s.{inst}.run()"]
 
     def call(self, fn, line):
         if fn not in FUNCTIONS:
@@ -409,10 +448,14 @@ class Checker:
         exec("\n".join(src), env)  # noqa: S102 - our own checked translation
         body = env["_body"]
         vars_ = self.vars
+        blocks = self.blocks
 
         class Instance:
             def __init__(self):
                 for n, v in vars_.items():
+                    if v["type"] in blocks:
+                        setattr(self, n, blocks[v["type"]].instance())
+                        continue
                     zero = {"LREAL": 0.0, "BOOL": False}.get(v["type"], 0)
                     if v["array"]:
                         size = v["array"][1] - v["array"][0] + 1

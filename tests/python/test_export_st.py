@@ -147,3 +147,32 @@ def test_checker_rejects_what_a_compiler_would(tmp_path, mutation, error):
     assert old in text
     with pytest.raises(st_check.STError, match=error):
         st_check.Checker(text.replace(old, new, 1))
+
+
+@pytest.mark.parametrize("name", ["DualBalanced", "Estop"])
+def test_structured_text_bench_passes_and_catches_a_wrong_value(tmp_path, name):
+    export(tmp_path, name, CASES[name][0])
+    block = st_check.Checker((tmp_path / f"{name}.st").read_text())
+    bench_text = (tmp_path / f"{name}_test.st").read_text()
+    bench = st_check.Checker(bench_text, blocks=[block])
+    assert bench.pou == "PROGRAM" and bench.name == f"{name}_TEST"
+
+    def run(checker):
+        prog = checker.instance()
+        cycles = 0
+        while not prog.Done:
+            prog.run()
+            cycles += 1
+            assert cycles < 100000
+        return prog
+
+    prog = run(bench)
+    assert prog.Failures == 0 and prog.FirstFailure == -1
+    assert prog.Check == len(bench.vars["CHECK_SAMPLE"]["init"])
+    # One golden value off by 1e-6: the bench must say so.
+    values = bench.vars["CHECK_POSITION"]["init"]
+    i = len(values) // 2
+    wrong = st_check.Checker(bench_text, blocks=[block])
+    wrong.vars["CHECK_POSITION"]["init"][i] += 1e-6
+    bad = run(wrong)
+    assert bad.Failures == 1 and bad.FirstFailure == bench.vars["CHECK_SAMPLE"]["init"][i]
