@@ -4,13 +4,16 @@ No ST compiler is packaged for Debian, so the tests check the generated FUNCTION
 grammar of the subset it uses (IEC 61131-3 3rd ed., Part 3 section 7.3 "Structured Text"):
 
   pou        := FUNCTION_BLOCK id var_block* stmt* END_FUNCTION_BLOCK
+              | PROGRAM id (VAR [CONSTANT] decl* END_VAR)* stmt* END_PROGRAM   (the test bench)
   var_block  := (VAR_INPUT | VAR_OUTPUT | VAR [CONSTANT]) decl* END_VAR
   decl       := id {',' id} ':' type [':=' init] ';'
   type       := LREAL | BOOL | DWORD | DINT | LINT | ARRAY '[' int '..' int ']' OF elementary
   stmt       := target ':=' expr ';' | IF expr THEN stmt* {ELSIF expr THEN stmt*} [ELSE stmt*] END_IF ';'
               | FOR id ':=' expr TO expr DO stmt* END_FOR ';'
+              | instance '(' input ':=' expr {',' input ':=' expr} ')' ';'     (formal call of a block)
   expr       := precedence of Table 71: OR < XOR < AND < (= <>) < (< > <= >=) < (+ -) < (* / MOD)
-                < unary (- NOT) < primary; primary := literal | id ['[' expr ']'] | call | '(' expr ')'
+                < unary (- NOT) < primary; primary := literal | id ['[' expr ']'] | instance '.' output
+                | call | '(' expr ')'
 
 and the semantic rules a strict compiler enforces: every name declared once; no assignment to
 inputs or constants; array subscripts only on arrays, with integer indices; strong typing (no
