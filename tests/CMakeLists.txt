@@ -55,7 +55,12 @@ add_test(NAME package_consumer
 if(INSHAPE_BUILD_PYTHON)
   # pytest (Debian python3-pytest) on the module in the build tree.
   add_test(NAME python_tests COMMAND ${Python_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/python -p no:cacheprovider)
-  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg;INSHAPE_C_LIBRARY=$<TARGET_FILE:inshape>;INSHAPE_CLI=$<$<BOOL:${INSHAPE_BUILD_CLI}>:$<TARGET_FILE:inshape_cli>>" TIMEOUT 300)
+  # The C API / export tests (test_ctypes.py, test_export_st.py) find the library and the CLI here.
+  set(inshape_cli_env "")
+  if(INSHAPE_BUILD_CLI)
+    set(inshape_cli_env ";INSHAPE_CLI=$<TARGET_FILE:inshape_cli>")
+  endif()
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg;INSHAPE_C_LIBRARY=$<TARGET_FILE:inshape>${inshape_cli_env}" TIMEOUT 300)
 endif()
 
 # ---- issue 14: the C API from C, and `inshape export` -------------------------------------------

@@ -122,6 +122,8 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
       {"--format c --accel-shaper zv --sample-time 0.01 --policy lazy", "--policy"},
       {"--format c --accel-shaper zv --sample-time 0.4", "sampl"},  // too coarse for a 1 Hz mode
       {"--format c --accel-shaper zv --decel-shaper zv-zo --sample-time 0.01 --dip-return-fraction 2", "dip return"},
+      {"--format st --accel-shaper zv --decel-shaper zv-zo --frequency 0.001 --sample-time 0.0005", "ring of"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --name crane-x", "--name"},
   };
   for (const Bad& b : bad) {
     const CliResult r = cli("export " + b.args + " --output " + dir.string());

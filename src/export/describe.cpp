@@ -94,6 +94,12 @@ FilterDescription describe_filter(const FilterConfig& config, std::string_view n
                                            static_cast<std::int64_t>(d.capacity));
   d.ring_size = 1;
   while (d.ring_size < d.capacity + 2) d.ring_size *= 2;
+  // Each pipeline keeps two rings of doubles; beyond 2^20 entries (32 MiB for a dual filter) no
+  // controller has the memory, and the ST index conversion would no longer be portable.
+  if (d.ring_size > (std::size_t(1) << 20))
+    throw std::invalid_argument(fmt::format("--sample-time: the shapers span {} samples of {:g} s, a ring of {} entries; "
+                                            "exported filters allow at most 1048576 (use a longer sample time)",
+                                            d.capacity, d.sample_period, d.ring_size));
   d.dip_return_fraction = config.dip_return_fraction;
   d.max_command = config.max_command;
   d.accel = taps_of(p.accel);
