@@ -2,6 +2,9 @@
 // (the library's export.hpp does the work; this parses the options and writes the files).
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -12,7 +15,46 @@
 
 namespace inshape::cli {
 
-void write_atomically(const std::string& path, const std::string& text);  // shape.cpp
+namespace {
+
+// All files or none: each is written to a temporary beside its target, and only when every one is
+// complete are they renamed into place (the temporaries are removed on any failure). Local to this
+// subcommand so it does not depend on how the other subcommands write (main's cli/output.hpp can
+// replace it on merge).
+void write_all(const std::filesystem::path& dir, const std::vector<ExportedFile>& files, std::string& listing) {
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> done;  // (temporary, target)
+  auto cleanup = [&] {
+    std::error_code ignored;
+    for (const auto& [tmp, target] : done) std::filesystem::remove(tmp, ignored);
+  };
+  for (const auto& f : files) {
+    const std::filesystem::path target = dir / f.filename;
+    const std::filesystem::path tmp = target.string() + ".tmp-inshape";
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      cleanup();
+      throw std::invalid_argument(fmt::format("--output: cannot write '{}'", target.string()));
+    }
+    done.emplace_back(tmp, target);
+    out << f.contents;
+    out.flush();
+    if (!out) {
+      cleanup();
+      throw std::runtime_error(fmt::format("--output: writing '{}' failed", target.string()));
+    }
+  }
+  for (const auto& [tmp, target] : done) {
+    std::error_code ec;
+    std::filesystem::rename(tmp, target, ec);
+    if (ec) {
+      cleanup();
+      throw std::invalid_argument(fmt::format("--output: cannot write '{}': {}", target.string(), ec.message()));
+    }
+    listing += target.string() + "\n";
+  }
+}
+
+}  // namespace
 
 void add_export(CLI::App& app, Emit emit) {
   auto* cmd = app.add_subcommand("export", "write the operator filter as self-contained C, IEC 61131-3 ST or JSON");
@@ -62,11 +104,7 @@ void add_export(CLI::App& app, Emit emit) {
     if (ec || !std::filesystem::is_directory(args->output))
       throw std::invalid_argument(fmt::format("--output: cannot create directory '{}'", args->output));
     std::string text;
-    for (const auto& f : files) {
-      const std::string path = (std::filesystem::path(args->output) / f.filename).string();
-      write_atomically(path, f.contents);
-      text += path + "\n";
-    }
+    write_all(args->output, files, text);
     emit({text});
   });
 }
