@@ -124,6 +124,9 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
       {"--format c --accel-shaper zv --decel-shaper zv-zo --sample-time 0.01 --dip-return-fraction 2", "dip return"},
       {"--format st --accel-shaper zv --decel-shaper zv-zo --frequency 0.001 --sample-time 0.0005", "ring of"},
       {"--format c --accel-shaper zv --sample-time 0.01 --name crane-x", "--name"},
+      {"--format st --accel-shaper zv --sample-time 0.01 --name filter", "Structured Text keyword"},  // the bench's instance
+      {"--format c --accel-shaper zv --sample-time 0.01 --name end_if", "Structured Text keyword"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --name _x", "--name"},
   };
   for (const Bad& b : bad) {
     const CliResult r = cli("export " + b.args + " --output " + dir.string());

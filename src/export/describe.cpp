@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -25,15 +26,49 @@ TapTable taps_of(const DigitalShaper& s) {
 }
 
 void check_name(std::string_view name) {
-  bool ok = !name.empty() && name.size() <= 40 && !std::isdigit(static_cast<unsigned char>(name[0]));
+  bool ok = !name.empty() && name.size() <= 40 && std::isalpha(static_cast<unsigned char>(name[0]));
   for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
   // ST identifiers may not contain "__" or end with "_" (IEC 61131-3 6.1.2).
   ok = ok && name.find("__") == std::string_view::npos && name.back() != '_';
   if (!ok)
     throw std::invalid_argument(fmt::format("--name: '{}' is not usable as a C and Structured Text identifier "
-                                            "(1 to 40 letters, digits and single '_', not starting with a digit "
-                                            "or ending with '_')",
+                                            "(1 to 40 letters, digits and single '_', starting with a letter, "
+                                            "not ending with '_')",
                                             name));
+}
+
+// ST is case-insensitive and the block's name shares the namespace of its keywords and of the
+// names the generated code uses (its variables, the bench's instance): refuse a clash, found by
+// printing the block for a probe name and collecting every identifier in it.
+void check_not_reserved(const FilterDescription& d) {
+  FilterDescription probe = d;
+  probe.name = "Probe9";
+  std::string text = detail::print_st(probe) + detail::print_st_bench(probe);
+  std::set<std::string> used = {"WHILE", "REPEAT", "UNTIL", "CASE", "EXIT", "RETURN", "FUNCTION", "TYPE", "STRUCT",
+                                "METHOD", "INTERFACE", "PROPERTY", "THIS", "SUPER", "REAL", "INT", "SINT", "UINT",
+                                "UDINT", "ULINT", "WORD", "BYTE", "LWORD", "STRING", "TIME", "POINTER", "REFERENCE"};
+  std::string word;
+  bool comment = false;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    const char c = i < text.size() ? text[i] : ' ';
+    if (!comment && c == '(' && i + 1 < text.size() && text[i + 1] == '*') comment = true;
+    if (comment) {
+      if (c == ')' && i > 0 && text[i - 1] == '*') comment = false;
+      continue;
+    }
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') {
+      word += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    } else {
+      if (!word.empty() && !std::isdigit(static_cast<unsigned char>(word[0]))) used.insert(word);
+      word.clear();
+    }
+  }
+  std::string upper_name;
+  for (char c : d.name) upper_name += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (used.count(upper_name))
+    throw std::invalid_argument(fmt::format("--name: '{}' is a Structured Text keyword or a name the generated block "
+                                            "uses (ST ignores case); choose another, e.g. '{}_Filter'",
+                                            d.name, d.name));
 }
 
 TestBench make_bench(const FilterConfig& config, const FilterDescription& d) {
@@ -107,6 +142,7 @@ FilterDescription describe_filter(const FilterConfig& config, std::string_view n
   d.accel_label = std::string(accel_label);
   d.decel_label = std::string(decel_label);
   d.bench = make_bench(config, d);
+  check_not_reserved(d);
   return d;
 }
 
