@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 
 # The subcommands as a library, so tests and fuzzers can reach the parsers without the binary.
-add_library(inshape_cli_core STATIC parse.cpp common.cpp design.cpp analyze.cpp shape.cpp crane_options.cpp simulate.cpp sweep.cpp export.cpp)
+add_library(inshape_cli_core STATIC parse.cpp common.cpp design.cpp analyze.cpp shape.cpp crane_options.cpp simulate.cpp sweep.cpp)
 target_include_directories(inshape_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(inshape_cli_core PUBLIC inshape::inshape CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
                       PRIVATE inshape_warnings)
@@ -10,3 +10,6 @@ add_executable(inshape_cli main.cpp)
 set_target_properties(inshape_cli PROPERTIES OUTPUT_NAME inshape INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(inshape_cli PRIVATE inshape_cli_core inshape_warnings)
 install(TARGETS inshape_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Issue 14: `inshape export`.
+target_sources(inshape_cli_core PRIVATE export.cpp)

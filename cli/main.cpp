@@ -17,8 +17,8 @@ int main(int argc, char** argv) {
   inshape::cli::add_analyze(app, emit);
   inshape::cli::add_shape(app, emit);
   inshape::cli::add_simulate(app, emit);
-  inshape::cli::add_sweep(app, emit);
   inshape::cli::add_export(app, emit);
+  inshape::cli::add_sweep(app, emit);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
