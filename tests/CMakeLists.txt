@@ -104,8 +104,24 @@ if(INSHAPE_BUILD_CLI)
   target_include_directories(inshape_export_c PUBLIC ${INSHAPE_EXPORT_DIR})
   inshape_test(test_export_c)
   target_link_libraries(test_export_c PRIVATE inshape_export_c m)
-  # The same files through the C compilers directly (gcc, and clang when installed).
+  # The same comparison with the generated C compiled by clang (when installed).
   find_program(INSHAPE_CLANG clang)
+  if(INSHAPE_CLANG AND NOT INSHAPE_SANITIZE)
+    set(clang_objects "")
+    foreach(src ${INSHAPE_EXPORT_SOURCES})
+      get_filename_component(stem ${src} NAME_WE)
+      set(obj ${INSHAPE_EXPORT_DIR}/${stem}.clang.o)
+      add_custom_command(OUTPUT ${obj}
+                         COMMAND ${INSHAPE_CLANG} -std=c99 -Wall -Wextra -Werror -pedantic -O2 -c ${src} -o ${obj}
+                         DEPENDS ${src} VERBATIM)
+      list(APPEND clang_objects ${obj})
+    endforeach()
+    add_executable(test_export_c_clang test_export_c.cpp ${clang_objects})
+    target_link_libraries(test_export_c_clang PRIVATE inshape::inshape GTest::gtest_main inshape_warnings m)
+    target_include_directories(test_export_c_clang PRIVATE ${INSHAPE_EXPORT_DIR})
+    gtest_discover_tests(test_export_c_clang TEST_PREFIX "clang." DISCOVERY_TIMEOUT 60)
+  endif()
+  # The same files through the C compilers directly (gcc, and clang when installed).
   foreach(cc ${CMAKE_C_COMPILER} ${INSHAPE_CLANG})
     get_filename_component(cc_name ${cc} NAME)
     add_test(NAME export_c_strict_${cc_name}
