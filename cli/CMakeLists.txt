@@ -11,3 +11,6 @@ add_executable(inshape_cli main.cpp)
 set_target_properties(inshape_cli PROPERTIES OUTPUT_NAME inshape INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(inshape_cli PRIVATE inshape_cli_core inshape_warnings)
 install(TARGETS inshape_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Issue 14: `inshape export`.
+target_sources(inshape_cli_core PRIVATE export.cpp)

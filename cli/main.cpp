@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   inshape::cli::add_analyze(app, emit);
   inshape::cli::add_shape(app, emit);
   inshape::cli::add_simulate(app, emit);
+  inshape::cli::add_export(app, emit);
   inshape::cli::add_sweep(app, emit);
   // Help and version go through std::cout: a failed write there is an error too.
   const auto printed = [](int code) {
