@@ -64,6 +64,9 @@ target_compile_features(inshape PUBLIC cxx_std_20)
 set_target_properties(inshape PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                       INSTALL_RPATH "$ORIGIN")
 
+# Identification and recommendation (issue 13): inshape::identify, with FFTW.
+add_subdirectory(src/identify)
+
 if(INSHAPE_BUILD_CLI)
   add_subdirectory(cli)
 endif()

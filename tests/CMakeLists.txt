@@ -35,3 +35,7 @@ if(INSHAPE_BUILD_PYTHON)
   add_test(NAME python_tests COMMAND ${Python_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/python -p no:cacheprovider)
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg" TIMEOUT 300)
 endif()
+
+# Identification and recommendation (issue 13).
+inshape_test(test_identify)
+target_link_libraries(test_identify PRIVATE inshape::identify)

@@ -1,0 +1,166 @@
+// inshape/identify.hpp - modes (frequency, damping) identified from recorded data.
+//
+// Two estimators, both returning the Mode convention (frequency_hz is the undamped natural
+// frequency w_n / 2 pi, damping the ratio zeta):
+//  - free decay: a sum of damped sinusoids plus offset and linear drift, fitted by nonlinear least
+//    squares (Levenberg-Marquardt, Eigen) started from a matrix-pencil estimate (Hua & Sarkar 1990,
+//    "Matrix pencil method for estimating parameters of exponentially damped/undamped sinusoids in
+//    noise", IEEE Trans. ASSP 38(5)); 95 % confidence intervals from the fit's covariance;
+//  - forced response (a resonance sweep, e.g. Klipper's TEST_RESONANCES): Welch PSD (Welch 1967),
+//    peaks, damping from the half-power bandwidth with the window's resolution taken out.
+#pragma once
+
+#include <cstddef>
+#include <iosfwd>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace inshape {
+
+// ---------------------------------------------------------------------------------------------
+// Recorded traces
+// ---------------------------------------------------------------------------------------------
+
+// One record: a time column and one or more signal columns, all the same length.
+struct Trace {
+  std::string source;                        // file name (for messages)
+  std::vector<double> time;                  // [s], strictly increasing
+  std::vector<std::string> names;            // signal column names, e.g. "accel_x"
+  std::vector<std::vector<double>> columns;  // columns[c][i] is signal c at time[i]
+  std::size_t skipped_rows = 0;              // bad rows dropped under skip_bad_rows
+  bool klipper = false;                      // header was Klipper's "#time,accel_x,accel_y,accel_z"
+};
+
+struct TraceReadOptions {
+  // Drop rows that are not numbers (NaN, text, missing fields) and rows whose time does not
+  // increase, counting them in Trace::skipped_rows, instead of failing on the first one.
+  bool skip_bad_rows = false;
+};
+
+// CSV with a header; the first column is time ("t", "time", or Klipper's "#time"), the others are
+// signals. Comment lines starting with '#' after the header and blank lines are ignored. Throws
+// std::invalid_argument naming `source`, the line number and the problem for a bad header, a row
+// that is not all numbers, a NaN, or a time that does not increase (a repeated timestamp), unless
+// skip_bad_rows; and when fewer than 16 rows remain.
+Trace read_trace_csv(std::istream& in, const std::string& source, const TraceReadOptions& options = {});
+Trace read_trace_file(const std::string& path, const TraceReadOptions& options = {});
+
+// Sampling of a time column: the median interval and how uneven it is.
+struct Sampling {
+  double sample_rate_hz;     // 1 / median interval
+  double max_deviation;      // max |dt - median| / median
+  bool uniform;              // max_deviation <= 1 %
+};
+Sampling sampling(const std::vector<double>& time);
+
+// The signal on a uniform grid t0 + k/rate covering [time.front(), time.back()] (linear
+// interpolation). Used when the sampling is uneven; the fit itself runs on the recorded times.
+std::vector<double> resample_uniform(const std::vector<double>& time, const std::vector<double>& x,
+                                     double rate_hz);
+
+// ---------------------------------------------------------------------------------------------
+// Identification
+// ---------------------------------------------------------------------------------------------
+
+struct IdentifiedMode {
+  double frequency_hz;                  // undamped natural frequency
+  double damping;                       // zeta
+  double frequency_ci_lo, frequency_ci_hi;  // 95 % confidence interval [Hz]
+  double damping_ci_lo, damping_ci_hi;      // 95 % confidence interval
+  double amplitude;                     // free decay: initial amplitude; spectrum: peak PSD
+  std::string axis;                     // signal column name
+};
+
+struct Identification {
+  std::vector<IdentifiedMode> modes;
+  std::string method;                   // "free-decay" or "spectrum"
+  std::size_t samples = 0;              // rows used (all records and columns' rows)
+  double sample_rate_hz = 0.0;          // median of the records
+  std::vector<std::string> warnings;    // uneven sampling, unresolved peaks, poor fits, ...
+  std::string details;                  // how it was computed (window, overlap, fit), one line
+
+  // For plots: the data analysed and what the method made of it (first record/axis for free
+  // decay; every axis for the spectrum).
+  struct Curve {
+    std::string axis;
+    std::vector<double> x, data, model;  // free decay: t, signal, fit; spectrum: f, PSD, (empty)
+  };
+  std::vector<Curve> curves;
+};
+
+struct FreeDecayOptions {
+  int modes = 1;                        // how many damped sinusoids to fit (1..8)
+  double band_lo_hz = 0.0;              // only modes inside [lo, hi] (hi 0: up to Nyquist)
+  double band_hi_hz = 0.0;
+  // Fit from this time on [s]; NaN: from the largest deviation of the detrended signal (the
+  // moment the free decay starts, e.g. just after the stop or the impulse).
+  double start_time = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Fits x(t) = c0 + c1 (t - t0) + sum_k exp(-zeta_k w_k (t - t0)) (a_k cos(w_dk (t - t0)) +
+// b_k sin(w_dk (t - t0))), w_dk = w_k sqrt(1 - zeta_k^2), to every column of every trace (records
+// fitted separately, estimates combined by inverse-variance weighting per mode and axis).
+// Throws std::invalid_argument for bad options, DesignError-free: a fit that finds no mode in the
+// band throws std::runtime_error with the reason.
+Identification identify_free_decay(const std::vector<Trace>& traces, const FreeDecayOptions& options = {});
+// The same on arrays (one record, one signal).
+Identification identify_free_decay(const std::vector<double>& t, const std::vector<double>& x,
+                                   const FreeDecayOptions& options = {});
+
+struct SpectrumOptions {
+  int modes = 1;                        // peaks reported per axis (1..8)
+  double band_lo_hz = 0.0;              // peaks searched in [lo, hi] (0, 0: 1 % of Nyquist to 95 %)
+  double band_hi_hz = 0.0;
+  // Welch segment length in samples (power of two); 0: the largest power of two <= the sample rate
+  // (about 1 Hz resolution), at most a quarter of the record. Hann window, 50 % overlap.
+  std::size_t segment = 0;
+  // The excitation's PSD grows as f^input_exponent; peaks are read off PSD / f^input_exponent.
+  // Klipper's resonance test moves at acceleration accel_per_hz * f sweeping at a constant Hz/s, so
+  // its input PSD grows as f^2. NaN: 2 for Klipper accelerometer files, 0 (flat) otherwise.
+  double input_exponent = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Welch PSD of every column of every trace (records of the same axis are averaged segment by
+// segment), peaks and half-power damping per axis. Each column is one axis.
+Identification identify_spectrum(const std::vector<Trace>& traces, const SpectrumOptions& options = {});
+Identification identify_spectrum(const std::vector<double>& t, const std::vector<double>& x,
+                                 const SpectrumOptions& options = {});
+
+// Welch PSD (one-sided, density [unit^2/Hz]) of a uniformly sampled signal: Hann window, 50 %
+// overlap, each segment's mean removed (scipy.signal.welch's defaults).
+struct Psd {
+  std::vector<double> frequency_hz, density;
+  std::size_t segments = 0, segment = 0;
+};
+Psd welch_psd(const std::vector<double>& x, double rate_hz, std::size_t segment);
+
+// Half-power (-3 dB) damping of a resonance measured through a Welch PSD with a Hann window of
+// `segment` samples at `rate_hz`: the model |T(f)|^2 of a base-excited mode (transmissibility,
+// flat input) smeared by the window's spectral kernel is matched to the measured peak frequency
+// and half-power width. Returns {natural frequency, damping}; resolved = false when the measured
+// width is within 10 % of the window's own, where the damping is only an upper bound.
+struct HalfPowerResult {
+  double frequency_hz, damping;
+  bool resolved;
+};
+HalfPowerResult half_power_corrected(double peak_hz, double width_hz, double rate_hz, std::size_t segment);
+
+enum class IdentifyMethod { kAuto, kFreeDecay, kSpectrum };
+struct IdentifyOptions {
+  IdentifyMethod method = IdentifyMethod::kAuto;
+  int modes = 1;
+  double band_lo_hz = 0.0, band_hi_hz = 0.0;
+  double start_time = std::numeric_limits<double>::quiet_NaN();
+  std::size_t segment = 0;
+  double input_exponent = std::numeric_limits<double>::quiet_NaN();
+};
+// kAuto: the spectrum for Klipper accelerometer files and for signals that do not decay (RMS of the
+// last quarter above half the first quarter's), free decay otherwise. The choice is in `warnings`.
+Identification identify(const std::vector<Trace>& traces, const IdentifyOptions& options = {});
+
+// "free-decay", "spectrum", "auto".
+IdentifyMethod parse_identify_method(std::string_view name);
+
+}  // namespace inshape

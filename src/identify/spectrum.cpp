@@ -1,0 +1,339 @@
+// Forced-response identification: Welch PSD, peaks, half-power damping corrected for the window.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "detail.hpp"
+#include "inshape/identify.hpp"
+
+namespace inshape {
+
+namespace {
+
+constexpr double kZ95 = 1.959963984540054;
+constexpr double kPi = std::numbers::pi;
+
+// Per-bin sums over Welch segments (Welch 1967): sum of the segment periodograms and of their
+// squares, so the average and an effective number of averages can be formed per bin.
+struct WelchSums {
+  std::vector<double> sum, sum_sq;
+  std::size_t segments = 0;
+};
+
+void welch_accumulate(const std::vector<double>& x, double rate, std::size_t seg, WelchSums& acc) {
+  const std::vector<double> w = identify_detail::hann(seg);
+  double w2 = 0;
+  for (double v : w) w2 += v * v;
+  const double scale = 1.0 / (rate * w2);  // density scaling, as scipy.signal.welch(scaling='density')
+  const std::size_t bins = seg / 2 + 1;
+  if (acc.sum.empty()) acc.sum.assign(bins, 0.0), acc.sum_sq.assign(bins, 0.0);
+  std::vector<double> buf(seg);
+  for (std::size_t start = 0; start + seg <= x.size(); start += seg / 2) {
+    double mean = 0;
+    for (std::size_t i = 0; i < seg; ++i) mean += x[start + i];
+    mean /= static_cast<double>(seg);
+    for (std::size_t i = 0; i < seg; ++i) buf[i] = (x[start + i] - mean) * w[i];
+    std::vector<double> p = identify_detail::power_spectrum(buf, seg);
+    for (std::size_t k = 0; k < bins; ++k) {
+      const bool edge = k == 0 || (seg % 2 == 0 && k == bins - 1);
+      const double v = p[k] * scale * (edge ? 1.0 : 2.0);
+      acc.sum[k] += v;
+      acc.sum_sq[k] += v * v;
+    }
+    ++acc.segments;
+  }
+}
+
+// Hann window's spectral kernel |W(nu)|^2 / |W(0)|^2, nu in bins: W(nu) ~ sinc(nu) / (1 - nu^2).
+double hann_kernel(double nu) {
+  if (std::abs(nu) < 1e-9) return 1.0;
+  if (std::abs(std::abs(nu) - 1.0) < 1e-7) return 0.25;
+  const double s = std::sin(kPi * nu) / (kPi * nu) / (1.0 - nu * nu);
+  return s * s;
+}
+
+// |T(f)|^2 of a base-excited mode (absolute transmissibility): (1 + (2 zeta r)^2) /
+// ((1 - r^2)^2 + (2 zeta r)^2), r = f / f_n.
+double transmissibility2(double f, double fn, double zeta) {
+  const double r = f / fn, c = 2 * zeta * r;
+  return (1 + c * c) / ((1 - r * r) * (1 - r * r) + c * c);
+}
+
+struct Measured {
+  double peak_hz, width_hz;
+};
+
+// What the estimator reads off PSD bins p (spacing delta, bin k the highest): the peak by
+// log-parabolic (Gaussian) interpolation, exact for a Gaussian and close for a Hann main lobe,
+// and the half-power points by linear interpolation between bins. The model is read off the same
+// bins, so the coarse sampling biases both alike.
+Measured read_peak(const std::vector<double>& p, std::size_t k, double delta, double f0) {
+  const double la = std::log(p[k - 1]), lb = std::log(p[k]), lc = std::log(p[k + 1]);
+  const double den = la - 2 * lb + lc;
+  const double peak = f0 + static_cast<double>(k) * delta + (den < 0 ? 0.5 * (la - lc) / den * delta : 0.0);
+  const double level = p[k] / 2;
+  std::size_t l = k, r = k;
+  while (l > 0 && p[l] > level) --l;
+  while (r + 1 < p.size() && p[r] > level) ++r;
+  const double f1 = f0 + (static_cast<double>(l) + (level - p[l]) / (p[l + 1] - p[l])) * delta;
+  const double f2 = f0 + (static_cast<double>(r - 1) + (p[r - 1] - level) / (p[r - 1] - p[r])) * delta;
+  return {peak, f2 - f1};
+}
+
+// |T|^2 smeared by the window kernel (what a Welch PSD estimates), sampled on the PSD's bins
+// f = j delta, then read like the data.
+Measured measure_model(double fn, double zeta, double delta) {
+  const double b = 2 * zeta * fn;
+  const double h = std::max(std::min(b, delta) / 20.0, delta / 400.0);
+  const double half = 6 * b + 8 * delta, kernel_half = 8 * delta;
+  const auto nk = static_cast<long>(kernel_half / h);
+  const auto nc = static_cast<long>(half / h);
+  std::vector<double> kernel(static_cast<std::size_t>(2 * nk + 1));
+  for (long j = -nk; j <= nk; ++j) kernel[static_cast<std::size_t>(j + nk)] = hann_kernel(static_cast<double>(j) * h / delta);
+  const long ns = nc + nk;
+  std::vector<double> s(static_cast<std::size_t>(2 * ns + 1));
+  for (long i = -ns; i <= ns; ++i) {
+    const double f = fn + static_cast<double>(i) * h;
+    s[static_cast<std::size_t>(i + ns)] = f > 0 ? transmissibility2(f, fn, zeta) : 0.0;
+  }
+  // Bins j delta inside the convolved span.
+  const auto j0 = static_cast<long>(std::ceil((fn - half + h) / delta)), j1 = static_cast<long>(std::floor((fn + half - h) / delta));
+  std::vector<double> bins;
+  for (long j = std::max(j0, 1L); j <= j1; ++j) {
+    const double u = (static_cast<double>(j) * delta - fn) / h;
+    const auto i = static_cast<long>(std::floor(u));
+    const double frac = u - static_cast<double>(i);
+    double v[2];
+    for (int q = 0; q < 2; ++q) {
+      double acc = 0;
+      for (long m = -nk; m <= nk; ++m) acc += s[static_cast<std::size_t>(i + q - m + ns)] * kernel[static_cast<std::size_t>(m + nk)];
+      v[q] = acc;
+    }
+    bins.push_back(v[0] + frac * (v[1] - v[0]));
+  }
+  const double f0 = static_cast<double>(std::max(j0, 1L)) * delta;
+  std::size_t k = static_cast<std::size_t>(std::max_element(bins.begin(), bins.end()) - bins.begin());
+  k = std::clamp<std::size_t>(k, 1, bins.size() - 2);
+  return read_peak(bins, k, delta, f0);
+}
+
+}  // namespace
+
+Psd welch_psd(const std::vector<double>& x, double rate_hz, std::size_t segment) {
+  if (segment < 8 || segment > x.size())
+    throw std::invalid_argument(fmt::format("welch_psd: segment {} must be in [8, {}] samples", segment, x.size()));
+  WelchSums acc;
+  welch_accumulate(x, rate_hz, segment, acc);
+  Psd psd;
+  psd.segments = acc.segments;
+  psd.segment = segment;
+  for (std::size_t k = 0; k < acc.sum.size(); ++k) {
+    psd.frequency_hz.push_back(static_cast<double>(k) * rate_hz / static_cast<double>(segment));
+    psd.density.push_back(acc.sum[k] / static_cast<double>(acc.segments));
+  }
+  return psd;
+}
+
+HalfPowerResult half_power_corrected(double peak_hz, double width_hz, double rate_hz, std::size_t segment) {
+  if (!(peak_hz > 0) || !(width_hz > 0) || !(rate_hz > 0) || segment < 8)
+    throw std::invalid_argument("half_power_corrected: peak, width and rate must be > 0, segment >= 8");
+  const double delta = rate_hz / static_cast<double>(segment);
+  // The window alone (Hann: 1.44 bins at -3 dB) sets the narrowest peak a PSD can show.
+  const double window_width = measure_model(peak_hz, 1e-7, delta).width_hz;
+  double fn = peak_hz, zeta = std::max(width_hz * width_hz - window_width * window_width, 1e-4 * width_hz * width_hz);
+  zeta = std::sqrt(zeta) / (2 * peak_hz);
+  bool converged = false;
+  for (int it = 0; it < 60; ++it) {
+    const Measured m = measure_model(fn, zeta, delta);
+    const double rf = peak_hz / m.peak_hz, rz = width_hz / m.width_hz;
+    fn *= rf;
+    // The measured width grows slower than zeta when the window dominates: a damped update.
+    zeta = std::clamp(zeta * std::pow(rz, 1.5), 1e-6, 0.9);
+    if (std::abs(rf - 1) < 1e-10 && std::abs(rz - 1) < 1e-8) {
+      converged = true;
+      break;
+    }
+  }
+  const bool resolved = converged && width_hz > 1.1 * window_width;
+  return {fn, zeta, resolved};
+}
+
+Identification identify_spectrum(const std::vector<Trace>& traces, const SpectrumOptions& o) {
+  if (o.modes < 1 || o.modes > 8) throw std::invalid_argument(fmt::format("--modes: {} is not in 1..8", o.modes));
+  if (o.band_lo_hz < 0 || o.band_hi_hz < 0 || (o.band_hi_hz > 0 && o.band_hi_hz <= o.band_lo_hz))
+    throw std::invalid_argument(fmt::format("--band: [{}, {}] Hz must have 0 <= LO < HI", o.band_lo_hz, o.band_hi_hz));
+  if (traces.empty()) throw std::invalid_argument("identify: no input records");
+  Identification out;
+  out.method = "spectrum";
+  const double rate = sampling(traces.front().time).sample_rate_hz;  // common rate of every record
+  out.sample_rate_hz = rate;
+  std::size_t shortest = traces.front().time.size();
+  for (const Trace& tr : traces) shortest = std::min(shortest, tr.time.size());
+  std::size_t seg = o.segment;
+  if (seg == 0) {
+    seg = 16;
+    while (seg * 2 <= rate && seg * 2 <= shortest / 4) seg *= 2;
+  }
+  if (seg < 16 || seg > shortest)
+    throw std::invalid_argument(fmt::format("--segment: {} samples must be in [16, {}] (the shortest record)", seg, shortest));
+  const double exponent = std::isnan(o.input_exponent) ? (traces.front().klipper ? 2.0 : 0.0) : o.input_exponent;
+  if (!std::isfinite(exponent) || std::abs(exponent) > 4)
+    throw std::invalid_argument(fmt::format("--input-exponent: {} is not in [-4, 4]", exponent));
+  std::vector<std::string> axes;
+  std::vector<WelchSums> sums;
+  for (const Trace& tr : traces) {
+    const Sampling s = sampling(tr.time);
+    const bool resample = !s.uniform || std::abs(s.sample_rate_hz - rate) > 0.01 * rate;
+    if (resample)
+      out.warnings.push_back(fmt::format("{}: {} sampling (median {:.6g} Hz, intervals deviate up to {:.1f} %); "
+                                         "resampled to {:.6g} Hz by linear interpolation",
+                                         tr.source, s.uniform ? "different" : "uneven", s.sample_rate_hz,
+                                         100 * s.max_deviation, rate));
+    if (tr.skipped_rows > 0) out.warnings.push_back(fmt::format("{}: {} bad rows skipped", tr.source, tr.skipped_rows));
+    for (std::size_t c = 0; c < tr.columns.size(); ++c) {
+      const std::vector<double> x = resample ? resample_uniform(tr.time, tr.columns[c], rate) : tr.columns[c];
+      out.samples += x.size();
+      auto it = std::find(axes.begin(), axes.end(), tr.names[c]);
+      if (it == axes.end()) {
+        axes.push_back(tr.names[c]);
+        sums.push_back({});
+        it = axes.end() - 1;
+      }
+      welch_accumulate(x, rate, seg, sums[static_cast<std::size_t>(it - axes.begin())]);
+    }
+  }
+  const double delta = rate / static_cast<double>(seg);
+  const double nyq = rate / 2;
+  const double lo_hz = o.band_lo_hz > 0 ? o.band_lo_hz : std::max(0.01 * nyq, 2 * delta);
+  const double hi_hz = o.band_hi_hz > 0 ? std::min(o.band_hi_hz, 0.95 * nyq) : 0.95 * nyq;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const WelchSums& acc = sums[a];
+    const std::size_t bins = acc.sum.size();
+    std::vector<double> p(bins), freq(bins), keff(bins);
+    for (std::size_t k = 0; k < bins; ++k) {
+      p[k] = acc.sum[k] / static_cast<double>(acc.segments);
+      freq[k] = static_cast<double>(k) * delta;
+      // Effective number of averages (participation ratio): all segments for stationary data, only
+      // the segments that cover a bin for a sweep. Hann at 50 % overlap adds 1.056x variance.
+      keff[k] = acc.sum_sq[k] > 0 ? acc.sum[k] * acc.sum[k] / acc.sum_sq[k] / 1.056 : 1.0;
+    }
+    out.curves.push_back({axes[a], freq, p, {}});
+    for (std::size_t k = 1; k < bins && exponent != 0.0; ++k) p[k] /= std::pow(freq[k], exponent);
+    const auto lo_bin = static_cast<std::size_t>(std::ceil(lo_hz / delta));
+    const auto hi_bin = std::min(static_cast<std::size_t>(std::floor(hi_hz / delta)), bins - 2);
+    const std::vector<std::size_t> pk = identify_detail::peaks(p, lo_bin, hi_bin, 2.0);
+    if (pk.empty()) {
+      out.warnings.push_back(fmt::format("{}: no resonance peak (at least 3 dB above both sides) in [{:.4g}, {:.4g}] Hz",
+                                         axes[a], lo_hz, hi_hz));
+      continue;
+    }
+    if (pk.size() < static_cast<std::size_t>(o.modes))
+      out.warnings.push_back(fmt::format("{}: {} of the {} requested peaks found", axes[a], pk.size(), o.modes));
+    std::vector<IdentifiedMode> found;
+    for (std::size_t i = 0; i < pk.size() && i < static_cast<std::size_t>(o.modes); ++i) {
+      const std::size_t k = pk[i];
+      const Measured seen = read_peak(p, k, delta, 0.0);
+      const double peak_hz = seen.peak_hz;
+      const double level = p[k] / 2;
+      std::size_t l = k, r = k;
+      while (l > 0 && p[l] > level) --l;
+      while (r + 1 < bins && p[r] > level) ++r;
+      const double f1 = 0.0, f2 = seen.width_hz;
+      const HalfPowerResult hp = half_power_corrected(peak_hz, f2 - f1, rate, seg);
+      // Noise of the crossings: sigma_P = P / sqrt(K_eff) at the crossing and at the peak (the
+      // level), over the PSD's slope there (Bendat & Piersol, Random Data, 4th ed., sec. 8.5).
+      const double slope1 = (p[l + 1] - p[l]) / delta, slope2 = (p[r - 1] - p[r]) / delta;
+      const double sp = p[k] / std::sqrt(keff[k]);
+      const double s1 = std::sqrt(std::pow(level / std::sqrt(keff[l]), 2) + sp * sp / 4) / std::max(slope1, 1e-300);
+      const double s2 = std::sqrt(std::pow(level / std::sqrt(keff[r]), 2) + sp * sp / 4) / std::max(slope2, 1e-300);
+      const double sb = std::hypot(s1, s2), sf = sb / 2;
+      const HalfPowerResult hp_w = half_power_corrected(peak_hz, f2 - f1 + std::max(sb, 1e-6 * (f2 - f1)), rate, seg);
+      const double dzdb = (hp_w.damping - hp.damping) / std::max(sb, 1e-6 * (f2 - f1));
+      const double sz = std::abs(dzdb) * sb;
+      IdentifiedMode m;
+      m.frequency_hz = hp.frequency_hz;
+      m.damping = hp.damping;
+      m.frequency_ci_lo = hp.frequency_hz - kZ95 * sf;
+      m.frequency_ci_hi = hp.frequency_hz + kZ95 * sf;
+      m.damping_ci_lo = std::max(0.0, hp.damping - kZ95 * sz);
+      m.damping_ci_hi = hp.damping + kZ95 * sz;
+      m.amplitude = out.curves.back().data[k];
+      m.axis = axes[a];
+      if (!hp.resolved) {
+        m.damping_ci_lo = 0.0;
+        out.warnings.push_back(fmt::format("{}: the peak at {:.4g} Hz is no wider than the window's resolution ({:.3g} Hz "
+                                           "bins): damping {:.3g} is an upper bound; use a longer --segment or free decay",
+                                           axes[a], peak_hz, delta, hp.damping));
+      }
+      found.push_back(m);
+    }
+    std::sort(found.begin(), found.end(), [](const IdentifiedMode& x, const IdentifiedMode& y) { return x.frequency_hz < y.frequency_hz; });
+    out.modes.insert(out.modes.end(), found.begin(), found.end());
+  }
+  if (out.modes.empty()) throw std::runtime_error("identify: no resonance peak found on any axis");
+  const std::size_t segs = sums.empty() ? 0 : sums.front().segments;
+  out.details = fmt::format("Welch PSD, Hann window of {} samples ({:.4g} Hz bins), 50 % overlap, {} segments per axis, "
+                            "mean removed per segment; peaks read off PSD / f^{:g} (the excitation's spectrum); damping from the half-power bandwidth matched to the base-excited "
+                            "|T|^2 smeared by the window; 95 % CIs from the PSD variance at the half-power points (noise only)",
+                            seg, delta, segs, exponent);
+  return out;
+}
+
+Identification identify_spectrum(const std::vector<double>& t, const std::vector<double>& x, const SpectrumOptions& o) {
+  if (t.size() != x.size()) throw std::invalid_argument("identify: t and x must have the same length");
+  if (t.size() < 64) throw std::invalid_argument("identify: the spectrum needs at least 64 samples");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i]) || !std::isfinite(x[i]))
+      throw std::invalid_argument(fmt::format("identify: sample {} is not finite", i));
+    if (i > 0 && !(t[i] > t[i - 1])) throw std::invalid_argument(fmt::format("identify: t[{}] does not increase", i));
+  }
+  Trace tr{"signal", t, {"x"}, {x}, 0, false};
+  return identify_spectrum(std::vector<Trace>{tr}, o);
+}
+
+Identification identify(const std::vector<Trace>& traces, const IdentifyOptions& o) {
+  if (traces.empty()) throw std::invalid_argument("identify: no input records");
+  IdentifyMethod method = o.method;
+  std::string why;
+  if (method == IdentifyMethod::kAuto) {
+    if (traces.front().klipper) {
+      method = IdentifyMethod::kSpectrum;
+      why = "Klipper accelerometer data: spectrum";
+    } else {
+      // A free decay loses energy: RMS of the last quarter well below the first quarter's.
+      const std::vector<double> y = identify_detail::detrended(traces.front().time, traces.front().columns.front());
+      const std::size_t q = y.size() / 4;
+      double first = 0, last = 0;
+      for (std::size_t i = 0; i < q; ++i) first += y[i] * y[i], last += y[y.size() - 1 - i] * y[y.size() - 1 - i];
+      const bool decays = last < 0.25 * first;
+      method = decays ? IdentifyMethod::kFreeDecay : IdentifyMethod::kSpectrum;
+      why = fmt::format("the signal's RMS {} from the first to the last quarter ({:.3g} x): {}",
+                        decays ? "decays" : "does not decay", std::sqrt(last / std::max(first, 1e-300)),
+                        decays ? "free decay" : "spectrum");
+    }
+  }
+  Identification out;
+  if (method == IdentifyMethod::kFreeDecay) {
+    FreeDecayOptions f;
+    f.modes = o.modes;
+    f.band_lo_hz = o.band_lo_hz;
+    f.band_hi_hz = o.band_hi_hz;
+    f.start_time = o.start_time;
+    out = identify_free_decay(traces, f);
+  } else {
+    SpectrumOptions s;
+    s.modes = o.modes;
+    s.band_lo_hz = o.band_lo_hz;
+    s.band_hi_hz = o.band_hi_hz;
+    s.segment = o.segment;
+    s.input_exponent = o.input_exponent;
+    out = identify_spectrum(traces, s);
+  }
+  if (!why.empty()) out.warnings.insert(out.warnings.begin(), "method auto: " + why);
+  return out;
+}
+
+}  // namespace inshape

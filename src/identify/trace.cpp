@@ -1,0 +1,175 @@
+// Reading recorded traces (CSV) and handling their sampling.
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <istream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "inshape/identify.hpp"
+
+namespace inshape {
+
+namespace {
+
+std::string trim(std::string_view s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return std::string(s.substr(a, b - a));
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    out.push_back(trim(std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The whole field must be a number; NaN and infinities are reported as such.
+bool parse_number(const std::string& field, double& value, std::string& problem) {
+  if (field.empty()) {
+    problem = "is empty";
+    return false;
+  }
+  errno = 0;
+  char* end = nullptr;
+  value = std::strtod(field.c_str(), &end);
+  if (end != field.c_str() + field.size()) {
+    problem = fmt::format("is not a number ('{}')", field);
+    return false;
+  }
+  if (!std::isfinite(value)) {
+    problem = fmt::format("is not finite ('{}')", field);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Trace read_trace_csv(std::istream& in, const std::string& source, const TraceReadOptions& options) {
+  Trace trace;
+  trace.source = source;
+  std::string line;
+  std::size_t line_no = 0;
+  std::size_t time_line = 0;  // line of the last accepted row
+  bool have_header = false;
+  std::size_t width = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string t = trim(line);
+    if (t.empty()) continue;
+    if (!have_header) {
+      std::vector<std::string> names = split(t);
+      const std::string first = lower(names[0]);
+      if (first != "t" && first != "time" && first != "#time" && first != "# time")
+        throw std::invalid_argument(fmt::format(
+            "{}: line {}: the header's first column must be the time ('t', 'time' or Klipper's '#time'), got '{}'",
+            source, line_no, names[0]));
+      if (names.size() < 2)
+        throw std::invalid_argument(fmt::format("{}: line {}: the header names no signal column after '{}'", source,
+                                                line_no, names[0]));
+      trace.klipper = first[0] == '#';
+      for (std::size_t c = 1; c < names.size(); ++c) {
+        if (names[c].empty())
+          throw std::invalid_argument(fmt::format("{}: line {}: header column {} has no name", source, line_no, c + 1));
+        trace.names.push_back(names[c]);
+      }
+      width = names.size();
+      trace.columns.assign(width - 1, {});
+      have_header = true;
+      continue;
+    }
+    if (t[0] == '#') continue;  // comments (Klipper writes none after the header, others do)
+    const std::vector<std::string> fields = split(t);
+    std::string problem;
+    std::vector<double> row(width);
+    if (fields.size() != width) {
+      problem = fmt::format("has {} fields, the header has {}", fields.size(), width);
+    } else {
+      for (std::size_t c = 0; c < width && problem.empty(); ++c) {
+        std::string p;
+        if (!parse_number(fields[c], row[c], p))
+          problem = fmt::format("column '{}' {}", c == 0 ? std::string("time") : trace.names[c - 1], p);
+      }
+      if (problem.empty() && !trace.time.empty() && !(row[0] > trace.time.back()))
+        problem = fmt::format("time {} does not increase (line {} has {}){}", fields[0], time_line,
+                              trace.time.back(), row[0] == trace.time.back() ? ": repeated timestamp" : "");
+    }
+    if (!problem.empty()) {
+      if (options.skip_bad_rows) {
+        ++trace.skipped_rows;
+        continue;
+      }
+      throw std::invalid_argument(fmt::format("{}: line {}: {} (--skip-bad-rows drops such rows)", source, line_no, problem));
+    }
+    trace.time.push_back(row[0]);
+    for (std::size_t c = 1; c < width; ++c) trace.columns[c - 1].push_back(row[c]);
+    time_line = line_no;
+  }
+  if (!have_header) throw std::invalid_argument(fmt::format("{}: no header line (expected e.g. 't,x')", source));
+  if (trace.time.size() < 16)
+    throw std::invalid_argument(fmt::format("{}: {} data rows, at least 16 are needed", source, trace.time.size()));
+  return trace;
+}
+
+Trace read_trace_file(const std::string& path, const TraceReadOptions& options) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(fmt::format("--input: cannot read '{}'", path));
+  return read_trace_csv(in, path, options);
+}
+
+Sampling sampling(const std::vector<double>& time) {
+  if (time.size() < 2) throw std::invalid_argument("sampling: at least two samples are needed");
+  std::vector<double> dt(time.size() - 1);
+  for (std::size_t i = 0; i + 1 < time.size(); ++i) dt[i] = time[i + 1] - time[i];
+  std::vector<double> sorted = dt;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  double dev = 0.0;
+  for (double d : dt) dev = std::max(dev, std::abs(d - median) / median);
+  return {1.0 / median, dev, dev <= 0.01};
+}
+
+std::vector<double> resample_uniform(const std::vector<double>& time, const std::vector<double>& x, double rate_hz) {
+  if (time.size() != x.size() || time.size() < 2)
+    throw std::invalid_argument("resample_uniform: time and signal must have the same length >= 2");
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
+    throw std::invalid_argument("resample_uniform: rate must be finite and > 0");
+  const double span = time.back() - time.front();
+  const std::size_t n = static_cast<std::size_t>(std::floor(span * rate_hz + 1e-9)) + 1;
+  std::vector<double> out(n);
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double tk = time.front() + static_cast<double>(k) / rate_hz;
+    while (j + 2 < time.size() && time[j + 1] < tk) ++j;
+    const double u = std::clamp((tk - time[j]) / (time[j + 1] - time[j]), 0.0, 1.0);
+    out[k] = x[j] + u * (x[j + 1] - x[j]);
+  }
+  return out;
+}
+
+IdentifyMethod parse_identify_method(std::string_view name) {
+  if (name == "auto") return IdentifyMethod::kAuto;
+  if (name == "free-decay") return IdentifyMethod::kFreeDecay;
+  if (name == "spectrum") return IdentifyMethod::kSpectrum;
+  throw std::invalid_argument(fmt::format("--method: '{}' is not one of auto, free-decay, spectrum", name));
+}
+
+}  // namespace inshape
