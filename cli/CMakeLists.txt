@@ -9,4 +9,11 @@ target_link_libraries(inshape_cli_core PUBLIC inshape::inshape CLI11::CLI11 nloh
 add_executable(inshape_cli main.cpp)
 set_target_properties(inshape_cli PROPERTIES OUTPUT_NAME inshape INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(inshape_cli PRIVATE inshape_cli_core inshape_warnings)
+# identify / recommend (issue 13): their own library (FFTW via inshape::identify, cairo for --plot).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(inshape_cli_identify STATIC identify.cpp recommend.cpp plot.cpp)
+target_link_libraries(inshape_cli_identify PUBLIC inshape_cli_core inshape::identify PRIVATE PkgConfig::CAIRO inshape_warnings)
+target_link_libraries(inshape_cli PRIVATE inshape_cli_identify)
+
 install(TARGETS inshape_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   inshape::cli::add_shape(app, emit);
   inshape::cli::add_simulate(app, emit);
   inshape::cli::add_sweep(app, emit);
+  inshape::cli::add_identify(app, emit);
+  inshape::cli::add_recommend(app, emit);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -16,5 +16,7 @@ void add_analyze(CLI::App& app, Emit emit);
 void add_shape(CLI::App& app, Emit emit);
 void add_simulate(CLI::App& app, Emit emit);
 void add_sweep(CLI::App& app, Emit emit);
+void add_identify(CLI::App& app, Emit emit);    // issue 13
+void add_recommend(CLI::App& app, Emit emit);   // issue 13
 
 }  // namespace inshape::cli

@@ -156,8 +156,9 @@ struct IdentifyOptions {
   std::size_t segment = 0;
   double input_exponent = std::numeric_limits<double>::quiet_NaN();
 };
-// kAuto: the spectrum for Klipper accelerometer files and for signals that do not decay (RMS of the
-// last quarter above half the first quarter's), free decay otherwise. The choice is in `warnings`.
+// kAuto: the spectrum for Klipper accelerometer files and for signals that do not decay (from the
+// fit start, RMS of the last quarter >= 0.89 of the first quarter's), free decay otherwise. The choice is in
+// `warnings`.
 Identification identify(const std::vector<Trace>& traces, const IdentifyOptions& options = {});
 
 // "free-decay", "spectrum", "auto".

@@ -175,7 +175,7 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
   std::size_t seg = o.segment;
   if (seg == 0) {
     seg = 16;
-    while (seg * 2 <= rate && seg * 2 <= shortest / 4) seg *= 2;
+    while (static_cast<double>(seg * 2) <= rate && seg * 2 <= shortest / 4) seg *= 2;
   }
   if (seg < 16 || seg > shortest)
     throw std::invalid_argument(fmt::format("--segment: {} samples must be in [16, {}] (the shortest record)", seg, shortest));
@@ -273,7 +273,8 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
     std::sort(found.begin(), found.end(), [](const IdentifiedMode& x, const IdentifiedMode& y) { return x.frequency_hz < y.frequency_hz; });
     out.modes.insert(out.modes.end(), found.begin(), found.end());
   }
-  if (out.modes.empty()) throw std::runtime_error("identify: no resonance peak found on any axis");
+  if (out.modes.empty())
+    throw std::runtime_error("identify: spectrum: no resonance peak found on any axis (a free decay? --method free-decay)");
   const std::size_t segs = sums.empty() ? 0 : sums.front().segments;
   out.details = fmt::format("Welch PSD, Hann window of {} samples ({:.4g} Hz bins), 50 % overlap, {} segments per axis, "
                             "mean removed per segment; peaks read off PSD / f^{:g} (the excitation's spectrum); damping from the half-power bandwidth matched to the base-excited "
@@ -304,11 +305,20 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
       why = "Klipper accelerometer data: spectrum";
     } else {
       // A free decay loses energy: RMS of the last quarter well below the first quarter's.
-      const std::vector<double> y = identify_detail::detrended(traces.front().time, traces.front().columns.front());
+      // From the fit's start (given, or the largest deviation), as the free-decay fit would.
+      std::vector<double> y = identify_detail::detrended(traces.front().time, traces.front().columns.front());
+      std::size_t start = 0;
+      if (std::isnan(o.start_time)) {
+        for (std::size_t i = 0; i < y.size(); ++i)
+          if (std::abs(y[i]) > std::abs(y[start])) start = i;
+      } else {
+        while (start + 1 < y.size() && traces.front().time[start] < o.start_time) ++start;
+      }
+      y.erase(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(std::min(start, y.size() - 8)));
       const std::size_t q = y.size() / 4;
       double first = 0, last = 0;
       for (std::size_t i = 0; i < q; ++i) first += y[i] * y[i], last += y[y.size() - 1 - i] * y[y.size() - 1 - i];
-      const bool decays = last < 0.25 * first;
+      const bool decays = last < 0.8 * first;  // RMS ratio < 0.89: even a lightly damped crane qualifies
       method = decays ? IdentifyMethod::kFreeDecay : IdentifyMethod::kSpectrum;
       why = fmt::format("the signal's RMS {} from the first to the last quarter ({:.3g} x): {}",
                         decays ? "decays" : "does not decay", std::sqrt(last / std::max(first, 1e-300)),

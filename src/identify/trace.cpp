@@ -144,7 +144,10 @@ Sampling sampling(const std::vector<double>& time) {
   const double median = sorted[sorted.size() / 2];
   double dev = 0.0;
   for (double d : dt) dev = std::max(dev, std::abs(d - median) / median);
-  return {1.0 / median, dev, dev <= 0.01};
+  // The rate is the mean one: timestamps rounded to a few decimals (Klipper writes 6) or jittered
+  // bias the median interval, not the span.
+  const double mean = (time.back() - time.front()) / static_cast<double>(dt.size());
+  return {1.0 / (dev <= 0.01 ? median : mean), dev, dev <= 0.01};
 }
 
 std::vector<double> resample_uniform(const std::vector<double>& time, const std::vector<double>& x, double rate_hz) {

@@ -1,0 +1,184 @@
+// `inshape identify --input FILE ...`: modes (frequency, damping, 95 % CIs) from recorded data, and
+// the pendulum estimate from a cable length.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "common.hpp"
+#include "identify_options.hpp"
+#include "parse.hpp"
+#include "subcommands.hpp"
+
+namespace inshape::cli {
+
+namespace {
+
+// Does column `name` belong to axis `axis` ("x" matches "x", "accel_x", "ax"...)?
+bool on_axis(const std::string& name, const std::string& axis) {
+  if (axis == "all") return true;
+  return name == axis || (name.size() > axis.size() && name.compare(name.size() - axis.size(), axis.size(), axis) == 0 &&
+                          (name[name.size() - axis.size() - 1] == '_' || name.size() == axis.size() + 1));
+}
+
+}  // namespace
+
+void IdentifyArgs::add_to(CLI::App& app, bool inputs_required) {
+  auto* in = app.add_option("--input", inputs, "CSV file(s) with a header; first column time (t, time or Klipper's #time)");
+  if (inputs_required) in->required();
+  app.add_option("--signal", signal, "what the columns are: angle, position or acceleration (labels only)")
+      ->check(CLI::IsMember({"angle", "position", "acceleration"}))->capture_default_str();
+  app.add_option("--axis", axis, "columns to use: x, y, z (matches 'x', 'accel_x', ...) or all")
+      ->check(CLI::IsMember({"x", "y", "z", "all"}))->capture_default_str();
+  app.add_option("--modes", modes, "modes per axis, 1..8")->capture_default_str();
+  app.add_option("--band", band, "search band LO:HI [Hz]");
+  app.add_option("--method", method, "auto, free-decay or spectrum")->capture_default_str();
+  app.add_option("--start", start_time, "free decay: fit from this time [s] (default: the largest deviation)");
+  app.add_option("--segment", segment, "spectrum: Welch segment length [samples] (default: about 1 Hz bins)");
+  app.add_option("--input-exponent", input_exponent,
+                 "spectrum: the excitation PSD grows as f^E (default 2 for Klipper files, else 0)");
+  app.add_flag("--skip-bad-rows", skip_bad_rows, "drop rows that are not numbers or whose time does not increase");
+}
+
+Identification IdentifyArgs::run() const {
+  IdentifyOptions o;
+  o.method = parse_identify_method(method);
+  o.modes = modes;
+  if (!band.empty()) {
+    const std::size_t colon = band.find(':');
+    if (colon == std::string::npos || band.find(':', colon + 1) != std::string::npos)
+      throw std::invalid_argument(fmt::format("--band: '{}' is not LO:HI", band));
+    o.band_lo_hz = parse_number(std::string_view(band).substr(0, colon), "--band LO");
+    o.band_hi_hz = parse_number(std::string_view(band).substr(colon + 1), "--band HI");
+    if (!(o.band_lo_hz >= 0 && o.band_hi_hz > o.band_lo_hz))
+      throw std::invalid_argument(fmt::format("--band: {} Hz must have 0 <= LO < HI", band));
+  }
+  if (start_time) o.start_time = *start_time;
+  o.segment = segment;
+  if (input_exponent) o.input_exponent = *input_exponent;
+  TraceReadOptions ro;
+  ro.skip_bad_rows = skip_bad_rows;
+  std::vector<Trace> traces;
+  for (const std::string& path : inputs) {
+    Trace t = read_trace_file(path, ro);
+    Trace kept = t;
+    kept.names.clear();
+    kept.columns.clear();
+    for (std::size_t c = 0; c < t.names.size(); ++c)
+      if (on_axis(t.names[c], axis)) kept.names.push_back(t.names[c]), kept.columns.push_back(t.columns[c]);
+    if (kept.names.empty()) {
+      std::string names;
+      for (const std::string& n : t.names) names += (names.empty() ? "" : ", ") + n;
+      throw std::invalid_argument(fmt::format("--axis {}: '{}' has no such column (it has {})", axis, path, names));
+    }
+    traces.push_back(std::move(kept));
+  }
+  return identify(traces, o);
+}
+
+nlohmann::json identification_json(const Identification& id) {
+  nlohmann::json modes = nlohmann::json::array();
+  for (const IdentifiedMode& m : id.modes)
+    modes.push_back({{"frequency_hz", m.frequency_hz},
+                     {"damping", m.damping},
+                     {"frequency_hz_ci", {m.frequency_ci_lo, m.frequency_ci_hi}},
+                     {"damping_ci", {m.damping_ci_lo, m.damping_ci_hi}},
+                     {"amplitude", m.amplitude},
+                     {"axis", m.axis}});
+  return {{"modes", modes}, {"method", id.method}, {"samples", id.samples}, {"sample_rate_hz", id.sample_rate_hz},
+          {"warnings", id.warnings}, {"details", id.details}};
+}
+
+std::string identification_text(const Identification& id) {
+  std::string out = fmt::format("identify: {}, {} samples at {:.6g} Hz\n", id.method, id.samples, id.sample_rate_hz);
+  out += fmt::format("  {:<10} {:>14}  {:<22} {:>9}  {:<20} {:>11}\n", "axis", "frequency [Hz]", "95 % CI", "damping",
+                     "95 % CI", id.method == "spectrum" ? "peak PSD" : "amplitude");
+  for (const IdentifiedMode& m : id.modes) {
+    const std::string fci = fmt::format("[{:.6g}, {:.6g}]", m.frequency_ci_lo, m.frequency_ci_hi);
+    const std::string zci = fmt::format("[{:.3g}, {:.3g}]", m.damping_ci_lo, m.damping_ci_hi);
+    out += fmt::format("  {:<10} {:>14.6g}  {:<22} {:>9.4g}  {:<20} {:>11.4g}\n", m.axis, m.frequency_hz, fci, m.damping,
+                       zci, m.amplitude);
+  }
+  out += "  method: " + id.details + "\n";
+  for (const std::string& w : id.warnings) out += "  warning: " + w + "\n";
+  return out;
+}
+
+std::vector<PlotPanel> identification_panels(const Identification& id, const std::string& signal) {
+  std::vector<PlotPanel> panels;
+  for (const Identification::Curve& c : id.curves) {
+    PlotPanel p;
+    if (id.method == "free-decay") {
+      p.title = fmt::format("{}: free decay and the fitted damped sinusoids", c.axis);
+      p.x_label = "time [s]";
+      p.y_label = signal;
+      p.series.push_back({c.x, c.data, "data", 0.55, 0.55, 0.55, 1.0});
+      std::string label = "fit";
+      for (const IdentifiedMode& m : id.modes)
+        if (m.axis == c.axis) label += fmt::format(" {:.4g} Hz z={:.3g}", m.frequency_hz, m.damping);
+      p.series.push_back({c.x, c.model, label, 0.85, 0.1, 0.1, 1.5});
+    } else {
+      p.title = fmt::format("{}: Welch PSD, peaks marked", c.axis);
+      p.x_label = "frequency [Hz]";
+      p.y_label = "PSD [unit^2/Hz] (log10)";
+      p.log_y = true;
+      std::vector<double> f, d;
+      for (std::size_t i = 1; i < c.x.size(); ++i) f.push_back(c.x[i]), d.push_back(c.data[i]);
+      p.series.push_back({f, d, "PSD", 0.1, 0.3, 0.8, 1.5});
+      for (const IdentifiedMode& m : id.modes)
+        if (m.axis == c.axis) p.markers.push_back(m.frequency_hz);
+    }
+    panels.push_back(std::move(p));
+  }
+  return panels;
+}
+
+void add_identify(CLI::App& app, Emit emit) {
+  auto* cmd = app.add_subcommand("identify", "modes (frequency, damping, 95 % CIs) from recorded data");
+  struct Args {
+    IdentifyArgs id;
+    std::optional<double> cable_length;
+    double gravity = kStandardGravity;
+    std::string plot;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  args->id.add_to(*cmd, false);
+  cmd->add_option("--cable-length", args->cable_length, "pendulum estimate f = sqrt(g/L)/(2 pi) [m], shown beside the data");
+  cmd->add_option("--gravity", args->gravity, "gravity for --cable-length [m/s^2]")->capture_default_str();
+  cmd->add_option("--plot", args->plot, "write a PNG: the signal and fit, or the PSD with the peaks");
+  cmd->add_flag("--json", args->json, "print one JSON object");
+  cmd->callback([args, emit] {
+    if (args->id.inputs.empty() && !args->cable_length)
+      throw std::invalid_argument("identify: give --input FILE (one or more) or --cable-length M");
+    std::optional<Mode> pendulum;
+    if (args->cable_length) pendulum = Mode::from_cable_length(*args->cable_length, 0.0, args->gravity);
+    std::optional<Identification> id;
+    if (!args->id.inputs.empty()) id = args->id.run();
+    if (!args->plot.empty()) {
+      if (!id) throw std::invalid_argument("--plot: needs --input data");
+      write_png(args->plot, identification_panels(*id, args->id.signal));
+    }
+    if (args->json) {
+      nlohmann::json j = id ? identification_json(*id) : nlohmann::json{{"modes", nlohmann::json::array()}, {"method", "pendulum"}};
+      j["signal"] = args->id.signal;
+      if (pendulum)
+        j["pendulum"] = {{"cable_length_m", *args->cable_length}, {"gravity", args->gravity},
+                         {"frequency_hz", pendulum->frequency_hz()}, {"period_s", pendulum->period()}};
+      emit({j.dump(2) + "\n"});
+      return;
+    }
+    std::string out = id ? identification_text(*id) : std::string();
+    if (pendulum) {
+      out += fmt::format("  pendulum estimate (L = {:g} m): {:.6g} Hz, period {:.6g} s", *args->cable_length,
+                         pendulum->frequency_hz(), pendulum->period());
+      if (id && !id->modes.empty())
+        out += fmt::format("; measured {:.6g} Hz ({:+.2f} %)", id->modes.front().frequency_hz,
+                           100 * (id->modes.front().frequency_hz / pendulum->frequency_hz() - 1));
+      out += "\n";
+    }
+    if (!args->plot.empty()) out += "  plot: " + args->plot + "\n";
+    emit({out});
+  });
+}
+
+}  // namespace inshape::cli
