@@ -44,6 +44,7 @@ void draw_panel(cairo_t* cr, const PlotPanel& p, double y0) {
   if (p.hline >= 0 && !p.log_y) ymin = std::min(ymin, p.hline), ymax = std::max(ymax, p.hline);
   if (!(xmax > xmin)) xmax = xmin + 1;
   if (!(ymax > ymin)) ymax = ymin + 1;
+  if (p.y_max > 0 && !p.log_y) ymax = std::min(ymax, p.y_max), ymin = std::min(ymin, 0.0);
   const double pad = 0.05 * (ymax - ymin);
   ymin -= pad, ymax += pad;
   const auto X = [&](double x) { return kLeft + (x - xmin) / (xmax - xmin) * w; };
@@ -130,11 +131,11 @@ void draw_panel(cairo_t* cr, const PlotPanel& p, double y0) {
     if (s.label.empty()) continue;
     cairo_set_source_rgb(cr, s.r, s.g, s.b);
     cairo_set_line_width(cr, 2.5);
-    cairo_move_to(cr, kLeft + w - 190, ly - 4);
-    cairo_line_to(cr, kLeft + w - 166, ly - 4);
+    cairo_move_to(cr, kLeft + w - 290, ly - 4);
+    cairo_line_to(cr, kLeft + w - 266, ly - 4);
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, kLeft + w - 160, ly, s.label, 0.0, 11);
+    text(cr, kLeft + w - 260, ly, s.label, 0.0, 11);
     ly += 16;
   }
 }

@@ -21,6 +21,7 @@ struct PlotPanel {
   std::vector<double> markers;     // vertical dashed lines at these x
   double band_lo = 0, band_hi = 0; // shaded x range when hi > lo
   double hline = -1;               // horizontal dashed line (e.g. vtol) when >= 0
+  double y_max = 0;                // > 0: fixed top of the y axis (linear axes)
 };
 
 // Panels stacked vertically, 900 px wide. Written to a temporary file and renamed; throws

@@ -117,6 +117,7 @@ void add_recommend(CLI::App& app, Emit emit) {
       p.band_lo = o.band_lo_hz;
       p.band_hi = o.band_hi_hz;
       p.hline = 100 * o.vtol;
+      p.y_max = 500 * o.vtol;  // the interesting part: V up to 5x the tolerance
       const double span = o.band_hi_hz - o.band_lo_hz;
       const double lo = std::max(o.band_lo_hz - span, 0.5 * o.band_lo_hz), hi = o.band_hi_hz + span;
       const double palette[][3] = {{0.12, 0.47, 0.71}, {1.0, 0.5, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},

@@ -39,3 +39,13 @@ endif()
 # Identification and recommendation (issue 13).
 inshape_test(test_identify)
 target_link_libraries(test_identify PRIVATE inshape::identify)
+if(INSHAPE_BUILD_CLI)
+  inshape_test(test_cli_identify)
+  target_compile_definitions(test_cli_identify PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
+  add_dependencies(test_cli_identify inshape_cli)
+endif()
+if(INSHAPE_BUILD_CLI AND INSHAPE_BUILD_PYTHON)
+  # identify against SciPy (welch, curve_fit): an independent check of the numbers.
+  add_test(NAME identify_scipy COMMAND ${Python_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/python_identify -p no:cacheprovider)
+  set_tests_properties(identify_scipy PROPERTIES ENVIRONMENT "INSHAPE_CLI=$<TARGET_FILE:inshape_cli>" TIMEOUT 120)
+endif()

@@ -106,7 +106,9 @@ Recommendation recommend(const RecommendOptions& o) {
         r.error = e.what();
         r.shaper.reset();
       }
-      r.meets_vtol = r.shaper && r.worst_vibration <= o.vtol * (1 + 1e-6);
+      // 0.1 % slack: the designer certifies its bands to its own tolerance, and the refined maximum here
+      // can sit a hair above it.
+      r.meets_vtol = r.shaper && r.worst_vibration <= o.vtol * (1 + 1e-3);
       if (r.meets_vtol || !r.shaper) break;
     }
     r.meets_overtravel = r.shaper && (std::isnan(o.max_overtravel) ||

@@ -1,0 +1,172 @@
+// `inshape identify` / `inshape recommend` end to end on files written here with known truth.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "identify_signals.hpp"
+
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string temp(const std::string& name) { return testing::TempDir() + "inshape_id_" + std::to_string(getpid()) + "_" + name; }
+
+CliRun run_cli(const std::string& args) {
+  static int calls = 0;
+  const std::string err_file = temp("stderr_" + std::to_string(++calls));
+  const std::string cmd = std::string(INSHAPE_CLI) + " " + args + " 2>" + err_file;
+  CliRun r{-1, {}, {}};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  std::remove(err_file.c_str());
+  return r;
+}
+
+std::string write_decay(const std::string& name, double f, double zeta, unsigned seed) {
+  const auto t = inshape_test::uniform_times(20.0, 60.0);
+  const auto x = inshape_test::free_decay(t, {{f, zeta, 2.0, 0.4}}, 0.1, 0.002, 0.02, seed);
+  const std::string path = temp(name);
+  std::ofstream out(path);
+  out << "t,angle\n";
+  for (std::size_t i = 0; i < t.size(); ++i) out << t[i] << "," << x[i] << "\n";
+  return path;
+}
+
+std::string write_klipper(const std::string& name, double fn, double zeta) {
+  const double fs = 3200;
+  const auto a = inshape_test::klipper_sweep(fs, 5, 133, 2.0, fn, zeta, 75.0, 100.0, 4);
+  const std::string path = temp(name);
+  std::ofstream out(path);
+  out << "#time,accel_x,accel_y,accel_z\n";
+  out.precision(10);
+  for (std::size_t i = 0; i < a.size(); ++i) out << 500.0 + static_cast<double>(i) / fs << "," << a[i] << "," << 0.1 * a[i] << ",9806.65\n";
+  return path;
+}
+
+TEST(CliIdentify, FreeDecayJsonSchema) {
+  const std::string file = write_decay("decay.csv", 0.3, 0.015, 1);
+  const CliRun r = run_cli("identify --input " + file + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "free-decay");
+  ASSERT_EQ(j["modes"].size(), 1u);
+  const auto& m = j["modes"][0];
+  EXPECT_NEAR(m["frequency_hz"].get<double>(), 0.3, 0.0015);
+  EXPECT_NEAR(m["damping"].get<double>(), 0.015, 0.003);
+  EXPECT_EQ(m["frequency_hz_ci"].size(), 2u);
+  EXPECT_EQ(m["damping_ci"].size(), 2u);
+  EXPECT_EQ(m["axis"], "angle");
+  EXPECT_TRUE(m.contains("amplitude"));
+  EXPECT_GT(j["samples"].get<int>(), 1000);
+  EXPECT_NEAR(j["sample_rate_hz"].get<double>(), 20.0, 1e-9);
+  EXPECT_TRUE(j["warnings"].is_array());
+  EXPECT_TRUE(r.err.empty());
+}
+
+TEST(CliIdentify, KlipperSweepTextAndPlot) {
+  const std::string file = write_klipper("raw_data_x.csv", 52.0, 0.07);
+  const std::string png = temp("sweep.png");
+  const CliRun r = run_cli("identify --input " + file + " --axis x --plot " + png);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("identify: spectrum"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("accel_x"), std::string::npos);
+  EXPECT_EQ(r.out.find("accel_y"), std::string::npos);  // --axis x
+  EXPECT_NE(r.out.find("Hann window of 2048 samples"), std::string::npos);
+  std::ifstream in(png, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  const CliRun j = run_cli("identify --input " + file + " --axis x --json");
+  const auto m = nlohmann::json::parse(j.out)["modes"][0];
+  EXPECT_NEAR(m["frequency_hz"].get<double>(), 52.0, 0.02 * 52.0);
+  EXPECT_NEAR(m["damping"].get<double>(), 0.07, 0.35 * 0.07);
+}
+
+TEST(CliIdentify, CableLengthBesideTheData) {
+  const CliRun alone = run_cli("identify --cable-length 5");
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_NE(alone.out.find("pendulum estimate (L = 5 m): 0.222893 Hz"), std::string::npos) << alone.out;
+  const std::string file = write_decay("crane.csv", 0.2229, 0.01, 2);
+  const CliRun both = run_cli("identify --input " + file + " --cable-length 5");
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  EXPECT_NE(both.out.find("measured 0.22"), std::string::npos) << both.out;
+}
+
+TEST(CliIdentify, BadInputNamesTheLine) {
+  const std::string path = temp("bad.csv");
+  {
+    std::ofstream out(path);
+    out << "t,x\n";
+    for (int i = 0; i < 30; ++i) out << i * 0.1 << "," << std::exp(-0.02 * i) * std::sin(i) << "\n";
+    out << "2.9,1\n";  // repeated timestamp on line 32
+    for (int i = 31; i < 60; ++i) out << i * 0.1 << "," << std::exp(-0.02 * i) * std::sin(i) << "\n";
+  }
+  const CliRun r = run_cli("identify --input " + path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("line 32"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("repeated timestamp"), std::string::npos) << r.err;
+  const CliRun skip = run_cli("identify --input " + path + " --skip-bad-rows --method free-decay");
+  EXPECT_EQ(skip.exit_code, 0) << skip.err;
+  EXPECT_NE(skip.out.find("1 bad rows skipped"), std::string::npos) << skip.out;
+  EXPECT_EQ(run_cli("identify --input " + path + " --axis y").exit_code, 2);
+  EXPECT_EQ(run_cli("identify --input /nonexistent.csv").exit_code, 2);
+  EXPECT_EQ(run_cli("identify").exit_code, 2);
+  EXPECT_EQ(run_cli("identify --cable-length 5 --band 3:1 --input " + path).exit_code, 2);
+}
+
+TEST(CliRecommend, FromAFrequencyTableAndLine) {
+  const CliRun r = run_cli("recommend --frequency 0.3 --uncertainty 0.1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Recommended: "), std::string::npos);
+  for (const char* c : {"zv ", "mzv", "ei2", "zv-zo", "si-zo:insensitivity=0.2"}) EXPECT_NE(r.out.find(c), std::string::npos) << c;
+}
+
+TEST(CliRecommend, ZeroOvertravelFromData) {
+  const std::string file = write_decay("crane2.csv", 0.2229, 0.01, 3);
+  const std::string png = temp("rec.png");
+  const CliRun r = run_cli("recommend --input " + file + " --uncertainty 0.08 --max-overtravel 0 --json --plot " + png);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const std::string best = j["recommended"];
+  for (const auto& c : j["candidates"])
+    if (c["spec"] == best) {
+      EXPECT_NEAR(c["normalized_overtravel"].get<double>(), 0.0, 1e-6);
+      EXPECT_LE(c["worst_vibration"].get<double>(), 0.05 * 1.001);
+    }
+  EXPECT_NEAR(j["band_hz"][0].get<double>(), 0.2229 * 0.92, 0.001);
+  EXPECT_TRUE(j.contains("identification"));
+}
+
+TEST(CliRecommend, Errors) {
+  EXPECT_EQ(run_cli("recommend").exit_code, 2);
+  EXPECT_EQ(run_cli("recommend --frequency 1 --cable-length 5").exit_code, 2);
+  EXPECT_EQ(run_cli("recommend --frequency 1 --vtol 2").exit_code, 2);
+  const CliRun none = run_cli("recommend --frequency 1 --uncertainty 0.3 --candidates zv,mzv");
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_TRUE(none.out.empty());
+  EXPECT_NE(none.err.find("no candidate keeps V <= 5 %"), std::string::npos) << none.err;
+}
+
+}  // namespace
