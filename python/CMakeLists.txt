@@ -17,3 +17,11 @@ add_dependencies(_inshape inshape_python_files)
 set(INSHAPE_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/inshape" CACHE STRING "where cmake --install puts the Python package")
 install(TARGETS _inshape LIBRARY DESTINATION ${INSHAPE_PYTHON_INSTALL_DIR})
 install(FILES ${INSHAPE_PY_SOURCES} DESTINATION ${INSHAPE_PYTHON_INSTALL_DIR})
+
+# Identification and recommendation (issue 13): its own extension, so FFTW stays out of _inshape.
+pybind11_add_module(_identify NO_EXTRAS src/identify_bindings.cpp)
+target_link_libraries(_identify PRIVATE inshape::identify)
+set_target_properties(_identify PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${INSHAPE_PY_DIR}
+                      BUILD_RPATH "$<TARGET_FILE_DIR:inshape>" INSTALL_RPATH "$ORIGIN/../../..")
+add_dependencies(_identify inshape_python_files)
+install(TARGETS _identify LIBRARY DESTINATION ${INSHAPE_PYTHON_INSTALL_DIR})

@@ -45,7 +45,7 @@ if(INSHAPE_BUILD_CLI)
   add_dependencies(test_cli_identify inshape_cli)
 endif()
 if(INSHAPE_BUILD_CLI AND INSHAPE_BUILD_PYTHON)
-  # identify against SciPy (welch, curve_fit): an independent check of the numbers.
+  # identify against SciPy (welch, curve_fit): an independent check of the numbers; and the Python API.
   add_test(NAME identify_scipy COMMAND ${Python_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/python_identify -p no:cacheprovider)
-  set_tests_properties(identify_scipy PROPERTIES ENVIRONMENT "INSHAPE_CLI=$<TARGET_FILE:inshape_cli>" TIMEOUT 120)
+  set_tests_properties(identify_scipy PROPERTIES ENVIRONMENT "INSHAPE_CLI=$<TARGET_FILE:inshape_cli>;PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg" TIMEOUT 120)
 endif()

@@ -49,6 +49,8 @@ __all__ = [
     "double_pendulum_modes", "zv_zo_fit",
 ]
 
+from .identify import identify, read_csv, recommend  # noqa: E402,F401  (issue 13)
+
 DESIGNS = ("zv-zo", "zv-zo-fit", "si-zo", "ro", "si", "um-si", "sna-design")
 
 

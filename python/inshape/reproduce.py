@@ -375,7 +375,8 @@ def main(argv=None):
     args = p.parse_args(argv)
     start = time.perf_counter()
     rep = Report(args.out)
-    for step in (fig1, fig2, fig6, fig7, fig8_9, fig10_12, table1, portable_crane):
+    from .identify_report import crane_identification  # issue 13
+    for step in (fig1, fig2, fig6, fig7, fig8_9, fig10_12, table1, portable_crane, crane_identification):
         step(rep)
     rep.write(time.perf_counter() - start)
     print(os.path.abspath(os.path.join(args.out, "index.html")))

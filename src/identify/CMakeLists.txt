@@ -14,3 +14,7 @@ set_target_properties(inshape_identify PROPERTIES EXPORT_NAME identify VERSION $
 install(TARGETS inshape_identify EXPORT inshapeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The accuracy table of docs/identify.md (synthetic data, many seeds).
+add_executable(inshape_identify_accuracy ${PROJECT_SOURCE_DIR}/scripts/identify_accuracy.cpp)
+target_link_libraries(inshape_identify_accuracy PRIVATE inshape_identify inshape_warnings)

@@ -1,0 +1,187 @@
+// _identify: the identification and recommendation of issue 13 for Python (numpy in, dicts out in
+// the CLI's JSON schema). A module of its own so FFTW stays out of _inshape; inshape/identify.py
+// wraps it.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+#include "inshape/error.hpp"
+#include "inshape/identify.hpp"
+#include "inshape/recommend.hpp"
+
+namespace py = pybind11;
+using namespace inshape;
+
+namespace {
+
+std::vector<double> vec(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, const char* what) {
+  if (a.ndim() != 1) throw std::invalid_argument(std::string(what) + " must be one-dimensional");
+  return std::vector<double>(a.data(), a.data() + a.size());
+}
+
+py::dict to_dict(const Identification& id) {
+  py::list modes;
+  for (const IdentifiedMode& m : id.modes) {
+    py::dict d;
+    d["frequency_hz"] = m.frequency_hz;
+    d["damping"] = m.damping;
+    d["frequency_hz_ci"] = py::make_tuple(m.frequency_ci_lo, m.frequency_ci_hi);
+    d["damping_ci"] = py::make_tuple(m.damping_ci_lo, m.damping_ci_hi);
+    d["amplitude"] = m.amplitude;
+    d["axis"] = m.axis;
+    modes.append(d);
+  }
+  py::list curves;
+  for (const Identification::Curve& c : id.curves) {
+    py::dict d;
+    d["axis"] = c.axis;
+    d["x"] = py::array_t<double>(static_cast<py::ssize_t>(c.x.size()), c.x.data());
+    d["data"] = py::array_t<double>(static_cast<py::ssize_t>(c.data.size()), c.data.data());
+    d["model"] = py::array_t<double>(static_cast<py::ssize_t>(c.model.size()), c.model.data());
+    curves.append(d);
+  }
+  py::dict out;
+  out["modes"] = modes;
+  out["method"] = id.method;
+  out["samples"] = id.samples;
+  out["sample_rate_hz"] = id.sample_rate_hz;
+  out["warnings"] = id.warnings;
+  out["details"] = id.details;
+  out["curves"] = curves;
+  return out;
+}
+
+Identification from_dict(const py::dict& d) {
+  Identification id;
+  id.method = d["method"].cast<std::string>();
+  for (const py::handle h : d["modes"]) {
+    const py::dict m = h.cast<py::dict>();
+    IdentifiedMode im{};
+    im.frequency_hz = m["frequency_hz"].cast<double>();
+    im.damping = m["damping"].cast<double>();
+    const auto fci = m["frequency_hz_ci"].cast<std::pair<double, double>>();
+    const auto zci = m["damping_ci"].cast<std::pair<double, double>>();
+    im.frequency_ci_lo = fci.first, im.frequency_ci_hi = fci.second;
+    im.damping_ci_lo = zci.first, im.damping_ci_hi = zci.second;
+    im.amplitude = m.contains("amplitude") ? m["amplitude"].cast<double>() : 0.0;
+    im.axis = m.contains("axis") ? m["axis"].cast<std::string>() : "x";
+    id.modes.push_back(im);
+  }
+  return id;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_identify, m) {
+  m.doc() = "inshape identification (free decay, Welch spectrum) and shaper recommendation";
+  m.def(
+      "identify",
+      [](py::array_t<double, py::array::c_style | py::array::forcecast> t, py::array_t<double, py::array::c_style | py::array::forcecast> x,
+         const std::string& method, int modes, double band_lo, double band_hi, double start, std::size_t segment,
+         double input_exponent, const std::string& axis) {
+        const std::vector<double> tv = vec(t, "t"), xv = vec(x, "x");
+        if (tv.size() != xv.size()) throw std::invalid_argument("identify: t and x must have the same length");
+        for (std::size_t i = 0; i < tv.size(); ++i) {
+          if (!std::isfinite(tv[i]) || !std::isfinite(xv[i]))
+            throw std::invalid_argument("identify: sample " + std::to_string(i) + " is not finite");
+          if (i > 0 && !(tv[i] > tv[i - 1])) throw std::invalid_argument("identify: t[" + std::to_string(i) + "] does not increase");
+        }
+        if (tv.size() < 16) throw std::invalid_argument("identify: at least 16 samples are needed");
+        IdentifyOptions o;
+        o.method = parse_identify_method(method);
+        o.modes = modes;
+        o.band_lo_hz = band_lo;
+        o.band_hi_hz = band_hi;
+        o.start_time = start;
+        o.segment = segment;
+        o.input_exponent = input_exponent;
+        Identification id;
+        {
+          py::gil_scoped_release release;
+          id = identify({Trace{"array", tv, {axis}, {xv}, 0, false}}, o);
+        }
+        return to_dict(id);
+      },
+      py::arg("t"), py::arg("x"), py::arg("method") = "auto", py::arg("modes") = 1, py::arg("band_lo") = 0.0,
+      py::arg("band_hi") = 0.0, py::arg("start") = std::nan(""), py::arg("segment") = 0, py::arg("input_exponent") = std::nan(""),
+      py::arg("axis") = "x");
+  m.def(
+      "read_csv",
+      [](const std::string& path, bool skip_bad_rows) {
+        TraceReadOptions ro;
+        ro.skip_bad_rows = skip_bad_rows;
+        const Trace tr = read_trace_file(path, ro);
+        py::dict d;
+        d["t"] = py::array_t<double>(static_cast<py::ssize_t>(tr.time.size()), tr.time.data());
+        for (std::size_t c = 0; c < tr.names.size(); ++c)
+          d[py::str(tr.names[c])] = py::array_t<double>(static_cast<py::ssize_t>(tr.columns[c].size()), tr.columns[c].data());
+        return d;
+      },
+      py::arg("path"), py::arg("skip_bad_rows") = false);
+  m.def(
+      "recommend",
+      [](double frequency, double band_lo, double band_hi, double damping, double damping_lo, double damping_hi, double vtol,
+         double max_overtravel, std::vector<std::string> candidates) {
+        RecommendOptions o;
+        o.frequency_hz = frequency;
+        o.band_lo_hz = band_lo;
+        o.band_hi_hz = band_hi;
+        o.damping = damping;
+        o.damping_lo = damping_lo;
+        o.damping_hi = damping_hi;
+        o.vtol = vtol;
+        o.max_overtravel = max_overtravel;
+        if (!candidates.empty()) o.candidates = std::move(candidates);
+        Recommendation r;
+        {
+          py::gil_scoped_release release;
+          r = recommend(o);
+        }
+        py::list cands;
+        for (const CandidateResult& c : r.candidates) {
+          py::dict d;
+          d["candidate"] = c.candidate;
+          d["spec"] = c.spec;
+          d["ok"] = c.meets_vtol && c.meets_overtravel;
+          if (c.shaper) {
+            d["duration_s"] = c.duration_s;
+            d["worst_vibration"] = c.worst_vibration;
+            d["worst_at_hz"] = c.worst_at_hz;
+            d["normalized_overtravel"] = c.normalized_overtravel;
+            d["design_frequency_hz"] = c.design_frequency_hz;
+            d["amplitudes"] = c.shaper->amplitudes();
+            d["times"] = c.shaper->times();
+          } else {
+            d["error"] = c.error;
+          }
+          cands.append(d);
+        }
+        py::dict out;
+        out["recommended"] = r.best >= 0 ? py::object(py::str(r.candidates[static_cast<std::size_t>(r.best)].spec)) : py::none();
+        out["line"] = r.line;
+        out["band_hz"] = py::make_tuple(band_lo, band_hi);
+        out["damping_range"] = py::make_tuple(damping_lo, damping_hi);
+        out["vtol"] = vtol;
+        out["candidates"] = cands;
+        return out;
+      },
+      py::arg("frequency"), py::arg("band_lo"), py::arg("band_hi"), py::arg("damping") = 0.0, py::arg("damping_lo") = 0.0,
+      py::arg("damping_hi") = 0.0, py::arg("vtol") = 0.05, py::arg("max_overtravel") = std::nan(""),
+      py::arg("candidates") = std::vector<std::string>{});
+  m.def(
+      "band_from_identification",
+      [](const py::dict& id, double uncertainty) {
+        const RecommendOptions o = recommend_options_from(from_dict(id), uncertainty);
+        py::dict d;
+        d["frequency"] = o.frequency_hz;
+        d["band_lo"] = o.band_lo_hz;
+        d["band_hi"] = o.band_hi_hz;
+        d["damping"] = o.damping;
+        d["damping_lo"] = o.damping_lo;
+        d["damping_hi"] = o.damping_hi;
+        return d;
+      },
+      py::arg("identification"), py::arg("uncertainty") = 0.0);
+}
