@@ -86,5 +86,21 @@ int main() {
       s.print(name);
     }
   }
+  {  // the same sweeps read with the wrong excitation model (flat input PSD): the model error shows
+    for (const double zeta : {0.05, 0.1, 0.2}) {
+      Stats s;
+      for (const double fn : {30.0, 45.0, 60.0, 80.0, 100.0}) {
+        const auto a = inshape_test::klipper_sweep(3200, 5, 133, 1.0, fn, zeta, 75.0, 100.0, static_cast<unsigned>(fn));
+        std::vector<double> t(a.size());
+        for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i) / 3200.0;
+        inshape::SpectrumOptions o;
+        o.input_exponent = 0.0;
+        s.add(inshape::identify_spectrum({inshape::Trace{"sweep", t, {"accel_x"}, {a}, 0, true}}, o).modes.at(0), fn, zeta);
+      }
+      char name[128];
+      std::snprintf(name, sizeof name, "same sweeps, z %.2f, read with --input-exponent 0 (wrong: flat input)", zeta);
+      s.print(name);
+    }
+  }
   return 0;
 }

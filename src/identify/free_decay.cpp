@@ -129,23 +129,14 @@ struct RecordFit {
   std::vector<double> sigma_omega, sigma_zeta;  // standard errors [rad/s], [-]
   std::vector<double> tau, data, model;         // for the plot
   double t0 = 0.0;
+  double rho = 0.0;                             // lag-1 autocorrelation of the residuals
 };
 
-RecordFit fit_record(const std::vector<double>& t_all, const std::vector<double>& x_all, const std::string& axis,
-                     const FreeDecayOptions& o, std::vector<std::string>& warnings, const std::string& where) {
+RecordFit fit_from(const std::vector<double>& t_all, const std::vector<double>& x_all, const std::string& axis,
+                   const FreeDecayOptions& o, std::vector<std::string>& warnings, const std::string& where, std::size_t start) {
   const Sampling s = sampling(t_all);
   const double nyquist = s.sample_rate_hz / 2.0;
   const double band_lo = o.band_lo_hz, band_hi = o.band_hi_hz > 0 ? o.band_hi_hz : nyquist;
-  // Start of the decay.
-  std::size_t start = 0;
-  if (std::isnan(o.start_time)) {
-    const std::vector<double> y = detrended(t_all, x_all);
-    double best = -1.0;
-    for (std::size_t i = 0; i < y.size(); ++i)
-      if (std::abs(y[i]) > best) best = std::abs(y[i]), start = i;
-  } else {
-    while (start < t_all.size() && t_all[start] < o.start_time) ++start;
-  }
   const std::size_t min_rows = static_cast<std::size_t>(8 * o.modes + 16);
   if (t_all.size() - start < min_rows)
     throw std::invalid_argument(fmt::format("{}: only {} samples after the start of the decay at t = {} s, need {}", where,
@@ -249,6 +240,7 @@ RecordFit fit_record(const std::vector<double>& t_all, const std::vector<double>
   for (Eigen::Index i = 0; i < r.size(); ++i) c0 += r(i) * r(i);
   for (Eigen::Index i = 1; i < r.size(); ++i) c1 += r(i) * r(i - 1);
   const double rho = c0 > 0 ? c1 / c0 : 0.0;
+  fit.rho = rho;
   if (rho > 0.2) {
     const double factor = (1.0 + rho) / (1.0 - std::min(rho, 0.99));
     s2 *= factor;
@@ -306,6 +298,48 @@ RecordFit fit_record(const std::vector<double>& t_all, const std::vector<double>
   sorted.model.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) sorted.model[i] = x[i] + r(static_cast<Eigen::Index>(i));
   return sorted;
+}
+
+// The decay starts at --start, or at the largest deviation of the detrended signal. A record that
+// also holds the forced part (the motion before a stop) leaves correlated residuals from there;
+// then later starts are tried (the largest deviation after 1/8, 2/8, ... of the record) and the fit
+// with the whitest residuals is kept, and said.
+RecordFit fit_record(const std::vector<double>& t_all, const std::vector<double>& x_all, const std::string& axis,
+                     const FreeDecayOptions& o, std::vector<std::string>& warnings, const std::string& where) {
+  if (!std::isnan(o.start_time)) {
+    std::size_t start = 0;
+    while (start < t_all.size() && t_all[start] < o.start_time) ++start;
+    return fit_from(t_all, x_all, axis, o, warnings, where, start);
+  }
+  const std::vector<double> y = detrended(t_all, x_all);
+  const std::size_t n = y.size(), min_rows = static_cast<std::size_t>(8 * o.modes + 16);
+  std::vector<std::size_t> starts;
+  for (std::size_t k = 0; k < 5; ++k) {
+    std::size_t idx = k * n / 8;
+    for (std::size_t i = k * n / 8; i < n; ++i)
+      if (std::abs(y[i]) > std::abs(y[idx])) idx = i;
+    if (n - idx >= min_rows && std::find(starts.begin(), starts.end(), idx) == starts.end()) starts.push_back(idx);
+  }
+  if (starts.empty()) starts.push_back(0);
+  std::vector<std::string> first_warnings;
+  RecordFit best = fit_from(t_all, x_all, axis, o, first_warnings, where, starts[0]);
+  std::vector<std::string> best_warnings = first_warnings;
+  for (std::size_t k = 1; k < starts.size() && best.rho > 0.5; ++k) {
+    std::vector<std::string> w;
+    try {
+      RecordFit f = fit_from(t_all, x_all, axis, o, w, where, starts[k]);
+      if (f.rho < best.rho - 0.05) best = std::move(f), best_warnings = std::move(w);
+    } catch (const std::exception&) {
+      // a later start with no oscillation left: keep the earlier fit
+    }
+  }
+  if (best.t0 != t_all[starts[0]])
+    best_warnings.insert(best_warnings.begin(),
+                         fmt::format("{}: the decay taken to start at t = {:.6g} s (from the largest deviation at {:.6g} s "
+                                     "the residuals stay correlated: a forced part? --start sets it)",
+                                     where, best.t0, t_all[starts[0]]));
+  warnings.insert(warnings.end(), best_warnings.begin(), best_warnings.end());
+  return best;
 }
 
 }  // namespace
