@@ -11,6 +11,23 @@ namespace inshape::identify_detail {
 // FFTW_ESTIMATE; FFTW's planner is not thread-safe, so calls are serialized by a mutex).
 std::vector<double> power_spectrum(const std::vector<double>& x, std::size_t n_fft);
 
+// One FFTW plan reused for many transforms of length n (Welch segments).
+class PowerSpectrum {
+ public:
+  explicit PowerSpectrum(std::size_t n);
+  ~PowerSpectrum();
+  PowerSpectrum(const PowerSpectrum&) = delete;
+  PowerSpectrum& operator=(const PowerSpectrum&) = delete;
+  // |DFT|^2 of x (size n), bins 0..n/2, into p.
+  void operator()(const std::vector<double>& x, std::vector<double>& p);
+
+ private:
+  std::size_t n_;
+  double* in_;
+  void* out_;  // fftw_complex*
+  void* plan_; // fftw_plan
+};
+
 // x minus its least-squares line over t.
 std::vector<double> detrended(const std::vector<double>& t, const std::vector<double>& x);
 

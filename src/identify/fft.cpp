@@ -11,9 +11,38 @@
 
 namespace inshape::identify_detail {
 
+namespace {
+std::mutex planner;  // FFTW's planner is not thread-safe; execution is
+}  // namespace
+
+PowerSpectrum::PowerSpectrum(std::size_t n) : n_(n) {
+  in_ = fftw_alloc_real(n);
+  fftw_complex* out = fftw_alloc_complex(n / 2 + 1);
+  out_ = out;
+  std::lock_guard<std::mutex> lock(planner);
+  plan_ = fftw_plan_dft_r2c_1d(static_cast<int>(n), in_, out, FFTW_ESTIMATE);
+}
+
+PowerSpectrum::~PowerSpectrum() {
+  {
+    std::lock_guard<std::mutex> lock(planner);
+    fftw_destroy_plan(static_cast<fftw_plan>(plan_));
+  }
+  fftw_free(in_);
+  fftw_free(out_);
+}
+
+void PowerSpectrum::operator()(const std::vector<double>& x, std::vector<double>& p) {
+  if (x.size() != n_) throw std::logic_error("PowerSpectrum: wrong length");
+  std::copy(x.begin(), x.end(), in_);
+  fftw_execute(static_cast<fftw_plan>(plan_));
+  const auto* out = static_cast<const fftw_complex*>(out_);
+  p.resize(n_ / 2 + 1);
+  for (std::size_t k = 0; k < p.size(); ++k) p[k] = out[k][0] * out[k][0] + out[k][1] * out[k][1];
+}
+
 std::vector<double> power_spectrum(const std::vector<double>& x, std::size_t n_fft) {
   if (n_fft < x.size()) throw std::logic_error("power_spectrum: n_fft shorter than the signal");
-  static std::mutex planner;
   const std::size_t bins = n_fft / 2 + 1;
   double* in = fftw_alloc_real(n_fft);
   fftw_complex* out = fftw_alloc_complex(bins);

@@ -30,13 +30,14 @@ void welch_accumulate(const std::vector<double>& x, double rate, std::size_t seg
   const double scale = 1.0 / (rate * w2);  // density scaling, as scipy.signal.welch(scaling='density')
   const std::size_t bins = seg / 2 + 1;
   if (acc.sum.empty()) acc.sum.assign(bins, 0.0), acc.sum_sq.assign(bins, 0.0);
-  std::vector<double> buf(seg);
+  std::vector<double> buf(seg), p;
+  identify_detail::PowerSpectrum fft(seg);
   for (std::size_t start = 0; start + seg <= x.size(); start += seg / 2) {
     double mean = 0;
     for (std::size_t i = 0; i < seg; ++i) mean += x[start + i];
     mean /= static_cast<double>(seg);
     for (std::size_t i = 0; i < seg; ++i) buf[i] = (x[start + i] - mean) * w[i];
-    std::vector<double> p = identify_detail::power_spectrum(buf, seg);
+    fft(buf, p);
     for (std::size_t k = 0; k < bins; ++k) {
       const bool edge = k == 0 || (seg % 2 == 0 && k == bins - 1);
       const double v = p[k] * scale * (edge ? 1.0 : 2.0);

@@ -1,7 +1,7 @@
 // Reading recorded traces (CSV) and handling their sampling.
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -16,23 +16,23 @@ namespace inshape {
 
 namespace {
 
-std::string trim(std::string_view s) {
+std::string_view trim(std::string_view s) {
   std::size_t a = 0, b = s.size();
   while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
   while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return std::string(s.substr(a, b - a));
+  return s.substr(a, b - a);
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
+// Fields of a CSV line as views into it (no allocation per field: Klipper files have ~10^6 rows).
+void split(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
-    out.push_back(trim(std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
+    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
-  return out;
 }
 
 std::string lower(std::string s) {
@@ -41,15 +41,14 @@ std::string lower(std::string s) {
 }
 
 // The whole field must be a number; NaN and infinities are reported as such.
-bool parse_number(const std::string& field, double& value, std::string& problem) {
+bool parse_number(std::string_view field, double& value, std::string& problem) {
   if (field.empty()) {
     problem = "is empty";
     return false;
   }
-  errno = 0;
-  char* end = nullptr;
-  value = std::strtod(field.c_str(), &end);
-  if (end != field.c_str() + field.size()) {
+  const char* first = field.data() + (field[0] == '+' ? 1 : 0);
+  const auto [end, ec] = std::from_chars(first, field.data() + field.size(), value);
+  if (ec != std::errc() || end != field.data() + field.size()) {
     problem = fmt::format("is not a number ('{}')", field);
     return false;
   }
@@ -70,13 +69,17 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
   std::size_t time_line = 0;  // line of the last accepted row
   bool have_header = false;
   std::size_t width = 0;
+  std::vector<std::string_view> fields;
+  std::vector<double> row;
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string t = trim(line);
+    const std::string_view t = trim(line);
     if (t.empty()) continue;
     if (!have_header) {
-      std::vector<std::string> names = split(t);
+      std::vector<std::string_view> views;
+      split(t, views);
+      std::vector<std::string> names(views.begin(), views.end());
       const std::string first = lower(names[0]);
       if (first != "t" && first != "time" && first != "#time" && first != "# time")
         throw std::invalid_argument(fmt::format(
@@ -93,13 +96,13 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
       }
       width = names.size();
       trace.columns.assign(width - 1, {});
+      row.resize(width);
       have_header = true;
       continue;
     }
     if (t[0] == '#') continue;  // comments (Klipper writes none after the header, others do)
-    const std::vector<std::string> fields = split(t);
+    split(t, fields);
     std::string problem;
-    std::vector<double> row(width);
     if (fields.size() != width) {
       problem = fmt::format("has {} fields, the header has {}", fields.size(), width);
     } else {
