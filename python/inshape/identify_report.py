@@ -43,9 +43,11 @@ def crane_identification(rep):
     inside = m["frequency_hz_ci"][0] <= truth.frequency_hz <= m["frequency_hz_ci"][1]
     rep.figure("identify_crane", fig, "Measure, then shape: identifying a crane's sway and recommending a shaper",
                [("Identification lands within 0.5 % of the true frequency and 20 % of the damping (issue 13).",
-                 f"{m['frequency_hz']:.5f} Hz vs {truth.frequency_hz:.5f} Hz ({100 * err:+.3f} %), damping "
+                 f"{m['frequency_hz']:.6f} Hz vs {truth.frequency_hz:.6f} Hz ({100 * err:+.3f} %), damping "
                  f"{m['damping']:.4f} vs {zeta} ({100 * (m['damping'] / zeta - 1):+.1f} %); truth inside the 95 % CI: "
-                 f"{'yes' if inside else 'no'}",
+                 f"{'yes' if inside else 'no'} (the interval covers noise only; the small-angle truth is off by the "
+                 f"pendulum's amplitude effect, about theta0^2/16 = "
+                 f"{100 * np.radians(np.abs(angle[:250] - 0.3).max()) ** 2 / 16:.4f} % at the start)",
                  abs(err) < 0.005 and abs(m["damping"] / zeta - 1) < 0.2),
                 ("The recommended Zero Overtravel shaper keeps V <= 5 % over the band (identified CI widened to +-5 %).",
                  f"{rec['line']}; dense check max V {100 * dense:.3f} %", dense <= 0.05 * 1.001),
