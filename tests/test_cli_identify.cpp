@@ -163,6 +163,9 @@ TEST(CliRecommend, Errors) {
   EXPECT_EQ(run_cli("recommend").exit_code, 2);
   EXPECT_EQ(run_cli("recommend --frequency 1 --cable-length 5").exit_code, 2);
   EXPECT_EQ(run_cli("recommend --frequency 1 --vtol 2").exit_code, 2);
+  const CliRun bogus = run_cli("recommend --frequency 1 --candidates zv,bogus");
+  EXPECT_EQ(bogus.exit_code, 2);
+  EXPECT_NE(bogus.err.find("--candidates: 'bogus'"), std::string::npos) << bogus.err;
   const CliRun none = run_cli("recommend --frequency 1 --uncertainty 0.3 --candidates zv,mzv");
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_TRUE(none.out.empty());

@@ -178,7 +178,7 @@ TEST(Spectrum, WelchEqualsDirectDft) {
   std::vector<double> ref(seg / 2 + 1, 0.0);
   double w2 = 0;
   std::vector<double> w(seg);
-  for (std::size_t i = 0; i < seg; ++i) w[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * i / seg), w2 += w[i] * w[i];
+  for (std::size_t i = 0; i < seg; ++i) w[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(seg)), w2 += w[i] * w[i];
   int count = 0;
   for (std::size_t s = 0; s + seg <= x.size(); s += seg / 2, ++count) {
     double mean = 0;
@@ -186,7 +186,7 @@ TEST(Spectrum, WelchEqualsDirectDft) {
     for (std::size_t k = 0; k <= seg / 2; ++k) {
       double re = 0, im = 0;
       for (std::size_t i = 0; i < seg; ++i) {
-        const double a = -2 * std::numbers::pi * k * i / seg;
+        const double a = -2 * std::numbers::pi * static_cast<double>(k * i) / static_cast<double>(seg);
         re += (x[s + i] - mean) * w[i] * std::cos(a);
         im += (x[s + i] - mean) * w[i] * std::sin(a);
       }
@@ -219,7 +219,7 @@ TEST(Spectrum, HalfPowerCorrectionForTheWindow) {
     a.push_back(-2 * zeta * w * v - w * w * y);
   }
   std::vector<double> t(a.size());
-  for (std::size_t i = 0; i < t.size(); ++i) t[i] = i / fs;
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i) / fs;
   inshape::SpectrumOptions o;
   o.segment = seg;
   o.band_lo_hz = 10;
@@ -236,7 +236,7 @@ TEST(Spectrum, HalfPowerCorrectionForTheWindow) {
   std::size_t l = k, r = k;
   while (psd.density[l] > psd.density[k] / 2) --l;
   while (psd.density[r] > psd.density[k] / 2) ++r;
-  const double naive = (r - l - 1) * fs / seg / (2 * fn);
+  const double naive = static_cast<double>(r - l - 1) * fs / static_cast<double>(seg) / (2 * fn);
   EXPECT_GT(naive, 1.3 * zeta);
 }
 
@@ -253,7 +253,7 @@ TEST_P(KlipperSweep, PeakAndDampingWithin2And35Percent) {
   // (ADXL345 noise ~ 100 mm/s^2 RMS at 3200 Hz) with gravity on the axis.
   const auto a = inshape_test::klipper_sweep(fs, 5, 133, 1.0, c.fn, c.zeta, 75.0, 100.0, 9);
   std::vector<double> t(a.size()), az(a.size());
-  for (std::size_t i = 0; i < t.size(); ++i) t[i] = i / fs;
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i) / fs;
   for (std::size_t i = 0; i < t.size(); ++i) az[i] = a[i] + 9806.65;
   inshape::Trace trace{"sweep", t, {"accel_x"}, {az}, 0, true};
   const inshape::Identification id = inshape::identify_spectrum({trace});
@@ -273,7 +273,7 @@ TEST(Spectrum, TwoAxesFromTwoKlipperFiles) {
   const auto ax = inshape_test::klipper_sweep(fs, 5, 133, 2.0, 42.0, 0.08, 75.0, 100.0, 1);
   const auto ay = inshape_test::klipper_sweep(fs, 5, 133, 2.0, 61.0, 0.06, 75.0, 100.0, 2);
   std::vector<double> t(ax.size());
-  for (std::size_t i = 0; i < t.size(); ++i) t[i] = i / fs;
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i) / fs;
   const inshape::Identification id = inshape::identify_spectrum(
       {inshape::Trace{"x.csv", t, {"accel_x"}, {ax}, 0, true}, inshape::Trace{"y.csv", t, {"accel_y"}, {ay}, 0, true}});
   ASSERT_EQ(id.modes.size(), 2u);
@@ -371,7 +371,9 @@ TEST(Recommend, ShortestThatKeepsVBelowTolerance) {
   for (const auto& c : r.candidates) {
     if (!c.shaper) continue;
     EXPECT_NEAR(c.worst_vibration, dense_worst(*c.shaper, o), 1e-4) << c.spec;
-    if (c.duration_s < best.duration_s) EXPECT_GT(dense_worst(*c.shaper, o), o.vtol) << c.spec;
+    if (c.duration_s < best.duration_s) {
+      EXPECT_GT(dense_worst(*c.shaper, o), o.vtol) << c.spec;
+    }
   }
   EXPECT_NE(r.line.find("Recommended: "), std::string::npos);
 }
@@ -386,7 +388,9 @@ TEST(Recommend, ZeroOvertravelPicksAZoShaperSizedToTheBand) {
   EXPECT_EQ(best.candidate, "si-zo");  // ZV-ZO alone leaves V > 5 % at +-9 %
   EXPECT_LE(dense_worst(*best.shaper, o), o.vtol * 1.001);
   for (const auto& c : r.candidates)
-    if (c.shaper && c.meets_vtol && std::abs(c.normalized_overtravel) <= 1e-6) EXPECT_GE(c.duration_s, best.duration_s - 1e-12);
+    if (c.shaper && c.meets_vtol && std::abs(c.normalized_overtravel) <= 1e-6) {
+      EXPECT_GE(c.duration_s, best.duration_s - 1e-12);
+    }
 }
 
 TEST(Recommend, FromAnIdentification) {
@@ -409,10 +413,15 @@ TEST(Recommend, BadInput) {
   o.vtol = 0;
   EXPECT_THROW(inshape::recommend(o), std::invalid_argument);
   o = band(1.0, 0.1, 0.0, 0.0, 0.0);
-  o.candidates = {"nope"};
+  o.candidates = {"zv", "nope"};
+  EXPECT_THROW(inshape::recommend(o), std::invalid_argument);
+  // A design that cannot be met stays in the table with its error: EI3 covers damping <= 0.2.
+  o = band(1.0, 0.1, 0.25, 0.25, 0.25);
+  o.candidates = {"ei3", "zvd"};
   const auto r = inshape::recommend(o);
-  EXPECT_EQ(r.best, -1);
-  EXPECT_FALSE(r.candidates[0].error.empty());
+  EXPECT_FALSE(r.candidates[0].shaper.has_value());
+  EXPECT_NE(r.candidates[0].error.find("0.2"), std::string::npos) << r.candidates[0].error;
+  EXPECT_EQ(r.best, 1);
 }
 
 }  // namespace

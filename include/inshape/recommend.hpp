@@ -57,8 +57,8 @@ struct Recommendation {
 };
 
 // Throws std::invalid_argument for a bad band (0 < lo <= f <= hi), damping range (0 <= lo <= z
-// <= hi < 1), vtol (0, 1) or an empty candidate list. A candidate that cannot be designed is kept
-// with its error, not thrown.
+// <= hi < 1), vtol (0, 1), an empty candidate list or a candidate spec that names no shaper (or a
+// bad parameter). A candidate whose design cannot be met (DesignError) is kept with its error.
 Recommendation recommend(const RecommendOptions& options);
 
 // The band from an identification: the confidence intervals of its lowest-frequency mode (or mode

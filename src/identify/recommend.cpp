@@ -100,8 +100,8 @@ Recommendation recommend(const RecommendOptions& o) {
         r.shaper = std::move(s);
         r.error.clear();
       } catch (const std::invalid_argument& e) {
-        r.error = e.what();
-        r.shaper.reset();
+        // A spec that names no shaper or a bad parameter is the user's input, not an unmet design.
+        throw std::invalid_argument(fmt::format("--candidates: '{}': {}", cand, e.what()));
       } catch (const DesignError& e) {
         r.error = e.what();
         r.shaper.reset();
