@@ -181,15 +181,15 @@ void add_recommend(CLI::App& app, Emit emit) {
     std::string out = fmt::format("Band [{:.6g}, {:.6g}] Hz from {}; damping [{:.3g}, {:.3g}]; V <= {:g} %{}\n", o.band_lo_hz,
                                   o.band_hi_hz, source, o.damping_lo, o.damping_hi, 100 * o.vtol,
                                   std::isnan(o.max_overtravel) ? "" : fmt::format(", xbar+ <= {:g}", o.max_overtravel));
-    out += fmt::format("  {:<34} {:>12} {:>9} {:>10} {:>11}  {}\n", "candidate", "duration [s]", "worst V", "at [Hz]",
+    out += fmt::format("  {:<52} {:>12} {:>9} {:>10} {:>11}  {}\n", "candidate", "duration [s]", "worst V", "at [Hz]",
                        "overtravel", "ok");
     for (const CandidateResult& c : rec.candidates) {
       if (!c.shaper) {
-        out += fmt::format("  {:<34} failed: {}\n", c.spec, c.error);
+        out += fmt::format("  {:<52} failed: {}\n", c.spec, c.error);
         continue;
       }
       const double xbar = std::abs(c.normalized_overtravel) < 1e-6 ? 0.0 : c.normalized_overtravel;
-      out += fmt::format("  {:<34} {:>12.4g} {:>8.2f}% {:>10.5g} {:>11.4g}  {}\n", c.spec, c.duration_s, 100 * c.worst_vibration,
+      out += fmt::format("  {:<52} {:>12.4g} {:>8.2f}% {:>10.5g} {:>11.4g}  {}\n", c.spec, c.duration_s, 100 * c.worst_vibration,
                          c.worst_at_hz, xbar,
                          c.meets_vtol && c.meets_overtravel ? "yes" : (c.meets_vtol ? "overtravel" : "no"));
     }

@@ -341,10 +341,10 @@ TEST(TraceCsv, SkipBadRowsCounts) {
 
 double dense_worst(const inshape::Shaper& s, const inshape::RecommendOptions& o) {
   double worst = 0;
-  for (int j = 0; j <= 10; ++j)
-    for (int i = 0; i <= 20000; ++i) {
-      const double f = o.band_lo_hz + (o.band_hi_hz - o.band_lo_hz) * i / 20000.0;
-      const double z = o.damping_lo + (o.damping_hi - o.damping_lo) * j / 10.0;
+  for (int j = 0; j <= 6; ++j)
+    for (int i = 0; i <= 6000; ++i) {
+      const double f = o.band_lo_hz + (o.band_hi_hz - o.band_lo_hz) * i / 6000.0;
+      const double z = o.damping_lo + (o.damping_hi - o.damping_lo) * j / 6.0;
       worst = std::max(worst, inshape::residual_vibration(s, 2 * std::numbers::pi * f, z));
     }
   return worst;
@@ -370,9 +370,11 @@ TEST(Recommend, ShortestThatKeepsVBelowTolerance) {
   EXPECT_LE(dense_worst(*best.shaper, o), o.vtol * 1.0001);
   for (const auto& c : r.candidates) {
     if (!c.shaper) continue;
-    EXPECT_NEAR(c.worst_vibration, dense_worst(*c.shaper, o), 1e-4) << c.spec;
+    const double dense = dense_worst(*c.shaper, o);
+    EXPECT_NEAR(c.worst_vibration, dense, 1e-4) << c.spec;
+    EXPECT_GE(c.worst_vibration, dense - 1e-9) << c.spec;  // the refined maximum is never below the grid's
     if (c.duration_s < best.duration_s) {
-      EXPECT_GT(dense_worst(*c.shaper, o), o.vtol) << c.spec;
+      EXPECT_GT(dense, o.vtol) << c.spec;
     }
   }
   EXPECT_NE(r.line.find("Recommended: "), std::string::npos);

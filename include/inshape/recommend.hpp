@@ -5,7 +5,8 @@
 // shaper must cover, its duration and its overtravel (seed eq 1-2); the recommendation is the
 // shortest candidate whose worst V <= vtol (and, with a bound on overtravel, whose normalized
 // overtravel xbar+ (eq 2) is within it: 0 selects the Zero Overtravel ones). "si" and "si-zo"
-// without an insensitivity are sized to exactly the band: I = (hi - lo) / centre.
+// without an insensitivity are sized to exactly the band: I = (hi - lo) / centre, designed at the
+// centre, and over the damping range with the designer's damping-range constraint.
 #pragma once
 
 #include <limits>

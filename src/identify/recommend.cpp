@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "inshape/analysis.hpp"
+#include "inshape/design.hpp"
 #include "inshape/error.hpp"
 #include "inshape/mode.hpp"
 #include "spec_shim.hpp"  // TEMPORARY: becomes "inshape/spec.hpp" (issue 11) on merge
@@ -55,6 +56,24 @@ Worst worst_vibration(const Shaper& s, const RecommendOptions& o) {
 
 std::string trimmed(double x) { return fmt::format("{:.4g}", x); }
 
+// SI / SI-ZO / UM-SI over the band and the damping range: the designer's specified-insensitivity
+// constraint with its damping range (design.hpp), the amplitude and overtravel classes of the
+// named designs (design_si, design_si_zo, design_um_si).
+Shaper sized_design(const std::string& name, const Mode& mode, double insensitivity, const RecommendOptions& o) {
+  VibrationConstraint c = VibrationConstraint::specified_insensitivity(mode, insensitivity, o.vtol);
+  c.damping_lo = o.damping_lo;
+  c.damping_hi = o.damping_hi;
+  DesignSpec spec;
+  spec.constraints = {c};
+  if (name == "si-zo") {
+    spec.overtravel = OvertravelConstraint::kZero;
+    spec.amplitudes = AmplitudeClass::kBounded;
+  } else if (name == "um-si") {
+    spec.amplitudes = AmplitudeClass::kUnityMagnitude;
+  }
+  return design(spec).shaper;
+}
+
 }  // namespace
 
 Recommendation recommend(const RecommendOptions& o) {
@@ -80,37 +99,33 @@ Recommendation recommend(const RecommendOptions& o) {
     r.design_frequency_hz = f;
     r.design_damping = o.damping;
     const bool sized = (cand == "si" || cand == "si-zo" || cand == "um-si");
-    // SI-type without an insensitivity: sized to exactly the band (designed at its centre); if the
-    // damping range pushes V above vtol, widened by 10 % steps (up to 4).
-    for (int attempt = 0; attempt < (sized ? 5 : 1); ++attempt) {
-      try {
-        if (sized) {
-          r.design_frequency_hz = centre;
-          const double i = std::max(ins, 1e-3) * std::pow(1.1, attempt);
-          r.spec = fmt::format("{}:insensitivity={}:vtol={}", cand, trimmed(i), trimmed(o.vtol));
-        }
-        const Mode mode(r.design_frequency_hz, r.design_damping);
-        Shaper s = parse_shaper(r.spec, mode);
-        const Worst w = worst_vibration(s, o);
-        r.worst_vibration = w.v;
-        r.worst_at_hz = w.f;
-        r.worst_at_damping = w.z;
-        r.duration_s = s.duration();
-        r.normalized_overtravel = s.normalized_overtravel(mode.period());
-        r.shaper = std::move(s);
-        r.error.clear();
-      } catch (const std::invalid_argument& e) {
-        // A spec that names no shaper or a bad parameter is the user's input, not an unmet design.
-        throw std::invalid_argument(fmt::format("--candidates: '{}': {}", cand, e.what()));
-      } catch (const DesignError& e) {
-        r.error = e.what();
-        r.shaper.reset();
+    try {
+      if (sized) {
+        // Sized to exactly the band (designed at its centre, I = (hi - lo) / centre) and, through the
+        // designer's damping-range constraint, to the damping range as well.
+        r.design_frequency_hz = centre;
+        r.spec = fmt::format("{}:insensitivity={}:vtol={}", cand, trimmed(std::max(ins, 1e-3)), trimmed(o.vtol));
       }
-      // 0.1 % slack: the designer certifies its bands to its own tolerance, and the refined maximum here
-      // can sit a hair above it.
-      r.meets_vtol = r.shaper && r.worst_vibration <= o.vtol * (1 + 1e-3);
-      if (r.meets_vtol || !r.shaper) break;
+      const Mode mode(r.design_frequency_hz, r.design_damping);
+      Shaper s = sized && o.damping_hi > o.damping_lo ? sized_design(cand, mode, std::max(ins, 1e-3), o) : parse_shaper(r.spec, mode);
+      if (sized && o.damping_hi > o.damping_lo)
+        r.spec += fmt::format(" (damping {:.3g}..{:.3g})", o.damping_lo, o.damping_hi);
+      const Worst w = worst_vibration(s, o);
+      r.worst_vibration = w.v;
+      r.worst_at_hz = w.f;
+      r.worst_at_damping = w.z;
+      r.duration_s = s.duration();
+      r.normalized_overtravel = s.normalized_overtravel(mode.period());
+      r.shaper = std::move(s);
+    } catch (const std::invalid_argument& e) {
+      // A spec that names no shaper or a bad parameter is the user's input, not an unmet design.
+      throw std::invalid_argument(fmt::format("--candidates: '{}': {}", cand, e.what()));
+    } catch (const DesignError& e) {
+      r.error = e.what();
     }
+    // 0.1 % slack: the designer certifies its bands to its own tolerance, and the refined maximum here
+    // can sit a hair above it.
+    r.meets_vtol = r.shaper && r.worst_vibration <= o.vtol * (1 + 1e-3);
     r.meets_overtravel = r.shaper && (std::isnan(o.max_overtravel) ||
                                       r.normalized_overtravel <= std::max(o.max_overtravel, 1e-6));
     rec.candidates.push_back(std::move(r));
