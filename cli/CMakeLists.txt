@@ -12,8 +12,9 @@ target_link_libraries(inshape_cli PRIVATE inshape_cli_core inshape_warnings)
 # identify / recommend (issue 13): their own library (FFTW via inshape::identify, cairo for --plot).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 add_library(inshape_cli_identify STATIC identify.cpp recommend.cpp plot.cpp)
-target_link_libraries(inshape_cli_identify PUBLIC inshape_cli_core inshape::identify PRIVATE PkgConfig::CAIRO inshape_warnings)
+target_link_libraries(inshape_cli_identify PUBLIC inshape_cli_core inshape::identify PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG inshape_warnings)
 target_link_libraries(inshape_cli PRIVATE inshape_cli_identify)
 
 install(TARGETS inshape_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

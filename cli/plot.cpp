@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
 #include <fmt/format.h>
 
 namespace inshape::cli {
@@ -153,6 +154,10 @@ void write_png(const std::string& path, const std::vector<PlotPanel>& panels) {
   const std::string tmp = path + ".tmp-inshape";
   const cairo_status_t status = cairo_surface_write_to_png(surface, tmp.c_str());
   cairo_surface_destroy(surface);
+  // Cairo's font cache holds fontconfig patterns for the life of the process; free both so leak
+  // checkers (valgrind, LeakSanitizer in `make sanitize`) see nothing. The CLI draws one PNG per run.
+  cairo_debug_reset_static_data();
+  FcFini();
   std::error_code ec;
   if (status != CAIRO_STATUS_SUCCESS) {
     std::filesystem::remove(tmp, ec);
