@@ -266,7 +266,11 @@ TEST_P(KlipperSweep, PeakAndDampingWithin2And35Percent) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, KlipperSweep,
                          testing::Values(SweepCase{38.0, 0.10}, SweepCase{55.0, 0.05}, SweepCase{72.0, 0.15},
-                                         SweepCase{45.0, 0.03}));
+                                         SweepCase{45.0, 0.03}),
+                         [](const testing::TestParamInfo<SweepCase>& p) {
+                           return "f" + std::to_string(static_cast<int>(p.param.fn)) + "_zeta" +
+                                  std::to_string(static_cast<int>(std::lround(100 * p.param.zeta)));
+                         });
 
 TEST(Spectrum, TwoAxesFromTwoKlipperFiles) {
   const double fs = 3200;
