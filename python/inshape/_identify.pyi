@@ -1,0 +1,13 @@
+"""Type stubs of the _identify extension (issue 13); use inshape.identify / inshape.recommend."""
+from typing import Any, Sequence
+
+import numpy as np
+
+def identify(t: np.ndarray, x: np.ndarray, method: str = "auto", modes: int = 1, band_lo: float = 0.0,
+             band_hi: float = 0.0, start: float = ..., segment: int = 0, input_exponent: float = ...,
+             axis: str = "x") -> dict[str, Any]: ...
+def read_csv(path: str, skip_bad_rows: bool = False) -> dict[str, np.ndarray]: ...
+def recommend(frequency: float, band_lo: float, band_hi: float, damping: float = 0.0, damping_lo: float = 0.0,
+              damping_hi: float = 0.0, vtol: float = 0.05, max_overtravel: float = ...,
+              candidates: Sequence[str] = ...) -> dict[str, Any]: ...
+def band_from_identification(identification: dict[str, Any], uncertainty: float = 0.0) -> dict[str, float]: ...
