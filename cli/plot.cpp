@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include <cairo.h>
@@ -82,7 +83,7 @@ void draw_panel(cairo_t* cr, const PlotPanel& p, double y0) {
   text(cr, kLeft + w / 2, y0 + kTop + h + 36, p.x_label, 0.5);
   cairo_save(cr);
   cairo_translate(cr, 16, y0 + kTop + h / 2);
-  cairo_rotate(cr, -M_PI / 2);
+  cairo_rotate(cr, -std::numbers::pi / 2);
   text(cr, 0, 0, p.y_label, 0.5);
   cairo_restore(cr);
   cairo_rectangle(cr, kLeft, y0 + kTop, w, h);

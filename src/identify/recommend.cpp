@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -30,7 +31,7 @@ Worst worst_vibration(const Shaper& s, const RecommendOptions& o) {
   const double df = nf > 1 ? (o.band_hi_hz - o.band_lo_hz) / (nf - 1) : 0.0;
   for (int j = 0; j < nz; ++j) {
     const double z = nz > 1 ? o.damping_lo + (o.damping_hi - o.damping_lo) * j / (nz - 1) : o.damping_lo;
-    const auto V = [&](double f) { return residual_vibration(s, 2 * M_PI * f, z); };
+    const auto V = [&](double f) { return residual_vibration(s, 2 * std::numbers::pi * f, z); };
     int best = 0;
     double vbest = -1;
     for (int i = 0; i < nf; ++i) {
