@@ -101,9 +101,10 @@ struct FreeDecayOptions {
 
 // Fits x(t) = c0 + c1 (t - t0) + sum_k exp(-zeta_k w_k (t - t0)) (a_k cos(w_dk (t - t0)) +
 // b_k sin(w_dk (t - t0))), w_dk = w_k sqrt(1 - zeta_k^2), to every column of every trace (records
-// fitted separately, estimates combined by inverse-variance weighting per mode and axis).
-// Throws std::invalid_argument for bad options, DesignError-free: a fit that finds no mode in the
-// band throws std::runtime_error with the reason.
+// fitted separately, estimates combined by inverse-variance weighting per mode and axis, the
+// standard errors scaled by the Birge ratio when the records scatter more than they allow).
+// Throws std::invalid_argument for bad options; a fit that finds no mode in the band throws
+// std::runtime_error with the reason.
 Identification identify_free_decay(const std::vector<Trace>& traces, const FreeDecayOptions& options = {});
 // The same on arrays (one record, one signal).
 Identification identify_free_decay(const std::vector<double>& t, const std::vector<double>& x,

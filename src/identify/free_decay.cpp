@@ -406,7 +406,18 @@ Identification identify_free_decay(const std::vector<Trace>& traces, const FreeD
         amp += f.modes[k].amplitude / static_cast<double>(fits[a].size());
       }
       IdentifiedMode m = fits[a][0].modes[k];
-      const double omega = w / ww, zeta = z / wz, sw = 1 / std::sqrt(ww), sz = 1 / std::sqrt(wz);
+      const double omega = w / ww, zeta = z / wz;
+      // Records that scatter more than their intervals say (different loads, a drifting machine):
+      // the standard errors are scaled by the Birge ratio sqrt(chi^2 / (n - 1)) when it exceeds 1
+      // (Birge 1932, Phys. Rev. 40, 207), so the combined interval covers the spread.
+      double chi_w = 0, chi_z = 0;
+      for (const RecordFit& f : fits[a]) {
+        const double sw_i = std::max(f.sigma_omega[k], 1e-15), sz_i = std::max(f.sigma_zeta[k], 1e-15);
+        chi_w += std::pow((kTwoPi * f.modes[k].frequency_hz - omega) / sw_i, 2);
+        chi_z += std::pow((f.modes[k].damping - zeta) / sz_i, 2);
+      }
+      const double dof_r = static_cast<double>(fits[a].size() - 1);
+      const double sw = std::sqrt(std::max(1.0, chi_w / dof_r) / ww), sz = std::sqrt(std::max(1.0, chi_z / dof_r) / wz);
       m.frequency_hz = omega / kTwoPi;
       m.damping = zeta;
       m.frequency_ci_lo = (omega - kZ95 * sw) / kTwoPi;
@@ -415,9 +426,10 @@ Identification identify_free_decay(const std::vector<Trace>& traces, const FreeD
       m.damping_ci_hi = zeta + kZ95 * sz;
       m.amplitude = amp;
       for (const RecordFit& f : fits[a])
-        if (std::abs(f.modes[k].frequency_hz - m.frequency_hz) > 3 * kZ95 * f.sigma_omega[k] / kTwoPi + 3 * kZ95 * sw / kTwoPi)
-          out.warnings.push_back(fmt::format("{}: records disagree on mode {} ({:.5g} Hz vs combined {:.5g} Hz)", axes[a],
-                                             k + 1, f.modes[k].frequency_hz, m.frequency_hz));
+        if (std::abs(f.modes[k].frequency_hz - m.frequency_hz) > 3 * kZ95 * f.sigma_omega[k] / kTwoPi)
+          out.warnings.push_back(fmt::format("{}: records disagree on mode {} ({:.5g} Hz vs combined {:.5g} Hz); the "
+                                             "interval is widened to their scatter", axes[a], k + 1,
+                                             f.modes[k].frequency_hz, m.frequency_hz));
       out.modes.push_back(m);
     }
   }
