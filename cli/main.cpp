@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   inshape::cli::add_simulate(app, emit);
   inshape::cli::add_export(app, emit);
   inshape::cli::add_sweep(app, emit);
+  inshape::cli::add_identify(app, emit);
+  inshape::cli::add_recommend(app, emit);
   // Help and version go through std::cout: a failed write there is an error too.
   const auto printed = [](int code) {
     if (std::cout.flush() && std::fflush(stdout) == 0) return code;
