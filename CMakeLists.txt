@@ -53,6 +53,7 @@ add_library(inshape SHARED
   src/design/designer.cpp
   src/design/spec_json.cpp
   src/design/zv_zo_fit.cpp
+  src/design/maps.cpp
 )
 add_library(inshape::inshape ALIAS inshape)
 target_include_directories(inshape
@@ -101,3 +102,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/inshapeConfig.cmake ${CMAKE_CURRENT_BI
 # Regenerates the ZV-ZO curve fits (Table I): `make table1` at the top level.
 add_executable(inshape_fit_zv_zo scripts/fit_zv_zo.cpp)
 target_link_libraries(inshape_fit_zv_zo PRIVATE inshape::inshape Eigen3::Eigen fmt::fmt inshape_warnings)
+# Regenerates the shipped solution maps (src/design/design_maps.inc): `make maps` at the top level.
+add_executable(inshape_make_design_maps scripts/make_design_maps.cpp)
+target_include_directories(inshape_make_design_maps PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(inshape_make_design_maps PRIVATE inshape::inshape fmt::fmt Threads::Threads inshape_warnings)

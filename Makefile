@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test demo bench table1 sanitize fuzz clean
+.PHONY: all deps configure build test demo bench table1 maps sanitize fuzz clean
 
 all: build
 
@@ -24,6 +24,12 @@ test: build
 
 table1: build
 	@$(BUILD_DIR)/bin/inshape_fit_zv_zo $(CURDIR)
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# Regenerates the shipped solution maps of the SI-ZO / SI / UM-SI designer (src/design/design_maps.inc,
+# src/design/maps.hpp) with the multi-start designer over the whole grid (minutes), then rebuilds.
+maps: build
+	@$(BUILD_DIR)/bin/inshape_make_design_maps $(CURDIR) $(JOBS)
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
 demo: build

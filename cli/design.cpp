@@ -51,7 +51,7 @@ nlohmann::json design_json(const DesignResult& d) {
                              {"reference_period_s", d.reference_period_s}}},
           {"solver", {{"algorithm", d.algorithm}, {"status", d.solver_status}, {"starts", d.starts_run},
                       {"certified_starts", d.certified_starts}, {"exchange_rounds", d.exchange_rounds},
-                      {"evaluations", d.evaluations}}},
+                      {"evaluations", d.evaluations}, {"path", d.solver_path}}},
           {"solve_time_s", d.solve_time_s},
           {"impulse_table", table}};
 }
@@ -62,8 +62,9 @@ std::string design_text(const DesignResult& d) {
   for (const BandReport& b : d.bands)
     out += fmt::format("  band [{:.6g}, {:.6g}] Hz  max V {:.6f} (<= {})\n", b.frequency_lo_hz, b.frequency_hi_hz,
                        b.max_vibration, b.vtol);
-  out += fmt::format("  solver                 {} ({}), {} starts, {} certified, {} evaluations, {:.3f} s\n",
-                     d.algorithm, d.solver_status, d.starts_run, d.certified_starts, d.evaluations, d.solve_time_s);
+  out += fmt::format("  solver                 {} ({}), {} starts ({}), {} certified, {} evaluations, {:.4f} s\n",
+                     d.algorithm, d.solver_status, d.starts_run, d.solver_path == "map" ? "solution map" : "multi-start",
+                     d.certified_starts, d.evaluations, d.solve_time_s);
   if (d.impulse_table.size() > 1) {
     out += "  impulses vs duration  ";
     for (const ImpulseCountRow& row : d.impulse_table)

@@ -50,6 +50,7 @@ class DesignResult:
     max_constraint_violation: float
     solver_status: str
     starts_run: int
+    solver_path: str
     solve_time_s: float
     impulse_table: list[tuple[int, bool, float]]
 

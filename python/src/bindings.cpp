@@ -150,6 +150,7 @@ PYBIND11_MODULE(_inshape, m) {
       .def_readonly("max_constraint_violation", &DesignResult::max_constraint_violation)
       .def_readonly("solver_status", &DesignResult::solver_status)
       .def_readonly("starts_run", &DesignResult::starts_run)
+      .def_readonly("solver_path", &DesignResult::solver_path)
       .def_readonly("solve_time_s", &DesignResult::solve_time_s)
       .def_property_readonly("impulse_table", [](const DesignResult& r) {
         py::list out;

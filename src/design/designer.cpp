@@ -9,8 +9,10 @@
 #include <random>
 
 #include <fmt/format.h>
+#include <Eigen/Core>
 #include <nlopt.hpp>
 
+#include "design/maps.hpp"
 #include "design/problem.hpp"
 #include "detail/check.hpp"
 #include "detail/vibration.hpp"
@@ -206,11 +208,37 @@ struct Certificate {
   std::string worst;            // which constraint
   std::vector<BandReport> bands;
   std::vector<BandSample> worst_samples;  // band points above vtol, for the exchange
+  std::vector<BandSample> peaks;          // every refined local maximum of V over the bands
   std::vector<double> vibration_at_modes;
 };
 
 double band_vibration(const std::vector<Impulse>& p, double omega, double zeta) {
   return std::abs(detail::vibration_vector(p, omega, zeta, p.back().time));
+}
+
+// V at count + 1 evenly spaced frequencies w_lo + k dw, without a sin/cos/exp per sample: each
+// impulse's term A_i exp(w q_i), q_i = zeta (t_i - t_n) + j sqrt(1 - zeta^2) t_i (the vibration
+// vector of detail/vibration.hpp), is geometric in k with ratio exp(dw q_i), so one complex
+// multiply per impulse and sample steps it. The terms are re-seeded by direct evaluation every
+// kReseed samples, which keeps the recurrence's rounding growth below ~1e-14 relative.
+void band_grid(const std::vector<Impulse>& p, double w_lo, double dw, double zeta, int count, std::vector<double>& v) {
+  constexpr int kReseed = 128;
+  const Eigen::Index n = static_cast<Eigen::Index>(p.size());
+  const double tn = p.back().time, root = std::sqrt(1 - zeta * zeta);
+  Eigen::ArrayXcd q(n), ratio(n), term(n);
+  Eigen::ArrayXd amp(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Impulse& imp = p[static_cast<std::size_t>(i)];
+    q(i) = {zeta * (imp.time - tn), root * imp.time};
+    amp(i) = imp.amplitude;
+  }
+  ratio = (dw * q).exp();
+  v.resize(static_cast<std::size_t>(count) + 1);
+  for (int k = 0; k <= count; ++k) {
+    if (k % kReseed == 0) term = amp * ((w_lo + dw * k) * q).exp();
+    else term *= ratio;
+    v[static_cast<std::size_t>(k)] = std::abs(term.sum());
+  }
 }
 
 // Normalized-time impulses checked against every constraint of the spec.
@@ -262,9 +290,9 @@ Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
     band.damping_lo = zetas.front(), band.damping_hi = zetas.back();
     const double w_lo = 2 * std::numbers::pi * vc.band_lo_hz * ctx.tau_ref;
     const double w_hi = 2 * std::numbers::pi * vc.band_hi_hz * ctx.tau_ref;
+    std::vector<double> v;
     for (double z : zetas) {
-      std::vector<double> v(kBandGrid + 1);
-      for (int i = 0; i <= kBandGrid; ++i) v[static_cast<std::size_t>(i)] = band_vibration(p, w_lo + (w_hi - w_lo) * i / kBandGrid, z);
+      band_grid(p, w_lo, (w_hi - w_lo) / kBandGrid, z, kBandGrid, v);
       for (int i = 0; i <= kBandGrid; ++i) {
         const std::size_t ui = static_cast<std::size_t>(i);
         const bool peak = (i == 0 || v[ui] >= v[ui - 1]) && (i == kBandGrid || v[ui] >= v[ui + 1]);
@@ -282,6 +310,7 @@ Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
           if (std::max(f1, f2) > best_v) best_v = std::max(f1, f2), best_w = f1 > f2 ? x1 : x2;
         }
         band.max_vibration = std::max(band.max_vibration, best_v);
+        cert.peaks.push_back({best_w, z, vc.vtol});
         if (best_v > vc.vtol * (1 + kBandTolerance / 4)) cert.worst_samples.push_back({best_w, z, vc.vtol});
       }
     }
@@ -523,7 +552,7 @@ std::string describe(const DesignSpec& spec) {
 }
 
 DesignResult finish(const Context& ctx, const Attempt& a, const Counters& counters, double seconds,
-                    std::vector<ImpulseCountRow> table) {
+                    std::vector<ImpulseCountRow> table, const char* path) {
   std::vector<Impulse> p = a.impulses;
   for (Impulse& q : p) q.time *= ctx.tau_ref;
   p.front().time = 0.0;
@@ -549,14 +578,11 @@ DesignResult finish(const Context& ctx, const Attempt& a, const Counters& counte
       .evaluations = counters.evaluations,
       .solve_time_s = seconds,
       .impulse_table = std::move(table),
+      .solver_path = path,
   };
 }
 
-}  // namespace
-
-DesignResult design(const DesignSpec& spec) {
-  validate(spec);
-  const auto start_time = std::chrono::steady_clock::now();
+Context make_context(const DesignSpec& spec) {
   const double tau_ref = spec.reference_period_s > 0 ? spec.reference_period_s : spec.constraints.front().mode.period();
   Context ctx{spec, tau_ref, 0.0, {}};
   for (const VibrationConstraint& c : spec.constraints) {
@@ -568,15 +594,30 @@ DesignResult design(const DesignSpec& spec) {
         ctx.initial_samples.push_back({2 * std::numbers::pi * f * tau_ref, z, c.vtol});
       }
   }
-  Counters counters;
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count(); };
+  return ctx;
+}
+
+using Clock = std::chrono::steady_clock;
+
+DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::CountSolution>* per_count,
+                        Clock::time_point start_time, Counters counters) {
+  const Context ctx = make_context(spec);
+  const double tau_ref = ctx.tau_ref;
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start_time).count(); };
+  auto keep = [&](int n, const Attempt& a) {
+    if (per_count) per_count->push_back({n, a.impulses});
+  };
   const bool alternating = spec.amplitudes == AmplitudeClass::kUnityMagnitude || spec.amplitudes == AmplitudeClass::kSpecifiedNegative;
   const int step = alternating ? 2 : 1;
   int n_min = spec.overtravel == OvertravelConstraint::kZero ? 3 : (alternating ? 3 : 2);
 
   if (spec.impulses > 0) {
     FixedResult r = solve_fixed(ctx, spec.impulses, nullptr, spec.starts, counters);
-    if (r.best) return finish(ctx, *r.best, counters, elapsed(), {{spec.impulses, true, r.best->impulses.back().time * tau_ref}});
+    if (r.best) {
+      keep(spec.impulses, *r.best);
+      return finish(ctx, *r.best, counters, elapsed(), {{spec.impulses, true, r.best->impulses.back().time * tau_ref}},
+                    "multistart");
+    }
     // Hint: the smallest larger n that works, with a lighter search.
     std::string hint;
     const std::vector<Impulse>* prev = nullptr;
@@ -608,6 +649,7 @@ DesignResult design(const DesignSpec& spec) {
       continue;
     }
     table.push_back({n, true, r.best->impulses.back().time * tau_ref});
+    keep(n, *r.best);
     previous = r.best;
     if (best) {
       const double gain = (best->objective - r.best->objective) / best->objective;
@@ -623,7 +665,189 @@ DesignResult design(const DesignSpec& spec) {
                                   closest ? fmt::format(" (closest: {} violated by {:.3g}x its tolerance)",
                                                         closest->certificate.worst, closest->certificate.violation)
                                           : ""));
-  return finish(ctx, *best, counters, elapsed(), std::move(table));
+  return finish(ctx, *best, counters, elapsed(), std::move(table), "multistart");
+}
+
+// ---- The map path ------------------------------------------------------------------------------
+// A map start polished by SLSQP (with the band exchange) and certified like any start. The map was
+// made by the multi-start, so a start interpolated between grid points of the same branch lands on
+// that branch; when the polished duration exceeds the map's interpolated duration by more than
+// kBranchSlack the branch may have changed inside the cell, and the corners' own shapers are
+// polished too (the shortest certified one wins).
+constexpr double kBranchSlack = 0.02;
+
+// The spec asks nothing the maps were not made with (besides the mode, I and zeta).
+bool map_defaults(const DesignSpec& spec) {
+  const DesignSpec d;
+  return spec.constraints.size() == 1 && spec.objective == DesignObjective::kMinimumDuration &&
+         spec.min_spacing_s == 0.0 && std::isnan(spec.max_partial_sum) && std::isnan(spec.min_partial_sum) &&
+         spec.starts == d.starts && spec.seed == d.seed && spec.max_impulses == d.max_impulses &&
+         (spec.impulses > 0 || spec.improvement_threshold == d.improvement_threshold);
+}
+
+std::vector<double> to_x(const Problem& problem, const std::vector<Impulse>& p) {
+  std::vector<double> x(static_cast<std::size_t>(problem.dimension()));
+  for (int i = 0; i < problem.n; ++i) {
+    const int v = problem.amplitude_variable[static_cast<std::size_t>(i)];
+    if (v >= 0) x[static_cast<std::size_t>(v)] = p[static_cast<std::size_t>(i)].amplitude;
+  }
+  for (int k = 1; k < problem.n; ++k)
+    x[static_cast<std::size_t>(problem.free_amplitudes + k - 1)] =
+        p[static_cast<std::size_t>(k)].time - p[static_cast<std::size_t>(k) - 1].time;
+  return x;
+}
+
+// One polish of a (normalized) start; a certified attempt or nothing.
+std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::vector<Impulse>& start, Counters& counters) {
+  if (static_cast<int>(start.size()) != problem.n) return std::nullopt;
+  // The start's band peaks become samples before the first solve: near the optimum they are where
+  // the band constraint is active, so the exchange rarely needs a second round.
+  const Certificate c = certify(ctx, start);
+  for (const BandSample& b : c.peaks) {
+    if (band_vibration(start, b.omega, b.zeta) < 0.5 * b.vtol) continue;
+    const bool known = std::any_of(problem.samples.begin(), problem.samples.end(), [&](const BandSample& q) {
+      return std::abs(q.omega - b.omega) < 1e-9 * b.omega && q.zeta == b.zeta;
+    });
+    if (!known) problem.samples.push_back(b);
+  }
+  Attempt a = run_start(ctx, problem, to_x(problem, start), counters);
+  if (a.impulses.empty() || !(a.certificate.violation <= 1.0)) return std::nullopt;
+  return a;
+}
+
+std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clock::time_point start_time) {
+  namespace maps = design_detail::maps;
+  const DesignSpec& spec = ctx.spec;
+  if (!map_defaults(spec)) return std::nullopt;
+  const VibrationConstraint& c = spec.constraints.front();
+  if (c.damping_lo >= 0.0 || c.damping_hi >= 0.0) return std::nullopt;
+  const double f = c.mode.frequency_hz(), zeta = c.mode.damping();
+  if (std::abs(ctx.tau_ref - c.mode.period()) > 1e-12 * c.mode.period()) return std::nullopt;
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start_time).count(); };
+  auto row = [&](int n, const Attempt& a) { return ImpulseCountRow{n, true, a.impulses.back().time * ctx.tau_ref}; };
+
+  // ZV-ZO: our Table I fit (zv_zo_fit.cpp, error ~1e-8) is the map; one polish makes it exact.
+  if (c.kind == VibrationConstraint::Kind::kZeroVibration) {
+    if (c.derivatives != 0 || spec.overtravel != OvertravelConstraint::kZero ||
+        spec.amplitudes != AmplitudeClass::kBounded || spec.impulses != 3 || zeta > 0.3)
+      return std::nullopt;
+    Problem problem = make_problem(ctx, 3);
+    std::optional<Attempt> a = polish(ctx, problem, zv_zo(Mode(1.0, zeta)).impulses(), counters);
+    if (!a) return std::nullopt;
+    return finish(ctx, *a, counters, elapsed(), {row(3, *a)}, "map");
+  }
+
+  maps::Family family;
+  if (spec.overtravel == OvertravelConstraint::kZero && spec.amplitudes == AmplitudeClass::kBounded)
+    family = maps::Family::kSiZo;
+  else if (spec.overtravel == OvertravelConstraint::kNone && spec.amplitudes == AmplitudeClass::kPositive)
+    family = maps::Family::kSi;
+  else if (spec.overtravel == OvertravelConstraint::kNone && spec.amplitudes == AmplitudeClass::kUnityMagnitude)
+    family = maps::Family::kUmSi;
+  else
+    return std::nullopt;
+  const double width = (c.band_hi_hz - c.band_lo_hz) / f;
+  if (c.vtol != maps::kVtol || std::abs(0.5 * (c.band_lo_hz + c.band_hi_hz) - f) > 1e-9 * f) return std::nullopt;
+  const double i_hi = maps::insensitivity_at(maps::kInsensitivityCount - 1);
+  const double z_hi = maps::damping_at(maps::kDampingCount - 1);
+  if (width < maps::kInsensitivityLo - 1e-12 || width > i_hi + 1e-12 || zeta > z_hi + 1e-12) return std::nullopt;
+
+  // The cell and its bilinear weights; corners of (numerically) zero weight are dropped, so on a
+  // grid point only that point counts.
+  const auto locate = [](double value, double lo, double step, int count, int& cell, double& frac) {
+    const double pos = (value - lo) / step;
+    cell = std::clamp(static_cast<int>(std::floor(pos)), 0, count - 2);
+    frac = std::clamp(pos - cell, 0.0, 1.0);
+  };
+  int ci = 0, cj = 0;
+  double u = 0.0, v = 0.0;
+  locate(width, maps::kInsensitivityLo, maps::kInsensitivityStep, maps::kInsensitivityCount, ci, u);
+  locate(zeta, maps::kDampingLo, maps::kDampingStep, maps::kDampingCount, cj, v);
+  struct Corner {
+    const maps::Point* point;
+    double weight;
+  };
+  std::vector<Corner> corners;
+  for (int di = 0; di < 2; ++di)
+    for (int dj = 0; dj < 2; ++dj) {
+      const double w = (di ? u : 1 - u) * (dj ? v : 1 - v);
+      if (w < 1e-9) continue;
+      const maps::Point& p = maps::point(family, ci + di, cj + dj);
+      if (!p.solved) return std::nullopt;  // a hole in the map: the multi-start decides
+      corners.push_back({&p, w});
+    }
+  std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) { return a.weight > b.weight; });
+
+  // Impulse counts to polish: the fixed one, or the counts the automatic search chose at the corners
+  // (the map's prediction of n).
+  std::vector<int> counts;
+  if (spec.impulses > 0) counts.push_back(spec.impulses);
+  else
+    for (const Corner& k : corners)
+      if (std::find(counts.begin(), counts.end(), k.point->chosen_n) == counts.end()) counts.push_back(k.point->chosen_n);
+  std::sort(counts.begin(), counts.end());
+
+  std::vector<std::pair<int, Attempt>> solved;
+  for (int n : counts) {
+    Problem problem = make_problem(ctx, n);
+    std::vector<std::pair<double, const design_detail::CountSolution*>> have;
+    for (const Corner& k : corners)
+      if (const design_detail::CountSolution* s = k.point->find(n)) have.push_back({k.weight, s});
+    if (have.empty()) continue;
+    double weights = 0.0, expected = 0.0;
+    for (const auto& [w, s] : have) weights += w, expected += w * s->impulses.back().time;
+    expected /= weights;
+    std::vector<std::vector<Impulse>> starts;
+    if (have.size() == corners.size() && have.size() > 1) {
+      std::vector<Impulse> mix(static_cast<std::size_t>(n), Impulse{0.0, 0.0});
+      for (const auto& [w, s] : have)
+        for (std::size_t k = 0; k < mix.size(); ++k)
+          mix[k].amplitude += w / weights * s->impulses[k].amplitude, mix[k].time += w / weights * s->impulses[k].time;
+      starts.push_back(std::move(mix));
+    }
+    for (const auto& [w, s] : have) starts.push_back(s->impulses);
+    std::optional<Attempt> best;
+    for (const std::vector<Impulse>& start : starts) {
+      std::optional<Attempt> a = polish(ctx, problem, start, counters);
+      if (a && (!best || a->objective < best->objective)) best = std::move(a);
+      if (best && best->objective <= expected * (1 + kBranchSlack)) break;  // on the map's branch
+    }
+    if (best) solved.emplace_back(n, std::move(*best));
+  }
+  if (solved.empty()) return std::nullopt;
+  // The automatic rule of the multi-start over the polished counts: one more impulse only for a
+  // duration gain above the threshold.
+  std::size_t pick = 0;
+  for (std::size_t k = 1; k < solved.size(); ++k) {
+    const double gain = (solved[pick].second.objective - solved[k].second.objective) / solved[pick].second.objective;
+    if (gain > spec.improvement_threshold) pick = k;
+    else break;
+  }
+  std::vector<ImpulseCountRow> table;
+  for (const auto& [n, a] : solved) table.push_back(row(n, a));
+  return finish(ctx, solved[pick].second, counters, elapsed(), std::move(table), "map");
+}
+
+}  // namespace
+
+namespace design_detail {
+DesignResult design_multistart(const DesignSpec& spec, std::vector<CountSolution>* per_count) {
+  validate(spec);
+  return multistart(spec, per_count, Clock::now(), {});
+}
+}  // namespace design_detail
+
+DesignResult design(const DesignSpec& spec) {
+  validate(spec);
+  const auto start_time = Clock::now();
+  Counters counters;
+  if (spec.solution_maps) {
+    const Context ctx = make_context(spec);
+    if (std::optional<DesignResult> r = from_map(ctx, counters, start_time)) return std::move(*r);
+  }
+  // Outside the maps, or the map start did not certify: the full search (its counters include
+  // the map's polish runs, if any).
+  return multistart(spec, nullptr, start_time, counters);
 }
 
 // ---- Named designs ------------------------------------------------------------------------------

@@ -78,7 +78,7 @@ DesignSpec design_spec_from_json(const std::string& json_text) {
   if (!j.is_object()) detail::invalid("design spec: the top level must be a JSON object");
   only_keys(j, {"modes", "overtravel", "max_overtravel", "amplitudes", "negative_amplitude", "impulses",
                 "max_impulses", "improvement", "objective", "max_duration_s", "min_spacing_s",
-                "reference_period_s", "starts", "seed", "max_partial_sum", "min_partial_sum"},
+                "reference_period_s", "starts", "seed", "max_partial_sum", "min_partial_sum", "solver"},
             "the spec");
   DesignSpec spec;
   if (!j.contains("modes") || !j["modes"].is_array() || j["modes"].empty())
@@ -152,6 +152,12 @@ DesignSpec design_spec_from_json(const std::string& json_text) {
     const int s = integer(j, "seed", "the spec");
     if (s < 0) detail::invalid("design spec: seed must be >= 0");
     spec.seed = static_cast<unsigned>(s);
+  }
+  if (j.contains("solver")) {
+    const std::string s = text(j, "solver", "the spec");
+    if (s == "auto") spec.solution_maps = true;
+    else if (s == "multistart") spec.solution_maps = false;
+    else detail::invalid(fmt::format("design spec: solver must be auto or multistart, got '{}'", s));
   }
   return spec;
 }

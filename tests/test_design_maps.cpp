@@ -1,0 +1,165 @@
+// The shipped solution maps (src/design/maps.hpp): the data is fresh (a sample of grid points
+// re-solved by the multi-start), the map path agrees with the multi-start off the grid (duration no
+// worse, constraints met on a dense check independent of the certifier), and it steps aside where
+// the maps do not apply.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "design/maps.hpp"
+#include "inshape/analysis.hpp"
+#include "inshape/design.hpp"
+#include "inshape/error.hpp"
+
+using namespace inshape;
+namespace maps = inshape::design_detail::maps;
+
+namespace {
+
+// V over the band on a dense grid through the public analysis function (not the certifier's
+// recurrence), the largest value.
+double dense_band_max(const Shaper& s, const Mode& mode, double insensitivity) {
+  constexpr int kPoints = 20000;
+  double worst = 0.0;
+  for (int k = 0; k <= kPoints; ++k) {
+    const double f = mode.frequency_hz() * (1 - insensitivity / 2 + insensitivity * k / kPoints);
+    worst = std::max(worst, residual_vibration(s, 2 * std::numbers::pi * f, mode.damping()));
+  }
+  return worst;
+}
+
+DesignSpec named_spec(maps::Family family, const Mode& mode, double insensitivity, int impulses = 0) {
+  DesignSpec spec = maps::grid_spec(family, insensitivity, mode.damping());
+  spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity, 0.05)};
+  spec.impulses = impulses;
+  spec.solution_maps = true;
+  return spec;
+}
+
+void expect_valid(const DesignResult& r, maps::Family family, const Mode& mode, double insensitivity) {
+  const Shaper& s = r.shaper;
+  EXPECT_LE(dense_band_max(s, mode, insensitivity), 0.05 * (1 + 2e-6));
+  EXPECT_NEAR(s.sum(), 1.0, 1e-12);
+  for (const Impulse& p : s.impulses()) {
+    if (family == maps::Family::kSi) {
+      EXPECT_GE(p.amplitude, -1e-12);
+    }
+    if (family == maps::Family::kUmSi) {
+      EXPECT_NEAR(std::abs(p.amplitude), 1.0, 1e-15);
+    }
+    EXPECT_LE(std::abs(p.amplitude), 1.0 + 1e-12);
+  }
+  if (family == maps::Family::kSiZo) {
+    EXPECT_NEAR(s.normalized_overtravel(mode.period()), 0.0, 1e-9);
+  }
+}
+
+}  // namespace
+
+// Freshness: the generator's own computation at a sample of grid points (cheap ones, one per family)
+// gives the stored shapers. A change of the designer that moves any solution fails here; then run
+// `make maps`.
+TEST(DesignMaps, StoredPointsMatchAFreshMultiStart) {
+  EXPECT_GE(maps::stored_points(), maps::kFamilies * maps::kInsensitivityCount * maps::kDampingCount * 9 / 10);
+  const struct {
+    maps::Family family;
+    int i, j;
+  } sample[] = {{maps::Family::kSiZo, 4, 1}, {maps::Family::kSi, 14, 2}, {maps::Family::kUmSi, 9, 0}};
+  for (const auto& p : sample) {
+    SCOPED_TRACE(fmt::format("{} I {} zeta {}", maps::family_name(p.family), maps::insensitivity_at(p.i), maps::damping_at(p.j)));
+    const maps::Point& stored = maps::point(p.family, p.i, p.j);
+    ASSERT_TRUE(stored.solved);
+    std::vector<design_detail::CountSolution> fresh;
+    const DesignResult r = design_detail::design_multistart(
+        maps::grid_spec(p.family, maps::insensitivity_at(p.i), maps::damping_at(p.j)), &fresh);
+    EXPECT_EQ(r.solver_path, "multistart");
+    EXPECT_EQ(stored.chosen_n, r.impulses);
+    ASSERT_EQ(stored.solutions.size(), fresh.size());
+    for (std::size_t k = 0; k < fresh.size(); ++k) {
+      ASSERT_EQ(stored.solutions[k].n, fresh[k].n);
+      for (std::size_t m = 0; m < fresh[k].impulses.size(); ++m) {
+        EXPECT_NEAR(stored.solutions[k].impulses[m].amplitude, fresh[k].impulses[m].amplitude, 1e-9);
+        EXPECT_NEAR(stored.solutions[k].impulses[m].time, fresh[k].impulses[m].time, 1e-9);
+      }
+    }
+  }
+}
+
+// Off the grid (inside cells, damped, another frequency): the map path certifies, is no longer than
+// the multi-start (relative 1e-6), and meets the band on the dense independent check.
+TEST(DesignMaps, MapPathNoWorseThanMultiStartOffGrid) {
+  const struct {
+    maps::Family family;
+    double insensitivity, damping;
+  } cases[] = {{maps::Family::kSiZo, 0.13, 0.03}, {maps::Family::kSiZo, 0.37, 0.12}, {maps::Family::kSi, 0.51, 0.07},
+               {maps::Family::kSi, 0.09, 0.18},   {maps::Family::kUmSi, 0.23, 0.02}, {maps::Family::kUmSi, 0.45, 0.16}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(fmt::format("{} I {} zeta {}", maps::family_name(c.family), c.insensitivity, c.damping));
+    const Mode mode(0.2229, c.damping);
+    DesignSpec spec = named_spec(c.family, mode, c.insensitivity);
+    const DesignResult fast = design(spec);
+    spec.solution_maps = false;
+    const DesignResult full = design(spec);
+    EXPECT_EQ(fast.solver_path, "map");
+    EXPECT_EQ(full.solver_path, "multistart");
+    EXPECT_LE(fast.max_constraint_violation, 1.0);
+    EXPECT_LE(fast.duration_s, full.duration_s * (1 + 1e-6));
+    expect_valid(fast, c.family, mode, c.insensitivity);
+  }
+}
+
+// The named entry points take the map path, also for a fixed impulse count (the issue's SI-ZO
+// I = 0.40, n = 6 case), and ZV-ZO polishes the Table I fit to the multi-start's shaper.
+TEST(DesignMaps, NamedDesignsUseTheMaps) {
+  const Mode mode(0.2229, 0.0);
+  const DesignResult fast = design_si_zo(mode, 0.40, 0.05, 6);
+  EXPECT_EQ(fast.solver_path, "map");
+  EXPECT_EQ(fast.impulses, 6);
+  DesignSpec spec = named_spec(maps::Family::kSiZo, mode, 0.40, 6);
+  spec.solution_maps = false;
+  const DesignResult full = design(spec);
+  EXPECT_LE(fast.duration_s, full.duration_s * (1 + 1e-6));
+  expect_valid(fast, maps::Family::kSiZo, mode, 0.40);
+
+  for (double zeta : {0.0, 0.07, 0.25}) {
+    const Mode m(0.5, zeta);
+    const DesignResult zo = design_zv_zo(m);
+    EXPECT_EQ(zo.solver_path, "map");
+    DesignSpec ms;
+    ms.constraints = {VibrationConstraint::zero_vibration(m)};
+    ms.overtravel = OvertravelConstraint::kZero;
+    ms.amplitudes = AmplitudeClass::kBounded;
+    ms.impulses = 3;
+    ms.solution_maps = false;
+    const DesignResult ref = design(ms);
+    ASSERT_EQ(zo.shaper.size(), ref.shaper.size());
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_NEAR(zo.shaper.impulses()[k].amplitude, ref.shaper.impulses()[k].amplitude, 1e-8);
+      EXPECT_NEAR(zo.shaper.impulses()[k].time, ref.shaper.impulses()[k].time, 1e-8 * m.period());
+    }
+    EXPECT_LE(residual_vibration(zo.shaper, m), 1e-9);
+  }
+}
+
+// Where the maps do not apply the multi-start runs and says so.
+TEST(DesignMaps, OutsideTheMapsTheMultiStartRuns) {
+  const Mode mode(0.3, 0.05);
+  EXPECT_EQ(design_si_zo(mode, 0.2, 0.04).solver_path, "multistart");          // another vtol
+  EXPECT_EQ(design_si(mode, 0.9).solver_path, "multistart");                   // beyond I = 0.8
+  EXPECT_EQ(design_si(Mode(0.3, 0.25), 0.2).solver_path, "multistart");        // beyond zeta = 0.2
+  EXPECT_EQ(design_reduced_overtravel(mode, 0.1).solver_path, "multistart");   // no map
+  DesignSpec two;
+  two.constraints = {VibrationConstraint::specified_insensitivity(Mode(0.2229), 0.2),
+                     VibrationConstraint::specified_insensitivity(Mode(0.7, 0.02), 0.2)};
+  EXPECT_EQ(design(two).solver_path, "multistart");                            // several modes
+  DesignSpec seeded = named_spec(maps::Family::kSi, mode, 0.2);
+  seeded.seed = 7;
+  EXPECT_EQ(design(seeded).solver_path, "multistart");                         // a custom search
+  const DesignSpec json = design_spec_from_json(
+      R"({"modes": [{"frequency_hz": 1, "constraint": "si", "insensitivity": 0.2}], "solver": "multistart"})");
+  EXPECT_FALSE(json.solution_maps);
+  EXPECT_THROW(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "solver": "fast"})"), std::invalid_argument);
+}
