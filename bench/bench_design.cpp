@@ -27,7 +27,7 @@ static void BM_DesignSiZo040(benchmark::State& state) {
   const Mode m(0.2229, 0.0);
   for (auto _ : state) benchmark::DoNotOptimize(design_si_zo(m, 0.40, 0.05, static_cast<int>(state.range(0))));
 }
-BENCHMARK(BM_DesignSiZo040)->Arg(7)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DesignSiZo040)->Arg(6)->Arg(7)->Arg(0)->Unit(benchmark::kMillisecond);
 
 static void BM_DesignTwoModeSi(benchmark::State& state) {
   DesignSpec spec;
@@ -36,3 +36,30 @@ static void BM_DesignTwoModeSi(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(design(spec));
 }
 BENCHMARK(BM_DesignTwoModeSi)->Unit(benchmark::kMillisecond);
+
+// The same designs through the full multi-start (DesignSpec::solution_maps = false), for comparison
+// with the map path above (docs/performance.md).
+static DesignSpec multistart_spec(const VibrationConstraint& c, OvertravelConstraint o, AmplitudeClass a, int n) {
+  DesignSpec spec;
+  spec.constraints = {c};
+  spec.overtravel = o;
+  spec.amplitudes = a;
+  spec.impulses = n;
+  spec.solution_maps = false;
+  return spec;
+}
+
+static void BM_DesignZvZoMultistart(benchmark::State& state) {
+  const DesignSpec spec = multistart_spec(VibrationConstraint::zero_vibration(Mode(0.2229, 0.0)),
+                                          OvertravelConstraint::kZero, AmplitudeClass::kBounded, 3);
+  for (auto _ : state) benchmark::DoNotOptimize(design(spec));
+}
+BENCHMARK(BM_DesignZvZoMultistart)->Unit(benchmark::kMillisecond);
+
+static void BM_DesignSiZo040Multistart(benchmark::State& state) {
+  const DesignSpec spec =
+      multistart_spec(VibrationConstraint::specified_insensitivity(Mode(0.2229, 0.0), 0.40),
+                      OvertravelConstraint::kZero, AmplitudeClass::kBounded, static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(design(spec));
+}
+BENCHMARK(BM_DesignSiZo040Multistart)->Arg(6)->Arg(0)->Unit(benchmark::kMillisecond);

@@ -3,13 +3,23 @@
 
 Same unknowns (amplitudes and time increments, undamped mode at 1 Hz), the same constraints
 (sum A = 1, zero vibration or V^2 <= Vtol^2 at 11 band samples, zero overtravel, -1 <= A <= 1,
-increments >= 0.005 periods), analytic gradients, and the same number of SLSQP runs as inshape
-reports for the design (`solver.starts`). SciPy gets no certification or exchange loop, so the
-comparison favours SciPy. Usage: bench/design_vs_scipy.py [path/to/inshape]
+increments >= 0.005 periods), analytic gradients. SciPy gets no certification or exchange loop, so
+both comparisons favour SciPy:
+
+1. Same number of runs: inshape's full multi-start (spec "solver": "multistart") against SciPy
+   running as many SLSQP starts as inshape reports (`solver.starts`).
+2. Time to the same quality: inshape's default path (the shipped solution maps, polished and
+   certified) against SciPy's random multi-start stopped as soon as it reaches inshape's duration
+   (relative 1e-5), median over 5 seeds; a seed that never gets there within the cap counts at the
+   cap.
+
+Usage: bench/design_vs_scipy.py [path/to/inshape]
 """
 import json
+import os
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -81,10 +91,61 @@ def scipy_design(n, runs, band=None, seed=1):
     return time.perf_counter() - start, best
 
 
-def inshape_design(args):
-    out = subprocess.run([INSHAPE, "design", *args, "--json"], check=True, capture_output=True, text=True).stdout
+def scipy_time_to(n, target, band=None, seed=1, cap_starts=2000, cap_seconds=60.0):
+    """Random SLSQP starts until one meets the constraints with duration <= target (1 + 1e-5)."""
+    rng = np.random.default_rng(seed)
+    objective, cons, bounds = problem(n, band)
+    start = time.perf_counter()
+    for k in range(cap_starts):
+        x0 = np.concatenate((rng.uniform(-1, 1, n), rng.dirichlet(np.ones(n - 1)) * rng.uniform(0.25, 0.8) * (n - 1)))
+        r = minimize(objective, x0, jac=True, method="SLSQP", bounds=bounds, constraints=cons,
+                     options={"ftol": 1e-12, "maxiter": 500})
+        ok = r.success and np.all(np.abs(cons[0]["fun"](r.x)) < 1e-8) and (not band or np.all(cons[1]["fun"](r.x) > -1e-6))
+        if ok and r.fun <= target * (1 + 1e-5):
+            return time.perf_counter() - start, k + 1, True
+        if time.perf_counter() - start > cap_seconds:
+            break
+    return time.perf_counter() - start, k + 1, False
+
+
+def inshape_design(args, solver=None):
+    """solver None: the CLI's default; "multistart": the same design through a JSON spec."""
+    if solver is None:
+        out = subprocess.run([INSHAPE, "design", *args, "--json"], check=True, capture_output=True, text=True).stdout
+    else:
+        spec = {"modes": [{"frequency_hz": 1.0, "constraint": "zv" if args[0] == "zv-zo" else "si"}],
+                "overtravel": "zero", "amplitudes": "bounded", "solver": solver}
+        if args[0] == "si-zo":
+            spec["modes"][0].update({"insensitivity": float(args[2]), "vtol": 0.05})
+        if "--n" in args:
+            spec["impulses"] = int(args[args.index("--n") + 1])
+        elif args[0] == "zv-zo":
+            spec["impulses"] = 3
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+            json.dump(spec, f)
+        try:
+            out = subprocess.run([INSHAPE, "design", "multi", "--spec", f.name, "--json"], check=True,
+                                 capture_output=True, text=True).stdout
+        finally:
+            os.unlink(f.name)
     j = json.loads(out)
-    return j["solve_time_s"], j["solver"]["starts"], j["duration"]
+    return j["solve_time_s"], j["solver"]["starts"], j["duration"], j["solver"].get("path", "?")
+
+
+def time_to_quality():
+    print("\nTime to the same quality (SI-ZO I = 0.40, n = 6): inshape default path vs SciPy random starts")
+    args = ["si-zo", "--insensitivity", "0.40", "--n", "6"]
+    runs = [inshape_design(args) for _ in range(7)]
+    ours = float(np.median([r[0] for r in runs]))
+    duration, path = runs[0][2], runs[0][3]
+    print(f"inshape: {1e3 * ours:.2f} ms (median of 7, whole certified design, path {path}), duration {duration:.6f} periods")
+    times = []
+    for seed in range(1, 6):
+        t, starts, reached = scipy_time_to(6, duration, (0.80, 1.20), seed)
+        times.append(t)
+        print(f"  scipy seed {seed}: {1e3 * t:9.1f} ms, {starts:4d} starts, {'reached' if reached else 'NOT reached (cap)'}")
+    med = float(np.median(times))
+    print(f"scipy median {1e3 * med:.1f} ms -> ratio {med / ours:.0f}x")
 
 
 def main():
@@ -94,11 +155,13 @@ def main():
         ("si-zo I=0.40, n=7", ["si-zo", "--insensitivity", "0.40", "--n", "7"], 7, (0.80, 1.20)),
     ]
     print(f"{'case':<20} {'runs':>5} {'inshape [ms]':>13} {'scipy [ms]':>11} {'ratio':>8} {'inshape T':>10} {'scipy T':>9}")
+    print("Same number of SLSQP runs (inshape's multi-start path):")
     for name, args, n, band in cases:
-        ours = min(inshape_design(args)[0] for _ in range(3))
-        _, runs, duration = inshape_design(args)
+        ours = min(inshape_design(args, "multistart")[0] for _ in range(3))
+        _, runs, duration, _ = inshape_design(args, "multistart")
         theirs, best = scipy_design(n, runs, band)
         print(f"{name:<20} {runs:>5} {1e3 * ours:>13.2f} {1e3 * theirs:>11.1f} {theirs / ours:>7.0f}x {duration:>10.5f} {best:>9.5f}")
+    time_to_quality()
 
 
 if __name__ == "__main__":

@@ -2,9 +2,11 @@
 // certified multi-start designer with automatic n (design() with solution_maps = false, 24 starts
 // per count, seed 1) at every grid point of SI-ZO, SI and UM-SI, keeping the best certified shaper of
 // every impulse count it tried and the count it chose. Deterministic: the same library gives the
-// same file (tests/test_design_maps.cpp re-solves a sample of points against it).
+// same file (tests/test_design_maps.cpp re-solves a sample of points against it). A continuation
+// pass then spreads each neighbour's shapers (see maps.hpp).
 //
 // Usage: inshape_make_design_maps SRC_DIR [THREADS]   (`make maps` runs it, then rebuilds)
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -72,9 +74,55 @@ int main(int argc, char** argv) {
                    maps::damping_at(t.j), t.solved ? fmt::format("n = {}", t.chosen_n).c_str() : t.failure.c_str());
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned k = 0; k < threads; ++k) pool.emplace_back(work);
-  for (std::thread& th : pool) th.join();
+  auto run_pool = [&](auto&& job) {
+    next = 0;
+    std::vector<std::thread> pool;
+    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(job);
+    for (std::thread& th : pool) th.join();
+  };
+  run_pool(work);
+
+  // Continuation: every grid point polishes its 4 neighbours' shapers (each count) and keeps a
+  // certified one that is shorter than its own for that count, or a count it lacks. Jacobi sweeps
+  // (each reads the previous sweep's map) until nothing changes or kSweeps.
+  constexpr int kSweeps = 3;
+  auto at = [&](int f, int i, int j) -> Task& {
+    return tasks[static_cast<std::size_t>((f * maps::kInsensitivityCount + i) * maps::kDampingCount + j)];
+  };
+  for (int sweep = 0; sweep < kSweeps; ++sweep) {
+    const std::vector<Task> before = tasks;
+    std::atomic<int> improved{0};
+    auto relax = [&] {
+      for (std::size_t k; (k = next++) < tasks.size();) {
+        Task& t = tasks[k];
+        if (!t.solved) continue;
+        const inshape::DesignSpec spec = maps::grid_spec(static_cast<maps::Family>(t.family), maps::insensitivity_at(t.i),
+                                                         maps::damping_at(t.j));
+        const int di[] = {-1, 1, 0, 0}, dj[] = {0, 0, -1, 1};
+        for (int d = 0; d < 4; ++d) {
+          const int i = t.i + di[d], j = t.j + dj[d];
+          if (i < 0 || j < 0 || i >= maps::kInsensitivityCount || j >= maps::kDampingCount) continue;
+          const Task& nb = before[static_cast<std::size_t>(&at(t.family, i, j) - tasks.data())];
+          for (const CountSolution& s : nb.solutions) {
+            auto own = std::find_if(t.solutions.begin(), t.solutions.end(), [&](const CountSolution& o) { return o.n == s.n; });
+            const std::optional<std::vector<inshape::Impulse>> p = inshape::design_detail::polish_start(spec, s.impulses);
+            if (!p) continue;
+            if (own == t.solutions.end()) {
+              t.solutions.push_back({s.n, *p});
+              std::sort(t.solutions.begin(), t.solutions.end(), [](const CountSolution& a, const CountSolution& b) { return a.n < b.n; });
+              ++improved;
+            } else if (p->back().time < own->impulses.back().time * (1 - 1e-9)) {
+              own->impulses = *p;
+              ++improved;
+            }
+          }
+        }
+      }
+    };
+    run_pool(relax);
+    std::fprintf(stderr, "continuation sweep %d: %d shapers improved or added\n", sweep + 1, improved.load());
+    if (improved == 0) break;
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::string rows, values;

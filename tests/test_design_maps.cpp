@@ -59,9 +59,11 @@ void expect_valid(const DesignResult& r, maps::Family family, const Mode& mode, 
 
 }  // namespace
 
-// Freshness: the generator's own computation at a sample of grid points (cheap ones, one per family)
-// gives the stored shapers. A change of the designer that moves any solution fails here; then run
-// `make maps`.
+// Freshness: the generator's own computation at a sample of grid points (cheap ones, one per family).
+// The multi-start there chooses the stored count, and for every count it certifies the stored shaper
+// is that one or a shorter one the continuation pass brought from a neighbour; every stored shaper
+// is a fixed point of the polish (it certifies and the polish moves its duration by less than 1e-6: the band certification tolerance). A change
+// of the designer that moves any of this fails here; then run `make maps`.
 TEST(DesignMaps, StoredPointsMatchAFreshMultiStart) {
   EXPECT_GE(maps::stored_points(), maps::kFamilies * maps::kInsensitivityCount * maps::kDampingCount * 9 / 10);
   const struct {
@@ -72,18 +74,20 @@ TEST(DesignMaps, StoredPointsMatchAFreshMultiStart) {
     SCOPED_TRACE(fmt::format("{} I {} zeta {}", maps::family_name(p.family), maps::insensitivity_at(p.i), maps::damping_at(p.j)));
     const maps::Point& stored = maps::point(p.family, p.i, p.j);
     ASSERT_TRUE(stored.solved);
+    const DesignSpec spec = maps::grid_spec(p.family, maps::insensitivity_at(p.i), maps::damping_at(p.j));
     std::vector<design_detail::CountSolution> fresh;
-    const DesignResult r = design_detail::design_multistart(
-        maps::grid_spec(p.family, maps::insensitivity_at(p.i), maps::damping_at(p.j)), &fresh);
+    const DesignResult r = design_detail::design_multistart(spec, &fresh);
     EXPECT_EQ(r.solver_path, "multistart");
     EXPECT_EQ(stored.chosen_n, r.impulses);
-    ASSERT_EQ(stored.solutions.size(), fresh.size());
-    for (std::size_t k = 0; k < fresh.size(); ++k) {
-      ASSERT_EQ(stored.solutions[k].n, fresh[k].n);
-      for (std::size_t m = 0; m < fresh[k].impulses.size(); ++m) {
-        EXPECT_NEAR(stored.solutions[k].impulses[m].amplitude, fresh[k].impulses[m].amplitude, 1e-9);
-        EXPECT_NEAR(stored.solutions[k].impulses[m].time, fresh[k].impulses[m].time, 1e-9);
-      }
+    for (const design_detail::CountSolution& f : fresh) {
+      const design_detail::CountSolution* s = stored.find(f.n);
+      ASSERT_NE(s, nullptr) << "count " << f.n << " missing from the map";
+      EXPECT_LE(s->impulses.back().time, f.impulses.back().time * (1 + 1e-9)) << "count " << f.n;
+    }
+    for (const design_detail::CountSolution& s : stored.solutions) {
+      const std::optional<std::vector<Impulse>> again = design_detail::polish_start(spec, s.impulses);
+      ASSERT_TRUE(again.has_value()) << "stored count " << s.n << " does not certify";
+      EXPECT_NEAR(again->back().time, s.impulses.back().time, 1e-6 * s.impulses.back().time) << "count " << s.n;
     }
   }
 }

@@ -360,10 +360,17 @@ struct Counters {
 };
 
 // One SLSQP start with the band exchange loop. The problem's sample set persists across starts.
-Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, Counters& counters) {
+// Limits of one start: SLSQP evaluations per solve, and exchange rounds.
+struct StartLimits {
+  int evaluations = 1000;
+  int rounds = kMaxExchangeRounds;
+};
+
+Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, Counters& counters,
+                  StartLimits limits = {}) {
   Attempt attempt;
   const int dim = problem.dimension();
-  for (int round = 0; round <= kMaxExchangeRounds; ++round) {
+  for (int round = 0; round <= limits.rounds; ++round) {
     nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(dim));
     opt.set_lower_bounds(problem.lower);
     opt.set_upper_bounds(problem.upper);
@@ -387,7 +394,7 @@ Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, C
           &problem, std::vector<double>(static_cast<std::size_t>(mi), 1e-12));
     opt.set_xtol_rel(1e-10);
     opt.set_ftol_rel(1e-11);
-    opt.set_maxeval(1000);
+    opt.set_maxeval(limits.evaluations);
     for (std::size_t j = 0; j < x.size(); ++j) x[j] = std::clamp(x[j], problem.lower[j], problem.upper[j]);
     double f = 0.0;
     nlopt::result r = nlopt::FAILURE;
@@ -440,6 +447,20 @@ Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, C
   return attempt;
 }
 
+// The best shaper of one count as a start for the next: a zero impulse appended (a -N, +N pair for
+// the alternating classes).
+std::vector<Impulse> grown(const DesignSpec& spec, std::vector<Impulse> p) {
+  const double tn = p.back().time;
+  if (spec.amplitudes == AmplitudeClass::kUnityMagnitude || spec.amplitudes == AmplitudeClass::kSpecifiedNegative) {
+    const double neg = spec.amplitudes == AmplitudeClass::kUnityMagnitude ? 1.0 : spec.negative_amplitude;
+    p.push_back({-neg, tn + 0.02});
+    p.push_back({neg, tn + 0.04});
+  } else {
+    p.push_back({0.0, tn + 0.05});
+  }
+  return p;
+}
+
 // Start points: closed-form families of the same size, the previous n's best, random.
 std::vector<std::vector<double>> starting_points(const Context& ctx, const Problem& problem,
                                                  const std::vector<Impulse>* previous, Random& random) {
@@ -457,18 +478,7 @@ std::vector<std::vector<double>> starting_points(const Context& ctx, const Probl
       x[static_cast<std::size_t>(problem.free_amplitudes + k - 1)] = p[static_cast<std::size_t>(k)].time - p[static_cast<std::size_t>(k) - 1].time;
     points.push_back(std::move(x));
   };
-  if (previous) {
-    std::vector<Impulse> grown = *previous;
-    const double tn = grown.back().time;
-    if (spec.amplitudes == AmplitudeClass::kUnityMagnitude || spec.amplitudes == AmplitudeClass::kSpecifiedNegative) {
-      const double neg = spec.amplitudes == AmplitudeClass::kUnityMagnitude ? 1.0 : spec.negative_amplitude;
-      grown.push_back({-neg, tn + 0.02});
-      grown.push_back({neg, tn + 0.04});
-    } else {
-      grown.push_back({0.0, tn + 0.05});
-    }
-    from_impulses(grown);
-  }
+  if (previous) from_impulses(grown(spec, *previous));
   // The nearest closed forms, at the first mode (normalized time).
   const VibrationConstraint& first = spec.constraints.front();
   const Mode m(1.0 / (first.mode.period() / ctx.tau_ref), std::min(first.mode.damping(), 0.2));
@@ -674,7 +684,15 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
 // that branch; when the polished duration exceeds the map's interpolated duration by more than
 // kBranchSlack the branch may have changed inside the cell, and the corners' own shapers are
 // polished too (the shortest certified one wins).
-constexpr double kBranchSlack = 0.02;
+constexpr double kBranchSlack = 0.005;
+// Counts within 1 / (1 - threshold) (1 + kCountSlack) of a corner's shortest are polished.
+constexpr double kCountSlack = 0.05;
+// A polish starts next to the optimum: SLSQP converges in tens of evaluations when the start is on
+// the branch (measured: 10-80), so a polish that needs more is abandoned early for the next start
+// (or the multi-start).
+constexpr StartLimits kPolishLimits{.evaluations = 250, .rounds = 8};
+// A grown start (one impulse more than a solved count) is further from its optimum.
+constexpr StartLimits kGrowLimits{.evaluations = 1000, .rounds = 15};
 
 // The spec asks nothing the maps were not made with (besides the mode, I and zeta).
 bool map_defaults(const DesignSpec& spec) {
@@ -698,7 +716,8 @@ std::vector<double> to_x(const Problem& problem, const std::vector<Impulse>& p) 
 }
 
 // One polish of a (normalized) start; a certified attempt or nothing.
-std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::vector<Impulse>& start, Counters& counters) {
+std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::vector<Impulse>& start, Counters& counters,
+                              StartLimits limits = kPolishLimits) {
   if (static_cast<int>(start.size()) != problem.n) return std::nullopt;
   // The start's band peaks become samples before the first solve: near the optimum they are where
   // the band constraint is active, so the exchange rarely needs a second round.
@@ -710,7 +729,7 @@ std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::v
     });
     if (!known) problem.samples.push_back(b);
   }
-  Attempt a = run_start(ctx, problem, to_x(problem, start), counters);
+  Attempt a = run_start(ctx, problem, to_x(problem, start), counters, limits);
   if (a.impulses.empty() || !(a.certificate.violation <= 1.0)) return std::nullopt;
   return a;
 }
@@ -778,13 +797,23 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     }
   std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) { return a.weight > b.weight; });
 
-  // Impulse counts to polish: the fixed one, or the counts the automatic search chose at the corners
-  // (the map's prediction of n).
+  // Impulse counts to polish: the fixed one, or every count the multi-start certified at the
+  // corners (the map's prediction of n: the count chosen at a grid point jumps between neighbours,
+  // because the automatic search stops at the first small gain, so the neighbours' counts are all
+  // candidates).
+  // A count much longer than a corner's shortest cannot be chosen there (the rule below), so it is
+  // polished only when it is close to the shortest at some corner.
   std::vector<int> counts;
   if (spec.impulses > 0) counts.push_back(spec.impulses);
   else
-    for (const Corner& k : corners)
-      if (std::find(counts.begin(), counts.end(), k.point->chosen_n) == counts.end()) counts.push_back(k.point->chosen_n);
+    for (const Corner& k : corners) {
+      double shortest = INFINITY;
+      for (const design_detail::CountSolution& s : k.point->solutions) shortest = std::min(shortest, s.impulses.back().time);
+      for (const design_detail::CountSolution& s : k.point->solutions)
+        if (s.n <= spec.max_impulses && s.impulses.back().time <= shortest / (1 - spec.improvement_threshold) * (1 + kCountSlack) &&
+            std::find(counts.begin(), counts.end(), s.n) == counts.end())
+          counts.push_back(s.n);
+    }
   std::sort(counts.begin(), counts.end());
 
   std::vector<std::pair<int, Attempt>> solved;
@@ -815,14 +844,33 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     if (best) solved.emplace_back(n, std::move(*best));
   }
   if (solved.empty()) return std::nullopt;
-  // The automatic rule of the multi-start over the polished counts: one more impulse only for a
-  // duration gain above the threshold.
-  std::size_t pick = 0;
-  for (std::size_t k = 1; k < solved.size(); ++k) {
-    const double gain = (solved[pick].second.objective - solved[k].second.objective) / solved[pick].second.objective;
-    if (gain > spec.improvement_threshold) pick = k;
-    else break;
+  // The map holds the counts its grid points tried, up to one past their choice; off the grid a
+  // larger count can pay. While the shortest is the largest count, one more impulse is tried from
+  // the grown shaper (the multi-start's continuation start), as long as it gains.
+  if (spec.impulses == 0) {
+    const int step = spec.amplitudes == AmplitudeClass::kUnityMagnitude ? 2 : 1;
+    for (int extra = 0; extra < 3; ++extra) {
+      const Attempt& top = solved.back().second;
+      const bool top_is_shortest = std::all_of(solved.begin(), solved.end(), [&](const auto& s) {
+        return s.second.objective >= top.objective;
+      });
+      const int n = solved.back().first + step;
+      if (!top_is_shortest || n > spec.max_impulses) break;
+      Problem problem = make_problem(ctx, n);
+      std::optional<Attempt> a = polish(ctx, problem, grown(spec, top.impulses), counters, kGrowLimits);
+      if (!a || !(a->objective < top.objective)) break;
+      solved.emplace_back(n, std::move(*a));
+    }
   }
+  // Automatic n over the polished counts: the fewest impulses whose duration is within the
+  // improvement threshold of the shortest, (d_n - d_min) / d_n <= threshold. Given the same
+  // shaper per count this is never longer than the multi-start's stepwise rule (go to n + 1 while
+  // the gain exceeds the threshold): every count below the stepwise choice n_s is longer than
+  // d_{n_s} / (1 - threshold) >= d_min / (1 - threshold), so this picks n_s or a shorter shaper.
+  double shortest = INFINITY;
+  for (const auto& [n, a] : solved) shortest = std::min(shortest, a.objective);
+  std::size_t pick = 0;
+  while ((solved[pick].second.objective - shortest) / solved[pick].second.objective > spec.improvement_threshold) ++pick;
   std::vector<ImpulseCountRow> table;
   for (const auto& [n, a] : solved) table.push_back(row(n, a));
   return finish(ctx, solved[pick].second, counters, elapsed(), std::move(table), "map");
@@ -834,6 +882,17 @@ namespace design_detail {
 DesignResult design_multistart(const DesignSpec& spec, std::vector<CountSolution>* per_count) {
   validate(spec);
   return multistart(spec, per_count, Clock::now(), {});
+}
+
+std::optional<std::vector<Impulse>> polish_start(const DesignSpec& spec, const std::vector<Impulse>& start) {
+  validate(spec);
+  const Context ctx = make_context(spec);
+  Counters counters;
+  Problem problem = make_problem(ctx, static_cast<int>(start.size()));
+  if (problem.equality_count() > problem.dimension()) return std::nullopt;
+  std::optional<Attempt> a = polish(ctx, problem, start, counters, kGrowLimits);
+  if (!a) return std::nullopt;
+  return a->impulses;
 }
 }  // namespace design_detail
 
