@@ -41,6 +41,7 @@ double quantile(std::vector<double> v, double q) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows when redirected
   bool compare = true;
   int reps = 3;
   std::string csv_path;

@@ -95,17 +95,17 @@ def scipy_time_to(n, target, band=None, seed=1, cap_starts=2000, cap_seconds=60.
     """Random SLSQP starts until one meets the constraints with duration <= target (1 + 1e-5)."""
     rng = np.random.default_rng(seed)
     objective, cons, bounds = problem(n, band)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     for k in range(cap_starts):
         x0 = np.concatenate((rng.uniform(-1, 1, n), rng.dirichlet(np.ones(n - 1)) * rng.uniform(0.25, 0.8) * (n - 1)))
         r = minimize(objective, x0, jac=True, method="SLSQP", bounds=bounds, constraints=cons,
                      options={"ftol": 1e-12, "maxiter": 500})
         ok = r.success and np.all(np.abs(cons[0]["fun"](r.x)) < 1e-8) and (not band or np.all(cons[1]["fun"](r.x) > -1e-6))
         if ok and r.fun <= target * (1 + 1e-5):
-            return time.perf_counter() - start, k + 1, True
+            return time.perf_counter() - start, time.process_time() - cpu, k + 1, True
         if time.perf_counter() - start > cap_seconds:
             break
-    return time.perf_counter() - start, k + 1, False
+    return time.perf_counter() - start, time.process_time() - cpu, k + 1, False
 
 
 def inshape_design(args, solver=None):
@@ -138,14 +138,30 @@ def time_to_quality():
     runs = [inshape_design(args) for _ in range(7)]
     ours = float(np.median([r[0] for r in runs]))
     duration, path = runs[0][2], runs[0][3]
-    print(f"inshape: {1e3 * ours:.2f} ms (median of 7, whole certified design, path {path}), duration {duration:.6f} periods")
-    times = []
+    print(f"inshape CLI: {1e3 * ours:.2f} ms wall (median of 7 solve_time_s, whole certified design, path {path}), "
+          f"duration {duration:.6f} periods")
+    ours_cpu = None
+    try:  # the same call in-process through the Python module, CPU time (robust to a loaded machine)
+        import inshape
+        cpu = []
+        for _ in range(21):
+            c0 = time.process_time()
+            inshape.design_si_zo(inshape.Mode(1.0), 0.40, 0.05, 6)
+            cpu.append(time.process_time() - c0)
+        ours_cpu = float(np.median(cpu))
+        print(f"inshape module: {1e3 * ours_cpu:.2f} ms CPU (median of 21)")
+    except ImportError:
+        print("inshape module not importable (set PYTHONPATH=build/python for the CPU-time figure)")
+    walls, cpus = [], []
     for seed in range(1, 6):
-        t, starts, reached = scipy_time_to(6, duration, (0.80, 1.20), seed)
-        times.append(t)
-        print(f"  scipy seed {seed}: {1e3 * t:9.1f} ms, {starts:4d} starts, {'reached' if reached else 'NOT reached (cap)'}")
-    med = float(np.median(times))
-    print(f"scipy median {1e3 * med:.1f} ms -> ratio {med / ours:.0f}x")
+        t, c, starts, reached = scipy_time_to(6, duration, (0.80, 1.20), seed)
+        walls.append(t), cpus.append(c)
+        print(f"  scipy seed {seed}: {1e3 * t:9.1f} ms wall, {1e3 * c:9.1f} ms CPU, {starts:4d} starts, "
+              f"{'reached' if reached else 'NOT reached (cap)'}")
+    med, med_cpu = float(np.median(walls)), float(np.median(cpus))
+    print(f"scipy median {1e3 * med:.1f} ms wall -> ratio {med / ours:.0f}x (wall)")
+    if ours_cpu:
+        print(f"scipy median {1e3 * med_cpu:.1f} ms CPU -> ratio {med_cpu / ours_cpu:.0f}x (CPU)")
 
 
 def main():

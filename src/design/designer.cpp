@@ -684,15 +684,16 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
 // that branch; when the polished duration exceeds the map's interpolated duration by more than
 // kBranchSlack the branch may have changed inside the cell, and the corners' own shapers are
 // polished too (the shortest certified one wins).
-constexpr double kBranchSlack = 0.005;
-// Counts within 1 / (1 - threshold) (1 + kCountSlack) of a corner's shortest are polished.
-constexpr double kCountSlack = 0.05;
+constexpr double kBranchSlack = 0.015;
+// Counts predicted within 1 / (1 - threshold) (1 + kCountSlack) of the shortest are polished.
+constexpr double kCountSlack = 0.02;
+constexpr std::size_t kCornerStarts = 2;
 // A polish starts next to the optimum: SLSQP converges in tens of evaluations when the start is on
-// the branch (measured: 10-80), so a polish that needs more is abandoned early for the next start
+// the branch (measured: 10-80 per round), so a polish that needs more is abandoned early for the next start
 // (or the multi-start).
 constexpr StartLimits kPolishLimits{.evaluations = 250, .rounds = 8};
 // A grown start (one impulse more than a solved count) is further from its optimum.
-constexpr StartLimits kGrowLimits{.evaluations = 1000, .rounds = 15};
+constexpr StartLimits kGrowLimits{.evaluations = 300, .rounds = 4};
 
 // The spec asks nothing the maps were not made with (besides the mode, I and zeta).
 bool map_defaults(const DesignSpec& spec) {
@@ -801,19 +802,37 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   // corners (the map's prediction of n: the count chosen at a grid point jumps between neighbours,
   // because the automatic search stops at the first small gain, so the neighbours' counts are all
   // candidates).
-  // A count much longer than a corner's shortest cannot be chosen there (the rule below), so it is
-  // polished only when it is close to the shortest at some corner.
+  // The map predicts each count's duration (the weighted mean over the corners that have it) and so
+  // the automatic choice below: the predicted shortest count, the predicted choice, and any smaller
+  // count within kCountSlack of qualifying are polished; the others cannot change the choice unless
+  // the prediction is off by more than that.
   std::vector<int> counts;
-  if (spec.impulses > 0) counts.push_back(spec.impulses);
-  else
-    for (const Corner& k : corners) {
-      double shortest = INFINITY;
-      for (const design_detail::CountSolution& s : k.point->solutions) shortest = std::min(shortest, s.impulses.back().time);
+  if (spec.impulses > 0) {
+    counts.push_back(spec.impulses);
+  } else {
+    std::vector<std::pair<int, double>> predicted;  // ascending n
+    for (const Corner& k : corners)
       for (const design_detail::CountSolution& s : k.point->solutions)
-        if (s.n <= spec.max_impulses && s.impulses.back().time <= shortest / (1 - spec.improvement_threshold) * (1 + kCountSlack) &&
-            std::find(counts.begin(), counts.end(), s.n) == counts.end())
-          counts.push_back(s.n);
+        if (s.n <= spec.max_impulses && std::none_of(predicted.begin(), predicted.end(), [&](const auto& q) { return q.first == s.n; }))
+          predicted.push_back({s.n, 0.0});
+    std::sort(predicted.begin(), predicted.end());
+    for (auto& [n, d] : predicted) {
+      double w_sum = 0.0;
+      for (const Corner& k : corners)
+        if (const design_detail::CountSolution* s = k.point->find(n)) w_sum += k.weight, d += k.weight * s->impulses.back().time;
+      d /= w_sum;
     }
+    if (predicted.empty()) return std::nullopt;
+    const auto shortest = std::min_element(predicted.begin(), predicted.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    const double bound = shortest->second / (1 - spec.improvement_threshold);
+    bool chosen = false;
+    for (const auto& [n, d] : predicted) {
+      if (chosen) break;
+      if (d <= bound) chosen = true, counts.push_back(n);
+      else if (d <= bound * (1 + kCountSlack)) counts.push_back(n);
+    }
+    if (std::find(counts.begin(), counts.end(), shortest->first) == counts.end()) counts.push_back(shortest->first);
+  }
   std::sort(counts.begin(), counts.end());
 
   std::vector<std::pair<int, Attempt>> solved;
@@ -834,7 +853,9 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
           mix[k].amplitude += w / weights * s->impulses[k].amplitude, mix[k].time += w / weights * s->impulses[k].time;
       starts.push_back(std::move(mix));
     }
-    for (const auto& [w, s] : have) starts.push_back(s->impulses);
+    // The nearest corners' own shapers (at most kCornerStarts; a start that fails from this close is
+    // on another branch, and the multi-start is the fallback).
+    for (std::size_t k = 0; k < have.size() && k < kCornerStarts; ++k) starts.push_back(have[k].second->impulses);
     std::optional<Attempt> best;
     for (const std::vector<Impulse>& start : starts) {
       std::optional<Attempt> a = polish(ctx, problem, start, counters);

@@ -48,7 +48,15 @@ def test_si_zo_result_is_certified():
     r = inshape.design_result("si-zo", insensitivity=0.06)
     assert r.bands[0]["max_vibration"] <= 0.05 * (1 + 1e-6)
     assert abs(r.normalized_overtravel) < 1e-9
-    assert r.impulse_table[0][0] == 3
+    # The default path starts from the shipped solution maps; its table lists the counts it polished.
+    assert r.solver_path == "map"
+    assert r.impulses in [row[0] for row in r.impulse_table]
+    # The full multi-start's automatic search starts at n = 3 (zero overtravel needs three impulses).
+    full = inshape.design_spec({"modes": [{"frequency_hz": 1.0, "constraint": "si", "insensitivity": 0.06}],
+                                "overtravel": "zero", "amplitudes": "bounded", "solver": "multistart"})
+    assert full.solver_path == "multistart"
+    assert full.impulse_table[0][0] == 3
+    assert r.duration_s <= full.duration_s * (1 + 1e-6)
 
 
 def test_design_spec_dict():
