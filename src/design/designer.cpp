@@ -784,6 +784,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   locate(width, maps::kInsensitivityLo, maps::kInsensitivityStep, maps::kInsensitivityCount, ci, u);
   locate(zeta, maps::kDampingLo, maps::kDampingStep, maps::kDampingCount, cj, v);
   struct Corner {
+    maps::Point stored;
     const maps::Point* point;
     double weight;
   };
@@ -792,11 +793,12 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     for (int dj = 0; dj < 2; ++dj) {
       const double w = (di ? u : 1 - u) * (dj ? v : 1 - v);
       if (w < 1e-9) continue;
-      const maps::Point& p = maps::point(family, ci + di, cj + dj);
+      maps::Point p = maps::point(family, ci + di, cj + dj);
       if (!p.solved) return std::nullopt;  // a hole in the map: the multi-start decides
-      corners.push_back({&p, w});
+      corners.push_back({std::move(p), nullptr, w});
     }
   std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) { return a.weight > b.weight; });
+  for (Corner& k : corners) k.point = &k.stored;
 
   // Impulse counts to polish: the fixed one, or every count the multi-start certified at the
   // corners (the map's prediction of n: the count chosen at a grid point jumps between neighbours,

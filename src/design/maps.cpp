@@ -1,7 +1,11 @@
 // Loader of the shipped solution maps (see maps.hpp); the numbers are in design_maps.inc.
 #include "design/maps.hpp"
 
-#include <array>
+#include <algorithm>
+#include <iterator>
+#include <span>
+#include <tuple>
+#include <type_traits>
 
 namespace inshape::design_detail::maps {
 
@@ -13,30 +17,10 @@ struct MapRow {
 
 #include "design/design_maps.inc"
 
-using Grid = std::array<Point, static_cast<std::size_t>(kFamilies * kInsensitivityCount * kDampingCount)>;
+// The rows without the trailing sentinel, sorted by (family, i, j, n) as the generator writes them.
+std::span<const MapRow> rows() { return {kMapRows, std::size(kMapRows) - 1}; }
 
-std::size_t index(int family, int i, int j) {
-  return static_cast<std::size_t>((family * kInsensitivityCount + i) * kDampingCount + j);
-}
-
-const Grid& grid() {
-  static const Grid g = [] {
-    Grid out;
-    for (const MapRow& r : kMapRows) {
-      if (r.family < 0) continue;  // the sentinel that keeps the array non-empty
-      Point& p = out[index(r.family, r.i, r.j)];
-      p.solved = true;
-      p.chosen_n = r.chosen_n;
-      CountSolution s;
-      s.n = r.n;
-      for (int k = 0; k < r.n; ++k)
-        s.impulses.push_back({kMapValues[r.offset + k], kMapValues[r.offset + r.n + k]});
-      p.solutions.push_back(std::move(s));
-    }
-    return out;
-  }();
-  return g;
-}
+auto key(const MapRow& r) { return std::tuple(r.family, r.i, r.j); }
 
 }  // namespace
 
@@ -59,11 +43,32 @@ DesignSpec grid_spec(Family family, double insensitivity, double damping) {
   return spec;
 }
 
-const Point& point(Family family, int i, int j) { return grid()[index(static_cast<int>(family), i, j)]; }
+// Built on demand from the constant rows (binary search, a few small copies): no start-up cost for
+// loading the whole map into the process.
+Point point(Family family, int i, int j) {
+  const auto wanted = std::tuple(static_cast<int>(family), i, j);
+  const auto all = rows();
+  const auto [first, last] = std::equal_range(all.begin(), all.end(), wanted, [](const auto& a, const auto& b) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(a)>, MapRow>) return key(a) < b;
+    else return a < key(b);
+  });
+  Point p;
+  for (auto r = first; r != last; ++r) {
+    p.solved = true;
+    p.chosen_n = r->chosen_n;
+    CountSolution s;
+    s.n = r->n;
+    s.impulses.reserve(static_cast<std::size_t>(r->n));
+    for (int k = 0; k < r->n; ++k) s.impulses.push_back({kMapValues[r->offset + k], kMapValues[r->offset + r->n + k]});
+    p.solutions.push_back(std::move(s));
+  }
+  return p;
+}
 
 int stored_points() {
   int count = 0;
-  for (const Point& p : grid()) count += p.solved ? 1 : 0;
+  const auto all = rows();
+  for (std::size_t k = 0; k < all.size(); ++k) count += k == 0 || key(all[k]) != key(all[k - 1]) ? 1 : 0;
   return count;
 }
 

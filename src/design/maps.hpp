@@ -69,7 +69,7 @@ struct Point {
 };
 
 // The stored point (i, j) of a family's grid; an unsolved point when the data has none.
-const Point& point(Family family, int i, int j);
+Point point(Family family, int i, int j);
 
 // How many grid points (all families) the data holds.
 int stored_points();
