@@ -688,6 +688,9 @@ constexpr double kBranchSlack = 0.015;
 // Counts predicted within 1 / (1 - threshold) (1 + kCountSlack) of the shortest are polished.
 constexpr double kCountSlack = 0.02;
 constexpr std::size_t kCornerStarts = 2;
+// A map result longer than the prediction (the threshold's allowance included) by more than this is
+// checked against the multi-start.
+constexpr double kTrustSlack = 0.05;
 // A polish starts next to the optimum: SLSQP converges in tens of evaluations when the start is on
 // the branch (measured: 10-80 per round), so a polish that needs more is abandoned early for the next start
 // (or the multi-start).
@@ -735,7 +738,11 @@ std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::v
   return a;
 }
 
-std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clock::time_point start_time) {
+// `trusted` is cleared when the certified result is well above what the map predicted (its branch
+// was lost in the polish): design() then also runs the multi-start and keeps the shorter.
+std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clock::time_point start_time, bool& trusted) {
+  trusted = true;
+  double predicted_shortest = INFINITY;
   namespace maps = design_detail::maps;
   const DesignSpec& spec = ctx.spec;
   if (!map_defaults(spec)) return std::nullopt;
@@ -808,7 +815,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   // the automatic choice below: the predicted shortest count, the predicted choice, and any smaller
   // count within kCountSlack of qualifying are polished; the others cannot change the choice unless
   // the prediction is off by more than that.
-  std::vector<int> counts;
+  std::vector<int> counts, reserve;
   if (spec.impulses > 0) {
     counts.push_back(spec.impulses);
   } else {
@@ -827,6 +834,12 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     if (predicted.empty()) return std::nullopt;
     const auto shortest = std::min_element(predicted.begin(), predicted.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
     const double bound = shortest->second / (1 - spec.improvement_threshold);
+    // The trust check uses counts every corner has (one missing at a corner may be infeasible
+    // there and over-optimistic here).
+    for (const auto& [n, d] : predicted)
+      if (std::all_of(corners.begin(), corners.end(), [&](const Corner& k) { return k.point->find(n) != nullptr; }))
+        predicted_shortest = std::min(predicted_shortest, d);
+    if (!std::isfinite(predicted_shortest)) predicted_shortest = shortest->second;
     bool chosen = false;
     for (const auto& [n, d] : predicted) {
       if (chosen) break;
@@ -834,11 +847,20 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
       else if (d <= bound * (1 + kCountSlack)) counts.push_back(n);
     }
     if (std::find(counts.begin(), counts.end(), shortest->first) == counts.end()) counts.push_back(shortest->first);
+    // Each corner's own choice too: a count missing at some corners (infeasible there, e.g. 2
+    // impulses beyond the ZV's insensitivity) is predicted from the others only.
+    for (const Corner& k : corners)
+      if (k.point->chosen_n <= spec.max_impulses && std::find(counts.begin(), counts.end(), k.point->chosen_n) == counts.end())
+        counts.push_back(k.point->chosen_n);
+    // The rest, polished only when none of the above certifies.
+    for (const auto& [n, d] : predicted)
+      if (std::find(counts.begin(), counts.end(), n) == counts.end()) reserve.push_back(n);
   }
   std::sort(counts.begin(), counts.end());
 
   std::vector<std::pair<int, Attempt>> solved;
-  for (int n : counts) {
+  for (std::size_t next = 0; next < counts.size(); ++next) {
+    const int n = counts[next];
     Problem problem = make_problem(ctx, n);
     std::vector<std::pair<double, const design_detail::CountSolution*>> have;
     for (const Corner& k : corners)
@@ -847,6 +869,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     double weights = 0.0, expected = 0.0;
     for (const auto& [w, s] : have) weights += w, expected += w * s->impulses.back().time;
     expected /= weights;
+    if (spec.impulses > 0) predicted_shortest = expected;
     std::vector<std::vector<Impulse>> starts;
     if (have.size() == corners.size() && have.size() > 1) {
       std::vector<Impulse> mix(static_cast<std::size_t>(n), Impulse{0.0, 0.0});
@@ -865,8 +888,13 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
       if (best && best->objective <= expected * (1 + kBranchSlack)) break;  // on the map's branch
     }
     if (best) solved.emplace_back(n, std::move(*best));
+    if (next + 1 == counts.size() && solved.empty() && !reserve.empty()) {
+      counts.insert(counts.end(), reserve.begin(), reserve.end());
+      reserve.clear();
+    }
   }
   if (solved.empty()) return std::nullopt;
+  std::sort(solved.begin(), solved.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   // The map holds the counts its grid points tried, up to one past their choice; off the grid a
   // larger count can pay. While the shortest is the largest count, one more impulse is tried from
   // the grown shaper (the multi-start's continuation start), as long as it gains.
@@ -896,6 +924,9 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   while ((solved[pick].second.objective - shortest) / solved[pick].second.objective > spec.improvement_threshold) ++pick;
   std::vector<ImpulseCountRow> table;
   for (const auto& [n, a] : solved) table.push_back(row(n, a));
+  const double limit = spec.impulses > 0 ? predicted_shortest * (1 + kTrustSlack)
+                                         : predicted_shortest / (1 - spec.improvement_threshold) * (1 + kTrustSlack);
+  trusted = solved[pick].second.objective <= limit;
   return finish(ctx, solved[pick].second, counters, elapsed(), std::move(table), "map");
 }
 
@@ -925,7 +956,19 @@ DesignResult design(const DesignSpec& spec) {
   Counters counters;
   if (spec.solution_maps) {
     const Context ctx = make_context(spec);
-    if (std::optional<DesignResult> r = from_map(ctx, counters, start_time)) return std::move(*r);
+    bool trusted = true;
+    std::optional<DesignResult> r = from_map(ctx, counters, start_time, trusted);
+    if (r && trusted) return std::move(*r);
+    if (r) {  // certified but suspiciously long: the shorter of it and the multi-start
+      try {
+        DesignResult full = multistart(spec, nullptr, start_time, counters);
+        if (full.duration_s < r->duration_s * (1 - 1e-9)) return full;
+        r->starts_run = full.starts_run, r->certified_starts = full.certified_starts, r->evaluations = full.evaluations;
+      } catch (const DesignError&) {
+      }
+      r->solve_time_s = std::chrono::duration<double>(Clock::now() - start_time).count();
+      return std::move(*r);
+    }
   }
   // Outside the maps, or the map start did not certify: the full search (its counters include
   // the map's polish runs, if any).
