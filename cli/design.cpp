@@ -62,8 +62,9 @@ std::string design_text(const DesignResult& d) {
   for (const BandReport& b : d.bands)
     out += fmt::format("  band [{:.6g}, {:.6g}] Hz  max V {:.6f} (<= {})\n", b.frequency_lo_hz, b.frequency_hi_hz,
                        b.max_vibration, b.vtol);
-  out += fmt::format("  solver                 {} ({}), {} starts ({}), {} certified, {} evaluations, {:.4f} s\n",
-                     d.algorithm, d.solver_status, d.starts_run, d.solver_path == "map" ? "solution map" : "multi-start",
+  out += fmt::format("  solver                 {} ({}), {} start{} ({}), {} certified, {} evaluations, {:.4f} s\n",
+                     d.algorithm, d.solver_status, d.starts_run, d.starts_run == 1 ? "" : "s",
+                     d.solver_path == "map" ? "solution map" : "multi-start",
                      d.certified_starts, d.evaluations, d.solve_time_s);
   if (d.impulse_table.size() > 1) {
     out += "  impulses vs duration  ";
