@@ -944,7 +944,8 @@ std::optional<std::vector<Impulse>> polish_start(const DesignSpec& spec, const s
   Counters counters;
   Problem problem = make_problem(ctx, static_cast<int>(start.size()));
   if (problem.equality_count() > problem.dimension()) return std::nullopt;
-  std::optional<Attempt> a = polish(ctx, problem, start, counters, kGrowLimits);
+  // Offline, so the generous limits (the map data was generated with these).
+  std::optional<Attempt> a = polish(ctx, problem, start, counters, StartLimits{.evaluations = 1000, .rounds = 15});
   if (!a) return std::nullopt;
   return a->impulses;
 }
