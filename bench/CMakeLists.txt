@@ -20,3 +20,6 @@ if(INSHAPE_BUILD_CLI)
   target_include_directories(inshape_bench_export PRIVATE ${bench_export_dir})
   target_link_libraries(inshape_bench_export PRIVATE inshape::inshape benchmark::benchmark_main)
 endif()
+# The automatic-n distribution over a grid of I and damping, against the multi-start (docs/performance.md).
+add_executable(inshape_design_grid design_grid.cpp)
+target_link_libraries(inshape_design_grid PRIVATE inshape::inshape)
