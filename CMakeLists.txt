@@ -52,7 +52,11 @@ add_library(inshape SHARED
   src/design/problem.cpp
   src/design/designer.cpp
   src/design/spec_json.cpp
-  src/design/zv_zo_fit.cpp
+  src/families/zv_zo_fit.cpp
+  src/registry.cpp
+  src/design/named_registry.cpp
+  src/io/shaper_file.cpp
+  src/spec.cpp
 )
 add_library(inshape::inshape ALIAS inshape)
 target_include_directories(inshape

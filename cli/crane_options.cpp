@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include "inshape/design.hpp"
-#include "inshape/families.hpp"
 
 namespace inshape::cli {
 
@@ -36,13 +34,6 @@ Scenario CraneOptions::scenario() const {
 
 Mode CraneOptions::design_mode() const {
   return model == "double" ? double_pendulum_modes(crane).first : pendulum_mode(crane);
-}
-
-std::optional<Shaper> crane_shaper(const std::string& name, const Mode& mode) {
-  if (name == "none" || name == "unshaped") return std::nullopt;
-  if (name == "zv-zo") return mode.damping() <= 0.3 ? zv_zo(mode) : design_zv_zo(mode).shaper;
-  if (name == "si-zo") return design_si_zo(mode, 0.06).shaper;
-  return design_family(name, mode);
 }
 
 }  // namespace inshape::cli

@@ -19,7 +19,4 @@ struct CraneOptions {
   Mode design_mode() const;   // the mode shapers are designed for (the low mode for "double")
 };
 
-// A shaper by name for the crane CLI: a family, zv-zo, si-zo (I = 0.06), or none.
-std::optional<Shaper> crane_shaper(const std::string& name, const Mode& mode);
-
 }  // namespace inshape::cli

@@ -1,5 +1,5 @@
-// `inshape design NAME ...`: a shaper from a named family (closed forms, families.hpp) or a named
-// numerical design (design.hpp), with its report.
+// `inshape design SPEC ...`: the shaper a spec string names (spec.hpp: a family, a numerical
+// design, @FILE), or `multi --spec FILE`, with its report; `--list` prints the vocabulary.
 #include <fstream>
 #include <sstream>
 
@@ -8,28 +8,16 @@
 #include "common.hpp"
 #include "inshape/design.hpp"
 #include "inshape/families.hpp"
+#include "inshape/spec.hpp"
 #include "subcommands.hpp"
 
 namespace inshape::cli {
 
 namespace {
 
-struct NamedDesign {
-  const char* name;
-  const char* title;
-};
-constexpr NamedDesign kDesigns[] = {
-    {"zv-zo", "Zero Vibration - Zero Overtravel (seed Section IV-A)"},
-    {"si-zo", "Specified Insensitivity - Zero Overtravel (seed Section IV-B)"},
-    {"ro", "ZV with reduced overtravel (Vaughan & Singhose 2011)"},
-    {"si", "Specified Insensitivity, positive impulses"},
-    {"um-si", "Unity-magnitude Specified Insensitivity"},
-    {"multi", "Design spec from a JSON file"},
-};
-
-bool is_design(const std::string& name) {
-  for (const NamedDesign& d : kDesigns)
-    if (name == d.name) return true;
+bool is_family(const std::string& name) {
+  for (const FamilyInfo& f : families())
+    if (name == f.name) return true;
   return false;
 }
 
@@ -83,92 +71,136 @@ std::string read_file(const std::string& path) {
 
 }  // namespace
 
+// The vocabulary, one entry a paragraph: usage, summary, each key with its range.
+std::string vocabulary_text() {
+  std::string out = "Shaper specs: NAME[:key=value,...] or @FILE (a `design ... --json` output)\n";
+  for (const ShaperSpecInfo& info : shaper_vocabulary()) {
+    out += fmt::format("\n  {}\n      {}\n", describe_keys(info), info.summary);
+    for (const ShaperSpecKey& k : info.keys)
+      out += fmt::format("      {:<15} {:<34} {}\n", k.name, describe_key(k), k.summary);
+  }
+  out += "\n  @FILE\n      a shaper saved by `inshape design ... --json`: amplitudes, times, times_unit \"s\" or \"periods\"\n";
+  out += "\n  multi --spec FILE   (design only) a JSON design spec, docs/design-spec.md\n";
+  return out;
+}
+
+nlohmann::json vocabulary_json() {
+  nlohmann::json list = nlohmann::json::array();
+  for (const ShaperSpecInfo& info : shaper_vocabulary()) {
+    nlohmann::json keys = nlohmann::json::array();
+    for (const ShaperSpecKey& k : info.keys)
+      keys.push_back({{"name", k.name}, {"summary", k.summary}, {"min", k.min}, {"max", k.max},
+                      {"min_open", k.min_open}, {"max_open", k.max_open}, {"integer", k.integer}, {"flag", k.flag},
+                      {"default", k.default_value ? nlohmann::json(*k.default_value) : nlohmann::json(nullptr)}});
+    list.push_back({{"name", info.name}, {"summary", info.summary}, {"keys", keys}});
+  }
+  return {{"shapers", list}};
+}
+
 void add_design(CLI::App& app, Emit emit) {
-  auto* cmd = app.add_subcommand("design", "design a shaper (a named family or a numerical design) and report it");
+  auto* cmd = app.add_subcommand("design", "design a shaper from a spec (NAME[:key=value,...], @FILE; --list) and report it");
   struct Args {
-    std::string family;
+    std::string spec_string;
     ModeOptions mode;
-    double vtol = 0.05;
+    std::optional<double> vtol, negative, insensitivity, max_overtravel;
     std::optional<int> n;
-    double negative = 0.5;
-    std::optional<double> insensitivity, max_overtravel;
     std::string spec;
-    bool fit = false, json = false;
+    bool fit = false, json = false, list = false;
   };
   auto args = std::make_shared<Args>();
-  std::string names;
-  for (const FamilyInfo& f : families()) names += (names.empty() ? "" : " ") + std::string(f.name);
-  for (const NamedDesign& d : kDesigns) names += " " + std::string(d.name);
-  cmd->add_option("family", args->family, "family or design: " + names)->required();
+  cmd->add_option("shaper", args->spec_string, "shaper spec, e.g. zv, ei:vtol=0.02, si-zo:insensitivity=0.3, @FILE, "
+                                               "or multi (with --spec); --list shows them all");
   args->mode.add_to(*cmd);
-  cmd->add_option("--vtol", args->vtol, "vibration tolerance (EI-type, SI designs, I(Vtol)), 0 < V < 1")->capture_default_str();
-  cmd->add_option("--n", args->n, "zvdn: zero derivatives (default 2); numerical designs: impulses (default automatic; ro: 3)");
-  cmd->add_option("--negative", args->negative, "sna: negative amplitude N, 0 < N <= 1")->capture_default_str();
-  cmd->add_option("--insensitivity", args->insensitivity, "si-zo, si, um-si: insensitivity I (band width / frequency)");
-  cmd->add_option("--max-overtravel", args->max_overtravel, "ro: largest normalized overtravel xbar+ (ZV: 0.25, ZV-ZO: 0)");
+  cmd->add_option("--vtol", args->vtol, "vibration tolerance: the spec's vtol key where it has one, and I(Vtol) in the "
+                                        "report (default 0.05)");
+  cmd->add_option("--n", args->n, "the spec's n key: zvdn zero derivatives, numerical designs impulses");
+  cmd->add_option("--negative", args->negative, "the spec's negative key (sna)");
+  cmd->add_option("--insensitivity", args->insensitivity, "the spec's insensitivity key (si-zo, si, um-si)");
+  cmd->add_option("--max-overtravel", args->max_overtravel, "the spec's max_overtravel key (ro)");
   cmd->add_option("--spec", args->spec, "multi: JSON design spec file (docs/design-spec.md)");
-  cmd->add_flag("--fit", args->fit, "zv-zo: the closed-form Table I fit instead of the solver");
+  cmd->add_flag("--fit", args->fit, "zv-zo: the closed-form Table I fit (the spec's fit flag)");
   cmd->add_flag("--json", args->json, "print one JSON object");
+  cmd->add_flag("--list", args->list, "list every shaper spec with its keys and ranges");
   cmd->callback([args, emit] {
-    const std::string& name = args->family;
-    const auto need = [&](const auto& opt, const char* option) {
-      if (!opt) throw std::invalid_argument(fmt::format("design {}: {} is required", name, option));
-      return *opt;
-    };
-    if (!is_design(name)) {
-      const FamilyInfo& info = family_info(name);
-      const Mode mode = args->mode.mode();
-      const Shaper shaper = design_family(name, mode, {args->vtol, args->n.value_or(2), args->negative});
-      const ShaperReport r = report(shaper, mode, args->vtol);
-      if (args->json) {
-        nlohmann::json j = report_json(r);
-        j["family"] = name, j["title"] = info.title, j["source"] = info.source;
-        emit({j.dump(2) + "\n"});
-      } else {
-        emit({report_text(r, fmt::format("{} ({})", info.name, info.title))});
-      }
+    if (args->list) {
+      if (!args->spec_string.empty()) throw std::invalid_argument("design --list takes no shaper");
+      emit({args->json ? vocabulary_json().dump(2) + "\n" : vocabulary_text()});
       return;
     }
-    std::string title;
-    for (const NamedDesign& d : kDesigns)
-      if (name == d.name) title = d.title;
+    if (args->spec_string.empty())
+      throw std::invalid_argument("design: a shaper spec is required (inshape design --list shows them)");
+    std::string spec = args->spec_string;
     Mode mode = args->mode.mode();
-    const int n = args->n.value_or(0);
-    std::optional<DesignResult> result;
-    std::optional<Shaper> fitted;
-    if (name == "zv-zo") {
-      if (args->fit) fitted = zv_zo(mode);
-      else if (n != 0 && n != 3) throw std::invalid_argument("design zv-zo: has 3 impulses (--n 3 or leave it out)");
-      else result = design_zv_zo(mode);
-    } else if (name == "si-zo") {
-      result = design_si_zo(mode, need(args->insensitivity, "--insensitivity"), args->vtol, n);
-    } else if (name == "ro") {
-      result = design_reduced_overtravel(mode, need(args->max_overtravel, "--max-overtravel"), args->n.value_or(3));
-    } else if (name == "si") {
-      result = design_si(mode, need(args->insensitivity, "--insensitivity"), args->vtol, n);
-    } else if (name == "um-si") {
-      result = design_um_si(mode, need(args->insensitivity, "--insensitivity"), args->vtol, n);
-    } else {  // multi
-      const DesignSpec spec = design_spec_from_json(read_file(need(std::optional<std::string>(
-          args->spec.empty() ? std::nullopt : std::optional<std::string>(args->spec)), "--spec")));
-      mode = spec.constraints.front().mode;
-      result = design(spec);
+    if (spec == "multi") {
+      if (args->spec.empty()) throw std::invalid_argument("design multi: --spec is required");
+      for (const auto& [given, option] : {std::pair{args->n.has_value(), "--n"}, {args->negative.has_value(), "--negative"},
+                                          {args->insensitivity.has_value(), "--insensitivity"},
+                                          {args->max_overtravel.has_value(), "--max-overtravel"}, {args->fit, "--fit"}})
+        if (given) throw std::invalid_argument(fmt::format("design multi: {} does not apply (the spec file says it all)", option));
+      const DesignSpec ds = design_spec_from_json(read_file(args->spec));
+      mode = ds.constraints.front().mode;
+      const DesignResult result = design(ds);
+      const ShaperReport r = report(result.shaper, mode, args->vtol.value_or(0.05));
+      if (args->json) {
+        nlohmann::json j = report_json(r);
+        j["family"] = "multi", j["title"] = "Design spec from a JSON file", j["times_unit"] = "s";
+        j.update(design_json(result));
+        j["normalized_overtravel"] = result.normalized_overtravel;  // the spec's reference period
+        emit({j.dump(2) + "\n"});
+      } else {
+        emit({report_text(r, "multi (Design spec from a JSON file)") + design_text(result)});
+      }
+      return;
+    } else if (!args->spec.empty()) {
+      throw std::invalid_argument(fmt::format("design {}: --spec applies to multi only", spec));
     }
-    const Shaper& shaper = result ? result->shaper : *fitted;
-    const ShaperReport r = report(shaper, mode, args->vtol);
+    // The options are keys of the spec, so both spellings (--insensitivity 0.3 and
+    // si-zo:insensitivity=0.3) mean the same; giving one key both ways is an error.
+    const bool is_file = !spec.empty() && spec.front() == '@';
+    const ShaperSpecInfo* info = is_file ? nullptr : shaper_registry().find(spec.substr(0, spec.find(':')));
+    if (!is_file && !info) shaper_registry().resolve(spec);  // throws: unknown name, with the known ones
+    const auto has_key = [&](const char* key) {
+      if (!info) return false;
+      for (const ShaperSpecKey& k : info->keys)
+        if (k.name == key) return true;
+      return false;
+    };
+    const auto add_key = [&](const std::string& item) { spec += (spec.find(':') == std::string::npos ? ":" : ",") + item; };
+    const auto option_key = [&](bool given, const char* option, const char* key, const std::string& value) {
+      if (!given) return;
+      if (!has_key(key))
+        throw std::invalid_argument(fmt::format("design {}: {} does not apply ({})", args->spec_string, option,
+                                                info ? (info->keys.empty() ? info->name + " takes no keys"
+                                                                           : "its keys: " + describe_keys(*info))
+                                                     : std::string("a file shaper takes no keys")));
+      add_key(value.empty() ? key : fmt::format("{}={}", key, value));
+    };
+    option_key(args->n.has_value(), "--n", "n", args->n ? std::to_string(*args->n) : "");
+    option_key(args->negative.has_value(), "--negative", "negative", args->negative ? fmt::format("{}", *args->negative) : "");
+    option_key(args->insensitivity.has_value(), "--insensitivity", "insensitivity",
+               args->insensitivity ? fmt::format("{}", *args->insensitivity) : "");
+    option_key(args->max_overtravel.has_value(), "--max-overtravel", "max_overtravel",
+               args->max_overtravel ? fmt::format("{}", *args->max_overtravel) : "");
+    option_key(args->fit, "--fit", "fit", "");
+    if (args->vtol && has_key("vtol")) add_key(fmt::format("vtol={}", *args->vtol));
+    double report_vtol = args->vtol.value_or(0.05);
+    if (info && !args->vtol)
+      if (const auto v = shaper_registry().resolve(spec).find("vtol")) report_vtol = *v;
+    const ParsedShaper parsed = parse_shaper_detailed(spec, mode);
+    const std::string name = parsed.name;
+    const std::string title = info ? info->summary : "shaper read from " + spec.substr(1);
+    const ShaperReport r = report(parsed.shaper, mode, report_vtol);
     if (args->json) {
       nlohmann::json j = report_json(r);
-      j["family"] = name, j["title"] = title;
-      if (result) {
-        j.update(design_json(*result));
-        j["normalized_overtravel"] = result->normalized_overtravel;  // multi: the spec's reference period
-      } else {
-        j["source"] = "Table I fit (docs/table1.md)";
-      }
+      j["family"] = name, j["title"] = title, j["spec"] = spec, j["times_unit"] = "s";
+      if (is_family(name)) j["source"] = family_info(name).source;
+      if (parsed.design) j.update(design_json(*parsed.design));
+      else if (name == "zv-zo") j["source"] = "Table I fit (docs/table1.md)";
       emit({j.dump(2) + "\n"});
     } else {
-      std::string out = report_text(r, fmt::format("{} ({})", name, title));
-      out += result ? design_text(*result) : "  source                 closed-form Table I fit (docs/table1.md)\n";
+      std::string out = report_text(r, fmt::format("{} ({})", spec, title));
+      if (parsed.design) out += design_text(*parsed.design);
+      else if (name == "zv-zo") out += "  source                 closed-form Table I fit (docs/table1.md)\n";
       emit({out});
     }
   });

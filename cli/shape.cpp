@@ -10,19 +10,11 @@
 
 #include "common.hpp"
 #include "inshape/command.hpp"
-#include "inshape/design.hpp"
-#include "inshape/families.hpp"
+#include "inshape/spec.hpp"
 #include "inshape/filter.hpp"
 #include "subcommands.hpp"
 
 namespace inshape::cli {
-
-Shaper named_shaper(const std::string& name, const Mode& mode, double vtol) {
-  if (name == "none") return Shaper({{1.0, 0.0}});
-  if (name == "zv-zo") return mode.damping() <= 0.3 ? zv_zo(mode) : design_zv_zo(mode).shaper;
-  if (name == "si-zo") return design_si_zo(mode, 0.06, vtol).shaper;
-  return design_family(name, mode, {vtol, 2, 0.5});
-}
 
 void write_atomically(const std::string& path, const std::string& text) {
   if (path == "-") {
@@ -64,7 +56,7 @@ void add_shape(CLI::App& app, Emit emit) {
   cmd->add_option("--output", args->output, "shaped CSV t,v[,x] ('-': stdout)")->required();
   cmd->add_option("--sample-time", args->sample_time, "filter sample period Ts [s]")->required();
   args->mode.add_to(*cmd);
-  cmd->add_option("--accel-shaper", args->accel, "shaper for accelerating changes: a family, zv-zo, si-zo or none")
+  cmd->add_option("--accel-shaper", args->accel, "shaper spec for accelerating changes (inshape design --list)")
       ->capture_default_str();
   cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes; 'same' shapes everything with the "
                                                  "acceleration shaper")->capture_default_str();
@@ -84,11 +76,11 @@ void add_shape(CLI::App& app, Emit emit) {
     FilterConfig config;
     config.sample_period = args->sample_time;
     config.mode = mode;
-    config.accel_shaper = named_shaper(args->accel, mode, args->vtol);
+    config.accel_shaper = parse_shaper(args->accel, mode);
     if (args->estop) {
       config.estop = true;
     } else if (args->decel != "same") {
-      config.decel_shaper = named_shaper(args->decel, mode, args->vtol);
+      config.decel_shaper = parse_shaper(args->decel, mode);
     }
     OperatorFilter filter(config);
     const double ts = args->sample_time;

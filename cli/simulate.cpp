@@ -3,6 +3,7 @@
 
 #include "common.hpp"
 #include "crane_options.hpp"
+#include "inshape/spec.hpp"
 #include "subcommands.hpp"
 
 namespace inshape::cli {
@@ -23,14 +24,14 @@ void add_simulate(CLI::App& app, Emit emit) {
   struct Args {
     CraneOptions crane;
     double ramp = 0.5;
-    std::string accel = "none", decel = "same", csv;
+    std::string accel = "unshaped", decel = "same", csv;
     bool estop = false, json = false;
   };
   auto args = std::make_shared<Args>();
   args->crane.add_to(*cmd);
   cmd->add_option("--ramp-time", args->ramp, "velocity ramp time [s]")->capture_default_str();
-  cmd->add_option("--accel-shaper", args->accel, "acceleration shaper: none, a family, zv-zo, si-zo")->capture_default_str();
-  cmd->add_option("--decel-shaper", args->decel, "deceleration shaper ('same': the acceleration shaper)")->capture_default_str();
+  cmd->add_option("--accel-shaper", args->accel, "acceleration shaper spec (inshape design --list)")->capture_default_str();
+  cmd->add_option("--decel-shaper", args->decel, "deceleration shaper spec ('same': the acceleration shaper)")->capture_default_str();
   cmd->add_flag("--estop", args->estop, "unshaped deceleration (E-stop)");
   cmd->add_option("--csv", args->csv, "write the time series t,v,trolley_x,payload_x,angle to this file");
   cmd->add_flag("--json", args->json, "print one JSON object");
@@ -38,9 +39,9 @@ void add_simulate(CLI::App& app, Emit emit) {
     Scenario sc = args->crane.scenario();
     sc.ramp_time = args->ramp;
     const Mode mode = args->crane.design_mode();
-    sc.accel = crane_shaper(args->accel, mode);
+    sc.accel = parse_shaper(args->accel, mode);
     if (args->estop) sc.decel.reset();
-    else sc.decel = args->decel == "same" ? sc.accel : crane_shaper(args->decel, mode);
+    else sc.decel = args->decel == "same" ? sc.accel : parse_shaper(args->decel, mode);
     sc.keep_trajectory = !args->csv.empty();
     const Metrics m = run_scenario(sc);
     if (!args->csv.empty()) {

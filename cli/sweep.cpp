@@ -5,6 +5,7 @@
 
 #include "common.hpp"
 #include "crane_options.hpp"
+#include "inshape/spec.hpp"
 #include "parse.hpp"
 #include "subcommands.hpp"
 
@@ -22,24 +23,19 @@ void add_sweep(CLI::App& app, Emit emit) {
   auto args = std::make_shared<Args>();
   args->crane.add_to(*cmd);
   cmd->add_option("--ramp-times", args->ramps, "LO:HI:N ramp times [s]")->capture_default_str();
-  cmd->add_option("--shapers", args->shapers, "comma-separated: unshaped, estop, zv-zo, si-zo or family names")->capture_default_str();
+  cmd->add_option("--shapers", args->shapers, "comma-separated cases: unshaped, estop or shaper specs (ZO shapers on the deceleration, ZV accelerating)")->capture_default_str();
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->callback([args, emit] {
     const Range r = parse_range(args->ramps, "--ramp-times");
     if (r.lo < 0) throw std::invalid_argument(fmt::format("--ramp-times: ramp times must be >= 0, got {}", r.lo));
     std::vector<double> ramps;
     for (int i = 0; i < r.points; ++i) ramps.push_back(r.lo + (r.hi - r.lo) * i / (r.points - 1));
-    std::vector<std::string> names;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t comma = args->shapers.find(',', start);
-      names.push_back(args->shapers.substr(start, comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
     Scenario base = args->crane.scenario();
+    const Mode mode = args->crane.design_mode();
+    std::vector<SweepCase> cases;
+    for (const std::string& spec : split_shaper_list(args->shapers)) cases.push_back(sweep_case(spec, mode));
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<SweepRow> rows = sweep(base, ramps, names);
+    const std::vector<SweepRow> rows = sweep(base, ramps, cases);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (args->json) {
       nlohmann::json j = {{"rows", nlohmann::json::array()}, {"elapsed_s", elapsed}};

@@ -6,7 +6,7 @@
 // seed eq 5. So only t2 and t3 are fitted; A1 = t2/t3 makes sum A_i = 1 and seed eq 4
 // (A2 t2 + A3 t3 = 0) hold exactly, and only the vibration at the mode carries fit error.
 //
-// Usage: inshape_fit_zv_zo SRC_DIR   (writes SRC_DIR/src/design/zv_zo_fit_table.inc and
+// Usage: inshape_fit_zv_zo SRC_DIR   (writes SRC_DIR/src/families/zv_zo_fit_table.inc and
 //        SRC_DIR/docs/table1.md). `make table1` runs it.
 #include <cmath>
 #include <cstdio>
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     return s + "};\n";
   };
   inc += coeffs("kZvZoT2", c2) + coeffs("kZvZoT3", c3);
-  std::ofstream(root + "/src/design/zv_zo_fit_table.inc") << inc;
+  std::ofstream(root + "/src/families/zv_zo_fit_table.inc") << inc;
 
   std::string md =
       "# Table I, computed: ZV-ZO shapers for damped systems\n\n"

@@ -10,8 +10,6 @@
 #include "crane_detail.hpp"
 #include "detail/check.hpp"
 #include "inshape/command.hpp"
-#include "inshape/design.hpp"
-#include "inshape/families.hpp"
 
 namespace inshape {
 
@@ -44,27 +42,11 @@ Metrics run_scenario(const Scenario& sc) {
   return m;
 }
 
-std::pair<std::optional<Shaper>, std::optional<Shaper>> sweep_case(const std::string& name, const Mode& mode) {
-  if (name == "unshaped") return {std::nullopt, std::nullopt};
-  if (name == "estop") return {zv(mode), std::nullopt};
-  if (name == "zv-zo") return {zv(mode), mode.damping() <= 0.3 ? zv_zo(mode) : design_zv_zo(mode).shaper};
-  if (name == "si-zo") return {zv(mode), design_si_zo(mode, 0.06).shaper};
-  try {
-    const Shaper s = design_family(name, mode);
-    return {s, s};
-  } catch (const std::invalid_argument&) {
-    detail::invalid(fmt::format("sweep: unknown shaper case '{}' (unshaped, estop, zv-zo, si-zo or a family name)", name));
-  }
-}
-
 std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ramp_times,
-                            const std::vector<std::string>& shapers) {
-  const Mode mode = pendulum_mode(base.crane);
-  std::vector<std::pair<std::string, std::pair<std::optional<Shaper>, std::optional<Shaper>>>> cases;
-  for (const std::string& name : shapers) cases.push_back({name, sweep_case(name, mode)});
+                            const std::vector<SweepCase>& cases) {
   std::vector<SweepRow> rows;
   for (double ramp : ramp_times)
-    for (const auto& [name, pair] : cases) rows.push_back({ramp, name, Metrics{}});
+    for (const SweepCase& c : cases) rows.push_back({ramp, c.name, Metrics{}});
   // The runs are independent: spread them over the cores (each thread takes every n-th row).
   std::vector<std::exception_ptr> errors(std::max(1u, std::thread::hardware_concurrency()));
   auto work = [&](std::size_t id, std::size_t stride) {
@@ -72,9 +54,9 @@ std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ram
       for (std::size_t i = id; i < rows.size(); i += stride) {
         Scenario sc = base;
         sc.ramp_time = rows[i].ramp_time;
-        const auto& pair = cases[i % cases.size()].second;
-        sc.accel = pair.first;
-        sc.decel = pair.second;
+        const SweepCase& c = cases[i % cases.size()];
+        sc.accel = c.accel;
+        sc.decel = c.decel;
         sc.keep_trajectory = false;
         rows[i].metrics = run_scenario(sc);
       }

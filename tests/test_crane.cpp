@@ -9,6 +9,7 @@
 #include "inshape/design.hpp"
 #include "inshape/families.hpp"
 #include "inshape/metrics.hpp"
+#include "inshape/spec.hpp"
 
 using namespace inshape;
 
@@ -39,8 +40,8 @@ TEST(Crane, OvertravelMatchesSeedEquation1) {
     EXPECT_NEAR(unshaped, v * ramp / 2, 1e-10) << ramp;
     for (const auto& [name, extra] : {std::pair{"zv", 0.25 * v * tau}, std::pair{"zvd", 0.5 * v * tau},
                                       std::pair{"ei", 0.5 * v * tau}, std::pair{"zv-zo", 0.0}, std::pair{"estop", 0.0}}) {
-      const auto [accel, decel] = sweep_case(name, kMode);
-      sc.accel = accel, sc.decel = decel;
+      const SweepCase c = sweep_case(name, kMode);
+      sc.accel = c.accel, sc.decel = c.decel;
       EXPECT_NEAR(run_scenario(sc).trolley_overtravel_final, unshaped + extra, 1e-9) << name << " ramp " << ramp;
     }
     sc.accel = sc.decel = design_si_zo(kMode, 0.06).shaper;  // any shaper: V sum A_i t_i
@@ -54,7 +55,8 @@ TEST(Crane, ZvZoPayloadOvershootBelowUnshaped) {
     Scenario sc;
     sc.ramp_time = ramp;
     const double unshaped = run_scenario(sc).payload_overshoot_max;
-    std::tie(sc.accel, sc.decel) = sweep_case("zv-zo", kMode);
+    const SweepCase c = sweep_case("zv-zo", kMode);
+    sc.accel = c.accel, sc.decel = c.decel;
     const Metrics zo = run_scenario(sc);
     EXPECT_LT(zo.payload_overshoot_max, unshaped) << ramp;
     EXPECT_LT(zo.residual_amplitude, 1e-6);
@@ -148,11 +150,13 @@ TEST(Crane, DoublePendulumNeedsATwoModeShaper) {
 
 TEST(Crane, SweepAndBadInput) {
   Scenario base;
-  const std::vector<SweepRow> rows = sweep(base, {0.0, 1.0}, {"unshaped", "estop", "zv", "ei", "zv-zo"});
+  std::vector<SweepCase> cases;
+  for (const char* spec : {"unshaped", "estop", "zv", "ei", "zv-zo"}) cases.push_back(sweep_case(spec, kMode));
+  const std::vector<SweepRow> rows = sweep(base, {0.0, 1.0}, cases);
   ASSERT_EQ(rows.size(), 10u);
   EXPECT_EQ(rows[3].shaper, "ei");
   EXPECT_EQ(rows[7].ramp_time, 1.0);
-  EXPECT_THROW(sweep(base, {0.0}, {"bogus"}), std::invalid_argument);
+  EXPECT_THROW(sweep_case("bogus", kMode), std::invalid_argument);
   Scenario bad;
   bad.ramp_time = -1;
   EXPECT_THROW(run_scenario(bad), std::invalid_argument);

@@ -13,42 +13,47 @@
 #include <string>
 #include <string_view>
 
+#include "inshape/export.hpp"
 #include "inshape/mode.hpp"
 #include "inshape/shaper.hpp"
 
 namespace inshape {
 
 // Zero Vibration (Smith 1957; Singer & Seering 1990): A = [1, K]/(1+K), t = [0, Td/2].
-Shaper zv(const Mode& mode);
+INSHAPE_API Shaper zv(const Mode& mode);
 // ZV with `derivatives` zero derivatives of the vibration (ZV-D^n, Singer & Seering 1990):
 // A_i = C(n+1, i) K^i / (1+K)^(n+1), t_i = i Td/2. derivatives = 0: ZV, 1: ZVD, 2: ZVDD.
-Shaper zv_dn(const Mode& mode, int derivatives);
+INSHAPE_API Shaper zv_dn(const Mode& mode, int derivatives);
 inline Shaper zvd(const Mode& mode) { return zv_dn(mode, 1); }
 inline Shaper zvdd(const Mode& mode) { return zv_dn(mode, 2); }
 // Modified ZV with impulses 3/8 Td apart (Singhose, Seering & Singer 1996; as used in 3D-printer
 // firmware), exact with damping through K' = K^(3/4).
-Shaper mzv(const Mode& mode);
+INSHAPE_API Shaper mzv(const Mode& mode);
 // Extra Insensitive, 0 < vtol < 1 (Singhose, Seering & Singer 1994): V = vtol at the mode.
-Shaper ei(const Mode& mode, double vtol = 0.05);
+INSHAPE_API Shaper ei(const Mode& mode, double vtol = 0.05);
 // Two-hump EI (Singhose, Seering & Singer 1994): V = 0 at the mode and at two outer frequencies,
 // V = vtol at the two humps between. Damped: solved exactly (families/multi_hump.hpp), zeta <= 0.3.
-Shaper ei2(const Mode& mode, double vtol = 0.05);
+INSHAPE_API Shaper ei2(const Mode& mode, double vtol = 0.05);
 // Three-hump EI: V = vtol at the mode and at two side humps, zero at four frequencies. Damped:
 // solved exactly, zeta <= 0.2.
-Shaper ei3(const Mode& mode, double vtol = 0.05);
+INSHAPE_API Shaper ei3(const Mode& mode, double vtol = 0.05);
 // The published V = 5 % curve fits of the two- and three-hump EI (shapers.md), for comparison:
 // 0 <= zeta <= 0.3 / 0.2; they leave up to 0.36 % (two-hump) and 4.43-5.05 % (three-hump) at the mode.
-Shaper ei2_fit(const Mode& mode, double vtol = 0.05);
-Shaper ei3_fit(const Mode& mode, double vtol = 0.05);
+INSHAPE_API Shaper ei2_fit(const Mode& mode, double vtol = 0.05);
+INSHAPE_API Shaper ei3_fit(const Mode& mode, double vtol = 0.05);
 // Unity magnitude (Singhose, Singer & Seering 1997): A = [1, -1, 1].
-Shaper um_zv(const Mode& mode);
+INSHAPE_API Shaper um_zv(const Mode& mode);
 // Unity-magnitude ZVD: A = [1, -1, 1, -1, 1].
-Shaper um_zvd(const Mode& mode);
+INSHAPE_API Shaper um_zvd(const Mode& mode);
 // Unity-magnitude EI (vtol = 0.05): A = [1, -1, 1, -1, 1].
-Shaper um_ei(const Mode& mode, double vtol = 0.05);
+INSHAPE_API Shaper um_ei(const Mode& mode, double vtol = 0.05);
 // Specified Negative Amplitude ZV-type (Singhose et al. 2004): A = [(1+N)/2, -N, (1+N)/2] undamped,
 // 0 < negative <= 1 (N = 1 is UM-ZV).
-Shaper sna(const Mode& mode, double negative);
+INSHAPE_API Shaper sna(const Mode& mode, double negative);
+// Zero Vibration - Zero Overtravel (seed Section IV-A, eq 6 undamped) in closed form: our Table I
+// curve fits of the solved shaper (docs/table1.md), 0 <= zeta <= 0.3, checked against the solver
+// (named_designs.hpp design_zv_zo) by tests. Throws DesignError outside the fitted range.
+INSHAPE_API Shaper zv_zo(const Mode& mode);
 
 // Parameters of a family chosen by name.
 struct FamilyOptions {
@@ -68,9 +73,9 @@ struct FamilyInfo {
 };
 
 // Every family inshape knows, in a stable order.
-std::span<const FamilyInfo> families();
+INSHAPE_API std::span<const FamilyInfo> families();
 // Throws std::invalid_argument for an unknown name (the message lists the known ones).
-const FamilyInfo& family_info(std::string_view name);
-Shaper design_family(std::string_view name, const Mode& mode, const FamilyOptions& options = {});
+INSHAPE_API const FamilyInfo& family_info(std::string_view name);
+INSHAPE_API Shaper design_family(std::string_view name, const Mode& mode, const FamilyOptions& options = {});
 
 }  // namespace inshape

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "inshape/crane.hpp"
+#include "inshape/export.hpp"
 #include "inshape/shaper.hpp"
 
 namespace inshape {
@@ -39,22 +40,21 @@ struct Metrics {
   std::vector<Sample> trajectory;   // when keep_trajectory
 };
 
-Metrics run_scenario(const Scenario& scenario);
+INSHAPE_API Metrics run_scenario(const Scenario& scenario);
 
-// One named case of the seed's sweeps: "unshaped", "estop" (accel shaped with `accel_family`,
-// decel unshaped), or a shaper applied as in the paper: standard shapers (zv, ei, ...) on both
-// acceleration and deceleration, ZO designs (zv-zo, si-zo) on the deceleration with ZV on the
-// acceleration.
+// One case of the seed's sweeps: a name for the table and the shapers of the acceleration and
+// the deceleration (unset: unshaped). spec.hpp sweep_case() builds one from a shaper spec string.
+struct SweepCase {
+  std::string name;
+  std::optional<Shaper> accel, decel;
+};
 struct SweepRow {
   double ramp_time;
-  std::string shaper;
+  std::string shaper;  // the case's name
   Metrics metrics;
 };
-// shaper names: unshaped, estop, any family name, zv-zo, si-zo (I(5%) = 0.06). Throws
-// std::invalid_argument for an unknown name.
-std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ramp_times,
-                            const std::vector<std::string>& shapers);
-// The shapers a sweep case name stands for, at `mode`.
-std::pair<std::optional<Shaper>, std::optional<Shaper>> sweep_case(const std::string& name, const Mode& mode);
+// Every case at every ramp time, rows ordered by ramp time then case (run on all cores).
+INSHAPE_API std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ramp_times,
+                                        const std::vector<SweepCase>& cases);
 
 }  // namespace inshape

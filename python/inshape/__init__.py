@@ -3,6 +3,7 @@ Vaughan & Singhose, "Input shapers for reducing overshoot in human-operated flex
 
     >>> import inshape
     >>> s = inshape.design("zv-zo", damping=0.1)        # certified numerical design
+    >>> s = inshape.shaper("si-zo:insensitivity=0.3", inshape.mode(cable_length=5.0))
     >>> s.amplitudes, s.times                             # numpy arrays (times in seconds)
     >>> inshape.residual_vibration(s, [0.9, 1.0, 1.1], damping=0.1)
 
@@ -34,6 +35,8 @@ from ._inshape import (  # noqa: F401  (re-exported)
     pendulum_mode,
     report,
     residual_vibration,
+    shaper,
+    shaper_vocabulary,
     run_scenario,
     shape,
     shape_dual,
@@ -46,11 +49,8 @@ __all__ = [
     "CraneParameters", "DesignError", "DesignResult", "Mode", "OperatorFilter", "Shaper", "VelocityProfile",
     "design", "design_result", "design_spec", "mode", "family", "family_names", "insensitivity", "report",
     "residual_vibration", "run_scenario", "shape", "shape_dual", "simulate", "sweep", "pendulum_mode",
-    "double_pendulum_modes", "zv_zo_fit",
+    "double_pendulum_modes", "zv_zo_fit", "shaper", "shaper_vocabulary",
 ]
-
-DESIGNS = ("zv-zo", "zv-zo-fit", "si-zo", "ro", "si", "um-si", "sna-design")
-
 
 def mode(frequency: Optional[float] = None, damping: float = 0.0, *, period: Optional[float] = None,
          cable_length: Optional[float] = None, gravity: float = 9.80665) -> Mode:
@@ -65,46 +65,41 @@ def mode(frequency: Optional[float] = None, damping: float = 0.0, *, period: Opt
     return Mode(1.0 if frequency is None else frequency, damping)
 
 
-def design_result(name: str, frequency: Optional[float] = None, damping: float = 0.0, *,
+def _with_keys(spec: str, keys: dict) -> str:
+    """`spec` with keyword arguments appended as spec keys (None and False left out, True as a
+    flag); the library rejects keys the shaper does not have, so an argument that does not apply
+    raises ValueError."""
+    items = []
+    for key, value in keys.items():
+        if value is None or value is False:
+            continue
+        items.append(key if value is True else f"{key}={value!r}")
+    if not items:
+        return spec
+    return spec + ("," if ":" in spec else ":") + ",".join(items)
+
+
+def design_result(spec: str, frequency: Optional[float] = None, damping: float = 0.0, *,
                   period: Optional[float] = None, cable_length: Optional[float] = None,
-                  vtol: float = 0.05, insensitivity: Optional[float] = None,
-                  max_overtravel: Optional[float] = None, impulses: int = 0,
-                  negative: float = 0.5) -> DesignResult:
-    """A numerical design (zv-zo, si-zo, ro, si, um-si, sna-design) with its certification figures."""
-    m = mode(frequency, damping, period=period, cable_length=cable_length)
-    def need(value, what):
-        if value is None:
-            raise ValueError(f"design '{name}' needs {what}")
-        return value
-    if name == "zv-zo":
-        return design_zv_zo(m)
-    if name == "si-zo":
-        return design_si_zo(m, need(insensitivity, "insensitivity="), vtol, impulses)
-    if name == "ro":
-        return design_reduced_overtravel(m, need(max_overtravel, "max_overtravel="), impulses or 3)
-    if name == "si":
-        return design_si(m, need(insensitivity, "insensitivity="), vtol, impulses)
-    if name == "um-si":
-        return design_um_si(m, need(insensitivity, "insensitivity="), vtol, impulses)
-    if name == "sna-design":
-        return design_sna(m, negative, impulses or 3)
-    raise ValueError(f"unknown design '{name}'; designs: {', '.join(DESIGNS)}")
+                  **keys) -> DesignResult:
+    """A numerical design (zv-zo, si-zo, ro, si, um-si) with its certification figures.
+
+    `spec` is a shaper spec string ("si-zo:insensitivity=0.3"); keyword arguments are added as its
+    keys: design_result("si-zo", insensitivity=0.3, n=5). Raises ValueError for a spec that is not
+    a numerical design or a key it does not have."""
+    from ._inshape import design_result_spec
+    return design_result_spec(_with_keys(spec, keys), mode(frequency, damping, period=period, cable_length=cable_length))
 
 
-def design(name: str, frequency: Optional[float] = None, damping: float = 0.0, *,
-           period: Optional[float] = None, cable_length: Optional[float] = None, vtol: float = 0.05,
-           derivatives: int = 2, negative: float = 0.5, insensitivity: Optional[float] = None,
-           max_overtravel: Optional[float] = None, impulses: int = 0) -> Shaper:
-    """A shaper by name: a family (zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, um-zv, um-zvd, um-ei,
-    sna) or a design (zv-zo, zv-zo-fit, si-zo, ro, si, um-si, sna-design). Times are in seconds."""
-    m = mode(frequency, damping, period=period, cable_length=cable_length)
-    if name in family_names():
-        return family(name, m, vtol, derivatives, negative)
-    if name == "zv-zo-fit":
-        return zv_zo_fit(m)
-    return design_result(name, frequency, damping, period=period, cable_length=cable_length, vtol=vtol,
-                         insensitivity=insensitivity, max_overtravel=max_overtravel, impulses=impulses,
-                         negative=negative).shaper
+def design(spec: str, frequency: Optional[float] = None, damping: float = 0.0, *,
+           period: Optional[float] = None, cable_length: Optional[float] = None, **keys) -> Shaper:
+    """The shaper a spec string names, for the mode given by frequency [Hz] (default 1), period [s]
+    or cable_length [m], and damping. Times are in seconds.
+
+    `spec` is NAME[:key=value,...] or @FILE (shaper_vocabulary() lists names and keys); keyword
+    arguments are added as keys: design("ei", vtol=0.02) is design("ei:vtol=0.02"). A key the
+    shaper does not have raises ValueError: design("zv-zo", n=5)."""
+    return shaper(_with_keys(spec, keys), mode(frequency, damping, period=period, cable_length=cable_length))
 
 
 def design_spec(spec) -> DesignResult:

@@ -12,6 +12,7 @@
 #include "inshape/families.hpp"
 #include "inshape/filter.hpp"
 #include "inshape/metrics.hpp"
+#include "inshape/spec.hpp"
 
 namespace py = pybind11;
 using namespace inshape;
@@ -129,6 +130,29 @@ PYBIND11_MODULE(_inshape, m) {
     return design_family(name, mode, {vtol, derivatives, negative});
   }, py::arg("name"), py::arg("mode"), py::arg("vtol") = 0.05, py::arg("derivatives") = 2, py::arg("negative") = 0.5);
 
+  m.def("shaper", [](const std::string& spec, const Mode& mode) {
+    py::gil_scoped_release release;  // a spec may name a numerical design
+    return parse_shaper(spec, mode);
+  }, py::arg("spec"), py::arg("mode"),
+     "The shaper a spec string names at `mode`: NAME[:key=value,...] or @FILE (see shaper_vocabulary()).");
+  m.def("shaper_vocabulary", [] {
+    py::list out;
+    for (const ShaperSpecInfo& info : shaper_vocabulary()) {
+      py::list keys;
+      for (const ShaperSpecKey& k : info.keys) {
+        py::dict d;
+        d["name"] = k.name, d["summary"] = k.summary, d["min"] = k.min, d["max"] = k.max;
+        d["min_open"] = k.min_open, d["max_open"] = k.max_open, d["integer"] = k.integer, d["flag"] = k.flag;
+        d["default"] = k.default_value ? py::cast(*k.default_value) : py::none();
+        keys.append(d);
+      }
+      py::dict e;
+      e["name"] = info.name, e["summary"] = info.summary, e["keys"] = keys;
+      out.append(e);
+    }
+    return out;
+  }, "Every shaper spec name with its keys (name, summary, min, max, default, ...).");
+
   py::class_<DesignResult>(m, "DesignResult", "A certified numerical design and its figures.")
       .def_readonly("shaper", &DesignResult::shaper)
       .def_readonly("impulses", &DesignResult::impulses)
@@ -156,6 +180,14 @@ PYBIND11_MODULE(_inshape, m) {
         for (const ImpulseCountRow& row : r.impulse_table) out.append(py::make_tuple(row.impulses, row.feasible, row.duration_s));
         return out;
       });
+  m.def("design_result_spec", [](const std::string& spec, const Mode& mode) {
+    ParsedShaper p = [&] {
+      py::gil_scoped_release release;
+      return parse_shaper_detailed(spec, mode);
+    }();
+    if (!p.design) throw std::invalid_argument("'" + spec + "' is not a numerical design (zv-zo, si-zo, ro, si, um-si); use shaper()");
+    return *p.design;
+  }, py::arg("spec"), py::arg("mode"), "The certified DesignResult of a numerical-design spec.");
   m.def("design_zv_zo", &design_zv_zo, py::arg("mode"));
   m.def("zv_zo_fit", &zv_zo, py::arg("mode"), "The closed-form ZV-ZO of our Table I.");
   m.def("design_si_zo", &design_si_zo, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05, py::arg("impulses") = 0);
@@ -273,8 +305,16 @@ PYBIND11_MODULE(_inshape, m) {
                     const std::string& model, double stop_time, double settle) {
     Scenario base;
     base.crane = c, base.model = model_of(model), base.stop_time = stop_time, base.settle_time = settle;
+    std::vector<SweepRow> result;
+    {
+      py::gil_scoped_release release;
+      const Mode mode = base.model == CraneModel::kDoublePendulum ? double_pendulum_modes(c).first : pendulum_mode(c);
+      std::vector<SweepCase> cases;
+      for (const std::string& spec : shapers) cases.push_back(sweep_case(spec, mode));
+      result = sweep(base, ramps, cases);
+    }
     py::list rows;
-    for (const SweepRow& r : sweep(base, ramps, shapers)) {
+    for (const SweepRow& r : result) {
       py::dict d = metrics_dict(r.metrics);
       d["ramp_time"] = r.ramp_time, d["shaper"] = r.shaper;
       rows.append(d);

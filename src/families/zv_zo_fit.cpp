@@ -3,13 +3,13 @@
 
 #include <fmt/format.h>
 
-#include "inshape/design.hpp"
+#include "inshape/families.hpp"
 #include "inshape/error.hpp"
 
 namespace inshape {
 
 namespace {
-#include "design/zv_zo_fit_table.inc"
+#include "families/zv_zo_fit_table.inc"
 
 template <std::size_t N>
 double horner(const double (&c)[N], double z) {

@@ -1,0 +1,122 @@
+// inshape/designer.hpp - the certified numerical shaper designer: DesignSpec -> DesignResult.
+//
+// A design is a constrained minimum-duration problem in the impulse amplitudes and times, solved
+// with NLopt's SLSQP and analytic gradients from many deterministic starts (random, the nearest
+// closed-form families, the best design with one impulse fewer). Specified-insensitivity bands are
+// enforced on sample frequencies; an exchange loop adds the worst frequency of a dense check to the
+// samples and re-solves until the whole band holds. Only certified shapers are returned; otherwise
+// DesignError says what was asked, what was achieved and how to get there.
+//
+// Seed paper: overtravel constraint eq 3 (xbar+ <= x_des) and eq 4 (xbar+ = 0); ZV-ZO amplitudes
+// bounded by eq 5 (-1 <= A_i <= 1, signs free) with sum A_i = 1.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "inshape/analysis.hpp"
+#include "inshape/export.hpp"
+#include "inshape/mode.hpp"
+#include "inshape/shaper.hpp"
+
+namespace inshape {
+
+
+// What the shaper must do to one mode.
+struct VibrationConstraint {
+  enum class Kind {
+    kZeroVibration,            // V = 0 at the mode (and `derivatives` zero derivatives in w)
+    kSpecifiedInsensitivity,   // V <= vtol over [band_lo_hz, band_hi_hz] (and the damping range)
+  };
+  Mode mode{1.0};
+  Kind kind = Kind::kZeroVibration;
+  int derivatives = 0;
+  double vtol = 0.05;
+  double band_lo_hz = 0.0, band_hi_hz = 0.0;  // kSpecifiedInsensitivity
+  double damping_lo = -1.0, damping_hi = -1.0;  // optional damping range; < 0: the mode's damping only
+
+  INSHAPE_API static VibrationConstraint zero_vibration(const Mode& mode, int derivatives = 0);
+  // V <= vtol over a band of relative width `insensitivity` centred on the mode.
+  INSHAPE_API static VibrationConstraint specified_insensitivity(const Mode& mode, double insensitivity, double vtol = 0.05);
+};
+
+enum class AmplitudeClass {
+  kPositive,           // 0 <= A_i <= 1
+  kBounded,            // -1 <= A_i <= 1, signs free (the seed's ZO convention, eq 5)
+  kUnityMagnitude,     // A = +1, -1, +1, ... (odd number of impulses)
+  kSpecifiedNegative,  // A = a1, -N, a3, -N, ..., positive ones free in [0, 1 + N]
+};
+
+enum class OvertravelConstraint { kNone, kZero, kAtMost };
+enum class DesignObjective { kMinimumDuration, kMinimumOvertravel };
+
+struct DesignSpec {
+  std::vector<VibrationConstraint> constraints;
+  OvertravelConstraint overtravel = OvertravelConstraint::kNone;
+  double max_overtravel = 0.0;            // kAtMost: xbar+ <= this (seed eq 3)
+  AmplitudeClass amplitudes = AmplitudeClass::kPositive;
+  double negative_amplitude = 0.5;        // kSpecifiedNegative: N
+  int impulses = 0;                       // 0: automatic
+  int max_impulses = 15;                  // automatic search limit
+  // Automatic n: go on while the duration drops by more than this (relative). Signed classes can
+  // always shorten a little more with clusters of impulses that mimic larger amplitudes, so the
+  // default asks for a 5 % gain per extra impulse.
+  double improvement_threshold = 0.05;
+  // Optional bounds on the partial sums sum_{i<=k} A_i (how far a shaped step exceeds or reverses
+  // the unshaped command); NaN: no bound.
+  double max_partial_sum = std::numeric_limits<double>::quiet_NaN();
+  double min_partial_sum = std::numeric_limits<double>::quiet_NaN();
+  DesignObjective objective = DesignObjective::kMinimumDuration;
+  double max_duration_s = 0.0;            // kMinimumOvertravel: t_n <= this
+  // t_{i+1} - t_i >= this. 0: none for positive amplitudes, 0.005 tau_ref for the classes with
+  // negative impulses (coincident impulses would act as one outside the amplitude bounds).
+  double min_spacing_s = 0.0;
+  double reference_period_s = 0.0;        // tau of eq 2; 0: the first constraint's mode period
+  int starts = 24;                        // multi-start count per impulse count
+  unsigned seed = 1;                      // deterministic starts
+};
+
+struct BandReport {
+  double frequency_lo_hz, frequency_hi_hz;
+  double damping_lo, damping_hi;
+  double vtol;
+  double max_vibration;  // certified: largest V over the band (dense grid + local refinement)
+};
+
+struct ImpulseCountRow {
+  int impulses;
+  bool feasible;
+  double duration_s;  // NaN when infeasible
+};
+
+struct DesignResult {
+  Shaper shaper;
+  int impulses;
+  double duration_s;
+  double normalized_overtravel;  // seed eq 2 with the reference period
+  double reference_period_s;
+  double sum;
+  std::vector<double> vibration_at_modes;  // V at each constraint's mode
+  std::vector<BandReport> bands;           // one per specified-insensitivity constraint
+  Insensitivity insensitivity;             // of the first mode, at the first constraint's vtol
+  double max_constraint_violation;         // certified figure (<= the tolerances below)
+  std::string solver_status;               // NLopt result of the winning start
+  std::string algorithm;                   // "NLopt LD_SLSQP"
+  int starts_run;                          // SLSQP runs, all impulse counts
+  int certified_starts;                    // of which delivered a certified shaper
+  int exchange_rounds;                     // band re-solves of the winning start
+  long evaluations;                        // objective evaluations, all runs
+  double solve_time_s;
+  std::vector<ImpulseCountRow> impulse_table;  // automatic n: duration against n
+};
+
+// Certification tolerances: V <= 1e-9 where V = 0 is asked (derivatives: 1e-9 relative),
+// V <= vtol (1 + 1e-6) over bands, |xbar+| <= 1e-9 (ZO) or xbar+ <= max + 1e-9, |sum - 1| <= 1e-12.
+INSHAPE_API DesignResult design(const DesignSpec& spec);
+
+INSHAPE_API std::string to_string(AmplitudeClass amplitudes);
+INSHAPE_API std::string to_string(OvertravelConstraint overtravel);
+
+}  // namespace inshape

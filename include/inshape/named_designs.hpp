@@ -1,0 +1,30 @@
+// inshape/named_designs.hpp - the numerical designs by name (ZV-ZO, SI-ZO, reduced overtravel, SI,
+// UM-SI, SNA), each one spec of the designer (designer.hpp), and their registry entries.
+#pragma once
+
+#include "inshape/designer.hpp"
+#include "inshape/export.hpp"
+#include "inshape/registry.hpp"
+
+namespace inshape {
+
+// ZV-ZO (seed Section IV-A): ZV at the mode, xbar+ = 0, -1 <= A_i <= 1, shortest. Solved.
+INSHAPE_API DesignResult design_zv_zo(const Mode& mode);
+// SI-ZO (Section IV-B): V <= vtol over insensitivity I around the mode, xbar+ = 0, bounded.
+INSHAPE_API DesignResult design_si_zo(const Mode& mode, double insensitivity, double vtol = 0.05, int impulses = 0);
+// Reduced overtravel (Vaughan & Singhose 2011): ZV with xbar+ <= max_overtravel, bounded; three
+// impulses by default, the structure of ZV-ZO (0 = automatic).
+INSHAPE_API DesignResult design_reduced_overtravel(const Mode& mode, double max_overtravel, int impulses = 3);
+// Specified Insensitivity (Singhose, Seering & Singer 1996), positive impulses.
+INSHAPE_API DesignResult design_si(const Mode& mode, double insensitivity, double vtol = 0.05, int impulses = 0);
+// Unity-magnitude SI.
+INSHAPE_API DesignResult design_um_si(const Mode& mode, double insensitivity, double vtol = 0.05, int impulses = 0);
+// Specified negative amplitude ZV (Singhose et al. 2004), solved (compare families.hpp sna()).
+INSHAPE_API DesignResult design_sna(const Mode& mode, double negative, int impulses = 3);
+
+
+// The designs above as spec entries (zv-zo, si-zo, ro, si, um-si) in `registry`; replaces core's
+// fit-only `zv-zo` entry. See registry.hpp for how the layers share one vocabulary.
+INSHAPE_API void register_designs(ShaperRegistry& registry);
+
+}  // namespace inshape

@@ -1,0 +1,26 @@
+// inshape/shaper_file.hpp - shapers saved as JSON (`inshape design ... --json`), read back as the
+// `@FILE` shaper spec (spec.hpp). Part of inshape::io.
+//
+// The file is one JSON object with "amplitudes" and "times" (equal-length arrays of numbers) and
+// "times_unit": "s" (seconds, used as they are) or "periods" (multiples of the undamped period of
+// the mode the shaper is applied to, so the shaper retunes to it). Other keys are ignored: the
+// whole `design --json` report is a valid file.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "inshape/export.hpp"
+#include "inshape/mode.hpp"
+#include "inshape/shaper.hpp"
+
+namespace inshape {
+
+// `source` names the text in error messages (a file name). Throws std::invalid_argument naming
+// the key that is missing or wrong.
+INSHAPE_API Shaper shaper_from_json(std::string_view json_text, const Mode& mode, std::string_view source = "shaper JSON");
+INSHAPE_API Shaper load_shaper_file(const std::string& path, const Mode& mode);
+// The file form of a shaper: {"amplitudes": [...], "times": [...], "times_unit": "s"}.
+INSHAPE_API std::string shaper_to_json(const Shaper& shaper);
+
+}  // namespace inshape

@@ -1,0 +1,173 @@
+// The shaper spec registry (registry.hpp): spec-string syntax, key checking, dispatch.
+#include "inshape/registry.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace inshape {
+
+namespace {
+
+[[noreturn]] void invalid(const std::string& message) { throw std::invalid_argument(message); }
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+std::string range_text(const ShaperSpecKey& k) {
+  if (k.flag) return "flag";
+  std::string r = fmt::format("{}{:g}, {:g}{}", k.min_open ? "(" : "[", k.min, k.max, k.max_open ? ")" : "]");
+  r = (k.integer ? "an integer in " : "in ") + r;
+  return r;
+}
+
+std::string key_list(const ShaperSpecInfo& info) {
+  if (info.keys.empty()) return fmt::format("'{}' takes no keys", info.name);
+  std::string out = fmt::format("keys of '{}':", info.name);
+  for (const ShaperSpecKey& k : info.keys)
+    out += fmt::format(" {} ({}){};", k.name, range_text(k),
+                       k.default_value ? fmt::format(" default {:g}", *k.default_value) : std::string(" required"));
+  out.pop_back();
+  return out;
+}
+
+double parse_value(std::string_view text, const ShaperSpecInfo& info, const ShaperSpecKey& key) {
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
+    invalid(fmt::format("{}: {} must be a number, got '{}' ({})", info.name, key.name, text, key_list(info)));
+  return v;
+}
+
+}  // namespace
+
+ShaperSpecValues::ShaperSpecValues(const ShaperSpecInfo& info, std::map<std::string, double, std::less<>> values,
+                                   std::vector<std::string> given)
+    : info_(&info), values_(std::move(values)), given_(std::move(given)) {}
+
+double ShaperSpecValues::get(std::string_view key) const {
+  const auto it = values_.find(key);
+  if (it != values_.end()) return it->second;
+  const bool known = std::any_of(info_->keys.begin(), info_->keys.end(), [&](const ShaperSpecKey& k) { return k.name == key; });
+  if (known) invalid(fmt::format("{}: key '{}' is required ({})", info_->name, key, key_list(*info_)));
+  invalid(fmt::format("{}: has no key '{}' ({})", info_->name, key, key_list(*info_)));
+}
+
+std::optional<double> ShaperSpecValues::find(std::string_view key) const {
+  const auto it = values_.find(key);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+bool ShaperSpecValues::given(std::string_view key) const {
+  return std::find(given_.begin(), given_.end(), key) != given_.end();
+}
+
+void ShaperRegistry::add(ShaperSpecInfo info, Factory factory) {
+  for (std::size_t i = 0; i < infos_.size(); ++i)
+    if (infos_[i].name == info.name) {
+      infos_[i] = std::move(info);
+      factories_[i] = std::move(factory);
+      return;
+    }
+  infos_.push_back(std::move(info));
+  factories_.push_back(std::move(factory));
+}
+
+const ShaperSpecInfo* ShaperRegistry::find(std::string_view name) const {
+  for (const ShaperSpecInfo& info : infos_)
+    if (info.name == name) return &info;
+  return nullptr;
+}
+
+std::string ShaperRegistry::names() const {
+  std::string out;
+  for (const ShaperSpecInfo& info : infos_) out += (out.empty() ? "" : ", ") + info.name;
+  if (file_loader_) out += ", @FILE";
+  return out;
+}
+
+ShaperSpecValues ShaperRegistry::resolve(std::string_view spec_in) const {
+  const std::string_view spec = trim(spec_in);
+  const std::size_t colon = spec.find(':');
+  const std::string_view name = trim(spec.substr(0, colon));
+  if (name.empty()) invalid(fmt::format("shaper spec '{}': no name; known shapers: {}", spec_in, names()));
+  const ShaperSpecInfo* info = find(name);
+  if (!info) invalid(fmt::format("unknown shaper '{}'; known shapers: {}", name, names()));
+  std::map<std::string, double, std::less<>> values;
+  std::vector<std::string> given;
+  if (colon != std::string_view::npos) {
+    std::string_view rest = spec.substr(colon + 1);
+    if (trim(rest).empty()) invalid(fmt::format("shaper spec '{}': nothing after ':' ({})", spec_in, key_list(*info)));
+    while (true) {
+      const std::size_t comma = rest.find(',');
+      const std::string_view item = trim(rest.substr(0, comma));
+      const std::size_t eq = item.find('=');
+      const std::string_view key = trim(item.substr(0, eq));
+      if (key.empty()) invalid(fmt::format("shaper spec '{}': empty key ({})", spec_in, key_list(*info)));
+      const auto k = std::find_if(info->keys.begin(), info->keys.end(), [&](const ShaperSpecKey& x) { return x.name == key; });
+      if (k == info->keys.end()) invalid(fmt::format("{}: unknown key '{}' ({})", info->name, key, key_list(*info)));
+      if (std::find(given.begin(), given.end(), key) != given.end())
+        invalid(fmt::format("{}: key '{}' given twice", info->name, key));
+      double v = 1.0;
+      if (eq == std::string_view::npos) {
+        if (!k->flag) invalid(fmt::format("{}: key '{}' needs a value, {}={} ({})", info->name, key, key, "VALUE", key_list(*info)));
+      } else {
+        v = parse_value(trim(item.substr(eq + 1)), *info, *k);
+      }
+      const bool ok = (k->min_open ? v > k->min : v >= k->min) && (k->max_open ? v < k->max : v <= k->max) &&
+                      (!k->integer || v == std::floor(v));
+      if (!ok) invalid(fmt::format("{}: {} must be {}, got {:g}", info->name, key, range_text(*k), v));
+      values[std::string(key)] = v;
+      given.emplace_back(key);
+      if (comma == std::string_view::npos) break;
+      rest = rest.substr(comma + 1);
+    }
+  }
+  for (const ShaperSpecKey& k : info->keys)
+    if (!values.count(k.name)) {
+      if (!k.default_value) invalid(fmt::format("{}: key '{}' is required, e.g. {}:{}=... ({})", info->name, k.name,
+                                                info->name, k.name, key_list(*info)));
+      values[k.name] = *k.default_value;
+    }
+  return ShaperSpecValues(*info, std::move(values), std::move(given));
+}
+
+ShaperRegistry::Built ShaperRegistry::build(std::string_view spec_in, const Mode& mode) const {
+  const std::string_view spec = trim(spec_in);
+  if (!spec.empty() && spec.front() == '@') {
+    if (!file_loader_) invalid(fmt::format("shaper spec '{}': this registry reads no files (link inshape::io and use parse_shaper)", spec));
+    const std::string path(trim(spec.substr(1)));
+    if (path.empty()) invalid("shaper spec '@': no file name after '@'");
+    return {file_loader_(path, mode), {}};
+  }
+  const ShaperSpecValues values = resolve(spec);
+  for (std::size_t i = 0; i < infos_.size(); ++i)
+    if (&infos_[i] == &values.info()) return factories_[i](mode, values);
+  invalid(fmt::format("shaper '{}' has no factory", values.info().name));
+}
+
+std::string describe_keys(const ShaperSpecInfo& info) {
+  if (info.keys.empty()) return info.name;
+  std::string usage = info.name + "[:";
+  for (std::size_t i = 0; i < info.keys.size(); ++i) {
+    const ShaperSpecKey& k = info.keys[i];
+    usage += (i ? "," : "") + (k.flag ? k.name : k.name + "=...");
+  }
+  return usage + "]";
+}
+
+std::string describe_key(const ShaperSpecKey& k) {
+  return fmt::format("{}{}{}", k.flag ? "flag" : range_text(k),
+                     k.flag ? std::string() : (k.default_value ? fmt::format(", default {:g}", *k.default_value) : std::string(", required")),
+                     "");
+}
+
+}  // namespace inshape
