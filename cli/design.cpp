@@ -168,6 +168,11 @@ void add_design(CLI::App& app, Emit emit) {
     const auto add_key = [&](const std::string& item) { spec += (spec.find(':') == std::string::npos ? ":" : ",") + item; };
     const auto option_key = [&](bool given, const char* option, const char* key, const std::string& value) {
       if (!given) return;
+      if (info && !value.empty())
+        for (const ShaperSpecKey& k : info->keys)
+          if (k.name == key && !k.accepts(std::stod(value)))
+            throw std::invalid_argument(fmt::format("{} ({}'s key {}) must be {}, got {}", option, info->name, key,
+                                                    describe_range(k), value));
       if (!has_key(key))
         throw std::invalid_argument(fmt::format("design {}: {} does not apply ({})", args->spec_string, option,
                                                 info ? (info->keys.empty() ? info->name + " takes no keys"
@@ -182,7 +187,7 @@ void add_design(CLI::App& app, Emit emit) {
     option_key(args->max_overtravel.has_value(), "--max-overtravel", "max_overtravel",
                args->max_overtravel ? fmt::format("{}", *args->max_overtravel) : "");
     option_key(args->fit, "--fit", "fit", "");
-    if (args->vtol && has_key("vtol")) add_key(fmt::format("vtol={}", *args->vtol));
+    if (args->vtol && has_key("vtol")) option_key(true, "--vtol", "vtol", fmt::format("{}", *args->vtol));
     double report_vtol = args->vtol.value_or(0.05);
     if (info && !args->vtol)
       if (const auto v = shaper_registry().resolve(spec).find("vtol")) report_vtol = *v;

@@ -20,12 +20,22 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string range_text(const ShaperSpecKey& k) {
+}  // namespace
+
+bool ShaperSpecKey::accepts(double v) const {
+  return std::isfinite(v) && (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max) &&
+         (!integer || v == std::floor(v));
+}
+
+std::string describe_range(const ShaperSpecKey& k) {
   if (k.flag) return "flag";
   std::string r = fmt::format("{}{:g}, {:g}{}", k.min_open ? "(" : "[", k.min, k.max, k.max_open ? ")" : "]");
   r = (k.integer ? "an integer in " : "in ") + r;
   return r;
 }
+
+namespace {
+std::string range_text(const ShaperSpecKey& k) { return describe_range(k); }
 
 std::string key_list(const ShaperSpecInfo& info) {
   if (info.keys.empty()) return fmt::format("'{}' takes no keys", info.name);
@@ -122,9 +132,7 @@ ShaperSpecValues ShaperRegistry::resolve(std::string_view spec_in) const {
       } else {
         v = parse_value(trim(item.substr(eq + 1)), *info, *k);
       }
-      const bool ok = (k->min_open ? v > k->min : v >= k->min) && (k->max_open ? v < k->max : v <= k->max) &&
-                      (!k->integer || v == std::floor(v));
-      if (!ok) invalid(fmt::format("{}: {} must be {}, got {:g}", info->name, key, range_text(*k), v));
+      if (!k->accepts(v)) invalid(fmt::format("{}: {} must be {}, got {:g}", info->name, key, range_text(*k), v));
       values[std::string(key)] = v;
       given.emplace_back(key);
       if (comma == std::string_view::npos) break;

@@ -52,7 +52,7 @@ std::vector<std::string> split_shaper_list(std::string_view list) {
                            piece.front() != '@';
     if (continues) {
       if (out.empty()) throw std::invalid_argument(fmt::format("shaper list '{}': '{}' has no shaper name before it", list, piece));
-      out.back() += "," + piece;
+      out.back() += (out.back().find(':') == std::string::npos ? ":" : ",") + piece;
     } else {
       out.push_back(piece);
     }

@@ -17,6 +17,7 @@ inshape_test(test_command)
 inshape_test(test_filter)
 inshape_test(test_crane)
 inshape_test(test_properties)
+inshape_test(test_spec)
 
 if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli)

@@ -45,6 +45,12 @@ CliRun run_cli(const std::string& args) {
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
+struct Case {
+  const char* args;
+  int code;
+  const char* message;
+};
+
 }  // namespace
 
 TEST(Cli, DesignJson) {
@@ -129,6 +135,103 @@ TEST(Cli, NumericalDesigns) {
   EXPECT_DOUBLE_EQ(j["frequency_hz"].get<double>(), 0.5);
 }
 
+TEST(Cli, SpecStringsAndOptionsAgree) {
+  // The same shaper written as a spec string and with the legacy options.
+  const auto amplitudes = [](const std::string& args) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out)["amplitudes"].get<std::vector<double>>() : std::vector<double>{};
+  };
+  EXPECT_EQ(amplitudes("design ei:vtol=0.1 --damping 0.05 --json"), amplitudes("design ei --vtol 0.1 --damping 0.05 --json"));
+  EXPECT_EQ(amplitudes("design zvdn:n=3 --json"), amplitudes("design zvdn --n 3 --json"));
+  EXPECT_EQ(amplitudes("design zvdn:n=3 --json").size(), 5u);
+  EXPECT_EQ(amplitudes("design 'si-zo:insensitivity=0.06,n=4' --json"),
+            amplitudes("design si-zo --insensitivity 0.06 --n 4 --json"));
+  // The vtol of the spec is also the report's I(Vtol).
+  const CliRun r = run_cli("design ei:vtol=0.1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["insensitivity"]["vtol"].get<double>(), 0.1);
+
+  const Case bad[] = {
+      {"design ei:vtl=0.1", 2, "ei: unknown key 'vtl' (keys of 'ei': vtol (in (0, 1)) default 0.05)"},
+      {"design ei:vtol=0.1,vtol=0.2", 2, "ei: key 'vtol' given twice"},
+      {"design ei:vtol=abc", 2, "ei: vtol must be a number, got 'abc'"},
+      {"design ei:vtol=0.1 --vtol 0.2", 2, "ei: key 'vtol' given twice"},
+      {"design zv --n 3", 2, "design zv: --n does not apply (zv takes no keys)"},
+      {"design zv-zo --n 5", 2, "design zv-zo: --n does not apply (its keys: zv-zo[:fit])"},
+      {"design zvdn:n=2.5", 2, "zvdn: n must be an integer in [0, 40], got 2.5"},
+      {"design zv:", 2, "nothing after ':'"},
+      {"design @/nonexistent.json", 2, "@/nonexistent.json: cannot read the file"},
+      {"design multi", 2, "design multi: --spec is required"},
+      {"design zv --list", 2, "design --list takes no shaper"},
+      {"simulate --accel-shaper si-zo", 2, "si-zo: key 'insensitivity' is required"},
+      {"sweep --shapers zv,vtol=0.1", 2, "zv: unknown key 'vtol'"},
+      {"sweep --shapers zv,,ei", 2, "empty entry"},
+  };
+  for (const Case& c : bad) {
+    const CliRun e = run_cli(c.args);
+    EXPECT_EQ(e.exit_code, c.code) << c.args << ": " << e.err;
+    EXPECT_TRUE(e.out.empty()) << c.args;
+    EXPECT_TRUE(contains(e.err, c.message)) << c.args << " said: " << e.err;
+  }
+}
+
+TEST(Cli, DesignListShowsEveryNameAndRange) {
+  const CliRun r = run_cli("design --list");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* part : {"zvdn[:n=...]", "si-zo[:insensitivity=...,vtol=...,n=...]", "zv-zo[:fit]", "@FILE", "um-si",
+                           "an integer in [0, 40]", "in (0, 2)", "required", "default 0.05"})
+    EXPECT_TRUE(contains(r.out, part)) << part;
+  const CliRun j = run_cli("design --list --json");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const auto list = nlohmann::json::parse(j.out)["shapers"];
+  EXPECT_GE(list.size(), 20u);
+  EXPECT_EQ(list[0]["name"], "unshaped");
+}
+
+TEST(Cli, DesignJsonReadsBackAsFile) {
+  // design --json -> @FILE round trip: the same impulses, in seconds; simulate and sweep take it.
+  const std::string file = testing::TempDir() + "inshape_sizo_" + std::to_string(getpid()) + ".json";
+  CliRun r = run_cli("design si-zo:insensitivity=0.2 --cable-length 5 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(file) << r.out;
+  const auto original = nlohmann::json::parse(r.out);
+  EXPECT_EQ(original["times_unit"], "s");
+  CliRun back = run_cli("design @" + file + " --cable-length 5 --json");
+  ASSERT_EQ(back.exit_code, 0) << back.err;
+  const auto read = nlohmann::json::parse(back.out);
+  EXPECT_EQ(read["amplitudes"], original["amplitudes"]);
+  EXPECT_EQ(read["times"], original["times"]);
+  EXPECT_EQ(read["family"], "@FILE");
+  EXPECT_NEAR(read["normalized_overtravel"].get<double>(), 0.0, 1e-9);
+
+  r = run_cli("simulate --cable-length 5 --accel-shaper zv --decel-shaper @" + file + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CliRun direct = run_cli("simulate --cable-length 5 --accel-shaper zv --decel-shaper si-zo:insensitivity=0.2 --json");
+  ASSERT_EQ(direct.exit_code, 0) << direct.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out), nlohmann::json::parse(direct.out));
+  // Zero overtravel: the trolley stops where the unshaped command stops (ramp 0.5 s: V Tr / 2).
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["trolley_overtravel_final"].get<double>(), 0.35 * 0.5 / 2, 1e-6);
+
+  r = run_cli("sweep --ramp-times 0:1:2 --shapers 'unshaped,si-zo:insensitivity=0.2,n=0,@" + file + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = nlohmann::json::parse(r.out)["rows"];
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_EQ(rows[1]["shaper"], "si-zo:insensitivity=0.2,n=0");
+  EXPECT_EQ(rows[1]["trolley_overtravel_final"], rows[2]["trolley_overtravel_final"]);
+
+  // times in periods retune to the mode they are applied to.
+  std::ofstream(file) << R"({"amplitudes": [0.5, 0.5], "times": [0, 0.5], "times_unit": "periods"})";
+  r = run_cli("design @" + file + " --period 4 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["times"][1].get<double>(), 2.0);
+  std::ofstream(file) << R"({"amplitudes": [0.5, 0.5], "times": [0, 0.5]})";
+  r = run_cli("design @" + file);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "\"times_unit\" must state the unit")) << r.err;
+  std::remove(file.c_str());
+}
+
 TEST(Cli, ShapeAnOperatorTrace) {
   const std::string in = testing::TempDir() + "inshape_cmd_" + std::to_string(getpid()) + ".csv",
                     out = testing::TempDir() + "inshape_shaped_" + std::to_string(getpid()) + ".csv";
@@ -163,21 +266,16 @@ TEST(Cli, ShapeAnOperatorTrace) {
 }
 
 TEST(Cli, ErrorsGoToStderrWithExitCodes) {
-  struct Case {
-    const char* args;
-    int code;
-    const char* message;
-  };
   const Case cases[] = {
-      {"design zz", 2, "unknown shaper family 'zz'"},
+      {"design zz", 2, "unknown shaper 'zz'; known shapers: unshaped, zv,"},
       {"design zv --damping 1.2", 2, "damping ratio must be in [0, 1)"},
       {"design zv --frequency -1", 2, "frequency [Hz] must be a finite number > 0"},
       {"design zv --frequency 1 --period 2", 2, "excludes"},
       {"design zv --frequency abc", 2, "--frequency"},
-      {"design ei --vtol 1.5", 2, "vibration tolerance must be in (0, 1)"},
+      {"design ei --vtol 1.5", 2, "--vtol (ei's key vtol) must be in (0, 1), got 1.5"},
       {"design ei3 --damping 0.25", 1, "damping ratio <= 0.2"},
       {"design ei2 --damping 0.3 --vtol 0.1", 1, "could not solve the 2-hump EI conditions"},
-      {"design zvdn --n -2", 2, "zero derivatives must be in [0, 40]"},
+      {"design zvdn --n -2", 2, "--n (zvdn's key n) must be an integer in [0, 40], got -2"},
       {"analyze --amplitudes 1,x --times 0,1", 2, "--amplitudes element 2: 'x' is not a number"},
       {"analyze --amplitudes 1,1 --times 0,1,2", 2, "2 amplitudes but 3 times"},
       {"analyze --amplitudes 1,1 --times 0,nan", 2, "must be a finite number"},
@@ -186,7 +284,7 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"analyze --amplitudes 1 --times 0 --curve 2:1:10", 2, "HI (1) must exceed LO (2)"},
       {"analyze --times 0", 2, "--amplitudes is required"},
       {"", 2, "subcommand"},
-      {"design si-zo", 2, "--insensitivity is required"},
+      {"design si-zo", 2, "si-zo: key 'insensitivity' is required"},
       {"design si --insensitivity 0.4 --n 3", 1, "needs at least 4 impulses"},
       {"design multi --spec /nonexistent.json", 2, "cannot read '/nonexistent.json'"},
       {"design zv-zo --fit --damping 0.35", 1, "fitted ZV-ZO covers damping ratio <= 0.3"},
@@ -198,12 +296,12 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"design zv --damping inf", 2, "damping ratio must be in [0, 1)"},
       {"design zv --period -3", 2, "period [s] must be a finite number > 0"},
       {"design zv --cable-length 0", 2, "cable length [m] must be a finite number > 0"},
-      {"design ei --vtol 0", 2, "vibration tolerance must be in (0, 1)"},
-      {"design si-zo --insensitivity 0", 2, "insensitivity I must be in (0, 2)"},
-      {"design si-zo --insensitivity -0.1", 2, "insensitivity I must be in (0, 2)"},
+      {"design ei --vtol 0", 2, "--vtol (ei's key vtol) must be in (0, 1), got 0"},
+      {"design si-zo --insensitivity 0", 2, "--insensitivity (si-zo's key insensitivity) must be in (0, 2), got 0"},
+      {"design si-zo:insensitivity=-0.1", 2, "si-zo: insensitivity must be in (0, 2), got -0.1"},
       {"design si-zo --insensitivity 0.1 --n 1", 2, "number of impulses must be 0 (automatic) or in [2, 40]"},
-      {"design ro --max-overtravel -1", 2, "max xbar+ must be in [0, 10]"},
-      {"design sna --negative 0", 2, "negative amplitude N must be in (0, 1]"},
+      {"design ro --max-overtravel -1", 2, "--max-overtravel (ro's key max_overtravel) must be in [0, 10], got -1"},
+      {"design sna --negative 0", 2, "--negative (sna's key negative) must be in (0, 1], got 0"},
       {"analyze --amplitudes '' --times ''", 2, "--amplitudes element 1: '' is not a number"},
       {"analyze --amplitudes 1,2 --times 0,inf", 2, "must be a finite number"},
       {"design multi --spec /dev/null", 2, "not valid JSON"},
@@ -212,7 +310,7 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"simulate --ramp-time -1", 2, "ramp time [s] must be in [0"},
       {"simulate --csv /nonexistent-dir/x.csv", 2, "cannot write '/nonexistent-dir/x.csv'"},
       {"sweep --ramp-times 3:0:4", 2, "HI (0) must exceed LO (3)"},
-      {"sweep --shapers zv,bogus", 2, "unknown shaper case 'bogus'"},
+      {"sweep --shapers zv,bogus", 2, "unknown shaper 'bogus'; known shapers:"},
       {"shape --input - --output - --sample-time 0.01 --accel-shaper bogus < /dev/null", 2, "empty input"},
   };
   for (const Case& c : cases) {

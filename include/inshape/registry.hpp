@@ -28,7 +28,7 @@ namespace inshape {
 // One key of a spec entry, e.g. `vtol` of `ei`. A value must lie in [min, max] (an end is strict
 // when min_open / max_open) and be a whole number when `integer`. Without a default the key is
 // required. A `flag` key may be written without `=value` (it then means 1), e.g. `zv-zo:fit`.
-struct ShaperSpecKey {
+struct INSHAPE_API ShaperSpecKey {
   std::string name;
   std::string summary;
   double min, max;
@@ -36,6 +36,8 @@ struct ShaperSpecKey {
   bool integer = false;
   bool min_open = false, max_open = false;
   bool flag = false;
+
+  bool accepts(double value) const;  // in range (and whole when integer)
 };
 
 struct ShaperSpecInfo {
@@ -101,6 +103,8 @@ class INSHAPE_API ShaperRegistry {
 // "in (0, 1), default 0.05", for listings.
 INSHAPE_API std::string describe_keys(const ShaperSpecInfo& info);
 INSHAPE_API std::string describe_key(const ShaperSpecKey& key);
+// Just the range: "in (0, 1)", "an integer in [0, 40]", "flag".
+INSHAPE_API std::string describe_range(const ShaperSpecKey& key);
 
 // Core: the classic families, `unshaped`, and `zv-zo:fit` (the Table I closed form).
 INSHAPE_API void register_families(ShaperRegistry& registry);

@@ -44,7 +44,8 @@ INSHAPE_API ParsedShaper parse_shaper_detailed(std::string_view spec, const Mode
 
 // A comma-separated list of specs, where commas also separate the keys of one spec:
 // "zv,si-zo:insensitivity=0.3,vtol=0.03,ei" -> {"zv", "si-zo:insensitivity=0.3,vtol=0.03", "ei"}.
-// A piece with '=' and no ':' continues the spec before it. Empty pieces are errors.
+// A piece with '=' and no ':' continues the spec before it ("ei,vtol=0.1" is "ei:vtol=0.1").
+// Empty pieces are errors.
 INSHAPE_API std::vector<std::string> split_shaper_list(std::string_view list);
 
 // A sweep case from a spec, applied as in the paper: "unshaped" shapes nothing; "estop" shapes

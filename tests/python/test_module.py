@@ -18,7 +18,7 @@ def test_zv_zo_design_reproduces_seed_eq6():
 
 def test_damped_zv_zo_and_fit_agree():
     solved = inshape.design("zv-zo", damping=0.1)
-    fit = inshape.design("zv-zo-fit", damping=0.1)
+    fit = inshape.design("zv-zo:fit", damping=0.1)
     np.testing.assert_allclose(fit.times, solved.times, atol=1e-7)
     assert inshape.residual_vibration(solved, [1.0], 0.1)[0] < 1e-9
 
@@ -28,7 +28,8 @@ def test_families_by_name_with_crane_mode():
     period = inshape.mode(cable_length=5.0).period
     assert s.times[1] == pytest.approx(period / 2, rel=1e-12)
     assert set(["zv", "ei", "um-zv", "sna"]) <= set(inshape.family_names())
-    assert len(inshape.design("zvdn", derivatives=4)) == 6
+    assert len(inshape.design("zvdn", n=4)) == 6
+    assert inshape.design("zvdn:n=4") == inshape.design("zvdn", n=4)
 
 
 def test_vectorized_residual_vibration_matches_closed_form():
@@ -64,14 +65,20 @@ def test_errors_are_mapped_with_the_message():
     with pytest.raises(inshape.DesignError, match="damping ratio <= 0.2"):
         inshape.design("ei3", damping=0.25)
     with pytest.raises(RuntimeError):
-        inshape.design_result("si", insensitivity=0.4, impulses=3)
+        inshape.design_result("si", insensitivity=0.4, n=3)
+    with pytest.raises(ValueError, match="zv-zo: unknown key 'impulses'"):
+        inshape.design("zv-zo", impulses=5)
+    with pytest.raises(ValueError, match="unknown shaper 'bogus'; known shapers: unshaped, zv,"):
+        inshape.shaper("bogus", inshape.Mode(1.0))
+    with pytest.raises(ValueError, match="is not a numerical design"):
+        inshape.design_result("zv")
     with pytest.raises(ValueError, match="non-decreasing"):
         inshape.Shaper([0.5, 0.3, 0.2], [0.0, 1.0, 0.5])
 
 
 def test_filter_per_sample_and_block_equal_and_stop_where_unshaped():
     m = inshape.Mode.from_cable_length(5.0)
-    accel, decel = inshape.design("zv", cable_length=5.0), inshape.design("zv-zo-fit", cable_length=5.0)
+    accel, decel = inshape.design("zv", cable_length=5.0), inshape.design("zv-zo", cable_length=5.0, fit=True)
     u = np.concatenate([np.full(3000, 0.35), np.zeros(2000)])
     block = inshape.OperatorFilter(0.01, m, accel, decel).update_block(u)
     single = inshape.OperatorFilter(0.01, m, accel, decel)
@@ -114,3 +121,29 @@ def test_report_writes_every_figure(tmp_path):
     for title in ("Fig. 1 ", "Figs. 2 and 5", "Fig. 6 ", "Fig. 7 ", "Fig. 8 ", "Fig. 9 ", "Fig. 10 ", "Fig. 11 ",
                   "Fig. 12 ", "Table I", "Figs. 14-15"):
         assert title in html
+
+
+def test_spec_strings_equal_direct_calls():
+    m = inshape.Mode.from_cable_length(5.0, 0.05)
+    assert inshape.shaper("ei:vtol=0.02", m) == inshape.family("ei", m, vtol=0.02)
+    assert inshape.shaper("sna:negative=0.3", m) == inshape.family("sna", m, negative=0.3)
+    assert inshape.shaper("zv-zo:fit", m) == inshape.zv_zo_fit(m)
+    assert inshape.shaper("si-zo:insensitivity=0.2,n=5", m) == inshape.design_si_zo(m, 0.2, 0.05, 5).shaper
+    r = inshape.design_result("si-zo:insensitivity=0.2", damping=0.05, cable_length=5.0, n=5)
+    assert r.shaper == inshape.design_si_zo(m, 0.2, 0.05, 5).shaper
+    names = [e["name"] for e in inshape.shaper_vocabulary()]
+    assert names[:2] == ["unshaped", "zv"] and "si-zo" in names
+    sizo = next(e for e in inshape.shaper_vocabulary() if e["name"] == "si-zo")
+    assert sizo["keys"][0]["name"] == "insensitivity" and sizo["keys"][0]["default"] is None
+
+
+def test_sweep_takes_specs(tmp_path):
+    crane = inshape.CraneParameters()
+    m = inshape.pendulum_mode(crane)
+    f = tmp_path / "sizo.json"
+    s = inshape.shaper("si-zo:insensitivity=0.2", m)
+    f.write_text(json.dumps({"amplitudes": list(s.amplitudes), "times": list(s.times), "times_unit": "s"}))
+    rows = inshape.sweep(crane, [0.5], ["si-zo:insensitivity=0.2", "@" + str(f), "ei:vtol=0.1"])
+    assert rows[0]["trolley_overtravel_final"] == rows[1]["trolley_overtravel_final"]
+    assert rows[0]["trolley_overtravel_final"] == pytest.approx(0.35 * 0.5 / 2, abs=1e-8)  # ZO: as unshaped
+    assert [r["shaper"] for r in rows] == ["si-zo:insensitivity=0.2", "@" + str(f), "ei:vtol=0.1"]

@@ -1,0 +1,158 @@
+// Shaper spec strings (spec.hpp, registry.hpp): every spec is the shaper of the direct call,
+// errors list what is allowed, files round-trip, and core's registry works without the solver.
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "inshape/error.hpp"
+#include "inshape/families.hpp"
+#include "inshape/named_designs.hpp"
+#include "inshape/shaper_file.hpp"
+#include "inshape/spec.hpp"
+
+using namespace inshape;
+
+namespace {
+
+const Mode kMode = Mode::from_cable_length(5.0, 0.05);
+
+std::string error_of(const std::string& spec, const ShaperRegistry& r = shaper_registry()) {
+  try {
+    r.parse(spec, kMode);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(Spec, FamiliesEqualDirectCalls) {
+  EXPECT_EQ(parse_shaper("unshaped", kMode), Shaper({{1.0, 0.0}}));
+  EXPECT_EQ(parse_shaper("zv", kMode), zv(kMode));
+  EXPECT_EQ(parse_shaper("zvd", kMode), zvd(kMode));
+  EXPECT_EQ(parse_shaper("zvdd", kMode), zvdd(kMode));
+  EXPECT_EQ(parse_shaper("zvdn", kMode), zv_dn(kMode, 2));
+  EXPECT_EQ(parse_shaper("zvdn:n=4", kMode), zv_dn(kMode, 4));
+  EXPECT_EQ(parse_shaper("mzv", kMode), mzv(kMode));
+  EXPECT_EQ(parse_shaper("ei", kMode), ei(kMode, 0.05));
+  EXPECT_EQ(parse_shaper("ei:vtol=0.02", kMode), ei(kMode, 0.02));
+  EXPECT_EQ(parse_shaper(" ei : vtol = 0.02 ", kMode), ei(kMode, 0.02));
+  EXPECT_EQ(parse_shaper("ei2:vtol=0.03", kMode), ei2(kMode, 0.03));
+  EXPECT_EQ(parse_shaper("ei3", kMode), ei3(kMode));
+  EXPECT_EQ(parse_shaper("ei2-fit", kMode), ei2_fit(kMode));
+  EXPECT_EQ(parse_shaper("ei3-fit:vtol=0.05", kMode), ei3_fit(kMode));
+  EXPECT_EQ(parse_shaper("um-zv", kMode), um_zv(kMode));
+  EXPECT_EQ(parse_shaper("um-zvd", kMode), um_zvd(kMode));
+  EXPECT_EQ(parse_shaper("um-ei:vtol=0.1", kMode), um_ei(kMode, 0.1));
+  EXPECT_EQ(parse_shaper("sna:negative=0.3", kMode), sna(kMode, 0.3));
+  EXPECT_EQ(parse_shaper("sna", kMode), sna(kMode, 0.5));
+  EXPECT_EQ(parse_shaper("zv-zo:fit", kMode), zv_zo(kMode));
+  EXPECT_EQ(parse_shaper("zv-zo:fit=1", kMode), zv_zo(kMode));
+  // Every family of families() is in the vocabulary.
+  for (const FamilyInfo& f : families()) EXPECT_NE(shaper_registry().find(f.name), nullptr) << f.name;
+}
+
+TEST(Spec, DesignsEqualDirectCalls) {
+  const Mode m(1.0);
+  EXPECT_EQ(parse_shaper("zv-zo", m), design_zv_zo(m).shaper);
+  EXPECT_EQ(parse_shaper("zv-zo:fit=0", m), design_zv_zo(m).shaper);
+  EXPECT_EQ(parse_shaper("si-zo:insensitivity=0.3", m), design_si_zo(m, 0.3).shaper);
+  EXPECT_EQ(parse_shaper("si-zo:insensitivity=0.4,vtol=0.03,n=6", m), design_si_zo(m, 0.4, 0.03, 6).shaper);
+  EXPECT_EQ(parse_shaper("ro:max_overtravel=0.1", m), design_reduced_overtravel(m, 0.1).shaper);
+  EXPECT_EQ(parse_shaper("si:insensitivity=0.3,n=4", m), design_si(m, 0.3, 0.05, 4).shaper);
+  EXPECT_EQ(parse_shaper("um-si:insensitivity=0.2", m), design_um_si(m, 0.2).shaper);
+  // The detailed form carries the certificate of numerical designs, not of closed forms.
+  const ParsedShaper p = parse_shaper_detailed("si-zo:insensitivity=0.3", m);
+  ASSERT_TRUE(p.design.has_value());
+  EXPECT_EQ(p.name, "si-zo");
+  EXPECT_LE(p.design->bands.at(0).max_vibration, 0.05 * (1 + 1e-6));
+  EXPECT_FALSE(parse_shaper_detailed("zv-zo:fit", m).design.has_value());
+  EXPECT_FALSE(parse_shaper_detailed("ei", m).design.has_value());
+}
+
+TEST(Spec, ErrorsListWhatIsAllowed) {
+  EXPECT_TRUE(contains(error_of("bogus"), "unknown shaper 'bogus'; known shapers: unshaped, zv, zvd,")) << error_of("bogus");
+  EXPECT_TRUE(contains(error_of("bogus"), "si-zo, ro, si, um-si, @FILE"));
+  EXPECT_TRUE(contains(error_of("ei:vtl=0.1"), "ei: unknown key 'vtl' (keys of 'ei': vtol (in (0, 1)) default 0.05)"));
+  EXPECT_TRUE(contains(error_of("zv:n=2"), "zv: unknown key 'n' ('zv' takes no keys)"));
+  EXPECT_TRUE(contains(error_of("ei:vtol=1"), "ei: vtol must be in (0, 1), got 1"));
+  EXPECT_TRUE(contains(error_of("ei:vtol=nan"), "ei: vtol must be a number, got 'nan'"));
+  EXPECT_TRUE(contains(error_of("ei:vtol"), "ei: key 'vtol' needs a value"));
+  EXPECT_TRUE(contains(error_of("ei:vtol=0.1,vtol=0.2"), "key 'vtol' given twice"));
+  EXPECT_TRUE(contains(error_of("zvdn:n=1.5"), "zvdn: n must be an integer in [0, 40], got 1.5"));
+  EXPECT_TRUE(contains(error_of("si-zo"), "si-zo: key 'insensitivity' is required"));
+  EXPECT_TRUE(contains(error_of("si-zo:vtol=0.1"), "insensitivity (in (0, 2)) required"));
+  EXPECT_TRUE(contains(error_of("ei:"), "nothing after ':'"));
+  EXPECT_TRUE(contains(error_of("ei:vtol=0.1,"), "empty key"));
+  EXPECT_TRUE(contains(error_of(":vtol=1"), "no name"));
+  EXPECT_TRUE(contains(error_of("@"), "no file name after '@'"));
+  EXPECT_TRUE(contains(error_of("@/nonexistent/x.json"), "@/nonexistent/x.json: cannot read the file"));
+  // A well-formed spec the library cannot meet is a DesignError, not bad input.
+  EXPECT_THROW(parse_shaper("zv-zo:fit", Mode(1.0, 0.35)), DesignError);
+}
+
+TEST(Spec, CoreRegistryHasTheFamiliesOnly) {
+  const ShaperRegistry& core = family_registry();
+  EXPECT_EQ(core.parse("ei:vtol=0.02", kMode), ei(kMode, 0.02));
+  EXPECT_EQ(core.parse("zv-zo:fit", kMode), zv_zo(kMode));
+  EXPECT_TRUE(contains(error_of("zv-zo", core), "solving needs inshape::design"));
+  EXPECT_TRUE(contains(error_of("si-zo:insensitivity=0.3", core), "unknown shaper 'si-zo'"));
+  EXPECT_TRUE(contains(error_of("@x.json", core), "this registry reads no files"));
+  // The umbrella vocabulary extends core's in the same order, replacing zv-zo in place.
+  const auto& all = shaper_vocabulary();
+  ASSERT_GT(all.size(), core.vocabulary().size());
+  for (std::size_t i = 0; i < core.vocabulary().size(); ++i) EXPECT_EQ(all[i].name, core.vocabulary()[i].name);
+}
+
+TEST(Spec, FilesRoundTripInSecondsAndPeriods) {
+  const std::string path = testing::TempDir() + "inshape_spec_file_" + std::to_string(::getpid()) + ".json";
+  const Shaper s = parse_shaper("ei:vtol=0.02", kMode);
+  std::ofstream(path) << shaper_to_json(s);
+  EXPECT_EQ(parse_shaper("@" + path, kMode), s);  // seconds: exactly the same impulses
+  EXPECT_EQ(parse_shaper("@" + path, Mode(3.0)), s);  // ... whatever the mode
+  EXPECT_EQ(parse_shaper_detailed("@" + path, kMode).name, "@FILE");
+  std::ofstream(path) << R"({"amplitudes": [0.5, 0.5], "times": [0, 0.5], "times_unit": "periods", "other": 1})";
+  EXPECT_EQ(parse_shaper("@" + path, Mode(0.25)), Shaper({{0.5, 0.0}, {0.5, 2.0}}));
+  for (const auto& [text, message] : std::initializer_list<std::pair<const char*, const char*>>{
+           {R"({"amplitudes": [1], "times": [0]})", "\"times_unit\" must state the unit"},
+           {R"({"amplitudes": [1], "times": [0], "times_unit": "ms"})", "must be \"s\" or \"periods\", got \"ms\""},
+           {R"({"amplitudes": [0.5, 0.5], "times": [0], "times_unit": "s"})", "2 amplitudes but 1 times"},
+           {R"({"amplitudes": [0.5, "x"], "times": [0, 1], "times_unit": "s"})", "\"amplitudes\"[1] is not a number"},
+           {R"({"times": [0], "times_unit": "s"})", "no \"amplitudes\" array"},
+           {R"([1, 2])", "must be a JSON object"},
+           {R"({"amplitudes": [0.5, 0.5], "times": [1, 0], "times_unit": "s"})", "@"},
+           {"{", "not valid JSON"}}) {
+    std::ofstream(path) << text;
+    EXPECT_TRUE(contains(error_of("@" + path), message)) << text << ": " << error_of("@" + path);
+  }
+  std::remove(path.c_str());
+}
+
+TEST(Spec, ListsAndSweepCases) {
+  EXPECT_EQ(split_shaper_list("zv,si-zo:insensitivity=0.3,vtol=0.03,ei"),
+            (std::vector<std::string>{"zv", "si-zo:insensitivity=0.3,vtol=0.03", "ei"}));
+  EXPECT_EQ(split_shaper_list("ei,vtol=0.1"), (std::vector<std::string>{"ei:vtol=0.1"}));
+  EXPECT_EQ(split_shaper_list(" zv-zo:fit , @a.json"), (std::vector<std::string>{"zv-zo:fit", "@a.json"}));
+  EXPECT_THROW(split_shaper_list("zv,,ei"), std::invalid_argument);
+  EXPECT_THROW(split_shaper_list("vtol=0.1"), std::invalid_argument);
+  EXPECT_THROW(split_shaper_list(""), std::invalid_argument);
+  // Zero-overtravel shapers go on the deceleration with ZV accelerating; others on both.
+  const SweepCase zo = sweep_case("zv-zo:fit", kMode);
+  EXPECT_EQ(zo.accel, zv(kMode));
+  EXPECT_EQ(zo.decel, zv_zo(kMode));
+  const SweepCase e = sweep_case("ei:vtol=0.1", kMode);
+  EXPECT_EQ(e.accel, ei(kMode, 0.1));
+  EXPECT_EQ(e.decel, e.accel);
+  EXPECT_EQ(e.name, "ei:vtol=0.1");
+  const SweepCase stop = sweep_case("estop", kMode);
+  EXPECT_EQ(stop.accel, zv(kMode));
+  EXPECT_FALSE(stop.decel.has_value());
+  EXPECT_FALSE(sweep_case("unshaped", kMode).accel.has_value());
+}
