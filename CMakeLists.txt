@@ -38,35 +38,66 @@ add_library(inshape_warnings INTERFACE)
 target_compile_options(inshape_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
 
-add_library(inshape SHARED
+# The library in layers, so a controller links the real-time part without a solver:
+#   inshape::core    mode, shaper, families (+ the ZV-ZO fit), analysis, spec registry, command,
+#                    filter: the standard library and Eigen only (fmt compiled in header-only, no
+#                    runtime dependency); builds static with -DBUILD_SHARED_LIBS=OFF
+#   inshape::design  the certified designer and the named designs (NLopt)
+#   inshape::sim     crane models and the paper's metrics (Boost.Odeint, headers only)
+#   inshape::io      JSON design specs and shaper files (nlohmann-json, headers only)
+#   inshape::inshape the umbrella: all of the above and the full spec vocabulary (spec.hpp)
+# Symbols are hidden by default; the public API is marked INSHAPE_API (include/inshape/export.hpp).
+option(BUILD_SHARED_LIBS "Build shared libraries" ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # static core can still go into the Python module
+
+# The version, from project() above, for the headers and `inshape --version`.
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/inshape/version.hpp @ONLY)
+
+function(inshape_library name export_name)
+  add_library(${name} ${ARGN})
+  add_library(inshape::${export_name} ALIAS ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name} VERSION ${PROJECT_VERSION}
+                        SOVERSION ${PROJECT_VERSION_MAJOR} INSTALL_RPATH "$ORIGIN")
+  target_include_directories(${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_features(${name} PUBLIC cxx_std_20)
+  target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:fmt::fmt-header-only> $<BUILD_INTERFACE:inshape_warnings>)
+endfunction()
+
+inshape_library(inshape_core core
   src/mode.cpp
   src/shaper.cpp
   src/analysis.cpp
   src/families/positive.cpp
   src/families/negative.cpp
   src/families/registry.cpp
-  src/command.cpp
-  src/filter.cpp
-  src/crane.cpp
-  src/metrics.cpp
-  src/design/problem.cpp
-  src/design/designer.cpp
-  src/design/spec_json.cpp
   src/families/zv_zo_fit.cpp
   src/registry.cpp
-  src/design/named_registry.cpp
-  src/io/shaper_file.cpp
-  src/spec.cpp
+  src/command.cpp
+  src/filter.cpp
 )
-add_library(inshape::inshape ALIAS inshape)
-target_include_directories(inshape
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(inshape PRIVATE Eigen3::Eigen NLoptCxx::NLoptCxx Boost::headers fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
-                      $<BUILD_INTERFACE:inshape_warnings>)
-target_compile_features(inshape PUBLIC cxx_std_20)
-set_target_properties(inshape PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-                      INSTALL_RPATH "$ORIGIN")
+target_link_libraries(inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+# command.hpp and filter.hpp do not mark their API with INSHAPE_API yet (issue 10 splits them):
+# until then their two sources keep default visibility so that API stays exported.
+set_source_files_properties(src/command.cpp src/filter.cpp PROPERTIES COMPILE_OPTIONS "-fvisibility=default")
+
+inshape_library(inshape_design design src/design/problem.cpp src/design/designer.cpp src/design/named_registry.cpp)
+target_link_libraries(inshape_design PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> NLoptCxx::NLoptCxx)
+
+inshape_library(inshape_sim sim src/crane.cpp src/metrics.cpp)
+target_link_libraries(inshape_sim PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers> Threads::Threads)
+
+inshape_library(inshape_io io src/design/spec_json.cpp src/io/shaper_file.cpp)
+target_link_libraries(inshape_io PUBLIC inshape_core inshape_design PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
+inshape_library(inshape inshape src/spec.cpp)
+target_link_libraries(inshape PUBLIC inshape_core inshape_design inshape_sim inshape_io)
+
+set(INSHAPE_LIBRARIES inshape_core inshape_design inshape_sim inshape_io inshape)
 
 if(INSHAPE_BUILD_CLI)
   add_subdirectory(cli)
@@ -88,18 +119,20 @@ if(INSHAPE_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# Installation and the CMake package: find_package(inshape) -> inshape::inshape.
+# Installation and the CMake package: find_package(inshape [COMPONENTS core design sim io]) ->
+# inshape::core, inshape::design, inshape::sim, inshape::io and the umbrella inshape::inshape.
 include(CMakePackageConfigHelpers)
-install(TARGETS inshape EXPORT inshapeTargets
+install(TARGETS ${INSHAPE_LIBRARIES} EXPORT inshapeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/inshape DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/inshape ${CMAKE_CURRENT_BINARY_DIR}/include/inshape DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT inshapeTargets NAMESPACE inshape:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/inshape)
 configure_package_config_file(cmake/inshapeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/inshapeConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/inshape)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/inshapeConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/inshapeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/inshapeConfigVersion.cmake
+              cmake/FindNLoptCxx.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/inshape)
 
 # Regenerates the ZV-ZO curve fits (Table I): `make table1` at the top level.

@@ -10,18 +10,19 @@
 #include <span>
 #include <vector>
 
+#include "inshape/export.hpp"
 #include "inshape/mode.hpp"
 #include "inshape/shaper.hpp"
 
 namespace inshape {
 
 // V of the shaper on a mode of natural frequency `omega` [rad/s] and damping `zeta`.
-double residual_vibration(const Shaper& shaper, double omega, double zeta);
+INSHAPE_API double residual_vibration(const Shaper& shaper, double omega, double zeta);
 inline double residual_vibration(const Shaper& shaper, const Mode& mode) {
   return residual_vibration(shaper, mode.omega(), mode.damping());
 }
 // Vectorized over frequencies [Hz] at one damping.
-std::vector<double> residual_vibration(const Shaper& shaper, std::span<const double> frequencies_hz,
+INSHAPE_API std::vector<double> residual_vibration(const Shaper& shaper, std::span<const double> frequencies_hz,
                                        double zeta);
 
 struct SensitivityCurve {
@@ -29,10 +30,10 @@ struct SensitivityCurve {
   std::vector<double> vibration;  // V at each parameter value (fraction)
 };
 // V over `points` >= 2 evenly spaced frequencies in [f_lo, f_hi] Hz, 0 < f_lo < f_hi, at damping zeta.
-SensitivityCurve frequency_sensitivity(const Shaper& shaper, double f_lo, double f_hi, int points,
+INSHAPE_API SensitivityCurve frequency_sensitivity(const Shaper& shaper, double f_lo, double f_hi, int points,
                                        double zeta);
 // V over `points` >= 2 damping ratios in [zeta_lo, zeta_hi] (0 <= lo < hi < 1) at one frequency.
-SensitivityCurve damping_sensitivity(const Shaper& shaper, double frequency_hz, double zeta_lo,
+INSHAPE_API SensitivityCurve damping_sensitivity(const Shaper& shaper, double frequency_hz, double zeta_lo,
                                      double zeta_hi, int points);
 
 struct Insensitivity {
@@ -48,7 +49,7 @@ struct Insensitivity {
 // to 1e-9 relative. V equal to vtol at the mode (EI shapers) counts as inside: the band test uses
 // V <= vtol * (1 + 1e-6). If V at the mode exceeds that, the width is 0 and both edges are the mode.
 // Throws std::invalid_argument unless 0 < vtol < 1.
-Insensitivity insensitivity(const Shaper& shaper, const Mode& design, double vtol = 0.05);
+INSHAPE_API Insensitivity insensitivity(const Shaper& shaper, const Mode& design, double vtol = 0.05);
 
 struct ShaperReport {
   Shaper shaper;
@@ -63,6 +64,6 @@ struct ShaperReport {
   Insensitivity insensitivity_5pct;  // I(5 %)
   Insensitivity insensitivity;       // I at the requested vtol
 };
-ShaperReport report(const Shaper& shaper, const Mode& design, double vtol = 0.05);
+INSHAPE_API ShaperReport report(const Shaper& shaper, const Mode& design, double vtol = 0.05);
 
 }  // namespace inshape

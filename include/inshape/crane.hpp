@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "inshape/command.hpp"
+#include "inshape/export.hpp"
 #include "inshape/mode.hpp"
 
 namespace inshape {
@@ -35,9 +36,9 @@ struct CraneParameters {
 enum class CraneModel { kLinear, kNonlinear, kDoublePendulum };
 
 // The swing mode of the single pendulum: f = sqrt(g/L)/(2 pi) with the crane's damping.
-Mode pendulum_mode(const CraneParameters& crane);
+INSHAPE_API Mode pendulum_mode(const CraneParameters& crane);
 // The two modes (low, high) of the linearized double pendulum, with the crane's damping.
-std::pair<Mode, Mode> double_pendulum_modes(const CraneParameters& crane);
+INSHAPE_API std::pair<Mode, Mode> double_pendulum_modes(const CraneParameters& crane);
 
 struct SimulationOptions {
   double output_period = 0.001;  // samples every output_period from the command's start [s]
@@ -58,10 +59,10 @@ struct Sample {
 };
 
 // Calls `observe` for every output sample, in time order (nothing is stored).
-void simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
+INSHAPE_API void simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
               const SimulationOptions& options, const std::function<void(const Sample&)>& observe);
 // The same, stored.
-std::vector<Sample> simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
+INSHAPE_API std::vector<Sample> simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
                              const SimulationOptions& options = {});
 
 }  // namespace inshape

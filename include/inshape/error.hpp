@@ -8,11 +8,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "inshape/export.hpp"
+
 namespace inshape {
 
 // A requested design that is well-formed but cannot be delivered (infeasible, solver failed,
 // outside the validity range of a published curve fit and no numerical fallback).
-class DesignError : public std::runtime_error {
+class INSHAPE_API DesignError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

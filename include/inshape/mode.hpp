@@ -1,6 +1,8 @@
 // inshape/mode.hpp - a vibration mode: natural frequency and damping ratio.
 #pragma once
 
+#include "inshape/export.hpp"
+
 namespace inshape {
 
 // Standard gravity [m/s^2] (CGPM 1901), the default for the pendulum form.
@@ -9,7 +11,7 @@ inline constexpr double kStandardGravity = 9.80665;
 // One lightly damped second-order mode, w_n = 2*pi*frequency_hz, 0 <= damping < 1.
 // Conventions (shared/reference/shapers.md): tau = 2*pi/w_n is the undamped period, the one the
 // seed paper normalizes overtravel by (eq 2); Td = tau/sqrt(1 - zeta^2) the damped period.
-class Mode {
+class INSHAPE_API Mode {
  public:
   // Throws std::invalid_argument unless frequency_hz is finite and > 0 and 0 <= damping < 1.
   explicit Mode(double frequency_hz, double damping = 0.0);

@@ -9,6 +9,8 @@
 #include <span>
 #include <vector>
 
+#include "inshape/export.hpp"
+
 namespace inshape {
 
 class Mode;
@@ -35,7 +37,7 @@ enum class DigitizeMethod {
   kSplitKeepMode,
 };
 
-class Shaper {
+class INSHAPE_API Shaper {
  public:
   // Validates: non-empty; every amplitude and time finite; times non-decreasing; t_1 = 0; times >= 0;
   // sum of amplitudes not zero. Throws std::invalid_argument naming the offending impulse otherwise.
