@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test demo bench table1 sanitize fuzz clean
+.PHONY: all deps configure build test demo bench table1 sanitize fuzz clean static-core
 
 all: build
 
@@ -65,3 +65,14 @@ fuzz: deps
 
 clean:
 	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log $(SANITIZE_DIR) $(SANITIZE_DIR).configure.log $(FUZZ_DIR) $(FUZZ_DIR).configure.log
+
+# inshape::core as a static library, the way a controller links it: no NLopt, Boost or JSON
+# symbol in it (nm), and the command built on static libraries works.
+STATIC_DIR ?= build-static
+static-core: deps
+	@cmake -S . -B $(STATIC_DIR) -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=OFF -DINSHAPE_BUILD_TESTS=OFF \
+	  -DINSHAPE_BUILD_BENCH=OFF -DINSHAPE_BUILD_PYTHON=OFF -DINSHAPE_BUILD_EXAMPLES=OFF > $(STATIC_DIR).configure.log 2>&1 \
+	  || (cat $(STATIC_DIR).configure.log; exit 1)
+	@cmake --build $(STATIC_DIR) -j $(JOBS) --target inshape_core inshape_cli
+	@cmake -DLIBRARY=$(STATIC_DIR)/lib/libinshape_core.a -P tests/package/core_symbols.cmake
+	@$(STATIC_DIR)/bin/inshape design zv-zo:fit --json > /dev/null && echo "static inshape: ok"

@@ -3,14 +3,16 @@
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 #include "inshape/error.hpp"
+#include "inshape/version.hpp"
 #include "subcommands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"inshape: input shapers for flexible machines, with Zero Overtravel shapers"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "inshape 0.1.0");
+  app.set_version_flag("--version", std::string("inshape ") + inshape::kVersion);
   inshape::cli::Output output;
   auto emit = [&output](inshape::cli::Output o) { output = std::move(o); };
   inshape::cli::add_design(app, emit);

@@ -26,6 +26,14 @@ if(INSHAPE_BUILD_CLI)
   add_dependencies(test_cli inshape_cli)
 endif()
 
+# The core library carries no solver, ODE or JSON code; the designer's library does (the check
+# can fail).
+add_test(NAME core_has_no_nlopt_boost COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:inshape_core>
+         -P ${PROJECT_SOURCE_DIR}/tests/package/core_symbols.cmake)
+add_test(NAME design_symbols_check_can_fail COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:inshape_design>
+         -P ${PROJECT_SOURCE_DIR}/tests/package/core_symbols.cmake)
+set_tests_properties(design_symbols_check_can_fail PROPERTIES WILL_FAIL TRUE)
+
 # find_package(inshape) from an installed tree: install into the build dir, build a consumer.
 add_test(NAME package_consumer
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${CMAKE_BINARY_DIR}

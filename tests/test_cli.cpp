@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "inshape/version.hpp"
 #include "parse.hpp"
 
 namespace {
@@ -174,6 +175,15 @@ TEST(Cli, SpecStringsAndOptionsAgree) {
     EXPECT_TRUE(e.out.empty()) << c.args;
     EXPECT_TRUE(contains(e.err, c.message)) << c.args << " said: " << e.err;
   }
+}
+
+TEST(Cli, VersionComesFromCMake) {
+  const CliRun r = run_cli("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, std::string("inshape ") + inshape::kVersion + "\n");
+  EXPECT_EQ(std::string(inshape::kVersion),
+            std::to_string(inshape::kVersionMajor) + "." + std::to_string(inshape::kVersionMinor) + "." +
+                std::to_string(inshape::kVersionPatch));
 }
 
 TEST(Cli, DesignListShowsEveryNameAndRange) {

@@ -23,7 +23,7 @@ ShaperSpecKey impulses(double default_n) {
 }  // namespace
 
 void register_designs(ShaperRegistry& registry) {
-  registry.add({"zv-zo", "Zero Vibration - Zero Overtravel (seed Section IV-A), solved and certified; fit: Table I closed form",
+  registry.add({"zv-zo", "Zero Vibration - Zero Overtravel (seed Section IV-A), solved and certified",
                 {{"fit", "the closed-form Table I fit (docs/table1.md) instead of the solver, zeta <= 0.3", 0, 1, 0,
                   true, false, false, true}}},
                [](const Mode& mode, const ShaperSpecValues& v) {

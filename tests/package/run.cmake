@@ -1,5 +1,6 @@
 # Installs inshape into a scratch prefix, then configures, builds and runs a project that uses
-# find_package(inshape) -> inshape::inshape.
+# find_package(inshape) with one program per target (inshape::core, ::design, ::sim, ::io and
+# the umbrella inshape::inshape).
 set(prefix ${BUILD}/package-test/prefix)
 set(consumer_build ${BUILD}/package-test/consumer)
 file(REMOVE_RECURSE ${BUILD}/package-test)
@@ -16,11 +17,20 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${consumer_build} RESULT_VARIAB
 if(rc)
   message(FATAL_ERROR "building the consumer failed: ${rc}")
 endif()
-execute_process(COMMAND ${consumer_build}/consumer RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-if(rc)
-  message(FATAL_ERROR "the consumer failed: ${rc} ${out}")
+foreach(program consumer consumer_core consumer_design consumer_sim consumer_io)
+  execute_process(COMMAND ${consumer_build}/${program} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+  if(rc)
+    message(FATAL_ERROR "${program} failed: ${rc} ${out}")
+  endif()
+  message(STATUS "${program}: ${out}")
+endforeach()
+# inshape::core links no solver, ODE or JSON library (shared builds: its NEEDED entries).
+if(EXISTS ${prefix}/lib/libinshape_core.so)
+  execute_process(COMMAND readelf -d ${prefix}/lib/libinshape_core.so OUTPUT_VARIABLE dynamic)
+  if(dynamic MATCHES "nlopt|boost|fmt|json")
+    message(FATAL_ERROR "libinshape_core.so depends on a library it must not need:\n${dynamic}")
+  endif()
 endif()
-message(STATUS "consumer: ${out}")
 
 # The Python package installs beside the library and imports from the prefix.
 if(PYTHON AND EXISTS ${prefix}/lib/python3/dist-packages/inshape)

@@ -1,5 +1,15 @@
 cmake_minimum_required(VERSION 3.25)
 project(inshape_consumer LANGUAGES CXX)
-find_package(inshape 0.1 REQUIRED)
+# One program per installed target, each linking only that target: a controller can take
+# inshape::core alone (no NLopt, Boost or JSON), and so on up to the umbrella.
+find_package(inshape 0.1 REQUIRED COMPONENTS core design sim io)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE inshape::inshape)
+add_executable(consumer_core core.cpp)
+target_link_libraries(consumer_core PRIVATE inshape::core)
+add_executable(consumer_design design.cpp)
+target_link_libraries(consumer_design PRIVATE inshape::design)
+add_executable(consumer_sim sim.cpp)
+target_link_libraries(consumer_sim PRIVATE inshape::sim)
+add_executable(consumer_io io.cpp)
+target_link_libraries(consumer_io PRIVATE inshape::io)
