@@ -8,7 +8,8 @@ target_link_libraries(_inshape PRIVATE inshape::inshape)
 set(INSHAPE_PY_DIR ${CMAKE_BINARY_DIR}/python/inshape)
 set_target_properties(_inshape PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${INSHAPE_PY_DIR}
                       BUILD_RPATH "$<TARGET_FILE_DIR:inshape>" INSTALL_RPATH "$ORIGIN/../../..")
-file(GLOB INSHAPE_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/inshape/*.py ${CMAKE_CURRENT_SOURCE_DIR}/inshape/*.pyi)
+file(GLOB INSHAPE_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/inshape/*.py ${CMAKE_CURRENT_SOURCE_DIR}/inshape/*.pyi
+     ${CMAKE_CURRENT_SOURCE_DIR}/inshape/py.typed)
 add_custom_target(inshape_python_files ALL
   COMMAND ${CMAKE_COMMAND} -E make_directory ${INSHAPE_PY_DIR}
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${INSHAPE_PY_SOURCES} ${INSHAPE_PY_DIR}

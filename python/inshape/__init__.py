@@ -49,8 +49,17 @@ __all__ = [
     "CraneParameters", "DesignError", "DesignResult", "Mode", "OperatorFilter", "Shaper", "VelocityProfile",
     "design", "design_result", "design_spec", "mode", "family", "family_names", "insensitivity", "report",
     "residual_vibration", "run_scenario", "shape", "shape_dual", "simulate", "sweep", "pendulum_mode",
-    "double_pendulum_modes", "zv_zo_fit", "shaper", "shaper_vocabulary",
+    "double_pendulum_modes", "zv_zo_fit", "shaper", "shaper_vocabulary", "design_reduced_overtravel",
+    "design_si", "design_si_zo", "design_sna", "design_um_si", "design_zv_zo", "plots",
 ]
+
+
+def __getattr__(name: str):
+    """`inshape.plots` imports on first use (it needs matplotlib; the rest of the module does not)."""
+    if name == "plots":
+        import importlib
+        return importlib.import_module(".plots", __name__)
+    raise AttributeError(f"module 'inshape' has no attribute '{name}'")
 
 def mode(frequency: Optional[float] = None, damping: float = 0.0, *, period: Optional[float] = None,
          cable_length: Optional[float] = None, gravity: float = 9.80665) -> Mode:

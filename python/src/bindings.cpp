@@ -1,5 +1,7 @@
 // pybind11 bindings: the native module inshape._inshape. Pythonic wrappers live in
 // python/inshape/__init__.py; type hints in python/inshape/_inshape.pyi.
+#include <cmath>
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -91,8 +93,14 @@ PYBIND11_MODULE(_inshape, m) {
       .def_property_readonly("omega", &Mode::omega)
       .def_property_readonly("period", &Mode::period, "Undamped period tau [s].")
       .def_property_readonly("damped_period", &Mode::damped_period)
+      .def("__eq__", [](const Mode& a, const Mode& b) {
+        return a.frequency_hz() == b.frequency_hz() && a.damping() == b.damping();
+      })
+      .def("__hash__", [](const Mode& x) { return py::hash(py::make_tuple(x.frequency_hz(), x.damping())); })
       .def("__repr__", [](const Mode& x) {
-        return "Mode(frequency_hz=" + std::to_string(x.frequency_hz()) + ", damping=" + std::to_string(x.damping()) + ")";
+        // Full precision (shortest round-trip form): eval(repr(m)) == m.
+        return "Mode(frequency_hz=" + py::repr(py::float_(x.frequency_hz())).cast<std::string>() +
+               ", damping=" + py::repr(py::float_(x.damping())).cast<std::string>() + ")";
       });
 
   py::class_<Shaper>(m, "Shaper", "Impulses (amplitude, time [s]), time-sorted, t1 = 0.")
@@ -197,9 +205,17 @@ PYBIND11_MODULE(_inshape, m) {
   m.def("design_sna", &design_sna, py::arg("mode"), py::arg("negative"), py::arg("impulses") = 3);
   m.def("design_spec_json", [](const std::string& text) { return design(design_spec_from_json(text)); }, py::arg("json_text"));
 
-  m.def("residual_vibration", [](const Shaper& s, const Array& f, double zeta) {
-    return to_array(residual_vibration(s, to_vector(f), zeta));
-  }, py::arg("shaper"), py::arg("frequencies_hz"), py::arg("damping") = 0.0, "V at each frequency [Hz] (vectorized).");
+  m.def("residual_vibration", [](const Shaper& s, py::object f, double zeta) -> py::object {
+    // A scalar frequency gives a float, anything array-like an array of the same length.
+    if (py::isinstance<py::float_>(f) || py::isinstance<py::int_>(f)) {
+      const double hz = f.cast<double>();
+      return py::float_(residual_vibration(s, std::vector<double>{hz}, zeta).front());
+    }
+    const Array a = Array::ensure(f);
+    if (!a) throw std::invalid_argument("frequencies_hz must be a number or a one-dimensional array of numbers");
+    return to_array(residual_vibration(s, to_vector(a), zeta));
+  }, py::arg("shaper"), py::arg("frequencies_hz"), py::arg("damping") = 0.0,
+     "V (fraction) at each frequency [Hz]: a float for a scalar, an array for an array.");
   m.def("insensitivity", [](const Shaper& s, const Mode& mode, double vtol) { return insensitivity_dict(insensitivity(s, mode, vtol)); },
         py::arg("shaper"), py::arg("mode"), py::arg("vtol") = 0.05);
   m.def("report", [](const Shaper& s, const Mode& mode, double vtol) {
@@ -272,15 +288,27 @@ PYBIND11_MODULE(_inshape, m) {
       }, py::arg("accel"), py::arg("decel"), py::arg("mode"))
       .def("reset", &OperatorFilter::reset);
 
-  py::class_<CraneParameters>(m, "CraneParameters")
+  py::class_<CraneParameters>(m, "CraneParameters", "The crane of the seed's Section III (defaults: 5 m, 0.35 m/s).")
       .def(py::init([](double l, double g, double z, double vmax, double m1, double m2, double rig) {
-             return CraneParameters{l, g, z, vmax, m1, m2, rig};
+             const CraneParameters c{l, g, z, vmax, m1, m2, rig};
+             pendulum_mode(c);  // validates every field (crane.cpp), e.g. cable length > 0
+             return c;
            }), py::arg("cable_length") = 5.0, py::arg("gravity") = kStandardGravity, py::arg("damping") = 0.0,
            py::arg("max_velocity") = 0.35, py::arg("hook_mass") = 1.0, py::arg("payload_mass") = 1.0,
            py::arg("rigging_length") = 0.5)
       .def_readwrite("cable_length", &CraneParameters::cable_length)
       .def_readwrite("damping", &CraneParameters::damping)
-      .def_readwrite("max_velocity", &CraneParameters::max_velocity);
+      .def_readwrite("max_velocity", &CraneParameters::max_velocity)
+      .def_readwrite("gravity", &CraneParameters::gravity)
+      .def_readwrite("hook_mass", &CraneParameters::hook_mass)
+      .def_readwrite("payload_mass", &CraneParameters::payload_mass)
+      .def_readwrite("rigging_length", &CraneParameters::rigging_length)
+      .def("__repr__", [](const CraneParameters& c) {
+        const auto f = [](double x) { return py::repr(py::float_(x)).cast<std::string>(); };
+        return "CraneParameters(cable_length=" + f(c.cable_length) + ", gravity=" + f(c.gravity) + ", damping=" +
+               f(c.damping) + ", max_velocity=" + f(c.max_velocity) + ", hook_mass=" + f(c.hook_mass) +
+               ", payload_mass=" + f(c.payload_mass) + ", rigging_length=" + f(c.rigging_length) + ")";
+      });
   m.def("pendulum_mode", &pendulum_mode, py::arg("crane"));
   m.def("double_pendulum_modes", &double_pendulum_modes, py::arg("crane"));
   m.def("simulate", [](const CraneParameters& c, const VelocityProfile& cmd, const std::string& model, double end_time,

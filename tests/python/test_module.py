@@ -147,3 +147,22 @@ def test_sweep_takes_specs(tmp_path):
     assert rows[0]["trolley_overtravel_final"] == rows[1]["trolley_overtravel_final"]
     assert rows[0]["trolley_overtravel_final"] == pytest.approx(0.35 * 0.5 / 2, abs=1e-8)  # ZO: as unshaped
     assert [r["shaper"] for r in rows] == ["si-zo:insensitivity=0.2", "@" + str(f), "ei:vtol=0.1"]
+
+
+def test_python_rough_edges():
+    s = inshape.design("zvd")
+    v = inshape.residual_vibration(s, 0.5)  # a scalar in, a float out
+    assert isinstance(v, float) and v == pytest.approx(np.cos(np.pi / 4) ** 2, abs=1e-13)
+    assert inshape.residual_vibration(s, [0.5])[0] == v
+    m = inshape.Mode(1.0 / 3.0, 0.1)
+    assert m == inshape.Mode(1.0 / 3.0, 0.1) and m != inshape.Mode(1.0 / 3.0, 0.2)
+    assert eval(repr(m), {"Mode": inshape.Mode}) == m  # full precision
+    c = inshape.CraneParameters(rigging_length=0.7, hook_mass=2.0)
+    assert (c.rigging_length, c.hook_mass, c.payload_mass, c.gravity) == (0.7, 2.0, 1.0, 9.80665)
+    with pytest.raises(ValueError, match=r"cable length \[m\] must be a finite number > 0"):
+        inshape.CraneParameters(cable_length=0.0)
+    assert callable(inshape.plots.sensitivity)  # no separate import needed
+    for name in inshape.__all__:
+        assert hasattr(inshape, name), name
+    import pathlib
+    assert (pathlib.Path(inshape.__file__).parent / "py.typed").exists()
