@@ -1,5 +1,7 @@
 #include "common.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 namespace inshape::cli {
@@ -11,7 +13,7 @@ void ModeOptions::add_to(CLI::App& app) {
   f->excludes(p)->excludes(l);
   p->excludes(l);
   app.add_option("--damping", damping, "damping ratio, 0 <= zeta < 1")->capture_default_str();
-  app.add_option("--gravity", gravity, "gravity for --cable-length [m/s^2]")->capture_default_str();
+  app.add_option("--gravity", gravity, "gravity for --cable-length [m/s^2]")->capture_default_str()->needs(l);
 }
 
 Mode ModeOptions::mode() const {
@@ -43,16 +45,22 @@ nlohmann::json report_json(const ShaperReport& r) {
           {"insensitivity_5pct", insensitivity_json(r.insensitivity_5pct)}};
 }
 
+// A figure printed to fixed decimals: what rounds to zero prints as 0 of that precision, never
+// "-0.000000" (the overtravel of a ZO shaper is +-1e-17).
+static double no_negative_zero(double x, double decimals) {
+  return std::abs(x) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : x;
+}
+
 std::string report_text(const ShaperReport& r, const std::string& title) {
   std::string out = fmt::format("{}: mode {:.6g} Hz (period {:.6g} s), damping {:g}\n", title,
                                 r.design.frequency_hz(), r.design.period(), r.design.damping());
   out += fmt::format("  {:>3}  {:>14}  {:>14}  {:>10}\n", "i", "amplitude", "time [s]", "t/tau");
   for (std::size_t i = 0; i < r.shaper.size(); ++i)
-    out += fmt::format("  {:>3}  {:>14.10f}  {:>14.10f}  {:>10.6f}\n", i + 1, r.shaper[i].amplitude,
+    out += fmt::format("  {:>3}  {:>14.10f}  {:>14.10f}  {:>10.6f}\n", i + 1, no_negative_zero(r.shaper[i].amplitude, 10),
                        r.shaper[i].time, r.shaper[i].time / r.design.period());
   out += fmt::format("  duration               {:.6g} s = {:.6f} periods\n", r.duration_s, r.duration_periods);
   out += fmt::format("  sum of amplitudes      {:.12g}\n", r.sum);
-  out += fmt::format("  overtravel xbar+       {:.6f} (seed eq 2)\n", r.normalized_overtravel);
+  out += fmt::format("  overtravel xbar+       {:.6f} (seed eq 2)\n", no_negative_zero(r.normalized_overtravel, 6));
   out += fmt::format("  V at design            {:.3e} ({:.4f} %)\n", r.residual_vibration_at_design,
                      100 * r.residual_vibration_at_design);
   out += fmt::format("  I(5 %)                 {:.6f}  [{:.6g}, {:.6g}] Hz\n", r.insensitivity_5pct.width,

@@ -168,6 +168,7 @@ TEST(Cli, SpecStringsAndOptionsAgree) {
       {"simulate --accel-shaper si-zo", 2, "si-zo: key 'insensitivity' is required"},
       {"sweep --shapers zv,vtol=0.1", 2, "zv: unknown key 'vtol'"},
       {"sweep --shapers zv,,ei", 2, "empty entry"},
+      {"design zv --gravity 9.7", 2, "--gravity requires --cable-length"},
   };
   for (const Case& c : bad) {
     const CliRun e = run_cli(c.args);
@@ -175,6 +176,14 @@ TEST(Cli, SpecStringsAndOptionsAgree) {
     EXPECT_TRUE(e.out.empty()) << c.args;
     EXPECT_TRUE(contains(e.err, c.message)) << c.args << " said: " << e.err;
   }
+}
+
+TEST(Cli, NoNegativeZeroInReports) {
+  // SI-ZO's overtravel is zero to rounding (about -1e-17 here): printed as 0.000000.
+  const CliRun r = run_cli("design si-zo:insensitivity=0.3 --cable-length 5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "overtravel xbar+       0.000000")) << r.out;
+  EXPECT_FALSE(contains(r.out, "-0.0000")) << r.out;
 }
 
 TEST(Cli, VersionComesFromCMake) {
