@@ -1,6 +1,7 @@
 // `inshape design SPEC ...`: the shaper a spec string names (spec.hpp: a family, a numerical
 // design, @FILE), or `multi --spec FILE`, with its report; `--list` prints the vocabulary.
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -62,6 +63,11 @@ std::string design_text(const DesignResult& d) {
 }
 
 std::string read_file(const std::string& path) {
+  if (path == "-") {  // --spec -: the spec on stdin
+    std::stringstream ss;
+    ss << std::cin.rdbuf();
+    return ss.str();
+  }
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(fmt::format("--spec: cannot read '{}'", path));
   std::stringstream ss;
@@ -117,7 +123,7 @@ void add_design(CLI::App& app, Emit emit) {
   cmd->add_option("--negative", args->negative, "the spec's negative key (sna)");
   cmd->add_option("--insensitivity", args->insensitivity, "the spec's insensitivity key (si-zo, si, um-si)");
   cmd->add_option("--max-overtravel", args->max_overtravel, "the spec's max_overtravel key (ro)");
-  cmd->add_option("--spec", args->spec, "multi: JSON design spec file (docs/design-spec.md)");
+  cmd->add_option("--spec", args->spec, "multi: JSON design spec file (docs/design-spec.md); '-' reads stdin");
   cmd->add_flag("--fit", args->fit, "zv-zo: the closed-form Table I fit (the spec's fit flag)");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->add_flag("--list", args->list, "list every shaper spec with its keys and ranges");

@@ -134,6 +134,9 @@ TEST(Cli, NumericalDesigns) {
   j = nlohmann::json::parse(r.out);
   EXPECT_LT(j["certification"]["vibration_at_modes"][1].get<double>(), 1e-9);
   EXPECT_DOUBLE_EQ(j["frequency_hz"].get<double>(), 0.5);
+  const CliRun piped = run_cli("design multi --spec - --json < " + spec);  // the spec on stdin
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(nlohmann::json::parse(piped.out)["amplitudes"], j["amplitudes"]);
 }
 
 TEST(Cli, SpecStringsAndOptionsAgree) {
