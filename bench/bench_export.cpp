@@ -5,7 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "inshape/export.hpp"
+#include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 #include "inshape/inshape.h"
 

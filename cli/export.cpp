@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "common.hpp"
-#include "inshape/export.hpp"
+#include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 #include "subcommands.hpp"
 

@@ -19,18 +19,12 @@
 #include "inshape/design.hpp"
 #include "inshape/families.hpp"
 #include "inshape/filter.hpp"
+#include "inshape/spec.hpp"
 #include "inshape/trace_csv.hpp"
 #include "output.hpp"
 #include "subcommands.hpp"
 
 namespace inshape::cli {
-
-Shaper named_shaper(const std::string& name, const Mode& mode, double vtol) {
-  if (name == "none") return Shaper({{1.0, 0.0}});
-  if (name == "zv-zo") return mode.damping() <= 0.3 ? zv_zo(mode) : design_zv_zo(mode).shaper;
-  if (name == "si-zo") return design_si_zo(mode, 0.06, vtol).shaper;
-  return design_family(name, mode, {vtol, 2, 0.5});
-}
 
 namespace {
 
@@ -42,7 +36,6 @@ struct ShapeArgs {
   ModeOptions mode;
   std::string accel = "zv", decel = "zv-zo";
   bool estop = false, position = false;
-  double vtol = 0.05;
   std::string kind_name = "auto", duplicates_name = "error";
   InputKind kind = InputKind::kAuto;
   DuplicateTimes duplicates = DuplicateTimes::kError;
@@ -57,13 +50,13 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   FilterConfig config;
   config.sample_period = a.sample_time;
   config.mode = mode;
-  config.accel_shaper = named_shaper(a.accel, mode, a.vtol);
+  config.accel_shaper = parse_shaper(a.accel, mode);
   config.policy = a.policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
   config.jitter_window_s = a.jitter_window;
   if (a.estop) {
     config.estop = true;
   } else if (a.decel != "same") {
-    config.decel_shaper = named_shaper(a.decel, mode, a.vtol);
+    config.decel_shaper = parse_shaper(a.decel, mode);
   }
   return config;
 }
@@ -223,13 +216,12 @@ void add_shape(CLI::App& app, Emit emit) {
   cmd->add_option("--output", args->output, "shaped CSV t,v[,x] ('-': stdout)")->required();
   cmd->add_option("--sample-time", args->sample_time, "filter sample period Ts [s]")->required();
   args->mode.add_to(*cmd);
-  cmd->add_option("--accel-shaper", args->accel, "shaper for accelerating changes: a family, zv-zo, si-zo or none")
+  cmd->add_option("--accel-shaper", args->accel, "shaper spec for accelerating changes (inshape design --list), e.g. zv, ei:vtol=0.02, unshaped")
       ->capture_default_str();
   cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes; 'same' shapes everything with the "
                                                  "acceleration shaper")->capture_default_str();
   cmd->add_flag("--estop", args->estop, "leave the deceleration unshaped (E-stop)");
   cmd->add_flag("--position", args->position, "also write the position column x");
-  cmd->add_option("--vtol", args->vtol, "vibration tolerance for EI-type shapers")->capture_default_str();
   cmd->add_option("--input-kind", args->kind_name,
                   "auto: samples when the rows are Ts apart, resample when evenly spaced at another period, else "
                   "breakpoints; breakpoints: linear between rows, shaped every Ts; samples: one filter sample per "

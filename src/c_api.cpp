@@ -15,7 +15,7 @@
 
 #include "inshape/analysis.hpp"
 #include "inshape/error.hpp"
-#include "inshape/export.hpp"
+#include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 
 // The C status bits are the C++ ones.

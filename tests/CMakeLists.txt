@@ -42,6 +42,7 @@ endif()
 inshape_test(test_design_maps)
 target_include_directories(test_design_maps PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the map data (internal)
 target_link_libraries(test_design_maps PRIVATE fmt::fmt)
+inshape_test(test_spec)
 
 if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli)
@@ -53,6 +54,14 @@ if(INSHAPE_BUILD_CLI)
   target_compile_definitions(test_cli_shape PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_shape inshape_cli)
 endif()
+
+# The core library carries no solver, ODE or JSON code; the designer's library does (the check
+# can fail).
+add_test(NAME core_has_no_nlopt_boost COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:inshape_core>
+         -P ${PROJECT_SOURCE_DIR}/tests/package/core_symbols.cmake)
+add_test(NAME design_symbols_check_can_fail COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:inshape_design>
+         -P ${PROJECT_SOURCE_DIR}/tests/package/core_symbols.cmake)
+set_tests_properties(design_symbols_check_can_fail PROPERTIES WILL_FAIL TRUE)
 
 # find_package(inshape) from an installed tree: install into the build dir, build a consumer.
 add_test(NAME package_consumer

@@ -16,7 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "inshape/export.hpp"
+#include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 
 namespace {

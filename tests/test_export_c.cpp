@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "inshape/export.hpp"
+#include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 
 extern "C" {

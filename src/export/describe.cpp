@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "export/printers.hpp"
-#include "inshape/export.hpp"
+#include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 
 namespace inshape {

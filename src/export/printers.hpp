@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "inshape/export.hpp"
+#include "inshape/filter_export.hpp"
 
 namespace inshape::detail {
 

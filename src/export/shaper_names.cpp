@@ -1,19 +1,13 @@
-// SHIM (issue 14): shaper names -> Shaper, until the shaper spec strings (spec.hpp, parse_shaper) are
-// merged; the lead replaces the body with `return parse_shaper(name, mode);`. The names and the
-// choices are those of `inshape shape` (cli/shape.cpp named_shaper), with vtol 5 %.
+// Shaper names for the C API and the exporter: the project's one vocabulary (spec.hpp), so
+// `inshape_filter_create_named("si-zo:insensitivity=0.3", ...)` and `inshape export --accel-shaper ...`
+// take the same strings as every other command.
 #include <string>
 
-#include "inshape/design.hpp"
-#include "inshape/export.hpp"
-#include "inshape/families.hpp"
+#include "inshape/filter_export.hpp"
+#include "inshape/spec.hpp"
 
 namespace inshape {
 
-Shaper shaper_from_name(std::string_view name, const Mode& mode) {
-  if (name == "none") return Shaper({{1.0, 0.0}});
-  if (name == "zv-zo") return mode.damping() <= 0.3 ? zv_zo(mode) : design_zv_zo(mode).shaper;
-  if (name == "si-zo") return design_si_zo(mode, 0.06, 0.05).shaper;
-  return design_family(name, mode, {0.05, 2, 0.5});  // throws naming the known families
-}
+Shaper shaper_from_name(std::string_view name, const Mode& mode) { return parse_shaper(name, mode); }
 
 }  // namespace inshape

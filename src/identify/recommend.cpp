@@ -12,7 +12,7 @@
 #include "inshape/design.hpp"
 #include "inshape/error.hpp"
 #include "inshape/mode.hpp"
-#include "spec_shim.hpp"  // TEMPORARY: becomes "inshape/spec.hpp" (issue 11) on merge
+#include "inshape/spec.hpp"
 
 namespace inshape {
 
@@ -105,7 +105,7 @@ Recommendation recommend(const RecommendOptions& o) {
         // Sized to exactly the band (designed at its centre, I = (hi - lo) / centre) and, through the
         // designer's damping-range constraint, to the damping range as well.
         r.design_frequency_hz = centre;
-        r.spec = fmt::format("{}:insensitivity={}:vtol={}", cand, trimmed(std::max(ins, 1e-3)), trimmed(o.vtol));
+        r.spec = fmt::format("{}:insensitivity={},vtol={}", cand, trimmed(std::max(ins, 1e-3)), trimmed(o.vtol));
       }
       const Mode mode(r.design_frequency_hz, r.design_damping);
       Shaper s = sized && o.damping_hi > o.damping_lo ? sized_design(cand, mode, std::max(ins, 1e-3), o) : parse_shaper(r.spec, mode);
