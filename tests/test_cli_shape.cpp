@@ -24,6 +24,7 @@
 #include "cli_run.hpp"
 #include "inshape/command.hpp"
 #include "inshape/design.hpp"
+#include "inshape/spec.hpp"
 #include "inshape/families.hpp"
 #include "inshape/mode.hpp"
 
@@ -95,7 +96,7 @@ const inshape::Mode kCrane = inshape::Mode::from_cable_length(5.0);
 // streaming filter.
 std::vector<double> reference(const std::vector<double>& u) {
   return inshape::convolve_samples_dual(u, inshape::zv(kCrane).digitized(kTs, kCrane),
-                                        inshape::zv_zo(kCrane).digitized(kTs, kCrane), kTs);
+                                        inshape::parse_shaper("zv-zo", kCrane).digitized(kTs, kCrane), kTs);
 }
 
 }  // namespace

@@ -143,7 +143,7 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
 // in the digitized tables shows up here as a diff to review.
 TEST(Export, StructuredTextAndPlcOpenMatchGoldenFiles) {
   const fs::path dir = fresh_dir("st");
-  const CliResult r = cli("export --format st --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --sample-time 0.05 "
+  const CliResult r = cli("export --format st --accel-shaper zv --decel-shaper zv-zo:fit --frequency 0.5 --sample-time 0.05 "
                     "--name CraneSway --output " + dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const fs::path golden = fs::path(INSHAPE_SOURCE_DIR) / "tests" / "golden";

@@ -2,7 +2,7 @@
    Structured Text, portable subset (LREAL, fixed-size ARRAYs, no pointers, no OOP).
    Mode: 0.5 Hz, damping 0; sample period Ts = 0.05 s.
    Acceleration shaper: zv (2 taps, longest delay 20 samples).
-   Deceleration shaper: zv-zo (5 taps); change policy balanced (default).
+   Deceleration shaper: zv-zo:fit (5 taps); change policy balanced (default).
    Jitter window 5 samples, dip return fraction 0.25.
    Capacity 32 samples, ring 64 samples.
    Call once every Ts (a cyclic task of exactly that period) with the operator's velocity Command.
