@@ -836,9 +836,11 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     const double bound = shortest->second / (1 - spec.improvement_threshold);
     // The trust check uses counts every corner has (one missing at a corner may be infeasible
     // there and over-optimistic here).
-    for (const auto& [n, d] : predicted)
-      if (std::all_of(corners.begin(), corners.end(), [&](const Corner& k) { return k.point->find(n) != nullptr; }))
+    for (const auto& [n, d] : predicted) {
+      const int count = n;  // clang 14 cannot capture a structured binding in a lambda
+      if (std::all_of(corners.begin(), corners.end(), [&](const Corner& k) { return k.point->find(count) != nullptr; }))
         predicted_shortest = std::min(predicted_shortest, d);
+    }
     if (!std::isfinite(predicted_shortest)) predicted_shortest = shortest->second;
     bool chosen = false;
     for (const auto& [n, d] : predicted) {
