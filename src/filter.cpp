@@ -441,13 +441,19 @@ double OperatorFilter::stop_from(double command) const noexcept {
   const bool next = switch_starts_next();
   const View va = next ? next_view(accel_, &pending_shapers_.accel) : view(accel_);
   const View vd = next ? next_view(decel_, &pending_shapers_.decel) : view(decel_);
-  double future = future_sum(accel_, va, k_, accel_.level);
+  const double accel_future = future_sum(accel_, va, k_, accel_.level);
+  double future = accel_future;
   double to_accel = -command, to_decel = 0.0;
   if (dual_) {
     future += future_sum(decel_, vd, k_, decel_.level);
-    const double back = policy_ == ChangePolicy::kBalanced && command != 0.0
-                            ? std::clamp(std::max(excess_, owed_back(sign_of(command))), 0.0, std::abs(command))
-                            : 0.0;
+    double back = 0.0;
+    if (policy_ == ChangePolicy::kBalanced && command != 0.0) {
+      // owed_back() for the release, from the acceleration pipeline's future sum just computed (the
+      // same view, so the same value: no second pass over the taps on the real-time path).
+      const double dm = va.active->moment() - vd.active->moment();
+      const double owed = dm > 0.0 ? -sign_of(command) * accel_future / dm : 0.0;
+      back = std::clamp(std::max(excess_, owed), 0.0, std::abs(command));
+    }
     to_accel = -sign_of(command) * back;
     to_decel = -command - to_accel;
   }
