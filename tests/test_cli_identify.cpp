@@ -1,5 +1,4 @@
 // `inshape identify` / `inshape recommend` end to end on files written here with known truth.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -12,36 +11,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.hpp"
 #include "identify_signals.hpp"
 
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out, err;
-};
+using inshape_test::CliRun;
+using inshape_test::run_cli;
 
 std::string temp(const std::string& name) { return testing::TempDir() + "inshape_id_" + std::to_string(getpid()) + "_" + name; }
-
-CliRun run_cli(const std::string& args) {
-  static int calls = 0;
-  const std::string err_file = temp("stderr_" + std::to_string(++calls));
-  const std::string cmd = std::string(INSHAPE_CLI) + " " + args + " 2>" + err_file;
-  CliRun r{-1, {}, {}};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  std::remove(err_file.c_str());
-  return r;
-}
 
 std::string write_decay(const std::string& name, double f, double zeta, unsigned seed) {
   const auto t = inshape_test::uniform_times(20.0, 60.0);
