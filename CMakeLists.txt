@@ -22,6 +22,11 @@ set(INSHAPE_SANITIZE "" CACHE STRING "sanitizers for every target, e.g. address,
 if(INSHAPE_SANITIZE)
   add_compile_options(-fsanitize=${INSHAPE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${INSHAPE_SANITIZE})
+  # clang links a C program's sanitizer runtime without its C++ half, which our C++ libraries need
+  # (the C API test is a C program linked against them).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_link_options("$<$<LINK_LANGUAGE:C>:-fsanitize-link-c++-runtime;-lstdc++>")
+  endif()
 endif()
 
 include(GNUInstallDirs)

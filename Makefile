@@ -52,12 +52,17 @@ SOAK_SECONDS ?= 1800
 soak: build
 	@$(BUILD_DIR)/bin/inshape_soak --samples $(SOAK_SAMPLES) --seconds $(SOAK_SECONDS)
 
-# The whole C++ test suite under AddressSanitizer + UndefinedBehaviorSanitizer, then the CLI under
-# valgrind's leak checker.
+# One clang build serves both reliability checks (one full build fewer in CI): the whole C++ test
+# suite under AddressSanitizer + UndefinedBehaviorSanitizer (with libFuzzer's coverage
+# instrumentation, which changes no behaviour), then the CLI under valgrind's leak checker; `make fuzz`
+# builds the libFuzzer targets in the same tree.
 SANITIZE_DIR ?= build-sanitize
+FUZZ_DIR ?= $(SANITIZE_DIR)
+SANITIZE_FLAGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+  -DINSHAPE_FUZZ=ON -DINSHAPE_SANITIZE=fuzzer-no-link,address,undefined \
+  -DINSHAPE_BUILD_PYTHON=OFF -DINSHAPE_BUILD_BENCH=OFF -DINSHAPE_BUILD_EXAMPLES=OFF
 sanitize: deps
-	@cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINSHAPE_SANITIZE=address,undefined \
-	  -DINSHAPE_BUILD_PYTHON=OFF -DINSHAPE_BUILD_BENCH=OFF > $(SANITIZE_DIR).configure.log 2>&1 || (cat $(SANITIZE_DIR).configure.log; exit 1)
+	@cmake -S . -B $(SANITIZE_DIR) $(SANITIZE_FLAGS) > $(SANITIZE_DIR).configure.log 2>&1 || (cat $(SANITIZE_DIR).configure.log; exit 1)
 	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) -E package_consumer
@@ -66,14 +71,12 @@ sanitize: deps
 	@echo "sanitize: ASan+UBSan test suite and valgrind CLI run clean"
 
 # libFuzzer smoke runs (clang): FUZZ_SECONDS per target, seed corpus in fuzz/corpus/.
-FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 30
+FUZZ_TARGETS = design_spec velocity_csv impulses filter
 fuzz: deps
-	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DINSHAPE_FUZZ=ON \
-	  -DINSHAPE_SANITIZE=fuzzer-no-link,address,undefined -DINSHAPE_BUILD_PYTHON=OFF -DINSHAPE_BUILD_BENCH=OFF \
-	  -DINSHAPE_BUILD_TESTS=OFF -DINSHAPE_BUILD_EXAMPLES=OFF > $(FUZZ_DIR).configure.log 2>&1 || (cat $(FUZZ_DIR).configure.log; exit 1)
-	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_design_spec fuzz_velocity_csv fuzz_impulses fuzz_filter
-	@for t in design_spec velocity_csv impulses filter; do \
+	@cmake -S . -B $(FUZZ_DIR) $(SANITIZE_FLAGS) > $(FUZZ_DIR).configure.log 2>&1 || (cat $(FUZZ_DIR).configure.log; exit 1)
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(FUZZ_DIR)/corpus/$$t && \
 	  $(FUZZ_DIR)/bin/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -artifact_prefix=$(FUZZ_DIR)/crash-$$t- \
 	    $(FUZZ_DIR)/corpus/$$t fuzz/corpus/$$t 2> $(FUZZ_DIR)/fuzz_$$t.log || { tail -40 $(FUZZ_DIR)/fuzz_$$t.log; exit 1; }; \
