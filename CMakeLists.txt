@@ -81,6 +81,7 @@ inshape_library(inshape_core core
   src/command.cpp
   src/trace_csv.cpp
   src/filter.cpp
+  src/c_api.cpp
 )
 target_link_libraries(inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 # Sources whose headers do not mark their API with INSHAPE_API yet (the filter and command headers,
@@ -100,9 +101,10 @@ target_link_libraries(inshape_sim PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:
 inshape_library(inshape_io io src/design/spec_json.cpp src/io/shaper_file.cpp)
 target_link_libraries(inshape_io PUBLIC inshape_core inshape_design PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
-# The umbrella also holds the C API (inshape.h) and the filter exporters (filter_export.hpp): they
-# name shapers by spec string, which needs the whole vocabulary.
-inshape_library(inshape inshape src/spec.cpp src/c_api.cpp src/export/describe.cpp src/export/print_c.cpp
+# The C API (inshape.h) is in core; the umbrella gives it the whole shaper vocabulary
+# (src/c_api_vocabulary.cpp) and holds the filter exporters (filter_export.hpp): they name shapers
+# by spec string, which needs the whole vocabulary.
+inshape_library(inshape inshape src/spec.cpp src/c_api_vocabulary.cpp src/export/describe.cpp src/export/print_c.cpp
                 src/export/print_st.cpp src/export/print_json.cpp src/export/shaper_names.cpp)
 target_link_libraries(inshape PUBLIC inshape_core inshape_design inshape_sim inshape_io
                       PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Eigen3::Eigen>)

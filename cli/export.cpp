@@ -2,13 +2,16 @@
 // (the library's export.hpp does the work; this parses the options and writes the files).
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <memory>
+#include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "common.hpp"
+#include "output.hpp"
 #include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 #include "subcommands.hpp"
@@ -17,41 +20,27 @@ namespace inshape::cli {
 
 namespace {
 
-// All files or none: each is written to a temporary beside its target, and only when every one is
-// complete are they renamed into place (the temporaries are removed on any failure). Local to this
-// subcommand so it does not depend on how the other subcommands write (main's cli/output.hpp can
-// replace it on merge).
-void write_all(const std::filesystem::path& dir, const std::vector<ExportedFile>& files, std::string& listing) {
-  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> done;  // (temporary, target)
-  auto cleanup = [&] {
-    std::error_code ignored;
-    for (const auto& [tmp, target] : done) std::filesystem::remove(tmp, ignored);
+// "A:B" -> (A, B), both finite numbers (the option named in the error).
+std::pair<double, double> parse_range(const std::string& text, const char* option) {
+  const auto colon = text.find(':');
+  auto number = [&](const std::string& part) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (part.empty() || used != part.size() || !std::isfinite(v))
+      throw std::invalid_argument(fmt::format("{}: '{}' is not MIN:MAX with two finite numbers", option, text));
+    return v;
   };
-  for (const auto& f : files) {
-    const std::filesystem::path target = dir / f.filename;
-    const std::filesystem::path tmp = target.string() + ".tmp-inshape";
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      cleanup();
-      throw std::invalid_argument(fmt::format("--output: cannot write '{}'", target.string()));
-    }
-    done.emplace_back(tmp, target);
-    out << f.contents;
-    out.flush();
-    if (!out) {
-      cleanup();
-      throw std::runtime_error(fmt::format("--output: writing '{}' failed", target.string()));
-    }
-  }
-  for (const auto& [tmp, target] : done) {
-    std::error_code ec;
-    std::filesystem::rename(tmp, target, ec);
-    if (ec) {
-      cleanup();
-      throw std::invalid_argument(fmt::format("--output: cannot write '{}': {}", target.string(), ec.message()));
-    }
-    listing += target.string() + "\n";
-  }
+  if (colon == std::string::npos)
+    throw std::invalid_argument(fmt::format("{}: '{}' is not MIN:MAX with two finite numbers", option, text));
+  const double lo = number(text.substr(0, colon)), hi = number(text.substr(colon + 1));
+  if (!(lo > 0) || !(hi >= lo))
+    throw std::invalid_argument(fmt::format("{}: needs 0 < MIN <= MAX, got {}", option, text));
+  return {lo, hi};
 }
 
 }  // namespace
@@ -59,8 +48,9 @@ void write_all(const std::filesystem::path& dir, const std::vector<ExportedFile>
 void add_export(CLI::App& app, Emit emit) {
   auto* cmd = app.add_subcommand("export", "write the operator filter as self-contained C, IEC 61131-3 ST or JSON");
   struct Args {
-    std::string format, accel, decel, name = "inshape_filter", output, policy = "balanced";
-    bool estop = false;
+    std::string format, accel, decel, name = "inshape_filter", output, policy = "balanced", length_range, frequency_range;
+    bool estop = false, clamp = false;
+    double max_velocity = INFINITY, max_acceleration = INFINITY, max_command = FilterConfig{}.max_command;
     double sample_time = 0.0, jitter_window = FilterConfig{}.jitter_window_s,
            dip_return_fraction = FilterConfig{}.dip_return_fraction;
     ModeOptions mode;
@@ -81,6 +71,16 @@ void add_export(CLI::App& app, Emit emit) {
   cmd->add_option("--jitter-window", args->jitter_window, "balanced policy: jitter window [s]")->capture_default_str();
   cmd->add_option("--dip-return-fraction", args->dip_return_fraction, "balanced policy: dip return fraction 0..1")
       ->capture_default_str();
+  auto* lr = cmd->add_option("--cable-length-range", args->length_range,
+                              "LMIN:LMAX [m]: hoisting; the filter gets NAME_set_cable_length (C) and is sized for LMAX");
+  cmd->add_option("--frequency-range", args->frequency_range,
+                  "FMIN:FMAX [Hz]: the same by frequency (NAME_set_frequency)")->excludes(lr);
+  cmd->add_option("--max-velocity", args->max_velocity, "drive limit on |velocity| (flagged; clamped with --clamp)");
+  cmd->add_option("--max-acceleration", args->max_acceleration,
+                  "drive limit on |change| / Ts (flagged; clamped with --clamp)");
+  cmd->add_flag("--clamp", args->clamp, "clamp the output to --max-velocity / --max-acceleration");
+  cmd->add_option("--max-command", args->max_command, "|command| above this is rejected (previous held)")
+      ->capture_default_str();
   cmd->callback([args, emit] {
     const ExportFormat format = export_format_from_name(args->format);
     if (!(args->sample_time > 0) || !std::isfinite(args->sample_time))
@@ -97,14 +97,41 @@ void add_export(CLI::App& app, Emit emit) {
     config.policy = args->policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
     config.jitter_window_s = args->jitter_window;
     config.dip_return_fraction = args->dip_return_fraction;
-    const FilterDescription d = describe_filter(config, args->name, args->accel, args->decel);
+    config.max_command = args->max_command;
+    config.limits.max_velocity = args->max_velocity;
+    config.limits.max_acceleration = args->max_acceleration;
+    config.limits.clamp = args->clamp;
+    if (args->clamp && std::isinf(args->max_velocity) && std::isinf(args->max_acceleration))
+      throw std::invalid_argument("--clamp: give --max-velocity and/or --max-acceleration to clamp to");
+    FilterDescription d;
+    if (!args->length_range.empty() || !args->frequency_range.empty()) {
+      HoistRange range;
+      range.by_cable_length = !args->length_range.empty();
+      std::tie(range.min, range.max) = range.by_cable_length
+                                           ? parse_range(args->length_range, "--cable-length-range")
+                                           : parse_range(args->frequency_range, "--frequency-range");
+      range.gravity = args->mode.gravity;
+      d = describe_hoisting_filter(config, range, args->name, args->accel, args->decel);
+    } else {
+      d = describe_filter(config, args->name, args->accel, args->decel);
+    }
     const auto files = export_filter(d, format);  // everything generated before anything is written
     std::error_code ec;
     std::filesystem::create_directories(args->output, ec);
     if (ec || !std::filesystem::is_directory(args->output))
       throw std::invalid_argument(fmt::format("--output: cannot create directory '{}'", args->output));
+    // All files or none: each goes to a temporary beside its target (output.hpp: special files such
+    // as /dev/null or a FIFO are written in place, a symlink's target is replaced); only when every
+    // one is complete are they renamed into place. An error before that removes the temporaries.
+    std::vector<std::unique_ptr<OutputFile>> outputs;
     std::string text;
-    write_all(args->output, files, text);
+    for (const auto& f : files) {
+      const std::string target = (std::filesystem::path(args->output) / f.filename).string();
+      outputs.push_back(std::make_unique<OutputFile>(target, "--output"));
+      outputs.back()->write(f.contents);
+      text += target + "\n";
+    }
+    for (auto& o : outputs) o->commit();
     emit({text});
   });
 }

@@ -1,7 +1,11 @@
 // The C API (include/inshape/inshape.h) over the C++ library: every entry point that can throw
 // catches at the boundary and turns the exception into an error code and a thread-local message.
+// Built into inshape::core: the filter needs no solver. Shaper names go through a registry
+// (detail/c_api_registry.hpp): the core families, or the full vocabulary once the umbrella library
+// is loaded.
 #include "inshape/inshape.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -15,7 +19,8 @@
 
 #include "inshape/analysis.hpp"
 #include "inshape/error.hpp"
-#include "inshape/filter_export.hpp"
+#include "detail/c_api_registry.hpp"
+#include "inshape/registry.hpp"
 #include "inshape/filter.hpp"
 
 // The C status bits are the C++ ones.
@@ -37,6 +42,13 @@ struct inshape_filter {
 namespace {
 
 thread_local std::string g_error;
+
+std::atomic<inshape::detail::RegistryGetter> g_registry{nullptr};
+
+const inshape::ShaperRegistry& c_api_registry() {
+  const auto get = g_registry.load(std::memory_order_acquire);
+  return get ? get() : inshape::family_registry();
+}
 
 inshape_error fail(inshape_error code, const std::string& message) {
   g_error = message;
@@ -82,6 +94,10 @@ void convert(const inshape::FilterOutput& o, inshape_output& out) {
 }
 
 }  // namespace
+
+namespace inshape::detail {
+void set_c_api_registry(RegistryGetter get) noexcept { g_registry.store(get, std::memory_order_release); }
+}  // namespace inshape::detail
 
 extern "C" {
 
@@ -202,7 +218,7 @@ inshape_error inshape_design_named(const char* name, double frequency_hz, double
     if (name == nullptr || count == nullptr)
       return fail(INSHAPE_ERROR_INVALID_ARGUMENT, "inshape_design_named: name and count must be non-NULL");
     *count = 0;
-    const inshape::Shaper s = inshape::shaper_from_name(name, inshape::Mode(frequency_hz, damping));
+    const inshape::Shaper s = c_api_registry().parse(name, inshape::Mode(frequency_hz, damping));
     *count = s.size();
     if (capacity < s.size() || amplitudes == nullptr || times == nullptr)
       return fail(INSHAPE_ERROR_BUFFER_TOO_SMALL,

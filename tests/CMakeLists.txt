@@ -88,6 +88,14 @@ target_compile_options(test_c_api PRIVATE -Wall -Wextra -Werror -pedantic)
 target_include_directories(test_c_api PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(test_c_api PRIVATE inshape m)
 add_test(NAME c_api COMMAND test_c_api)
+# The same program against inshape::core alone: the C API's filter part needs no NLopt.
+add_executable(test_c_api_core test_c_api.c)
+set_target_properties(test_c_api_core PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(test_c_api_core PRIVATE -Wall -Wextra -Werror -pedantic)
+target_compile_definitions(test_c_api_core PRIVATE INSHAPE_CORE_ONLY)
+target_include_directories(test_c_api_core PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(test_c_api_core PRIVATE inshape_core m)
+add_test(NAME c_api_core COMMAND test_c_api_core)
 
 if(INSHAPE_BUILD_CLI)
   # `inshape export --format c` for a few configurations, at build time; the generated C is compiled
@@ -114,6 +122,17 @@ if(INSHAPE_BUILD_CLI)
   inshape_export_case(exp_paper --accel-shaper zv --decel-shaper zv-zo --policy paper --frequency 1.2 --sample-time 0.001)
   inshape_export_case(exp_window --accel-shaper zvd --decel-shaper zv-zo --frequency 0.3 --damping 0.1 --sample-time 0.01
                       --jitter-window 0.5 --dip-return-fraction 0.4)
+  # Drive limits (clamping) and hoisting (run-time retuning over a range).
+  inshape_export_case(exp_clamp --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --sample-time 0.004
+                      --max-velocity 0.8 --max-acceleration 0.6 --clamp)
+  inshape_export_case(exp_hoist --accel-shaper zv --decel-shaper zv-zo --cable-length 5 --cable-length-range 2:12
+                      --sample-time 0.004)
+  inshape_export_case(exp_hoist_estop --accel-shaper zvd --estop --frequency 0.4 --damping 0.05
+                      --frequency-range 0.25:0.7 --sample-time 0.005 --max-velocity 0.9 --max-acceleration 0.8 --clamp)
+  inshape_export_case(exp_hoist_single --accel-shaper ei --cable-length 3 --cable-length-range 1.5:8 --damping 0.02
+                      --sample-time 0.01)
+  inshape_export_case(exp_hoist_paper --accel-shaper zvd --decel-shaper zv-zo --policy paper --frequency 0.5
+                      --damping 0.1 --frequency-range 0.3:1 --sample-time 0.002)
   add_library(inshape_export_c STATIC ${INSHAPE_EXPORT_SOURCES})
   set_target_properties(inshape_export_c PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(inshape_export_c PRIVATE -Wall -Wextra -Werror -pedantic -O2)

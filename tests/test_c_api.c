@@ -12,6 +12,13 @@
 
 #include "inshape/inshape.h"
 
+/* Against core alone `zv-zo` means solving, which needs inshape::design: core has the Table I fit. */
+#ifdef INSHAPE_CORE_ONLY
+#define ZV_ZO "zv-zo:fit"
+#else
+#define ZV_ZO "zv-zo"
+#endif
+
 static int failures = 0;
 #define CHECK(cond)                                                      \
   do {                                                                   \
@@ -77,7 +84,7 @@ static void test_dual_named_block_and_retune(void) {
   CHECK(inshape_design_named("zv", 0.5, 0.0, acc_a, acc_t, 64, &na) == INSHAPE_OK);
   CHECK(na == 2);
   NEAR(acc_t[1], 1.0, 1e-12); /* half the 2 s period */
-  CHECK(inshape_design_named("zv-zo", 0.5, 0.0, dec_a, dec_t, 64, &nd) == INSHAPE_OK);
+  CHECK(inshape_design_named(ZV_ZO, 0.5, 0.0, dec_a, dec_t, 64, &nd) == INSHAPE_OK);
   CHECK(nd >= 3);
   /* Zero overtravel: sum A_i t_i = 0 (seed eq 2). */
   {
@@ -124,13 +131,13 @@ static void test_dual_named_block_and_retune(void) {
   {
     inshape_impulses a, d;
     CHECK(inshape_design_named("zv", 0.4, 0.0, acc_a, acc_t, 64, &na) == INSHAPE_OK);
-    CHECK(inshape_design_named("zv-zo", 0.4, 0.0, dec_a, dec_t, 64, &nd) == INSHAPE_OK);
+    CHECK(inshape_design_named(ZV_ZO, 0.4, 0.0, dec_a, dec_t, 64, &nd) == INSHAPE_OK);
     a.amplitudes = acc_a, a.times = acc_t, a.count = na;
     d.amplitudes = dec_a, d.times = dec_t, d.count = nd;
     CHECK(inshape_filter_retune(f, a, d, 0.4, 0.0, &st) == INSHAPE_OK);
     CHECK(st == INSHAPE_STATUS_OK);
     CHECK(inshape_design_named("zv", 0.05, 0.0, acc_a, acc_t, 64, &na) == INSHAPE_OK);
-    CHECK(inshape_design_named("zv-zo", 0.05, 0.0, dec_a, dec_t, 64, &nd) == INSHAPE_OK);
+    CHECK(inshape_design_named(ZV_ZO, 0.05, 0.0, dec_a, dec_t, 64, &nd) == INSHAPE_OK);
     CHECK(inshape_filter_retune(f, a, d, 0.05, 0.0, &st) == INSHAPE_ERROR_INVALID_ARGUMENT);
     CHECK((st & INSHAPE_STATUS_RETUNE_REJECTED) != 0);
     CHECK(strstr(inshape_last_error(), "capacity") != NULL);
@@ -184,7 +191,30 @@ static void test_errors_and_vibration(void) {
   inshape_filter_destroy(NULL);
 }
 
+/* Which vocabulary inshape_design_named() reaches: linked against inshape::core alone (ctest
+ * c_api_core, INSHAPE_CORE_ONLY) the core families, and the numerical designs are an error naming
+ * the allowed names; with the umbrella library they are designed (SI-ZO needs the solver). */
+static void test_vocabulary(void) {
+  double a[64], t[64];
+  size_t n = 0;
+#ifdef INSHAPE_CORE_ONLY
+  CHECK(inshape_design_named("si-zo", 0.5, 0.0, a, t, 64, &n) == INSHAPE_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(inshape_last_error(), "si-zo") != NULL);
+  CHECK(strstr(inshape_last_error(), "zvd") != NULL); /* the allowed names are listed */
+  CHECK(inshape_design_named("zv-zo", 0.5, 0.0, a, t, 64, &n) == INSHAPE_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(inshape_last_error(), "zv-zo:fit") != NULL); /* says what core has instead */
+#else
+  CHECK(inshape_design_named("si-zo", 0.5, 0.0, a, t, 64, &n) == INSHAPE_OK);
+  CHECK(n >= 3);
+#endif
+  CHECK(inshape_design_named("ei:vtol=0.05", 0.5, 0.0, a, t, 64, &n) == INSHAPE_OK);
+  CHECK(n == 3);
+  NEAR(a[0] + a[1] + a[2], 1.0, 1e-12);
+  NEAR(t[2], 2.0, 1e-12); /* EI spans one period */
+}
+
 int main(void) {
+  test_vocabulary();
   test_step_through_zv();
   test_dual_named_block_and_retune();
   test_errors_and_vibration();

@@ -2,7 +2,7 @@
 // (parsed back and run through an independent convolution), and the Structured Text / PLCopen XML
 // output against golden files (tests/golden/; INSHAPE_UPDATE_GOLDEN=1 rewrites them). The ST is run
 // and syntax-checked by tests/python/test_export_st.py.
-#include <sys/wait.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.hpp"
 #include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 
@@ -24,37 +25,10 @@ namespace {
 namespace fs = std::filesystem;
 using namespace inshape;
 
-struct CliResult {
-  int code;
-  std::string out, err;
-};
+using inshape_test::slurp;
 
-CliResult cli(const std::string& args) {
-  static int calls = 0;
-  const std::string err_file = testing::TempDir() + "inshape_export_err_" + std::to_string(getpid()) + "_" +
-                               std::to_string(++calls);
-  CliResult r{-1, {}, {}};
-  FILE* p = popen((std::string(INSHAPE_CLI) + " " + args + " 2>" + err_file).c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  std::remove(err_file.c_str());
-  return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+// The CLI through the shared runner (tests/cli_run.hpp).
+inshape_test::CliRun cli(const std::string& args) { return inshape_test::run_cli(args); }
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::path(testing::TempDir()) / ("inshape_export_" + name + "_" + std::to_string(getpid()));
@@ -64,11 +38,11 @@ fs::path fresh_dir(const std::string& name) {
 
 TEST(Export, JsonTablesAreTheFiltersAndReproduceItsOutput) {
   const fs::path dir = fresh_dir("json");
-  const CliResult r = cli("export --format json --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --damping 0.05 "
+  const inshape_test::CliRun r = cli("export --format json --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --damping 0.05 "
                     "--sample-time 0.01 --name crane_x --output " + dir.string());
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("crane_x.json"), std::string::npos);
-  const auto j = nlohmann::json::parse(slurp(dir / "crane_x.json"));
+  const auto j = nlohmann::json::parse(slurp((dir / "crane_x.json").string()));
   EXPECT_EQ(j["kind"], "dual");
   EXPECT_EQ(j["policy"], "balanced");
   EXPECT_DOUBLE_EQ(j["sample_period_s"].get<double>(), 0.01);
@@ -127,56 +101,120 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
       {"--format st --accel-shaper zv --sample-time 0.01 --name filter", "Structured Text keyword"},  // the bench's instance
       {"--format c --accel-shaper zv --sample-time 0.01 --name end_if", "Structured Text keyword"},
       {"--format c --accel-shaper zv --sample-time 0.01 --name _x", "--name"},
+      // hoisting and limits
+      {"--format c --accel-shaper zv --cable-length 5 --cable-length-range 12:2 --sample-time 0.01", "--cable-length-range"},
+      {"--format c --accel-shaper zv --cable-length 5 --cable-length-range two:12 --sample-time 0.01", "MIN:MAX"},
+      {"--format c --accel-shaper zv --cable-length 5 --cable-length-range 2 --sample-time 0.01", "MIN:MAX"},
+      {"--format c --accel-shaper zv --cable-length 20 --cable-length-range 2:12 --sample-time 0.01", "must lie in the range"},
+      {"--format c --accel-shaper zv --frequency 1 --frequency-range 0.5:3 --sample-time 0.1", "--frequency-range: at"},
+      {"--format st --accel-shaper zv --cable-length 5 --cable-length-range 2:12 --sample-time 0.01", "--format st"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --clamp", "--clamp"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --max-velocity 0", "max velocity"},
   };
   for (const Bad& b : bad) {
-    const CliResult r = cli("export " + b.args + " --output " + dir.string());
-    EXPECT_EQ(r.code, 2) << b.args;
+    const inshape_test::CliRun r = cli("export " + b.args + " --output " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << b.args;
     EXPECT_NE(r.err.find(b.message), std::string::npos) << b.args << ": " << r.err;
     EXPECT_TRUE(r.out.empty());
     EXPECT_FALSE(fs::exists(dir) && !fs::is_empty(dir)) << b.args;
   }
   EXPECT_NE(cli("export --format c --accel-shaper zv --decel-shaper zv-zo --estop --sample-time 0.01 --output " +
-                dir.string()).code, 0);
+                dir.string()).exit_code, 0);
 }
 
 // Golden files: the exported ST and PLCopen XML for one configuration. A change in the printer or
 // in the digitized tables shows up here as a diff to review.
 TEST(Export, StructuredTextAndPlcOpenMatchGoldenFiles) {
   const fs::path dir = fresh_dir("st");
-  const CliResult r = cli("export --format st --accel-shaper zv --decel-shaper zv-zo:fit --frequency 0.5 --sample-time 0.05 "
+  const inshape_test::CliRun r = cli("export --format st --accel-shaper zv --decel-shaper zv-zo:fit --frequency 0.5 --sample-time 0.05 "
                     "--name CraneSway --output " + dir.string());
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path golden = fs::path(INSHAPE_SOURCE_DIR) / "tests" / "golden";
   for (const char* f : {"CraneSway.st", "CraneSway.xml", "CraneSway_test.st"}) {
-    const std::string got = slurp(dir / f);
+    const std::string got = slurp((dir / f).string());
     ASSERT_FALSE(got.empty()) << f;
     if (std::getenv("INSHAPE_UPDATE_GOLDEN")) {
       std::ofstream(golden / f, std::ios::binary) << got;
       continue;
     }
-    EXPECT_EQ(got, slurp(golden / f)) << f << " differs from tests/golden/" << f
+    EXPECT_EQ(got, slurp((golden / f).string())) << f << " differs from tests/golden/" << f
                                       << " (INSHAPE_UPDATE_GOLDEN=1 ctest -R Export rewrites it after review)";
   }
   // The XML carries the ST body and the block interface.
-  const std::string xml = slurp(dir / "CraneSway.xml");
+  const std::string xml = slurp((dir / "CraneSway.xml").string());
   for (const char* s : {"pouType=\"functionBlock\"", "<inputVars>", "name=\"Command\"", "name=\"PredictedStop\"",
                         "<localVars constant=\"true\">", "<ST>", "END_IF;"})
     EXPECT_NE(xml.find(s), std::string::npos) << s;
   fs::remove_all(dir);
 }
 
-TEST(Export, DescribeRejectsDriveLimits) {
+TEST(Export, DescribeCarriesDriveLimitsAndTheHoistingCapacity) {
   FilterConfig c;
   c.sample_period = 0.01;
   c.accel_shaper = shaper_from_name("zv", c.mode);
   c.limits.max_velocity = 1.0;
-  EXPECT_THROW(describe_filter(c, "x"), std::invalid_argument);
-  c.limits.max_velocity = std::numeric_limits<double>::infinity();
+  c.limits.clamp = true;
   const FilterDescription d = describe_filter(c, "x");
+  EXPECT_EQ(d.limits.max_velocity, 1.0);
+  EXPECT_TRUE(d.limits.clamp);
   EXPECT_EQ(d.capacity, OperatorFilter(c).capacity_samples());
   EXPECT_GE(d.ring_size, d.capacity + 2);
   EXPECT_EQ(d.ring_size & (d.ring_size - 1), 0u);
   EXPECT_FALSE(d.dual);
+  EXPECT_FALSE(d.hoisting);
+  // Hoisting from 1 Hz down to 0.25 Hz: the capacity holds the ZV at 0.25 Hz (half a period, 2 s).
+  HoistRange r;
+  r.min = 0.25;
+  r.max = 2.0;
+  const FilterDescription h = describe_hoisting_filter(c, r, "x");
+  EXPECT_TRUE(h.hoisting);
+  EXPECT_GE(h.capacity, 204u);  // ceil(2 s / Ts) + 4, as OperatorFilter sizes a retune capacity
+  EXPECT_LE(h.capacity, 205u);
+  EXPECT_EQ(h.capacity, OperatorFilter(hoisting_config(c, r)).capacity_samples());
+  EXPECT_EQ(h.bench.retunes.size(), 6u);
+  c.max_shaper_duration_s = 3;
+  EXPECT_THROW(describe_filter(c, "x"), std::invalid_argument);
+}
+
+// The files go through the CLI's output helper: a symlink in the output directory stays a symlink
+// (its target gets the file), and nothing is left half written.
+TEST(Export, WritesThroughSymlinksAndLeavesNoTemporaries) {
+  const fs::path dir = fresh_dir("links");
+  fs::create_directories(dir / "real");
+  std::ofstream(dir / "real" / "old.json") << "old";
+  fs::create_symlink(dir / "real" / "old.json", dir / "crane_l.json");
+  const inshape_test::CliRun r = cli("export --format json --accel-shaper zv --frequency 0.5 --sample-time 0.01 "
+                                     "--name crane_l --output " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir / "crane_l.json"));
+  EXPECT_NE(slurp((dir / "real" / "old.json").string()).find("\"crane_l\""), std::string::npos);
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) entries += e.path().filename() != "real";
+  EXPECT_EQ(entries, 1u);  // crane_l.json only: no temporaries
+  fs::remove_all(dir);
+}
+
+// Golden files for the hoisting C export and an ST block with clamping drive limits.
+TEST(Export, HoistingCAndClampingStMatchGoldenFiles) {
+  const fs::path dir = fresh_dir("golden2");
+  const fs::path golden = fs::path(INSHAPE_SOURCE_DIR) / "tests" / "golden";
+  const inshape_test::CliRun a = cli("export --format c --accel-shaper zv --decel-shaper zv-zo --cable-length 4 "
+                                     "--cable-length-range 2:8 --sample-time 0.05 --name hoist_crane --output " + dir.string());
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const inshape_test::CliRun b = cli("export --format st --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --sample-time 0.05 "
+                                     "--max-velocity 0.8 --max-acceleration 0.5 --clamp --name ClampSway --output " + dir.string());
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  for (const char* f : {"hoist_crane.h", "hoist_crane.c", "hoist_crane_test.c", "ClampSway.st"}) {
+    const std::string got = slurp((dir / f).string());
+    ASSERT_FALSE(got.empty()) << f;
+    if (std::getenv("INSHAPE_UPDATE_GOLDEN")) {
+      std::ofstream(golden / f, std::ios::binary) << got;
+      continue;
+    }
+    EXPECT_EQ(got, slurp((golden / f).string())) << f << " differs from tests/golden/" << f
+                                                 << " (INSHAPE_UPDATE_GOLDEN=1 ctest -R Export rewrites it after review)";
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -16,7 +17,12 @@
 #include "inshape/filter.hpp"
 
 extern "C" {
+#include "exp_clamp.h"
 #include "exp_ei_single.h"
+#include "exp_hoist.h"
+#include "exp_hoist_estop.h"
+#include "exp_hoist_paper.h"
+#include "exp_hoist_single.h"
 #include "exp_paper.h"
 #include "exp_window.h"
 #include "exp_zv_zvzo.h"
@@ -35,6 +41,8 @@ struct Generated {
   double (*position)(const void*);
   double (*predicted_stop)(const void*);
   uint32_t (*status)(const void*);
+  uint32_t (*retune)(void*, double) = nullptr;  // hoisting: NAME_set_cable_length / NAME_set_frequency
+  std::size_t capacity = 0;                      // hoisting: NAME_CAPACITY
 };
 
 #define INSHAPE_GENERATED(N)                                                                              \
@@ -44,6 +52,14 @@ struct Generated {
             [](const void* s) { return N##_position(static_cast<const N##_state*>(s)); },                \
             [](const void* s) { return N##_predicted_stop(static_cast<const N##_state*>(s)); },          \
             [](const void* s) { return N##_status(static_cast<const N##_state*>(s)); }}
+
+#define INSHAPE_GENERATED_HOIST(N, SET)                                                                   \
+  [] {                                                                                                    \
+    Generated g = INSHAPE_GENERATED(N);                                                                   \
+    g.retune = [](void* s, double v) { return N##_##SET(static_cast<N##_state*>(s), v); };                \
+    g.capacity = N##_CAPACITY;                                                                            \
+    return g;                                                                                             \
+  }()
 
 // A crane operator: joystick steps quantized to 1 % of full speed, held for 0.05..4 s, with sensor
 // jitter (+-1 count) on some holds, jogs (20..300 ms), reversals, releases that settle, and rare
@@ -81,8 +97,17 @@ std::vector<double> operator_input(std::size_t n, double ts, unsigned seed) {
 struct Case {
   const char* name;
   Generated gen;
-  FilterConfig config;
+  FilterConfig config;  // hoisting: as hoisting_config() makes it
+  std::optional<HoistRange> range;
 };
+
+HoistRange hoist(bool by_length, double lo, double hi) {
+  HoistRange r;
+  r.by_cable_length = by_length;
+  r.min = lo;
+  r.max = hi;
+  return r;
+}
 
 FilterConfig config(const char* accel, const char* decel, bool estop, const Mode& mode, double ts,
                     ChangePolicy policy = ChangePolicy::kBalanced) {
@@ -109,6 +134,24 @@ std::vector<Case> cases() {
   w.jitter_window_s = 0.5;
   w.dip_return_fraction = 0.4;
   v.push_back({"exp_window", INSHAPE_GENERATED(exp_window), w});
+  FilterConfig cl = config("zv", "zv-zo", false, Mode(0.5), 0.004);
+  cl.limits.max_velocity = 0.8;
+  cl.limits.max_acceleration = 0.6;
+  cl.limits.clamp = true;
+  v.push_back({"exp_clamp", INSHAPE_GENERATED(exp_clamp), cl});
+  const HoistRange h1 = hoist(true, 2, 12), h2 = hoist(false, 0.25, 0.7), h3 = hoist(true, 1.5, 8),
+                   h4 = hoist(false, 0.3, 1.0);
+  v.push_back({"exp_hoist", INSHAPE_GENERATED_HOIST(exp_hoist, set_cable_length),
+               hoisting_config(config("zv", "zv-zo", false, Mode::from_cable_length(5.0), 0.004), h1), h1});
+  FilterConfig he = config("zvd", nullptr, true, Mode(0.4, 0.05), 0.005);
+  he.limits.max_velocity = 0.9;
+  he.limits.max_acceleration = 0.8;
+  he.limits.clamp = true;
+  v.push_back({"exp_hoist_estop", INSHAPE_GENERATED_HOIST(exp_hoist_estop, set_frequency), hoisting_config(he, h2), h2});
+  v.push_back({"exp_hoist_single", INSHAPE_GENERATED_HOIST(exp_hoist_single, set_cable_length),
+               hoisting_config(config("ei", nullptr, false, Mode::from_cable_length(3.0, 0.02), 0.01), h3), h3});
+  v.push_back({"exp_hoist_paper", INSHAPE_GENERATED_HOIST(exp_hoist_paper, set_frequency),
+               hoisting_config(config("zvd", "zv-zo", false, Mode(0.5, 0.1), 0.002, ChangePolicy::kPaper), h4), h4});
   return v;
 }
 
@@ -123,10 +166,39 @@ TEST_P(ExportC, MatchesTheCppFilterOnAMillionOperatorSamples) {
   const std::size_t n = 1000000;
   const auto u = operator_input(n, c.config.sample_period, 1234u + static_cast<unsigned>(GetParam()));
   double dv = 0, dx = 0, ds = 0, max_x = 0;
-  std::size_t settled_holds = 0, bad = 0;
+  std::size_t settled_holds = 0, bad = 0, retunes = 0, held = 0, rejected = 0, clamped = 0;
   FilterOutput out;
+  // Hoisting: a new cable length (frequency) every 0.2..4 s, uniform in the range; 1 in 10 is out of
+  // range (or NaN) and must be rejected by the generated code, leaving the tuning unchanged.
+  std::mt19937_64 rng(99u + static_cast<unsigned>(GetParam()));
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  auto next_gap = [&] { return static_cast<std::size_t>((0.2 + 3.8 * uni(rng)) / c.config.sample_period); };
+  std::size_t next_retune = c.range ? next_gap() : n;
+  if (c.range) {
+    ASSERT_EQ(filter.capacity_samples(), c.gen.capacity) << c.name;
+  }
   for (std::size_t k = 0; k < n; ++k) {
+    if (k == next_retune) {
+      next_retune += next_gap();
+      const HoistRange& r = *c.range;
+      const double pick = uni(rng);
+      if (pick < 0.1) {
+        const double bad_value = pick < 0.03 ? std::nan("") : (pick < 0.06 ? r.min * (1 - 1e-9) : r.max * (1 + 1e-9) + 1e3 * uni(rng));
+        ASSERT_EQ(c.gen.retune(c.gen.state.get(), bad_value), static_cast<uint32_t>(Status::kRetuneRejected))
+            << c.name << " value " << bad_value;
+        ++rejected;
+      } else {
+        const double value = r.min + (r.max - r.min) * uni(rng);
+        const Status want = filter.retune(hoisting_prepare(filter, c.config, r.frequency_of(value)));
+        ASSERT_EQ(c.gen.retune(c.gen.state.get(), value), static_cast<uint32_t>(want)) << c.name << " sample " << k;
+        ++retunes;
+        if (want == Status::kRetunePending) ++held;
+        // The prediction counts the retune before the next step.
+        ds = std::max(ds, rel(c.gen.predicted_stop(c.gen.state.get()), filter.predicted_stop()));
+      }
+    }
     const Status s = filter.update(u[k], out);
+    if (has(s, Status::kVelocityLimit) || has(s, Status::kAccelerationLimit)) ++clamped;
     const double y = c.gen.step(c.gen.state.get(), u[k]);
     dv = std::max(dv, rel(y, out.velocity));
     dx = std::max(dx, rel(c.gen.position(c.gen.state.get()), out.position));
@@ -141,13 +213,19 @@ TEST_P(ExportC, MatchesTheCppFilterOnAMillionOperatorSamples) {
     }
   }
   std::printf("%s: max relative difference velocity %.3g, position %.3g, predicted stop %.3g (|x| up to %.3g, "
-              "%zu flagged samples)\n",
-              c.name, dv, dx, ds, max_x, bad);
+              "%zu flagged samples, %zu at a drive limit, %zu retunes of which %zu held, %zu rejected)\n",
+              c.name, dv, dx, ds, max_x, bad, clamped, retunes, held, rejected);
   EXPECT_GT(bad, 0u);             // the invalid samples were exercised
   EXPECT_GT(settled_holds, 1000u);  // and the re-anchoring
+  if (c.config.limits.clamp) EXPECT_GT(clamped, 1000u);  // the limits were hit
+  if (c.range) {
+    EXPECT_GT(retunes, 200u);
+    EXPECT_GT(held, 0u);  // a retune during a switch in flight (latest wins)
+    EXPECT_GT(rejected, 10u);
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, ExportC, testing::Range(0, 5),
+INSTANTIATE_TEST_SUITE_P(Cases, ExportC, testing::Range(0, 10),
                          [](const testing::TestParamInfo<int>& i) { return std::string(cases()[static_cast<std::size_t>(i.param)].name); });
 
 // The generated C after the C++ reset semantics: init restarts at rest, position 0.
@@ -161,6 +239,45 @@ TEST(ExportCInit, RestartsAtRest) {
   EXPECT_EQ(exp_zv_zvzo_step(&s, 0.0), 0.0);
   EXPECT_EQ(exp_zv_zvzo_position(&s), 0.0);
   EXPECT_EQ(exp_zv_zvzo_predicted_stop(&s), 0.0);
+}
+
+// Out-of-range lengths give a status and leave the tuning alone; the buffers are sized for the
+// slowest mode, so the longest cable of the range still fits.
+TEST(ExportCHoist, RejectsOutOfRangeAndKeepsTheTuning) {
+  static exp_hoist_state s;
+  exp_hoist_init(&s);
+  const double f0 = exp_hoist_frequency(&s);
+  EXPECT_NEAR(f0, Mode::from_cable_length(5.0).frequency_hz(), 1e-15);
+  for (double bad : {0.0, -1.0, 1.999999, 12.000001, 1e300, std::nan(""), HUGE_VAL}) {
+    EXPECT_EQ(exp_hoist_set_cable_length(&s, bad), exp_hoist_STATUS_RETUNE_REJECTED) << bad;
+    EXPECT_EQ(exp_hoist_frequency(&s), f0);
+  }
+  EXPECT_EQ(exp_hoist_set_frequency(&s, 10.0), exp_hoist_STATUS_RETUNE_REJECTED);
+  // Both ends are accepted; the longest cable's shapers fit the capacity.
+  EXPECT_EQ(exp_hoist_set_cable_length(&s, 12.0), exp_hoist_STATUS_OK);
+  EXPECT_EQ(exp_hoist_set_cable_length(&s, 2.0), exp_hoist_STATUS_OK);
+  EXPECT_EQ(exp_hoist_set_cable_length(&s, 12.0), exp_hoist_STATUS_OK);
+  for (int k = 0; k < 20000; ++k) exp_hoist_step(&s, 0.5);
+  EXPECT_EQ(exp_hoist_step(&s, 0.5), 0.5);
+  EXPECT_NEAR(exp_hoist_frequency(&s), Mode::from_cable_length(12.0).frequency_hz(), 1e-15);
+}
+
+// What "times scale with 1 / f" is exact for: the designs whose impulse times are a fixed multiple of
+// the damped period and whose amplitudes depend on the damping only (ZV, ZVD, EI; the ZV-ZO fit of
+// seed Table I is in periods too). A design retuned by scaling equals the design made at the new
+// frequency.
+TEST(ExportCHoist, ScalingTheTimesIsTheDesignAtTheNewFrequency) {
+  for (const char* name : {"zv", "zvd", "ei", "zv-zo"})
+    for (double zeta : {0.0, 0.05, 0.1}) {
+      const Mode m0(0.5, zeta), m1(0.27, zeta);
+      const Shaper scaled = shaper_from_name(name, m0).retuned(0.5, 0.27);
+      const Shaper direct = shaper_from_name(name, m1);
+      ASSERT_EQ(scaled.size(), direct.size()) << name;
+      for (std::size_t i = 0; i < direct.size(); ++i) {
+        EXPECT_NEAR(scaled[i].amplitude, direct[i].amplitude, 1e-12) << name << " zeta " << zeta;
+        EXPECT_NEAR(scaled[i].time, direct[i].time, 1e-12 * direct.duration()) << name << " zeta " << zeta;
+      }
+    }
 }
 
 }  // namespace

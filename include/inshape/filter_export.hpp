@@ -3,18 +3,21 @@
 //
 // One internal description (FilterDescription: the digitized tap tables exactly as the C++
 // OperatorFilter holds them, its capacity, ring size and policy parameters) is the single source the
-// printers read. The generated code is the algorithm of src/filter.cpp for a filter that is never
-// retuned (no switch in flight, no pending retune) and has no drive limits (clamping belongs to the
-// drive); the arithmetic is written in the same order, so with IEEE doubles and no FMA contraction
-// it gives the C++ filter's numbers (the tests compare them on 1e6 samples to 1e-12).
+// printers read. The generated code is the algorithm of src/filter.cpp, drive limits (clamping)
+// included: for a filter that is never retuned (no switch in flight, no pending retune), or, with a
+// hoisting range (C only), with retune() and a run-time digitizer. The arithmetic is written in the
+// same order, so with IEEE doubles and no FMA contraction it gives the C++ filter's numbers (the
+// tests compare them on 1e6 samples to 1e-12).
 // docs/deploy.md shows how to use the output.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "inshape/filter.hpp"
 #include "inshape/filter_config.hpp"
 #include "inshape/mode.hpp"
 #include "inshape/shaper.hpp"
@@ -25,6 +28,7 @@ struct TapTable {
   std::vector<double> amplitude;
   std::vector<std::uint32_t> delay;  // samples
   double moment = 0.0;               // sum amplitude * delay, in tap order (as DigitalShaper)
+  double abs_sum = 0.0;              // sum |amplitude| (the clamping prediction's gain bound)
 };
 
 // The test bench shipped with every export: a realistic operator trace (accelerate in joystick
@@ -35,14 +39,35 @@ struct BenchSegment {
   std::int64_t samples;
   bool jitter;  // + 0.01 when k % 7 == 3, - 0.01 when k % 11 == 5 (k counts from 0 over the trace)
 };
+// Hoisting benches: before sample `sample`, the bench retunes to `value` (a cable length [m] or a
+// frequency [Hz], as the range was given).
+struct BenchRetune {
+  std::int64_t sample;
+  double value;
+};
 struct TestBench {
   std::vector<BenchSegment> segments;
+  std::vector<BenchRetune> retunes;  // hoisting only
   std::vector<std::int64_t> check_sample;
   std::vector<double> velocity, position, predicted_stop;  // at check_sample
   std::int64_t samples = 0;
 };
 // The command of the bench at sample k of segment `seg` (the rule above).
 double bench_command(const BenchSegment& seg, std::int64_t k);
+
+// Hoisting (--cable-length-range / --frequency-range): the exported filter is sized for the slowest
+// mode of the range and re-digitizes its shapers at run time. The shapers designed at the export's
+// mode (frequency f0) are kept as continuous impulses; for a new frequency f their times are scaled by
+// f0 / f (Shaper::retuned) and digitized for Mode(f, damping) with DigitizeMethod::kSplitKeepMode,
+// exactly what OperatorFilter::prepare + retune get from hoisting_prepare() below.
+struct HoistRange {
+  bool by_cable_length = false;  // the range (and the run-time input) is a cable length [m]
+  double min = 0, max = 0;       // [m] or [Hz], as given
+  double gravity = kStandardGravity;
+  double frequency_min() const;  // [Hz] of the range
+  double frequency_max() const;
+  double frequency_of(double value) const;  // a value of the range's kind -> [Hz]
+};
 
 struct FilterDescription {
   std::string name;          // C identifier / ST POU name
@@ -58,7 +83,23 @@ struct FilterDescription {
   TapTable accel, decel;      // decel: the identity tap for E-stop, empty in single mode
   std::string accel_label, decel_label;  // how the shapers were named (comments only)
   TestBench bench;                       // computed by the C++ OperatorFilter
+  // Hoisting: set when the export retunes at run time.
+  bool hoisting = false;
+  HoistRange hoist;
+  Shaper accel_shaper = Shaper({{1.0, 0.0}});  // the continuous shapers at frequency_hz
+  std::optional<Shaper> decel_shaper;          // unset in single and E-stop mode
+  // Drive limits (clamping), as the C++ filter's DriveLimits.
+  DriveLimits limits;
+  double clamp_gain = 1.0;  // max(sum |A| accel, sum |A| decel) as the C++ filter bounds a release
 };
+
+// The configuration the C++ OperatorFilter needs to behave as the hoisting export: config with
+// max_shaper_duration_s set to the longest shaper at the range's lowest frequency (throws unless
+// config.mode.frequency_hz() lies in the range).
+FilterConfig hoisting_config(const FilterConfig& config, const HoistRange& range);
+// What the exported NAME_set_frequency(f) hands the filter: config's shapers retuned from its mode's
+// frequency to f and digitized (OperatorFilter::prepare). Throws as prepare() does.
+OperatorFilter::Prepared hoisting_prepare(const OperatorFilter& filter, const FilterConfig& config, double frequency_hz);
 
 // Validates the configuration as OperatorFilter does (throws std::invalid_argument) and describes
 // it. Throws also when the configuration uses what the export does not carry: drive limits,
@@ -66,6 +107,10 @@ struct FilterDescription {
 // '_', not starting with a digit, at most 40 characters).
 FilterDescription describe_filter(const FilterConfig& config, std::string_view name,
                                   std::string_view accel_label = "", std::string_view decel_label = "");
+// The same with run-time retuning over `range` (config as given to describe_filter, without
+// max_shaper_duration_s: hoisting_config() sets it).
+FilterDescription describe_hoisting_filter(const FilterConfig& config, const HoistRange& range, std::string_view name,
+                                           std::string_view accel_label = "", std::string_view decel_label = "");
 
 struct ExportedFile {
   std::string filename;

@@ -15,6 +15,9 @@ namespace inshape {
 
 namespace {
 
+FilterDescription describe(const FilterConfig& given, const HoistRange* range, std::string_view name,
+                           std::string_view accel_label, std::string_view decel_label);
+
 TapTable taps_of(const DigitalShaper& s) {
   TapTable t;
   for (std::size_t i = 0; i < s.taps(); ++i) {
@@ -22,6 +25,7 @@ TapTable taps_of(const DigitalShaper& s) {
     t.delay.push_back(s.delay(i));
   }
   t.moment = s.moment();  // the value the C++ filter uses, bit for bit
+  t.abs_sum = s.abs_sum();
   return t;
 }
 
@@ -80,11 +84,24 @@ TestBench make_bench(const FilterConfig& config, const FilterDescription& d) {
                 {0.0, c / 2 + 1, false}, {0.3, std::max<std::int64_t>(2, c / 10), false}, {0.0, c + 10, false}};
   OperatorFilter f(config);
   for (const auto& s : b.segments) b.samples += s.samples;
+  if (d.hoisting) {
+    // Hoisting segment: retune while accelerating, while holding with jitter, while reversing and
+    // during the jog (bumpless switches with changes in flight), and once more at rest.
+    const HoistRange& r = d.hoist;
+    const double mid = 0.5 * (r.min + r.max);
+    std::int64_t start[12] = {0};
+    for (std::size_t i = 0; i < b.segments.size(); ++i) start[i + 1] = start[i] + b.segments[i].samples;
+    b.retunes = {{start[2] + 1, mid},      {start[4] + c / 3, r.max}, {start[6] + 2, r.min},
+                 {start[7] + c / 4, mid}, {start[9], r.max},         {start[10] + c / 2, r.min}};
+  }
   const std::int64_t every = std::max<std::int64_t>(1, (b.samples + 399) / 400);
   FilterOutput o;
   std::int64_t k = 0;
+  std::size_t next_retune = 0;
   for (const auto& s : b.segments)
     for (std::int64_t i = 0; i < s.samples; ++i, ++k) {
+      while (next_retune < b.retunes.size() && b.retunes[next_retune].sample == k)
+        f.retune(hoisting_prepare(f, config, d.hoist.frequency_of(b.retunes[next_retune++].value)));
       f.update(bench_command(s, k), o);
       if (k % every == every - 1 || k + 1 == b.samples) {
         b.check_sample.push_back(k);
@@ -110,8 +127,53 @@ double bench_command(const BenchSegment& seg, std::int64_t k) {
 FilterDescription describe_filter(const FilterConfig& config, std::string_view name, std::string_view accel_label,
                                   std::string_view decel_label) {
   check_name(name);
-  if (config.limits.clamp || std::isfinite(config.limits.max_velocity) || std::isfinite(config.limits.max_acceleration))
-    throw std::invalid_argument("export: drive limits are not exported (the drive clamps); leave them unset");
+  if (config.max_shaper_duration_s != 0.0)
+    throw std::invalid_argument("export: a retune capacity is set by the hoisting range (describe_hoisting_filter)");
+  return describe(config, nullptr, name, accel_label, decel_label);
+}
+
+FilterDescription describe_hoisting_filter(const FilterConfig& config, const HoistRange& range, std::string_view name,
+                                           std::string_view accel_label, std::string_view decel_label) {
+  check_name(name);
+  if (config.max_shaper_duration_s != 0.0)
+    throw std::invalid_argument("export: the retune capacity is set by the hoisting range; leave max_shaper_duration_s 0");
+  return describe(config, &range, name, accel_label, decel_label);
+}
+
+double HoistRange::frequency_of(double value) const {
+  return by_cable_length ? Mode::from_cable_length(value, 0.0, gravity).frequency_hz() : value;
+}
+double HoistRange::frequency_min() const { return frequency_of(by_cable_length ? max : min); }
+double HoistRange::frequency_max() const { return frequency_of(by_cable_length ? min : max); }
+
+FilterConfig hoisting_config(const FilterConfig& config, const HoistRange& range) {
+  const char* opt = range.by_cable_length ? "--cable-length-range" : "--frequency-range";
+  if (!(range.min > 0) || !(range.max >= range.min) || !std::isfinite(range.max))
+    throw std::invalid_argument(fmt::format("{}: needs 0 < MIN <= MAX (finite), got {}:{}", opt, range.min, range.max));
+  const double f0 = config.mode.frequency_hz();
+  const double lo = range.frequency_min(), hi = range.frequency_max();
+  if (!(f0 >= lo * (1 - 1e-12) && f0 <= hi * (1 + 1e-12)))
+    throw std::invalid_argument(fmt::format("{}: the export's mode ({:.6g} Hz) must lie in the range ({:.6g} to {:.6g} Hz)",
+                                            opt, f0, lo, hi));
+  FilterConfig c = config;
+  double longest = config.accel_shaper.duration();
+  if (config.decel_shaper) longest = std::max(longest, config.decel_shaper->duration());
+  c.max_shaper_duration_s = longest * (f0 / lo);  // Shaper::retuned scales the times by f0 / f
+  return c;
+}
+
+OperatorFilter::Prepared hoisting_prepare(const OperatorFilter& filter, const FilterConfig& config, double frequency_hz) {
+  const double f0 = config.mode.frequency_hz();
+  std::optional<Shaper> decel;
+  if (config.decel_shaper) decel = config.decel_shaper->retuned(f0, frequency_hz);
+  return filter.prepare(config.accel_shaper.retuned(f0, frequency_hz), decel, config.mode.with_frequency(frequency_hz));
+}
+
+namespace {
+
+FilterDescription describe(const FilterConfig& given, const HoistRange* range, std::string_view name,
+                           std::string_view accel_label, std::string_view decel_label) {
+  const FilterConfig config = range ? hoisting_config(given, *range) : given;
   const OperatorFilter filter(config);  // validates exactly as the library does
   const OperatorFilter::Prepared p = filter.prepare(config.accel_shaper, config.decel_shaper, config.mode);
   FilterDescription d;
@@ -139,12 +201,38 @@ FilterDescription describe_filter(const FilterConfig& config, std::string_view n
   d.max_command = config.max_command;
   d.accel = taps_of(p.accel);
   if (d.dual) d.decel = taps_of(p.decel);
+  // The C++ filter's bound on the gain to a change (update_prediction_status): both pipelines'
+  // sum |A|, the single-mode deceleration pipeline holding the identity tap.
+  d.clamp_gain = std::max(p.accel.abs_sum(), p.decel.abs_sum());
   d.accel_label = std::string(accel_label);
   d.decel_label = std::string(decel_label);
+  d.limits = config.limits;
+  d.accel_shaper = config.accel_shaper;
+  d.decel_shaper = config.decel_shaper;
+  if (range) {
+    d.hoisting = true;
+    d.hoist = *range;
+    // Every length of the range must digitize (a sample period too coarse for the fastest mode
+    // fails here, at export, not on the controller); the ends and a grid between them.
+    for (int i = 0; i <= 16; ++i) {
+      const double f = d.hoist.frequency_min() + (d.hoist.frequency_max() - d.hoist.frequency_min()) * i / 16.0;
+      try {
+        const auto q = hoisting_prepare(filter, config, f);
+        if (std::max(q.accel.max_delay(), q.decel.max_delay()) > d.capacity)
+          throw std::invalid_argument("the shapers exceed the capacity");
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(fmt::format("{}: at {:.6g} Hz the shapers cannot be digitized: {}",
+                                                range->by_cable_length ? "--cable-length-range" : "--frequency-range", f,
+                                                e.what()));
+      }
+    }
+  }
   d.bench = make_bench(config, d);
   check_not_reserved(d);
   return d;
 }
+
+}  // namespace
 
 ExportFormat export_format_from_name(std::string_view name) {
   if (name == "c") return ExportFormat::kC;
@@ -156,10 +244,13 @@ ExportFormat export_format_from_name(std::string_view name) {
 std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format) {
   switch (format) {
     case ExportFormat::kC:
-      return {{d.name + ".h", detail::print_c_header(d)},
-              {d.name + ".c", detail::print_c_source(d)},
+      return {{d.name + ".h", d.hoisting ? detail::print_c_header_hoist(d) : detail::print_c_header(d)},
+              {d.name + ".c", d.hoisting ? detail::print_c_source_hoist(d) : detail::print_c_source(d)},
               {d.name + "_test.c", detail::print_c_bench(d)}};
     case ExportFormat::kStructuredText:
+      if (d.hoisting)
+        throw std::invalid_argument("--format st: run-time retuning (--cable-length-range / --frequency-range) is "
+                                    "exported for --format c and json only; export one ST block per cable length");
       return {{d.name + ".st", detail::print_st(d)},
               {d.name + ".xml", detail::print_plcopen_xml(d)},
               {d.name + "_test.st", detail::print_st_bench(d)}};

@@ -6,9 +6,10 @@
 // and ARRAY[0..N] OF them, assignments, IF/ELSIF/ELSE, FOR, the standard functions ABS, MAX, MIN,
 // LIMIT and the *_TO_* conversions. No pointers, no methods, no RETURN.
 //
-// The body is src/filter.cpp's update() and stop_from() as in print_c.cpp (no retune, no drive
+// The body is src/filter.cpp's update() and stop_from() as in print_c.cpp (no retune; with the drive
 // limits): the same expressions in the same order. The helpers u_at/p_at/shaped/future_sum are
 // expanded inline (functions could not reach the block's arrays without VAR_IN_OUT).
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -115,7 +116,7 @@ std::string print_st(const FilterDescription& d) {
   s += "   Call once every Ts (a cyclic task of exactly that period) with the operator's velocity Command.\n"
        "   Reset = TRUE: back to rest at position 0 (Command ignored while TRUE).\n"
        "   Status bits: 16#4 invalid Command (NaN/inf), 16#40 |Command| out of range; the previous\n"
-       "   Command is held instead. Same algorithm as inshape's C++ OperatorFilter (no retune, no limits). *)\n";
+       "   Command is held instead. Same algorithm as inshape's C++ OperatorFilter (no retune). *)\n";
   s += fmt::format("FUNCTION_BLOCK {}\n", d.name);
   s += "VAR_INPUT\n  Command : LREAL; (* velocity command *)\n  Reset : BOOL;\nEND_VAR\n";
   s += "VAR_OUTPUT\n  Velocity : LREAL; (* shaped velocity command *)\n  Position : LREAL; (* integral of Velocity *)\n"
@@ -128,6 +129,12 @@ std::string print_st(const FilterDescription& d) {
     s += fmt::format("  JITTER_WINDOW : LINT := {};\n", d.jitter_window);
     s += fmt::format("  DIP_RETURN_FRACTION : LREAL := {};\n", st_real(d.dip_return_fraction));
   }
+  const DriveLimits& lim = d.limits;
+  const bool vlim = std::isfinite(lim.max_velocity), alim = std::isfinite(lim.max_acceleration);
+  if (vlim) s += fmt::format("  MAX_VELOCITY : LREAL := {};\n", st_real(lim.max_velocity));
+  if (alim) s += fmt::format("  MAX_ACCELERATION : LREAL := {}; (* per s: at most MAX_ACCELERATION * TS per cycle *)\n",
+                             st_real(lim.max_acceleration));
+  if (lim.clamp) s += fmt::format("  CLAMP_GAIN : LREAL := {}; (* max sum |A| of the shapers *)\n", st_real(d.clamp_gain));
   s += table_decl(d.accel, "ACCEL");
   if (d.dual) s += table_decl(d.decel, "DECEL");
   s += "END_VAR\nVAR\n";
@@ -141,14 +148,20 @@ std::string print_st(const FilterDescription& d) {
        "  PK : LREAL;\n  FS : LREAL;\n  FA : LREAL;\n  FD : LREAL;\n  DM : LREAL;\n  OB : LREAL;\n  SG : LREAL;\n"
        "  Back : LREAL;\n  FromV : LREAL;\n  Above : LREAL;\n  Below : LREAL;\n  YoungDip : LREAL;\n  Dip : LREAL;\n"
        "  Future : LREAL;\n  ToAccel : LREAL;\n  ToDecel : LREAL;\n  Settled : BOOL;\n  I : LINT;\n  J : DINT;\n"
-       "  St : DWORD;\nEND_VAR\n\n";
+       "  St : DWORD;\n";
+  if (vlim || alim) s += "  LastOutput : LREAL;\n";
+  if (lim.clamp) s += "  LastClamp : LINT := -4611686018427387904; (* sample of the last clamping *)\n  PredStatus : DWORD;\n";
+  s += "END_VAR\n\n";
 
   std::string b;  // the body
   b += "IF Reset THEN\n";
   b += pipe_reset(d, kAccel, "  ");
   if (d.dual) b += pipe_reset(d, kDecel, "  ");
   b += "  K := -1;\n  Steady := 0;\n  LastCommand := 0.0;\n  Pos := 0.0;\n  PosComp := 0.0;\n  Peak := 0.0;\n"
-       "  Excess := 0.0;\n  Velocity := 0.0;\n  Position := 0.0;\n  PredictedStop := 0.0;\n  Status := 0;\nELSE\n";
+       "  Excess := 0.0;\n  Velocity := 0.0;\n  Position := 0.0;\n  PredictedStop := 0.0;\n  Status := 0;\n";
+  if (vlim || alim) b += "  LastOutput := 0.0;\n";
+  if (lim.clamp) b += "  LastClamp := -4611686018427387904;\n  PredStatus := 0;\n";
+  b += "ELSE\n";
   b += "  St := 0;\n  Cmd := Command;\n"
        "  IF (Cmd <> Cmd) OR (ABS(Cmd) > 1.7976931348623157E308) THEN (* NaN or infinite *)\n"
        "    St := St OR 16#00000004;\n    Cmd := LastCommand;\n"
@@ -199,7 +212,31 @@ std::string print_st(const FilterDescription& d) {
   } else {
     b += "    Ideal := Y + 0.0;\n";
   }
-  b += "  END_IF;\n  Y := Ideal;\n"
+  b += "  END_IF;\n  Y := Ideal;\n";
+  // src/filter.cpp update(): the drive limits (copysign written out: the difference is nonzero here).
+  if (alim) {
+    b += "  IF ABS(Y - LastOutput) > (MAX_ACCELERATION * TS) * (1.0 + 1.0E-12) THEN\n    St := St OR 16#00000002;\n";
+    if (lim.clamp)
+      b += "    IF Y - LastOutput > 0.0 THEN\n      Y := LastOutput + MAX_ACCELERATION * TS;\n    ELSE\n"
+           "      Y := LastOutput - MAX_ACCELERATION * TS;\n    END_IF;\n";
+    b += "  END_IF;\n";
+  }
+  if (vlim) {
+    b += "  IF ABS(Y) > MAX_VELOCITY * (1.0 + 1.0E-12) THEN\n    St := St OR 16#00000001;\n";
+    if (lim.clamp) b += "    IF Y > 0.0 THEN\n      Y := MAX_VELOCITY;\n    ELSE\n      Y := -MAX_VELOCITY;\n    END_IF;\n";
+    b += "  END_IF;\n";
+  }
+  if (lim.clamp) {
+    b += "  IF Y <> Ideal THEN\n    LastClamp := K;\n  END_IF;\n";
+    // update_prediction_status; a term with an unset (infinite) limit is always FALSE and left out.
+    std::string cond = "(K - LastClamp <= CAPACITY + 1)";
+    if (alim) cond += " OR (ABS(Cmd) * CLAMP_GAIN > MAX_ACCELERATION * TS)";
+    if (vlim) cond += " OR (ABS(Ideal) + ABS(Cmd) * CLAMP_GAIN > MAX_VELOCITY)";
+    b += "  PredStatus := 0;\n  IF " + cond + " THEN\n    PredStatus := 16#00000080;\n  END_IF;\n"
+         "  St := St OR PredStatus;\n";
+  }
+  if (vlim || alim) b += "  LastOutput := Y;\n";
+  b += ""
        "  (* Neumaier-compensated position *)\n  StepX := TS * Y;\n  T := Pos + StepX;\n"
        "  IF ABS(Pos) >= ABS(StepX) THEN\n    PosComp := PosComp + ((Pos - T) + StepX);\n  ELSE\n"
        "    PosComp := PosComp + ((StepX - T) + Pos);\n  END_IF;\n  Pos := T;\n";

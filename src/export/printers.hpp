@@ -9,6 +9,9 @@ namespace inshape::detail {
 
 std::string print_c_header(const FilterDescription& d);
 std::string print_c_source(const FilterDescription& d);
+// Hoisting (d.hoisting): the same with run-time retuning.
+std::string print_c_header_hoist(const FilterDescription& d);
+std::string print_c_source_hoist(const FilterDescription& d);
 std::string print_st(const FilterDescription& d);
 std::string print_plcopen_xml(const FilterDescription& d);
 std::string print_json(const FilterDescription& d);

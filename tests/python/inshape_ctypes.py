@@ -109,7 +109,8 @@ class Filter:
     """The operator filter through the C API."""
 
     def __init__(self, lib, sample_period, frequency_hz, accel, decel=None, damping=0.0, estop=False,
-                 policy="balanced", jitter_window=None, dip_return_fraction=None):
+                 policy="balanced", jitter_window=None, dip_return_fraction=None, max_velocity=None,
+                 max_acceleration=None, clamp=False):
         self.lib = lib
         c = FilterConfig()
         lib.inshape_filter_config_init(ctypes.byref(c))
@@ -125,6 +126,11 @@ class Filter:
             c.jitter_window_s = jitter_window
         if dip_return_fraction is not None:
             c.dip_return_fraction = dip_return_fraction
+        if max_velocity is not None:
+            c.max_velocity = max_velocity
+        if max_acceleration is not None:
+            c.max_acceleration = max_acceleration
+        c.clamp = int(clamp)
         self.handle = ctypes.c_void_p()
         check(lib, lib.inshape_filter_create(ctypes.byref(c), ctypes.byref(self.handle)))
 

@@ -39,6 +39,12 @@ CASES = {
                   dict(accel="zvd", decel="zv-zo", frequency=0.4, policy="paper")),
     "SingleEi": (["--accel-shaper", "ei", "--frequency", "0.6"], dict(accel="ei", frequency=0.6)),
     "Estop": (["--accel-shaper", "zv", "--estop", "--frequency", "0.5"], dict(accel="zv", frequency=0.5, estop=True)),
+    # Drive limits: clamped (status bits 1, 2 and the prediction estimate 128), and flagged only.
+    "Clamped": (["--accel-shaper", "zv", "--decel-shaper", "zv-zo", "--frequency", "0.5", "--max-velocity", "0.7",
+                 "--max-acceleration", "0.9", "--clamp"],
+                dict(accel="zv", decel="zv-zo", frequency=0.5, max_velocity=0.7, max_acceleration=0.9, clamp=True)),
+    "Flagged": (["--accel-shaper", "ei", "--frequency", "0.6", "--max-velocity", "0.5"],
+                dict(accel="ei", frequency=0.6, max_velocity=0.5)),
 }
 TS = 0.02
 
@@ -86,7 +92,9 @@ def test_structured_text_checks_and_runs_like_the_cpp_filter(tmp_path, name):
     accel = ic.design(lib, cfg["accel"], mode_f, z)
     decel = ic.design(lib, cfg["decel"], mode_f, z) if "decel" in cfg else None
     ref = ic.Filter(lib, TS, mode_f, accel, decel, damping=z, estop=cfg.get("estop", False),
-                    policy=cfg.get("policy", "balanced"))
+                    policy=cfg.get("policy", "balanced"), max_velocity=cfg.get("max_velocity"),
+                    max_acceleration=cfg.get("max_acceleration"), clamp=cfg.get("clamp", False))
+    flagged = 0
     fb = block.instance()
     worst = 0.0
     u = operator_input(3000, seed=len(name))
@@ -95,9 +103,12 @@ def test_structured_text_checks_and_runs_like_the_cpp_filter(tmp_path, name):
         fb.run()
         o = ref.update(cmd)
         assert fb.Status == o.status, f"sample {k}"
+        flagged += (o.status & 0x83) != 0
         for got, want in ((fb.Velocity, o.velocity), (fb.Position, o.position), (fb.PredictedStop, o.predicted_stop)):
             worst = max(worst, abs(got - want) / max(1.0, abs(want)))
         assert worst <= 1e-12, f"{name}: sample {k} differs by {worst}"
+    if "max_velocity" in cfg:
+        assert flagged > 100, f"{name}: the drive limits were not exercised ({flagged} samples)"
     # Reset brings the block back to rest at 0.
     fb.Reset = True
     fb.run()
