@@ -2,6 +2,8 @@
 // with libinshape loaded, inshape_design_named("si-zo:insensitivity=0.3", ...) reaches the designer.
 // src/detail/c_api_registry.hpp explains the split.
 #include "detail/c_api_registry.hpp"
+#include "inshape/export.hpp"
+#include "inshape/inshape.h"
 #include "inshape/spec.hpp"
 
 namespace {
@@ -13,3 +15,10 @@ const bool installed = [] {
 }();
 
 }  // namespace
+
+// A program linked with --as-needed (Debian's default) drops a library none of whose symbols it
+// uses: calling this keeps libinshape and installs the vocabulary explicitly.
+extern "C" INSHAPE_API inshape_error inshape_enable_designs(void) {
+  inshape::detail::set_c_api_registry(&inshape::shaper_registry);
+  return INSHAPE_OK;
+}

@@ -187,27 +187,71 @@ Shaper Shaper::digitized(double sample_period, const Mode& mode, DigitizeMethod 
     const auto target = detail::vibration_vector(impulses_, mode.omega(), mode.damping(), t_ref);
     const double sigma = mode.omega() * mode.damping();
     const double wd = mode.damped_omega();
-    const Eigen::Index m = static_cast<Eigen::Index>(samples.size());
-    Eigen::MatrixXd rows(4, m);
-    Eigen::VectorXd current(m);
-    Eigen::Index c = 0;
+    // The minimum-norm change is computed by Gram-Schmidt on the 4 constraint rows with explicit
+    // loops (not a library decomposition): `inshape export` prints the same arithmetic into the
+    // generated C for run-time retuning (src/export/print_c.cpp, NAME_digitize), so a retuned
+    // exported filter gives this function's amplitudes bit for bit. Keep the two in step.
+    const std::size_t m = samples.size();
+    std::vector<double> val, q[4];
+    for (auto& row : q) row.resize(m);
+    std::size_t c = 0;
     for (const auto& [k, a] : samples) {
       const double t = static_cast<double>(k) * ts;
       const double g = std::exp(sigma * (t - t_ref));
-      rows.col(c) << 1.0, t, g * std::cos(wd * t), g * std::sin(wd * t);
-      current(c++) = a;
+      q[0][c] = 1.0, q[1][c] = t, q[2][c] = g * std::cos(wd * t), q[3][c] = g * std::sin(wd * t);
+      val.push_back(a);
+      ++c;
     }
-    Eigen::Vector4d wanted(sum(), first_moment(), target.real(), target.imag());
-    const Eigen::Vector4d residual = wanted - rows * current;
-    const Eigen::VectorXd delta = rows.completeOrthogonalDecomposition().solve(residual);
-    const Eigen::Vector4d after = wanted - rows * (current + delta);
+    const std::vector<double> rows[4] = {q[0], q[1], q[2], q[3]};
+    const double wanted[4] = {sum(), first_moment(), target.real(), target.imag()};
+    double resid[4], rr[4][4], z[4];
+    for (int i = 0; i < 4; ++i) {
+      resid[i] = wanted[i];
+      for (c = 0; c < m; ++c) resid[i] -= q[i][c] * val[c];
+    }
+    // rows = Rg^T Q^T (Q orthonormal columns, Gram-Schmidt twice); minimum norm: delta = Q z with
+    // Rg^T z = resid.
+    bool full_rank = true;
+    for (int i = 0; i < 4 && full_rank; ++i) {
+      double norm0 = 0.0, norm = 0.0;
+      for (c = 0; c < m; ++c) norm0 += q[i][c] * q[i][c];
+      for (int j = 0; j < 4; ++j) rr[j][i] = 0.0;
+      for (int pass = 0; pass < 2; ++pass)
+        for (int j = 0; j < i; ++j) {
+          double dot = 0.0;
+          for (c = 0; c < m; ++c) dot += q[j][c] * q[i][c];
+          for (c = 0; c < m; ++c) q[i][c] -= dot * q[j][c];
+          rr[j][i] += dot;
+        }
+      for (c = 0; c < m; ++c) norm += q[i][c] * q[i][c];
+      norm = std::sqrt(norm);
+      if (!(norm > 1e-13 * std::sqrt(norm0))) full_rank = false;
+      rr[i][i] = norm;
+      for (c = 0; c < m && full_rank; ++c) q[i][c] /= norm;
+    }
+    double worst = INFINITY;
+    if (full_rank) {
+      for (int i = 0; i < 4; ++i) {
+        z[i] = resid[i];
+        for (int j = 0; j < i; ++j) z[i] -= rr[j][i] * z[j];
+        z[i] /= rr[i][i];
+      }
+      for (c = 0; c < m; ++c)
+        for (int i = 0; i < 4; ++i) val[c] += z[i] * q[i][c];
+      worst = 0.0;
+      for (int i = 0; i < 4; ++i) {
+        double left = wanted[i];
+        for (c = 0; c < m; ++c) left -= rows[i][c] * val[c];
+        worst = std::max(worst, std::abs(left));
+      }
+    }
     const double scale = 1.0 + std::abs(first_moment());
-    if (after.cwiseAbs().maxCoeff() > 1e-9 * scale)
+    if (!(worst <= 1e-9 * scale))
       detail::invalid(fmt::format("sample period {} s is too coarse to keep the vibration of the {} Hz "
                                   "mode (use at most a quarter period, {} s)", ts, mode.frequency_hz(),
                                   mode.damped_period() / 4));
     c = 0;
-    for (auto& [k, a] : samples) a += delta(c++);
+    for (auto& [k, a] : samples) a = val[c++];
   }
 
   std::vector<Impulse> out;

@@ -204,6 +204,7 @@ static void test_vocabulary(void) {
   CHECK(inshape_design_named("zv-zo", 0.5, 0.0, a, t, 64, &n) == INSHAPE_ERROR_INVALID_ARGUMENT);
   CHECK(strstr(inshape_last_error(), "zv-zo:fit") != NULL); /* says what core has instead */
 #else
+  CHECK(inshape_enable_designs() == INSHAPE_OK);
   CHECK(inshape_design_named("si-zo", 0.5, 0.0, a, t, 64, &n) == INSHAPE_OK);
   CHECK(n >= 3);
 #endif

@@ -120,6 +120,12 @@ inshape_error inshape_filter_retune(inshape_filter *filter, inshape_impulses acc
 inshape_error inshape_residual_vibration(inshape_impulses shaper, double frequency_hz, double damping,
                                          double *out);
 
+/* The full shaper vocabulary for inshape_design_named (the numerical designs such as si-zo, and
+ * @FILE): in the umbrella library libinshape, not in libinshape_core. Loading libinshape (dlopen,
+ * ctypes) installs it; a program linked with --as-needed must call this once (it keeps the library
+ * linked). Without it the core families are available (zv, zvd, ei, ..., zv-zo:fit). */
+inshape_error inshape_enable_designs(void);
+
 /* A named design at a mode: writes up to capacity impulses into amplitudes/times and the count into
  * *count (INSHAPE_ERROR_BUFFER_TOO_SMALL with *count = needed if capacity is too small). Names:
  * the shaper families (zv, zvd, ei, ..., see `inshape design --list`), zv-zo, si-zo, none. */
