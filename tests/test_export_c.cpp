@@ -51,12 +51,12 @@ struct Generated {
             [](void* s, double u) { return N##_step(static_cast<N##_state*>(s), u); },                   \
             [](const void* s) { return N##_position(static_cast<const N##_state*>(s)); },                \
             [](const void* s) { return N##_predicted_stop(static_cast<const N##_state*>(s)); },          \
-            [](const void* s) { return N##_status(static_cast<const N##_state*>(s)); }}
+            [](const void* s) { return N##_status(static_cast<const N##_state*>(s)); }, nullptr, 0}
 
 #define INSHAPE_GENERATED_HOIST(N, SET)                                                                   \
   [] {                                                                                                    \
     Generated g = INSHAPE_GENERATED(N);                                                                   \
-    g.retune = [](void* s, double v) { return N##_##SET(static_cast<N##_state*>(s), v); };                \
+    g.retune = [](void* s, double value) { return N##_##SET(static_cast<N##_state*>(s), value); };                \
     g.capacity = N##_CAPACITY;                                                                            \
     return g;                                                                                             \
   }()
@@ -124,21 +124,21 @@ FilterConfig config(const char* accel, const char* decel, bool estop, const Mode
 // Keep in sync with the inshape_export_case() lines of tests/CMakeLists.txt.
 std::vector<Case> cases() {
   std::vector<Case> v;
-  v.push_back({"exp_zv_zvzo", INSHAPE_GENERATED(exp_zv_zvzo), config("zv", "zv-zo", false, Mode(0.5, 0.02), 0.002)});
-  v.push_back({"exp_ei_single", INSHAPE_GENERATED(exp_ei_single), config("ei", nullptr, false, Mode(0.8), 0.004)});
+  v.push_back({"exp_zv_zvzo", INSHAPE_GENERATED(exp_zv_zvzo), config("zv", "zv-zo", false, Mode(0.5, 0.02), 0.002), std::nullopt});
+  v.push_back({"exp_ei_single", INSHAPE_GENERATED(exp_ei_single), config("ei", nullptr, false, Mode(0.8), 0.004), std::nullopt});
   v.push_back({"exp_zvd_estop", INSHAPE_GENERATED(exp_zvd_estop),
-               config("zvd", nullptr, true, Mode::from_cable_length(5.0), 0.005)});
+               config("zvd", nullptr, true, Mode::from_cable_length(5.0), 0.005), std::nullopt});
   v.push_back({"exp_paper", INSHAPE_GENERATED(exp_paper),
-               config("zv", "zv-zo", false, Mode(1.2), 0.001, ChangePolicy::kPaper)});
+               config("zv", "zv-zo", false, Mode(1.2), 0.001, ChangePolicy::kPaper), std::nullopt});
   FilterConfig w = config("zvd", "zv-zo", false, Mode(0.3, 0.1), 0.01);
   w.jitter_window_s = 0.5;
   w.dip_return_fraction = 0.4;
-  v.push_back({"exp_window", INSHAPE_GENERATED(exp_window), w});
+  v.push_back({"exp_window", INSHAPE_GENERATED(exp_window), w, std::nullopt});
   FilterConfig cl = config("zv", "zv-zo", false, Mode(0.5), 0.004);
   cl.limits.max_velocity = 0.8;
   cl.limits.max_acceleration = 0.6;
   cl.limits.clamp = true;
-  v.push_back({"exp_clamp", INSHAPE_GENERATED(exp_clamp), cl});
+  v.push_back({"exp_clamp", INSHAPE_GENERATED(exp_clamp), cl, std::nullopt});
   const HoistRange h1 = hoist(true, 2, 12), h2 = hoist(false, 0.25, 0.7), h3 = hoist(true, 1.5, 8),
                    h4 = hoist(false, 0.3, 1.0);
   v.push_back({"exp_hoist", INSHAPE_GENERATED_HOIST(exp_hoist, set_cable_length),
@@ -217,7 +217,9 @@ TEST_P(ExportC, MatchesTheCppFilterOnAMillionOperatorSamples) {
               c.name, dv, dx, ds, max_x, bad, clamped, retunes, held, rejected);
   EXPECT_GT(bad, 0u);             // the invalid samples were exercised
   EXPECT_GT(settled_holds, 1000u);  // and the re-anchoring
-  if (c.config.limits.clamp) EXPECT_GT(clamped, 1000u);  // the limits were hit
+  if (c.config.limits.clamp) {
+    EXPECT_GT(clamped, 1000u);  // the limits were hit
+  }
   if (c.range) {
     EXPECT_GT(retunes, 200u);
     EXPECT_GT(held, 0u);  // a retune during a switch in flight (latest wins)

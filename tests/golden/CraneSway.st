@@ -8,7 +8,7 @@
    Call once every Ts (a cyclic task of exactly that period) with the operator's velocity Command.
    Reset = TRUE: back to rest at position 0 (Command ignored while TRUE).
    Status bits: 16#4 invalid Command (NaN/inf), 16#40 |Command| out of range; the previous
-   Command is held instead. Same algorithm as inshape's C++ OperatorFilter (no retune, no limits). *)
+   Command is held instead. Same algorithm as inshape's C++ OperatorFilter (no retune). *)
 FUNCTION_BLOCK CraneSway
 VAR_INPUT
   Command : LREAL; (* velocity command *)
@@ -29,9 +29,9 @@ VAR CONSTANT
   ACCEL_AMP : ARRAY[0..1] OF LREAL := [0.5, 0.5];
   ACCEL_DELAY : ARRAY[0..1] OF DINT := [0, 20];
   ACCEL_MOMENT : LREAL := 10.0;
-  DECEL_AMP : ARRAY[0..4] OF LREAL := [0.81601205163733392, 0.20294108507523417, 0.79902299309823221, -0.3271112065107209, -0.49086492330007947];
+  DECEL_AMP : ARRAY[0..4] OF LREAL := [0.81601205163733392, 0.20294108507523415, 0.7990229930982321, -0.32711120651072084, -0.49086492330007941];
   DECEL_DELAY : ARRAY[0..4] OF DINT := [0, 25, 26, 31, 32];
-  DECEL_MOMENT : LREAL := 3.5527136788005009E-15;
+  DECEL_MOMENT : LREAL := 1.7763568394002505E-15;
 END_VAR
 VAR
   AU : ARRAY[0..63] OF LREAL; (* ring: accumulated changes U *)
