@@ -205,7 +205,7 @@ static void test_vocabulary(void) {
   CHECK(strstr(inshape_last_error(), "zv-zo:fit") != NULL); /* says what core has instead */
 #else
   CHECK(inshape_enable_designs() == INSHAPE_OK);
-  CHECK(inshape_design_named("si-zo", 0.5, 0.0, a, t, 64, &n) == INSHAPE_OK);
+  CHECK(inshape_design_named("si-zo:insensitivity=0.2", 0.5, 0.0, a, t, 64, &n) == INSHAPE_OK);
   CHECK(n >= 3);
 #endif
   CHECK(inshape_design_named("ei:vtol=0.05", 0.5, 0.0, a, t, 64, &n) == INSHAPE_OK);
