@@ -215,6 +215,14 @@ TEST_P(ExportC, MatchesTheCppFilterOnAMillionOperatorSamples) {
   std::printf("%s: max relative difference velocity %.3g, position %.3g, predicted stop %.3g (|x| up to %.3g, "
               "%zu flagged samples, %zu at a drive limit, %zu retunes of which %zu held, %zu rejected)\n",
               c.name, dv, dx, ds, max_x, bad, clamped, retunes, held, rejected);
+#if defined(__x86_64__)
+  // x86-64 (SSE2 doubles, no FMA contraction in ISO C / C++ modes) gives the same operations the same
+  // results: the generated C is bitwise the library, retunes (digitizer) included. This is what
+  // catches a small drift (a constant changed by 1e-12 moves the outputs by ~1e-14 only).
+  EXPECT_EQ(dv, 0.0) << c.name;
+  EXPECT_EQ(dx, 0.0) << c.name;
+  EXPECT_EQ(ds, 0.0) << c.name;
+#endif
   EXPECT_GT(bad, 0u);             // the invalid samples were exercised
   EXPECT_GT(settled_holds, 1000u);  // and the re-anchoring
   if (c.config.limits.clamp) {
