@@ -154,6 +154,7 @@ if(INSHAPE_BUILD_CLI)
     add_executable(test_export_c_clang test_export_c.cpp ${clang_objects})
     target_link_libraries(test_export_c_clang PRIVATE inshape::inshape GTest::gtest_main inshape_warnings m)
     target_include_directories(test_export_c_clang PRIVATE ${INSHAPE_EXPORT_DIR})
+    target_compile_definitions(test_export_c_clang PRIVATE INSHAPE_GENERATED_BY_CLANG)
     gtest_discover_tests(test_export_c_clang TEST_PREFIX "clang." DISCOVERY_TIMEOUT 60)
   endif()
   # The same files through the C compilers directly (gcc, and clang when installed).
