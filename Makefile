@@ -49,8 +49,14 @@ operator-study: build
 # a reference built from the command alone; progress every 10 %, stops after SOAK_SECONDS.
 SOAK_SAMPLES ?= 1e9
 SOAK_SECONDS ?= 1800
+# ... then the property tests at scale (docs/reliability.md): SOAK_MODES random modes x every
+# closed-form family, SOAK_DESIGNS of each named design (solver-based), within SOAK_PROPERTY_SECONDS.
+SOAK_MODES ?= 1e6
+SOAK_DESIGNS ?= 200
+SOAK_PROPERTY_SECONDS ?= 1800
 soak: build
 	@$(BUILD_DIR)/bin/inshape_soak --samples $(SOAK_SAMPLES) --seconds $(SOAK_SECONDS)
+	@$(BUILD_DIR)/bin/inshape_soak_properties --modes $(SOAK_MODES) --designs $(SOAK_DESIGNS) --seconds $(SOAK_PROPERTY_SECONDS)
 
 # The whole C++ test suite under AddressSanitizer + UndefinedBehaviorSanitizer, then the CLI under
 # valgrind's leak checker.

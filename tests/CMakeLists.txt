@@ -25,6 +25,11 @@ add_executable(inshape_soak soak_filter.cpp)
 target_link_libraries(inshape_soak PRIVATE inshape::inshape inshape_warnings)
 target_include_directories(inshape_soak PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME soak_filter_1e7 COMMAND inshape_soak --samples 10000000 --seconds 300)
+# The property tests at scale (issue 11, docs/reliability.md): `make soak` runs 1e6 random modes x
+# every family and the named designs; CI a small count.
+add_executable(inshape_soak_properties soak_properties.cpp)
+target_link_libraries(inshape_soak_properties PRIVATE inshape::inshape inshape_warnings)
+add_test(NAME soak_properties_small COMMAND inshape_soak_properties --modes 2000 --designs 2 --seconds 300)
 
 # The retune handoff under ThreadSanitizer: the filter's sources compiled with -fsanitize=thread into
 # one small program (the rest of the suite is not), a planner thread retuning while the control

@@ -89,9 +89,9 @@ def fig1(rep):
     osc = inshape.CraneParameters(cable_length=9.80665 / (2 * np.pi) ** 2, max_velocity=1.0)  # a 1 Hz oscillator
     un = inshape.simulate(osc, pulse, end_time=5, output_period=0.0025)
     sh = inshape.simulate(osc, shaped, end_time=5, output_period=0.0025)
-    late = un["t"] > 3
-    res_un = np.abs(un["payload_x"][late] - un["trolley_x"][late]).max()
-    res_sh = np.abs(sh["payload_x"][late] - sh["trolley_x"][late]).max()
+    late = un.t > 3
+    res_un = np.abs(un.payload_x[late] - un.trolley_x[late]).max()
+    res_sh = np.abs(sh.payload_x[late] - sh.trolley_x[late]).max()
     fig, ax = plt.subplots(1, 3, figsize=(12, 3.2))
     plots.velocity(ax[0], pulse, t, label="pulse")
     plots.impulses(ax[1], zv, 1.0)
@@ -99,8 +99,8 @@ def fig1(rep):
     plots.velocity(ax[0], shaped, t, label="ZV-shaped")
     ax[0].legend()
     ax[0].set_title("velocity command")
-    ax[2].plot(un["t"], un["payload_x"], label="unshaped")
-    ax[2].plot(sh["t"], sh["payload_x"], label="ZV-shaped")
+    ax[2].plot(un.t, un.payload_x, label="unshaped")
+    ax[2].plot(sh.t, sh.payload_x, label="ZV-shaped")
     ax[2].set_xlabel("time [s]"), ax[2].set_ylabel("oscillator position"), ax[2].legend()
     ax[2].set_title("oscillator response")
     rep.figure("fig01_shaping_process", fig, "Fig. 1 - The input shaping process",
@@ -140,11 +140,11 @@ def fig6(rep):
     positive = [("ZV", "zv"), ("MZV", "mzv"), ("ZVD", "zvd"), ("EI", "ei"), ("ZVDD", "zvdd"), ("2-hump EI", "ei2"),
                 ("3-hump EI", "ei3")]
     unity = [("UM-ZV", "um-zv"), ("UM-ZVD", "um-zvd"), ("UM-EI", "um-ei")]
-    values = [(n, inshape.family(k, m).normalized_overtravel(1.0), inshape.insensitivity(inshape.family(k, m), m)["width"])
+    values = [(n, inshape.family(k, m).normalized_overtravel(1.0), inshape.insensitivity(inshape.family(k, m), m).width)
               for n, k in positive + unity]
     zo = [("ZV-ZO", inshape.design_zv_zo(m).shaper), ("SI-ZO 0.06", inshape.design_si_zo(m, 0.06).shaper),
           ("SI-ZO 0.40", inshape.design_si_zo(m, 0.40).shaper)]
-    values += [(n, s.normalized_overtravel(1.0), inshape.insensitivity(s, m)["width"]) for n, s in zo]
+    values += [(n, s.normalized_overtravel(1.0), inshape.insensitivity(s, m).width) for n, s in zo]
     fig, ax = plt.subplots(figsize=(10, 3.8))
     colors = ["C0"] * len(positive) + ["C1"] * len(unity) + ["C2"] * len(zo)
     ax.bar([v[0] for v in values], [v[1] for v in values], color=colors)
@@ -171,7 +171,9 @@ def fig6(rep):
 
 def sweep_table(names):
     rows = inshape.sweep(CRANE, list(RAMPS), names)
-    out = {n: {k: np.array([r[k] for r in rows if r["shaper"] == n]) for k in rows[0] if k != "shaper"} for n in names}
+    fields = ("trolley_overtravel_final", "trolley_overtravel_max", "payload_overshoot_max", "payload_offset_final",
+              "residual_amplitude", "max_swing_angle", "command_end_time", "ramp_time")
+    out = {n: {k: np.array([getattr(r, k) for r in rows if r.shaper == n]) for k in fields} for n in names}
     return out
 
 
@@ -190,8 +192,8 @@ def fig7(rep):
     extra_ei = s["ei"]["trolley_overtravel_final"] - s["unshaped"]["trolley_overtravel_final"]
     def crossing(stop):
         rows = inshape.sweep(CRANE, list(RAMPS), ["unshaped", "zv"], stop_time=stop)
-        un = np.array([r["payload_overshoot_max"] for r in rows if r["shaper"] == "unshaped"])
-        zv = np.array([r["payload_overshoot_max"] for r in rows if r["shaper"] == "zv"])
+        un = np.array([r.payload_overshoot_max for r in rows if r.shaper == "unshaped"])
+        zv = np.array([r.payload_overshoot_max for r in rows if r.shaper == "zv"])
         below = RAMPS[zv < un]
         return below.max() if below.size else 0.0
     cross = crossing(30.0)
@@ -219,19 +221,19 @@ def fig8_9(rep):
     zo = scenario(ramp, "zv-zo", keep=True)
     fig, ax = plt.subplots(figsize=(8, 3.8))
     for label, r in (("unshaped", un), ("ZV-ZO", zo)):
-        tr = r["trajectory"]
-        x0 = np.interp(30.0, tr["t"], tr["trolley_x"])
-        w = (tr["t"] > 25) & (tr["t"] < 45)
-        ax.plot(tr["t"][w], tr["trolley_x"][w] - x0, label=f"{label} trolley")
-        ax.plot(tr["t"][w], tr["payload_x"][w] - x0, ls="--", label=f"{label} payload")
+        tr = r.trajectory
+        x0 = np.interp(30.0, tr.t, tr.trolley_x)
+        w = (tr.t > 25) & (tr.t < 45)
+        ax.plot(tr.t[w], tr.trolley_x[w] - x0, label=f"{label} trolley")
+        ax.plot(tr.t[w], tr.payload_x[w] - x0, ls="--", label=f"{label} payload")
     ax.axvline(30, color="k", ls=":")
     ax.set_xlabel("time [s]"), ax.set_ylabel("position beyond stop-now [m]"), ax.legend(fontsize=8), ax.grid(alpha=0.3)
     rep.figure("fig08_zv_zo_response", fig, f"Fig. 8 - Responses to unshaped and ZV-ZO velocity profiles (ramp {ramp} s)",
                [("ZV-ZO trolley and payload briefly travel beyond the final position, then return to the unshaped final position.",
-                 f"ZV-ZO trolley max {zo['trolley_overtravel_max']:.4f} m, final {zo['trolley_overtravel_final']:.4f} m; "
-                 f"unshaped final {un['trolley_overtravel_final']:.4f} m",
-                 zo["trolley_overtravel_max"] > zo["trolley_overtravel_final"] and
-                 abs(zo["trolley_overtravel_final"] - un["trolley_overtravel_final"]) < 1e-9)])
+                 f"ZV-ZO trolley max {zo.trolley_overtravel_max:.4f} m, final {zo.trolley_overtravel_final:.4f} m; "
+                 f"unshaped final {un.trolley_overtravel_final:.4f} m",
+                 zo.trolley_overtravel_max > zo.trolley_overtravel_final and
+                 abs(zo.trolley_overtravel_final - un.trolley_overtravel_final) < 1e-9)])
 
     s = sweep_table(["unshaped", "zv-zo"])
     fig, ax = plt.subplots(1, 2, figsize=(11, 3.8))
@@ -258,7 +260,7 @@ def fig10_12(rep):
     zv, zo = inshape.family("zv", m), inshape.design_zv_zo(m).shaper
     fig, ax = plt.subplots(figsize=(7, 3.8))
     plots.sensitivity(ax, {"ZV": zv, "ZV-ZO": zo}, m, 0.8, 1.2)
-    i_zv, i_zo = inshape.insensitivity(zv, m)["width"], inshape.insensitivity(zo, m)["width"]
+    i_zv, i_zo = inshape.insensitivity(zv, m).width, inshape.insensitivity(zo, m).width
     rep.figure("fig10_zv_zo_sensitivity", fig, "Fig. 10 - Sensitivity of ZV-ZO against ZV",
                [("I(5%) of ZV-ZO is 0.03, half the 0.06 of ZV.", f"ZV-ZO {i_zo:.4f}, ZV {i_zv:.4f}",
                  abs(i_zo - 0.03) < 0.003 and abs(i_zv - 0.06) < 0.005)])
@@ -267,7 +269,7 @@ def fig10_12(rep):
     fig, ax = plt.subplots(figsize=(7, 3.8))
     plots.sensitivity(ax, {f"SI-ZO I(5%)=0.06 ({si6.impulses} impulses)": si6.shaper,
                            f"SI-ZO I(5%)=0.40 ({si40.impulses} impulses)": si40.shaper}, m, 0.5, 1.5)
-    w6, w40 = si6.insensitivity["width"], si40.insensitivity["width"]
+    w6, w40 = si6.insensitivity.width, si40.insensitivity.width
     rep.figure("fig11_si_zo_sensitivity", fig, "Fig. 11 - Sensitivity curves of two SI-ZO shapers",
                [("SI-ZO shapers can be designed for the insensitivity of ZV (0.06) and EI (0.40), with zero overtravel.",
                  f"certified: I(5%) = {w6:.4f} and {w40:.4f}; xbar+ = {si6.normalized_overtravel:.1e} and "
@@ -282,11 +284,11 @@ def fig10_12(rep):
     for label, r in (("SI-ZO I=0.06", si6), ("SI-ZO I=0.40", si40)):
         res = inshape.run_scenario(CRANE, 0.5, inshape.family("zv", MODE), r.shaper.retuned(1.0, MODE.frequency_hz),
                                    keep_trajectory=True)
-        tr = res["trajectory"]
-        x0 = np.interp(30.0, tr["t"], tr["trolley_x"])
-        w = (tr["t"] > 28) & (tr["t"] < 50)
-        ax.plot(tr["t"][w], tr["payload_x"][w] - x0, label=label)
-        over[label] = res["payload_overshoot_max"]
+        tr = res.trajectory
+        x0 = np.interp(30.0, tr.t, tr.trolley_x)
+        w = (tr.t > 28) & (tr.t < 50)
+        ax.plot(tr.t[w], tr.payload_x[w] - x0, label=label)
+        over[label] = res.payload_overshoot_max
     ax.axvline(30, color="k", ls=":")
     ax.set_xlabel("time [s]"), ax.set_ylabel("payload beyond stop-now [m]"), ax.legend(), ax.grid(alpha=0.3)
     rep.figure("fig12_si_zo_payload", fig, "Fig. 12 - Payload responses to SI-ZO commands (5 m crane, ramp 0.5 s)",
@@ -332,11 +334,11 @@ def portable_crane(rep):
             shaped = inshape.shape_dual(cmd, a, d)
             sim = inshape.simulate(crane, shaped, end_time=stop + 20, output_period=0.001)
             x0 = shaped.position(np.array([stop]))[0]
-            after = sim["t"] >= stop
-            res[key].append({"payload_max": (sim["payload_x"][after] - x0).max(),
-                             "payload_final": sim["payload_x"][-1] - x0,
-                             "trolley_max": (sim["trolley_x"][after] - x0).max(),
-                             "trolley_final": sim["trolley_x"][-1] - x0})
+            after = sim.t >= stop
+            res[key].append({"payload_max": (sim.payload_x[after] - x0).max(),
+                             "payload_final": sim.payload_x[-1] - x0,
+                             "trolley_max": (sim.trolley_x[after] - x0).max(),
+                             "trolley_final": sim.trolley_x[-1] - x0})
     get = lambda k, f: np.array([r[f] for r in res[k]])
     theory = vmax * ramps / 2
     fig, ax = plt.subplots(1, 3, figsize=(13, 3.6))

@@ -1,11 +1,23 @@
 // pybind11 bindings: the native module inshape._inshape. Pythonic wrappers live in
-// python/inshape/__init__.py; type hints in python/inshape/_inshape.pyi.
+// python/inshape/__init__.py; type hints in python/inshape/_inshape.pyi (tests/python/test_stubs.py
+// keeps the two in step).
+//
+// Rules every binding here follows (issue 11):
+// - results are classes (the C++ structs bound read-only), never dicts;
+// - a scalar is accepted where an array is, and gives a scalar back;
+// - anything that can run for more than a few microseconds (designs, simulations, sweeps, block
+//   filtering, analysis over a grid) releases the GIL while the C++ code runs;
+// - every public function and class has a docstring saying what it returns and in which units.
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <span>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "arrays.hpp"
 #include "inshape/analysis.hpp"
 #include "inshape/command.hpp"
 #include "inshape/crane.hpp"
@@ -18,49 +30,40 @@
 
 namespace py = pybind11;
 using namespace inshape;
+using inshape::python::Array;
+using inshape::python::to_array;
+using inshape::python::to_vector;
 
 namespace {
 
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using Release = py::call_guard<py::gil_scoped_release>;
 
-Array to_array(const std::vector<double>& v) {
-  Array a(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
+std::string repr_double(double x) { return py::repr(py::float_(x)).cast<std::string>(); }
 
-std::vector<double> to_vector(const Array& a) {
-  if (a.ndim() != 1) throw std::invalid_argument("expected a one-dimensional array");
-  return std::vector<double>(a.data(), a.data() + a.size());
-}
-
-py::dict insensitivity_dict(const Insensitivity& i) {
-  py::dict d;
-  d["vtol"] = i.vtol, d["width"] = i.width, d["lower_hz"] = i.lower_hz, d["upper_hz"] = i.upper_hz;
-  d["upper_capped"] = i.upper_capped;
-  return d;
-}
-
-py::dict metrics_dict(const Metrics& m) {
-  py::dict d;
-  d["trolley_overtravel_final"] = m.trolley_overtravel_final;
-  d["trolley_overtravel_max"] = m.trolley_overtravel_max;
-  d["payload_overshoot_max"] = m.payload_overshoot_max;
-  d["payload_offset_final"] = m.payload_offset_final;
-  d["residual_amplitude"] = m.residual_amplitude;
-  d["max_swing_angle"] = m.max_swing_angle;
-  d["command_end_time"] = m.command_end_time;
-  return d;
-}
-
-py::dict samples_dict(const std::vector<Sample>& s) {
-  std::vector<double> t, v, x, p, a;
-  for (const Sample& q : s) t.push_back(q.t), v.push_back(q.commanded_velocity), x.push_back(q.trolley_x),
-      p.push_back(q.payload_x), a.push_back(q.angle);
-  py::dict d;
-  d["t"] = to_array(t), d["v"] = to_array(v), d["trolley_x"] = to_array(x), d["payload_x"] = to_array(p);
-  d["angle"] = to_array(a);
-  return d;
+// `f` applied to a number gives a float; applied to anything array-like, an array of the same length.
+template <typename F>
+py::object scalar_or_array(const py::object& x, const char* what, F&& f) {
+  const Array a = Array::ensure(x);
+  if (!a) {
+    PyErr_Clear();
+    throw std::invalid_argument(std::string(what) + " must be a number or a one-dimensional array of numbers");
+  }
+  if (a.ndim() == 0) {
+    const double v = *a.data();
+    double out = 0.0;
+    {
+      py::gil_scoped_release release;
+      out = f(std::vector<double>{v}).front();
+    }
+    return py::float_(out);
+  }
+  const std::vector<double> in = to_vector(a, what);
+  std::vector<double> out;
+  {
+    py::gil_scoped_release release;
+    out = f(in);
+  }
+  return to_array(out);
 }
 
 CraneModel model_of(const std::string& name) {
@@ -77,186 +80,299 @@ DigitizeMethod method_of(const std::string& name) {
   throw std::invalid_argument("method must be 'nearest', 'split' or 'split-keep-mode', got '" + name + "'");
 }
 
-}  // namespace
+// A simulated trajectory as arrays (built once, with the GIL held).
+struct Trajectory {
+  py::array_t<double> t, v, trolley_x, payload_x, angle;
+  std::size_t size = 0;
+  explicit Trajectory(const std::vector<Sample>& s) : size(s.size()) {
+    std::vector<double> tt, vv, x, p, a;
+    for (const Sample& q : s)
+      tt.push_back(q.t), vv.push_back(q.commanded_velocity), x.push_back(q.trolley_x), p.push_back(q.payload_x),
+          a.push_back(q.angle);
+    t = to_array(tt), v = to_array(vv), trolley_x = to_array(x), payload_x = to_array(p), angle = to_array(a);
+  }
+};
 
-PYBIND11_MODULE(_inshape, m) {
-  m.doc() = "inshape native module: input shapers with Zero Overtravel (Vaughan & Singhose)";
-  py::register_exception<DesignError>(m, "DesignError", PyExc_RuntimeError);
+// OperatorFilter.update_block's result: one array per FilterOutput field, status as uint32 flags.
+struct FilterBlock {
+  py::array_t<double> velocity, ideal_velocity, position, predicted_stop;
+  py::array_t<std::uint32_t> status;
+};
 
-  py::class_<Mode>(m, "Mode", "A vibration mode: frequency [Hz] and damping ratio 0 <= zeta < 1.")
-      .def(py::init<double, double>(), py::arg("frequency_hz"), py::arg("damping") = 0.0)
-      .def_static("from_period", &Mode::from_period, py::arg("period_s"), py::arg("damping") = 0.0)
+std::uint32_t status_int(Status s) { return static_cast<std::uint32_t>(s); }
+
+void bind_mode_and_shaper(py::module_& m) {
+  py::class_<Mode>(m, "Mode", "A vibration mode: natural (undamped) frequency [Hz] and damping ratio 0 <= zeta < 1.")
+      .def(py::init<double, double>(), py::arg("frequency_hz"), py::arg("damping") = 0.0,
+           "Mode(frequency_hz, damping=0). Raises ValueError for a frequency <= 0 or damping outside [0, 1).")
+      .def_static("from_period", &Mode::from_period, py::arg("period_s"), py::arg("damping") = 0.0,
+                  "The mode of undamped period tau [s] (frequency 1/tau).")
       .def_static("from_cable_length", &Mode::from_cable_length, py::arg("cable_length_m"), py::arg("damping") = 0.0,
-                  py::arg("gravity") = kStandardGravity, "Pendulum: f = sqrt(g/L)/(2 pi).")
-      .def_property_readonly("frequency_hz", &Mode::frequency_hz)
-      .def_property_readonly("damping", &Mode::damping)
-      .def_property_readonly("omega", &Mode::omega)
+                  py::arg("gravity") = kStandardGravity, "Pendulum of cable length L [m]: f = sqrt(g/L)/(2 pi).")
+      .def_property_readonly("frequency_hz", &Mode::frequency_hz, "Natural (undamped) frequency [Hz].")
+      .def_property_readonly("damping", &Mode::damping, "Damping ratio zeta.")
+      .def_property_readonly("omega", &Mode::omega, "Natural angular frequency [rad/s].")
       .def_property_readonly("period", &Mode::period, "Undamped period tau [s].")
-      .def_property_readonly("damped_period", &Mode::damped_period)
+      .def_property_readonly("damped_period", &Mode::damped_period, "Damped period [s]: tau / sqrt(1 - zeta^2).")
       .def("__eq__", [](const Mode& a, const Mode& b) {
         return a.frequency_hz() == b.frequency_hz() && a.damping() == b.damping();
-      })
+      }, py::is_operator())
       .def("__hash__", [](const Mode& x) { return py::hash(py::make_tuple(x.frequency_hz(), x.damping())); })
       .def("__repr__", [](const Mode& x) {
         // Full precision (shortest round-trip form): eval(repr(m)) == m.
-        return "Mode(frequency_hz=" + py::repr(py::float_(x.frequency_hz())).cast<std::string>() +
-               ", damping=" + py::repr(py::float_(x.damping())).cast<std::string>() + ")";
+        return "Mode(frequency_hz=" + repr_double(x.frequency_hz()) + ", damping=" + repr_double(x.damping()) + ")";
       });
 
-  py::class_<Shaper>(m, "Shaper", "Impulses (amplitude, time [s]), time-sorted, t1 = 0.")
+  py::class_<Shaper>(m, "Shaper", "An input shaper: impulses (amplitude, time [s]), time-sorted, the first at t = 0.")
       .def(py::init([](const Array& a, const Array& t) {
-             const std::vector<double> av = to_vector(a), tv = to_vector(t);
+             const std::vector<double> av = to_vector(a, "amplitudes"), tv = to_vector(t, "times");
              return Shaper(av, tv);
            }),
-           py::arg("amplitudes"), py::arg("times"))
-      .def_property_readonly("amplitudes", [](const Shaper& s) { return to_array(s.amplitudes()); })
-      .def_property_readonly("times", [](const Shaper& s) { return to_array(s.times()); })
+           py::arg("amplitudes"), py::arg("times"),
+           "Shaper(amplitudes, times [s]). Raises ValueError for unequal lengths, non-finite values or times that "
+           "decrease.")
+      .def_property_readonly("amplitudes", [](const Shaper& s) { return to_array(s.amplitudes()); }, "Amplitudes (numpy array).")
+      .def_property_readonly("times", [](const Shaper& s) { return to_array(s.times()); }, "Impulse times [s] (numpy array).")
       .def("__len__", &Shaper::size)
-      .def_property_readonly("duration", &Shaper::duration)
-      .def_property_readonly("sum", &Shaper::sum)
-      .def_property_readonly("first_moment", &Shaper::first_moment)
-      .def_property_readonly("max_partial_sum", &Shaper::max_partial_sum)
-      .def_property_readonly("min_partial_sum", &Shaper::min_partial_sum)
-      .def("normalized_overtravel", &Shaper::normalized_overtravel, py::arg("design_period"), "Seed eq 2.")
-      .def("overtravel", &Shaper::overtravel, py::arg("v_stop"), "Seed eq 1 [m].")
-      .def("convolve", &Shaper::convolve, py::arg("other"))
-      .def("merged", &Shaper::merged, py::arg("tolerance"))
-      .def("time_scaled", &Shaper::time_scaled, py::arg("factor"))
-      .def("retuned", &Shaper::retuned, py::arg("from_hz"), py::arg("to_hz"))
+      .def_property_readonly("duration", &Shaper::duration, "Time of the last impulse [s].")
+      .def_property_readonly("sum", &Shaper::sum, "Sum of the amplitudes (1 for unit gain).")
+      .def_property_readonly("first_moment", &Shaper::first_moment, "sum A_i t_i [s]: the shaper's delay of a ramp.")
+      .def_property_readonly("max_partial_sum", &Shaper::max_partial_sum, "Largest partial sum A_1 + ... + A_k.")
+      .def_property_readonly("min_partial_sum", &Shaper::min_partial_sum, "Smallest partial sum A_1 + ... + A_k.")
+      .def("normalized_overtravel", &Shaper::normalized_overtravel, py::arg("design_period"),
+           "Normalized overtravel xbar+ of seed eq 2 for the design period tau [s].")
+      .def("overtravel", &Shaper::overtravel, py::arg("v_stop"), "Overtravel x+ [m] of seed eq 1 at stop velocity v_stop [m/s].")
+      .def("convolve", &Shaper::convolve, py::arg("other"), "The convolution of two shapers (a multi-mode shaper).")
+      .def("merged", &Shaper::merged, py::arg("tolerance"), "Impulses closer than `tolerance` [s] merged into one.")
+      .def("time_scaled", &Shaper::time_scaled, py::arg("factor"), "Every time multiplied by `factor`.")
+      .def("retuned", &Shaper::retuned, py::arg("from_hz"), py::arg("to_hz"),
+           "The shaper moved from a mode at from_hz to one at to_hz (times scaled by from/to).")
       .def("digitized", [](const Shaper& s, double ts, const Mode& mode, const std::string& method) {
              return s.digitized(ts, mode, method_of(method));
-           }, py::arg("sample_period"), py::arg("mode"), py::arg("method") = "split-keep-mode")
-      .def("__eq__", [](const Shaper& a, const Shaper& b) { return a == b; })
-      .def("__repr__", [](const Shaper& s) { return "Shaper(" + std::to_string(s.size()) + " impulses, duration " + std::to_string(s.duration()) + " s)"; });
+           }, py::arg("sample_period"), py::arg("mode"), py::arg("method") = "split-keep-mode",
+           "Impulses on the sample grid: 'nearest', 'split' (keeps sum and first moment) or 'split-keep-mode' "
+           "(also keeps the mode's vibration vector).")
+      .def("__eq__", [](const Shaper& a, const Shaper& b) { return a == b; }, py::is_operator())
+      .def("__repr__", [](const Shaper& s) {
+        std::string out = "Shaper(amplitudes=[";
+        for (std::size_t i = 0; i < s.size(); ++i) out += (i ? ", " : "") + repr_double(s[i].amplitude);
+        out += "], times=[";
+        for (std::size_t i = 0; i < s.size(); ++i) out += (i ? ", " : "") + repr_double(s[i].time);
+        return out + "])";
+      });
+}
+
+void bind_analysis(py::module_& m) {
+  py::class_<Insensitivity>(m, "Insensitivity", "The band around the mode in which V <= vtol (Insensitivity I(vtol)).")
+      .def_readonly("vtol", &Insensitivity::vtol, "The vibration tolerance (fraction).")
+      .def_readonly("lower_hz", &Insensitivity::lower_hz, "Lower band edge [Hz].")
+      .def_readonly("upper_hz", &Insensitivity::upper_hz, "Upper band edge [Hz].")
+      .def_readonly("width", &Insensitivity::width, "(upper - lower) / design frequency.")
+      .def_readonly("upper_capped", &Insensitivity::upper_capped,
+                    "True when V stayed below vtol up to the search limit (10x the mode): the width is a lower bound.")
+      .def("__repr__", [](const Insensitivity& i) {
+        return "Insensitivity(vtol=" + repr_double(i.vtol) + ", width=" + repr_double(i.width) + ", lower_hz=" +
+               repr_double(i.lower_hz) + ", upper_hz=" + repr_double(i.upper_hz) +
+               ", upper_capped=" + (i.upper_capped ? "True" : "False") + ")";
+      });
+
+  py::class_<ShaperReport>(m, "ShaperReport", "The figures of a shaper at a design mode (report()).")
+      .def_readonly("shaper", &ShaperReport::shaper)
+      .def_readonly("design", &ShaperReport::design, "The design mode.")
+      .def_readonly("duration_s", &ShaperReport::duration_s, "Duration [s].")
+      .def_readonly("duration_periods", &ShaperReport::duration_periods, "Duration in undamped periods t_n / tau.")
+      .def_readonly("sum", &ShaperReport::sum, "Sum of amplitudes.")
+      .def_readonly("normalized_overtravel", &ShaperReport::normalized_overtravel, "xbar+ of seed eq 2.")
+      .def_readonly("residual_vibration_at_design", &ShaperReport::residual_vibration_at_design, "V at the mode (fraction).")
+      .def_readonly("max_partial_sum", &ShaperReport::max_partial_sum)
+      .def_readonly("min_partial_sum", &ShaperReport::min_partial_sum)
+      .def_readonly("insensitivity_5pct", &ShaperReport::insensitivity_5pct, "I(5 %).")
+      .def_readonly("insensitivity", &ShaperReport::insensitivity, "I at the requested vtol.");
+
+  m.def("residual_vibration", [](const Shaper& s, const py::object& f, double zeta) {
+    return scalar_or_array(f, "frequencies_hz", [&](const std::vector<double>& hz) { return residual_vibration(s, hz, zeta); });
+  }, py::arg("shaper"), py::arg("frequencies_hz"), py::arg("damping") = 0.0,
+     "Residual vibration V (fraction of the unshaped) at each frequency [Hz] for damping zeta: a float for a number, "
+     "an array for an array.");
+  m.def("insensitivity", &insensitivity, py::arg("shaper"), py::arg("mode"), py::arg("vtol") = 0.05, Release(),
+        "The Insensitivity band of `shaper` around `mode` at tolerance vtol (bracketed on a fine grid, then bisected).");
+  m.def("report", &report, py::arg("shaper"), py::arg("mode"), py::arg("vtol") = 0.05, Release(),
+        "A ShaperReport: duration, sum, overtravel, V at the mode and Insensitivity.");
+}
+
+void bind_registry(py::module_& m) {
+  py::class_<ShaperSpecKey>(m, "ShaperSpecKey", "One key of a shaper spec (NAME:key=value) and its range.")
+      .def_readonly("name", &ShaperSpecKey::name)
+      .def_readonly("summary", &ShaperSpecKey::summary)
+      .def_readonly("min", &ShaperSpecKey::min)
+      .def_readonly("max", &ShaperSpecKey::max)
+      .def_readonly("min_open", &ShaperSpecKey::min_open, "True when min itself is not allowed.")
+      .def_readonly("max_open", &ShaperSpecKey::max_open, "True when max itself is not allowed.")
+      .def_readonly("integer", &ShaperSpecKey::integer)
+      .def_readonly("flag", &ShaperSpecKey::flag, "A key given without a value (e.g. zv-zo:fit).")
+      .def_readonly("default", &ShaperSpecKey::default_value, "The default, or None when the key is required.")
+      .def("__repr__", [](const ShaperSpecKey& k) { return "ShaperSpecKey(name='" + k.name + "')"; });
+  py::class_<ShaperSpecInfo>(m, "ShaperSpecInfo", "One shaper name of the spec vocabulary with its keys.")
+      .def_readonly("name", &ShaperSpecInfo::name)
+      .def_readonly("summary", &ShaperSpecInfo::summary)
+      .def_readonly("keys", &ShaperSpecInfo::keys, "list[ShaperSpecKey]")
+      .def("__repr__", [](const ShaperSpecInfo& i) { return "ShaperSpecInfo(name='" + i.name + "')"; });
 
   m.def("family_names", [] {
     std::vector<std::string> names;
     for (const FamilyInfo& f : families()) names.emplace_back(f.name);
     return names;
-  });
+  }, "The names of the closed-form shaper families (zv, zvd, ei, ...).");
   m.def("family", [](const std::string& name, const Mode& mode, double vtol, int derivatives, double negative) {
     return design_family(name, mode, {vtol, derivatives, negative});
-  }, py::arg("name"), py::arg("mode"), py::arg("vtol") = 0.05, py::arg("derivatives") = 2, py::arg("negative") = 0.5);
+  }, py::arg("name"), py::arg("mode"), py::arg("vtol") = 0.05, py::arg("derivatives") = 2, py::arg("negative") = 0.5,
+     "A closed-form family at `mode` (vtol: EI types, derivatives: zvdn, negative: sna). Prefer shaper(spec, mode), "
+     "which rejects options the family does not take.");
+  m.def("shaper", &parse_shaper, py::arg("spec"), py::arg("mode"), Release(),
+        "The shaper a spec string names at `mode`: NAME[:key=value,...] or @FILE (see shaper_vocabulary()). Raises "
+        "ValueError for unknown names or keys, DesignError when a design cannot be met.");
+  m.def("shaper_vocabulary", &shaper_vocabulary, "Every shaper spec name (list[ShaperSpecInfo]) with its keys and ranges.");
+}
 
-  m.def("shaper", [](const std::string& spec, const Mode& mode) {
-    py::gil_scoped_release release;  // a spec may name a numerical design
-    return parse_shaper(spec, mode);
-  }, py::arg("spec"), py::arg("mode"),
-     "The shaper a spec string names at `mode`: NAME[:key=value,...] or @FILE (see shaper_vocabulary()).");
-  m.def("shaper_vocabulary", [] {
-    py::list out;
-    for (const ShaperSpecInfo& info : shaper_vocabulary()) {
-      py::list keys;
-      for (const ShaperSpecKey& k : info.keys) {
-        py::dict d;
-        d["name"] = k.name, d["summary"] = k.summary, d["min"] = k.min, d["max"] = k.max;
-        d["min_open"] = k.min_open, d["max_open"] = k.max_open, d["integer"] = k.integer, d["flag"] = k.flag;
-        d["default"] = k.default_value ? py::cast(*k.default_value) : py::none();
-        keys.append(d);
-      }
-      py::dict e;
-      e["name"] = info.name, e["summary"] = info.summary, e["keys"] = keys;
-      out.append(e);
-    }
-    return out;
-  }, "Every shaper spec name with its keys (name, summary, min, max, default, ...).");
+void bind_design(py::module_& m) {
+  py::class_<BandReport>(m, "BandReport", "One certified band of a design: the largest V over frequency x damping.")
+      .def_readonly("frequency_lo_hz", &BandReport::frequency_lo_hz)
+      .def_readonly("frequency_hi_hz", &BandReport::frequency_hi_hz)
+      .def_readonly("damping_lo", &BandReport::damping_lo)
+      .def_readonly("damping_hi", &BandReport::damping_hi)
+      .def_readonly("vtol", &BandReport::vtol)
+      .def_readonly("max_vibration", &BandReport::max_vibration, "Certified largest V over the band (dense grid + refinement).");
+  py::class_<ImpulseCountRow>(m, "ImpulseCountRow", "One impulse count the automatic search tried.")
+      .def_readonly("impulses", &ImpulseCountRow::impulses)
+      .def_readonly("feasible", &ImpulseCountRow::feasible)
+      .def_readonly("duration_s", &ImpulseCountRow::duration_s, "Duration [s], NaN when infeasible.");
 
   py::class_<DesignResult>(m, "DesignResult", "A certified numerical design and its figures.")
       .def_readonly("shaper", &DesignResult::shaper)
       .def_readonly("impulses", &DesignResult::impulses)
-      .def_readonly("duration_s", &DesignResult::duration_s)
-      .def_readonly("normalized_overtravel", &DesignResult::normalized_overtravel)
+      .def_readonly("duration_s", &DesignResult::duration_s, "Duration [s].")
+      .def_readonly("normalized_overtravel", &DesignResult::normalized_overtravel, "xbar+ (seed eq 2) with the reference period.")
       .def_readonly("reference_period_s", &DesignResult::reference_period_s)
-      .def_readonly("vibration_at_modes", &DesignResult::vibration_at_modes)
-      .def_property_readonly("bands", [](const DesignResult& r) {
-        py::list out;
-        for (const BandReport& b : r.bands) {
-          py::dict d;
-          d["frequency_lo_hz"] = b.frequency_lo_hz, d["frequency_hi_hz"] = b.frequency_hi_hz, d["vtol"] = b.vtol;
-          d["max_vibration"] = b.max_vibration, d["damping_lo"] = b.damping_lo, d["damping_hi"] = b.damping_hi;
-          out.append(d);
-        }
-        return out;
-      })
-      .def_property_readonly("insensitivity", [](const DesignResult& r) { return insensitivity_dict(r.insensitivity); })
+      .def_readonly("vibration_at_modes", &DesignResult::vibration_at_modes, "V at each constrained mode.")
+      .def_readonly("bands", &DesignResult::bands, "list[BandReport]")
+      .def_readonly("insensitivity", &DesignResult::insensitivity, "Insensitivity around the first mode.")
       .def_readonly("max_constraint_violation", &DesignResult::max_constraint_violation)
       .def_readonly("solver_status", &DesignResult::solver_status)
       .def_readonly("starts_run", &DesignResult::starts_run)
-      .def_readonly("solver_path", &DesignResult::solver_path)
+      .def_readonly("solver_path", &DesignResult::solver_path, "'map' (shipped solution maps) or 'multistart'.")
       .def_readonly("solve_time_s", &DesignResult::solve_time_s)
-      .def_property_readonly("impulse_table", [](const DesignResult& r) {
-        py::list out;
-        for (const ImpulseCountRow& row : r.impulse_table) out.append(py::make_tuple(row.impulses, row.feasible, row.duration_s));
-        return out;
-      });
+      .def_readonly("impulse_table", &DesignResult::impulse_table, "list[ImpulseCountRow] of the automatic search.");
+
   m.def("design_result_spec", [](const std::string& spec, const Mode& mode) {
-    ParsedShaper p = [&] {
+    std::optional<DesignResult> d;
+    {
       py::gil_scoped_release release;
-      return parse_shaper_detailed(spec, mode);
-    }();
-    if (!p.design) throw std::invalid_argument("'" + spec + "' is not a numerical design (zv-zo, si-zo, ro, si, um-si); use shaper()");
-    return *p.design;
-  }, py::arg("spec"), py::arg("mode"), "The certified DesignResult of a numerical-design spec.");
-  m.def("design_zv_zo", &design_zv_zo, py::arg("mode"));
-  m.def("zv_zo_fit", &zv_zo, py::arg("mode"), "The closed-form ZV-ZO of our Table I.");
-  m.def("design_si_zo", &design_si_zo, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05, py::arg("impulses") = 0);
-  m.def("design_reduced_overtravel", &design_reduced_overtravel, py::arg("mode"), py::arg("max_overtravel"), py::arg("impulses") = 3);
-  m.def("design_si", &design_si, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05, py::arg("impulses") = 0);
-  m.def("design_um_si", &design_um_si, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05, py::arg("impulses") = 0);
-  m.def("design_sna", &design_sna, py::arg("mode"), py::arg("negative"), py::arg("impulses") = 3);
-  m.def("design_spec_json", [](const std::string& text) { return design(design_spec_from_json(text)); }, py::arg("json_text"));
-
-  m.def("residual_vibration", [](const Shaper& s, py::object f, double zeta) -> py::object {
-    // A scalar frequency gives a float, anything array-like an array of the same length.
-    if (py::isinstance<py::float_>(f) || py::isinstance<py::int_>(f)) {
-      const double hz = f.cast<double>();
-      return py::float_(residual_vibration(s, std::vector<double>{hz}, zeta).front());
+      d = parse_shaper_detailed(spec, mode).design;
     }
-    const Array a = Array::ensure(f);
-    if (!a) throw std::invalid_argument("frequencies_hz must be a number or a one-dimensional array of numbers");
-    return to_array(residual_vibration(s, to_vector(a), zeta));
-  }, py::arg("shaper"), py::arg("frequencies_hz"), py::arg("damping") = 0.0,
-     "V (fraction) at each frequency [Hz]: a float for a scalar, an array for an array.");
-  m.def("insensitivity", [](const Shaper& s, const Mode& mode, double vtol) { return insensitivity_dict(insensitivity(s, mode, vtol)); },
-        py::arg("shaper"), py::arg("mode"), py::arg("vtol") = 0.05);
-  m.def("report", [](const Shaper& s, const Mode& mode, double vtol) {
-    const ShaperReport r = report(s, mode, vtol);
-    py::dict d;
-    d["duration_s"] = r.duration_s, d["duration_periods"] = r.duration_periods, d["sum"] = r.sum;
-    d["normalized_overtravel"] = r.normalized_overtravel, d["residual_vibration_at_design"] = r.residual_vibration_at_design;
-    d["max_partial_sum"] = r.max_partial_sum, d["min_partial_sum"] = r.min_partial_sum;
-    d["insensitivity_5pct"] = insensitivity_dict(r.insensitivity_5pct), d["insensitivity"] = insensitivity_dict(r.insensitivity);
-    return d;
-  }, py::arg("shaper"), py::arg("mode"), py::arg("vtol") = 0.05);
+    if (!d) throw std::invalid_argument("'" + spec + "' is not a numerical design (zv-zo, si-zo, ro, si, um-si); use shaper()");
+    return *d;
+  }, py::arg("spec"), py::arg("mode"), "The certified DesignResult of a numerical-design spec (use inshape.design_result).");
+  m.def("design_zv_zo", &design_zv_zo, py::arg("mode"), Release(), "ZV-ZO (seed eq 6) solved at `mode`.");
+  m.def("zv_zo_fit", &zv_zo, py::arg("mode"), "The closed-form ZV-ZO of our Table I fit (damping <= its fitted range).");
+  m.def("design_si_zo", &design_si_zo, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05,
+        py::arg("impulses") = 0, Release(), "SI-ZO: zero overtravel, V <= vtol over the band I (impulses 0: automatic).");
+  m.def("design_reduced_overtravel", &design_reduced_overtravel, py::arg("mode"), py::arg("max_overtravel"),
+        py::arg("impulses") = 3, Release(), "RO: zero vibration with xbar+ <= max_overtravel (seed Section II-C).");
+  m.def("design_si", &design_si, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05, py::arg("impulses") = 0,
+        Release(), "Specified-insensitivity shaper with positive amplitudes (impulses 0: automatic).");
+  m.def("design_um_si", &design_um_si, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05,
+        py::arg("impulses") = 0, Release(), "Unity-magnitude SI shaper (amplitudes +-1; impulses 0: automatic).");
+  m.def("design_sna", &design_sna, py::arg("mode"), py::arg("negative"), py::arg("impulses") = 3, Release(),
+        "Specified-negative-amplitude shaper: zero vibration, amplitudes >= -negative.");
+  m.def("design_spec_json", [](const std::string& text) { return design(design_spec_from_json(text)); }, py::arg("json_text"),
+        Release(), "Design from a JSON spec (docs/design-spec.md); use inshape.design_spec.");
+}
 
-  py::class_<VelocityProfile>(m, "VelocityProfile", "Piecewise-linear velocity command (0 before, held after).")
+void bind_command(py::module_& m) {
+  py::class_<VelocityProfile>(m, "VelocityProfile", "Piecewise-linear velocity command [m/s] (0 before, held after).")
       .def(py::init([](const Array& t, const Array& v) {
-             const std::vector<double> tv = to_vector(t), vv = to_vector(v);
+             const std::vector<double> tv = to_vector(t, "times"), vv = to_vector(v, "velocities");
              if (tv.size() != vv.size()) throw std::invalid_argument("times and velocities differ in length");
              std::vector<VelocityPoint> p;
              for (std::size_t i = 0; i < tv.size(); ++i) p.push_back({tv[i], vv[i]});
              return VelocityProfile(std::move(p));
-           }), py::arg("times"), py::arg("velocities"))
-      .def_static("trapezoid", &VelocityProfile::trapezoid, py::arg("t0"), py::arg("velocity"), py::arg("ramp_time"), py::arg("stop_time"))
-      .def_static("step", &VelocityProfile::step, py::arg("t0"), py::arg("velocity"))
-      .def("velocity", [](const VelocityProfile& p, const Array& t) {
-        std::vector<double> out;
-        for (double x : to_vector(t)) out.push_back(p.velocity(x));
-        return to_array(out);
-      }, py::arg("t"))
-      .def("position", [](const VelocityProfile& p, const Array& t) {
-        std::vector<double> out;
-        for (double x : to_vector(t)) out.push_back(p.position(x));
-        return to_array(out);
-      }, py::arg("t"))
+           }), py::arg("times"), py::arg("velocities"), "VelocityProfile(times [s], velocities [m/s]): the corner points.")
+      .def_static("trapezoid", &VelocityProfile::trapezoid, py::arg("t0"), py::arg("velocity"), py::arg("ramp_time"),
+                  py::arg("stop_time"), "Ramp from t0 to `velocity` over ramp_time, hold, ramp down at stop_time.")
+      .def_static("step", &VelocityProfile::step, py::arg("t0"), py::arg("velocity"), "A step to `velocity` at t0.")
+      .def("velocity", [](const VelocityProfile& p, const py::object& t) {
+        return scalar_or_array(t, "t", [&](const std::vector<double>& ts) {
+          std::vector<double> out;
+          for (double x : ts) out.push_back(p.velocity(x));
+          return out;
+        });
+      }, py::arg("t"), "Velocity [m/s] at t [s]: a float for a number, an array for an array.")
+      .def("position", [](const VelocityProfile& p, const py::object& t) {
+        return scalar_or_array(t, "t", [&](const std::vector<double>& ts) {
+          std::vector<double> out;
+          for (double x : ts) out.push_back(p.position(x));
+          return out;
+        });
+      }, py::arg("t"), "Position [m] (integral from 0) at t [s]: a float for a number, an array for an array.")
       .def_property_readonly("times", [](const VelocityProfile& p) { std::vector<double> t; for (auto& q : p.points()) t.push_back(q.time); return to_array(t); })
       .def_property_readonly("velocities", [](const VelocityProfile& p) { std::vector<double> v; for (auto& q : p.points()) v.push_back(q.velocity); return to_array(v); })
-      .def_property_readonly("end_time", &VelocityProfile::end_time);
-  m.def("shape", &shape, py::arg("command"), py::arg("shaper"), "Exact continuous-time shaping.");
-  m.def("shape_dual", &shape_dual, py::arg("command"), py::arg("accel"), py::arg("decel"),
+      .def_property_readonly("end_time", &VelocityProfile::end_time, "Time of the last corner [s].");
+  m.def("shape", &shape, py::arg("command"), py::arg("shaper"), Release(),
+        "The command convolved with the shaper (exact, continuous time).");
+  m.def("shape_dual", &shape_dual, py::arg("command"), py::arg("accel"), py::arg("decel"), Release(),
         "Acceleration parts through `accel`, deceleration parts through `decel` (seed IV-A).");
+}
 
-  py::class_<OperatorFilter>(m, "OperatorFilter", "The real-time operator filter (filter.hpp).")
+void bind_filter(py::module_& m) {
+  m.def("status_flags", [] {
+    // The bits of OperatorFilter status values (status.hpp); inshape.Status is built from this.
+    py::dict d;
+    d["OK"] = status_int(Status::kOk);
+    d["VELOCITY_LIMIT"] = status_int(Status::kVelocityLimit);
+    d["ACCELERATION_LIMIT"] = status_int(Status::kAccelerationLimit);
+    d["INVALID_COMMAND"] = status_int(Status::kInvalidCommand);
+    d["RETUNE_PENDING"] = status_int(Status::kRetunePending);
+    d["RETUNE_REJECTED"] = status_int(Status::kRetuneRejected);
+    d["SIZE_MISMATCH"] = status_int(Status::kSizeMismatch);
+    d["COMMAND_OUT_OF_RANGE"] = status_int(Status::kCommandOutOfRange);
+    d["PREDICTION_ESTIMATE"] = status_int(Status::kPredictionEstimate);
+    return d;
+  }, "The status bits of the operator filter, name -> int (use inshape.Status).");
+
+  py::class_<FilterOutput>(m, "FilterOutput",
+                           "One sample of OperatorFilter.update. Unpacks as the old tuple "
+                           "(velocity, position, predicted_stop, status).")
+      .def_readonly("velocity", &FilterOutput::velocity, "Shaped command [m/s] (after clamping, if enabled).")
+      .def_readonly("ideal_velocity", &FilterOutput::ideal_velocity, "Shaped command before clamping.")
+      .def_readonly("position", &FilterOutput::position, "Integral of velocity [m].")
+      .def_readonly("predicted_stop", &FilterOutput::predicted_stop, "Where the output rests if the command is 0 from the next sample.")
+      .def_property_readonly("status", [](const FilterOutput& o) { return status_int(o.status); }, "Status bits (int, see inshape.Status).")
+      .def("__len__", [](const FilterOutput&) { return 4; })
+      .def("__getitem__", [](const FilterOutput& o, int i) -> py::object {
+        switch (i < 0 ? i + 4 : i) {
+          case 0: return py::float_(o.velocity);
+          case 1: return py::float_(o.position);
+          case 2: return py::float_(o.predicted_stop);
+          case 3: return py::int_(status_int(o.status));
+          default: throw py::index_error("FilterOutput index out of range (0..3)");
+        }
+      })
+      .def("__repr__", [](const FilterOutput& o) {
+        return "FilterOutput(velocity=" + repr_double(o.velocity) + ", ideal_velocity=" + repr_double(o.ideal_velocity) +
+               ", position=" + repr_double(o.position) + ", predicted_stop=" + repr_double(o.predicted_stop) +
+               ", status=" + std::to_string(status_int(o.status)) + ")";
+      });
+  py::class_<FilterBlock>(m, "FilterBlock", "OperatorFilter.update_block's result: one array per FilterOutput field.")
+      .def_readonly("velocity", &FilterBlock::velocity)
+      .def_readonly("ideal_velocity", &FilterBlock::ideal_velocity)
+      .def_readonly("position", &FilterBlock::position)
+      .def_readonly("predicted_stop", &FilterBlock::predicted_stop)
+      .def_readonly("status", &FilterBlock::status, "Status bits per sample (uint32 array, see inshape.Status).")
+      .def("__len__", [](const FilterBlock& b) { return b.velocity.size(); });
+
+  py::class_<OperatorFilter>(m, "OperatorFilter",
+                             "The real-time operator filter: shapes a sampled velocity command, accelerations through "
+                             "`accel`, decelerations through `decel` (seed IV-A), with limits and retuning.")
       .def(py::init([](double ts, const Mode& mode, const Shaper& accel, std::optional<Shaper> decel, bool estop,
                        double max_duration, double vmax, double amax, bool clamp, const std::string& policy,
                        double jitter_window, double dip_return_fraction) {
@@ -275,93 +391,172 @@ PYBIND11_MODULE(_inshape, m) {
            py::arg("max_velocity") = std::numeric_limits<double>::infinity(),
            py::arg("max_acceleration") = std::numeric_limits<double>::infinity(), py::arg("clamp") = false,
            py::arg("policy") = "balanced", py::arg("jitter_window") = FilterConfig{}.jitter_window_s,
-           py::arg("dip_return_fraction") = FilterConfig{}.dip_return_fraction)
+           py::arg("dip_return_fraction") = FilterConfig{}.dip_return_fraction,
+           "OperatorFilter(sample_period [s], mode, accel, decel=None, ...). decel None: accel for both; "
+           "max_shaper_duration 0: the shapers' own; policy 'balanced' (default) or 'paper' (the seed's rule).")
       .def("predicted_stop", &OperatorFilter::predicted_stop,
            "Where the output comes to rest if the command is 0 from the next sample (counts a pending retune).")
       .def_property_readonly("policy", [](const OperatorFilter& f) {
         return std::string(f.policy() == ChangePolicy::kBalanced ? "balanced" : "paper");
-      })
+      }, "'balanced' or 'paper'.")
       .def("update", [](OperatorFilter& f, double u) {
         FilterOutput o;
         f.update(u, o);
-        return py::make_tuple(o.velocity, o.position, o.predicted_stop, static_cast<std::uint32_t>(o.status));
-      }, py::arg("command"), "One sample: (velocity, position, predicted_stop, status flags).")
+        return o;
+      }, py::arg("command"), "One sample: a FilterOutput (velocity, ideal_velocity, position, predicted_stop, status).")
       .def("update_block", [](OperatorFilter& f, const Array& u) {
-        const std::vector<double> in = to_vector(u);
-        std::vector<FilterOutput> out(in.size());
-        f.update(in, out);
-        std::vector<double> v, x, p, s;
-        for (const FilterOutput& o : out) v.push_back(o.velocity), x.push_back(o.position), p.push_back(o.predicted_stop),
-            s.push_back(static_cast<double>(static_cast<std::uint32_t>(o.status)));
-        py::dict d;
-        d["velocity"] = to_array(v), d["position"] = to_array(x), d["predicted_stop"] = to_array(p), d["status"] = to_array(s);
-        return d;
-      }, py::arg("commands"))
+        const std::vector<double> in = to_vector(u, "commands");
+        const auto n = static_cast<py::ssize_t>(in.size());
+        FilterBlock b{py::array_t<double>(n), py::array_t<double>(n), py::array_t<double>(n), py::array_t<double>(n),
+                      py::array_t<std::uint32_t>(n)};
+        double *v = b.velocity.mutable_data(), *vi = b.ideal_velocity.mutable_data(), *x = b.position.mutable_data(),
+               *p = b.predicted_stop.mutable_data();
+        std::uint32_t* st = b.status.mutable_data();
+        {
+          // The new arrays are not visible to other threads yet: filled without the GIL, in chunks
+          // (the filter streams, so chunks equal one block) to keep the scratch small.
+          py::gil_scoped_release release;
+          std::vector<FilterOutput> out(std::min<std::size_t>(in.size(), 4096));
+          for (std::size_t k = 0; k < in.size(); k += out.size()) {
+            const std::size_t m = std::min(out.size(), in.size() - k);
+            f.update(std::span<const double>(in.data() + k, m), std::span<FilterOutput>(out.data(), m));
+            for (std::size_t i = 0; i < m; ++i)
+              v[k + i] = out[i].velocity, vi[k + i] = out[i].ideal_velocity, x[k + i] = out[i].position,
+                  p[k + i] = out[i].predicted_stop, st[k + i] = status_int(out[i].status);
+          }
+        }
+        return b;
+      }, py::arg("commands"), "A block of samples (the GIL released): a FilterBlock of arrays.")
       .def("retune", [](OperatorFilter& f, const Shaper& accel, std::optional<Shaper> decel, const Mode& mode) {
-        return static_cast<std::uint32_t>(f.retune(f.prepare(accel, decel, mode)));
-      }, py::arg("accel"), py::arg("decel"), py::arg("mode"))
-      .def("reset", &OperatorFilter::reset);
+        return status_int(f.retune(f.prepare(accel, decel, mode)));
+      }, py::arg("accel"), py::arg("decel"), py::arg("mode"),
+         "Switch to new shapers (without a jump in the output); returns the status bits (RETUNE_PENDING/REJECTED).")
+      .def("reset", &OperatorFilter::reset, "Back to rest at position 0.");
+}
 
-  py::class_<CraneParameters>(m, "CraneParameters", "The crane of the seed's Section III (defaults: 5 m, 0.35 m/s).")
+void bind_crane(py::module_& m) {
+  const auto crane_field = [](double CraneParameters::*field) {
+    // Setters validate the whole crane, so an attribute cannot make it invalid (e.g. cable length 0).
+    return [field](CraneParameters& c, double value) {
+      CraneParameters next = c;
+      next.*field = value;
+      pendulum_mode(next);  // validates every field (crane.cpp)
+      c = next;
+    };
+  };
+  py::class_<CraneParameters>(m, "CraneParameters",
+                              "The crane of the seed's Section III (defaults: 5 m cable, 0.35 m/s); double-pendulum "
+                              "fields for model='double'.")
       .def(py::init([](double l, double g, double z, double vmax, double m1, double m2, double rig) {
              const CraneParameters c{l, g, z, vmax, m1, m2, rig};
              pendulum_mode(c);  // validates every field (crane.cpp), e.g. cable length > 0
              return c;
            }), py::arg("cable_length") = 5.0, py::arg("gravity") = kStandardGravity, py::arg("damping") = 0.0,
            py::arg("max_velocity") = 0.35, py::arg("hook_mass") = 1.0, py::arg("payload_mass") = 1.0,
-           py::arg("rigging_length") = 0.5)
-      .def_readwrite("cable_length", &CraneParameters::cable_length)
-      .def_readwrite("damping", &CraneParameters::damping)
-      .def_readwrite("max_velocity", &CraneParameters::max_velocity)
-      .def_readwrite("gravity", &CraneParameters::gravity)
-      .def_readwrite("hook_mass", &CraneParameters::hook_mass)
-      .def_readwrite("payload_mass", &CraneParameters::payload_mass)
-      .def_readwrite("rigging_length", &CraneParameters::rigging_length)
+           py::arg("rigging_length") = 0.5, "Every field checked: raises ValueError naming the field and its range.")
+      .def_property("cable_length", [](const CraneParameters& c) { return c.cable_length; },
+                    crane_field(&CraneParameters::cable_length), "Cable length L [m] (to the hook for the double pendulum).")
+      .def_property("gravity", [](const CraneParameters& c) { return c.gravity; }, crane_field(&CraneParameters::gravity), "[m/s^2]")
+      .def_property("damping", [](const CraneParameters& c) { return c.damping; }, crane_field(&CraneParameters::damping),
+                    "Damping ratio of the swing.")
+      .def_property("max_velocity", [](const CraneParameters& c) { return c.max_velocity; },
+                    crane_field(&CraneParameters::max_velocity), "Vmax [m/s].")
+      .def_property("hook_mass", [](const CraneParameters& c) { return c.hook_mass; }, crane_field(&CraneParameters::hook_mass), "[kg]")
+      .def_property("payload_mass", [](const CraneParameters& c) { return c.payload_mass; },
+                    crane_field(&CraneParameters::payload_mass), "[kg]")
+      .def_property("rigging_length", [](const CraneParameters& c) { return c.rigging_length; },
+                    crane_field(&CraneParameters::rigging_length), "Hook to payload [m] (double pendulum).")
       .def("__repr__", [](const CraneParameters& c) {
-        const auto f = [](double x) { return py::repr(py::float_(x)).cast<std::string>(); };
-        return "CraneParameters(cable_length=" + f(c.cable_length) + ", gravity=" + f(c.gravity) + ", damping=" +
-               f(c.damping) + ", max_velocity=" + f(c.max_velocity) + ", hook_mass=" + f(c.hook_mass) +
-               ", payload_mass=" + f(c.payload_mass) + ", rigging_length=" + f(c.rigging_length) + ")";
+        return "CraneParameters(cable_length=" + repr_double(c.cable_length) + ", gravity=" + repr_double(c.gravity) +
+               ", damping=" + repr_double(c.damping) + ", max_velocity=" + repr_double(c.max_velocity) +
+               ", hook_mass=" + repr_double(c.hook_mass) + ", payload_mass=" + repr_double(c.payload_mass) +
+               ", rigging_length=" + repr_double(c.rigging_length) + ")";
       });
-  m.def("pendulum_mode", &pendulum_mode, py::arg("crane"));
-  m.def("double_pendulum_modes", &double_pendulum_modes, py::arg("crane"));
+  m.def("pendulum_mode", &pendulum_mode, py::arg("crane"), "The swing mode f = sqrt(g/L)/(2 pi) with the crane's damping.");
+  m.def("double_pendulum_modes", &double_pendulum_modes, py::arg("crane"),
+        "The two modes (low, high) of the linearized double pendulum.");
+
+  py::class_<Trajectory>(m, "Trajectory", "A simulated run: arrays t [s], v (commanded) [m/s], trolley_x, payload_x [m], angle [rad].")
+      .def_readonly("t", &Trajectory::t)
+      .def_readonly("v", &Trajectory::v)
+      .def_readonly("trolley_x", &Trajectory::trolley_x)
+      .def_readonly("payload_x", &Trajectory::payload_x)
+      .def_readonly("angle", &Trajectory::angle, "Cable angle from vertical [rad] (the hook's cable for the double pendulum).")
+      .def("__len__", [](const Trajectory& t) { return t.size; });
+  py::class_<Metrics>(m, "Metrics", "The seed's figures of one stop (run_scenario).")
+      .def_readonly("trolley_overtravel_final", &Metrics::trolley_overtravel_final, "Trolley at the end - trolley at stop-now [m].")
+      .def_readonly("trolley_overtravel_max", &Metrics::trolley_overtravel_max, "Largest trolley excursion beyond stop-now [m].")
+      .def_readonly("payload_overshoot_max", &Metrics::payload_overshoot_max, "Largest payload excursion beyond stop-now [m].")
+      .def_readonly("payload_offset_final", &Metrics::payload_offset_final, "Payload at the end - trolley at stop-now [m].")
+      .def_readonly("residual_amplitude", &Metrics::residual_amplitude, "Largest sway after the command ends [m].")
+      .def_readonly("max_swing_angle", &Metrics::max_swing_angle, "[rad]")
+      .def_readonly("command_end_time", &Metrics::command_end_time, "When the shaped command reaches zero for good [s].")
+      .def_property_readonly("trajectory", [](const Metrics& x) -> std::optional<Trajectory> {
+        if (x.trajectory.empty()) return std::nullopt;
+        return Trajectory(x.trajectory);
+      }, "The Trajectory when keep_trajectory, else None.");
+  py::class_<SweepRow>(m, "SweepRow", "One (ramp time, shaper) case of sweep(): its Metrics, also as attributes.")
+      .def_readonly("ramp_time", &SweepRow::ramp_time, "[s]")
+      .def_readonly("shaper", &SweepRow::shaper, "The spec string of the case.")
+      .def_readonly("metrics", &SweepRow::metrics)
+      .def_property_readonly("trolley_overtravel_final", [](const SweepRow& r) { return r.metrics.trolley_overtravel_final; })
+      .def_property_readonly("trolley_overtravel_max", [](const SweepRow& r) { return r.metrics.trolley_overtravel_max; })
+      .def_property_readonly("payload_overshoot_max", [](const SweepRow& r) { return r.metrics.payload_overshoot_max; })
+      .def_property_readonly("payload_offset_final", [](const SweepRow& r) { return r.metrics.payload_offset_final; })
+      .def_property_readonly("residual_amplitude", [](const SweepRow& r) { return r.metrics.residual_amplitude; })
+      .def_property_readonly("max_swing_angle", [](const SweepRow& r) { return r.metrics.max_swing_angle; })
+      .def_property_readonly("command_end_time", [](const SweepRow& r) { return r.metrics.command_end_time; });
+
   m.def("simulate", [](const CraneParameters& c, const VelocityProfile& cmd, const std::string& model, double end_time,
                        double output_period) {
     SimulationOptions o;
     o.end_time = end_time, o.output_period = output_period;
-    return samples_dict(simulate(c, model_of(model), cmd, o));
-  }, py::arg("crane"), py::arg("command"), py::arg("model") = "linear", py::arg("end_time") = 80.0, py::arg("output_period") = 0.001);
+    const CraneModel which = model_of(model);
+    std::vector<Sample> s;
+    {
+      py::gil_scoped_release release;
+      s = simulate(c, which, cmd, o);
+    }
+    return Trajectory(s);
+  }, py::arg("crane"), py::arg("command"), py::arg("model") = "linear", py::arg("end_time") = 80.0,
+     py::arg("output_period") = 0.001,
+     "Simulate the crane under a velocity command: model 'linear', 'nonlinear' or 'double'; a Trajectory.");
   m.def("run_scenario", [](const CraneParameters& c, double ramp, std::optional<Shaper> accel, std::optional<Shaper> decel,
                            const std::string& model, double stop_time, double settle, double output_period, bool keep) {
     Scenario s;
     s.crane = c, s.ramp_time = ramp, s.accel = accel, s.decel = decel, s.model = model_of(model);
     s.stop_time = stop_time, s.settle_time = settle, s.output_period = output_period, s.keep_trajectory = keep;
-    const Metrics mt = run_scenario(s);
-    py::dict d = metrics_dict(mt);
-    if (keep) d["trajectory"] = samples_dict(mt.trajectory);
-    return d;
+    py::gil_scoped_release release;
+    return run_scenario(s);
   }, py::arg("crane"), py::arg("ramp_time"), py::arg("accel") = std::nullopt, py::arg("decel") = std::nullopt,
      py::arg("model") = "linear", py::arg("stop_time") = 30.0, py::arg("settle_time") = 50.0,
-     py::arg("output_period") = 0.001, py::arg("keep_trajectory") = false);
+     py::arg("output_period") = 0.001, py::arg("keep_trajectory") = false,
+     "The seed's stop: ramp to Vmax over ramp_time, stop-now at stop_time, shaped by accel/decel (None: unshaped); "
+     "its Metrics.");
   m.def("sweep", [](const CraneParameters& c, const std::vector<double>& ramps, const std::vector<std::string>& shapers,
                     const std::string& model, double stop_time, double settle) {
     Scenario base;
     base.crane = c, base.model = model_of(model), base.stop_time = stop_time, base.settle_time = settle;
-    std::vector<SweepRow> result;
-    {
-      py::gil_scoped_release release;
-      const Mode mode = base.model == CraneModel::kDoublePendulum ? double_pendulum_modes(c).first : pendulum_mode(c);
-      std::vector<SweepCase> cases;
-      for (const std::string& spec : shapers) cases.push_back(sweep_case(spec, mode));
-      result = sweep(base, ramps, cases);
-    }
-    py::list rows;
-    for (const SweepRow& r : result) {
-      py::dict d = metrics_dict(r.metrics);
-      d["ramp_time"] = r.ramp_time, d["shaper"] = r.shaper;
-      rows.append(d);
-    }
-    return rows;
+    py::gil_scoped_release release;
+    const Mode mode = base.model == CraneModel::kDoublePendulum ? double_pendulum_modes(c).first : pendulum_mode(c);
+    std::vector<SweepCase> cases;
+    for (const std::string& spec : shapers) cases.push_back(sweep_case(spec, mode));
+    return sweep(base, ramps, cases);
   }, py::arg("crane"), py::arg("ramp_times"), py::arg("shapers"), py::arg("model") = "linear",
-     py::arg("stop_time") = 30.0, py::arg("settle_time") = 50.0);
+     py::arg("stop_time") = 30.0, py::arg("settle_time") = 50.0,
+     "run_scenario for every ramp time x shaper spec (on all cores); list[SweepRow] ordered by ramp time then shaper.");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_inshape, m) {
+  m.doc() = "inshape native module: input shapers with Zero Overtravel (Vaughan & Singhose)";
+  py::register_exception<DesignError>(m, "DesignError", PyExc_RuntimeError);
+  bind_mode_and_shaper(m);
+  bind_analysis(m);
+  bind_registry(m);
+  bind_design(m);
+  bind_command(m);
+  bind_filter(m);
+  bind_crane(m);
 }

@@ -7,19 +7,18 @@
 
 #include <cmath>
 
+#include "arrays.hpp"
 #include "inshape/error.hpp"
 #include "inshape/identify.hpp"
 #include "inshape/recommend.hpp"
 
 namespace py = pybind11;
 using namespace inshape;
+using inshape::python::Array;
+using inshape::python::to_array;
+using inshape::python::to_vector;
 
 namespace {
-
-std::vector<double> vec(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, const char* what) {
-  if (a.ndim() != 1) throw std::invalid_argument(std::string(what) + " must be one-dimensional");
-  return std::vector<double>(a.data(), a.data() + a.size());
-}
 
 py::dict to_dict(const Identification& id) {
   py::list modes;
@@ -37,9 +36,9 @@ py::dict to_dict(const Identification& id) {
   for (const Identification::Curve& c : id.curves) {
     py::dict d;
     d["axis"] = c.axis;
-    d["x"] = py::array_t<double>(static_cast<py::ssize_t>(c.x.size()), c.x.data());
-    d["data"] = py::array_t<double>(static_cast<py::ssize_t>(c.data.size()), c.data.data());
-    d["model"] = py::array_t<double>(static_cast<py::ssize_t>(c.model.size()), c.model.data());
+    d["x"] = to_array(c.x);
+    d["data"] = to_array(c.data);
+    d["model"] = to_array(c.model);
     curves.append(d);
   }
   py::dict out;
@@ -78,10 +77,10 @@ PYBIND11_MODULE(_identify, m) {
   m.doc() = "inshape identification (free decay, Welch spectrum) and shaper recommendation";
   m.def(
       "identify",
-      [](py::array_t<double, py::array::c_style | py::array::forcecast> t, py::array_t<double, py::array::c_style | py::array::forcecast> x,
+      [](Array t, Array x,
          const std::string& method, int modes, double band_lo, double band_hi, double start, std::size_t segment,
          double input_exponent, const std::string& axis) {
-        const std::vector<double> tv = vec(t, "t"), xv = vec(x, "x");
+        const std::vector<double> tv = to_vector(t, "t"), xv = to_vector(x, "x");
         if (tv.size() != xv.size()) throw std::invalid_argument("identify: t and x must have the same length");
         for (std::size_t i = 0; i < tv.size(); ++i) {
           if (!std::isfinite(tv[i]) || !std::isfinite(xv[i]))
@@ -114,9 +113,9 @@ PYBIND11_MODULE(_identify, m) {
         ro.skip_bad_rows = skip_bad_rows;
         const Trace tr = read_trace_file(path, ro);
         py::dict d;
-        d["t"] = py::array_t<double>(static_cast<py::ssize_t>(tr.time.size()), tr.time.data());
+        d["t"] = to_array(tr.time);
         for (std::size_t c = 0; c < tr.names.size(); ++c)
-          d[py::str(tr.names[c])] = py::array_t<double>(static_cast<py::ssize_t>(tr.columns[c].size()), tr.columns[c].data());
+          d[py::str(tr.names[c])] = to_array(tr.columns[c]);
         return d;
       },
       py::arg("path"), py::arg("skip_bad_rows") = false);

@@ -20,7 +20,7 @@ def test_damped_zv_zo_and_fit_agree():
     solved = inshape.design("zv-zo", damping=0.1)
     fit = inshape.design("zv-zo:fit", damping=0.1)
     np.testing.assert_allclose(fit.times, solved.times, atol=1e-7)
-    assert inshape.residual_vibration(solved, [1.0], 0.1)[0] < 1e-9
+    assert inshape.residual_vibration(solved, 1.0, 0.1) < 1e-9
 
 
 def test_families_by_name_with_crane_mode():
@@ -40,23 +40,23 @@ def test_vectorized_residual_vibration_matches_closed_form():
 
 def test_insensitivity_and_report():
     m = inshape.Mode(1.0)
-    assert inshape.insensitivity(inshape.design("ei"), m)["width"] == pytest.approx(0.3994, abs=1e-4)
+    assert inshape.insensitivity(inshape.design("ei"), m).width == pytest.approx(0.3994, abs=1e-4)
     r = inshape.report(inshape.design("zv"), m)
-    assert r["normalized_overtravel"] == pytest.approx(0.25)
+    assert r.normalized_overtravel == pytest.approx(0.25)
 
 
 def test_si_zo_result_is_certified():
     r = inshape.design_result("si-zo", insensitivity=0.06)
-    assert r.bands[0]["max_vibration"] <= 0.05 * (1 + 1e-6)
+    assert r.bands[0].max_vibration <= 0.05 * (1 + 1e-6)
     assert abs(r.normalized_overtravel) < 1e-9
     # The default path starts from the shipped solution maps; its table lists the counts it polished.
     assert r.solver_path == "map"
-    assert r.impulses in [row[0] for row in r.impulse_table]
+    assert r.impulses in [row.impulses for row in r.impulse_table]
     # The full multi-start's automatic search starts at n = 3 (zero overtravel needs three impulses).
     full = inshape.design_spec({"modes": [{"frequency_hz": 1.0, "constraint": "si", "insensitivity": 0.06}],
                                 "overtravel": "zero", "amplitudes": "bounded", "solver": "multistart"})
     assert full.solver_path == "multistart"
-    assert full.impulse_table[0][0] == 3
+    assert full.impulse_table[0].impulses == 3
     assert r.duration_s <= full.duration_s * (1 + 1e-6)
 
 
@@ -90,30 +90,30 @@ def test_filter_per_sample_and_block_equal_and_stop_where_unshaped():
     u = np.concatenate([np.full(3000, 0.35), np.zeros(2000)])
     block = inshape.OperatorFilter(0.01, m, accel, decel).update_block(u)
     single = inshape.OperatorFilter(0.01, m, accel, decel)
-    per_sample = np.array([single.update(x)[0] for x in u])
-    np.testing.assert_allclose(block["velocity"], per_sample, atol=0)
-    overtravel = block["position"][-1] - block["position"][2999]
+    per_sample = np.array([single.update(x).velocity for x in u])
+    np.testing.assert_allclose(block.velocity, per_sample, atol=0)
+    overtravel = block.position[-1] - block.position[2999]
     assert abs(overtravel) < 1e-9  # a ZO deceleration: no travel beyond the unshaped (step) stop
-    assert block["predicted_stop"][2999] == pytest.approx(block["position"][-1], abs=1e-9)
+    assert block.predicted_stop[2999] == pytest.approx(block.position[-1], abs=1e-9)
 
 
 def test_crane_sweep_matches_seed_eq1():
     crane = inshape.CraneParameters()
     rows = inshape.sweep(crane, [0.0, 1.0, 2.0], ["unshaped", "zv", "zv-zo"])
     tau = inshape.pendulum_mode(crane).period
-    by = {(r["ramp_time"], r["shaper"]): r for r in rows}
+    by = {(r.ramp_time, r.shaper): r for r in rows}
     for ramp in (0.0, 1.0, 2.0):
-        un = by[(ramp, "unshaped")]["trolley_overtravel_final"]
+        un = by[(ramp, "unshaped")].trolley_overtravel_final
         assert un == pytest.approx(0.35 * ramp / 2, abs=1e-9)
-        assert by[(ramp, "zv")]["trolley_overtravel_final"] - un == pytest.approx(0.25 * 0.35 * tau, abs=1e-9)
-        assert by[(ramp, "zv-zo")]["trolley_overtravel_final"] == pytest.approx(un, abs=1e-8)
+        assert by[(ramp, "zv")].trolley_overtravel_final - un == pytest.approx(0.25 * 0.35 * tau, abs=1e-9)
+        assert by[(ramp, "zv-zo")].trolley_overtravel_final == pytest.approx(un, abs=1e-8)
 
 
 def test_simulate_returns_arrays():
     out = inshape.simulate(inshape.CraneParameters(), inshape.VelocityProfile.trapezoid(0, 0.35, 1, 10), end_time=20)
-    assert set(out) == {"t", "v", "trolley_x", "payload_x", "angle"}
-    assert out["t"].shape == (20001,)
-    assert out["trolley_x"][-1] == pytest.approx(0.35 * 10, rel=1e-12)
+    assert all(isinstance(getattr(out, k), np.ndarray) for k in ("t", "v", "trolley_x", "payload_x", "angle"))
+    assert out.t.shape == (20001,) and len(out) == 20001
+    assert out.trolley_x[-1] == pytest.approx(0.35 * 10, rel=1e-12)
 
 
 def test_report_writes_every_figure(tmp_path):
@@ -143,11 +143,11 @@ def test_operator_filter_policy_on_a_jittery_hold():
         assert f.policy == policy
         out[policy] = f.update_block(u)
     hold = slice(1100, 4100)
-    bias = {p: float(np.mean(out[p]["velocity"][hold] - u[hold])) for p in out}
+    bias = {p: float(np.mean(out[p].velocity[hold] - u[hold])) for p in out}
     assert abs(bias["balanced"]) < 0.0025  # 0.5 % of 0.5 m/s
     assert bias["paper"] < -0.05           # what the issue measured
-    assert out["balanced"]["velocity"][hold].min() > 0  # no reverse velocity during the hold
-    assert out["balanced"]["position"][-1] > 0.0
+    assert out["balanced"].velocity[hold].min() > 0  # no reverse velocity during the hold
+    assert out["balanced"].position[-1] > 0.0
     with pytest.raises(ValueError):
         inshape.OperatorFilter(0.01, mode, inshape.family("zv", mode), policy="fuzzy")
 def test_spec_strings_equal_direct_calls():
@@ -158,10 +158,10 @@ def test_spec_strings_equal_direct_calls():
     assert inshape.shaper("si-zo:insensitivity=0.2,n=5", m) == inshape.design_si_zo(m, 0.2, 0.05, 5).shaper
     r = inshape.design_result("si-zo:insensitivity=0.2", damping=0.05, cable_length=5.0, n=5)
     assert r.shaper == inshape.design_si_zo(m, 0.2, 0.05, 5).shaper
-    names = [e["name"] for e in inshape.shaper_vocabulary()]
+    names = [e.name for e in inshape.shaper_vocabulary()]
     assert names[:2] == ["unshaped", "zv"] and "si-zo" in names
-    sizo = next(e for e in inshape.shaper_vocabulary() if e["name"] == "si-zo")
-    assert sizo["keys"][0]["name"] == "insensitivity" and sizo["keys"][0]["default"] is None
+    sizo = next(e for e in inshape.shaper_vocabulary() if e.name == "si-zo")
+    assert sizo.keys[0].name == "insensitivity" and sizo.keys[0].default is None
 
 
 def test_sweep_takes_specs(tmp_path):
@@ -171,9 +171,9 @@ def test_sweep_takes_specs(tmp_path):
     s = inshape.shaper("si-zo:insensitivity=0.2", m)
     f.write_text(json.dumps({"amplitudes": list(s.amplitudes), "times": list(s.times), "times_unit": "s"}))
     rows = inshape.sweep(crane, [0.5], ["si-zo:insensitivity=0.2", "@" + str(f), "ei:vtol=0.1"])
-    assert rows[0]["trolley_overtravel_final"] == rows[1]["trolley_overtravel_final"]
-    assert rows[0]["trolley_overtravel_final"] == pytest.approx(0.35 * 0.5 / 2, abs=1e-8)  # ZO: as unshaped
-    assert [r["shaper"] for r in rows] == ["si-zo:insensitivity=0.2", "@" + str(f), "ei:vtol=0.1"]
+    assert rows[0].trolley_overtravel_final == rows[1].trolley_overtravel_final
+    assert rows[0].trolley_overtravel_final == pytest.approx(0.35 * 0.5 / 2, abs=1e-8)  # ZO: as unshaped
+    assert [r.shaper for r in rows] == ["si-zo:insensitivity=0.2", "@" + str(f), "ei:vtol=0.1"]
 
 
 def test_python_rough_edges():

@@ -16,11 +16,11 @@ def decay(f=0.3, z=0.02, seed=0):
 def test_identify_free_decay_arrays():
     t, x = decay()
     r = inshape.identify(t, x, method="free-decay", start=0.0)
-    m = r["modes"][0]
-    assert m["frequency_hz"] == pytest.approx(0.3, rel=0.005)
-    assert m["damping"] == pytest.approx(0.02, rel=0.2)
-    assert m["frequency_hz_ci"][0] <= 0.3 <= m["frequency_hz_ci"][1]
-    assert r["method"] == "free-decay" and r["samples"] == t.size
+    m = r.modes[0]
+    assert m.frequency_hz == pytest.approx(0.3, rel=0.005)
+    assert m.damping == pytest.approx(0.02, rel=0.2)
+    assert m.frequency_hz_ci[0] <= 0.3 <= m.frequency_hz_ci[1]
+    assert r.method == "free-decay" and r.samples == t.size
 
 
 def test_identify_errors_are_value_errors():
@@ -36,13 +36,13 @@ def test_recommend_from_identification_zero_overtravel():
     t, x = decay(f=0.2229, z=0.01)
     r = inshape.identify(t, x)
     rec = inshape.recommend(identification=r, uncertainty=0.08, max_overtravel=0.0)
-    assert rec["recommended"].startswith("si-zo")
-    best = next(c for c in rec["candidates"] if c["spec"] == rec["recommended"])
-    assert abs(best["normalized_overtravel"]) < 1e-6
-    s = inshape.Shaper(np.asarray(best["amplitudes"]), np.asarray(best["times"]))
-    f = np.linspace(*rec["band_hz"], 4001)
-    assert np.max(inshape.residual_vibration(s, f, rec["damping_range"][0])) <= 0.05 * 1.001
-    assert rec["line"].startswith("Recommended: si-zo")
+    assert rec.recommended.startswith("si-zo")
+    best = rec.best
+    assert abs(best.normalized_overtravel) < 1e-6
+    s = best.shaper
+    f = np.linspace(*rec.band_hz, 4001)
+    assert np.max(inshape.residual_vibration(s, f, rec.damping_range[0])) <= 0.05 * 1.001
+    assert rec.line.startswith("Recommended: si-zo")
 
 
 def test_plots(tmp_path):
