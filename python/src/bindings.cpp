@@ -223,11 +223,25 @@ void bind_registry(py::module_& m) {
     for (const FamilyInfo& f : families()) names.emplace_back(f.name);
     return names;
   }, "The names of the closed-form shaper families (zv, zvd, ei, ...).");
-  m.def("family", [](const std::string& name, const Mode& mode, double vtol, int derivatives, double negative) {
-    return design_family(name, mode, {vtol, derivatives, negative});
-  }, py::arg("name"), py::arg("mode"), py::arg("vtol") = 0.05, py::arg("derivatives") = 2, py::arg("negative") = 0.5,
-     "A closed-form family at `mode` (vtol: EI types, derivatives: zvdn, negative: sna). Prefer shaper(spec, mode), "
-     "which rejects options the family does not take.");
+  m.def("family", [](const std::string& name, const Mode& mode, std::optional<double> vtol, std::optional<int> derivatives,
+                     std::optional<double> negative) {
+    // An option the family does not take raises instead of being ignored.
+    const FamilyInfo& info = family_info(name);
+    const auto reject = [&](const char* option, const char* who) {
+      throw std::invalid_argument(std::string("family '") + name + "' takes no " + option + " (only " + who + " do)");
+    };
+    if (vtol && !info.uses_vtol) reject("vtol", "the EI types");
+    if (derivatives && !info.uses_derivatives) reject("derivatives", "zvdn");
+    if (negative && !info.uses_negative) reject("negative", "sna");
+    FamilyOptions o;
+    if (vtol) o.vtol = *vtol;
+    if (derivatives) o.derivatives = *derivatives;
+    if (negative) o.negative = *negative;
+    return design_family(name, mode, o);
+  }, py::arg("name"), py::arg("mode"), py::arg("vtol") = py::none(), py::arg("derivatives") = py::none(),
+     py::arg("negative") = py::none(),
+     "A closed-form family at `mode`: vtol (EI types, default 0.05), derivatives (zvdn, default 2), negative (sna, "
+     "default 0.5); an option the family does not take raises ValueError. shaper(spec, mode) takes the same as keys.");
   m.def("shaper", &parse_shaper, py::arg("spec"), py::arg("mode"), Release(),
         "The shaper a spec string names at `mode`: NAME[:key=value,...] or @FILE (see shaper_vocabulary()). Raises "
         "ValueError for unknown names or keys, DesignError when a design cannot be met.");

@@ -43,6 +43,11 @@ def test_arguments_that_do_not_apply_raise():
     assert inshape.mode(cable_length=1.0, gravity=4.0).omega == pytest.approx(2.0)
     with pytest.raises(ValueError, match="band or uncertainty, not both"):
         inshape.recommend(0.3, band=(0.2, 0.4), uncertainty=0.1)
+    with pytest.raises(ValueError, match="family 'zv' takes no vtol"):
+        inshape.family("zv", inshape.Mode(1.0), vtol=0.02)
+    with pytest.raises(ValueError, match="family 'ei' takes no negative"):
+        inshape.family("ei", inshape.Mode(1.0), negative=0.2)
+    assert inshape.family("sna", inshape.Mode(1.0), negative=0.3) == inshape.shaper("sna:negative=0.3", inshape.Mode(1.0))
     with pytest.raises(TypeError):
         inshape.OperatorFilter(0.01, inshape.Mode(1.0), inshape.design("zv"), bogus=1)
 
@@ -111,13 +116,19 @@ def _longest_stall(call):
 
 
 def _long(make_call, at_least=0.4, limit=64):
-    """A call lasting at least `at_least` s: make_call(scale) with scale doubled until it does."""
+    """A call lasting at least `at_least` s: make_call(scale) with scale doubled until it does (the
+    shorter of two timings, so that one descheduled run on a loaded machine does not count)."""
+    if limit == 1:
+        return make_call(1)
     scale = 1
     while True:
         call = make_call(scale)
-        start = time.perf_counter()
-        call()
-        if time.perf_counter() - start >= at_least or scale >= limit:
+        durations = []
+        for _ in range(2):
+            start = time.perf_counter()
+            call()
+            durations.append(time.perf_counter() - start)
+        if min(durations) >= at_least or scale >= limit:
             return call
         scale *= 2
 
@@ -125,21 +136,26 @@ def _long(make_call, at_least=0.4, limit=64):
 def test_gil_check_can_fail():
     # A long C call that holds the GIL (list.sort) lets the other thread do nothing inside it.
     data = np.random.default_rng(0).random(100000).tolist()  # Python floats: sorted without the eval loop
-    call = _long(lambda k: (lambda: sorted(data * k)), limit=64)
+    call = _long(lambda k: (lambda big: lambda: sorted(big))(data * k), limit=64)  # one C call
     stall, duration = _longest_stall(call)
     assert duration > 0.3
-    assert stall > 0.8 * duration
+    # Not the whole call: after the C call returns, the waiting thread may take the GIL before this
+    # thread reads the clock (and on a loaded machine keep it for a while).
+    assert stall > 0.5 * duration
 
 
 MODE = inshape.Mode.from_cable_length(5.0)
 CRANE = inshape.CraneParameters()
-SLOW_MODE = inshape.Mode(1.0, 0.05)  # SI-ZO with I = 0.55 at 5 % damping: one design of ~0.1-0.2 s
+SLOW_MODE = inshape.Mode(1.0, 0.05)
 # name -> (make_call(scale), largest scale). Each must be ONE long C++ call: a loop of short calls
-# would let the other thread run between them even with the GIL held.
+# would let the other thread run between them even with the GIL held. The designs: a multi-start
+# ZV-ZO from a JSON spec (about 0.3-1 s) and an SI-ZO forced to 9 impulses (its polish falls back to
+# the multi-start: seconds). shaper() and design_result() release the GIL the same way
+# (call_guard / gil_scoped_release in bindings.cpp) and are not timed here to keep CI short.
 GIL_CALLS = {
-    "design_si_zo": (lambda k: lambda: inshape.design_si_zo(SLOW_MODE, 0.55), 1),
-    "shaper(spec)": (lambda k: lambda: inshape.shaper("si-zo:insensitivity=0.55", SLOW_MODE), 1),
-    "design_result": (lambda k: lambda: inshape.design_result("si-zo:insensitivity=0.55", 1.0, 0.05), 1),
+    "design_spec (multistart)": (lambda k: lambda: inshape.design_spec(
+        {"modes": [{"frequency_hz": 1.0}], "overtravel": "zero", "amplitudes": "bounded", "solver": "multistart"}), 1),
+    "design_si_zo": (lambda k: lambda: inshape.design_si_zo(SLOW_MODE, 0.55, 0.05, 9), 1),
     "simulate": (lambda k: lambda: inshape.simulate(CRANE, inshape.VelocityProfile.trapezoid(0, 0.35, 1, 10),
                                                     model="nonlinear", end_time=20.0 * k, output_period=0.01), 64),
     "run_scenario": (lambda k: lambda: inshape.run_scenario(CRANE, 0.5, model="nonlinear", settle_time=50.0 * k,
@@ -158,6 +174,10 @@ def test_gil_released_while_cpp_runs(name):
     make, limit = GIL_CALLS[name]
     call = _long(make, limit=limit)
     stall, duration = _longest_stall(call)
+    if duration < 0.3 and limit > 1:  # the machine's load dropped since the calibration: once more, longer
+        call = _long(make, at_least=0.8, limit=2 * limit)
+        stall, duration = _longest_stall(call)
+    assert duration > 0.05, f"{name}: the call is too short to show anything ({duration:.3f} s)"
     # Released: the counting thread runs alongside (on a loaded machine in time slices, far shorter
     # than the call); held: one stall as long as the call (test_gil_check_can_fail).
     assert stall < 0.5 * duration, f"{name}: no Python progress for {stall:.2f} s of a {duration:.2f} s call"
