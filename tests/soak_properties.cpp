@@ -101,6 +101,7 @@ double expected_v(const std::string& family, double vtol) {
 
 struct Tally {
   long checked = 0, failed = 0, rejected = 0;  // rejected: DesignError outside the family's range (expected)
+  long evaluations = 0;                        // checks made under this name
   double worst = 0;                            // the largest normalized error seen (1 = at the tolerance)
   double seconds = 0;                          // time spent designing and checking
   std::string first_failure;
@@ -112,6 +113,7 @@ struct Campaign {
   // Records one check: `error` / `tolerance` > 1 fails.
   void check(const std::string& name, double error, double tolerance, const std::string& where) {
     Tally& t = tally[name];
+    ++t.evaluations;
     const double r = std::isfinite(error) ? error / tolerance : INFINITY;
     t.worst = std::max(t.worst, r);
     if (r > 1) {
@@ -120,6 +122,12 @@ struct Campaign {
     }
   }
 };
+
+std::string full(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
 
 std::string where(const Mode& m, const std::string& extra = "") {
   char b[160];
@@ -256,7 +264,7 @@ void named_designs(Campaign& c, Random& r, long per_kind, double seconds, Clock:
        }},
       {"si-zo", [&](const Mode& m) {
          const double w = r.uniform(0.05, 0.4);
-         const std::string x = " I = " + std::to_string(w);
+         const std::string x = " I = " + full(w);
          one("si-zo", m, x, [&] { return design_si_zo(m, w); }, [&](const Shaper& s) {
            c.check("si-zo band V", band_peak(s, m, w) - 0.05, 0.05 * 1e-6, where(m, x));
            c.check("si-zo eq 2", std::abs(eq2(s, m.period())), 1e-9, where(m, x));
@@ -265,7 +273,7 @@ void named_designs(Campaign& c, Random& r, long per_kind, double seconds, Clock:
        }},
       {"si", [&](const Mode& m) {
          const double w = r.uniform(0.05, 0.4);
-         const std::string x = " I = " + std::to_string(w);
+         const std::string x = " I = " + full(w);
          one("si", m, x, [&] { return design_si(m, w); }, [&](const Shaper& s) {
            c.check("si band V", band_peak(s, m, w) - 0.05, 0.05 * 1e-6, where(m, x));
            double neg = 0;
@@ -275,7 +283,7 @@ void named_designs(Campaign& c, Random& r, long per_kind, double seconds, Clock:
        }},
       {"um-si", [&](const Mode& m) {
          const double w = r.uniform(0.05, 0.4);
-         const std::string x = " I = " + std::to_string(w);
+         const std::string x = " I = " + full(w);
          one("um-si", m, x, [&] { return design_um_si(m, w); }, [&](const Shaper& s) {
            c.check("um-si band V", band_peak(s, m, w) - 0.05, 0.05 * 1e-6, where(m, x));
            double off = 0;
@@ -285,7 +293,7 @@ void named_designs(Campaign& c, Random& r, long per_kind, double seconds, Clock:
        }},
       {"ro", [&](const Mode& m) {
          const double bound = r.uniform(0.0, 0.25);
-         const std::string x = " max_overtravel = " + std::to_string(bound);
+         const std::string x = " max_overtravel = " + full(bound);
          one("ro", m, x, [&] { return design_reduced_overtravel(m, bound); }, [&](const Shaper& s) {
            c.check("ro V at mode", vibration(s, m.frequency_hz(), m.damping()), 1e-9, where(m, x));
            c.check("ro eq 2", std::max(0.0, eq2(s, m.period()) - bound), 1e-9, where(m, x));
@@ -294,7 +302,7 @@ void named_designs(Campaign& c, Random& r, long per_kind, double seconds, Clock:
        }},
       {"sna", [&](const Mode& m) {
          const double neg = r.uniform(0.05, 1.0);
-         const std::string x = " negative = " + std::to_string(neg);
+         const std::string x = " negative = " + full(neg);
          one("sna", m, x, [&] { return design_sna(m, neg); }, [&](const Shaper& s) {
            c.check("sna V at mode", vibration(s, m.frequency_hz(), m.damping()), 1e-9, where(m, x));
            double lowest = 0;
@@ -356,10 +364,10 @@ int main(int argc, char** argv) {
               "um-ei on every %.0fth mode) (%.1f s); named designs (%.1f s):",
               seed, modes, families().size(), solved_every, t_closed, t_all - t_closed);
   for (const auto& [name, n] : ran) std::printf(" %s %ld", name.c_str(), n);
-  std::printf("\n%-24s %10s %8s %9s %12s %9s\n", "check", "shapers", "failed", "rejected", "worst/tol", "time [s]");
+  std::printf("\n%-24s %10s %11s %8s %9s %12s %9s\n", "check", "shapers", "checks", "failed", "rejected", "worst/tol",
+              "time [s]");
   for (const auto& [name, t] : c.tally) {
-    if (t.checked == 0 && t.failed == 0 && t.rejected == 0 && t.worst == 0) continue;
-    std::printf("%-24s %10ld %8ld %9ld %12.3g", name.c_str(), t.checked, t.failed, t.rejected, t.worst);
+    std::printf("%-24s %10ld %11ld %8ld %9ld %12.3g", name.c_str(), t.checked, t.evaluations, t.failed, t.rejected, t.worst);
     if (t.seconds > 0) std::printf(" %9.2f", t.seconds);
     std::printf("\n");
     if (!t.first_failure.empty()) std::printf("    first failure: %s\n", t.first_failure.c_str());
