@@ -1,0 +1,476 @@
+// Page 2: drive the crane (issue 15). A 2-D bridge crane (trolley, cable, payload) integrated by the
+// library's nonlinear pendulum (M.Crane) at a fixed step Ts, decoupled from the frame rate, driven
+// through the library's real-time OperatorFilter; the same operator command drives an unshaped
+// "ghost" crane. The operator command is ramped like a drive with a finite acceleration (the seed's
+// stop-now scenario, Section III: a command that ramps to zero over the ramp time), then shaped.
+'use strict';
+
+(async () => {
+  const {number, errorText, el} = Inshape;
+  let M;
+  try {
+    M = await Inshape.load();
+  } catch (e) {
+    Inshape.fatal(e);
+    return;
+  }
+  const $ = id => document.getElementById(id);
+  const query = new URLSearchParams(location.search);
+  const MANUAL = query.get('clock') === 'manual';
+  const TS = 0.001;                 // filter sample and integration step [s] (the CLI's default Ts)
+  const HOIST_RATE = 0.5;           // [m/s]
+  const CABLE_MIN = 1, CABLE_MAX = 12;
+  const RETUNE_EVERY = 0.25;        // [s] of simulated time while hoisting
+  const SETTLE_HOLD = 2.0;          // the payload stays in the band this long with the trolley at rest [s]
+  const PRESETS = {
+    'unshaped': ['unshaped', ''], 'zv/zv': ['zv', 'zv'], 'zv/zv-zo': ['zv', 'zv-zo'],
+    'ei/si-zo': ['ei', 'si-zo'],
+  };
+
+  // ---- inputs ----
+  const keys = {left: false, right: false, up: false, down: false};
+  let stopLatch = false, estopLatch = false;
+  let params = null;     // validated settings of the current run
+  let sim = null;        // the running simulation
+  let runCount = 0;
+  const results = [];
+  let lastError = '';
+
+  for (const [k, id] of [['preset', 'preset'], ['cable', 'cable'], ['zeta', 'zeta'], ['vmax', 'vmax'],
+                         ['ramp', 'ramp'], ['target', 'target'], ['tol', 'tol'], ['accel', 'accel-spec'],
+                         ['decel', 'decel-spec']]) {
+    if (query.has(k)) $(id).value = query.get(k);
+  }
+  function syncPreset() {
+    const p = PRESETS[$('preset').value];
+    if (p) { $('accel-spec').value = p[0]; $('decel-spec').value = p[1]; }
+  }
+  if (!query.has('accel') && !query.has('decel')) syncPreset();
+
+  function readParams() {
+    const checks = {
+      cable: number($('cable').value, 'cable length', {min: CABLE_MIN, max: CABLE_MAX, unit: 'm'}),
+      zeta: number($('zeta').value, 'damping', {min: 0, max: 1, maxOpen: true}),
+      vmax: number($('vmax').value, 'max speed', {min: 0, minOpen: true, max: 5, unit: 'm/s'}),
+      ramp: number($('ramp').value, 'drive ramp', {min: 0, max: 10, unit: 's'}),
+      target: number($('target').value, 'target', {min: -1, max: 14, unit: 'm'}),
+      tol: number($('tol').value, 'tolerance', {min: 0, minOpen: true, max: 2, unit: 'm'}),
+    };
+    const bad = Object.values(checks).find(c => c.error);
+    if (bad) return {error: bad.error};
+    const p = Object.fromEntries(Object.entries(checks).map(([k, c]) => [k, c.value]));
+    p.accel = $('accel-spec').value.trim();
+    p.decel = $('decel-spec').value.trim();
+    if (p.accel === '') return {error: 'accel spec: enter a shaper spec, e.g. zv (unshaped: "unshaped")'};
+    p.preset = $('preset').value;
+    return p;
+  }
+
+  function mode(L, zeta) { return {cable_length_m: L, damping: zeta}; }
+  function filterConfig(accel, decel, L, zeta) {
+    const cfg = {accel_spec: accel, mode: mode(L, zeta), sample_time_s: TS, policy: 'balanced'};
+    if (decel) cfg.decel_spec = decel;
+    return cfg;
+  }
+  // Shaper durations at the longest cable the hoist allows: the filter's capacity for live retuning.
+  function durationAt(spec, L, zeta) {
+    return spec ? M.design(spec, mode(L, zeta)).duration : 0;
+  }
+
+  function freeSim() {
+    if (!sim) return;
+    for (const o of [sim.f, sim.g, sim.c, sim.cg]) { try { o && o.delete(); } catch (e) { /* already freed */ } }
+    sim = null;
+  }
+
+  // A new run: both cranes at rest at x = 0 with the current settings.
+  function newRun() {
+    const p = readParams();
+    const msgBox = p.error && /spec/.test(p.error) ? $('shaping-msg') : $('crane-msg');
+    $('shaping-msg').textContent = ''; $('crane-msg').textContent = '';
+    if (p.error) { msgBox.textContent = p.error; lastError = p.error; return false; }
+    let f = null, g = null, c = null, cg = null;
+    try {
+      const cap = Math.max(durationAt(p.accel, CABLE_MAX, p.zeta), durationAt(p.decel, CABLE_MAX, p.zeta));
+      const cfg = filterConfig(p.accel, p.decel, p.cable, p.zeta);
+      cfg.max_shaper_duration_s = cap * 1.05 + 10 * TS;
+      f = new M.OperatorFilter(cfg);
+      g = new M.OperatorFilter(filterConfig('unshaped', '', p.cable, p.zeta));
+      c = new M.Crane({cable_length_m: p.cable, damping: p.zeta});
+      cg = new M.Crane({cable_length_m: p.cable, damping: p.zeta});
+    } catch (e) {
+      for (const o of [f, g, c, cg]) if (o) o.delete();
+      lastError = errorText(e);
+      $('shaping-msg').textContent = lastError;
+      return false;
+    }
+    freeSim();
+    lastError = '';
+    params = p;
+    const s0 = {t: 0, trolley_x: 0, trolley_v: 0, payload_x: 0, payload_y: -p.cable, angle: 0, cable_length_m: p.cable};
+    sim = {f, g, c, cg, t: 0, u: 0, raw: 0, L: p.cable, hoistRate: 0, lastRetune: -1, retunePending: false,
+           out: {velocity: 0, position: 0, predicted_stop: 0, status: 'ok'}, gout: {velocity: 0, position: 0, predicted_stop: 0},
+           cs: {...s0}, gs: {...s0}, off: 0, goff: 0, pred: 0, gpred: 0, stopRef: null, wasMoving: false,
+           rest: {since: 0, residual_sway: 0}, grest: {since: 0, residual_sway: 0}, estop: false,
+           run: {n: ++runCount, t0: null, peak_sway_deg: 0, overshoot: 0, inBandSince: null, done: false,
+                 estop: false, retuned: false, settle_time: null}};
+    stopLatch = false; estopLatch = false;
+    return true;
+  }
+
+  // ---- operator command ----
+  function gamepad() {
+    const pads = navigator.getGamepads ? [...navigator.getGamepads()].filter(Boolean) : [];
+    if (!pads.length) return null;
+    const gp = pads[0];
+    const dead = x => Math.abs(x) < 0.15 ? 0 : x;
+    return {x: dead(gp.axes[0] || 0), y: dead(gp.axes[1] || 0),
+            stop: !!(gp.buttons[0] && gp.buttons[0].pressed), estop: !!(gp.buttons[1] && gp.buttons[1].pressed)};
+  }
+  let pad = null;
+  function rawCommand() {
+    if (estopLatch || stopLatch) return 0;
+    let dir = (keys.right ? 1 : 0) - (keys.left ? 1 : 0);
+    if (dir === 0 && pad && pad.x !== 0) dir = pad.x;
+    return dir * params.vmax;
+  }
+
+  // The command remaining after a release: the drive ramps |u| down by du per sample, and the filter
+  // has unit gain, so each of those samples adds Ts*u to where the crane comes to rest (added to the
+  // filter's own predicted_stop, which assumes the command is 0 from the next sample on).
+  function rampRemainder(u) {
+    if (params.ramp <= 0 || u === 0) return 0;
+    const du = params.vmax / params.ramp * TS;
+    const a = Math.abs(u);
+    const n = Math.max(0, Math.ceil(a / du - 1e-9) - 1);
+    return Math.sign(u) * TS * (n * a - du * n * (n + 1) / 2);
+  }
+
+  function sway(s) { return s.payload_x - s.trolley_x; }
+
+  // ---- one fixed step of Ts ----
+  function step() {
+    const s = sim;
+    if (pad && pad.stop) stopLatch = true;
+    if (pad && pad.estop && !estopLatch) doEstop();
+    s.raw = rawCommand();
+    // The drive's ramp (finite acceleration), seed Section III.
+    if (params.ramp <= 0) s.u = s.raw;
+    else {
+      const du = params.vmax / params.ramp * TS;
+      s.u += Math.max(-du, Math.min(du, s.raw - s.u));
+      if (Math.abs(s.u - s.raw) < 1e-12) s.u = s.raw;
+    }
+    // Hoisting: the cable length changes, the filter is retuned for the new mode (bumpless).
+    const rate = (keys.down ? HOIST_RATE : 0) - (keys.up ? HOIST_RATE : 0) + (pad ? HOIST_RATE * pad.y : 0);
+    if (rate !== 0) {
+      const L = Math.max(CABLE_MIN, Math.min(CABLE_MAX, s.L + rate * TS));
+      if (L !== s.L) {
+        s.L = L;
+        setCable(s.c, L, rate); setCable(s.cg, L, rate);
+        s.retunePending = true;
+      }
+    } else if (s.hoistRate !== 0) {
+      setCable(s.c, s.L, 0); setCable(s.cg, s.L, 0);
+    }
+    s.hoistRate = rate;
+    if (s.retunePending && (rate === 0 || s.t - s.lastRetune >= RETUNE_EVERY)) retune();
+
+    s.out = s.f.update(s.u);
+    s.gout = s.g.update(s.u);
+    s.cs = s.c.step(s.out.velocity, TS);
+    s.gs = s.cg.step(s.gout.velocity, TS);
+    s.t += TS;
+    // Filter coordinates -> world: the crane integrates the same velocities from its own start.
+    s.off = s.cs.trolley_x - s.out.position;
+    s.goff = s.gs.trolley_x - s.gout.position;
+    const rem = rampRemainder(s.u);
+    s.pred = s.out.predicted_stop + s.off + rem;
+    s.gpred = s.gout.predicted_stop + s.goff + rem;
+
+    // Stop now: the moment the operator's command drops to zero after moving.
+    const moving = s.raw !== 0;
+    if (moving) s.stopRef = null;
+    else if (s.wasMoving) {
+      s.stopRef = {t: s.t, x: s.cs.trolley_x, ghost_x: s.gs.trolley_x, predicted_stop: s.pred,
+                   ghost_predicted_stop: s.gpred, speed: s.cs.trolley_v};
+    }
+    s.wasMoving = moving;
+    for (const [st, rest, out] of [[s.cs, s.rest, s.out], [s.gs, s.grest, s.gout]]) {
+      const atRest = s.u === 0 && Math.abs(out.velocity) < 1e-12;
+      if (!atRest) { rest.since = null; rest.residual_sway = 0; }
+      else {
+        if (rest.since == null) { rest.since = s.t; rest.residual_sway = 0; }
+        rest.residual_sway = Math.max(rest.residual_sway, Math.abs(sway(st)));
+      }
+    }
+    scoreRun();
+  }
+
+  function setCable(c, L, rate) {
+    if (typeof c.set_cable_length === 'function') c.set_cable_length(L, rate);
+    else if (typeof c.hoist === 'function') c.hoist(rate);
+  }
+
+  function retune() {
+    const s = sim;
+    s.retunePending = false;
+    s.lastRetune = s.t;
+    try {
+      const cfg = {accel_spec: params.accel, mode: mode(s.L, params.zeta)};
+      if (params.decel) cfg.decel_spec = params.decel;
+      s.f.retune(cfg);
+      s.run.retuned = true;
+      $('shaping-msg').textContent = '';
+    } catch (e) {
+      lastError = 'retune at L = ' + s.L.toFixed(2) + ' m: ' + errorText(e);
+      $('shaping-msg').textContent = lastError;
+    }
+  }
+
+  function doEstop() {
+    estopLatch = true;
+    if (!sim) return;
+    sim.estop = true;
+    sim.run.estop = true;
+    if (typeof sim.f.estop === 'function') {
+      try { sim.f.estop(); } catch (e) { lastError = errorText(e); }
+    }
+  }
+
+  // ---- the task: bring the payload over the target and settle it ----
+  function scoreRun() {
+    const s = sim, r = s.run;
+    if (r.done) return;
+    if (r.t0 == null) { if (s.u !== 0) r.t0 = s.t - TS; else return; }
+    const dir = params.target >= 0 ? 1 : -1;
+    r.peak_sway_deg = Math.max(r.peak_sway_deg, Math.abs(s.cs.angle) * 180 / Math.PI);
+    r.overshoot = Math.max(r.overshoot, dir * (s.cs.payload_x - params.target));
+    const inBand = Math.abs(s.cs.payload_x - params.target) <= params.tol;
+    if (!inBand) r.inBandSince = null;
+    else if (r.inBandSince == null) r.inBandSince = s.t;
+    if (inBand && s.rest.since != null && s.t - Math.max(r.inBandSince, s.rest.since) >= SETTLE_HOLD) {
+      r.done = true;
+      r.settle_time = r.inBandSince - r.t0;
+      results.push({n: r.n, shaping: params.decel ? `${params.accel} / ${params.decel}` : params.accel,
+                    cable_length_m: s.L, settle_time_s: r.settle_time, overshoot_m: Math.max(0, r.overshoot),
+                    peak_sway_deg: r.peak_sway_deg, note: (r.estop ? 'E-stop ' : '') + (r.retuned ? 'hoisted' : '')});
+      renderResults();
+    }
+  }
+
+  function renderResults() {
+    const tb = $('results').querySelector('tbody');
+    tb.textContent = '';
+    const best = Math.min(...results.map(r => r.settle_time_s));
+    for (const r of results) {
+      const tr = el('tr', {}, el('td', {text: String(r.n)}), el('td', {class: 'l mono', text: r.shaping}),
+        el('td', {text: r.cable_length_m.toFixed(2)}), el('td', {text: r.settle_time_s.toFixed(2)}),
+        el('td', {text: (100 * r.overshoot_m).toFixed(1)}), el('td', {text: r.peak_sway_deg.toFixed(2)}),
+        el('td', {class: 'l', text: r.note}));
+      if (r.settle_time_s === best && results.length > 1) tr.style.fontWeight = '600';
+      tb.append(tr);
+    }
+    $('results-empty').hidden = results.length > 0;
+  }
+
+  // ---- input handlers ----
+  const KEYMAP = {ArrowLeft: 'left', ArrowRight: 'right', ArrowUp: 'up', ArrowDown: 'down'};
+  const typing = e => e.target && /^(INPUT|SELECT|TEXTAREA)$/.test(e.target.tagName);
+  window.addEventListener('keydown', e => {
+    if (typing(e)) return;
+    if (KEYMAP[e.key]) {
+      e.preventDefault();
+      if (!keys[KEYMAP[e.key]] && (e.key === 'ArrowLeft' || e.key === 'ArrowRight')) {
+        stopLatch = false;                      // a new press after Space drives again
+        if (estopLatch && sim && sim.rest.since != null) recoverFromEstop();
+      }
+      keys[KEYMAP[e.key]] = true;
+    } else if (e.key === ' ' || e.code === 'Space') {
+      e.preventDefault(); stopLatch = true;
+    } else if (e.key === 'e' || e.key === 'E') {
+      doEstop();
+    } else if (e.key === 'n' || e.key === 'N') {
+      newRun();
+    }
+  });
+  window.addEventListener('keyup', e => {
+    if (KEYMAP[e.key]) { e.preventDefault(); keys[KEYMAP[e.key]] = false; }
+  });
+  window.addEventListener('blur', () => { for (const k in keys) keys[k] = false; });
+
+  // After an E-stop at rest: a fresh filter (the E-stop filter has no shaped deceleration), same crane.
+  function recoverFromEstop() {
+    try {
+      const cfg = filterConfig(params.accel, params.decel, sim.L, params.zeta);
+      cfg.max_shaper_duration_s = Math.max(durationAt(params.accel, CABLE_MAX, params.zeta),
+                                           durationAt(params.decel, CABLE_MAX, params.zeta)) * 1.05 + 10 * TS;
+      const f = new M.OperatorFilter(cfg);
+      sim.f.delete();
+      sim.f = f;
+      sim.out = {velocity: 0, position: 0, predicted_stop: 0, status: 'ok'};
+      estopLatch = false;
+      sim.estop = false;
+    } catch (e) {
+      lastError = errorText(e);
+    }
+  }
+
+  $('preset').addEventListener('change', () => { syncPreset(); newRun(); $('scene').focus(); });
+  for (const id of ['accel-spec', 'decel-spec']) {
+    $(id).addEventListener('input', () => { $('preset').value = 'custom'; });
+    $(id).addEventListener('change', () => newRun());
+  }
+  for (const id of ['cable', 'zeta', 'vmax', 'ramp', 'target', 'tol']) {
+    $(id).addEventListener('change', () => newRun());
+    $(id).addEventListener('keydown', e => { if (e.key === 'Enter') { newRun(); $('scene').focus(); } });
+  }
+  $('new-run').addEventListener('click', () => { newRun(); $('new-run').blur(); $('scene').focus(); });
+
+  // ---- drawing ----
+  const canvas = $('scene');
+  const ctx = canvas.getContext('2d');
+  const X0 = -1.5, X1 = 13.5;
+  function resizeCanvas() {
+    const w = canvas.clientWidth, h = canvas.clientHeight, d = window.devicePixelRatio || 1;
+    if (canvas.width !== Math.round(w * d) || canvas.height !== Math.round(h * d)) {
+      canvas.width = Math.round(w * d); canvas.height = Math.round(h * d);
+    }
+    return {w, h, d};
+  }
+  let markerX = null;
+  function draw() {
+    const {w, h, d} = resizeCanvas();
+    ctx.setTransform(d, 0, 0, d, 0, 0);
+    ctx.clearRect(0, 0, w, h);
+    const railY = 46, floorY = h - 34;
+    const L = sim ? sim.L : (params ? params.cable : 5);
+    const scale = Math.min(w / (X1 - X0), (floorY - railY - 40) / Math.max(L, 4));
+    const px = x => (x - X0) * (w / (X1 - X0));
+    // floor and ruler
+    ctx.fillStyle = '#d9dee4'; ctx.fillRect(0, floorY, w, h - floorY);
+    ctx.fillStyle = '#5c6773'; ctx.font = '11px sans-serif'; ctx.textAlign = 'center';
+    for (let x = Math.ceil(X0); x <= X1; x++) {
+      ctx.fillRect(px(x), floorY, 1, x % 5 === 0 ? 8 : 4);
+      if (x % 1 === 0) ctx.fillText(String(x), px(x), floorY + 20);
+    }
+    // target zone
+    if (params) {
+      ctx.fillStyle = 'rgba(27,143,90,0.18)';
+      ctx.fillRect(px(params.target - params.tol), railY + 8, px(params.target + params.tol) - px(params.target - params.tol), floorY - railY - 8);
+      ctx.fillStyle = '#1b8f5a';
+      ctx.fillRect(px(params.target) - 1, railY + 8, 2, floorY - railY - 8);
+      ctx.fillText('target', px(params.target), floorY - 6);
+    }
+    // bridge (rail)
+    ctx.fillStyle = '#3a4654'; ctx.fillRect(0, railY - 8, w, 8);
+    ctx.fillStyle = '#6b7888'; for (let x = 0; x < w; x += 24) ctx.fillRect(x, railY - 8, 2, 8);
+    if (!sim) return;
+    const drawCrane = (st, ghost) => {
+      const tx = px(st.trolley_x);
+      const ang = st.angle || Math.asin(Math.max(-1, Math.min(1, (st.payload_x - st.trolley_x) / sim.L)));
+      const ppx = px(st.payload_x), ppy = railY + 10 + sim.L * scale * Math.cos(ang);
+      ctx.globalAlpha = ghost ? 0.32 : 1;
+      ctx.strokeStyle = ghost ? '#6b7888' : '#1d232b'; ctx.lineWidth = 2;
+      ctx.beginPath(); ctx.moveTo(tx, railY + 10); ctx.lineTo(ppx, ppy); ctx.stroke();
+      ctx.fillStyle = ghost ? '#8a96a3' : '#1f6fd1';
+      ctx.fillRect(tx - 26, railY - 2, 52, 14);
+      ctx.fillStyle = ghost ? '#8a96a3' : '#f0a020';
+      ctx.fillRect(ppx - 18, ppy, 36, 26);
+      ctx.strokeStyle = ghost ? '#6b7888' : '#8a5a00'; ctx.lineWidth = 1; ctx.strokeRect(ppx - 18, ppy, 36, 26);
+      ctx.globalAlpha = 1;
+    };
+    drawCrane(sim.gs, true);
+    drawCrane(sim.cs, false);
+    // predicted stops: where each crane comes to rest if the operator lets go now
+    const tri = (x, color, label, size) => {
+      ctx.fillStyle = color;
+      ctx.beginPath(); ctx.moveTo(px(x), railY - 10); ctx.lineTo(px(x) - size, railY - 10 - 1.6 * size);
+      ctx.lineTo(px(x) + size, railY - 10 - 1.6 * size); ctx.closePath(); ctx.fill();
+      ctx.font = '11px sans-serif'; ctx.fillText(label, px(x), railY - 14 - 1.6 * size);
+    };
+    markerX = sim.pred;
+    tri(sim.gpred, '#8a96a3', '', 6);
+    tri(sim.pred, '#1f6fd1', 'stop', 8);
+  }
+
+  function readouts() {
+    if (!sim) return;
+    const s = sim;
+    $('r-speed').textContent = s.cs.trolley_v.toFixed(3);
+    const sw = sway(s.cs);
+    $('r-sway').textContent = `${(s.cs.angle * 180 / Math.PI).toFixed(2)} (${(100 * sw).toFixed(1)})`;
+    $('r-over').textContent = (100 * overtravelVsUnshaped()).toFixed(1);
+    $('r-cable').textContent = s.L.toFixed(2);
+    $('r-stop').textContent = `${s.pred.toFixed(3)} (${s.gpred.toFixed(3)})`;
+    $('r-target').textContent = (s.cs.payload_x - params.target).toFixed(3);
+    const r = s.run;
+    $('r-time').textContent = r.t0 == null ? '0.0' : ((r.done ? r.settle_time : s.t - r.t0)).toFixed(1);
+    $('r-status').textContent = (s.estop ? 'E-STOP ' : '') + String(s.out.status || 'ok');
+    let line;
+    if (r.done) line = `<b>Run ${r.n} settled</b> in ${r.settle_time.toFixed(2)} s — press N for a new run (change the shaping first to compare).`;
+    else if (r.t0 == null) line = `<b>Task:</b> bring the payload over the target at ${params.target} m (±${params.tol} m) and let it settle for ${SETTLE_HOLD} s. Hold → to drive.`;
+    else if (r.inBandSince != null) line = 'In the band — hold still…';
+    else line = 'Driving…';
+    if (lastError) line += ` <span style="color:#b3261e">${lastError.replace(/</g, '&lt;')}</span>`;
+    $('task-line').innerHTML = line;
+  }
+
+  // If the operator lets go now (or since the stop was commanded): how much farther the shaped crane
+  // travels than the unshaped one, each from its own stop-now position.
+  function overtravelVsUnshaped() {
+    const s = sim;
+    const ref = s.stopRef || {x: s.cs.trolley_x, ghost_x: s.gs.trolley_x};
+    return (s.pred - ref.x) - (s.gpred - ref.ghost_x);
+  }
+
+  // ---- clocks ----
+  let acc = 0, lastFrame = null;
+  function frame(now) {
+    pad = gamepad();
+    if (!MANUAL && sim) {
+      if (lastFrame != null) acc += Math.min(0.1, (now - lastFrame) / 1000);  // a hidden tab does not catch up
+      lastFrame = now;
+      try {
+        while (acc >= TS) { step(); acc -= TS; }
+      } catch (e) { lastError = errorText(e); }
+    }
+    draw();
+    readouts();
+    requestAnimationFrame(frame);
+  }
+
+  function snapshot(st) {
+    return {t: st.t, trolley_x: st.trolley_x, trolley_v: st.trolley_v, payload_x: st.payload_x,
+            payload_y: st.payload_y, angle: st.angle, sway_m: sway(st), cable_length_m: st.cable_length_m};
+  }
+  window.inshapeApp = {
+    state() {
+      const s = sim;
+      return JSON.parse(JSON.stringify({
+        page: 'crane', version: M.version, clock: MANUAL ? 'manual' : 'real', ts: TS, error: lastError || null,
+        params, keys: {...keys}, stop_latch: stopLatch, estop_latch: estopLatch,
+        design: params ? {accel_spec: params.accel, decel_spec: params.decel || null, mode: mode(s ? s.L : params.cable, params.zeta)} : null,
+        crane: s ? {t: s.t, command: s.raw, ramped_command: s.u, filter: s.out, ...snapshot(s.cs), predicted_stop: s.pred,
+                    marker_x: markerX, rest: s.rest, stop_ref: s.stopRef, overtravel_vs_unshaped: overtravelVsUnshaped()} : null,
+        ghost: s ? {filter: s.gout, ...snapshot(s.gs), predicted_stop: s.gpred, rest: s.grest} : null,
+        run: s ? s.run : null, results,
+      }));
+    },
+    // Manual clock (?clock=manual): run the fixed-step simulation for `seconds` now.
+    advance(seconds) {
+      if (!sim) return false;
+      const n = Math.round(seconds / TS);
+      for (let k = 0; k < n; k++) step();
+      draw(); readouts();
+      return true;
+    },
+  };
+
+  document.querySelector('.loading').remove();
+  $('app').hidden = false;
+  newRun();
+  renderResults();
+  canvas.focus();
+  requestAnimationFrame(frame);
+})().catch(e => Inshape.fatal(e));

@@ -1,0 +1,682 @@
+// Page 1: the shaper designer (issue 15). Every number comes from the inshape library compiled to
+// WebAssembly (inshape.js, the API in web/inshape.d.ts); this file only wires inputs, plots and
+// exports. Closed-form families are recomputed on every animation frame while a slider moves;
+// numerical designs (kind "design": zv-zo, si-zo, ro, si, ...) are debounced and show a spinner and
+// their solve time.
+'use strict';
+
+(async () => {
+  const {COLORS, number, errorText, el, fmt, download} = Inshape;
+  let M;
+  try {
+    M = await Inshape.load();
+  } catch (e) {
+    Inshape.fatal(e);
+    return;
+  }
+
+  // ---- the vocabulary (what `inshape design --list` prints) ----
+  let vocab;
+  try {
+    vocab = M.vocabulary().map(v => ({
+      name: v.name, title: v.title || v.summary || '', kind: v.kind || 'family',
+      keys: (v.keys || []).map(k => ({
+        key: k.key || k.name, range: k.range || '', help: k.help || k.summary || '',
+        default: k.default, flag: !!k.flag || typeof k.default === 'boolean',
+        integer: !!k.integer,
+      })),
+    }));
+  } catch (e) {
+    Inshape.fatal(e);
+    return;
+  }
+  const byName = new Map(vocab.map(v => [v.name, v]));
+
+  const MAX_SHAPERS = 4;
+  const DEBOUNCE_MS = 150;
+  const MODE_UI = {
+    frequency: {label: 'frequency [Hz]', min: 0.05, max: 3, step: 0.001, def: '0.5', name: 'frequency', unit: 'Hz'},
+    period: {label: 'period [s]', min: 0.3, max: 20, step: 0.01, def: '2', name: 'period', unit: 's'},
+    cable: {label: 'cable length [m]', min: 0.2, max: 30, step: 0.01, def: '5', name: 'cable length', unit: 'm'},
+  };
+  const DEFAULTS = {by: 'cable', value: '5', damping: '0', speed: '0.35', vmax: '0.35', ramp: '1', dist: '3',
+                    shapers: ['zv', 'zv-zo'], exp: '0'};
+
+  // ---- page state (everything the URL hash holds) ----
+  const state = {...DEFAULTS, shapers: DEFAULTS.shapers.slice()};
+  const rows = [];            // per shaper: {spec, result, error, pending, last, wallMs}
+  const cache = new Map();    // spec|mode -> {result} | {error}
+  let solveTimer = null;
+  let frameQueued = false;
+  let renderCount = 0;
+
+  const $ = id => document.getElementById(id);
+
+  // ---- spec strings: NAME[:key=value,...] ----
+  function parseSpec(spec) {
+    const s = spec.trim();
+    const colon = s.indexOf(':');
+    const name = colon < 0 ? s : s.slice(0, colon);
+    const values = {};
+    if (colon >= 0) {
+      for (const part of s.slice(colon + 1).split(',')) {
+        if (part.trim() === '') continue;
+        const eq = part.indexOf('=');
+        if (eq < 0) values[part.trim()] = true;
+        else values[part.slice(0, eq).trim()] = part.slice(eq + 1).trim();
+      }
+    }
+    return {name, values};
+  }
+  function buildSpec(name, values) {
+    const parts = [];
+    for (const [k, v] of Object.entries(values)) {
+      if (v === true) parts.push(k);
+      else if (v !== false && v !== '' && v != null) parts.push(`${k}=${v}`);
+    }
+    return parts.length ? `${name}:${parts.join(',')}` : name;
+  }
+
+  // ---- the mode ----
+  function readMode() {
+    const ui = MODE_UI[state.by];
+    const v = number(state.value, ui.name, {min: 0, minOpen: true, unit: ui.unit});
+    if (v.error) return {error: v.error};
+    const z = number(state.damping, 'damping', {min: 0, max: 1, maxOpen: true});
+    if (z.error) return {error: z.error};
+    const mode = {damping: z.value};
+    if (state.by === 'frequency') mode.frequency_hz = v.value;
+    else if (state.by === 'period') mode.period_s = v.value;
+    else mode.cable_length_m = v.value;
+    const hz = state.by === 'frequency' ? v.value : state.by === 'period' ? 1 / v.value
+             : Inshape.hzFromCableLength(v.value);
+    const cable = state.by === 'cable' ? v.value : Inshape.cableLengthFromHz(hz);
+    return {mode, hz, cable, damping: z.value};
+  }
+  const modeKey = m => JSON.stringify(m.mode);
+
+  function design(spec, m) {
+    const key = spec + '|' + modeKey(m);
+    if (cache.has(key)) return cache.get(key);
+    let entry;
+    const t0 = performance.now();
+    try {
+      if (spec.trim().startsWith('@')) {
+        throw new Error(`"${spec}": shaper files (@FILE) cannot be read in the browser; type NAME[:key=value,...]`);
+      }
+      if (spec.trim() === '') throw new Error('empty spec: choose a shaper or type NAME[:key=value,...]');
+      entry = {result: M.design(spec.trim(), m.mode)};
+    } catch (e) {
+      entry = {error: errorText(e)};
+    }
+    entry.wallMs = performance.now() - t0;
+    if (cache.size > 400) cache.clear();
+    cache.set(key, entry);
+    return entry;
+  }
+  const isNumerical = spec => {
+    const v = byName.get(parseSpec(spec).name);
+    return v ? v.kind === 'design' : false;
+  };
+
+  // ---- shaper rows (UI) ----
+  function shaperOptions(selected) {
+    const sel = el('select', {'aria-label': 'shaper'});
+    for (const [kind, label] of [['family', 'closed-form families'], ['design', 'numerical designs (solved, certified)']]) {
+      const g = el('optgroup', {label});
+      for (const v of vocab.filter(v => v.kind === kind)) {
+        g.append(el('option', {value: v.name, text: v.name, title: v.title}));
+      }
+      if (g.children.length) sel.append(g);
+    }
+    sel.append(el('option', {value: '__custom', text: '(other: type a spec)'}));
+    sel.value = byName.has(selected) ? selected : '__custom';
+    return sel;
+  }
+
+  function buildShaperList() {
+    const list = $('shaper-list');
+    list.textContent = '';
+    state.shapers.forEach((spec, i) => {
+      const {name, values} = parseSpec(spec);
+      const v = byName.get(name);
+      const box = el('div', {class: 'shaper', 'data-index': i});
+      box.style.borderLeftColor = COLORS[i];
+      const sel = shaperOptions(name);
+      const spin = el('span', {class: 'spinner', hidden: true, title: 'solving'});
+      const remove = el('button', {text: '×', title: 'remove this shaper', 'aria-label': 'remove'});
+      remove.disabled = state.shapers.length <= 1;
+      box.append(el('div', {class: 'head'}, sel, spin, remove));
+      const specInput = el('input', {type: 'text', class: 'spec mono', value: spec, 'aria-label': 'spec string',
+                                     spellcheck: 'false', autocomplete: 'off'});
+      box.append(el('label', {text: 'spec'}), specInput);
+      const keys = el('div', {class: 'keys'});
+      if (v) {
+        for (const k of v.keys) {
+          const id = `key-${i}-${k.key}`;
+          if (k.flag) {
+            const cb = el('input', {type: 'checkbox', id, 'data-key': k.key});
+            cb.checked = values[k.key] === true || values[k.key] === 'true';
+            keys.append(el('label', {title: k.help}, cb, `${k.key}`));
+          } else {
+            const inp = el('input', {type: 'text', id, 'data-key': k.key, inputmode: 'decimal',
+                                     placeholder: k.default == null ? '' : String(k.default),
+                                     value: values[k.key] == null ? '' : String(values[k.key])});
+            keys.append(el('div', {}, el('label', {for: id, title: k.help, text: `${k.key} ${k.range}`.trim()}), inp));
+          }
+        }
+      }
+      box.append(keys);
+      box.append(el('div', {class: 'hint', text: v ? v.title : ''}));
+      box.append(el('div', {class: 'hint solve'}));
+      box.append(el('div', {class: 'msg'}));
+      list.append(box);
+
+      sel.addEventListener('change', () => {
+        state.shapers[i] = sel.value === '__custom' ? specInput.value : sel.value;
+        buildShaperList();
+        if (sel.value === '__custom') list.children[i].querySelector('input.spec').focus();
+        schedule();
+      });
+      specInput.addEventListener('input', () => { state.shapers[i] = specInput.value; schedule(); });
+      specInput.addEventListener('change', () => { buildShaperList(); schedule(); });
+      keys.addEventListener('input', () => {
+        const vals = {...parseSpec(state.shapers[i]).values};
+        for (const inp of keys.querySelectorAll('[data-key]')) {
+          vals[inp.dataset.key] = inp.type === 'checkbox' ? inp.checked : inp.value.trim();
+        }
+        state.shapers[i] = buildSpec(name, vals);
+        specInput.value = state.shapers[i];
+        schedule();
+      });
+      remove.addEventListener('click', () => {
+        state.shapers.splice(i, 1);
+        buildShaperList();
+        schedule();
+      });
+    });
+    $('add-shaper').disabled = state.shapers.length >= MAX_SHAPERS;
+    const exp = $('export-which');
+    exp.textContent = '';
+    state.shapers.forEach((s, i) => exp.append(el('option', {value: String(i), text: `${i + 1}: ${s}`})));
+    if (Number(state.exp) >= state.shapers.length) state.exp = '0';
+    exp.value = state.exp;
+  }
+
+  // ---- mode UI ----
+  function syncModeUI() {
+    const ui = MODE_UI[state.by];
+    for (const r of document.querySelectorAll('input[name=by]')) r.checked = r.value === state.by;
+    $('mode-value-label').textContent = ui.label;
+    $('mode-value').value = state.value;
+    const s = $('mode-slider');
+    s.min = ui.min; s.max = ui.max; s.step = ui.step;
+    if (Number.isFinite(Number(state.value))) s.value = state.value;
+    $('damping').value = state.damping;
+    if (Number.isFinite(Number(state.damping))) $('damping-slider').value = state.damping;
+    $('speed').value = state.speed;
+    $('t-vmax').value = state.vmax; $('t-ramp').value = state.ramp; $('t-dist').value = state.dist;
+  }
+
+  function wireInputs() {
+    for (const r of document.querySelectorAll('input[name=by]')) {
+      r.addEventListener('change', () => {
+        // Keep the same physical mode when switching what it is given by.
+        const m = readMode();
+        state.by = r.value;
+        if (!m.error) {
+          const v = state.by === 'frequency' ? m.hz : state.by === 'period' ? 1 / m.hz : m.cable;
+          state.value = String(Number(v.toPrecision(6)));
+        } else {
+          state.value = MODE_UI[state.by].def;
+        }
+        syncModeUI();
+        schedule();
+      });
+    }
+    $('mode-value').addEventListener('input', e => {
+      state.value = e.target.value;
+      if (Number.isFinite(Number(state.value)) && state.value.trim() !== '') $('mode-slider').value = state.value;
+      schedule();
+    });
+    $('mode-slider').addEventListener('input', e => { state.value = e.target.value; $('mode-value').value = state.value; schedule(); });
+    $('damping').addEventListener('input', e => {
+      state.damping = e.target.value;
+      if (Number.isFinite(Number(state.damping)) && state.damping.trim() !== '') $('damping-slider').value = state.damping;
+      schedule();
+    });
+    $('damping-slider').addEventListener('input', e => { state.damping = e.target.value; $('damping').value = state.damping; schedule(); });
+    for (const [id, k] of [['speed', 'speed'], ['t-vmax', 'vmax'], ['t-ramp', 'ramp'], ['t-dist', 'dist']]) {
+      $(id).addEventListener('input', e => { state[k] = e.target.value; schedule(); });
+    }
+    $('add-shaper').addEventListener('click', () => {
+      if (state.shapers.length >= MAX_SHAPERS) return;
+      const next = ['zv', 'zv-zo', 'ei', 'si-zo:insensitivity=0.3'].find(s => !state.shapers.includes(s)) || 'zvd';
+      state.shapers.push(next);
+      buildShaperList();
+      schedule();
+    });
+    $('export-which').addEventListener('change', e => { state.exp = e.target.value; schedule(); });
+    $('dl-json').addEventListener('click', () => exportDesign('json'));
+    $('dl-csv').addEventListener('click', () => exportDesign('csv'));
+    $('copy-link').addEventListener('click', () => {
+      const msg = $('export-msg');
+      if (navigator.clipboard) {
+        navigator.clipboard.writeText(location.href).then(() => { msg.textContent = ''; },
+          () => { msg.textContent = 'the browser refused the clipboard; copy the address bar instead'; });
+      }
+    });
+    if (typeof M.export_filter === 'function') {
+      $('filter-export').hidden = false;
+      $('dl-c').addEventListener('click', () => exportFilter('c'));
+      $('dl-st').addEventListener('click', () => exportFilter('st'));
+    }
+    window.addEventListener('hashchange', () => {
+      if (location.hash !== lastHash) { readHash(); syncModeUI(); buildShaperList(); schedule(); }
+    });
+    window.addEventListener('resize', () => { for (const c of Object.values(charts)) c && c.u.setSize(plotSize(c.target)); });
+  }
+
+  // ---- URL hash ----
+  let lastHash = '';
+  function readHash() {
+    const p = new URLSearchParams(location.hash.replace(/^#/, ''));
+    for (const k of ['by', 'value', 'damping', 'speed', 'vmax', 'ramp', 'dist', 'exp']) {
+      if (p.has(k)) state[k] = p.get(k);
+    }
+    if (!MODE_UI[state.by]) state.by = DEFAULTS.by;
+    const s = p.getAll('s').filter(x => x !== '').slice(0, MAX_SHAPERS);
+    if (s.length) state.shapers = s;
+  }
+  function writeHash() {
+    const p = new URLSearchParams();
+    for (const k of ['by', 'value', 'damping', 'speed', 'vmax', 'ramp', 'dist', 'exp']) p.set(k, state[k]);
+    for (const s of state.shapers) p.append('s', s);
+    const h = '#' + p.toString();
+    if (h !== location.hash) {
+      lastHash = h;
+      history.replaceState(null, '', h);
+    }
+  }
+
+  // ---- the update loop ----
+  function schedule() {
+    if (frameQueued) return;
+    frameQueued = true;
+    requestAnimationFrame(() => { frameQueued = false; update(); });
+  }
+
+  function update() {
+    const m = readMode();
+    $('mode-msg').textContent = m.error || '';
+    $('mode-value').classList.toggle('bad', !!m.error && /frequency|period|cable/.test(m.error));
+    $('damping').classList.toggle('bad', !!m.error && m.error.startsWith('damping'));
+    $('mode-derived').textContent = m.error ? '' :
+      `f = ${m.hz.toPrecision(6)} Hz, T = ${(1 / m.hz).toPrecision(6)} s, L = ${m.cable.toPrecision(6)} m (pendulum), ζ = ${m.damping}`;
+    rows.length = state.shapers.length;
+    let needSolve = false;
+    state.shapers.forEach((spec, i) => {
+      const prev = rows[i] && rows[i].spec === spec ? rows[i] : null;
+      const row = {spec, result: null, error: null, pending: false, last: prev ? (prev.result || prev.last) : null, wallMs: null};
+      if (m.error) {
+        row.error = 'no design until the mode is valid: ' + m.error;
+      } else {
+        const key = spec + '|' + modeKey(m);
+        if (cache.has(key) || !isNumerical(spec)) {
+          const e = design(spec, m);
+          row.result = e.result || null; row.error = e.error || null; row.wallMs = e.wallMs;
+        } else {
+          row.pending = true;
+          needSolve = true;
+        }
+      }
+      rows[i] = row;
+    });
+    if (needSolve) {
+      clearTimeout(solveTimer);
+      solveTimer = setTimeout(solvePending, DEBOUNCE_MS);
+    }
+    render(m);
+    writeHash();
+  }
+
+  // Numerical designs, debounced: solved one at a time so the spinner keeps turning between them.
+  function solvePending() {
+    solveTimer = null;
+    const m = readMode();
+    if (m.error) return;
+    const i = rows.findIndex(r => r && r.pending);
+    if (i < 0) return;
+    design(rows[i].spec, m);
+    update();
+  }
+
+  // ---- rendering ----
+  function render(m) {
+    renderCount++;
+    const list = $('shaper-list').children;
+    rows.forEach((r, i) => {
+      const box = list[i];
+      if (!box) return;
+      box.querySelector('.spinner').hidden = !r.pending;
+      box.querySelector('.msg').textContent = r.error && !m.error ? r.error : '';
+      box.querySelector('input.spec').classList.toggle('bad', !!r.error && !m.error);
+      const solve = box.querySelector('.solve');
+      const res = r.result;
+      if (r.pending) solve.textContent = 'solving…';
+      else if (res && res.solve_time_s != null) {
+        solve.textContent = `solved in ${(res.solve_time_s * 1000).toFixed(1)} ms (library), ${r.wallMs.toFixed(1)} ms in the browser`;
+      } else solve.textContent = '';
+    });
+    renderCards(m);
+    renderPlots(m);
+    renderExport(m);
+  }
+
+  function shown(r) { return r.result || (r.pending ? r.last : null); }
+
+  function renderCards(m) {
+    const cards = $('cards');
+    cards.textContent = '';
+    const speed = number(state.speed, 'speed', {min: 0, unit: 'm/s'});
+    rows.forEach((r, i) => {
+      const card = el('div', {class: 'card', 'data-index': i});
+      card.style.borderTopColor = COLORS[i];
+      card.append(el('h3', {text: r.spec || '(empty)'}));
+      const res = shown(r);
+      if (!res) {
+        card.append(el('div', {class: 'msg', text: r.error || 'solving…'}));
+        cards.append(card);
+        return;
+      }
+      card.append(el('div', {class: 'title', text: res.title + (r.pending ? ' — updating…' : '')}));
+      const T = res.period_s;
+      const tb = el('table', {class: 'impulses'});
+      tb.append(el('tr', {}, el('th', {text: 'i'}), el('th', {text: 'amplitude'}), el('th', {text: 'time [s]'}), el('th', {text: 't/τ'})));
+      res.amplitudes.forEach((a, k) => {
+        tb.append(el('tr', {}, el('td', {text: String(k + 1)}), el('td', {text: a.toFixed(10)}),
+                        el('td', {text: res.times[k].toFixed(10)}), el('td', {text: (res.times[k] / T).toFixed(6)})));
+      });
+      card.append(tb);
+      const kv = el('dl', {class: 'kv'});
+      const add = (k, v) => kv.append(el('dt', {text: k}), el('dd', {text: v}));
+      add('duration', `${fmt(res.duration, 6)} s = ${fmt(res.duration_periods, 6)} periods`);
+      let ot = '—';
+      if (speed.error) ot = speed.error;
+      else {
+        try { ot = `${fmt(M.overtravel(res, speed.value), 4)} m at ${speed.value} m/s`; } catch (e) { ot = errorText(e); }
+      }
+      add('overtravel x̄+', `${fmt(res.normalized_overtravel, 6)} (normalized); ${ot}`);
+      const ins = res.insensitivity;
+      if (ins) add(`I(${(ins.vtol * 100).toFixed(3).replace(/\.?0+$/, '')} %)`,
+                   `${fmt(ins.width, 6)}  [${fmt(ins.lower_hz, 6)}, ${fmt(ins.upper_hz, 6)}] Hz${ins.upper_capped ? ' (upper capped)' : ''}`);
+      add('V at design', `${res.residual_vibration_at_design.toExponential(3)}`);
+      if (res.certification) add('certified', res.certification.certified ? 'yes' : 'NO');
+      if (res.solver) add('solver', `${res.solver.algorithm || ''} ${res.solver.path ? '(' + res.solver.path + ')' : ''}`.trim());
+      card.append(kv);
+      cards.append(card);
+    });
+  }
+
+  // ---- plots (uPlot) ----
+  const charts = {};   // name -> {u, sig, target}
+  function plotSize(target) {
+    return {width: Math.max(260, target.clientWidth), height: 230};
+  }
+  function chart(name, sig, makeOpts, data) {
+    const target = $('plot-' + name);
+    let c = charts[name];
+    if (!c || c.sig !== sig) {
+      if (c) c.u.destroy();
+      target.textContent = '';
+      const opts = Object.assign({...plotSize(target), scales: {x: {time: false}}}, makeOpts());
+      c = charts[name] = {u: new uPlot(opts, data, target), sig, target};
+    } else {
+      c.u.setData(data);
+    }
+    return c;
+  }
+  // Drawn on top of the series: extra marks that uPlot does not have (stems, bands, vtol line).
+  let overlay = {impulses: [], freq: [], damping: []};
+
+  function drawStems(u) {
+    const ctx = u.ctx;
+    ctx.save();
+    const y0 = u.valToPos(0, 'y', true);
+    ctx.strokeStyle = '#888'; ctx.lineWidth = 1;
+    ctx.beginPath(); ctx.moveTo(u.bbox.left, y0); ctx.lineTo(u.bbox.left + u.bbox.width, y0); ctx.stroke();
+    for (let s = 1; s < u.series.length; s++) {
+      if (!u.series[s].show) continue;
+      ctx.strokeStyle = u.series[s]._stroke || u.series[s].stroke;
+      if (typeof ctx.strokeStyle !== 'string') ctx.strokeStyle = COLORS[(s - 1) % 4];
+      ctx.lineWidth = 2.5;
+      const xs = u.data[0], ys = u.data[s];
+      for (let k = 0; k < xs.length; k++) {
+        if (ys[k] == null) continue;
+        const x = u.valToPos(xs[k], 'x', true);
+        ctx.beginPath(); ctx.moveTo(x, y0); ctx.lineTo(x, u.valToPos(ys[k], 'y', true)); ctx.stroke();
+      }
+    }
+    ctx.restore();
+  }
+  function drawBands(kind) {
+    return u => {
+      const ctx = u.ctx;
+      ctx.save();
+      for (const b of overlay[kind]) {
+        if (b.band) {
+          const x1 = u.valToPos(b.band[0], 'x', true), x2 = u.valToPos(b.band[1], 'x', true);
+          ctx.fillStyle = b.color + '22';
+          ctx.fillRect(x1, u.bbox.top, x2 - x1, u.bbox.height);
+        }
+        if (b.vline != null) {
+          const x = u.valToPos(b.vline, 'x', true);
+          ctx.strokeStyle = '#555'; ctx.setLineDash([2, 3]); ctx.lineWidth = 1;
+          ctx.beginPath(); ctx.moveTo(x, u.bbox.top); ctx.lineTo(x, u.bbox.top + u.bbox.height); ctx.stroke();
+        }
+        if (b.hline != null) {
+          const y = u.valToPos(b.hline, 'y', true);
+          ctx.strokeStyle = '#b3261e'; ctx.setLineDash([6, 4]); ctx.lineWidth = 1.2;
+          ctx.beginPath(); ctx.moveTo(u.bbox.left, y); ctx.lineTo(u.bbox.left + u.bbox.width, y); ctx.stroke();
+          ctx.setLineDash([]);
+          ctx.fillStyle = '#b3261e'; ctx.font = `${11 * devicePixelRatio}px sans-serif`;
+          ctx.fillText(b.label || '', u.bbox.left + 6, y - 4);
+        }
+      }
+      ctx.restore();
+    };
+  }
+  const plotStats = {};
+  function renderPlots(m) {
+    const msg = $('plot-msg');
+    const items = rows.map((r, i) => ({r, i, res: shown(r)})).filter(x => x.res);
+    const sig = items.map(x => x.i + ':' + x.r.spec).join('|');
+    if (m.error || !items.length) {
+      msg.textContent = m.error ? 'The plots wait for a valid mode: ' + m.error : 'No valid shaper to plot.';
+      for (const [name, c] of Object.entries(charts)) { if (c) { c.u.destroy(); charts[name] = null; $('plot-' + name).textContent = ''; } }
+      return;
+    }
+    const problems = [];
+    const series = (label, i, extra = {}) => Object.assign({label, stroke: COLORS[i], width: 2}, extra);
+
+    // Impulses: stems at each shaper's times (aligned on the union of times).
+    const allT = [...new Set(items.flatMap(x => x.res.times))].sort((a, b) => a - b);
+    const impData = [allT, ...items.map(x => allT.map(t => {
+      const k = x.res.times.indexOf(t);
+      return k < 0 ? null : x.res.amplitudes[k];
+    }))];
+    chart('impulses', sig, () => ({
+      series: [{label: 't [s]'}, ...items.map(x => series(x.r.spec, x.i, {paths: () => null,
+        points: {show: true, size: 8, fill: COLORS[x.i], stroke: COLORS[x.i]}}))],
+      axes: [{label: 'time [s]'}, {label: 'amplitude'}],
+      scales: {x: {time: false, range: (u, lo, hi) => [Math.min(0, lo) - 0.05 * (hi - lo + 0.1), hi + 0.05 * (hi - lo + 0.1)]},
+               y: {range: (u, lo, hi) => [Math.min(0, lo) - 0.1, Math.max(0, hi) + 0.1]}},
+      hooks: {draw: [drawStems]},
+    }), impData);
+    plotStats.impulses = {series: items.length, points: allT.length};
+
+    // Sensitivity over frequency: V(f) in %, with each shaper's I(vtol) band and the vtol line.
+    const N = 301, fmax = 2.5 * m.hz;
+    const fs = Array.from({length: N}, (_, k) => (0.02 + k * (2.5 - 0.02) / (N - 1)) * m.hz);
+    const freqY = items.map(x => {
+      try { return M.residual_vibration(x.res, fs, m.damping).map(v => 100 * v); }
+      catch (e) { problems.push(`${x.r.spec}: ${errorText(e)}`); return fs.map(() => null); }
+    });
+    overlay.freq = [{vline: m.hz}];
+    items.forEach(x => {
+      const ins = x.res.insensitivity;
+      if (ins && ins.width > 0) overlay.freq.push({band: [ins.lower_hz, Math.min(ins.upper_hz, fmax)], color: COLORS[x.i]});
+    });
+    const vtol = items[0].res.insensitivity ? items[0].res.insensitivity.vtol : 0.05;
+    overlay.freq.push({hline: 100 * vtol, label: `Vtol ${+(100 * vtol).toFixed(3)} %`});
+    chart('freq', sig, () => ({
+      series: [{label: 'f [Hz]'}, ...items.map(x => series(x.r.spec, x.i))],
+      axes: [{label: 'frequency [Hz]'}, {label: 'V [%]'}],
+      scales: {x: {time: false}, y: {range: (u, lo, hi) => [0, Math.max(10, Math.min(110, hi * 1.05))]}},
+      hooks: {draw: [drawBands('freq')]},
+    }), [fs, ...freqY]);
+    plotStats.freq = {series: items.length, x0: fs[0], x1: fs[N - 1], y_sum: freqY.flat().reduce((a, b) => a + (b || 0), 0)};
+
+    // Sensitivity over damping at the design frequency.
+    const zmax = Math.max(0.3, 2 * m.damping + 0.1);
+    const zs = Array.from({length: 151}, (_, k) => k * zmax / 150);
+    const dampY = items.map(x => {
+      try { return M.damping_sensitivity(x.res, m.hz, zs).map(v => 100 * v); }
+      catch (e) { problems.push(`${x.r.spec}: ${errorText(e)}`); return zs.map(() => null); }
+    });
+    overlay.damping = [{vline: m.damping}, {hline: 100 * vtol, label: `Vtol ${+(100 * vtol).toFixed(3)} %`}];
+    chart('damping', sig, () => ({
+      series: [{label: 'ζ'}, ...items.map(x => series(x.r.spec, x.i))],
+      axes: [{label: 'damping ζ'}, {label: 'V [%]'}],
+      scales: {x: {time: false}, y: {range: (u, lo, hi) => [0, Math.max(10, Math.min(110, hi * 1.05))]}},
+      hooks: {draw: [drawBands('damping')]},
+    }), [zs, ...dampY]);
+    plotStats.damping = {series: items.length, y_sum: dampY.flat().reduce((a, b) => a + (b || 0), 0)};
+
+    // The shaped trapezoid on the nonlinear crane.
+    const vmax = number(state.vmax, 'trapezoid Vmax', {min: 0, minOpen: true, unit: 'm/s'});
+    const ramp = number(state.ramp, 'ramp time', {min: 0, unit: 's'});
+    const dist = number(state.dist, 'distance', {min: 0, minOpen: true, unit: 'm'});
+    const bad = [vmax, ramp, dist].find(x => x.error);
+    $('move-msg').textContent = bad ? bad.error : '';
+    if (!bad) {
+      const T = 1 / m.hz;
+      const longest = Math.max(...items.map(x => x.res.duration));
+      const end = ramp.value + dist.value / vmax.value + longest + 3 * T;
+      const dt = Math.max(0.002, end / 800);
+      const sims = [];
+      for (const x of items) {
+        try {
+          sims.push({x, s: M.shaped_trapezoid(x.res, {max_velocity: vmax.value, ramp_time: ramp.value, distance: dist.value,
+            cable_length_m: m.cable, damping: m.damping, end_time: end, dt})});
+        } catch (e) { problems.push(`trapezoid, ${x.r.spec}: ${errorText(e)}`); }
+      }
+      if (sims.length) {
+        const n = Math.min(...sims.map(s => s.s.t.length));
+        const data = [sims[0].s.t.slice(0, n)];
+        const ser = [{label: 't [s]'}];
+        for (const {x, s} of sims) {
+          data.push(s.trolley_x.slice(0, n), s.payload_x.slice(0, n));
+          ser.push(series(`${x.r.spec} trolley`, x.i), series(`${x.r.spec} payload`, x.i, {dash: [6, 4], width: 1.5}));
+        }
+        chart('trap', sims.map(s => s.x.i + ':' + s.x.r.spec).join('|'), () => ({
+          series: ser, axes: [{label: 'time [s]'}, {label: 'position [m]'}], legend: {show: true},
+        }), data);
+        plotStats.trap = {series: ser.length - 1, end_time: data[0][n - 1],
+          final_payload: sims.map(s => s.s.payload_x[n - 1])};
+      }
+    }
+    msg.textContent = problems.join('\n');
+  }
+
+  // ---- export ----
+  function cliCommand(spec) {
+    const q = s => /^[\w@%+=:,./-]+$/.test(s) ? s : `'${s.replace(/'/g, `'\\''`)}'`;
+    const flag = {frequency: '--frequency', period: '--period', cable: '--cable-length'}[state.by];
+    let cmd = `inshape design ${q(spec.trim())} ${flag} ${q(String(state.value).trim())}`;
+    if (Number(state.damping) !== 0) cmd += ` --damping ${q(String(state.damping).trim())}`;
+    return cmd + ' --json';
+  }
+  function exportRow() {
+    const i = Number(state.exp) || 0;
+    return rows[i] ? rows[i] : rows[0];
+  }
+  function renderExport() {
+    const r = exportRow();
+    if (!r) return;
+    $('export-spec').value = r.spec.trim();
+    $('export-cli').value = cliCommand(r.spec);
+    const ok = !!r.result;
+    for (const id of ['dl-json', 'dl-csv', 'dl-c', 'dl-st']) $(id).disabled = !ok;
+  }
+  function safeName(spec) { return spec.trim().replace(/[^\w.-]+/g, '_') || 'shaper'; }
+  function exportDesign(kind) {
+    const r = exportRow();
+    if (!r || !r.result) { $('export-msg').textContent = 'nothing to export: the shaper has no valid design'; return; }
+    $('export-msg').textContent = '';
+    const res = r.result;
+    if (kind === 'json') {
+      download(safeName(r.spec) + '.json', JSON.stringify(res, null, 2) + '\n', 'application/json');
+    } else {
+      const lines = ['i,amplitude,time_s,t_over_tau'];
+      res.amplitudes.forEach((a, k) => lines.push(`${k + 1},${a},${res.times[k]},${res.times[k] / res.period_s}`));
+      download(safeName(r.spec) + '.csv', lines.join('\n') + '\n', 'text/csv');
+    }
+  }
+  function exportFilter(format) {
+    const r = exportRow();
+    const msg = $('export-msg');
+    const m = readMode();
+    const ts = number($('export-ts').value, 'sample time', {min: 0, minOpen: true, unit: 's'});
+    if (m.error || ts.error || !r || !r.result) { msg.textContent = m.error || ts.error || 'no valid design to export'; return; }
+    const zo = Math.abs(r.result.normalized_overtravel) < 1e-9 && r.result.amplitudes.some(a => a < 0);
+    const opts = {accel_spec: zo ? 'zv' : r.spec.trim(), mode: m.mode, sample_time_s: ts.value,
+                  name: $('export-name').value.trim() || 'crane_filter'};
+    if (zo) opts.decel_spec = r.spec.trim();
+    try {
+      const out = M.export_filter(format, opts);
+      const files = $('export-files');
+      files.textContent = '';
+      for (const f of out.files) {
+        const a = el('a', {href: URL.createObjectURL(new Blob([f.text], {type: 'text/plain'})), download: f.name, text: f.name});
+        files.append(a);
+      }
+      msg.textContent = '';
+      if (out.files.length === 1) files.querySelector('a').click();
+    } catch (e) {
+      msg.textContent = errorText(e);
+    }
+  }
+
+  // ---- test hook ----
+  function canvasHash(name) {
+    const c = charts[name];
+    if (!c) return null;
+    const url = c.u.ctx.canvas.toDataURL();
+    let h = 0;
+    for (let k = 0; k < url.length; k++) h = (h * 31 + url.charCodeAt(k)) | 0;
+    return h;
+  }
+  window.inshapeApp = {
+    state() {
+      const m = readMode();
+      return JSON.parse(JSON.stringify({
+        page: 'designer', version: M.version, inputs: {...state, shapers: state.shapers.slice()},
+        mode: m.error ? null : m.mode, mode_error: m.error || null,
+        pending: rows.some(r => r && r.pending),
+        designs: rows.map(r => ({spec: r.spec, pending: r.pending, error: r.error, result: r.result})),
+        plots: plotStats, plot_canvas: Object.fromEntries(Object.keys(charts).map(k => [k, canvasHash(k)])),
+        render_count: renderCount, hash: location.hash,
+      }));
+    },
+  };
+
+  // ---- start ----
+  readHash();
+  document.querySelector('.loading').remove();
+  $('app').hidden = false;
+  syncModeUI();
+  buildShaperList();
+  wireInputs();
+  update();
+})().catch(e => Inshape.fatal(e));
