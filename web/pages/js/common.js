@@ -30,13 +30,19 @@ const Inshape = (() => {
   function number(text, name, {min = -Infinity, max = Infinity, minOpen = false, maxOpen = false,
                                integer = false, unit = ''} = {}) {
     const t = String(text == null ? '' : text).trim();
-    const range = () => `${minOpen ? '(' : '['}${min}, ${max}${maxOpen ? ')' : ']'}${unit ? ' ' + unit : ''}`;
-    if (t === '') return {error: `${name}: enter a number in ${range()}`};
+    const u = unit ? ' ' + unit : '';
+    const range = () => {
+      if (max === Infinity && min === -Infinity) return 'any number';
+      if (max === Infinity) return `${minOpen ? '>' : '>='} ${min}${u}`;
+      if (min === -Infinity) return `${maxOpen ? '<' : '<='} ${max}${u}`;
+      return `${minOpen ? '(' : '['}${min}, ${max}${maxOpen ? ')' : ']'}${u}`;
+    };
+    if (t === '') return {error: `${name}: enter a number (${range()})`};
     const v = Number(t);
-    if (!Number.isFinite(v)) return {error: `${name}: "${t}" is not a number (allowed: ${range()})`};
+    if (!Number.isFinite(v)) return {error: `${name}: "${t}" is not a number (${range()})`};
     if (integer && !Number.isInteger(v)) return {error: `${name}: ${t} is not an integer`};
     if (v < min || (minOpen && v === min) || v > max || (maxOpen && v === max)) {
-      return {error: `${name}: ${t} is outside ${range()}`};
+      return {error: `${name}: ${t} is out of range (${range()})`};
     }
     return {value: v};
   }
