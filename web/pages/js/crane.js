@@ -178,6 +178,9 @@
 
     s.out = s.f.update(s.u);
     s.gout = s.g.update(s.u);
+    if (/reject/i.test(String(s.out.status)) && !/rejected/.test(lastError)) {
+      lastError = `the filter rejected the retune at L = ${s.L.toFixed(2)} m (status ${s.out.status})`;
+    }
     s.cs = s.c.step(s.out.velocity, TS);
     s.gs = s.cg.step(s.gout.velocity, TS);
     s.t += TS;
@@ -360,7 +363,7 @@
       ctx.fillRect(px(params.target - params.tol), railY + 8, px(params.target + params.tol) - px(params.target - params.tol), floorY - railY - 8);
       ctx.fillStyle = '#1b8f5a';
       ctx.fillRect(px(params.target) - 1, railY + 8, 2, floorY - railY - 8);
-      ctx.fillText('target', px(params.target), floorY - 6);
+      ctx.fillText(`target ±${params.tol} m`, px(params.target), railY + 24);
     }
     // bridge (rail)
     ctx.fillStyle = '#3a4654'; ctx.fillRect(0, railY - 8, w, 8);

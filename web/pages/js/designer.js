@@ -21,7 +21,9 @@
     vocab = M.vocabulary().map(v => ({
       name: v.name, title: v.title || v.summary || '', kind: v.kind || 'family',
       keys: (v.keys || []).map(k => ({
-        key: k.key || k.name, range: k.range || '', help: k.help || k.summary || '',
+        key: k.key || k.name, help: k.help || k.summary || '',
+        range: k.range || (k.flag ? '' : k.min != null && k.max != null
+          ? `${k.min_open ? '(' : '['}${k.min}, ${k.max}${k.max_open ? ')' : ']'}` : ''),
         default: k.default, flag: !!k.flag || typeof k.default === 'boolean',
         integer: !!k.integer,
       })),
@@ -429,7 +431,7 @@
     if (!c || c.sig !== sig) {
       if (c) c.u.destroy();
       target.textContent = '';
-      const opts = Object.assign({...plotSize(target), scales: {x: {time: false}}}, makeOpts());
+      const opts = Object.assign({...plotSize(target), scales: {x: {time: false}}, legend: {live: false}}, makeOpts());
       c = charts[name] = {u: new uPlot(opts, data, target), sig, target};
     } else {
       c.u.setData(data);
@@ -580,7 +582,7 @@
           ser.push(series(`${x.r.spec} trolley`, x.i), series(`${x.r.spec} payload`, x.i, {dash: [6, 4], width: 1.5}));
         }
         chart('trap', sims.map(s => s.x.i + ':' + s.x.r.spec).join('|'), () => ({
-          series: ser, axes: [{label: 'time [s]'}, {label: 'position [m]'}], legend: {show: true},
+          series: ser, axes: [{label: 'time [s]'}, {label: 'position [m]'}],
         }), data);
         plotStats.trap = {series: ser.length - 1, end_time: data[0][n - 1],
           final_payload: sims.map(s => s.s.payload_x[n - 1])};

@@ -113,17 +113,21 @@ def test_zv_decel_overtravels_where_zv_zo_does_not(driver, server):
     assert console_errors(driver) == []
 
 
-def test_task_run_is_scored(driver, server):
-    target = 3.0
-    open_page(driver, crane_url(server, preset="zv/zv-zo", target=target, tol=0.1))
+def drive_to_target(driver, target):
+    """Hold -> and let go when the marker (where it stops if released now) reaches the target."""
     driver.find_element(By.ID, "scene").click()
     keys(driver).key_down(Keys.ARROW_RIGHT).perform()
-    # Let go when the marker (where it stops if released now) reaches the target.
     for _ in range(4000):
         s = advance(driver, 0.02)
         if s["crane"]["predicted_stop"] >= target:
             break
     keys(driver).key_up(Keys.ARROW_RIGHT).perform()
+
+
+def test_task_run_is_scored(driver, server):
+    target = 3.0
+    open_page(driver, crane_url(server, preset="zv/zv-zo", target=target, tol=0.1))
+    drive_to_target(driver, target)
     s = advance(driver, 20)
     assert len(s["results"]) == 1, s["run"]
     r = s["results"][0]
@@ -183,11 +187,15 @@ def test_crane_bad_input_shows_a_message(driver, server, field, text, expect):
 
 
 def test_crane_screenshot(driver, server):
-    driver.set_window_size(1400, 900)
-    open_page(driver, crane_url(server, preset="zv/zv-zo", target=6))
+    driver.set_window_size(1400, 960)
+    open_page(driver, crane_url(server, preset="zv/zv-zo", target=4))
+    drive_to_target(driver, 4)
+    advance(driver, 20)
+    # Second run, ZV both ways: caught while stopping, with the unshaped ghost swinging beside it.
+    Select(driver.find_element(By.ID, "preset")).select_by_value("zv/zv")
     driver.find_element(By.ID, "scene").click()
     keys(driver).key_down(Keys.ARROW_RIGHT).perform()
-    advance(driver, 14)
+    advance(driver, 13)
     keys(driver).key_up(Keys.ARROW_RIGHT).perform()
     advance(driver, 1.6)
     time.sleep(0.2)

@@ -197,7 +197,7 @@ def test_designer_exports(driver, server, cli_design):
 
 
 def test_designer_screenshot(driver, server):
-    driver.set_window_size(1400, 1180)
+    driver.set_window_size(1400, 1560)
     open_page(driver, designer_url(server, {"by": "cable", "value": "5", "damping": "0", "speed": "0.35"},
                                    ["zv", "ei", "zv-zo", "si-zo:insensitivity=0.3"]))
     settled(driver)
