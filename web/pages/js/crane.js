@@ -108,7 +108,7 @@
     lastError = '';
     params = p;
     const s0 = {t: 0, trolley_x: 0, trolley_v: 0, payload_x: 0, payload_y: -p.cable, angle: 0, cable_length_m: p.cable};
-    sim = {f, g, c, cg, t: 0, u: 0, raw: 0, L: p.cable, hoistRate: 0, lastRetune: -1, retunePending: false,
+    sim = {f, g, c, cg, t: 0, u: 0, raw: 0, L: p.cable, tunedL: p.cable, hoistRate: 0, lastRetune: -1, retunePending: false,
            out: {velocity: 0, position: 0, predicted_stop: 0, status: 'ok'}, gout: {velocity: 0, position: 0, predicted_stop: 0},
            cs: {...s0}, gs: {...s0}, off: 0, goff: 0, pred: 0, gpred: 0, stopRef: null, wasMoving: false,
            rest: {since: 0, residual_sway: 0}, grest: {since: 0, residual_sway: 0}, estop: false,
@@ -222,7 +222,9 @@
     try {
       const cfg = {accel_spec: params.accel, mode: mode(s.L, params.zeta)};
       if (params.decel) cfg.decel_spec = params.decel;
-      s.f.retune(cfg);
+      const r = s.f.retune(cfg);
+      if (typeof r === 'string' && /reject/i.test(r)) throw new Error(`the filter rejected it (${r})`);
+      s.tunedL = s.L;
       s.run.retuned = true;
       $('shaping-msg').textContent = '';
     } catch (e) {
@@ -453,7 +455,7 @@
       return JSON.parse(JSON.stringify({
         page: 'crane', version: M.version, clock: MANUAL ? 'manual' : 'real', ts: TS, error: lastError || null,
         params, keys: {...keys}, stop_latch: stopLatch, estop_latch: estopLatch,
-        design: params ? {accel_spec: params.accel, decel_spec: params.decel || null, mode: mode(s ? s.L : params.cable, params.zeta)} : null,
+        design: params ? {accel_spec: params.accel, decel_spec: params.decel || null, mode: mode(s ? s.tunedL : params.cable, params.zeta)} : null,
         crane: s ? {t: s.t, command: s.raw, ramped_command: s.u, filter: s.out, ...snapshot(s.cs), predicted_stop: s.pred,
                     marker_x: markerX, rest: s.rest, stop_ref: s.stopRef, overtravel_vs_unshaped: overtravelVsUnshaped()} : null,
         ghost: s ? {filter: s.gout, ...snapshot(s.gs), predicted_stop: s.gpred, rest: s.grest} : null,

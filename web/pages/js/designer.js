@@ -455,8 +455,12 @@
       const xs = u.data[0], ys = u.data[s];
       for (let k = 0; k < xs.length; k++) {
         if (ys[k] == null) continue;
-        const x = u.valToPos(xs[k], 'x', true);
-        ctx.beginPath(); ctx.moveTo(x, y0); ctx.lineTo(x, u.valToPos(ys[k], 'y', true)); ctx.stroke();
+        // Side by side where shapers share a time (every shaper has an impulse at t = 0).
+        const x = u.valToPos(xs[k], 'x', true) + (s - (u.series.length) / 2) * 3 * devicePixelRatio;
+        const y = u.valToPos(ys[k], 'y', true);
+        ctx.beginPath(); ctx.moveTo(x, y0); ctx.lineTo(x, y); ctx.stroke();
+        ctx.fillStyle = ctx.strokeStyle;
+        ctx.beginPath(); ctx.arc(x, y, 3.5 * devicePixelRatio, 0, 2 * Math.PI); ctx.fill();
       }
     }
     ctx.restore();
@@ -509,7 +513,7 @@
     }))];
     chart('impulses', sig, () => ({
       series: [{label: 't [s]'}, ...items.map(x => series(x.r.spec, x.i, {paths: () => null,
-        points: {show: true, size: 8, fill: COLORS[x.i], stroke: COLORS[x.i]}}))],
+        points: {show: false}}))],
       axes: [{label: 'time [s]'}, {label: 'amplitude'}],
       scales: {x: {time: false, range: (u, lo, hi) => [Math.min(0, lo) - 0.05 * (hi - lo + 0.1), hi + 0.05 * (hi - lo + 0.1)]},
                y: {range: (u, lo, hi) => [Math.min(0, lo) - 0.1, Math.max(0, hi) + 0.1]}},

@@ -147,17 +147,41 @@ def test_task_run_is_scored(driver, server):
 def test_hoisting_retunes_the_filter(driver, server):
     open_page(driver, crane_url(server, preset="zv/zv-zo"))
     driver.find_element(By.ID, "scene").click()
-    keys(driver).key_down(Keys.ARROW_RIGHT).key_down(Keys.ARROW_DOWN).perform()
-    s = advance(driver, 2.0)
+    keys(driver).key_down(Keys.ARROW_RIGHT).perform()
+    advance(driver, 5.0)                     # the ZV acceleration is over: no sway while cruising
+    keys(driver).key_down(Keys.ARROW_DOWN).perform()
+    advance(driver, 2.0)                     # lower the payload 1 m at 0.5 m/s
     keys(driver).key_up(Keys.ARROW_DOWN).perform()
-    s = advance(driver, 6.0)
+    s = advance(driver, 2.0)
     assert s["crane"]["cable_length_m"] == pytest.approx(CABLE + 1.0, abs=0.01)
     assert s["design"]["mode"]["cable_length_m"] == pytest.approx(CABLE + 1.0, abs=0.01)
-    assert s["run"]["retuned"] and s["error"] is None
+    assert s["run"]["retuned"] and s["error"] is None, s["error"]
     keys(driver).key_up(Keys.ARROW_RIGHT).perform()
     s = advance(driver, 20)
-    # Retuned for the longer cable, the ZV-ZO stop still leaves little sway next to the ghost's.
-    assert s["crane"]["rest"]["residual_sway"] < 0.05 * s["ghost"]["rest"]["residual_sway"]
+    # Retuned for the longer cable, the ZV-ZO stop still leaves almost no sway next to the ghost's.
+    assert s["ghost"]["rest"]["residual_sway"] > 0.01
+    assert s["crane"]["rest"]["residual_sway"] < 0.02 * s["ghost"]["rest"]["residual_sway"]
+    assert console_errors(driver) == []
+
+
+def test_estop_stops_and_the_crane_drives_again(driver, server):
+    open_page(driver, crane_url(server, preset="zv/zv-zo"))
+    driver.find_element(By.ID, "scene").click()
+    keys(driver).key_down(Keys.ARROW_RIGHT).perform()
+    advance(driver, 6)
+    keys(driver).send_keys("e").perform()
+    s = advance(driver, 0.01)
+    assert s["estop_latch"] and s["crane"]["command"] == 0  # the held key no longer drives
+    assert "E-STOP" in driver.find_element(By.ID, "r-status").text
+    s = advance(driver, 10)
+    assert s["crane"]["rest"]["since"] is not None
+    x = s["crane"]["trolley_x"]
+    keys(driver).key_up(Keys.ARROW_RIGHT).perform()
+    keys(driver).key_down(Keys.ARROW_RIGHT).perform()  # a new press after the E-stop, at rest
+    s = advance(driver, 3)
+    keys(driver).key_up(Keys.ARROW_RIGHT).perform()
+    assert not s["estop_latch"] and s["crane"]["trolley_x"] > x + 0.3
+    assert s["run"]["estop"]
     assert console_errors(driver) == []
 
 
