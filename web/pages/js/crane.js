@@ -96,8 +96,9 @@
       cfg.max_shaper_duration_s = cap * 1.05 + 10 * TS;
       f = new M.OperatorFilter(cfg);
       g = new M.OperatorFilter(filterConfig('unshaped', '', p.cable, p.zeta));
-      c = new M.Crane({cable_length_m: p.cable, damping: p.zeta});
-      cg = new M.Crane({cable_length_m: p.cable, damping: p.zeta});
+      const crane = {cable_length_m: p.cable, damping: p.zeta, min_cable_length_m: CABLE_MIN, max_cable_length_m: CABLE_MAX};
+      c = new M.Crane(crane);
+      cg = new M.Crane(crane);
     } catch (e) {
       for (const o of [f, g, c, cg]) if (o) o.delete();
       lastError = errorText(e);
@@ -161,19 +162,21 @@
       s.u += Math.max(-du, Math.min(du, s.raw - s.u));
       if (Math.abs(s.u - s.raw) < 1e-12) s.u = s.raw;
     }
-    // Hoisting: the cable length changes, the filter is retuned for the new mode (bumpless).
-    const rate = (keys.down ? HOIST_RATE : 0) - (keys.up ? HOIST_RATE : 0) + (pad ? HOIST_RATE * pad.y : 0);
-    if (rate !== 0) {
-      const L = Math.max(CABLE_MIN, Math.min(CABLE_MAX, s.L + rate * TS));
-      if (L !== s.L) {
-        s.L = L;
-        setCable(s.c, L, rate); setCable(s.cg, L, rate);
-        s.retunePending = true;
-      }
-    } else if (s.hoistRate !== 0) {
-      setCable(s.c, s.L, 0); setCable(s.cg, s.L, 0);
+    // Hoisting: the cable winds at a constant rate (the model's 2 L' th' term), the filter is
+    // retuned for the new length every RETUNE_EVERY and when the hoist stops (bumpless).
+    let rate = (keys.down ? HOIST_RATE : 0) - (keys.up ? HOIST_RATE : 0) + (pad ? HOIST_RATE * pad.y : 0);
+    if ((rate > 0 && s.L >= CABLE_MAX) || (rate < 0 && s.L <= CABLE_MIN)) rate = 0;
+    if (rate !== s.hoistRate) {
+      setHoist(s, rate);
+      if (rate === 0) s.retunePending = true;
     }
-    s.hoistRate = rate;
+    if (rate !== 0) {
+      if (s.manualHoist) {
+        s.L = Math.max(CABLE_MIN, Math.min(CABLE_MAX, s.L + rate * TS));
+        s.c.set_cable_length(s.L); s.cg.set_cable_length(s.L);
+      }
+      s.retunePending = true;
+    }
     if (s.retunePending && (rate === 0 || s.t - s.lastRetune >= RETUNE_EVERY)) retune();
 
     s.out = s.f.update(s.u);
@@ -183,12 +186,14 @@
     }
     s.cs = s.c.step(s.out.velocity, TS);
     s.gs = s.cg.step(s.gout.velocity, TS);
+    const L = s.cs.cable_length_m != null ? s.cs.cable_length_m : s.cs.cable_length;
+    if (Number.isFinite(L)) s.L = L;
     s.t += TS;
     // Filter coordinates -> world: the crane integrates the same velocities from its own start.
     s.off = s.cs.trolley_x - s.out.position;
     s.goff = s.gs.trolley_x - s.gout.position;
     const rem = rampRemainder(s.u);
-    s.pred = s.out.predicted_stop + s.off + rem;
+    s.pred = s.out.predicted_stop + s.off + (s.estop ? 0 : rem);  // an E-stopped filter ignores the ramp
     s.gpred = s.gout.predicted_stop + s.goff + rem;
 
     // Stop now: the moment the operator's command drops to zero after moving.
@@ -210,9 +215,15 @@
     scoreRun();
   }
 
-  function setCable(c, L, rate) {
-    if (typeof c.set_cable_length === 'function') c.set_cable_length(L, rate);
-    else if (typeof c.hoist === 'function') c.hoist(rate);
+  function setHoist(s, rate) {
+    s.hoistRate = rate;
+    if (typeof s.c.set_hoist_rate === 'function') {
+      s.c.set_hoist_rate(rate); s.cg.set_hoist_rate(rate);
+    } else if (typeof s.c.hoist === 'function') {
+      s.c.hoist(rate); s.cg.hoist(rate);
+    } else {
+      s.manualHoist = true;  // only a length setter: step the length ourselves
+    }
   }
 
   function retune() {
@@ -223,7 +234,8 @@
       const cfg = {accel_spec: params.accel, mode: mode(s.L, params.zeta)};
       if (params.decel) cfg.decel_spec = params.decel;
       const r = s.f.retune(cfg);
-      if (typeof r === 'string' && /reject/i.test(r)) throw new Error(`the filter rejected it (${r})`);
+      const st = r && typeof r === 'object' ? r.status : r;
+      if (typeof st === 'string' && /reject/i.test(st)) throw new Error(`the filter rejected it (${st})`);
       s.tunedL = s.L;
       s.run.retuned = true;
       $('shaping-msg').textContent = '';
@@ -411,7 +423,8 @@
     $('r-target').textContent = (s.cs.payload_x - params.target).toFixed(3);
     const r = s.run;
     $('r-time').textContent = r.t0 == null ? '0.0' : ((r.done ? r.settle_time : s.t - r.t0)).toFixed(1);
-    $('r-status').textContent = (s.estop ? 'E-STOP ' : '') + String(s.out.status || 'ok');
+    const st = String(s.out.status || 'ok');
+    $('r-status').textContent = s.estop ? 'E-STOP' + (st !== 'estop' && st !== 'ok' ? ' ' + st : '') : st;
     let line;
     if (r.done) line = `<b>Run ${r.n} settled</b> in ${r.settle_time.toFixed(2)} s — press N for a new run (change the shaping first to compare).`;
     else if (r.t0 == null) line = `<b>Task:</b> bring the payload over the target at ${params.target} m (±${params.tol} m) and let it settle for ${SETTLE_HOLD} s. Hold → to drive.`;
