@@ -118,9 +118,11 @@ def drive_to_target(driver, target):
     driver.find_element(By.ID, "scene").click()
     keys(driver).key_down(Keys.ARROW_RIGHT).perform()
     for _ in range(4000):
-        s = advance(driver, 0.02)
-        if s["crane"]["predicted_stop"] >= target:
+        s = app_state(driver)
+        gap = target - s["crane"]["predicted_stop"]
+        if gap <= 0:
             break
+        advance(driver, 0.02 if gap < 0.2 else 0.25)
     keys(driver).key_up(Keys.ARROW_RIGHT).perform()
 
 
@@ -133,7 +135,9 @@ def test_task_run_is_scored(driver, server):
     r = s["results"][0]
     assert r["shaping"] == "zv / zv-zo"
     assert 5 < r["settle_time_s"] < 30
-    assert 0 <= r["overshoot_m"] < 0.1 and 0 < r["peak_sway_deg"] < 5
+    # Stopped on the target, the payload still swings ahead during the ZV-ZO stop (seed Fig. 8:
+    # less than unshaped, not zero): up to about V / w = 0.25 m at 5 m.
+    assert 0.02 < r["overshoot_m"] < 0.4 and 0.5 < r["peak_sway_deg"] < 5
     assert abs(s["crane"]["payload_x"] - target) < 0.1
     rows = driver.find_elements(By.CSS_SELECTOR, "#results tbody tr")
     assert len(rows) == 1 and "zv-zo" in rows[0].text

@@ -32,6 +32,13 @@ def settled(driver):
     return wait_for(driver, lambda s: not s["pending"], what="the numerical designs")
 
 
+# SI-ZO is solved to the solver's tolerance, and the wasm build's libm (musl) differs from glibc in
+# the last bits of sin/cos/exp: SLSQP then takes another path (745 against 539 evaluations for
+# si-zo:insensitivity=0.3 at 5 m) and stops 1.8e-9 away, both certified. Every other spec here,
+# closed forms, ZV-ZO and RO included, agrees to 1e-9 (most to the last bit).
+TOLERANCE = {"si-zo": 1e-8}
+
+
 def close(a, b, tol=1e-9):
     return abs(a - b) <= tol * max(1.0, abs(b))
 
@@ -57,15 +64,18 @@ def test_designer_numbers_equal_cli(driver, server, cli_design, flags, fields, s
         assert d["error"] is None, f"{spec}: {d['error']}"
         ref = cli_design(spec, *flags)
         got = d["result"]
+        tol = TOLERANCE.get(spec.split(":")[0], 1e-9)
         assert len(got["amplitudes"]) == len(ref["amplitudes"]), spec
         for a, b in zip(got["amplitudes"], ref["amplitudes"]):
-            assert close(a, b), f"{spec}: amplitude {a} != {b}"
+            assert close(a, b, tol), f"{spec}: amplitude {a} != {b}"
         for a, b in zip(got["times"], ref["times"]):
-            assert close(a, b), f"{spec}: time {a} != {b}"
+            assert close(a, b, tol), f"{spec}: time {a} != {b}"
         for k in SCALARS:
-            assert close(got[k], ref[k]), f"{spec}: {k} {got[k]} != {ref[k]}"
+            assert close(got[k], ref[k], tol), f"{spec}: {k} {got[k]} != {ref[k]}"
         for k in ("lower_hz", "upper_hz", "width", "vtol"):
-            assert close(got["insensitivity"][k], ref["insensitivity"][k]), f"{spec}: I.{k}"
+            assert close(got["insensitivity"][k], ref["insensitivity"][k], tol), f"{spec}: I.{k}"
+        if "certification" in ref:
+            assert got["certification"]["certified"] == ref["certification"]["certified"] is True, spec
         assert got["insensitivity"]["upper_capped"] == ref["insensitivity"]["upper_capped"]
     # What the page shows is those numbers: each card's impulse table, printed like the CLI.
     for i, spec in enumerate(specs):
@@ -73,10 +83,14 @@ def test_designer_numbers_equal_cli(driver, server, cli_design, flags, fields, s
         card = driver.find_element(By.CSS_SELECTOR, f".card[data-index='{i}']")
         rows = card.find_elements(By.CSS_SELECTOR, "table.impulses tr")[1:]
         assert len(rows) == len(ref["amplitudes"])
+        tol = TOLERANCE.get(spec.split(":")[0], 1e-9)
         for row, a, t in zip(rows, ref["amplitudes"], ref["times"]):
             cells = [c.text for c in row.find_elements(By.TAG_NAME, "td")]
-            assert cells[1] == f"{a:.10f}" and cells[2] == f"{t:.10f}", (spec, cells)
-            assert cells[3] == f"{t / ref['period_s']:.6f}", (spec, cells)
+            if tol <= 1e-9:  # printed with 10 decimals like the CLI: the same digits
+                assert cells[1] == f"{a:.10f}" and cells[2] == f"{t:.10f}", (spec, cells)
+                assert cells[3] == f"{t / ref['period_s']:.6f}", (spec, cells)
+            else:
+                assert abs(float(cells[1]) - a) <= tol + 5e-11 and abs(float(cells[2]) - t) <= tol + 5e-11, (spec, cells)
     assert console_errors(driver) == []
 
 
