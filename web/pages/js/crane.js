@@ -340,7 +340,8 @@
   }
   for (const id of ['cable', 'zeta', 'vmax', 'ramp', 'target', 'tol']) {
     $(id).addEventListener('change', () => newRun());
-    $(id).addEventListener('keydown', e => { if (e.key === 'Enter') { newRun(); $('scene').focus(); } });
+    // Enter commits the field (its change event starts the new run) and hands the keys back to the crane.
+    $(id).addEventListener('keydown', e => { if (e.key === 'Enter') { e.target.blur(); $('scene').focus(); } });
   }
   $('new-run').addEventListener('click', () => { newRun(); $('new-run').blur(); $('scene').focus(); });
 
@@ -417,7 +418,8 @@
     $('r-speed').textContent = s.cs.trolley_v.toFixed(3);
     const sw = sway(s.cs);
     $('r-sway').textContent = `${(s.cs.angle * 180 / Math.PI).toFixed(2)} (${(100 * sw).toFixed(1)})`;
-    $('r-over').textContent = (100 * overtravelVsUnshaped()).toFixed(1);
+    const over = 100 * overtravelVsUnshaped();
+    $('r-over').textContent = (Math.abs(over) < 0.05 ? 0 : over).toFixed(1);  // no "-0.0"
     $('r-cable').textContent = s.L.toFixed(2);
     $('r-stop').textContent = `${s.pred.toFixed(3)} (${s.gpred.toFixed(3)})`;
     $('r-target').textContent = (s.cs.payload_x - params.target).toFixed(3);

@@ -219,13 +219,14 @@ def test_crane_screenshot(driver, server):
     open_page(driver, crane_url(server, preset="zv/zv-zo", target=4))
     drive_to_target(driver, 4)
     advance(driver, 20)
-    # Second run, ZV both ways: caught while stopping, with the unshaped ghost swinging beside it.
-    Select(driver.find_element(By.ID, "preset")).select_by_value("zv/zv")
-    driver.find_element(By.ID, "scene").click()
-    keys(driver).key_down(Keys.ARROW_RIGHT).perform()
-    advance(driver, 13)
-    keys(driver).key_up(Keys.ARROW_RIGHT).perform()
-    advance(driver, 1.6)
+    # Second run to a farther target, caught just after the stop: the ZV-ZO crane is still on its
+    # target while the unshaped ghost, stopped 0.39 m on, swings.
+    box = driver.find_element(By.ID, "target")
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys("9", Keys.ENTER)
+    drive_to_target(driver, 9)
+    s = advance(driver, 3.2)
+    assert len(s["results"]) == 1 and s["run"]["n"] == 2
     time.sleep(0.2)
     driver.save_screenshot(screenshot_path("web_crane.png"))
     driver.set_window_size(1400, 1000)
