@@ -208,6 +208,14 @@ def test_designer_exports(driver, server, cli_design):
     assert cmd == "inshape design zv-zo --cable-length 5 --json"
     ref = cli_design("zv-zo", "--cable-length", "5")
     assert s["designs"][0]["result"]["amplitudes"] == pytest.approx(ref["amplitudes"], abs=1e-9)
+    # The operator filter as C and Structured Text (issue 14's exporter in the module).
+    if driver.find_element(By.ID, "filter-export").is_displayed():
+        for button, ext in (("dl-c", ".c"), ("dl-st", ".st")):
+            driver.find_element(By.ID, button).click()
+            names = [a.text for a in driver.find_elements(By.CSS_SELECTOR, "#export-files a")]
+            assert any(n.endswith(ext) for n in names), (button, names)
+            assert driver.find_element(By.ID, "export-msg").text == ""
+    assert console_errors(driver) == []
 
 
 def test_designer_screenshot(driver, server):
