@@ -45,7 +45,7 @@ target_compile_options(inshape_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 #                    runtime dependency); builds static with -DBUILD_SHARED_LIBS=OFF
 #   inshape::design  the certified designer and the named designs (NLopt)
 #   inshape::sim     crane models and the paper's metrics (Boost.Odeint, headers only)
-#   inshape::io      JSON design specs and shaper files (nlohmann-json, headers only)
+#   inshape::io      JSON design specs, shaper files and operator-trace CSV (nlohmann-json, headers only)
 #   inshape::inshape the umbrella: all of the above and the full spec vocabulary (spec.hpp)
 # Symbols are hidden by default; the public API is marked INSHAPE_API (include/inshape/export.hpp).
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
@@ -79,15 +79,13 @@ inshape_library(inshape_core core
   src/families/zv_zo_fit.cpp
   src/registry.cpp
   src/command.cpp
-  src/trace_csv.cpp
   src/filter.cpp
 )
 target_link_libraries(inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
-# Sources whose headers do not mark their API with INSHAPE_API yet (the filter and command headers,
-# the trace reader, the C API and exporters, and the designer internals the map generator and its
-# test call) keep default visibility so that API stays exported.
-set_source_files_properties(src/command.cpp src/filter.cpp src/trace_csv.cpp src/design/designer.cpp
-  src/design/maps.cpp src/c_api.cpp src/export/describe.cpp src/export/print_c.cpp src/export/print_st.cpp
+# Sources whose headers do not mark their API with INSHAPE_API yet (the C API and the exporters,
+# issue 14) keep default visibility so that API stays exported. Everything else is hidden unless
+# its declaration says INSHAPE_API.
+set_source_files_properties(src/c_api.cpp src/export/describe.cpp src/export/print_c.cpp src/export/print_st.cpp
   src/export/print_json.cpp src/export/shaper_names.cpp PROPERTIES COMPILE_OPTIONS "-fvisibility=default")
 
 inshape_library(inshape_design design src/design/problem.cpp src/design/designer.cpp src/design/named_registry.cpp
@@ -97,7 +95,7 @@ target_link_libraries(inshape_design PUBLIC inshape_core PRIVATE $<BUILD_INTERFA
 inshape_library(inshape_sim sim src/crane.cpp src/metrics.cpp)
 target_link_libraries(inshape_sim PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers> Threads::Threads)
 
-inshape_library(inshape_io io src/design/spec_json.cpp src/io/shaper_file.cpp)
+inshape_library(inshape_io io src/design/spec_json.cpp src/io/shaper_file.cpp src/trace_csv.cpp)
 target_link_libraries(inshape_io PUBLIC inshape_core inshape_design PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # The umbrella also holds the C API (inshape.h) and the filter exporters (filter_export.hpp): they

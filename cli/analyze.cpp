@@ -1,7 +1,10 @@
-// `inshape analyze --amplitudes ... --times ...`: the report for any shaper typed in.
+// `inshape analyze --amplitudes ... --times ... | --input FILE`: the report for any shaper typed in
+// or saved (JSON from `design --json`, or CSV `amplitude,time`: impulse lists longer than the
+// shell's argument limit).
 #include <fmt/format.h>
 
 #include "common.hpp"
+#include "inshape/shaper_file.hpp"
 #include "parse.hpp"
 #include "subcommands.hpp"
 
@@ -10,23 +13,37 @@ namespace inshape::cli {
 void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
   auto* cmd = app.add_subcommand("analyze", "report on a shaper given by its impulses");
   struct Args {
-    std::string amplitudes, times, curve;
+    std::string amplitudes, times, curve, input;
     ModeOptions mode;
     double vtol = 0.05;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--amplitudes", args->amplitudes, "impulse amplitudes A1,A2,...")->required();
-  cmd->add_option("--times", args->times, "impulse times T1,T2,... [s], T1 = 0, non-decreasing")->required();
+  cmd->add_option("--amplitudes", args->amplitudes, "impulse amplitudes A1,A2,... (with --times)");
+  cmd->add_option("--times", args->times, "impulse times T1,T2,... [s], T1 = 0, non-decreasing (with --amplitudes)");
+  cmd->add_option("--input", args->input,
+                  "the shaper from a file instead: JSON as `design --json` writes it, or CSV lines amplitude,time [s]");
   args->mode.add_to(*cmd);
   cmd->add_option("--vtol", args->vtol, "vibration tolerance for I(Vtol), 0 < V < 1")->capture_default_str();
   cmd->add_option("--curve", args->curve, "also the sensitivity curve over LO:HI:N frequencies [Hz]");
   cmd->add_flag("--json", args->json, "print one JSON object");
-  cmd->callback([args, emit] {
-    const std::vector<double> a = parse_list(args->amplitudes, "--amplitudes");
-    const std::vector<double> t = parse_list(args->times, "--times");
-    const Shaper shaper(a, t);
+  cmd->callback([cmd, args, emit] {
     const Mode mode = args->mode.mode();
+    const bool has_a = cmd->count("--amplitudes") > 0, has_t = cmd->count("--times") > 0;
+    const bool listed = has_a || has_t;
+    if (listed == (cmd->count("--input") > 0))
+      throw std::invalid_argument("analyze: give either --amplitudes and --times, or --input FILE");
+    if (has_a != has_t)
+      throw std::invalid_argument(fmt::format("analyze: {} is required with {}", has_t ? "--amplitudes" : "--times",
+                                              has_t ? "--times" : "--amplitudes"));
+    const Shaper shaper = listed ? Shaper(parse_list(args->amplitudes, "--amplitudes"), parse_list(args->times, "--times"))
+                                 : [&] {
+                                     try {
+                                       return read_shaper_file(args->input, mode);
+                                     } catch (const std::invalid_argument& e) {
+                                       throw std::invalid_argument(fmt::format("--input {}", e.what()));
+                                     }
+                                   }();
     const ShaperReport r = report(shaper, mode, args->vtol);
     std::optional<SensitivityCurve> curve;
     if (!args->curve.empty()) {
@@ -36,16 +53,12 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
     if (args->json) {
       nlohmann::json j = report_json(r);
       j["family"] = "custom";
-      if (curve) j["curve"] = {{"frequency_hz", curve->parameter}, {"vibration", curve->vibration}};
+      if (curve) j["curve"] = curve_json(*curve);
       emit({j.dump(2) + "\n"});
       return;
     }
     std::string out = report_text(r, "custom shaper");
-    if (curve) {
-      out += fmt::format("  {:>14}  {:>12}\n", "frequency [Hz]", "V");
-      for (std::size_t i = 0; i < curve->parameter.size(); ++i)
-        out += fmt::format("  {:>14.6g}  {:>12.6e}\n", curve->parameter[i], curve->vibration[i]);
-    }
+    if (curve) out += curve_text(*curve);
     emit({out});
   });
 }

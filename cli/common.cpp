@@ -1,6 +1,10 @@
 #include "common.hpp"
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include <fmt/format.h>
 
@@ -51,25 +55,66 @@ static double no_negative_zero(double x, double decimals) {
   return std::abs(x) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : x;
 }
 
+// Impulse times to 10 decimals, unless that would hide them (a 1 MHz mode's shaper lasts 5e-7 s):
+// then 10 significant digits.
+static std::string time_text(double t) {
+  if (t == 0.0 || (std::abs(t) >= 1e-3 && std::abs(t) < 1e7)) return fmt::format("{:>14.10f}", t);
+  return fmt::format("{:>14.10g}", t);
+}
+
+// An insensitivity whose upper edge is the search limit (10x the mode) is a lower bound: said so.
+static std::string capped(const Insensitivity& i) {
+  return i.upper_capped ? "  (capped: V <= vtol up to the search limit, 10x the mode; I is at least this)" : "";
+}
+
 std::string report_text(const ShaperReport& r, const std::string& title) {
   std::string out = fmt::format("{}: mode {:.6g} Hz (period {:.6g} s), damping {:g}\n", title,
                                 r.design.frequency_hz(), r.design.period(), r.design.damping());
   out += fmt::format("  {:>3}  {:>14}  {:>14}  {:>10}\n", "i", "amplitude", "time [s]", "t/tau");
   for (std::size_t i = 0; i < r.shaper.size(); ++i)
-    out += fmt::format("  {:>3}  {:>14.10f}  {:>14.10f}  {:>10.6f}\n", i + 1, no_negative_zero(r.shaper[i].amplitude, 10),
-                       r.shaper[i].time, r.shaper[i].time / r.design.period());
+    out += fmt::format("  {:>3}  {:>14.10f}  {}  {:>10.6f}\n", i + 1, no_negative_zero(r.shaper[i].amplitude, 10),
+                       time_text(r.shaper[i].time), r.shaper[i].time / r.design.period());
   out += fmt::format("  duration               {:.6g} s = {:.6f} periods\n", r.duration_s, r.duration_periods);
-  out += fmt::format("  sum of amplitudes      {:.12g}\n", r.sum);
+  out += fmt::format("  sum of amplitudes      {:.12g}\n", no_negative_zero(r.sum, 12));
   out += fmt::format("  overtravel xbar+       {:.6f} (seed eq 2)\n", no_negative_zero(r.normalized_overtravel, 6));
   out += fmt::format("  V at design            {:.3e} ({:.4f} %)\n", r.residual_vibration_at_design,
                      100 * r.residual_vibration_at_design);
-  out += fmt::format("  I(5 %)                 {:.6f}  [{:.6g}, {:.6g}] Hz\n", r.insensitivity_5pct.width,
-                     r.insensitivity_5pct.lower_hz, r.insensitivity_5pct.upper_hz);
+  out += fmt::format("  I(5 %)                 {:.6f}  [{:.6g}, {:.6g}] Hz{}\n", r.insensitivity_5pct.width,
+                     r.insensitivity_5pct.lower_hz, r.insensitivity_5pct.upper_hz, capped(r.insensitivity_5pct));
   if (r.insensitivity.vtol != 0.05)
-    out += fmt::format("  I({:g} %)               {:.6f}  [{:.6g}, {:.6g}] Hz\n", 100 * r.insensitivity.vtol,
-                       r.insensitivity.width, r.insensitivity.lower_hz, r.insensitivity.upper_hz);
-  out += fmt::format("  partial sums           max {:.6g}, min {:.6g}\n", r.max_partial_sum, r.min_partial_sum);
+    out += fmt::format("  I({:g} %)               {:.6f}  [{:.6g}, {:.6g}] Hz{}\n", 100 * r.insensitivity.vtol,
+                       r.insensitivity.width, r.insensitivity.lower_hz, r.insensitivity.upper_hz, capped(r.insensitivity));
+  out += fmt::format("  partial sums           max {:.6g}, min {:.6g}\n", no_negative_zero(r.max_partial_sum, 12),
+                     no_negative_zero(r.min_partial_sum, 12));
   return out;
+}
+
+nlohmann::json curve_json(const SensitivityCurve& curve) {
+  return {{"frequency_hz", curve.parameter}, {"vibration", curve.vibration}};
+}
+
+std::string curve_text(const SensitivityCurve& curve) {
+  std::string out = fmt::format("  {:>14}  {:>12}\n", "frequency [Hz]", "V");
+  for (std::size_t i = 0; i < curve.parameter.size(); ++i)
+    out += fmt::format("  {:>14.6g}  {:>12.6e}\n", curve.parameter[i], curve.vibration[i]);
+  return out;
+}
+
+Progress::Progress(std::string label, bool json)
+    : label_(std::move(label)), active_(!json && isatty(STDOUT_FILENO) && isatty(STDERR_FILENO)) {}
+
+Progress::~Progress() {
+  if (shown_) std::fputs("\r\033[K", stderr);  // erase the line: the results follow on stdout
+}
+
+void Progress::operator()(std::size_t done, std::size_t total) {
+  if (!active_) return;
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (done < total && now - last_ < 0.1) return;
+  last_ = now;
+  std::fprintf(stderr, "\r%s: %zu/%zu", label_.c_str(), done, total);
+  std::fflush(stderr);
+  shown_ = true;
 }
 
 }  // namespace inshape::cli

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "common.hpp"
+#include "parse.hpp"
 #include "inshape/design.hpp"
 #include "inshape/families.hpp"
 #include "inshape/spec.hpp"
@@ -112,7 +113,7 @@ void add_design(CLI::App& app, Emit emit) {
     ModeOptions mode;
     std::optional<double> vtol, negative, insensitivity, max_overtravel;
     std::optional<int> n;
-    std::string spec;
+    std::string spec, curve;
     bool fit = false, json = false, list = false;
   };
   auto args = std::make_shared<Args>();
@@ -127,11 +128,13 @@ void add_design(CLI::App& app, Emit emit) {
   cmd->add_option("--max-overtravel", args->max_overtravel, "the spec's max_overtravel key (ro)");
   cmd->add_option("--spec", args->spec, "multi: JSON design spec file (docs/design-spec.md); '-' reads stdin");
   cmd->add_flag("--fit", args->fit, "zv-zo: the closed-form Table I fit (the spec's fit flag)");
+  cmd->add_option("--curve", args->curve, "also the sensitivity curve over LO:HI:N frequencies [Hz] (as analyze)");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->add_flag("--list", args->list, "list every shaper spec with its keys and ranges");
   cmd->callback([args, emit] {
     if (args->list) {
       if (!args->spec_string.empty()) throw std::invalid_argument("design --list takes no shaper");
+      if (!args->curve.empty()) throw std::invalid_argument("design --list: --curve does not apply");
       emit({args->json ? vocabulary_json().dump(2) + "\n" : vocabulary_text()});
       return;
     }
@@ -139,6 +142,11 @@ void add_design(CLI::App& app, Emit emit) {
       throw std::invalid_argument("design: a shaper spec is required (inshape design --list shows them)");
     std::string spec = args->spec_string;
     Mode mode = args->mode.mode();
+    // Parsed before any design runs, so a bad range fails fast.
+    const std::optional<Range> range = args->curve.empty() ? std::nullopt : std::optional(parse_range(args->curve, "--curve"));
+    const auto curve_of = [&](const Shaper& s, const Mode& m) {
+      return range ? std::optional(frequency_sensitivity(s, range->lo, range->hi, range->points, m.damping())) : std::nullopt;
+    };
     if (spec == "multi") {
       if (args->spec.empty()) throw std::invalid_argument("design multi: --spec is required");
       for (const auto& [given, option] : {std::pair{args->n.has_value(), "--n"}, {args->negative.has_value(), "--negative"},
@@ -149,14 +157,16 @@ void add_design(CLI::App& app, Emit emit) {
       mode = ds.constraints.front().mode;
       const DesignResult result = design(ds);
       const ShaperReport r = report(result.shaper, mode, args->vtol.value_or(0.05));
+      const auto curve = curve_of(result.shaper, mode);
       if (args->json) {
         nlohmann::json j = report_json(r);
         j["family"] = "multi", j["title"] = "Design spec from a JSON file", j["times_unit"] = "s";
         j.update(design_json(result));
         j["normalized_overtravel"] = result.normalized_overtravel;  // the spec's reference period
+        if (curve) j["curve"] = curve_json(*curve);
         emit({j.dump(2) + "\n"});
       } else {
-        emit({report_text(r, "multi (Design spec from a JSON file)") + design_text(result)});
+        emit({report_text(r, "multi (Design spec from a JSON file)") + design_text(result) + (curve ? curve_text(*curve) : "")});
       }
       return;
     } else if (!args->spec.empty()) {
@@ -203,17 +213,20 @@ void add_design(CLI::App& app, Emit emit) {
     const std::string name = parsed.name;
     const std::string title = info ? info->summary : "shaper read from " + spec.substr(1);
     const ShaperReport r = report(parsed.shaper, mode, report_vtol);
+    const auto curve = curve_of(parsed.shaper, mode);
     if (args->json) {
       nlohmann::json j = report_json(r);
       j["family"] = name, j["title"] = title, j["spec"] = spec, j["times_unit"] = "s";
       if (is_family(name)) j["source"] = family_info(name).source;
       if (parsed.design) j.update(design_json(*parsed.design));
       else if (name == "zv-zo") j["source"] = "Table I fit (docs/table1.md)";
+      if (curve) j["curve"] = curve_json(*curve);
       emit({j.dump(2) + "\n"});
     } else {
       std::string out = report_text(r, fmt::format("{} ({})", spec, title));
       if (parsed.design) out += design_text(*parsed.design);
       else if (name == "zv-zo") out += "  source                 closed-form Table I fit (docs/table1.md)\n";
+      if (curve) out += curve_text(*curve);
       emit({out});
     }
   });

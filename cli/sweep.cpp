@@ -35,7 +35,11 @@ void add_sweep(CLI::App& app, Emit emit) {
     std::vector<SweepCase> cases;
     for (const std::string& spec : split_shaper_list(args->shapers)) cases.push_back(sweep_case(spec, mode));
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<SweepRow> rows = sweep(base, ramps, cases);
+    std::vector<SweepRow> rows;
+    {
+      Progress progress("sweep: runs", args->json);
+      rows = sweep(base, ramps, cases, [&](std::size_t done, std::size_t total) { progress(done, total); });
+    }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (args->json) {
       nlohmann::json j = {{"rows", nlohmann::json::array()}, {"elapsed_s", elapsed}};

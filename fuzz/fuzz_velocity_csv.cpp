@@ -7,6 +7,7 @@
 
 #include "inshape/command.hpp"
 #include "inshape/families.hpp"
+#include "inshape/trace_csv.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));

@@ -12,10 +12,10 @@
 namespace inshape {
 
 // Singer & Seering (1990) percentage residual vibration, as a fraction.
-double residual_vibration(const Shaper& shaper, double omega, double zeta) {
-  detail::require_positive(omega, "frequency [rad/s]");
+double residual_vibration(const Shaper& shaper, double frequency_hz, double zeta) {
+  detail::require_positive(frequency_hz, "frequency [Hz]");
   detail::require_range(zeta, "damping ratio", 0.0, 1.0, false, true);
-  return std::abs(detail::vibration_vector(shaper.impulses(), omega, zeta, shaper.duration()));
+  return std::abs(detail::vibration_vector(shaper.impulses(), 2.0 * std::numbers::pi * frequency_hz, zeta, shaper.duration()));
 }
 
 std::vector<double> residual_vibration(const Shaper& shaper, std::span<const double> frequencies_hz,
@@ -23,8 +23,7 @@ std::vector<double> residual_vibration(const Shaper& shaper, std::span<const dou
   std::vector<double> v;
   v.reserve(frequencies_hz.size());
   for (double f : frequencies_hz) {
-    detail::require_positive(f, "frequency [Hz]");
-    v.push_back(residual_vibration(shaper, 2.0 * std::numbers::pi * f, zeta));
+    v.push_back(residual_vibration(shaper, f, zeta));
   }
   return v;
 }
@@ -48,8 +47,8 @@ SensitivityCurve frequency_sensitivity(const Shaper& shaper, double f_lo, double
   return curve;
 }
 
-SensitivityCurve damping_sensitivity(const Shaper& shaper, double frequency_hz, double zeta_lo,
-                                     double zeta_hi, int points) {
+SensitivityCurve damping_sensitivity(const Shaper& shaper, double zeta_lo, double zeta_hi, int points,
+                                     double frequency_hz) {
   detail::require_positive(frequency_hz, "frequency [Hz]");
   detail::require_range(zeta_lo, "lowest damping ratio", 0.0, 1.0, false, true);
   detail::require_range(zeta_hi, "highest damping ratio", 0.0, 1.0, false, true);
@@ -58,8 +57,7 @@ SensitivityCurve damping_sensitivity(const Shaper& shaper, double frequency_hz, 
   if (points < 2) detail::invalid(fmt::format("curve points must be >= 2, got {}", points));
   SensitivityCurve curve;
   curve.parameter = linspace(zeta_lo, zeta_hi, points);
-  const double omega = 2.0 * std::numbers::pi * frequency_hz;
-  for (double z : curve.parameter) curve.vibration.push_back(residual_vibration(shaper, omega, z));
+  for (double z : curve.parameter) curve.vibration.push_back(residual_vibration(shaper, frequency_hz, z));
   return curve;
 }
 
@@ -69,7 +67,7 @@ Insensitivity insensitivity(const Shaper& shaper, const Mode& design, double vto
   const double zeta = design.damping();
   const double limit = vtol * (1.0 + 1e-6);
   auto inside = [&](double r) {
-    return residual_vibration(shaper, 2.0 * std::numbers::pi * f0 * r, zeta) <= limit;
+    return residual_vibration(shaper, f0 * r, zeta) <= limit;
   };
   Insensitivity result{vtol, f0, f0, 0.0, false};
   if (!inside(1.0)) return result;

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "detail/check.hpp"
-#include "inshape/trace_csv.hpp"
 
 namespace inshape {
 
@@ -117,15 +116,6 @@ std::vector<double> VelocityProfile::sample(double t0, double sample_period, std
   std::vector<double> u(count);
   for (std::size_t k = 0; k < count; ++k) u[k] = velocity(t0 + static_cast<double>(k) * sample_period);
   return u;
-}
-
-VelocityProfile read_velocity_csv(std::istream& in, const std::string& source, DuplicateTimes duplicates) {
-  TraceCsvReader reader(in, source, duplicates);
-  std::vector<VelocityPoint> points;
-  TraceRow row;
-  while (reader.next(row)) points.push_back({row.time, row.velocity});
-  if (points.empty()) detail::invalid(fmt::format("{}: no data rows after the header", source));
-  return VelocityProfile(std::move(points));
 }
 
 VelocityProfile shape(const VelocityProfile& command, const Shaper& shaper) {

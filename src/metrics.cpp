@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <mutex>
 #include <thread>
 
 #include <fmt/format.h>
@@ -43,8 +44,11 @@ Metrics run_scenario(const Scenario& sc) {
 }
 
 std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ramp_times,
-                            const std::vector<SweepCase>& cases) {
+                            const std::vector<SweepCase>& cases,
+                            const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<SweepRow> rows;
+  std::mutex progress_mutex;
+  std::size_t done = 0;
   for (double ramp : ramp_times)
     for (const SweepCase& c : cases) rows.push_back({ramp, c.name, Metrics{}});
   // The runs are independent: spread them over the cores (each thread takes every n-th row).
@@ -59,6 +63,10 @@ std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ram
         sc.decel = c.decel;
         sc.keep_trajectory = false;
         rows[i].metrics = run_scenario(sc);
+        if (progress) {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(++done, rows.size());
+        }
       }
     } catch (...) {
       errors[id] = std::current_exception();

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -143,6 +144,15 @@ bool TraceCsvReader::next(TraceRow& out) {
   out = pending_;
   has_pending_ = false;
   return true;
+}
+
+VelocityProfile read_velocity_csv(std::istream& in, const std::string& source, DuplicateTimes duplicates) {
+  TraceCsvReader reader(in, source, duplicates);
+  std::vector<VelocityPoint> points;
+  TraceRow row;
+  while (reader.next(row)) points.push_back({row.time, row.velocity});
+  if (points.empty()) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
+  return VelocityProfile(std::move(points));
 }
 
 }  // namespace inshape

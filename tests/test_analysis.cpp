@@ -36,7 +36,7 @@ TEST(Analysis, ResidualVibrationAgreesWithSimulatedOscillator) {
     for (const Shaper& s : {zv(m), ei(m), um_zvd(m), zv(m).convolve(ei(Mode(2.3, zeta)))}) {
       for (double r : {0.5, 0.93, 1.0, 1.4, 2.7}) {
         const double omega = m.omega() * r;
-        EXPECT_NEAR(residual_vibration(s, omega, zeta), simulated_vibration(s, omega, zeta), 1e-12)
+        EXPECT_NEAR(residual_vibration(s, m.frequency_hz() * r, zeta), simulated_vibration(s, omega, zeta), 1e-12)
             << "zeta " << zeta << " r " << r;
       }
     }
@@ -49,7 +49,7 @@ TEST(Analysis, ZvTypeClosedFormOfTheSensitivityCurve) {
   for (int n = 1; n <= 3; ++n) {
     const Shaper s = zv_dn(m, n - 1);
     for (double r = 0.05; r < 3.0; r += 0.0537)
-      EXPECT_NEAR(residual_vibration(s, m.omega() * r, 0.0), std::pow(std::abs(std::cos(std::numbers::pi * r / 2)), n), 1e-13);
+      EXPECT_NEAR(residual_vibration(s, m.frequency_hz() * r, 0.0), std::pow(std::abs(std::cos(std::numbers::pi * r / 2)), n), 1e-13);
   }
 }
 
@@ -70,7 +70,7 @@ TEST(Analysis, BandEdgesSitOnVtol) {
   const Mode m(0.5, 0.1);
   const Shaper s = ei(m);
   const Insensitivity band = insensitivity(s, m, 0.05);
-  const double w = 2 * std::numbers::pi;
+  const double w = 1.0;  // residual_vibration takes Hz
   EXPECT_NEAR(residual_vibration(s, w * band.lower_hz, 0.1), 0.05, 1e-7);
   EXPECT_NEAR(residual_vibration(s, w * band.upper_hz, 0.1), 0.05, 1e-7);
   EXPECT_GT(residual_vibration(s, w * band.upper_hz * (1 + 1e-5), 0.1), 0.05);
@@ -103,12 +103,16 @@ TEST(Analysis, VectorizedMatchesScalarAndCurves) {
   const std::vector<double> f{0.5, 1.0, 1.5};
   const std::vector<double> v = residual_vibration(s, f, 0.05);
   for (std::size_t i = 0; i < f.size(); ++i)
-    EXPECT_DOUBLE_EQ(v[i], residual_vibration(s, 2 * std::numbers::pi * f[i], 0.05));
+    EXPECT_DOUBLE_EQ(v[i], residual_vibration(s, f[i], 0.05));
+  // Every overload in Hz: ZV on 2 Hz is zero at 2 (not at 2 rad/s), as the Mode overload says.
+  EXPECT_LT(residual_vibration(zv(Mode(2.0)), 2.0, 0.0), 1e-15);
+  EXPECT_EQ(residual_vibration(zv(Mode(2.0)), 3.0, 0.0), residual_vibration(zv(Mode(2.0)), Mode(3.0)));
+  EXPECT_EQ(residual_vibration(zv(Mode(2.0)), 3.0, 0.0), residual_vibration(zv(Mode(2.0)), std::vector<double>{3.0}, 0.0)[0]);
   const SensitivityCurve c = frequency_sensitivity(s, 0.5, 1.5, 101, 0.05);
   ASSERT_EQ(c.parameter.size(), 101u);
   EXPECT_DOUBLE_EQ(c.parameter[50], 1.0);
   EXPECT_LT(c.vibration[50], 1e-15);
-  const SensitivityCurve d = damping_sensitivity(s, 1.0, 0.0, 0.3, 31);
+  const SensitivityCurve d = damping_sensitivity(s, 0.0, 0.3, 31, 1.0);
   EXPECT_NEAR(d.parameter[5], 0.05, 1e-15);
   EXPECT_LT(d.vibration[5], 1e-15);
   EXPECT_GT(d.vibration[30], 0.01);  // the damping error shows
@@ -132,5 +136,5 @@ TEST(Analysis, RejectsBadInput) {
   EXPECT_THROW(insensitivity(s, Mode(1.0), 1.0), std::invalid_argument);
   EXPECT_THROW(frequency_sensitivity(s, 2.0, 1.0, 10, 0.0), std::invalid_argument);
   EXPECT_THROW(frequency_sensitivity(s, 0.5, 1.0, 1, 0.0), std::invalid_argument);
-  EXPECT_THROW(damping_sensitivity(s, 1.0, 0.2, 0.1, 10), std::invalid_argument);
+  EXPECT_THROW(damping_sensitivity(s, 0.2, 0.1, 10, 1.0), std::invalid_argument);
 }

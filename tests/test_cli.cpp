@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -310,4 +312,123 @@ TEST(CliParse, NumbersListsAndRanges) {
   EXPECT_THROW(parse_range("0.5:1.5:2.5", "--curve"), std::invalid_argument);
   EXPECT_THROW(parse_range("0.5:1.5:1", "--curve"), std::invalid_argument);
   EXPECT_THROW(parse_range("a:1.5:10", "--curve"), std::invalid_argument);
+}
+
+// Issue 11 rough edges: design --curve, analyze --input, the design spec reader, capped I, tiny
+// and huge frequencies, progress only on a terminal.
+TEST(Cli, DesignCurveMatchesAnalyzeCurve) {
+  CliRun d = run_cli("design zv --curve 0.5:1.5:11 --json");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const auto dj = nlohmann::json::parse(d.out);
+  CliRun a = run_cli("analyze --amplitudes 0.5,0.5 --times 0,0.5 --curve 0.5:1.5:11 --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto aj = nlohmann::json::parse(a.out);
+  ASSERT_EQ(dj["curve"]["vibration"].size(), 11u);
+  for (std::size_t i = 0; i < 11; ++i)
+    EXPECT_NEAR(dj["curve"]["vibration"][i].get<double>(), aj["curve"]["vibration"][i].get<double>(), 1e-12) << i;
+  EXPECT_NEAR(dj["curve"]["vibration"][5].get<double>(), 0.0, 1e-12);  // V = 0 at the mode (1 Hz)
+  EXPECT_NEAR(dj["curve"]["vibration"][0].get<double>(), std::abs(std::cos(std::numbers::pi * 0.5 * 0.5)), 1e-12);
+  const CliRun text = run_cli("design zv --curve 0.5:1.5:3");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_TRUE(contains(text.out, "frequency [Hz]")) << text.out;
+  const CliRun bad = run_cli("design zv --curve 1:0.5:3");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_TRUE(contains(bad.err, "--curve")) << bad.err;
+}
+
+TEST(Cli, AnalyzeInputFileJsonAndCsv) {
+  const std::string dir = testing::TempDir() + "inshape_input_" + std::to_string(getpid());
+  CliRun d = run_cli("design zv-zo --json");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  std::ofstream(dir + ".json") << d.out;
+  const auto expected = nlohmann::json::parse(d.out);
+  CliRun a = run_cli("analyze --input " + dir + ".json --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["amplitudes"], expected["amplitudes"]);
+  // CSV with a BOM, CRLF, a header and a comment; 3000 impulses, beyond what a command line holds
+  // comfortably (the two 1/3000 trains make a long positive shaper).
+  {
+    std::ofstream csv(dir + ".csv", std::ios::binary);
+    csv << "\xEF\xBB\xBF" << "amplitude,time\r\n# a comment\r\n";
+    csv << std::setprecision(17);
+    for (int i = 0; i < 3000; ++i) csv << 1.0 / 3000 << "," << i * 0.001 << "\r\n";
+  }
+  a = run_cli("analyze --input " + dir + ".csv --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j["impulses"], 3000);
+  EXPECT_NEAR(j["sum"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(j["duration"].get<double>(), 2.999, 1e-12);
+  std::ofstream(dir + "_bad.csv") << "amplitude,time\n0.5,0\n0.5,zero\n";
+  const std::pair<std::string, std::string> bad[] = {
+      {"analyze --input /nonexistent.csv", "--input /nonexistent.csv: cannot read the file"},
+      {"analyze --input " + dir + "_bad.csv", "line 3: the time must be a finite number, got 'zero'"},
+      {"analyze --input " + dir + ".csv --amplitudes 1 --times 0", "either --amplitudes and --times, or --input"},
+      {"analyze --amplitudes 1", "--times is required with --amplitudes"},
+      {"analyze", "either --amplitudes and --times, or --input"},
+  };
+  for (const auto& [args, message] : bad) {
+    const CliRun e = run_cli(args);
+    EXPECT_EQ(e.exit_code, 2) << args << ": " << e.err;
+    EXPECT_TRUE(e.out.empty()) << args;
+    EXPECT_TRUE(contains(e.err, message)) << args << " said: " << e.err;
+  }
+}
+
+TEST(Cli, DesignSpecReaderIsStrict) {
+  const std::string spec = testing::TempDir() + "inshape_strict_" + std::to_string(getpid()) + ".json";
+  const Case cases[] = {
+      {R"({"modes": [{"frequency_hz": 1}], "max_duration_s": 3})", 2, "max_duration_s needs"},
+      {R"({"modes": [{"frequency_hz": 1}], "negative_amplitude": 0.5})", 2, "negative_amplitude needs"},
+      {R"({"modes": [{"frequency_hz": 1, "gravity": 9.7}]})", 2, "gravity applies to cable_length_m"},
+      {R"({"modes": [{"frequency_hz": 1}], "amplitudes": "bounded", "amplitudes": "positive"})", 2, "duplicate key 'amplitudes'"},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(spec) << c.args;
+    const CliRun e = run_cli("design multi --spec - < " + spec);
+    EXPECT_EQ(e.exit_code, c.code) << c.args << ": " << e.err;
+    EXPECT_TRUE(contains(e.err, c.message)) << c.args << " said: " << e.err;
+  }
+  // The same mode twice and a zv constraint over a damping range both design now.
+  std::ofstream(spec) << R"({"modes": [{"frequency_hz": 1, "damping_range": [0, 0.1]}, {"frequency_hz": 1}],
+                             "overtravel": "zero", "amplitudes": "bounded", "impulses": 5})";
+  const CliRun ok = run_cli("design multi --spec " + spec + " --json");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_TRUE(nlohmann::json::parse(ok.out)["certification"]["certified"].get<bool>());
+}
+
+TEST(Cli, CappedInsensitivityAndExtremeFrequencies) {
+  // ZVD on a heavily damped mode (zeta 0.5): its last impulse is K^2 / (1 + K)^2 = 0.02 and the
+  // earlier ones decay, so V stays below 5 % up to the search limit (10x the mode): capped.
+  CliRun r = run_cli("design zvd --damping 0.5 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["insensitivity_5pct"]["upper_capped"].get<bool>());
+  r = run_cli("design zvd --damping 0.5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "(capped: V <= vtol up to the search limit")) << r.out;
+  const CliRun zv = run_cli("design zv");  // 1 Hz: not capped, no flag
+  EXPECT_FALSE(contains(zv.out, "capped")) << zv.out;
+  // A 1 MHz mode: the times are 0 and 5e-7 s, printed visibly, not as 0.0000005000.
+  const CliRun huge = run_cli("design zv --frequency 1e6");
+  ASSERT_EQ(huge.exit_code, 0) << huge.err;
+  EXPECT_TRUE(contains(huge.out, "5e-07")) << huge.out;
+  const CliRun tiny = run_cli("design zv --frequency 1e-6 --json");
+  ASSERT_EQ(tiny.exit_code, 0) << tiny.err;
+  EXPECT_NEAR(nlohmann::json::parse(tiny.out)["times"][1].get<double>(), 5e5, 1e-6);
+}
+
+TEST(Cli, ProgressOnlyOnATerminal) {
+  // Through a pipe (as here) or with --json: nothing on stderr.
+  CliRun r = run_cli("sweep --ramp-times 0:1:3 --shapers zv --cable-length 5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  // On a terminal (script(1) gives the command a pty): the progress line, erased at the end.
+  r = inshape_test::run_shell(std::string("script -qec '") + INSHAPE_CLI +
+                              " sweep --ramp-times 0:1:3 --shapers zv --cable-length 5' /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "sweep: runs: 3/3")) << r.out;
+  r = inshape_test::run_shell(std::string("script -qec '") + INSHAPE_CLI +
+                              " sweep --ramp-times 0:1:3 --shapers zv --cable-length 5 --json' /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(contains(r.out, "sweep: runs")) << r.out;
 }

@@ -1,5 +1,6 @@
 // The numerical designer: closed forms against the solver, the solver against dense checks.
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -18,7 +19,7 @@ namespace {
 double dense_max(const Shaper& s, double lo, double hi, double zeta) {
   double peak = 0.0;
   for (int i = 0; i <= 20000; ++i)
-    peak = std::max(peak, residual_vibration(s, 2 * std::numbers::pi * (lo + (hi - lo) * i / 20000.0), zeta));
+    peak = std::max(peak, residual_vibration(s, lo + (hi - lo) * i / 20000.0, zeta));
   return peak;
 }
 
@@ -186,7 +187,7 @@ TEST(Design, TwoModesAndDampingRange) {
 
   DesignSpec ranged;
   VibrationConstraint c = VibrationConstraint::specified_insensitivity(Mode(1.0, 0.05), 0.2);
-  c.damping_lo = 0.0, c.damping_hi = 0.15;
+  c.damping_range = VibrationConstraint::DampingRange{0.0, 0.15};
   ranged.constraints = {c};
   const DesignResult rr = design(ranged);
   for (double z : {0.0, 0.03, 0.075, 0.11, 0.15})
@@ -271,7 +272,10 @@ TEST(DesignSpecJson, ParsesEveryField) {
   EXPECT_NEAR(s.constraints[0].mode.period(), 4.48647, 1e-5);
   EXPECT_EQ(s.constraints[1].kind, VibrationConstraint::Kind::kSpecifiedInsensitivity);
   EXPECT_NEAR(s.constraints[1].band_hi_hz, 1.32, 1e-12);
-  EXPECT_EQ(s.constraints[1].damping_hi, 0.1);
+  ASSERT_TRUE(s.constraints[1].damping_range.has_value());
+  EXPECT_EQ(s.constraints[1].damping_range->hi, 0.1);
+  EXPECT_FALSE(s.constraints[0].damping_range.has_value());
+  EXPECT_FALSE(s.min_partial_sum.has_value());
   EXPECT_EQ(s.overtravel, OvertravelConstraint::kAtMost);
   EXPECT_EQ(s.max_overtravel, 0.1);
   EXPECT_EQ(s.amplitudes, AmplitudeClass::kBounded);
@@ -301,4 +305,106 @@ TEST(DesignSpecJson, ErrorsNameTheKey) {
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "constraint": "si"}]})").find("exactly one of insensitivity, band_hz"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "amplitudes": "weird"})").find("amplitudes must be"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "impulses": 2.5})").find("must be an integer"), std::string::npos);
+}
+
+// Issue 11: a cluster of same-sign impulses acts as one impulse of their summed amplitude (two +1
+// impulses 0.005 tau apart are an impulse of ~2 at the mode), so bounded designs could defeat seed
+// eq 5 with +1/+1 pairs. Every run of consecutive impulses now obeys
+// |A_i + ... + A_j| <= 1 + (t_j - t_i) / (0.25 tau).
+TEST(Design, BoundedClassesCannotCheatEquation5WithClusters) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::zero_vibration(Mode(1.0))};
+  spec.overtravel = OvertravelConstraint::kZero;
+  spec.amplitudes = AmplitudeClass::kBounded;
+  const DesignResult automatic = design(spec);
+  const Shaper& s = automatic.shaper;
+  for (std::size_t i = 0; i + 1 < s.size(); ++i) {
+    double run = 0.0;
+    for (std::size_t j = i; j < s.size(); ++j) {
+      run += s[j].amplitude;
+      EXPECT_LE(std::abs(run), 1.0 + (s[j].time - s[i].time) / 0.25 + 1e-9) << "impulses " << i << ".." << j;
+    }
+    // No near-coincident pair acting as an impulse beyond eq 5 (the reported +1/+1 pairs 5 ms apart).
+    if (s[i + 1].time - s[i].time < 0.02) EXPECT_LE(std::abs(s[i].amplitude + s[i + 1].amplitude), 1.08 + 1e-9) << i;
+  }
+  EXPECT_LT(residual_vibration(s, Mode(1.0)), 1e-9);
+  EXPECT_NEAR(s.normalized_overtravel(1.0), 0.0, 1e-9);
+  // What automatic n may legitimately find: a shaper no longer than ZV-ZO (n = 3 is among the
+  // counts tried); a shorter one only with more real impulses.
+  EXPECT_LE(automatic.duration_s, 0.7902 + 1e-4);
+  if (automatic.duration_s < 0.7902 - 1e-4) EXPECT_GT(automatic.impulses, 3);
+
+  spec.impulses = 3;  // the same spec with three impulses: ZV-ZO, seed eq 6
+  const DesignResult three = design(spec);
+  EXPECT_NEAR(three.duration_s, 0.7902, 5e-5);
+  EXPECT_NEAR(three.shaper[0].amplitude, 0.8164, 5e-5);
+
+  spec.impulses = 0;
+  spec.cluster_window_s = 0.0;  // the rule off: clusters are back, and shorter than ZV-ZO
+  const DesignResult loose = design(spec);
+  EXPECT_LT(loose.duration_s, automatic.duration_s * (1 - 1e-3));
+  std::printf("bounded ZO, one zv mode: automatic n = %d, %.6f tau; without the cluster rule n = %d, %.6f tau\n",
+              automatic.impulses, automatic.duration_s, loose.impulses, loose.duration_s);
+}
+
+// Issue 11: the same mode twice must neither fail nor lengthen the shaper.
+TEST(Design, DuplicateModesAreMerged) {
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::zero_vibration(Mode(1.0)), VibrationConstraint::zero_vibration(Mode(1.0))};
+  spec.overtravel = OvertravelConstraint::kZero;
+  spec.amplitudes = AmplitudeClass::kBounded;
+  spec.impulses = 3;
+  const DesignResult twice = design(spec);
+  EXPECT_NEAR(twice.duration_s, 0.7902, 5e-5);
+  ASSERT_EQ(twice.vibration_at_modes.size(), 2u);  // one figure per constraint given
+  EXPECT_LT(twice.vibration_at_modes[1], 1e-9);
+
+  DesignSpec zvd_like;  // V = 0 and V = 0 with one derivative on one mode: the ZVD
+  zvd_like.constraints = {VibrationConstraint::zero_vibration(Mode(0.5, 0.1)),
+                          VibrationConstraint::zero_vibration(Mode(0.5, 0.1), 1)};
+  EXPECT_NEAR(design(zvd_like).duration_s, zvd(Mode(0.5, 0.1)).duration(), 1e-6);
+
+  DesignSpec bands;  // an insensitivity constraint twice: the SI shaper of one
+  bands.constraints = {VibrationConstraint::specified_insensitivity(Mode(1.0), 0.3),
+                       VibrationConstraint::specified_insensitivity(Mode(1.0), 0.3)};
+  const DesignResult si2 = design(bands);
+  EXPECT_NEAR(si2.duration_s, design_si(Mode(1.0), 0.3).duration_s, 1e-6);
+  EXPECT_EQ(si2.bands.size(), 2u);
+}
+
+// Issue 11: a zero-vibration constraint with a damping range was solved at 3 damping values and
+// certified at 9, so it could never certify. It now holds V = 0 at the range's ends and middle,
+// solved and certified on that set.
+TEST(Design, ZeroVibrationWithADampingRangeCertifies) {
+  DesignSpec spec;
+  VibrationConstraint c = VibrationConstraint::zero_vibration(Mode(1.0, 0.05));
+  c.damping_range = VibrationConstraint::DampingRange{0.0, 0.1};
+  spec.constraints = {c};
+  const DesignResult r = design(spec);
+  for (double z : {0.0, 0.05, 0.1}) EXPECT_LT(residual_vibration(r.shaper, 1.0, z), 1e-9) << z;
+  EXPECT_LT(residual_vibration(r.shaper, 1.0, 0.025), 0.01);  // small between them
+  EXPECT_LE(r.max_constraint_violation, 1.0);
+}
+
+TEST(DesignSpecJson, RejectsKeysThatDoNotApplyAndDuplicates) {
+  auto message = [](const std::string& text) {
+    try {
+      design_spec_from_json(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("<accepted>");
+  };
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "max_duration_s": 2})").find("max_duration_s needs"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "negative_amplitude": 0.5})").find("negative_amplitude needs"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "amplitudes": "bounded", "negative_amplitude": 0.5})")
+                .find("negative_amplitude needs"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "gravity": 9.7}]})").find("gravity applies to cable_length_m"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "impulses": 3, "max_impulses": 7})").find("max_impulses applies"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "overtravel": "zero", "overtravel": "none"})").find("duplicate key 'overtravel'"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "damping": 0.1, "damping": 0.2}]})").find("duplicate key 'damping'"), std::string::npos);
+  // The same key in different objects is fine, and the keys that do apply are accepted.
+  EXPECT_EQ(message(R"({"modes": [{"frequency_hz": 1, "damping": 0.1}, {"frequency_hz": 2, "damping": 0.1}]})"), "<accepted>");
+  EXPECT_EQ(message(R"({"modes": [{"cable_length_m": 2, "gravity": 9.7}], "amplitudes": "negative", "negative_amplitude": 0.5,
+                       "objective": "overtravel", "max_duration_s": 3})"), "<accepted>");
 }

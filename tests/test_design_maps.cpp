@@ -26,7 +26,7 @@ double dense_band_max(const Shaper& s, const Mode& mode, double insensitivity) {
   double worst = 0.0;
   for (int k = 0; k <= kPoints; ++k) {
     const double f = mode.frequency_hz() * (1 - insensitivity / 2 + insensitivity * k / kPoints);
-    worst = std::max(worst, residual_vibration(s, 2 * std::numbers::pi * f, mode.damping()));
+    worst = std::max(worst, residual_vibration(s, f, mode.damping()));
   }
   return worst;
 }

@@ -21,7 +21,7 @@ double peak_between_outer_zeros(const Shaper& s, const Mode& m) {
   std::vector<double> r, v;
   for (int i = 0; i <= 14000; ++i) {
     r.push_back(0.3 + 1.4 * i / 14000.0);
-    v.push_back(residual_vibration(s, m.omega() * r.back(), m.damping()));
+    v.push_back(residual_vibration(s, m.frequency_hz() * r.back(), m.damping()));
   }
   std::size_t first = 0, last = 0;
   for (std::size_t i = 1; i + 1 < v.size(); ++i)
@@ -82,8 +82,8 @@ TEST(Families, ZvDnIsBinomialAndHasZeroDerivatives) {
       ASSERT_EQ(s.size(), static_cast<std::size_t>(n + 2));
       EXPECT_NEAR(s.duration(), (n + 1) * m.damped_period() / 2, 1e-14);
       // V(r) near the mode behaves like |r - 1|^(n+1): halving the offset divides V by 2^(n+1).
-      const double v1 = residual_vibration(s, m.omega() * 1.02, zeta);
-      const double v2 = residual_vibration(s, m.omega() * 1.01, zeta);
+      const double v1 = residual_vibration(s, m.frequency_hz() * 1.02, zeta);
+      const double v2 = residual_vibration(s, m.frequency_hz() * 1.01, zeta);
       EXPECT_NEAR(std::log2(v1 / v2), n + 1, 0.05) << "n " << n << " zeta " << zeta;
     }
   }
@@ -181,8 +181,8 @@ TEST(Families, UnityMagnitudeAmplitudesAreUnity) {
       }
     }
     // UM-ZVD has a zero derivative: V grows quadratically away from the mode.
-    const double v1 = residual_vibration(um_zvd(m), m.omega() * 1.02, zeta);
-    const double v2 = residual_vibration(um_zvd(m), m.omega() * 1.01, zeta);
+    const double v1 = residual_vibration(um_zvd(m), m.frequency_hz() * 1.02, zeta);
+    const double v2 = residual_vibration(um_zvd(m), m.frequency_hz() * 1.01, zeta);
     EXPECT_NEAR(std::log2(v1 / v2), 2.0, 0.05);
   }
 }

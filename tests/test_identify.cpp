@@ -349,7 +349,7 @@ double dense_worst(const inshape::Shaper& s, const inshape::RecommendOptions& o)
     for (int i = 0; i <= 6000; ++i) {
       const double f = o.band_lo_hz + (o.band_hi_hz - o.band_lo_hz) * i / 6000.0;
       const double z = o.damping_lo + (o.damping_hi - o.damping_lo) * j / 6.0;
-      worst = std::max(worst, inshape::residual_vibration(s, 2 * std::numbers::pi * f, z));
+      worst = std::max(worst, inshape::residual_vibration(s, f, z));
     }
   return worst;
 }

@@ -86,7 +86,7 @@ TEST(Properties, ZeroOvertravelDesignsOnRandomModes) {
     double peak = 0.0;
     for (int i = 0; i <= 20000; ++i) {
       const double f = m.frequency_hz() * (1 - width / 2 + width * i / 20000.0);
-      peak = std::max(peak, residual_vibration(d.shaper, 2 * std::numbers::pi * f, m.damping()));
+      peak = std::max(peak, residual_vibration(d.shaper, f, m.damping()));
     }
     EXPECT_LE(peak, 0.05 * (1 + 1e-6)) << m.frequency_hz() << " Hz, I " << width;
   }

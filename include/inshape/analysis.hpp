@@ -16,10 +16,11 @@
 
 namespace inshape {
 
-// V of the shaper on a mode of natural frequency `omega` [rad/s] and damping `zeta`.
-INSHAPE_API double residual_vibration(const Shaper& shaper, double omega, double zeta);
+// V of the shaper on a mode of natural frequency `frequency_hz` [Hz] (the unit of every overload,
+// the C API and Python) and damping `zeta`.
+INSHAPE_API double residual_vibration(const Shaper& shaper, double frequency_hz, double zeta);
 inline double residual_vibration(const Shaper& shaper, const Mode& mode) {
-  return residual_vibration(shaper, mode.omega(), mode.damping());
+  return residual_vibration(shaper, mode.frequency_hz(), mode.damping());
 }
 // Vectorized over frequencies [Hz] at one damping.
 INSHAPE_API std::vector<double> residual_vibration(const Shaper& shaper, std::span<const double> frequencies_hz,
@@ -33,8 +34,9 @@ struct SensitivityCurve {
 INSHAPE_API SensitivityCurve frequency_sensitivity(const Shaper& shaper, double f_lo, double f_hi, int points,
                                        double zeta);
 // V over `points` >= 2 damping ratios in [zeta_lo, zeta_hi] (0 <= lo < hi < 1) at one frequency.
-INSHAPE_API SensitivityCurve damping_sensitivity(const Shaper& shaper, double frequency_hz, double zeta_lo,
-                                     double zeta_hi, int points);
+// The same order as frequency_sensitivity: the swept range, the points, then the fixed parameter.
+INSHAPE_API SensitivityCurve damping_sensitivity(const Shaper& shaper, double zeta_lo, double zeta_hi, int points,
+                                                 double frequency_hz);
 
 struct Insensitivity {
   double vtol;

@@ -1,4 +1,5 @@
-// inshape/command.hpp - velocity commands: profiles, operator traces, exact shaping.
+// inshape/command.hpp - velocity command profiles and their exact shaping (inshape::core). Reading
+// operator traces from CSV is I/O, in trace_csv.hpp (inshape::io).
 //
 // The seed paper's commands are velocity commands (Section I). A VelocityProfile is piecewise
 // linear in time (steps are ramps of zero length), held constant after its last point and zero
@@ -6,13 +7,12 @@
 // is again piecewise linear, with breakpoints at every profile breakpoint plus every impulse time.
 #pragma once
 
-#include <istream>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "inshape/export.hpp"
 #include "inshape/shaper.hpp"
-#include "inshape/trace_csv.hpp"
 
 namespace inshape {
 
@@ -21,7 +21,7 @@ struct VelocityPoint {
   double velocity;  // [m/s] (or any unit per second)
 };
 
-class VelocityProfile {
+class INSHAPE_API VelocityProfile {
  public:
   // Times non-decreasing (equal times make a step), all finite; throws std::invalid_argument.
   explicit VelocityProfile(std::vector<VelocityPoint> points);
@@ -49,27 +49,20 @@ class VelocityProfile {
   std::vector<VelocityPoint> points_;
 };
 
-// Reads a whole operator trace (the format of trace_csv.hpp: header "t,v[,...]", one
-// "time,velocity[,...]" row per line, times strictly increasing). Errors name the line number and
-// the problem. `source` names the input in messages. For long logs read row by row with
-// TraceCsvReader instead.
-VelocityProfile read_velocity_csv(std::istream& in, const std::string& source,
-                                  DuplicateTimes duplicates = DuplicateTimes::kError);
-
 // Exact continuous-time shaping: sum_i A_i v(t - t_i).
-VelocityProfile shape(const VelocityProfile& command, const Shaper& shaper);
+INSHAPE_API VelocityProfile shape(const VelocityProfile& command, const Shaper& shaper);
 
 // Dual shaping in continuous time (seed Section IV-A): every piece of the command where |v| grows
 // is shaped by `accel`, every piece where |v| shrinks by `decel`; a segment that crosses zero is
 // split at the crossing into both.
-VelocityProfile shape_dual(const VelocityProfile& command, const Shaper& accel, const Shaper& decel);
+INSHAPE_API VelocityProfile shape_dual(const VelocityProfile& command, const Shaper& accel, const Shaper& decel);
 
 // Batch reference for the streaming filter: y[k] = sum_j A_j u[k - d_j] with d_j = t_j / Ts
 // (the shaper must be on the sample grid, e.g. from Shaper::digitized), u[k < 0] = 0.
-std::vector<double> convolve_samples(std::span<const double> command, const Shaper& digitized,
+INSHAPE_API std::vector<double> convolve_samples(std::span<const double> command, const Shaper& digitized,
                                      double sample_period);
 // Batch dual shaping of samples: the changes u[k] - u[k-1] split as in shape_dual.
-std::vector<double> convolve_samples_dual(std::span<const double> command, const Shaper& accel_digitized,
+INSHAPE_API std::vector<double> convolve_samples_dual(std::span<const double> command, const Shaper& accel_digitized,
                                           const Shaper& decel_digitized, double sample_period);
 
 }  // namespace inshape

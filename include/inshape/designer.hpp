@@ -35,7 +35,12 @@ struct VibrationConstraint {
   int derivatives = 0;
   double vtol = 0.05;
   double band_lo_hz = 0.0, band_hi_hz = 0.0;  // kSpecifiedInsensitivity
-  double damping_lo = -1.0, damping_hi = -1.0;  // optional damping range; < 0: the mode's damping only
+  struct DampingRange {
+    double lo, hi;
+  };
+  // The constraint must hold for every damping ratio in [lo, hi]; unset: at the mode's damping.
+  // kZeroVibration: V = 0 at lo, (lo + hi) / 2 and hi (V = 0 cannot hold on a whole range).
+  std::optional<DampingRange> damping_range;
 
   INSHAPE_API static VibrationConstraint zero_vibration(const Mode& mode, int derivatives = 0);
   // V <= vtol over a band of relative width `insensitivity` centred on the mode.
@@ -65,15 +70,20 @@ struct DesignSpec {
   // default asks for a 5 % gain per extra impulse.
   double improvement_threshold = 0.05;
   // Optional bounds on the partial sums sum_{i<=k} A_i (how far a shaped step exceeds or reverses
-  // the unshaped command); NaN: no bound.
-  double max_partial_sum = std::numeric_limits<double>::quiet_NaN();
-  double min_partial_sum = std::numeric_limits<double>::quiet_NaN();
+  // the unshaped command); unset: no bound.
+  std::optional<double> max_partial_sum;
+  std::optional<double> min_partial_sum;
   DesignObjective objective = DesignObjective::kMinimumDuration;
-  double max_duration_s = 0.0;            // kMinimumOvertravel: t_n <= this
-  // t_{i+1} - t_i >= this. 0: none for positive amplitudes, 0.005 tau_ref for the classes with
+  std::optional<double> max_duration_s;   // kMinimumOvertravel (required there, only there): t_n <= this
+  // t_{i+1} - t_i >= this. Unset: none for positive amplitudes, 0.005 tau_ref for the classes with
   // negative impulses (coincident impulses would act as one outside the amplitude bounds).
-  double min_spacing_s = 0.0;
-  double reference_period_s = 0.0;        // tau of eq 2; 0: the first constraint's mode period
+  std::optional<double> min_spacing_s;
+  // Clusters of impulses act as one impulse: for bounded and specified-negative amplitudes every
+  // run of consecutive impulses i..j keeps |A_i + ... + A_j| <= B + (t_j - t_i) / window (B = 1,
+  // or 1 + N), so +1/+1 pairs cannot mimic an impulse of 2 and escape seed eq 5. Unset: window =
+  // 0.25 x the shortest period constrained (the highest mode frequency or band edge); 0: off.
+  std::optional<double> cluster_window_s;
+  std::optional<double> reference_period_s;  // tau of eq 2; unset: the first constraint's mode period
   int starts = 24;                        // multi-start count per impulse count
   unsigned seed = 1;                      // deterministic starts
   // Start from the shipped solution maps (src/design/design_maps.inc, `make maps`) when the spec

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 
+#include "inshape/export.hpp"
 #include "inshape/mode.hpp"
 #include "inshape/shaper.hpp"
 
@@ -15,7 +16,7 @@ namespace inshape {
 // amplitudes summing to 1 (a shaper that does not would make the output settle at the wrong speed).
 // The fields are private so the invariants hold for every object: built by from(), identity() or the
 // validating constructor, all of which throw std::invalid_argument (off the real-time path).
-class DigitalShaper {
+class INSHAPE_API DigitalShaper {
  public:
   static constexpr std::size_t kMaxTaps = 64;
   static constexpr double kGainTolerance = 1e-9;  // |sum A - 1| allowed

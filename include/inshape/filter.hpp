@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "inshape/digital_shaper.hpp"
+#include "inshape/export.hpp"
 #include "inshape/filter_config.hpp"
 #include "inshape/filter_output.hpp"
 #include "inshape/mode.hpp"
@@ -54,7 +55,7 @@ struct CopyableAtomic : std::atomic<T> {
 };
 }  // namespace detail
 
-class OperatorFilter {
+class INSHAPE_API OperatorFilter {
  public:
   explicit OperatorFilter(const FilterConfig& config);
 

@@ -6,6 +6,7 @@
 // the trolley's position at the stop-now instant.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,7 +55,10 @@ struct SweepRow {
   Metrics metrics;
 };
 // Every case at every ramp time, rows ordered by ramp time then case (run on all cores).
+// `progress`, when set, is called after each run with (runs done, runs in all), from the worker
+// threads one call at a time (a command shows it on a terminal).
 INSHAPE_API std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ramp_times,
-                                        const std::vector<SweepCase>& cases);
+                                        const std::vector<SweepCase>& cases,
+                                        const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace inshape

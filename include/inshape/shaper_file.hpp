@@ -20,6 +20,12 @@ namespace inshape {
 // the key that is missing or wrong.
 INSHAPE_API Shaper shaper_from_json(std::string_view json_text, const Mode& mode, std::string_view source = "shaper JSON");
 INSHAPE_API Shaper load_shaper_file(const std::string& path, const Mode& mode);
+// A shaper from CSV text: one impulse a line, `amplitude,time` (time in seconds), an optional
+// header line `amplitude,time`, blank lines and `#` comments skipped; a UTF-8 byte-order mark and
+// CRLF line ends are accepted. Errors name `source` and the line.
+INSHAPE_API Shaper shaper_from_csv(std::string_view csv_text, std::string_view source = "shaper CSV");
+// A shaper file in either form: JSON when the first non-blank character is '{', else CSV.
+INSHAPE_API Shaper read_shaper_file(const std::string& path, const Mode& mode);
 // The file form of a shaper: {"amplitudes": [...], "times": [...], "times_unit": "s"}.
 INSHAPE_API std::string shaper_to_json(const Shaper& shaper);
 

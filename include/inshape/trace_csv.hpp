@@ -1,4 +1,5 @@
-// inshape/trace_csv.hpp - a streaming reader for operator traces (CSV "t,v", one row per line).
+// inshape/trace_csv.hpp - a streaming reader for operator traces (CSV "t,v", one row per line), and
+// the whole-trace reader on top of it. Part of inshape::io.
 //
 // Operator logs from a crane PLC run to 1e8 rows and more, so the reader holds one line at a time:
 // next() yields the rows in order, each with its line number, in constant memory. The format:
@@ -18,6 +19,9 @@
 #include <string>
 #include <string_view>
 
+#include "inshape/command.hpp"
+#include "inshape/export.hpp"
+
 namespace inshape {
 
 // What a row whose time equals the previous row's does.
@@ -28,7 +32,7 @@ enum class DuplicateTimes {
 };
 
 // Thrown for a repeated time under DuplicateTimes::kError, so callers can add how to accept it.
-struct DuplicateTimeError : std::invalid_argument {
+struct INSHAPE_API DuplicateTimeError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
@@ -38,7 +42,7 @@ struct TraceRow {
   std::size_t line = 0;   // 1-based line of the input it came from
 };
 
-class TraceCsvReader {
+class INSHAPE_API TraceCsvReader {
  public:
   // Reads the header at once (throws on a missing or malformed one). `source` names the input in
   // messages. `in` must outlive the reader.
@@ -70,6 +74,12 @@ class TraceCsvReader {
 
 // `text` for an error message: printable ASCII kept, every other byte as \xNN (\t, \r, \n as
 // such); cut to `max_bytes` of input with "..." when longer.
-std::string escape_for_message(std::string_view text, std::size_t max_bytes = 60);
+INSHAPE_API std::string escape_for_message(std::string_view text, std::size_t max_bytes = 60);
+
+// Reads a whole operator trace (the format above: header "t,v[,...]", one "time,velocity[,...]"
+// row per line, times strictly increasing). Errors name the line number and the problem. `source`
+// names the input in messages. For long logs read row by row with TraceCsvReader instead.
+INSHAPE_API VelocityProfile read_velocity_csv(std::istream& in, const std::string& source,
+                                              DuplicateTimes duplicates = DuplicateTimes::kError);
 
 }  // namespace inshape

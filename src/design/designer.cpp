@@ -72,6 +72,11 @@ constexpr double kBandTolerance = 1e-6;  // relative to vtol
 constexpr double kOvertravelTolerance = 1e-9;
 constexpr int kBandGrid = 1200;
 constexpr int kDampingGrid = 9;
+// A zero-vibration constraint with a damping range holds V = 0 at this many damping values (the
+// range's ends and evenly between): solved and certified on the same set. V = 0 cannot hold on a
+// whole range; between the points V is small but not zero (a bound over the range is an 'si'
+// constraint).
+constexpr int kZeroDampingPoints = 3;
 constexpr int kMaxExchangeRounds = 30;
 
 // Deterministic uniform [0, 1) from the raw engine output (std distributions vary by library).
@@ -98,12 +103,11 @@ void validate(const DesignSpec& spec) {
         invalid(fmt::format("{}: band high edge ({} Hz) must exceed the low edge ({} Hz)", where, c.band_hi_hz,
                             c.band_lo_hz));
     }
-    const bool range = c.damping_lo >= 0.0 || c.damping_hi >= 0.0;
-    if (range) {
-      detail::require_range(c.damping_lo, where + ": damping range low", 0.0, 1.0, false, true);
-      detail::require_range(c.damping_hi, where + ": damping range high", 0.0, 1.0, false, true);
-      if (!(c.damping_hi >= c.damping_lo))
-        invalid(fmt::format("{}: damping range high ({}) must be >= low ({})", where, c.damping_hi, c.damping_lo));
+    if (const auto& r = c.damping_range) {
+      detail::require_range(r->lo, where + ": damping range low", 0.0, 1.0, false, true);
+      detail::require_range(r->hi, where + ": damping range high", 0.0, 1.0, false, true);
+      if (!(r->hi >= r->lo))
+        invalid(fmt::format("{}: damping range high ({}) must be >= low ({})", where, r->hi, r->lo));
     }
   }
   if (spec.overtravel == OvertravelConstraint::kAtMost)
@@ -116,17 +120,74 @@ void validate(const DesignSpec& spec) {
     invalid(fmt::format("design: max impulses must be in [2, 40], got {}", spec.max_impulses));
   detail::require_range(spec.improvement_threshold, "design: improvement threshold", 0.0, 1.0);
   if (spec.objective == DesignObjective::kMinimumOvertravel)
-    detail::require_positive(spec.max_duration_s, "design: max duration [s] (needed by the minimum-overtravel objective)");
-  detail::require_range(spec.min_spacing_s, "design: minimum spacing [s]", 0.0, 1e9);
-  detail::require_range(spec.reference_period_s, "design: reference period [s]", 0.0, 1e9);
-  if (!std::isnan(spec.max_partial_sum)) detail::require_finite(spec.max_partial_sum, "design: max partial sum");
-  if (!std::isnan(spec.min_partial_sum)) detail::require_finite(spec.min_partial_sum, "design: min partial sum");
+    detail::require_positive(spec.max_duration_s.value_or(0.0), "design: max duration [s] (needed by the minimum-overtravel objective)");
+  else if (spec.max_duration_s)
+    invalid("design: max duration applies to the minimum-overtravel objective only");
+  if (spec.min_spacing_s) detail::require_range(*spec.min_spacing_s, "design: minimum spacing [s]", 0.0, 1e9);
+  if (spec.reference_period_s) detail::require_range(*spec.reference_period_s, "design: reference period [s]", 0.0, 1e9, true);
+  if (spec.max_partial_sum) detail::require_finite(*spec.max_partial_sum, "design: max partial sum");
+  if (spec.min_partial_sum) detail::require_finite(*spec.min_partial_sum, "design: min partial sum");
+  if (spec.cluster_window_s) detail::require_range(*spec.cluster_window_s, "design: cluster window [s]", 0.0, 1e9);
   if (spec.starts < 1 || spec.starts > 10000)
     invalid(fmt::format("design: starts must be in [1, 10000], got {}", spec.starts));
   if ((spec.amplitudes == AmplitudeClass::kUnityMagnitude || spec.amplitudes == AmplitudeClass::kSpecifiedNegative) &&
       spec.impulses != 0 && spec.impulses % 2 == 0)
     invalid(fmt::format("design: {} amplitudes alternate and need an odd number of impulses, got {}",
                         to_string(spec.amplitudes), spec.impulses));
+}
+
+// The same mode listed twice adds the same equations twice (SLSQP then sees a rank-deficient
+// Jacobian, and the equation count may exceed the unknowns): duplicates are merged before solving.
+// Two constraints merge when they are the same kind on the same mode (frequency and damping equal
+// to 1e-12 relative) with the same damping range; zero-vibration ones keep the larger derivative
+// count (V = 0 with k derivatives implies it with fewer), insensitivity ones must also agree in
+// band and vtol. `origin[k]` is the merged index of the caller's constraint k.
+struct Merged {
+  DesignSpec spec;
+  std::vector<std::size_t> origin;
+};
+bool near_equal(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)); }
+bool same_range(const VibrationConstraint& a, const VibrationConstraint& b) {
+  return a.damping_range.has_value() == b.damping_range.has_value() &&
+         (!a.damping_range || (a.damping_range->lo == b.damping_range->lo && a.damping_range->hi == b.damping_range->hi));
+}
+std::optional<Merged> merge_duplicates(const DesignSpec& spec) {
+  Merged m{spec, {}};
+  m.spec.constraints.clear();
+  for (const VibrationConstraint& c : spec.constraints) {
+    std::size_t k = 0;
+    for (; k < m.spec.constraints.size(); ++k) {
+      VibrationConstraint& d = m.spec.constraints[k];
+      if (d.kind != c.kind || !near_equal(d.mode.frequency_hz(), c.mode.frequency_hz()) || d.mode.damping() != c.mode.damping() ||
+          !same_range(c, d))
+        continue;
+      if (c.kind == VibrationConstraint::Kind::kZeroVibration) {
+        d.derivatives = std::max(d.derivatives, c.derivatives);
+        break;
+      }
+      if (d.vtol == c.vtol && near_equal(d.band_lo_hz, c.band_lo_hz) && near_equal(d.band_hi_hz, c.band_hi_hz)) break;
+    }
+    if (k == m.spec.constraints.size()) m.spec.constraints.push_back(c);
+    m.origin.push_back(k);
+  }
+  if (m.spec.constraints.size() == spec.constraints.size()) return std::nullopt;
+  return m;
+}
+// The merged design's per-constraint figures back in the caller's order (one per constraint given).
+DesignResult expand(DesignResult r, const Merged& m, const DesignSpec& original) {
+  std::vector<double> v;
+  std::vector<BandReport> bands;
+  for (std::size_t k = 0; k < m.origin.size(); ++k) {
+    v.push_back(r.vibration_at_modes.at(m.origin[k]));
+    if (original.constraints[k].kind != VibrationConstraint::Kind::kSpecifiedInsensitivity) continue;
+    std::size_t band = 0;  // the merged constraint's band: the insensitivity constraints before it
+    for (std::size_t j = 0; j < m.origin[k]; ++j)
+      band += m.spec.constraints[j].kind == VibrationConstraint::Kind::kSpecifiedInsensitivity;
+    bands.push_back(r.bands.at(band));
+  }
+  r.vibration_at_modes = std::move(v);
+  r.bands = std::move(bands);
+  return r;
 }
 
 // Everything about one spec that does not depend on n.
@@ -142,15 +203,42 @@ struct Context {
 // spacing, classes with negative impulses keep impulses kDefaultSpacing periods apart.
 constexpr double kDefaultSpacing = 0.005;
 double effective_spacing(const DesignSpec& spec, double tau_ref) {
-  if (spec.min_spacing_s > 0 || spec.amplitudes == AmplitudeClass::kPositive) return spec.min_spacing_s;
+  if (spec.min_spacing_s) return *spec.min_spacing_s;
+  if (spec.amplitudes == AmplitudeClass::kPositive) return 0.0;
   return kDefaultSpacing * tau_ref;
 }
 
+// Clusters. Spacing alone does not stop a cluster: two +1 impulses 0.005 tau apart still act as one
+// impulse of amplitude ~2 at the mode (|1 + exp(j w d)| = 2 cos(w d / 2)), so a bounded design could
+// defeat |A_i| <= 1 (seed eq 5) with +1/+1 pairs. For the classes with amplitude bounds that bind
+// (bounded, specified negative), every run of consecutive impulses i..j obeys
+//   |A_i + ... + A_j| <= B + (t_j - t_i) / window,
+// B the class's amplitude bound (1; 1 + N for specified negative): a run with zero span is one
+// impulse within the bound, and the allowance grows linearly with the span until, at one window,
+// any two impulses of the class are free again. The window is kClusterWindow x the shortest period
+// the spec constrains (1 / the highest mode frequency or band edge). The seed's ZV-ZO (eq 6:
+// 0.8164, 1, -0.8164 at 0, 0.6451, 0.7902 tau) needs window <= 0.79 tau for its first pair; 0.25
+// leaves it and the SI-ZO shapers inactive on this rule. Unity-magnitude shapers (+1, -1, ...)
+// satisfy it by construction; positive amplitudes cannot exceed their sum.
+constexpr double kClusterWindow = 0.25;
+double cluster_window(const DesignSpec& spec) {
+  if (spec.cluster_window_s) return *spec.cluster_window_s;
+  if (spec.amplitudes != AmplitudeClass::kBounded && spec.amplitudes != AmplitudeClass::kSpecifiedNegative) return 0.0;
+  double f_max = 0.0;
+  for (const VibrationConstraint& c : spec.constraints)
+    f_max = std::max(f_max, c.kind == VibrationConstraint::Kind::kSpecifiedInsensitivity ? c.band_hi_hz : c.mode.frequency_hz());
+  return kClusterWindow / f_max;
+}
+double cluster_bound(const DesignSpec& spec) {
+  return spec.amplitudes == AmplitudeClass::kSpecifiedNegative ? 1.0 + spec.negative_amplitude : 1.0;
+}
+
 std::vector<double> damping_values(const VibrationConstraint& c, int count) {
-  if (c.damping_lo < 0.0) return {c.mode.damping()};
-  if (c.damping_hi == c.damping_lo) return {c.damping_lo};
+  if (!c.damping_range) return {c.mode.damping()};
+  const auto [lo, hi] = *c.damping_range;
+  if (hi == lo) return {lo};
   std::vector<double> z;
-  for (int i = 0; i < count; ++i) z.push_back(c.damping_lo + (c.damping_hi - c.damping_lo) * i / (count - 1));
+  for (int i = 0; i < count; ++i) z.push_back(lo + (hi - lo) * i / (count - 1));
   return z;
 }
 
@@ -191,15 +279,17 @@ Problem make_problem(const Context& ctx, int n) {
   }
   for (const VibrationConstraint& c : spec.constraints)
     if (c.kind == VibrationConstraint::Kind::kZeroVibration)
-      for (double z : damping_values(c, 3))
+      for (double z : damping_values(c, kZeroDampingPoints))
         p.zeros.push_back({2 * std::numbers::pi * c.mode.frequency_hz() * ctx.tau_ref, z, c.derivatives});
   p.samples = ctx.initial_samples;
   p.overtravel = spec.overtravel;
   p.max_overtravel = spec.max_overtravel;
   p.objective = spec.objective;
-  p.max_duration = spec.max_duration_s / ctx.tau_ref;
-  p.max_partial_sum = spec.max_partial_sum;
-  p.min_partial_sum = spec.min_partial_sum;
+  p.max_duration = spec.max_duration_s.value_or(0.0) / ctx.tau_ref;
+  p.max_partial_sum = spec.max_partial_sum.value_or(NAN);
+  p.min_partial_sum = spec.min_partial_sum.value_or(NAN);
+  p.cluster_window = cluster_window(spec) / ctx.tau_ref;
+  p.cluster_bound = cluster_bound(spec);
   return p;
 }
 
@@ -259,20 +349,30 @@ Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
   double partial = 0.0;
   for (const Impulse& q : p) {
     partial += q.amplitude;
-    if (!std::isnan(spec.max_partial_sum)) note((partial - spec.max_partial_sum) / 1e-9, "max partial sum");
-    if (!std::isnan(spec.min_partial_sum)) note((spec.min_partial_sum - partial) / 1e-9, "min partial sum");
+    if (spec.max_partial_sum) note((partial - *spec.max_partial_sum) / 1e-9, "max partial sum");
+    if (spec.min_partial_sum) note((*spec.min_partial_sum - partial) / 1e-9, "min partial sum");
   }
   if (spec.objective == DesignObjective::kMinimumOvertravel)
-    note((p.back().time - spec.max_duration_s / ctx.tau_ref) / (1e-9 * (1 + p.back().time)), "duration bound");
+    note((p.back().time - spec.max_duration_s.value_or(0.0) / ctx.tau_ref) / (1e-9 * (1 + p.back().time)), "duration bound");
   const double spacing = effective_spacing(spec, ctx.tau_ref) / ctx.tau_ref;
   for (std::size_t i = 1; i < p.size(); ++i)
     if (spacing > 0) note((spacing - (p[i].time - p[i - 1].time)) / (1e-9 * spacing), "minimum spacing");
+  if (const double window = cluster_window(spec) / ctx.tau_ref; window > 0) {
+    const double bound = cluster_bound(spec);
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+      double run = p[i].amplitude;
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        run += p[j].amplitude;
+        note((std::abs(run) - bound - (p[j].time - p[i].time) / window) / 1e-9, "cluster bound (eq 5 for runs)");
+      }
+    }
+  }
   for (std::size_t c = 0; c < spec.constraints.size(); ++c) {
     const VibrationConstraint& vc = spec.constraints[c];
     const double omega0 = 2 * std::numbers::pi * vc.mode.frequency_hz() * ctx.tau_ref;
     cert.vibration_at_modes.push_back(band_vibration(p, omega0, vc.mode.damping()));
     if (vc.kind == VibrationConstraint::Kind::kZeroVibration) {
-      for (double z : damping_values(vc, kDampingGrid)) {
+      for (double z : damping_values(vc, kZeroDampingPoints)) {
         for (int k = 0; k <= vc.derivatives; ++k) {
           std::complex<double> w = 0.0;
           const double sigma = z * omega0, wd = omega0 * std::sqrt(1 - z * z);
@@ -593,7 +693,7 @@ DesignResult finish(const Context& ctx, const Attempt& a, const Counters& counte
 }
 
 Context make_context(const DesignSpec& spec) {
-  const double tau_ref = spec.reference_period_s > 0 ? spec.reference_period_s : spec.constraints.front().mode.period();
+  const double tau_ref = spec.reference_period_s.value_or(spec.constraints.front().mode.period());
   Context ctx{spec, tau_ref, 0.0, {}};
   for (const VibrationConstraint& c : spec.constraints) {
     ctx.longest_period = std::max(ctx.longest_period, c.mode.period() / tau_ref);
@@ -702,7 +802,7 @@ constexpr StartLimits kGrowLimits{.evaluations = 300, .rounds = 4};
 bool map_defaults(const DesignSpec& spec) {
   const DesignSpec d;
   return spec.constraints.size() == 1 && spec.objective == DesignObjective::kMinimumDuration &&
-         spec.min_spacing_s == 0.0 && std::isnan(spec.max_partial_sum) && std::isnan(spec.min_partial_sum) &&
+         !spec.min_spacing_s && !spec.cluster_window_s && !spec.max_partial_sum && !spec.min_partial_sum &&
          spec.starts == d.starts && spec.seed == d.seed && spec.max_impulses == d.max_impulses &&
          (spec.impulses > 0 || spec.improvement_threshold == d.improvement_threshold);
 }
@@ -747,7 +847,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   const DesignSpec& spec = ctx.spec;
   if (!map_defaults(spec)) return std::nullopt;
   const VibrationConstraint& c = spec.constraints.front();
-  if (c.damping_lo >= 0.0 || c.damping_hi >= 0.0) return std::nullopt;
+  if (c.damping_range) return std::nullopt;
   const double f = c.mode.frequency_hz(), zeta = c.mode.damping();
   if (std::abs(ctx.tau_ref - c.mode.period()) > 1e-12 * c.mode.period()) return std::nullopt;
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start_time).count(); };
@@ -937,6 +1037,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
 namespace design_detail {
 DesignResult design_multistart(const DesignSpec& spec, std::vector<CountSolution>* per_count) {
   validate(spec);
+  if (const auto m = merge_duplicates(spec)) return expand(design_multistart(m->spec, per_count), *m, spec);
   return multistart(spec, per_count, Clock::now(), {});
 }
 
@@ -955,6 +1056,7 @@ std::optional<std::vector<Impulse>> polish_start(const DesignSpec& spec, const s
 
 DesignResult design(const DesignSpec& spec) {
   validate(spec);
+  if (const auto m = merge_duplicates(spec)) return expand(design(m->spec), *m, spec);  // duplicate modes
   const auto start_time = Clock::now();
   Counters counters;
   if (spec.solution_maps) {

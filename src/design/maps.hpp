@@ -30,11 +30,11 @@ struct CountSolution {
 
 // The full multi-start designer (design() with solution_maps = false); when per_count is given it
 // receives the best certified shaper of every impulse count tried (automatic n) or of the fixed n.
-DesignResult design_multistart(const DesignSpec& spec, std::vector<CountSolution>* per_count);
+INSHAPE_API DesignResult design_multistart(const DesignSpec& spec, std::vector<CountSolution>* per_count);
 
 // One SLSQP polish (band exchange included) of a normalized start for the spec, certified; nothing
 // when it does not certify. The generator's continuation pass uses it.
-std::optional<std::vector<Impulse>> polish_start(const DesignSpec& spec, const std::vector<Impulse>& start);
+INSHAPE_API std::optional<std::vector<Impulse>> polish_start(const DesignSpec& spec, const std::vector<Impulse>& start);
 
 namespace maps {
 
@@ -55,7 +55,7 @@ inline double damping_at(int j) { return kDampingLo + kDampingStep * j; }
 
 // The named design at a 1 Hz mode (so seconds are periods), automatic n, multi-start only: what the
 // generator solves at each grid point.
-DesignSpec grid_spec(Family family, double insensitivity, double damping);
+INSHAPE_API DesignSpec grid_spec(Family family, double insensitivity, double damping);
 
 struct Point {
   bool solved = false;  // the multi-start certified a shaper here
@@ -69,10 +69,10 @@ struct Point {
 };
 
 // The stored point (i, j) of a family's grid; an unsolved point when the data has none.
-Point point(Family family, int i, int j);
+INSHAPE_API Point point(Family family, int i, int j);
 
 // How many grid points (all families) the data holds.
-int stored_points();
+INSHAPE_API int stored_points();
 
 }  // namespace maps
 }  // namespace inshape::design_detail

@@ -17,6 +17,7 @@ int Problem::inequality_count() const {
   if (objective == DesignObjective::kMinimumOvertravel) m += 1;
   if (!std::isnan(max_partial_sum)) m += n;
   if (!std::isnan(min_partial_sum)) m += n;
+  if (cluster_window > 0) m += n * (n - 1);  // two rows per run i < j
   return m;
 }
 
@@ -195,6 +196,22 @@ void Problem::inequalities(const double* x, double* values, double* gradient) co
       for (std::size_t i = 0; i < un; ++i) d_a[i] = i <= k ? sign : 0.0, d_t[i] = 0.0;
       emit(sign * (partial - limit));
     }
+  }
+  // Runs of consecutive impulses act as one impulse when they are close (see designer.cpp):
+  // +-(A_i + ... + A_j) - bound - (t_j - t_i) / window <= 0, linear in x.
+  if (cluster_window > 0) {
+    for (std::size_t i = 0; i + 1 < un; ++i)
+      for (std::size_t j = i + 1; j < un; ++j) {
+        double run = 0.0;
+        for (std::size_t k = i; k <= j; ++k) run += a[k];
+        for (int side = 0; side < 2; ++side) {
+          const double sign = side == 0 ? 1.0 : -1.0;
+          for (std::size_t k = 0; k < un; ++k) d_a[k] = i <= k && k <= j ? sign : 0.0, d_t[k] = 0.0;
+          d_t[i] = 1.0 / cluster_window;
+          d_t[j] = -1.0 / cluster_window;
+          emit(sign * run - cluster_bound - (t[j] - t[i]) / cluster_window);
+        }
+      }
   }
 }
 

@@ -1,6 +1,8 @@
-// Design specs from JSON (schema: docs/design-spec.md). Unknown keys are errors, so a typo never
-// silently drops a constraint.
+// Design specs from JSON (schema: docs/design-spec.md). Unknown keys, keys that do not apply to the
+// options chosen and duplicate keys are errors, so a typo or a leftover never silently drops or
+// changes a constraint.
 #include <set>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -61,6 +63,8 @@ Mode mode_of(const json& m, const std::string& where) {
   if (forms != 1)
     detail::invalid(fmt::format("design spec: {} needs exactly one of frequency_hz, period_s, cable_length_m", where));
   const double zeta = number_or(m, "damping", 0.0, where);
+  if (m.contains("gravity") && !m.contains("cable_length_m"))
+    detail::invalid(fmt::format("design spec: {}.gravity applies to cable_length_m only", where));
   if (m.contains("frequency_hz")) return Mode(number(m, "frequency_hz", where), zeta);
   if (m.contains("period_s")) return Mode::from_period(number(m, "period_s", where), zeta);
   return Mode::from_cable_length(number(m, "cable_length_m", where), zeta, number_or(m, "gravity", kStandardGravity, where));
@@ -70,15 +74,29 @@ Mode mode_of(const json& m, const std::string& where) {
 
 DesignSpec design_spec_from_json(const std::string& json_text) {
   json j;
+  // nlohmann keeps the last of duplicate keys silently; the parser callback sees every key, so a
+  // stack of the keys seen per open object catches them.
+  std::vector<std::set<std::string>> open;
+  std::string duplicate;
+  const json::parser_callback_t watch = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) open.emplace_back();
+    else if (event == json::parse_event_t::object_end && !open.empty()) open.pop_back();
+    else if (event == json::parse_event_t::key && !open.empty() && !open.back().insert(parsed.get<std::string>()).second &&
+             duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    return true;
+  };
   try {
-    j = json::parse(json_text);
+    j = json::parse(json_text, watch);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
     detail::invalid(fmt::format("design spec: not valid JSON: {}", e.what()));
   }
+  if (!duplicate.empty()) detail::invalid(fmt::format("design spec: duplicate key '{}' (each key once)", duplicate));
   if (!j.is_object()) detail::invalid("design spec: the top level must be a JSON object");
   only_keys(j, {"modes", "overtravel", "max_overtravel", "amplitudes", "negative_amplitude", "impulses",
                 "max_impulses", "improvement", "objective", "max_duration_s", "min_spacing_s",
-                "reference_period_s", "starts", "seed", "max_partial_sum", "min_partial_sum", "solver"},
+                "reference_period_s", "starts", "seed", "max_partial_sum", "min_partial_sum", "solver",
+                "cluster_window_s"},
             "the spec");
   DesignSpec spec;
   if (!j.contains("modes") || !j["modes"].is_array() || j["modes"].empty())
@@ -111,7 +129,10 @@ DesignSpec design_spec_from_json(const std::string& json_text) {
     } else {
       detail::invalid(fmt::format("design spec: {}.constraint must be 'zv' or 'si', got '{}'", where, kind));
     }
-    if (m.contains("damping_range")) std::tie(c.damping_lo, c.damping_hi) = pair_of(m, "damping_range", where);
+    if (m.contains("damping_range")) {
+      const auto [lo, hi] = pair_of(m, "damping_range", where);
+      c.damping_range = VibrationConstraint::DampingRange{lo, hi};
+    }
     spec.constraints.push_back(c);
   }
   if (j.contains("overtravel")) {
@@ -123,6 +144,14 @@ DesignSpec design_spec_from_json(const std::string& json_text) {
   }
   if (j.contains("max_overtravel") && spec.overtravel != OvertravelConstraint::kAtMost)
     detail::invalid("design spec: max_overtravel needs \"overtravel\": \"at-most\"");
+  if (j.contains("negative_amplitude") && !(j.contains("amplitudes") && j["amplitudes"] == "negative"))
+    detail::invalid("design spec: negative_amplitude needs \"amplitudes\": \"negative\"");
+  if (j.contains("max_duration_s") && !(j.contains("objective") && j["objective"] == "overtravel"))
+    detail::invalid("design spec: max_duration_s needs \"objective\": \"overtravel\"");
+  if ((j.contains("max_impulses") || j.contains("improvement")) && j.contains("impulses") && j["impulses"] != "auto") {
+    detail::invalid(fmt::format("design spec: {} applies to \"impulses\": \"auto\" only (impulses is fixed)",
+                                j.contains("max_impulses") ? "max_impulses" : "improvement"));
+  }
   if (j.contains("amplitudes")) {
     const std::string a = text(j, "amplitudes", "the spec");
     if (a == "positive") spec.amplitudes = AmplitudeClass::kPositive;
@@ -143,6 +172,7 @@ DesignSpec design_spec_from_json(const std::string& json_text) {
     else if (o == "overtravel") spec.objective = DesignObjective::kMinimumOvertravel, spec.max_duration_s = number(j, "max_duration_s", "the spec");
     else detail::invalid(fmt::format("design spec: objective must be duration or overtravel, got '{}'", o));
   }
+  if (j.contains("cluster_window_s")) spec.cluster_window_s = number(j, "cluster_window_s", "the spec");
   if (j.contains("min_spacing_s")) spec.min_spacing_s = number(j, "min_spacing_s", "the spec");
   if (j.contains("reference_period_s")) spec.reference_period_s = number(j, "reference_period_s", "the spec");
   if (j.contains("max_partial_sum")) spec.max_partial_sum = number(j, "max_partial_sum", "the spec");

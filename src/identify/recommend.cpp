@@ -31,7 +31,7 @@ Worst worst_vibration(const Shaper& s, const RecommendOptions& o) {
   const double df = nf > 1 ? (o.band_hi_hz - o.band_lo_hz) / (nf - 1) : 0.0;
   for (int j = 0; j < nz; ++j) {
     const double z = nz > 1 ? o.damping_lo + (o.damping_hi - o.damping_lo) * j / (nz - 1) : o.damping_lo;
-    const auto V = [&](double f) { return residual_vibration(s, 2 * std::numbers::pi * f, z); };
+    const auto V = [&](double f) { return residual_vibration(s, f, z); };
     int best = 0;
     double vbest = -1;
     for (int i = 0; i < nf; ++i) {
@@ -62,8 +62,7 @@ std::string trimmed(double x) { return fmt::format("{:.4g}", x); }
 // named designs (design_si, design_si_zo, design_um_si).
 Shaper sized_design(const std::string& name, const Mode& mode, double insensitivity, const RecommendOptions& o) {
   VibrationConstraint c = VibrationConstraint::specified_insensitivity(mode, insensitivity, o.vtol);
-  c.damping_lo = o.damping_lo;
-  c.damping_hi = o.damping_hi;
+  c.damping_range = VibrationConstraint::DampingRange{o.damping_lo, o.damping_hi};
   DesignSpec spec;
   spec.constraints = {c};
   if (name == "si-zo") {

@@ -1,6 +1,7 @@
 // Shapers as JSON files (shaper_file.hpp).
 #include "inshape/shaper_file.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -60,6 +61,65 @@ Shaper load_shaper_file(const std::string& path, const Mode& mode) {
   std::stringstream ss;
   ss << in.rdbuf();
   return shaper_from_json(ss.str(), mode, "@" + path);
+}
+
+Shaper shaper_from_csv(std::string_view text, std::string_view source) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte-order mark
+  std::vector<double> a, t;
+  std::size_t line_no = 0;
+  bool seen_data = false;
+  const auto trim = [](std::string_view v) {
+    while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+    while (!v.empty() && (v.back() == ' ' || v.back() == '\t' || v.back() == '\r')) v.remove_suffix(1);
+    return v;
+  };
+  const auto number = [&](std::string_view field, const char* what) {
+    const std::string f(trim(field));
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(f, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (f.empty() || used != f.size() || !std::isfinite(v))
+      invalid(fmt::format("{}: line {}: {} must be a finite number, got '{}'", source, line_no, what, f));
+    return v;
+  };
+  while (!text.empty()) {
+    const std::size_t end = text.find('\n');
+    std::string_view line = trim(text.substr(0, end));
+    text = end == std::string_view::npos ? std::string_view{} : text.substr(end + 1);
+    ++line_no;
+    if (line.empty() || line.front() == '#') continue;
+    const std::size_t comma = line.find(',');
+    if (comma == std::string_view::npos || line.find(',', comma + 1) != std::string_view::npos)
+      invalid(fmt::format("{}: line {}: expected two fields 'amplitude,time', got '{}'", source, line_no, line));
+    if (!seen_data && trim(line.substr(0, comma)) == "amplitude" && trim(line.substr(comma + 1)) == "time") {
+      seen_data = true;  // the header
+      continue;
+    }
+    seen_data = true;
+    a.push_back(number(line.substr(0, comma), "the amplitude"));
+    t.push_back(number(line.substr(comma + 1), "the time"));
+  }
+  if (a.empty()) invalid(fmt::format("{}: no impulses (expected lines 'amplitude,time')", source));
+  try {
+    return Shaper(a, t);
+  } catch (const std::invalid_argument& e) {
+    invalid(fmt::format("{}: {}", source, e.what()));
+  }
+}
+
+Shaper read_shaper_file(const std::string& path, const Mode& mode) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) invalid(fmt::format("{}: cannot read the file", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const std::size_t first = text.find_first_not_of(" \t\r\n", text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
+  if (first != std::string::npos && text[first] == '{') return shaper_from_json(text, mode, path);
+  return shaper_from_csv(text, path);
 }
 
 std::string shaper_to_json(const Shaper& shaper) {
