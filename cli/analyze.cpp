@@ -36,7 +36,10 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
     if (has_a != has_t)
       throw std::invalid_argument(fmt::format("analyze: {} is required with {}", has_t ? "--amplitudes" : "--times",
                                               has_t ? "--times" : "--amplitudes"));
-    const Shaper shaper = listed ? Shaper(parse_list(args->amplitudes, "--amplitudes"), parse_list(args->times, "--times"))
+    const Shaper shaper = listed ? [&] {
+                                     std::vector<double> a = parse_list(args->amplitudes, "--amplitudes");  // first: its error first
+                                     return Shaper(std::move(a), parse_list(args->times, "--times"));
+                                   }()
                                  : [&] {
                                      try {
                                        return read_shaper_file(args->input, mode);

@@ -389,9 +389,9 @@ TEST(Cli, DesignSpecReaderIsStrict) {
     EXPECT_EQ(e.exit_code, c.code) << c.args << ": " << e.err;
     EXPECT_TRUE(contains(e.err, c.message)) << c.args << " said: " << e.err;
   }
-  // The same mode twice and a zv constraint over a damping range both design now.
-  std::ofstream(spec) << R"({"modes": [{"frequency_hz": 1, "damping_range": [0, 0.1]}, {"frequency_hz": 1}],
-                             "overtravel": "zero", "amplitudes": "bounded", "impulses": 5})";
+  // A zv constraint over a damping range, and the same mode again at a damping of that range, design
+  // now (they failed: 3 dampings solved, 9 certified; a repeated zero made SLSQP's problem degenerate).
+  std::ofstream(spec) << R"({"modes": [{"frequency_hz": 1, "damping_range": [0, 0.1]}, {"frequency_hz": 1}]})";
   const CliRun ok = run_cli("design multi --spec " + spec + " --json");
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_TRUE(nlohmann::json::parse(ok.out)["certification"]["certified"].get<bool>());

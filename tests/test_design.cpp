@@ -310,7 +310,7 @@ TEST(DesignSpecJson, ErrorsNameTheKey) {
 // Issue 11: a cluster of same-sign impulses acts as one impulse of their summed amplitude (two +1
 // impulses 0.005 tau apart are an impulse of ~2 at the mode), so bounded designs could defeat seed
 // eq 5 with +1/+1 pairs. Every run of consecutive impulses now obeys
-// |A_i + ... + A_j| <= 1 + (t_j - t_i) / (0.25 tau).
+// |A_i + ... + A_j| <= 1 + (t_j - t_i) / (tau / 3).
 TEST(Design, BoundedClassesCannotCheatEquation5WithClusters) {
   DesignSpec spec;
   spec.constraints = {VibrationConstraint::zero_vibration(Mode(1.0))};
@@ -322,7 +322,7 @@ TEST(Design, BoundedClassesCannotCheatEquation5WithClusters) {
     double run = 0.0;
     for (std::size_t j = i; j < s.size(); ++j) {
       run += s[j].amplitude;
-      EXPECT_LE(std::abs(run), 1.0 + (s[j].time - s[i].time) / 0.25 + 1e-9) << "impulses " << i << ".." << j;
+      EXPECT_LE(std::abs(run), 1.0 + (s[j].time - s[i].time) * 3.0 + 1e-9) << "impulses " << i << ".." << j;
     }
     // No near-coincident pair acting as an impulse beyond eq 5 (the reported +1/+1 pairs 5 ms apart).
     if (s[i + 1].time - s[i].time < 0.02) EXPECT_LE(std::abs(s[i].amplitude + s[i + 1].amplitude), 1.08 + 1e-9) << i;

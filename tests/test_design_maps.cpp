@@ -36,6 +36,7 @@ DesignSpec named_spec(maps::Family family, const Mode& mode, double insensitivit
   spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity, 0.05)};
   spec.impulses = impulses;
   spec.solution_maps = true;
+  spec.cluster_window_s.reset();  // design()'s default (grid_spec keeps the maps' rule-free problem)
   return spec;
 }
 

@@ -81,7 +81,7 @@ struct DesignSpec {
   // Clusters of impulses act as one impulse: for bounded and specified-negative amplitudes every
   // run of consecutive impulses i..j keeps |A_i + ... + A_j| <= B + (t_j - t_i) / window (B = 1,
   // or 1 + N), so +1/+1 pairs cannot mimic an impulse of 2 and escape seed eq 5. Unset: window =
-  // 0.25 x the shortest period constrained (the highest mode frequency or band edge); 0: off.
+  // 1/3 of the shortest period constrained (the highest mode frequency or band edge); 0: off.
   std::optional<double> cluster_window_s;
   std::optional<double> reference_period_s;  // tau of eq 2; unset: the first constraint's mode period
   int starts = 24;                        // multi-start count per impulse count

@@ -216,11 +216,13 @@ double effective_spacing(const DesignSpec& spec, double tau_ref) {
 // B the class's amplitude bound (1; 1 + N for specified negative): a run with zero span is one
 // impulse within the bound, and the allowance grows linearly with the span until, at one window,
 // any two impulses of the class are free again. The window is kClusterWindow x the shortest period
-// the spec constrains (1 / the highest mode frequency or band edge). The seed's ZV-ZO (eq 6:
-// 0.8164, 1, -0.8164 at 0, 0.6451, 0.7902 tau) needs window <= 0.79 tau for its first pair; 0.25
-// leaves it and the SI-ZO shapers inactive on this rule. Unity-magnitude shapers (+1, -1, ...)
-// satisfy it by construction; positive amplitudes cannot exceed their sum.
-constexpr double kClusterWindow = 0.25;
+// the spec constrains (1 / the highest mode frequency or band edge): a third of a period, where two
+// +1 impulses act on the mode as one of 2 cos(pi / 3) = 1, so a pair at the window's edge is worth
+// no more than one impulse within eq 5 (in between, a pair's effect on the mode stays below ~1.3).
+// The seed's ZV-ZO (eq 6: 0.8164, 1, -0.8164 at 0, 0.6451, 0.7902 tau) needs window <= 0.79 tau
+// for its first pair and is unaffected. Unity-magnitude shapers (+1, -1, ...) satisfy the rule by
+// construction; positive amplitudes cannot exceed their sum.
+constexpr double kClusterWindow = 1.0 / 3.0;
 double cluster_window(const DesignSpec& spec) {
   if (spec.cluster_window_s) return *spec.cluster_window_s;
   if (spec.amplitudes != AmplitudeClass::kBounded && spec.amplitudes != AmplitudeClass::kSpecifiedNegative) return 0.0;
@@ -279,8 +281,17 @@ Problem make_problem(const Context& ctx, int n) {
   }
   for (const VibrationConstraint& c : spec.constraints)
     if (c.kind == VibrationConstraint::Kind::kZeroVibration)
-      for (double z : damping_values(c, kZeroDampingPoints))
-        p.zeros.push_back({2 * std::numbers::pi * c.mode.frequency_hz() * ctx.tau_ref, z, c.derivatives});
+      for (double z : damping_values(c, kZeroDampingPoints)) {
+        // A zero already asked for (the same mode in two constraints, e.g. once with a damping range
+        // that contains its damping) is one condition: repeated equations make the problem
+        // degenerate for SLSQP.
+        const double omega = 2 * std::numbers::pi * c.mode.frequency_hz() * ctx.tau_ref;
+        const auto same = std::find_if(p.zeros.begin(), p.zeros.end(), [&](const ZeroCondition& q) {
+          return q.zeta == z && near_equal(q.omega, omega);
+        });
+        if (same != p.zeros.end()) same->derivatives = std::max(same->derivatives, c.derivatives);
+        else p.zeros.push_back({omega, z, c.derivatives});
+      }
   p.samples = ctx.initial_samples;
   p.overtravel = spec.overtravel;
   p.max_overtravel = spec.max_overtravel;

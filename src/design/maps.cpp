@@ -40,6 +40,10 @@ DesignSpec grid_spec(Family family, double insensitivity, double damping) {
       break;
   }
   spec.solution_maps = false;
+  // The shipped maps were made before the cluster rule of issue 11 (designer.cpp cluster_window);
+  // they stay the maps of that problem until `make maps` is rerun without this line. design() still
+  // applies the rule: a map start is polished and certified under it (or the multi-start runs).
+  spec.cluster_window_s = 0.0;
   return spec;
 }
 
