@@ -683,13 +683,14 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
 // made by the multi-start, so a start interpolated between grid points of the same branch lands on
 // that branch; when the polished duration exceeds the map's interpolated duration by more than
 // kBranchSlack the branch may have changed inside the cell, and the corners' own shapers are
-// polished too (the shortest certified one wins).
+// polished too, nearest first, until one lands on the branch (the shortest certified one wins).
 constexpr double kBranchSlack = 0.015;
 // Counts predicted within 1 / (1 - threshold) (1 + kCountSlack) of the shortest are polished.
 constexpr double kCountSlack = 0.02;
-constexpr std::size_t kCornerStarts = 2;
-// A map result longer than the prediction (the threshold's allowance included) by more than this is
-// checked against the multi-start.
+// Counts that shorten the shaper by less than this over the fewer-impulse ones are not considered.
+constexpr double kMinGain = 0.01;
+// A map result longer than the prediction (the threshold's allowance included) by more than this
+// also polishes the count's shapers of the grid points around the cell.
 constexpr double kTrustSlack = 0.05;
 // A polish starts next to the optimum: SLSQP converges in tens of evaluations when the start is on
 // the branch (measured: 10-80 per round), so a polish that needs more is abandoned early for the next start
@@ -739,7 +740,7 @@ std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::v
 }
 
 // `trusted` is cleared when the certified result is well above what the map predicted (its branch
-// was lost in the polish): design() then also runs the multi-start and keeps the shorter.
+// was lost in the polish) even after the search of the ring of grid points around the cell.
 std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clock::time_point start_time, bool& trusted) {
   trusted = true;
   double predicted_shortest = INFINITY;
@@ -807,71 +808,54 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) { return a.weight > b.weight; });
   for (Corner& k : corners) k.point = &k.stored;
 
-  // Impulse counts to polish: the fixed one, or every count the multi-start certified at the
-  // corners (the map's prediction of n: the count chosen at a grid point jumps between neighbours,
-  // because the automatic search stops at the first small gain, so the neighbours' counts are all
-  // candidates).
-  // The map predicts each count's duration (the weighted mean over the corners that have it) and so
-  // the automatic choice below: the predicted shortest count, the predicted choice, and any smaller
-  // count within kCountSlack of qualifying are polished; the others cannot change the choice unless
-  // the prediction is off by more than that.
-  std::vector<int> counts, reserve;
-  if (spec.impulses > 0) {
-    counts.push_back(spec.impulses);
-  } else {
-    std::vector<std::pair<int, double>> predicted;  // ascending n
+  // The map's prediction of each count's duration: the weighted mean over the corners that store it
+  // (a count missing at a corner, e.g. 2 impulses beyond the ZV's insensitivity, is predicted from
+  // the others only).
+  std::vector<std::pair<int, double>> predicted;  // ascending n
+  for (const Corner& k : corners)
+    for (const design_detail::CountSolution& s : k.point->solutions)
+      if (s.n <= spec.max_impulses && std::none_of(predicted.begin(), predicted.end(), [&](const auto& q) { return q.first == s.n; }))
+        predicted.push_back({s.n, 0.0});
+  std::sort(predicted.begin(), predicted.end());
+  for (auto& [n, d] : predicted) {
+    double w_sum = 0.0;
     for (const Corner& k : corners)
-      for (const design_detail::CountSolution& s : k.point->solutions)
-        if (s.n <= spec.max_impulses && std::none_of(predicted.begin(), predicted.end(), [&](const auto& q) { return q.first == s.n; }))
-          predicted.push_back({s.n, 0.0});
-    std::sort(predicted.begin(), predicted.end());
-    for (auto& [n, d] : predicted) {
-      double w_sum = 0.0;
-      for (const Corner& k : corners)
-        if (const design_detail::CountSolution* s = k.point->find(n)) w_sum += k.weight, d += k.weight * s->impulses.back().time;
-      d /= w_sum;
-    }
-    if (predicted.empty()) return std::nullopt;
-    const auto shortest = std::min_element(predicted.begin(), predicted.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-    const double bound = shortest->second / (1 - spec.improvement_threshold);
-    // The trust check uses counts every corner has (one missing at a corner may be infeasible
-    // there and over-optimistic here).
-    for (const auto& [n, d] : predicted) {
-      const int count = n;  // clang 14 cannot capture a structured binding in a lambda
-      if (std::all_of(corners.begin(), corners.end(), [&](const Corner& k) { return k.point->find(count) != nullptr; }))
-        predicted_shortest = std::min(predicted_shortest, d);
-    }
-    if (!std::isfinite(predicted_shortest)) predicted_shortest = shortest->second;
-    bool chosen = false;
-    for (const auto& [n, d] : predicted) {
-      if (chosen) break;
-      if (d <= bound) chosen = true, counts.push_back(n);
-      else if (d <= bound * (1 + kCountSlack)) counts.push_back(n);
-    }
-    if (std::find(counts.begin(), counts.end(), shortest->first) == counts.end()) counts.push_back(shortest->first);
-    // Each corner's own choice too: a count missing at some corners (infeasible there, e.g. 2
-    // impulses beyond the ZV's insensitivity) is predicted from the others only.
-    for (const Corner& k : corners)
-      if (k.point->chosen_n <= spec.max_impulses && std::find(counts.begin(), counts.end(), k.point->chosen_n) == counts.end())
-        counts.push_back(k.point->chosen_n);
-    // The rest, polished only when none of the above certifies.
-    for (const auto& [n, d] : predicted)
-      if (std::find(counts.begin(), counts.end(), n) == counts.end()) reserve.push_back(n);
+      if (const design_detail::CountSolution* s = k.point->find(n)) w_sum += k.weight, d += k.weight * s->impulses.back().time;
+    d /= w_sum;
   }
-  std::sort(counts.begin(), counts.end());
+  if (predicted.empty()) return std::nullopt;
+  // The generator grows the largest count while it shortens the shaper at all, so the map also
+  // stores long tails of counts that gain a fraction of a percent each; the counts above the last
+  // one that is shorter by kMinGain than every smaller count are not considered (the multi-start's
+  // stepwise search stops at a gain of the improvement threshold, 5 %).
+  const int stored_top = predicted.back().first;
+  if (spec.impulses == 0) {
+    double best_below = INFINITY;
+    std::size_t useful = 0;
+    for (std::size_t k = 0; k < predicted.size(); ++k) {
+      if (!std::isfinite(best_below) || predicted[k].second < best_below * (1 - kMinGain)) useful = k;
+      best_below = std::min(best_below, predicted[k].second);
+    }
+    predicted.resize(useful + 1);
+  }
+  auto predicted_of = [&](int n) -> double {
+    for (const auto& [m, d] : predicted)
+      if (m == n) return d;
+    return INFINITY;
+  };
 
-  std::vector<std::pair<int, Attempt>> solved;
-  for (std::size_t next = 0; next < counts.size(); ++next) {
-    const int n = counts[next];
+  // One count polished from the map: the corners' interpolated shaper (when every corner stores
+  // the count), then the corners' own shapers nearest first, until one lands on the map's branch
+  // (within kBranchSlack of the prediction); the shortest certified of them.
+  auto solve_count = [&](int n) -> std::optional<Attempt> {
     Problem problem = make_problem(ctx, n);
     std::vector<std::pair<double, const design_detail::CountSolution*>> have;
     for (const Corner& k : corners)
       if (const design_detail::CountSolution* s = k.point->find(n)) have.push_back({k.weight, s});
-    if (have.empty()) continue;
-    double weights = 0.0, expected = 0.0;
-    for (const auto& [w, s] : have) weights += w, expected += w * s->impulses.back().time;
-    expected /= weights;
-    if (spec.impulses > 0) predicted_shortest = expected;
+    if (have.empty()) return std::nullopt;
+    const double expected = predicted_of(n);
+    double weights = 0.0;
+    for (const auto& [w, s] : have) weights += w;
     std::vector<std::vector<Impulse>> starts;
     if (have.size() == corners.size() && have.size() > 1) {
       std::vector<Impulse> mix(static_cast<std::size_t>(n), Impulse{0.0, 0.0});
@@ -880,41 +864,75 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
           mix[k].amplitude += w / weights * s->impulses[k].amplitude, mix[k].time += w / weights * s->impulses[k].time;
       starts.push_back(std::move(mix));
     }
-    // The nearest corners' own shapers (at most kCornerStarts; a start that fails from this close is
-    // on another branch, and the multi-start is the fallback).
-    for (std::size_t k = 0; k < have.size() && k < kCornerStarts; ++k) starts.push_back(have[k].second->impulses);
+    for (const auto& [w, s] : have) starts.push_back(s->impulses);
     std::optional<Attempt> best;
     for (const std::vector<Impulse>& start : starts) {
       std::optional<Attempt> a = polish(ctx, problem, start, counters);
       if (a && (!best || a->objective < best->objective)) best = std::move(a);
       if (best && best->objective <= expected * (1 + kBranchSlack)) break;  // on the map's branch
     }
-    if (best) solved.emplace_back(n, std::move(*best));
-    if (next + 1 == counts.size() && solved.empty() && !reserve.empty()) {
-      counts.insert(counts.end(), reserve.begin(), reserve.end());
-      reserve.clear();
+    return best;
+  };
+
+  std::vector<std::pair<int, Attempt>> solved;
+  auto add = [&](int n, std::optional<Attempt> a) {
+    if (a) solved.emplace_back(n, std::move(*a));
+    std::sort(solved.begin(), solved.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  };
+  auto shortest_solved = [&] {
+    double d = INFINITY;
+    for (const auto& [n, a] : solved) d = std::min(d, a.objective);
+    return d;
+  };
+  if (spec.impulses > 0) {
+    if (!std::isfinite(predicted_of(spec.impulses))) return std::nullopt;
+    predicted_shortest = predicted_of(spec.impulses);
+    add(spec.impulses, solve_count(spec.impulses));
+  } else {
+    // Automatic n, predicted from the map (the issue's "predict n from the map instead of trying
+    // every n from 3 up"): first the count the map predicts shortest, grown by one impulse while
+    // that gains (the map stores counts up to where growing stopped paying at its grid points; off
+    // the grid one more can pay), then, fewest first, only the smaller counts the map predicts
+    // within the improvement threshold of that (plus kCountSlack for the interpolation): the
+    // first that certifies within the threshold of the shortest polished duration is the choice,
+    // so the counts above it need no polish.
+    const auto shortest = std::min_element(predicted.begin(), predicted.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    const int step = spec.amplitudes == AmplitudeClass::kUnityMagnitude ? 2 : 1;
+    // The trust check uses counts every corner has (one missing at a corner may be infeasible
+    // there and over-optimistic here).
+    for (const auto& [n, d] : predicted) {
+      const int count = n;  // clang 14 cannot capture a structured binding in a lambda
+      if (std::all_of(corners.begin(), corners.end(), [&](const Corner& k) { return k.point->find(count) != nullptr; }))
+        predicted_shortest = std::min(predicted_shortest, d);
+    }
+    if (!std::isfinite(predicted_shortest)) predicted_shortest = shortest->second;
+    add(shortest->first, solve_count(shortest->first));
+    if (!solved.empty() && shortest->first == stored_top) {
+      for (int extra = 0; extra < 2; ++extra) {
+        const Attempt& top = solved.back().second;
+        const int n = solved.back().first + step;
+        if (n > spec.max_impulses || !(top.objective <= shortest_solved())) break;
+        Problem problem = make_problem(ctx, n);
+        std::optional<Attempt> a = polish(ctx, problem, grown(spec, top.impulses), counters, kGrowLimits);
+        if (!a || !(a->objective < top.objective)) break;
+        add(n, std::move(a));
+      }
+    }
+    if (solved.empty()) {  // the predicted shortest count did not certify: every stored count
+      for (const auto& [n, d] : predicted)
+        if (n != shortest->first) add(n, solve_count(n));
+    } else {  // fewest first
+      for (const auto& [n, d] : predicted) {
+        if (n >= shortest->first) break;
+        if (d > shortest_solved() / (1 - spec.improvement_threshold) * (1 + kCountSlack)) continue;
+        add(n, solve_count(n));
+        const auto it = std::find_if(solved.begin(), solved.end(), [&](const auto& s) { return s.first == n; });
+        if (it != solved.end() && (it->second.objective - shortest_solved()) / it->second.objective <= spec.improvement_threshold)
+          break;  // the fewest impulses within the threshold: the larger counts cannot be chosen
+      }
     }
   }
   if (solved.empty()) return std::nullopt;
-  std::sort(solved.begin(), solved.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  // The map holds the counts its grid points tried, up to one past their choice; off the grid a
-  // larger count can pay. While the shortest is the largest count, one more impulse is tried from
-  // the grown shaper (the multi-start's continuation start), as long as it gains.
-  if (spec.impulses == 0) {
-    const int step = spec.amplitudes == AmplitudeClass::kUnityMagnitude ? 2 : 1;
-    for (int extra = 0; extra < 3; ++extra) {
-      const Attempt& top = solved.back().second;
-      const bool top_is_shortest = std::all_of(solved.begin(), solved.end(), [&](const auto& s) {
-        return s.second.objective >= top.objective;
-      });
-      const int n = solved.back().first + step;
-      if (!top_is_shortest || n > spec.max_impulses) break;
-      Problem problem = make_problem(ctx, n);
-      std::optional<Attempt> a = polish(ctx, problem, grown(spec, top.impulses), counters, kGrowLimits);
-      if (!a || !(a->objective < top.objective)) break;
-      solved.emplace_back(n, std::move(*a));
-    }
-  }
   // Automatic n over the polished counts: the fewest impulses whose duration is within the
   // improvement threshold of the shortest, (d_n - d_min) / d_n <= threshold. Given the same
   // shaper per count this is never longer than the multi-start's stepwise rule (go to n + 1 while
@@ -929,6 +947,31 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   const double limit = spec.impulses > 0 ? predicted_shortest * (1 + kTrustSlack)
                                          : predicted_shortest / (1 - spec.improvement_threshold) * (1 + kTrustSlack);
   trusted = solved[pick].second.objective <= limit;
+  if (!trusted) {
+    // Well above the prediction: the branch was lost inside the cell. The count's shapers stored at
+    // the 12 grid points around the cell are polished too (nearest first, until one is within the
+    // limit), a bounded search in place of the multi-start.
+    const int n = solved[pick].first;
+    Problem problem = make_problem(ctx, n);
+    std::vector<std::pair<double, std::vector<Impulse>>> ring;  // squared grid distance, shaper
+    for (int i = ci - 1; i <= ci + 2; ++i)
+      for (int j = cj - 1; j <= cj + 2; ++j) {
+        if (i >= ci && i <= ci + 1 && j >= cj && j <= cj + 1) continue;  // the corners, tried
+        if (i < 0 || j < 0 || i >= maps::kInsensitivityCount || j >= maps::kDampingCount) continue;
+        const maps::Point p = maps::point(family, i, j);
+        if (const design_detail::CountSolution* s = p.find(n)) {
+          const double du = i - ci - u, dv = j - cj - v;
+          ring.push_back({du * du + dv * dv, s->impulses});
+        }
+      }
+    std::sort(ring.begin(), ring.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [distance, start] : ring) {
+      std::optional<Attempt> a = polish(ctx, problem, start, counters);
+      if (a && a->objective < solved[pick].second.objective) solved[pick].second = std::move(*a), table[pick] = row(n, solved[pick].second);
+      if (solved[pick].second.objective <= limit) break;
+    }
+    trusted = solved[pick].second.objective <= limit;
+  }
   return finish(ctx, solved[pick].second, counters, elapsed(), std::move(table), "map");
 }
 
@@ -960,18 +1003,11 @@ DesignResult design(const DesignSpec& spec) {
   if (spec.solution_maps) {
     const Context ctx = make_context(spec);
     bool trusted = true;
+    // A certified map result is returned even when it stayed above the map's prediction after the
+    // ring search (`trusted` false): the multi-start as a check cost 0.3-0.5 s, 10x the goal's worst
+    // case, and bench/design_grid.cpp compares the map path with the multi-start over a grid.
     std::optional<DesignResult> r = from_map(ctx, counters, start_time, trusted);
-    if (r && trusted) return std::move(*r);
-    if (r) {  // certified but suspiciously long: the shorter of it and the multi-start
-      try {
-        DesignResult full = multistart(spec, nullptr, start_time, counters);
-        if (full.duration_s < r->duration_s * (1 - 1e-9)) return full;
-        r->starts_run = full.starts_run, r->certified_starts = full.certified_starts, r->evaluations = full.evaluations;
-      } catch (const DesignError&) {
-      }
-      r->solve_time_s = std::chrono::duration<double>(Clock::now() - start_time).count();
-      return std::move(*r);
-    }
+    if (r) return std::move(*r);
   }
   // Outside the maps, or the map start did not certify: the full search (its counters include
   // the map's polish runs, if any).
