@@ -4,7 +4,6 @@
 // the maps do not apply.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -61,9 +60,8 @@ void expect_valid(const DesignResult& r, maps::Family family, const Mode& mode, 
 }  // namespace
 
 // Freshness: the generator's own computation at a sample of grid points (cheap ones, one per family).
-// For every count the multi-start certifies there the stored shaper is that one or a shorter one
-// (another seed's, or one the continuation pass brought from a neighbour), the stored choice of n
-// follows the run-time rule and is no longer than the multi-start's; every stored shaper
+// The multi-start there chooses the stored count, and for every count it certifies the stored shaper
+// is that one or a shorter one the continuation pass brought from a neighbour; every stored shaper
 // is a fixed point of the polish (it certifies and the polish moves its duration by less than 1e-6: the band certification tolerance). A change
 // of the designer that moves any of this fails here; then run `make maps`.
 TEST(DesignMaps, StoredPointsMatchAFreshMultiStart) {
@@ -80,16 +78,7 @@ TEST(DesignMaps, StoredPointsMatchAFreshMultiStart) {
     std::vector<design_detail::CountSolution> fresh;
     const DesignResult r = design_detail::design_multistart(spec, &fresh);
     EXPECT_EQ(r.solver_path, "multistart");
-    // The stored choice is the run-time rule's over the stored counts: the fewest impulses within
-    // the improvement threshold of the shortest stored shaper.
-    double shortest = INFINITY;
-    for (const design_detail::CountSolution& s : stored.solutions) shortest = std::min(shortest, s.impulses.back().time);
-    int rule = 0;
-    for (const design_detail::CountSolution& s : stored.solutions)
-      if (rule == 0 && (s.impulses.back().time - shortest) / s.impulses.back().time <= spec.improvement_threshold) rule = s.n;
-    EXPECT_EQ(stored.chosen_n, rule);
-    // ... and never longer than the fresh multi-start's choice.
-    EXPECT_LE(stored.find(stored.chosen_n)->impulses.back().time, r.duration_s * (1 + 1e-9));
+    EXPECT_EQ(stored.chosen_n, r.impulses);
     for (const design_detail::CountSolution& f : fresh) {
       const design_detail::CountSolution* s = stored.find(f.n);
       ASSERT_NE(s, nullptr) << "count " << f.n << " missing from the map";

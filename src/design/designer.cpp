@@ -687,8 +687,9 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
 constexpr double kBranchSlack = 0.015;
 // Counts predicted within 1 / (1 - threshold) (1 + kCountSlack) of the shortest are polished.
 constexpr double kCountSlack = 0.02;
-// Counts that shorten the shaper by less than this over the fewer-impulse ones are not considered.
-constexpr double kMinGain = 0.01;
+// Once the map path has spent this many SLSQP evaluations (~40 us each at 7-9 impulses) a count
+// stops at its first certified start and the ring search stops: it bounds the worst case.
+constexpr long kSearchBudget = 1500;
 // A map result longer than the prediction (the threshold's allowance included) by more than this
 // also polishes the count's shapers of the grid points around the cell.
 constexpr double kTrustSlack = 0.05;
@@ -824,20 +825,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     d /= w_sum;
   }
   if (predicted.empty()) return std::nullopt;
-  // The generator grows the largest count while it shortens the shaper at all, so the map also
-  // stores long tails of counts that gain a fraction of a percent each; the counts above the last
-  // one that is shorter by kMinGain than every smaller count are not considered (the multi-start's
-  // stepwise search stops at a gain of the improvement threshold, 5 %).
   const int stored_top = predicted.back().first;
-  if (spec.impulses == 0) {
-    double best_below = INFINITY;
-    std::size_t useful = 0;
-    for (std::size_t k = 0; k < predicted.size(); ++k) {
-      if (!std::isfinite(best_below) || predicted[k].second < best_below * (1 - kMinGain)) useful = k;
-      best_below = std::min(best_below, predicted[k].second);
-    }
-    predicted.resize(useful + 1);
-  }
   auto predicted_of = [&](int n) -> double {
     for (const auto& [m, d] : predicted)
       if (m == n) return d;
@@ -847,6 +835,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   // One count polished from the map: the corners' interpolated shaper (when every corner stores
   // the count), then the corners' own shapers nearest first, until one lands on the map's branch
   // (within kBranchSlack of the prediction); the shortest certified of them.
+  const long evaluations_before = counters.evaluations;
   auto solve_count = [&](int n) -> std::optional<Attempt> {
     Problem problem = make_problem(ctx, n);
     std::vector<std::pair<double, const design_detail::CountSolution*>> have;
@@ -867,9 +856,36 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     for (const auto& [w, s] : have) starts.push_back(s->impulses);
     std::optional<Attempt> best;
     for (const std::vector<Impulse>& start : starts) {
+      if (best && counters.evaluations - evaluations_before > kSearchBudget) break;
       std::optional<Attempt> a = polish(ctx, problem, start, counters);
       if (a && (!best || a->objective < best->objective)) best = std::move(a);
       if (best && best->objective <= expected * (1 + kBranchSlack)) break;  // on the map's branch
+    }
+    return best;
+  };
+
+  // The count's shapers stored at the 12 grid points around the cell, polished nearest first until
+  // one is within `target`: a bounded wider search where the corners' branches fail here.
+  auto ring_polish = [&](int n, double target) -> std::optional<Attempt> {
+    Problem problem = make_problem(ctx, n);
+    std::vector<std::pair<double, std::vector<Impulse>>> ring;  // squared grid distance, shaper
+    for (int i = ci - 1; i <= ci + 2; ++i)
+      for (int j = cj - 1; j <= cj + 2; ++j) {
+        if (i >= ci && i <= ci + 1 && j >= cj && j <= cj + 1) continue;  // the corners
+        if (i < 0 || j < 0 || i >= maps::kInsensitivityCount || j >= maps::kDampingCount) continue;
+        const maps::Point p = maps::point(family, i, j);
+        if (const design_detail::CountSolution* s = p.find(n)) {
+          const double du = i - ci - u, dv = j - cj - v;
+          ring.push_back({du * du + dv * dv, s->impulses});
+        }
+      }
+    std::sort(ring.begin(), ring.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::optional<Attempt> best;
+    for (const auto& [distance, start] : ring) {
+      if (counters.evaluations - evaluations_before > kSearchBudget) break;
+      std::optional<Attempt> a = polish(ctx, problem, start, counters);
+      if (a && (!best || a->objective < best->objective)) best = std::move(a);
+      if (best && best->objective <= target) break;
     }
     return best;
   };
@@ -891,11 +907,11 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   } else {
     // Automatic n, predicted from the map (the issue's "predict n from the map instead of trying
     // every n from 3 up"): first the count the map predicts shortest, grown by one impulse while
-    // that gains (the map stores counts up to where growing stopped paying at its grid points; off
-    // the grid one more can pay), then, fewest first, only the smaller counts the map predicts
-    // within the improvement threshold of that (plus kCountSlack for the interpolation): the
-    // first that certifies within the threshold of the shortest polished duration is the choice,
-    // so the counts above it need no polish.
+    // that gains (the map stores counts up to one past the multi-start's choice at its grid points;
+    // off the grid one more can pay), then, fewest first, only the smaller counts the map predicts
+    // within the improvement threshold of that (plus kCountSlack for the interpolation) and the
+    // corners' own choices: the first that certifies within the threshold of the shortest polished
+    // duration is the choice, so the counts above it need no polish.
     const auto shortest = std::min_element(predicted.begin(), predicted.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
     const int step = spec.amplitudes == AmplitudeClass::kUnityMagnitude ? 2 : 1;
     // The trust check uses counts every corner has (one missing at a corner may be infeasible
@@ -924,12 +940,25 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     } else {  // fewest first
       for (const auto& [n, d] : predicted) {
         if (n >= shortest->first) break;
-        if (d > shortest_solved() / (1 - spec.improvement_threshold) * (1 + kCountSlack)) continue;
+        // A corner's own choice is polished whatever its prediction: a count feasible at some
+        // corners only (2 impulses beyond the ZV's insensitivity) is mispredicted by the mean.
+        const int count = n;  // clang 14 cannot capture a structured binding in a lambda
+        const bool corner_choice = std::any_of(corners.begin(), corners.end(), [&](const Corner& k) { return k.point->chosen_n == count; });
+        if (!corner_choice && d > shortest_solved() / (1 - spec.improvement_threshold) * (1 + kCountSlack)) continue;
         add(n, solve_count(n));
         const auto it = std::find_if(solved.begin(), solved.end(), [&](const auto& s) { return s.first == n; });
         if (it != solved.end() && (it->second.objective - shortest_solved()) / it->second.objective <= spec.improvement_threshold)
           break;  // the fewest impulses within the threshold: the larger counts cannot be chosen
       }
+    }
+  }
+  if (solved.empty()) {  // nothing certified from the corners: the ring, predicted shortest count first
+    std::vector<std::pair<int, double>> order = predicted;
+    if (spec.impulses > 0) order = {{spec.impulses, predicted_of(spec.impulses)}};
+    std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    for (const auto& [n, d] : order) {
+      add(n, ring_polish(n, d * (1 + kBranchSlack)));
+      if (!solved.empty()) break;
     }
   }
   if (solved.empty()) return std::nullopt;
@@ -948,28 +977,10 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
                                          : predicted_shortest / (1 - spec.improvement_threshold) * (1 + kTrustSlack);
   trusted = solved[pick].second.objective <= limit;
   if (!trusted) {
-    // Well above the prediction: the branch was lost inside the cell. The count's shapers stored at
-    // the 12 grid points around the cell are polished too (nearest first, until one is within the
-    // limit), a bounded search in place of the multi-start.
+    // Well above the prediction: the branch was lost inside the cell; the grid points around it.
     const int n = solved[pick].first;
-    Problem problem = make_problem(ctx, n);
-    std::vector<std::pair<double, std::vector<Impulse>>> ring;  // squared grid distance, shaper
-    for (int i = ci - 1; i <= ci + 2; ++i)
-      for (int j = cj - 1; j <= cj + 2; ++j) {
-        if (i >= ci && i <= ci + 1 && j >= cj && j <= cj + 1) continue;  // the corners, tried
-        if (i < 0 || j < 0 || i >= maps::kInsensitivityCount || j >= maps::kDampingCount) continue;
-        const maps::Point p = maps::point(family, i, j);
-        if (const design_detail::CountSolution* s = p.find(n)) {
-          const double du = i - ci - u, dv = j - cj - v;
-          ring.push_back({du * du + dv * dv, s->impulses});
-        }
-      }
-    std::sort(ring.begin(), ring.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [distance, start] : ring) {
-      std::optional<Attempt> a = polish(ctx, problem, start, counters);
-      if (a && a->objective < solved[pick].second.objective) solved[pick].second = std::move(*a), table[pick] = row(n, solved[pick].second);
-      if (solved[pick].second.objective <= limit) break;
-    }
+    std::optional<Attempt> a = ring_polish(n, limit);
+    if (a && a->objective < solved[pick].second.objective) solved[pick].second = std::move(*a), table[pick] = row(n, solved[pick].second);
     trusted = solved[pick].second.objective <= limit;
   }
   return finish(ctx, solved[pick].second, counters, elapsed(), std::move(table), "map");
