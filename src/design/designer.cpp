@@ -946,9 +946,13 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
         const bool corner_choice = std::any_of(corners.begin(), corners.end(), [&](const Corner& k) { return k.point->chosen_n == count; });
         if (!corner_choice && d > shortest_solved() / (1 - spec.improvement_threshold) * (1 + kCountSlack)) continue;
         add(n, solve_count(n));
+        // The fewest impulses within the threshold of the shortest: the larger counts cannot be
+        // chosen. Measured against the map's prediction too, when the shortest count's polish
+        // landed above it (off its branch): then the next counts are polished as well.
+        const double reference = std::min(shortest_solved(), shortest->second * (1 + kBranchSlack));
         const auto it = std::find_if(solved.begin(), solved.end(), [&](const auto& s) { return s.first == n; });
-        if (it != solved.end() && (it->second.objective - shortest_solved()) / it->second.objective <= spec.improvement_threshold)
-          break;  // the fewest impulses within the threshold: the larger counts cannot be chosen
+        if (it != solved.end() && (it->second.objective - reference) / it->second.objective <= spec.improvement_threshold)
+          break;
       }
     }
   }
