@@ -79,9 +79,8 @@ struct DesignSpec {
   // Start from the shipped solution maps (src/design/design_maps.inc, `make maps`) when the spec
   // is one they cover: SI-ZO, SI or UM-SI at vtol 0.05, 0.02 <= I <= 0.8, 0 <= zeta <= 0.2, and
   // ZV-ZO with 3 impulses (from the Table I fit). The map start is polished by SLSQP with the band
-  // exchange and certified like any other start; outside the maps, or when the polish does not
-  // certify, the full multi-start runs (also, as a check, when the result is well above the map's
-  // prediction). false: always the multi-start. DesignResult::solver_path says which ran.
+  // exchange and certified like any other start; outside the maps, or when no polish certifies,
+  // the full multi-start runs. false: always the multi-start. DesignResult::solver_path says which.
   bool solution_maps = true;
 };
 
