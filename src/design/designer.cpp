@@ -529,6 +529,13 @@ Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, C
     for (std::size_t i = 0; i < a.size(); ++i)
       attempt.impulses.push_back({problem.sum_constraint ? a[i] / s : a[i], t[i]});
     attempt.certificate = certify(ctx, attempt.impulses);
+    // The division by the sum above would hide a solver that stopped short of the sum constraint
+    // and push a bounded amplitude past its bound (seed eq 5: |A_i| <= 1), which the certificate's
+    // checks on the normalized impulses cannot see: such a start has not met its constraints.
+    if (problem.sum_constraint && !(std::abs(s - 1.0) <= 1e-9)) {
+      attempt.certificate.violation = std::max(attempt.certificate.violation, std::abs(s - 1.0) / 1e-9);
+      attempt.certificate.worst = "sum of amplitudes = 1 (before normalization; eq 5 bounds)";
+    }
     attempt.rounds = round;
     attempt.objective = problem.objective_value(x.data(), nullptr);
     if (attempt.certificate.violation <= 1.0) {
