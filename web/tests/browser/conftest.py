@@ -138,6 +138,9 @@ def wait_for(driver, predicate, timeout=20, what="condition"):
 
 
 def screenshot_path(name):
-    d = Path(os.environ.get("INSHAPE_SCREENSHOT_DIR", REPO / "docs" / "images"))
+    # Next to the built pages by default, so a test run leaves the checkout clean;
+    # `make web-screenshots` points this at docs/images to refresh the README's pictures.
+    default = Path(os.environ.get("INSHAPE_WEB_DIR", REPO / "build" / "web")).parent / "web-screenshots"
+    d = Path(os.environ.get("INSHAPE_SCREENSHOT_DIR", default))
     d.mkdir(parents=True, exist_ok=True)
     return str(d / name)
