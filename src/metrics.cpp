@@ -48,7 +48,13 @@ std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ram
   for (double ramp : ramp_times)
     for (const SweepCase& c : cases) rows.push_back({ramp, c.name, Metrics{}});
   // The runs are independent: spread them over the cores (each thread takes every n-th row).
+#if defined(__EMSCRIPTEN__) && !defined(__EMSCRIPTEN_PTHREADS__)
+  // WebAssembly without threads (the module is built without -pthread: it breaks wasm exceptions
+  // in emscripten 3.1.6): one worker, this thread.
+  std::vector<std::exception_ptr> errors(1);
+#else
   std::vector<std::exception_ptr> errors(std::max(1u, std::thread::hardware_concurrency()));
+#endif
   auto work = [&](std::size_t id, std::size_t stride) {
     try {
       for (std::size_t i = id; i < rows.size(); i += stride) {

@@ -2,7 +2,7 @@
 #include "inshape/registry.hpp"
 
 #include <algorithm>
-#include <charconv>
+#include "detail/from_chars.hpp"
 #include <cmath>
 #include <stdexcept>
 
@@ -50,7 +50,7 @@ std::string key_list(const ShaperSpecInfo& info) {
 double parse_value(std::string_view text, const ShaperSpecInfo& info, const ShaperSpecKey& key) {
   double v = 0.0;
   const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  const auto [ptr, ec] = detail::from_chars_double(text.data(), end, v);
   if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
     invalid(fmt::format("{}: {} must be a number, got '{}' ({})", info.name, key.name, text, key_list(info)));
   return v;

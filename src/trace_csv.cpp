@@ -1,6 +1,6 @@
 #include "inshape/trace_csv.hpp"
 
-#include <charconv>
+#include "detail/from_chars.hpp"
 #include <cmath>
 
 #include <fmt/format.h>
@@ -100,7 +100,7 @@ bool TraceCsvReader::read_raw(TraceRow& row) {
     const char* b = fields[k].data();
     const char* e = b + fields[k].size();
     if (b != e && *b == '+') ++b;
-    const auto [ptr, ec] = std::from_chars(b, e, values[k]);
+    const auto [ptr, ec] = detail::from_chars_double(b, e, values[k]);
     if (fields[k].empty() || ec != std::errc() || ptr != e || !std::isfinite(values[k]))
       throw std::invalid_argument(fmt::format("{}:{}: {} '{}' is not a finite number", source_, line_,
                                               k == 0 ? "time" : "velocity", escape_for_message(fields[k])));
