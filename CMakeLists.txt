@@ -94,7 +94,7 @@ inshape_library(inshape_design design src/design/problem.cpp src/design/designer
                 src/design/maps.cpp)
 target_link_libraries(inshape_design PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> NLoptCxx::NLoptCxx)
 
-inshape_library(inshape_sim sim src/crane.cpp src/metrics.cpp)
+inshape_library(inshape_sim sim src/crane.cpp src/crane_stepper.cpp src/metrics.cpp)
 target_link_libraries(inshape_sim PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers> Threads::Threads)
 
 inshape_library(inshape_io io src/design/spec_json.cpp src/io/shaper_file.cpp)

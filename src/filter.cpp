@@ -149,13 +149,21 @@ bool OperatorFilter::valid_for(const DigitalShaper& s, std::size_t capacity) noe
 
 // ---- ring access ---------------------------------------------------------------------------------
 
+namespace {
+// Ring slot of sample i: the mask is below the ring size, so the slot fits size_t also where that is
+// 32 bits (wasm32).
+std::size_t ring_index(std::int64_t i, std::uint64_t mask) noexcept {
+  return static_cast<std::size_t>(static_cast<std::uint64_t>(i) & mask);
+}
+}  // namespace
+
 double OperatorFilter::u_at(const Pipeline& p, std::int64_t i) const noexcept {
-  return i < p.anchor_index ? p.anchor_level : p.u[static_cast<std::uint64_t>(i) & ring_mask_];
+  return i < p.anchor_index ? p.anchor_level : p.u[ring_index(i, ring_mask_)];
 }
 
 double OperatorFilter::p_at(const Pipeline& p, std::int64_t i) const noexcept {
   return i < p.anchor_index ? static_cast<double>(i - p.anchor_index + 1) * p.anchor_level
-                            : p.p[static_cast<std::uint64_t>(i) & ring_mask_];
+                            : p.p[ring_index(i, ring_mask_)];
 }
 
 double OperatorFilter::shaped(const Pipeline& p, std::int64_t k) const noexcept {
@@ -326,7 +334,7 @@ Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
     accel_.level += d_accel;
     decel_.level += d_decel;
     for (Pipeline* p : {&accel_, &decel_}) {
-      const std::size_t slot = static_cast<std::uint64_t>(k_) & ring_mask_;
+      const std::size_t slot = ring_index(k_, ring_mask_);
       p->u[slot] = p->level;
       p->p[slot] = p_at(*p, k_ - 1) + p->level;
     }

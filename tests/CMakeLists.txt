@@ -16,6 +16,7 @@ inshape_test(test_design)
 inshape_test(test_command)
 inshape_test(test_filter)
 inshape_test(test_crane)
+inshape_test(test_crane_stepper)
 inshape_test(test_properties)
 inshape_test(test_operator_input)
 
