@@ -6,12 +6,12 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test demo bench table1 maps sanitize fuzz soak operator-study static-core clean
+.PHONY: all deps configure build test web web-test web-test-run demo bench table1 maps sanitize fuzz soak operator-study static-core clean
 
 all: build
 
 deps:
-	@bash scripts/install-deps
+	@INSHAPE_BUILD_DIR=$(BUILD_DIR) bash scripts/install-deps
 
 configure: deps
 	@cmake -S . -B $(BUILD_DIR) $(CMAKE_FLAGS) > $(BUILD_DIR).configure.log 2>&1 || (cat $(BUILD_DIR).configure.log; exit 1)
@@ -19,8 +19,22 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# The web tests run too when the browser toolchain is there (scripts/install-deps installs it).
 test: build
 	@ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+	@if [ -f /usr/share/emscripten/cmake/Modules/Platform/Emscripten.cmake ] && command -v chromium >/dev/null; then \
+	  $(MAKE) web-test-run; else echo "test: emscripten or chromium missing: web tests skipped"; fi
+
+# The WebAssembly module and the web pages in $(BUILD_DIR)/web (docs/web.md; scripts/build-web).
+web: deps
+	@JOBS=$(JOBS) bash scripts/build-web $(BUILD_DIR) module
+
+# The module's node tests (against the native CLI), the gtest subset under node, the browser tests.
+web-test: build
+	@$(MAKE) web-test-run
+web-test-run:
+	@JOBS=$(JOBS) bash scripts/build-web $(BUILD_DIR) all
+	@bash scripts/web-test $(BUILD_DIR)
 
 table1: build
 	@$(BUILD_DIR)/bin/inshape_fit_zv_zo $(CURDIR)

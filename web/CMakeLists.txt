@@ -1,0 +1,80 @@
+# The WebAssembly build of the library (docs/web.md): configured by scripts/build-web with
+# emscripten's toolchain file, over the same sources as ../CMakeLists.txt (core + design + sim + io
+# and the spec vocabulary; no CLI, no identify/FFTW). The top-level find_package chain does not work
+# under emcmake (root-path mode, fmt's 64-bit version check, imported targets carrying
+# /usr/include), so the header-only dependencies come from a staged folder (INSHAPE_WEB_ISYSTEM)
+# and NLopt from the wasm build scripts/build-web makes (INSHAPE_WEB_NLOPT).
+cmake_minimum_required(VERSION 3.25)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/../CMakeLists.txt top)
+string(REGEX MATCH "project\\(inshape VERSION ([0-9.]+)" _ "${top}")
+project(inshape_web VERSION ${CMAKE_MATCH_1} LANGUAGES C CXX)
+if(NOT EMSCRIPTEN)
+  message(FATAL_ERROR "web/ is built with emscripten's toolchain file: scripts/build-web")
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(INSHAPE_WEB_ISYSTEM "" CACHE PATH "staged headers: Eigen, unsupported, boost, nlohmann, fmt")
+set(INSHAPE_WEB_NLOPT "" CACHE PATH "NLopt built for wasm32 (include/, lib/libnlopt.a)")
+option(INSHAPE_WEB_TESTS "the library's gtest suite for node" ON)
+set(src ${CMAKE_CURRENT_SOURCE_DIR}/../src)
+set(PROJECT_VERSION_MAJOR ${inshape_web_VERSION_MAJOR})
+set(PROJECT_VERSION_MINOR ${inshape_web_VERSION_MINOR})
+set(PROJECT_VERSION_PATCH ${inshape_web_VERSION_PATCH})
+set(PROJECT_VERSION ${inshape_web_VERSION})
+configure_file(../cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/inshape/version.hpp @ONLY)
+
+# -fwasm-exceptions at compile and link: without it the first throw aborts, and emscripten's
+# JS-based exceptions make small calls ~15x slower. No -pthread (it breaks wasm exceptions in 3.1.6).
+set(common_flags -fwasm-exceptions)
+add_compile_options(${common_flags})
+add_link_options(${common_flags})
+add_compile_definitions(FMT_HEADER_ONLY=1)
+
+add_library(inshape_wasm STATIC
+  ${src}/mode.cpp ${src}/shaper.cpp ${src}/analysis.cpp ${src}/families/positive.cpp ${src}/families/negative.cpp
+  ${src}/families/registry.cpp ${src}/families/zv_zo_fit.cpp ${src}/registry.cpp ${src}/command.cpp
+  ${src}/trace_csv.cpp ${src}/filter.cpp
+  ${src}/design/problem.cpp ${src}/design/designer.cpp ${src}/design/named_registry.cpp ${src}/design/maps.cpp
+  ${src}/crane.cpp ${src}/crane_stepper.cpp ${src}/metrics.cpp
+  ${src}/design/spec_json.cpp ${src}/io/shaper_file.cpp
+  ${src}/spec.cpp ${src}/export/describe.cpp ${src}/export/print_c.cpp ${src}/export/print_st.cpp
+  ${src}/export/print_json.cpp ${src}/export/shaper_names.cpp)
+target_include_directories(inshape_wasm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include ${CMAKE_CURRENT_BINARY_DIR}/include
+                           PRIVATE ${src})
+target_include_directories(inshape_wasm SYSTEM PUBLIC ${INSHAPE_WEB_ISYSTEM} ${INSHAPE_WEB_NLOPT}/include)
+target_link_libraries(inshape_wasm PUBLIC ${INSHAPE_WEB_NLOPT}/lib/libnlopt.a)
+# The same warnings as the native build: wasm32's 32-bit size_t/long show up under -Wconversion.
+target_compile_options(inshape_wasm PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# The module: embind bindings, MODULARIZE'd as createInshape() for node and the browser.
+set(module_link -sALLOW_MEMORY_GROWTH=1 -sMODULARIZE=1 -sEXPORT_NAME=createInshape -sENVIRONMENT=web,worker,node
+    -sINITIAL_MEMORY=16777216 --bind)
+add_executable(inshape ${CMAKE_CURRENT_SOURCE_DIR}/bindings/bindings.cpp)
+target_link_libraries(inshape PRIVATE inshape_wasm)
+target_include_directories(inshape PRIVATE ${src})
+target_compile_options(inshape PRIVATE -Wall -Wextra -Wconversion -Wno-sign-conversion)
+target_link_options(inshape PRIVATE ${module_link})
+set_target_properties(inshape PROPERTIES SUFFIX ".js")
+
+if(INSHAPE_WEB_TESTS)
+  # The library's own gtest suite, one program run under node (GoogleTest from Debian's source
+  # in /usr/src/googletest, compiled for wasm32 here).
+  set(gtest_disable_pthreads ON CACHE BOOL "" FORCE)
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  add_subdirectory(/usr/src/googletest ${CMAKE_CURRENT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  set(tests ${CMAKE_CURRENT_SOURCE_DIR}/../tests)
+  set(INSHAPE_WEB_GTESTS mode shaper families analysis command filter spec crane crane_stepper CACHE STRING
+      "tests/test_NAME.cpp files in the wasm gtest program")
+  set(test_sources)
+  foreach(t ${INSHAPE_WEB_GTESTS})
+    list(APPEND test_sources ${tests}/test_${t}.cpp)
+  endforeach()
+  add_executable(inshape_gtest ${test_sources})
+  target_link_libraries(inshape_gtest PRIVATE inshape_wasm gtest_main)
+  target_include_directories(inshape_gtest PRIVATE ${tests} ${src})
+  target_link_options(inshape_gtest PRIVATE -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=node -sNODERAWFS=1 -sEXIT_RUNTIME=1)
+  set_target_properties(inshape_gtest PROPERTIES SUFFIX ".js")
+endif()

@@ -1,0 +1,550 @@
+// The JavaScript API of the WebAssembly module (docs/web.md, web/inshape.d.ts): embind bindings over
+// the library, plain JS numbers/arrays/objects in and out (copied, no views of wasm memory).
+//
+// Errors: every entry point runs the library inside guarded(), which catches any C++ exception and,
+// after the C++ frames are gone, throws a JS Error with the library's message (emscripten 3.1.6 has
+// no helper to read an exception's message from JS; an escaping C++ exception would reach JS as an
+// opaque WebAssembly.Exception).
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <emscripten/bind.h>
+#include <emscripten/val.h>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "inshape/analysis.hpp"
+#include "inshape/command.hpp"
+#include "inshape/crane.hpp"
+#include "inshape/crane_stepper.hpp"
+#include "inshape/families.hpp"
+#include "inshape/filter.hpp"
+#include "inshape/filter_export.hpp"
+#include "inshape/metrics.hpp"
+#include "inshape/spec.hpp"
+#include "inshape/version.hpp"
+
+using emscripten::val;
+using nlohmann::json;
+
+namespace inshape::web {
+namespace {
+
+[[noreturn]] void throw_js(const std::string& message) {
+  val::global("Error").new_(val(message)).throw_();
+  __builtin_unreachable();
+}
+
+template <class F>
+auto guarded(F&& f) -> decltype(f()) {
+  std::string message;
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    message = e.what();
+  } catch (...) {
+    message = "inshape: unknown C++ exception";
+  }
+  throw_js(message);
+}
+
+[[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
+
+bool has(const val& o, const char* key) {
+  if (o.isUndefined() || o.isNull()) return false;
+  const val v = o[key];
+  return !v.isUndefined() && !v.isNull();
+}
+
+double number(const val& o, const char* key, const std::string& what) {
+  if (!has(o, key)) bad(fmt::format("{}: '{}' is required", what, key));
+  const val v = o[key];
+  if (v.typeOf().as<std::string>() != "number") bad(fmt::format("{}: '{}' must be a number", what, key));
+  return v.as<double>();
+}
+double number_or(const val& o, const char* key, double fallback, const std::string& what) {
+  return has(o, key) ? number(o, key, what) : fallback;
+}
+std::string text(const val& o, const char* key, const std::string& what) {
+  if (!has(o, key)) bad(fmt::format("{}: '{}' is required", what, key));
+  const val v = o[key];
+  if (v.typeOf().as<std::string>() != "string") bad(fmt::format("{}: '{}' must be a string", what, key));
+  return v.as<std::string>();
+}
+
+std::vector<double> numbers(const val& array, const std::string& what) {
+  if (!val::global("Array").call<bool>("isArray", array)) bad(fmt::format("{} must be an array of numbers", what));
+  const auto n = array["length"].as<unsigned>();
+  std::vector<double> out(n);
+  for (unsigned i = 0; i < n; ++i) {
+    const val v = array[i];
+    if (v.typeOf().as<std::string>() != "number") bad(fmt::format("{}[{}] must be a number", what, i));
+    out[i] = v.as<double>();
+  }
+  return out;
+}
+
+val to_js(const std::vector<double>& v) {
+  val a = val::array();
+  for (std::size_t i = 0; i < v.size(); ++i) a.set(i, v[i]);
+  return a;
+}
+val to_js(const json& j) { return val::global("JSON").call<val>("parse", val(j.dump())); }
+
+// {frequency_hz} | {period_s} | {cable_length_m, gravity?}, + damping (default 0).
+Mode mode_of(const val& m) {
+  const std::string what = "mode";
+  if (m.isUndefined() || m.isNull() || m.typeOf().as<std::string>() != "object")
+    bad("mode must be an object {frequency_hz} | {period_s} | {cable_length_m, gravity?}, + damping");
+  const int given = has(m, "frequency_hz") + has(m, "period_s") + has(m, "cable_length_m");
+  if (given != 1)
+    bad(fmt::format("mode: give exactly one of frequency_hz, period_s, cable_length_m (got {})", given));
+  const double zeta = number_or(m, "damping", 0.0, what);
+  if (has(m, "frequency_hz")) return Mode(number(m, "frequency_hz", what), zeta);
+  if (has(m, "period_s")) return Mode::from_period(number(m, "period_s", what), zeta);
+  return Mode::from_cable_length(number(m, "cable_length_m", what), zeta,
+                                 number_or(m, "gravity", kStandardGravity, what));
+}
+
+// {amplitudes, times} [s] -> Shaper; or a spec string designed for `mode` where one is given.
+Shaper shaper_of(const val& s, const std::string& what, const std::optional<Mode>& mode = std::nullopt) {
+  if (!s.isUndefined() && !s.isNull() && s.typeOf().as<std::string>() == "string") {
+    if (!mode) bad(fmt::format("{}: a spec string needs a mode here; give {{amplitudes, times}}", what));
+    return parse_shaper(s.as<std::string>(), *mode);
+  }
+  if (!has(s, "amplitudes") || !has(s, "times")) bad(fmt::format("{} must be {{amplitudes, times}} (times in s)", what));
+  const std::vector<double> a = numbers(s["amplitudes"], what + ".amplitudes");
+  const std::vector<double> t = numbers(s["times"], what + ".times");
+  if (a.size() != t.size())
+    bad(fmt::format("{}: {} amplitudes but {} times", what, a.size(), t.size()));
+  return Shaper(a, t);
+}
+
+bool is_family(const std::string& name) {
+  for (const FamilyInfo& f : families())
+    if (name == f.name) return true;
+  return false;
+}
+
+// `inshape design --list --json` as data, with the page's field names.
+val vocabulary() {
+  return guarded([] {
+    json list = json::array();
+    for (const ShaperSpecInfo& info : shaper_vocabulary()) {
+      json keys = json::array();
+      for (const ShaperSpecKey& k : info.keys)
+        keys.push_back({{"key", k.name}, {"help", k.summary}, {"name", k.name}, {"summary", k.summary},
+                        {"range", describe_range(k)},
+                        {"default", k.default_value ? json(*k.default_value) : json(nullptr)}, {"min", k.min},
+                        {"max", k.max}, {"min_open", k.min_open}, {"max_open", k.max_open}, {"integer", k.integer},
+                        {"flag", k.flag}});
+      list.push_back({{"name", info.name}, {"title", info.summary}, {"kind", is_family(info.name) ? "family" : "design"},
+                      {"keys", keys}});
+    }
+    return to_js(list);
+  });
+}
+
+json insensitivity_json(const Insensitivity& i) {
+  return {{"vtol", i.vtol}, {"width", i.width}, {"lower_hz", i.lower_hz}, {"upper_hz", i.upper_hz},
+          {"upper_capped", i.upper_capped}};
+}
+
+// The object `inshape design SPEC --json` prints (cli/design.cpp, cli/common.cpp report_json): the
+// node tests compare the two key by key.
+val design(std::string spec, val mode_js) {
+  return guarded([&] {
+    const Mode mode = mode_of(mode_js);
+    const ShaperSpecInfo* info = shaper_registry().find(spec.substr(0, spec.find(':')));
+    if (!info && (spec.empty() || spec.front() != '@')) shaper_registry().resolve(spec);  // throws, naming the known
+    double vtol = 0.05;
+    if (info)
+      if (const auto v = shaper_registry().resolve(spec).find("vtol")) vtol = *v;
+    const ParsedShaper parsed = parse_shaper_detailed(spec, mode);
+    const ShaperReport r = report(parsed.shaper, mode, vtol);
+    json j = {{"frequency_hz", r.design.frequency_hz()},
+              {"damping", r.design.damping()},
+              {"period_s", r.design.period()},
+              {"amplitudes", r.shaper.amplitudes()},
+              {"times", r.shaper.times()},
+              {"impulses", r.shaper.size()},
+              {"duration", r.duration_s},
+              {"duration_periods", r.duration_periods},
+              {"sum", r.sum},
+              {"normalized_overtravel", r.normalized_overtravel},
+              {"residual_vibration_at_design", r.residual_vibration_at_design},
+              {"max_partial_sum", r.max_partial_sum},
+              {"min_partial_sum", r.min_partial_sum},
+              {"insensitivity", insensitivity_json(r.insensitivity)},
+              {"insensitivity_5pct", insensitivity_json(r.insensitivity_5pct)}};
+    j["family"] = parsed.name, j["title"] = info ? info->summary : "shaper read from " + spec.substr(1);
+    j["spec"] = spec, j["times_unit"] = "s";
+    if (is_family(parsed.name)) j["source"] = family_info(parsed.name).source;
+    if (parsed.design) {
+      const DesignResult& d = *parsed.design;
+      json bands = json::array();
+      for (const BandReport& b : d.bands)
+        bands.push_back({{"frequency_lo_hz", b.frequency_lo_hz}, {"frequency_hi_hz", b.frequency_hi_hz},
+                         {"damping_lo", b.damping_lo}, {"damping_hi", b.damping_hi}, {"vtol", b.vtol},
+                         {"max_vibration", b.max_vibration}});
+      json table = json::array();
+      for (const ImpulseCountRow& row : d.impulse_table)
+        table.push_back({{"impulses", row.impulses}, {"feasible", row.feasible},
+                         {"duration", row.feasible ? json(row.duration_s) : json(nullptr)}});
+      j.update(json{{"n", d.impulses},
+                    {"bands", bands},
+                    {"certification", {{"certified", d.max_constraint_violation <= 1.0},
+                                       {"max_constraint_violation", d.max_constraint_violation},
+                                       {"vibration_at_modes", d.vibration_at_modes},
+                                       {"reference_period_s", d.reference_period_s}}},
+                    {"solver", {{"algorithm", d.algorithm}, {"status", d.solver_status}, {"starts", d.starts_run},
+                                {"certified_starts", d.certified_starts}, {"exchange_rounds", d.exchange_rounds},
+                                {"evaluations", d.evaluations}, {"path", d.solver_path}}},
+                    {"solve_time_s", d.solve_time_s},
+                    {"impulse_table", table}});
+    } else if (parsed.name == "zv-zo") {
+      j["source"] = "Table I fit (docs/table1.md)";
+    }
+    return to_js(j);
+  });
+}
+
+val residual_vibration_js(val shaper, val frequencies, double damping) {
+  return guarded([&] {
+    const Shaper s = shaper_of(shaper, "shaper");
+    const std::vector<double> f = numbers(frequencies, "frequencies_hz");
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (!(f[i] > 0) || !std::isfinite(f[i])) bad(fmt::format("frequencies_hz[{}] must be a finite number > 0, got {}", i, f[i]));
+    if (!(damping >= 0 && damping < 1)) bad(fmt::format("damping must be in [0, 1), got {}", damping));
+    return to_js(residual_vibration(s, f, damping));
+  });
+}
+
+val damping_sensitivity_js(val shaper, double frequency_hz, val dampings) {
+  return guarded([&] {
+    const Shaper s = shaper_of(shaper, "shaper");
+    const Mode m(frequency_hz);  // validates the frequency
+    const std::vector<double> z = numbers(dampings, "dampings");
+    std::vector<double> out(z.size());
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      if (!(z[i] >= 0 && z[i] < 1)) bad(fmt::format("dampings[{}] must be in [0, 1), got {}", i, z[i]));
+      out[i] = residual_vibration(s, m.omega(), z[i]);
+    }
+    return to_js(out);
+  });
+}
+
+double overtravel_js(val shaper, double speed) {
+  return guarded([&] {
+    if (!std::isfinite(speed)) bad(fmt::format("speed_m_s must be a finite number, got {}", speed));
+    return shaper_of(shaper, "shaper").overtravel(speed);
+  });
+}
+
+CraneParameters crane_of(const val& o, const std::string& what) {
+  CraneParameters c;
+  c.cable_length = number_or(o, "cable_length_m", number_or(o, "cable_length", c.cable_length, what), what);
+  c.gravity = number_or(o, "gravity", c.gravity, what);
+  c.damping = number_or(o, "damping", c.damping, what);
+  c.max_velocity = number_or(o, "max_velocity", c.max_velocity, what);
+  c.hook_mass = number_or(o, "hook_mass", c.hook_mass, what);
+  c.payload_mass = number_or(o, "payload_mass", c.payload_mass, what);
+  c.rigging_length = number_or(o, "rigging_length", c.rigging_length, what);
+  return c;
+}
+
+val samples_js(const std::vector<Sample>& samples) {
+  std::vector<double> t, v, x, p, a;
+  for (const Sample& s : samples)
+    t.push_back(s.t), v.push_back(s.commanded_velocity), x.push_back(s.trolley_x), p.push_back(s.payload_x),
+        a.push_back(s.angle);
+  val out = val::object();
+  out.set("t", to_js(t)), out.set("commanded_velocity", to_js(v)), out.set("trolley_x", to_js(x));
+  out.set("payload_x", to_js(p)), out.set("angle", to_js(a));
+  return out;
+}
+
+// A move of `distance` at max_velocity with ramps of ramp_time (unshaped: a trapezoid whose stop-now
+// instant is distance / v), shaped exactly in continuous time, on the nonlinear crane.
+val shaped_trapezoid(val shaper, val o) {
+  return guarded([&] {
+    const std::string what = "shaped_trapezoid";
+    const Shaper s = shaper_of(shaper, "shaper");
+    const double v = number(o, "max_velocity", what), ramp = number_or(o, "ramp_time", 0.0, what);
+    const double distance = number(o, "distance", what);
+    if (!(v > 0) || !std::isfinite(v)) bad(fmt::format("{}: max_velocity must be a finite number > 0, got {}", what, v));
+    if (!(ramp >= 0) || !std::isfinite(ramp)) bad(fmt::format("{}: ramp_time must be >= 0, got {}", what, ramp));
+    const double stop = distance / v;
+    if (!(stop >= ramp) || !std::isfinite(stop))
+      bad(fmt::format("{}: distance must be at least max_velocity x ramp_time ({} m), got {}", what, v * ramp, distance));
+    CraneParameters crane = crane_of(o, what);
+    crane.max_velocity = v;
+    const VelocityProfile shaped = shape(VelocityProfile::trapezoid(0.0, v, ramp, stop), s);
+    SimulationOptions so;
+    so.output_period = number_or(o, "dt", 0.01, what);
+    so.end_time = number_or(o, "end_time", stop + ramp + s.duration() + 3 * pendulum_mode(crane).period(), what);
+    so.relative_tolerance = 1e-8, so.absolute_tolerance = 1e-10;  // plotting accuracy
+    if (so.end_time / so.output_period > 2e6) bad(fmt::format("{}: more than 2e6 samples (end_time / dt)", what));
+    return samples_js(simulate(crane, CraneModel::kNonlinear, shaped, so));
+  });
+}
+
+CraneModel model_of(const std::string& name) {
+  if (name == "linear") return CraneModel::kLinear;
+  if (name == "nonlinear") return CraneModel::kNonlinear;
+  if (name == "double_pendulum") return CraneModel::kDoublePendulum;
+  bad(fmt::format("scenario: model must be linear, nonlinear or double_pendulum, got '{}'", name));
+}
+
+val run_scenario_js(val o) {
+  return guarded([&] {
+    const std::string what = "scenario";
+    Scenario sc;
+    sc.crane = crane_of(has(o, "crane") ? o["crane"] : o, what);
+    if (has(o, "model")) sc.model = model_of(text(o, "model", what));
+    sc.ramp_time = number_or(o, "ramp_time", sc.ramp_time, what);
+    sc.stop_time = number_or(o, "stop_time", sc.stop_time, what);
+    sc.settle_time = number_or(o, "settle_time", sc.settle_time, what);
+    sc.output_period = number_or(o, "output_period", sc.output_period, what);
+    sc.keep_trajectory = has(o, "keep_trajectory") && o["keep_trajectory"].as<bool>();
+    const Mode mode = pendulum_mode(sc.crane);  // spec strings are designed for the crane's pendulum
+    if (has(o, "accel")) sc.accel = shaper_of(o["accel"], "scenario.accel", mode);
+    if (has(o, "decel")) sc.decel = shaper_of(o["decel"], "scenario.decel", mode);
+    const Metrics m = run_scenario(sc);
+    val out = val::object();
+    out.set("trolley_overtravel_final", m.trolley_overtravel_final);
+    out.set("trolley_overtravel_max", m.trolley_overtravel_max);
+    out.set("payload_overshoot_max", m.payload_overshoot_max);
+    out.set("payload_offset_final", m.payload_offset_final);
+    out.set("residual_amplitude", m.residual_amplitude);
+    out.set("max_swing_angle", m.max_swing_angle);
+    out.set("command_end_time", m.command_end_time);
+    if (sc.keep_trajectory) out.set("trajectory", samples_js(m.trajectory));
+    return out;
+  });
+}
+
+ChangePolicy policy_of(const val& o, const std::string& what) {
+  if (!has(o, "policy")) return ChangePolicy::kBalanced;
+  const std::string p = text(o, "policy", what);
+  if (p == "balanced") return ChangePolicy::kBalanced;
+  if (p == "paper") return ChangePolicy::kPaper;
+  bad(fmt::format("{}: policy must be balanced or paper, got '{}'", what, p));
+}
+
+bool estop_of(const val& o) {
+  return (has(o, "estop") && o["estop"].as<bool>()) ||
+         (has(o, "decel_spec") && o["decel_spec"].typeOf().as<std::string>() == "string" &&
+          o["decel_spec"].as<std::string>() == "estop");
+}
+
+// issue 14's exporter, as `inshape export` (cli/export.cpp), returning the files' text.
+val export_filter_js(std::string format, val o) {
+  return guarded([&] {
+    const std::string what = "export_filter";
+    const ExportFormat f = export_format_from_name(format);
+    const Mode mode = mode_of(o["mode"]);
+    FilterConfig config;
+    config.sample_period = number(o, "sample_time_s", what);
+    if (!(config.sample_period > 0) || !std::isfinite(config.sample_period))
+      bad(fmt::format("{}: sample_time_s must be a finite number > 0, got {}", what, config.sample_period));
+    config.mode = mode;
+    const std::string accel = text(o, "accel_spec", what);
+    config.accel_shaper = shaper_from_name(accel, mode);
+    config.estop = estop_of(o);
+    std::string decel;
+    if (!config.estop && has(o, "decel_spec")) {
+      decel = text(o, "decel_spec", what);
+      config.decel_shaper = shaper_from_name(decel, mode);
+    }
+    config.policy = policy_of(o, what);
+    const std::string name = has(o, "name") ? text(o, "name", what) : "inshape_filter";
+    const auto files = export_filter(describe_filter(config, name, accel, decel), f);
+    val list = val::array();
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      val file = val::object();
+      file.set("name", files[i].filename), file.set("text", files[i].contents);
+      list.set(i, file);
+    }
+    val out = val::object();
+    out.set("files", list);
+    return out;
+  });
+}
+
+std::string status_text(Status s) {
+  if (s == Status::kOk) return "ok";
+  static const std::pair<Status, const char*> names[] = {
+      {Status::kVelocityLimit, "velocity_limit"},       {Status::kAccelerationLimit, "acceleration_limit"},
+      {Status::kInvalidCommand, "invalid_command"},     {Status::kRetunePending, "retune_pending"},
+      {Status::kRetuneRejected, "retune_rejected"},     {Status::kSizeMismatch, "size_mismatch"},
+      {Status::kCommandOutOfRange, "command_out_of_range"}, {Status::kPredictionEstimate, "prediction_estimate"}};
+  std::string out;
+  for (const auto& [flag, name] : names)
+    if (has(s, flag)) out += (out.empty() ? "" : "|") + std::string(name);
+  return out;
+}
+
+// The operator filter (filter.hpp) for a page: built from spec strings, retuned by spec strings.
+class WebFilter {
+ public:
+  explicit WebFilter(const val& o) {
+    const std::string what = "OperatorFilter";
+    Mode mode = mode_of(o["mode"]);
+    FilterConfig c;
+    c.sample_period = number(o, "sample_time_s", what);
+    c.mode = mode;
+    accel_ = text(o, "accel_spec", what);
+    c.accel_shaper = parse_shaper(accel_, mode);
+    c.estop = estop_of(o);
+    if (!c.estop && has(o, "decel_spec")) {
+      decel_ = text(o, "decel_spec", what);
+      c.decel_shaper = parse_shaper(decel_, mode);
+    }
+    c.policy = policy_of(o, what);
+    c.max_command = number_or(o, "max_command", c.max_command, what);
+    // Room for live retuning (hoisting lengthens the shapers): by default three times the first
+    // shapers' duration (a cable up to 9x longer), or what the page asks.
+    const double longest = c.accel_shaper.duration() + (c.decel_shaper ? c.decel_shaper->duration() : 0.0);
+    c.max_shaper_duration_s = number_or(o, "max_shaper_duration_s", 3 * longest + 4 * c.sample_period, what);
+    filter_ = std::make_unique<OperatorFilter>(c);
+  }
+
+  val update(double command) {
+    FilterOutput out;
+    Status s = Status::kOk;
+    if (estopped_) {
+      out.position = estop_position_, out.predicted_stop = estop_position_;
+    } else {
+      s = filter_->update(command, out);
+    }
+    val r = val::object();
+    r.set("velocity", out.velocity);
+    r.set("position", out.position);
+    r.set("predicted_stop", out.predicted_stop);
+    r.set("status", estopped_ ? std::string("estop") : status_text(s));
+    r.set("status_code", static_cast<std::uint32_t>(s));
+    last_position_ = out.position;
+    return r;
+  }
+
+  val retune(const val& o) {
+    return guarded([&] {
+      const std::string what = "OperatorFilter.retune";
+      const Mode mode = mode_of(o["mode"]);
+      if (has(o, "accel_spec")) accel_ = text(o, "accel_spec", what);
+      if (has(o, "decel_spec")) decel_ = text(o, "decel_spec", what);
+      const Shaper accel = parse_shaper(accel_, mode);
+      std::optional<Shaper> decel;
+      if (!decel_.empty()) decel = parse_shaper(decel_, mode);
+      const Status s = filter_->retune(filter_->prepare(accel, decel, mode));
+      if (has(s, Status::kRetuneRejected))
+        bad(fmt::format("{}: the new shapers do not fit the filter's capacity ({} samples; give max_shaper_duration_s "
+                        "at construction)", what, filter_->capacity_samples()));
+      val r = val::object();
+      r.set("status", status_text(s)), r.set("status_code", static_cast<std::uint32_t>(s));
+      return r;
+    });
+  }
+
+  // E-stop: the drive brakes at once, the output is 0 and the position held until reset().
+  void estop() {
+    estopped_ = true;
+    estop_position_ = last_position_;
+  }
+  void reset() {
+    filter_->reset();
+    estopped_ = false;
+    last_position_ = 0.0;
+  }
+  double predicted_stop() { return estopped_ ? estop_position_ : filter_->predicted_stop(); }
+  double sample_time_s() const { return filter_->sample_period(); }
+  unsigned capacity_samples() const { return static_cast<unsigned>(filter_->capacity_samples()); }
+
+ private:
+  std::unique_ptr<OperatorFilter> filter_;
+  std::string accel_, decel_;
+  bool estopped_ = false;
+  double estop_position_ = 0.0, last_position_ = 0.0;
+};
+
+WebFilter* make_filter(val o) {
+  return guarded([&] { return new WebFilter(o); });
+}
+
+// The real-time nonlinear crane (crane_stepper.hpp).
+class WebCrane {
+ public:
+  explicit WebCrane(const val& o) : stepper_(crane_of(o, "Crane"), options(o)) {}
+
+  val step(double v, double dt) {
+    return guarded([&] { return state_js(stepper_.step(v, dt)); });
+  }
+  void hoist(double rate) {
+    guarded([&] { stepper_.set_hoist_rate(rate); });
+  }
+  void set_cable_length(double l) {
+    guarded([&] { stepper_.set_cable_length(l); });
+  }
+  val state() const { return state_js(stepper_.state()); }
+  void reset() { stepper_.reset(); }
+
+ private:
+  static sim::CraneStepper::Options options(const val& o) {
+    sim::CraneStepper::Options opt;
+    opt.max_step = number_or(o, "max_step", opt.max_step, "Crane");
+    opt.min_cable_length = number_or(o, "min_cable_length_m", opt.min_cable_length, "Crane");
+    opt.max_cable_length = number_or(o, "max_cable_length_m", opt.max_cable_length, "Crane");
+    return opt;
+  }
+  static val state_js(const sim::CraneState& s) {
+    val r = val::object();
+    r.set("t", s.t), r.set("trolley_x", s.trolley_x), r.set("trolley_v", s.trolley_v);
+    r.set("payload_x", s.payload_x), r.set("payload_y", s.payload_y), r.set("angle", s.angle);
+    r.set("angular_velocity", s.angular_velocity), r.set("cable_length_m", s.cable_length);
+    r.set("hoist_rate", s.hoist_rate);
+    return r;
+  }
+  sim::CraneStepper stepper_;
+};
+
+WebCrane* make_crane(val o) {
+  return guarded([&] { return new WebCrane(o); });
+}
+
+}  // namespace
+}  // namespace inshape::web
+
+EMSCRIPTEN_BINDINGS(inshape) {
+  using namespace emscripten;
+  using namespace inshape::web;
+  constant("version", std::string(inshape::kVersion));
+  function("vocabulary", &vocabulary);
+  function("design", &design);
+  function("residual_vibration", &residual_vibration_js);
+  function("damping_sensitivity", &damping_sensitivity_js);
+  function("overtravel", &overtravel_js);
+  function("shaped_trapezoid", &shaped_trapezoid);
+  function("run_scenario", &run_scenario_js);
+  function("export_filter", &export_filter_js);
+  class_<WebFilter>("OperatorFilter")
+      .constructor(&make_filter, allow_raw_pointers())
+      .function("update", &WebFilter::update)
+      .function("retune", &WebFilter::retune)
+      .function("estop", &WebFilter::estop)
+      .function("reset", &WebFilter::reset)
+      .function("predicted_stop", &WebFilter::predicted_stop)
+      .function("sample_time_s", &WebFilter::sample_time_s)
+      .function("capacity_samples", &WebFilter::capacity_samples);
+  class_<WebCrane>("Crane")
+      .constructor(&make_crane, allow_raw_pointers())
+      .function("step", &WebCrane::step)
+      .function("hoist", &WebCrane::hoist)
+      .function("set_cable_length", &WebCrane::set_cable_length)
+      .function("state", &WebCrane::state)
+      .function("reset", &WebCrane::reset);
+}

@@ -1,0 +1,207 @@
+// The WebAssembly module under node against the native CLI (build/bin/inshape): designs, analysis,
+// the operator filter on a jittery trace, errors, the real-time crane. Run by `make web-test`:
+//   NODE_PATH=/usr/share/nodejs INSHAPE_WEB_DIR=build/web INSHAPE_CLI=build/bin/inshape \
+//     node --no-experimental-fetch --test web/tests/node/
+'use strict';
+const test = require('node:test');
+const assert = require('node:assert/strict');
+const path = require('node:path');
+const fs = require('node:fs');
+const os = require('node:os');
+const { execFileSync, spawnSync } = require('node:child_process');
+
+const webDir = path.resolve(process.env.INSHAPE_WEB_DIR || 'build/web');
+const cli = path.resolve(process.env.INSHAPE_CLI || 'build/bin/inshape');
+const createInshape = require(path.join(webDir, 'inshape.js'));
+let M;
+test.before(async () => { M = await createInshape(); });
+
+function runCli(args) {
+  return execFileSync(cli, args, { encoding: 'utf8', maxBuffer: 64 << 20 });
+}
+
+// Every number of `expected` (recursively) equals `actual`'s to 1e-9 (relative above 1); keys
+// listed in `skip` are timings or solver bookkeeping that legitimately differ between builds.
+function assertClose(actual, expected, where, skip = new Set()) {
+  if (typeof expected === 'number') {
+    assert.equal(typeof actual, 'number', `${where}: not a number`);
+    const tol = 1e-9 * Math.max(1, Math.abs(expected));
+    assert.ok(Math.abs(actual - expected) <= tol, `${where}: ${actual} != ${expected}`);
+  } else if (Array.isArray(expected)) {
+    assert.ok(Array.isArray(actual), `${where}: not an array`);
+    assert.equal(actual.length, expected.length, `${where}: length`);
+    expected.forEach((e, i) => assertClose(actual[i], e, `${where}[${i}]`, skip));
+  } else if (expected !== null && typeof expected === 'object') {
+    for (const k of Object.keys(expected)) {
+      if (skip.has(k)) continue;
+      assert.ok(k in actual, `${where}.${k} missing`);
+      assertClose(actual[k], expected[k], `${where}.${k}`, skip);
+    }
+  } else {
+    assert.equal(actual, expected, where);
+  }
+}
+
+const timing = new Set(['solve_time_s', 'evaluations', 'exchange_rounds', 'starts', 'certified_starts']);
+const specs = ['zv', 'zvd', 'ei:vtol=0.02', 'zv-zo', 'zv-zo:fit', 'si-zo:insensitivity=0.3', 'sna:negative=0.5',
+               'zvdn:n=4', 'ei2'];
+const modes = [
+  [{ frequency_hz: 0.7, damping: 0.05 }, ['--frequency', '0.7', '--damping', '0.05']],
+  [{ cable_length_m: 5 }, ['--cable-length', '5']],
+];
+
+test('design() equals `inshape design SPEC --json`', () => {
+  let count = 0;
+  for (const spec of specs) {
+    for (const [mode, args] of modes) {
+      const expected = JSON.parse(runCli(['design', spec, ...args, '--json']));
+      const actual = M.design(spec, mode);
+      assertClose(actual, expected, `${spec} ${JSON.stringify(mode)}`, timing);
+      assert.deepEqual(Object.keys(actual).sort(), Object.keys(expected).sort(), `${spec}: the same keys`);
+      count++;
+    }
+  }
+  assert.equal(count, specs.length * modes.length);
+});
+
+test('vocabulary() lists what `inshape design --list --json` lists', () => {
+  const expected = JSON.parse(runCli(['design', '--list', '--json'])).shapers;
+  const actual = M.vocabulary();
+  assert.deepEqual(actual.map((e) => e.name), expected.map((e) => e.name));
+  for (let i = 0; i < expected.length; i++) {
+    assert.equal(actual[i].title, expected[i].summary);
+    assert.deepEqual(actual[i].keys.map((k) => k.key), expected[i].keys.map((k) => k.name));
+    assert.deepEqual(actual[i].keys.map((k) => k.default), expected[i].keys.map((k) => k.default));
+  }
+  assert.equal(actual.find((e) => e.name === 'zv').kind, 'family');
+  assert.equal(actual.find((e) => e.name === 'si-zo').kind, 'design');
+});
+
+test('residual_vibration() equals the CLI analyze curve', () => {
+  const shaper = M.design('ei:vtol=0.03', { frequency_hz: 0.8, damping: 0.02 });
+  const out = JSON.parse(runCli(['analyze', '--amplitudes', shaper.amplitudes.join(','), '--times',
+                                 shaper.times.join(','), '--frequency', '0.8', '--damping', '0.02',
+                                 '--curve', '0.2:2:37', '--json']));
+  const v = M.residual_vibration(shaper, out.curve.frequency_hz, 0.02);
+  assertClose(v, out.curve.vibration, 'V');
+  assert.ok(Math.max(...v) > 0.5 && Math.min(...v) < 0.01, 'the curve spans the notch');
+  // damping_sensitivity at the design frequency and the design damping is V at the mode.
+  const [atDesign] = M.damping_sensitivity(shaper, 0.8, [0.02]);
+  assertClose(atDesign, out.residual_vibration_at_design, 'V(design)');
+  // seed eq 1: a ZV-ZO stop travels as far as the unshaped one; ZV's overtravel is v tau / 2 x 1/2.
+  assert.ok(Math.abs(M.overtravel(M.design('zv-zo', { frequency_hz: 0.5 }), 0.35)) < 1e-12);
+  assertClose(M.overtravel(M.design('zv', { frequency_hz: 0.5 }), 0.35), 0.35 * 0.5 * 1.0, 'ZV x+');
+});
+
+test('OperatorFilter equals `inshape shape` on a jittery trace', () => {
+  const ts = 0.01, n = 1500;
+  let seed = 7;
+  const rand = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648) - 0.5;
+  const rows = ['t,v'];
+  const cmd = [];
+  for (let k = 0; k < n; k++) {
+    const t = k * ts;
+    const base = t < 0.8 ? 0.4 * t : t < 6 ? 0.32 : t < 6.3 ? 0.1 : t < 9 ? -0.25 : 0;
+    const v = t < 11 ? Math.round((base + 0.01 * rand()) * 1e6) / 1e6 : 0;  // 6 decimals, as written
+    cmd.push(v);
+    rows.push(`${t.toFixed(2)},${v}`);
+  }
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inshape-web-'));
+  const input = path.join(dir, 'trace.csv');
+  fs.writeFileSync(input, rows.join('\n') + '\n');
+  for (const [accel, decel, policy] of [['zv', 'zv-zo', 'balanced'], ['ei', 'si-zo:insensitivity=0.3', 'paper']]) {
+    const csv = runCli(['shape', '--input', input, '--output', '-', '--sample-time', String(ts), '--cable-length', '5',
+                        '--accel-shaper', accel, '--decel-shaper', decel, '--policy', policy, '--position',
+                        '--input-kind', 'samples']).trim().split('\n').slice(1).map((l) => l.split(',').map(Number));
+    assert.ok(csv.length >= n, 'the CLI shaped every sample');
+    const f = new M.OperatorFilter({ accel_spec: accel, decel_spec: decel, mode: { cable_length_m: 5 },
+                                     sample_time_s: ts, policy });
+    let worst = 0, moved = 0;
+    for (let k = 0; k < csv.length; k++) {
+      const out = f.update(k < n ? cmd[k] : 0);
+      assert.equal(out.status, 'ok');
+      worst = Math.max(worst, Math.abs(out.velocity - csv[k][1]), Math.abs(out.position - csv[k][2]));
+      moved = Math.max(moved, Math.abs(out.position));
+    }
+    f.delete();
+    assert.ok(moved > 1, `${accel}/${decel}: the crane moved`);
+    assert.ok(worst < 1e-9, `${accel}/${decel}: worst difference ${worst}`);
+  }
+  fs.rmSync(dir, { recursive: true });
+});
+
+test('OperatorFilter: predicted stop, retune, estop', () => {
+  const f = new M.OperatorFilter({ accel_spec: 'zv', decel_spec: 'zv-zo', mode: { cable_length_m: 5 },
+                                   sample_time_s: 0.01 });
+  let out;
+  for (let k = 0; k < 500; k++) out = f.update(0.3);
+  const predicted = out.predicted_stop;
+  for (let k = 0; k < 1000; k++) out = f.update(0);
+  assert.ok(Math.abs(out.position - predicted) < 1e-9, `stopped at ${out.position}, predicted ${predicted}`);
+  assert.equal(f.retune({ mode: { cable_length_m: 3 } }).status, 'ok');
+  for (let k = 0; k < 100; k++) out = f.update(0.2);
+  f.estop();
+  const held = f.update(0.2);
+  assert.equal(held.status, 'estop');
+  assert.equal(held.velocity, 0);
+  f.reset();
+  assert.equal(f.update(0).position, 0);
+  f.delete();
+});
+
+test('errors arrive as JS Error with the library message', () => {
+  const cliError = (args) => spawnSync(cli, args, { encoding: 'utf8' }).stderr;
+  for (const [spec, mode, args] of [['nosuch', { frequency_hz: 1 }, ['--frequency', '1']],
+                                    ['ei:vtol=2', { frequency_hz: 1 }, ['--frequency', '1']],
+                                    ['zv', { frequency_hz: -1 }, ['--frequency=-1']]]) {
+    assert.throws(() => M.design(spec, mode), (e) => {
+      assert.ok(e instanceof Error);
+      assert.ok(e.message.length > 10);
+      assert.ok(cliError(['design', spec, ...args]).includes(e.message), `CLI says the same: ${e.message}`);
+      return true;
+    });
+  }
+  assert.throws(() => M.design('zv', {}), /exactly one of frequency_hz, period_s, cable_length_m/);
+  assert.throws(() => M.residual_vibration({ amplitudes: [1], times: [0, 1] }, [1], 0), /1 amplitudes but 2 times/);
+  assert.throws(() => new M.OperatorFilter({ accel_spec: 'zv', mode: { frequency_hz: 1 }, sample_time_s: 0 }), Error);
+  const c = new M.Crane({ cable_length_m: 5 });
+  assert.throws(() => c.step(0.1, 0), /time step/);
+  c.delete();
+  // The module still works after errors.
+  assert.equal(M.design('zv', { frequency_hz: 1 }).amplitudes.length, 2);
+});
+
+test('Crane: the stepper moves, swings, hoists', () => {
+  const c = new M.Crane({ cable_length_m: 5, damping: 0 });
+  let s;
+  for (let k = 0; k < 100; k++) s = c.step(0.3, 0.01);  // 1 s at 0.3 m/s
+  assert.ok(Math.abs(s.trolley_x - 0.3) < 1e-12);
+  assert.ok(s.angle < -0.01, 'the payload lags behind the trolley');
+  assert.ok(s.payload_x < s.trolley_x);
+  // Unshaped start from rest: the payload swings about the trolley with amplitude v / w.
+  let peak = 0;
+  for (let k = 0; k < 500; k++) { s = c.step(0.3, 0.01); peak = Math.max(peak, s.trolley_x - s.payload_x); }
+  const w = Math.sqrt(9.80665 / 5);
+  assert.ok(Math.abs(peak - 0.3 / w) < 0.003, `peak sway ${peak} vs v/w ${0.3 / w}`);
+  c.hoist(-0.5);
+  for (let k = 0; k < 200; k++) s = c.step(0, 0.01);
+  assert.ok(Math.abs(s.cable_length_m - 4) < 1e-9);
+  c.set_cable_length(6);
+  assert.equal(c.state().cable_length_m, 6);
+  c.reset();
+  assert.equal(c.state().trolley_x, 0);
+  c.delete();
+});
+
+test('shaped_trapezoid and run_scenario: the ZV-ZO stop overtravels like the unshaped one', () => {
+  const zvzo = M.design('zv-zo', { cable_length_m: 5 });
+  const r = M.shaped_trapezoid(zvzo, { max_velocity: 0.35, ramp_time: 0.5, distance: 3, cable_length_m: 5, dt: 0.01 });
+  const end = r.trolley_x[r.trolley_x.length - 1];
+  assert.ok(Math.abs(end - 3) < 1e-6, `the move ends at ${end}`);
+  const m = M.run_scenario({ crane: { cable_length: 5 }, model: 'linear', ramp_time: 0.5, stop_time: 20,
+                             accel: 'zv', decel: 'zv-zo', settle_time: 30 });
+  const u = M.run_scenario({ crane: { cable_length: 5 }, model: 'linear', ramp_time: 0.5, stop_time: 20,
+                             settle_time: 30 });
+  assert.ok(Math.abs(m.trolley_overtravel_final - u.trolley_overtravel_final) < 1e-9);
+  assert.ok(m.residual_amplitude < 0.01 * u.residual_amplitude);
+});
