@@ -54,6 +54,9 @@ auto guarded(F&& f) -> decltype(f()) {
 
 [[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
 
+// typeof (val::isNumber/isString need JS glue that emscripten 3.1.6 does not link).
+bool is_a(const val& v, const char* type) { return v.typeOf().as<std::string>() == type; }
+
 bool has(const val& o, const char* key) {
   if (o.isUndefined() || o.isNull()) return false;
   const val v = o[key];
@@ -63,7 +66,7 @@ bool has(const val& o, const char* key) {
 double number(const val& o, const char* key, const std::string& what) {
   if (!has(o, key)) bad(fmt::format("{}: '{}' is required", what, key));
   const val v = o[key];
-  if (v.typeOf().as<std::string>() != "number") bad(fmt::format("{}: '{}' must be a number", what, key));
+  if (!is_a(v, "number")) bad(fmt::format("{}: '{}' must be a number", what, key));
   return v.as<double>();
 }
 double number_or(const val& o, const char* key, double fallback, const std::string& what) {
@@ -72,26 +75,23 @@ double number_or(const val& o, const char* key, double fallback, const std::stri
 std::string text(const val& o, const char* key, const std::string& what) {
   if (!has(o, key)) bad(fmt::format("{}: '{}' is required", what, key));
   const val v = o[key];
-  if (v.typeOf().as<std::string>() != "string") bad(fmt::format("{}: '{}' must be a string", what, key));
+  if (!is_a(v, "string")) bad(fmt::format("{}: '{}' must be a string", what, key));
   return v.as<std::string>();
 }
 
 std::vector<double> numbers(const val& array, const std::string& what) {
   if (!val::global("Array").call<bool>("isArray", array)) bad(fmt::format("{} must be an array of numbers", what));
-  const auto n = array["length"].as<unsigned>();
-  std::vector<double> out(n);
-  for (unsigned i = 0; i < n; ++i) {
-    const val v = array[i];
-    if (v.typeOf().as<std::string>() != "number") bad(fmt::format("{}[{}] must be a number", what, i));
-    out[i] = v.as<double>();
-  }
+  // One copy through a Float64Array (element by element through val costs ~1 us each); what is not
+  // a number arrives as NaN and is reported as such.
+  std::vector<double> out = emscripten::convertJSArrayToNumberVector<double>(array);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (std::isnan(out[i]) && !is_a(array[i], "number")) bad(fmt::format("{}[{}] must be a number", what, i));
   return out;
 }
 
 val to_js(const std::vector<double>& v) {
-  val a = val::array();
-  for (std::size_t i = 0; i < v.size(); ++i) a.set(i, v[i]);
-  return a;
+  // A copy out of wasm memory into a plain JS array (no view kept: memory growth would detach it).
+  return val::global("Array").call<val>("from", val(emscripten::typed_memory_view(v.size(), v.data())));
 }
 val to_js(const json& j) { return val::global("JSON").call<val>("parse", val(j.dump())); }
 
@@ -112,7 +112,7 @@ Mode mode_of(const val& m) {
 
 // {amplitudes, times} [s] -> Shaper; or a spec string designed for `mode` where one is given.
 Shaper shaper_of(const val& s, const std::string& what, const std::optional<Mode>& mode = std::nullopt) {
-  if (!s.isUndefined() && !s.isNull() && s.typeOf().as<std::string>() == "string") {
+  if (is_a(s, "string")) {
     if (!mode) bad(fmt::format("{}: a spec string needs a mode here; give {{amplitudes, times}}", what));
     return parse_shaper(s.as<std::string>(), *mode);
   }
@@ -338,7 +338,7 @@ ChangePolicy policy_of(const val& o, const std::string& what) {
 
 bool estop_of(const val& o) {
   return (has(o, "estop") && o["estop"].as<bool>()) ||
-         (has(o, "decel_spec") && o["decel_spec"].typeOf().as<std::string>() == "string" &&
+         (has(o, "decel_spec") && is_a(o["decel_spec"], "string") &&
           o["decel_spec"].as<std::string>() == "estop");
 }
 
@@ -389,6 +389,12 @@ std::string status_text(Status s) {
   return out;
 }
 
+struct FilterSample {
+  double velocity, position, predicted_stop;
+  std::string status;
+  std::uint32_t status_code;
+};
+
 // The operator filter (filter.hpp) for a page: built from spec strings, retuned by spec strings.
 class WebFilter {
  public:
@@ -414,7 +420,8 @@ class WebFilter {
     filter_ = std::make_unique<OperatorFilter>(c);
   }
 
-  val update(double command) {
+  // A value_object (below): one conversion per call instead of five property sets.
+  FilterSample update(double command) {
     FilterOutput out;
     Status s = Status::kOk;
     if (estopped_) {
@@ -422,14 +429,9 @@ class WebFilter {
     } else {
       s = filter_->update(command, out);
     }
-    val r = val::object();
-    r.set("velocity", out.velocity);
-    r.set("position", out.position);
-    r.set("predicted_stop", out.predicted_stop);
-    r.set("status", estopped_ ? std::string("estop") : status_text(s));
-    r.set("status_code", static_cast<std::uint32_t>(s));
     last_position_ = out.position;
-    return r;
+    return {out.velocity, out.position, out.predicted_stop, estopped_ ? std::string("estop") : status_text(s),
+            static_cast<std::uint32_t>(s)};
   }
 
   val retune(const val& o) {
@@ -481,8 +483,8 @@ class WebCrane {
  public:
   explicit WebCrane(const val& o) : stepper_(crane_of(o, "Crane"), options(o)) {}
 
-  val step(double v, double dt) {
-    return guarded([&] { return state_js(stepper_.step(v, dt)); });
+  sim::CraneState step(double v, double dt) {
+    return guarded([&] { return stepper_.step(v, dt); });
   }
   void hoist(double rate) {
     guarded([&] { stepper_.set_hoist_rate(rate); });
@@ -490,7 +492,7 @@ class WebCrane {
   void set_cable_length(double l) {
     guarded([&] { stepper_.set_cable_length(l); });
   }
-  val state() const { return state_js(stepper_.state()); }
+  sim::CraneState state() const { return stepper_.state(); }
   void reset() { stepper_.reset(); }
 
  private:
@@ -500,14 +502,6 @@ class WebCrane {
     opt.min_cable_length = number_or(o, "min_cable_length_m", opt.min_cable_length, "Crane");
     opt.max_cable_length = number_or(o, "max_cable_length_m", opt.max_cable_length, "Crane");
     return opt;
-  }
-  static val state_js(const sim::CraneState& s) {
-    val r = val::object();
-    r.set("t", s.t), r.set("trolley_x", s.trolley_x), r.set("trolley_v", s.trolley_v);
-    r.set("payload_x", s.payload_x), r.set("payload_y", s.payload_y), r.set("angle", s.angle);
-    r.set("angular_velocity", s.angular_velocity), r.set("cable_length_m", s.cable_length);
-    r.set("hoist_rate", s.hoist_rate);
-    return r;
   }
   sim::CraneStepper stepper_;
 };
@@ -531,6 +525,22 @@ EMSCRIPTEN_BINDINGS(inshape) {
   function("shaped_trapezoid", &shaped_trapezoid);
   function("run_scenario", &run_scenario_js);
   function("export_filter", &export_filter_js);
+  value_object<FilterSample>("FilterSample")
+      .field("velocity", &FilterSample::velocity)
+      .field("position", &FilterSample::position)
+      .field("predicted_stop", &FilterSample::predicted_stop)
+      .field("status", &FilterSample::status)
+      .field("status_code", &FilterSample::status_code);
+  value_object<inshape::sim::CraneState>("CraneState")
+      .field("t", &inshape::sim::CraneState::t)
+      .field("trolley_x", &inshape::sim::CraneState::trolley_x)
+      .field("trolley_v", &inshape::sim::CraneState::trolley_v)
+      .field("payload_x", &inshape::sim::CraneState::payload_x)
+      .field("payload_y", &inshape::sim::CraneState::payload_y)
+      .field("angle", &inshape::sim::CraneState::angle)
+      .field("angular_velocity", &inshape::sim::CraneState::angular_velocity)
+      .field("cable_length_m", &inshape::sim::CraneState::cable_length)
+      .field("hoist_rate", &inshape::sim::CraneState::hoist_rate);
   class_<WebFilter>("OperatorFilter")
       .constructor(&make_filter, allow_raw_pointers())
       .function("update", &WebFilter::update)
