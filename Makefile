@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test web web-test web-test-run demo bench table1 maps sanitize fuzz soak operator-study static-core clean
+.PHONY: all deps configure build test web web-test web-test-run web-screenshots demo bench table1 maps sanitize fuzz soak operator-study static-core clean
 
 all: build
 
@@ -35,6 +35,9 @@ web-test: build
 web-test-run:
 	@JOBS=$(JOBS) bash scripts/build-web $(BUILD_DIR) all
 	@bash scripts/web-test $(BUILD_DIR)
+# The same, with the browser tests' screenshots written to docs/images (the README's pictures).
+web-screenshots: build
+	@INSHAPE_SCREENSHOT_DIR=$(CURDIR)/docs/images $(MAKE) web-test-run
 
 table1: build
 	@$(BUILD_DIR)/bin/inshape_fit_zv_zo $(CURDIR)

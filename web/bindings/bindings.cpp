@@ -232,7 +232,7 @@ val damping_sensitivity_js(val shaper, double frequency_hz, val dampings) {
     std::vector<double> out(z.size());
     for (std::size_t i = 0; i < z.size(); ++i) {
       if (!(z[i] >= 0 && z[i] < 1)) bad(fmt::format("dampings[{}] must be in [0, 1), got {}", i, z[i]));
-      out[i] = residual_vibration(s, m.omega(), z[i]);
+      out[i] = residual_vibration(s, m.frequency_hz(), z[i]);  // Hz (analysis.hpp)
     }
     return to_js(out);
   });
