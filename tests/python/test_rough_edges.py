@@ -148,18 +148,20 @@ MODE = inshape.Mode.from_cable_length(5.0)
 CRANE = inshape.CraneParameters()
 SLOW_MODE = inshape.Mode(1.0, 0.05)
 # name -> (make_call(scale), largest scale). Each must be ONE long C++ call: a loop of short calls
-# would let the other thread run between them even with the GIL held. The designs: a multi-start
-# ZV-ZO from a JSON spec (about 0.3-1 s) and an SI-ZO forced to 9 impulses (its polish falls back to
+# would let the other thread run between them even with the GIL held. The simulations scale by
+# their output rate (a longer end time costs the adaptive integrator little once the crane rests). The designs: a multi-start
+# ZV-ZO from a JSON spec (24 starts per impulse count take ~0.05 s on an idle machine: scaled) and an SI-ZO forced to 9 impulses (its polish falls back to
 # the multi-start: seconds). shaper() and design_result() release the GIL the same way
 # (call_guard / gil_scoped_release in bindings.cpp) and are not timed here to keep CI short.
 GIL_CALLS = {
     "design_spec (multistart)": (lambda k: lambda: inshape.design_spec(
-        {"modes": [{"frequency_hz": 1.0}], "overtravel": "zero", "amplitudes": "bounded", "solver": "multistart"}), 1),
+        {"modes": [{"frequency_hz": 1.0}], "overtravel": "zero", "amplitudes": "bounded", "solver": "multistart",
+         "starts": 24 * k}), 64),
     "design_si_zo": (lambda k: lambda: inshape.design_si_zo(SLOW_MODE, 0.55, 0.05, 9), 1),
     "simulate": (lambda k: lambda: inshape.simulate(CRANE, inshape.VelocityProfile.trapezoid(0, 0.35, 1, 10),
-                                                    model="nonlinear", end_time=20.0 * k, output_period=0.01), 64),
-    "run_scenario": (lambda k: lambda: inshape.run_scenario(CRANE, 0.5, model="nonlinear", settle_time=50.0 * k,
-                                                            output_period=0.01), 64),
+                                                    model="nonlinear", end_time=20.0, output_period=0.01 / k), 256),
+    "run_scenario": (lambda k: lambda: inshape.run_scenario(CRANE, 0.5, model="nonlinear", settle_time=50.0,
+                                                            output_period=0.01 / k), 256),
     "sweep": (lambda k: lambda: inshape.sweep(CRANE, list(np.linspace(0, 2, 4 * k)), ["zv", "zv-zo"],
                                               model="nonlinear"), 32),
     "update_block": (lambda k: (lambda u: lambda: inshape.OperatorFilter(
