@@ -1068,7 +1068,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
         // chosen. Measured against the map's prediction too, when the shortest count's polish
         // landed above it (off its branch): then the next counts are polished as well.
         const double reference = std::min(shortest_solved(), shortest->second * (1 + kBranchSlack));
-        const auto it = std::find_if(solved.begin(), solved.end(), [&](const auto& s) { return s.first == n; });
+        const auto it = std::find_if(solved.begin(), solved.end(), [&](const auto& s) { return s.first == count; });
         if (it != solved.end() && (it->second.objective - reference) / it->second.objective <= spec.improvement_threshold)
           break;
       }
