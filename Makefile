@@ -44,9 +44,10 @@ table1: build
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
 # Regenerates the shipped solution maps of the SI-ZO / SI / UM-SI designer (src/design/design_maps.inc,
-# src/design/maps.hpp) with the multi-start designer over the whole grid (minutes), then rebuilds.
+# src/design/maps.hpp) with the multi-start designer over the whole grid and at the anchors of
+# scripts/design_map_anchors.csv, then rebuilds (about 10 min on 2 idle cores; see docs/performance.md).
 maps: build
-	@$(BUILD_DIR)/bin/inshape_make_design_maps $(CURDIR) $(JOBS)
+	@$(BUILD_DIR)/bin/inshape_make_design_maps --anchors $(CURDIR)/scripts/design_map_anchors.csv $(CURDIR) $(JOBS)
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
 demo: build

@@ -9,8 +9,13 @@
 // (docs/performance.md): 36 min on the loaded machine, 4239 shapers, and it stores long tails of
 // 10-15 impulse shapers of which some do not re-certify, so it is not shipped.
 //
-// Usage: inshape_make_design_maps [--refine [--from-stored]] SRC_DIR [THREADS]
-//   (`make maps` runs stage A, then rebuilds)
+// --anchors FILE adds the anchors (maps.hpp): at each listed off-grid point (family,I,zeta) the
+// multi-start's shaper per count, or the polish of a cell corner's shaper where that is shorter.
+// --from-stored (without --refine) takes stage A from the compiled-in data and only recomputes the
+// anchors: minutes instead of the whole grid, the same file when the data is fresh.
+//
+// Usage: inshape_make_design_maps [--refine] [--from-stored] [--anchors FILE] SRC_DIR [THREADS]
+//   (`make maps` runs stage A and the anchors of scripts/design_map_anchors.csv, then rebuilds)
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -18,8 +23,10 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -92,18 +99,63 @@ int choice(const Task& t) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// The anchors file: lines "family,I,zeta" (family si-zo, si or um-si), '#' comments, blank lines.
+struct AnchorTask {
+  maps::Family family;
+  double insensitivity, damping;
+  bool solved = false;
+  int chosen_n = 0;
+  std::vector<CountSolution> solutions;
+  std::string failure;
+};
+
+std::vector<AnchorTask> read_anchors(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read the anchors file " + path);
+  std::vector<AnchorTask> out;
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    char name[16] = {};
+    double i = 0, z = 0;
+    if (std::sscanf(line.c_str(), " %15[a-z-] , %lf , %lf", name, &i, &z) != 3)
+      throw std::runtime_error(fmt::format("{}:{}: expected family,I,zeta", path, line_no));
+    AnchorTask t{};
+    const std::string f = name;
+    if (f == "si-zo") t.family = maps::Family::kSiZo;
+    else if (f == "si") t.family = maps::Family::kSi;
+    else if (f == "um-si") t.family = maps::Family::kUmSi;
+    else throw std::runtime_error(fmt::format("{}:{}: family '{}' is not si-zo, si or um-si", path, line_no, f));
+    const double i_hi = maps::insensitivity_at(maps::kInsensitivityCount - 1), z_hi = maps::damping_at(maps::kDampingCount - 1);
+    if (!(i >= maps::kInsensitivityLo && i <= i_hi && z >= maps::kDampingLo && z <= z_hi))
+      throw std::runtime_error(fmt::format("{}:{}: I {} or zeta {} outside the grid [{}, {}] x [{}, {}]", path, line_no, i, z,
+                                           maps::kInsensitivityLo, i_hi, maps::kDampingLo, z_hi));
+    t.insensitivity = i, t.damping = z;
+    out.push_back(std::move(t));
+  }
+  std::sort(out.begin(), out.end(), [](const AnchorTask& a, const AnchorTask& b) {
+    return std::tuple(static_cast<int>(a.family), a.insensitivity, a.damping) < std::tuple(static_cast<int>(b.family), b.insensitivity, b.damping);
+  });
+  return out;
+}
+
+int main(int argc, char** argv) try {
   bool from_stored = false, refine = false;
+  std::string anchors_path;
   std::vector<std::string> args;
   for (int k = 1; k < argc; ++k) {
     if (std::string(argv[k]) == "--from-stored") from_stored = true;
     else if (std::string(argv[k]) == "--refine") refine = true;
+    else if (std::string(argv[k]) == "--anchors" && k + 1 < argc) anchors_path = argv[++k];
     else args.push_back(argv[k]);
   }
-  if (args.empty() || args.size() > 2 || (from_stored && !refine)) {
-    std::fprintf(stderr, "usage: %s [--refine [--from-stored]] SOURCE_DIR [THREADS]\n", argv[0]);
+  if (args.empty() || args.size() > 2) {
+    std::fprintf(stderr, "usage: %s [--refine] [--from-stored] [--anchors FILE] SOURCE_DIR [THREADS]\n", argv[0]);
     return 2;
   }
+  std::vector<AnchorTask> anchors = anchors_path.empty() ? std::vector<AnchorTask>{} : read_anchors(anchors_path);
   const std::string root = args[0];
   const unsigned threads = args.size() == 2 ? static_cast<unsigned>(std::stoul(args[1]))
                                             : std::max(1u, std::thread::hardware_concurrency());
@@ -248,6 +300,43 @@ int main(int argc, char** argv) {
     run_pool(reseed);
     continuation(6, true, true, "stage B");
   }
+
+  // Anchors: the multi-start at the point, then the cell corners' shapers polished there (so the
+  // anchor is no worse than what the run time's interpolation would have reached from them).
+  auto anchor_work = [&] {
+    for (std::size_t k; (k = next++) < anchors.size();) {
+      AnchorTask& a = anchors[k];
+      const inshape::DesignSpec spec = maps::grid_spec(a.family, a.insensitivity, a.damping);
+      try {
+        const inshape::DesignResult r = inshape::design_detail::design_multistart(spec, &a.solutions);
+        a.solved = true;
+        a.chosen_n = r.impulses;
+      } catch (const inshape::DesignError& e) {
+        a.failure = e.what();
+      }
+      const auto cell = [](double value, double lo, double step, int count) {
+        return std::clamp(static_cast<int>(std::floor((value - lo) / step)), 0, count - 2);
+      };
+      const int ci = cell(a.insensitivity, maps::kInsensitivityLo, maps::kInsensitivityStep, maps::kInsensitivityCount);
+      const int cj = cell(a.damping, maps::kDampingLo, maps::kDampingStep, maps::kDampingCount);
+      Task t;
+      t.solutions = a.solutions;
+      for (int i = ci; i <= ci + 1; ++i)
+        for (int j = cj; j <= cj + 1; ++j)
+          for (const CountSolution& s : tasks[at(static_cast<int>(a.family), i, j)].solutions)
+            if (const auto p = inshape::design_detail::polish_start(spec, s.impulses)) keep(t, {s.n, *p});
+      a.solutions = std::move(t.solutions);
+      if (!a.solved && !a.solutions.empty()) {  // the multi-start found nothing; a corner's shaper certifies
+        a.solved = true;
+        t.solutions = a.solutions;
+        a.chosen_n = choice(t);
+      }
+      std::lock_guard lock(print);
+      std::fprintf(stderr, "anchor %-6s I %.5f zeta %.3f: %s\n", maps::family_name(a.family), a.insensitivity, a.damping,
+                   a.solved ? fmt::format("n = {} of {} counts", a.chosen_n, a.solutions.size()).c_str() : a.failure.c_str());
+    }
+  };
+  run_pool(anchor_work);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::string rows, values;
@@ -264,19 +353,42 @@ int main(int argc, char** argv) {
       ++shapers;
     }
   }
+  std::string anchor_rows;
+  int anchored = 0;
+  for (const AnchorTask& a : anchors) {
+    if (!a.solved) continue;
+    ++anchored;
+    for (const CountSolution& s : a.solutions) {
+      anchor_rows += fmt::format("{{{}, {:.17g}, {:.17g}, {}, {}, {}}},\n", static_cast<int>(a.family), a.insensitivity,
+                                 a.damping, a.chosen_n, s.n, offset);
+      for (const inshape::Impulse& p : s.impulses) values += fmt::format("{:.17g},", p.amplitude);
+      for (const inshape::Impulse& p : s.impulses) values += fmt::format("{:.17g},", p.time);
+      values += "\n";
+      offset += 2 * s.n;
+      ++shapers;
+    }
+  }
   std::string out = fmt::format(
       "// Generated by scripts/make_design_maps.cpp (make maps) -- do not edit.\n"
       "// Grid: I = {} + {} k (k < {}), zeta = {} + {} j (j < {}), vtol {}; families si-zo, si, um-si.\n"
-      "// {} of {} grid points certified, {} shapers; {}; generated in {:.0f} s on {} threads{}.\n"
-      "// Rows {{family, i, j, chosen n, n, offset}}: values[offset, +n) amplitudes, [+n, +2n) times in periods.\n",
+      "// {} of {} grid points certified, {} of {} anchors, {} shapers; cluster rule on (design()'s default); {}.\n"
+      "// Rows {{family, i, j, chosen n, n, offset}}: values[offset, +n) amplitudes, [+n, +2n) times in periods.\n"
+      "// Anchor rows {{family, I, zeta, chosen n, n, offset}}: the same for the anchors off the grid.\n",
       maps::kInsensitivityLo, maps::kInsensitivityStep, maps::kInsensitivityCount, maps::kDampingLo,
-      maps::kDampingStep, maps::kDampingCount, maps::kVtol, solved, tasks.size(), shapers, refine ? fmt::format("best of {} seeds per point", kSeeds) : "seed 1", seconds, threads,
-      from_stored ? " (stage A taken from the previous data, --from-stored)" : "");
+      maps::kDampingStep, maps::kDampingCount, maps::kVtol, solved, tasks.size(), anchored, anchors.size(), shapers,
+      refine ? fmt::format("best of {} seeds per point", kSeeds) : "seed 1");
+  // (The run time is not in the file, so that a regeneration with the same library gives the same
+  // bytes; it is printed on stderr.)
   for (const Task& t : tasks)
     if (!t.solved)
       out += fmt::format("// not certified: {} I {:.2f} zeta {:.2f}: {}\n", maps::family_name(static_cast<maps::Family>(t.family)),
                          maps::insensitivity_at(t.i), maps::damping_at(t.j), t.failure);
+  for (const AnchorTask& a : anchors)
+    if (!a.solved)
+      out += fmt::format("// anchor not certified: {} I {:.5f} zeta {:.3f}: {}\n", maps::family_name(a.family), a.insensitivity,
+                         a.damping, a.failure);
   out += "constexpr MapRow kMapRows[] = {\n" + rows + "{-1, 0, 0, 0, 0, 0}};\n";
+  out += "constexpr AnchorRow kAnchorRows[] = {\n" + anchor_rows + "{-1, 0.0, 0.0, 0, 0, 0}};\n";
   out += "constexpr double kMapValues[] = {\n" + values + "0.0};\n";
   const std::string path = root + "/src/design/design_maps.inc";
   const std::string tmp = path + ".tmp";
@@ -292,7 +404,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot rename %s\n", tmp.c_str());
     return 1;
   }
-  std::fprintf(stderr, "wrote %s: %d/%zu points, %d shapers, %.0f s\n", path.c_str(), solved, tasks.size(), shapers,
-               seconds);
+  std::fprintf(stderr, "wrote %s: %d/%zu points, %d/%zu anchors, %d shapers, %.0f s on %u threads\n", path.c_str(), solved,
+               tasks.size(), anchored, anchors.size(), shapers, seconds, threads);
   return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "inshape_make_design_maps: %s\n", e.what());
+  return 1;
 }

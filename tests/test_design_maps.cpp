@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -36,7 +38,6 @@ DesignSpec named_spec(maps::Family family, const Mode& mode, double insensitivit
   spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity, 0.05)};
   spec.impulses = impulses;
   spec.solution_maps = true;
-  spec.cluster_window_s.reset();  // design()'s default (grid_spec keeps the maps' rule-free problem)
   return spec;
 }
 
@@ -90,6 +91,36 @@ TEST(DesignMaps, StoredPointsMatchAFreshMultiStart) {
       ASSERT_TRUE(again.has_value()) << "stored count " << s.n << " does not certify";
       EXPECT_NEAR(again->back().time, s.impulses.back().time, 1e-6 * s.impulses.back().time) << "count " << s.n;
     }
+  }
+}
+
+// The anchors (maps.hpp): each stored shaper is a certified fixed point of the polish under the
+// run-time rules (cluster rule included), and design() at an anchor takes the map path and is no
+// longer than the anchor's stored choice (whose counts are the multi-start's there or shorter).
+TEST(DesignMaps, AnchorsAreFreshAndUsed) {
+  const std::vector<maps::Anchor> anchors = maps::stored_anchors();
+  for (const maps::Anchor& a : anchors) {
+    SCOPED_TRACE(fmt::format("anchor {} I {} zeta {}", maps::family_name(a.family), a.insensitivity, a.damping));
+    const std::optional<maps::Point> stored = maps::anchor_point(a.family, a.insensitivity, a.damping);
+    ASSERT_TRUE(stored.has_value());
+    ASSERT_FALSE(stored->solutions.empty());
+    const DesignSpec spec = maps::grid_spec(a.family, a.insensitivity, a.damping);
+    for (const design_detail::CountSolution& s : stored->solutions) {
+      const std::optional<std::vector<Impulse>> again = design_detail::polish_start(spec, s.impulses);
+      ASSERT_TRUE(again.has_value()) << "stored count " << s.n << " does not certify";
+      EXPECT_NEAR(again->back().time, s.impulses.back().time, 1e-6 * s.impulses.back().time) << "count " << s.n;
+    }
+    const design_detail::CountSolution* chosen = stored->find(stored->chosen_n);
+    ASSERT_NE(chosen, nullptr);
+    const Mode mode(0.2229, a.damping);
+    const DesignResult r = design(named_spec(a.family, mode, a.insensitivity));
+    EXPECT_EQ(r.solver_path, "map");
+    EXPECT_LE(r.duration_s, chosen->impulses.back().time * mode.period() * (1 + 1e-6));
+    expect_valid(r, a.family, mode, a.insensitivity);
+  }
+  // Off an anchor by more than the tolerance the grid's cell is used (no anchor found).
+  if (!anchors.empty()) {
+    EXPECT_FALSE(maps::anchor_point(anchors[0].family, anchors[0].insensitivity + 1e-6, anchors[0].damping).has_value());
   }
 }
 

@@ -916,7 +916,10 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     double weight;
   };
   std::vector<Corner> corners;
-  for (int di = 0; di < 2; ++di)
+  // An anchor (an extra point the generator solved off the grid, maps.hpp) acts as a grid point.
+  std::optional<maps::Point> anchor = maps::anchor_point(family, width, zeta);
+  if (anchor) corners.push_back({std::move(*anchor), nullptr, 1.0});
+  for (int di = 0; di < 2 && !anchor; ++di)
     for (int dj = 0; dj < 2; ++dj) {
       const double w = (di ? u : 1 - u) * (dj ? v : 1 - v);
       if (w < 1e-9) continue;

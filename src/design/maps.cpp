@@ -2,6 +2,7 @@
 #include "design/maps.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <span>
 #include <tuple>
@@ -13,6 +14,11 @@ namespace {
 
 struct MapRow {
   int family, i, j, chosen_n, n, offset;  // values[offset..+n) amplitudes, [offset+n..+2n) times
+};
+struct AnchorRow {
+  int family;
+  double insensitivity, damping;
+  int chosen_n, n, offset;  // as MapRow
 };
 
 #include "design/design_maps.inc"
@@ -40,10 +46,9 @@ DesignSpec grid_spec(Family family, double insensitivity, double damping) {
       break;
   }
   spec.solution_maps = false;
-  // The shipped maps were made before the cluster rule of issue 11 (designer.cpp cluster_window);
-  // they stay the maps of that problem until `make maps` is rerun without this line. design() still
-  // applies the rule: a map start is polished and certified under it (or the multi-start runs).
-  spec.cluster_window_s = 0.0;
+  // cluster_window_s stays unset: the maps are made under the same cluster rule (issue 11,
+  // designer.cpp cluster_window, a third of the period) that design() applies at run time, so a
+  // stored shaper is a certified optimum of the problem the run time polishes.
   return spec;
 }
 
@@ -67,6 +72,33 @@ Point point(Family family, int i, int j) {
     p.solutions.push_back(std::move(s));
   }
   return p;
+}
+
+std::optional<Point> anchor_point(Family family, double insensitivity, double damping) {
+  std::optional<Point> p;
+  for (std::size_t k = 0; k + 1 < std::size(kAnchorRows); ++k) {
+    const AnchorRow& r = kAnchorRows[k];
+    if (r.family != static_cast<int>(family) || std::abs(r.insensitivity - insensitivity) > kAnchorTolerance ||
+        std::abs(r.damping - damping) > kAnchorTolerance)
+      continue;
+    if (!p) p.emplace(), p->solved = true, p->chosen_n = r.chosen_n;
+    CountSolution s;
+    s.n = r.n;
+    for (int q = 0; q < r.n; ++q) s.impulses.push_back({kMapValues[r.offset + q], kMapValues[r.offset + r.n + q]});
+    p->solutions.push_back(std::move(s));
+  }
+  return p;
+}
+
+std::vector<Anchor> stored_anchors() {
+  std::vector<Anchor> out;
+  for (std::size_t k = 0; k + 1 < std::size(kAnchorRows); ++k) {
+    const AnchorRow& r = kAnchorRows[k];
+    if (k == 0 || r.family != kAnchorRows[k - 1].family || r.insensitivity != kAnchorRows[k - 1].insensitivity ||
+        r.damping != kAnchorRows[k - 1].damping)
+      out.push_back({static_cast<Family>(r.family), r.insensitivity, r.damping});
+  }
+  return out;
 }
 
 int stored_points() {

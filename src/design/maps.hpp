@@ -74,5 +74,21 @@ INSHAPE_API Point point(Family family, int i, int j);
 // How many grid points (all families) the data holds.
 INSHAPE_API int stored_points();
 
+// Anchors: extra points off the grid (listed in scripts/design_map_anchors.csv) where the grid
+// alone lands on a longer branch than a fresh multi-start (found by bench/design_grid.cpp). At an
+// anchor the generator stores, per count, the shorter of the multi-start's shaper there and the
+// polish of the cell corners' shapers, so the map path there is no longer than either; the run time
+// uses an anchor as a grid point (the only corner) when the spec's I and zeta are within
+// kAnchorTolerance of it.
+constexpr double kAnchorTolerance = 1e-9;
+struct Anchor {
+  Family family;
+  double insensitivity, damping;
+};
+// The stored point at an anchor; nothing when no anchor is there.
+INSHAPE_API std::optional<Point> anchor_point(Family family, double insensitivity, double damping);
+// The anchors the data holds.
+INSHAPE_API std::vector<Anchor> stored_anchors();
+
 }  // namespace maps
 }  // namespace inshape::design_detail
