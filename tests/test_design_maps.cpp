@@ -4,9 +4,13 @@
 // the maps do not apply.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <numbers>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <fmt/format.h>
@@ -122,6 +126,41 @@ TEST(DesignMaps, AnchorsAreFreshAndUsed) {
   if (!anchors.empty()) {
     EXPECT_FALSE(maps::anchor_point(anchors[0].family, anchors[0].insensitivity + 1e-6, anchors[0].damping).has_value());
   }
+}
+
+// The data holds exactly the anchors scripts/design_map_anchors.csv lists (a point added to the
+// list without `make maps` fails here), and at the cheapest of them the map path is no longer than
+// a fresh multi-start (what the anchor is for).
+TEST(DesignMaps, AnchorsMatchTheirList) {
+  std::ifstream in(INSHAPE_ANCHORS_CSV);
+  ASSERT_TRUE(in) << INSHAPE_ANCHORS_CSV;
+  std::vector<maps::Anchor> listed;
+  for (std::string line; std::getline(in, line);) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    char name[16] = {};
+    double i = 0, z = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), " %15[a-z-] , %lf , %lf", name, &i, &z), 3) << line;
+    const std::string f = name;
+    listed.push_back({f == "si-zo" ? maps::Family::kSiZo : f == "si" ? maps::Family::kSi : maps::Family::kUmSi, i, z});
+  }
+  const std::vector<maps::Anchor> stored = maps::stored_anchors();
+  ASSERT_EQ(stored.size(), listed.size()) << "run `make maps`";
+  for (const maps::Anchor& a : listed) {
+    EXPECT_TRUE(maps::anchor_point(a.family, a.insensitivity, a.damping).has_value())
+        << maps::family_name(a.family) << " I " << a.insensitivity << " zeta " << a.damping << " not in the data: run `make maps`";
+  }
+  const auto cheap = std::find_if(listed.begin(), listed.end(), [](const maps::Anchor& a) {
+    return a.family != maps::Family::kSiZo && a.insensitivity < 0.1;
+  });
+  if (cheap == listed.end()) GTEST_SKIP() << "no cheap anchor to compare with the multi-start";
+  const Mode mode(0.2229, cheap->damping);
+  DesignSpec spec = named_spec(cheap->family, mode, cheap->insensitivity);
+  const DesignResult fast = design(spec);
+  spec.solution_maps = false;
+  const DesignResult full = design(spec);
+  EXPECT_EQ(fast.solver_path, "map");
+  EXPECT_LE(fast.duration_s, full.duration_s * (1 + 1e-6));
 }
 
 // Off the grid (inside cells, damped, another frequency): the map path certifies, is no longer than
