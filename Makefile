@@ -45,7 +45,7 @@ table1: build
 
 # Regenerates the shipped solution maps of the SI-ZO / SI / UM-SI designer (src/design/design_maps.inc,
 # src/design/maps.hpp) with the multi-start designer over the whole grid and at the anchors of
-# scripts/design_map_anchors.csv, then rebuilds (about 10 min on 2 idle cores; see docs/performance.md).
+# scripts/design_map_anchors.csv, then rebuilds (408 s on 2 cores at load ~8 on 2026-12-14, docs/performance.md).
 maps: build
 	@$(BUILD_DIR)/bin/inshape_make_design_maps --anchors $(CURDIR)/scripts/design_map_anchors.csv $(CURDIR) $(JOBS)
 	@cmake --build $(BUILD_DIR) -j $(JOBS)

@@ -4,7 +4,9 @@
 // designer (automatic n) run offline over a grid of insensitivity I and damping zeta for SI-ZO, SI
 // and UM-SI at vtol = 0.05, keeping for every grid point the best certified shaper of every impulse
 // count the automatic search tried, and the count it chose. Times are in undamped periods of the
-// mode (the designer's normalized time), so one map serves every frequency.
+// mode (the designer's normalized time), so one map serves every frequency. The problem solved is
+// the one design() polishes at run time, the cluster rule of issue 11 included (its default window
+// is a third of the period, so it too scales with the mode).
 //
 // A continuation pass then polishes every neighbour's shapers at each grid point and keeps any that
 // certifies shorter (or adds a count): a branch the multi-start found at one grid point but missed
