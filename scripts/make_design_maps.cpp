@@ -2,7 +2,8 @@
 // certified multi-start designer with automatic n (design() with solution_maps = false, 24 starts
 // per count, seed 1) at every grid point of SI-ZO, SI and UM-SI, keeping the best certified shaper of
 // every impulse count it tried and the count it chose, then a continuation pass that spreads each
-// neighbour's shapers (stage A: the shipped data). Deterministic: the same library gives the same
+// neighbour's shapers (stage A: the shipped data, with the anchors below). The problem is the
+// run-time one, cluster rule included (maps::grid_spec). Deterministic: the same library gives the same
 // file (tests/test_design_maps.cpp re-solves a sample of points against it).
 // --refine adds stage B (seeds 2 and 3 merged per count, larger counts grown, 8-neighbour
 // continuation; --from-stored takes stage A from the compiled-in data). Measured on 2026-12-14
