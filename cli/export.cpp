@@ -72,9 +72,10 @@ void add_export(CLI::App& app, Emit emit) {
   cmd->add_option("--dip-return-fraction", args->dip_return_fraction, "balanced policy: dip return fraction 0..1")
       ->capture_default_str();
   auto* lr = cmd->add_option("--cable-length-range", args->length_range,
-                              "LMIN:LMAX [m]: hoisting; the filter gets NAME_set_cable_length (C) and is sized for LMAX");
+                              "LMIN:LMAX [m]: hoisting; the filter gets NAME_set_cable_length (C) or a CableLength input (ST) "
+                              "and is sized for LMAX");
   cmd->add_option("--frequency-range", args->frequency_range,
-                  "FMIN:FMAX [Hz]: the same by frequency (NAME_set_frequency)")->excludes(lr);
+                  "FMIN:FMAX [Hz]: the same by frequency (NAME_set_frequency, ST input Frequency)")->excludes(lr);
   cmd->add_option("--max-velocity", args->max_velocity, "drive limit on |velocity| (flagged; clamped with --clamp)");
   cmd->add_option("--max-acceleration", args->max_acceleration,
                   "drive limit on |change| / Ts (flagged; clamped with --clamp)");
@@ -111,6 +112,7 @@ void add_export(CLI::App& app, Emit emit) {
                                            ? parse_range(args->length_range, "--cable-length-range")
                                            : parse_range(args->frequency_range, "--frequency-range");
       range.gravity = args->mode.gravity;
+      range.initial = range.by_cable_length ? args->mode.cable_length_m.value_or(0.0) : mode.frequency_hz();
       d = describe_hoisting_filter(config, range, args->name, args->accel, args->decel);
     } else {
       d = describe_filter(config, args->name, args->accel, args->decel);

@@ -107,7 +107,8 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
       {"--format c --accel-shaper zv --cable-length 5 --cable-length-range 2 --sample-time 0.01", "MIN:MAX"},
       {"--format c --accel-shaper zv --cable-length 20 --cable-length-range 2:12 --sample-time 0.01", "must lie in the range"},
       {"--format c --accel-shaper zv --frequency 1 --frequency-range 0.5:3 --sample-time 0.1", "--frequency-range: at"},
-      {"--format st --accel-shaper zv --cable-length 5 --cable-length-range 2:12 --sample-time 0.01", "--format st"},
+      {"--format st --accel-shaper zv --cable-length 5 --cable-length-range 12:2 --sample-time 0.01", "--cable-length-range"},
+      {"--format st --accel-shaper zv --frequency 1 --frequency-range 0.5:3 --sample-time 0.1", "--frequency-range: at"},
       {"--format c --accel-shaper zv --sample-time 0.01 --clamp", "--clamp"},
       {"--format c --accel-shaper zv --sample-time 0.01 --max-velocity 0", "max velocity"},
   };
@@ -194,7 +195,8 @@ TEST(Export, WritesThroughSymlinksAndLeavesNoTemporaries) {
   fs::remove_all(dir);
 }
 
-// Golden files for the hoisting C export and an ST block with clamping drive limits.
+// Golden files for the hoisting C and ST exports (the same configuration) and an ST block with
+// clamping drive limits.
 TEST(Export, HoistingCAndClampingStMatchGoldenFiles) {
   const fs::path dir = fresh_dir("golden2");
   const fs::path golden = fs::path(INSHAPE_SOURCE_DIR) / "tests" / "golden";
@@ -204,7 +206,11 @@ TEST(Export, HoistingCAndClampingStMatchGoldenFiles) {
   const inshape_test::CliRun b = cli("export --format st --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --sample-time 0.05 "
                                      "--max-velocity 0.8 --max-acceleration 0.5 --clamp --name ClampSway --output " + dir.string());
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  for (const char* f : {"hoist_crane.h", "hoist_crane.c", "hoist_crane_test.c", "ClampSway.st"}) {
+  const inshape_test::CliRun c = cli("export --format st --accel-shaper zv --decel-shaper zv-zo --cable-length 4 "
+                                     "--cable-length-range 2:8 --sample-time 0.05 --name HoistSway --output " + dir.string());
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  for (const char* f : {"hoist_crane.h", "hoist_crane.c", "hoist_crane_test.c", "ClampSway.st", "HoistSway.st", "HoistSway.xml",
+                        "HoistSway_test.st"}) {
     const std::string got = slurp((dir / f).string());
     ASSERT_FALSE(got.empty()) << f;
     if (std::getenv("INSHAPE_UPDATE_GOLDEN")) {

@@ -64,6 +64,9 @@ struct HoistRange {
   bool by_cable_length = false;  // the range (and the run-time input) is a cable length [m]
   double min = 0, max = 0;       // [m] or [Hz], as given
   double gravity = kStandardGravity;
+  // The export's own value of the range's kind (the ST block's input starts there, so a block
+  // never fed a new value never retunes); 0: derived from the mode (L = g / (2 pi f)^2).
+  double initial = 0;
   double frequency_min() const;  // [Hz] of the range
   double frequency_max() const;
   double frequency_of(double value) const;  // a value of the range's kind -> [Hz]

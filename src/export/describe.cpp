@@ -248,9 +248,6 @@ std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat
               {d.name + ".c", d.hoisting ? detail::print_c_source_hoist(d) : detail::print_c_source(d)},
               {d.name + "_test.c", detail::print_c_bench(d)}};
     case ExportFormat::kStructuredText:
-      if (d.hoisting)
-        throw std::invalid_argument("--format st: run-time retuning (--cable-length-range / --frequency-range) is "
-                                    "exported for --format c and json only; export one ST block per cable length");
       return {{d.name + ".st", detail::print_st(d)},
               {d.name + ".xml", detail::print_plcopen_xml(d)},
               {d.name + "_test.st", detail::print_st_bench(d)}};

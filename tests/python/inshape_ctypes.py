@@ -67,6 +67,9 @@ def load():
     lib.inshape_filter_update_block.restype = ctypes.c_uint32
     lib.inshape_filter_predicted_stop.argtypes = [ctypes.c_void_p]
     lib.inshape_filter_predicted_stop.restype = ctypes.c_double
+    lib.inshape_filter_retune.argtypes = [ctypes.c_void_p, Impulses, Impulses, ctypes.c_double, ctypes.c_double,
+                                          P(ctypes.c_uint32)]
+    lib.inshape_filter_retune.restype = ctypes.c_int
     lib.inshape_filter_capacity.argtypes = [ctypes.c_void_p]
     lib.inshape_filter_capacity.restype = ctypes.c_size_t
     lib.inshape_residual_vibration.argtypes = [Impulses, ctypes.c_double, ctypes.c_double, P(ctypes.c_double)]
@@ -110,8 +113,9 @@ class Filter:
 
     def __init__(self, lib, sample_period, frequency_hz, accel, decel=None, damping=0.0, estop=False,
                  policy="balanced", jitter_window=None, dip_return_fraction=None, max_velocity=None,
-                 max_acceleration=None, clamp=False):
+                 max_acceleration=None, clamp=False, max_shaper_duration=None):
         self.lib = lib
+        self.damping = damping
         c = FilterConfig()
         lib.inshape_filter_config_init(ctypes.byref(c))
         c.sample_period, c.frequency_hz, c.damping = sample_period, frequency_hz, damping
@@ -131,6 +135,8 @@ class Filter:
         if max_acceleration is not None:
             c.max_acceleration = max_acceleration
         c.clamp = int(clamp)
+        if max_shaper_duration is not None:
+            c.max_shaper_duration_s = max_shaper_duration
         self.handle = ctypes.c_void_p()
         check(lib, lib.inshape_filter_create(ctypes.byref(c), ctypes.byref(self.handle)))
 
@@ -145,6 +151,14 @@ class Filter:
         out = (Output * n)()
         status = self.lib.inshape_filter_update_block(self.handle, u, out, n)
         return list(out), status
+
+    def retune(self, accel, decel, frequency_hz):
+        """New shapers (impulses) for changes from now on; returns the status bits."""
+        st = ctypes.c_uint32(0)
+        empty = Impulses(None, None, 0)
+        check(self.lib, self.lib.inshape_filter_retune(self.handle, impulses(*accel), impulses(*decel) if decel else empty,
+                                                       frequency_hz, self.damping, ctypes.byref(st)))
+        return st.value
 
     def predicted_stop(self):
         return self.lib.inshape_filter_predicted_stop(self.handle)

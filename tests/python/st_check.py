@@ -18,13 +18,19 @@ grammar of the subset it uses (IEC 61131-3 3rd ed., Part 3 section 7.3 "Structur
 and the semantic rules a strict compiler enforces: every name declared once; no assignment to
 inputs or constants; array subscripts only on arrays, with integer indices; strong typing (no
 implicit mixing of LREAL with integers or of LINT with DINT; untyped literals adapt); the standard
-functions ABS, MAX, MIN, LIMIT and the conversions LINT_TO_DINT, DINT_TO_LINT, LINT_TO_LREAL only.
+functions ABS, MAX, MIN, LIMIT and the conversions LINT_TO_DINT, DINT_TO_LINT, LINT_TO_LREAL only; the
+hoisting block (run-time retuning) adds SQRT, EXP, SIN, COS (IEC 61131-3 3rd ed. Table 28, "standard
+functions of one numeric variable") and DINT_TO_LREAL, LREAL_TO_DINT (Table 22, "type conversion
+functions"; a real-to-integer conversion rounds to the nearest integer, 6.6.2.5.6; the generated
+code corrects the result to floor() whichever way a runtime rounds, and the translator can run with
+truncation too: REAL_TO_INT_MODE).
 Real literals need a decimal point.
 
 It then translates the checked block into Python (IEEE doubles for LREAL, Python ints for the
 integer types) so the tests can run it against the C++ filter sample by sample.
 """
 
+import math
 import re
 
 KEYWORDS = {
@@ -34,7 +40,11 @@ KEYWORDS = {
 }
 ELEMENTARY = {"LREAL", "BOOL", "DWORD", "DINT", "LINT"}
 INTEGER = {"DINT", "LINT", "DWORD"}
-FUNCTIONS = {"ABS", "MAX", "MIN", "LIMIT", "LINT_TO_DINT", "DINT_TO_LINT", "LINT_TO_LREAL"}
+FUNCTIONS = {"ABS", "MAX", "MIN", "LIMIT", "LINT_TO_DINT", "DINT_TO_LINT", "LINT_TO_LREAL",
+             "SQRT", "EXP", "SIN", "COS", "DINT_TO_LREAL", "LREAL_TO_DINT"}
+# How the translator runs LREAL_TO_DINT: "round" (IEC 61131-3 6.6.2.5.6: to the nearest, ties away from
+# zero) or "trunc" (as some runtimes do); the generated code must give the same result either way.
+REAL_TO_INT_MODE = "round"
 
 TOKEN = re.compile(r"""
     (?P<ws>\s+) | (?P<comment>\(\*.*?\*\)) |
@@ -423,6 +433,12 @@ class Checker:
             return (f"_to_dint({code})", "DINT") if fn == "LINT_TO_DINT" else (f"float({code})", "LREAL")
         if fn == "DINT_TO_LINT":
             return (self.expect_type(args[0], "DINT", line), "LINT")
+        if fn == "DINT_TO_LREAL":
+            return (f"float({self.expect_type(args[0], 'DINT', line)})", "LREAL")
+        if fn == "LREAL_TO_DINT":
+            return (f"_real_to_dint({self.expect_type(args[0], 'LREAL', line)})", "DINT")
+        if fn in ("SQRT", "EXP", "SIN", "COS"):
+            return (f"_math.{fn.lower()}({self.expect_type(args[0], 'LREAL', line)})", "LREAL")
         t = args[0][1]
         for a in args[1:]:
             t = self.unify((None, t), a, line, fn)
@@ -447,6 +463,8 @@ class Checker:
             "_mod": lambda a, b: int(abs(a) % abs(b)) * (1 if a >= 0 else -1),  # truncating, as IEC/C
             "_div": lambda a, b: int(a / b),
             "_to_dint": self._to_dint,
+            "_real_to_dint": self._real_to_dint,
+            "_math": math,
         }
         exec("\n".join(src), env)  # noqa: S102 - our own checked translation
         body = env["_body"]
@@ -470,6 +488,14 @@ class Checker:
                 body(self)
 
         return Instance()
+
+    @staticmethod
+    def _real_to_dint(x):
+        if not -2.0**31 <= x < 2.0**31:
+            raise STError(f"LREAL_TO_DINT overflow: {x}")
+        if REAL_TO_INT_MODE == "trunc":
+            return int(x)
+        return int(math.floor(abs(x) + 0.5)) * (1 if x >= 0 else -1)
 
     @staticmethod
     def _to_dint(x):

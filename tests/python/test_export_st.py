@@ -3,6 +3,7 @@
 block to Python, IEEE doubles) against the C++ filter through the C API, sample by sample; the
 PLCopen XML must carry the same block."""
 
+import math
 import os
 import subprocess
 import xml.etree.ElementTree as ET
@@ -117,13 +118,14 @@ def test_structured_text_checks_and_runs_like_the_cpp_filter(tmp_path, name):
     assert (fb.Velocity, fb.Position, fb.PredictedStop) == (0.0, 0.0, 0.0)
 
 
-def test_plcopen_xml_carries_the_same_block(tmp_path):
-    export(tmp_path, "DualBalanced", CASES["DualBalanced"][0])
-    st = (tmp_path / "DualBalanced.st").read_text()
-    root = ET.parse(tmp_path / "DualBalanced.xml").getroot()
+@pytest.mark.parametrize("name", ["DualBalanced", "HoistDual"])
+def test_plcopen_xml_carries_the_same_block(tmp_path, name):
+    export(tmp_path, name, CASES[name][0] if name in CASES else HOIST[name][0])
+    st = (tmp_path / f"{name}.st").read_text()
+    root = ET.parse(tmp_path / f"{name}.xml").getroot()
     ns = {"p": "http://www.plcopen.org/xml/tc6_0201"}
     pou = root.find("p:types/p:pous/p:pou", ns)
-    assert pou.get("name") == "DualBalanced" and pou.get("pouType") == "functionBlock"
+    assert pou.get("name") == name and pou.get("pouType") == "functionBlock"
     block = st_check.Checker(st)
     iface = pou.find("p:interface", ns)
     declared = {}
@@ -138,6 +140,8 @@ def test_plcopen_xml_carries_the_same_block(tmp_path):
         if isinstance(init, list):
             vals = [float(x.get("value")) for x in v.findall("p:initialValue/p:arrayValue/p:value/p:simpleValue", ns)]
             assert vals == [float(x) for x in init], name
+        elif init is not None and not isinstance(init, bool):
+            assert float(v.find("p:initialValue/p:simpleValue", ns).get("value")) == float(init), name
     body = pou.find("p:body/p:ST", ns)[0].text
     assert body.strip() in st and "PredictedStop :=" in body
 
@@ -147,7 +151,7 @@ def test_plcopen_xml_carries_the_same_block(tmp_path):
     (("Pos := T;", "Pos := K;"), "LINT where LREAL"),            # strong typing
     (("Pos := T;", "TS := T;"), "assignment to constant"),
     (("Pos := T;", "Pos := T2;"), "not declared"),
-    (("ABS(Cmd)", "SQRT(Cmd)"), "not a function"),
+    (("ABS(Cmd)", "TRUNC(Cmd)"), "not a function"),
     (("DLevel := 0.0;", "DLevel := 0;"), "INT where LREAL"),
     (("END_IF;\n  Settled", "END_IF\n  Settled"), "expected ;"),
 ])
@@ -160,9 +164,9 @@ def test_checker_rejects_what_a_compiler_would(tmp_path, mutation, error):
         st_check.Checker(text.replace(old, new, 1))
 
 
-@pytest.mark.parametrize("name", ["DualBalanced", "Estop"])
+@pytest.mark.parametrize("name", ["DualBalanced", "Estop", "HoistEstop"])
 def test_structured_text_bench_passes_and_catches_a_wrong_value(tmp_path, name):
-    export(tmp_path, name, CASES[name][0])
+    export(tmp_path, name, CASES[name][0] if name in CASES else HOIST[name][0])
     block = st_check.Checker((tmp_path / f"{name}.st").read_text())
     bench_text = (tmp_path / f"{name}_test.st").read_text()
     bench = st_check.Checker(bench_text, blocks=[block])
@@ -187,3 +191,163 @@ def test_structured_text_bench_passes_and_catches_a_wrong_value(tmp_path, name):
     wrong.vars["CHECK_POSITION"]["init"][i] += 1e-6
     bad = run(wrong)
     assert bad.Failures == 1 and bad.FirstFailure == bench.vars["CHECK_SAMPLE"]["init"][i]
+
+
+# ---- hoisting: the block retunes when its CableLength / Frequency input changes ----------------------
+G = 9.80665  # kStandardGravity
+HOIST = {
+    # name: (export args, config, range kind, (lo, hi), initial value)
+    "HoistDual": (["--accel-shaper", "zv", "--decel-shaper", "zv-zo", "--cable-length", "4", "--cable-length-range", "2:8"],
+                  dict(accel="zv", decel="zv-zo"), "length", (2.0, 8.0), 4.0),
+    "HoistPaper": (["--accel-shaper", "zvd", "--decel-shaper", "zv-zo", "--frequency", "0.4", "--frequency-range", "0.25:0.6",
+                    "--policy", "paper"], dict(accel="zvd", decel="zv-zo", policy="paper"), "frequency", (0.25, 0.6), 0.4),
+    "HoistEstop": (["--accel-shaper", "zv", "--estop", "--frequency", "0.5", "--frequency-range", "0.3:0.8"],
+                   dict(accel="zv", estop=True), "frequency", (0.3, 0.8), 0.5),
+    "HoistClamped": (["--accel-shaper", "ei", "--cable-length", "5", "--cable-length-range", "3:10", "--damping", "0.03",
+                      "--max-velocity", "0.7", "--max-acceleration", "0.9", "--clamp"],
+                     dict(accel="ei", damping=0.03, max_velocity=0.7, max_acceleration=0.9, clamp=True), "length",
+                     (3.0, 10.0), 5.0),
+}
+
+
+def hoist_frequency(kind, value):
+    return math.sqrt(G / value) / (2.0 * math.pi) if kind == "length" else value
+
+
+def retune_schedule(n, lo, hi, seed):
+    """Sample -> new input value: every 40-400 samples (so also while moving and reversing), a fifth
+    within 2-20 samples of the last (held while that switch is in flight), some out of range or NaN
+    (rejected), the rest uniform in the range."""
+    rng = np.random.default_rng(seed)
+    out, k = {}, int(rng.integers(5, 50))
+    while k < n:
+        r = rng.uniform()
+        out[k] = float("nan") if r < 0.03 else (hi * 1.5 if r < 0.06 else (lo * 0.5 if r < 0.08 else rng.uniform(lo, hi)))
+        k += int(rng.integers(40, 400)) if rng.uniform() > 0.2 else int(rng.integers(2, 20))  # some during a switch
+    keys = sorted(out)
+    out[keys[2]], out[keys[4]] = float("nan"), hi * 1.5  # at least one of each rejected kind
+    return out
+
+
+class HoistReference:
+    """The C++ OperatorFilter (C API) as the hoisting block: created with the capacity of the range's
+    slowest mode (hoisting_config), retuned with the export's shapers time-scaled to the new mode
+    (hoisting_prepare) whenever the input value changes and lies in the range."""
+
+    def __init__(self, name, n):
+        args, cfg, kind, (lo, hi), v0 = HOIST[name]
+        self.kind, self.lo, self.hi = kind, lo, hi
+        z = cfg.get("damping", 0.0)
+        self.f0 = hoist_frequency(kind, v0)
+        self.accel = ic.design(lib, cfg["accel"], self.f0, z)
+        self.decel = ic.design(lib, cfg["decel"], self.f0, z) if "decel" in cfg else None
+        f_lo = hoist_frequency(kind, hi) if kind == "length" else lo
+        longest = max(self.accel[1][-1], self.decel[1][-1] if self.decel else 0.0)
+        self.filter = ic.Filter(lib, TS, self.f0, self.accel, self.decel, damping=z, estop=cfg.get("estop", False),
+                                policy=cfg.get("policy", "balanced"), max_velocity=cfg.get("max_velocity"),
+                                max_acceleration=cfg.get("max_acceleration"), clamp=cfg.get("clamp", False),
+                                max_shaper_duration=longest * (self.f0 / f_lo))
+        self.requested, self.rejected, self.retunes, self.accepted = v0, False, 0, v0
+
+    def set(self, value):
+        if value == self.requested:
+            return
+        self.requested = value
+        if not (self.lo <= value <= self.hi):
+            self.rejected = True
+            return
+        f = hoist_frequency(self.kind, value)
+        factor = self.f0 / f
+        scaled = [(a, [t * factor for t in ts]) if a else None for a, ts in (self.accel, self.decel or (None, None))]
+        self.filter.retune(scaled[0], scaled[1], f)
+        self.rejected, self.retunes, self.accepted = False, self.retunes + 1, value
+
+
+def c_hoist_driver(tmp_path, name, cmds, schedule):
+    """The generated C of the same configuration, compiled and run on the same trace (set_* before step)."""
+    setter = "_set_cable_length" if HOIST[name][2] == "length" else "_set_frequency"
+    (tmp_path / "drive.c").write_text(f"""#include <stdio.h>
+#include "{name}.h"
+static {name}_state s;
+int main(void) {{
+  double u, v; int r;
+  {name}_init(&s);
+  while (scanf("%lf %d %lf", &u, &r, &v) == 3) {{
+    double y;
+    if (r) (void){name}{setter}(&s, v);
+    y = {name}_step(&s, u);
+    printf("%.17g %.17g %.17g %u\\n", y, {name}_position(&s), {name}_predicted_stop(&s), {name}_status(&s));
+  }}
+  return 0;
+}}
+""")
+    exe = tmp_path / "drive"
+    subprocess.run(["cc", "-std=c99", "-O2", "-o", str(exe), str(tmp_path / f"{name}.c"), str(tmp_path / "drive.c"), "-lm"],
+                   check=True)
+    lines = "".join(f"{u!r} {1 if k in schedule else 0} {schedule.get(k, 0.0)!r}\n" for k, u in enumerate(cmds))
+    out = subprocess.run([str(exe)], input=lines.replace("nan", "NAN"), capture_output=True, text=True, check=True).stdout
+    return [tuple(float(x) for x in line.split()) for line in out.splitlines()]
+
+
+@pytest.mark.parametrize("name", sorted(HOIST))
+def test_hoisting_structured_text_runs_like_the_cpp_filter_and_the_c(tmp_path, name):
+    args, cfg, kind, (lo, hi), v0 = HOIST[name]
+    export(tmp_path, name, args)
+    export(tmp_path, name, args, fmt="c")
+    block = st_check.Checker((tmp_path / f"{name}.st").read_text())
+    in_name = "CableLength" if kind == "length" else "Frequency"
+    assert block.vars[in_name]["kind"] == "input" and block.vars[in_name]["init"] == v0
+    n = 20000 if name == "HoistDual" else 3000  # the long trace on one case, CI seconds on the others
+    cmds = operator_input(n, seed=7 + len(name))
+    schedule = retune_schedule(n, lo, hi, seed=len(name))
+    ref = HoistReference(name, n)
+    c_out = c_hoist_driver(tmp_path, name, cmds, schedule)
+    fb = block.instance()
+    worst = worst_c = 0.0
+    seen = {"pending": 0, "rejected": 0, "moving_retunes": 0}
+    value = v0
+    for k, cmd in enumerate(cmds):
+        if k in schedule:
+            value = schedule[k]
+            ref.set(value)
+            seen["moving_retunes"] += fb.Velocity != 0.0
+        fb.Command, fb.Reset = cmd, False
+        setattr(fb, in_name, value)
+        fb.run()
+        o = ref.filter.update(cmd)
+        want_status = o.status | (0x10 if ref.rejected else 0)
+        assert fb.Status == want_status, f"{name}: sample {k}: status {fb.Status:#x}, C++ {want_status:#x}"
+        seen["pending"] += (o.status & 0x8) != 0
+        seen["rejected"] += ref.rejected
+        for got, want in ((fb.Velocity, o.velocity), (fb.Position, o.position), (fb.PredictedStop, o.predicted_stop)):
+            worst = max(worst, abs(got - want) / max(1.0, abs(want)))
+        for got, want in zip((fb.Velocity, fb.Position, fb.PredictedStop), c_out[k][:3]):
+            worst_c = max(worst_c, abs(got - want) / max(1.0, abs(want)))
+        assert int(c_out[k][3]) == o.status, f"{name}: sample {k}: the C's status"
+        assert worst <= 1e-12 and worst_c <= 1e-12, f"{name}: sample {k} differs by {worst} (C++), {worst_c} (C)"
+    # The trace exercised what it claims: retunes accepted while moving, held ones, rejected ones.
+    assert ref.retunes >= n // 400 and seen["moving_retunes"] >= n // 1000, (ref.retunes, seen)
+    assert seen["pending"] > 0 and seen["rejected"] > 0, seen
+    assert fb.TunedFrequency == hoist_frequency(kind, ref.accepted)
+    # Reset: back to rest at 0 and to the export's tuning; the next cycle retunes to the input.
+    fb.Reset = True
+    fb.run()
+    assert fb.TunedFrequency == hoist_frequency(kind, v0) and fb.Status == 0
+    fb.Reset, fb.Command = False, 0.0
+    fb.run()
+    assert (fb.Velocity, fb.Position, fb.PredictedStop) == (0.0, 0.0, 0.0)
+
+
+def test_hoisting_block_does_not_depend_on_how_the_runtime_rounds(tmp_path, monkeypatch):
+    """LREAL_TO_DINT rounds to nearest in IEC 61131-3; some runtimes truncate. The digitizer's
+    floor() is written to give the same keys either way: the bench passes with both."""
+    name = "HoistDual"
+    export(tmp_path, name, HOIST[name][0])
+    for mode in ("round", "trunc"):
+        monkeypatch.setattr(st_check, "REAL_TO_INT_MODE", mode)
+        block = st_check.Checker((tmp_path / f"{name}.st").read_text())
+        bench = st_check.Checker((tmp_path / f"{name}_test.st").read_text(), blocks=[block])
+        prog = bench.instance()
+        while not prog.Done:
+            prog.run()
+        assert prog.Failures == 0 and prog.R == len(bench.vars["RETUNE_SAMPLE"]["init"]), mode
