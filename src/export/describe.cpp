@@ -244,8 +244,8 @@ ExportFormat export_format_from_name(std::string_view name) {
 std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format) {
   switch (format) {
     case ExportFormat::kC:
-      return {{d.name + ".h", d.hoisting ? detail::print_c_header_hoist(d) : detail::print_c_header(d)},
-              {d.name + ".c", d.hoisting ? detail::print_c_source_hoist(d) : detail::print_c_source(d)},
+      return {{d.name + ".h", detail::print_c_header(d)},
+              {d.name + ".c", detail::print_c_source(d)},
               {d.name + "_test.c", detail::print_c_bench(d)}};
     case ExportFormat::kStructuredText:
       return {{d.name + ".st", detail::print_st(d)},

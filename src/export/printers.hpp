@@ -7,11 +7,9 @@
 
 namespace inshape::detail {
 
+// NAME.h / NAME.c; with d.hoisting the same templates with their run-time retuning sections.
 std::string print_c_header(const FilterDescription& d);
 std::string print_c_source(const FilterDescription& d);
-// Hoisting (d.hoisting): the same with run-time retuning.
-std::string print_c_header_hoist(const FilterDescription& d);
-std::string print_c_source_hoist(const FilterDescription& d);
 std::string print_st(const FilterDescription& d);
 std::string print_plcopen_xml(const FilterDescription& d);
 std::string print_json(const FilterDescription& d);

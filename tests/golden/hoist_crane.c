@@ -371,9 +371,9 @@ double hoist_crane_step(hoist_crane_state *s, double command) {
   if (settled) {
     /* Every U in reach of a tap equals the level: re-anchor (exact output, no drift). */
     s->accel.level = command;
-    s->decel.level = 0.0;
     s->accel.anchor_index = s->k + 1;
     s->accel.anchor_level = s->accel.level;
+    s->decel.level = 0.0;
     s->decel.anchor_index = s->k + 1;
     s->decel.anchor_level = s->decel.level;
   } else {
