@@ -351,3 +351,21 @@ def test_hoisting_block_does_not_depend_on_how_the_runtime_rounds(tmp_path, monk
         while not prog.Done:
             prog.run()
         assert prog.Failures == 0 and prog.R == len(bench.vars["RETUNE_SAMPLE"]["init"]), mode
+
+
+@pytest.mark.parametrize("mutation", [
+    ("V := AUSwitch;", "V := ALevel;"),                            # the retiring shaper sees the live history
+    ("Omega := 2.0 * PI * NewF;", "Omega := 2.0 * PI * NewF * 1.0001;"),  # the digitizer's mode off by 1e-4
+])
+def test_hoisting_bench_catches_a_wrong_retune(tmp_path, mutation):
+    name = "HoistDual"
+    export(tmp_path, name, HOIST[name][0])
+    text = (tmp_path / f"{name}.st").read_text()
+    assert mutation[0] in text
+    block = st_check.Checker(text.replace(mutation[0], mutation[1], 1))
+    bench = st_check.Checker((tmp_path / f"{name}_test.st").read_text(), blocks=[block])
+    prog = bench.instance()
+    while not prog.Done:
+        prog.run()
+    first_retune = bench.vars["RETUNE_SAMPLE"]["init"][0]
+    assert prog.Failures > 0 and prog.FirstFailure > first_retune
