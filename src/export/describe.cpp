@@ -50,7 +50,12 @@ void check_not_reserved(const FilterDescription& d) {
   std::string text = detail::print_st(probe) + detail::print_st_bench(probe);
   std::set<std::string> used = {"WHILE", "REPEAT", "UNTIL", "CASE", "EXIT", "RETURN", "FUNCTION", "TYPE", "STRUCT",
                                 "METHOD", "INTERFACE", "PROPERTY", "THIS", "SUPER", "REAL", "INT", "SINT", "UINT",
-                                "UDINT", "ULINT", "WORD", "BYTE", "LWORD", "STRING", "TIME", "POINTER", "REFERENCE"};
+                                "UDINT", "ULINT", "WORD", "BYTE", "LWORD", "STRING", "TIME", "POINTER", "REFERENCE",
+                                // standard functions (IEC 61131-3 Tables 22-36) the block does not call
+                                "ADD", "SUB", "MUL", "DIV", "EXPT", "MOVE", "LN", "LOG", "TAN", "ASIN", "ACOS", "ATAN",
+                                "TRUNC", "SHL", "SHR", "ROL", "ROR", "SEL", "MUX", "GT", "GE", "EQ", "LE", "LT", "NE", "LEN", "LEFT",
+                                "RIGHT", "MID",
+                                "CONCAT", "INSERT", "DELETE", "REPLACE", "FIND"};
   std::string word;
   bool comment = false;
   for (std::size_t i = 0; i <= text.size(); ++i) {

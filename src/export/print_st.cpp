@@ -264,7 +264,7 @@ std::string h_retune(const FilterDescription& d) {
       END_IF;
       IF Ok THEN
         FOR GI := 0 TO GN - 1 DO (* Shaper::time_scaled *)
-          GT[GI] := IMP_T0[GB + GI] * Factor;
+          GTm[GI] := IMP_T0[GB + GI] * Factor;
         END_FOR;
         Sum := 0.0;
         FOR GI := 0 TO GN - 1 DO
@@ -272,10 +272,10 @@ std::string h_retune(const FilterDescription& d) {
         END_FOR;
         Mom := 0.0;
         FOR GI := 0 TO GN - 1 DO
-          Mom := Mom + IMP_A0[GB + GI] * GT[GI];
+          Mom := Mom + IMP_A0[GB + GI] * GTm[GI];
         END_FOR;
         FOR GI := 0 TO GN - 1 DO
-          Posn := GT[GI] / TS;
+          Posn := GTm[GI] / TS;
           IF NOT ((Posn >= 0.0) AND (Posn <= 1.0E9)) THEN
             Ok := FALSE;
           END_IF;
@@ -299,9 +299,9 @@ std::string h_retune(const FilterDescription& d) {
               IF (GP = 0) OR (Fr > 0.0) THEN
                 KK := GK + GP;
                 IF GP = 0 THEN
-                  Add := IMP_A0[GB + GI] * (1.0 - Fr);
+                  Part := IMP_A0[GB + GI] * (1.0 - Fr);
                 ELSE
-                  Add := IMP_A0[GB + GI] * Fr;
+                  Part := IMP_A0[GB + GI] * Fr;
                 END_IF;
                 GC := 0;
                 FOR GJ := 0 TO GM - 1 DO
@@ -316,14 +316,14 @@ std::string h_retune(const FilterDescription& d) {
                   END_IF;
                 END_IF;
                 IF Found THEN
-                  GVal[GC] := GVal[GC] + Add;
+                  GVal[GC] := GVal[GC] + Part;
                 ELSE
                   FOR GJ := 0 TO GM - GC - 1 DO
                     GKey[GM - GJ] := GKey[GM - GJ - 1];
                     GVal[GM - GJ] := GVal[GM - GJ - 1];
                   END_FOR;
                   GKey[GC] := KK;
-                  GVal[GC] := 0.0 + Add;
+                  GVal[GC] := 0.0 + Part;
                   GM := GM + 1;
                 END_IF;
               END_IF;
@@ -339,13 +339,13 @@ std::string h_retune(const FilterDescription& d) {
         IF GM < 4 THEN
           GM := 4;
         END_IF;
-        TRef := GT[GN - 1]; (* Shaper::duration() *)
+        TRef := GTm[GN - 1]; (* Shaper::duration() *)
         Re := 0.0;
         Im := 0.0;
         FOR GI := 0 TO GN - 1 DO (* detail::vibration_vector *)
-          G := IMP_A0[GB + GI] * EXP(Sigma * (GT[GI] - TRef));
-          Re := Re + G * COS(Wd * GT[GI]);
-          Im := Im + G * SIN(Wd * GT[GI]);
+          G := IMP_A0[GB + GI] * EXP(Sigma * (GTm[GI] - TRef));
+          Re := Re + G * COS(Wd * GTm[GI]);
+          Im := Im + G * SIN(Wd * GTm[GI]);
         END_FOR;
         GWanted[0] := Sum;
         GWanted[1] := Mom;
@@ -419,7 +419,7 @@ std::string h_retune(const FilterDescription& d) {
         (* the constraints after the correction (the C++ check, 1e-9 x (1 + |sum A t|)) *)
         Scale := 1.0 + ABS(Mom);
         FOR GI := 0 TO 3 DO
-          Left := GWanted[GI];
+          Gap := GWanted[GI];
           FOR GC := 0 TO GM - 1 DO
             Tk := DINT_TO_LREAL(GKey[GC]) * TS;
             G := EXP(Sigma * (Tk - TRef));
@@ -432,10 +432,10 @@ std::string h_retune(const FilterDescription& d) {
             ELSE
               Row := G * SIN(Wd * Tk);
             END_IF;
-            Left := Left - Row * GVal[GC];
+            Gap := Gap - Row * GVal[GC];
           END_FOR;
-          IF ABS(Left) > Worst THEN
-            Worst := ABS(Left);
+          IF ABS(Gap) > Worst THEN
+            Worst := ABS(Gap);
           END_IF;
         END_FOR;
         IF NOT (Worst <= 1.0E-9 * Scale) THEN
@@ -588,10 +588,10 @@ std::string print_st(const FilterDescription& d) {
     s += "  (* the digitizer's temporaries *)\n  W : DINT;\n  GB : DINT;\n  GN : DINT;\n  GS : DINT;\n  GM : DINT;\n  GI : DINT;\n"
          "  GJ : DINT;\n  GC : DINT;\n  GP : DINT;\n  GK : DINT;\n  Nearest : DINT;\n  KK : DINT;\n"
          "  Factor : LREAL;\n  Omega : LREAL;\n  Root : LREAL;\n  Wd : LREAL;\n  Sigma : LREAL;\n  Worst : LREAL;\n  Sum : LREAL;\n"
-         "  Mom : LREAL;\n  Posn : LREAL;\n  Fr : LREAL;\n  Add : LREAL;\n  TRef : LREAL;\n  Re : LREAL;\n  Im : LREAL;\n"
-         "  G : LREAL;\n  Tk : LREAL;\n  Norm0 : LREAL;\n  Norm : LREAL;\n  Dot : LREAL;\n  Scale : LREAL;\n  Left : LREAL;\n"
+         "  Mom : LREAL;\n  Posn : LREAL;\n  Fr : LREAL;\n  Part : LREAL;\n  TRef : LREAL;\n  Re : LREAL;\n  Im : LREAL;\n"
+         "  G : LREAL;\n  Tk : LREAL;\n  Norm0 : LREAL;\n  Norm : LREAL;\n  Dot : LREAL;\n  Scale : LREAL;\n  Gap : LREAL;\n"
          "  Row : LREAL;\n";
-    s += fmt::format("  GT : ARRAY[0..{0}] OF LREAL;\n  GKey : ARRAY[0..{0}] OF DINT;\n  GVal : ARRAY[0..{0}] OF LREAL;\n"
+    s += fmt::format("  GTm : ARRAY[0..{0}] OF LREAL;\n  GKey : ARRAY[0..{0}] OF DINT;\n  GVal : ARRAY[0..{0}] OF LREAL;\n"
                      "  GQ : ARRAY[0..{1}] OF LREAL;\n  GR : ARRAY[0..15] OF LREAL;\n  GWanted : ARRAY[0..3] OF LREAL;\n"
                      "  GResid : ARRAY[0..3] OF LREAL;\n  GZ : ARRAY[0..3] OF LREAL;\n",
                      slots - 1, 4 * slots - 1);

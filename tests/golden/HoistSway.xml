@@ -157,7 +157,7 @@
             <variable name="Mom"><type><LREAL /></type></variable>
             <variable name="Posn"><type><LREAL /></type></variable>
             <variable name="Fr"><type><LREAL /></type></variable>
-            <variable name="Add"><type><LREAL /></type></variable>
+            <variable name="Part"><type><LREAL /></type></variable>
             <variable name="TRef"><type><LREAL /></type></variable>
             <variable name="Re"><type><LREAL /></type></variable>
             <variable name="Im"><type><LREAL /></type></variable>
@@ -167,9 +167,9 @@
             <variable name="Norm"><type><LREAL /></type></variable>
             <variable name="Dot"><type><LREAL /></type></variable>
             <variable name="Scale"><type><LREAL /></type></variable>
-            <variable name="Left"><type><LREAL /></type></variable>
+            <variable name="Gap"><type><LREAL /></type></variable>
             <variable name="Row"><type><LREAL /></type></variable>
-            <variable name="GT"><type><array><dimension lower="0" upper="9" /><baseType><LREAL /></baseType></array></type></variable>
+            <variable name="GTm"><type><array><dimension lower="0" upper="9" /><baseType><LREAL /></baseType></array></type></variable>
             <variable name="GKey"><type><array><dimension lower="0" upper="9" /><baseType><DINT /></baseType></array></type></variable>
             <variable name="GVal"><type><array><dimension lower="0" upper="9" /><baseType><LREAL /></baseType></array></type></variable>
             <variable name="GQ"><type><array><dimension lower="0" upper="39" /><baseType><LREAL /></baseType></array></type></variable>
@@ -330,7 +330,7 @@ ELSE
       END_IF;
       IF Ok THEN
         FOR GI := 0 TO GN - 1 DO (* Shaper::time_scaled *)
-          GT[GI] := IMP_T0[GB + GI] * Factor;
+          GTm[GI] := IMP_T0[GB + GI] * Factor;
         END_FOR;
         Sum := 0.0;
         FOR GI := 0 TO GN - 1 DO
@@ -338,10 +338,10 @@ ELSE
         END_FOR;
         Mom := 0.0;
         FOR GI := 0 TO GN - 1 DO
-          Mom := Mom + IMP_A0[GB + GI] * GT[GI];
+          Mom := Mom + IMP_A0[GB + GI] * GTm[GI];
         END_FOR;
         FOR GI := 0 TO GN - 1 DO
-          Posn := GT[GI] / TS;
+          Posn := GTm[GI] / TS;
           IF NOT ((Posn &gt;= 0.0) AND (Posn &lt;= 1.0E9)) THEN
             Ok := FALSE;
           END_IF;
@@ -365,9 +365,9 @@ ELSE
               IF (GP = 0) OR (Fr &gt; 0.0) THEN
                 KK := GK + GP;
                 IF GP = 0 THEN
-                  Add := IMP_A0[GB + GI] * (1.0 - Fr);
+                  Part := IMP_A0[GB + GI] * (1.0 - Fr);
                 ELSE
-                  Add := IMP_A0[GB + GI] * Fr;
+                  Part := IMP_A0[GB + GI] * Fr;
                 END_IF;
                 GC := 0;
                 FOR GJ := 0 TO GM - 1 DO
@@ -382,14 +382,14 @@ ELSE
                   END_IF;
                 END_IF;
                 IF Found THEN
-                  GVal[GC] := GVal[GC] + Add;
+                  GVal[GC] := GVal[GC] + Part;
                 ELSE
                   FOR GJ := 0 TO GM - GC - 1 DO
                     GKey[GM - GJ] := GKey[GM - GJ - 1];
                     GVal[GM - GJ] := GVal[GM - GJ - 1];
                   END_FOR;
                   GKey[GC] := KK;
-                  GVal[GC] := 0.0 + Add;
+                  GVal[GC] := 0.0 + Part;
                   GM := GM + 1;
                 END_IF;
               END_IF;
@@ -405,13 +405,13 @@ ELSE
         IF GM &lt; 4 THEN
           GM := 4;
         END_IF;
-        TRef := GT[GN - 1]; (* Shaper::duration() *)
+        TRef := GTm[GN - 1]; (* Shaper::duration() *)
         Re := 0.0;
         Im := 0.0;
         FOR GI := 0 TO GN - 1 DO (* detail::vibration_vector *)
-          G := IMP_A0[GB + GI] * EXP(Sigma * (GT[GI] - TRef));
-          Re := Re + G * COS(Wd * GT[GI]);
-          Im := Im + G * SIN(Wd * GT[GI]);
+          G := IMP_A0[GB + GI] * EXP(Sigma * (GTm[GI] - TRef));
+          Re := Re + G * COS(Wd * GTm[GI]);
+          Im := Im + G * SIN(Wd * GTm[GI]);
         END_FOR;
         GWanted[0] := Sum;
         GWanted[1] := Mom;
@@ -485,7 +485,7 @@ ELSE
         (* the constraints after the correction (the C++ check, 1e-9 x (1 + |sum A t|)) *)
         Scale := 1.0 + ABS(Mom);
         FOR GI := 0 TO 3 DO
-          Left := GWanted[GI];
+          Gap := GWanted[GI];
           FOR GC := 0 TO GM - 1 DO
             Tk := DINT_TO_LREAL(GKey[GC]) * TS;
             G := EXP(Sigma * (Tk - TRef));
@@ -498,10 +498,10 @@ ELSE
             ELSE
               Row := G * SIN(Wd * Tk);
             END_IF;
-            Left := Left - Row * GVal[GC];
+            Gap := Gap - Row * GVal[GC];
           END_FOR;
-          IF ABS(Left) &gt; Worst THEN
-            Worst := ABS(Left);
+          IF ABS(Gap) &gt; Worst THEN
+            Worst := ABS(Gap);
           END_IF;
         END_FOR;
         IF NOT (Worst &lt;= 1.0E-9 * Scale) THEN

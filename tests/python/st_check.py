@@ -42,6 +42,14 @@ ELEMENTARY = {"LREAL", "BOOL", "DWORD", "DINT", "LINT"}
 INTEGER = {"DINT", "LINT", "DWORD"}
 FUNCTIONS = {"ABS", "MAX", "MIN", "LIMIT", "LINT_TO_DINT", "DINT_TO_LINT", "LINT_TO_LREAL",
              "SQRT", "EXP", "SIN", "COS", "DINT_TO_LREAL", "LREAL_TO_DINT"}
+# Standard function names of IEC 61131-3 (3rd ed. Tables 22-36: conversion, numerical, arithmetic,
+# bit-shift, selection, comparison and character-string functions): a strict compiler refuses a
+# variable that shadows one, so the generated code must not declare any (case-insensitive).
+STANDARD_NAMES = FUNCTIONS | {
+    "ADD", "SUB", "MUL", "DIV", "EXPT", "MOVE", "LN", "LOG", "TAN", "ASIN", "ACOS", "ATAN", "ATAN2", "TRUNC",
+    "SHL", "SHR", "ROL", "ROR", "SEL", "MUX", "GT", "GE", "EQ", "LE", "LT", "NE", "LEN", "LEFT", "RIGHT", "MID",
+    "CONCAT", "INSERT", "DELETE", "REPLACE", "FIND",
+}
 # How the translator runs LREAL_TO_DINT: "round" (IEC 61131-3 6.6.2.5.6: to the nearest, ties away from
 # zero) or "trunc" (as some runtimes do); the generated code must give the same result either way.
 REAL_TO_INT_MODE = "round"
@@ -149,8 +157,10 @@ class Checker:
                 raise STError(f"constant {names[0]} has no value")
             self.take(";")
             for n in names:
-                if n in self.vars or n.upper() in FUNCTIONS:
+                if n in self.vars:
                     raise STError(f"{n} declared twice")
+                if n.upper() in STANDARD_NAMES:
+                    raise STError(f"{n} shadows the standard function {n.upper()}")
                 self.vars[n] = {"kind": kind, "type": typ, "array": arr, "init": init}
         self.take("END_VAR")
 

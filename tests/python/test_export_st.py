@@ -154,6 +154,7 @@ def test_plcopen_xml_carries_the_same_block(tmp_path, name):
     (("ABS(Cmd)", "TRUNC(Cmd)"), "not a function"),
     (("DLevel := 0.0;", "DLevel := 0;"), "INT where LREAL"),
     (("END_IF;\n  Settled", "END_IF\n  Settled"), "expected ;"),
+    (("  Peak : LREAL;", "  Left : LREAL;\n  Peak : LREAL;"), "shadows the standard function LEFT"),
 ])
 def test_checker_rejects_what_a_compiler_would(tmp_path, mutation, error):
     export(tmp_path, "DualBalanced", CASES["DualBalanced"][0])
