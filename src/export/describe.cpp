@@ -50,7 +50,12 @@ void check_not_reserved(const FilterDescription& d) {
   std::string text = detail::print_st(probe) + detail::print_st_bench(probe);
   std::set<std::string> used = {"WHILE", "REPEAT", "UNTIL", "CASE", "EXIT", "RETURN", "FUNCTION", "TYPE", "STRUCT",
                                 "METHOD", "INTERFACE", "PROPERTY", "THIS", "SUPER", "REAL", "INT", "SINT", "UINT",
-                                "UDINT", "ULINT", "WORD", "BYTE", "LWORD", "STRING", "TIME", "POINTER", "REFERENCE"};
+                                "UDINT", "ULINT", "WORD", "BYTE", "LWORD", "STRING", "TIME", "POINTER", "REFERENCE",
+                                // standard functions (IEC 61131-3 Tables 22-36) the block does not call
+                                "ADD", "SUB", "MUL", "DIV", "EXPT", "MOVE", "LN", "LOG", "TAN", "ASIN", "ACOS", "ATAN",
+                                "TRUNC", "SHL", "SHR", "ROL", "ROR", "SEL", "MUX", "GT", "GE", "EQ", "LE", "LT", "NE", "LEN", "LEFT",
+                                "RIGHT", "MID",
+                                "CONCAT", "INSERT", "DELETE", "REPLACE", "FIND"};
   std::string word;
   bool comment = false;
   for (std::size_t i = 0; i <= text.size(); ++i) {
@@ -244,13 +249,10 @@ ExportFormat export_format_from_name(std::string_view name) {
 std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format) {
   switch (format) {
     case ExportFormat::kC:
-      return {{d.name + ".h", d.hoisting ? detail::print_c_header_hoist(d) : detail::print_c_header(d)},
-              {d.name + ".c", d.hoisting ? detail::print_c_source_hoist(d) : detail::print_c_source(d)},
+      return {{d.name + ".h", detail::print_c_header(d)},
+              {d.name + ".c", detail::print_c_source(d)},
               {d.name + "_test.c", detail::print_c_bench(d)}};
     case ExportFormat::kStructuredText:
-      if (d.hoisting)
-        throw std::invalid_argument("--format st: run-time retuning (--cable-length-range / --frequency-range) is "
-                                    "exported for --format c and json only; export one ST block per cable length");
       return {{d.name + ".st", detail::print_st(d)},
               {d.name + ".xml", detail::print_plcopen_xml(d)},
               {d.name + "_test.st", detail::print_st_bench(d)}};
