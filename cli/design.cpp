@@ -17,6 +17,11 @@ namespace inshape::cli {
 
 namespace {
 
+std::string trim_blank(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
 bool is_family(const std::string& name) {
   for (const FamilyInfo& f : families())
     if (name == f.name) return true;
@@ -86,7 +91,7 @@ std::string vocabulary_text() {
   for (const ShaperSpecInfo& info : shaper_vocabulary()) {
     out += fmt::format("\n  {}\n      {}\n", describe_keys(info), info.summary);
     for (const ShaperSpecKey& k : info.keys)
-      out += fmt::format("      {:<15} {:<34} {}\n", k.name, describe_key(k), k.summary);
+      out += fmt::format("      {:<15} {:<42} {}\n", k.name, describe_key(k), k.summary);
   }
   out += "\n  @FILE\n      a shaper saved by `inshape design ... --json`: amplitudes, times, times_unit \"s\" or \"periods\"\n";
   out += "\n  multi --spec FILE   (design only) a JSON design spec, docs/design-spec.md\n";
@@ -100,6 +105,7 @@ nlohmann::json vocabulary_json() {
     for (const ShaperSpecKey& k : info.keys)
       keys.push_back({{"name", k.name}, {"summary", k.summary}, {"min", k.min}, {"max", k.max},
                       {"min_open", k.min_open}, {"max_open", k.max_open}, {"integer", k.integer}, {"flag", k.flag},
+                      {"automatic", k.automatic},
                       {"default", k.default_value ? nlohmann::json(*k.default_value) : nlohmann::json(nullptr)}});
     list.push_back({{"name", info.name}, {"summary", info.summary}, {"keys", keys}});
   }
@@ -112,7 +118,7 @@ void add_design(CLI::App& app, Emit emit) {
     std::string spec_string;
     ModeOptions mode;
     std::optional<double> vtol, negative, insensitivity, max_overtravel;
-    std::optional<int> n;
+    std::optional<std::string> n;  // a count, or `auto` where the key allows it (the numerical designs)
     std::string spec, curve;
     bool fit = false, json = false, list = false;
   };
@@ -122,7 +128,7 @@ void add_design(CLI::App& app, Emit emit) {
   args->mode.add_to(*cmd);
   cmd->add_option("--vtol", args->vtol, "vibration tolerance: the spec's vtol key where it has one, and I(Vtol) in the "
                                         "report (default 0.05)");
-  cmd->add_option("--n", args->n, "the spec's n key: zvdn zero derivatives, numerical designs impulses");
+  cmd->add_option("--n", args->n, "the spec's n key: zvdn zero derivatives, numerical designs impulses (or auto)");
   cmd->add_option("--negative", args->negative, "the spec's negative key (sna)");
   cmd->add_option("--insensitivity", args->insensitivity, "the spec's insensitivity key (si-zo, si, um-si)");
   cmd->add_option("--max-overtravel", args->max_overtravel, "the spec's max_overtravel key (ro)");
@@ -187,10 +193,20 @@ void add_design(CLI::App& app, Emit emit) {
     const auto option_key = [&](bool given, const char* option, const char* key, const std::string& value) {
       if (!given) return;
       if (info && !value.empty())
-        for (const ShaperSpecKey& k : info->keys)
-          if (k.name == key && !k.accepts(std::stod(value)))
-            throw std::invalid_argument(fmt::format("{} ({}'s key {}) must be {}, got {}", option, info->name, key,
-                                                    describe_range(k), value));
+        for (const ShaperSpecKey& k : info->keys) {
+          if (k.name != key || (k.automatic && value == "auto")) continue;
+          const auto bad = [&] {
+            return std::invalid_argument(fmt::format("{} ({}'s key {}) must be {}, got {}", option, info->name, key,
+                                                     describe_range(k), value));
+          };
+          double v = 0.0;
+          try {
+            v = parse_number(value, option);
+          } catch (const std::invalid_argument&) {
+            throw bad();
+          }
+          if (!k.accepts(v)) throw bad();
+        }
       if (!has_key(key))
         throw std::invalid_argument(fmt::format("design {}: {} does not apply ({})", args->spec_string, option,
                                                 info ? (info->keys.empty() ? info->name + " takes no keys"
@@ -198,7 +214,9 @@ void add_design(CLI::App& app, Emit emit) {
                                                      : std::string("a file shaper takes no keys")));
       add_key(value.empty() ? key : fmt::format("{}={}", key, value));
     };
-    option_key(args->n.has_value(), "--n", "n", args->n ? std::to_string(*args->n) : "");
+    if (args->n && trim_blank(*args->n).empty())
+      throw std::invalid_argument("--n must be an integer (an impulse count or zvdn's derivatives) or auto, got ''");
+    option_key(args->n.has_value(), "--n", "n", args->n.value_or(""));
     option_key(args->negative.has_value(), "--negative", "negative", args->negative ? fmt::format("{}", *args->negative) : "");
     option_key(args->insensitivity.has_value(), "--insensitivity", "insensitivity",
                args->insensitivity ? fmt::format("{}", *args->insensitivity) : "");

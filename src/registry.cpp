@@ -31,7 +31,7 @@ std::string describe_range(const ShaperSpecKey& k) {
   if (k.flag) return "flag";
   std::string r = fmt::format("{}{:g}, {:g}{}", k.min_open ? "(" : "[", k.min, k.max, k.max_open ? ")" : "]");
   r = (k.integer ? "an integer in " : "in ") + r;
-  return r;
+  return k.automatic ? r + " or auto" : r;
 }
 
 namespace {
@@ -42,7 +42,8 @@ std::string key_list(const ShaperSpecInfo& info) {
   std::string out = fmt::format("keys of '{}':", info.name);
   for (const ShaperSpecKey& k : info.keys)
     out += fmt::format(" {} ({}){};", k.name, range_text(k),
-                       k.default_value ? fmt::format(" default {:g}", *k.default_value) : std::string(" required"));
+                       k.default_value ? fmt::format(" default {:g}", *k.default_value)
+                                       : std::string(k.automatic ? " default auto" : " required"));
   out.pop_back();
   return out;
 }
@@ -126,21 +127,26 @@ ShaperSpecValues ShaperRegistry::resolve(std::string_view spec_in) const {
       if (k == info->keys.end()) invalid(fmt::format("{}: unknown key '{}' ({})", info->name, key, key_list(*info)));
       if (std::find(given.begin(), given.end(), key) != given.end())
         invalid(fmt::format("{}: key '{}' given twice", info->name, key));
-      double v = 1.0;
-      if (eq == std::string_view::npos) {
-        if (!k->flag) invalid(fmt::format("{}: key '{}' needs a value, {}={} ({})", info->name, key, key, "VALUE", key_list(*info)));
-      } else {
-        v = parse_value(trim(item.substr(eq + 1)), *info, *k);
-      }
-      if (!k->accepts(v)) invalid(fmt::format("{}: {} must be {}, got {:g}", info->name, key, range_text(*k), v));
-      values[std::string(key)] = v;
       given.emplace_back(key);
+      const std::string_view text = eq == std::string_view::npos ? std::string_view() : trim(item.substr(eq + 1));
+      if (k->automatic && text == "auto") {  // no value: the library chooses
+      } else {
+        double v = 1.0;
+        if (eq == std::string_view::npos) {
+          if (!k->flag) invalid(fmt::format("{}: key '{}' needs a value, {}={} ({})", info->name, key, key, "VALUE", key_list(*info)));
+        } else {
+          v = parse_value(text, *info, *k);
+        }
+        if (!k->accepts(v)) invalid(fmt::format("{}: {} must be {}, got {:g}", info->name, key, range_text(*k), v));
+        values[std::string(key)] = v;
+      }
       if (comma == std::string_view::npos) break;
       rest = rest.substr(comma + 1);
     }
   }
   for (const ShaperSpecKey& k : info->keys)
-    if (!values.count(k.name)) {
+    if (!values.count(k.name) && std::find(given.begin(), given.end(), k.name) == given.end()) {
+      if (!k.default_value && k.automatic) continue;  // left to the library
       if (!k.default_value) invalid(fmt::format("{}: key '{}' is required, e.g. {}:{}=... ({})", info->name, k.name,
                                                 info->name, k.name, key_list(*info)));
       values[k.name] = *k.default_value;
@@ -174,7 +180,9 @@ std::string describe_keys(const ShaperSpecInfo& info) {
 
 std::string describe_key(const ShaperSpecKey& k) {
   return fmt::format("{}{}{}", k.flag ? "flag" : range_text(k),
-                     k.flag ? std::string() : (k.default_value ? fmt::format(", default {:g}", *k.default_value) : std::string(", required")),
+                     k.flag ? std::string()
+                            : (k.default_value ? fmt::format(", default {:g}", *k.default_value)
+                                               : std::string(k.automatic ? ", default auto" : ", required")),
                      "");
 }
 

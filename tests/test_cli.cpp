@@ -213,11 +213,11 @@ TEST(Cli, DesignJsonReadsBackAsFile) {
   // Zero overtravel: the trolley stops where the unshaped command stops (ramp 0.5 s: V Tr / 2).
   EXPECT_NEAR(nlohmann::json::parse(r.out)["trolley_overtravel_final"].get<double>(), 0.35 * 0.5 / 2, 1e-6);
 
-  r = run_cli("sweep --ramp-times 0:1:2 --shapers 'unshaped,si-zo:insensitivity=0.2,n=0,@" + file + "' --json");
+  r = run_cli("sweep --ramp-times 0:1:2 --shapers 'unshaped,si-zo:insensitivity=0.2,n=auto,@" + file + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = nlohmann::json::parse(r.out)["rows"];
   ASSERT_EQ(rows.size(), 6u);
-  EXPECT_EQ(rows[1]["shaper"], "si-zo:insensitivity=0.2,n=0");
+  EXPECT_EQ(rows[1]["shaper"], "si-zo:insensitivity=0.2,n=auto");
   EXPECT_EQ(rows[1]["trolley_overtravel_final"], rows[2]["trolley_overtravel_final"]);
 
   // times in periods retune to the mode they are applied to.
@@ -268,7 +268,7 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"design ei --vtol 0", 2, "--vtol (ei's key vtol) must be in (0, 1), got 0"},
       {"design si-zo --insensitivity 0", 2, "--insensitivity (si-zo's key insensitivity) must be in (0, 2), got 0"},
       {"design si-zo:insensitivity=-0.1", 2, "si-zo: insensitivity must be in (0, 2), got -0.1"},
-      {"design si-zo --insensitivity 0.1 --n 1", 2, "number of impulses must be 0 (automatic) or in [2, 40]"},
+      {"design si-zo --insensitivity 0.1 --n 1", 2, "--n (si-zo's key n) must be an integer in [2, 40] or auto, got 1"},
       {"design ro --max-overtravel -1", 2, "--max-overtravel (ro's key max_overtravel) must be in [0, 10], got -1"},
       {"design sna --negative 0", 2, "--negative (sna's key negative) must be in (0, 1], got 0"},
       {"analyze --amplitudes '' --times ''", 2, "--amplitudes element 1: '' is not a number"},

@@ -260,6 +260,69 @@ TEST(Design, RejectsBadSpecs) {
   EXPECT_THROW(design_reduced_overtravel(Mode(1.0), -0.1), std::invalid_argument);
 }
 
+// Issue 11: the impulse count is a std::optional, no 0 sentinel. Unset is automatic; an explicit
+// count outside [2, 40] (0 included) is rejected naming `impulses` and the range; an explicit count
+// gives that count.
+TEST(Design, ImpulsesIsOptionalWithoutSentinel) {
+  EXPECT_FALSE(DesignSpec{}.impulses.has_value());
+  DesignSpec spec;
+  spec.constraints = {VibrationConstraint::zero_vibration(Mode(1.0))};
+  spec.overtravel = OvertravelConstraint::kZero;
+  spec.amplitudes = AmplitudeClass::kBounded;
+  for (int bad : {0, -1, 1, 41}) {
+    spec.impulses = bad;
+    try {
+      design(spec);
+      ADD_FAILURE() << "impulses " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("impulses must be an integer in [2, 40]"), std::string::npos) << what;
+      EXPECT_NE(what.find("got " + std::to_string(bad)), std::string::npos) << what;
+    }
+  }
+  // The named designs: 0 is no longer "automatic" but an error; nullopt is automatic.
+  const Mode m(1.0);
+  EXPECT_THROW(design_si_zo(m, 0.06, 0.05, 0), std::invalid_argument);
+  EXPECT_THROW(design_si(m, 0.3, 0.05, 0), std::invalid_argument);
+  EXPECT_THROW(design_um_si(m, 0.2, 0.05, 0), std::invalid_argument);
+  EXPECT_THROW(design_reduced_overtravel(m, 0.1, 0), std::invalid_argument);
+  EXPECT_THROW(design_sna(m, 0.5, 0), std::invalid_argument);
+  const DesignResult automatic = design_si_zo(m, 0.3, 0.05, std::nullopt);
+  EXPECT_EQ(automatic.shaper, design_si_zo(m, 0.3).shaper);  // the default is automatic
+  EXPECT_GE(automatic.impulse_table.size(), 2u);             // several counts were weighed
+  // An explicit count gives that count; asking for the count automatic chose gives its duration.
+  const DesignResult fixed = design_si_zo(m, 0.3, 0.05, automatic.impulses);
+  EXPECT_EQ(fixed.impulses, automatic.impulses);
+  EXPECT_EQ(fixed.impulse_table.size(), 1u);
+  EXPECT_NEAR(fixed.duration_s, automatic.duration_s, 1e-6 * automatic.duration_s);
+  const DesignResult four = design_si(m, 0.3, 0.05, 4);
+  EXPECT_EQ(four.impulses, 4);
+  EXPECT_LE(four.max_constraint_violation, 1.0);
+  // Reduced overtravel keeps its real default of three impulses; nullopt lets it choose.
+  EXPECT_EQ(design_reduced_overtravel(m, 0.1).impulses, 3);
+  const DesignResult ro_auto = design_reduced_overtravel(m, 0.1, std::nullopt);
+  EXPECT_GE(ro_auto.impulse_table.size(), 2u);
+  EXPECT_LE(ro_auto.duration_s, design_reduced_overtravel(m, 0.1).duration_s * (1 + 1e-9));
+}
+
+TEST(DesignSpecJson, ImpulsesAutoOrARealCount) {
+  auto message = [](const std::string& text) {
+    try {
+      design_spec_from_json(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("<accepted>");
+  };
+  EXPECT_FALSE(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}]})").impulses.has_value());
+  EXPECT_FALSE(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "impulses": "auto"})").impulses.has_value());
+  EXPECT_EQ(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "impulses": 5})").impulses, 5);
+  for (const char* bad : {"0", "1", "-3", "41", "1e12", "99999999999999999999", "\"seven\"", "null", "2.5"}) {
+    const std::string m = message(std::string(R"({"modes": [{"frequency_hz": 1}], "impulses": )") + bad + "}");
+    EXPECT_NE(m.find("\"impulses\" must be an integer in [2, 40] or \"auto\""), std::string::npos) << bad << ": " << m;
+  }
+}
+
 TEST(DesignSpecJson, ParsesEveryField) {
   const DesignSpec s = design_spec_from_json(R"({
     "modes": [{"cable_length_m": 5, "damping": 0.01},
@@ -279,7 +342,7 @@ TEST(DesignSpecJson, ParsesEveryField) {
   EXPECT_EQ(s.overtravel, OvertravelConstraint::kAtMost);
   EXPECT_EQ(s.max_overtravel, 0.1);
   EXPECT_EQ(s.amplitudes, AmplitudeClass::kBounded);
-  EXPECT_EQ(s.impulses, 0);
+  EXPECT_FALSE(s.impulses.has_value());  // "auto"
   EXPECT_EQ(s.max_impulses, 9);
   EXPECT_EQ(s.starts, 8);
   EXPECT_EQ(s.max_partial_sum, 1.9);
@@ -339,7 +402,7 @@ TEST(Design, BoundedClassesCannotCheatEquation5WithClusters) {
   EXPECT_NEAR(three.duration_s, 0.7902, 5e-5);
   EXPECT_NEAR(three.shaper[0].amplitude, 0.8164, 5e-5);
 
-  spec.impulses = 0;
+  spec.impulses.reset();  // automatic again
   spec.cluster_window_s = 0.0;  // the rule off: clusters are back, and shorter than ZV-ZO
   const DesignResult loose = design(spec);
   EXPECT_LT(loose.duration_s, automatic.duration_s * (1 - 1e-3));

@@ -31,7 +31,8 @@ double dense_band_max(const Shaper& s, const Mode& mode, double insensitivity) {
   return worst;
 }
 
-DesignSpec named_spec(maps::Family family, const Mode& mode, double insensitivity, int impulses = 0) {
+DesignSpec named_spec(maps::Family family, const Mode& mode, double insensitivity,
+                      std::optional<int> impulses = std::nullopt) {
   DesignSpec spec = maps::grid_spec(family, insensitivity, mode.damping());
   spec.constraints = {VibrationConstraint::specified_insensitivity(mode, insensitivity, 0.05)};
   spec.impulses = impulses;

@@ -77,6 +77,31 @@ TEST(Spec, DesignsEqualDirectCalls) {
   EXPECT_FALSE(parse_shaper_detailed("ei", m).design.has_value());
 }
 
+// Issue 11: the impulse count key `n` of the numerical designs is automatic when left out (si-zo,
+// si, um-si) or written `n=auto` (ro, whose default is 3); n=0 is an error naming the key and range.
+TEST(Spec, ImpulseCountKeyIsAutomaticNotZero) {
+  const Mode m(1.0);
+  EXPECT_EQ(parse_shaper("si-zo:insensitivity=0.3,n=auto", m), design_si_zo(m, 0.3).shaper);
+  EXPECT_EQ(parse_shaper("ro:max_overtravel=0.1,n=auto", m), design_reduced_overtravel(m, 0.1, std::nullopt).shaper);
+  EXPECT_EQ(parse_shaper("ro:max_overtravel=0.1", m).size(), 3u);
+  EXPECT_FALSE(shaper_registry().resolve("si-zo:insensitivity=0.3").find("n").has_value());
+  EXPECT_FALSE(shaper_registry().resolve("si-zo:insensitivity=0.3,n=auto").find("n").has_value());
+  EXPECT_TRUE(shaper_registry().resolve("si-zo:insensitivity=0.3,n=auto").given("n"));
+  EXPECT_EQ(shaper_registry().resolve("ro:max_overtravel=0.1").find_int("n"), 3);
+  for (const char* spec : {"si-zo:insensitivity=0.3,n=0", "si:insensitivity=0.3,n=41", "ro:max_overtravel=0.1,n=-1",
+                           "um-si:insensitivity=0.2,n=2.5"}) {
+    try {
+      parse_shaper(spec, m);
+      ADD_FAILURE() << spec << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("n must be an integer in [2, 40] or auto"), std::string::npos) << e.what();
+    }
+  }
+  // `auto` is only for automatic keys: zvdn's n (derivatives) has no automatic value.
+  EXPECT_THROW(parse_shaper("zvdn:n=auto", m), std::invalid_argument);
+  EXPECT_THROW(parse_shaper("si-zo:insensitivity=0.3,n=auto,n=5", m), std::invalid_argument);  // twice
+}
+
 TEST(Spec, ErrorsListWhatIsAllowed) {
   EXPECT_TRUE(contains(error_of("bogus"), "unknown shaper 'bogus'; known shapers: unshaped, zv, zvd,")) << error_of("bogus");
   EXPECT_TRUE(contains(error_of("bogus"), "si-zo, ro, si, um-si, @FILE"));

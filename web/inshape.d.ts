@@ -15,6 +15,9 @@ export interface VocabularyKey {
   key: string; help: string; /** aliases of key and help, as `design --list --json` names them */ name: string; summary: string;
   range: string; default: number | null;
   min: number; max: number; min_open: boolean; max_open: boolean; integer: boolean; flag: boolean;
+  /** the key may be left to the library: `KEY=auto`, or absent when default is null (e.g. the impulse
+   *  count n of the numerical designs: null/undefined/absent = automatic) */
+  automatic: boolean;
 }
 export interface VocabularyEntry { name: string; title: string; kind: "family" | "design"; keys: VocabularyKey[] }
 

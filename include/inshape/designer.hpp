@@ -63,7 +63,9 @@ struct DesignSpec {
   double max_overtravel = 0.0;            // kAtMost: xbar+ <= this (seed eq 3)
   AmplitudeClass amplitudes = AmplitudeClass::kPositive;
   double negative_amplitude = 0.5;        // kSpecifiedNegative: N
-  int impulses = 0;                       // 0: automatic
+  // The impulse count, in [2, 40] (unity-magnitude and specified-negative: odd). Unset: automatic,
+  // the fewest impulses (up to max_impulses) within improvement_threshold of the shortest found.
+  std::optional<int> impulses;
   int max_impulses = 15;                  // automatic search limit
   // Automatic n: go on while the duration drops by more than this (relative). Signed classes can
   // always shorten a little more with clusters of impulses that mimic larger amplitudes, so the

@@ -28,6 +28,9 @@ namespace inshape {
 // One key of a spec entry, e.g. `vtol` of `ei`. A value must lie in [min, max] (an end is strict
 // when min_open / max_open) and be a whole number when `integer`. Without a default the key is
 // required. A `flag` key may be written without `=value` (it then means 1), e.g. `zv-zo:fit`.
+// An `automatic` key may also be left to the library: `KEY=auto`, or leaving out a key that has no
+// default, gives no value (ShaperSpecValues::find() is empty), e.g. the impulse count `n` of the
+// numerical designs (si-zo: automatic unless given; ro: 3 unless given, `n=auto` for automatic).
 struct INSHAPE_API ShaperSpecKey {
   std::string name;
   std::string summary;
@@ -36,6 +39,7 @@ struct INSHAPE_API ShaperSpecKey {
   bool integer = false;
   bool min_open = false, max_open = false;
   bool flag = false;
+  bool automatic = false;
 
   bool accepts(double value) const;  // in range (and whole when integer)
 };
@@ -56,7 +60,12 @@ class INSHAPE_API ShaperSpecValues {
   // a key the entry does not have or a required key not given.
   double get(std::string_view key) const;
   int get_int(std::string_view key) const { return static_cast<int>(get(key)); }
+  // The value, the default when not given, or nothing (an `automatic` key left to the library).
   std::optional<double> find(std::string_view key) const;
+  std::optional<int> find_int(std::string_view key) const {
+    const std::optional<double> v = find(key);
+    return v ? std::optional<int>(static_cast<int>(*v)) : std::nullopt;
+  }
   bool given(std::string_view key) const;  // written in the spec (not a default)
 
  private:
@@ -103,7 +112,7 @@ class INSHAPE_API ShaperRegistry {
 // "in (0, 1), default 0.05", for listings.
 INSHAPE_API std::string describe_keys(const ShaperSpecInfo& info);
 INSHAPE_API std::string describe_key(const ShaperSpecKey& key);
-// Just the range: "in (0, 1)", "an integer in [0, 40]", "flag".
+// Just the range: "in (0, 1)", "an integer in [2, 40]", "an integer in [2, 40] or auto", "flag".
 INSHAPE_API std::string describe_range(const ShaperSpecKey& key);
 
 // Core: the classic families, `unshaped`, and `zv-zo:fit` (the Table I closed form).

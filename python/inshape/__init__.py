@@ -126,7 +126,7 @@ def _with_keys(spec: str, keys: dict) -> str:
     for key, value in keys.items():
         if value is None or value is False:
             continue
-        items.append(key if value is True else f"{key}={value!r}")
+        items.append(key if value is True else f"{key}={value if isinstance(value, str) else repr(value)}")
     if not items:
         return spec
     return spec + ("," if ":" in spec else ":") + ",".join(items)

@@ -210,6 +210,8 @@ void bind_registry(py::module_& m) {
       .def_readonly("max_open", &ShaperSpecKey::max_open, "True when max itself is not allowed.")
       .def_readonly("integer", &ShaperSpecKey::integer)
       .def_readonly("flag", &ShaperSpecKey::flag, "A key given without a value (e.g. zv-zo:fit).")
+      .def_readonly("automatic", &ShaperSpecKey::automatic,
+                    "True when the key may be left to the library (KEY=auto, or absent without a default).")
       .def_readonly("default", &ShaperSpecKey::default_value, "The default, or None when the key is required.")
       .def("__repr__", [](const ShaperSpecKey& k) { return "ShaperSpecKey(name='" + k.name + "')"; });
   py::class_<ShaperSpecInfo>(m, "ShaperSpecInfo", "One shaper name of the spec vocabulary with its keys.")
@@ -289,15 +291,19 @@ void bind_design(py::module_& m) {
   m.def("design_zv_zo", &design_zv_zo, py::arg("mode"), Release(), "ZV-ZO (seed eq 6) solved at `mode`.");
   m.def("zv_zo_fit", &zv_zo, py::arg("mode"), "The closed-form ZV-ZO of our Table I fit (damping <= its fitted range).");
   m.def("design_si_zo", &design_si_zo, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05,
-        py::arg("impulses") = 0, Release(), "SI-ZO: zero overtravel, V <= vtol over the band I (impulses 0: automatic).");
+        py::arg("impulses") = py::none(), Release(),
+        "SI-ZO: zero overtravel, V <= vtol over the band I (impulses None: automatic; a count in [2, 40]).");
   m.def("design_reduced_overtravel", &design_reduced_overtravel, py::arg("mode"), py::arg("max_overtravel"),
-        py::arg("impulses") = 3, Release(), "RO: zero vibration with xbar+ <= max_overtravel (seed Section II-C).");
-  m.def("design_si", &design_si, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05, py::arg("impulses") = 0,
-        Release(), "Specified-insensitivity shaper with positive amplitudes (impulses 0: automatic).");
+        py::arg("impulses") = 3, Release(),
+        "RO: zero vibration with xbar+ <= max_overtravel (seed Section II-C); impulses None: automatic.");
+  m.def("design_si", &design_si, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05,
+        py::arg("impulses") = py::none(), Release(),
+        "Specified-insensitivity shaper with positive amplitudes (impulses None: automatic; a count in [2, 40]).");
   m.def("design_um_si", &design_um_si, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05,
-        py::arg("impulses") = 0, Release(), "Unity-magnitude SI shaper (amplitudes +-1; impulses 0: automatic).");
+        py::arg("impulses") = py::none(), Release(),
+        "Unity-magnitude SI shaper (amplitudes +-1; impulses None: automatic; an odd count in [3, 39]).");
   m.def("design_sna", &design_sna, py::arg("mode"), py::arg("negative"), py::arg("impulses") = 3, Release(),
-        "Specified-negative-amplitude shaper: zero vibration, amplitudes >= -negative.");
+        "Specified-negative-amplitude shaper: zero vibration, amplitudes >= -negative (impulses None: automatic).");
   m.def("design_spec_json", [](const std::string& text) { return design(design_spec_from_json(text)); }, py::arg("json_text"),
         Release(), "Design from a JSON spec (docs/design-spec.md); use inshape.design_spec.");
 }

@@ -114,8 +114,8 @@ void validate(const DesignSpec& spec) {
     detail::require_finite(spec.max_overtravel, "design: max overtravel");
   if (spec.amplitudes == AmplitudeClass::kSpecifiedNegative)
     detail::require_range(spec.negative_amplitude, "design: negative amplitude N", 0.0, 1.0, true, false);
-  if (spec.impulses != 0 && (spec.impulses < 2 || spec.impulses > 40))
-    invalid(fmt::format("design: number of impulses must be 0 (automatic) or in [2, 40], got {}", spec.impulses));
+  if (spec.impulses && (*spec.impulses < 2 || *spec.impulses > 40))
+    invalid(fmt::format("design: impulses must be an integer in [2, 40] (unset: automatic), got {}", *spec.impulses));
   if (spec.max_impulses < 2 || spec.max_impulses > 40)
     invalid(fmt::format("design: max impulses must be in [2, 40], got {}", spec.max_impulses));
   detail::require_range(spec.improvement_threshold, "design: improvement threshold", 0.0, 1.0);
@@ -131,9 +131,9 @@ void validate(const DesignSpec& spec) {
   if (spec.starts < 1 || spec.starts > 10000)
     invalid(fmt::format("design: starts must be in [1, 10000], got {}", spec.starts));
   if ((spec.amplitudes == AmplitudeClass::kUnityMagnitude || spec.amplitudes == AmplitudeClass::kSpecifiedNegative) &&
-      spec.impulses != 0 && spec.impulses % 2 == 0)
-    invalid(fmt::format("design: {} amplitudes alternate and need an odd number of impulses, got {}",
-                        to_string(spec.amplitudes), spec.impulses));
+      spec.impulses && *spec.impulses % 2 == 0)
+    invalid(fmt::format("design: {} amplitudes alternate and need an odd number of impulses, got impulses {}",
+                        to_string(spec.amplitudes), *spec.impulses));
 }
 
 // The same mode listed twice adds the same equations twice (SLSQP then sees a rank-deficient
@@ -739,17 +739,18 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
   const int step = alternating ? 2 : 1;
   int n_min = spec.overtravel == OvertravelConstraint::kZero ? 3 : (alternating ? 3 : 2);
 
-  if (spec.impulses > 0) {
-    FixedResult r = solve_fixed(ctx, spec.impulses, nullptr, spec.starts, counters);
+  if (spec.impulses) {
+    const int fixed = *spec.impulses;
+    FixedResult r = solve_fixed(ctx, fixed, nullptr, spec.starts, counters);
     if (r.best) {
-      keep(spec.impulses, *r.best);
-      return finish(ctx, *r.best, counters, elapsed(), {{spec.impulses, true, r.best->impulses.back().time * tau_ref}},
+      keep(fixed, *r.best);
+      return finish(ctx, *r.best, counters, elapsed(), {{fixed, true, r.best->impulses.back().time * tau_ref}},
                     "multistart");
     }
     // Hint: the smallest larger n that works, with a lighter search.
     std::string hint;
     const std::vector<Impulse>* prev = nullptr;
-    for (int n = spec.impulses + step; n <= std::min(spec.impulses + 4 * step, 40); n += step) {
+    for (int n = fixed + step; n <= std::min(fixed + 4 * step, 40); n += step) {
       FixedResult probe = solve_fixed(ctx, n, prev, std::max(4, spec.starts / 2), counters);
       if (probe.best) {
         hint = fmt::format("; needs at least {} impulses", n);
@@ -757,7 +758,7 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
       }
     }
     throw DesignError(fmt::format(
-        "design: no certified {}-impulse shaper for {} after {} starts{}{}", spec.impulses, describe(spec),
+        "design: no certified {}-impulse shaper for {} after {} starts{}{}", fixed, describe(spec),
         spec.starts,
         r.closest ? fmt::format(" (closest: {} violated by {:.3g}x its tolerance)", r.closest->certificate.worst,
                                 r.closest->certificate.violation)
@@ -824,7 +825,7 @@ bool map_defaults(const DesignSpec& spec) {
   return spec.constraints.size() == 1 && spec.objective == DesignObjective::kMinimumDuration &&
          !spec.min_spacing_s && !spec.cluster_window_s && !spec.max_partial_sum && !spec.min_partial_sum &&
          spec.starts == d.starts && spec.seed == d.seed && spec.max_impulses == d.max_impulses &&
-         (spec.impulses > 0 || spec.improvement_threshold == d.improvement_threshold);
+         (spec.impulses.has_value() || spec.improvement_threshold == d.improvement_threshold);
 }
 
 std::vector<double> to_x(const Problem& problem, const std::vector<Impulse>& p) {
@@ -876,7 +877,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   // ZV-ZO: our Table I fit (zv_zo_fit.cpp, error ~1e-8) is the map; one polish makes it exact.
   if (c.kind == VibrationConstraint::Kind::kZeroVibration) {
     if (c.derivatives != 0 || spec.overtravel != OvertravelConstraint::kZero ||
-        spec.amplitudes != AmplitudeClass::kBounded || spec.impulses != 3 || zeta > 0.3)
+        spec.amplitudes != AmplitudeClass::kBounded || spec.impulses.value_or(0) != 3 || zeta > 0.3)
       return std::nullopt;
     Problem problem = make_problem(ctx, 3);
     std::optional<Attempt> a = polish(ctx, problem, zv_zo(Mode(1.0, zeta)).impulses(), counters);
@@ -1018,10 +1019,10 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     for (const auto& [n, a] : solved) d = std::min(d, a.objective);
     return d;
   };
-  if (spec.impulses > 0) {
-    if (!std::isfinite(predicted_of(spec.impulses))) return std::nullopt;
-    predicted_shortest = predicted_of(spec.impulses);
-    add(spec.impulses, solve_count(spec.impulses));
+  if (spec.impulses) {
+    if (!std::isfinite(predicted_of(*spec.impulses))) return std::nullopt;
+    predicted_shortest = predicted_of(*spec.impulses);
+    add(*spec.impulses, solve_count(*spec.impulses));
   } else {
     // Automatic n, predicted from the map (the issue's "predict n from the map instead of trying
     // every n from 3 up"): first the count the map predicts shortest, grown by one impulse while
@@ -1076,7 +1077,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   }
   if (solved.empty()) {  // nothing certified from the corners: the ring, predicted shortest count first
     std::vector<std::pair<int, double>> order = predicted;
-    if (spec.impulses > 0) order = {{spec.impulses, predicted_of(spec.impulses)}};
+    if (spec.impulses) order = {{*spec.impulses, predicted_of(*spec.impulses)}};
     std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
     for (const auto& [n, d] : order) {
       add(n, ring_polish(n, d * (1 + kBranchSlack)));
@@ -1095,7 +1096,7 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
   while ((solved[pick].second.objective - shortest) / solved[pick].second.objective > spec.improvement_threshold) ++pick;
   std::vector<ImpulseCountRow> table;
   for (const auto& [n, a] : solved) table.push_back(row(n, a));
-  const double limit = spec.impulses > 0 ? predicted_shortest * (1 + kTrustSlack)
+  const double limit = spec.impulses ? predicted_shortest * (1 + kTrustSlack)
                                          : predicted_shortest / (1 - spec.improvement_threshold) * (1 + kTrustSlack);
   trusted = solved[pick].second.objective <= limit;
   if (!trusted) {
@@ -1155,7 +1156,7 @@ namespace {
 
 // The named designs: one constraint on one mode, an overtravel rule and an amplitude class.
 DesignResult named(const VibrationConstraint& constraint, OvertravelConstraint overtravel, AmplitudeClass amplitudes,
-                   int impulses, double max_overtravel = 0.0, double negative = 0.5) {
+                   std::optional<int> impulses, double max_overtravel = 0.0, double negative = 0.5) {
   DesignSpec spec;
   spec.constraints = {constraint};
   spec.overtravel = overtravel;
@@ -1172,28 +1173,28 @@ DesignResult design_zv_zo(const Mode& mode) {
   return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kZero, AmplitudeClass::kBounded, 3);
 }
 
-DesignResult design_si_zo(const Mode& mode, double insensitivity_width, double vtol, int impulses) {
+DesignResult design_si_zo(const Mode& mode, double insensitivity_width, double vtol, std::optional<int> impulses) {
   return named(VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol), OvertravelConstraint::kZero,
                AmplitudeClass::kBounded, impulses);
 }
 
-DesignResult design_reduced_overtravel(const Mode& mode, double max_overtravel, int impulses) {
+DesignResult design_reduced_overtravel(const Mode& mode, double max_overtravel, std::optional<int> impulses) {
   detail::require_range(max_overtravel, "reduced overtravel: max xbar+", 0.0, 10.0);
   return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kAtMost, AmplitudeClass::kBounded,
                impulses, max_overtravel);
 }
 
-DesignResult design_si(const Mode& mode, double insensitivity_width, double vtol, int impulses) {
+DesignResult design_si(const Mode& mode, double insensitivity_width, double vtol, std::optional<int> impulses) {
   return named(VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol), OvertravelConstraint::kNone,
                AmplitudeClass::kPositive, impulses);
 }
 
-DesignResult design_um_si(const Mode& mode, double insensitivity_width, double vtol, int impulses) {
+DesignResult design_um_si(const Mode& mode, double insensitivity_width, double vtol, std::optional<int> impulses) {
   return named(VibrationConstraint::specified_insensitivity(mode, insensitivity_width, vtol), OvertravelConstraint::kNone,
                AmplitudeClass::kUnityMagnitude, impulses);
 }
 
-DesignResult design_sna(const Mode& mode, double negative, int impulses) {
+DesignResult design_sna(const Mode& mode, double negative, std::optional<int> impulses) {
   return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kNone, AmplitudeClass::kSpecifiedNegative,
                impulses, 0.0, negative);
 }

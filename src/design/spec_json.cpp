@@ -160,9 +160,15 @@ DesignSpec design_spec_from_json(const std::string& json_text) {
     else if (a == "negative") spec.amplitudes = AmplitudeClass::kSpecifiedNegative, spec.negative_amplitude = number(j, "negative_amplitude", "the spec");
     else detail::invalid(fmt::format("design spec: amplitudes must be positive, bounded, unity or negative, got '{}'", a));
   }
-  if (j.contains("impulses")) {
-    if (j["impulses"].is_string() && j["impulses"] == "auto") spec.impulses = 0;
-    else spec.impulses = integer(j, "impulses", "the spec");
+  if (j.contains("impulses") && !(j["impulses"].is_string() && j["impulses"] == "auto")) {  // "auto": unset
+    if (!j["impulses"].is_number_integer())
+      detail::invalid(fmt::format("design spec: \"impulses\" must be an integer in [2, 40] or \"auto\", got {}",
+                                  j["impulses"].dump()));
+    const long long n = j["impulses"].is_number_unsigned() && j["impulses"].get<unsigned long long>() > 1000000
+                            ? 1000001 : j["impulses"].get<long long>();
+    if (n < 2 || n > 40)
+      detail::invalid(fmt::format("design spec: \"impulses\" must be an integer in [2, 40] or \"auto\", got {}", n));
+    spec.impulses = static_cast<int>(n);
   }
   if (j.contains("max_impulses")) spec.max_impulses = integer(j, "max_impulses", "the spec");
   if (j.contains("improvement")) spec.improvement_threshold = number(j, "improvement", "the spec");

@@ -29,6 +29,31 @@ def test_scalars_accepted_where_arrays_are():
         inshape.residual_vibration(s, [[1.0]])
 
 
+# --- the impulse count: None is automatic, 0 an error -------------------------------------------
+
+def test_impulses_none_is_automatic_and_zero_raises():
+    m = inshape.Mode(1.0)
+    auto = inshape.design_si_zo(m, 0.3)
+    assert inshape.design_si_zo(m, 0.3, 0.05, None).shaper == auto.shaper
+    assert len(auto.impulse_table) >= 2
+    fixed = inshape.design_si_zo(m, 0.3, 0.05, auto.impulses)
+    assert fixed.impulses == auto.impulses and fixed.duration_s == pytest.approx(auto.duration_s, rel=1e-6)
+    for bad in (0, 1, -2, 41):
+        with pytest.raises(ValueError, match=r"impulses must be an integer in \[2, 40\]"):
+            inshape.design_si_zo(m, 0.3, 0.05, bad)
+    with pytest.raises(ValueError, match=r"impulses must be an integer in \[2, 40\]"):
+        inshape.design_sna(m, 0.5, impulses=0)
+    assert inshape.design_reduced_overtravel(m, 0.1).impulses == 3
+    assert len(inshape.design_reduced_overtravel(m, 0.1, impulses=None).impulse_table) >= 2
+    # The spec-string spelling: n left out or None is automatic, n=0 raises naming the key.
+    assert inshape.design("si-zo", insensitivity=0.3, n=None) == auto.shaper
+    assert inshape.design("si-zo", insensitivity=0.3, n="auto") == auto.shaper
+    with pytest.raises(ValueError, match=r"si-zo: n must be an integer in \[2, 40\] or auto, got 0"):
+        inshape.design("si-zo", insensitivity=0.3, n=0)
+    n_key = [k for e in inshape.shaper_vocabulary() if e.name == "si-zo" for k in e.keys if k.name == "n"][0]
+    assert n_key.automatic and n_key.default is None
+
+
 # --- arguments that do not apply raise ----------------------------------------------------------
 
 def test_arguments_that_do_not_apply_raise():

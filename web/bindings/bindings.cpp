@@ -141,7 +141,7 @@ val vocabulary() {
                         {"range", describe_range(k)},
                         {"default", k.default_value ? json(*k.default_value) : json(nullptr)}, {"min", k.min},
                         {"max", k.max}, {"min_open", k.min_open}, {"max_open", k.max_open}, {"integer", k.integer},
-                        {"flag", k.flag}});
+                        {"flag", k.flag}, {"automatic", k.automatic}});
       list.push_back({{"name", info.name}, {"title", info.summary}, {"kind", is_family(info.name) ? "family" : "design"},
                       {"keys", keys}});
     }

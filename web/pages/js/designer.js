@@ -25,7 +25,7 @@
         range: k.range || (k.flag ? '' : k.min != null && k.max != null
           ? `${k.min_open ? '(' : '['}${k.min}, ${k.max}${k.max_open ? ')' : ']'}` : ''),
         default: k.default, flag: !!k.flag || typeof k.default === 'boolean',
-        integer: !!k.integer,
+        integer: !!k.integer, automatic: !!k.automatic,
       })),
     }));
   } catch (e) {
@@ -162,7 +162,7 @@
             keys.append(el('label', {title: k.help}, cb, `${k.key}`));
           } else {
             const inp = el('input', {type: 'text', id, 'data-key': k.key, inputmode: 'decimal',
-                                     placeholder: k.default == null ? '' : String(k.default),
+                                     placeholder: k.default == null ? (k.automatic ? 'auto' : '') : String(k.default),
                                      value: values[k.key] == null ? '' : String(values[k.key])});
             keys.append(el('div', {}, el('label', {for: id, title: k.help, text: `${k.key} ${k.range}`.trim()}), inp));
           }
