@@ -24,7 +24,9 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
   cmd->add_option("--input", args->input,
                   "the shaper from a file instead: JSON as `design --json` writes it, or CSV lines amplitude,time [s]");
   args->mode.add_to(*cmd);
-  cmd->add_option("--vtol", args->vtol, "vibration tolerance for I(Vtol), 0 < V < 1")->capture_default_str();
+  cmd->add_option("--vtol", args->vtol, "vibration tolerance for I(Vtol), 0 < V < 1")
+      ->capture_default_str()
+      ->check(number_in(0, 1, true, true));
   cmd->add_option("--curve", args->curve, "also the sensitivity curve over LO:HI:N frequencies [Hz]");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->callback([cmd, args, emit] {
@@ -38,7 +40,14 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
                                               has_t ? "--times" : "--amplitudes"));
     const Shaper shaper = listed ? [&] {
                                      std::vector<double> a = parse_list(args->amplitudes, "--amplitudes");  // first: its error first
-                                     return Shaper(std::move(a), parse_list(args->times, "--times"));
+                                     std::vector<double> t = parse_list(args->times, "--times");
+                                     try {
+                                       return Shaper(std::move(a), std::move(t));
+                                     } catch (const std::invalid_argument& e) {  // name the option at fault
+                                       const std::string what = e.what();
+                                       throw std::invalid_argument(
+                                           fmt::format("{}: {}", what.find("time") != std::string::npos ? "--times" : "--amplitudes", what));
+                                     }
                                    }()
                                  : [&] {
                                      try {

@@ -2,22 +2,66 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include <fmt/format.h>
 
+#include "parse.hpp"
+
 namespace inshape::cli {
 
+static std::string range_words(double lo, double hi, bool lo_open, bool hi_open) {
+  if (std::isinf(hi) && std::isinf(lo)) return "a finite number";
+  if (std::isinf(hi)) return fmt::format("a finite number {} {:g}", lo_open ? ">" : ">=", lo);
+  if (std::isinf(lo)) return fmt::format("a finite number {} {:g}", hi_open ? "<" : "<=", hi);
+  return fmt::format("a number in {}{:g}, {:g}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+}
+
+CLI::Validator number_in(double lo, double hi, bool lo_open, bool hi_open) {
+  const std::string words = range_words(lo, hi, lo_open, hi_open);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        try {
+          v = parse_number(text, "value");
+        } catch (const std::invalid_argument&) {
+          return fmt::format("must be {}, got '{}'", words, text);
+        }
+        const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+        return ok ? std::string() : fmt::format("must be {}, got {}", words, text);
+      },
+      words);
+}
+
+CLI::Validator integer_in(long long lo, long long hi) {
+  const std::string words = fmt::format("an integer in [{}, {}]", lo, hi);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        try {
+          v = parse_number(text, "value");
+        } catch (const std::invalid_argument&) {
+          return fmt::format("must be {}, got '{}'", words, text);
+        }
+        const bool ok = v == std::floor(v) && v >= static_cast<double>(lo) && v <= static_cast<double>(hi);
+        return ok ? std::string() : fmt::format("must be {}, got {}", words, text);
+      },
+      words);
+}
+
 void ModeOptions::add_to(CLI::App& app) {
-  auto* f = app.add_option("--frequency", frequency_hz, "mode frequency [Hz] (default 1, times then read in periods)");
-  auto* p = app.add_option("--period", period_s, "undamped period [s]");
-  auto* l = app.add_option("--cable-length", cable_length_m, "pendulum cable length [m]: f = sqrt(g/L)/(2 pi)");
+  auto* f = app.add_option("--frequency", frequency_hz, "mode frequency [Hz] (default 1, times then read in periods)")
+                ->check(positive());
+  auto* p = app.add_option("--period", period_s, "undamped period [s]")->check(positive());
+  auto* l = app.add_option("--cable-length", cable_length_m, "pendulum cable length [m]: f = sqrt(g/L)/(2 pi)")
+                ->check(positive());
   f->excludes(p)->excludes(l);
   p->excludes(l);
-  app.add_option("--damping", damping, "damping ratio, 0 <= zeta < 1")->capture_default_str();
-  app.add_option("--gravity", gravity, "gravity for --cable-length [m/s^2]")->capture_default_str()->needs(l);
+  app.add_option("--damping", damping, "damping ratio, 0 <= zeta < 1")->capture_default_str()->check(number_in(0, 1, false, true));
+  app.add_option("--gravity", gravity, "gravity for --cable-length [m/s^2]")->capture_default_str()->needs(l)->check(positive());
 }
 
 Mode ModeOptions::mode() const {
@@ -107,14 +151,22 @@ Progress::~Progress() {
   if (shown_) std::fputs("\r\033[K", stderr);  // erase the line: the results follow on stdout
 }
 
-void Progress::operator()(std::size_t done, std::size_t total) {
+void Progress::show(const std::string& text, bool final) {
   if (!active_) return;
   const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  if (done < total && now - last_ < 0.1) return;
+  if (!final && now - last_ < 0.1) return;
   last_ = now;
-  std::fprintf(stderr, "\r%s: %zu/%zu", label_.c_str(), done, total);
+  std::fprintf(stderr, "\r\033[K%s: %s", label_.c_str(), text.c_str());  // \033[K: a shorter line leaves no tail
   std::fflush(stderr);
   shown_ = true;
+}
+
+void Progress::operator()(std::size_t done, std::size_t total) {
+  if (active_) show(fmt::format("{}/{}", done, total), done >= total);
+}
+
+void Progress::fraction(double f) {
+  if (active_) show(fmt::format("{:.0f} %", 100 * std::clamp(f, 0.0, 1.0)), f >= 1.0);
 }
 
 }  // namespace inshape::cli

@@ -1,7 +1,9 @@
 // Shared pieces of the subcommands: the mode options and the shaper report output.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <stdexcept>
 #include <optional>
 #include <string>
 
@@ -12,6 +14,28 @@
 #include "inshape/mode.hpp"
 
 namespace inshape::cli {
+
+// CLI11 checks whose messages name the option (CLI11 prefixes its name) and state what is allowed,
+// run on the typed text before conversion: `--damping: must be a number in [0, 1), got '1.5'`.
+// A whole token as a finite double in the range (an end is strict when *_open; infinite ends are
+// written "> lo" / "< hi").
+CLI::Validator number_in(double lo, double hi, bool lo_open = false, bool hi_open = false);
+inline CLI::Validator positive() { return number_in(0.0, INFINITY, true, true); }
+// A whole number in [lo, hi].
+CLI::Validator integer_in(long long lo, long long hi);
+// Runs `f`; an std::invalid_argument it throws comes back prefixed with `option` (a shaper spec
+// or a file the option names: "--accel-shaper: unknown shaper 'x'; known shapers: ..."); a message
+// that starts with an option name already is passed on as it is.
+template <class F>
+auto for_option(const std::string& option, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    if (what.rfind("--", 0) == 0) throw;  // already names its option (this one or, e.g., --output)
+    throw std::invalid_argument(option + ": " + what);
+  }
+}
 
 // --frequency HZ | --period S | --cable-length M, --damping Z, --gravity G.
 struct ModeOptions {
@@ -37,6 +61,10 @@ class Progress {
   Progress(std::string label, bool json);
   ~Progress();
   void operator()(std::size_t done, std::size_t total);
+  // "\rLABEL: 42 %" for a fraction in [0, 1].
+  void fraction(double f);
+  // A new label (e.g. the impulse count being tried); shown at the next update.
+  void set_label(std::string label) { label_ = std::move(label); }
   bool active() const { return active_; }
 
  private:
@@ -44,6 +72,7 @@ class Progress {
   bool active_;
   bool shown_ = false;
   double last_ = -1.0;
+  void show(const std::string& text, bool final);
 };
 
 // A subcommand produces its whole output before anything is printed, so that an error leaves

@@ -2,21 +2,27 @@
 
 #include <fmt/format.h>
 
+#include "common.hpp"
+
 
 namespace inshape::cli {
 
 void CraneOptions::add_to(CLI::App& app) {
-  app.add_option("--cable-length", crane.cable_length, "cable length L [m]")->capture_default_str();
-  app.add_option("--gravity", crane.gravity, "gravity [m/s^2]")->capture_default_str();
-  app.add_option("--damping", crane.damping, "swing damping ratio")->capture_default_str();
-  app.add_option("--vmax", crane.max_velocity, "commanded velocity Vmax [m/s]")->capture_default_str();
-  app.add_option("--stop-at", stop_at, "stop-now time [s]")->capture_default_str();
-  app.add_option("--settle", settle, "simulated time after stop-now [s]")->capture_default_str();
-  app.add_option("--output-period", output_period, "output sample period [s]")->capture_default_str();
-  app.add_option("--model", model, "linear, nonlinear or double")->capture_default_str();
-  app.add_option("--hook-mass", crane.hook_mass, "double pendulum: hook mass [kg]")->capture_default_str();
-  app.add_option("--payload-mass", crane.payload_mass, "double pendulum: payload mass [kg]")->capture_default_str();
-  app.add_option("--rigging-length", crane.rigging_length, "double pendulum: hook to payload [m]")->capture_default_str();
+  // The library's ranges (crane.cpp validate, metrics.cpp run_scenario), checked here so that the
+  // message names the option.
+  app.add_option("--cable-length", crane.cable_length, "cable length L [m]")->capture_default_str()->check(positive());
+  app.add_option("--gravity", crane.gravity, "gravity [m/s^2]")->capture_default_str()->check(positive());
+  app.add_option("--damping", crane.damping, "swing damping ratio")->capture_default_str()->check(number_in(0, 1, false, true));
+  app.add_option("--vmax", crane.max_velocity, "commanded velocity Vmax [m/s]")->capture_default_str()->check(positive());
+  app.add_option("--stop-at", stop_at, "stop-now time [s]")->capture_default_str()->check(positive());
+  app.add_option("--settle", settle, "simulated time after stop-now [s]")->capture_default_str()->check(positive());
+  app.add_option("--output-period", output_period, "output sample period [s]")->capture_default_str()->check(positive());
+  app.add_option("--model", model, "linear, nonlinear or double")->capture_default_str();  // checked in scenario()
+  app.add_option("--hook-mass", crane.hook_mass, "double pendulum: hook mass [kg]")->capture_default_str()->check(positive());
+  app.add_option("--payload-mass", crane.payload_mass, "double pendulum: payload mass [kg]")->capture_default_str()->check(positive());
+  app.add_option("--rigging-length", crane.rigging_length, "double pendulum: hook to payload [m]")
+      ->capture_default_str()
+      ->check(positive());
 }
 
 Scenario CraneOptions::scenario() const {

@@ -127,11 +127,14 @@ void add_design(CLI::App& app, Emit emit) {
                                                "or multi (with --spec); --list shows them all");
   args->mode.add_to(*cmd);
   cmd->add_option("--vtol", args->vtol, "vibration tolerance: the spec's vtol key where it has one, and I(Vtol) in the "
-                                        "report (default 0.05)");
+                                        "report (default 0.05)")->check(number_in(0, 1, true, true));
   cmd->add_option("--n", args->n, "the spec's n key: zvdn zero derivatives, numerical designs impulses (or auto)");
-  cmd->add_option("--negative", args->negative, "the spec's negative key (sna)");
-  cmd->add_option("--insensitivity", args->insensitivity, "the spec's insensitivity key (si-zo, si, um-si)");
-  cmd->add_option("--max-overtravel", args->max_overtravel, "the spec's max_overtravel key (ro)");
+  // Their ranges are the spec keys' (checked below, per shaper); here: numbers.
+  cmd->add_option("--negative", args->negative, "the spec's negative key (sna)")->check(number_in(-INFINITY, INFINITY));
+  cmd->add_option("--insensitivity", args->insensitivity, "the spec's insensitivity key (si-zo, si, um-si)")
+      ->check(number_in(-INFINITY, INFINITY));
+  cmd->add_option("--max-overtravel", args->max_overtravel, "the spec's max_overtravel key (ro)")
+      ->check(number_in(-INFINITY, INFINITY));
   cmd->add_option("--spec", args->spec, "multi: JSON design spec file (docs/design-spec.md); '-' reads stdin");
   cmd->add_flag("--fit", args->fit, "zv-zo: the closed-form Table I fit (the spec's fit flag)");
   cmd->add_option("--curve", args->curve, "also the sensitivity curve over LO:HI:N frequencies [Hz] (as analyze)");
@@ -148,6 +151,14 @@ void add_design(CLI::App& app, Emit emit) {
       throw std::invalid_argument("design: a shaper spec is required (inshape design --list shows them)");
     std::string spec = args->spec_string;
     Mode mode = args->mode.mode();
+    // The multi-start's progress on a terminal (common.hpp Progress: not in --json, not in pipes).
+    Progress progress("design", args->json);
+    const auto show = [&progress](const DesignProgress& p) {
+      progress.set_label(fmt::format("design: {} impulses, starts", p.impulses));
+      progress(static_cast<std::size_t>(p.starts_done), static_cast<std::size_t>(p.starts));
+    };
+    std::optional<ScopedDesignProgress> scoped;
+    if (progress.active()) scoped.emplace(show);
     // Parsed before any design runs, so a bad range fails fast.
     const std::optional<Range> range = args->curve.empty() ? std::nullopt : std::optional(parse_range(args->curve, "--curve"));
     const auto curve_of = [&](const Shaper& s, const Mode& m) {
@@ -159,7 +170,13 @@ void add_design(CLI::App& app, Emit emit) {
                                           {args->insensitivity.has_value(), "--insensitivity"},
                                           {args->max_overtravel.has_value(), "--max-overtravel"}, {args->fit, "--fit"}})
         if (given) throw std::invalid_argument(fmt::format("design multi: {} does not apply (the spec file says it all)", option));
-      const DesignSpec ds = design_spec_from_json(read_file(args->spec));
+      const DesignSpec ds = for_option("--spec", [&] {
+        const std::string text = read_file(args->spec);
+        const std::size_t body = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;  // a UTF-8 byte order mark
+        if (text.find_first_not_of(" \t\r\n", body) == std::string::npos)
+          throw std::invalid_argument(fmt::format("'{}' is empty (expected a JSON design spec, docs/design-spec.md)", args->spec));
+        return design_spec_from_json(text);
+      });
       mode = ds.constraints.front().mode;
       const DesignResult result = design(ds);
       const ShaperReport r = report(result.shaper, mode, args->vtol.value_or(0.05));

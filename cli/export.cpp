@@ -57,30 +57,38 @@ void add_export(CLI::App& app, Emit emit) {
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--format", args->format, "c (NAME.h, NAME.c), st (NAME.st, NAME.xml PLCopen) or json (NAME.json)")
-      ->required();
+      ->required()
+      ->check(CLI::IsMember({"c", "st", "json"}));
   // SHIM (issue 14): shaper names through shaper_from_name until spec strings (parse_shaper) are merged.
   cmd->add_option("--accel-shaper", args->accel, "shaper for accelerating changes: a family (zv, zvd, ei, ...), zv-zo, "
                                                  "si-zo or none")->required();
   auto* decel = cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes (dual mode)");
   cmd->add_flag("--estop", args->estop, "dual mode with an unshaped deceleration (E-stop)")->excludes(decel);
   args->mode.add_to(*cmd);
-  cmd->add_option("--sample-time", args->sample_time, "the controller's cycle time Ts [s]")->required();
+  cmd->add_option("--sample-time", args->sample_time, "the controller's cycle time Ts [s]")->required()->check(positive());
   cmd->add_option("--name", args->name, "C / ST identifier of the generated filter")->capture_default_str();
   cmd->add_option("--output", args->output, "directory for the files (created if missing)")->required();
   cmd->add_option("--policy", args->policy, "dual-mode change policy: balanced or paper")->capture_default_str();
-  cmd->add_option("--jitter-window", args->jitter_window, "balanced policy: jitter window [s]")->capture_default_str();
+  // The filter's ranges (filter.cpp), checked here so that the message names the option.
+  cmd->add_option("--jitter-window", args->jitter_window, "balanced policy: jitter window [s]")
+      ->capture_default_str()
+      ->check(number_in(0, 1e4));
   cmd->add_option("--dip-return-fraction", args->dip_return_fraction, "balanced policy: dip return fraction 0..1")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(number_in(0, 1));
   auto* lr = cmd->add_option("--cable-length-range", args->length_range,
                               "LMIN:LMAX [m]: hoisting; the filter gets NAME_set_cable_length (C) and is sized for LMAX");
   cmd->add_option("--frequency-range", args->frequency_range,
                   "FMIN:FMAX [Hz]: the same by frequency (NAME_set_frequency)")->excludes(lr);
-  cmd->add_option("--max-velocity", args->max_velocity, "drive limit on |velocity| (flagged; clamped with --clamp)");
+  cmd->add_option("--max-velocity", args->max_velocity, "drive limit on |velocity| (flagged; clamped with --clamp)")
+      ->check(positive());
   cmd->add_option("--max-acceleration", args->max_acceleration,
-                  "drive limit on |change| / Ts (flagged; clamped with --clamp)");
+                  "drive limit on |change| / Ts (flagged; clamped with --clamp)")
+      ->check(positive());
   cmd->add_flag("--clamp", args->clamp, "clamp the output to --max-velocity / --max-acceleration");
   cmd->add_option("--max-command", args->max_command, "|command| above this is rejected (previous held)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(number_in(0, 1e100, true, false));
   cmd->callback([args, emit] {
     const ExportFormat format = export_format_from_name(args->format);
     if (!(args->sample_time > 0) || !std::isfinite(args->sample_time))
@@ -91,8 +99,9 @@ void add_export(CLI::App& app, Emit emit) {
     FilterConfig config;
     config.sample_period = args->sample_time;
     config.mode = mode;
-    config.accel_shaper = shaper_from_name(args->accel, mode);
-    if (!args->decel.empty()) config.decel_shaper = shaper_from_name(args->decel, mode);
+    config.accel_shaper = for_option("--accel-shaper", [&] { return shaper_from_name(args->accel, mode); });
+    if (!args->decel.empty())
+      config.decel_shaper = for_option("--decel-shaper", [&] { return shaper_from_name(args->decel, mode); });
     config.estop = args->estop;
     config.policy = args->policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
     config.jitter_window_s = args->jitter_window;

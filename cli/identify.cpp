@@ -29,13 +29,18 @@ void IdentifyArgs::add_to(CLI::App& app, bool inputs_required) {
       ->check(CLI::IsMember({"angle", "position", "acceleration"}))->capture_default_str();
   app.add_option("--axis", axis, "columns to use: x, y, z (matches 'x', 'accel_x', ...) or all")
       ->check(CLI::IsMember({"x", "y", "z", "all"}))->capture_default_str();
-  app.add_option("--modes", modes, "modes per axis, 1..8")->capture_default_str();
+  app.add_option("--modes", modes, "modes per axis, 1..8")->capture_default_str()->check(integer_in(1, 8));
   app.add_option("--band", band, "search band LO:HI [Hz]");
-  app.add_option("--method", method, "auto, free-decay or spectrum")->capture_default_str();
-  app.add_option("--start", start_time, "free decay: fit from this time [s] (default: the largest deviation)");
-  app.add_option("--segment", segment, "spectrum: Welch segment length [samples] (default: about 1 Hz bins)");
+  app.add_option("--method", method, "auto, free-decay or spectrum")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "free-decay", "spectrum"}));
+  app.add_option("--start", start_time, "free decay: fit from this time [s] (default: the largest deviation)")
+      ->check(number_in(-INFINITY, INFINITY));
+  app.add_option("--segment", segment, "spectrum: Welch segment length [samples] (default: about 1 Hz bins)")
+      ->check(integer_in(0, 100000000));
   app.add_option("--input-exponent", input_exponent,
-                 "spectrum: the excitation PSD grows as f^E (default 2 for Klipper files, else 0)");
+                 "spectrum: the excitation PSD grows as f^E (default 2 for Klipper files, else 0)")
+      ->check(number_in(-INFINITY, INFINITY));
   app.add_flag("--skip-bad-rows", skip_bad_rows, "drop rows that are not numbers or whose time does not increase");
 }
 
@@ -59,7 +64,7 @@ Identification IdentifyArgs::run() const {
   ro.skip_bad_rows = skip_bad_rows;
   std::vector<Trace> traces;
   for (const std::string& path : inputs) {
-    Trace t = read_trace_file(path, ro);
+    Trace t = for_option("--input", [&] { return read_trace_file(path, ro); });
     Trace kept = t;
     kept.names.clear();
     kept.columns.clear();
@@ -143,8 +148,9 @@ void add_identify(CLI::App& app, Emit emit) {
   };
   auto args = std::make_shared<Args>();
   args->id.add_to(*cmd, false);
-  cmd->add_option("--cable-length", args->cable_length, "pendulum estimate f = sqrt(g/L)/(2 pi) [m], shown beside the data");
-  cmd->add_option("--gravity", args->gravity, "gravity for --cable-length [m/s^2]")->capture_default_str();
+  cmd->add_option("--cable-length", args->cable_length, "pendulum estimate f = sqrt(g/L)/(2 pi) [m], shown beside the data")
+      ->check(positive());
+  cmd->add_option("--gravity", args->gravity, "gravity for --cable-length [m/s^2]")->capture_default_str()->check(positive());
   cmd->add_option("--plot", args->plot, "write a PNG: the signal and fit, or the PSD with the peaks");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->callback([args, emit] {

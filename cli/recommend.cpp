@@ -10,6 +10,7 @@
 #include "inshape/analysis.hpp"
 #include "inshape/error.hpp"
 #include "inshape/recommend.hpp"
+#include "inshape/spec.hpp"
 #include "parse.hpp"
 #include "subcommands.hpp"
 
@@ -55,15 +56,21 @@ void add_recommend(CLI::App& app, Emit emit) {
   };
   auto args = std::make_shared<Args>();
   args->id.add_to(*cmd, false);
-  cmd->add_option("--frequency", args->frequency, "nominal mode frequency [Hz] (instead of --input)");
+  cmd->add_option("--frequency", args->frequency, "nominal mode frequency [Hz] (instead of --input)")->check(positive());
   cmd->add_option("--cable-length", args->cable_length, "pendulum cable length M, or a hoisting range M1:M2 [m]");
-  cmd->add_option("--gravity", args->gravity, "gravity for --cable-length [m/s^2]")->capture_default_str();
-  cmd->add_option("--damping", args->damping, "nominal damping (with --frequency / --cable-length)")->capture_default_str();
+  cmd->add_option("--gravity", args->gravity, "gravity for --cable-length [m/s^2]")->capture_default_str()->check(positive());
+  cmd->add_option("--damping", args->damping, "nominal damping (with --frequency / --cable-length)")
+      ->capture_default_str()
+      ->check(number_in(0, 1, false, true));
   cmd->add_option("--damping-range", args->damping_range, "damping range LO:HI the shaper must cover");
   cmd->add_option("--uncertainty", args->uncertainty,
-                  "relative frequency uncertainty: band f(1 +- U) (default 0.1; with --input the CI, widened to U if given)");
-  cmd->add_option("--max-overtravel", args->max_overtravel, "bound on xbar+ (seed eq 2); 0 asks for a Zero Overtravel shaper");
-  cmd->add_option("--vtol", args->vtol, "largest residual vibration allowed over the band")->capture_default_str();
+                  "relative frequency uncertainty: band f(1 +- U) (default 0.1; with --input the CI, widened to U if given)")
+      ->check(number_in(0, 1, false, true));
+  cmd->add_option("--max-overtravel", args->max_overtravel, "bound on xbar+ (seed eq 2); 0 asks for a Zero Overtravel shaper")
+      ->check(number_in(0, INFINITY, false, true));
+  cmd->add_option("--vtol", args->vtol, "largest residual vibration allowed over the band")
+      ->capture_default_str()
+      ->check(number_in(0, 1, true, true));
   cmd->add_option("--candidates", args->candidates, "comma-separated shaper specs (default zv,mzv,zvd,zvdd,ei,ei2,ei3,zv-zo,si,si-zo)");
   cmd->add_option("--plot", args->plot, "write a PNG: each candidate's sensitivity curve over the band");
   cmd->add_flag("--json", args->json, "print one JSON object");
@@ -88,6 +95,9 @@ void add_recommend(CLI::App& app, Emit emit) {
         source = fmt::format("{:.6g} Hz +- {:g} %", o.frequency_hz, 100 * u);
       } else {
         const auto [l1, l2] = parse_pair(*args->cable_length, "--cable-length");
+        if (!(l1 > 0 && l2 > 0))
+          throw std::invalid_argument(fmt::format("--cable-length: '{}' must be a length M > 0 or a range M1:M2 of lengths > 0 [m]",
+                                                  *args->cable_length));
         const Mode short_cable = Mode::from_cable_length(std::min(l1, l2), 0.0, args->gravity);
         const Mode long_cable = Mode::from_cable_length(std::max(l1, l2), 0.0, args->gravity);
         o.band_lo_hz = long_cable.frequency_hz() * (l1 == l2 ? 1 - u : 1.0);
@@ -100,6 +110,8 @@ void add_recommend(CLI::App& app, Emit emit) {
     }
     if (args->damping_range) {
       const auto [zlo, zhi] = parse_pair(*args->damping_range, "--damping-range");
+      if (!(zlo >= 0 && zlo <= zhi && zhi < 1))
+        throw std::invalid_argument(fmt::format("--damping-range: '{}' must be LO:HI with 0 <= LO <= HI < 1", *args->damping_range));
       o.damping_lo = zlo;
       o.damping_hi = zhi;
       o.damping = std::clamp(o.damping, zlo, zhi);
@@ -107,6 +119,10 @@ void add_recommend(CLI::App& app, Emit emit) {
     o.vtol = args->vtol;
     if (args->max_overtravel) o.max_overtravel = *args->max_overtravel;
     if (!args->candidates.empty()) o.candidates = split_candidates(args->candidates);
+    for (const std::string& c : o.candidates)  // the names, before any design runs
+      if (c.front() != '@' && !shaper_registry().find(c.substr(0, c.find(':'))))
+        throw std::invalid_argument(fmt::format("--candidates: '{}' is not a known shaper; known shapers: {}", c.substr(0, c.find(':')),
+                                                shaper_registry().names()));
     const Recommendation rec = recommend(o);
 
     if (!args->plot.empty()) {

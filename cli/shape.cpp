@@ -50,13 +50,13 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   FilterConfig config;
   config.sample_period = a.sample_time;
   config.mode = mode;
-  config.accel_shaper = parse_shaper(a.accel, mode);
+  config.accel_shaper = for_option("--accel-shaper", [&] { return parse_shaper(a.accel, mode); });
   config.policy = a.policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
   config.jitter_window_s = a.jitter_window;
   if (a.estop) {
     config.estop = true;
   } else if (a.decel != "same") {
-    config.decel_shaper = parse_shaper(a.decel, mode);
+    config.decel_shaper = for_option("--decel-shaper", [&] { return parse_shaper(a.decel, mode); });
   }
   return config;
 }
@@ -214,7 +214,7 @@ void add_shape(CLI::App& app, Emit emit) {
   auto args = std::make_shared<ShapeArgs>();
   cmd->add_option("--input", args->input, "velocity trace CSV with header t,v[,...] ('-': stdin)")->required();
   cmd->add_option("--output", args->output, "shaped CSV t,v[,x] ('-': stdout)")->required();
-  cmd->add_option("--sample-time", args->sample_time, "filter sample period Ts [s]")->required();
+  cmd->add_option("--sample-time", args->sample_time, "filter sample period Ts [s]")->required()->check(positive());
   args->mode.add_to(*cmd);
   cmd->add_option("--accel-shaper", args->accel, "shaper spec for accelerating changes (inshape design --list), e.g. zv, ei:vtol=0.02, unshaped")
       ->capture_default_str();
@@ -240,11 +240,12 @@ void add_shape(CLI::App& app, Emit emit) {
       ->capture_default_str();
   cmd->add_option("--jitter-window", args->jitter_window,
                   "balanced: a dip younger than this [s] is undone through the shaper it went through")
-      ->check(CLI::Range(0.0, 1e4))
+      ->check(number_in(0.0, 1e4))
       ->capture_default_str();
   cmd->add_option("--spacing-tolerance", args->spacing_tolerance,
                   "how far row spacing may stray from Ts and still count as one sample, as a fraction of Ts")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(number_in(0.0, 0.5, true, true));
   cmd->callback([args, emit] {
     const std::map<std::string, InputKind> kinds = {{"auto", InputKind::kAuto},
                                                     {"breakpoints", InputKind::kBreakpoints},
@@ -283,6 +284,7 @@ void add_shape(CLI::App& app, Emit emit) {
       if (!file) throw std::invalid_argument(fmt::format("--input: cannot read '{}'", a.input));
     }
     std::istream& in = file.is_open() ? static_cast<std::istream&>(file) : std::cin;
+    for_option("--input", [&] {  // errors in the input file name the option (--output's name theirs)
     try {
       TraceCsvReader reader(in, source, a.duplicates);
       Rows rows(reader);
@@ -306,6 +308,8 @@ void add_shape(CLI::App& app, Emit emit) {
     } catch (const DuplicateTimeError& e) {
       throw std::invalid_argument(fmt::format("{}; --on-duplicate keep-last or drop accepts repeated times", e.what()));
     }
+    return 0;
+    });
     emit({});
   });
 }

@@ -4,6 +4,7 @@
 #include "common.hpp"
 #include "crane_options.hpp"
 #include "output.hpp"
+#include "inshape/command.hpp"
 #include "inshape/spec.hpp"
 #include "subcommands.hpp"
 
@@ -29,7 +30,9 @@ void add_simulate(CLI::App& app, Emit emit) {
   };
   auto args = std::make_shared<Args>();
   args->crane.add_to(*cmd);
-  cmd->add_option("--ramp-time", args->ramp, "velocity ramp time [s]")->capture_default_str();
+  cmd->add_option("--ramp-time", args->ramp, "velocity ramp time [s], at most --stop-at")
+      ->capture_default_str()
+      ->check(number_in(0, 1e6));
   cmd->add_option("--accel-shaper", args->accel, "acceleration shaper spec (inshape design --list)")->capture_default_str();
   cmd->add_option("--decel-shaper", args->decel, "deceleration shaper spec ('same': the acceleration shaper)")->capture_default_str();
   cmd->add_flag("--estop", args->estop, "unshaped deceleration (E-stop)");
@@ -39,11 +42,26 @@ void add_simulate(CLI::App& app, Emit emit) {
     Scenario sc = args->crane.scenario();
     sc.ramp_time = args->ramp;
     const Mode mode = args->crane.design_mode();
-    sc.accel = parse_shaper(args->accel, mode);
+    if (!(sc.ramp_time <= sc.stop_time))
+      throw std::invalid_argument(fmt::format("--ramp-time ({} s) must be at most --stop-at ({} s): the ramp ends before "
+                                              "the stop-now instant", sc.ramp_time, sc.stop_time));
+    sc.accel = for_option("--accel-shaper", [&] { return parse_shaper(args->accel, mode); });
     if (args->estop) sc.decel.reset();
-    else sc.decel = args->decel == "same" ? sc.accel : parse_shaper(args->decel, mode);
+    else sc.decel = args->decel == "same" ? sc.accel : for_option("--decel-shaper", [&] { return parse_shaper(args->decel, mode); });
+    {  // the library's check (metrics.cpp), with the options named
+      const Shaper identity({{1.0, 0.0}});
+      const VelocityProfile command = VelocityProfile::trapezoid(0.0, sc.crane.max_velocity, sc.ramp_time, sc.stop_time);
+      const double end = shape_dual(command, sc.accel.value_or(identity), sc.decel.value_or(identity)).end_time();
+      if (!(end < sc.stop_time + sc.settle_time))
+        throw std::invalid_argument(fmt::format("--settle ({} s) must outlast the shaped deceleration ({:.6g} s after --stop-at)",
+                                                sc.settle_time, end - sc.stop_time));
+    }
     sc.keep_trajectory = !args->csv.empty();
-    const Metrics m = run_scenario(sc);
+    const Metrics m = [&] {
+      Progress progress("simulate: simulated time", args->json);
+      if (progress.active()) sc.progress = [&](double fraction) { progress.fraction(fraction); };
+      return run_scenario(sc);
+    }();
     if (!args->csv.empty()) {
       std::string text = "t,v,trolley_x,payload_x,angle\n";
       for (const Sample& s : m.trajectory)

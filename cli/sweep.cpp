@@ -33,7 +33,13 @@ void add_sweep(CLI::App& app, Emit emit) {
     Scenario base = args->crane.scenario();
     const Mode mode = args->crane.design_mode();
     std::vector<SweepCase> cases;
-    for (const std::string& spec : split_shaper_list(args->shapers)) cases.push_back(sweep_case(spec, mode));
+    if (!(r.hi <= base.stop_time))
+      throw std::invalid_argument(fmt::format("--ramp-times: the longest ramp ({} s) must be at most --stop-at ({} s)", r.hi,
+                                              base.stop_time));
+    for_option("--shapers", [&] {
+      for (const std::string& spec : split_shaper_list(args->shapers)) cases.push_back(sweep_case(spec, mode));
+      return 0;
+    });
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<SweepRow> rows;
     {

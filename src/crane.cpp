@@ -281,9 +281,19 @@ void simulate(const CraneParameters& crane, CraneModel model, const VelocityProf
 namespace crane_detail {
 
 Extremes scan(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
-              const SimulationOptions& options, double stop_time, double command_end, std::vector<Sample>* trajectory) {
+              const SimulationOptions& options, double stop_time, double command_end, std::vector<Sample>* trajectory,
+              const std::function<void(double)>& progress) {
   Extremes e;
+  // Progress: the fraction of the simulated time, reported at each whole percent (at most ~100
+  // calls, so a slow observer cannot slow the simulation down).
+  const double t_begin = command.start_time(), span = options.end_time - command.start_time();
+  double next_report = 0.0;
   auto note = [&](double t, double x, double payload, double sin_angle) {
+    if (progress && span > 0 && (t - t_begin) >= next_report * span) {
+      const double fraction = std::min(1.0, (t - t_begin) / span);
+      progress(fraction);
+      next_report = std::floor(fraction * 100 + 1) / 100;
+    }
     if (t >= stop_time) {
       e.after_stop_trolley_max = std::max(e.after_stop_trolley_max, x);
       e.after_stop_payload_max = std::max(e.after_stop_payload_max, payload);

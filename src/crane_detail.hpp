@@ -1,6 +1,8 @@
 // Internal: a piecewise-linear command as events for the exact integrators.
 #pragma once
 
+#include <functional>
+
 #include <cmath>
 #include <vector>
 
@@ -30,6 +32,6 @@ struct Extremes {
 };
 Extremes scan(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
               const SimulationOptions& options, double stop_time, double command_end,
-              std::vector<Sample>* trajectory);
+              std::vector<Sample>* trajectory, const std::function<void(double)>& progress = {});
 
 }  // namespace inshape::crane_detail

@@ -33,7 +33,7 @@ Metrics run_scenario(const Scenario& sc) {
   if (m.command_end_time >= opt.end_time)
     detail::invalid(fmt::format("scenario: the settle time must outlast the shaped command (ends at {} s)", m.command_end_time));
   const crane_detail::Extremes e = crane_detail::scan(sc.crane, sc.model, shaped, opt, sc.stop_time, m.command_end_time,
-                                                      sc.keep_trajectory ? &m.trajectory : nullptr);
+                                                      sc.keep_trajectory ? &m.trajectory : nullptr, sc.progress);
   m.trolley_overtravel_max = e.after_stop_trolley_max - x_stop;
   m.payload_overshoot_max = e.after_stop_payload_max - x_stop;
   m.residual_amplitude = e.residual_max;
@@ -68,6 +68,7 @@ std::vector<SweepRow> sweep(const Scenario& base, const std::vector<double>& ram
         sc.accel = c.accel;
         sc.decel = c.decel;
         sc.keep_trajectory = false;
+        sc.progress = nullptr;  // runs are on worker threads; the sweep reports whole runs below
         rows[i].metrics = run_scenario(sc);
         if (progress) {
           const std::lock_guard<std::mutex> lock(progress_mutex);

@@ -59,6 +59,12 @@ if(INSHAPE_BUILD_CLI)
   target_link_libraries(test_cli_shape PRIVATE fmt::fmt)
   target_compile_definitions(test_cli_shape PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_shape inshape_cli)
+  inshape_test(test_cli_errors)
+  target_compile_definitions(test_cli_errors PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
+  add_dependencies(test_cli_errors inshape_cli)
+  inshape_test(test_cli_progress)
+  target_compile_definitions(test_cli_progress PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
+  add_dependencies(test_cli_progress inshape_cli)
 endif()
 
 # The core library carries no solver, ODE or JSON code; the designer's library does (the check

@@ -95,7 +95,7 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
       {"--format c --accel-shaper zv --sample-time 0.01 --name a__b", "--name"},
       {"--format c --accel-shaper zv --sample-time 0.01 --policy lazy", "--policy"},
       {"--format c --accel-shaper zv --sample-time 0.4", "sampl"},  // too coarse for a 1 Hz mode
-      {"--format c --accel-shaper zv --decel-shaper zv-zo --sample-time 0.01 --dip-return-fraction 2", "dip return"},
+      {"--format c --accel-shaper zv --decel-shaper zv-zo --sample-time 0.01 --dip-return-fraction 2", "--dip-return-fraction: must be a number in [0, 1], got 2"},
       {"--format st --accel-shaper zv --decel-shaper zv-zo --frequency 0.001 --sample-time 0.0005", "ring of"},
       {"--format c --accel-shaper zv --sample-time 0.01 --name crane-x", "--name"},
       {"--format st --accel-shaper zv --sample-time 0.01 --name filter", "Structured Text keyword"},  // the bench's instance
@@ -109,7 +109,7 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
       {"--format c --accel-shaper zv --frequency 1 --frequency-range 0.5:3 --sample-time 0.1", "--frequency-range: at"},
       {"--format st --accel-shaper zv --cable-length 5 --cable-length-range 2:12 --sample-time 0.01", "--format st"},
       {"--format c --accel-shaper zv --sample-time 0.01 --clamp", "--clamp"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --max-velocity 0", "max velocity"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --max-velocity 0", "--max-velocity: must be a finite number > 0, got 0"},
   };
   for (const Bad& b : bad) {
     const inshape_test::CliRun r = cli("export " + b.args + " --output " + dir.string());

@@ -11,6 +11,7 @@
 // bounded by eq 5 (-1 <= A_i <= 1, signs free) with sum A_i = 1.
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -55,6 +56,14 @@ enum class AmplitudeClass {
 };
 
 enum class OvertravelConstraint { kNone, kZero, kAtMost };
+
+// Where a design is, for a progress display: the multi-start at `impulses` impulses has run
+// `starts_done` of its `starts` SLSQP starts.
+struct DesignProgress {
+  int impulses;
+  int starts_done;
+  int starts;
+};
 enum class DesignObjective { kMinimumDuration, kMinimumOvertravel };
 
 struct DesignSpec {
@@ -94,6 +103,10 @@ struct DesignSpec {
   // exchange and certified like any other start; outside the maps, or when no polish certifies,
   // the full multi-start runs. false: always the multi-start. DesignResult::solver_path says which.
   bool solution_maps = true;
+  // Optional: called from the designing thread after each multi-start start (a few per
+  // millisecond at most; not on the solution-map path, which takes milliseconds). For a progress
+  // display; it must not throw. Unset: not called.
+  std::function<void(const DesignProgress&)> progress;
 };
 
 struct BandReport {
@@ -134,6 +147,20 @@ struct DesignResult {
 // Certification tolerances: V <= 1e-9 where V = 0 is asked (derivatives: 1e-9 relative),
 // V <= vtol (1 + 1e-6) over bands, |xbar+| <= 1e-9 (ZO) or xbar+ <= max + 1e-9, |sum - 1| <= 1e-12.
 INSHAPE_API DesignResult design(const DesignSpec& spec);
+
+// Progress of the designs run on this thread while the object lives, for designs whose DesignSpec
+// the caller does not build (a shaper spec string, a named design): design() uses it when the
+// spec's own `progress` is unset. Nests (the previous callback comes back at destruction).
+class INSHAPE_API ScopedDesignProgress {
+ public:
+  explicit ScopedDesignProgress(std::function<void(const DesignProgress&)> callback);
+  ~ScopedDesignProgress();
+  ScopedDesignProgress(const ScopedDesignProgress&) = delete;
+  ScopedDesignProgress& operator=(const ScopedDesignProgress&) = delete;
+
+ private:
+  std::function<void(const DesignProgress&)> previous_;
+};
 
 INSHAPE_API std::string to_string(AmplitudeClass amplitudes);
 INSHAPE_API std::string to_string(OvertravelConstraint overtravel);

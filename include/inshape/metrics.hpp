@@ -28,6 +28,9 @@ struct Scenario {
   double output_period = 0.001;
   bool keep_trajectory = false;
   std::optional<VelocityProfile> cable_length_profile;  // kNonlinear hoisting
+  // Optional: called from the simulating thread with the fraction of the simulated time done
+  // (0 to 1), at most about 100 times a run, e.g. for a progress display. Unset: not called.
+  std::function<void(double)> progress;
 };
 
 struct Metrics {

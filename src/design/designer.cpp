@@ -1,6 +1,7 @@
 // The certified multi-start designer (see design.hpp).
 #include <algorithm>
 #include <chrono>
+#include <utility>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -652,8 +653,11 @@ FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* p
   FixedResult result;
   // More equations than unknowns: generically infeasible (and SLSQP refuses the problem).
   if (problem.equality_count() > problem.dimension()) return result;
-  for (std::vector<double>& x : starting_points(local_ctx, problem, previous, random)) {
+  std::vector<std::vector<double>> points = starting_points(local_ctx, problem, previous, random);
+  int done = 0;
+  for (std::vector<double>& x : points) {
     Attempt a = run_start(ctx, problem, std::move(x), counters);
+    if (ctx.spec.progress) ctx.spec.progress({n, ++done, static_cast<int>(points.size())});
     if (a.impulses.empty()) continue;
     if (a.certificate.violation <= 1.0) {
       if (!result.best || a.objective < result.best->objective - 1e-12) result.best = std::move(a);
@@ -1131,7 +1135,21 @@ std::optional<std::vector<Impulse>> polish_start(const DesignSpec& spec, const s
 }
 }  // namespace design_detail
 
+namespace {
+thread_local std::function<void(const DesignProgress&)> g_progress;  // ScopedDesignProgress
+}  // namespace
+
+ScopedDesignProgress::ScopedDesignProgress(std::function<void(const DesignProgress&)> callback)
+    : previous_(std::exchange(g_progress, std::move(callback))) {}
+
+ScopedDesignProgress::~ScopedDesignProgress() { g_progress = std::move(previous_); }
+
 DesignResult design(const DesignSpec& spec) {
+  if (!spec.progress && g_progress) {
+    DesignSpec with = spec;
+    with.progress = g_progress;
+    return design(with);
+  }
   validate(spec);
   if (const auto m = merge_duplicates(spec)) return expand(design(m->spec), *m, spec);  // duplicate modes
   const auto start_time = Clock::now();

@@ -67,15 +67,17 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
   std::string line;
   std::size_t line_no = 0;
   std::size_t time_line = 0;  // line of the last accepted row
-  bool have_header = false;
+  bool have_header = false, any_text = false;
   std::size_t width = 0;
   std::vector<std::string_view> fields;
   std::vector<double> row;
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark (Excel)
     const std::string_view t = trim(line);
     if (t.empty()) continue;
+    any_text = true;
     if (!have_header) {
       std::vector<std::string_view> views;
       split(t, views);
@@ -126,7 +128,8 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
     for (std::size_t c = 1; c < width; ++c) trace.columns[c - 1].push_back(row[c]);
     time_line = line_no;
   }
-  if (!have_header) throw std::invalid_argument(fmt::format("{}: no header line (expected e.g. 't,x')", source));
+  if (!have_header)
+    throw std::invalid_argument(fmt::format("{}: {}no header line (expected e.g. 't,x')", source, any_text ? "" : "the file is empty: "));
   if (trace.time.size() < 16)
     throw std::invalid_argument(fmt::format("{}: {} data rows, at least 16 are needed", source, trace.time.size()));
   return trace;

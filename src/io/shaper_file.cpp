@@ -118,6 +118,8 @@ Shaper read_shaper_file(const std::string& path, const Mode& mode) {
   ss << in.rdbuf();
   const std::string text = ss.str();
   const std::size_t first = text.find_first_not_of(" \t\r\n", text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
+  if (first == std::string::npos)
+    invalid(fmt::format("{}: the file is empty (expected JSON as `design --json` writes it, or CSV lines 'amplitude,time')", path));
   if (first != std::string::npos && text[first] == '{') return shaper_from_json(text, mode, path);
   return shaper_from_csv(text, path);
 }
