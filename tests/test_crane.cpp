@@ -168,3 +168,26 @@ TEST(Crane, SweepAndBadInput) {
   bad.accel = bad.decel = ei3(kMode);
   EXPECT_THROW(run_scenario(bad), std::invalid_argument);
 }
+
+// Issue 11: Scenario::progress reports the fraction of the simulated time, rising to 1, about a
+// hundred times a run whatever its length, and the metrics are the same with or without it.
+TEST(Crane, ScenarioProgressReportsTheSimulatedFraction) {
+  for (CraneModel model : {CraneModel::kLinear, CraneModel::kNonlinear}) {
+    Scenario sc;
+    sc.model = model;
+    sc.settle_time = 200.0;
+    sc.accel = sc.decel = zv(pendulum_mode(sc.crane));
+    const Metrics quiet = run_scenario(sc);
+    std::vector<double> seen;
+    sc.progress = [&](double f) { seen.push_back(f); };
+    const Metrics m = run_scenario(sc);
+    EXPECT_EQ(m.trolley_overtravel_final, quiet.trolley_overtravel_final);
+    EXPECT_EQ(m.residual_amplitude, quiet.residual_amplitude);
+    ASSERT_GE(seen.size(), 50u);
+    EXPECT_LE(seen.size(), 102u);
+    EXPECT_EQ(seen.front(), 0.0);
+    EXPECT_GE(seen.back(), 0.99);
+    EXPECT_LE(seen.back(), 1.0);
+    for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_GT(seen[i], seen[i - 1]);
+  }
+}

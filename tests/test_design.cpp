@@ -323,6 +323,41 @@ TEST(DesignSpecJson, ImpulsesAutoOrARealCount) {
   }
 }
 
+// Issue 11: DesignSpec::progress sees every multi-start start (the impulse count, starts done of
+// the count's total), and ScopedDesignProgress reaches designs made through a name; the result is
+// the same with or without a callback.
+TEST(Design, ProgressCallbackFollowsTheMultiStart) {
+  DesignSpec spec;  // beyond the solution maps (I > 0.8): the multi-start runs
+  spec.constraints = {VibrationConstraint::specified_insensitivity(Mode(1.0), 0.9)};
+  const DesignResult quiet = design(spec);
+  std::vector<DesignProgress> seen;
+  spec.progress = [&](const DesignProgress& p) { seen.push_back(p); };
+  const DesignResult r = design(spec);
+  EXPECT_EQ(r.shaper, quiet.shaper);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_LE(static_cast<int>(seen.size()), r.starts_run);  // the starts (runs also count the exchange re-solves)
+  // Each count's starts in order, 1..starts, and the counts rising.
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    const DesignProgress& p = seen[i];
+    EXPECT_GE(p.impulses, 2);
+    EXPECT_LE(p.impulses, spec.max_impulses);
+    EXPECT_EQ(p.starts_done, i == 0 || seen[i - 1].impulses != p.impulses ? 1 : seen[i - 1].starts_done + 1) << i;
+    if (i + 1 == seen.size() || seen[i + 1].impulses != p.impulses) {
+      EXPECT_EQ(p.starts_done, p.starts) << i;
+      if (i + 1 < seen.size()) EXPECT_GT(seen[i + 1].impulses, p.impulses);
+    }
+  }
+  EXPECT_EQ(seen.back().impulses, r.impulse_table.back().impulses);
+  int scoped = 0;
+  {
+    const ScopedDesignProgress hook([&](const DesignProgress&) { ++scoped; });
+    EXPECT_EQ(design_si(Mode(1.0), 0.9).shaper, quiet.shaper);
+  }
+  EXPECT_EQ(scoped, static_cast<int>(seen.size()));
+  design_si(Mode(1.0), 0.9);  // the scope has ended: no more calls
+  EXPECT_EQ(scoped, static_cast<int>(seen.size()));
+}
+
 TEST(DesignSpecJson, ParsesEveryField) {
   const DesignSpec s = design_spec_from_json(R"({
     "modes": [{"cable_length_m": 5, "damping": 0.01},
