@@ -17,6 +17,11 @@ namespace inshape::cli {
 
 namespace {
 
+std::string trim_blank(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
 bool is_family(const std::string& name) {
   for (const FamilyInfo& f : families())
     if (name == f.name) return true;
@@ -86,7 +91,7 @@ std::string vocabulary_text() {
   for (const ShaperSpecInfo& info : shaper_vocabulary()) {
     out += fmt::format("\n  {}\n      {}\n", describe_keys(info), info.summary);
     for (const ShaperSpecKey& k : info.keys)
-      out += fmt::format("      {:<15} {:<34} {}\n", k.name, describe_key(k), k.summary);
+      out += fmt::format("      {:<15} {:<42} {}\n", k.name, describe_key(k), k.summary);
   }
   out += "\n  @FILE\n      a shaper saved by `inshape design ... --json`: amplitudes, times, times_unit \"s\" or \"periods\"\n";
   out += "\n  multi --spec FILE   (design only) a JSON design spec, docs/design-spec.md\n";
@@ -100,6 +105,7 @@ nlohmann::json vocabulary_json() {
     for (const ShaperSpecKey& k : info.keys)
       keys.push_back({{"name", k.name}, {"summary", k.summary}, {"min", k.min}, {"max", k.max},
                       {"min_open", k.min_open}, {"max_open", k.max_open}, {"integer", k.integer}, {"flag", k.flag},
+                      {"automatic", k.automatic},
                       {"default", k.default_value ? nlohmann::json(*k.default_value) : nlohmann::json(nullptr)}});
     list.push_back({{"name", info.name}, {"summary", info.summary}, {"keys", keys}});
   }
@@ -112,7 +118,7 @@ void add_design(CLI::App& app, Emit emit) {
     std::string spec_string;
     ModeOptions mode;
     std::optional<double> vtol, negative, insensitivity, max_overtravel;
-    std::optional<int> n;
+    std::optional<std::string> n;  // a count, or `auto` where the key allows it (the numerical designs)
     std::string spec, curve;
     bool fit = false, json = false, list = false;
   };
@@ -121,11 +127,14 @@ void add_design(CLI::App& app, Emit emit) {
                                                "or multi (with --spec); --list shows them all");
   args->mode.add_to(*cmd);
   cmd->add_option("--vtol", args->vtol, "vibration tolerance: the spec's vtol key where it has one, and I(Vtol) in the "
-                                        "report (default 0.05)");
-  cmd->add_option("--n", args->n, "the spec's n key: zvdn zero derivatives, numerical designs impulses");
-  cmd->add_option("--negative", args->negative, "the spec's negative key (sna)");
-  cmd->add_option("--insensitivity", args->insensitivity, "the spec's insensitivity key (si-zo, si, um-si)");
-  cmd->add_option("--max-overtravel", args->max_overtravel, "the spec's max_overtravel key (ro)");
+                                        "report (default 0.05)")->check(number_in(0, 1, true, true));
+  cmd->add_option("--n", args->n, "the spec's n key: zvdn zero derivatives, numerical designs impulses (or auto)");
+  // Their ranges are the spec keys' (checked below, per shaper); here: numbers.
+  cmd->add_option("--negative", args->negative, "the spec's negative key (sna)")->check(number_in(-INFINITY, INFINITY));
+  cmd->add_option("--insensitivity", args->insensitivity, "the spec's insensitivity key (si-zo, si, um-si)")
+      ->check(number_in(-INFINITY, INFINITY));
+  cmd->add_option("--max-overtravel", args->max_overtravel, "the spec's max_overtravel key (ro)")
+      ->check(number_in(-INFINITY, INFINITY));
   cmd->add_option("--spec", args->spec, "multi: JSON design spec file (docs/design-spec.md); '-' reads stdin");
   cmd->add_flag("--fit", args->fit, "zv-zo: the closed-form Table I fit (the spec's fit flag)");
   cmd->add_option("--curve", args->curve, "also the sensitivity curve over LO:HI:N frequencies [Hz] (as analyze)");
@@ -142,6 +151,14 @@ void add_design(CLI::App& app, Emit emit) {
       throw std::invalid_argument("design: a shaper spec is required (inshape design --list shows them)");
     std::string spec = args->spec_string;
     Mode mode = args->mode.mode();
+    // The multi-start's progress on a terminal (common.hpp Progress: not in --json, not in pipes).
+    Progress progress("design", args->json);
+    const auto show = [&progress](const DesignProgress& p) {
+      progress.set_label(fmt::format("design: {} impulses, starts", p.impulses));
+      progress(static_cast<std::size_t>(p.starts_done), static_cast<std::size_t>(p.starts));
+    };
+    std::optional<ScopedDesignProgress> scoped;
+    if (progress.active()) scoped.emplace(show);
     // Parsed before any design runs, so a bad range fails fast.
     const std::optional<Range> range = args->curve.empty() ? std::nullopt : std::optional(parse_range(args->curve, "--curve"));
     const auto curve_of = [&](const Shaper& s, const Mode& m) {
@@ -153,7 +170,13 @@ void add_design(CLI::App& app, Emit emit) {
                                           {args->insensitivity.has_value(), "--insensitivity"},
                                           {args->max_overtravel.has_value(), "--max-overtravel"}, {args->fit, "--fit"}})
         if (given) throw std::invalid_argument(fmt::format("design multi: {} does not apply (the spec file says it all)", option));
-      const DesignSpec ds = design_spec_from_json(read_file(args->spec));
+      const DesignSpec ds = for_option("--spec", [&] {
+        const std::string text = read_file(args->spec);
+        const std::size_t body = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;  // a UTF-8 byte order mark
+        if (text.find_first_not_of(" \t\r\n", body) == std::string::npos)
+          throw std::invalid_argument(fmt::format("'{}' is empty (expected a JSON design spec, docs/design-spec.md)", args->spec));
+        return design_spec_from_json(text);
+      });
       mode = ds.constraints.front().mode;
       const DesignResult result = design(ds);
       const ShaperReport r = report(result.shaper, mode, args->vtol.value_or(0.05));
@@ -187,10 +210,20 @@ void add_design(CLI::App& app, Emit emit) {
     const auto option_key = [&](bool given, const char* option, const char* key, const std::string& value) {
       if (!given) return;
       if (info && !value.empty())
-        for (const ShaperSpecKey& k : info->keys)
-          if (k.name == key && !k.accepts(std::stod(value)))
-            throw std::invalid_argument(fmt::format("{} ({}'s key {}) must be {}, got {}", option, info->name, key,
-                                                    describe_range(k), value));
+        for (const ShaperSpecKey& k : info->keys) {
+          if (k.name != key || (k.automatic && value == "auto")) continue;
+          const auto bad = [&] {
+            return std::invalid_argument(fmt::format("{} ({}'s key {}) must be {}, got {}", option, info->name, key,
+                                                     describe_range(k), value));
+          };
+          double v = 0.0;
+          try {
+            v = parse_number(value, option);
+          } catch (const std::invalid_argument&) {
+            throw bad();
+          }
+          if (!k.accepts(v)) throw bad();
+        }
       if (!has_key(key))
         throw std::invalid_argument(fmt::format("design {}: {} does not apply ({})", args->spec_string, option,
                                                 info ? (info->keys.empty() ? info->name + " takes no keys"
@@ -198,7 +231,9 @@ void add_design(CLI::App& app, Emit emit) {
                                                      : std::string("a file shaper takes no keys")));
       add_key(value.empty() ? key : fmt::format("{}={}", key, value));
     };
-    option_key(args->n.has_value(), "--n", "n", args->n ? std::to_string(*args->n) : "");
+    if (args->n && trim_blank(*args->n).empty())
+      throw std::invalid_argument("--n must be an integer (an impulse count or zvdn's derivatives) or auto, got ''");
+    option_key(args->n.has_value(), "--n", "n", args->n.value_or(""));
     option_key(args->negative.has_value(), "--negative", "negative", args->negative ? fmt::format("{}", *args->negative) : "");
     option_key(args->insensitivity.has_value(), "--insensitivity", "insensitivity",
                args->insensitivity ? fmt::format("{}", *args->insensitivity) : "");

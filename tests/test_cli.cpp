@@ -213,11 +213,11 @@ TEST(Cli, DesignJsonReadsBackAsFile) {
   // Zero overtravel: the trolley stops where the unshaped command stops (ramp 0.5 s: V Tr / 2).
   EXPECT_NEAR(nlohmann::json::parse(r.out)["trolley_overtravel_final"].get<double>(), 0.35 * 0.5 / 2, 1e-6);
 
-  r = run_cli("sweep --ramp-times 0:1:2 --shapers 'unshaped,si-zo:insensitivity=0.2,n=0,@" + file + "' --json");
+  r = run_cli("sweep --ramp-times 0:1:2 --shapers 'unshaped,si-zo:insensitivity=0.2,n=auto,@" + file + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = nlohmann::json::parse(r.out)["rows"];
   ASSERT_EQ(rows.size(), 6u);
-  EXPECT_EQ(rows[1]["shaper"], "si-zo:insensitivity=0.2,n=0");
+  EXPECT_EQ(rows[1]["shaper"], "si-zo:insensitivity=0.2,n=auto");
   EXPECT_EQ(rows[1]["trolley_overtravel_final"], rows[2]["trolley_overtravel_final"]);
 
   // times in periods retune to the mode they are applied to.
@@ -237,11 +237,11 @@ TEST(Cli, DesignJsonReadsBackAsFile) {
 TEST(Cli, ErrorsGoToStderrWithExitCodes) {
   const Case cases[] = {
       {"design zz", 2, "unknown shaper 'zz'; known shapers: unshaped, zv,"},
-      {"design zv --damping 1.2", 2, "damping ratio must be in [0, 1)"},
-      {"design zv --frequency -1", 2, "frequency [Hz] must be a finite number > 0"},
+      {"design zv --damping 1.2", 2, "--damping: must be a number in [0, 1), got 1.2"},
+      {"design zv --frequency -1", 2, "--frequency: must be a finite number > 0, got -1"},
       {"design zv --frequency 1 --period 2", 2, "excludes"},
       {"design zv --frequency abc", 2, "--frequency"},
-      {"design ei --vtol 1.5", 2, "--vtol (ei's key vtol) must be in (0, 1), got 1.5"},
+      {"design ei --vtol 1.5", 2, "--vtol: must be a number in (0, 1), got 1.5"},
       {"design ei3 --damping 0.25", 1, "damping ratio <= 0.2"},
       {"design ei2 --damping 0.3 --vtol 0.1", 1, "could not solve the 2-hump EI conditions"},
       {"design zvdn --n -2", 2, "--n (zvdn's key n) must be an integer in [0, 40], got -2"},
@@ -258,25 +258,25 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"design multi --spec /nonexistent.json", 2, "cannot read '/nonexistent.json'"},
       {"design zv-zo --fit --damping 0.35", 1, "fitted ZV-ZO covers damping ratio <= 0.3"},
       {"shape --input /nonexistent.csv --output - --sample-time 0.01 --cable-length 5", 2, "cannot read '/nonexistent.csv'"},
-      {"shape --input - --output - --sample-time 0 --cable-length 5 < /dev/null", 2, "--sample-time must be a finite number > 0"},
+      {"shape --input - --output - --sample-time 0 --cable-length 5 < /dev/null", 2, "--sample-time: must be a finite number > 0, got 0"},
       {"shape --input /dev/null --output /nonexistent-dir/x.csv --sample-time 0.01 --frequency 1", 2, "empty input"},
-      {"design zv --frequency nan", 2, "frequency [Hz] must be a finite number > 0"},
-      {"design zv --frequency 0", 2, "frequency [Hz] must be a finite number > 0"},
-      {"design zv --damping inf", 2, "damping ratio must be in [0, 1)"},
-      {"design zv --period -3", 2, "period [s] must be a finite number > 0"},
-      {"design zv --cable-length 0", 2, "cable length [m] must be a finite number > 0"},
-      {"design ei --vtol 0", 2, "--vtol (ei's key vtol) must be in (0, 1), got 0"},
+      {"design zv --frequency nan", 2, "--frequency: must be a finite number > 0, got 'nan'"},
+      {"design zv --frequency 0", 2, "--frequency: must be a finite number > 0, got 0"},
+      {"design zv --damping inf", 2, "--damping: must be a number in [0, 1), got 'inf'"},
+      {"design zv --period -3", 2, "--period: must be a finite number > 0, got -3"},
+      {"design zv --cable-length 0", 2, "--cable-length: must be a finite number > 0, got 0"},
+      {"design ei --vtol 0", 2, "--vtol: must be a number in (0, 1), got 0"},
       {"design si-zo --insensitivity 0", 2, "--insensitivity (si-zo's key insensitivity) must be in (0, 2), got 0"},
       {"design si-zo:insensitivity=-0.1", 2, "si-zo: insensitivity must be in (0, 2), got -0.1"},
-      {"design si-zo --insensitivity 0.1 --n 1", 2, "number of impulses must be 0 (automatic) or in [2, 40]"},
+      {"design si-zo --insensitivity 0.1 --n 1", 2, "--n (si-zo's key n) must be an integer in [2, 40] or auto, got 1"},
       {"design ro --max-overtravel -1", 2, "--max-overtravel (ro's key max_overtravel) must be in [0, 10], got -1"},
       {"design sna --negative 0", 2, "--negative (sna's key negative) must be in (0, 1], got 0"},
       {"analyze --amplitudes '' --times ''", 2, "--amplitudes element 1: '' is not a number"},
       {"analyze --amplitudes 1,2 --times 0,inf", 2, "must be a finite number"},
-      {"design multi --spec /dev/null", 2, "not valid JSON"},
-      {"simulate --cable-length 0", 2, "crane: cable length [m] must be a finite number > 0"},
+      {"design multi --spec /dev/null", 2, "--spec: '/dev/null' is empty"},
+      {"simulate --cable-length 0", 2, "--cable-length: must be a finite number > 0, got 0"},
       {"simulate --model foo", 2, "--model must be linear, nonlinear or double"},
-      {"simulate --ramp-time -1", 2, "ramp time [s] must be in [0"},
+      {"simulate --ramp-time -1", 2, "--ramp-time: must be a number in [0, 1e+06], got -1"},
       {"simulate --csv /nonexistent-dir/x.csv", 2, "cannot write '/nonexistent-dir/x.csv'"},
       {"sweep --ramp-times 3:0:4", 2, "HI (0) must exceed LO (3)"},
       {"sweep --shapers zv,bogus", 2, "unknown shaper 'bogus'; known shapers:"},
@@ -286,7 +286,7 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"shape --input - --output - --sample-time 0.01 --frequency 1 --input-kind foo < /dev/null", 2, "--input-kind"},
       {"shape --input - --output - --sample-time 0.01 --frequency 1 --on-duplicate foo < /dev/null", 2, "--on-duplicate"},
       {"shape --input - --output - --sample-time 0.01 --frequency 1 --spacing-tolerance 0.5 < /dev/null", 2,
-       "--spacing-tolerance must be in (0, 0.5)"},
+       "--spacing-tolerance: must be a number in (0, 0.5), got 0.5"},
   };
   for (const Case& c : cases) {
     const CliRun r = run_cli(c.args);
