@@ -50,7 +50,7 @@ target_compile_options(inshape_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 #                    runtime dependency); builds static with -DBUILD_SHARED_LIBS=OFF
 #   inshape::design  the certified designer and the named designs (NLopt)
 #   inshape::sim     crane models and the paper's metrics (Boost.Odeint, headers only)
-#   inshape::io      JSON design specs, shaper files and operator-trace CSV (nlohmann-json, headers only)
+#   inshape::io      JSON design specs, shaper files, report JSON and operator-trace CSV (nlohmann-json, headers only)
 #   inshape::inshape the umbrella: all of the above and the full spec vocabulary (spec.hpp)
 # Symbols are hidden by default; the public API is marked INSHAPE_API (include/inshape/export.hpp).
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
@@ -101,7 +101,7 @@ target_link_libraries(inshape_design PUBLIC inshape_core PRIVATE $<BUILD_INTERFA
 inshape_library(inshape_sim sim src/crane.cpp src/crane_stepper.cpp src/metrics.cpp)
 target_link_libraries(inshape_sim PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers> Threads::Threads)
 
-inshape_library(inshape_io io src/design/spec_json.cpp src/io/shaper_file.cpp src/trace_csv.cpp)
+inshape_library(inshape_io io src/design/spec_json.cpp src/io/shaper_file.cpp src/io/report_json.cpp src/trace_csv.cpp)
 target_link_libraries(inshape_io PUBLIC inshape_core inshape_design PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # The C API (inshape.h) is in core; the umbrella gives it the whole shaper vocabulary

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "common.hpp"
+#include "inshape/report_json.hpp"
 #include "inshape/shaper_file.hpp"
 #include "parse.hpp"
 #include "subcommands.hpp"
@@ -54,10 +55,10 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
       curve = frequency_sensitivity(shaper, range.lo, range.hi, range.points, mode.damping());
     }
     if (args->json) {
-      nlohmann::json j = report_json(r);
-      j["family"] = "custom";
-      if (curve) j["curve"] = curve_json(*curve);
-      emit({j.dump(2) + "\n"});
+      ReportJsonFields fields;
+      fields.family = "custom";
+      if (curve) fields.curve = &*curve;
+      emit({report_json(r, fields) + "\n"});
       return;
     }
     std::string out = report_text(r, "custom shaper");

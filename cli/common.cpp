@@ -26,29 +26,6 @@ Mode ModeOptions::mode() const {
   return Mode(frequency_hz.value_or(1.0), damping);
 }
 
-static nlohmann::json insensitivity_json(const Insensitivity& i) {
-  return {{"vtol", i.vtol}, {"width", i.width}, {"lower_hz", i.lower_hz}, {"upper_hz", i.upper_hz},
-          {"upper_capped", i.upper_capped}};
-}
-
-nlohmann::json report_json(const ShaperReport& r) {
-  return {{"frequency_hz", r.design.frequency_hz()},
-          {"damping", r.design.damping()},
-          {"period_s", r.design.period()},
-          {"amplitudes", r.shaper.amplitudes()},
-          {"times", r.shaper.times()},
-          {"impulses", r.shaper.size()},
-          {"duration", r.duration_s},
-          {"duration_periods", r.duration_periods},
-          {"sum", r.sum},
-          {"normalized_overtravel", r.normalized_overtravel},
-          {"residual_vibration_at_design", r.residual_vibration_at_design},
-          {"max_partial_sum", r.max_partial_sum},
-          {"min_partial_sum", r.min_partial_sum},
-          {"insensitivity", insensitivity_json(r.insensitivity)},
-          {"insensitivity_5pct", insensitivity_json(r.insensitivity_5pct)}};
-}
-
 // A figure printed to fixed decimals: what rounds to zero prints as 0 of that precision, never
 // "-0.000000" (the overtravel of a ZO shaper is +-1e-17).
 static double no_negative_zero(double x, double decimals) {
@@ -87,10 +64,6 @@ std::string report_text(const ShaperReport& r, const std::string& title) {
   out += fmt::format("  partial sums           max {:.6g}, min {:.6g}\n", no_negative_zero(r.max_partial_sum, 12),
                      no_negative_zero(r.min_partial_sum, 12));
   return out;
-}
-
-nlohmann::json curve_json(const SensitivityCurve& curve) {
-  return {{"frequency_hz", curve.parameter}, {"vibration", curve.vibration}};
 }
 
 std::string curve_text(const SensitivityCurve& curve) {

@@ -23,9 +23,8 @@ struct ModeOptions {
   Mode mode() const;  // default 1 Hz, so times read in periods
 };
 
-nlohmann::json report_json(const ShaperReport& report);
-// --curve LO:HI:N (analyze, design): the sensitivity curve as JSON and as a text table.
-nlohmann::json curve_json(const SensitivityCurve& curve);
+// --json output: inshape/report_json.hpp (the library's one builder, shared with the web module).
+// --curve LO:HI:N (analyze, design): the sensitivity curve as a text table.
 std::string curve_text(const SensitivityCurve& curve);
 std::string report_text(const ShaperReport& report, const std::string& title);
 

@@ -10,41 +10,13 @@
 #include "parse.hpp"
 #include "inshape/design.hpp"
 #include "inshape/families.hpp"
+#include "inshape/report_json.hpp"
 #include "inshape/spec.hpp"
 #include "subcommands.hpp"
 
 namespace inshape::cli {
 
 namespace {
-
-bool is_family(const std::string& name) {
-  for (const FamilyInfo& f : families())
-    if (name == f.name) return true;
-  return false;
-}
-
-nlohmann::json design_json(const DesignResult& d) {
-  nlohmann::json bands = nlohmann::json::array();
-  for (const BandReport& b : d.bands)
-    bands.push_back({{"frequency_lo_hz", b.frequency_lo_hz}, {"frequency_hi_hz", b.frequency_hi_hz},
-                     {"damping_lo", b.damping_lo}, {"damping_hi", b.damping_hi}, {"vtol", b.vtol},
-                     {"max_vibration", b.max_vibration}});
-  nlohmann::json table = nlohmann::json::array();
-  for (const ImpulseCountRow& row : d.impulse_table)
-    table.push_back({{"impulses", row.impulses}, {"feasible", row.feasible},
-                     {"duration", row.feasible ? nlohmann::json(row.duration_s) : nlohmann::json(nullptr)}});
-  return {{"n", d.impulses},
-          {"bands", bands},
-          {"certification", {{"certified", d.max_constraint_violation <= 1.0},
-                             {"max_constraint_violation", d.max_constraint_violation},
-                             {"vibration_at_modes", d.vibration_at_modes},
-                             {"reference_period_s", d.reference_period_s}}},
-          {"solver", {{"algorithm", d.algorithm}, {"status", d.solver_status}, {"starts", d.starts_run},
-                      {"certified_starts", d.certified_starts}, {"exchange_rounds", d.exchange_rounds},
-                      {"evaluations", d.evaluations}, {"path", d.solver_path}}},
-          {"solve_time_s", d.solve_time_s},
-          {"impulse_table", table}};
-}
 
 std::string design_text(const DesignResult& d) {
   std::string out = fmt::format("  certified              yes (worst constraint at {:.3g} of its tolerance)\n",
@@ -144,7 +116,7 @@ void add_design(CLI::App& app, Emit emit) {
     Mode mode = args->mode.mode();
     // Parsed before any design runs, so a bad range fails fast.
     const std::optional<Range> range = args->curve.empty() ? std::nullopt : std::optional(parse_range(args->curve, "--curve"));
-    const auto curve_of = [&](const Shaper& s, const Mode& m) {
+    const auto curve_of = [range](const Shaper& s, const Mode& m) {
       return range ? std::optional(frequency_sensitivity(s, range->lo, range->hi, range->points, m.damping())) : std::nullopt;
     };
     if (spec == "multi") {
@@ -159,12 +131,12 @@ void add_design(CLI::App& app, Emit emit) {
       const ShaperReport r = report(result.shaper, mode, args->vtol.value_or(0.05));
       const auto curve = curve_of(result.shaper, mode);
       if (args->json) {
-        nlohmann::json j = report_json(r);
-        j["family"] = "multi", j["title"] = "Design spec from a JSON file", j["times_unit"] = "s";
-        j.update(design_json(result));
-        j["normalized_overtravel"] = result.normalized_overtravel;  // the spec's reference period
-        if (curve) j["curve"] = curve_json(*curve);
-        emit({j.dump(2) + "\n"});
+        ReportJsonFields fields;
+        fields.family = "multi", fields.title = "Design spec from a JSON file", fields.times_unit = "s";
+        fields.design = &result;
+        fields.normalized_overtravel = result.normalized_overtravel;  // the spec's reference period
+        if (curve) fields.curve = &*curve;
+        emit({report_json(r, fields) + "\n"});
       } else {
         emit({report_text(r, "multi (Design spec from a JSON file)") + design_text(result) + (curve ? curve_text(*curve) : "")});
       }
@@ -215,13 +187,9 @@ void add_design(CLI::App& app, Emit emit) {
     const ShaperReport r = report(parsed.shaper, mode, report_vtol);
     const auto curve = curve_of(parsed.shaper, mode);
     if (args->json) {
-      nlohmann::json j = report_json(r);
-      j["family"] = name, j["title"] = title, j["spec"] = spec, j["times_unit"] = "s";
-      if (is_family(name)) j["source"] = family_info(name).source;
-      if (parsed.design) j.update(design_json(*parsed.design));
-      else if (name == "zv-zo") j["source"] = "Table I fit (docs/table1.md)";
-      if (curve) j["curve"] = curve_json(*curve);
-      emit({j.dump(2) + "\n"});
+      ReportJsonFields fields = spec_report_fields(spec, name, title, parsed.design ? &*parsed.design : nullptr);
+      if (curve) fields.curve = &*curve;
+      emit({report_json(r, fields) + "\n"});
     } else {
       std::string out = report_text(r, fmt::format("{} ({})", spec, title));
       if (parsed.design) out += design_text(*parsed.design);

@@ -11,6 +11,7 @@
 #include "inshape/error.hpp"
 #include "inshape/families.hpp"
 #include "inshape/named_designs.hpp"
+#include "inshape/report_json.hpp"
 #include "inshape/shaper_file.hpp"
 #include "inshape/spec.hpp"
 
@@ -19,6 +20,16 @@ using namespace inshape;
 namespace {
 
 const Mode kMode = Mode::from_cable_length(5.0, 0.05);
+
+// A double as nlohmann-json prints it (shortest round-trip form), for a search in the JSON text.
+std::string fmt_double(double x) {
+  char buf[32];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::stod(buf) == x) break;
+  }
+  return buf;
+}
 
 std::string error_of(const std::string& spec, const ShaperRegistry& r = shaper_registry()) {
   try {
@@ -155,4 +166,36 @@ TEST(Spec, ListsAndSweepCases) {
   EXPECT_EQ(stop.accel, zv(kMode));
   EXPECT_FALSE(stop.decel.has_value());
   EXPECT_FALSE(sweep_case("unshaped", kMode).accel.has_value());
+}
+
+// The one JSON builder of `design/analyze --json` and the web module (report_json.hpp): the report's
+// figures under their keys, the optional fields only when set, a design's record only with a design,
+// and a shaper file that reads back as the same shaper.
+TEST(Spec, ReportJsonCarriesTheReportAndReadsBackAsAFile) {
+  const ParsedShaper zv = parse_shaper_detailed("zv", kMode);
+  const ShaperReport r = report(zv.shaper, kMode, 0.02);
+  const std::string plain = report_json(r, {}, -1);
+  EXPECT_EQ(plain.find('\n'), std::string::npos);  // indent < 0: one line
+  EXPECT_EQ(plain.find("\"family\""), std::string::npos);
+  EXPECT_EQ(plain.find("\"certification\""), std::string::npos);
+  EXPECT_NE(plain.find("\"vtol\":0.02"), std::string::npos);
+  EXPECT_NE(plain.find(fmt_double(r.duration_s)), std::string::npos);
+
+  const ParsedShaper zo = parse_shaper_detailed("zv-zo", kMode);  // solved: a design record
+  ASSERT_TRUE(zo.design.has_value());
+  const std::string text = report_json(report(zo.shaper, kMode), spec_report_fields("zv-zo", zo.name, "ZV-ZO", &*zo.design));
+  for (const char* key : {"\"family\": \"zv-zo\"", "\"title\": \"ZV-ZO\"", "\"times_unit\": \"s\"", "\"certified\": true",
+                          "\"n\": 3", "\"solver\""})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+  const Shaper back = shaper_from_json(text, kMode);
+  ASSERT_EQ(back.size(), zo.shaper.size());
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    EXPECT_EQ(back[i].amplitude, zo.shaper[i].amplitude);
+    EXPECT_EQ(back[i].time, zo.shaper[i].time);
+  }
+  // The fit has no design record and says where it comes from.
+  const ParsedShaper fit = parse_shaper_detailed("zv-zo:fit", kMode);
+  EXPECT_NE(report_json(report(fit.shaper, kMode), spec_report_fields("zv-zo:fit", fit.name, "fit", nullptr))
+                .find("Table I fit"),
+            std::string::npos);
 }

@@ -38,7 +38,7 @@ add_library(inshape_wasm STATIC
   ${src}/trace_csv.cpp ${src}/filter.cpp
   ${src}/design/problem.cpp ${src}/design/designer.cpp ${src}/design/named_registry.cpp ${src}/design/maps.cpp
   ${src}/crane.cpp ${src}/crane_stepper.cpp ${src}/metrics.cpp
-  ${src}/design/spec_json.cpp ${src}/io/shaper_file.cpp
+  ${src}/design/spec_json.cpp ${src}/io/shaper_file.cpp ${src}/io/report_json.cpp
   ${src}/spec.cpp ${src}/export/describe.cpp ${src}/export/print_c.cpp ${src}/export/print_st.cpp
   ${src}/export/print_json.cpp ${src}/export/shaper_names.cpp)
 target_include_directories(inshape_wasm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include ${CMAKE_CURRENT_BINARY_DIR}/include

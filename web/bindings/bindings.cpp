@@ -25,6 +25,7 @@
 #include "inshape/filter.hpp"
 #include "inshape/filter_export.hpp"
 #include "inshape/metrics.hpp"
+#include "inshape/report_json.hpp"
 #include "inshape/spec.hpp"
 #include "inshape/version.hpp"
 
@@ -149,13 +150,8 @@ val vocabulary() {
   });
 }
 
-json insensitivity_json(const Insensitivity& i) {
-  return {{"vtol", i.vtol}, {"width", i.width}, {"lower_hz", i.lower_hz}, {"upper_hz", i.upper_hz},
-          {"upper_capped", i.upper_capped}};
-}
-
-// The object `inshape design SPEC --json` prints (cli/design.cpp, cli/common.cpp report_json): the
-// node tests compare the two key by key.
+// The object `inshape design SPEC --json` prints: the same builder (inshape/report_json.hpp), so the
+// node tests' key-by-key comparison checks the wasm designs against the native ones.
 val design(std::string spec, val mode_js) {
   return guarded([&] {
     const Mode mode = mode_of(mode_js);
@@ -166,50 +162,10 @@ val design(std::string spec, val mode_js) {
       if (const auto v = shaper_registry().resolve(spec).find("vtol")) vtol = *v;
     const ParsedShaper parsed = parse_shaper_detailed(spec, mode);
     const ShaperReport r = report(parsed.shaper, mode, vtol);
-    json j = {{"frequency_hz", r.design.frequency_hz()},
-              {"damping", r.design.damping()},
-              {"period_s", r.design.period()},
-              {"amplitudes", r.shaper.amplitudes()},
-              {"times", r.shaper.times()},
-              {"impulses", r.shaper.size()},
-              {"duration", r.duration_s},
-              {"duration_periods", r.duration_periods},
-              {"sum", r.sum},
-              {"normalized_overtravel", r.normalized_overtravel},
-              {"residual_vibration_at_design", r.residual_vibration_at_design},
-              {"max_partial_sum", r.max_partial_sum},
-              {"min_partial_sum", r.min_partial_sum},
-              {"insensitivity", insensitivity_json(r.insensitivity)},
-              {"insensitivity_5pct", insensitivity_json(r.insensitivity_5pct)}};
-    j["family"] = parsed.name, j["title"] = info ? info->summary : "shaper read from " + spec.substr(1);
-    j["spec"] = spec, j["times_unit"] = "s";
-    if (is_family(parsed.name)) j["source"] = family_info(parsed.name).source;
-    if (parsed.design) {
-      const DesignResult& d = *parsed.design;
-      json bands = json::array();
-      for (const BandReport& b : d.bands)
-        bands.push_back({{"frequency_lo_hz", b.frequency_lo_hz}, {"frequency_hi_hz", b.frequency_hi_hz},
-                         {"damping_lo", b.damping_lo}, {"damping_hi", b.damping_hi}, {"vtol", b.vtol},
-                         {"max_vibration", b.max_vibration}});
-      json table = json::array();
-      for (const ImpulseCountRow& row : d.impulse_table)
-        table.push_back({{"impulses", row.impulses}, {"feasible", row.feasible},
-                         {"duration", row.feasible ? json(row.duration_s) : json(nullptr)}});
-      j.update(json{{"n", d.impulses},
-                    {"bands", bands},
-                    {"certification", {{"certified", d.max_constraint_violation <= 1.0},
-                                       {"max_constraint_violation", d.max_constraint_violation},
-                                       {"vibration_at_modes", d.vibration_at_modes},
-                                       {"reference_period_s", d.reference_period_s}}},
-                    {"solver", {{"algorithm", d.algorithm}, {"status", d.solver_status}, {"starts", d.starts_run},
-                                {"certified_starts", d.certified_starts}, {"exchange_rounds", d.exchange_rounds},
-                                {"evaluations", d.evaluations}, {"path", d.solver_path}}},
-                    {"solve_time_s", d.solve_time_s},
-                    {"impulse_table", table}});
-    } else if (parsed.name == "zv-zo") {
-      j["source"] = "Table I fit (docs/table1.md)";
-    }
-    return to_js(j);
+    const std::string title = info ? info->summary : "shaper read from " + spec.substr(1);
+    const std::string text =
+        report_json(r, spec_report_fields(spec, parsed.name, title, parsed.design ? &*parsed.design : nullptr), -1);
+    return val::global("JSON").call<val>("parse", val(text));
   });
 }
 
