@@ -394,7 +394,10 @@ TEST(Cli, DesignSpecReaderIsStrict) {
   std::ofstream(spec) << R"({"modes": [{"frequency_hz": 1, "damping_range": [0, 0.1]}, {"frequency_hz": 1}]})";
   const CliRun ok = run_cli("design multi --spec " + spec + " --json");
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_TRUE(nlohmann::json::parse(ok.out)["certification"]["certified"].get<bool>());
+  const nlohmann::json j = nlohmann::json::parse(ok.out);
+  EXPECT_TRUE(j["certification"]["certified"].get<bool>());
+  EXPECT_EQ(j["impulses"].get<int>(), 4);  // as the range alone: the repeat at its edge adds no zero
+  EXPECT_NEAR(j["duration"].get<double>(), 1.503, 1e-3);
 }
 
 TEST(Cli, CappedInsensitivityAndExtremeFrequencies) {

@@ -386,6 +386,45 @@ TEST(Design, ZeroVibrationWithADampingRangeCertifies) {
   EXPECT_LE(r.max_constraint_violation, 1.0);
 }
 
+// Issue 11 (the case left open last session): `zv` with a damping range plus the same mode listed
+// again lengthened the shaper (5 impulses, 2.0 s, instead of 4, 1.50 s) when the mode's damping was
+// not the range's middle: the range's zeros were its ends and middle, so the mode's own damping was
+// a fourth zero (and V at the mode itself was not zero). The range's inner zero is now the mode's
+// damping. Neighbours: the same mode at the range's edge, and two modes 1e-12 apart (merged; that
+// 1 + 1e-12 is 1.0000889e-12 away from 1 in binary must not split them into a 3-impulse design).
+TEST(Design, SameModeAgainInsideAZeroVibrationRangeIsMerged) {
+  VibrationConstraint ranged = VibrationConstraint::zero_vibration(Mode(1.0, 0.02));
+  ranged.damping_range = VibrationConstraint::DampingRange{0.0, 0.1};
+  DesignSpec alone;
+  alone.constraints = {ranged};
+  const DesignResult a = design(alone);
+  EXPECT_EQ(a.impulses, 4);
+  EXPECT_NEAR(a.duration_s, 1.50, 0.01);
+  EXPECT_LE(a.max_constraint_violation, 1.0);
+  for (double z : {0.0, 0.02, 0.1}) EXPECT_LT(residual_vibration(a.shaper, 1.0, z), 1e-9) << z;  // the mode itself too
+
+  for (double again : {0.02, 0.1}) {  // the mode's own damping; the range's edge
+    DesignSpec twice = alone;
+    twice.constraints.push_back(VibrationConstraint::zero_vibration(Mode(1.0, again)));
+    const DesignResult t = design(twice);
+    EXPECT_EQ(t.impulses, 4) << again;
+    EXPECT_NEAR(t.duration_s, a.duration_s, 1e-9) << again;
+    EXPECT_LE(t.max_constraint_violation, 1.0) << again;
+    ASSERT_EQ(t.vibration_at_modes.size(), 2u);
+    EXPECT_LT(t.vibration_at_modes[1], 1e-9) << again;
+  }
+
+  DesignSpec near;  // 1e-12 relative apart: one ZV
+  near.constraints = {VibrationConstraint::zero_vibration(Mode(1.0)), VibrationConstraint::zero_vibration(Mode(1.000000000001))};
+  const DesignResult n = design(near);
+  EXPECT_EQ(n.impulses, 2);
+  EXPECT_NEAR(n.duration_s, 0.5, 1e-9);
+  ASSERT_EQ(n.vibration_at_modes.size(), 2u);
+  // Measured at the mode given, not copied from the one it merged with.
+  EXPECT_DOUBLE_EQ(n.vibration_at_modes[1], residual_vibration(n.shaper, 1.000000000001, 0.0));
+  EXPECT_LT(n.vibration_at_modes[1], 1e-9);
+}
+
 TEST(DesignSpecJson, RejectsKeysThatDoNotApplyAndDuplicates) {
   auto message = [](const std::string& text) {
     try {

@@ -39,7 +39,8 @@ struct VibrationConstraint {
     double lo, hi;
   };
   // The constraint must hold for every damping ratio in [lo, hi]; unset: at the mode's damping.
-  // kZeroVibration: V = 0 at lo, (lo + hi) / 2 and hi (V = 0 cannot hold on a whole range).
+  // kZeroVibration: V = 0 at lo, the mode's damping (or (lo + hi) / 2 when it is not strictly inside)
+  // and hi (V = 0 cannot hold on a whole range).
   std::optional<DampingRange> damping_range;
 
   INSHAPE_API static VibrationConstraint zero_vibration(const Mode& mode, int derivatives = 0);

@@ -72,11 +72,6 @@ constexpr double kBandTolerance = 1e-6;  // relative to vtol
 constexpr double kOvertravelTolerance = 1e-9;
 constexpr int kBandGrid = 1200;
 constexpr int kDampingGrid = 9;
-// A zero-vibration constraint with a damping range holds V = 0 at this many damping values (the
-// range's ends and evenly between): solved and certified on the same set. V = 0 cannot hold on a
-// whole range; between the points V is small but not zero (a bound over the range is an 'si'
-// constraint).
-constexpr int kZeroDampingPoints = 3;
 constexpr int kMaxExchangeRounds = 30;
 
 // Deterministic uniform [0, 1) from the raw engine output (std distributions vary by library).
@@ -146,7 +141,13 @@ struct Merged {
   DesignSpec spec;
   std::vector<std::size_t> origin;
 };
-bool near_equal(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)); }
+// 1e-12 relative as the user wrote the numbers: two decimal inputs each carry up to half an ulp of
+// binary rounding, so their difference may exceed 1e-12 of them by an ulp (1 + 1e-12 is
+// 1.0000889e-12 away from 1); 4 ulps of slack keep "1e-12 apart" merged.
+bool near_equal(double a, double b) {
+  const double m = std::max(std::abs(a), std::abs(b));
+  return std::abs(a - b) <= 1e-12 * m + 4 * std::numeric_limits<double>::epsilon() * m;
+}
 bool same_range(const VibrationConstraint& a, const VibrationConstraint& b) {
   return a.damping_range.has_value() == b.damping_range.has_value() &&
          (!a.damping_range || (a.damping_range->lo == b.damping_range->lo && a.damping_range->hi == b.damping_range->hi));
@@ -178,7 +179,17 @@ DesignResult expand(DesignResult r, const Merged& m, const DesignSpec& original)
   std::vector<double> v;
   std::vector<BandReport> bands;
   for (std::size_t k = 0; k < m.origin.size(); ++k) {
-    v.push_back(r.vibration_at_modes.at(m.origin[k]));
+    // A constraint merged into a near-equal one (frequencies 1e-12 apart) gets V measured at its own
+    // mode, not the other's, and a zero there counts in the certificate like any other.
+    const VibrationConstraint& given = original.constraints[k];
+    const VibrationConstraint& merged = m.spec.constraints[m.origin[k]];
+    if (given.mode.frequency_hz() == merged.mode.frequency_hz() && given.mode.damping() == merged.mode.damping()) {
+      v.push_back(r.vibration_at_modes.at(m.origin[k]));
+    } else {
+      v.push_back(residual_vibration(r.shaper, given.mode.frequency_hz(), given.mode.damping()));
+      if (given.kind == VibrationConstraint::Kind::kZeroVibration)
+        r.max_constraint_violation = std::max(r.max_constraint_violation, v.back() / kZeroTolerance);
+    }
     if (original.constraints[k].kind != VibrationConstraint::Kind::kSpecifiedInsensitivity) continue;
     std::size_t band = 0;  // the merged constraint's band: the insensitivity constraints before it
     for (std::size_t j = 0; j < m.origin[k]; ++j)
@@ -235,6 +246,21 @@ double cluster_bound(const DesignSpec& spec) {
   return spec.amplitudes == AmplitudeClass::kSpecifiedNegative ? 1.0 + spec.negative_amplitude : 1.0;
 }
 
+// A zero-vibration constraint with a damping range holds V = 0 at three damping values: the range's
+// ends and the mode's own damping when it lies strictly inside (else the middle), solved and
+// certified on the same set. V = 0 cannot hold on a whole range; between the points V is small but
+// not zero (a bound over the range is an 'si' constraint). The inner point is the mode's damping so
+// that the constraint keeps its promise at the mode itself, and so that the same mode listed again
+// without the range, or at either end, adds no condition (make_problem merges equal zeros; a fourth
+// zero so close to the others lengthened the shaper, 4 -> 5 impulses). The ends are the range's
+// values exactly, for the same reason.
+std::vector<double> zero_dampings(const VibrationConstraint& c) {
+  if (!c.damping_range) return {c.mode.damping()};
+  const double lo = c.damping_range->lo, hi = c.damping_range->hi, zeta = c.mode.damping();
+  if (hi == lo) return {lo};
+  return {lo, zeta > lo && zeta < hi ? zeta : 0.5 * (lo + hi), hi};
+}
+
 std::vector<double> damping_values(const VibrationConstraint& c, int count) {
   if (!c.damping_range) return {c.mode.damping()};
   const auto [lo, hi] = *c.damping_range;
@@ -281,7 +307,7 @@ Problem make_problem(const Context& ctx, int n) {
   }
   for (const VibrationConstraint& c : spec.constraints)
     if (c.kind == VibrationConstraint::Kind::kZeroVibration)
-      for (double z : damping_values(c, kZeroDampingPoints)) {
+      for (double z : zero_dampings(c)) {
         // A zero already asked for (the same mode in two constraints, e.g. once with a damping range
         // that contains its damping) is one condition: repeated equations make the problem
         // degenerate for SLSQP.
@@ -383,7 +409,7 @@ Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
     const double omega0 = 2 * std::numbers::pi * vc.mode.frequency_hz() * ctx.tau_ref;
     cert.vibration_at_modes.push_back(band_vibration(p, omega0, vc.mode.damping()));
     if (vc.kind == VibrationConstraint::Kind::kZeroVibration) {
-      for (double z : damping_values(vc, kZeroDampingPoints)) {
+      for (double z : zero_dampings(vc)) {
         for (int k = 0; k <= vc.derivatives; ++k) {
           std::complex<double> w = 0.0;
           const double sigma = z * omega0, wd = omega0 * std::sqrt(1 - z * z);
@@ -1132,7 +1158,11 @@ std::optional<std::vector<Impulse>> polish_start(const DesignSpec& spec, const s
 
 DesignResult design(const DesignSpec& spec) {
   validate(spec);
-  if (const auto m = merge_duplicates(spec)) return expand(design(m->spec), *m, spec);  // duplicate modes
+  if (const auto m = merge_duplicates(spec)) {  // duplicate modes
+    DesignResult r = expand(design(m->spec), *m, spec);
+    if (r.max_constraint_violation <= 1.0) return r;
+    // A near-equal mode that the merged design misses by more than the tolerance: solve them apart.
+  }
   const auto start_time = Clock::now();
   Counters counters;
   if (spec.solution_maps) {
