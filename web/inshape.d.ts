@@ -52,7 +52,7 @@ export interface ScenarioInput {
             hook_mass?: number; payload_mass?: number; rigging_length?: number };
   model?: "linear" | "nonlinear" | "double_pendulum";
   ramp_time?: number; stop_time?: number; settle_time?: number; output_period?: number;
-  accel?: ShaperInput | string; decel?: ShaperInput | string; keep_trajectory?: boolean;
+  accel?: ShaperInput | Shaper | string; decel?: ShaperInput | Shaper | string; keep_trajectory?: boolean;
 }
 export interface Metrics {
   trolley_overtravel_final: number; trolley_overtravel_max: number; payload_overshoot_max: number;
@@ -116,18 +116,42 @@ export declare class Crane {
   delete(): void;
 }
 
+/** A shaper converted to C++ once (the module functions convert their shaper argument on every
+ *  call, ~5-40 us; a handle's scalar call costs ~0.1-1 us). Accepted wherever a ShaperInput is. */
+export declare class Shaper {
+  /** from {amplitudes, times} [s] (a DesignResult works too), or a spec string designed for mode */
+  constructor(shaper: ShaperInput);
+  constructor(spec: string, mode: ModeInput);
+  /** as the module's residual_vibration(shaper, frequencies_hz, damping) */
+  residual_vibration(frequencies_hz: number[], damping: number): number[];
+  /** V at one frequency: numbers in and out, no arrays (the fast path for per-frame loops) */
+  residual_vibration_at(frequency_hz: number, damping: number): number;
+  damping_sensitivity(frequency_hz: number, dampings: number[]): number[];
+  /** seed eq 1, as the module's overtravel(shaper, speed_m_s) */
+  overtravel(speed_m_s: number): number;
+  amplitudes(): number[];
+  times(): number[];
+  duration(): number;
+  size(): number;
+  /** {amplitudes, times} as a plain object */
+  to_object(): ShaperInput;
+  /** frees the wasm object */
+  delete(): void;
+}
+
 export interface InshapeModule {
   version: string;
   vocabulary(): VocabularyEntry[];
   design(spec: string, mode: ModeInput): DesignResult;
   /** residual vibration V (fraction, 1 = unshaped) at each frequency */
-  residual_vibration(shaper: ShaperInput, frequencies_hz: number[], damping: number): number[];
-  damping_sensitivity(shaper: ShaperInput, frequency_hz: number, dampings: number[]): number[];
+  residual_vibration(shaper: ShaperInput | Shaper, frequencies_hz: number[], damping: number): number[];
+  damping_sensitivity(shaper: ShaperInput | Shaper, frequency_hz: number, dampings: number[]): number[];
   /** seed eq 1: the travel beyond the unshaped stop for a stop from speed_m_s [m] */
-  overtravel(shaper: ShaperInput, speed_m_s: number): number;
-  shaped_trapezoid(shaper: ShaperInput, options: TrapezoidOptions): Trajectory;
+  overtravel(shaper: ShaperInput | Shaper, speed_m_s: number): number;
+  shaped_trapezoid(shaper: ShaperInput | Shaper, options: TrapezoidOptions): Trajectory;
   run_scenario(scenario: ScenarioInput): Metrics;
   export_filter(format: "c" | "st" | "json", options: ExportOptions): { files: { name: string; text: string }[] };
+  Shaper: typeof Shaper;
   OperatorFilter: typeof OperatorFilter;
   Crane: typeof Crane;
 }

@@ -111,8 +111,13 @@ Mode mode_of(const val& m) {
                                  number_or(m, "gravity", kStandardGravity, what));
 }
 
-// {amplitudes, times} [s] -> Shaper; or a spec string designed for `mode` where one is given.
+class WebShaper;
+const Shaper* handle_of(const val& s);
+
+// {amplitudes, times} [s] -> Shaper; a Shaper handle (below); or a spec string designed for `mode`
+// where one is given.
 Shaper shaper_of(const val& s, const std::string& what, const std::optional<Mode>& mode = std::nullopt) {
+  if (const Shaper* h = handle_of(s)) return *h;
   if (is_a(s, "string")) {
     if (!mode) bad(fmt::format("{}: a spec string needs a mode here; give {{amplitudes, times}}", what));
     return parse_shaper(s.as<std::string>(), *mode);
@@ -169,36 +174,108 @@ val design(std::string spec, val mode_js) {
   });
 }
 
+// The analysis calls on a C++ Shaper, shared by the module functions (which convert their JS
+// shaper argument on every call) and the Shaper handle (converted once).
+void check_damping(double damping, const char* what) {
+  if (!(damping >= 0 && damping < 1)) bad(fmt::format("{} must be in [0, 1), got {}", what, damping));
+}
+void check_frequency(double f, const std::string& what) {
+  if (!(f > 0) || !std::isfinite(f)) bad(fmt::format("{} must be a finite number > 0, got {}", what, f));
+}
+val vibration_over(const Shaper& s, const val& frequencies, double damping) {
+  const std::vector<double> f = numbers(frequencies, "frequencies_hz");
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (!(f[i] > 0) || !std::isfinite(f[i])) check_frequency(f[i], fmt::format("frequencies_hz[{}]", i));  // throws
+  check_damping(damping, "damping");
+  return to_js(residual_vibration(s, f, damping));
+}
+double vibration_at(const Shaper& s, double frequency_hz, double damping) {
+  check_frequency(frequency_hz, "frequency_hz");
+  check_damping(damping, "damping");
+  return residual_vibration(s, frequency_hz, damping);  // Hz (analysis.hpp)
+}
+val vibration_over_damping(const Shaper& s, double frequency_hz, const val& dampings) {
+  const Mode m(frequency_hz);  // validates the frequency
+  const std::vector<double> z = numbers(dampings, "dampings");
+  std::vector<double> out(z.size());
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    if (!(z[i] >= 0 && z[i] < 1)) bad(fmt::format("dampings[{}] must be in [0, 1), got {}", i, z[i]));
+    out[i] = residual_vibration(s, m.frequency_hz(), z[i]);  // Hz (analysis.hpp)
+  }
+  return to_js(out);
+}
+double overtravel_of(const Shaper& s, double speed) {
+  if (!std::isfinite(speed)) bad(fmt::format("speed_m_s must be a finite number, got {}", speed));
+  return s.overtravel(speed);
+}
+
 val residual_vibration_js(val shaper, val frequencies, double damping) {
-  return guarded([&] {
-    const Shaper s = shaper_of(shaper, "shaper");
-    const std::vector<double> f = numbers(frequencies, "frequencies_hz");
-    for (std::size_t i = 0; i < f.size(); ++i)
-      if (!(f[i] > 0) || !std::isfinite(f[i])) bad(fmt::format("frequencies_hz[{}] must be a finite number > 0, got {}", i, f[i]));
-    if (!(damping >= 0 && damping < 1)) bad(fmt::format("damping must be in [0, 1), got {}", damping));
-    return to_js(residual_vibration(s, f, damping));
-  });
+  return guarded([&] { return vibration_over(shaper_of(shaper, "shaper"), frequencies, damping); });
 }
 
 val damping_sensitivity_js(val shaper, double frequency_hz, val dampings) {
-  return guarded([&] {
-    const Shaper s = shaper_of(shaper, "shaper");
-    const Mode m(frequency_hz);  // validates the frequency
-    const std::vector<double> z = numbers(dampings, "dampings");
-    std::vector<double> out(z.size());
-    for (std::size_t i = 0; i < z.size(); ++i) {
-      if (!(z[i] >= 0 && z[i] < 1)) bad(fmt::format("dampings[{}] must be in [0, 1), got {}", i, z[i]));
-      out[i] = residual_vibration(s, m.frequency_hz(), z[i]);  // Hz (analysis.hpp)
-    }
-    return to_js(out);
-  });
+  return guarded([&] { return vibration_over_damping(shaper_of(shaper, "shaper"), frequency_hz, dampings); });
 }
 
 double overtravel_js(val shaper, double speed) {
+  return guarded([&] { return overtravel_of(shaper_of(shaper, "shaper"), speed); });
+}
+
+// A shaper converted to C++ once (issue 15: converting the JS object costs ~20 us a call, the
+// analysis of a few impulses well under 1 us): new Shaper({amplitudes, times}) or new Shaper(spec,
+// mode); the methods are the module functions without the shaper argument. JS frees it with delete().
+class WebShaper {
+ public:
+  explicit WebShaper(Shaper s) : shaper_(std::move(s)) {}
+  const Shaper& shaper() const { return shaper_; }
+
+  val residual_vibration(val frequencies, double damping) const {
+    return guarded([&] { return vibration_over(shaper_, frequencies, damping); });
+  }
+  // One frequency, numbers in and out: no array on either side.
+  double residual_vibration_at(double frequency_hz, double damping) const {
+    return guarded([&] { return vibration_at(shaper_, frequency_hz, damping); });
+  }
+  val damping_sensitivity(double frequency_hz, val dampings) const {
+    return guarded([&] { return vibration_over_damping(shaper_, frequency_hz, dampings); });
+  }
+  double overtravel(double speed) const {
+    return guarded([&] { return overtravel_of(shaper_, speed); });
+  }
+  val amplitudes() const { return to_js(shaper_.amplitudes()); }
+  val times() const { return to_js(shaper_.times()); }
+  double duration() const { return shaper_.duration(); }
+  unsigned size() const { return static_cast<unsigned>(shaper_.size()); }
+  // {amplitudes, times}: the plain object the module functions also take.
+  val to_object() const {
+    val o = val::object();
+    o.set("amplitudes", amplitudes()), o.set("times", times());
+    return o;
+  }
+
+ private:
+  Shaper shaper_;
+};
+
+WebShaper* make_shaper(val s) {
   return guarded([&] {
-    if (!std::isfinite(speed)) bad(fmt::format("speed_m_s must be a finite number, got {}", speed));
-    return shaper_of(shaper, "shaper").overtravel(speed);
+    if (is_a(s, "string")) bad("Shaper: a spec string needs a mode: new Shaper(spec, mode)");
+    return new WebShaper(shaper_of(s, "Shaper"));
   });
+}
+WebShaper* make_shaper_for(val spec, val mode) {
+  return guarded([&] {
+    if (!is_a(spec, "string")) bad("Shaper(spec, mode): spec must be a shaper spec string, e.g. 'zv' or 'ei:vtol=0.02'");
+    return new WebShaper(parse_shaper(spec.as<std::string>(), mode_of(mode)));
+  });
+}
+
+// The handle behind a JS value, or null when it is none (a plain object, a string).
+const Shaper* handle_of(const val& s) {
+  if (!is_a(s, "object") || s.isNull()) return nullptr;
+  static const val cls = val::module_property("Shaper");
+  if (!s.instanceof(cls)) return nullptr;
+  return &s.as<WebShaper*>(emscripten::allow_raw_pointers())->shaper();
 }
 
 CraneParameters crane_of(const val& o, const std::string& what) {
@@ -478,6 +555,18 @@ EMSCRIPTEN_BINDINGS(inshape) {
   function("residual_vibration", &residual_vibration_js);
   function("damping_sensitivity", &damping_sensitivity_js);
   function("overtravel", &overtravel_js);
+  class_<WebShaper>("Shaper")
+      .constructor(&make_shaper, allow_raw_pointers())
+      .constructor(&make_shaper_for, allow_raw_pointers())
+      .function("residual_vibration", &WebShaper::residual_vibration)
+      .function("residual_vibration_at", &WebShaper::residual_vibration_at)
+      .function("damping_sensitivity", &WebShaper::damping_sensitivity)
+      .function("overtravel", &WebShaper::overtravel)
+      .function("amplitudes", &WebShaper::amplitudes)
+      .function("times", &WebShaper::times)
+      .function("duration", &WebShaper::duration)
+      .function("size", &WebShaper::size)
+      .function("to_object", &WebShaper::to_object);
   function("shaped_trapezoid", &shaped_trapezoid);
   function("run_scenario", &run_scenario_js);
   function("export_filter", &export_filter_js);

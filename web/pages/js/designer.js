@@ -354,7 +354,21 @@
   }
 
   // ---- rendering ----
+  // One Shaper handle per shown result and render: the overtravel, frequency and damping calls
+  // convert the result's impulses to C++ once instead of three times. Freed when the render ends.
+  let handles = null;
+  function handleOf(res) {
+    let h = handles.get(res);
+    if (!h) { h = new M.Shaper(res); handles.set(res, h); }
+    return h;
+  }
+
   function render(m) {
+    handles = new Map();
+    try { renderWithHandles(m); } finally { for (const h of handles.values()) h.delete(); handles = null; }
+  }
+
+  function renderWithHandles(m) {
     renderCount++;
     const list = $('shaper-list').children;
     rows.forEach((r, i) => {
@@ -406,7 +420,7 @@
       let ot = '—';
       if (speed.error) ot = speed.error;
       else {
-        try { ot = `${fmt(M.overtravel(res, speed.value), 4)} m at ${speed.value} m/s`; } catch (e) { ot = errorText(e); }
+        try { ot = `${fmt(handleOf(res).overtravel(speed.value), 4)} m at ${speed.value} m/s`; } catch (e) { ot = errorText(e); }
       }
       add('overtravel x̄+', `${fmt(res.normalized_overtravel, 6)} (normalized); ${ot}`);
       const ins = res.insensitivity;
@@ -525,7 +539,7 @@
     const N = 301, fmax = 2.5 * m.hz;
     const fs = Array.from({length: N}, (_, k) => (0.02 + k * (2.5 - 0.02) / (N - 1)) * m.hz);
     const freqY = items.map(x => {
-      try { return M.residual_vibration(x.res, fs, m.damping).map(v => 100 * v); }
+      try { return handleOf(x.res).residual_vibration(fs, m.damping).map(v => 100 * v); }
       catch (e) { problems.push(`${x.r.spec}: ${errorText(e)}`); return fs.map(() => null); }
     });
     overlay.freq = [{vline: m.hz}];
@@ -547,7 +561,7 @@
     const zmax = Math.max(0.3, 2 * m.damping + 0.1);
     const zs = Array.from({length: 151}, (_, k) => k * zmax / 150);
     const dampY = items.map(x => {
-      try { return M.damping_sensitivity(x.res, m.hz, zs).map(v => 100 * v); }
+      try { return handleOf(x.res).damping_sensitivity(m.hz, zs).map(v => 100 * v); }
       catch (e) { problems.push(`${x.r.spec}: ${errorText(e)}`); return zs.map(() => null); }
     });
     overlay.damping = [{vline: m.damping}, {hline: 100 * vtol, label: `Vtol ${+(100 * vtol).toFixed(3)} %`}];

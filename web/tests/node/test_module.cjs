@@ -219,3 +219,58 @@ test('shaped_trapezoid and run_scenario: the ZV-ZO stop overtravels like the uns
   assert.ok(Math.abs(m.trolley_overtravel_final - u.trolley_overtravel_final) < 1e-9);
   assert.ok(m.residual_amplitude < 0.01 * u.residual_amplitude);
 });
+
+test('Shaper handle: the module functions\' results, converted once', () => {
+  const mode = { frequency_hz: 0.8, damping: 0.02 };
+  const fs = Array.from({ length: 37 }, (_, k) => 0.2 + k * 0.05);
+  const zs = [0, 0.02, 0.1, 0.3];
+  for (const spec of ['zv', 'ei:vtol=0.03', 'zv-zo', 'si-zo:insensitivity=0.3']) {
+    const obj = M.design(spec, mode);
+    const shaper = { amplitudes: obj.amplitudes, times: obj.times };
+    const h = new M.Shaper(shaper);
+    const fromSpec = new M.Shaper(spec, mode);  // the spec designed again: the same shaper
+    try {
+      assert.deepEqual(h.amplitudes(), obj.amplitudes);
+      assert.deepEqual(h.times(), obj.times);
+      assert.equal(h.size(), obj.impulses);
+      assert.equal(h.duration(), obj.duration);
+      assert.deepEqual(h.to_object(), shaper);
+      assertClose(fromSpec.amplitudes(), obj.amplitudes, `${spec} from the spec`, new Set(), 1e-7);
+      // Handle methods, the module functions on the object and on the handle: bit for bit (one C++ path).
+      const v = M.residual_vibration(shaper, fs, 0.02);
+      assert.deepEqual(h.residual_vibration(fs, 0.02), v);
+      assert.deepEqual(M.residual_vibration(h, fs, 0.02), v);
+      fs.forEach((f, i) => assert.equal(h.residual_vibration_at(f, 0.02), v[i], `${spec} V(${f})`));
+      assert.deepEqual(h.damping_sensitivity(0.8, zs), M.damping_sensitivity(shaper, 0.8, zs));
+      assert.deepEqual(M.damping_sensitivity(h, 0.8, zs), M.damping_sensitivity(shaper, 0.8, zs));
+      assert.equal(h.overtravel(0.35), M.overtravel(shaper, 0.35));
+      assert.equal(M.overtravel(h, 0.35), M.overtravel(shaper, 0.35));
+      // ... and the native CLI's analyze curve and V at the design.
+      const out = JSON.parse(runCli(['analyze', '--amplitudes', obj.amplitudes.join(','), '--times', obj.times.join(','),
+                                     '--frequency', '0.8', '--damping', '0.02', '--curve', '0.2:2:37', '--json']));
+      assertClose(h.residual_vibration(out.curve.frequency_hz, 0.02), out.curve.vibration, `${spec} V vs CLI`);
+      assertClose(h.residual_vibration_at(0.8, 0.02), out.residual_vibration_at_design, `${spec} V(design) vs CLI`);
+      assertClose(h.overtravel(1.0) / 1.25, out.normalized_overtravel, `${spec} x+ vs CLI (tau = 1.25 s)`);
+    } finally {
+      h.delete();
+      fromSpec.delete();
+    }
+  }
+  // Errors name the input, as the functions' do; the handle stays usable.
+  const h = new M.Shaper('zv', { frequency_hz: 1 });
+  assert.throws(() => h.residual_vibration_at(-1, 0), /frequency_hz must be a finite number > 0, got -1/);
+  assert.throws(() => h.residual_vibration([1, 0], 0), /frequencies_hz\[1\] must be a finite number > 0/);
+  assert.throws(() => h.damping_sensitivity(1, [1.5]), /dampings\[0\] must be in \[0, 1\)/);
+  assert.throws(() => h.residual_vibration_at(1, 1), /damping must be in \[0, 1\)/);
+  assert.ok(h.residual_vibration_at(1, 0) < 1e-12);
+  h.delete();
+  assert.throws(() => new M.Shaper('zv'), /needs a mode/);
+  assert.throws(() => new M.Shaper({ amplitudes: [1], times: [0, 1] }), /1 amplitudes but 2 times/);
+  assert.throws(() => new M.Shaper('nosuch', { frequency_hz: 1 }), /nosuch/);
+  // Handles go wherever a shaper goes: a scenario's accel/decel.
+  const zvzo = new M.Shaper('zv-zo', { cable_length_m: 5 });
+  const viaHandle = M.run_scenario({ crane: { cable_length: 5 }, model: 'linear', decel: zvzo, accel: 'zv' });
+  const viaSpec = M.run_scenario({ crane: { cable_length: 5 }, model: 'linear', decel: 'zv-zo', accel: 'zv' });
+  assert.equal(viaHandle.trolley_overtravel_final, viaSpec.trolley_overtravel_final);
+  zvzo.delete();
+});
