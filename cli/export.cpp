@@ -48,7 +48,8 @@ std::pair<double, double> parse_range(const std::string& text, const char* optio
 void add_export(CLI::App& app, Emit emit) {
   auto* cmd = app.add_subcommand("export", "write the operator filter as self-contained C, IEC 61131-3 ST or JSON");
   struct Args {
-    std::string format, accel, decel, name = "inshape_filter", output, policy = "balanced", length_range, frequency_range;
+    std::string format, accel, decel, name = "inshape_filter", output, policy = "balanced", length_range, frequency_range,
+        st_test = "portable";
     bool estop = false, clamp = false;
     double max_velocity = INFINITY, max_acceleration = INFINITY, max_command = FilterConfig{}.max_command;
     double sample_time = 0.0, jitter_window = FilterConfig{}.jitter_window_s,
@@ -59,6 +60,9 @@ void add_export(CLI::App& app, Emit emit) {
   cmd->add_option("--format", args->format, "c (NAME.h, NAME.c), st (NAME.st, NAME.xml PLCopen) or json (NAME.json)")
       ->required();
   // SHIM (issue 14): shaper names through shaper_from_name until spec strings (parse_shaper) are merged.
+  cmd->add_option("--st-test", args->st_test,
+                  "with --format st, the test bench: portable (PROGRAM NAME_TEST, IEC 61131-3 subset) or tcunit "
+                  "(FB_NAME_Test.st, a TcUnit test suite for TwinCAT)")->capture_default_str();
   cmd->add_option("--accel-shaper", args->accel, "shaper for accelerating changes: a family (zv, zvd, ei, ...), zv-zo, "
                                                  "si-zo or none")->required();
   auto* decel = cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes (dual mode)");
@@ -84,6 +88,9 @@ void add_export(CLI::App& app, Emit emit) {
       ->capture_default_str();
   cmd->callback([args, emit] {
     const ExportFormat format = export_format_from_name(args->format);
+    const StTestBench st_bench = st_test_bench_from_name(args->st_test);
+    if (st_bench != StTestBench::kPortable && format != ExportFormat::kStructuredText)
+      throw std::invalid_argument(fmt::format("--st-test: only with --format st (got --format {})", args->format));
     if (!(args->sample_time > 0) || !std::isfinite(args->sample_time))
       throw std::invalid_argument(fmt::format("--sample-time must be a finite number > 0, got {}", args->sample_time));
     if (args->policy != "balanced" && args->policy != "paper")
@@ -117,7 +124,7 @@ void add_export(CLI::App& app, Emit emit) {
     } else {
       d = describe_filter(config, args->name, args->accel, args->decel);
     }
-    const auto files = export_filter(d, format);  // everything generated before anything is written
+    const auto files = export_filter(d, format, st_bench);  // everything generated before anything is written
     std::error_code ec;
     std::filesystem::create_directories(args->output, ec);
     if (ec || !std::filesystem::is_directory(args->output))

@@ -111,6 +111,10 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
       {"--format st --accel-shaper zv --frequency 1 --frequency-range 0.5:3 --sample-time 0.1", "--frequency-range: at"},
       {"--format c --accel-shaper zv --sample-time 0.01 --clamp", "--clamp"},
       {"--format c --accel-shaper zv --sample-time 0.01 --max-velocity 0", "max velocity"},
+      // the TcUnit bench is an ST option; its names (Passed, TolV, ...) are reserved as the bench's
+      {"--format st --accel-shaper zv --sample-time 0.01 --st-test junit", "--st-test: 'junit' is not one of portable, tcunit"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --st-test tcunit", "--st-test: only with --format st"},
+      {"--format st --accel-shaper zv --sample-time 0.01 --name Passed", "Structured Text keyword"},
   };
   for (const Bad& b : bad) {
     const inshape_test::CliRun r = cli("export " + b.args + " --output " + dir.string());
@@ -141,6 +145,25 @@ TEST(Export, StructuredTextAndPlcOpenMatchGoldenFiles) {
     EXPECT_EQ(got, slurp((golden / f).string())) << f << " differs from tests/golden/" << f
                                       << " (INSHAPE_UPDATE_GOLDEN=1 ctest -R Export rewrites it after review)";
   }
+  // The TcUnit test suite of the same configuration (tests/python/test_export_st.py runs it and checks
+  // that it carries the portable bench's vectors).
+  const fs::path tc_dir = fresh_dir("st_tcunit");
+  const inshape_test::CliRun t = cli("export --format st --st-test tcunit --accel-shaper zv --decel-shaper zv-zo:fit "
+                                     "--frequency 0.5 --sample-time 0.05 --name CraneSway --output " + tc_dir.string());
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_FALSE(fs::exists(tc_dir / "CraneSway_test.st"));
+  EXPECT_EQ(slurp((tc_dir / "CraneSway.st").string()), slurp((dir / "CraneSway.st").string()));
+  {
+    const char* f = "FB_CraneSway_Test.st";
+    const std::string got = slurp((tc_dir / f).string());
+    ASSERT_FALSE(got.empty()) << f;
+    if (std::getenv("INSHAPE_UPDATE_GOLDEN"))
+      std::ofstream(golden / f, std::ios::binary) << got;
+    else
+      EXPECT_EQ(got, slurp((golden / f).string())) << f << " differs from tests/golden/" << f
+                                                   << " (INSHAPE_UPDATE_GOLDEN=1 ctest -R Export rewrites it after review)";
+  }
+  fs::remove_all(tc_dir);
   // The XML carries the ST body and the block interface.
   const std::string xml = slurp((dir / "CraneSway.xml").string());
   for (const char* s : {"pouType=\"functionBlock\"", "<inputVars>", "name=\"Command\"", "name=\"PredictedStop\"",

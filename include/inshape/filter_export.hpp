@@ -120,11 +120,18 @@ struct ExportedFile {
   std::string contents;
 };
 enum class ExportFormat { kC, kStructuredText, kJson };
+// The ST test bench: kPortable, PROGRAM NAME_TEST in the portable subset (Done, Failures); kTcUnit,
+// FUNCTION_BLOCK FB_NAME_Test EXTENDS TcUnit.FB_TestSuite (TcUnit's TEST / AssertEquals_LREAL /
+// TEST_FINISHED; an OOP extension, for TwinCAT with the TcUnit library), the same trace and vectors.
+enum class StTestBench { kPortable, kTcUnit };
 // kC: NAME.h, NAME.c, NAME_test.c (the bench: exits non-zero on a mismatch beyond 1e-9);
-// kStructuredText: NAME.st, NAME.xml (PLCopen TC6 XML), NAME_test.st (PROGRAM NAME_TEST, the bench);
+// kStructuredText: NAME.st, NAME.xml (PLCopen TC6 XML), and NAME_test.st (PROGRAM NAME_TEST) or,
+// with StTestBench::kTcUnit, FB_NAME_Test.st;
 // kJson: NAME.json.
-std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format);
+std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format,
+                                        StTestBench st_bench = StTestBench::kPortable);
 ExportFormat export_format_from_name(std::string_view name);  // "c", "st", "json"; throws otherwise
+StTestBench st_test_bench_from_name(std::string_view name);   // "portable", "tcunit"; throws otherwise
 
 // SHIM (issue 14): a shaper from a name (zv, zvd, ei, ..., zv-zo, si-zo, none) until the shaper spec
 // strings (spec.hpp parse_shaper) are merged; src/export/shaper_names.cpp. Throws

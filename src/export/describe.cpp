@@ -47,7 +47,7 @@ void check_name(std::string_view name) {
 void check_not_reserved(const FilterDescription& d) {
   FilterDescription probe = d;
   probe.name = "Probe9";
-  std::string text = detail::print_st(probe) + detail::print_st_bench(probe);
+  std::string text = detail::print_st(probe) + detail::print_st_bench(probe) + detail::print_st_bench(probe, true);
   std::set<std::string> used = {"WHILE", "REPEAT", "UNTIL", "CASE", "EXIT", "RETURN", "FUNCTION", "TYPE", "STRUCT",
                                 "METHOD", "INTERFACE", "PROPERTY", "THIS", "SUPER", "REAL", "INT", "SINT", "UINT",
                                 "UDINT", "ULINT", "WORD", "BYTE", "LWORD", "STRING", "TIME", "POINTER", "REFERENCE",
@@ -57,14 +57,16 @@ void check_not_reserved(const FilterDescription& d) {
                                 "RIGHT", "MID",
                                 "CONCAT", "INSERT", "DELETE", "REPLACE", "FIND"};
   std::string word;
-  bool comment = false;
+  bool comment = false, quoted = false;  // (* comments *) and 'string literals' (TcUnit messages) hold no names
   for (std::size_t i = 0; i <= text.size(); ++i) {
     const char c = i < text.size() ? text[i] : ' ';
-    if (!comment && c == '(' && i + 1 < text.size() && text[i + 1] == '*') comment = true;
+    if (!comment && !quoted && c == '(' && i + 1 < text.size() && text[i + 1] == '*') comment = true;
     if (comment) {
       if (c == ')' && i > 0 && text[i - 1] == '*') comment = false;
       continue;
     }
+    if (c == '\'') quoted = !quoted;
+    if (quoted || c == '\'') continue;
     if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') {
       word += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
     } else {
@@ -246,7 +248,13 @@ ExportFormat export_format_from_name(std::string_view name) {
   throw std::invalid_argument(fmt::format("--format: '{}' is not one of c, st, json", name));
 }
 
-std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format) {
+StTestBench st_test_bench_from_name(std::string_view name) {
+  if (name == "portable") return StTestBench::kPortable;
+  if (name == "tcunit") return StTestBench::kTcUnit;
+  throw std::invalid_argument(fmt::format("--st-test: '{}' is not one of portable, tcunit", name));
+}
+
+std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format, StTestBench st_bench) {
   switch (format) {
     case ExportFormat::kC:
       return {{d.name + ".h", detail::print_c_header(d)},
@@ -255,7 +263,8 @@ std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat
     case ExportFormat::kStructuredText:
       return {{d.name + ".st", detail::print_st(d)},
               {d.name + ".xml", detail::print_plcopen_xml(d)},
-              {d.name + "_test.st", detail::print_st_bench(d)}};
+              st_bench == StTestBench::kTcUnit ? ExportedFile{"FB_" + d.name + "_Test.st", detail::print_st_bench(d, true)}
+                                               : ExportedFile{d.name + "_test.st", detail::print_st_bench(d)}};
     case ExportFormat::kJson:
       return {{d.name + ".json", detail::print_json(d)}};
   }

@@ -14,7 +14,7 @@ std::string print_st(const FilterDescription& d);
 std::string print_plcopen_xml(const FilterDescription& d);
 std::string print_json(const FilterDescription& d);
 std::string print_c_bench(const FilterDescription& d);
-std::string print_st_bench(const FilterDescription& d);
+std::string print_st_bench(const FilterDescription& d, bool tcunit = false);  // tcunit: FB_NAME_Test (TcUnit suite)
 // The header comment shared by every output: what was configured.
 std::string describe_text(const FilterDescription& d, const char* line_prefix);
 

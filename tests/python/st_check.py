@@ -26,6 +26,16 @@ code corrects the result to floor() whichever way a runtime rounds, and the tran
 truncation too: REAL_TO_INT_MODE).
 Real literals need a decimal point.
 
+TcUnit mode (Checker(..., tcunit=True)), for the optional TcUnit test bench only (`--st-test tcunit`),
+clearly apart from the portable subset: the POU may be `FUNCTION_BLOCK id EXTENDS TcUnit.FB_TestSuite`
+(VAR blocks only, as the PROGRAM), and these statements of TcUnit's API are allowed, with their formal
+parameters in TcUnit's order (https://tcunit.org, TcUnit's FB_TestSuite methods):
+  TEST('name'); TEST_FINISHED();
+  AssertEquals_LREAL(Expected := e, Actual := e, Delta := e, Message := 'text');
+  AssertEquals_DINT(Expected := e, Actual := e, Message := 'text');
+with 'text' a string literal (no '$' escapes). A local may not shadow what FB_TestSuite declares.
+The translator records the calls (instance._tcunit: tests, asserts with pass/fail, finished).
+
 It then translates the checked block into Python (IEEE doubles for LREAL, Python ints for the
 integer types) so the tests can run it against the C++ filter sample by sample.
 """
@@ -36,8 +46,14 @@ import re
 KEYWORDS = {
     "FUNCTION_BLOCK", "END_FUNCTION_BLOCK", "VAR_INPUT", "VAR_OUTPUT", "VAR", "CONSTANT", "END_VAR", "ARRAY",
     "OF", "IF", "THEN", "ELSIF", "ELSE", "END_IF", "FOR", "TO", "DO", "END_FOR", "AND", "OR", "XOR", "NOT",
-    "MOD", "TRUE", "FALSE", "PROGRAM", "END_PROGRAM",
+    "MOD", "TRUE", "FALSE", "PROGRAM", "END_PROGRAM", "EXTENDS",
 }
+# TcUnit mode: the calls allowed and FB_TestSuite's own variables (a local must not shadow them).
+TCUNIT_ASSERTS = {"AssertEquals_LREAL": ("Expected", "Actual", "Delta", "Message"),
+                  "AssertEquals_DINT": ("Expected", "Actual", "Message")}
+TCUNIT_INHERITED = {"INSTANCEPATH", "GETCURRENTTASKINDEX", "NUMBEROFTESTS", "TESTS", "TESTDUPLICATENAMETRIGGER",
+                    "TESTCYCLECOUNTINDEX", "ASSERTRESULTS", "ASSERTARRAYRESULTS", "ADSASSERTMESSAGEFORMATTER",
+                    "ASSERTMESSAGEFORMATTER", "STARTEDAT", "DURATION", "NUMBEROFORDEREDTESTS"}
 ELEMENTARY = {"LREAL", "BOOL", "DWORD", "DINT", "LINT"}
 INTEGER = {"DINT", "LINT", "DWORD"}
 FUNCTIONS = {"ABS", "MAX", "MIN", "LIMIT", "LINT_TO_DINT", "DINT_TO_LINT", "LINT_TO_LREAL",
@@ -56,7 +72,7 @@ REAL_TO_INT_MODE = "round"
 
 TOKEN = re.compile(r"""
     (?P<ws>\s+) | (?P<comment>\(\*.*?\*\)) |
-    (?P<hex>16\#[0-9A-Fa-f_]+) |
+    (?P<hex>16\#[0-9A-Fa-f_]+) | (?P<string>'[^'$\\\n]*') |
     (?P<real>\d+\.\d+(?:[Ee][+-]?\d+)?) |
     (?P<int>\d+) |
     (?P<id>[A-Za-z_][A-Za-z0-9_]*) |
@@ -95,7 +111,8 @@ def tokenize(text):
 class Checker:
     """Parses, type-checks and translates one FUNCTION_BLOCK."""
 
-    def __init__(self, text, blocks=None):
+    def __init__(self, text, blocks=None, tcunit=False):
+        self.tcunit = tcunit  # accept the TcUnit test suite (EXTENDS + TcUnit's calls); see the module doc
         self.blocks = {b.name: b for b in (blocks or [])}  # FUNCTION_BLOCK types a PROGRAM may instantiate
         self.toks = tokenize(text)
         self.i = 0
@@ -124,8 +141,18 @@ class Checker:
         if self.pou not in ("FUNCTION_BLOCK", "PROGRAM"):
             raise STError(f"expected FUNCTION_BLOCK or PROGRAM, got {self.pou}")
         self.name = self.take(kind="id")[1]
+        self.extends = None
+        if self.at("EXTENDS"):
+            line = self.take("EXTENDS")[2]
+            base = self.take(kind="id")[1]
+            self.take(".")
+            base += "." + self.take(kind="id")[1]
+            if not self.tcunit or self.pou != "FUNCTION_BLOCK" or base != "TcUnit.FB_TestSuite":
+                raise STError(f"line {line}: EXTENDS {base} is an OOP extension outside the portable subset "
+                              "(only TcUnit mode accepts FUNCTION_BLOCK ... EXTENDS TcUnit.FB_TestSuite)")
+            self.extends = base
         while self.peek()[1] in ("VAR_INPUT", "VAR_OUTPUT", "VAR"):
-            if self.pou == "PROGRAM" and self.peek()[1] != "VAR":
+            if (self.pou == "PROGRAM" or self.extends) and self.peek()[1] != "VAR":
                 raise STError("the PROGRAM subset has VAR blocks only")
             self.parse_var_block()
         end = "END_" + self.pou
@@ -161,6 +188,8 @@ class Checker:
                     raise STError(f"{n} declared twice")
                 if n.upper() in STANDARD_NAMES:
                     raise STError(f"{n} shadows the standard function {n.upper()}")
+                if self.extends and n.upper() in TCUNIT_INHERITED:
+                    raise STError(f"{n} shadows a variable of TcUnit.FB_TestSuite")
                 self.vars[n] = {"kind": kind, "type": typ, "array": arr, "init": init}
         self.take("END_VAR")
 
@@ -261,8 +290,10 @@ class Checker:
             self.take("END_FOR")
             self.take(";")
             return [f"{pad}for s.{var} in range({lo}, ({hi}) + 1):"] + body
-        # assignment, or a call of a block instance
+        # assignment, or a call of a block instance (or, in TcUnit mode, of TcUnit's API)
         name, line = self.take(kind="id")[1:]
+        if self.extends and name in ("TEST", "TEST_FINISHED") + tuple(TCUNIT_ASSERTS):
+            return self.tcunit_call(name, line, pad)
         v = self.lookup(name, line)
         if v["type"] in self.blocks:
             return self.fb_call(name, self.blocks[v["type"]], line, pad)
@@ -425,6 +456,37 @@ class Checker:
         self.take(";")
         return out + [f"{pad}s.{inst}.run()"]
 
+    def tcunit_call(self, name, line, pad):
+        """TcUnit mode: TEST('name'); TEST_FINISHED(); AssertEquals_<T>(formal parameters in order)."""
+        self.counts["calls"] += 1
+        self.take("(")
+        if name == "TEST":
+            text = self.take(kind="string")[1]
+            self.take(")")
+            self.take(";")
+            return [f"{pad}s._tcunit['tests'].append({text})"]
+        if name == "TEST_FINISHED":
+            self.take(")")
+            self.take(";")
+            return [f"{pad}s._tcunit['finished'] += 1"]
+        typ = name.split("_")[1]
+        args = {}
+        for k, pname in enumerate(TCUNIT_ASSERTS[name]):
+            if k:
+                self.take(",")
+            self.take(pname)
+            self.take(":=")
+            if pname == "Message":
+                args[pname] = self.take(kind="string")[1]
+            else:
+                args[pname] = self.expect_type(self.parse_expr(), typ, line)
+        self.take(")")
+        self.take(";")
+        delta = args.get("Delta", "0")
+        # TcUnit: equal to within a positive delta, |expected - actual| <= delta
+        return [f"{pad}s._tcunit['asserts'].append(({name!r}, {args['Message']}, {args['Expected']}, {args['Actual']}, "
+                f"abs({args['Expected']} - {args['Actual']}) <= {delta}))"]
+
     def call(self, fn, line):
         if fn not in FUNCTIONS:
             raise STError(f"line {line}: {fn} is not a function of the subset")
@@ -483,6 +545,7 @@ class Checker:
 
         class Instance:
             def __init__(self):
+                self._tcunit = {"tests": [], "asserts": [], "finished": 0}
                 for n, v in vars_.items():
                     if v["type"] in blocks:
                         setattr(self, n, blocks[v["type"]].instance())

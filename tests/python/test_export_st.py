@@ -194,6 +194,62 @@ def test_structured_text_bench_passes_and_catches_a_wrong_value(tmp_path, name):
     assert bad.Failures == 1 and bad.FirstFailure == bench.vars["CHECK_SAMPLE"]["init"][i]
 
 
+# ---- the TcUnit test suite (--st-test tcunit): the same vectors, TcUnit's asserts -------------------
+@pytest.mark.parametrize("name", ["DualBalanced", "HoistDual"])
+def test_tcunit_bench_carries_the_portable_vectors_and_fails_on_a_wrong_value(tmp_path, name):
+    args = CASES[name][0] if name in CASES else HOIST[name][0]
+    portable_dir, tc_dir = tmp_path / "portable", tmp_path / "tcunit"
+    export(portable_dir, name, args)
+    export(tc_dir, name, args + ["--st-test", "tcunit"])
+    assert not (tc_dir / f"{name}_test.st").exists()
+    assert (tc_dir / f"{name}.st").read_text() == (portable_dir / f"{name}.st").read_text()
+    block = st_check.Checker((tc_dir / f"{name}.st").read_text())
+    portable = st_check.Checker((portable_dir / f"{name}_test.st").read_text(), blocks=[block])
+    tc_text = (tc_dir / f"FB_{name}_Test.st").read_text()
+    # Not the portable subset: the plain checker refuses it, TcUnit mode accepts it.
+    with pytest.raises(st_check.STError, match="EXTENDS"):
+        st_check.Checker(tc_text, blocks=[block])
+    tc = st_check.Checker(tc_text, blocks=[block], tcunit=True)
+    assert tc.pou == "FUNCTION_BLOCK" and tc.name == f"FB_{name}_Test" and tc.extends == "TcUnit.FB_TestSuite"
+    # The same trace and golden numbers, parsed from both files (every constant array, retunes included).
+    consts = {n for n, v in portable.vars.items() if v["kind"] == "constant"}
+    assert consts == {n for n, v in tc.vars.items() if v["kind"] == "constant"}
+    assert {"SEG_LEVEL", "CHECK_SAMPLE", "CHECK_VELOCITY", "CHECK_POSITION", "CHECK_STOP"} <= consts
+    if name in HOIST:
+        assert {"RETUNE_SAMPLE", "RETUNE_VALUE"} <= consts
+    for n in consts:
+        assert tc.vars[n]["init"] == portable.vars[n]["init"], n  # exact: the same printed doubles
+    checks = len(tc.vars["CHECK_SAMPLE"]["init"])
+
+    def run(checker):
+        fb = checker.instance()
+        cycles = 0
+        while not fb._tcunit["finished"]:
+            fb.run()
+            cycles += 1
+            assert cycles < 100000
+        for _ in range(3):  # TcUnit keeps calling a finished suite: nothing more may be asserted
+            fb.run()
+        return fb, cycles
+
+    fb, cycles = run(tc)
+    assert cycles == sum(tc.vars["SEG_SAMPLES"]["init"])
+    assert fb._tcunit["finished"] == 1 and set(fb._tcunit["tests"]) == {f"{name}_MatchesInshape"}
+    assert fb._tcunit["asserts"] == [("AssertEquals_DINT", fb._tcunit["asserts"][0][1], checks, checks, True)]
+    # One golden value off by 1e-6: the three LREAL asserts at that checkpoint (only the position fails),
+    # then the count assert fails with the failing checkpoint's index; the suite finishes there.
+    i = checks // 2
+    wrong = st_check.Checker(tc_text, blocks=[block], tcunit=True)
+    wrong.vars["CHECK_POSITION"]["init"][i] += 1e-6
+    bad, bad_cycles = run(wrong)
+    kinds = [(a[0], a[4]) for a in bad._tcunit["asserts"]]
+    assert kinds == [("AssertEquals_LREAL", True), ("AssertEquals_LREAL", False), ("AssertEquals_LREAL", True),
+                     ("AssertEquals_DINT", False)]
+    assert bad._tcunit["asserts"][1][2] == wrong.vars["CHECK_POSITION"]["init"][i]
+    assert bad._tcunit["asserts"][3][2:4] == (checks, i)
+    assert bad.FirstFailure == tc.vars["CHECK_SAMPLE"]["init"][i] and bad_cycles == bad.FirstFailure + 1
+
+
 # ---- hoisting: the block retunes when its CableLength / Frequency input changes ----------------------
 G = 9.80665  # kStandardGravity
 HOIST = {
