@@ -8,6 +8,14 @@
 
 #include "detail/check.hpp"
 
+// The filter needs IEEE floating point: update() holds the previous command on a NaN / inf one
+// (std::isfinite) and keeps the position as a Neumaier-compensated sum; -ffast-math
+// (-ffinite-math-only, -fassociative-math) lets the compiler delete both (the exported C showed it:
+// status 0 instead of 4 on a NaN command, then a NaN position for good). Refuse such a build.
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "src/filter.cpp needs IEEE floating point: build inshape without -ffast-math / -ffinite-math-only (they remove the NaN guard and the compensated position sum)"
+#endif
+
 namespace inshape {
 
 // ---- DigitalShaper -------------------------------------------------------------------------------

@@ -377,6 +377,15 @@ std::string print_c_source(const FilterDescription& d) {
 
 #include <math.h>
 
+/* IEEE floating point is required: -ffast-math (its -ffinite-math-only and -fassociative-math)
+ * lets the compiler delete the isfinite() guard on the command (a NaN command would then enter
+ * the filter and poison the position for good, status 0 instead of 4) and the compensated
+ * (Neumaier) position sums ((a + b) - a folded to b). Refuse such a build rather than run wrong.
+ * (Only this file needs it: the header may be included by code built with any flags.) */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "@N@.c needs IEEE floating point: build it without -ffast-math / -ffinite-math-only, which remove its NaN guard and compensated sums"
+#endif
+
 @CAPDEF@#define @N@_MASK ((uint64_t)@N@_RING - 1u)
 static const double @N@_ts = @TS@;
 static const double @N@_max_command = @MC@;

@@ -5,6 +5,15 @@
 
 #include <math.h>
 
+/* IEEE floating point is required: -ffast-math (its -ffinite-math-only and -fassociative-math)
+ * lets the compiler delete the isfinite() guard on the command (a NaN command would then enter
+ * the filter and poison the position for good, status 0 instead of 4) and the compensated
+ * (Neumaier) position sums ((a + b) - a folded to b). Refuse such a build rather than run wrong.
+ * (Only this file needs it: the header may be included by code built with any flags.) */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "hoist_crane.c needs IEEE floating point: build it without -ffast-math / -ffinite-math-only, which remove its NaN guard and compensated sums"
+#endif
+
 #define hoist_crane_MASK ((uint64_t)hoist_crane_RING - 1u)
 static const double hoist_crane_ts = 0.050000000000000003;
 static const double hoist_crane_max_command = 1000000000000.0;
