@@ -301,7 +301,6 @@ Problem make_problem(const Context& ctx, int n) {
   p.min_partial_sum = spec.min_partial_sum.value_or(NAN);
   p.cluster_window = cluster_window(spec) / ctx.tau_ref;
   p.cluster_bound = cluster_bound(spec);
-  p.all_cluster_runs();
   return p;
 }
 
@@ -469,7 +468,6 @@ struct Counters {
   int runs = 0;
   int certified = 0;
   long evaluations = 0;
-  int cluster_resolves = 0;  // pruned polishes solved again with every cluster row
 };
 
 // One SLSQP start with the band exchange loop. The problem's sample set persists across starts.
@@ -841,64 +839,10 @@ std::vector<double> to_x(const Problem& problem, const std::vector<Impulse>& p) 
   return x;
 }
 
-// Cluster rows a polish can leave out. The rule (cluster_window above) asks of every run i..j
-//   |A_i + ... + A_j| <= B + (t_j - t_i) / window,
-// and the variable bounds of eq 5 (|A_k| <= cap_k: 1 for bounded, 1 + N or N for specified
-// negative, each a bound of x or a fixed amplitude) give |A_i + ... + A_j| <= cap_i + ... + cap_j
-// at every point SLSQP visits (its iterates stay within the bounds). So a run whose span obeys
-// B + (t_j - t_i) / window >= cap_i + ... + cap_j cannot be violated whatever the amplitudes: its
-// two rows are inactive, and only the span can make them bind, by shrinking. (Runs of one impulse
-// are eq 5 itself: bounds, not rows.) A polish starts next to its optimum, so the rows kept are
-// the runs that could bind at the start's spans or at spans kClusterSpanMargin windows shorter;
-// over the bench grid polishes kept 46 % of the n (n - 1) rows (docs/performance.md,
-// issue 12 fourth pass), and SLSQP's least-squares subproblem, ~70 % of the map path's time, shrinks
-// with them. The certificate still checks every run; when a result violates a dropped run, polish()
-// solves again with every row.
-constexpr double kClusterSpanMargin = 0.5;
-void prune_cluster_runs(Problem& problem, const std::vector<Impulse>& start) {
-  problem.all_cluster_runs();
-  if (problem.cluster_window <= 0 || static_cast<int>(start.size()) != problem.n) return;
-  std::vector<double> cap(static_cast<std::size_t>(problem.n));
-  for (int k = 0; k < problem.n; ++k) {
-    const std::size_t uk = static_cast<std::size_t>(k);
-    const int v = problem.amplitude_variable[uk];
-    cap[uk] = v >= 0 ? std::max(std::abs(problem.lower[static_cast<std::size_t>(v)]), std::abs(problem.upper[static_cast<std::size_t>(v)]))
-                     : std::abs(problem.fixed_amplitude[uk]);
-  }
-  std::vector<std::pair<int, int>> kept;
-  for (const std::pair<int, int>& ij : problem.cluster_runs) {
-    double caps = 0.0;
-    for (int k = ij.first; k <= ij.second; ++k) caps += cap[static_cast<std::size_t>(k)];
-    const double span = start[static_cast<std::size_t>(ij.second)].time - start[static_cast<std::size_t>(ij.first)].time;
-    if (problem.cluster_bound + span / problem.cluster_window - kClusterSpanMargin < caps) kept.push_back(ij);
-  }
-  problem.cluster_runs = std::move(kept);
-}
-
-// Does a (normalized) shaper break the cluster rule on a run the problem left out?
-bool violates_dropped_run(const Problem& problem, const std::vector<Impulse>& p) {
-  if (problem.cluster_window <= 0 || static_cast<int>(p.size()) != problem.n) return false;
-  for (int i = 0; i + 1 < problem.n; ++i) {
-    double run = p[static_cast<std::size_t>(i)].amplitude;
-    for (int j = i + 1; j < problem.n; ++j) {
-      run += p[static_cast<std::size_t>(j)].amplitude;
-      const std::pair<int, int> ij{i, j};
-      if (std::find(problem.cluster_runs.begin(), problem.cluster_runs.end(), ij) != problem.cluster_runs.end()) continue;
-      if (std::abs(run) - problem.cluster_bound - (p[static_cast<std::size_t>(j)].time - p[static_cast<std::size_t>(i)].time) / problem.cluster_window > 0)
-        return true;
-    }
-  }
-  return false;
-}
-
-// One polish of a (normalized) start; a certified attempt or nothing. `prune`: give SLSQP only the
-// cluster rows that can bind near the start (prune_cluster_runs); the offline generator polishes
-// with every row, so the map data does not depend on the pruning.
+// One polish of a (normalized) start; a certified attempt or nothing.
 std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::vector<Impulse>& start, Counters& counters,
-                              StartLimits limits = kPolishLimits, bool prune = true) {
+                              StartLimits limits = kPolishLimits) {
   if (static_cast<int>(start.size()) != problem.n) return std::nullopt;
-  if (prune) prune_cluster_runs(problem, start);
-  else problem.all_cluster_runs();
   // The start's band peaks become samples before the first solve: near the optimum they are where
   // the band constraint is active, so the exchange rarely needs a second round.
   const Certificate c = certify(ctx, start);
@@ -910,11 +854,6 @@ std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::v
     if (!known) problem.samples.push_back(b);
   }
   Attempt a = run_start(ctx, problem, to_x(problem, start), counters, limits);
-  if (!a.impulses.empty() && !(a.certificate.violation <= 1.0) && violates_dropped_run(problem, a.impulses)) {
-    ++counters.cluster_resolves;  // a dropped run bound after all: every row, from the same start
-    problem.all_cluster_runs();
-    a = run_start(ctx, problem, to_x(problem, start), counters, limits);
-  }
   if (a.impulses.empty() || !(a.certificate.violation <= 1.0)) return std::nullopt;
   return a;
 }
@@ -1188,7 +1127,7 @@ std::optional<std::vector<Impulse>> polish_start(const DesignSpec& spec, const s
   Problem problem = make_problem(ctx, static_cast<int>(start.size()));
   if (problem.equality_count() > problem.dimension()) return std::nullopt;
   // Offline, so the generous limits (the map data was generated with these).
-  std::optional<Attempt> a = polish(ctx, problem, start, counters, StartLimits{.evaluations = 1000, .rounds = 15}, false);
+  std::optional<Attempt> a = polish(ctx, problem, start, counters, StartLimits{.evaluations = 1000, .rounds = 15});
   if (!a) return std::nullopt;
   return a->impulses;
 }

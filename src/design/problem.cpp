@@ -11,20 +11,13 @@ int Problem::equality_count() const {
   return m;
 }
 
-void Problem::all_cluster_runs() {
-  cluster_runs.clear();
-  if (cluster_window > 0)
-    for (int i = 0; i + 1 < n; ++i)
-      for (int j = i + 1; j < n; ++j) cluster_runs.emplace_back(i, j);
-}
-
 int Problem::inequality_count() const {
   int m = static_cast<int>(samples.size());
   if (overtravel == OvertravelConstraint::kAtMost) m += 1;
   if (objective == DesignObjective::kMinimumOvertravel) m += 1;
   if (!std::isnan(max_partial_sum)) m += n;
   if (!std::isnan(min_partial_sum)) m += n;
-  if (cluster_window > 0) m += 2 * static_cast<int>(cluster_runs.size());  // two rows per run
+  if (cluster_window > 0) m += n * (n - 1);  // two rows per run i < j
   return m;
 }
 
@@ -207,18 +200,18 @@ void Problem::inequalities(const double* x, double* values, double* gradient) co
   // Runs of consecutive impulses act as one impulse when they are close (see designer.cpp):
   // +-(A_i + ... + A_j) - bound - (t_j - t_i) / window <= 0, linear in x.
   if (cluster_window > 0) {
-    for (const std::pair<int, int>& ij : cluster_runs) {
-      const std::size_t i = static_cast<std::size_t>(ij.first), j = static_cast<std::size_t>(ij.second);
-      double run = 0.0;
-      for (std::size_t k = i; k <= j; ++k) run += a[k];
-      for (int side = 0; side < 2; ++side) {
-        const double sign = side == 0 ? 1.0 : -1.0;
-        for (std::size_t k = 0; k < un; ++k) d_a[k] = i <= k && k <= j ? sign : 0.0, d_t[k] = 0.0;
-        d_t[i] = 1.0 / cluster_window;
-        d_t[j] = -1.0 / cluster_window;
-        emit(sign * run - cluster_bound - (t[j] - t[i]) / cluster_window);
+    for (std::size_t i = 0; i + 1 < un; ++i)
+      for (std::size_t j = i + 1; j < un; ++j) {
+        double run = 0.0;
+        for (std::size_t k = i; k <= j; ++k) run += a[k];
+        for (int side = 0; side < 2; ++side) {
+          const double sign = side == 0 ? 1.0 : -1.0;
+          for (std::size_t k = 0; k < un; ++k) d_a[k] = i <= k && k <= j ? sign : 0.0, d_t[k] = 0.0;
+          d_t[i] = 1.0 / cluster_window;
+          d_t[j] = -1.0 / cluster_window;
+          emit(sign * run - cluster_bound - (t[j] - t[i]) / cluster_window);
+        }
       }
-    }
   }
 }
 

@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <complex>
-#include <utility>
 #include <vector>
 
 #include "inshape/design.hpp"
@@ -41,12 +40,6 @@ struct Problem {
   // |A_i + ... + A_j| <= cluster_bound + (t_j - t_i) / cluster_window. 0: no such rows.
   double cluster_window = 0.0;  // normalized
   double cluster_bound = 1.0;
-  // The runs (i, j), i < j, given to the solver as two rows each: every run (all_cluster_runs) unless a
-  // polish prunes those that cannot bind near its start (designer.cpp, prune_cluster_runs). The
-  // certificate checks every run whatever this holds.
-  std::vector<std::pair<int, int>> cluster_runs;
-
-  void all_cluster_runs();
 
   int dimension() const { return free_amplitudes + n - 1; }
   int equality_count() const;
