@@ -40,6 +40,7 @@ struct ShapeArgs {
   InputKind kind = InputKind::kAuto;
   DuplicateTimes duplicates = DuplicateTimes::kError;
   double spacing_tolerance = 0.1;  // fraction of Ts
+  double max_rows = 1e8;           // breakpoints and resample: output rows at most
   std::string policy = "balanced";
   double jitter_window = FilterConfig{}.jitter_window_s;
 };
@@ -61,14 +62,19 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   return config;
 }
 
+// The largest |t| whose neighbouring doubles are at most Ts / 1000 apart: beyond it the times
+// cannot carry the Ts grid (t + Ts rounds to t, or to a time a visible part of a sample off), e.g.
+// an epoch in ns or us read as seconds. 2^e is the first binade whose ulp 2^(e-52) exceeds Ts/1000.
+double max_time_for(double ts) { return std::ldexp(1.0, static_cast<int>(std::floor(std::log2(ts * 1e-3))) + 53); }
+
 // Rows the reader has already given, replayed before the rest of the input (the auto detection
-// looks at the first kWindow rows).
+// looks at the first kWindow rows). Every row's time is checked against the sample time here.
 class Rows {
  public:
   static constexpr std::size_t kWindow = 64;
-  explicit Rows(TraceCsvReader& reader) : reader_(reader) {
+  Rows(TraceCsvReader& reader, double ts) : reader_(reader), ts_(ts), max_time_(max_time_for(ts)) {
     TraceRow row;
-    while (head_.size() < kWindow && reader_.next(row)) head_.push_back(row);
+    while (head_.size() < kWindow && read(row)) head_.push_back(row);
   }
   const std::vector<TraceRow>& head() const { return head_; }
   bool next(TraceRow& row) {
@@ -76,11 +82,23 @@ class Rows {
       row = head_[i_++];
       return true;
     }
-    return reader_.next(row);
+    return read(row);
   }
 
  private:
+  bool read(TraceRow& row) {
+    if (!reader_.next(row)) return false;
+    if (!(std::abs(row.time) < max_time_))
+      throw std::invalid_argument(fmt::format(
+          "{}:{}: time {} is too large for the sample time {} s: doubles near it are {:.3g} s apart, more than "
+          "Ts/1000, so the Ts grid cannot be represented; allowed |t| < {:.6g} s (give times in seconds, or "
+          "subtract the first time)",
+          reader_.source(), row.line, row.time, ts_, std::nextafter(std::abs(row.time), INFINITY) - std::abs(row.time),
+          max_time_));
+    return true;
+  }
   TraceCsvReader& reader_;
+  double ts_, max_time_;
   std::vector<TraceRow> head_;
   std::size_t i_ = 0;
 };
@@ -150,17 +168,16 @@ class Grid {
   bool whole_ = false;
 };
 
-// Shapes the rows into `out`, one row at a time (constant memory).
-Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filter, double settle, Writer& w,
+// Shapes the rows into `out`, one row at a time (constant memory). After the input's last row the
+// held command runs on until the filter reports settled (OperatorFilter::settled()), so the last row
+// is the settled command: exactly the last velocity, and the position where the shaped move ends.
+Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filter, Writer& w,
            const std::string& source) {
   const double ts = a.sample_time;
   Status status = Status::kOk;
   FilterOutput o;
   TraceRow first;
   if (!rows.next(first)) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
-  // The shaped command has settled `settle` seconds after the trace's last change (the command
-  // is 0 before the first row).
-  double last_change = first.velocity != 0.0 ? first.time : -INFINITY;
   if (kind == InputKind::kSamples) {
     TraceRow prev = first, row;
     status |= filter.update(first.velocity, o);
@@ -172,32 +189,39 @@ Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filte
             "{}:{}: row is {:.6g} s after the previous one (line {}), not the sample time {} s (+-{} %); for a log with "
             "gaps or jitter use --input-kind breakpoints (linear between rows) or resample (zero-order hold)",
             source, row.line, dt, prev.line, ts, 100 * a.spacing_tolerance));
-      if (row.velocity != prev.velocity) last_change = row.time;
       status |= filter.update(row.velocity, o);
       w.row(row.time, o);
       prev = row;
     }
+    // The tail on the Ts grid after the last row; at most the shapers' longest delay + 1 samples.
     const Grid tail(prev.time, ts);
-    for (double j = 1;; ++j) {  // the tail on the Ts grid after the last row
-      const double t = tail.at(j);
-      if (!(t <= last_change + settle)) break;
+    for (double j = 1; !filter.settled(); ++j) {
       status |= filter.update(prev.velocity, o);
-      w.row(t, o);
+      w.row(tail.at(j), o);
     }
     return status;
   }
-  // Breakpoints (linear between rows) or zero-order hold, on the grid t0 + k Ts.
+  // Breakpoints (linear between rows) or zero-order hold, on the grid t0 + k Ts. The grid's rows are
+  // counted before they are written: a gap of a day at 1 kHz is an error, not 86 million rows.
   TraceRow lo = first, hi;
   bool more = rows.next(hi);
   const Grid grid(first.time, ts);
+  const auto check_rows = [&](const TraceRow& row) {
+    const double n = std::floor((row.time - first.time) / ts) + 1;
+    if (n > a.max_rows)
+      throw std::invalid_argument(fmt::format(
+          "{}:{}: time {} is {:.6g} s after the first row (line {}): {:.4g} rows at the sample time {} s, more than "
+          "--max-rows {:.0f}", source, row.line, row.time, row.time - first.time, first.line, n, ts, a.max_rows));
+  };
+  if (more) check_rows(hi);
   for (double k = 0;; ++k) {
     const double t = grid.at(k);
     while (more && hi.time <= t) {
-      if (hi.velocity != lo.velocity) last_change = hi.time;
       lo = hi;
       more = rows.next(hi);
+      if (more) check_rows(hi);
     }
-    if (!more && !(t <= std::max(lo.time, last_change + settle))) break;
+    if (!more && t > lo.time && filter.settled()) break;
     double v = lo.velocity;
     if (more && kind == InputKind::kBreakpoints)
       v = lo.velocity + (hi.velocity - lo.velocity) * (t - lo.time) / (hi.time - lo.time);
@@ -245,6 +269,11 @@ void add_shape(CLI::App& app, Emit emit) {
   cmd->add_option("--spacing-tolerance", args->spacing_tolerance,
                   "how far row spacing may stray from Ts and still count as one sample, as a fraction of Ts")
       ->capture_default_str();
+  cmd->add_option("--max-rows", args->max_rows,
+                  "breakpoints and resample: the most output rows the Ts grid may have (a guard against a time "
+                  "column in the wrong unit); samples give one row per input row")
+      ->check(CLI::Range(1.0, 1e12))
+      ->capture_default_str();
   cmd->callback([args, emit] {
     const std::map<std::string, InputKind> kinds = {{"auto", InputKind::kAuto},
                                                     {"breakpoints", InputKind::kBreakpoints},
@@ -266,10 +295,6 @@ void add_shape(CLI::App& app, Emit emit) {
     const Mode mode = a.mode.mode();
     const FilterConfig config = filter_config(a, mode);
     OperatorFilter filter(config);
-    // The shaped command settles the shapers' total duration after the last change (one more Ts
-    // for the digitized impulses, which can fall one sample later than the continuous ones).
-    const double settle = config.accel_shaper.duration() + (config.decel_shaper ? config.decel_shaper->duration() : 0.0) +
-                          a.sample_time;
 
     std::ifstream file;
     const std::string source = a.input == "-" ? "stdin" : a.input;
@@ -285,7 +310,7 @@ void add_shape(CLI::App& app, Emit emit) {
     std::istream& in = file.is_open() ? static_cast<std::istream&>(file) : std::cin;
     try {
       TraceCsvReader reader(in, source, a.duplicates);
-      Rows rows(reader);
+      Rows rows(reader, a.sample_time);
       if (rows.head().empty()) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
       const InputKind kind = a.kind == InputKind::kAuto ? detect(rows.head(), a, source) : a.kind;
       // Input errors found above leave the output untouched; from here rows stream out (to a
@@ -293,7 +318,7 @@ void add_shape(CLI::App& app, Emit emit) {
       OutputFile out(a.output, "--output");
       out.write(a.position ? "t,v,x\n" : "t,v\n");
       Writer w{out, a.position};
-      const Status status = run(rows, kind, a, filter, settle, w, source);
+      const Status status = run(rows, kind, a, filter, w, source);
       if (!file.is_open() ? std::cin.bad() : file.bad())
         throw std::runtime_error(fmt::format("--input: reading '{}' failed", source));
       out.commit();

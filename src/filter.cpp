@@ -136,6 +136,7 @@ void OperatorFilter::reset() noexcept {
   }
   k_ = -1;
   steady_ = 0;
+  settled_ = false;
   last_command_ = last_output_ = position_ = position_comp_ = peak_ = excess_ = 0.0;
   last_clamp_ = -(std::int64_t(1) << 62);
   prediction_status_ = Status::kOk;
@@ -320,6 +321,7 @@ Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
   steady_ = command == prev ? steady_ + 1 : 0;
 
   const bool settled = steady_ > static_cast<std::int64_t>(capacity_) && !accel_.switching && !decel_.switching;
+  settled_ = settled;
   if (settled) {
     // Every U in reach of a tap equals the current level: re-anchor both pipelines so the levels
     // and prefix sums cannot drift over long runs, and the output is exactly the command. The

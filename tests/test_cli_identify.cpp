@@ -114,6 +114,38 @@ TEST(CliIdentify, BadInputNamesTheLine) {
   EXPECT_EQ(run_cli("identify --cable-length 5 --band 3:1 --input " + path).exit_code, 2);
 }
 
+// Time stamps coarser than their spacing allows (a us epoch read as seconds plus a ms offset
+// here): an error naming the input and the allowed range; the same log from t = 0 is identified.
+TEST(CliIdentify, TimesTooLargeForTheirSpacing) {
+  const std::string path = temp("coarse.csv");
+  const auto write = [&](double offset) {
+    std::ofstream out(path);
+    out << "t,x\n";
+    out.precision(17);
+    for (int i = 0; i < 1200; ++i) {
+      const double t = i * 0.05;
+      out << offset + t << "," << std::exp(-0.01 * 2 * std::numbers::pi * 0.3 * t) * std::cos(2 * std::numbers::pi * 0.3 * t) << "\n";
+    }
+  };
+  write(1.765e15);  // doubles there are 0.25 s apart: 5 x the 0.05 s spacing, times repeat
+  CliRun r = run_cli("identify --input " + path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("line 3: time 1765000000000000 does not increase"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("doubles near 1765000000000000 are 0.25 s apart, too coarse"), std::string::npos) << r.err;
+  write(1.76e13);  // 2^-8 s apart: the times increase, but are quantized to 8 % of the spacing
+  r = run_cli("identify --input " + path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("coarse.csv: times near 17600000000059.95 are too large for their 0.05 s spacing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("doubles there are 0.00391 s apart"), std::string::npos) << r.err;
+  // 1e-3 x 0.05 s = 5e-5 s > 2^-15 s: |t| < 2^38 s.
+  EXPECT_NE(r.err.find("allowed |t| < 2.74878e+11 s"), std::string::npos) << r.err;
+  write(1.765e9);  // an epoch in seconds: fine
+  r = run_cli("identify --input " + path + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["modes"][0]["frequency_hz"].get<double>(), 0.3, 0.003);
+}
+
 TEST(CliRecommend, FromAFrequencyTableAndLine) {
   const CliRun r = run_cli("recommend --frequency 0.3 --uncertainty 0.1");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -26,6 +27,7 @@
 #include "inshape/design.hpp"
 #include "inshape/spec.hpp"
 #include "inshape/families.hpp"
+#include "inshape/filter.hpp"
 #include "inshape/mode.hpp"
 
 extern char** environ;
@@ -139,13 +141,125 @@ TEST(CliShape, ShortProfileGetsTheTailUntilSettled) {
   const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Csv csv = parse_csv(slurp(out));
-  const double settle = inshape::zv(kCrane).duration() + inshape::zv_zo(kCrane).duration() + kTs;
-  EXPECT_NEAR(csv.rows.back()[0], 15.5 + settle, kTs);
+  // The tail runs until the longer of the two digitized shapers (ZV-ZO: its last impulse at 0.79
+  // periods, 3.55 s) has passed the last change, plus the sample at which the filter reports settled.
+  const double reach = std::max(inshape::zv(kCrane).digitized(kTs, kCrane).duration(),
+                                inshape::zv_zo(kCrane).digitized(kTs, kCrane).duration());
+  EXPECT_NEAR(csv.rows.back()[0], 15.5 + reach + kTs, 1e-9);
   EXPECT_EQ(csv.rows.front()[0], 10.0);
-  EXPECT_NEAR(csv.rows.back()[1], 0.0, 1e-15);
-  // Settled well before the end: the last ZV-ZO impulse is at 0.79 periods, the ZV one at 0.5.
+  EXPECT_EQ(csv.rows.back()[1], 0.0);
   const std::size_t settled = static_cast<std::size_t>(std::round((15.5 + 0.8 * kCrane.period() + 0.02 - 10) / kTs));
   for (std::size_t k = settled; k < csv.rows.size(); ++k) EXPECT_NEAR(csv.rows[k][1], 0.0, 1e-15) << csv.rows[k][0];
+}
+
+// Every shaper pair and policy, every Ts and cable length: the output runs exactly until the
+// library's OperatorFilter, fed the same samples, first reports settled; the last row is the held
+// command (0) and the position is the filter's, and (paper policy) the batch convolution's.
+TEST(CliShape, OutputRunsUntilTheFilterSettles) {
+  const std::string dir = temp_dir("settle");
+  const std::string in = dir + "/trap.csv";
+  std::ofstream(in) << "t,v\n0,0\n1,0.35\n10,0.35\n11,0\n";
+  const inshape::VelocityProfile profile({{0, 0}, {1, 0.35}, {10, 0.35}, {11, 0}});
+  struct Pair {
+    const char *accel, *decel;  // decel "same", "estop" or a shaper
+  };
+  const Pair pairs[] = {{"zv", "same"}, {"zv", "zv-zo"}, {"zvd", "zv-zo"}, {"ei", "same"}, {"zv", "estop"}};
+  int runs = 0;
+  for (const Pair& pair : pairs)
+    for (const char* policy : {"balanced", "paper"})
+      for (double ts : {0.01, 0.004, 0.001, 0.0005})
+        for (double length : {2.0, 3.0, 7.0, 12.0}) {
+          const std::string what = fmt::format("{}/{} {} Ts {} L {}", pair.accel, pair.decel, policy, ts, length);
+          const std::string decel = std::string(pair.decel) == "estop" ? " --estop" : fmt::format(" --decel-shaper {}", pair.decel);
+          const CliRun r = run_cli(fmt::format("shape --input {} --output - --sample-time {} --cable-length {} --position "
+                                               "--accel-shaper {}{} --policy {}", in, ts, length, pair.accel, decel, policy));
+          ASSERT_EQ(r.exit_code, 0) << what << ": " << r.err;
+          // Only the row count and the last row matter here (parsing every row would dominate).
+          const std::size_t rows = static_cast<std::size_t>(std::count(r.out.begin(), r.out.end(), '\n')) - 1;
+          ASSERT_GT(rows, 1000u) << what;
+          const std::size_t tail = r.out.rfind('\n', r.out.size() - 2) + 1;
+          const Csv csv = parse_csv("t,v,x\n" + r.out.substr(tail));
+          ASSERT_EQ(csv.rows.size(), 1u) << what;
+          const inshape::Mode mode = inshape::Mode::from_cable_length(length);
+          inshape::FilterConfig config;
+          config.sample_period = ts;
+          config.mode = mode;
+          config.accel_shaper = inshape::parse_shaper(pair.accel, mode);
+          config.policy = std::string(policy) == "paper" ? inshape::ChangePolicy::kPaper : inshape::ChangePolicy::kBalanced;
+          if (std::string(pair.decel) == "estop") config.estop = true;
+          else if (std::string(pair.decel) != "same") config.decel_shaper = inshape::parse_shaper(pair.decel, mode);
+          inshape::OperatorFilter filter(config);
+          const std::vector<double> u = profile.sample(0.0, ts, rows);
+          inshape::FilterOutput o;
+          std::size_t first_settled = 0;
+          for (std::size_t k = 0; k < u.size(); ++k) {
+            filter.update(u[k], o);
+            if (filter.settled() && static_cast<double>(k) * ts > 11) {
+              first_settled = k;
+              break;
+            }
+          }
+          ASSERT_EQ(first_settled + 1, rows) << what;  // not one row early, nor late
+          ASSERT_EQ(csv.rows.back()[1], 0.0) << what;
+          ASSERT_NEAR(csv.rows.back()[0], static_cast<double>(first_settled) * ts, 1e-9) << what;
+          ASSERT_NEAR(csv.rows.back()[2], o.position, 1e-12) << what;
+          if (std::string(policy) == "paper" && std::string(pair.decel) != "estop") {
+            const inshape::Shaper a = config.accel_shaper.digitized(ts, mode);
+            const std::vector<double> y = config.decel_shaper
+                                              ? inshape::convolve_samples_dual(u, a, config.decel_shaper->digitized(ts, mode), ts)
+                                              : inshape::convolve_samples(u, a, ts);
+            double x = 0;
+            for (double v : y) x += ts * v;
+            EXPECT_NEAR(csv.rows.back()[2], x, 1e-9) << what;
+            EXPECT_NEAR(y.back(), 0.0, 1e-15) << what;
+          }
+          ++runs;
+        }
+  EXPECT_EQ(runs, 160);
+}
+
+// Time stamps too coarse for Ts (an epoch in ns or us read as seconds): an error naming the line
+// and the allowed range, before anything is written; and a bound on the rows a grid may have.
+TEST(CliShape, TimesCoarserThanTheSampleTimeAreAnError) {
+  const std::string dir = temp_dir("coarse");
+  const std::string in = dir + "/ns.csv", out = dir + "/out.csv";
+  std::ofstream(in) << "t,v\n1765000000123000000,0\n1765000000133000000,0.35\n1765000000143000000,0\n";
+  CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
+  EXPECT_EQ(r.exit_code, 2);
+  // Doubles near 1.765e18 are 256 s apart; at Ts = 0.01 s times must stay below 2^36 s.
+  EXPECT_TRUE(contains(r.err, "ns.csv:2: time 1.765000000123e+18 is too large for the sample time 0.01 s")) << r.err;
+  EXPECT_TRUE(contains(r.err, "doubles near it are 256 s apart")) << r.err;
+  EXPECT_TRUE(contains(r.err, "allowed |t| < 6.87195e+10 s")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::ofstream(in) << "t,v\n1e300,0\n1.0000000000001e300,0.1\n";  // finishes (it used to run forever)
+  r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "ns.csv:2: time 1e+300 is too large")) << r.err;
+  // The boundary: just below 2^36 s the ulp is 2^-17 s < Ts/1000 and the grid works; at 2^36 not.
+  const double edge = std::ldexp(1.0, 36);
+  std::ofstream(in) << fmt::format("t,v\n{},0\n{},0.2\n{},0.2\n{},0\n", edge - 20, edge - 19, edge - 15, edge - 14);
+  r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Csv csv = parse_csv(slurp(out));
+  EXPECT_NEAR(csv.rows[100][0], edge - 19, 1e-4);
+  EXPECT_NEAR(csv.rows[100][0] - csv.rows[99][0], 0.01, 1e-4);
+  std::ofstream(in) << fmt::format("t,v\n{},0\n{},0.2\n", edge - 1, edge);
+  r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "ns.csv:3: time 68719476736 is too large")) << r.err;
+  // A breakpoint gap worth 1e11 rows: an error naming the row, not 5 TB of output.
+  std::ofstream(in) << "t,v\n0,0\n1e9,0.1\n";
+  r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "ns.csv:3: time 1000000000 is 1e+09 s after the first row (line 2): 1e+11 rows")) << r.err;
+  EXPECT_TRUE(contains(r.err, "more than --max-rows 100000000")) << r.err;
+  // --max-rows counts the grid's rows: 20 s at 0.01 s is 2001 rows.
+  std::ofstream(in) << "t,v\n0,0\n1,0.1\n19,0.1\n20,0\n";
+  r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5 --max-rows 2000");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "ns.csv:5: time 20 is 20 s after the first row (line 2): 2001 rows")) << r.err;
+  r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5 --max-rows 2001");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 TEST(CliShape, SampledLogKeepsItsRowsAndEpochTimes) {
@@ -344,9 +458,12 @@ TEST(CliShape, StreamsInConstantMemory) {
   std::string line;
   while (std::getline(out, line)) ++lines;
   // The jitter changes the command on every row, so the tail after it is the whole settling time:
-  // ZV + ZV-ZO at 12 m (1.29 periods of 6.95 s) + one Ts.
-  const double settle = 1.2902 * inshape::Mode::from_cable_length(12.0).period() + 0.001;
-  EXPECT_NEAR(static_cast<double>(lines), 2000001.0 + settle / 0.001, 2.0);
+  // the longer digitized shaper (ZV-ZO at 12 m: its last impulse at 0.79 periods of 6.95 s), and
+  // the sample at which the filter reports settled.
+  const inshape::Mode m12 = inshape::Mode::from_cable_length(12.0);
+  const double reach = inshape::zv_zo(m12).digitized(0.001, m12).duration();
+  EXPECT_GT(reach, 0.79 * m12.period());
+  EXPECT_NEAR(static_cast<double>(lines), 2000001.0 + std::round(reach / 0.001) + 1, 0.5);
   std::cout << "peak RSS: " << small << " kB (2e4 rows), " << big << " kB (2e6 rows to /dev/null), " << big_file
             << " kB (2e6 rows to a file)\n";
   std::filesystem::remove_all(dir);

@@ -84,6 +84,11 @@ class INSHAPE_API OperatorFilter {
   Status prediction_status() const noexcept;  // kPredictionEstimate or kOk, for the last update
 
   void reset() noexcept;  // back to rest at position 0 (a pending retune stays pending)
+  // True when the last update's output is exactly its command and stays so while the command
+  // holds: the command has not changed for longer than every tap's delay and no retune is in
+  // flight. A caller shaping a finite trace (inshape shape) runs on until this turns true, so its
+  // last row is the settled command, not a sample of the shapers' tail.
+  bool settled() const noexcept { return settled_; }
   double sample_period() const { return ts_; }
   std::size_t capacity_samples() const { return capacity_; }
   bool dual() const { return dual_; }
@@ -144,6 +149,7 @@ class INSHAPE_API OperatorFilter {
   Pipeline accel_, decel_;
   std::int64_t k_ = -1;
   std::int64_t steady_ = 0;  // samples since the command last changed
+  bool settled_ = false;     // the last update's output is the held command (settled())
   double last_command_ = 0.0, last_output_ = 0.0;
   double position_ = 0.0, position_comp_ = 0.0;  // Neumaier-compensated sum of Ts y
   std::int64_t last_clamp_ = -(std::int64_t(1) << 62);  // sample of the last clamping

@@ -111,9 +111,16 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
         if (!parse_number(fields[c], row[c], p))
           problem = fmt::format("column '{}' {}", c == 0 ? std::string("time") : trace.names[c - 1], p);
       }
-      if (problem.empty() && !trace.time.empty() && !(row[0] > trace.time.back()))
+      if (problem.empty() && !trace.time.empty() && !(row[0] > trace.time.back())) {
         problem = fmt::format("time {} does not increase (line {} has {}){}", fields[0], time_line,
                               trace.time.back(), row[0] == trace.time.back() ? ": repeated timestamp" : "");
+        // Doubles coarser than a microsecond there: the times (an epoch in ms, us or ns read as
+        // seconds) cannot resolve the spacing, whatever the logger wrote.
+        const double ulp = std::nextafter(std::abs(row[0]), INFINITY) - std::abs(row[0]);
+        if (ulp > 1e-6)
+          problem += fmt::format("; doubles near {} are {:.3g} s apart, too coarse for sample times (give times in "
+                                 "seconds, or subtract the first time)", row[0], ulp);
+      }
     }
     if (!problem.empty()) {
       if (options.skip_bad_rows) {
@@ -129,6 +136,19 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
   if (!have_header) throw std::invalid_argument(fmt::format("{}: no header line (expected e.g. 't,x')", source));
   if (trace.time.size() < 16)
     throw std::invalid_argument(fmt::format("{}: {} data rows, at least 16 are needed", source, trace.time.size()));
+  // Times too large for their spacing (an epoch in ns or us read as seconds, or a large offset):
+  // the doubles near them are coarser than 1/1000 of the mean sample spacing, so the rate and
+  // every frequency would carry that quantization.
+  const double spacing = (trace.time.back() - trace.time.front()) / static_cast<double>(trace.time.size() - 1);
+  const double largest = std::max(std::abs(trace.time.front()), std::abs(trace.time.back()));
+  const double ulp = std::nextafter(largest, INFINITY) - largest;
+  if (!(ulp <= 1e-3 * spacing)) {
+    const double allowed = std::ldexp(1.0, static_cast<int>(std::floor(std::log2(1e-3 * spacing))) + 53);
+    throw std::invalid_argument(fmt::format(
+        "{}: times near {} are too large for their {:.4g} s spacing: doubles there are {:.3g} s apart, more than "
+        "1/1000 of it; allowed |t| < {:.6g} s (give times in seconds, or subtract the first time)",
+        source, largest, spacing, ulp, allowed));
+  }
   return trace;
 }
 
