@@ -33,7 +33,7 @@ void IdentifyArgs::add_to(CLI::App& app, bool inputs_required) {
   app.add_option("--band", band, "search band LO:HI [Hz]");
   app.add_option("--method", method, "auto, free-decay or spectrum")->capture_default_str();
   app.add_option("--start", start_time, "free decay: fit from this time [s] (default: the largest deviation)");
-  app.add_option("--segment", segment, "spectrum: Welch segment length [samples] (default: about 1 Hz bins)");
+  app.add_option("--segment", segment, "spectrum: Welch segment length [samples] (default: Klipper files about 1 Hz bins, others 16 bins for the strongest component)");
   app.add_option("--input-exponent", input_exponent,
                  "spectrum: the excitation PSD grows as f^E (default 2 for Klipper files, else 0)");
   app.add_flag("--skip-bad-rows", skip_bad_rows, "drop rows that are not numbers or whose time does not increase");

@@ -272,6 +272,115 @@ INSTANTIATE_TEST_SUITE_P(Modes, KlipperSweep,
                                   std::to_string(static_cast<int>(std::lround(100 * p.param.zeta)));
                          });
 
+// Crane sway (0.05..2 Hz) at log rates of 20..1000 Hz and 10..120 s, free decays and randomly
+// excited responses, with known truth. The default segment and band find the mode: a free decay
+// within 2 %, and the truth inside the 95 % interval (at that rate); a record too short to resolve it (fewer than 4 cycles in it) is an
+// error that says so, never a confident wrong frequency.
+TEST(Spectrum, FindsCraneSway) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  int found = 0, refused = 0, covered = 0;
+  for (double f : {0.05, 0.21, 0.8, 2.0})
+    for (double zeta : {0.002, 0.02})
+      for (double rate : {20.0, 1000.0})
+        for (double duration : {10.0, 60.0, 120.0})
+          for (int kind = 0; kind < 2; ++kind) {  // 0: free decay with 2 % noise, 1: white-noise excited
+            const std::vector<double> t = inshape_test::uniform_times(rate, duration);
+            std::vector<double> x;
+            if (kind == 0) {
+              x = inshape_test::free_decay(t, {{f, zeta, 1.0, 0.3}}, 0.2, 0.0, 0.02, 7);
+            } else {
+              // y'' + 2 zeta w y' + w^2 y = noise, semi-implicit Euler at 20x the rate, plus 2 % noise.
+              const double w = 2 * std::numbers::pi * f, h = 1 / (20 * rate);
+              double y = 0, v = 0;
+              for (std::size_t i = 0; i < t.size(); ++i) {
+                for (int j = 0; j < 20; ++j) {
+                  v += h * (-2 * zeta * w * v - w * w * y + w * w * n(rng) / std::sqrt(h * rate));
+                  y += h * v;
+                }
+                x.push_back(y);
+              }
+              double rms = 0;
+              for (double q : x) rms += q * q / static_cast<double>(x.size());
+              for (double& q : x) q += 0.02 * std::sqrt(rms) * n(rng);
+            }
+            const std::string what = ::testing::PrintToString(std::vector<double>{f, zeta, rate, duration, double(kind)});
+            const bool resolvable = f * duration >= 4.5;
+            try {
+              const inshape::Identification id = inshape::identify_spectrum(t, x);
+              ASSERT_TRUE(resolvable || f * duration >= 4.0) << what << " read " << id.modes.at(0).frequency_hz;
+              ASSERT_EQ(id.modes.size(), 1u) << what;
+              const IdentifiedMode& m = id.modes[0];
+              // A free decay pins the frequency; a random response over a few of its correlation
+              // times (1 / (zeta w)) only as well as its interval says (checked by the coverage): a single
+              // periodogram of 12 cycles at 0.21 Hz reads 0.166 Hz.
+              EXPECT_NEAR(m.frequency_hz, f, (kind == 0 ? 0.02 : 0.25) * f) << what;
+              covered += contains(m.frequency_ci_lo, m.frequency_ci_hi, f);
+              ++found;
+            } catch (const std::runtime_error& e) {
+              EXPECT_FALSE(resolvable) << what << ": " << e.what();
+              const std::string m = e.what();  // the peak seen but unresolved, or the sway below the band
+              EXPECT_TRUE(m.find("needed to resolve it") != std::string::npos || m.find(", 4 are needed") != std::string::npos) << m;
+              ++refused;
+            }
+          }
+  EXPECT_EQ(found + refused, 4 * 2 * 2 * 3 * 2);
+  EXPECT_GE(found, 70);  // 72: the rest hold fewer than 4.5 cycles
+  EXPECT_GE(covered, 0.95 * found);
+}
+
+// A segment that cannot resolve the sway, and a band that leaves its strongest component out: an
+// error with what to do, or (band given) a warning; never the ignored peak's neighbour instead.
+TEST(Spectrum, StrongestComponentOutsideTheBandOrUnresolvedIsSaid) {
+  const std::vector<double> t = inshape_test::uniform_times(50.0, 30.0);
+  const std::vector<double> x = inshape_test::free_decay(t, {{0.21, 0.003, 0.05, 0.0}}, 0.0, 0.0, 0.0005, 1);
+  inshape::SpectrumOptions o;
+  o.segment = 256;  // 0.195 Hz bins: the sway is in bin 1
+  try {
+    inshape::identify_spectrum(t, x, o);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the strongest component (0.1953 Hz"), std::string::npos) << m;
+    EXPECT_NE(m.find("use --segment 1024 or more"), std::string::npos) << m;
+  }
+  o.segment = 512;  // the peak at 2.2 bins
+  try {
+    inshape::identify_spectrum(t, x, o);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fewer than the 4 needed to resolve it: use --segment 942 or more"), std::string::npos)
+        << e.what();
+  }
+  o.segment = 1024;  // 4.3 bins: found
+  EXPECT_NEAR(inshape::identify_spectrum(t, x, o).modes.at(0).frequency_hz, 0.21, 0.004);
+  o.segment = 0;
+  o.band_lo_hz = 0.5;  // a band that leaves the sway out: the 1 Hz ripple is found, with a warning
+  o.band_hi_hz = 20;
+  std::vector<double> y = x;
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] += 0.001 * std::cos(2 * std::numbers::pi * 1.3 * t[i]);
+  const inshape::Identification id = inshape::identify_spectrum(t, y, o);
+  ASSERT_EQ(id.modes.size(), 1u);
+  EXPECT_NEAR(id.modes[0].frequency_hz, 1.3, 0.01);
+  bool warned = false;
+  for (const std::string& w : id.warnings) warned = warned || w.find("the strongest component (0.2") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+// Method auto on a long undamped sway (constant amplitude: the RMS does not fall) is a free decay.
+TEST(Identify, AutoTakesASteadySwayAsAFreeDecay) {
+  const std::vector<double> t = inshape_test::uniform_times(100.0, 49.0);
+  std::vector<double> x = inshape_test::free_decay(t, {{0.2229, 0.0, 0.06, 1.0}}, 0.0, 0.0, 0.0003, 3);
+  for (std::size_t i = 0; i < 100; ++i) x[i] *= static_cast<double>(i) / 100.0;  // the stop: sway builds up
+  const inshape::Identification id = inshape::identify({inshape::Trace{"sway", t, {"angle"}, {x}, 0, false}});
+  EXPECT_EQ(id.method, "free-decay");
+  ASSERT_EQ(id.modes.size(), 1u);
+  EXPECT_NEAR(id.modes[0].frequency_hz, 0.2229, 1e-4);
+  EXPECT_LT(std::abs(id.modes[0].damping), 1e-3);
+  ASSERT_FALSE(id.warnings.empty());
+  EXPECT_NE(id.warnings[0].find("its envelope follows an exponential"), std::string::npos) << id.warnings[0];
+}
+
 TEST(Spectrum, TwoAxesFromTwoKlipperFiles) {
   const double fs = 3200;
   const auto ax = inshape_test::klipper_sweep(fs, 5, 133, 2.0, 42.0, 0.08, 75.0, 100.0, 1);

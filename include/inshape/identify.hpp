@@ -112,10 +112,13 @@ Identification identify_free_decay(const std::vector<double>& t, const std::vect
 
 struct SpectrumOptions {
   int modes = 1;                        // peaks reported per axis (1..8)
-  double band_lo_hz = 0.0;              // peaks searched in [lo, hi] (0, 0: 1 % of Nyquist to 95 %)
+  // Peaks searched in [lo, hi]; 0, 0: 2 bins (Klipper files: 1 % of Nyquist) to 95 % of Nyquist. The
+  // PSD's maximum outside the default band, or a peak below 4 bins, gives no mode (docs/identify.md).
+  double band_lo_hz = 0.0;
   double band_hi_hz = 0.0;
-  // Welch segment length in samples (power of two); 0: the largest power of two <= the sample rate
-  // (about 1 Hz resolution), at most a quarter of the record. Hann window, 50 % overlap.
+  // Welch segment length in samples; 0: Klipper files the largest power of two <= the sample rate
+  // (about 1 Hz resolution), at most a quarter of the record; other records 16 bins for the
+  // strongest component of the whole record's periodogram, at most the record. Hann, 50 % overlap.
   std::size_t segment = 0;
   // The excitation's PSD grows as f^input_exponent; peaks are read off PSD / f^input_exponent.
   // Klipper's resonance test moves at acceleration accel_per_hz * f sweeping at a constant Hz/s, so
@@ -158,7 +161,8 @@ struct IdentifyOptions {
   double input_exponent = std::numeric_limits<double>::quiet_NaN();
 };
 // kAuto: the spectrum for Klipper accelerometer files and for signals that do not decay (from the
-// fit start, RMS of the last quarter >= 0.89 of the first quarter's), free decay otherwise. The choice is in
+// fit start, RMS of the last quarter >= 0.89 of the first quarter's) unless their envelope follows
+// an exponential (a steady free sway), free decay otherwise. The choice is in
 // `warnings`.
 Identification identify(const std::vector<Trace>& traces, const IdentifyOptions& options = {});
 

@@ -1,6 +1,7 @@
 // Forced-response identification: Welch PSD, peaks, half-power damping corrected for the window.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -121,6 +122,39 @@ Measured measure_model(double fn, double zeta, double delta) {
   return read_peak(bins, k, delta, f0);
 }
 
+// How far the envelope of y strays from an exponential: the RMS over windows of one period of the
+// strongest FFT component, the standard deviation of its log about a straight line (0 for a free
+// decay without noise, ~0.5 for a randomly excited narrowband response). Infinity when y holds
+// fewer than 6 such windows (too short to tell).
+double envelope_scatter(const std::vector<double>& y, double rate) {
+  if (y.size() < 64) return INFINITY;
+  std::size_t n_fft = 1;
+  while (n_fft < 4 * y.size()) n_fft *= 2;
+  const std::vector<double> w = identify_detail::hann(y.size());
+  std::vector<double> yw(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) yw[i] = y[i] * w[i];
+  const std::vector<double> p = identify_detail::power_spectrum(yw, n_fft);
+  std::size_t top = 1;
+  for (std::size_t k = 2; k < p.size(); ++k)
+    if (p[k] > p[top]) top = k;
+  const double f = static_cast<double>(top) * rate / static_cast<double>(n_fft);
+  const auto window = static_cast<std::size_t>(std::max(8.0, std::round(rate / f)));
+  const std::size_t count = y.size() / window;
+  if (count < 6) return INFINITY;
+  std::vector<double> u, v;
+  for (std::size_t j = 0; j < count; ++j) {
+    double e = 0;
+    for (std::size_t i = j * window; i < (j + 1) * window; ++i) e += y[i] * y[i];
+    if (!(e > 0)) return INFINITY;
+    u.push_back(static_cast<double>(j));
+    v.push_back(0.5 * std::log(e / static_cast<double>(window)));
+  }
+  const std::vector<double> r = identify_detail::detrended(u, v);
+  double ss = 0;
+  for (double x : r) ss += x * x;
+  return std::sqrt(ss / static_cast<double>(count - 2));
+}
+
 }  // namespace
 
 Psd welch_psd(const std::vector<double>& x, double rate_hz, std::size_t segment) {
@@ -173,18 +207,13 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
   out.sample_rate_hz = rate;
   std::size_t shortest = traces.front().time.size();
   for (const Trace& tr : traces) shortest = std::min(shortest, tr.time.size());
-  std::size_t seg = o.segment;
-  if (seg == 0) {
-    seg = 16;
-    while (static_cast<double>(seg * 2) <= rate && seg * 2 <= shortest / 4) seg *= 2;
-  }
-  if (seg < 16 || seg > shortest)
-    throw std::invalid_argument(fmt::format("--segment: {} samples must be in [16, {}] (the shortest record)", seg, shortest));
-  const double exponent = std::isnan(o.input_exponent) ? (traces.front().klipper ? 2.0 : 0.0) : o.input_exponent;
+  const bool klipper = traces.front().klipper;
+  const double exponent = std::isnan(o.input_exponent) ? (klipper ? 2.0 : 0.0) : o.input_exponent;
   if (!std::isfinite(exponent) || std::abs(exponent) > 4)
     throw std::invalid_argument(fmt::format("--input-exponent: {} is not in [-4, 4]", exponent));
-  std::vector<std::string> axes;
-  std::vector<WelchSums> sums;
+  const bool given_band = o.band_lo_hz > 0 || o.band_hi_hz > 0;
+  // Each record's columns, on the common rate.
+  std::vector<std::pair<const Trace*, std::vector<std::vector<double>>>> records;
   for (const Trace& tr : traces) {
     const Sampling s = sampling(tr.time);
     const bool resample = !s.uniform || std::abs(s.sample_rate_hz - rate) > 0.01 * rate;
@@ -194,22 +223,82 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
                                          tr.source, s.uniform ? "different" : "uneven", s.sample_rate_hz,
                                          100 * s.max_deviation, rate));
     if (tr.skipped_rows > 0) out.warnings.push_back(fmt::format("{}: {} bad rows skipped", tr.source, tr.skipped_rows));
+    std::vector<std::vector<double>> columns;
     for (std::size_t c = 0; c < tr.columns.size(); ++c) {
-      const std::vector<double> x = resample ? resample_uniform(tr.time, tr.columns[c], rate) : tr.columns[c];
-      out.samples += x.size();
-      auto it = std::find(axes.begin(), axes.end(), tr.names[c]);
-      if (it == axes.end()) {
-        axes.push_back(tr.names[c]);
-        sums.push_back({});
-        it = axes.end() - 1;
-      }
-      welch_accumulate(x, rate, seg, sums[static_cast<std::size_t>(it - axes.begin())]);
+      columns.push_back(resample ? resample_uniform(tr.time, tr.columns[c], rate) : tr.columns[c]);
+      shortest = std::min(shortest, columns.back().size());
     }
+    records.emplace_back(&tr, std::move(columns));
   }
-  const double delta = rate / static_cast<double>(seg);
+  if (o.segment != 0 && (o.segment < 16 || o.segment > shortest))
+    throw std::invalid_argument(
+        fmt::format("--segment: {} samples must be in [16, {}] (the shortest record)", o.segment, shortest));
   const double nyq = rate / 2;
-  const double lo_hz = o.band_lo_hz > 0 ? o.band_lo_hz : std::max(0.01 * nyq, 2 * delta);
+  const auto welch_all = [&](std::size_t segment, std::vector<std::string>& names, std::vector<WelchSums>& acc) {
+    names.clear();
+    acc.clear();
+    for (const auto& record : records)
+      for (std::size_t c = 0; c < record.second.size(); ++c) {
+        auto it = std::find(names.begin(), names.end(), record.first->names[c]);
+        if (it == names.end()) {
+          names.push_back(record.first->names[c]);
+          acc.push_back({});
+          it = names.end() - 1;
+        }
+        welch_accumulate(record.second[c], rate, segment, acc[static_cast<std::size_t>(it - names.begin())]);
+      }
+  };
+  // Below this many bins a peak is not resolved: the Hann main lobe (+-2 bins) reaches 0 Hz, where
+  // each segment's mean was removed, and the peak reading has no lower neighbour to interpolate.
+  constexpr double kMinPeakBins = 4.0;
+  // Bins per peak the default segment aims for: the frequency reading's bias is then well below
+  // 1 % (test SpectrumFindsCraneSway), and the record still gives several averages at typical rates.
+  constexpr double kTargetPeakBins = 16.0;
+  std::vector<std::string> axes;
+  std::vector<WelchSums> sums;
+  std::size_t seg = o.segment;
+  if (seg == 0 && klipper) {
+    // Klipper sweeps (resonances of 20..150 Hz at ~3200 Hz): about 1 Hz bins, several averages.
+    seg = 16;
+    while (static_cast<double>(seg * 2) <= rate && seg * 2 <= shortest / 4) seg *= 2;
+  } else if (seg == 0) {
+    // Other records (crane sway of 0.05..2 Hz logged at 20..1000 Hz): the segment from the data.
+    // The whole record's periodogram finds the strongest component in the band; the segment then
+    // gives it kTargetPeakBins bins (a 0.2 Hz sway needs 80 s segments: often the whole record).
+    welch_all(shortest, axes, sums);
+    const double whole_delta = rate / static_cast<double>(shortest);
+    const double lo = std::max(o.band_lo_hz, 2 * whole_delta), hi = o.band_hi_hz > 0 ? std::min(o.band_hi_hz, 0.95 * nyq) : 0.95 * nyq;
+    double strongest_hz = 0.0, strongest = -1.0;
+    for (const WelchSums& acc : sums)
+      for (std::size_t k = 1; k < acc.sum.size(); ++k) {
+        const double f = static_cast<double>(k) * whole_delta;
+        const double v = acc.sum[k] / static_cast<double>(acc.segments) / std::pow(f, exponent);
+        if (f >= lo && f <= hi && v > strongest) strongest = v, strongest_hz = f;
+      }
+    seg = shortest;
+    if (strongest_hz > 0)
+      seg = std::clamp<std::size_t>(static_cast<std::size_t>(std::ceil(kTargetPeakBins * rate / strongest_hz)), 16, shortest);
+  }
+  if (seg != shortest || sums.empty()) welch_all(seg, axes, sums);
+  for (const auto& record : records)
+    for (const auto& column : record.second) out.samples += column.size();
+  const double delta = rate / static_cast<double>(seg);
+  // The band: for Klipper sweeps from 1 % of Nyquist (below, the test's motion itself); else from
+  // 2 bins, so that a slow sway is searched at whatever resolution the segment has.
+  const double lo_hz = o.band_lo_hz > 0 ? o.band_lo_hz : (klipper ? std::max(0.01 * nyq, 2 * delta) : 2 * delta);
   const double hi_hz = o.band_hi_hz > 0 ? std::min(o.band_hi_hz, 0.95 * nyq) : 0.95 * nyq;
+  // The segment needed to give a component at f Hz kMinPeakBins bins.
+  const auto segment_for = [&](double f) { return static_cast<std::size_t>(std::ceil(kMinPeakBins * rate / f)); };
+  const auto resolution_advice = [&](double f) {
+    const std::size_t need = segment_for(f);
+    if (need <= shortest)
+      return fmt::format("use --segment {} or more ({:.4g} s; the record has {} samples)", need,
+                         static_cast<double>(need) / rate, shortest);
+    return fmt::format("the record ({:.4g} s) holds {:.2g} cycles of it, {} are needed: record longer, or use "
+                       "--method free-decay", static_cast<double>(shortest) / rate,
+                       f * static_cast<double>(shortest) / rate, kMinPeakBins);
+  };
+  std::vector<std::string> problems;  // why an axis gave no mode, for the error when none does
   for (std::size_t a = 0; a < axes.size(); ++a) {
     const WelchSums& acc = sums[a];
     const std::size_t bins = acc.sum.size();
@@ -226,9 +315,37 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
     const auto lo_bin = static_cast<std::size_t>(std::ceil(lo_hz / delta));
     const auto hi_bin = std::min(static_cast<std::size_t>(std::floor(hi_hz / delta)), bins - 2);
     const std::vector<std::size_t> pk = identify_detail::peaks(p, lo_bin, hi_bin, 2.0);
+    // The PSD's maximum (0 Hz excluded): outside the band it is a component the search ignores.
+    std::size_t top = 1;
+    for (std::size_t k = 1; k < bins; ++k)
+      if (p[k] > p[top]) top = k;
+    if ((top < lo_bin || top > hi_bin) && (pk.empty() || p[top] > p[pk.front()])) {
+      const double f = static_cast<double>(top) * delta;
+      std::string text = fmt::format(
+          "{}: the strongest component ({:.4g} Hz, {:.3g} x the {}) lies outside the search band [{:.4g}, {:.4g}] Hz",
+          axes[a], f, pk.empty() ? 0.0 : p[top] / p[pk.front()],
+          pk.empty() ? "band's largest value" : fmt::format("peak at {:.4g} Hz", static_cast<double>(pk.front()) * delta),
+          lo_hz, hi_hz);
+      if (pk.empty()) text = fmt::format("{}: the strongest component ({:.4g} Hz) lies outside the search band [{:.4g}, {:.4g}] Hz",
+                                          axes[a], f, lo_hz, hi_hz);
+      if (top < lo_bin && !given_band)
+        text += fmt::format(", below what {:.4g} Hz bins resolve: {}", delta, resolution_advice(std::max(f, delta)));
+      else
+        text += "; --band LO:HI to search there";
+      // With the default band a peak found beside a stronger ignored component would be read
+      // confidently and wrongly (a crane mode below 1 % of Nyquist): no mode from this axis.
+      // With a band given, the user chose to look there: a warning.
+      if (!given_band && !klipper) {
+        problems.push_back(text);
+        continue;
+      }
+      out.warnings.push_back(text);
+    }
     if (pk.empty()) {
-      out.warnings.push_back(fmt::format("{}: no resonance peak (at least 3 dB above both sides) in [{:.4g}, {:.4g}] Hz",
-                                         axes[a], lo_hz, hi_hz));
+      const std::string text = fmt::format("{}: no resonance peak (at least 3 dB above both sides) in [{:.4g}, {:.4g}] Hz",
+                                           axes[a], lo_hz, hi_hz);
+      out.warnings.push_back(text);
+      problems.push_back(text);
       continue;
     }
     if (pk.size() < static_cast<std::size_t>(o.modes))
@@ -238,6 +355,14 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
       const std::size_t k = pk[i];
       const Measured seen = read_peak(p, k, delta, 0.0);
       const double peak_hz = seen.peak_hz;
+      if (!(peak_hz >= kMinPeakBins * delta)) {
+        const std::string text = fmt::format("{}: the peak at {:.4g} Hz is {:.2g} bins of {:.4g} Hz above 0 Hz, fewer than "
+                                             "the {} needed to resolve it: {}", axes[a], peak_hz, peak_hz / delta, delta,
+                                             kMinPeakBins, resolution_advice(peak_hz));
+        out.warnings.push_back(text);
+        problems.push_back(text);
+        continue;
+      }
       const double level = p[k] / 2;
       std::size_t l = k, r = k;
       while (l > 0 && p[l] > level) --l;
@@ -274,8 +399,12 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
     std::sort(found.begin(), found.end(), [](const IdentifiedMode& x, const IdentifiedMode& y) { return x.frequency_hz < y.frequency_hz; });
     out.modes.insert(out.modes.end(), found.begin(), found.end());
   }
-  if (out.modes.empty())
-    throw std::runtime_error("identify: spectrum: no resonance peak found on any axis (a free decay? --method free-decay)");
+  if (out.modes.empty()) {
+    std::string why;
+    for (const std::string& p : problems) why += "; " + p;
+    throw std::runtime_error(fmt::format("identify: spectrum: no mode found ({} samples, {:.4g} Hz bins){} (a free "
+                                         "decay? --method free-decay)", seg, delta, why));
+  }
   const std::size_t segs = sums.empty() ? 0 : sums.front().segments;
   out.details = fmt::format("Welch PSD, Hann window of {} samples ({:.4g} Hz bins), 50 % overlap, {} segments per axis, "
                             "mean removed per segment; peaks read off PSD / f^{:g} (the excitation's spectrum); damping from the half-power bandwidth matched to the base-excited "
@@ -300,6 +429,7 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
   if (traces.empty()) throw std::invalid_argument("identify: no input records");
   IdentifyMethod method = o.method;
   std::string why;
+  double steady_start = std::numeric_limits<double>::quiet_NaN();  // auto: a steady sway's fit start
   if (method == IdentifyMethod::kAuto) {
     if (traces.front().klipper) {
       method = IdentifyMethod::kSpectrum;
@@ -320,10 +450,29 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
       double first = 0, last = 0;
       for (std::size_t i = 0; i < q; ++i) first += y[i] * y[i], last += y[y.size() - 1 - i] * y[y.size() - 1 - i];
       const bool decays = last < 0.8 * first;  // RMS ratio < 0.89: even a lightly damped crane qualifies
-      method = decays ? IdentifyMethod::kFreeDecay : IdentifyMethod::kSpectrum;
-      why = fmt::format("the signal's RMS {} from the first to the last quarter ({:.3g} x): {}",
+      // A sway that barely decays (an undamped or very lightly damped pendulum) is still a free
+      // motion: its envelope follows an exponential closely, where a randomly excited response's
+      // envelope wanders (a Rayleigh-distributed amplitude: log scatter ~0.5). Its largest
+      // deviation can lie anywhere, so this looks from the first swing within 90 % of it, and the
+      // fit starts there.
+      double steadiness = 0.0;
+      if (!decays && std::isnan(o.start_time)) {
+        const std::vector<double> whole = identify_detail::detrended(traces.front().time, traces.front().columns.front());
+        std::size_t swing = 0;
+        while (swing < start && std::abs(whole[swing]) < 0.9 * std::abs(whole[start])) ++swing;
+        steadiness = envelope_scatter(std::vector<double>(whole.begin() + static_cast<std::ptrdiff_t>(swing), whole.end()),
+                                      sampling(traces.front().time).sample_rate_hz);
+        if (steadiness < 0.1) steady_start = traces.front().time[swing];
+      } else if (!decays) {
+        steadiness = envelope_scatter(y, sampling(traces.front().time).sample_rate_hz);
+      }
+      const bool free_motion = decays || steadiness < 0.1;
+      method = free_motion ? IdentifyMethod::kFreeDecay : IdentifyMethod::kSpectrum;
+      why = fmt::format("the signal's RMS {} from the first to the last quarter ({:.3g} x){}: {}",
                         decays ? "decays" : "does not decay", std::sqrt(last / std::max(first, 1e-300)),
-                        decays ? "free decay" : "spectrum");
+                        decays ? "" : fmt::format(", its envelope {} an exponential (log scatter {:.2g})",
+                                                  steadiness < 0.1 ? "follows" : "does not follow", steadiness),
+                        free_motion ? "free decay" : "spectrum");
     }
   }
   Identification out;
@@ -332,7 +481,7 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
     f.modes = o.modes;
     f.band_lo_hz = o.band_lo_hz;
     f.band_hi_hz = o.band_hi_hz;
-    f.start_time = o.start_time;
+    f.start_time = std::isnan(o.start_time) ? steady_start : o.start_time;
     out = identify_free_decay(traces, f);
   } else {
     SpectrumOptions s;
