@@ -28,7 +28,12 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
   cmd->add_option("--curve", args->curve, "also the sensitivity curve over LO:HI:N frequencies [Hz]");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->callback([cmd, args, emit] {
-    const Mode mode = args->mode.mode();
+    Mode mode = args->mode.mode();
+    // A shaper file from `design --json` records its design mode: analysed there unless a mode is given.
+    const bool mode_given = args->mode.frequency_hz || args->mode.period_s || args->mode.cable_length_m;
+    if (!mode_given && cmd->count("--input") > 0)
+      if (const std::optional<RecordedMode> file = recorded_mode(args->input))
+        mode = Mode(file->mode.frequency_hz(), cmd->count("--damping") > 0 ? args->mode.damping : file->mode.damping());
     const bool has_a = cmd->count("--amplitudes") > 0, has_t = cmd->count("--times") > 0;
     const bool listed = has_a || has_t;
     if (listed == (cmd->count("--input") > 0))

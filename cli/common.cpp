@@ -5,8 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 
 #include <fmt/format.h>
+
+#include "inshape/shaper_file.hpp"
 
 namespace inshape::cli {
 
@@ -24,6 +27,16 @@ Mode ModeOptions::mode() const {
   if (cable_length_m) return Mode::from_cable_length(*cable_length_m, damping, gravity);
   if (period_s) return Mode::from_period(*period_s, damping);
   return Mode(frequency_hz.value_or(1.0), damping);
+}
+
+void warn_if_recorded_mode_differs(const std::string& spec, const Mode& mode, const std::string& command) {
+  if (spec.empty() || spec[0] != '@') return;
+  const std::optional<RecordedMode> file = recorded_mode(spec.substr(1));
+  if (!file || !file->times_in_seconds) return;
+  if (std::abs(file->mode.frequency_hz() / mode.frequency_hz() - 1.0) <= 1e-3) return;
+  std::cerr << fmt::format("inshape {}: warning: {} was designed for {:.6g} Hz (its frequency_hz), used here at {:.6g} Hz; "
+                           "its times are in seconds and do not retune: design it for this mode, or give the mode "
+                           "the file records\n", command, spec, file->mode.frequency_hz(), mode.frequency_hz());
 }
 
 static nlohmann::json insensitivity_json(const Insensitivity& i) {

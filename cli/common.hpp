@@ -23,6 +23,10 @@ struct ModeOptions {
   Mode mode() const;  // default 1 Hz, so times read in periods
 };
 
+// `spec` "@FILE" recording a design mode other than `mode` with times in seconds: a warning on
+// stderr (the shaper does not retune; its vibration at `mode` is not what it was designed for).
+void warn_if_recorded_mode_differs(const std::string& spec, const Mode& mode, const std::string& command);
+
 nlohmann::json report_json(const ShaperReport& report);
 // --curve LO:HI:N (analyze, design): the sensitivity curve as JSON and as a text table.
 nlohmann::json curve_json(const SensitivityCurve& curve);

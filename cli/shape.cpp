@@ -52,12 +52,14 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   config.sample_period = a.sample_time;
   config.mode = mode;
   config.accel_shaper = parse_shaper(a.accel, mode);
+  warn_if_recorded_mode_differs(a.accel, mode, "shape");
   config.policy = a.policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
   config.jitter_window_s = a.jitter_window;
   if (a.estop) {
     config.estop = true;
   } else if (a.decel != "same") {
     config.decel_shaper = parse_shaper(a.decel, mode);
+    warn_if_recorded_mode_differs(a.decel, mode, "shape");
   }
   return config;
 }

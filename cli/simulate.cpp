@@ -40,6 +40,8 @@ void add_simulate(CLI::App& app, Emit emit) {
     sc.ramp_time = args->ramp;
     const Mode mode = args->crane.design_mode();
     sc.accel = parse_shaper(args->accel, mode);
+    warn_if_recorded_mode_differs(args->accel, mode, "simulate");
+    if (!args->estop && args->decel != "same") warn_if_recorded_mode_differs(args->decel, mode, "simulate");
     if (args->estop) sc.decel.reset();
     else sc.decel = args->decel == "same" ? sc.accel : parse_shaper(args->decel, mode);
     sc.keep_trajectory = !args->csv.empty();

@@ -21,6 +21,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
 #include "inshape/command.hpp"
@@ -614,4 +615,35 @@ TEST(CliOutput, FullDeviceIsAnErrorInEverySubcommand) {
     EXPECT_TRUE(contains(r.err, "No space left on device")) << args << " said: " << r.err;
   }
   std::filesystem::remove_all(dir);
+}
+
+// A shaper file records its design mode (A3): analyze uses it unless a mode is given, and
+// simulate/shape warn when they apply its times (in seconds) at another mode.
+TEST(CliShaperFile, RecordedModeIsUsedOrWarnedAbout) {
+  const std::string dir = temp_dir("recorded");
+  const std::string file = dir + "/sizo.json";
+  CliRun r = run_cli("design si-zo:insensitivity=0.2 --cable-length 5 --json > " + file);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli("analyze --input " + file + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double f5 = kCrane.frequency_hz();
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["frequency_hz"].get<double>(), f5, 1e-12);
+  EXPECT_LE(j["residual_vibration_at_design"].get<double>(), 0.05 + 1e-6);  // 231.7 % at the old 1 Hz
+  r = run_cli("analyze --input " + file + " --frequency 1 --json");  // a mode given: that one
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(nlohmann::json::parse(r.out)["residual_vibration_at_design"].get<double>(), 2.0);
+  r = run_cli("simulate --cable-length 10 --accel-shaper zv --decel-shaper @" + file);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, fmt::format("was designed for {:.6g} Hz (its frequency_hz), used here at {:.6g} Hz", f5,
+                                          inshape::Mode::from_cable_length(10.0).frequency_hz())))
+      << r.err;
+  r = run_cli("simulate --cable-length 5 --accel-shaper zv --decel-shaper @" + file);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const std::string in = dir + "/trap.csv";
+  std::ofstream(in) << "t,v\n0,0\n1,0.35\n10,0.35\n11,0\n";
+  r = run_cli("shape --input " + in + " --output /dev/null --sample-time 0.01 --cable-length 10 --decel-shaper @" + file);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "inshape shape: warning: @" + file + " was designed for")) << r.err;
 }

@@ -7,6 +7,7 @@
 // whole `design --json` report is a valid file.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -26,6 +27,15 @@ INSHAPE_API Shaper load_shaper_file(const std::string& path, const Mode& mode);
 INSHAPE_API Shaper shaper_from_csv(std::string_view csv_text, std::string_view source = "shaper CSV");
 // A shaper file in either form: JSON when the first non-blank character is '{', else CSV.
 INSHAPE_API Shaper read_shaper_file(const std::string& path, const Mode& mode);
+// The mode a JSON shaper file records (`design --json` writes "frequency_hz" and "damping"), or
+// nothing (CSV, no such key, unreadable). For analysing the shaper at its own design mode, and
+// warning when it is applied to another one with "times_unit": "s" (its times do not retune).
+struct RecordedMode {
+  Mode mode;
+  bool times_in_seconds = true;
+};
+INSHAPE_API std::optional<RecordedMode> recorded_mode(const std::string& path);
+
 // The file form of a shaper: {"amplitudes": [...], "times": [...], "times_unit": "s"}.
 INSHAPE_API std::string shaper_to_json(const Shaper& shaper);
 

@@ -122,6 +122,22 @@ Shaper read_shaper_file(const std::string& path, const Mode& mode) {
   return shaper_from_csv(text, path);
 }
 
+std::optional<RecordedMode> recorded_mode(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+  if (!j.is_object() || !j.contains("frequency_hz") || !j["frequency_hz"].is_number()) return std::nullopt;
+  const double f = j["frequency_hz"].get<double>();
+  const double zeta = j.contains("damping") && j["damping"].is_number() ? j["damping"].get<double>() : 0.0;
+  try {
+    return RecordedMode{Mode(f, zeta), !(j.contains("times_unit") && j["times_unit"] == "periods")};
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;  // a recorded mode out of range: the shaper itself may still be read
+  }
+}
+
 std::string shaper_to_json(const Shaper& shaper) {
   return nlohmann::json{{"amplitudes", shaper.amplitudes()}, {"times", shaper.times()}, {"times_unit", "s"}}.dump(2);
 }
