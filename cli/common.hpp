@@ -47,6 +47,10 @@ struct ModeOptions {
   Mode mode() const;  // default 1 Hz, so times read in periods
 };
 
+// `spec` "@FILE" recording a design mode other than `mode` with times in seconds: a warning on
+// stderr (the shaper does not retune; its vibration at `mode` is not what it was designed for).
+void warn_if_recorded_mode_differs(const std::string& spec, const Mode& mode, const std::string& command);
+
 // --json output: inshape/report_json.hpp (the library's one builder, shared with the web module).
 // --curve LO:HI:N (analyze, design): the sensitivity curve as a text table.
 std::string curve_text(const SensitivityCurve& curve);

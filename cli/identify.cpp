@@ -36,7 +36,7 @@ void IdentifyArgs::add_to(CLI::App& app, bool inputs_required) {
       ->check(CLI::IsMember({"auto", "free-decay", "spectrum"}));
   app.add_option("--start", start_time, "free decay: fit from this time [s] (default: the largest deviation)")
       ->check(number_in(-INFINITY, INFINITY));
-  app.add_option("--segment", segment, "spectrum: Welch segment length [samples] (default: about 1 Hz bins)")
+  app.add_option("--segment", segment, "spectrum: Welch segment length [samples] (default: Klipper files about 1 Hz bins, others 16 bins for the strongest component)")
       ->check(integer_in(0, 100000000));
   app.add_option("--input-exponent", input_exponent,
                  "spectrum: the excitation PSD grows as f^E (default 2 for Klipper files, else 0)")

@@ -46,6 +46,8 @@ void add_simulate(CLI::App& app, Emit emit) {
       throw std::invalid_argument(fmt::format("--ramp-time ({} s) must be at most --stop-at ({} s): the ramp ends before "
                                               "the stop-now instant", sc.ramp_time, sc.stop_time));
     sc.accel = for_option("--accel-shaper", [&] { return parse_shaper(args->accel, mode); });
+    warn_if_recorded_mode_differs(args->accel, mode, "simulate");
+    if (!args->estop && args->decel != "same") warn_if_recorded_mode_differs(args->decel, mode, "simulate");
     if (args->estop) sc.decel.reset();
     else sc.decel = args->decel == "same" ? sc.accel : for_option("--decel-shaper", [&] { return parse_shaper(args->decel, mode); });
     {  // the library's check (metrics.cpp), with the options named
