@@ -256,7 +256,7 @@ TEST(Cli, ErrorsGoToStderrWithExitCodes) {
       {"design si-zo", 2, "si-zo: key 'insensitivity' is required"},
       {"design si --insensitivity 0.4 --n 3", 1, "needs at least 4 impulses"},
       {"design multi --spec /nonexistent.json", 2, "cannot read '/nonexistent.json'"},
-      {"design zv-zo --fit --damping 0.35", 1, "fitted ZV-ZO covers damping ratio <= 0.3"},
+      {"design zv-zo --fit --damping 0.35", 1, "covers damping ratio <= 0.3, got 0.35; beyond it use the solver: the spec zv-zo without fit"},
       {"shape --input /nonexistent.csv --output - --sample-time 0.01 --cable-length 5", 2, "cannot read '/nonexistent.csv'"},
       {"shape --input - --output - --sample-time 0 --cable-length 5 < /dev/null", 2, "--sample-time: must be a finite number > 0, got 0"},
       {"shape --input /dev/null --output /nonexistent-dir/x.csv --sample-time 0.01 --frequency 1", 2, "empty input"},

@@ -119,14 +119,27 @@ def mode(frequency: Optional[float] = None, damping: float = 0.0, *, period: Opt
 
 
 def _with_keys(spec: str, keys: dict) -> str:
-    """`spec` with keyword arguments appended as spec keys (None and False left out, True as a
-    flag); the library rejects keys the shaper does not have, so an argument that does not apply
-    raises ValueError."""
+    """`spec` with keyword arguments appended as spec keys: None (the key's default; for n,
+    automatic) and False are left out, True is a flag, numbers are written in full precision and
+    the one word a count takes is "auto". The library rejects keys the shaper does not have, so an
+    argument that does not apply raises ValueError; a value of another type raises TypeError."""
+    import numbers
     items = []
     for key, value in keys.items():
         if value is None or value is False:
             continue
-        items.append(key if value is True else f"{key}={value if isinstance(value, str) else repr(value)}")
+        if value is True:
+            items.append(key)
+        elif isinstance(value, str):
+            if value.strip() != "auto":
+                raise TypeError(f"{key} must be a number (or 'auto' for an impulse count), got the string {value!r}")
+            items.append(f"{key}=auto")
+        elif isinstance(value, numbers.Integral):
+            items.append(f"{key}={int(value)}")
+        elif isinstance(value, numbers.Real):
+            items.append(f"{key}={float(value)!r}")
+        else:
+            raise TypeError(f"{key} must be a number, got {type(value).__name__} {value!r}")
     if not items:
         return spec
     return spec + ("," if ":" in spec else ":") + ",".join(items)

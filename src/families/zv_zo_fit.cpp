@@ -22,8 +22,8 @@ double horner(const double (&c)[N], double z) {
 Shaper zv_zo(const Mode& mode) {
   const double z = mode.damping();
   if (z > kZvZoMaxDamping)
-    throw DesignError(fmt::format("zv-zo: the fitted ZV-ZO covers damping ratio <= {}, got {}; use "
-                                  "design_zv_zo() (the solver) beyond it", kZvZoMaxDamping, z));
+    throw DesignError(fmt::format("zv-zo: the fitted ZV-ZO (zv-zo:fit) covers damping ratio <= {}, got {}; "
+                                  "beyond it use the solver: the spec zv-zo without fit (C++ design_zv_zo())", kZvZoMaxDamping, z));
   const double t2 = horner(kZvZoT2, z), t3 = horner(kZvZoT3, z);
   const double a1 = t2 / t3;  // makes A2 t2 + A3 t3 = t2 - a1 t3 = 0 exactly (seed eq 4)
   const double tau = mode.period();

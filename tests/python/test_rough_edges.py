@@ -77,6 +77,20 @@ def test_arguments_that_do_not_apply_raise():
         inshape.OperatorFilter(0.01, inshape.Mode(1.0), inshape.design("zv"), bogus=1)
 
 
+
+def test_spec_key_arguments_are_numbers_or_auto():
+    # A string that is not "auto" was passed into the spec text as is (vtol='0.1' gave "got ''0.1''").
+    with pytest.raises(TypeError, match="vtol must be a number .*got the string '0.1'"):
+        inshape.design("ei", vtol="0.1")
+    with pytest.raises(TypeError, match="vtol must be a number, got list"):
+        inshape.design("ei", vtol=[0.1])
+    # numpy scalars are written in full precision: the same shaper as the spec string
+    assert inshape.design("ei", vtol=np.float64(0.02)) == inshape.design("ei:vtol=0.02")
+    assert inshape.design("zvdn", n=np.int64(3)) == inshape.design("zvdn:n=3")
+    assert inshape.design("si-zo", insensitivity=0.3, n="auto") == inshape.design("si-zo:insensitivity=0.3")
+    # None is the key's default
+    assert inshape.design("ei", vtol=None) == inshape.design("ei")
+
 # --- docstrings ---------------------------------------------------------------------------------
 
 def _doc_body(obj):

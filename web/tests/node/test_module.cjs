@@ -166,8 +166,7 @@ test('OperatorFilter: predicted stop, retune, estop', () => {
 test('errors arrive as JS Error with the library message', () => {
   const cliError = (args) => spawnSync(cli, args, { encoding: 'utf8' }).stderr;
   for (const [spec, mode, args] of [['nosuch', { frequency_hz: 1 }, ['--frequency', '1']],
-                                    ['ei:vtol=2', { frequency_hz: 1 }, ['--frequency', '1']],
-                                    ['zv', { frequency_hz: -1 }, ['--frequency=-1']]]) {
+                                    ['ei:vtol=2', { frequency_hz: 1 }, ['--frequency', '1']]]) {
     assert.throws(() => M.design(spec, mode), (e) => {
       assert.ok(e instanceof Error);
       assert.ok(e.message.length > 10);
@@ -175,6 +174,9 @@ test('errors arrive as JS Error with the library message', () => {
       return true;
     });
   }
+  // A bad mode: the library's message (the CLI's option check says the same with the option's name).
+  assert.throws(() => M.design('zv', { frequency_hz: -1 }), /frequency \[Hz\] must be a finite number > 0, got -1/);
+  assert.ok(cliError(['design', 'zv', '--frequency=-1']).includes('--frequency: must be a finite number > 0, got -1'));
   assert.throws(() => M.design('zv', {}), /exactly one of frequency_hz, period_s, cable_length_m/);
   assert.throws(() => M.residual_vibration({ amplitudes: [1], times: [0, 1] }, [1], 0), /1 amplitudes but 2 times/);
   assert.throws(() => new M.OperatorFilter({ accel_spec: 'zv', mode: { frequency_hz: 1 }, sample_time_s: 0 }), Error);
