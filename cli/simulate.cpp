@@ -34,8 +34,10 @@ void add_simulate(CLI::App& app, Emit emit) {
       ->capture_default_str()
       ->check(number_in(0, 1e6));
   cmd->add_option("--accel-shaper", args->accel, "acceleration shaper spec (inshape design --list)")->capture_default_str();
-  cmd->add_option("--decel-shaper", args->decel, "deceleration shaper spec ('same': the acceleration shaper)")->capture_default_str();
-  cmd->add_flag("--estop", args->estop, "unshaped deceleration (E-stop)");
+  auto* decel = cmd->add_option("--decel-shaper", args->decel, "deceleration shaper spec ('same': the acceleration shaper)")
+                    ->capture_default_str();
+  // --estop leaves the deceleration unshaped, so a deceleration shaper with it would be ignored.
+  cmd->add_flag("--estop", args->estop, "unshaped deceleration (E-stop)")->excludes(decel);
   cmd->add_option("--csv", args->csv, "write the time series t,v,trolley_x,payload_x,angle to this file");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->callback([args, emit] {

@@ -135,6 +135,7 @@ TEST(CliErrors, Shape) {
   const Files f;
   check(f, {
       {"shape --input CRLF --output OUT --sample-time 0", "--sample-time", "> 0"},
+      {"shape --input CRLF --output OUT --sample-time 0.01 --frequency 1 --estop --decel-shaper zv-zo", "--estop", "excludes"},
       {"shape --input CRLF --output OUT --sample-time abc --frequency 1", "--sample-time", "number"},
       {"shape --input CRLF --output OUT --sample-time 0.01 --frequency 0", "--frequency", "> 0"},
       {"shape --input CRLF --output OUT --sample-time 0.01 --frequency 1 --damping 2", "--damping", "[0, 1)"},
@@ -159,6 +160,7 @@ TEST(CliErrors, Simulate) {
   const Files f;
   check(f, {
       {"simulate --cable-length 0", "--cable-length", "> 0"},
+      {"simulate --estop --decel-shaper zv-zo", "--estop", "excludes"},
       {"simulate --cable-length x", "--cable-length", "number"},
       {"simulate --gravity -1", "--gravity", "> 0"},
       {"simulate --damping 1", "--damping", "[0, 1)"},
