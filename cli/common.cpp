@@ -100,6 +100,15 @@ static std::string capped(const Insensitivity& i) {
   return i.upper_capped ? "  (capped: V <= vtol up to the search limit, 10x the mode; I is at least this)" : "";
 }
 
+// "I(5 %)  width  [lo, hi] Hz", or, when V at the mode itself is above the tolerance, that there is
+// no such band (the width is 0 and its edges would be meaningless).
+static std::string insensitivity_line(const Insensitivity& i, double v_at_design) {
+  const std::string label = fmt::format("I({:g} %)", 100 * i.vtol);
+  if (!(i.width > 0) && v_at_design > i.vtol)
+    return fmt::format("  {:<23}none: V at the mode ({:.4g} %) is above {:g} %\n", label, 100 * v_at_design, 100 * i.vtol);
+  return fmt::format("  {:<23}{:.6f}  [{:.6g}, {:.6g}] Hz{}\n", label, i.width, i.lower_hz, i.upper_hz, capped(i));
+}
+
 std::string report_text(const ShaperReport& r, const std::string& title) {
   std::string out = fmt::format("{}: mode {:.6g} Hz (period {:.6g} s), damping {:g}\n", title,
                                 r.design.frequency_hz(), r.design.period(), r.design.damping());
@@ -112,11 +121,8 @@ std::string report_text(const ShaperReport& r, const std::string& title) {
   out += fmt::format("  overtravel xbar+       {:.6f} (seed eq 2)\n", no_negative_zero(r.normalized_overtravel, 6));
   out += fmt::format("  V at design            {:.3e} ({:.4f} %)\n", r.residual_vibration_at_design,
                      100 * r.residual_vibration_at_design);
-  out += fmt::format("  I(5 %)                 {:.6f}  [{:.6g}, {:.6g}] Hz{}\n", r.insensitivity_5pct.width,
-                     r.insensitivity_5pct.lower_hz, r.insensitivity_5pct.upper_hz, capped(r.insensitivity_5pct));
-  if (r.insensitivity.vtol != 0.05)
-    out += fmt::format("  I({:g} %)               {:.6f}  [{:.6g}, {:.6g}] Hz{}\n", 100 * r.insensitivity.vtol,
-                       r.insensitivity.width, r.insensitivity.lower_hz, r.insensitivity.upper_hz, capped(r.insensitivity));
+  out += insensitivity_line(r.insensitivity_5pct, r.residual_vibration_at_design);
+  if (r.insensitivity.vtol != 0.05) out += insensitivity_line(r.insensitivity, r.residual_vibration_at_design);
   out += fmt::format("  partial sums           max {:.6g}, min {:.6g}\n", no_negative_zero(r.max_partial_sum, 12),
                      no_negative_zero(r.min_partial_sum, 12));
   return out;

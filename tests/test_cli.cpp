@@ -78,6 +78,21 @@ TEST(Cli, AnalyzeSeedZvZo) {
   EXPECT_NEAR(j["max_partial_sum"].get<double>(), 1.8164, 1e-12);
 }
 
+// A shaper whose V at the mode is above the tolerance has no insensitivity band: the text says so
+// instead of "0.000000 [1, 1] Hz"; and the I lines stay aligned for any tolerance.
+TEST(Cli, InsensitivityTextWhenThereIsNoBand) {
+  CliRun r = run_cli("analyze --amplitudes 1 --times 0 --frequency 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("  I(5 %)                 none: V at the mode (100 %) is above 5 %\n"), std::string::npos) << r.out;
+  r = run_cli("design ei --vtol 0.02 --frequency 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::size_t a = r.out.find("  I(5 %)"), b = r.out.find("  I(2 %)");
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  // the figures start in the same column
+  EXPECT_EQ(r.out.find_first_not_of(' ', a + 8) - a, r.out.find_first_not_of(' ', b + 8) - b) << r.out;
+}
+
 TEST(Cli, NumericalDesigns) {
   CliRun r = run_cli("design zv-zo --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
