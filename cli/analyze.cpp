@@ -1,6 +1,9 @@
 // `inshape analyze --amplitudes ... --times ... | --input FILE`: the report for any shaper typed in
 // or saved (JSON from `design --json`, or CSV `amplitude,time`: impulse lists longer than the
 // shell's argument limit).
+#include <iostream>
+#include <sstream>
+
 #include <fmt/format.h>
 
 #include "common.hpp"
@@ -23,7 +26,7 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
   cmd->add_option("--amplitudes", args->amplitudes, "impulse amplitudes A1,A2,... (with --times)");
   cmd->add_option("--times", args->times, "impulse times T1,T2,... [s], T1 = 0, non-decreasing (with --amplitudes)");
   cmd->add_option("--input", args->input,
-                  "the shaper from a file instead: JSON as `design --json` writes it, or CSV lines amplitude,time [s]");
+                  "the shaper from a file instead ('-': stdin): JSON as `design --json` writes it, or CSV lines amplitude,time [s]");
   args->mode.add_to(*cmd);
   cmd->add_option("--vtol", args->vtol, "vibration tolerance for I(Vtol), 0 < V < 1")
       ->capture_default_str()
@@ -32,10 +35,26 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->callback([cmd, args, emit] {
     Mode mode = args->mode.mode();
+    // The file (or stdin for '-') is read once: a FIFO or a pipe cannot be read twice.
+    std::string text;
+    const std::string source = args->input == "-" ? std::string("stdin") : args->input;
+    if (cmd->count("--input") > 0) {
+      if (args->input == "-") {
+        std::stringstream ss;
+        ss << std::cin.rdbuf();
+        text = ss.str();
+      } else {
+        try {
+          text = read_shaper_file_text(args->input);
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(fmt::format("--input {}", e.what()));
+        }
+      }
+    }
     // A shaper file from `design --json` records its design mode: analysed there unless a mode is given.
     const bool mode_given = args->mode.frequency_hz || args->mode.period_s || args->mode.cable_length_m;
     if (!mode_given && cmd->count("--input") > 0)
-      if (const std::optional<RecordedMode> file = recorded_mode(args->input))
+      if (const std::optional<RecordedMode> file = recorded_mode_from_text(text))
         mode = Mode(file->mode.frequency_hz(), cmd->count("--damping") > 0 ? args->mode.damping : file->mode.damping());
     const bool has_a = cmd->count("--amplitudes") > 0, has_t = cmd->count("--times") > 0;
     const bool listed = has_a || has_t;
@@ -57,7 +76,7 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
                                    }()
                                  : [&] {
                                      try {
-                                       return read_shaper_file(args->input, mode);
+                                       return shaper_from_text(text, mode, source);
                                      } catch (const std::invalid_argument& e) {
                                        throw std::invalid_argument(fmt::format("--input {}", e.what()));
                                      }

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include <filesystem>
+
 #include <fmt/format.h>
 
 #include "parse.hpp"
@@ -74,6 +76,9 @@ Mode ModeOptions::mode() const {
 
 void warn_if_recorded_mode_differs(const std::string& spec, const Mode& mode, const std::string& command) {
   if (spec.empty() || spec[0] != '@') return;
+  // Only a regular file is opened a second time: a FIFO was consumed by the shaper's own read.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(spec.substr(1), ec)) return;
   const std::optional<RecordedMode> file = recorded_mode(spec.substr(1));
   if (!file || !file->times_in_seconds) return;
   if (std::abs(file->mode.frequency_hz() / mode.frequency_hz() - 1.0) <= 1e-3) return;

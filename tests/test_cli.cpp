@@ -21,6 +21,7 @@
 using inshape_test::CliRun;
 using inshape_test::contains;
 using inshape_test::run_cli;
+using inshape_test::run_shell;
 
 namespace {
 
@@ -91,6 +92,35 @@ TEST(Cli, InsensitivityTextWhenThereIsNoBand) {
   ASSERT_NE(b, std::string::npos);
   // the figures start in the same column
   EXPECT_EQ(r.out.find_first_not_of(' ', a + 8) - a, r.out.find_first_not_of(' ', b + 8) - b) << r.out;
+}
+
+// A shaper file is read once: from stdin ('-') and from a FIFO, analyze gives the report it gives for
+// the regular file (at the file's recorded mode), and @FIFO in simulate does not hang on the
+// recorded-mode check.
+TEST(Cli, ShaperFileFromStdinAndFifo) {
+  const std::string dir = testing::TempDir() + "inshape_shaper_fifo_" + std::to_string(getpid());
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  const std::string file = dir + "/sizo.json", fifo = dir + "/fifo";
+  ASSERT_EQ(run_cli("design si-zo:insensitivity=0.2 --cable-length 5 --json > " + file).exit_code, 0);
+  const CliRun plain = run_cli("analyze --input " + file);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_NE(plain.out.find("mode 0.222893 Hz"), std::string::npos) << plain.out;  // the recorded mode
+  const CliRun piped = run_shell("cat " + file + " | " + INSHAPE_CLI + " analyze --input -");
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(piped.out, plain.out);
+  const std::string writer = "mkfifo " + fifo + " && (cat " + file + " > " + fifo + " &) && timeout 20 " + INSHAPE_CLI;
+  const CliRun from_fifo = run_shell(writer + " analyze --input " + fifo);
+  ASSERT_EQ(from_fifo.exit_code, 0) << from_fifo.err;
+  EXPECT_EQ(from_fifo.out, plain.out);
+  const CliRun sim_file = run_cli("simulate --cable-length 5 --decel-shaper @" + file + " --json");
+  ASSERT_EQ(sim_file.exit_code, 0) << sim_file.err;
+  const CliRun sim_fifo = run_shell("rm -f " + fifo + " && " + writer + " simulate --cable-length 5 --decel-shaper @" + fifo + " --json");
+  ASSERT_EQ(sim_fifo.exit_code, 0) << sim_fifo.err;  // 124 would be the timeout: a second open of the FIFO
+  EXPECT_EQ(sim_fifo.out.substr(0, 200), sim_file.out.substr(0, 200));
+  const CliRun empty = run_shell(std::string("printf '' | ") + INSHAPE_CLI + " analyze --input -");
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.err.find("--input stdin: the file is empty"), std::string::npos) << empty.err;
+  std::system(("rm -rf " + dir).c_str());
 }
 
 TEST(Cli, NumericalDesigns) {

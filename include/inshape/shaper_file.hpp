@@ -26,7 +26,11 @@ INSHAPE_API Shaper load_shaper_file(const std::string& path, const Mode& mode);
 // CRLF line ends are accepted. Errors name `source` and the line.
 INSHAPE_API Shaper shaper_from_csv(std::string_view csv_text, std::string_view source = "shaper CSV");
 // A shaper file in either form: JSON when the first non-blank character is '{', else CSV.
+// shaper_from_text is the same for text already read (stdin, or a FIFO that can be read only once).
 INSHAPE_API Shaper read_shaper_file(const std::string& path, const Mode& mode);
+INSHAPE_API Shaper shaper_from_text(std::string_view text, const Mode& mode, std::string_view source);
+// The whole file as text (throws std::invalid_argument naming the path when it cannot be read).
+INSHAPE_API std::string read_shaper_file_text(const std::string& path);
 // The mode a JSON shaper file records (`design --json` writes "frequency_hz" and "damping"), or
 // nothing (CSV, no such key, unreadable). For analysing the shaper at its own design mode, and
 // warning when it is applied to another one with "times_unit": "s" (its times do not retune).
@@ -35,6 +39,7 @@ struct RecordedMode {
   bool times_in_seconds = true;
 };
 INSHAPE_API std::optional<RecordedMode> recorded_mode(const std::string& path);
+INSHAPE_API std::optional<RecordedMode> recorded_mode_from_text(std::string_view text);
 
 // The file form of a shaper: {"amplitudes": [...], "times": [...], "times_unit": "s"}.
 INSHAPE_API std::string shaper_to_json(const Shaper& shaper);

@@ -111,25 +111,29 @@ Shaper shaper_from_csv(std::string_view text, std::string_view source) {
   }
 }
 
-Shaper read_shaper_file(const std::string& path, const Mode& mode) {
+// Read once: the path may be a FIFO or a pipe, which cannot be read twice.
+std::string read_shaper_file_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) invalid(fmt::format("{}: cannot read the file", path));
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
-  const std::size_t first = text.find_first_not_of(" \t\r\n", text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
-  if (first == std::string::npos)
-    invalid(fmt::format("{}: the file is empty (expected JSON as `design --json` writes it, or CSV lines 'amplitude,time')", path));
-  if (first != std::string::npos && text[first] == '{') return shaper_from_json(text, mode, path);
-  return shaper_from_csv(text, path);
+  return ss.str();
 }
 
-std::optional<RecordedMode> recorded_mode(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+Shaper shaper_from_text(std::string_view text, const Mode& mode, std::string_view source) {
+  const std::size_t first = text.find_first_not_of(" \t\r\n", text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
+  if (first == std::string::npos)
+    invalid(fmt::format("{}: the file is empty (expected JSON as `design --json` writes it, or CSV lines 'amplitude,time')", source));
+  if (text[first] == '{') return shaper_from_json(text, mode, source);
+  return shaper_from_csv(text, source);
+}
+
+Shaper read_shaper_file(const std::string& path, const Mode& mode) {
+  return shaper_from_text(read_shaper_file_text(path), mode, path);
+}
+
+std::optional<RecordedMode> recorded_mode_from_text(std::string_view text) {
+  const nlohmann::json j = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
   if (!j.is_object() || !j.contains("frequency_hz") || !j["frequency_hz"].is_number()) return std::nullopt;
   const double f = j["frequency_hz"].get<double>();
   const double zeta = j.contains("damping") && j["damping"].is_number() ? j["damping"].get<double>() : 0.0;
@@ -138,6 +142,14 @@ std::optional<RecordedMode> recorded_mode(const std::string& path) {
   } catch (const std::invalid_argument&) {
     return std::nullopt;  // a recorded mode out of range: the shaper itself may still be read
   }
+}
+
+std::optional<RecordedMode> recorded_mode(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return recorded_mode_from_text(ss.str());
 }
 
 std::string shaper_to_json(const Shaper& shaper) {
