@@ -683,7 +683,9 @@
       return JSON.parse(JSON.stringify({
         page: 'designer', version: M.version, inputs: {...state, shapers: state.shapers.slice()},
         mode: m.error ? null : m.mode, mode_error: m.error || null,
-        pending: rows.some(r => r && r.pending),
+        // An input event already in `state` but not yet through update() (it runs in the next
+        // animation frame) is pending work too: without it a test could read the old designs.
+        pending: frameQueued || rows.some(r => r && r.pending),
         designs: rows.map(r => ({spec: r.spec, pending: r.pending, error: r.error, result: r.result})),
         plots: plotStats, plot_canvas: Object.fromEntries(Object.keys(charts).map(k => [k, canvasHash(k)])),
         render_count: renderCount, hash: location.hash,
