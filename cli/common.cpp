@@ -24,8 +24,10 @@ static std::string range_words(double lo, double hi, bool lo_open, bool hi_open)
   return fmt::format("a number in {}{:g}, {:g}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
 }
 
-CLI::Validator number_in(double lo, double hi, bool lo_open, bool hi_open) {
-  const std::string words = range_words(lo, hi, lo_open, hi_open);
+// A CLI11 check that parses the text as a number and accepts it when `ok`; otherwise the message
+// "must be <words>, got <text>" (CLI11 prefixes the option's name).
+template <typename Ok>
+static CLI::Validator number_check(std::string words, Ok ok) {
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         double v = 0.0;
@@ -34,26 +36,20 @@ CLI::Validator number_in(double lo, double hi, bool lo_open, bool hi_open) {
         } catch (const std::invalid_argument&) {
           return fmt::format("must be {}, got '{}'", words, text);
         }
-        const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-        return ok ? std::string() : fmt::format("must be {}, got {}", words, text);
+        return ok(v) ? std::string() : fmt::format("must be {}, got {}", words, text);
       },
       words);
 }
 
+CLI::Validator number_in(double lo, double hi, bool lo_open, bool hi_open) {
+  return number_check(range_words(lo, hi, lo_open, hi_open),
+                      [=](double v) { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); });
+}
+
 CLI::Validator integer_in(long long lo, long long hi) {
-  const std::string words = fmt::format("an integer in [{}, {}]", lo, hi);
-  return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        double v = 0.0;
-        try {
-          v = parse_number(text, "value");
-        } catch (const std::invalid_argument&) {
-          return fmt::format("must be {}, got '{}'", words, text);
-        }
-        const bool ok = v == std::floor(v) && v >= static_cast<double>(lo) && v <= static_cast<double>(hi);
-        return ok ? std::string() : fmt::format("must be {}, got {}", words, text);
-      },
-      words);
+  return number_check(fmt::format("an integer in [{}, {}]", lo, hi), [=](double v) {
+    return v == std::floor(v) && v >= static_cast<double>(lo) && v <= static_cast<double>(hi);
+  });
 }
 
 void ModeOptions::add_to(CLI::App& app) {
