@@ -31,6 +31,16 @@ void expect_same_shaper(const Shaper& a, const Shaper& b, double tol) {
   }
 }
 
+// The JSON spec reader's message for `text`, or "<accepted>".
+std::string spec_json_error(const std::string& text) {
+  try {
+    design_spec_from_json(text);
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  return std::string("<accepted>");
+}
+
 }  // namespace
 
 TEST(Design, ZvZoReproducesSeedEquation6) {
@@ -306,14 +316,7 @@ TEST(Design, ImpulsesIsOptionalWithoutSentinel) {
 }
 
 TEST(DesignSpecJson, ImpulsesAutoOrARealCount) {
-  auto message = [](const std::string& text) {
-    try {
-      design_spec_from_json(text);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("<accepted>");
-  };
+  const auto message = spec_json_error;
   EXPECT_FALSE(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}]})").impulses.has_value());
   EXPECT_FALSE(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "impulses": "auto"})").impulses.has_value());
   EXPECT_EQ(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "impulses": 5})").impulses, 5);
@@ -344,7 +347,9 @@ TEST(Design, ProgressCallbackFollowsTheMultiStart) {
     EXPECT_EQ(p.starts_done, i == 0 || seen[i - 1].impulses != p.impulses ? 1 : seen[i - 1].starts_done + 1) << i;
     if (i + 1 == seen.size() || seen[i + 1].impulses != p.impulses) {
       EXPECT_EQ(p.starts_done, p.starts) << i;
-      if (i + 1 < seen.size()) EXPECT_GT(seen[i + 1].impulses, p.impulses);
+      if (i + 1 < seen.size()) {
+        EXPECT_GT(seen[i + 1].impulses, p.impulses);
+      }
     }
   }
   EXPECT_EQ(seen.back().impulses, r.impulse_table.back().impulses);
@@ -384,14 +389,7 @@ TEST(DesignSpecJson, ParsesEveryField) {
 }
 
 TEST(DesignSpecJson, ErrorsNameTheKey) {
-  auto message = [](const std::string& text) {
-    try {
-      design_spec_from_json(text);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("<accepted>");
-  };
+  const auto message = spec_json_error;
   EXPECT_NE(message("{").find("not valid JSON"), std::string::npos);
   EXPECT_NE(message("77e777").find("not valid JSON"), std::string::npos);  // found by fuzz_design_spec
   EXPECT_NE(message("[]").find("top level must be a JSON object"), std::string::npos);
@@ -423,14 +421,18 @@ TEST(Design, BoundedClassesCannotCheatEquation5WithClusters) {
       EXPECT_LE(std::abs(run), 1.0 + (s[j].time - s[i].time) * 3.0 + 1e-9) << "impulses " << i << ".." << j;
     }
     // No near-coincident pair acting as an impulse beyond eq 5 (the reported +1/+1 pairs 5 ms apart).
-    if (s[i + 1].time - s[i].time < 0.02) EXPECT_LE(std::abs(s[i].amplitude + s[i + 1].amplitude), 1.08 + 1e-9) << i;
+    if (s[i + 1].time - s[i].time < 0.02) {
+      EXPECT_LE(std::abs(s[i].amplitude + s[i + 1].amplitude), 1.08 + 1e-9) << i;
+    }
   }
   EXPECT_LT(residual_vibration(s, Mode(1.0)), 1e-9);
   EXPECT_NEAR(s.normalized_overtravel(1.0), 0.0, 1e-9);
   // What automatic n may legitimately find: a shaper no longer than ZV-ZO (n = 3 is among the
   // counts tried); a shorter one only with more real impulses.
   EXPECT_LE(automatic.duration_s, 0.7902 + 1e-4);
-  if (automatic.duration_s < 0.7902 - 1e-4) EXPECT_GT(automatic.impulses, 3);
+  if (automatic.duration_s < 0.7902 - 1e-4) {
+    EXPECT_GT(automatic.impulses, 3);
+  }
 
   spec.impulses = 3;  // the same spec with three impulses: ZV-ZO, seed eq 6
   const DesignResult three = design(spec);
@@ -524,14 +526,7 @@ TEST(Design, SameModeAgainInsideAZeroVibrationRangeIsMerged) {
 }
 
 TEST(DesignSpecJson, RejectsKeysThatDoNotApplyAndDuplicates) {
-  auto message = [](const std::string& text) {
-    try {
-      design_spec_from_json(text);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("<accepted>");
-  };
+  const auto message = spec_json_error;
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "max_duration_s": 2})").find("max_duration_s needs"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "negative_amplitude": 0.5})").find("negative_amplitude needs"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "amplitudes": "bounded", "negative_amplitude": 0.5})")
