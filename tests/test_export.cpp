@@ -127,6 +127,19 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
                 dir.string()).exit_code, 0);
 }
 
+// `file` in `dir` equals tests/golden/`file` (INSHAPE_UPDATE_GOLDEN=1 rewrites the golden file instead).
+void expect_golden(const fs::path& dir, const std::string& file) {
+  const fs::path golden = fs::path(INSHAPE_SOURCE_DIR) / "tests" / "golden" / file;
+  const std::string got = slurp((dir / file).string());
+  ASSERT_FALSE(got.empty()) << file;
+  if (std::getenv("INSHAPE_UPDATE_GOLDEN")) {
+    std::ofstream(golden, std::ios::binary) << got;
+    return;
+  }
+  EXPECT_EQ(got, slurp(golden.string())) << file << " differs from tests/golden/" << file
+                                         << " (INSHAPE_UPDATE_GOLDEN=1 ctest -R Export rewrites it after review)";
+}
+
 // Golden files: the exported ST and PLCopen XML for one configuration. A change in the printer or
 // in the digitized tables shows up here as a diff to review.
 TEST(Export, StructuredTextAndPlcOpenMatchGoldenFiles) {
@@ -134,17 +147,7 @@ TEST(Export, StructuredTextAndPlcOpenMatchGoldenFiles) {
   const inshape_test::CliRun r = cli("export --format st --accel-shaper zv --decel-shaper zv-zo:fit --frequency 0.5 --sample-time 0.05 "
                     "--name CraneSway --output " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const fs::path golden = fs::path(INSHAPE_SOURCE_DIR) / "tests" / "golden";
-  for (const char* f : {"CraneSway.st", "CraneSway.xml", "CraneSway_test.st"}) {
-    const std::string got = slurp((dir / f).string());
-    ASSERT_FALSE(got.empty()) << f;
-    if (std::getenv("INSHAPE_UPDATE_GOLDEN")) {
-      std::ofstream(golden / f, std::ios::binary) << got;
-      continue;
-    }
-    EXPECT_EQ(got, slurp((golden / f).string())) << f << " differs from tests/golden/" << f
-                                      << " (INSHAPE_UPDATE_GOLDEN=1 ctest -R Export rewrites it after review)";
-  }
+  for (const char* f : {"CraneSway.st", "CraneSway.xml", "CraneSway_test.st"}) expect_golden(dir, f);
   // The TcUnit test suite of the same configuration (tests/python/test_export_st.py runs it and checks
   // that it carries the portable bench's vectors).
   const fs::path tc_dir = fresh_dir("st_tcunit");
@@ -153,16 +156,7 @@ TEST(Export, StructuredTextAndPlcOpenMatchGoldenFiles) {
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_FALSE(fs::exists(tc_dir / "CraneSway_test.st"));
   EXPECT_EQ(slurp((tc_dir / "CraneSway.st").string()), slurp((dir / "CraneSway.st").string()));
-  {
-    const char* f = "FB_CraneSway_Test.st";
-    const std::string got = slurp((tc_dir / f).string());
-    ASSERT_FALSE(got.empty()) << f;
-    if (std::getenv("INSHAPE_UPDATE_GOLDEN"))
-      std::ofstream(golden / f, std::ios::binary) << got;
-    else
-      EXPECT_EQ(got, slurp((golden / f).string())) << f << " differs from tests/golden/" << f
-                                                   << " (INSHAPE_UPDATE_GOLDEN=1 ctest -R Export rewrites it after review)";
-  }
+  expect_golden(tc_dir, "FB_CraneSway_Test.st");
   fs::remove_all(tc_dir);
   // The XML carries the ST body and the block interface.
   const std::string xml = slurp((dir / "CraneSway.xml").string());
@@ -222,7 +216,6 @@ TEST(Export, WritesThroughSymlinksAndLeavesNoTemporaries) {
 // clamping drive limits.
 TEST(Export, HoistingCAndClampingStMatchGoldenFiles) {
   const fs::path dir = fresh_dir("golden2");
-  const fs::path golden = fs::path(INSHAPE_SOURCE_DIR) / "tests" / "golden";
   const inshape_test::CliRun a = cli("export --format c --accel-shaper zv --decel-shaper zv-zo --cable-length 4 "
                                      "--cable-length-range 2:8 --sample-time 0.05 --name hoist_crane --output " + dir.string());
   ASSERT_EQ(a.exit_code, 0) << a.err;
@@ -233,16 +226,8 @@ TEST(Export, HoistingCAndClampingStMatchGoldenFiles) {
                                      "--cable-length-range 2:8 --sample-time 0.05 --name HoistSway --output " + dir.string());
   ASSERT_EQ(c.exit_code, 0) << c.err;
   for (const char* f : {"hoist_crane.h", "hoist_crane.c", "hoist_crane_test.c", "ClampSway.st", "HoistSway.st", "HoistSway.xml",
-                        "HoistSway_test.st"}) {
-    const std::string got = slurp((dir / f).string());
-    ASSERT_FALSE(got.empty()) << f;
-    if (std::getenv("INSHAPE_UPDATE_GOLDEN")) {
-      std::ofstream(golden / f, std::ios::binary) << got;
-      continue;
-    }
-    EXPECT_EQ(got, slurp((golden / f).string())) << f << " differs from tests/golden/" << f
-                                                 << " (INSHAPE_UPDATE_GOLDEN=1 ctest -R Export rewrites it after review)";
-  }
+                        "HoistSway_test.st"})
+    expect_golden(dir, f);
   fs::remove_all(dir);
 }
 
