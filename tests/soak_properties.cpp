@@ -40,6 +40,7 @@
 #include "inshape/error.hpp"
 #include "inshape/families.hpp"
 #include "inshape/named_designs.hpp"
+#include "support/random.hpp"
 
 using namespace inshape;
 
@@ -47,13 +48,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Random {
-  std::mt19937_64 engine;
-  explicit Random(std::uint64_t seed) : engine(seed) {}
-  double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(engine() >> 11) * 0x1.0p-53; }
-  double log_uniform(double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); }
-  int integer(int lo, int hi) { return lo + static_cast<int>(engine() % static_cast<std::uint64_t>(hi - lo + 1)); }
-};
+using inshape_test::Random;
 
 // Singer & Seering residual vibration (reference/shapers.md), written out independently of
 // analysis.cpp: V = exp(-zeta w t_n) |sum A_i exp(zeta w t_i) exp(j w_d t_i)|, at frequency f [Hz].

@@ -12,19 +12,14 @@
 #include "inshape/design.hpp"
 #include "inshape/error.hpp"
 #include "inshape/families.hpp"
+#include "support/random.hpp"
 #include "inshape/filter.hpp"
 
 using namespace inshape;
 
 namespace {
 
-struct Random {
-  std::mt19937_64 engine;
-  explicit Random(std::uint64_t seed) : engine(seed) {}
-  double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(engine() >> 11) * 0x1.0p-53; }
-  double log_uniform(double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); }
-  int integer(int lo, int hi) { return lo + static_cast<int>(engine() % static_cast<std::uint64_t>(hi - lo + 1)); }
-};
+using inshape_test::Random;
 
 Mode random_mode(Random& r) { return Mode(r.log_uniform(0.01, 100.0), r.uniform(0.0, 0.3)); }
 
