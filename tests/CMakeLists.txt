@@ -48,7 +48,8 @@ endif()
 inshape_test(test_design_maps)
 target_include_directories(test_design_maps PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the map data (internal)
 target_link_libraries(test_design_maps PRIVATE fmt::fmt)
-target_compile_definitions(test_design_maps PRIVATE INSHAPE_ANCHORS_CSV="${PROJECT_SOURCE_DIR}/scripts/design_map_anchors.csv")
+target_compile_definitions(test_design_maps PRIVATE INSHAPE_ANCHORS_CSV="${PROJECT_SOURCE_DIR}/scripts/design_map_anchors.csv"
+                                                   INSHAPE_MULTISTART_CSV="${PROJECT_SOURCE_DIR}/bench/design_grid_multistart.csv")
 inshape_test(test_spec)
 
 if(INSHAPE_BUILD_CLI)

@@ -187,6 +187,42 @@ TEST(DesignMaps, MapPathNoWorseThanMultiStartOffGrid) {
   }
 }
 
+// The cells where the map path's SI-ZO polishes stall (src/design/designer.cpp, Stall): every
+// corner's start for the count the map predicts shortest fails there, and at I 0.26375 zeta 0.07
+// only a slow polish certifies the 6-impulse shaper (the stalled start's second, patient polish).
+// The multi-start takes 4-5 s per cell, so its durations are read from the committed bench
+// reference (bench/design_grid_multistart.csv, computed by inshape_design_grid at 0.2229 Hz).
+TEST(DesignMaps, MapPathNoWorseThanMultiStartWherePolishesStall) {
+  std::ifstream in(INSHAPE_MULTISTART_CSV);
+  ASSERT_TRUE(in) << INSHAPE_MULTISTART_CSV;
+  const struct {
+    double insensitivity, damping;
+  } cases[] = {{0.26375, 0.07}, {0.50750, 0.03}, {0.26375, 0.03}, {0.31250, 0.07}};
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  for (const auto& c : cases) {
+    SCOPED_TRACE(fmt::format("si-zo I {} zeta {}", c.insensitivity, c.damping));
+    const std::string key = fmt::format("si-zo,{:.5f},{:.3f},", c.insensitivity, c.damping);
+    const auto row = std::find_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.rfind(key, 0) == 0; });
+    ASSERT_NE(row, lines.end()) << key;
+    // Columns: family, I, zeta, path, n, duration, wall_ms, cpu_ms, multistart_n, multistart_duration, ...
+    std::vector<std::string> cols;
+    for (std::size_t at = 0, next; at <= row->size(); at = next + 1) {
+      next = row->find(',', at);
+      if (next == std::string::npos) next = row->size();
+      cols.push_back(row->substr(at, next - at));
+    }
+    ASSERT_GE(cols.size(), 10u);
+    const double multistart = std::stod(cols[9]);
+    const Mode mode(0.2229, c.damping);
+    const DesignResult fast = design(named_spec(maps::Family::kSiZo, mode, c.insensitivity));
+    EXPECT_EQ(fast.solver_path, "map");
+    EXPECT_LE(fast.max_constraint_violation, 1.0);
+    EXPECT_LE(fast.duration_s, multistart * (1 + 1e-6));
+    expect_valid(fast, maps::Family::kSiZo, mode, c.insensitivity);
+  }
+}
+
 // The named entry points take the map path, also for a fixed impulse count (the SI-ZO
 // I = 0.40, n = 6 case), and ZV-ZO polishes the Table I fit to the multi-start's shaper.
 TEST(DesignMaps, NamedDesignsUseTheMaps) {

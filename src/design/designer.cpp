@@ -466,6 +466,8 @@ struct Attempt {
   double objective = INFINITY;
 };
 
+constexpr const char* kStalled = "stopped: constraint violation no longer falling";
+
 std::string status_name(nlopt::result r) {
   switch (r) {
     case nlopt::SUCCESS: return "success";
@@ -498,10 +500,41 @@ struct Counters {
 };
 
 // One SLSQP start with the band exchange loop. The problem's sample set persists across starts.
-// Limits of one start: SLSQP evaluations per solve, and exchange rounds.
+// Limits of one start: SLSQP evaluations per solve, and exchange rounds. `stall`: stop a solve
+// whose constraint violation has stopped falling (Stall below); 0 never stops early.
 struct StartLimits {
   int evaluations = 1000;
   int rounds = kMaxExchangeRounds;
+  int stall = 0;
+};
+
+// A solve that is not getting feasible. Measured on the design-grid bench (docs/performance.md,
+// issue 12, fifth pass): most map-path SI-ZO polishes that fail do not stop by themselves. SLSQP
+// zigzags next to the constraint set, the zero-overtravel equality (seed eq 4) or the band,
+// violated by 1e-6 to 1e-3 for all 250 evaluations, and a third of SI-ZO's evaluations went to
+// such polishes. A polish that certifies is feasible to 1e-6 after a median of 10 evaluations.
+// Rule: after `window` x 2 evaluations, a solve whose smallest constraint violation so far is
+// above kStallViolation and is not below half of what it was `window` evaluations earlier is
+// stopped (NLopt's forced stop), as failed.
+constexpr double kStallViolation = 1e-6;
+struct Stall {
+  int window = 0;  // 0: off
+  double equality = 0.0, inequality = 0.0;  // the current point's worst rows (NLopt evaluates f, then the constraints)
+  bool evaluated = false;
+  std::vector<double> best;  // smallest violation up to each evaluated point
+  // Called at the start of each objective evaluation: records the previous point; true to stop.
+  bool next() {
+    if (window <= 0) return false;
+    if (evaluated) best.push_back(std::min(best.empty() ? INFINITY : best.back(), std::max(equality, inequality)));
+    evaluated = false, equality = 0.0, inequality = 0.0;
+    const std::size_t k = best.size();
+    return k > 2 * static_cast<std::size_t>(window) && best[k - 1] > kStallViolation &&
+           best[k - 1] > 0.5 * best[k - 1 - static_cast<std::size_t>(window)];
+  }
+};
+struct Callback {
+  Problem* problem;
+  Stall stall;
 };
 
 Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, Counters& counters,
@@ -512,24 +545,34 @@ Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, C
     nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(dim));
     opt.set_lower_bounds(problem.lower);
     opt.set_upper_bounds(problem.upper);
+    Callback callback{&problem, Stall{}};
+    callback.stall.window = limits.stall;
     opt.set_min_objective(
         [](unsigned, const double* xv, double* grad, void* data) {
-          return static_cast<Problem*>(data)->objective_value(xv, grad);
+          Callback* c = static_cast<Callback*>(data);
+          if (c->stall.next()) throw nlopt::forced_stop();
+          return c->problem->objective_value(xv, grad);
         },
-        &problem);
+        &callback);
     const int me = problem.equality_count(), mi = problem.inequality_count();
     if (me > 0)
       opt.add_equality_mconstraint(
-          [](unsigned, double* result, unsigned, const double* xv, double* grad, void* data) {
-            static_cast<Problem*>(data)->equalities(xv, result, grad);
+          [](unsigned m, double* result, unsigned, const double* xv, double* grad, void* data) {
+            Callback* c = static_cast<Callback*>(data);
+            c->problem->equalities(xv, result, grad);
+            for (unsigned i = 0; i < m; ++i) c->stall.equality = std::max(c->stall.equality, std::abs(result[i]));
+            c->stall.evaluated = true;
           },
-          &problem, std::vector<double>(static_cast<std::size_t>(me), 1e-13));
+          &callback, std::vector<double>(static_cast<std::size_t>(me), 1e-13));
     if (mi > 0)
       opt.add_inequality_mconstraint(
-          [](unsigned, double* result, unsigned, const double* xv, double* grad, void* data) {
-            static_cast<Problem*>(data)->inequalities(xv, result, grad);
+          [](unsigned m, double* result, unsigned, const double* xv, double* grad, void* data) {
+            Callback* c = static_cast<Callback*>(data);
+            c->problem->inequalities(xv, result, grad);
+            for (unsigned i = 0; i < m; ++i) c->stall.inequality = std::max(c->stall.inequality, result[i]);
+            c->stall.evaluated = true;
           },
-          &problem, std::vector<double>(static_cast<std::size_t>(mi), 1e-12));
+          &callback, std::vector<double>(static_cast<std::size_t>(mi), 1e-12));
     opt.set_xtol_rel(1e-10);
     opt.set_ftol_rel(1e-11);
     opt.set_maxeval(limits.evaluations);
@@ -541,6 +584,8 @@ Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, C
       attempt.status = status_name(r);
     } catch (const nlopt::roundoff_limited&) {
       attempt.status = "roundoff limited";
+    } catch (const nlopt::forced_stop&) {
+      attempt.status = kStalled;
     } catch (const std::exception& e) {
       attempt.status = e.what();
     }
@@ -845,9 +890,9 @@ constexpr double kTrustSlack = 0.05;
 // A polish starts next to the optimum: SLSQP converges in tens of evaluations when the start is on
 // the branch (measured: 10-80 per round), so a polish that needs more is abandoned early for the next start
 // (or the multi-start).
-constexpr StartLimits kPolishLimits{.evaluations = 250, .rounds = 8};
+constexpr StartLimits kPolishLimits{.evaluations = 250, .rounds = 8, .stall = 40};
 // A grown start (one impulse more than a solved count) is further from its optimum.
-constexpr StartLimits kGrowLimits{.evaluations = 300, .rounds = 4};
+constexpr StartLimits kGrowLimits{.evaluations = 300, .rounds = 4, .stall = 40};
 
 // The spec asks nothing the maps were not made with (besides the mode, I and zeta).
 bool map_defaults(const DesignSpec& spec) {
@@ -870,10 +915,17 @@ std::vector<double> to_x(const Problem& problem, const std::vector<Impulse>& p) 
   return x;
 }
 
-// One polish of a (normalized) start; a certified attempt or nothing.
+// One polish of a (normalized) start; a certified attempt or nothing. `stalled` (if given) tells
+// whether the polish was stopped by the stall rule rather than failed or certified.
+// The stall rule is applied to the zero-overtravel designs only: there it was measured (SI-ZO, 0 of
+// 102 grid points longer, docs/performance.md); on SI and UM-SI the same rule stopped slow polishes
+// that would have certified and lengthened 3 of 204 points (up to 13.5 %), and their map path already
+// meets the time goal.
 std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::vector<Impulse>& start, Counters& counters,
-                              StartLimits limits = kPolishLimits) {
+                              StartLimits limits = kPolishLimits, bool* stalled = nullptr) {
+  if (stalled) *stalled = false;
   if (static_cast<int>(start.size()) != problem.n) return std::nullopt;
+  if (problem.overtravel != OvertravelConstraint::kZero) limits.stall = 0;
   // The start's band peaks become samples before the first solve: near the optimum they are where
   // the band constraint is active, so the exchange rarely needs a second round.
   const Certificate c = certify(ctx, start);
@@ -885,6 +937,7 @@ std::optional<Attempt> polish(const Context& ctx, Problem& problem, const std::v
     if (!known) problem.samples.push_back(b);
   }
   Attempt a = run_start(ctx, problem, to_x(problem, start), counters, limits);
+  if (stalled) *stalled = a.status == kStalled;
   if (a.impulses.empty() || !(a.certificate.violation <= 1.0)) return std::nullopt;
   return a;
 }
@@ -1007,11 +1060,27 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     }
     for (const auto& [w, s] : have) starts.push_back(s->impulses);
     std::optional<Attempt> best;
+    // The stopped start closest to meeting the band (the peak of V over it at its start): when no
+    // start certifies, it gets a second polish without the stall rule. Some polishes do certify after
+    // a slow phase (the fragile SI-ZO cell I 0.26375, zeta 0.07 of the bench: its 6-impulse shaper).
+    const std::vector<Impulse>* retry = nullptr;
+    double retry_peak = INFINITY;
     for (const std::vector<Impulse>& start : starts) {
       if (best && counters.evaluations - evaluations_before > kSearchBudget) break;
-      std::optional<Attempt> a = polish(ctx, problem, start, counters);
+      bool stalled = false;
+      std::optional<Attempt> a = polish(ctx, problem, start, counters, kPolishLimits, &stalled);
+      if (stalled) {
+        const Certificate c0 = certify(ctx, start);
+        const double peak = c0.bands.empty() ? 0.0 : c0.bands.front().max_vibration / c0.bands.front().vtol;
+        if (peak < retry_peak) retry_peak = peak, retry = &start;
+      }
       if (a && (!best || a->objective < best->objective)) best = std::move(a);
       if (best && best->objective <= expected * (1 + kBranchSlack)) break;  // on the map's branch
+    }
+    if (!best && retry) {
+      StartLimits patient = kPolishLimits;
+      patient.stall = 0;
+      best = polish(ctx, problem, *retry, counters, patient);
     }
     return best;
   };
@@ -1075,7 +1144,17 @@ std::optional<DesignResult> from_map(const Context& ctx, Counters& counters, Clo
     }
     if (!std::isfinite(predicted_shortest)) predicted_shortest = shortest->second;
     add(shortest->first, solve_count(shortest->first));
-    if (!solved.empty() && shortest->first == stored_top) {
+    // Growing pays only where the counts still gain: the map's top count is more than the threshold
+    // shorter than the count below it (else the multi-start's stepwise rule stops below the top,
+    // and a grown count can only change the choice by gaining more than the threshold in one step).
+    // Measured: without this test the grown polishes were a fifth of SI-ZO's evaluations, and half
+    // of its median time (many end on a zero-amplitude impulse appended to the top, certified at
+    // the top's duration plus the appended gap); with it, 0 of 306 grid points get longer than the
+    // multi-start (docs/performance.md, issue 12, fifth pass).
+    const double below_top = predicted_of(stored_top - step);
+    const bool growing_pays =
+        !std::isfinite(below_top) || (below_top - predicted_of(stored_top)) / below_top > spec.improvement_threshold;
+    if (!solved.empty() && shortest->first == stored_top && growing_pays) {
       for (int extra = 0; extra < 2; ++extra) {
         const Attempt& top = solved.back().second;
         const int n = solved.back().first + step;
