@@ -53,9 +53,13 @@ CLI::Validator integer_in(long long lo, long long hi) {
 }
 
 void ModeOptions::add_to(CLI::App& app) {
-  auto* f = app.add_option("--frequency", frequency_hz, "mode frequency [Hz] (default 1, times then read in periods)")
-                ->check(positive());
-  auto* p = app.add_option("--period", period_s, "undamped period [s]")->check(positive());
+  // positive() first keeps its message for 0, negatives and NaN; then the range Mode accepts.
+  auto* f = app.add_option("--frequency", frequency_hz, frequency_help)
+                ->check(positive())
+                ->check(number_in(kMinFrequencyHz, kMaxFrequencyHz));
+  auto* p = app.add_option("--period", period_s, "undamped period [s]")
+                ->check(positive())
+                ->check(number_in(1.0 / kMaxFrequencyHz, 1.0 / kMinFrequencyHz));
   auto* l = app.add_option("--cable-length", cable_length_m, "pendulum cable length [m]: f = sqrt(g/L)/(2 pi)")
                 ->check(positive());
   f->excludes(p)->excludes(l);
@@ -65,7 +69,7 @@ void ModeOptions::add_to(CLI::App& app) {
 }
 
 Mode ModeOptions::mode() const {
-  if (cable_length_m) return Mode::from_cable_length(*cable_length_m, damping, gravity);
+  if (cable_length_m) return for_option("--cable-length", [&] { return Mode::from_cable_length(*cable_length_m, damping, gravity); });
   if (period_s) return Mode::from_period(*period_s, damping);
   return Mode(frequency_hz.value_or(1.0), damping);
 }

@@ -43,6 +43,9 @@ struct ModeOptions {
   double damping = 0.0;
   double gravity = kStandardGravity;
 
+  // `frequency_help`: what --frequency's absence means for this subcommand.
+  std::string frequency_help = "mode frequency [Hz] (default 1, times then read in periods)";
+
   void add_to(CLI::App& app);
   Mode mode() const;  // default 1 Hz, so times read in periods
 };

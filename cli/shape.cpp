@@ -241,6 +241,8 @@ void add_shape(CLI::App& app, Emit emit) {
   cmd->add_option("--input", args->input, "velocity trace CSV with header t,v[,...] ('-': stdin)")->required();
   cmd->add_option("--output", args->output, "shaped CSV t,v[,x] ('-': stdout)")->required();
   cmd->add_option("--sample-time", args->sample_time, "filter sample period Ts [s]")->required()->check(positive());
+  // shape has no default mode (the callback requires one): its help says so, not "default 1".
+  args->mode.frequency_help = "mode frequency [Hz] (the mode is required: --frequency, --period or --cable-length)";
   args->mode.add_to(*cmd);
   cmd->add_option("--accel-shaper", args->accel, "shaper spec for accelerating changes (inshape design --list), e.g. zv, ei:vtol=0.02, unshaped")
       ->capture_default_str();

@@ -9,11 +9,13 @@ namespace inshape {
 
 Mode::Mode(double frequency_hz, double damping) : frequency_hz_(frequency_hz), damping_(damping) {
   detail::require_positive(frequency_hz, "frequency [Hz]");
+  detail::require_range(frequency_hz, "frequency [Hz]", kMinFrequencyHz, kMaxFrequencyHz);
   detail::require_range(damping, "damping ratio", 0.0, 1.0, false, true);
 }
 
 Mode Mode::from_period(double period_s, double damping) {
   detail::require_positive(period_s, "period [s]");
+  detail::require_range(period_s, "period [s]", 1.0 / kMaxFrequencyHz, 1.0 / kMinFrequencyHz);
   return Mode(1.0 / period_s, damping);
 }
 
@@ -21,7 +23,11 @@ Mode Mode::from_cable_length(double cable_length_m, double damping, double gravi
   detail::require_positive(cable_length_m, "cable length [m]");
   detail::require_positive(gravity, "gravity [m/s^2]");
   // Small-angle simple pendulum: w_n = sqrt(g/L).
-  return Mode(std::sqrt(gravity / cable_length_m) / (2.0 * std::numbers::pi), damping);
+  const double f = std::sqrt(gravity / cable_length_m) / (2.0 * std::numbers::pi);
+  if (!(f >= kMinFrequencyHz && f <= kMaxFrequencyHz))
+    detail::invalid(fmt::format("cable length [m] {} with gravity {} m/s^2 gives a frequency of {:g} Hz, outside "
+                                "[{:g}, {:g}] Hz", cable_length_m, gravity, f, kMinFrequencyHz, kMaxFrequencyHz));
+  return Mode(f, damping);
 }
 
 double Mode::omega() const { return 2.0 * std::numbers::pi * frequency_hz_; }

@@ -16,6 +16,7 @@
 using inshape_test::CliRun;
 using inshape_test::contains;
 using inshape_test::run_cli;
+using inshape_test::run_shell;
 
 namespace {
 
@@ -108,8 +109,29 @@ TEST(CliErrors, Design) {
       {"design zv --n 3", "--n", "keys"},
       {"design zv --bogus", "--bogus", "not expected"},
       {"design zv --frequency 1e400", "--frequency", "number"},
+      // Finding C6: a denormal frequency used to reach the shaper ("time of impulse 1 ... -nan").
+      {"design zv --frequency 5e-324", "--frequency", "[1e-12, 1e+12]"},
+      {"design zv --frequency 1e308", "--frequency", "[1e-12, 1e+12]"},
+      {"design zv --period 1e-13", "--period", "[1e-12, 1e+12]"},
+      {"design zv --cable-length 1e30", "--cable-length", "outside [1e-12, 1e+12] Hz"},
       {"design zv --damping ''", "--damping", "number"},
   });
+}
+
+// Finding C10: a spec mode out of range exits 2 (bad input) naming its key, not "violated by infx
+// its tolerance" (exit 1, a failed design).
+TEST(CliErrors, DesignSpecModeOutOfRange) {
+  const Files f;
+  f.write("f308.json", R"({"modes":[{"frequency_hz":1e308}]})");
+  f.write("damp1.json", R"({"modes":[{"frequency_hz":1,"damping":1}]})");
+  const std::string dir = f.dir.string();
+  check(f, {
+      {"design multi --spec " + dir + "/f308.json", "modes[0].frequency_hz", "[1e-12, 1e+12]"},
+      {"design multi --spec " + dir + "/damp1.json", "modes[0].damping", "[0, 1)"},
+  });
+  const CliRun r = run_shell("cat " + dir + "/f308.json | " + std::string(INSHAPE_CLI) + " design multi --spec -");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "modes[0].frequency_hz")) << r.err;
 }
 
 TEST(CliErrors, Analyze) {
@@ -264,3 +286,12 @@ TEST(CliErrors, Recommend) {
 }
 
 // 142 cases in all.
+
+// Finding D16: shape requires a mode, so its --help must not promise "default 1"; design's does.
+TEST(CliErrors, ShapeHelpSaysTheModeIsRequired) {
+  const CliRun shape = run_cli("shape --help");
+  EXPECT_EQ(shape.exit_code, 0);
+  EXPECT_FALSE(contains(shape.out, "default 1, times then read in periods")) << shape.out;
+  EXPECT_TRUE(contains(shape.out, "the mode is required: --frequency, --period or --cable-length")) << shape.out;
+  EXPECT_TRUE(contains(run_cli("design --help").out, "default 1, times then read in periods"));
+}

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include "inshape/analysis.hpp"
 #include "inshape/mode.hpp"
+#include "inshape/named_designs.hpp"
+#include "inshape/registry.hpp"
 
 using inshape::Mode;
 
@@ -43,5 +46,43 @@ TEST(Mode, RejectsBadInput) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("damping ratio must be in [0, 1)"), std::string::npos) << e.what();
+  }
+}
+
+// Findings C6/C10: 5e-324 Hz gave "time of impulse 1 must be finite, got -nan" and 1e308 Hz an
+// infinite w_n. The accepted range is [kMinFrequencyHz, kMaxFrequencyHz]; at both ends every family
+// (the longest, zvdn:n=40, lasts 20 periods) and the solved designs give finite impulse times that
+// are the same multiples of the period as at 1 Hz, and just outside the ends the message states it.
+TEST(Mode, FrequencyRangeEndsWorkAndOutsideIsNamed) {
+  for (const char* spec : {"zv", "zvd", "zvdd", "ei", "zvdn:n=40", "zv-zo:fit"}) {
+    const inshape::Shaper unit = inshape::family_registry().parse(spec, Mode(1.0));
+    for (const double f : {inshape::kMinFrequencyHz, inshape::kMaxFrequencyHz}) {
+      const inshape::Shaper s = inshape::family_registry().parse(spec, Mode(f));
+      ASSERT_EQ(s.size(), unit.size()) << spec;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(s[i].time)) << spec << " at " << f;
+        EXPECT_NEAR(s[i].time * f, unit[i].time, 1e-9 * (1 + unit[i].time)) << spec << " at " << f;
+      }
+    }
+  }
+  for (const double f : {inshape::kMinFrequencyHz, inshape::kMaxFrequencyHz}) {
+    const inshape::Shaper zo = inshape::design_zv_zo(Mode(f, 0.1)).shaper;
+    EXPECT_LT(inshape::residual_vibration(zo, Mode(f, 0.1)), 1e-9) << f;
+  }
+  for (const double f : {5e-324, 1e-13, 1e13, 1e308}) {
+    try {
+      Mode m(f);
+      ADD_FAILURE() << f << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("frequency [Hz] must be in [1e-12, 1e+12]"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(Mode::from_period(1e13), std::invalid_argument);
+  try {
+    Mode::from_cable_length(1e30);
+    ADD_FAILURE() << "1e30 m accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cable length [m] 1e+30"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside [1e-12, 1e+12] Hz"), std::string::npos) << e.what();
   }
 }

@@ -8,12 +8,21 @@ namespace inshape {
 // Standard gravity [m/s^2] (CGPM 1901), the default for the pendulum form.
 inline constexpr double kStandardGravity = 9.80665;
 
+// The frequencies a Mode accepts [Hz]: a period from 1e-12 s to about 31700 years. Beyond them
+// the arithmetic breaks before physics does (5e-324 Hz has an infinite period, 1e308 Hz an
+// infinite w_n, and a 40-impulse shaper's times overflow near 1e-307 Hz), and any such value is a
+// units slip rather than a machine's mode; inside them every family's times, w_n and w_n*t stay
+// finite and normal.
+inline constexpr double kMinFrequencyHz = 1e-12;
+inline constexpr double kMaxFrequencyHz = 1e12;
+
 // One lightly damped second-order mode, w_n = 2*pi*frequency_hz, 0 <= damping < 1.
 // Conventions (shared/reference/shapers.md): tau = 2*pi/w_n is the undamped period, the one the
 // seed paper normalizes overtravel by (eq 2); Td = tau/sqrt(1 - zeta^2) the damped period.
 class INSHAPE_API Mode {
  public:
-  // Throws std::invalid_argument unless frequency_hz is finite and > 0 and 0 <= damping < 1.
+  // Throws std::invalid_argument unless frequency_hz is finite and > 0 and in
+  // [kMinFrequencyHz, kMaxFrequencyHz] and 0 <= damping < 1.
   explicit Mode(double frequency_hz, double damping = 0.0);
 
   static Mode from_frequency(double frequency_hz, double damping = 0.0) {

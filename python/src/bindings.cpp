@@ -104,7 +104,8 @@ std::uint32_t status_int(Status s) { return static_cast<std::uint32_t>(s); }
 void bind_mode_and_shaper(py::module_& m) {
   py::class_<Mode>(m, "Mode", "A vibration mode: natural (undamped) frequency [Hz] and damping ratio 0 <= zeta < 1.")
       .def(py::init<double, double>(), py::arg("frequency_hz"), py::arg("damping") = 0.0,
-           "Mode(frequency_hz, damping=0). Raises ValueError for a frequency <= 0 or damping outside [0, 1).")
+           "Mode(frequency_hz, damping=0). Raises ValueError for a frequency outside [1e-12, 1e12] Hz (<= 0, NaN, "
+           "denormal or huge: the range every shaper's times stay finite in) or damping outside [0, 1).")
       .def_static("from_period", &Mode::from_period, py::arg("period_s"), py::arg("damping") = 0.0,
                   "The mode of undamped period tau [s] (frequency 1/tau).")
       .def_static("from_cable_length", &Mode::from_cable_length, py::arg("cable_length_m"), py::arg("damping") = 0.0,

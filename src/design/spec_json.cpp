@@ -63,11 +63,29 @@ Mode mode_of(const json& m, const std::string& where) {
   if (forms != 1)
     detail::invalid(fmt::format("design spec: {} needs exactly one of frequency_hz, period_s, cable_length_m", where));
   const double zeta = number_or(m, "damping", 0.0, where);
+  // Checked here so that a bad damping is named as such, not as the frequency key below.
+  detail::require_range(zeta, fmt::format("design spec: {}.damping (damping ratio)", where), 0.0, 1.0, false, true);
   if (m.contains("gravity") && !m.contains("cable_length_m"))
     detail::invalid(fmt::format("design spec: {}.gravity applies to cable_length_m only", where));
-  if (m.contains("frequency_hz")) return Mode(number(m, "frequency_hz", where), zeta);
-  if (m.contains("period_s")) return Mode::from_period(number(m, "period_s", where), zeta);
-  return Mode::from_cable_length(number(m, "cable_length_m", where), zeta, number_or(m, "gravity", kStandardGravity, where));
+  // Mode's own range checks (mode.hpp) come back naming the key they were read from.
+  const auto named = [&](const char* key, auto make) {
+    try {
+      return make();
+    } catch (const std::invalid_argument& e) {
+      detail::invalid(fmt::format("design spec: {}.{}: {}", where, key, e.what()));
+    }
+  };
+  if (m.contains("frequency_hz")) {
+    const double f = number(m, "frequency_hz", where);
+    return named("frequency_hz", [&] { return Mode(f, zeta); });
+  }
+  if (m.contains("period_s")) {
+    const double p = number(m, "period_s", where);
+    return named("period_s", [&] { return Mode::from_period(p, zeta); });
+  }
+  const double length = number(m, "cable_length_m", where);
+  const double g = number_or(m, "gravity", kStandardGravity, where);
+  return named("cable_length_m", [&] { return Mode::from_cable_length(length, zeta, g); });
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ inline void require_range(double value, std::string_view name, double lo, double
   const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) &&
                   (hi_open ? value < hi : value <= hi);
   if (!ok)
-    invalid(fmt::format("{} must be in {}{}, {}{}, got {}", name, lo_open ? "(" : "[", lo, hi,
+    invalid(fmt::format("{} must be in {}{:g}, {:g}{}, got {}", name, lo_open ? "(" : "[", lo, hi,
                         hi_open ? ")" : "]", value));
 }
 
