@@ -74,7 +74,8 @@ double max_time_for(double ts) { return std::ldexp(1.0, static_cast<int>(std::fl
 class Rows {
  public:
   static constexpr std::size_t kWindow = 64;
-  Rows(TraceCsvReader& reader, double ts) : reader_(reader), ts_(ts), max_time_(max_time_for(ts)) {
+  Rows(TraceCsvReader& reader, double ts, double max_command)
+      : reader_(reader), ts_(ts), max_time_(max_time_for(ts)), max_command_(max_command) {
     TraceRow row;
     while (head_.size() < kWindow && read(row)) head_.push_back(row);
   }
@@ -97,10 +98,16 @@ class Rows {
           "subtract the first time)",
           reader_.source(), row.line, row.time, ts_, std::nextafter(std::abs(row.time), INFINITY) - std::abs(row.time),
           max_time_));
+    // The filter rejects such a command (Status::kCommandOutOfRange) and holds the previous one:
+    // all zeros out for 1e200 in. An input file holding it is an error, as NaN is.
+    if (!(std::abs(row.velocity) <= max_command_))
+      throw std::invalid_argument(fmt::format(
+          "{}:{}: velocity {} is beyond the filter's command range: allowed |v| <= {:g} (FilterConfig::max_command)",
+          reader_.source(), row.line, row.velocity, max_command_));
     return true;
   }
   TraceCsvReader& reader_;
-  double ts_, max_time_;
+  double ts_, max_time_, max_command_;
   std::vector<TraceRow> head_;
   std::size_t i_ = 0;
 };
@@ -317,7 +324,7 @@ void add_shape(CLI::App& app, Emit emit) {
     for_option("--input", [&] {  // errors in the input file name the option (--output's name theirs)
     try {
       TraceCsvReader reader(in, source, a.duplicates);
-      Rows rows(reader, a.sample_time);
+      Rows rows(reader, a.sample_time, config.max_command);
       if (rows.head().empty()) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
       const InputKind kind = a.kind == InputKind::kAuto ? detect(rows.head(), a, source) : a.kind;
       // Input errors found above leave the output untouched; from here rows stream out (to a

@@ -295,3 +295,26 @@ TEST(CliErrors, ShapeHelpSaysTheModeIsRequired) {
   EXPECT_TRUE(contains(shape.out, "the mode is required: --frequency, --period or --cable-length")) << shape.out;
   EXPECT_TRUE(contains(run_cli("design --help").out, "default 1, times then read in periods"));
 }
+
+// Finding C8: |v| beyond the filter's command range (1e12, FilterConfig::max_command) was held at
+// the previous command (all zeros out, exit 0, a status note); now it is an input error naming
+// the line and the range, as NaN is, early or after the rows the output already streamed.
+TEST(CliErrors, ShapeVelocityBeyondTheCommandRange) {
+  const Files f;
+  f.write("huge.csv", "t,v\n0,0\n1,1e200\n2,0\n");
+  std::string late = "t,v\n";
+  for (int i = 0; i < 200; ++i) late += std::to_string(0.01 * i) + "," + (i == 150 ? "-2e12" : "0.1") + "\n";
+  f.write("late.csv", late);
+  const std::string dir = f.dir.string();
+  check(f, {
+      {"shape --input " + dir + "/huge.csv --output OUT --sample-time 0.01 --cable-length 5", "huge.csv:3",
+       "allowed |v| <= 1e+12"},
+      {"shape --input " + dir + "/late.csv --output OUT --sample-time 0.01 --cable-length 5", "late.csv:152",
+       "allowed |v| <= 1e+12"},
+  });
+  // At the limit itself the command is shaped (not held): the output reaches it.
+  f.write("edge.csv", "t,v\n0,0\n1,1e12\n2,1e12\n");
+  const CliRun r = run_cli("shape --input " + dir + "/edge.csv --output - --sample-time 0.01 --cable-length 5");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, ",1000000000000\n")) << r.out.substr(r.out.size() > 200 ? r.out.size() - 200 : 0);
+}
