@@ -11,6 +11,7 @@
 #include "inshape/design.hpp"
 #include "inshape/families.hpp"
 #include "inshape/report_json.hpp"
+#include "inshape/shaper_file.hpp"
 #include "inshape/spec.hpp"
 #include "subcommands.hpp"
 
@@ -112,7 +113,7 @@ void add_design(CLI::App& app, Emit emit) {
   cmd->add_option("--curve", args->curve, "also the sensitivity curve over LO:HI:N frequencies [Hz] (as analyze)");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->add_flag("--list", args->list, "list every shaper spec with its keys and ranges");
-  cmd->callback([args, emit] {
+  cmd->callback([cmd, args, emit] {
     if (args->list) {
       if (!args->spec_string.empty()) throw std::invalid_argument("design --list takes no shaper");
       if (!args->curve.empty()) throw std::invalid_argument("design --list: --curve does not apply");
@@ -121,7 +122,8 @@ void add_design(CLI::App& app, Emit emit) {
     }
     if (args->spec_string.empty())
       throw std::invalid_argument("design: a shaper spec is required (inshape design --list shows them)");
-    std::string spec = args->spec_string;
+    // Blanks around the spec are not part of it: " zv" is zv (and its title), not a file "zv".
+    std::string spec = trim_blank(args->spec_string);
     Mode mode = args->mode.mode();
     // The multi-start's progress on a terminal (common.hpp Progress: not in --json, not in pipes).
     Progress progress("design", args->json);
@@ -216,9 +218,30 @@ void add_design(CLI::App& app, Emit emit) {
     double report_vtol = args->vtol.value_or(0.05);
     if (info && !args->vtol)
       if (const auto v = shaper_registry().resolve(spec).find("vtol")) report_vtol = *v;
-    const ParsedShaper parsed = parse_shaper_detailed(spec, mode);
+    // @FILE: read once (a FIFO cannot be read twice); a file from `design --json` records its design
+    // mode, where it is reported unless a mode is given (as `analyze --input FILE`, finding A3).
+    const ParsedShaper parsed = [&] {
+      if (!is_file) return parse_shaper_detailed(spec, mode);
+      const std::string path = trim_blank(spec.substr(1));
+      if (path.empty()) throw std::invalid_argument("shaper spec '@': no file name after '@'");
+      std::string text;
+      try {
+        text = read_shaper_file_text(path);
+      } catch (const std::invalid_argument&) {
+        throw std::invalid_argument(fmt::format("@{}: cannot read the file", path));
+      }
+      const bool mode_given = args->mode.frequency_hz || args->mode.period_s || args->mode.cable_length_m;
+      if (!mode_given)
+        if (const std::optional<RecordedMode> file = recorded_mode_from_text(text))
+          mode = Mode(file->mode.frequency_hz(), cmd->count("--damping") > 0 ? args->mode.damping : file->mode.damping());
+      return ParsedShaper{shaper_from_json(text, mode, "@" + path), "@FILE", std::nullopt};
+    }();
     const std::string name = parsed.name;
-    const std::string title = info ? info->summary : "shaper read from " + spec.substr(1);
+    // zv-zo:fit is the closed form, not the solver the zv-zo entry's summary describes (finding D18).
+    const bool closed_form = info && info->name == "zv-zo" && !parsed.design;
+    const std::string title = closed_form ? "Zero Vibration - Zero Overtravel (seed Section IV-A), closed-form Table I fit"
+                              : info      ? info->summary
+                                          : "shaper read from " + trim_blank(spec.substr(1));
     const ShaperReport r = report(parsed.shaper, mode, report_vtol);
     const auto curve = curve_of(parsed.shaper, mode);
     if (args->json) {

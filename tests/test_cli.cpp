@@ -480,3 +480,46 @@ TEST(Cli, ProgressOnlyOnATerminal) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(contains(r.out, "sweep: runs")) << r.out;
 }
+
+// Findings A3 (design @FILE reported at 1 Hz, V 231.7 % for an SI-ZO file designed at 5 m), D18
+// (zv-zo:fit titled "solved and certified") and E26 (" zv" titled "shaper read from zv").
+TEST(Cli, DesignFileAtItsRecordedModeAndTruthfulTitles) {
+  const std::string file = testing::TempDir() + "inshape_recorded_" + std::to_string(getpid()) + ".json";
+  CliRun r = run_cli("design si-zo:insensitivity=0.2 --cable-length 5 --damping 0.05 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(file) << r.out;
+  const auto original = nlohmann::json::parse(r.out);
+  // No mode given: the file's frequency_hz and damping, so V at design is what the design reported.
+  CliRun back = run_cli("design @" + file + " --json");
+  ASSERT_EQ(back.exit_code, 0) << back.err;
+  auto j = nlohmann::json::parse(back.out);
+  EXPECT_DOUBLE_EQ(j["frequency_hz"].get<double>(), original["frequency_hz"].get<double>());
+  EXPECT_DOUBLE_EQ(j["damping"].get<double>(), 0.05);
+  EXPECT_NEAR(j["residual_vibration_at_design"].get<double>(), original["residual_vibration_at_design"].get<double>(), 1e-12);
+  EXPECT_LE(j["residual_vibration_at_design"].get<double>(), 0.05 + 1e-9);
+  // The same as analyze --input FILE, which already did this.
+  const CliRun a = run_cli("analyze --input " + file + " --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(a.out)["frequency_hz"].get<double>(), j["frequency_hz"].get<double>());
+  // A given mode wins (here 1 Hz: far off the design, V large), and --damping alone keeps the file's frequency.
+  j = nlohmann::json::parse(run_cli("design @" + file + " --frequency 1 --json").out);
+  EXPECT_DOUBLE_EQ(j["frequency_hz"].get<double>(), 1.0);
+  EXPECT_GT(j["residual_vibration_at_design"].get<double>(), 1.0);
+  j = nlohmann::json::parse(run_cli("design @" + file + " --damping 0 --json").out);
+  EXPECT_DOUBLE_EQ(j["frequency_hz"].get<double>(), original["frequency_hz"].get<double>());
+  EXPECT_DOUBLE_EQ(j["damping"].get<double>(), 0.0);
+  // Text report: the recorded mode in the header.
+  r = run_cli("design @" + file);
+  EXPECT_TRUE(contains(r.out, "mode 0.222893 Hz")) << r.out;
+  std::remove(file.c_str());
+
+  r = run_cli("design zv-zo:fit");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "closed-form Table I fit): mode")) << r.out;
+  EXPECT_FALSE(contains(r.out, "solved and certified")) << r.out;
+  EXPECT_TRUE(contains(run_cli("design zv-zo").out, "solved and certified"));
+  r = run_cli("design ' zv '");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "zv (Zero Vibration (Smith 1957")) << r.out;
+  EXPECT_FALSE(contains(r.out, "shaper read from")) << r.out;
+}
