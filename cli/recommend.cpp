@@ -80,6 +80,9 @@ void add_recommend(CLI::App& app, Emit emit) {
     RecommendOptions o;
     std::optional<Identification> id;
     std::string source;
+    // Checked before anything runs, for both forms (the library's own check says "uncertainty").
+    if (const double u = args->uncertainty.value_or(0.0); !(u >= 0 && u < 1))
+      throw std::invalid_argument(fmt::format("--uncertainty: {} is not in [0, 1)", u));
     if (!args->id.inputs.empty()) {
       id = args->id.run();
       o = recommend_options_from(*id, args->uncertainty.value_or(0.0));

@@ -51,7 +51,7 @@ TEST(Mode, RejectsBadInput) {
 
 // Findings C6/C10: 5e-324 Hz gave "time of impulse 1 must be finite, got -nan" and 1e308 Hz an
 // infinite w_n. The accepted range is [kMinFrequencyHz, kMaxFrequencyHz]; at both ends every family
-// (the longest, zvdn:n=40, lasts 20 periods) and the solved designs give finite impulse times that
+// (the longest, zvdn:n=40, lasts 20.5 periods) and the solved designs give finite impulse times that
 // are the same multiples of the period as at 1 Hz, and just outside the ends the message states it.
 TEST(Mode, FrequencyRangeEndsWorkAndOutsideIsNamed) {
   for (const char* spec : {"zv", "zvd", "zvdd", "ei", "zvdn:n=40", "zv-zo:fit"}) {

@@ -66,6 +66,41 @@ py::object scalar_or_array(const py::object& x, const char* what, F&& f) {
   return to_array(out);
 }
 
+// Findings C11: numpy's forcecast read residual_vibration(s, "1") as 1.0 and None as NaN ("got
+// nan"). A number argument is an int or float (a numpy number too), an array one holds numbers;
+// anything else is a TypeError that names the argument and what it got.
+std::string got(const py::handle& h) {
+  return std::string(py::str(py::type::handle_of(h).attr("__name__"))) + " " + std::string(py::repr(h));
+}
+bool numeric_kind(const py::handle& h) {
+  if (h.is_none() || py::isinstance<py::str>(h) || py::isinstance<py::bytes>(h) || py::isinstance<py::bool_>(h))
+    return false;
+  const py::object a = py::module_::import("numpy").attr("asarray")(h);
+  const std::string kind = py::str(a.attr("dtype").attr("kind"));
+  return kind == "i" || kind == "u" || kind == "f";
+}
+void require_numbers(const py::handle& h, const char* what) {
+  if (!numeric_kind(h))
+    throw py::type_error(std::string(what) + " needs a number or a one-dimensional array of numbers, got " + got(h));
+}
+double require_number(const py::handle& h, const char* what) {
+  if (!numeric_kind(h) || py::module_::import("numpy").attr("ndim")(h).cast<int>() != 0)
+    throw py::type_error(std::string(what) + " needs a number, got " + got(h));
+  return py::reinterpret_borrow<py::object>(h).attr("__float__")().cast<double>();
+}
+
+// The mode a shaper was made for (design(), shaper(), family()), kept on the Python object as
+// Shaper.design_mode: residual_vibration's damping defaults to it (finding E26).
+py::object with_design_mode(Shaper s, const Mode& mode) {
+  py::object o = py::cast(std::move(s));
+  o.attr("__dict__")["_design_mode"] = py::cast(mode);
+  return o;
+}
+py::object design_mode_of(const py::object& shaper) {
+  const py::dict d = shaper.attr("__dict__");
+  return d.contains("_design_mode") ? py::object(d["_design_mode"]) : py::object(py::none());
+}
+
 CraneModel model_of(const std::string& name) {
   if (name == "linear") return CraneModel::kLinear;
   if (name == "nonlinear") return CraneModel::kNonlinear;
@@ -124,7 +159,8 @@ void bind_mode_and_shaper(py::module_& m) {
         return "Mode(frequency_hz=" + repr_double(x.frequency_hz()) + ", damping=" + repr_double(x.damping()) + ")";
       });
 
-  py::class_<Shaper>(m, "Shaper", "An input shaper: impulses (amplitude, time [s]), time-sorted, the first at t = 0.")
+  py::class_<Shaper>(m, "Shaper", py::dynamic_attr(),
+                     "An input shaper: impulses (amplitude, time [s]), time-sorted, the first at t = 0.")
       .def(py::init([](const Array& a, const Array& t) {
              const std::vector<double> av = to_vector(a, "amplitudes"), tv = to_vector(t, "times");
              return Shaper(av, tv);
@@ -134,6 +170,15 @@ void bind_mode_and_shaper(py::module_& m) {
            "decrease.")
       .def_property_readonly("amplitudes", [](const Shaper& s) { return to_array(s.amplitudes()); }, "Amplitudes (numpy array).")
       .def_property_readonly("times", [](const Shaper& s) { return to_array(s.times()); }, "Impulse times [s] (numpy array).")
+      .def_property(
+          "design_mode", [](const py::object& self) { return design_mode_of(self); },
+          [](const py::object& self, const py::object& mode) {
+            if (!mode.is_none() && !py::isinstance<Mode>(mode))
+              throw py::type_error("design_mode must be a Mode or None, got " + got(mode));
+            self.attr("__dict__")["_design_mode"] = mode;
+          },
+          "The Mode the shaper was made for (design(), shaper(), family() set it), or None (a Shaper built from "
+          "impulses, or derived by retuned/time_scaled/convolve/...): residual_vibration's default damping.")
       .def("__len__", &Shaper::size)
       .def_property_readonly("duration", &Shaper::duration, "Time of the last impulse [s].")
       .def_property_readonly("sum", &Shaper::sum, "Sum of the amplitudes (1 for unit gain).")
@@ -190,11 +235,18 @@ void bind_analysis(py::module_& m) {
       .def_readonly("insensitivity_5pct", &ShaperReport::insensitivity_5pct, "I(5 %).")
       .def_readonly("insensitivity", &ShaperReport::insensitivity, "I at the requested vtol.");
 
-  m.def("residual_vibration", [](const Shaper& s, const py::object& f, double zeta) {
+  m.def("residual_vibration", [](const py::object& shaper, const py::object& f, const py::object& damping) {
+    if (!py::isinstance<Shaper>(shaper)) throw py::type_error("shaper needs a Shaper, got " + got(shaper));
+    const Shaper& s = shaper.cast<const Shaper&>();
+    require_numbers(f, "frequencies_hz");
+    double zeta = 0.0;
+    if (!damping.is_none()) zeta = require_number(damping, "damping");
+    else if (const py::object m = design_mode_of(shaper); !m.is_none()) zeta = m.cast<const Mode&>().damping();
     return scalar_or_array(f, "frequencies_hz", [&](const std::vector<double>& hz) { return residual_vibration(s, hz, zeta); });
-  }, py::arg("shaper"), py::arg("frequencies_hz"), py::arg("damping") = 0.0,
+  }, py::arg("shaper"), py::arg("frequencies_hz"), py::arg("damping") = py::none(),
      "Residual vibration V (fraction of the unshaped) at each frequency [Hz] for damping zeta: a float for a number, "
-     "an array for an array.");
+     "an array for an array. damping=None (the default) is the shaper's design_mode damping when it has one "
+     "(design(), shaper(), family()), else 0. A frequency or damping that is not a number raises TypeError.");
   m.def("insensitivity", &insensitivity, py::arg("shaper"), py::arg("mode"), py::arg("vtol") = 0.05, Release(),
         "The Insensitivity band of `shaper` around `mode` at tolerance vtol (bracketed on a fine grid, then bisected).");
   m.def("report", &report, py::arg("shaper"), py::arg("mode"), py::arg("vtol") = 0.05, Release(),
@@ -240,12 +292,19 @@ void bind_registry(py::module_& m) {
     if (vtol) o.vtol = *vtol;
     if (derivatives) o.derivatives = *derivatives;
     if (negative) o.negative = *negative;
-    return design_family(name, mode, o);
+    return with_design_mode(design_family(name, mode, o), mode);
   }, py::arg("name"), py::arg("mode"), py::arg("vtol") = py::none(), py::arg("derivatives") = py::none(),
      py::arg("negative") = py::none(),
      "A closed-form family at `mode`: vtol (EI types, default 0.05), derivatives (zvdn, default 2), negative (sna, "
      "default 0.5); an option the family does not take raises ValueError. shaper(spec, mode) takes the same as keys.");
-  m.def("shaper", &parse_shaper, py::arg("spec"), py::arg("mode"), Release(),
+  m.def("shaper", [](const std::string& spec, const Mode& mode) {
+    std::optional<Shaper> s;
+    {
+      py::gil_scoped_release release;  // a numerical design may take seconds
+      s.emplace(parse_shaper(spec, mode));
+    }
+    return with_design_mode(std::move(*s), mode);
+  }, py::arg("spec"), py::arg("mode"),
         "The shaper a spec string names at `mode`: NAME[:key=value,...] or @FILE (see shaper_vocabulary()). Raises "
         "ValueError for unknown names or keys, DesignError when a design cannot be met.");
   m.def("shaper_vocabulary", &shaper_vocabulary, "Every shaper spec name (list[ShaperSpecInfo]) with its keys and ranges.");

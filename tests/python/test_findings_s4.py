@@ -1,0 +1,76 @@
+"""The new-user tester's findings C6, C11, C12 and E26 in the Python API, one test each."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import inshape
+
+
+def test_residual_vibration_rejects_what_is_not_a_number():
+    # C11: "1" was read as 1.0 by numpy's forcecast, None as NaN ("got nan").
+    s = inshape.design("zv")
+    for bad in ("1", None, b"1", True, ["1", "2"], [None], {"f": 1}):
+        with pytest.raises(TypeError, match=r"frequencies_hz needs a number or a one-dimensional array of numbers, got "):
+            inshape.residual_vibration(s, bad)
+    with pytest.raises(TypeError, match=r"got NoneType None"):
+        inshape.residual_vibration(s, None)
+    for bad in ("0.1", [0.1], np.array([0.1, 0.2])):
+        with pytest.raises(TypeError, match=r"damping needs a number, got "):
+            inshape.residual_vibration(s, 1.0, bad)
+    with pytest.raises(TypeError, match=r"shaper needs a Shaper"):
+        inshape.residual_vibration([0.5, 0.5], 1.0)
+    # Numbers of every kind still work, and agree: V of ZV at 1.1 Hz, zeta 0, is |cos(pi 1.1 / 2)|.
+    expected = abs(np.cos(np.pi * 1.1 / 2))
+    for f in (1.1, np.float32(1.1), np.float64(1.1), [1.1], np.array([1.1])):
+        v = inshape.residual_vibration(s, f, 0)
+        assert np.allclose(v, expected, rtol=1e-6), f
+    assert inshape.residual_vibration(s, 2) == pytest.approx(abs(np.cos(np.pi)), abs=1e-12)
+
+
+def test_recommend_uncertainty_message_is_the_clis():
+    # C12: the same words as `inshape recommend --frequency 0.21 --uncertainty 1.5` (there --uncertainty).
+    with pytest.raises(ValueError, match=r"^uncertainty: 1\.5 is not in \[0, 1\)$"):
+        inshape.recommend(frequency=0.21, uncertainty=1.5)
+    with pytest.raises(ValueError, match=r"^uncertainty: -0\.1 is not in \[0, 1\)$"):
+        inshape.recommend(frequency=0.21, uncertainty=-0.1)
+
+
+def test_shaper_from_design_carries_its_mode_and_damping_defaults_to_it():
+    # E26: residual_vibration(s, f) silently used zeta = 0 (V 0.32 at the design of a 0.1-damped ZV-ZO).
+    s = inshape.design("zv-zo", damping=0.1)
+    assert s.design_mode == inshape.Mode(1.0, 0.1)
+    assert inshape.residual_vibration(s, 1.0) < 1e-9
+    assert inshape.residual_vibration(s, 1.0) == inshape.residual_vibration(s, 1.0, 0.1)
+    assert inshape.residual_vibration(s, 1.0, 0.0) == pytest.approx(0.3237605, abs=1e-6)  # explicit damping wins
+    # Arrays too, and the other makers: shaper(spec, mode), family(name, mode), a cable length.
+    assert np.all(inshape.residual_vibration(s, [1.0, 1.0]) < 1e-9)
+    m = inshape.Mode(0.4, 0.05)
+    assert inshape.shaper("zvd", m).design_mode == m
+    assert inshape.family("ei", m).design_mode == m
+    c = inshape.design("zv", cable_length=5, damping=0.02)
+    assert c.design_mode == inshape.Mode.from_cable_length(5, 0.02)
+    assert inshape.residual_vibration(c, c.design_mode.frequency_hz) < 1e-12
+    # Backward compatible: a Shaper built from impulses, or derived, has no mode, and damping is 0.
+    plain = inshape.Shaper(s.amplitudes, s.times)
+    assert plain.design_mode is None and plain == s
+    assert inshape.residual_vibration(plain, 1.0) == inshape.residual_vibration(s, 1.0, 0.0)
+    assert s.retuned(1.0, 2.0).design_mode is None
+    # Settable (e.g. for a Shaper read back from impulses), checked.
+    plain.design_mode = inshape.Mode(1.0, 0.1)
+    assert inshape.residual_vibration(plain, 1.0) < 1e-9
+    with pytest.raises(TypeError, match="design_mode must be a Mode or None"):
+        plain.design_mode = 0.1
+
+
+def test_mode_frequency_range_is_stated():
+    # C6: 5e-324 Hz reached the shaper as "time of impulse 1 must be finite, got -nan".
+    for f in (5e-324, 1e-13, 1e13, 1e308):
+        with pytest.raises(ValueError, match=r"frequency \[Hz\] must be in \[1e-12, 1e\+12\]"):
+            inshape.Mode(f)
+        with pytest.raises(ValueError, match=r"frequency \[Hz\] must be in \[1e-12, 1e\+12\]"):
+            inshape.design("zv", f)
+    for f in (1e-12, 1e12):
+        s = inshape.design("zvdn:n=40", f)
+        assert np.all(np.isfinite(s.times)) and s.times[-1] * f == pytest.approx(20.5, rel=1e-12)  # (n + 1) / 2 periods
