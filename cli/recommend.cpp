@@ -80,9 +80,6 @@ void add_recommend(CLI::App& app, Emit emit) {
     RecommendOptions o;
     std::optional<Identification> id;
     std::string source;
-    // Checked before anything runs, for both forms (the library's own check says "uncertainty").
-    if (const double u = args->uncertainty.value_or(0.0); !(u >= 0 && u < 1))
-      throw std::invalid_argument(fmt::format("--uncertainty: {} is not in [0, 1)", u));
     if (!args->id.inputs.empty()) {
       id = args->id.run();
       o = recommend_options_from(*id, args->uncertainty.value_or(0.0));
@@ -90,7 +87,7 @@ void add_recommend(CLI::App& app, Emit emit) {
                            id->modes.front().frequency_ci_lo, id->modes.front().frequency_ci_hi);
     } else {
       const double u = args->uncertainty.value_or(0.1);
-      if (!(u >= 0 && u < 1)) throw std::invalid_argument(fmt::format("--uncertainty: {} is not in [0, 1)", u));
+      if (!(u >= 0 && u < 1)) throw std::invalid_argument(fmt::format("--uncertainty: must be a number in [0, 1), got {}", u));
       if (args->frequency) {
         o.frequency_hz = *args->frequency;
         o.band_lo_hz = o.frequency_hz * (1 - u);

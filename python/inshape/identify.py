@@ -185,7 +185,7 @@ def recommend(frequency: Optional[float] = None, *, damping: float = 0.0, uncert
         f, z = float(frequency), float(damping)
         u = 0.1 if uncertainty is None else float(uncertainty)
         if not 0.0 <= u < 1.0:  # the words of the library and the CLI (--uncertainty there)
-            raise ValueError(f"uncertainty: {u!r} is not in [0, 1)")
+            raise ValueError(f"uncertainty: must be a number in [0, 1), got {u!r}")
         lo, hi = (f * (1 - u), f * (1 + u)) if band is None else (float(band[0]), float(band[1]))
         zlo = zhi = z
     if damping_range is not None:

@@ -150,7 +150,7 @@ Recommendation recommend(const RecommendOptions& o) {
 RecommendOptions recommend_options_from(const Identification& id, double uncertainty, std::size_t index) {
   if (id.modes.empty()) throw std::invalid_argument("recommend: the identification found no mode");
   if (!(uncertainty >= 0 && uncertainty < 1))
-    throw std::invalid_argument(fmt::format("uncertainty: {} is not in [0, 1)", uncertainty));
+    throw std::invalid_argument(fmt::format("uncertainty: must be a number in [0, 1), got {}", uncertainty));
   std::vector<IdentifiedMode> modes = id.modes;
   std::sort(modes.begin(), modes.end(), [](const IdentifiedMode& a, const IdentifiedMode& b) { return a.frequency_hz < b.frequency_hz; });
   if (index >= modes.size())

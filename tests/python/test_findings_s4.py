@@ -1,6 +1,6 @@
 """The new-user tester's findings C6, C11, C12 and E26 in the Python API, one test each."""
+import os
 import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -31,10 +31,15 @@ def test_residual_vibration_rejects_what_is_not_a_number():
 
 def test_recommend_uncertainty_message_is_the_clis():
     # C12: the same words as `inshape recommend --frequency 0.21 --uncertainty 1.5` (there --uncertainty).
-    with pytest.raises(ValueError, match=r"^uncertainty: 1\.5 is not in \[0, 1\)$"):
+    with pytest.raises(ValueError, match=r"^uncertainty: must be a number in \[0, 1\), got 1\.5$") as e:
         inshape.recommend(frequency=0.21, uncertainty=1.5)
-    with pytest.raises(ValueError, match=r"^uncertainty: -0\.1 is not in \[0, 1\)$"):
+    with pytest.raises(ValueError, match=r"^uncertainty: must be a number in \[0, 1\), got -0\.1$"):
         inshape.recommend(frequency=0.21, uncertainty=-0.1)
+    cli = os.environ.get("INSHAPE_CLI")
+    if cli:  # the CLI's message is the same after its option name
+        r = subprocess.run([cli, "recommend", "--frequency", "0.21", "--uncertainty", "1.5"], capture_output=True, text=True)
+        assert r.returncode == 2
+        assert "--" + str(e.value) in r.stderr, r.stderr
 
 
 def test_shaper_from_design_carries_its_mode_and_damping_defaults_to_it():
