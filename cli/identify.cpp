@@ -1,5 +1,7 @@
 // `inshape identify --input FILE ...`: modes (frequency, damping, 95 % CIs) from recorded data, and
 // the pendulum estimate from a cable length.
+#include <algorithm>
+#include <iostream>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -23,7 +25,7 @@ bool on_axis(const std::string& name, const std::string& axis) {
 }  // namespace
 
 void IdentifyArgs::add_to(CLI::App& app, bool inputs_required) {
-  auto* in = app.add_option("--input", inputs, "CSV file(s) with a header; first column time (t, time or Klipper's #time)");
+  auto* in = app.add_option("--input", inputs, "CSV file(s) with a header; first column time (t, time or Klipper's #time); '-': stdin");
   if (inputs_required) in->required();
   app.add_option("--signal", signal, "what the columns are: angle, position or acceleration (labels only)")
       ->check(CLI::IsMember({"angle", "position", "acceleration"}))->capture_default_str();
@@ -63,8 +65,11 @@ Identification IdentifyArgs::run() const {
   TraceReadOptions ro;
   ro.skip_bad_rows = skip_bad_rows;
   std::vector<Trace> traces;
+  if (std::count(inputs.begin(), inputs.end(), "-") > 1)
+    throw std::invalid_argument("--input: '-' (stdin) given twice: standard input can be read once");
   for (const std::string& path : inputs) {
-    Trace t = for_option("--input", [&] { return read_trace_file(path, ro); });
+    // '-' is standard input, as for analyze --input and shape --input (finding E21).
+    Trace t = for_option("--input", [&] { return path == "-" ? read_trace_csv(std::cin, "stdin", ro) : read_trace_file(path, ro); });
     Trace kept = t;
     kept.names.clear();
     kept.columns.clear();

@@ -183,3 +183,21 @@ TEST(CliRecommend, Errors) {
 }
 
 }  // namespace
+
+// Finding E21: identify --input - reads standard input (as analyze --input - and shape --input -).
+TEST(CliIdentify, InputDashIsStdin) {
+  const std::string file = write_decay("stdin.csv", 0.3, 0.015, 3);
+  const CliRun from_file = run_cli("identify --input " + file + " --json");
+  const CliRun from_stdin = run_cli("identify --input - --json < " + file);
+  ASSERT_EQ(from_stdin.exit_code, 0) << from_stdin.err;
+  const auto a = nlohmann::json::parse(from_file.out), b = nlohmann::json::parse(from_stdin.out);
+  EXPECT_EQ(a["modes"], b["modes"]);
+  EXPECT_NEAR(b["modes"][0]["frequency_hz"].get<double>(), 0.3, 0.0015);
+  const CliRun twice = run_cli("identify --input - --input - < " + file);
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.err.find("'-' (stdin) given twice"), std::string::npos) << twice.err;
+  const CliRun bad = run_cli("identify --input - < /dev/null");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("stdin"), std::string::npos) << bad.err;
+  std::remove(file.c_str());
+}

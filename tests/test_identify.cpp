@@ -540,3 +540,53 @@ TEST(Recommend, BadInput) {
 }
 
 }  // namespace
+
+// Finding E24: a 3200 Hz log with %.6f stamps (Klipper) has intervals of 312 or 313 us; the median
+// read 3194.89 Hz (-0.16 %). The least-squares rate is right to ~1e-7 with known truth, for other
+// rates and roundings too, and an epoch offset does not cost digits; exact stamps stay exact.
+TEST(Sampling, RoundedStampsGiveTheTrueRate) {
+  struct Case {
+    double rate, decimals, t0;
+  };
+  for (const Case c : {Case{3200, 6, 0}, Case{3200, 6, 1765000000}, Case{1000, 3, 12.5}, Case{2998, 5, 0},
+                       Case{333, 4, 100}}) {
+    const double scale = std::pow(10.0, c.decimals);
+    std::vector<double> t;
+    for (int k = 0; k < 20000; ++k) {
+      // Written with `decimals` digits and read back: the rounding a logger's printf does.
+      std::ostringstream s;
+      s.precision(static_cast<int>(c.decimals));
+      s << std::fixed << c.t0 + k / c.rate;
+      t.push_back(std::stod(s.str()));
+    }
+    const inshape::Sampling got = inshape::sampling(t);
+    // Uniform when the rounding is below 1 % of the interval (then the least-squares slope, else
+    // span / count: 2998 Hz to 10 us, 333 Hz to 0.1 ms round by 3 %).
+    const bool fine = 1 / scale < 0.01 / c.rate || std::fmod(scale / c.rate, 1.0) == 0.0;
+    EXPECT_EQ(got.uniform, fine) << c.rate;
+    EXPECT_NEAR(got.sample_rate_hz / c.rate - 1, 0.0, fine ? 2e-7 : 1e-6) << c.rate << " Hz, " << c.decimals << " decimals";
+    if (c.rate == 3200) {  // the median interval, 313 us, was 0.16 % off
+      EXPECT_GT(std::abs(1 / (std::ceil(scale / c.rate) / scale) / c.rate - 1), 1e-3);
+    }
+  }
+  std::vector<double> exact;
+  for (int k = 0; k < 1000; ++k) exact.push_back(k * 0.25);  // binary-exact stamps
+  EXPECT_EQ(inshape::sampling(exact).sample_rate_hz, 4.0);
+}
+
+// The same end to end: a 0.21 Hz sway at 3200 Hz with %.6f stamps is identified without the -0.16 % bias.
+TEST(Sampling, RoundedStampsDoNotBiasTheFrequency) {
+  std::vector<double> t, x;
+  for (int k = 0; k < 3200 * 40; ++k) {
+    std::ostringstream s;
+    s.precision(6);
+    s << std::fixed << k / 3200.0;
+    t.push_back(std::stod(s.str()));
+    const double tt = k / 3200.0;
+    x.push_back(0.05 * std::exp(-0.01 * 2 * std::numbers::pi * 0.21 * tt) * std::cos(2 * std::numbers::pi * 0.21 * tt));
+  }
+  const inshape::Identification id = inshape::identify_free_decay(t, x);
+  ASSERT_EQ(id.modes.size(), 1u);
+  EXPECT_NEAR(id.sample_rate_hz, 3200.0, 3200.0 * 1e-6);
+  EXPECT_NEAR(id.modes[0].frequency_hz / 0.21 - 1, 0.0, 1e-4);  // the median's bias was -1.6e-3
+}

@@ -47,9 +47,9 @@ struct TraceReadOptions {
 Trace read_trace_csv(std::istream& in, const std::string& source, const TraceReadOptions& options = {});
 Trace read_trace_file(const std::string& path, const TraceReadOptions& options = {});
 
-// Sampling of a time column: the median interval and how uneven it is.
+// Sampling of a time column: its rate and how uneven it is.
 struct Sampling {
-  double sample_rate_hz;     // 1 / median interval
+  double sample_rate_hz;     // uniform: 1 / the least-squares slope of time vs index; else count / span
   double max_deviation;      // max |dt - median| / median
   bool uniform;              // max_deviation <= 1 %
 };

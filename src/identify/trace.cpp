@@ -170,10 +170,27 @@ Sampling sampling(const std::vector<double>& time) {
   const double median = sorted[sorted.size() / 2];
   double dev = 0.0;
   for (double d : dt) dev = std::max(dev, std::abs(d - median) / median);
-  // The rate is the mean one: timestamps rounded to a few decimals (Klipper writes 6) or jittered
-  // bias the median interval, not the span.
+  // Timestamps rounded to a few decimals (Klipper writes %.6f) or jittered bias the median interval:
+  // a 3200 Hz log's 312.5 us reads as 312 or 313 us, and the median 313 us gave 3194.89 Hz (-0.16 %,
+  // finding E24). Uniform stamps (every interval within 1 % of the median): the least-squares slope
+  // of time against sample index, which averages the rounding of every stamp (its error falls as
+  // n^-1.5); uneven ones: the mean interval, span / count.
+  const double n = static_cast<double>(time.size());
+  if (dev <= 0.01) {
+    const double kbar = (n - 1) / 2;
+    double tbar = 0.0;
+    for (double t : time) tbar += t - time.front();  // relative to the first stamp: epoch times keep their digits
+    tbar /= n;
+    double sxy = 0.0, sxx = 0.0;
+    for (std::size_t k = 0; k < time.size(); ++k) {
+      const double dk = static_cast<double>(k) - kbar;
+      sxy += dk * (time[k] - time.front() - tbar);
+      sxx += dk * dk;
+    }
+    return {sxx / sxy, dev, true};
+  }
   const double mean = (time.back() - time.front()) / static_cast<double>(dt.size());
-  return {1.0 / (dev <= 0.01 ? median : mean), dev, dev <= 0.01};
+  return {1.0 / mean, dev, false};
 }
 
 std::vector<double> resample_uniform(const std::vector<double>& time, const std::vector<double>& x, double rate_hz) {
