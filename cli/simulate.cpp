@@ -1,4 +1,7 @@
 // `inshape simulate`: one stop-now scenario on the crane, its metrics and (optionally) time series.
+#include <cmath>
+#include <iostream>
+
 #include <fmt/format.h>
 
 #include "common.hpp"
@@ -59,6 +62,15 @@ void add_simulate(CLI::App& app, Emit emit) {
       if (!(end < sc.stop_time + sc.settle_time))
         throw std::invalid_argument(fmt::format("--settle ({} s) must outlast the shaped deceleration ({:.6g} s after --stop-at)",
                                                 sc.settle_time, end - sc.stop_time));
+      // The residual metrics are read after the move ends; a window shorter than two swing periods
+      // (a 1e6 m cable swings once in 2000 s, the default window is 80 s) has not seen the swing's
+      // amplitude. Said, not extended: the window is what the options asked for (finding E25).
+      const double after = sc.stop_time + sc.settle_time - end, period = mode.period();
+      if (after < 2 * period)
+        std::cerr << fmt::format(
+            "inshape simulate: warning: the metrics window after the move ends ({:.6g} s, to --stop-at + --settle) is "
+            "{:.3g} swing periods of {:.6g} s, fewer than 2: the residual metrics have not seen a full swing; "
+            "give --settle {:.6g} or more\n", after, after / period, period, std::ceil(end - sc.stop_time + 2 * period));
     }
     sc.keep_trajectory = !args->csv.empty();
     const Metrics m = [&] {
@@ -73,7 +85,13 @@ void add_simulate(CLI::App& app, Emit emit) {
       write_output(args->csv, "--csv", text);
     }
     if (args->json) {
-      emit({metrics_json(m).dump(2) + "\n"});
+      // The metrics, and the crane they are for (finding E26: the JSON did not say).
+      nlohmann::json j = metrics_json(m);
+      j["crane"] = {{"cable_length_m", sc.crane.cable_length}, {"gravity", sc.crane.gravity},
+                    {"frequency_hz", mode.frequency_hz()}, {"damping", sc.crane.damping},
+                    {"max_velocity", sc.crane.max_velocity}, {"model", args->crane.model},
+                    {"ramp_time_s", sc.ramp_time}, {"stop_at_s", sc.stop_time}, {"settle_s", sc.settle_time}};
+      emit({j.dump(2) + "\n"});
       return;
     }
     std::string out = fmt::format("crane L = {} m ({:.4f} Hz), Vmax = {} m/s, ramp {} s, stop-now at {} s, model {}\n",

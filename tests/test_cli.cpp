@@ -523,3 +523,33 @@ TEST(Cli, DesignFileAtItsRecordedModeAndTruthfulTitles) {
   EXPECT_TRUE(contains(r.out, "zv (Zero Vibration (Smith 1957")) << r.out;
   EXPECT_FALSE(contains(r.out, "shaper read from")) << r.out;
 }
+
+std::string fmt_settle(double s) { return "give --settle " + std::to_string(static_cast<long>(s)) + " or more"; }
+
+// Findings E25 (a 2000 s swing judged over an 80 s window, silently) and E26 (simulate --json did
+// not echo the crane).
+TEST(Cli, SimulateWarnsOfAShortWindowAndEchoesTheCrane) {
+  CliRun r = run_cli("simulate --cable-length 1e6 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "warning: the metrics window after the move ends (49.5 s")) << r.err;
+  EXPECT_TRUE(contains(r.err, "fewer than 2")) << r.err;
+  const double period = 2 * std::numbers::pi * std::sqrt(1e6 / 9.80665);
+  EXPECT_TRUE(contains(r.err, fmt_settle(std::ceil(0.5 + 2 * period)))) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["crane"]["cable_length_m"].get<double>(), 1e6);
+  EXPECT_NEAR(j["crane"]["frequency_hz"].get<double>(), 1 / period, 1e-15);
+  EXPECT_DOUBLE_EQ(j["crane"]["damping"].get<double>(), 0.0);
+  EXPECT_EQ(j["crane"]["model"], "linear");
+  // The suggested --settle is enough: no warning, and the window holds two periods.
+  r = run_cli("simulate --cable-length 1e6 --settle " + std::to_string(static_cast<long>(std::ceil(0.5 + 2 * period))) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(contains(r.err, "warning")) << r.err;
+  // The default crane (5 m, 4.5 s period, 49.5 s window): no warning, and the JSON says its mode.
+  r = run_cli("simulate --cable-length 5 --damping 0.02 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["crane"]["frequency_hz"].get<double>(), std::sqrt(9.80665 / 5) / (2 * std::numbers::pi), 1e-12);
+  EXPECT_DOUBLE_EQ(j["crane"]["damping"].get<double>(), 0.02);
+  EXPECT_DOUBLE_EQ(j["crane"]["stop_at_s"].get<double>(), 30.0);
+}
