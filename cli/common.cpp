@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "parse.hpp"
+#include "inshape/digital_shaper.hpp"
 #include "inshape/shaper_file.hpp"
 
 namespace inshape::cli {
@@ -50,6 +51,23 @@ CLI::Validator integer_in(long long lo, long long hi) {
   return number_check(fmt::format("an integer in [{}, {}]", lo, hi), [=](double v) {
     return v == std::floor(v) && v >= static_cast<double>(lo) && v <= static_cast<double>(hi);
   });
+}
+
+void check_filter_shapers(const FilterConfig& config) {
+  const auto check = [&](const Shaper& s, const char* option) {
+    for_option(option, [&] {
+      try {
+        return DigitalShaper::from(s, config.sample_period, config.mode);
+      } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        if (what.find("taps") == std::string::npos) throw;
+        throw std::invalid_argument(what + " (the real-time filter's limit; an impulse between samples takes two "
+                                           "taps, so at most about 32 impulses: e.g. zvdn with a lower n)");
+      }
+    });
+  };
+  check(config.accel_shaper, "--accel-shaper");
+  if (config.decel_shaper) check(*config.decel_shaper, "--decel-shaper");
 }
 
 void ModeOptions::add_to(CLI::App& app) {

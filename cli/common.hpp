@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "inshape/analysis.hpp"
+#include "inshape/filter_config.hpp"
 #include "inshape/mode.hpp"
 
 namespace inshape::cli {
@@ -36,6 +37,11 @@ auto for_option(const std::string& option, F&& f) -> decltype(f()) {
     throw std::invalid_argument(option + ": " + what);
   }
 }
+
+// The real-time filter's checks of each shaper (DigitalShaper::from: unit gain, at most
+// DigitalShaper::kMaxTaps = 64 taps once digitized), one shaper at a time, so that the message
+// names --accel-shaper or --decel-shaper (the filter's own message cannot tell which).
+void check_filter_shapers(const FilterConfig& config);
 
 // --frequency HZ | --period S | --cable-length M, --damping Z, --gravity G.
 struct ModeOptions {

@@ -111,6 +111,7 @@ void add_export(CLI::App& app, Emit emit) {
     if (!args->decel.empty())
       config.decel_shaper = for_option("--decel-shaper", [&] { return shaper_from_name(args->decel, mode); });
     config.estop = args->estop;
+    check_filter_shapers(config);
     config.policy = args->policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
     config.jitter_window_s = args->jitter_window;
     config.dip_return_fraction = args->dip_return_fraction;

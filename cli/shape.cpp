@@ -307,6 +307,7 @@ void add_shape(CLI::App& app, Emit emit) {
                                   "--cable-length M (the crane's pendulum)");
     const Mode mode = a.mode.mode();
     const FilterConfig config = filter_config(a, mode);
+    check_filter_shapers(config);
     OperatorFilter filter(config);
 
     std::ifstream file;

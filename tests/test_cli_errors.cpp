@@ -318,3 +318,19 @@ TEST(CliErrors, ShapeVelocityBeyondTheCommandRange) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, ",1000000000000\n")) << r.out.substr(r.out.size() > 200 ? r.out.size() - 200 : 0);
 }
+
+// The real-time filter's 64-tap limit names the option whose shaper exceeds it (it did not): zvdn
+// with n = 40 has 42 impulses, 83 taps once digitized; n = 30 (32 impulses, 63 taps) fits.
+TEST(CliErrors, TapLimitNamesTheShaperOption) {
+  const Files f;
+  check(f, {
+      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=40", "--accel-shaper: filter: the digitized shaper has 83 taps", "more than the 64"},
+      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --decel-shaper zvdn:n=40", "--decel-shaper: filter: the digitized shaper has 83 taps", "more than the 64"},
+      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=31", "--accel-shaper", "65 taps, more than the 64"},
+      {"export --format c --accel-shaper zvdn:n=40 --sample-time 0.01 --cable-length 5 --output OUTDIR", "--accel-shaper", "more than the 64"},
+      {"export --format c --accel-shaper zv --decel-shaper zvdn:n=40 --sample-time 0.01 --cable-length 5 --output OUTDIR", "--decel-shaper", "more than the 64"},
+  });
+  const CliRun ok = run_cli("shape --input " + (f.dir / "crlf.csv").string() +
+                            " --output - --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=30");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
