@@ -39,7 +39,8 @@ Scenario CraneOptions::scenario() const {
 }
 
 Mode CraneOptions::design_mode() const {
-  return model == "double" ? double_pendulum_modes(crane).first : pendulum_mode(crane);
+  // Mode's frequency range (mode.hpp) is the cable length's: named as such.
+  return for_option("--cable-length", [&] { return model == "double" ? double_pendulum_modes(crane).first : pendulum_mode(crane); });
 }
 
 }  // namespace inshape::cli

@@ -114,6 +114,7 @@ TEST(CliErrors, Design) {
       {"design zv --frequency 1e308", "--frequency", "[1e-12, 1e+12]"},
       {"design zv --period 1e-13", "--period", "[1e-12, 1e+12]"},
       {"design zv --cable-length 1e30", "--cable-length", "outside [1e-12, 1e+12] Hz"},
+      {"simulate --cable-length 1e30", "--cable-length", "outside [1e-12, 1e+12] Hz"},
       {"design zv --damping ''", "--damping", "number"},
   });
 }
