@@ -65,7 +65,7 @@ void add_export(CLI::App& app, Emit emit) {
                   "with --format st, the test bench: portable (PROGRAM NAME_TEST, IEC 61131-3 subset) or tcunit "
                   "(FB_NAME_Test.st, a TcUnit test suite for TwinCAT)")->capture_default_str();
   cmd->add_option("--accel-shaper", args->accel, "shaper for accelerating changes: a family (zv, zvd, ei, ...), zv-zo, "
-                                                 "si-zo or none")->required();
+                                                 "si-zo or unshaped")->required();
   auto* decel = cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes (dual mode)");
   cmd->add_flag("--estop", args->estop, "dual mode with an unshaped deceleration (E-stop)")->excludes(decel);
   args->mode.add_to(*cmd);

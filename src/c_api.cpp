@@ -218,6 +218,12 @@ inshape_error inshape_design_named(const char* name, double frequency_hz, double
     if (name == nullptr || count == nullptr)
       return fail(INSHAPE_ERROR_INVALID_ARGUMENT, "inshape_design_named: name and count must be non-NULL");
     *count = 0;
+    // NULL arrays with capacity 0 ask for the count (BUFFER_TOO_SMALL below); with a capacity they
+    // are a caller's bug, not a small buffer (second tester's finding 35).
+    if (capacity > 0 && (amplitudes == nullptr || times == nullptr))
+      return fail(INSHAPE_ERROR_INVALID_ARGUMENT,
+                  fmt::format("inshape_design_named: amplitudes and times must be non-NULL when capacity > 0 (got capacity "
+                              "{}; capacity 0 with NULL arrays asks for the count)", capacity));
     const inshape::Shaper s = c_api_registry().parse(name, inshape::Mode(frequency_hz, damping));
     *count = s.size();
     if (capacity < s.size() || amplitudes == nullptr || times == nullptr)

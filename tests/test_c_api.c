@@ -188,6 +188,15 @@ static void test_errors_and_vibration(void) {
   CHECK(n == 3);
   CHECK(inshape_design_named("zv", 1.0, 0.0, a, t, 2, &n) == INSHAPE_OK);
   CHECK(strcmp(inshape_last_error(), "") == 0);
+  /* Second tester's 34/35: NULL arrays with a capacity are an invalid argument, not a small buffer;
+   * capacity 0 with NULL asks for the count; "unshaped" (not "none") is the identity. */
+  CHECK(inshape_design_named("zv", 1.0, 0.0, NULL, NULL, 64, &n) == INSHAPE_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(inshape_last_error(), "must be non-NULL when capacity > 0") != NULL);
+  CHECK(inshape_design_named("zvd", 1.0, 0.0, NULL, NULL, 0, &n) == INSHAPE_ERROR_BUFFER_TOO_SMALL);
+  CHECK(n == 3);
+  CHECK(inshape_design_named("unshaped", 1.0, 0.0, a, t, 2, &n) == INSHAPE_OK);
+  CHECK(n == 1 && a[0] == 1.0 && t[0] == 0.0);
+  CHECK(inshape_design_named("none", 1.0, 0.0, a, t, 2, &n) == INSHAPE_ERROR_INVALID_ARGUMENT);
   inshape_filter_destroy(NULL);
 }
 

@@ -130,8 +130,11 @@ inshape_error inshape_residual_vibration(inshape_impulses shaper, double frequen
 inshape_error inshape_enable_designs(void);
 
 /* A named design at a mode: writes up to capacity impulses into amplitudes/times and the count into
- * *count (INSHAPE_ERROR_BUFFER_TOO_SMALL with *count = needed if capacity is too small). Names:
- * the shaper families (zv, zvd, ei, ..., see `inshape design --list`), zv-zo, si-zo, none. */
+ * *count (INSHAPE_ERROR_BUFFER_TOO_SMALL with *count = needed if capacity is too small; capacity 0
+ * with NULL arrays asks for the count that way; NULL arrays with capacity > 0 are
+ * INSHAPE_ERROR_INVALID_ARGUMENT). Names: any shaper spec of `inshape design --list` (zv, zvd, ei,
+ * ..., zv-zo, si-zo, ro, ...; keys as "ei:vtol=0.02"), unshaped (the identity), and @FILE after
+ * inshape_enable_designs(). */
 inshape_error inshape_design_named(const char *name, double frequency_hz, double damping, double *amplitudes,
                                    double *times, size_t capacity, size_t *count);
 
