@@ -246,10 +246,22 @@ Shaper Shaper::digitized(double sample_period, const Mode& mode, DigitizeMethod 
       }
     }
     const double scale = 1.0 + std::abs(first_moment());
-    if (!(worst <= 1e-9 * scale))
-      detail::invalid(fmt::format("sample period {} s is too coarse to keep the vibration of the {} Hz "
-                                  "mode (use at most a quarter period, {} s)", ts, mode.frequency_hz(),
-                                  mode.damped_period() / 4));
+    if (!(worst <= 1e-9 * scale)) {
+      // The sample period is at most a quarter period here (checked above), so "too coarse" would
+      // be a false cause (second tester's finding 41). A shaper far shorter than the mode's period
+      // (w x duration ~ 1e-5) makes the cos/sin rows collinear with the sum and first-moment rows:
+      // the correction is singular, and such a shaper was made for another mode.
+      const double periods = duration() / mode.damped_period();
+      if (periods < 1e-2)
+        detail::invalid(fmt::format(
+            "cannot keep the vibration of the {:g} Hz mode when digitizing: the shaper lasts {:g} s, {:.3g} of the "
+            "mode's {:g} s period, too short for its vibration at that mode to be corrected on the {} s grid (the "
+            "correction is singular); a shaper this short was made for a faster mode: digitize it at that mode, or "
+            "with the split method", mode.frequency_hz(), duration(), periods, mode.damped_period(), ts));
+      detail::invalid(fmt::format("cannot keep the vibration of the {:g} Hz mode when digitizing on the {} s grid: the "
+                                  "correction leaves a residual of {:.3g} (allowed {:.3g})", mode.frequency_hz(), ts,
+                                  worst, 1e-9 * scale));
+    }
     c = 0;
     for (auto& [k, a] : samples) a = val[c++];
   }

@@ -186,3 +186,21 @@ TEST(Shaper, DigitizeRejectsTooCoarseSampling) {
   const Mode m(1.0);
   EXPECT_TRUE(contains(error_of([&] { (void)mzv(m).digitized(0.5, m); }), "too coarse"));
 }
+
+// Second tester's finding 41: a 5 m crane's ZV digitized for a 1e-6 Hz mode (its period 1e6 s) was
+// refused as "sample period 0.01 s is too coarse ... at most a quarter period, 250000 s". The cause
+// is the shaper being far shorter than the mode's period; the message now says that, and the
+// sampling that really is too coarse keeps its message.
+TEST(Shaper, DigitizeOnAFarSlowerModeSaysWhy) {
+  const Shaper s(std::vector<Impulse>{{0.5, 0.0}, {0.5, 2.2432}});
+  const std::string e = error_of([&] { (void)s.digitized(0.01, Mode(1e-6)); });
+  EXPECT_FALSE(contains(e, "too coarse")) << e;
+  EXPECT_TRUE(contains(e, "the shaper lasts 2.2432 s, 2.24e-06 of the mode's 1e+06 s period")) << e;
+  EXPECT_TRUE(contains(e, "made for a faster mode")) << e;
+  // At a mode 1000x slower than the design it still works, and keeps the vibration vector exactly.
+  const Mode slow(1e-3);
+  const Shaper d = s.digitized(0.01, slow);
+  EXPECT_NEAR(d.sum(), 1.0, 1e-12);
+  EXPECT_NEAR(residual_vibration(d, slow), residual_vibration(s, slow), 1e-9);
+  EXPECT_TRUE(contains(error_of([&] { (void)s.digitized(0.3, Mode(1.0)); }), "too coarse"));
+}
