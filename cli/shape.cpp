@@ -43,6 +43,10 @@ struct ShapeArgs {
   double max_rows = 1e8;           // breakpoints and resample: output rows at most
   std::string policy = "balanced";
   double jitter_window = FilterConfig{}.jitter_window_s;
+  // As export's options (second tester's finding 39), so that shape previews an exported filter.
+  double dip_return_fraction = FilterConfig{}.dip_return_fraction;
+  double max_velocity = INFINITY, max_acceleration = INFINITY, max_command = FilterConfig{}.max_command;
+  bool clamp = false;
 };
 
 // The one place the filter is configured from the options: a new filter setting (e.g. the
@@ -55,6 +59,11 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   warn_if_recorded_mode_differs(a.accel, mode, "shape");
   config.policy = a.policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
   config.jitter_window_s = a.jitter_window;
+  config.dip_return_fraction = a.dip_return_fraction;
+  config.max_command = a.max_command;
+  config.limits.max_velocity = a.max_velocity;
+  config.limits.max_acceleration = a.max_acceleration;
+  config.limits.clamp = a.clamp;
   if (a.estop) {
     config.estop = true;
   } else if (a.decel != "same") {
@@ -278,6 +287,18 @@ void add_shape(CLI::App& app, Emit emit) {
                   "balanced: a dip younger than this [s] is undone through the shaper it went through")
       ->check(number_in(0.0, 1e4))
       ->capture_default_str();
+  // The filter's ranges (filter.cpp), checked here so that the message names the option (as export).
+  cmd->add_option("--dip-return-fraction", args->dip_return_fraction, "balanced policy: dip return fraction 0..1")
+      ->capture_default_str()
+      ->check(number_in(0, 1));
+  cmd->add_option("--max-velocity", args->max_velocity, "drive limit on |velocity| (flagged; clamped with --clamp)")
+      ->check(positive());
+  cmd->add_option("--max-acceleration", args->max_acceleration, "drive limit on |change| / Ts (flagged; clamped with --clamp)")
+      ->check(positive());
+  cmd->add_flag("--clamp", args->clamp, "clamp the output to --max-velocity / --max-acceleration");
+  cmd->add_option("--max-command", args->max_command, "|command| above this is rejected (previous held, a status note)")
+      ->capture_default_str()
+      ->check(number_in(0, FilterConfig{}.max_command, true, false));
   cmd->add_option("--spacing-tolerance", args->spacing_tolerance,
                   "how far row spacing may stray from Ts and still count as one sample, as a fraction of Ts")
       ->capture_default_str()
@@ -305,6 +326,8 @@ void add_shape(CLI::App& app, Emit emit) {
     if (!a.mode.frequency_hz && !a.mode.period_s && !a.mode.cable_length_m)
       throw std::invalid_argument("shape: the mode to shape for is required: --frequency HZ, --period S or "
                                   "--cable-length M (the crane's pendulum)");
+    if (a.clamp && std::isinf(a.max_velocity) && std::isinf(a.max_acceleration))
+      throw std::invalid_argument("--clamp: give --max-velocity and/or --max-acceleration to clamp to");
     const Mode mode = a.mode.mode();
     const FilterConfig config = filter_config(a, mode);
     check_filter_shapers(config);
@@ -325,7 +348,9 @@ void add_shape(CLI::App& app, Emit emit) {
     for_option("--input", [&] {  // errors in the input file name the option (--output's name theirs)
     try {
       TraceCsvReader reader(in, source, a.duplicates);
-      Rows rows(reader, a.sample_time, config.max_command);
+      // The numeric bound (the default max_command), not --max-command: a command above a smaller
+      // --max-command is the filter's to hold (Status::kCommandOutOfRange), as in an export.
+      Rows rows(reader, a.sample_time, FilterConfig{}.max_command);
       if (rows.head().empty()) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
       const InputKind kind = a.kind == InputKind::kAuto ? detect(rows.head(), a, source) : a.kind;
       // Input errors found above leave the output untouched; from here rows stream out (to a

@@ -79,3 +79,40 @@ def test_mode_frequency_range_is_stated():
     for f in (1e-12, 1e12):
         s = inshape.design("zvdn:n=40", f)
         assert np.all(np.isfinite(s.times)) and s.times[-1] * f == pytest.approx(20.5, rel=1e-12)  # (n + 1) / 2 periods
+
+
+def test_shape_has_exports_filter_options_and_matches_the_filter():
+    # Second tester's finding 39: shape lacked --dip-return-fraction, --max-velocity,
+    # --max-acceleration, --clamp and --max-command, so an export with them could not be previewed.
+    # `shape --input-kind samples` with them equals the library's OperatorFilter with the same settings.
+    cli = os.environ.get("INSHAPE_CLI")
+    if not cli:
+        pytest.skip("INSHAPE_CLI not set (ctest sets it)")
+    ts = 0.01
+    m = inshape.Mode.from_cable_length(5.0)
+    rng = np.random.default_rng(7)
+    cmd = np.r_[np.full(150, 0.35), np.full(40, 0.2), np.full(150, 0.35) + 0.01 * rng.normal(size=150), np.zeros(600)]
+    text = "t,v\n" + "".join(f"{i * ts:.2f},{v!r}\n" for i, v in enumerate(cmd))
+    opts = ["--max-velocity", "0.3", "--max-acceleration", "0.5", "--clamp", "--dip-return-fraction", "0.6"]
+    r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
+                        "--input-kind", "samples", *opts], input=text, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    got = np.array([float(line.split(",")[1]) for line in r.stdout.splitlines()[1:]])
+    f = inshape.OperatorFilter(ts, m, inshape.shaper("zv", m), inshape.shaper("zv-zo", m), max_velocity=0.3,
+                               max_acceleration=0.5, clamp=True, dip_return_fraction=0.6)
+    want = f.update_block(np.r_[cmd, np.full(got.size - cmd.size, cmd[-1])]).velocity
+    assert np.array_equal(got, want)
+    assert got.max() <= 0.3 and np.max(np.abs(np.diff(got))) <= 0.5 * ts + 1e-15
+    # Without --clamp the limits are flagged (a status note), not applied.
+    r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
+                        "--max-velocity", "0.3"], input=text, capture_output=True, text=True)
+    assert r.returncode == 0 and "status flags" in r.stderr, r.stderr
+    assert max(float(line.split(",")[1]) for line in r.stdout.splitlines()[1:]) > 0.3
+    # --max-command below the command: held (zeros out), a note; --clamp alone is an error naming it.
+    r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
+                        "--max-command", "0.1"], input=text, capture_output=True, text=True)
+    assert r.returncode == 0 and "status flags" in r.stderr
+    assert all(float(line.split(",")[1]) == 0.0 for line in r.stdout.splitlines()[1:])
+    r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
+                        "--clamp"], input=text, capture_output=True, text=True)
+    assert r.returncode == 2 and "--clamp: give --max-velocity" in r.stderr and r.stdout == ""
