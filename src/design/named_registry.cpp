@@ -19,7 +19,7 @@ const ShaperSpecKey kVtol{"vtol", "vibration tolerance over the band (fraction)"
 // The impulse count: unset or `auto` lets the designer choose (the fewest impulses within its
 // improvement threshold of the shortest found, up to 15); `default_n` unset makes that the default.
 ShaperSpecKey impulses(std::optional<double> default_n) {
-  ShaperSpecKey k{"n", "number of impulses (auto: the fewest, up to 15, within 5 % of the shortest found)", 2, 40, default_n, true};
+  ShaperSpecKey k{"n", "number of impulses (auto: the fewest, up to 15, within 5 % of the shortest found; a given n costs about n^4: n=16 takes seconds, n=40 minutes)", 2, 40, default_n, true};
   k.automatic = true;
   return k;
 }
