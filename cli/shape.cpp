@@ -274,9 +274,9 @@ void add_shape(CLI::App& app, Emit emit) {
       ->check(CLI::IsMember({"auto", "breakpoints", "samples", "resample"}))
       ->capture_default_str();
   cmd->add_option("--on-duplicate", args->duplicates_name,
-                  "a row repeating the previous time: error, keep-last (it replaces the earlier row) or drop (it is "
-                  "ignored)")
-      ->check(CLI::IsMember({"error", "keep-last", "drop"}))
+                  "a row repeating the previous time: error, keep-last (it replaces the earlier row), drop (it is "
+                  "ignored) or step (breakpoints: the two rows are the values before and after a jump)")
+      ->check(CLI::IsMember({"error", "keep-last", "drop", "step"}))
       ->capture_default_str();
   cmd->add_option("--policy", args->policy,
                   "which shaper each change goes through in dual mode: balanced (safe on jittery, quantized and short "
@@ -314,7 +314,8 @@ void add_shape(CLI::App& app, Emit emit) {
                                                     {"samples", InputKind::kSamples},
                                                     {"resample", InputKind::kResample}};
     const std::map<std::string, DuplicateTimes> dups = {
-        {"error", DuplicateTimes::kError}, {"keep-last", DuplicateTimes::kKeepLast}, {"drop", DuplicateTimes::kDrop}};
+        {"error", DuplicateTimes::kError}, {"keep-last", DuplicateTimes::kKeepLast}, {"drop", DuplicateTimes::kDrop},
+        {"step", DuplicateTimes::kStep}};
     args->kind = kinds.at(args->kind_name);
     args->duplicates = dups.at(args->duplicates_name);
     const ShapeArgs& a = *args;
@@ -369,7 +370,7 @@ void add_shape(CLI::App& app, Emit emit) {
         note(fmt::format("the filter raised status flags {:#x} (filter.hpp Status) on some samples",
                          static_cast<std::uint32_t>(status)));
     } catch (const DuplicateTimeError& e) {
-      throw std::invalid_argument(fmt::format("{}; --on-duplicate keep-last or drop accepts repeated times", e.what()));
+      throw std::invalid_argument(fmt::format("{}; --on-duplicate keep-last or drop accepts repeated times, step reads the two rows as a jump (breakpoints)", e.what()));
     }
     return 0;
     });

@@ -121,6 +121,17 @@ bool TraceCsvReader::next(TraceRow& out) {
     if (row.time > pending_.time) {
       out = pending_;
       pending_ = row;
+      pending_is_step_ = false;
+      return true;
+    }
+    if (row.time == pending_.time && policy_ == DuplicateTimes::kStep) {
+      if (pending_is_step_)
+        throw std::invalid_argument(fmt::format("{}:{}: a third row at time {} (lines {} and before): a step is two rows "
+                                                "at one time, the value before and the value after", source_, row.line,
+                                                row.time, pending_.line));
+      out = pending_;
+      pending_ = row;
+      pending_is_step_ = true;
       return true;
     }
     if (row.time == pending_.time) {
@@ -132,6 +143,7 @@ bool TraceCsvReader::next(TraceRow& out) {
           pending_ = row;
           break;
         case DuplicateTimes::kDrop:
+        case DuplicateTimes::kStep:  // handled above
           break;
       }
       ++duplicates_;

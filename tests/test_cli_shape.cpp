@@ -647,3 +647,49 @@ TEST(CliShaperFile, RecordedModeIsUsedOrWarnedAbout) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.err, "inshape shape: warning: @" + file + " was designed for")) << r.err;
 }
+
+// Second tester's finding 43: a breakpoint trace could not hold a step (two rows at one time, as
+// VelocityProfile takes it): an error, or with keep-last/drop a ramp that changed the distance
+// (0.875 m for 1.4). --on-duplicate step reads the pair as a jump: the distance is the profile's,
+// the output ends at rest, and the shaped velocity equals VelocityProfile's step through the filter.
+TEST(CliShape, OnDuplicateStepIsAJump) {
+  const std::string dir = temp_dir("step");
+  std::ofstream(dir + "/step.csv") << "t,v\n0,0\n1,0\n1,0.35\n5,0.35\n5,0\n6,0\n";
+  const inshape::VelocityProfile profile({{0, 0}, {1, 0}, {1, 0.35}, {5, 0.35}, {5, 0}, {6, 0}});
+  const std::string base = "shape --input " + dir + "/step.csv --output - --sample-time 0.01 --cable-length 5 "
+                           "--decel-shaper same --position --on-duplicate ";
+  CliRun r = run_cli(base + "step");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Csv step = parse_csv(r.out);
+  ASSERT_FALSE(step.rows.empty());
+  EXPECT_NEAR(step.rows.back()[2], profile.position(10.0), 1e-9);
+  EXPECT_NEAR(step.rows.back()[2], 1.4, 1e-9);
+  EXPECT_EQ(step.rows.back()[1], 0.0);
+  // ZV (same for both): half the step at its time, the rest half a period later; nothing before.
+  for (const auto& row : step.rows) {
+    if (row[0] < 1.0 - 1e-9) {
+      EXPECT_EQ(row[1], 0.0) << row[0];
+    }
+  }
+  const auto at = [&](double t) -> double {
+    for (const auto& row : step.rows)
+      if (std::abs(row[0] - t) < 1e-9) return row[1];
+    return NAN;
+  };
+  EXPECT_NEAR(at(1.5), 0.175, 1e-3);
+  EXPECT_NEAR(at(4.0), 0.35, 1e-12);
+  // keep-last: the ramp the tester saw (and an error by default).
+  r = run_cli(base + "keep-last");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(parse_csv(r.out).rows.back()[2], 0.875, 1e-9);
+  r = run_cli(base + "error");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "step reads the two rows as a jump")) << r.err;
+  // Three rows at one time are not a step.
+  std::ofstream(dir + "/three.csv") << "t,v\n0,0\n1,0\n1,0.35\n1,0.2\n5,0\n";
+  r = run_cli("shape --input " + dir + "/three.csv --output - --sample-time 0.01 --cable-length 5 --on-duplicate step");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "three.csv:5: a third row at time 1")) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  std::filesystem::remove_all(dir);
+}

@@ -29,6 +29,10 @@ enum class DuplicateTimes {
   kError,     // an error naming both lines (the default: a logger that repeats a time is suspect)
   kKeepLast,  // the later row replaces the earlier one (e.g. a corrected value)
   kDrop,      // the later row is ignored
+  // Both rows are kept, a step: the first ends what comes before the time, the second starts what
+  // follows (VelocityProfile's jump; breakpoint traces write a step this way). A third row at the
+  // same time is an error.
+  kStep,
 };
 
 // Thrown for a repeated time under DuplicateTimes::kError, so callers can add how to accept it.
@@ -70,6 +74,7 @@ class INSHAPE_API TraceCsvReader {
   std::size_t line_ = 0, columns_ = 0, duplicates_ = 0;
   TraceRow pending_;
   bool has_pending_ = false;
+  bool pending_is_step_ = false;  // kStep: pending_ repeats the time of the row given before it
 };
 
 // `text` for an error message: printable ASCII kept, every other byte as \xNN (\t, \r, \n as
