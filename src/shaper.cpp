@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include <Eigen/Dense>
@@ -144,7 +145,16 @@ Shaper Shaper::merged(double tolerance) const {
 Shaper Shaper::time_scaled(double factor) const {
   detail::require_positive(factor, "time scale factor");
   std::vector<Impulse> out = impulses_;
-  for (Impulse& p : out) p.time *= factor;
+  for (Impulse& p : out) {
+    const double t = p.time * factor;
+    // A time that overflows, or a nonzero one that underflows to a denormal or 0 (merging impulses
+    // at t = 0 silently), is an error naming the factor, not "time of impulse i must be finite".
+    if (p.time > 0 && !(std::isfinite(t) && t >= std::numeric_limits<double>::min()))
+      detail::invalid(fmt::format("time scale factor {:g}: impulse time {:g} s becomes {:g} s, outside the normal "
+                                  "double range [{:g}, {:g}] (retuned to a mode of unusable frequency?)", factor, p.time,
+                                  t, std::numeric_limits<double>::min(), std::numeric_limits<double>::max()));
+    p.time = t;
+  }
   return Shaper(std::move(out));
 }
 

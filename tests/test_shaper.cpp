@@ -204,3 +204,15 @@ TEST(Shaper, DigitizeOnAFarSlowerModeSaysWhy) {
   EXPECT_NEAR(residual_vibration(d, slow), residual_vibration(s, slow), 1e-9);
   EXPECT_TRUE(contains(error_of([&] { (void)s.digitized(0.3, Mode(1.0)); }), "too coarse"));
 }
+
+// Finding C6's library side: a retune to an unusable frequency overflowed to inf or underflowed to
+// 0 (two impulses then merge at t = 0 silently); both are errors naming the factor.
+TEST(Shaper, TimeScalingRejectsOverflowAndUnderflow) {
+  const Shaper s(std::vector<Impulse>{{0.5, 0.0}, {0.5, 0.5}});
+  EXPECT_TRUE(contains(error_of([&] { (void)s.retuned(1.0, 1e-320); }), "time scale factor"));  // 1/1e-320 = inf
+  EXPECT_TRUE(contains(error_of([&] { (void)s.retuned(1.0, 1e308); }), "0.5 s becomes 5e-309 s, outside the normal"));
+  EXPECT_TRUE(contains(error_of([&] { (void)s.time_scaled(1e308).time_scaled(10.0); }), "time scale factor 10: impulse "
+                                                                                          "time 5e+307 s becomes inf s"));
+  EXPECT_DOUBLE_EQ(s.retuned(1.0, 1e12)[1].time, 0.5e-12);  // the Mode range's end works
+  EXPECT_DOUBLE_EQ(s.retuned(1.0, 1e-12)[1].time, 0.5e12);
+}
