@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "inshape/analysis.hpp"
+#include "inshape/filter_config.hpp"
 #include "inshape/mode.hpp"
 
 namespace inshape::cli {
@@ -37,11 +38,19 @@ auto for_option(const std::string& option, F&& f) -> decltype(f()) {
   }
 }
 
+// The real-time filter's checks of each shaper (DigitalShaper::from: unit gain, at most
+// DigitalShaper::kMaxTaps = 64 taps once digitized), one shaper at a time, so that the message
+// names --accel-shaper or --decel-shaper (the filter's own message cannot tell which).
+void check_filter_shapers(const FilterConfig& config);
+
 // --frequency HZ | --period S | --cable-length M, --damping Z, --gravity G.
 struct ModeOptions {
   std::optional<double> frequency_hz, period_s, cable_length_m;
   double damping = 0.0;
   double gravity = kStandardGravity;
+
+  // `frequency_help`: what --frequency's absence means for this subcommand.
+  std::string frequency_help = "mode frequency [Hz] (default 1, times then read in periods)";
 
   void add_to(CLI::App& app);
   Mode mode() const;  // default 1 Hz, so times read in periods

@@ -87,7 +87,7 @@ void add_recommend(CLI::App& app, Emit emit) {
                            id->modes.front().frequency_ci_lo, id->modes.front().frequency_ci_hi);
     } else {
       const double u = args->uncertainty.value_or(0.1);
-      if (!(u >= 0 && u < 1)) throw std::invalid_argument(fmt::format("--uncertainty: {} is not in [0, 1)", u));
+      if (!(u >= 0 && u < 1)) throw std::invalid_argument(fmt::format("--uncertainty: must be a number in [0, 1), got {}", u));
       if (args->frequency) {
         o.frequency_hz = *args->frequency;
         o.band_lo_hz = o.frequency_hz * (1 - u);

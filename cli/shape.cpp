@@ -43,6 +43,10 @@ struct ShapeArgs {
   double max_rows = 1e8;           // breakpoints and resample: output rows at most
   std::string policy = "balanced";
   double jitter_window = FilterConfig{}.jitter_window_s;
+  // As export's options (second tester's finding 39), so that shape previews an exported filter.
+  double dip_return_fraction = FilterConfig{}.dip_return_fraction;
+  double max_velocity = INFINITY, max_acceleration = INFINITY, max_command = FilterConfig{}.max_command;
+  bool clamp = false;
 };
 
 // The one place the filter is configured from the options: a new filter setting (e.g. the
@@ -55,6 +59,11 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   warn_if_recorded_mode_differs(a.accel, mode, "shape");
   config.policy = a.policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
   config.jitter_window_s = a.jitter_window;
+  config.dip_return_fraction = a.dip_return_fraction;
+  config.max_command = a.max_command;
+  config.limits.max_velocity = a.max_velocity;
+  config.limits.max_acceleration = a.max_acceleration;
+  config.limits.clamp = a.clamp;
   if (a.estop) {
     config.estop = true;
   } else if (a.decel != "same") {
@@ -74,7 +83,8 @@ double max_time_for(double ts) { return std::ldexp(1.0, static_cast<int>(std::fl
 class Rows {
  public:
   static constexpr std::size_t kWindow = 64;
-  Rows(TraceCsvReader& reader, double ts) : reader_(reader), ts_(ts), max_time_(max_time_for(ts)) {
+  Rows(TraceCsvReader& reader, double ts, double max_command)
+      : reader_(reader), ts_(ts), max_time_(max_time_for(ts)), max_command_(max_command) {
     TraceRow row;
     while (head_.size() < kWindow && read(row)) head_.push_back(row);
   }
@@ -97,10 +107,16 @@ class Rows {
           "subtract the first time)",
           reader_.source(), row.line, row.time, ts_, std::nextafter(std::abs(row.time), INFINITY) - std::abs(row.time),
           max_time_));
+    // The filter rejects such a command (Status::kCommandOutOfRange) and holds the previous one:
+    // all zeros out for 1e200 in. An input file holding it is an error, as NaN is.
+    if (!(std::abs(row.velocity) <= max_command_))
+      throw std::invalid_argument(fmt::format(
+          "{}:{}: velocity {} is beyond the filter's command range: allowed |v| <= {:g} (FilterConfig::max_command)",
+          reader_.source(), row.line, row.velocity, max_command_));
     return true;
   }
   TraceCsvReader& reader_;
-  double ts_, max_time_;
+  double ts_, max_time_, max_command_;
   std::vector<TraceRow> head_;
   std::size_t i_ = 0;
 };
@@ -241,6 +257,8 @@ void add_shape(CLI::App& app, Emit emit) {
   cmd->add_option("--input", args->input, "velocity trace CSV with header t,v[,...] ('-': stdin)")->required();
   cmd->add_option("--output", args->output, "shaped CSV t,v[,x] ('-': stdout)")->required();
   cmd->add_option("--sample-time", args->sample_time, "filter sample period Ts [s]")->required()->check(positive());
+  // shape has no default mode (the callback requires one): its help says so, not "default 1".
+  args->mode.frequency_help = "mode frequency [Hz] (the mode is required: --frequency, --period or --cable-length)";
   args->mode.add_to(*cmd);
   cmd->add_option("--accel-shaper", args->accel, "shaper spec for accelerating changes (inshape design --list), e.g. zv, ei:vtol=0.02, unshaped")
       ->capture_default_str();
@@ -256,9 +274,9 @@ void add_shape(CLI::App& app, Emit emit) {
       ->check(CLI::IsMember({"auto", "breakpoints", "samples", "resample"}))
       ->capture_default_str();
   cmd->add_option("--on-duplicate", args->duplicates_name,
-                  "a row repeating the previous time: error, keep-last (it replaces the earlier row) or drop (it is "
-                  "ignored)")
-      ->check(CLI::IsMember({"error", "keep-last", "drop"}))
+                  "a row repeating the previous time: error, keep-last (it replaces the earlier row), drop (it is "
+                  "ignored) or step (breakpoints: the two rows are the values before and after a jump)")
+      ->check(CLI::IsMember({"error", "keep-last", "drop", "step"}))
       ->capture_default_str();
   cmd->add_option("--policy", args->policy,
                   "which shaper each change goes through in dual mode: balanced (safe on jittery, quantized and short "
@@ -269,6 +287,18 @@ void add_shape(CLI::App& app, Emit emit) {
                   "balanced: a dip younger than this [s] is undone through the shaper it went through")
       ->check(number_in(0.0, 1e4))
       ->capture_default_str();
+  // The filter's ranges (filter.cpp), checked here so that the message names the option (as export).
+  cmd->add_option("--dip-return-fraction", args->dip_return_fraction, "balanced policy: dip return fraction 0..1")
+      ->capture_default_str()
+      ->check(number_in(0, 1));
+  cmd->add_option("--max-velocity", args->max_velocity, "drive limit on |velocity| (flagged; clamped with --clamp)")
+      ->check(positive());
+  cmd->add_option("--max-acceleration", args->max_acceleration, "drive limit on |change| / Ts (flagged; clamped with --clamp)")
+      ->check(positive());
+  cmd->add_flag("--clamp", args->clamp, "clamp the output to --max-velocity / --max-acceleration");
+  cmd->add_option("--max-command", args->max_command, "|command| above this is rejected (previous held, a status note)")
+      ->capture_default_str()
+      ->check(number_in(0, FilterConfig{}.max_command, true, false));
   cmd->add_option("--spacing-tolerance", args->spacing_tolerance,
                   "how far row spacing may stray from Ts and still count as one sample, as a fraction of Ts")
       ->capture_default_str()
@@ -284,7 +314,8 @@ void add_shape(CLI::App& app, Emit emit) {
                                                     {"samples", InputKind::kSamples},
                                                     {"resample", InputKind::kResample}};
     const std::map<std::string, DuplicateTimes> dups = {
-        {"error", DuplicateTimes::kError}, {"keep-last", DuplicateTimes::kKeepLast}, {"drop", DuplicateTimes::kDrop}};
+        {"error", DuplicateTimes::kError}, {"keep-last", DuplicateTimes::kKeepLast}, {"drop", DuplicateTimes::kDrop},
+        {"step", DuplicateTimes::kStep}};
     args->kind = kinds.at(args->kind_name);
     args->duplicates = dups.at(args->duplicates_name);
     const ShapeArgs& a = *args;
@@ -296,8 +327,11 @@ void add_shape(CLI::App& app, Emit emit) {
     if (!a.mode.frequency_hz && !a.mode.period_s && !a.mode.cable_length_m)
       throw std::invalid_argument("shape: the mode to shape for is required: --frequency HZ, --period S or "
                                   "--cable-length M (the crane's pendulum)");
+    if (a.clamp && std::isinf(a.max_velocity) && std::isinf(a.max_acceleration))
+      throw std::invalid_argument("--clamp: give --max-velocity and/or --max-acceleration to clamp to");
     const Mode mode = a.mode.mode();
     const FilterConfig config = filter_config(a, mode);
+    check_filter_shapers(config);
     OperatorFilter filter(config);
 
     std::ifstream file;
@@ -315,7 +349,9 @@ void add_shape(CLI::App& app, Emit emit) {
     for_option("--input", [&] {  // errors in the input file name the option (--output's name theirs)
     try {
       TraceCsvReader reader(in, source, a.duplicates);
-      Rows rows(reader, a.sample_time);
+      // The numeric bound (the default max_command), not --max-command: a command above a smaller
+      // --max-command is the filter's to hold (Status::kCommandOutOfRange), as in an export.
+      Rows rows(reader, a.sample_time, FilterConfig{}.max_command);
       if (rows.head().empty()) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
       const InputKind kind = a.kind == InputKind::kAuto ? detect(rows.head(), a, source) : a.kind;
       // Input errors found above leave the output untouched; from here rows stream out (to a
@@ -334,7 +370,7 @@ void add_shape(CLI::App& app, Emit emit) {
         note(fmt::format("the filter raised status flags {:#x} (filter.hpp Status) on some samples",
                          static_cast<std::uint32_t>(status)));
     } catch (const DuplicateTimeError& e) {
-      throw std::invalid_argument(fmt::format("{}; --on-duplicate keep-last or drop accepts repeated times", e.what()));
+      throw std::invalid_argument(fmt::format("{}; --on-duplicate keep-last or drop accepts repeated times, step reads the two rows as a jump (breakpoints)", e.what()));
     }
     return 0;
     });

@@ -16,6 +16,7 @@
 using inshape_test::CliRun;
 using inshape_test::contains;
 using inshape_test::run_cli;
+using inshape_test::run_shell;
 
 namespace {
 
@@ -108,8 +109,30 @@ TEST(CliErrors, Design) {
       {"design zv --n 3", "--n", "keys"},
       {"design zv --bogus", "--bogus", "not expected"},
       {"design zv --frequency 1e400", "--frequency", "number"},
+      // Finding C6: a denormal frequency used to reach the shaper ("time of impulse 1 ... -nan").
+      {"design zv --frequency 5e-324", "--frequency", "[1e-12, 1e+12]"},
+      {"design zv --frequency 1e308", "--frequency", "[1e-12, 1e+12]"},
+      {"design zv --period 1e-13", "--period", "[1e-12, 1e+12]"},
+      {"design zv --cable-length 1e30", "--cable-length", "outside [1e-12, 1e+12] Hz"},
+      {"simulate --cable-length 1e30", "--cable-length", "outside [1e-12, 1e+12] Hz"},
       {"design zv --damping ''", "--damping", "number"},
   });
+}
+
+// Finding C10: a spec mode out of range exits 2 (bad input) naming its key, not "violated by infx
+// its tolerance" (exit 1, a failed design).
+TEST(CliErrors, DesignSpecModeOutOfRange) {
+  const Files f;
+  f.write("f308.json", R"({"modes":[{"frequency_hz":1e308}]})");
+  f.write("damp1.json", R"({"modes":[{"frequency_hz":1,"damping":1}]})");
+  const std::string dir = f.dir.string();
+  check(f, {
+      {"design multi --spec " + dir + "/f308.json", "modes[0].frequency_hz", "[1e-12, 1e+12]"},
+      {"design multi --spec " + dir + "/damp1.json", "modes[0].damping", "[0, 1)"},
+  });
+  const CliRun r = run_shell("cat " + dir + "/f308.json | " + std::string(INSHAPE_CLI) + " design multi --spec -");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "modes[0].frequency_hz")) << r.err;
 }
 
 TEST(CliErrors, Analyze) {
@@ -264,3 +287,51 @@ TEST(CliErrors, Recommend) {
 }
 
 // 142 cases in all.
+
+// Finding D16: shape requires a mode, so its --help must not promise "default 1"; design's does.
+TEST(CliErrors, ShapeHelpSaysTheModeIsRequired) {
+  const CliRun shape = run_cli("shape --help");
+  EXPECT_EQ(shape.exit_code, 0);
+  EXPECT_FALSE(contains(shape.out, "default 1, times then read in periods")) << shape.out;
+  EXPECT_TRUE(contains(shape.out, "the mode is required: --frequency, --period or --cable-length")) << shape.out;
+  EXPECT_TRUE(contains(run_cli("design --help").out, "default 1, times then read in periods"));
+}
+
+// Finding C8: |v| beyond the filter's command range (1e12, FilterConfig::max_command) was held at
+// the previous command (all zeros out, exit 0, a status note); now it is an input error naming
+// the line and the range, as NaN is, early or after the rows the output already streamed.
+TEST(CliErrors, ShapeVelocityBeyondTheCommandRange) {
+  const Files f;
+  f.write("huge.csv", "t,v\n0,0\n1,1e200\n2,0\n");
+  std::string late = "t,v\n";
+  for (int i = 0; i < 200; ++i) late += std::to_string(0.01 * i) + "," + (i == 150 ? "-2e12" : "0.1") + "\n";
+  f.write("late.csv", late);
+  const std::string dir = f.dir.string();
+  check(f, {
+      {"shape --input " + dir + "/huge.csv --output OUT --sample-time 0.01 --cable-length 5", "huge.csv:3",
+       "allowed |v| <= 1e+12"},
+      {"shape --input " + dir + "/late.csv --output OUT --sample-time 0.01 --cable-length 5", "late.csv:152",
+       "allowed |v| <= 1e+12"},
+  });
+  // At the limit itself the command is shaped (not held): the output reaches it.
+  f.write("edge.csv", "t,v\n0,0\n1,1e12\n2,1e12\n");
+  const CliRun r = run_cli("shape --input " + dir + "/edge.csv --output - --sample-time 0.01 --cable-length 5");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, ",1000000000000\n")) << r.out.substr(r.out.size() > 200 ? r.out.size() - 200 : 0);
+}
+
+// The real-time filter's 64-tap limit names the option whose shaper exceeds it (it did not): zvdn
+// with n = 40 has 42 impulses, 83 taps once digitized; n = 30 (32 impulses, 63 taps) fits.
+TEST(CliErrors, TapLimitNamesTheShaperOption) {
+  const Files f;
+  check(f, {
+      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=40", "--accel-shaper: filter: the digitized shaper has 83 taps", "more than the 64"},
+      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --decel-shaper zvdn:n=40", "--decel-shaper: filter: the digitized shaper has 83 taps", "more than the 64"},
+      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=31", "--accel-shaper", "65 taps, more than the 64"},
+      {"export --format c --accel-shaper zvdn:n=40 --sample-time 0.01 --cable-length 5 --output OUTDIR", "--accel-shaper", "more than the 64"},
+      {"export --format c --accel-shaper zv --decel-shaper zvdn:n=40 --sample-time 0.01 --cable-length 5 --output OUTDIR", "--decel-shaper", "more than the 64"},
+  });
+  const CliRun ok = run_cli("shape --input " + (f.dir / "crlf.csv").string() +
+                            " --output - --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=30");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}

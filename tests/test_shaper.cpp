@@ -186,3 +186,33 @@ TEST(Shaper, DigitizeRejectsTooCoarseSampling) {
   const Mode m(1.0);
   EXPECT_TRUE(contains(error_of([&] { (void)mzv(m).digitized(0.5, m); }), "too coarse"));
 }
+
+// Second tester's finding 41: a 5 m crane's ZV digitized for a 1e-6 Hz mode (its period 1e6 s) was
+// refused as "sample period 0.01 s is too coarse ... at most a quarter period, 250000 s". The cause
+// is the shaper being far shorter than the mode's period; the message now says that, and the
+// sampling that really is too coarse keeps its message.
+TEST(Shaper, DigitizeOnAFarSlowerModeSaysWhy) {
+  const Shaper s(std::vector<Impulse>{{0.5, 0.0}, {0.5, 2.2432}});
+  const std::string e = error_of([&] { (void)s.digitized(0.01, Mode(1e-6)); });
+  EXPECT_FALSE(contains(e, "too coarse")) << e;
+  EXPECT_TRUE(contains(e, "the shaper lasts 2.2432 s, 2.24e-06 of the mode's 1e+06 s period")) << e;
+  EXPECT_TRUE(contains(e, "made for a faster mode")) << e;
+  // At a mode 1000x slower than the design it still works, and keeps the vibration vector exactly.
+  const Mode slow(1e-3);
+  const Shaper d = s.digitized(0.01, slow);
+  EXPECT_NEAR(d.sum(), 1.0, 1e-12);
+  EXPECT_NEAR(residual_vibration(d, slow), residual_vibration(s, slow), 1e-9);
+  EXPECT_TRUE(contains(error_of([&] { (void)s.digitized(0.3, Mode(1.0)); }), "too coarse"));
+}
+
+// Finding C6's library side: a retune to an unusable frequency overflowed to inf or underflowed to
+// 0 (two impulses then merge at t = 0 silently); both are errors naming the factor.
+TEST(Shaper, TimeScalingRejectsOverflowAndUnderflow) {
+  const Shaper s(std::vector<Impulse>{{0.5, 0.0}, {0.5, 0.5}});
+  EXPECT_TRUE(contains(error_of([&] { (void)s.retuned(1.0, 1e-320); }), "time scale factor"));  // 1/1e-320 = inf
+  EXPECT_TRUE(contains(error_of([&] { (void)s.retuned(1.0, 1e308); }), "0.5 s becomes 5e-309 s, outside the normal"));
+  EXPECT_TRUE(contains(error_of([&] { (void)s.time_scaled(1e308).time_scaled(10.0); }), "time scale factor 10: impulse "
+                                                                                          "time 5e+307 s becomes inf s"));
+  EXPECT_DOUBLE_EQ(s.retuned(1.0, 1e12)[1].time, 0.5e-12);  // the Mode range's end works
+  EXPECT_DOUBLE_EQ(s.retuned(1.0, 1e-12)[1].time, 0.5e12);
+}
