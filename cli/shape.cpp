@@ -216,6 +216,10 @@ Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filte
           "--max-rows {:.0f}", source, row.line, row.time, row.time - first.time, first.line, n, ts, a.max_rows));
   };
   if (more) check_rows(hi);
+  // The tail ends once the filter has settled on the *last row's* command: settled() describes the
+  // samples already shaped, so it may be true (the previous row held long) on the grid point where
+  // the last row first takes effect; breaking there would drop the last row (a final stop).
+  bool last_row_applied = false;
   for (double k = 0;; ++k) {
     const double t = grid.at(k);
     while (more && hi.time <= t) {
@@ -223,12 +227,13 @@ Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filte
       more = rows.next(hi);
       if (more) check_rows(hi);
     }
-    if (!more && t > lo.time && filter.settled()) break;
+    if (last_row_applied && t > lo.time && filter.settled()) break;
     double v = lo.velocity;
     if (more && kind == InputKind::kBreakpoints)
       v = lo.velocity + (hi.velocity - lo.velocity) * (t - lo.time) / (hi.time - lo.time);
     status |= filter.update(v, o);
     w.row(t, o);
+    last_row_applied = !more;
   }
   return status;
 }

@@ -371,6 +371,40 @@ TEST(CliShape, DuplicatesAndBadRows) {
   }
 }
 
+// Finding 31: in resample / breakpoints mode the last row takes effect at the next grid point even
+// when the previous row has held long enough for the filter to have settled: logs at 7, 13 and 25 ms
+// (last row off the 10 ms grid) and a 4-row resample whose last time t0 + k Ts rounds just below.
+// Before the fix every one of them ended at full speed (0.35 m/s); now each ends at exactly 0 and
+// the trolley stops where the zero-order-hold command says (seed ZO: no overtravel beyond it).
+TEST(CliShape, ResampleTailAppliesTheLastRow) {
+  const std::string dir = temp_dir("tail");
+  const std::string in = dir + "/log.csv", out = dir + "/out.csv";
+  const std::string common = " --output " + out + " --sample-time 0.01 --cable-length 5 --position";
+  struct Case { std::string text, kind; };
+  std::vector<Case> cases;
+  for (double period : {0.007, 0.013, 0.025}) {
+    std::string text = "t,v\n";
+    const int n = static_cast<int>(std::lround(6.0 / period)) + 1;
+    for (int i = 0; i < n; ++i) text += fmt::format("{},{}\n", std::round(i * period * 1e6) / 1e6, (i > 10 && i < n - 1) ? 0.35 : 0.0);
+    cases.push_back({text, ""});
+  }
+  cases.push_back({"t,v\n0.005,0\n0.338,0.35\n5.782,0.35\n6.105,0\n", " --input-kind resample"});
+  cases.push_back({"t,v\n0.005,0\n0.338,0.35\n5.782,0.35\n6.105,0\n", " --input-kind breakpoints"});
+  for (const Case& c : cases) {
+    std::ofstream(in, std::ios::binary) << c.text;
+    const CliRun r = run_cli("shape --input " + in + common + c.kind);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const Csv csv = parse_csv(slurp(out));
+    ASSERT_GT(csv.rows.size(), 100u);
+    const auto& last = csv.rows.back();
+    EXPECT_EQ(last[1], 0.0) << c.text.substr(0, 40);
+    // The output continues past the last row's time for the ZO stop's duration (about 0.8 periods).
+    double last_time = 0;
+    { std::istringstream rows(c.text); std::string line; while (std::getline(rows, line)) if (!line.empty() && line[0] != 't') last_time = std::stod(line); }
+    EXPECT_GT(last[0], last_time + 1.0) << c.text.substr(0, 40);
+  }
+}
+
 TEST(CliShape, InputKinds) {
   const std::string dir = temp_dir("kinds");
   const std::string in = dir + "/log.csv", out = dir + "/out.csv";
