@@ -91,6 +91,12 @@ DigitalShaper DigitalShaper::identity() {
 
 OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std::optional<Shaper>& decel,
                                                  const Mode& mode) const {
+  // The same refusals as inshape_filter_retune (src/c_api.cpp): a dual filter given no deceleration
+  // shaper would put the identity in the ZO pipeline and silently make every later stop unshaped.
+  if (decel && (!dual_ || estop_))
+    detail::invalid(estop_ ? "decel shaper: an E-stop filter keeps its deceleration unshaped; give none"
+                           : "decel shaper: a single-mode filter has none; give none");
+  if (!decel && dual_ && !estop_) detail::invalid("decel shaper: a dual-mode filter needs one for the retune");
   Prepared p{DigitalShaper::from(accel, ts_, mode), DigitalShaper::identity()};
   if (decel) p.decel = DigitalShaper::from(*decel, ts_, mode);
   return p;
@@ -99,6 +105,7 @@ OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std:
 OperatorFilter::OperatorFilter(const FilterConfig& config)
     : ts_(config.sample_period),
       dual_(config.decel_shaper.has_value() || config.estop),
+      estop_(config.estop),
       policy_(config.policy),
       limits_(config.limits),
       max_command_(config.max_command),

@@ -3,6 +3,7 @@
 #include <complex>
 #include <cstdlib>
 #include <new>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -169,8 +170,11 @@ TEST(Filter, PredictedStopIsWhereItStops) {
     for (std::size_t k = 0; k < u.size(); ++k) {
       f.update(u[k], o);
       if (k % 997 == 500) {
-        if (k == 2494) f.retune(f.prepare(zv(kCrane.with_frequency(0.25)), design_zv_zo(kCrane.with_frequency(0.25)).shaper,
-                                          kCrane.with_frequency(0.25)));
+        if (k == 2494) {
+          std::optional<Shaper> decel;
+          if (dual) decel = design_zv_zo(kCrane.with_frequency(0.25)).shaper;
+          f.retune(f.prepare(zv(kCrane.with_frequency(0.25)), decel, kCrane.with_frequency(0.25)));
+        }
         OperatorFilter released = f;  // the operator lets go now
         FilterOutput r;
         for (int i = 0; i < 2000; ++i) released.update(0.0, r);

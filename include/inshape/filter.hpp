@@ -71,7 +71,9 @@ class INSHAPE_API OperatorFilter {
   struct Prepared {
     DigitalShaper accel, decel;
   };
-  // Off the real-time path: digitize shapers for retune(). Throws std::invalid_argument.
+  // Off the real-time path: digitize shapers for retune(). Throws std::invalid_argument, also when
+  // decel does not fit the filter: a dual-mode (ZO) filter needs one (without it every later stop
+  // would be unshaped), a single-mode or E-stop filter takes none (as the C API's retune).
   Prepared prepare(const Shaper& accel, const std::optional<Shaper>& decel, const Mode& mode) const;
   // Checks the shapers (taps, unit gain, delays within the capacity: kRetuneRejected otherwise) and
   // hands them to the control thread; kRetunePending when a switch is still in flight. noexcept,
@@ -92,6 +94,7 @@ class INSHAPE_API OperatorFilter {
   double sample_period() const { return ts_; }
   std::size_t capacity_samples() const { return capacity_; }
   bool dual() const { return dual_; }
+  bool estop() const { return estop_; }
   ChangePolicy policy() const { return policy_; }
 
  private:
@@ -136,6 +139,7 @@ class INSHAPE_API OperatorFilter {
 
   double ts_;
   bool dual_;
+  bool estop_;  // dual with an unshaped (identity) deceleration: prepare() takes no decel shaper
   ChangePolicy policy_;
   DriveLimits limits_;
   double max_command_;

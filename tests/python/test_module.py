@@ -150,6 +150,27 @@ def test_operator_filter_policy_on_a_jittery_hold():
     assert out["balanced"].position[-1] > 0.0
     with pytest.raises(ValueError):
         inshape.OperatorFilter(0.01, mode, inshape.family("zv", mode), policy="fuzzy")
+def test_operator_filter_retune_refuses_a_missing_or_extra_decel_shaper():
+    # Finding 28: retune(accel, None, mode) on a ZV/ZV-ZO filter returned 0 and replaced the ZO
+    # deceleration by the identity (every later stop unshaped); now a ValueError as in the C API.
+    import numpy as np
+    m = inshape.mode(cable_length=5)
+    z = inshape.shaper("zv", m)
+    f = inshape.OperatorFilter(0.01, m, z, inshape.shaper("zv-zo", m))
+    with pytest.raises(ValueError, match="dual-mode filter needs one"):
+        f.retune(z, None, m)
+    # The filter is unchanged: the stop after a hold is still the ZO stop (first sample 0.8164 x V
+    # above 0 and the full residual-free decay), not an unshaped step to 0.
+    b = f.update_block(np.r_[np.full(500, 0.35), np.zeros(600)])
+    assert b.velocity[500] > 0.05
+    assert f.retune(z, inshape.shaper("zv-zo", m), m) == 0
+    with pytest.raises(ValueError, match="E-stop filter"):
+        inshape.OperatorFilter(0.01, m, z, estop=True).retune(z, z, m)
+    with pytest.raises(ValueError, match="single-mode filter"):
+        inshape.OperatorFilter(0.01, m, z).retune(z, z, m)
+    assert inshape.OperatorFilter(0.01, m, z, estop=True).retune(z, None, m) == 0
+
+
 def test_spec_strings_equal_direct_calls():
     m = inshape.Mode.from_cable_length(5.0, 0.05)
     assert inshape.shaper("ei:vtol=0.02", m) == inshape.family("ei", m, vtol=0.02)
