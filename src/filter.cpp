@@ -124,9 +124,25 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   if (config.policy != ChangePolicy::kPaper && config.policy != ChangePolicy::kBalanced)
     detail::invalid("filter: unknown change policy");
   const Prepared shapers = prepare(config.accel_shaper, config.decel_shaper, config.mode);
+  // The rings hold (shaper delay / Ts) samples: bound them before allocating, as the exported filters
+  // are (src/export/describe.cpp), so a tiny sample period is a clear error, not a multi-GB
+  // allocation (std::bad_alloc) or the OOM killer. 2^20 entries: 32 MiB for a dual filter.
+  const auto ring_for = [](std::size_t capacity) {
+    std::size_t r = 1;
+    while (r < capacity + 2) r *= 2;
+    return r;
+  };
+  const std::size_t shaper_span = std::max<std::size_t>(shapers.accel.max_delay(), shapers.decel.max_delay());
+  if (ring_for(shaper_span) > kMaxRingEntries)
+    detail::invalid(fmt::format("sample period: the shapers span {} samples of {:g} s, a ring of {} entries; "
+                                "filters allow at most {} (use a longer sample period)",
+                                shaper_span, ts_, ring_for(shaper_span), kMaxRingEntries));
   const double wanted = std::ceil(config.max_shaper_duration_s / ts_) + 4;
-  if (wanted > 5e7) detail::invalid(fmt::format("filter: capacity of {} samples is too large", wanted));
-  capacity_ = std::max<std::size_t>({shapers.accel.max_delay(), shapers.decel.max_delay(), static_cast<std::size_t>(wanted)});
+  if (wanted + 2 > static_cast<double>(kMaxRingEntries))
+    detail::invalid(fmt::format("filter: max shaper duration {:g} s is {:.0f} samples of {:g} s; filters allow at "
+                                "most {} (a shorter duration or a longer sample period)",
+                                config.max_shaper_duration_s, wanted, ts_, kMaxRingEntries - 2));
+  capacity_ = std::max<std::size_t>({shaper_span, static_cast<std::size_t>(wanted)});
   // The jitter window looks back in the ring: at most the capacity.
   jitter_window_ = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / ts_)),
                                           static_cast<std::int64_t>(capacity_));

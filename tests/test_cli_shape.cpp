@@ -681,3 +681,18 @@ TEST(CliShaperFile, RecordedModeIsUsedOrWarnedAbout) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.err, "inshape shape: warning: @" + file + " was designed for")) << r.err;
 }
+
+// Finding 30: a tiny --sample-time was "inshape: failed: std::bad_alloc", exit 1 (or the OOM
+// killer); now the filter's ring bound, named as the option, exit 2, nothing written.
+TEST(CliShape, TinySampleTimeIsAnErrorNamingTheOption) {
+  const std::string dir = temp_dir("tiny_ts");
+  const std::string in = dir + "/step.csv", out = dir + "/out.csv";
+  std::ofstream(in) << "t,v\n0,0\n0.001,0.35\n10,0.35\n10.001,0\n";
+  for (const char* ts : {"1e-8", "1e-6"}) {
+    const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time " + ts + " --cable-length 5");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "--sample-time: the shapers span")) << r.err;
+    EXPECT_TRUE(contains(r.err, "at most 1048576")) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}

@@ -299,3 +299,43 @@ TEST(Filter, BadInputGetsAStatusOrAnError) {
   bad.estop = true;
   EXPECT_THROW(OperatorFilter{bad}, std::invalid_argument);
 }
+
+// Finding 30: the rings hold (shaper delay / Ts) samples; a tiny sample period used to allocate
+// them unbounded (1e-8 s: 2.2e8-entry rings, std::bad_alloc; 1e-9 s: 36 GB). Now the same bound as
+// the exported filters (2^20 entries), checked before anything is allocated, with a clear message.
+TEST(Filter, RingsAreBoundedBeforeAllocating) {
+  for (double ts : {1e-6, 1e-7, 1e-8, 1e-9}) {
+    FilterConfig c = dual_config(zv(kCrane), zv_zo(kCrane));
+    c.sample_period = ts;
+    const std::size_t before = g_allocations;
+    try {
+      OperatorFilter f(c);
+      ADD_FAILURE() << ts << " accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("sample period: the shapers span"), std::string::npos) << what;
+      EXPECT_NE(what.find("at most 1048576"), std::string::npos) << what;
+    }
+    EXPECT_LT(g_allocations - before, 100u);  // the digitizing's few vectors, no ring
+  }
+  // 1e-5 s: the 5 m ZV-ZO spans about 355000 samples, within the bound.
+  FilterConfig ok = dual_config(zv(kCrane), zv_zo(kCrane));
+  ok.sample_period = 1e-5;
+  EXPECT_NO_THROW(OperatorFilter{ok});
+  ok.max_shaper_duration_s = 1e2;  // 1e7 samples of retune capacity
+  EXPECT_THROW(OperatorFilter{ok}, std::invalid_argument);
+}
+
+// Finding 28: prepare() (hence Python's retune) refuses what the C API refuses.
+TEST(Filter, PrepareRefusesAMissingOrExtraDecelShaper) {
+  OperatorFilter dual(dual_config(zv(kCrane), zv_zo(kCrane)));
+  EXPECT_THROW(dual.prepare(zv(kCrane), std::nullopt, kCrane), std::invalid_argument);
+  EXPECT_NO_THROW(dual.prepare(zv(kCrane), zv_zo(kCrane), kCrane));
+  FilterConfig single = dual_config(zv(kCrane), zv_zo(kCrane));
+  single.decel_shaper.reset();
+  EXPECT_THROW(OperatorFilter(single).prepare(zv(kCrane), zv(kCrane), kCrane), std::invalid_argument);
+  single.estop = true;
+  OperatorFilter estop(single);
+  EXPECT_THROW(estop.prepare(zv(kCrane), zv(kCrane), kCrane), std::invalid_argument);
+  EXPECT_NO_THROW(estop.prepare(zv(kCrane), std::nullopt, kCrane));
+}

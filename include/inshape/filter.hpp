@@ -57,7 +57,10 @@ struct CopyableAtomic : std::atomic<T> {
 
 class INSHAPE_API OperatorFilter {
  public:
+  // Throws std::invalid_argument on a bad config, also when the rings would exceed
+  // kMaxRingEntries (a sample period far below the shapers' duration).
   explicit OperatorFilter(const FilterConfig& config);
+  static constexpr std::size_t kMaxRingEntries = std::size_t(1) << 20;
 
   // One sample. noexcept, allocation-free, O(taps).
   Status update(double command, FilterOutput& out) noexcept;

@@ -181,7 +181,17 @@ namespace {
 FilterDescription describe(const FilterConfig& given, const HoistRange* range, std::string_view name,
                            std::string_view accel_label, std::string_view decel_label) {
   const FilterConfig config = range ? hoisting_config(given, *range) : given;
-  const OperatorFilter filter(config);  // validates exactly as the library does
+  const OperatorFilter filter = [&] {  // validates exactly as the library does
+    try {
+      return OperatorFilter(config);
+    } catch (const std::invalid_argument& e) {
+      // The ring bound (OperatorFilter::kMaxRingEntries) is the export's: name the export's option.
+      const std::string_view what = e.what(), prefix = "sample period: ";
+      if (what.substr(0, prefix.size()) == prefix)
+        throw std::invalid_argument(fmt::format("--sample-time: {}", what.substr(prefix.size())));
+      throw;
+    }
+  }();
   const OperatorFilter::Prepared p = filter.prepare(config.accel_shaper, config.decel_shaper, config.mode);
   FilterDescription d;
   d.name = std::string(name);
@@ -200,7 +210,7 @@ FilterDescription describe(const FilterConfig& given, const HoistRange* range, s
   while (d.ring_size < d.capacity + 2) d.ring_size *= 2;
   // Each pipeline keeps two rings of doubles; beyond 2^20 entries (32 MiB for a dual filter) no
   // controller has the memory, and the ST index conversion would no longer be portable.
-  if (d.ring_size > (std::size_t(1) << 20))
+  if (d.ring_size > OperatorFilter::kMaxRingEntries)
     throw std::invalid_argument(fmt::format("--sample-time: the shapers span {} samples of {:g} s, a ring of {} entries; "
                                             "exported filters allow at most 1048576 (use a longer sample time)",
                                             d.capacity, d.sample_period, d.ring_size));
