@@ -250,8 +250,17 @@ Shaper Shaper::digitized(double sample_period, const Mode& mode, DigitizeMethod 
       detail::invalid(fmt::format("sample period {} s is too coarse to keep the vibration of the {} Hz "
                                   "mode (use at most a quarter period, {} s)", ts, mode.frequency_hz(),
                                   mode.damped_period() / 4));
+    // A positive shaper (ZV, ZVD, EI, ...) must stay positive: the correction cancels an
+    // O((w Ts)^2) error with amplitudes that need not be small (on 3 adjacent taps it is
+    // ill-conditioned: the 5 m ZV at 10 ms became 0.5, 0.2839, 0.2705, -0.0544, a step response
+    // overshooting the command by 5.4 %). Then keep the plain split (kSplit: positive, sum and first
+    // moment exact, residual vibration O((w Ts)^2), ~1e-5 of the unshaped at 10 ms on a 5 m crane).
+    // print_c.cpp / print_st.cpp NAME_digitize do the same.
+    const bool positive = std::all_of(impulses_.begin(), impulses_.end(), [](const Impulse& p) { return p.amplitude >= 0.0; });
+    const bool stays_positive = !positive || std::all_of(val.begin(), val.end(), [](double a) { return a >= 0.0; });
     c = 0;
-    for (auto& [k, a] : samples) a = val[c++];
+    if (stays_positive)
+      for (auto& [k, a] : samples) a = val[c++];
   }
 
   std::vector<Impulse> out;

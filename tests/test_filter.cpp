@@ -130,7 +130,9 @@ TEST(Filter, DualModeLeavesNoResidualVibration) {
     OperatorFilter shaped(dual_config(zv(kCrane), zv_zo(kCrane)));
     std::vector<double> y;
     for (const FilterOutput& o : run(shaped, u)) y.push_back(o.velocity);
-    EXPECT_LT(residual(y, kCrane), 1e-6) << seed;  // zv_zo is the Table I fit: V ~ 1e-8
+    // zv_zo is the Table I fit (V ~ 1e-8); the ZV at 10 ms keeps the plain split (its corrected
+    // digitization had a negative tap, finding 27), V ~ 1e-5 of the unshaped trace's swing.
+    EXPECT_LT(residual(y, kCrane), 3e-5 * residual(u, kCrane)) << seed;
     EXPECT_GT(residual(u, kCrane), 1e-3) << seed;   // the unshaped trace does swing
   }
 }

@@ -99,6 +99,14 @@ TEST(Properties, DigitizingKeepsSumMomentAndVibration) {
     const Shaper d = s.digitized(ts, m);
     EXPECT_NEAR(d.sum(), 1.0, 1e-12);
     EXPECT_NEAR(d.first_moment(), s.first_moment(), 1e-10 * (1 + s.duration()));
+    // A positive family stays positive (partial sums <= 1); where the correction would have made a
+    // tap negative the plain split is kept, whose vibration is only O((w Ts)^2).
+    bool positive = true;
+    for (const Impulse& p : s.impulses()) positive = positive && p.amplitude >= 0.0;
+    if (positive) {
+      EXPECT_LE(d.max_partial_sum(), 1.0 + 1e-12) << f.name << " " << m.frequency_hz() << " Hz, Ts " << ts;
+      if (d == s.digitized(ts, m, DigitizeMethod::kSplit)) continue;
+    }
     EXPECT_NEAR(std::abs(mode_vector(d, m) - mode_vector(s, m)), 0.0, 1e-8 * std::abs(mode_vector(s, m)) + 1e-9)
         << f.name << " " << m.frequency_hz() << " Hz, Ts " << ts;
   }

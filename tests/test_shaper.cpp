@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <complex>
 #include <numbers>
 #include <stdexcept>
@@ -160,6 +162,12 @@ TEST(Shaper, DigitizeKeepModeKeepsVibrationSumAndMoment) {
         const Shaper d = s.digitized(ts, m);
         EXPECT_NEAR(d.sum(), s.sum(), 1e-12);
         EXPECT_NEAR(d.first_moment(), s.first_moment(), 1e-12);
+        // A positive shaper whose correction would need a negative tap keeps the plain split
+        // (DigitizeSplitKeepModeKeepsAPositiveShaperPositive); the vibration is then kSplit's.
+        if (d == s.digitized(ts, m, DigitizeMethod::kSplit) && s.max_partial_sum() <= 1.0 + 1e-12) {
+          for (const Impulse& p : d.impulses()) EXPECT_GE(p.amplitude, 0.0);
+          continue;
+        }
         // The residual oscillation after both have ended is the same: equal vibration vectors
         // sum A_i exp(sigma t_i) exp(j wd t_i) (V itself is referred to each shaper's own t_n).
         EXPECT_NEAR(std::abs(mode_vector(d, m) - mode_vector(s, m)), 0.0, 1e-10) << "zeta " << zeta << " ts " << ts;
@@ -185,4 +193,42 @@ TEST(Shaper, DigitizedZeroOvertravelStaysZero) {
 TEST(Shaper, DigitizeRejectsTooCoarseSampling) {
   const Mode m(1.0);
   EXPECT_TRUE(contains(error_of([&] { (void)mzv(m).digitized(0.5, m); }), "too coarse"));
+}
+
+// Finding 27: the correction of kSplitKeepMode gave the positive ZV a negative tap (5 m, 10 ms:
+// 0.5, 0.2839, 0.2705, -0.0544; partial sums up to 1.0544, so a step command was overshot by 5.4 %;
+// the worst over 1-30 m and 0.5-20 ms was 1.0625). A positive shaper now stays positive: every
+// digitized ZV / ZVD / MZV / EI over that grid has amplitudes >= 0 and partial sums <= 1, and where
+// the plain split was kept its residual vibration stays small (measured worst below).
+TEST(Shaper, DigitizeSplitKeepModeKeepsAPositiveShaperPositive) {
+  const Mode five = Mode::from_cable_length(5.0);
+  const Shaper zv5 = zv(five).digitized(0.01, five);
+  EXPECT_LE(zv5.max_partial_sum(), 1.0 + 1e-12);
+  for (const Impulse& p : zv5.impulses()) EXPECT_GE(p.amplitude, 0.0);
+  int fallbacks = 0, cases = 0;
+  double worst_v = 0.0;
+  for (double length : {1.0, 2.0, 3.0, 5.0, 8.0, 12.0, 20.0, 30.0})
+    for (double ts : {0.0005, 0.001, 0.002, 0.004, 0.005, 0.01, 0.013, 0.02})
+      for (double zeta : {0.0, 0.05}) {
+        const Mode m(Mode::from_cable_length(length).frequency_hz(), zeta);
+        for (const Shaper& s : {zv(m), zvd(m), mzv(m), ei(m)}) {
+          const Shaper d = s.digitized(ts, m);
+          ++cases;
+          EXPECT_NEAR(d.sum(), 1.0, 1e-12);
+          EXPECT_NEAR(d.first_moment(), s.first_moment(), 1e-12 * (1 + s.duration()));
+          EXPECT_LE(d.max_partial_sum(), 1.0 + 1e-12) << length << " m, Ts " << ts;
+          for (const Impulse& p : d.impulses()) EXPECT_GE(p.amplitude, 0.0) << length << " m, Ts " << ts;
+          if (d == s.digitized(ts, m, DigitizeMethod::kSplit) &&
+              std::abs(mode_vector(d, m) - mode_vector(s, m)) > 1e-9) {
+            ++fallbacks;
+            worst_v = std::max(worst_v, residual_vibration(d, m));
+          }
+        }
+      }
+  EXPECT_GT(fallbacks, 0);
+  EXPECT_LT(fallbacks, cases);
+  // kSplit's residual is O((w Ts)^2): at most ~(w Ts)^2 / 8 for these; 2e-3 bounds the grid's
+  // worst (20 ms on a 1 m cable, w Ts = 0.063).
+  EXPECT_LT(worst_v, 2e-3);
+  std::printf("positive-shaper fallbacks to kSplit: %d of %d cases, worst residual V %.3g\n", fallbacks, cases, worst_v);
 }

@@ -33,7 +33,10 @@ enum class DigitizeMethod {
   // kSplit, then the minimum-norm correction of the amplitudes on the occupied samples that makes
   // sum A_i, sum A_i t_i and the vibration vector at the design mode exact again (4 linear
   // equations, solved by complete orthogonal decomposition). The default. Needs a sample period of
-  // at most a quarter of the damped period.
+  // at most a quarter of the damped period. A positive shaper (all A_i >= 0) whose correction
+  // would make an amplitude negative (the correction is ill-conditioned on 3 adjacent taps: the 5 m
+  // ZV at 10 ms got a -0.054 tap, its step response overshooting by 5.4 %) keeps the kSplit result
+  // instead: positive and ZO-exact, with the residual vibration of kSplit (O((w Ts)^2)).
   kSplitKeepMode,
 };
 

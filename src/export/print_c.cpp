@@ -473,9 +473,9 @@ static int @N@_digitize(const double *a0, const double *t0, int n, double f, @N@
   const double omega = 2.0 * @N@_pi * f, root = sqrt(1.0 - zeta * zeta);
   const double wd = omega * root, sigma = omega * zeta;
   int64_t key[@N@_SLOTS];
-  double val[@N@_SLOTS], q[4][@N@_SLOTS], rr[4][4], wanted[4], resid[4], z[4];
+  double val[@N@_SLOTS], split[@N@_SLOTS], q[4][@N@_SLOTS], rr[4][4], wanted[4], resid[4], z[4];
   double t[@N@_SLOTS], sum = 0.0, moment = 0.0, t_ref, re = 0.0, im = 0.0, scale, worst = 0.0;
-  int m = 0, i, j, c, pass;
+  int m = 0, i, j, c, pass, positive = 1, stays_positive = 1;
   if (!(f > 0.0) || ts > (1.0 / f) / root / 4) return 0; /* Mode::damped_period() / 4 */
   for (i = 0; i < n; ++i) t[i] = t0[i] * factor;    /* Shaper::time_scaled */
   for (i = 0; i < n; ++i) sum += a0[i];
@@ -520,6 +520,7 @@ static int @N@_digitize(const double *a0, const double *t0, int n, double f, @N@
     resid[i] = wanted[i];
     for (c = 0; c < m; ++c) resid[i] -= q[i][c] * val[c];
   }
+  for (c = 0; c < m; ++c) split[c] = val[c];
   /* Rows R = Rg^T Q^T (Gram-Schmidt, twice for orthogonality); min-norm delta = Q z, Rg^T z = resid. */
   for (i = 0; i < 4; ++i) {
     double norm0 = 0.0, norm = 0.0;
@@ -557,6 +558,13 @@ static int @N@_digitize(const double *a0, const double *t0, int n, double f, @N@
     if (fabs(left) > worst) worst = fabs(left);
   }
   if (!(worst <= 1e-9 * scale)) return 0;
+  /* A positive shaper stays positive, else the plain split (Shaper::digitized). */
+  for (i = 0; i < n; ++i)
+    if (!(a0[i] >= 0.0)) positive = 0;
+  for (c = 0; c < m; ++c)
+    if (!(val[c] >= 0.0)) stays_positive = 0;
+  if (positive && !stays_positive)
+    for (c = 0; c < m; ++c) val[c] = split[c];
   out->taps = 0;
   for (c = 0; c < m; ++c) {
     if (!(key[c] == 0 || val[c] != 0.0)) continue;

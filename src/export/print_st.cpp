@@ -365,6 +365,9 @@ std::string h_retune(const FilterDescription& d) {
             GResid[GI] := GResid[GI] - GQ[GI * SLOTS + GC] * GVal[GC];
           END_FOR;
         END_FOR;
+        FOR GC := 0 TO GM - 1 DO
+          GSplit[GC] := GVal[GC];
+        END_FOR;
         (* Rows R = Rg^T Q^T (Gram-Schmidt, twice for orthogonality); min-norm delta = Q z, Rg^T z = resid *)
         FOR GI := 0 TO 3 DO
           IF Ok THEN
@@ -440,6 +443,25 @@ std::string h_retune(const FilterDescription& d) {
         END_FOR;
         IF NOT (Worst <= 1.0E-9 * Scale) THEN
           Ok := FALSE;
+        END_IF;
+      END_IF;
+      IF Ok THEN (* a positive shaper stays positive, else the plain split (Shaper::digitized) *)
+        Positive := TRUE;
+        FOR GI := 0 TO GN - 1 DO
+          IF NOT (IMP_A0[GB + GI] >= 0.0) THEN
+            Positive := FALSE;
+          END_IF;
+        END_FOR;
+        StaysPositive := TRUE;
+        FOR GC := 0 TO GM - 1 DO
+          IF NOT (GVal[GC] >= 0.0) THEN
+            StaysPositive := FALSE;
+          END_IF;
+        END_FOR;
+        IF Positive AND NOT StaysPositive THEN
+          FOR GC := 0 TO GM - 1 DO
+            GVal[GC] := GSplit[GC];
+          END_FOR;
         END_IF;
       END_IF;
       IF Ok THEN (* DigitalShaper::from: the occupied samples, in order *)
@@ -584,14 +606,14 @@ std::string print_st(const FilterDescription& d) {
                      st_real(in0), in_name);
     s += "  NextSw : BOOL;\n  VA : DINT;\n  VR : DINT;\n  VSw : BOOL;\n  VSi : LINT;\n  VU : LREAL;\n  VP : LREAL;\n  PW : LREAL;\n"
          "  DD : DINT;\n  Reach : LINT;\n  MA : LREAL;\n  MD : LREAL;\n  Gain : LREAL;\n  ShOk : BOOL;\n  Ok : BOOL;\n"
-         "  Found : BOOL;\n  NewF : LREAL;\n";
+         "  Found : BOOL;\n  NewF : LREAL;\n  Positive : BOOL;\n  StaysPositive : BOOL;\n";
     s += "  (* the digitizer's temporaries *)\n  W : DINT;\n  GB : DINT;\n  GN : DINT;\n  GS : DINT;\n  GM : DINT;\n  GI : DINT;\n"
          "  GJ : DINT;\n  GC : DINT;\n  GP : DINT;\n  GK : DINT;\n  Nearest : DINT;\n  KK : DINT;\n"
          "  Factor : LREAL;\n  Omega : LREAL;\n  Root : LREAL;\n  Wd : LREAL;\n  Sigma : LREAL;\n  Worst : LREAL;\n  Sum : LREAL;\n"
          "  Mom : LREAL;\n  Posn : LREAL;\n  Fr : LREAL;\n  Part : LREAL;\n  TRef : LREAL;\n  Re : LREAL;\n  Im : LREAL;\n"
          "  G : LREAL;\n  Tk : LREAL;\n  Norm0 : LREAL;\n  Norm : LREAL;\n  Dot : LREAL;\n  Scale : LREAL;\n  Gap : LREAL;\n"
          "  Row : LREAL;\n";
-    s += fmt::format("  GTm : ARRAY[0..{0}] OF LREAL;\n  GKey : ARRAY[0..{0}] OF DINT;\n  GVal : ARRAY[0..{0}] OF LREAL;\n"
+    s += fmt::format("  GTm : ARRAY[0..{0}] OF LREAL;\n  GKey : ARRAY[0..{0}] OF DINT;\n  GVal : ARRAY[0..{0}] OF LREAL;\n  GSplit : ARRAY[0..{0}] OF LREAL;\n"
                      "  GQ : ARRAY[0..{1}] OF LREAL;\n  GR : ARRAY[0..15] OF LREAL;\n  GWanted : ARRAY[0..3] OF LREAL;\n"
                      "  GResid : ARRAY[0..3] OF LREAL;\n  GZ : ARRAY[0..3] OF LREAL;\n",
                      slots - 1, 4 * slots - 1);
