@@ -35,6 +35,11 @@ std::vector<Trace> study_traces() {
   for (int steps : {5, 32}) t.push_back(quantized(steps, 0.01, 3, 0.5, 0.6, 8.0, 100.0));
   for (double length : {0.2, 0.5, 1.0, 2.0, 3.0}) t.push_back(jog(length, 0.01));
   t.push_back(inching(0.01));
+  // Trains of taps closer than the ZV's duration (finding 38) and a joystick chattering to 0 at its
+  // deadband edge (finding 40).
+  t.push_back(inching(0.01, 0.7, 0.1, 0.2, 20));
+  t.push_back(inching(0.01, 0.7, 0.1, 1.0, 20));
+  for (double duty : {0.2, 0.8}) t.push_back(chatter_to_zero(0.01, 4, duty));
   t.push_back(reversal(0.01));
   t.push_back(estop_mid_ramp(0.01));
   t.push_back(trapezoid(0.01, 1.0));

@@ -168,7 +168,8 @@ void OperatorFilter::reset() noexcept {
   k_ = -1;
   steady_ = 0;
   settled_ = false;
-  last_command_ = last_output_ = position_ = position_comp_ = peak_ = excess_ = 0.0;
+  last_command_ = last_output_ = position_ = position_comp_ = peak_ = excess_ = zero_sign_ = 0.0;
+  zero_since_ = 0;
   last_clamp_ = -(std::int64_t(1) << 62);
   prediction_status_ = Status::kOk;
   busy_.store(pending_, std::memory_order_relaxed);
@@ -457,7 +458,19 @@ void OperatorFilter::split_balanced(double prev, double command, double shrink, 
     d_accel -= s * back;
     d_decel += shrink + s * back;
   }
-  if (prev * command <= 0.0) excess_ = peak_ = 0.0;  // at or through zero: a new move
+  // Through zero a new move starts. A move that reaches zero keeps P and e until the command
+  // leaves zero: back within the jitter window and the same way, the move resumes (a joystick
+  // chattering at its deadband edge reads 0 now and then); else a new move starts.
+  bool resume = false;
+  if (prev * command < 0.0) {
+    excess_ = peak_ = zero_sign_ = 0.0;
+  } else if (command == 0.0) {
+    if (prev != 0.0) zero_since_ = k_, zero_sign_ = sign_of(prev);
+  } else if (prev == 0.0) {
+    resume = sign_of(command) == zero_sign_ && k_ - zero_since_ <= jitter_window_;
+    if (!resume) excess_ = peak_ = 0.0;
+    zero_sign_ = 0.0;
+  }
   if (grow != 0.0) {
     const double s = sign_of(command);
     const double from = std::abs(command) - std::abs(grow);  // |u| where the rise starts
@@ -465,9 +478,14 @@ void OperatorFilter::split_balanced(double prev, double command, double shrink, 
     const double below = std::abs(grow) - above;
     double back = 0.0;
     if (below > 0.0) {
-      const double young_dip = s * (u_at(decel_, k_ - jitter_window_) - decel_.level);
-      const double dip = excess_ + peak_ - from;  // how far D is below its level at the peak
-      back = std::clamp(std::min({young_dip, dip, dip_return_fraction_ * peak_}), 0.0, below);
+      // A resumed move's rise goes through the acceleration shaper and counts in e, so the next
+      // fall goes back through it too: the chatter stays in the positive shaper (no ZO pulses of
+      // the full speed, whose negative tap drove the trolley backwards; finding 40).
+      if (!resume) {
+        const double young_dip = s * (u_at(decel_, k_ - jitter_window_) - decel_.level);
+        const double dip = excess_ + peak_ - from;  // how far D is below its level at the peak
+        back = std::clamp(std::min({young_dip, dip, dip_return_fraction_ * peak_}), 0.0, below);
+      }
       excess_ += below - back;
     }
     d_accel += s * (std::abs(grow) - back);

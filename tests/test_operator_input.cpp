@@ -4,6 +4,7 @@
 // real-time contract (exact rest, huge commands, unit gain, predicted stop under clamping).
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <thread>
 
@@ -14,6 +15,7 @@
 #include "inshape/filter.hpp"
 #include "support/operator_metrics.hpp"
 #include "support/operator_traces.hpp"
+#include "support/random.hpp"
 
 using namespace inshape;
 using namespace inshape::traces;
@@ -154,9 +156,9 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
     std::normal_distribution<double> noise(0.0, 0.01);
     std::uniform_real_distribution<double> level(-0.5, 0.5);
     std::vector<double> u;
-    while (u.size() < 3000) {  // jogs, holds with jitter, reversals
+    while (u.size() < 3000) {  // jogs, holds with jitter, reversals, chatter to 0 (short zeros)
       const double target = rng() % 3 == 0 ? 0.0 : level(rng);
-      const int n = 5 + int(rng() % 150);
+      const int n = target == 0.0 && rng() % 2 ? 1 + int(rng() % 40) : 5 + int(rng() % 150);
       const bool jittery = rng() % 2;
       for (int i = 0; i < n; ++i) u.push_back(target + (jittery ? noise(rng) : 0.0));
     }
@@ -175,7 +177,8 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
     };
     OperatorFilter f(config(m, ts, ChangePolicy::kBalanced));
     FilterOutput o;
-    double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0;
+    double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0, zero_sign = 0.0;
+    long zero_since = 0;
     const double rho = 0.25;
     for (long k = 0; k < long(n); ++k) {
       const double c = u[std::size_t(k)];
@@ -194,7 +197,17 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
         dA -= s * back;
         dD += shrink + s * back;
       }
-      if (prev * c <= 0) excess = peak = 0;
+      // A move that reaches 0 resumes if the command comes back the same way within the window.
+      bool resume = false;
+      if (prev * c < 0) {
+        excess = peak = zero_sign = 0;
+      } else if (c == 0) {
+        if (prev != 0) zero_since = k, zero_sign = prev > 0 ? 1 : -1;
+      } else if (prev == 0) {
+        resume = (c > 0 ? 1.0 : -1.0) == zero_sign && k - zero_since <= window;
+        if (!resume) excess = peak = 0;
+        zero_sign = 0;
+      }
       if (grow != 0) {
         const double s = c > 0 ? 1 : -1;
         const double from = std::abs(c) - std::abs(grow);
@@ -202,8 +215,10 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
         const double below = std::abs(grow) - above;
         double back = 0;
         if (below > 0) {
-          const double young = s * (at(D, k - 1 - window) - D0);
-          back = std::clamp(std::min({young, excess + peak - from, rho * peak}), 0.0, below);
+          if (!resume) {  // a resumed move's rise accelerates and counts in e
+            const double young = s * (at(D, k - 1 - window) - D0);
+            back = std::clamp(std::min({young, excess + peak - from, rho * peak}), 0.0, below);
+          }
           excess += below - back;
         }
         dA += s * (std::abs(grow) - back);
@@ -363,4 +378,45 @@ TEST(OperatorInput, PredictedStopCountsPendingRetunes) {
     EXPECT_GT(checked, 30);
     EXPECT_GT(while_pending, 5);
   }
+}
+
+// Finding 40: a joystick chattering between 0 and its first step (the deadband edge). Each 0 ended
+// the move, so every rise accelerated anew and every fall went through the ZO shaper: the crane
+// travelled 5 % of the commanded distance and drove backwards in 37 % of the samples (at up to 94 %
+// of the command). Now a move back from 0 within the jitter window resumes (its rises count in e),
+// so the chatter stays in the positive acceleration shaper. Randomized campaign: duty, level, mode,
+// sample period; asserted: no reverse velocity beyond a small fraction of the command, the travel
+// within a few % of the commanded one, and the output exactly 0 at the end.
+TEST(OperatorInput, ChatterToZeroNeitherReversesNorLosesTheDistance) {
+  inshape_test::Random r(40);
+  double worst_reverse = 0.0, worst_fraction = 1.0;
+  for (int c = 0; c < 24; ++c) {
+    const Mode m = Mode::from_cable_length(r.uniform(2.0, 20.0));
+    const double ts = r.integer(0, 1) ? 0.01 : 0.002;
+    const double v = r.uniform(0.02, 0.5) * (r.integer(0, 1) ? 1 : -1);
+    const double duty = r.uniform(0.2, 0.9);
+    std::vector<double> u;
+    const std::size_t n = static_cast<std::size_t>(30.0 / ts);
+    for (std::size_t k = 0; k < n; ++k) u.push_back(r.uniform(0, 1) < duty ? v : 0.0);
+    u.resize(n + static_cast<std::size_t>(3 * m.period() / ts), 0.0);
+    OperatorFilter f(config(m, ts, ChangePolicy::kBalanced));
+    const FilterRun run = run_filter(f, u);
+    double commanded = 0.0, reverse = 0.0;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      commanded += ts * u[k];
+      reverse = std::max(reverse, -run.y[k] * (v > 0 ? 1 : -1));
+    }
+    const double fraction = run.x.back() / commanded;
+    SCOPED_TRACE(::testing::Message() << m.frequency_hz() << " Hz, Ts " << ts << ", v " << v << ", duty " << duty);
+    // The first fall's part through the ZO shaper (the acceleration had begun) is all that reverses.
+    EXPECT_LE(reverse, 0.03 * std::abs(v));
+    EXPECT_GE(fraction, 0.95);
+    EXPECT_LE(fraction, 1.0 + 1e-9);
+    EXPECT_EQ(run.y.back(), 0.0);
+    worst_reverse = std::max(worst_reverse, reverse / std::abs(v));
+    worst_fraction = std::min(worst_fraction, fraction);
+  }
+  std::printf("chatter to 0: worst reverse %.4f x command, worst distance fraction %.4f\n", worst_reverse, worst_fraction);
+  // A real stop (0 held longer than the window) is still the ZO stop: the clean trapezoid stays
+  // the seed's (CleanTrapezoidIsExactlyThePapersZeroOvertravel), and a jog with a 0.3 s gap is two moves.
 }

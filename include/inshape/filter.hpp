@@ -149,6 +149,8 @@ class INSHAPE_API OperatorFilter {
   double dip_return_fraction_;
   double peak_ = 0.0;    // kBalanced: the move's largest |command|
   double excess_ = 0.0;  // kBalanced: acceleration level above what the move's peaks put there
+  double zero_sign_ = 0.0;       // kBalanced: direction of the move that last reached 0 (0: none)
+  std::int64_t zero_since_ = 0;  // kBalanced: the sample (k_ at the split) it reached 0
   std::size_t capacity_;
   std::int64_t jitter_window_;  // samples
   std::size_t ring_size_;       // a power of two > capacity + 1, so ring indices are masks

@@ -183,6 +183,8 @@ typedef struct @N@_state {
   double last_command, last_output;
   double position, position_comp; /* Neumaier-compensated position */
   double peak, excess;            /* balanced policy */
+  double zero_sign;               /* balanced: direction of the move that last reached 0 */
+  int64_t zero_since;             /* balanced: the sample it reached 0 */
   int64_t last_clamp;             /* sample of the last clamping (drive limits) */
 @PRED_PENDING@  uint32_t status;                /* of the last step */
 } @N@_state;
@@ -251,7 +253,16 @@ static void @N@_split(@N@_state *st, double prev, double command, double shrink,
     *d_accel -= s * back;
     *d_decel += shrink + s * back;
   }
-  if (prev * command <= 0.0) st->excess = st->peak = 0.0;
+  int resume = 0; /* a move back from 0 within the jitter window, the same way, resumes */
+  if (prev * command < 0.0) {
+    st->excess = st->peak = st->zero_sign = 0.0;
+  } else if (command == 0.0) {
+    if (prev != 0.0) st->zero_since = st->k, st->zero_sign = @N@_sign(prev);
+  } else if (prev == 0.0) {
+    resume = @N@_sign(command) == st->zero_sign && st->k - st->zero_since <= @N@_JITTER_WINDOW;
+    if (!resume) st->excess = st->peak = 0.0;
+    st->zero_sign = 0.0;
+  }
   if (grow != 0.0) {
     const double s = @N@_sign(command);
     const double from = fabs(command) - fabs(grow);
@@ -259,9 +270,11 @@ static void @N@_split(@N@_state *st, double prev, double command, double shrink,
     const double below = fabs(grow) - above;
     double back = 0.0;
     if (below > 0.0) {
-      const double young_dip = s * (@N@_u_at(&st->decel, st->k - @N@_JITTER_WINDOW) - st->decel.level);
-      const double dip = st->excess + st->peak - from;
-      back = @N@_clamp(@N@_min(@N@_min(young_dip, dip), @N@_dip_return_fraction * st->peak), 0.0, below);
+      if (!resume) {
+        const double young_dip = s * (@N@_u_at(&st->decel, st->k - @N@_JITTER_WINDOW) - st->decel.level);
+        const double dip = st->excess + st->peak - from;
+        back = @N@_clamp(@N@_min(@N@_min(young_dip, dip), @N@_dip_return_fraction * st->peak), 0.0, below);
+      }
       st->excess += below - back;
     }
     *d_accel += s * (fabs(grow) - back);
@@ -743,7 +756,8 @@ static double @N@_owed_back(const @N@_state *st, double s) {
   }
   s += R"(  s->k = -1;
   s->steady = 0;
-  s->last_command = s->last_output = s->position = s->position_comp = s->peak = s->excess = 0.0;
+  s->last_command = s->last_output = s->position = s->position_comp = s->peak = s->excess = s->zero_sign = 0.0;
+  s->zero_since = 0;
   s->last_clamp = -((int64_t)1 << 62);
   s->prediction_status = 0u;
   s->status = @N@_STATUS_OK;

@@ -637,7 +637,7 @@ std::string print_st(const FilterDescription& d) {
   b += pipe_reset(d, kAccel, "  ");
   if (d.dual) b += pipe_reset(d, kDecel, "  ");
   b += "  K := -1;\n  Steady := 0;\n  LastCommand := 0.0;\n  Pos := 0.0;\n  PosComp := 0.0;\n  Peak := 0.0;\n"
-       "  Excess := 0.0;\n  Velocity := 0.0;\n  Position := 0.0;\n  PredictedStop := 0.0;\n  Status := 0;\n";
+       "  Excess := 0.0;\n  ZeroSign := 0.0;\n  ZeroSince := 0;\n  Velocity := 0.0;\n  Position := 0.0;\n  PredictedStop := 0.0;\n  Status := 0;\n";
   if (vlim || alim) b += "  LastOutput := 0.0;\n";
   if (lim.clamp) b += "  LastClamp := -4611686018427387904;\n  PredStatus := 0;\n";
   b += "ELSE\n";
@@ -688,16 +688,23 @@ std::string print_st(const FilterDescription& d) {
       b += hoist ? h_owed_back(d, "    ") : owed_back(d, "    ");
       b += "    Back := LIMIT(0.0, MAX(Excess, OB), ABS(Shrink));\n    Excess := MAX(0.0, Excess - Back);\n"
            "    DAccel := DAccel - SG * Back;\n    DDecel := DDecel + (Shrink + SG * Back);\n  END_IF;\n";
-      b += "  IF Prev * Cmd <= 0.0 THEN\n    Excess := 0.0;\n    Peak := 0.0;\n  END_IF;\n";
+      // a move back from 0 within the jitter window, the same way, resumes (src/filter.cpp)
+      b += "  Resume := FALSE;\n  IF Prev * Cmd < 0.0 THEN\n    Excess := 0.0;\n    Peak := 0.0;\n    ZeroSign := 0.0;\n"
+           "  ELSIF Cmd = 0.0 THEN\n    IF Prev <> 0.0 THEN\n      ZeroSince := K;\n";
+      b += sign("      ", "Prev");
+      b += "      ZeroSign := SG;\n    END_IF;\n  ELSIF Prev = 0.0 THEN\n";
+      b += sign("    ", "Cmd");
+      b += "    Resume := (SG = ZeroSign) AND (K - ZeroSince <= JITTER_WINDOW);\n    IF NOT Resume THEN\n"
+           "      Excess := 0.0;\n      Peak := 0.0;\n    END_IF;\n    ZeroSign := 0.0;\n  END_IF;\n";
       b += "  IF Grow <> 0.0 THEN\n";
       b += sign("    ", "Cmd");
       b += "    FromV := ABS(Cmd) - ABS(Grow);\n    Above := MAX(0.0, ABS(Cmd) - MAX(FromV, Peak));\n"
-           "    Below := ABS(Grow) - Above;\n    Back := 0.0;\n    IF Below > 0.0 THEN\n"
+           "    Below := ABS(Grow) - Above;\n    Back := 0.0;\n    IF (Below > 0.0) AND NOT Resume THEN\n"
            "      I := K - JITTER_WINDOW;\n";
       b += u_at(d, kDecel, "      ", "V");
       b += "      YoungDip := SG * (V - DLevel);\n      Dip := Excess + Peak - FromV;\n"
            "      Back := LIMIT(0.0, MIN(MIN(YoungDip, Dip), DIP_RETURN_FRACTION * Peak), Below);\n"
-           "      Excess := Excess + (Below - Back);\n    END_IF;\n"
+           "    END_IF;\n    IF Below > 0.0 THEN\n      Excess := Excess + (Below - Back);\n    END_IF;\n"
            "    DAccel := DAccel + SG * (ABS(Grow) - Back);\n    DDecel := DDecel + SG * Back;\n  END_IF;\n"
            "  Peak := MAX(Peak, ABS(Cmd));\n";
     }

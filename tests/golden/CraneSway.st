@@ -51,6 +51,12 @@ VAR
   PosComp : LREAL; (* Neumaier compensation *)
   Peak : LREAL;
   Excess : LREAL;
+  EA : LREAL;
+  EHeld : LREAL;
+  ETo : LREAL;
+  ZeroSign : LREAL; (* direction of the move that last reached 0 *)
+  ZeroSince : LINT; (* the sample it reached 0 *)
+  Resume : BOOL;
   (* temporaries *)
   Cmd : LREAL;
   Prev : LREAL;
@@ -108,6 +114,8 @@ IF Reset THEN
   PosComp := 0.0;
   Peak := 0.0;
   Excess := 0.0;
+  ZeroSign := 0.0;
+  ZeroSince := 0;
   Velocity := 0.0;
   Position := 0.0;
   PredictedStop := 0.0;
@@ -172,9 +180,37 @@ ELSE
     DAccel := DAccel - SG * Back;
     DDecel := DDecel + (Shrink + SG * Back);
   END_IF;
-  IF Prev * Cmd <= 0.0 THEN
+  Resume := FALSE;
+  IF Prev * Cmd < 0.0 THEN
     Excess := 0.0;
     Peak := 0.0;
+    ZeroSign := 0.0;
+  ELSIF Cmd = 0.0 THEN
+    IF Prev <> 0.0 THEN
+      ZeroSince := K;
+      IF Prev > 0.0 THEN
+        SG := 1.0;
+      ELSIF Prev < 0.0 THEN
+        SG := -1.0;
+      ELSE
+        SG := 0.0;
+      END_IF;
+      ZeroSign := SG;
+    END_IF;
+  ELSIF Prev = 0.0 THEN
+    IF Cmd > 0.0 THEN
+      SG := 1.0;
+    ELSIF Cmd < 0.0 THEN
+      SG := -1.0;
+    ELSE
+      SG := 0.0;
+    END_IF;
+    Resume := (SG = ZeroSign) AND (K - ZeroSince <= JITTER_WINDOW);
+    IF NOT Resume THEN
+      Excess := 0.0;
+      Peak := 0.0;
+    END_IF;
+    ZeroSign := 0.0;
   END_IF;
   IF Grow <> 0.0 THEN
     IF Cmd > 0.0 THEN
@@ -188,7 +224,7 @@ ELSE
     Above := MAX(0.0, ABS(Cmd) - MAX(FromV, Peak));
     Below := ABS(Grow) - Above;
     Back := 0.0;
-    IF Below > 0.0 THEN
+    IF (Below > 0.0) AND NOT Resume THEN
       I := K - JITTER_WINDOW;
       IF I < DAnchor THEN
         V := DAnchorLevel;
@@ -198,6 +234,8 @@ ELSE
       YoungDip := SG * (V - DLevel);
       Dip := Excess + Peak - FromV;
       Back := LIMIT(0.0, MIN(MIN(YoungDip, Dip), DIP_RETURN_FRACTION * Peak), Below);
+    END_IF;
+    IF Below > 0.0 THEN
       Excess := Excess + (Below - Back);
     END_IF;
     DAccel := DAccel + SG * (ABS(Grow) - Back);

@@ -54,6 +54,12 @@
             <variable name="PosComp"><type><LREAL /></type></variable>
             <variable name="Peak"><type><LREAL /></type></variable>
             <variable name="Excess"><type><LREAL /></type></variable>
+            <variable name="EA"><type><LREAL /></type></variable>
+            <variable name="EHeld"><type><LREAL /></type></variable>
+            <variable name="ETo"><type><LREAL /></type></variable>
+            <variable name="ZeroSign"><type><LREAL /></type></variable>
+            <variable name="ZeroSince"><type><LINT /></type></variable>
+            <variable name="Resume"><type><BOOL /></type></variable>
             <variable name="Cmd"><type><LREAL /></type></variable>
             <variable name="Prev"><type><LREAL /></type></variable>
             <variable name="DAccel"><type><LREAL /></type></variable>
@@ -113,6 +119,8 @@ IF Reset THEN
   PosComp := 0.0;
   Peak := 0.0;
   Excess := 0.0;
+  ZeroSign := 0.0;
+  ZeroSince := 0;
   Velocity := 0.0;
   Position := 0.0;
   PredictedStop := 0.0;
@@ -177,9 +185,37 @@ ELSE
     DAccel := DAccel - SG * Back;
     DDecel := DDecel + (Shrink + SG * Back);
   END_IF;
-  IF Prev * Cmd &lt;= 0.0 THEN
+  Resume := FALSE;
+  IF Prev * Cmd &lt; 0.0 THEN
     Excess := 0.0;
     Peak := 0.0;
+    ZeroSign := 0.0;
+  ELSIF Cmd = 0.0 THEN
+    IF Prev &lt;&gt; 0.0 THEN
+      ZeroSince := K;
+      IF Prev &gt; 0.0 THEN
+        SG := 1.0;
+      ELSIF Prev &lt; 0.0 THEN
+        SG := -1.0;
+      ELSE
+        SG := 0.0;
+      END_IF;
+      ZeroSign := SG;
+    END_IF;
+  ELSIF Prev = 0.0 THEN
+    IF Cmd &gt; 0.0 THEN
+      SG := 1.0;
+    ELSIF Cmd &lt; 0.0 THEN
+      SG := -1.0;
+    ELSE
+      SG := 0.0;
+    END_IF;
+    Resume := (SG = ZeroSign) AND (K - ZeroSince &lt;= JITTER_WINDOW);
+    IF NOT Resume THEN
+      Excess := 0.0;
+      Peak := 0.0;
+    END_IF;
+    ZeroSign := 0.0;
   END_IF;
   IF Grow &lt;&gt; 0.0 THEN
     IF Cmd &gt; 0.0 THEN
@@ -193,7 +229,7 @@ ELSE
     Above := MAX(0.0, ABS(Cmd) - MAX(FromV, Peak));
     Below := ABS(Grow) - Above;
     Back := 0.0;
-    IF Below &gt; 0.0 THEN
+    IF (Below &gt; 0.0) AND NOT Resume THEN
       I := K - JITTER_WINDOW;
       IF I &lt; DAnchor THEN
         V := DAnchorLevel;
@@ -203,6 +239,8 @@ ELSE
       YoungDip := SG * (V - DLevel);
       Dip := Excess + Peak - FromV;
       Back := LIMIT(0.0, MIN(MIN(YoungDip, Dip), DIP_RETURN_FRACTION * Peak), Below);
+    END_IF;
+    IF Below &gt; 0.0 THEN
       Excess := Excess + (Below - Back);
     END_IF;
     DAccel := DAccel + SG * (ABS(Grow) - Back);

@@ -45,8 +45,8 @@
             <variable name="IMP_T0"><type><array><dimension lower="0" upper="4" /><baseType><LREAL /></baseType></array></type><initialValue><arrayValue><value><simpleValue value="0.0" /></value><value><simpleValue value="2.0064092925890407" /></value><value><simpleValue value="0.0" /></value><value><simpleValue value="2.5886312723644318" /></value><value><simpleValue value="3.1708532521398229" /></value></arrayValue></initialValue></variable>
             <variable name="IMP_BASE"><type><array><dimension lower="0" upper="1" /><baseType><DINT /></baseType></array></type><initialValue><arrayValue><value><simpleValue value="0" /></value><value><simpleValue value="2" /></value></arrayValue></initialValue></variable>
             <variable name="IMP_COUNT"><type><array><dimension lower="0" upper="1" /><baseType><DINT /></baseType></array></type><initialValue><arrayValue><value><simpleValue value="2" /></value><value><simpleValue value="3" /></value></arrayValue></initialValue></variable>
-            <variable name="ACCEL_AMP"><type><array><dimension lower="0" upper="3" /><baseType><LREAL /></baseType></array></type><initialValue><arrayValue><value><simpleValue value="0.4999974471126688" /></value><value><simpleValue value="0.40887662475176212" /></value><value><simpleValue value="0.11826104587398087" /></value><value><simpleValue value="-0.027135117738411738" /></value></arrayValue></initialValue></variable>
-            <variable name="ACCEL_DELAY"><type><array><dimension lower="0" upper="3" /><baseType><DINT /></baseType></array></type><initialValue><arrayValue><value><simpleValue value="0" /></value><value><simpleValue value="40" /></value><value><simpleValue value="41" /></value><value><simpleValue value="42" /></value></arrayValue></initialValue></variable>
+            <variable name="ACCEL_AMP"><type><array><dimension lower="0" upper="2" /><baseType><LREAL /></baseType></array></type><initialValue><arrayValue><value><simpleValue value="0.5" /></value><value><simpleValue value="0.4359070741095934" /></value><value><simpleValue value="0.064092925890406605" /></value></arrayValue></initialValue></variable>
+            <variable name="ACCEL_DELAY"><type><array><dimension lower="0" upper="2" /><baseType><DINT /></baseType></array></type><initialValue><arrayValue><value><simpleValue value="0" /></value><value><simpleValue value="40" /></value><value><simpleValue value="41" /></value></arrayValue></initialValue></variable>
             <variable name="DECEL_AMP"><type><array><dimension lower="0" upper="4" /><baseType><LREAL /></baseType></array></type><initialValue><arrayValue><value><simpleValue value="0.8162864862921474" /></value><value><simpleValue value="0.22994147228535591" /></value><value><simpleValue value="0.77058002618733068" /></value><value><simpleValue value="-0.47853457665505128" /></value><value><simpleValue value="-0.33827340810978268" /></value></arrayValue></initialValue></variable>
             <variable name="DECEL_DELAY"><type><array><dimension lower="0" upper="4" /><baseType><DINT /></baseType></array></type><initialValue><arrayValue><value><simpleValue value="0" /></value><value><simpleValue value="51" /></value><value><simpleValue value="52" /></value><value><simpleValue value="63" /></value><value><simpleValue value="64" /></value></arrayValue></initialValue></variable>
           </localVars>
@@ -68,6 +68,12 @@
             <variable name="PosComp"><type><LREAL /></type></variable>
             <variable name="Peak"><type><LREAL /></type></variable>
             <variable name="Excess"><type><LREAL /></type></variable>
+            <variable name="EA"><type><LREAL /></type></variable>
+            <variable name="EHeld"><type><LREAL /></type></variable>
+            <variable name="ETo"><type><LREAL /></type></variable>
+            <variable name="ZeroSign"><type><LREAL /></type></variable>
+            <variable name="ZeroSince"><type><LINT /></type></variable>
+            <variable name="Resume"><type><BOOL /></type></variable>
             <variable name="Cmd"><type><LREAL /></type></variable>
             <variable name="Prev"><type><LREAL /></type></variable>
             <variable name="DAccel"><type><LREAL /></type></variable>
@@ -135,6 +141,8 @@
             <variable name="Ok"><type><BOOL /></type></variable>
             <variable name="Found"><type><BOOL /></type></variable>
             <variable name="NewF"><type><LREAL /></type></variable>
+            <variable name="Positive"><type><BOOL /></type></variable>
+            <variable name="StaysPositive"><type><BOOL /></type></variable>
             <variable name="W"><type><DINT /></type></variable>
             <variable name="GB"><type><DINT /></type></variable>
             <variable name="GN"><type><DINT /></type></variable>
@@ -172,6 +180,7 @@
             <variable name="GTm"><type><array><dimension lower="0" upper="9" /><baseType><LREAL /></baseType></array></type></variable>
             <variable name="GKey"><type><array><dimension lower="0" upper="9" /><baseType><DINT /></baseType></array></type></variable>
             <variable name="GVal"><type><array><dimension lower="0" upper="9" /><baseType><LREAL /></baseType></array></type></variable>
+            <variable name="GSplit"><type><array><dimension lower="0" upper="9" /><baseType><LREAL /></baseType></array></type></variable>
             <variable name="GQ"><type><array><dimension lower="0" upper="39" /><baseType><LREAL /></baseType></array></type></variable>
             <variable name="GR"><type><array><dimension lower="0" upper="15" /><baseType><LREAL /></baseType></array></type></variable>
             <variable name="GWanted"><type><array><dimension lower="0" upper="3" /><baseType><LREAL /></baseType></array></type></variable>
@@ -183,11 +192,11 @@
           <ST>
             <xhtml xmlns="http://www.w3.org/1999/xhtml">
 IF Reset OR NOT Loaded THEN (* the shapers at F0 *)
-  FOR J := 0 TO 3 DO
+  FOR J := 0 TO 2 DO
     SAmp[0 * MAX_TAPS + J] := ACCEL_AMP[J];
     SDelay[0 * MAX_TAPS + J] := ACCEL_DELAY[J];
   END_FOR;
-  STaps[0] := 4;
+  STaps[0] := 3;
   Gain := 0.0;
   SMoment[0] := 0.0;
   SAbsSum[0] := 0.0;
@@ -301,6 +310,8 @@ IF Reset THEN
   PosComp := 0.0;
   Peak := 0.0;
   Excess := 0.0;
+  ZeroSign := 0.0;
+  ZeroSince := 0;
   Velocity := 0.0;
   Position := 0.0;
   PredictedStop := 0.0;
@@ -431,6 +442,9 @@ ELSE
             GResid[GI] := GResid[GI] - GQ[GI * SLOTS + GC] * GVal[GC];
           END_FOR;
         END_FOR;
+        FOR GC := 0 TO GM - 1 DO
+          GSplit[GC] := GVal[GC];
+        END_FOR;
         (* Rows R = Rg^T Q^T (Gram-Schmidt, twice for orthogonality); min-norm delta = Q z, Rg^T z = resid *)
         FOR GI := 0 TO 3 DO
           IF Ok THEN
@@ -506,6 +520,25 @@ ELSE
         END_FOR;
         IF NOT (Worst &lt;= 1.0E-9 * Scale) THEN
           Ok := FALSE;
+        END_IF;
+      END_IF;
+      IF Ok THEN (* a positive shaper stays positive, else the plain split (Shaper::digitized) *)
+        Positive := TRUE;
+        FOR GI := 0 TO GN - 1 DO
+          IF NOT (IMP_A0[GB + GI] &gt;= 0.0) THEN
+            Positive := FALSE;
+          END_IF;
+        END_FOR;
+        StaysPositive := TRUE;
+        FOR GC := 0 TO GM - 1 DO
+          IF NOT (GVal[GC] &gt;= 0.0) THEN
+            StaysPositive := FALSE;
+          END_IF;
+        END_FOR;
+        IF Positive AND NOT StaysPositive THEN
+          FOR GC := 0 TO GM - 1 DO
+            GVal[GC] := GSplit[GC];
+          END_FOR;
         END_IF;
       END_IF;
       IF Ok THEN (* DigitalShaper::from: the occupied samples, in order *)
@@ -763,9 +796,37 @@ ELSE
     DAccel := DAccel - SG * Back;
     DDecel := DDecel + (Shrink + SG * Back);
   END_IF;
-  IF Prev * Cmd &lt;= 0.0 THEN
+  Resume := FALSE;
+  IF Prev * Cmd &lt; 0.0 THEN
     Excess := 0.0;
     Peak := 0.0;
+    ZeroSign := 0.0;
+  ELSIF Cmd = 0.0 THEN
+    IF Prev &lt;&gt; 0.0 THEN
+      ZeroSince := K;
+      IF Prev &gt; 0.0 THEN
+        SG := 1.0;
+      ELSIF Prev &lt; 0.0 THEN
+        SG := -1.0;
+      ELSE
+        SG := 0.0;
+      END_IF;
+      ZeroSign := SG;
+    END_IF;
+  ELSIF Prev = 0.0 THEN
+    IF Cmd &gt; 0.0 THEN
+      SG := 1.0;
+    ELSIF Cmd &lt; 0.0 THEN
+      SG := -1.0;
+    ELSE
+      SG := 0.0;
+    END_IF;
+    Resume := (SG = ZeroSign) AND (K - ZeroSince &lt;= JITTER_WINDOW);
+    IF NOT Resume THEN
+      Excess := 0.0;
+      Peak := 0.0;
+    END_IF;
+    ZeroSign := 0.0;
   END_IF;
   IF Grow &lt;&gt; 0.0 THEN
     IF Cmd &gt; 0.0 THEN
@@ -779,7 +840,7 @@ ELSE
     Above := MAX(0.0, ABS(Cmd) - MAX(FromV, Peak));
     Below := ABS(Grow) - Above;
     Back := 0.0;
-    IF Below &gt; 0.0 THEN
+    IF (Below &gt; 0.0) AND NOT Resume THEN
       I := K - JITTER_WINDOW;
       IF I &lt; DAnchor THEN
         V := DAnchorLevel;
@@ -789,6 +850,8 @@ ELSE
       YoungDip := SG * (V - DLevel);
       Dip := Excess + Peak - FromV;
       Back := LIMIT(0.0, MIN(MIN(YoungDip, Dip), DIP_RETURN_FRACTION * Peak), Below);
+    END_IF;
+    IF Below &gt; 0.0 THEN
       Excess := Excess + (Below - Back);
     END_IF;
     DAccel := DAccel + SG * (ABS(Grow) - Back);

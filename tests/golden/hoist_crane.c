@@ -33,9 +33,9 @@ static const double hoist_crane_decel_a0[3] = {0.81638318349091543, 1.0, -0.8163
 static const double hoist_crane_decel_t0[3] = {0.0, 2.5886312723644318, 3.1708532521398229}; /* [s] at f0 */
 #define hoist_crane_SLOTS 10 /* samples a digitized shaper can occupy: 2 per impulse + 4 */
 /* The tables at f0, digitized by the C++ library at export (DigitalShaper::from). */
-#define hoist_crane_ACCEL_TAPS 4
-static const double hoist_crane_accel_amplitude[4] = {0.4999974471126688, 0.40887662475176212, 0.11826104587398087, -0.027135117738411738};
-static const uint32_t hoist_crane_accel_delay[4] = {0u, 40u, 41u, 42u};
+#define hoist_crane_ACCEL_TAPS 3
+static const double hoist_crane_accel_amplitude[3] = {0.5, 0.4359070741095934, 0.064092925890406605};
+static const uint32_t hoist_crane_accel_delay[3] = {0u, 40u, 41u};
 #define hoist_crane_DECEL_TAPS 5
 static const double hoist_crane_decel_amplitude[5] = {0.8162864862921474, 0.22994147228535591, 0.77058002618733068, -0.47853457665505128, -0.33827340810978268};
 static const uint32_t hoist_crane_decel_delay[5] = {0u, 51u, 52u, 63u, 64u};
@@ -79,9 +79,9 @@ static int hoist_crane_digitize(const double *a0, const double *t0, int n, doubl
   const double omega = 2.0 * hoist_crane_pi * f, root = sqrt(1.0 - zeta * zeta);
   const double wd = omega * root, sigma = omega * zeta;
   int64_t key[hoist_crane_SLOTS];
-  double val[hoist_crane_SLOTS], q[4][hoist_crane_SLOTS], rr[4][4], wanted[4], resid[4], z[4];
+  double val[hoist_crane_SLOTS], split[hoist_crane_SLOTS], q[4][hoist_crane_SLOTS], rr[4][4], wanted[4], resid[4], z[4];
   double t[hoist_crane_SLOTS], sum = 0.0, moment = 0.0, t_ref, re = 0.0, im = 0.0, scale, worst = 0.0;
-  int m = 0, i, j, c, pass;
+  int m = 0, i, j, c, pass, positive = 1, stays_positive = 1;
   if (!(f > 0.0) || ts > (1.0 / f) / root / 4) return 0; /* Mode::damped_period() / 4 */
   for (i = 0; i < n; ++i) t[i] = t0[i] * factor;    /* Shaper::time_scaled */
   for (i = 0; i < n; ++i) sum += a0[i];
@@ -126,6 +126,7 @@ static int hoist_crane_digitize(const double *a0, const double *t0, int n, doubl
     resid[i] = wanted[i];
     for (c = 0; c < m; ++c) resid[i] -= q[i][c] * val[c];
   }
+  for (c = 0; c < m; ++c) split[c] = val[c];
   /* Rows R = Rg^T Q^T (Gram-Schmidt, twice for orthogonality); min-norm delta = Q z, Rg^T z = resid. */
   for (i = 0; i < 4; ++i) {
     double norm0 = 0.0, norm = 0.0;
@@ -163,6 +164,13 @@ static int hoist_crane_digitize(const double *a0, const double *t0, int n, doubl
     if (fabs(left) > worst) worst = fabs(left);
   }
   if (!(worst <= 1e-9 * scale)) return 0;
+  /* A positive shaper stays positive, else the plain split (Shaper::digitized). */
+  for (i = 0; i < n; ++i)
+    if (!(a0[i] >= 0.0)) positive = 0;
+  for (c = 0; c < m; ++c)
+    if (!(val[c] >= 0.0)) stays_positive = 0;
+  if (positive && !stays_positive)
+    for (c = 0; c < m; ++c) val[c] = split[c];
   out->taps = 0;
   for (c = 0; c < m; ++c) {
     if (!(key[c] == 0 || val[c] != 0.0)) continue;
@@ -301,7 +309,16 @@ static void hoist_crane_split(hoist_crane_state *st, double prev, double command
     *d_accel -= s * back;
     *d_decel += shrink + s * back;
   }
-  if (prev * command <= 0.0) st->excess = st->peak = 0.0;
+  int resume = 0; /* a move back from 0 within the jitter window, the same way, resumes */
+  if (prev * command < 0.0) {
+    st->excess = st->peak = st->zero_sign = 0.0;
+  } else if (command == 0.0) {
+    if (prev != 0.0) st->zero_since = st->k, st->zero_sign = hoist_crane_sign(prev);
+  } else if (prev == 0.0) {
+    resume = hoist_crane_sign(command) == st->zero_sign && st->k - st->zero_since <= hoist_crane_JITTER_WINDOW;
+    if (!resume) st->excess = st->peak = 0.0;
+    st->zero_sign = 0.0;
+  }
   if (grow != 0.0) {
     const double s = hoist_crane_sign(command);
     const double from = fabs(command) - fabs(grow);
@@ -309,9 +326,11 @@ static void hoist_crane_split(hoist_crane_state *st, double prev, double command
     const double below = fabs(grow) - above;
     double back = 0.0;
     if (below > 0.0) {
-      const double young_dip = s * (hoist_crane_u_at(&st->decel, st->k - hoist_crane_JITTER_WINDOW) - st->decel.level);
-      const double dip = st->excess + st->peak - from;
-      back = hoist_crane_clamp(hoist_crane_min(hoist_crane_min(young_dip, dip), hoist_crane_dip_return_fraction * st->peak), 0.0, below);
+      if (!resume) {
+        const double young_dip = s * (hoist_crane_u_at(&st->decel, st->k - hoist_crane_JITTER_WINDOW) - st->decel.level);
+        const double dip = st->excess + st->peak - from;
+        back = hoist_crane_clamp(hoist_crane_min(hoist_crane_min(young_dip, dip), hoist_crane_dip_return_fraction * st->peak), 0.0, below);
+      }
       st->excess += below - back;
     }
     *d_accel += s * (fabs(grow) - back);
@@ -333,7 +352,8 @@ void hoist_crane_init(hoist_crane_state *s) {
   s->frequency = hoist_crane_f0;
   s->k = -1;
   s->steady = 0;
-  s->last_command = s->last_output = s->position = s->position_comp = s->peak = s->excess = 0.0;
+  s->last_command = s->last_output = s->position = s->position_comp = s->peak = s->excess = s->zero_sign = 0.0;
+  s->zero_since = 0;
   s->last_clamp = -((int64_t)1 << 62);
   s->prediction_status = 0u;
   s->status = hoist_crane_STATUS_OK;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -94,6 +95,11 @@ inline Trace inching(double ts, double fraction = 0.05, double tap = 0.4, double
                      double vmax = 0.5, double tail = 30.0) {
   Trace t;
   t.name = "inching " + std::to_string(int(fraction * 100)) + "% taps";
+  if (tap != 0.4 || gap != 0.6) {  // a train of taps: name its on / off times
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %d x %.1f s on / %.1f s off", taps, tap, gap);
+    t.name += buf;
+  }
   t.ts = ts;
   t.vmax = vmax;
   for (int i = 0; i < taps; ++i) {
@@ -103,6 +109,23 @@ inline Trace inching(double ts, double fraction = 0.05, double tap = 0.4, double
   t.hold_begin = t.hold_end = 0;  // no hold
   t.stop = t.u.size() - samples(gap, ts);
   if (t.decel_begin == 0) t.decel_begin = t.stop;
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// A joystick at its deadband edge: the reading is its first step (vmax / steps) with probability
+// `duty` on every sample, else 0 (finding 40), for `hold` s; then the operator lets go.
+inline Trace chatter_to_zero(double ts, unsigned seed, double duty = 0.8, int steps = 10, double vmax = 0.5,
+                             double hold = 30.0, double tail = 30.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  Trace t;
+  t.name = "chatter to 0, " + std::to_string(int(duty * 100)) + "% on";
+  t.ts = ts;
+  t.vmax = vmax;
+  for (std::size_t i = 0; i < samples(hold, ts); ++i) t.u.push_back(uni(rng) < duty ? vmax / steps : 0.0);
+  t.hold_begin = 0;
+  t.hold_end = t.stop = t.decel_begin = t.u.size();
   t.u.resize(t.u.size() + samples(tail, ts), 0.0);
   return t;
 }
