@@ -365,6 +365,32 @@ Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
       p->anchor_level = p->level;
     }
   } else {
+    if (estop_ && (prev * command < 0.0 || std::abs(command) < std::abs(prev))) {
+      // E-stop mode, a fall: the deceleration is unshaped, so the acceleration still in flight
+      // must not finish on top of it (a stop 0.2 s into a ZV acceleration was driven backwards at
+      // 45 % of the speed; finding 32). Drop it: the acceleration pipeline holds, from now on,
+      // the value it outputs now (a), and the fall goes straight to the command (to 0 first
+      // through a reversal, whose new direction then accelerates through the shaper). If the
+      // command is still above the output (a slow-down while accelerating), the output instead
+      // accelerates from where it is to the command. The output never passes the command.
+      const std::size_t slot = ring_index(k_, ring_mask_);
+      accel_.u[slot] = accel_.level;
+      accel_.p[slot] = p_at(accel_, k_ - 1) + accel_.level;
+      const double a = shaped(accel_, k_);
+      accel_.switching = false;  // every tap now reads a: the retiring shaper has nothing left
+      accel_.anchor_index = k_;
+      accel_.anchor_level = a;
+      const double s = sign_of(prev), held = a + decel_.level;  // the output now
+      const double to = prev * command < 0.0 ? 0.0 : command;
+      if (s * to <= s * held) {
+        decel_.level = to - a;
+        accel_.level = a + (command - to);
+      } else {
+        accel_.level = command - decel_.level;
+      }
+      excess_ = 0.0;
+      d_accel = d_decel = 0.0;
+    }
     accel_.level += d_accel;
     decel_.level += d_decel;
     for (Pipeline* p : {&accel_, &decel_}) {
@@ -517,6 +543,8 @@ double OperatorFilter::stop_from(double command) const noexcept {
     to_decel = -command - to_accel;
   }
   future -= va.active->moment() * to_accel + (dual_ ? vd.active->moment() * to_decel : 0.0);
+  // E-stop mode: a release drops what is in flight and stops the output at once (update()).
+  if (estop_ && command != 0.0) future = 0.0;
   return position_ + position_comp_ + ts_ * future;
 }
 

@@ -420,3 +420,47 @@ TEST(OperatorInput, ChatterToZeroNeitherReversesNorLosesTheDistance) {
   // A real stop (0 held longer than the window) is still the ZO stop: the clean trapezoid stays
   // the seed's (CleanTrapezoidIsExactlyThePapersZeroOvertravel), and a jog with a 0.3 s gap is two moves.
 }
+
+// Finding 32: an E-stop during the acceleration drove the trolley backwards (the unshaped stop on
+// top of the ZV impulse in flight: -45 % of the speed for 0.24 s after a 2 s jog on 5 m). Now the
+// acceleration in flight is dropped: from the E-stop on the output is 0, at every phase of the
+// acceleration, for every policy and shaper; a slow-down while accelerating never reverses either;
+// and the predicted stop is where it stops.
+TEST(OperatorInput, EStopAtAnyPhaseOfTheAccelerationNeverReverses) {
+  int cases = 0;
+  for (double length : {2.0, 5.0, 12.0})
+    for (double ts : {0.01, 0.002})
+      for (ChangePolicy policy : {ChangePolicy::kBalanced, ChangePolicy::kPaper})
+        for (int shaper = 0; shaper < 3; ++shaper) {
+          const Mode m = Mode::from_cable_length(length);
+          FilterConfig c = config(m, ts, policy);
+          c.accel_shaper = shaper == 0 ? zv(m) : shaper == 1 ? zvd(m) : ei(m);
+          c.decel_shaper.reset();
+          c.estop = true;
+          const long span = std::lround(c.accel_shaper.duration() / ts) + 5;
+          for (long jog = 1; jog <= span; jog += std::max(1L, span / 23)) {
+            for (double after : {0.0, 0.1}) {  // E-stop to 0, or a slow-down from 0.35 to 0.1
+              OperatorFilter f(c);
+              FilterOutput o;
+              double low = 0.0, predicted = 0.0, beyond = 0.0;
+              for (long k = 0; k < jog; ++k) f.update(0.35, o);
+              predicted = f.predicted_stop();
+              for (long k = 0; k < 3 * span; ++k) {
+                f.update(after, o);
+                low = std::min(low, o.velocity);
+                beyond = std::max(beyond, o.velocity - 0.35);  // nor beyond the jog's speed
+                if (after == 0.0) {
+                  EXPECT_LE(std::abs(o.velocity), 1e-12) << length << " m, jog " << jog << ", k " << k;
+                }
+              }
+              EXPECT_GE(low, -1e-12) << length << " m, Ts " << ts << ", jog " << jog << ", after " << after;
+              EXPECT_LE(beyond, 1e-12);
+              if (after == 0.0) {
+                EXPECT_NEAR(o.position, predicted, 1e-9) << length << " m, jog " << jog;
+              }
+              ++cases;
+            }
+          }
+        }
+  EXPECT_GT(cases, 500);
+}

@@ -306,7 +306,25 @@ static std::string c_step(const FilterDescription& d) {
   const bool h = d.hoisting, decel = d.dual || h;
   std::string settle = "    s->accel.level = command;\n    s->accel.anchor_index = s->k + 1;\n    s->accel.anchor_level = s->accel.level;\n";
   if (decel) settle += "    s->decel.level = 0.0;\n    s->decel.anchor_index = s->k + 1;\n    s->decel.anchor_level = s->decel.level;\n";
-  std::string advance = "    s->accel.level += d_accel;\n";
+  std::string advance;
+  if (d.estop) {
+    // src/filter.cpp update(): an E-stop fall drops the acceleration in flight.
+    const std::string shaped_accel = h ? "@N@_shaped(&s->accel, s->k)"
+                                       : "@N@_shaped(&s->accel, @N@_accel_amplitude, @N@_accel_delay, @N@_ACCEL_TAPS, s->k)";
+    advance += "    if (prev * command < 0.0 || fabs(command) < fabs(prev)) { /* E-stop: drop the acceleration in flight */\n"
+               "      double a, sg, held, to;\n"
+               "      @N@_pipeline_write(&s->accel, s->k);\n"
+               "      a = " + shaped_accel + ";\n" +
+               (h ? "      s->accel.switching = 0;\n" : "") +
+               "      s->accel.anchor_index = s->k;\n      s->accel.anchor_level = a;\n"
+               "      sg = @N@_sign(prev);\n      held = a + s->decel.level;\n"
+               "      to = prev * command < 0.0 ? 0.0 : command;\n"
+               "      if (sg * to <= sg * held) {\n        s->decel.level = to - a;\n        s->accel.level = a + (command - to);\n"
+               "      } else {\n        s->accel.level = command - s->decel.level;\n      }\n" +
+               (d.policy == ChangePolicy::kBalanced ? "      s->excess = 0.0;\n" : "") +
+               "      d_accel = d_decel = 0.0;\n    }\n";
+  }
+  advance += "    s->accel.level += d_accel;\n";
   if (decel) advance += "    s->decel.level += d_decel;\n";
   advance += "    @N@_pipeline_write(&s->accel, s->k);\n";
   if (decel) advance += "    @N@_pipeline_write(&s->decel, s->k);\n";
@@ -795,7 +813,7 @@ double @N@_predicted_stop(const @N@_state *s) {
   double future = accel_future;
   double to_accel = -command, to_decel = 0.0;
 @STOP_DUAL@  future -= va.active->moment * to_accel + @STOP_DECEL_TERM@;
-  (void)to_decel;
+@STOP_ESTOP@  (void)to_decel;
   (void)vd;
   return s->position + s->position_comp + @N@_ts * future;
 }
@@ -825,12 +843,13 @@ uint32_t @N@_set_cable_length(@N@_state *s, double length_m) {
                                  s->k, s->accel.level);
   double to_accel = -command, to_decel = 0.0;
 @STOP_DUAL@  future -= @N@_accel_moment * to_accel + @STOP_DECEL_TERM@;
-  (void)to_decel;
+@STOP_ESTOP@  (void)to_decel;
   return s->position + s->position_comp + @N@_ts * future;
 }
 )");
   }
   s = subst(s, {{"@STOP_DUAL@", stop_dual},
+                {"@STOP_ESTOP@", d.estop ? "  if (command != 0.0) future = 0.0; /* E-stop: a release stops at once */\n" : ""},
                 {"@STOP_DECEL_TERM@", !d.dual ? "0.0" : h ? "vd.active->moment * to_decel" : "@N@_decel_moment * to_decel"},
                 {"@DIGITIZE_DECEL@",
                  shaped_decel ? "  if (!@N@_digitize(@N@_decel_a0, @N@_decel_t0, @N@_DECEL_IMPULSES, frequency_hz, &d)) "

@@ -580,7 +580,8 @@ std::string print_st(const FilterDescription& d) {
   if (d.dual) s += pipe_vars(d, kDecel);
   s += "  K : LINT := -1; (* sample index *)\n  Steady : LINT; (* samples since the command last changed *)\n"
        "  LastCommand : LREAL;\n  Pos : LREAL;\n  PosComp : LREAL; (* Neumaier compensation *)\n"
-       "  Peak : LREAL;\n  Excess : LREAL;\n"
+       "  Peak : LREAL;\n  Excess : LREAL;\n  EA : LREAL;\n  EHeld : LREAL;\n  ETo : LREAL;\n  ZeroSign : LREAL; (* direction of the move that last reached 0 *)\n"
+       "  ZeroSince : LINT; (* the sample it reached 0 *)\n  Resume : BOOL;\n"
        "  (* temporaries *)\n  Cmd : LREAL;\n  Prev : LREAL;\n  DAccel : LREAL;\n  DDecel : LREAL;\n  Shrink : LREAL;\n"
        "  Grow : LREAL;\n  Ideal : LREAL;\n  Y : LREAL;\n  YD : LREAL;\n  StepX : LREAL;\n  T : LREAL;\n  V : LREAL;\n"
        "  PK : LREAL;\n  FS : LREAL;\n  FA : LREAL;\n  FD : LREAL;\n  DM : LREAL;\n  OB : LREAL;\n  SG : LREAL;\n"
@@ -716,7 +717,22 @@ std::string print_st(const FilterDescription& d) {
   b += "  IF Settled THEN (* re-anchor: exact output, no drift *)\n"
        "    ALevel := Cmd;\n    AAnchor := K + 1;\n    AAnchorLevel := ALevel;\n";
   if (d.dual) b += "    DLevel := 0.0;\n    DAnchor := K + 1;\n    DAnchorLevel := DLevel;\n";
-  b += "  ELSE\n    ALevel := ALevel + DAccel;\n";
+  b += "  ELSE\n";
+  if (d.estop) {
+    // src/filter.cpp update(): an E-stop fall drops the acceleration in flight.
+    b += "    IF (Prev * Cmd < 0.0) OR (ABS(Cmd) < ABS(Prev)) THEN (* E-stop: drop the acceleration in flight *)\n";
+    b += pipe_write(d, kAccel, "      ");
+    b += hoist ? h_shaped(d, kHA, "      ", "EA") : shaped(d, kAccel, "      ", "EA");
+    if (hoist) b += "      ASwitching := FALSE;\n";
+    b += "      AAnchor := K;\n      AAnchorLevel := EA;\n";
+    b += sign("      ", "Prev");
+    b += "      EHeld := EA + DLevel;\n      IF Prev * Cmd < 0.0 THEN\n        ETo := 0.0;\n      ELSE\n        ETo := Cmd;\n"
+         "      END_IF;\n      IF SG * ETo <= SG * EHeld THEN\n        DLevel := ETo - EA;\n        ALevel := EA + (Cmd - ETo);\n"
+         "      ELSE\n        ALevel := Cmd - DLevel;\n      END_IF;\n";
+    if (balanced) b += "      Excess := 0.0;\n";
+    b += "      DAccel := 0.0;\n      DDecel := 0.0;\n    END_IF;\n";
+  }
+  b += "    ALevel := ALevel + DAccel;\n";
   if (d.dual) b += "    DLevel := DLevel + DDecel;\n";
   b += pipe_write(d, kAccel, "    ");
   if (d.dual) b += pipe_write(d, kDecel, "    ");
@@ -801,6 +817,7 @@ std::string print_st(const FilterDescription& d) {
     b += "  Future := Future - (ACCEL_MOMENT * ToAccel + 0.0);\n";
   }
   }
+  if (d.estop) b += "  IF Cmd <> 0.0 THEN (* E-stop: a release stops at once *)\n    Future := 0.0;\n  END_IF;\n";
   b += "  Velocity := Y;\n  Position := Pos + PosComp;\n  PredictedStop := Pos + PosComp + TS * Future;\n"
        "  Status := St;\nEND_IF;\n";
   s += b;

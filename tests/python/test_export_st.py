@@ -384,7 +384,9 @@ def test_hoisting_structured_text_runs_like_the_cpp_filter_and_the_c(tmp_path, n
         assert worst <= 1e-12 and worst_c <= 1e-12, f"{name}: sample {k} differs by {worst} (C++), {worst_c} (C)"
     # The trace exercised what it claims: retunes accepted while moving, held ones, rejected ones.
     assert ref.retunes >= n // 400 and seen["moving_retunes"] >= n // 1000, (ref.retunes, seen)
-    assert seen["pending"] > 0 and seen["rejected"] > 0, seen
+    # (E-stop: every fall drops the acceleration in flight, which ends its retune switch at once, so a
+    # retune is rarely held; the other hoisting blocks cover the held path.)
+    assert (seen["pending"] > 0 or name == "HoistEstop") and seen["rejected"] > 0, seen
     assert fb.TunedFrequency == hoist_frequency(kind, ref.accepted)
     # Reset: back to rest at 0 and to the export's tuning; the next cycle retunes to the input.
     fb.Reset = True
