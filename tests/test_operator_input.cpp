@@ -389,15 +389,18 @@ TEST(OperatorInput, PredictedStopCountsPendingRetunes) {
 // within a few % of the commanded one, and the output exactly 0 at the end.
 TEST(OperatorInput, ChatterToZeroNeitherReversesNorLosesTheDistance) {
   inshape_test::Random r(40);
-  double worst_reverse = 0.0, worst_fraction = 1.0;
+  double worst_reverse = 0.0, worst_fraction = 1.0, worst_reverse_held = 0.0, worst_fraction_held = 1.0;
   for (int c = 0; c < 24; ++c) {
     const Mode m = Mode::from_cable_length(r.uniform(2.0, 20.0));
     const double ts = r.integer(0, 1) ? 0.01 : 0.002;
     const double v = r.uniform(0.02, 0.5) * (r.integer(0, 1) ? 1 : -1);
     const double duty = r.uniform(0.2, 0.9);
-    std::vector<double> u;
-    const std::size_t n = static_cast<std::size_t>(30.0 / ts);
-    for (std::size_t k = 0; k < n; ++k) u.push_back(r.uniform(0, 1) < duty ? v : 0.0);
+    // Half the cases hold v for 10 s first: the first drop after a hold cannot be told from a stop
+    // and is one (the ZO shaper's return, <= its max partial sum - 1 times v, by design).
+    const bool held = c % 2 == 1;
+    std::vector<double> u(held ? static_cast<std::size_t>(10.0 / ts) : 0, v);
+    const std::size_t n = u.size() + static_cast<std::size_t>(30.0 / ts);
+    for (std::size_t k = u.size(); k < n; ++k) u.push_back(r.uniform(0, 1) < duty ? v : 0.0);
     u.resize(n + static_cast<std::size_t>(3 * m.period() / ts), 0.0);
     OperatorFilter f(config(m, ts, ChangePolicy::kBalanced));
     const FilterRun run = run_filter(f, u);
@@ -409,14 +412,22 @@ TEST(OperatorInput, ChatterToZeroNeitherReversesNorLosesTheDistance) {
     const double fraction = run.x.back() / commanded;
     SCOPED_TRACE(::testing::Message() << m.frequency_hz() << " Hz, Ts " << ts << ", v " << v << ", duty " << duty);
     // The first fall's part through the ZO shaper (the acceleration had begun) is all that reverses.
-    EXPECT_LE(reverse, 0.03 * std::abs(v));
-    EXPECT_GE(fraction, 0.95);
+    EXPECT_LE(reverse, (held ? zo_return(m, ts) + 1e-9 : 0.03) * std::abs(v));
+    EXPECT_GE(fraction, held ? 0.0 : 0.95);
+    // After a hold the first drop went through the ZO shaper as a stop; the chatter that follows
+    // stays in the acceleration shaper, so the crane ends short by at most (M_acc - M_dec) |v|.
+    if (held) {
+      EXPECT_LE((commanded - run.x.back()) / std::abs(v), zv(m).first_moment() - zv_zo(m).first_moment() + 0.02);
+    }
     EXPECT_LE(fraction, 1.0 + 1e-9);
     EXPECT_EQ(run.y.back(), 0.0);
-    worst_reverse = std::max(worst_reverse, reverse / std::abs(v));
-    worst_fraction = std::min(worst_fraction, fraction);
+    double& wr = held ? worst_reverse_held : worst_reverse;
+    double& wf = held ? worst_fraction_held : worst_fraction;
+    wr = std::max(wr, reverse / std::abs(v));
+    wf = std::min(wf, fraction);
   }
-  std::printf("chatter to 0: worst reverse %.4f x command, worst distance fraction %.4f\n", worst_reverse, worst_fraction);
+  std::printf("chatter to 0 from rest: worst reverse %.4f x command, worst distance fraction %.4f; after a hold: %.4f, %.4f\n",
+              worst_reverse, worst_fraction, worst_reverse_held, worst_fraction_held);
   // A real stop (0 held longer than the window) is still the ZO stop: the clean trapezoid stays
   // the seed's (CleanTrapezoidIsExactlyThePapersZeroOvertravel), and a jog with a 0.3 s gap is two moves.
 }
