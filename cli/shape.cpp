@@ -232,6 +232,10 @@ Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filte
           "--max-rows {:.0f}", source, row.line, row.time, row.time - first.time, first.line, n, ts, a.max_rows));
   };
   if (more) check_rows(hi);
+  // The tail ends once the filter has settled on the *last row's* command: settled() describes the
+  // samples already shaped, so it may be true (the previous row held long) on the grid point where
+  // the last row first takes effect; breaking there would drop the last row (a final stop).
+  bool last_row_applied = false;
   for (double k = 0;; ++k) {
     const double t = grid.at(k);
     while (more && hi.time <= t) {
@@ -239,12 +243,13 @@ Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filte
       more = rows.next(hi);
       if (more) check_rows(hi);
     }
-    if (!more && t > lo.time && filter.settled()) break;
+    if (last_row_applied && t > lo.time && filter.settled()) break;
     double v = lo.velocity;
     if (more && kind == InputKind::kBreakpoints)
       v = lo.velocity + (hi.velocity - lo.velocity) * (t - lo.time) / (hi.time - lo.time);
     status |= filter.update(v, o);
     w.row(t, o);
+    last_row_applied = !more;
   }
   return status;
 }
@@ -332,7 +337,17 @@ void add_shape(CLI::App& app, Emit emit) {
     const Mode mode = a.mode.mode();
     const FilterConfig config = filter_config(a, mode);
     check_filter_shapers(config);
-    OperatorFilter filter(config);
+    // The filter's ring bound names the library's "sample period": here that is --sample-time.
+    OperatorFilter filter = [&] {
+      try {
+        return OperatorFilter(config);
+      } catch (const std::invalid_argument& e) {
+        const std::string_view what = e.what(), prefix = "sample period: ";
+        if (what.substr(0, prefix.size()) == prefix)
+          throw std::invalid_argument(fmt::format("--sample-time: {}", what.substr(prefix.size())));
+        throw;
+      }
+    }();
 
     std::ifstream file;
     const std::string source = a.input == "-" ? "stdin" : a.input;

@@ -91,6 +91,12 @@ DigitalShaper DigitalShaper::identity() {
 
 OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std::optional<Shaper>& decel,
                                                  const Mode& mode) const {
+  // The same refusals as inshape_filter_retune (src/c_api.cpp): a dual filter given no deceleration
+  // shaper would put the identity in the ZO pipeline and silently make every later stop unshaped.
+  if (decel && (!dual_ || estop_))
+    detail::invalid(estop_ ? "decel shaper: an E-stop filter keeps its deceleration unshaped; give none"
+                           : "decel shaper: a single-mode filter has none; give none");
+  if (!decel && dual_ && !estop_) detail::invalid("decel shaper: a dual-mode filter needs one for the retune");
   Prepared p{DigitalShaper::from(accel, ts_, mode), DigitalShaper::identity()};
   if (decel) p.decel = DigitalShaper::from(*decel, ts_, mode);
   return p;
@@ -99,6 +105,7 @@ OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std:
 OperatorFilter::OperatorFilter(const FilterConfig& config)
     : ts_(config.sample_period),
       dual_(config.decel_shaper.has_value() || config.estop),
+      estop_(config.estop),
       policy_(config.policy),
       limits_(config.limits),
       max_command_(config.max_command),
@@ -117,9 +124,25 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   if (config.policy != ChangePolicy::kPaper && config.policy != ChangePolicy::kBalanced)
     detail::invalid("filter: unknown change policy");
   const Prepared shapers = prepare(config.accel_shaper, config.decel_shaper, config.mode);
+  // The rings hold (shaper delay / Ts) samples: bound them before allocating, as the exported filters
+  // are (src/export/describe.cpp), so a tiny sample period is a clear error, not a multi-GB
+  // allocation (std::bad_alloc) or the OOM killer. 2^20 entries: 32 MiB for a dual filter.
+  const auto ring_for = [](std::size_t capacity) {
+    std::size_t r = 1;
+    while (r < capacity + 2) r *= 2;
+    return r;
+  };
+  const std::size_t shaper_span = std::max<std::size_t>(shapers.accel.max_delay(), shapers.decel.max_delay());
+  if (ring_for(shaper_span) > kMaxRingEntries)
+    detail::invalid(fmt::format("sample period: the shapers span {} samples of {:g} s, a ring of {} entries; "
+                                "filters allow at most {} (use a longer sample period)",
+                                shaper_span, ts_, ring_for(shaper_span), kMaxRingEntries));
   const double wanted = std::ceil(config.max_shaper_duration_s / ts_) + 4;
-  if (wanted > 5e7) detail::invalid(fmt::format("filter: capacity of {} samples is too large", wanted));
-  capacity_ = std::max<std::size_t>({shapers.accel.max_delay(), shapers.decel.max_delay(), static_cast<std::size_t>(wanted)});
+  if (wanted + 2 > static_cast<double>(kMaxRingEntries))
+    detail::invalid(fmt::format("filter: max shaper duration {:g} s is {:.0f} samples of {:g} s; filters allow at "
+                                "most {} (a shorter duration or a longer sample period)",
+                                config.max_shaper_duration_s, wanted, ts_, kMaxRingEntries - 2));
+  capacity_ = std::max<std::size_t>({shaper_span, static_cast<std::size_t>(wanted)});
   // The jitter window looks back in the ring: at most the capacity.
   jitter_window_ = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / ts_)),
                                           static_cast<std::int64_t>(capacity_));
@@ -145,7 +168,8 @@ void OperatorFilter::reset() noexcept {
   k_ = -1;
   steady_ = 0;
   settled_ = false;
-  last_command_ = last_output_ = position_ = position_comp_ = peak_ = excess_ = 0.0;
+  last_command_ = last_output_ = position_ = position_comp_ = peak_ = excess_ = zero_sign_ = 0.0;
+  zero_since_ = 0;
   last_clamp_ = -(std::int64_t(1) << 62);
   prediction_status_ = Status::kOk;
   busy_.store(pending_, std::memory_order_relaxed);
@@ -341,6 +365,32 @@ Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
       p->anchor_level = p->level;
     }
   } else {
+    if (estop_ && (prev * command < 0.0 || std::abs(command) < std::abs(prev))) {
+      // E-stop mode, a fall: the deceleration is unshaped, so the acceleration still in flight
+      // must not finish on top of it (a stop 0.2 s into a ZV acceleration was driven backwards at
+      // 45 % of the speed; finding 32). Drop it: the acceleration pipeline holds, from now on,
+      // the value it outputs now (a), and the fall goes straight to the command (to 0 first
+      // through a reversal, whose new direction then accelerates through the shaper). If the
+      // command is still above the output (a slow-down while accelerating), the output instead
+      // accelerates from where it is to the command. The output never passes the command.
+      const std::size_t slot = ring_index(k_, ring_mask_);
+      accel_.u[slot] = accel_.level;
+      accel_.p[slot] = p_at(accel_, k_ - 1) + accel_.level;
+      const double a = shaped(accel_, k_);
+      accel_.switching = false;  // every tap now reads a: the retiring shaper has nothing left
+      accel_.anchor_index = k_;
+      accel_.anchor_level = a;
+      const double s = sign_of(prev), held = a + decel_.level;  // the output now
+      const double to = prev * command < 0.0 ? 0.0 : command;
+      if (s * to <= s * held) {
+        decel_.level = to - a;
+        accel_.level = a + (command - to);
+      } else {
+        accel_.level = command - decel_.level;
+      }
+      excess_ = 0.0;
+      d_accel = d_decel = 0.0;
+    }
     accel_.level += d_accel;
     decel_.level += d_decel;
     for (Pipeline* p : {&accel_, &decel_}) {
@@ -434,7 +484,19 @@ void OperatorFilter::split_balanced(double prev, double command, double shrink, 
     d_accel -= s * back;
     d_decel += shrink + s * back;
   }
-  if (prev * command <= 0.0) excess_ = peak_ = 0.0;  // at or through zero: a new move
+  // Through zero a new move starts. A move that reaches zero keeps P and e until the command
+  // leaves zero: back within the jitter window and the same way, the move resumes (a joystick
+  // chattering at its deadband edge reads 0 now and then); else a new move starts.
+  bool resume = false;
+  if (prev * command < 0.0) {
+    excess_ = peak_ = zero_sign_ = 0.0;
+  } else if (command == 0.0) {
+    if (prev != 0.0) zero_since_ = k_, zero_sign_ = sign_of(prev);
+  } else if (prev == 0.0) {
+    resume = sign_of(command) == zero_sign_ && k_ - zero_since_ <= jitter_window_;
+    if (!resume) excess_ = peak_ = 0.0;
+    zero_sign_ = 0.0;
+  }
   if (grow != 0.0) {
     const double s = sign_of(command);
     const double from = std::abs(command) - std::abs(grow);  // |u| where the rise starts
@@ -442,9 +504,14 @@ void OperatorFilter::split_balanced(double prev, double command, double shrink, 
     const double below = std::abs(grow) - above;
     double back = 0.0;
     if (below > 0.0) {
-      const double young_dip = s * (u_at(decel_, k_ - jitter_window_) - decel_.level);
-      const double dip = excess_ + peak_ - from;  // how far D is below its level at the peak
-      back = std::clamp(std::min({young_dip, dip, dip_return_fraction_ * peak_}), 0.0, below);
+      // A resumed move's rise goes through the acceleration shaper and counts in e, so the next
+      // fall goes back through it too: the chatter stays in the positive shaper (no ZO pulses of
+      // the full speed, whose negative tap drove the trolley backwards; finding 40).
+      if (!resume) {
+        const double young_dip = s * (u_at(decel_, k_ - jitter_window_) - decel_.level);
+        const double dip = excess_ + peak_ - from;  // how far D is below its level at the peak
+        back = std::clamp(std::min({young_dip, dip, dip_return_fraction_ * peak_}), 0.0, below);
+      }
       excess_ += below - back;
     }
     d_accel += s * (std::abs(grow) - back);
@@ -476,6 +543,8 @@ double OperatorFilter::stop_from(double command) const noexcept {
     to_decel = -command - to_accel;
   }
   future -= va.active->moment() * to_accel + (dual_ ? vd.active->moment() * to_decel : 0.0);
+  // E-stop mode: a release drops what is in flight and stops the output at once (update()).
+  if (estop_ && command != 0.0) future = 0.0;
   return position_ + position_comp_ + ts_ * future;
 }
 

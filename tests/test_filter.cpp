@@ -3,6 +3,7 @@
 #include <complex>
 #include <cstdlib>
 #include <new>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -129,7 +130,9 @@ TEST(Filter, DualModeLeavesNoResidualVibration) {
     OperatorFilter shaped(dual_config(zv(kCrane), zv_zo(kCrane)));
     std::vector<double> y;
     for (const FilterOutput& o : run(shaped, u)) y.push_back(o.velocity);
-    EXPECT_LT(residual(y, kCrane), 1e-6) << seed;  // zv_zo is the Table I fit: V ~ 1e-8
+    // zv_zo is the Table I fit (V ~ 1e-8); the ZV at 10 ms keeps the plain split (its corrected
+    // digitization had a negative tap, finding 27), V ~ 1e-5 of the unshaped trace's swing.
+    EXPECT_LT(residual(y, kCrane), 3e-5 * residual(u, kCrane)) << seed;
     EXPECT_GT(residual(u, kCrane), 1e-3) << seed;   // the unshaped trace does swing
   }
 }
@@ -169,8 +172,11 @@ TEST(Filter, PredictedStopIsWhereItStops) {
     for (std::size_t k = 0; k < u.size(); ++k) {
       f.update(u[k], o);
       if (k % 997 == 500) {
-        if (k == 2494) f.retune(f.prepare(zv(kCrane.with_frequency(0.25)), design_zv_zo(kCrane.with_frequency(0.25)).shaper,
-                                          kCrane.with_frequency(0.25)));
+        if (k == 2494) {
+          std::optional<Shaper> decel;
+          if (dual) decel = design_zv_zo(kCrane.with_frequency(0.25)).shaper;
+          f.retune(f.prepare(zv(kCrane.with_frequency(0.25)), decel, kCrane.with_frequency(0.25)));
+        }
         OperatorFilter released = f;  // the operator lets go now
         FilterOutput r;
         for (int i = 0; i < 2000; ++i) released.update(0.0, r);
@@ -294,4 +300,44 @@ TEST(Filter, BadInputGetsAStatusOrAnError) {
   bad = dual_config(zv(kCrane), zv_zo(kCrane));
   bad.estop = true;
   EXPECT_THROW(OperatorFilter{bad}, std::invalid_argument);
+}
+
+// Finding 30: the rings hold (shaper delay / Ts) samples; a tiny sample period used to allocate
+// them unbounded (1e-8 s: 2.2e8-entry rings, std::bad_alloc; 1e-9 s: 36 GB). Now the same bound as
+// the exported filters (2^20 entries), checked before anything is allocated, with a clear message.
+TEST(Filter, RingsAreBoundedBeforeAllocating) {
+  for (double ts : {1e-6, 1e-7, 1e-8, 1e-9}) {
+    FilterConfig c = dual_config(zv(kCrane), zv_zo(kCrane));
+    c.sample_period = ts;
+    const std::size_t before = g_allocations;
+    try {
+      OperatorFilter f(c);
+      ADD_FAILURE() << ts << " accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("sample period: the shapers span"), std::string::npos) << what;
+      EXPECT_NE(what.find("at most 1048576"), std::string::npos) << what;
+    }
+    EXPECT_LT(g_allocations - before, 100u);  // the digitizing's few vectors, no ring
+  }
+  // 1e-5 s: the 5 m ZV-ZO spans about 355000 samples, within the bound.
+  FilterConfig ok = dual_config(zv(kCrane), zv_zo(kCrane));
+  ok.sample_period = 1e-5;
+  EXPECT_NO_THROW(OperatorFilter{ok});
+  ok.max_shaper_duration_s = 1e2;  // 1e7 samples of retune capacity
+  EXPECT_THROW(OperatorFilter{ok}, std::invalid_argument);
+}
+
+// Finding 28: prepare() (hence Python's retune) refuses what the C API refuses.
+TEST(Filter, PrepareRefusesAMissingOrExtraDecelShaper) {
+  OperatorFilter dual(dual_config(zv(kCrane), zv_zo(kCrane)));
+  EXPECT_THROW(dual.prepare(zv(kCrane), std::nullopt, kCrane), std::invalid_argument);
+  EXPECT_NO_THROW(dual.prepare(zv(kCrane), zv_zo(kCrane), kCrane));
+  FilterConfig single = dual_config(zv(kCrane), zv_zo(kCrane));
+  single.decel_shaper.reset();
+  EXPECT_THROW(OperatorFilter(single).prepare(zv(kCrane), zv(kCrane), kCrane), std::invalid_argument);
+  single.estop = true;
+  OperatorFilter estop(single);
+  EXPECT_THROW(estop.prepare(zv(kCrane), zv(kCrane), kCrane), std::invalid_argument);
+  EXPECT_NO_THROW(estop.prepare(zv(kCrane), std::nullopt, kCrane));
 }

@@ -4,6 +4,7 @@
 // real-time contract (exact rest, huge commands, unit gain, predicted stop under clamping).
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <thread>
 
@@ -14,6 +15,7 @@
 #include "inshape/filter.hpp"
 #include "support/operator_metrics.hpp"
 #include "support/operator_traces.hpp"
+#include "support/random.hpp"
 
 using namespace inshape;
 using namespace inshape::traces;
@@ -154,9 +156,9 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
     std::normal_distribution<double> noise(0.0, 0.01);
     std::uniform_real_distribution<double> level(-0.5, 0.5);
     std::vector<double> u;
-    while (u.size() < 3000) {  // jogs, holds with jitter, reversals
+    while (u.size() < 3000) {  // jogs, holds with jitter, reversals, chatter to 0 (short zeros)
       const double target = rng() % 3 == 0 ? 0.0 : level(rng);
-      const int n = 5 + int(rng() % 150);
+      const int n = target == 0.0 && rng() % 2 ? 1 + int(rng() % 40) : 5 + int(rng() % 150);
       const bool jittery = rng() % 2;
       for (int i = 0; i < n; ++i) u.push_back(target + (jittery ? noise(rng) : 0.0));
     }
@@ -175,7 +177,8 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
     };
     OperatorFilter f(config(m, ts, ChangePolicy::kBalanced));
     FilterOutput o;
-    double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0;
+    double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0, zero_sign = 0.0;
+    long zero_since = 0;
     const double rho = 0.25;
     for (long k = 0; k < long(n); ++k) {
       const double c = u[std::size_t(k)];
@@ -194,7 +197,17 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
         dA -= s * back;
         dD += shrink + s * back;
       }
-      if (prev * c <= 0) excess = peak = 0;
+      // A move that reaches 0 resumes if the command comes back the same way within the window.
+      bool resume = false;
+      if (prev * c < 0) {
+        excess = peak = zero_sign = 0;
+      } else if (c == 0) {
+        if (prev != 0) zero_since = k, zero_sign = prev > 0 ? 1 : -1;
+      } else if (prev == 0) {
+        resume = (c > 0 ? 1.0 : -1.0) == zero_sign && k - zero_since <= window;
+        if (!resume) excess = peak = 0;
+        zero_sign = 0;
+      }
       if (grow != 0) {
         const double s = c > 0 ? 1 : -1;
         const double from = std::abs(c) - std::abs(grow);
@@ -202,8 +215,10 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
         const double below = std::abs(grow) - above;
         double back = 0;
         if (below > 0) {
-          const double young = s * (at(D, k - 1 - window) - D0);
-          back = std::clamp(std::min({young, excess + peak - from, rho * peak}), 0.0, below);
+          if (!resume) {  // a resumed move's rise accelerates and counts in e
+            const double young = s * (at(D, k - 1 - window) - D0);
+            back = std::clamp(std::min({young, excess + peak - from, rho * peak}), 0.0, below);
+          }
           excess += below - back;
         }
         dA += s * (std::abs(grow) - back);
@@ -363,4 +378,100 @@ TEST(OperatorInput, PredictedStopCountsPendingRetunes) {
     EXPECT_GT(checked, 30);
     EXPECT_GT(while_pending, 5);
   }
+}
+
+// Finding 40: a joystick chattering between 0 and its first step (the deadband edge). Each 0 ended
+// the move, so every rise accelerated anew and every fall went through the ZO shaper: the crane
+// travelled 5 % of the commanded distance and drove backwards in 37 % of the samples (at up to 94 %
+// of the command). Now a move back from 0 within the jitter window resumes (its rises count in e),
+// so the chatter stays in the positive acceleration shaper. Randomized campaign: duty, level, mode,
+// sample period; asserted: no reverse velocity beyond a small fraction of the command, the travel
+// within a few % of the commanded one, and the output exactly 0 at the end.
+TEST(OperatorInput, ChatterToZeroNeitherReversesNorLosesTheDistance) {
+  inshape_test::Random r(40);
+  double worst_reverse = 0.0, worst_fraction = 1.0, worst_reverse_held = 0.0, worst_fraction_held = 1.0;
+  for (int c = 0; c < 24; ++c) {
+    const Mode m = Mode::from_cable_length(r.uniform(2.0, 20.0));
+    const double ts = r.integer(0, 1) ? 0.01 : 0.002;
+    const double v = r.uniform(0.02, 0.5) * (r.integer(0, 1) ? 1 : -1);
+    const double duty = r.uniform(0.2, 0.9);
+    // Half the cases hold v for 10 s first: the first drop after a hold cannot be told from a stop
+    // and is one (the ZO shaper's return, <= its max partial sum - 1 times v, by design).
+    const bool held = c % 2 == 1;
+    std::vector<double> u(held ? static_cast<std::size_t>(10.0 / ts) : 0, v);
+    const std::size_t n = u.size() + static_cast<std::size_t>(30.0 / ts);
+    for (std::size_t k = u.size(); k < n; ++k) u.push_back(r.uniform(0, 1) < duty ? v : 0.0);
+    u.resize(n + static_cast<std::size_t>(3 * m.period() / ts), 0.0);
+    OperatorFilter f(config(m, ts, ChangePolicy::kBalanced));
+    const FilterRun run = run_filter(f, u);
+    double commanded = 0.0, reverse = 0.0;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      commanded += ts * u[k];
+      reverse = std::max(reverse, -run.y[k] * (v > 0 ? 1 : -1));
+    }
+    const double fraction = run.x.back() / commanded;
+    SCOPED_TRACE(::testing::Message() << m.frequency_hz() << " Hz, Ts " << ts << ", v " << v << ", duty " << duty);
+    // The first fall's part through the ZO shaper (the acceleration had begun) is all that reverses.
+    EXPECT_LE(reverse, (held ? zo_return(m, ts) + 1e-9 : 0.03) * std::abs(v));
+    EXPECT_GE(fraction, held ? 0.0 : 0.95);
+    // After a hold the first drop went through the ZO shaper as a stop; the chatter that follows
+    // stays in the acceleration shaper, so the crane ends short by at most (M_acc - M_dec) |v|.
+    if (held) {
+      EXPECT_LE((commanded - run.x.back()) / std::abs(v), zv(m).first_moment() - zv_zo(m).first_moment() + 0.02);
+    }
+    EXPECT_LE(fraction, 1.0 + 1e-9);
+    EXPECT_EQ(run.y.back(), 0.0);
+    double& wr = held ? worst_reverse_held : worst_reverse;
+    double& wf = held ? worst_fraction_held : worst_fraction;
+    wr = std::max(wr, reverse / std::abs(v));
+    wf = std::min(wf, fraction);
+  }
+  std::printf("chatter to 0 from rest: worst reverse %.4f x command, worst distance fraction %.4f; after a hold: %.4f, %.4f\n",
+              worst_reverse, worst_fraction, worst_reverse_held, worst_fraction_held);
+  // A real stop (0 held longer than the window) is still the ZO stop: the clean trapezoid stays
+  // the seed's (CleanTrapezoidIsExactlyThePapersZeroOvertravel), and a jog with a 0.3 s gap is two moves.
+}
+
+// Finding 32: an E-stop during the acceleration drove the trolley backwards (the unshaped stop on
+// top of the ZV impulse in flight: -45 % of the speed for 0.24 s after a 2 s jog on 5 m). Now the
+// acceleration in flight is dropped: from the E-stop on the output is 0, at every phase of the
+// acceleration, for every policy and shaper; a slow-down while accelerating never reverses either;
+// and the predicted stop is where it stops.
+TEST(OperatorInput, EStopAtAnyPhaseOfTheAccelerationNeverReverses) {
+  int cases = 0;
+  for (double length : {2.0, 5.0, 12.0})
+    for (double ts : {0.01, 0.002})
+      for (ChangePolicy policy : {ChangePolicy::kBalanced, ChangePolicy::kPaper})
+        for (int shaper = 0; shaper < 3; ++shaper) {
+          const Mode m = Mode::from_cable_length(length);
+          FilterConfig c = config(m, ts, policy);
+          c.accel_shaper = shaper == 0 ? zv(m) : shaper == 1 ? zvd(m) : ei(m);
+          c.decel_shaper.reset();
+          c.estop = true;
+          const long span = std::lround(c.accel_shaper.duration() / ts) + 5;
+          for (long jog = 1; jog <= span; jog += std::max(1L, span / 23)) {
+            for (double after : {0.0, 0.1}) {  // E-stop to 0, or a slow-down from 0.35 to 0.1
+              OperatorFilter f(c);
+              FilterOutput o;
+              double low = 0.0, predicted = 0.0, beyond = 0.0;
+              for (long k = 0; k < jog; ++k) f.update(0.35, o);
+              predicted = f.predicted_stop();
+              for (long k = 0; k < 3 * span; ++k) {
+                f.update(after, o);
+                low = std::min(low, o.velocity);
+                beyond = std::max(beyond, o.velocity - 0.35);  // nor beyond the jog's speed
+                if (after == 0.0) {
+                  EXPECT_LE(std::abs(o.velocity), 1e-12) << length << " m, jog " << jog << ", k " << k;
+                }
+              }
+              EXPECT_GE(low, -1e-12) << length << " m, Ts " << ts << ", jog " << jog << ", after " << after;
+              EXPECT_LE(beyond, 1e-12);
+              if (after == 0.0) {
+                EXPECT_NEAR(o.position, predicted, 1e-9) << length << " m, jog " << jog;
+              }
+              ++cases;
+            }
+          }
+        }
+  EXPECT_GT(cases, 500);
 }

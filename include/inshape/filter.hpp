@@ -57,7 +57,10 @@ struct CopyableAtomic : std::atomic<T> {
 
 class INSHAPE_API OperatorFilter {
  public:
+  // Throws std::invalid_argument on a bad config, also when the rings would exceed
+  // kMaxRingEntries (a sample period far below the shapers' duration).
   explicit OperatorFilter(const FilterConfig& config);
+  static constexpr std::size_t kMaxRingEntries = std::size_t(1) << 20;
 
   // One sample. noexcept, allocation-free, O(taps).
   Status update(double command, FilterOutput& out) noexcept;
@@ -71,7 +74,9 @@ class INSHAPE_API OperatorFilter {
   struct Prepared {
     DigitalShaper accel, decel;
   };
-  // Off the real-time path: digitize shapers for retune(). Throws std::invalid_argument.
+  // Off the real-time path: digitize shapers for retune(). Throws std::invalid_argument, also when
+  // decel does not fit the filter: a dual-mode (ZO) filter needs one (without it every later stop
+  // would be unshaped), a single-mode or E-stop filter takes none (as the C API's retune).
   Prepared prepare(const Shaper& accel, const std::optional<Shaper>& decel, const Mode& mode) const;
   // Checks the shapers (taps, unit gain, delays within the capacity: kRetuneRejected otherwise) and
   // hands them to the control thread; kRetunePending when a switch is still in flight. noexcept,
@@ -92,6 +97,7 @@ class INSHAPE_API OperatorFilter {
   double sample_period() const { return ts_; }
   std::size_t capacity_samples() const { return capacity_; }
   bool dual() const { return dual_; }
+  bool estop() const { return estop_; }
   ChangePolicy policy() const { return policy_; }
 
  private:
@@ -136,12 +142,15 @@ class INSHAPE_API OperatorFilter {
 
   double ts_;
   bool dual_;
+  bool estop_;  // dual with an unshaped (identity) deceleration: prepare() takes no decel shaper
   ChangePolicy policy_;
   DriveLimits limits_;
   double max_command_;
   double dip_return_fraction_;
   double peak_ = 0.0;    // kBalanced: the move's largest |command|
   double excess_ = 0.0;  // kBalanced: acceleration level above what the move's peaks put there
+  double zero_sign_ = 0.0;       // kBalanced: direction of the move that last reached 0 (0: none)
+  std::int64_t zero_since_ = 0;  // kBalanced: the sample (k_ at the split) it reached 0
   std::size_t capacity_;
   std::int64_t jitter_window_;  // samples
   std::size_t ring_size_;       // a power of two > capacity + 1, so ring indices are masks

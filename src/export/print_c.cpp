@@ -183,6 +183,8 @@ typedef struct @N@_state {
   double last_command, last_output;
   double position, position_comp; /* Neumaier-compensated position */
   double peak, excess;            /* balanced policy */
+  double zero_sign;               /* balanced: direction of the move that last reached 0 */
+  int64_t zero_since;             /* balanced: the sample it reached 0 */
   int64_t last_clamp;             /* sample of the last clamping (drive limits) */
 @PRED_PENDING@  uint32_t status;                /* of the last step */
 } @N@_state;
@@ -251,7 +253,16 @@ static void @N@_split(@N@_state *st, double prev, double command, double shrink,
     *d_accel -= s * back;
     *d_decel += shrink + s * back;
   }
-  if (prev * command <= 0.0) st->excess = st->peak = 0.0;
+  int resume = 0; /* a move back from 0 within the jitter window, the same way, resumes */
+  if (prev * command < 0.0) {
+    st->excess = st->peak = st->zero_sign = 0.0;
+  } else if (command == 0.0) {
+    if (prev != 0.0) st->zero_since = st->k, st->zero_sign = @N@_sign(prev);
+  } else if (prev == 0.0) {
+    resume = @N@_sign(command) == st->zero_sign && st->k - st->zero_since <= @N@_JITTER_WINDOW;
+    if (!resume) st->excess = st->peak = 0.0;
+    st->zero_sign = 0.0;
+  }
   if (grow != 0.0) {
     const double s = @N@_sign(command);
     const double from = fabs(command) - fabs(grow);
@@ -259,9 +270,11 @@ static void @N@_split(@N@_state *st, double prev, double command, double shrink,
     const double below = fabs(grow) - above;
     double back = 0.0;
     if (below > 0.0) {
-      const double young_dip = s * (@N@_u_at(&st->decel, st->k - @N@_JITTER_WINDOW) - st->decel.level);
-      const double dip = st->excess + st->peak - from;
-      back = @N@_clamp(@N@_min(@N@_min(young_dip, dip), @N@_dip_return_fraction * st->peak), 0.0, below);
+      if (!resume) {
+        const double young_dip = s * (@N@_u_at(&st->decel, st->k - @N@_JITTER_WINDOW) - st->decel.level);
+        const double dip = st->excess + st->peak - from;
+        back = @N@_clamp(@N@_min(@N@_min(young_dip, dip), @N@_dip_return_fraction * st->peak), 0.0, below);
+      }
       st->excess += below - back;
     }
     *d_accel += s * (fabs(grow) - back);
@@ -293,7 +306,25 @@ static std::string c_step(const FilterDescription& d) {
   const bool h = d.hoisting, decel = d.dual || h;
   std::string settle = "    s->accel.level = command;\n    s->accel.anchor_index = s->k + 1;\n    s->accel.anchor_level = s->accel.level;\n";
   if (decel) settle += "    s->decel.level = 0.0;\n    s->decel.anchor_index = s->k + 1;\n    s->decel.anchor_level = s->decel.level;\n";
-  std::string advance = "    s->accel.level += d_accel;\n";
+  std::string advance;
+  if (d.estop) {
+    // src/filter.cpp update(): an E-stop fall drops the acceleration in flight.
+    const std::string shaped_accel = h ? "@N@_shaped(&s->accel, s->k)"
+                                       : "@N@_shaped(&s->accel, @N@_accel_amplitude, @N@_accel_delay, @N@_ACCEL_TAPS, s->k)";
+    advance += "    if (prev * command < 0.0 || fabs(command) < fabs(prev)) { /* E-stop: drop the acceleration in flight */\n"
+               "      double a, sg, held, to;\n"
+               "      @N@_pipeline_write(&s->accel, s->k);\n"
+               "      a = " + shaped_accel + ";\n" +
+               (h ? "      s->accel.switching = 0;\n" : "") +
+               "      s->accel.anchor_index = s->k;\n      s->accel.anchor_level = a;\n"
+               "      sg = @N@_sign(prev);\n      held = a + s->decel.level;\n"
+               "      to = prev * command < 0.0 ? 0.0 : command;\n"
+               "      if (sg * to <= sg * held) {\n        s->decel.level = to - a;\n        s->accel.level = a + (command - to);\n"
+               "      } else {\n        s->accel.level = command - s->decel.level;\n      }\n" +
+               (d.policy == ChangePolicy::kBalanced ? "      s->excess = 0.0;\n" : "") +
+               "      d_accel = d_decel = 0.0;\n    }\n";
+  }
+  advance += "    s->accel.level += d_accel;\n";
   if (decel) advance += "    s->decel.level += d_decel;\n";
   advance += "    @N@_pipeline_write(&s->accel, s->k);\n";
   if (decel) advance += "    @N@_pipeline_write(&s->decel, s->k);\n";
@@ -473,9 +504,9 @@ static int @N@_digitize(const double *a0, const double *t0, int n, double f, @N@
   const double omega = 2.0 * @N@_pi * f, root = sqrt(1.0 - zeta * zeta);
   const double wd = omega * root, sigma = omega * zeta;
   int64_t key[@N@_SLOTS];
-  double val[@N@_SLOTS], q[4][@N@_SLOTS], rr[4][4], wanted[4], resid[4], z[4];
+  double val[@N@_SLOTS], split[@N@_SLOTS], q[4][@N@_SLOTS], rr[4][4], wanted[4], resid[4], z[4];
   double t[@N@_SLOTS], sum = 0.0, moment = 0.0, t_ref, re = 0.0, im = 0.0, scale, worst = 0.0;
-  int m = 0, i, j, c, pass;
+  int m = 0, i, j, c, pass, positive = 1, stays_positive = 1;
   if (!(f > 0.0) || ts > (1.0 / f) / root / 4) return 0; /* Mode::damped_period() / 4 */
   for (i = 0; i < n; ++i) t[i] = t0[i] * factor;    /* Shaper::time_scaled */
   for (i = 0; i < n; ++i) sum += a0[i];
@@ -520,6 +551,7 @@ static int @N@_digitize(const double *a0, const double *t0, int n, double f, @N@
     resid[i] = wanted[i];
     for (c = 0; c < m; ++c) resid[i] -= q[i][c] * val[c];
   }
+  for (c = 0; c < m; ++c) split[c] = val[c];
   /* Rows R = Rg^T Q^T (Gram-Schmidt, twice for orthogonality); min-norm delta = Q z, Rg^T z = resid. */
   for (i = 0; i < 4; ++i) {
     double norm0 = 0.0, norm = 0.0;
@@ -557,6 +589,13 @@ static int @N@_digitize(const double *a0, const double *t0, int n, double f, @N@
     if (fabs(left) > worst) worst = fabs(left);
   }
   if (!(worst <= 1e-9 * scale)) return 0;
+  /* A positive shaper stays positive, else the plain split (Shaper::digitized). */
+  for (i = 0; i < n; ++i)
+    if (!(a0[i] >= 0.0)) positive = 0;
+  for (c = 0; c < m; ++c)
+    if (!(val[c] >= 0.0)) stays_positive = 0;
+  if (positive && !stays_positive)
+    for (c = 0; c < m; ++c) val[c] = split[c];
   out->taps = 0;
   for (c = 0; c < m; ++c) {
     if (!(key[c] == 0 || val[c] != 0.0)) continue;
@@ -735,7 +774,8 @@ static double @N@_owed_back(const @N@_state *st, double s) {
   }
   s += R"(  s->k = -1;
   s->steady = 0;
-  s->last_command = s->last_output = s->position = s->position_comp = s->peak = s->excess = 0.0;
+  s->last_command = s->last_output = s->position = s->position_comp = s->peak = s->excess = s->zero_sign = 0.0;
+  s->zero_since = 0;
   s->last_clamp = -((int64_t)1 << 62);
   s->prediction_status = 0u;
   s->status = @N@_STATUS_OK;
@@ -773,7 +813,7 @@ double @N@_predicted_stop(const @N@_state *s) {
   double future = accel_future;
   double to_accel = -command, to_decel = 0.0;
 @STOP_DUAL@  future -= va.active->moment * to_accel + @STOP_DECEL_TERM@;
-  (void)to_decel;
+@STOP_ESTOP@  (void)to_decel;
   (void)vd;
   return s->position + s->position_comp + @N@_ts * future;
 }
@@ -803,12 +843,13 @@ uint32_t @N@_set_cable_length(@N@_state *s, double length_m) {
                                  s->k, s->accel.level);
   double to_accel = -command, to_decel = 0.0;
 @STOP_DUAL@  future -= @N@_accel_moment * to_accel + @STOP_DECEL_TERM@;
-  (void)to_decel;
+@STOP_ESTOP@  (void)to_decel;
   return s->position + s->position_comp + @N@_ts * future;
 }
 )");
   }
   s = subst(s, {{"@STOP_DUAL@", stop_dual},
+                {"@STOP_ESTOP@", d.estop ? "  if (command != 0.0) future = 0.0; /* E-stop: a release stops at once */\n" : ""},
                 {"@STOP_DECEL_TERM@", !d.dual ? "0.0" : h ? "vd.active->moment * to_decel" : "@N@_decel_moment * to_decel"},
                 {"@DIGITIZE_DECEL@",
                  shaped_decel ? "  if (!@N@_digitize(@N@_decel_a0, @N@_decel_t0, @N@_DECEL_IMPULSES, frequency_hz, &d)) "

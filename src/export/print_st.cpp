@@ -365,6 +365,9 @@ std::string h_retune(const FilterDescription& d) {
             GResid[GI] := GResid[GI] - GQ[GI * SLOTS + GC] * GVal[GC];
           END_FOR;
         END_FOR;
+        FOR GC := 0 TO GM - 1 DO
+          GSplit[GC] := GVal[GC];
+        END_FOR;
         (* Rows R = Rg^T Q^T (Gram-Schmidt, twice for orthogonality); min-norm delta = Q z, Rg^T z = resid *)
         FOR GI := 0 TO 3 DO
           IF Ok THEN
@@ -440,6 +443,25 @@ std::string h_retune(const FilterDescription& d) {
         END_FOR;
         IF NOT (Worst <= 1.0E-9 * Scale) THEN
           Ok := FALSE;
+        END_IF;
+      END_IF;
+      IF Ok THEN (* a positive shaper stays positive, else the plain split (Shaper::digitized) *)
+        Positive := TRUE;
+        FOR GI := 0 TO GN - 1 DO
+          IF NOT (IMP_A0[GB + GI] >= 0.0) THEN
+            Positive := FALSE;
+          END_IF;
+        END_FOR;
+        StaysPositive := TRUE;
+        FOR GC := 0 TO GM - 1 DO
+          IF NOT (GVal[GC] >= 0.0) THEN
+            StaysPositive := FALSE;
+          END_IF;
+        END_FOR;
+        IF Positive AND NOT StaysPositive THEN
+          FOR GC := 0 TO GM - 1 DO
+            GVal[GC] := GSplit[GC];
+          END_FOR;
         END_IF;
       END_IF;
       IF Ok THEN (* DigitalShaper::from: the occupied samples, in order *)
@@ -558,7 +580,8 @@ std::string print_st(const FilterDescription& d) {
   if (d.dual) s += pipe_vars(d, kDecel);
   s += "  K : LINT := -1; (* sample index *)\n  Steady : LINT; (* samples since the command last changed *)\n"
        "  LastCommand : LREAL;\n  Pos : LREAL;\n  PosComp : LREAL; (* Neumaier compensation *)\n"
-       "  Peak : LREAL;\n  Excess : LREAL;\n"
+       "  Peak : LREAL;\n  Excess : LREAL;\n  EA : LREAL;\n  EHeld : LREAL;\n  ETo : LREAL;\n  ZeroSign : LREAL; (* direction of the move that last reached 0 *)\n"
+       "  ZeroSince : LINT; (* the sample it reached 0 *)\n  Resume : BOOL;\n"
        "  (* temporaries *)\n  Cmd : LREAL;\n  Prev : LREAL;\n  DAccel : LREAL;\n  DDecel : LREAL;\n  Shrink : LREAL;\n"
        "  Grow : LREAL;\n  Ideal : LREAL;\n  Y : LREAL;\n  YD : LREAL;\n  StepX : LREAL;\n  T : LREAL;\n  V : LREAL;\n"
        "  PK : LREAL;\n  FS : LREAL;\n  FA : LREAL;\n  FD : LREAL;\n  DM : LREAL;\n  OB : LREAL;\n  SG : LREAL;\n"
@@ -584,14 +607,14 @@ std::string print_st(const FilterDescription& d) {
                      st_real(in0), in_name);
     s += "  NextSw : BOOL;\n  VA : DINT;\n  VR : DINT;\n  VSw : BOOL;\n  VSi : LINT;\n  VU : LREAL;\n  VP : LREAL;\n  PW : LREAL;\n"
          "  DD : DINT;\n  Reach : LINT;\n  MA : LREAL;\n  MD : LREAL;\n  Gain : LREAL;\n  ShOk : BOOL;\n  Ok : BOOL;\n"
-         "  Found : BOOL;\n  NewF : LREAL;\n";
+         "  Found : BOOL;\n  NewF : LREAL;\n  Positive : BOOL;\n  StaysPositive : BOOL;\n";
     s += "  (* the digitizer's temporaries *)\n  W : DINT;\n  GB : DINT;\n  GN : DINT;\n  GS : DINT;\n  GM : DINT;\n  GI : DINT;\n"
          "  GJ : DINT;\n  GC : DINT;\n  GP : DINT;\n  GK : DINT;\n  Nearest : DINT;\n  KK : DINT;\n"
          "  Factor : LREAL;\n  Omega : LREAL;\n  Root : LREAL;\n  Wd : LREAL;\n  Sigma : LREAL;\n  Worst : LREAL;\n  Sum : LREAL;\n"
          "  Mom : LREAL;\n  Posn : LREAL;\n  Fr : LREAL;\n  Part : LREAL;\n  TRef : LREAL;\n  Re : LREAL;\n  Im : LREAL;\n"
          "  G : LREAL;\n  Tk : LREAL;\n  Norm0 : LREAL;\n  Norm : LREAL;\n  Dot : LREAL;\n  Scale : LREAL;\n  Gap : LREAL;\n"
          "  Row : LREAL;\n";
-    s += fmt::format("  GTm : ARRAY[0..{0}] OF LREAL;\n  GKey : ARRAY[0..{0}] OF DINT;\n  GVal : ARRAY[0..{0}] OF LREAL;\n"
+    s += fmt::format("  GTm : ARRAY[0..{0}] OF LREAL;\n  GKey : ARRAY[0..{0}] OF DINT;\n  GVal : ARRAY[0..{0}] OF LREAL;\n  GSplit : ARRAY[0..{0}] OF LREAL;\n"
                      "  GQ : ARRAY[0..{1}] OF LREAL;\n  GR : ARRAY[0..15] OF LREAL;\n  GWanted : ARRAY[0..3] OF LREAL;\n"
                      "  GResid : ARRAY[0..3] OF LREAL;\n  GZ : ARRAY[0..3] OF LREAL;\n",
                      slots - 1, 4 * slots - 1);
@@ -615,7 +638,7 @@ std::string print_st(const FilterDescription& d) {
   b += pipe_reset(d, kAccel, "  ");
   if (d.dual) b += pipe_reset(d, kDecel, "  ");
   b += "  K := -1;\n  Steady := 0;\n  LastCommand := 0.0;\n  Pos := 0.0;\n  PosComp := 0.0;\n  Peak := 0.0;\n"
-       "  Excess := 0.0;\n  Velocity := 0.0;\n  Position := 0.0;\n  PredictedStop := 0.0;\n  Status := 0;\n";
+       "  Excess := 0.0;\n  ZeroSign := 0.0;\n  ZeroSince := 0;\n  Velocity := 0.0;\n  Position := 0.0;\n  PredictedStop := 0.0;\n  Status := 0;\n";
   if (vlim || alim) b += "  LastOutput := 0.0;\n";
   if (lim.clamp) b += "  LastClamp := -4611686018427387904;\n  PredStatus := 0;\n";
   b += "ELSE\n";
@@ -666,16 +689,23 @@ std::string print_st(const FilterDescription& d) {
       b += hoist ? h_owed_back(d, "    ") : owed_back(d, "    ");
       b += "    Back := LIMIT(0.0, MAX(Excess, OB), ABS(Shrink));\n    Excess := MAX(0.0, Excess - Back);\n"
            "    DAccel := DAccel - SG * Back;\n    DDecel := DDecel + (Shrink + SG * Back);\n  END_IF;\n";
-      b += "  IF Prev * Cmd <= 0.0 THEN\n    Excess := 0.0;\n    Peak := 0.0;\n  END_IF;\n";
+      // a move back from 0 within the jitter window, the same way, resumes (src/filter.cpp)
+      b += "  Resume := FALSE;\n  IF Prev * Cmd < 0.0 THEN\n    Excess := 0.0;\n    Peak := 0.0;\n    ZeroSign := 0.0;\n"
+           "  ELSIF Cmd = 0.0 THEN\n    IF Prev <> 0.0 THEN\n      ZeroSince := K;\n";
+      b += sign("      ", "Prev");
+      b += "      ZeroSign := SG;\n    END_IF;\n  ELSIF Prev = 0.0 THEN\n";
+      b += sign("    ", "Cmd");
+      b += "    Resume := (SG = ZeroSign) AND (K - ZeroSince <= JITTER_WINDOW);\n    IF NOT Resume THEN\n"
+           "      Excess := 0.0;\n      Peak := 0.0;\n    END_IF;\n    ZeroSign := 0.0;\n  END_IF;\n";
       b += "  IF Grow <> 0.0 THEN\n";
       b += sign("    ", "Cmd");
       b += "    FromV := ABS(Cmd) - ABS(Grow);\n    Above := MAX(0.0, ABS(Cmd) - MAX(FromV, Peak));\n"
-           "    Below := ABS(Grow) - Above;\n    Back := 0.0;\n    IF Below > 0.0 THEN\n"
+           "    Below := ABS(Grow) - Above;\n    Back := 0.0;\n    IF (Below > 0.0) AND NOT Resume THEN\n"
            "      I := K - JITTER_WINDOW;\n";
       b += u_at(d, kDecel, "      ", "V");
       b += "      YoungDip := SG * (V - DLevel);\n      Dip := Excess + Peak - FromV;\n"
            "      Back := LIMIT(0.0, MIN(MIN(YoungDip, Dip), DIP_RETURN_FRACTION * Peak), Below);\n"
-           "      Excess := Excess + (Below - Back);\n    END_IF;\n"
+           "    END_IF;\n    IF Below > 0.0 THEN\n      Excess := Excess + (Below - Back);\n    END_IF;\n"
            "    DAccel := DAccel + SG * (ABS(Grow) - Back);\n    DDecel := DDecel + SG * Back;\n  END_IF;\n"
            "  Peak := MAX(Peak, ABS(Cmd));\n";
     }
@@ -687,7 +717,22 @@ std::string print_st(const FilterDescription& d) {
   b += "  IF Settled THEN (* re-anchor: exact output, no drift *)\n"
        "    ALevel := Cmd;\n    AAnchor := K + 1;\n    AAnchorLevel := ALevel;\n";
   if (d.dual) b += "    DLevel := 0.0;\n    DAnchor := K + 1;\n    DAnchorLevel := DLevel;\n";
-  b += "  ELSE\n    ALevel := ALevel + DAccel;\n";
+  b += "  ELSE\n";
+  if (d.estop) {
+    // src/filter.cpp update(): an E-stop fall drops the acceleration in flight.
+    b += "    IF (Prev * Cmd < 0.0) OR (ABS(Cmd) < ABS(Prev)) THEN (* E-stop: drop the acceleration in flight *)\n";
+    b += pipe_write(d, kAccel, "      ");
+    b += hoist ? h_shaped(d, kHA, "      ", "EA") : shaped(d, kAccel, "      ", "EA");
+    if (hoist) b += "      ASwitching := FALSE;\n";
+    b += "      AAnchor := K;\n      AAnchorLevel := EA;\n";
+    b += sign("      ", "Prev");
+    b += "      EHeld := EA + DLevel;\n      IF Prev * Cmd < 0.0 THEN\n        ETo := 0.0;\n      ELSE\n        ETo := Cmd;\n"
+         "      END_IF;\n      IF SG * ETo <= SG * EHeld THEN\n        DLevel := ETo - EA;\n        ALevel := EA + (Cmd - ETo);\n"
+         "      ELSE\n        ALevel := Cmd - DLevel;\n      END_IF;\n";
+    if (balanced) b += "      Excess := 0.0;\n";
+    b += "      DAccel := 0.0;\n      DDecel := 0.0;\n    END_IF;\n";
+  }
+  b += "    ALevel := ALevel + DAccel;\n";
   if (d.dual) b += "    DLevel := DLevel + DDecel;\n";
   b += pipe_write(d, kAccel, "    ");
   if (d.dual) b += pipe_write(d, kDecel, "    ");
@@ -772,6 +817,7 @@ std::string print_st(const FilterDescription& d) {
     b += "  Future := Future - (ACCEL_MOMENT * ToAccel + 0.0);\n";
   }
   }
+  if (d.estop) b += "  IF Cmd <> 0.0 THEN (* E-stop: a release stops at once *)\n    Future := 0.0;\n  END_IF;\n";
   b += "  Velocity := Y;\n  Position := Pos + PosComp;\n  PredictedStop := Pos + PosComp + TS * Future;\n"
        "  Status := St;\nEND_IF;\n";
   s += b;
