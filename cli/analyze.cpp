@@ -40,9 +40,11 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
     const std::string source = args->input == "-" ? std::string("stdin") : args->input;
     if (cmd->count("--input") > 0) {
       if (args->input == "-") {
-        std::stringstream ss;
-        ss << std::cin.rdbuf();
-        text = ss.str();
+        try {
+          text = read_text_bounded(std::cin, "stdin");
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(fmt::format("--input {}", e.what()));
+        }
       } else {
         try {
           text = read_shaper_file_text(args->input);

@@ -1,5 +1,6 @@
 // `inshape design SPEC ...`: the shaper a spec string names (spec.hpp: a family, a numerical
 // design, @FILE), or `multi --spec FILE`, with its report; `--list` prints the vocabulary.
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "inshape/design.hpp"
 #include "inshape/families.hpp"
 #include "inshape/report_json.hpp"
+#include "inshape/shaper_file.hpp"
 #include "inshape/spec.hpp"
 #include "subcommands.hpp"
 
@@ -43,16 +45,13 @@ std::string design_text(const DesignResult& d) {
 }
 
 std::string read_file(const std::string& path) {
-  if (path == "-") {  // --spec -: the spec on stdin
-    std::stringstream ss;
-    ss << std::cin.rdbuf();
-    return ss.str();
-  }
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("--spec: cannot read '{}'", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // Bounded as shaper files are (a spec is a few kB): --spec /dev/zero is refused, not read until
+  // memory runs out.
+  constexpr std::string_view what = "a design spec";
+  if (path == "-") return read_text_bounded(std::cin, "--spec -: stdin", what);  // the spec on stdin
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw std::invalid_argument(fmt::format("--spec: cannot read '{}'", path));
+  return read_text_file_bounded(path, fmt::format("--spec {}", path), what);
 }
 
 }  // namespace

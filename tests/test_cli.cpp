@@ -123,6 +123,27 @@ TEST(Cli, ShaperFileFromStdinAndFifo) {
   std::system(("rm -rf " + dir).c_str());
 }
 
+// Finding 29: the text files the CLI reads whole (@FILE shapers, analyze --input, design --spec,
+// from a path or stdin) are bounded: /dev/zero is refused at once with the cap named, not read
+// until memory runs out (nor reported as "not valid JSON").
+TEST(Cli, WholeFileReadsAreBounded) {
+  for (const std::string& args : {std::string("design @/dev/zero --frequency 1"), std::string("analyze --input /dev/zero"),
+                                  std::string("simulate --cable-length 5 --decel-shaper @/dev/zero")}) {
+    const CliRun r = run_shell("timeout 20 " + std::string(INSHAPE_CLI) + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("/dev/zero: larger than 16 MiB, not a shaper file"), std::string::npos) << args << ": " << r.err;
+  }
+  const CliRun piped = run_shell("head -c 20000000 /dev/zero | timeout 20 " + std::string(INSHAPE_CLI) + " analyze --input -");
+  EXPECT_EQ(piped.exit_code, 2);
+  EXPECT_NE(piped.err.find("--input stdin: larger than 16 MiB, not a shaper file"), std::string::npos) << piped.err;
+  const CliRun spec = run_shell("timeout 20 " + std::string(INSHAPE_CLI) + " design multi --spec /dev/zero");
+  EXPECT_EQ(spec.exit_code, 2);
+  EXPECT_NE(spec.err.find("--spec /dev/zero: larger than 16 MiB, not a design spec"), std::string::npos) << spec.err;
+  const CliRun spec_in = run_shell("head -c 20000000 /dev/zero | timeout 20 " + std::string(INSHAPE_CLI) + " design multi --spec -");
+  EXPECT_EQ(spec_in.exit_code, 2);
+  EXPECT_NE(spec_in.err.find("larger than 16 MiB, not a design spec"), std::string::npos) << spec_in.err;
+}
+
 TEST(Cli, NumericalDesigns) {
   CliRun r = run_cli("design zv-zo --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

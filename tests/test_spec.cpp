@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -169,6 +170,29 @@ TEST(Spec, FilesRoundTripInSecondsAndPeriods) {
     EXPECT_TRUE(contains(error_of("@" + path), message)) << text << ": " << error_of("@" + path);
   }
   std::remove(path.c_str());
+}
+
+// Finding 29: a shaper file is read by chunks up to kMaxShaperFileBytes. An endless device
+// (/dev/zero) is refused after the cap, a large regular file from its size, a directory by name;
+// a file of exactly the cap is read whole (the bound is "more than", not "at least").
+TEST(Spec, ShaperFilesAreBoundedInSize) {
+  EXPECT_TRUE(contains(error_of("@/dev/zero"), "@/dev/zero: larger than 16 MiB, not a shaper file")) << error_of("@/dev/zero");
+  EXPECT_TRUE(contains(error_of("@/"), "@/: is a directory")) << error_of("@/");
+  const std::string path = testing::TempDir() + "inshape_spec_big_" + std::to_string(::getpid()) + ".json";
+  {
+    std::ofstream out(path);
+    out << shaper_to_json(parse_shaper("zv", kMode)) << std::string(kMaxShaperFileBytes, ' ');
+  }
+  EXPECT_TRUE(contains(error_of("@" + path), "bytes, larger than 16 MiB, not a shaper file")) << error_of("@" + path);
+  std::remove(path.c_str());
+  std::istringstream exact(std::string(1000, 'x')), over(std::string(1001, 'x'));
+  EXPECT_EQ(read_text_bounded(exact, "exact", "a shaper file", 1000).size(), 1000u);
+  try {
+    read_text_bounded(over, "over", "a design spec", 1000);
+    ADD_FAILURE() << "1001 bytes were read under a cap of 1000";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "over: larger than 1000 bytes, not a design spec");
+  }
 }
 
 TEST(Spec, ListsAndSweepCases) {

@@ -7,6 +7,8 @@
 // whole `design --json` report is a valid file.
 #pragma once
 
+#include <cstddef>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,8 +31,24 @@ INSHAPE_API Shaper shaper_from_csv(std::string_view csv_text, std::string_view s
 // shaper_from_text is the same for text already read (stdin, or a FIFO that can be read only once).
 INSHAPE_API Shaper read_shaper_file(const std::string& path, const Mode& mode);
 INSHAPE_API Shaper shaper_from_text(std::string_view text, const Mode& mode, std::string_view source);
-// The whole file as text (throws std::invalid_argument naming the path when it cannot be read).
+// The whole file as text (throws std::invalid_argument naming the path when it cannot be read, is
+// a directory, or is larger than kMaxShaperFileBytes).
 INSHAPE_API std::string read_shaper_file_text(const std::string& path);
+
+// A shaper file is a few kB (a design spec or a `design --json` report a few tens); 16 MiB bounds
+// what is read into memory, so an endless source (`@/dev/zero`, a FIFO that never closes on a log)
+// or a file named by mistake is refused after at most that much, not read until memory runs out.
+inline constexpr std::size_t kMaxShaperFileBytes = std::size_t{16} << 20;
+// The stream to its end, read by chunks: throws std::invalid_argument "SOURCE: larger than 16 MiB,
+// not WHAT" as soon as more than max_bytes arrive, "SOURCE: cannot read ..." on a read error.
+// For stdin and the other text files of the front ends (design specs).
+INSHAPE_API std::string read_text_bounded(std::istream& in, std::string_view source, std::string_view what = "a shaper file",
+                                          std::size_t max_bytes = kMaxShaperFileBytes);
+// The same for a named file: a regular file larger than max_bytes is refused from its size,
+// without reading it; a directory or a file that cannot be opened is refused naming the path.
+INSHAPE_API std::string read_text_file_bounded(const std::string& path, std::string_view source,
+                                               std::string_view what = "a shaper file",
+                                               std::size_t max_bytes = kMaxShaperFileBytes);
 // The mode a JSON shaper file records (`design --json` writes "frequency_hz" and "damping"), or
 // nothing (CSV, no such key, unreadable). For analysing the shaper at its own design mode, and
 // warning when it is applied to another one with "times_unit": "s" (its times do not retune).

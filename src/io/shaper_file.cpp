@@ -2,8 +2,9 @@
 #include "inshape/shaper_file.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <istream>
 #include <stdexcept>
 #include <vector>
 
@@ -26,7 +27,42 @@ std::vector<double> numbers(const nlohmann::json& j, const char* key, std::strin
   }
   return out;
 }
+std::string mib(std::size_t bytes) {
+  return bytes % (std::size_t{1} << 20) == 0 ? fmt::format("{} MiB", bytes >> 20) : fmt::format("{} bytes", bytes);
+}
 }  // namespace
+
+std::string read_text_bounded(std::istream& in, std::string_view source, std::string_view what, std::size_t max_bytes) {
+  // By chunks, checking the size after each: `ss << in.rdbuf()` would read /dev/zero until the
+  // allocation fails, and operator<< turns that bad_alloc into a short read (a misleading
+  // "not valid JSON" later).
+  std::string text;
+  char chunk[1 << 16];
+  while (in) {
+    in.read(chunk, sizeof chunk);
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (text.size() + got > max_bytes)
+      invalid(fmt::format("{}: larger than {}, not {}", source, mib(max_bytes), what));
+    text.append(chunk, got);
+  }
+  if (in.bad()) invalid(fmt::format("{}: cannot read it (read error)", source));
+  return text;
+}
+
+std::string read_text_file_bounded(const std::string& path, std::string_view source, std::string_view what,
+                                   std::size_t max_bytes) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_directory(st)) invalid(fmt::format("{}: is a directory, not {}", source, what));
+  if (!ec && std::filesystem::is_regular_file(st)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > max_bytes)
+      invalid(fmt::format("{}: {} bytes, larger than {}, not {}", source, size, mib(max_bytes), what));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) invalid(fmt::format("{}: cannot read the file", source));
+  return read_text_bounded(in, source, what, max_bytes);  // FIFOs and devices: bounded while reading
+}
 
 Shaper shaper_from_json(std::string_view text, const Mode& mode, std::string_view source) {
   nlohmann::json j;
@@ -56,11 +92,7 @@ Shaper shaper_from_json(std::string_view text, const Mode& mode, std::string_vie
 }
 
 Shaper load_shaper_file(const std::string& path, const Mode& mode) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) invalid(fmt::format("@{}: cannot read the file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return shaper_from_json(ss.str(), mode, "@" + path);
+  return shaper_from_json(read_text_file_bounded(path, "@" + path), mode, "@" + path);
 }
 
 Shaper shaper_from_csv(std::string_view text, std::string_view source) {
@@ -112,13 +144,7 @@ Shaper shaper_from_csv(std::string_view text, std::string_view source) {
 }
 
 // Read once: the path may be a FIFO or a pipe, which cannot be read twice.
-std::string read_shaper_file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) invalid(fmt::format("{}: cannot read the file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_shaper_file_text(const std::string& path) { return read_text_file_bounded(path, path); }
 
 Shaper shaper_from_text(std::string_view text, const Mode& mode, std::string_view source) {
   const std::size_t first = text.find_first_not_of(" \t\r\n", text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
@@ -145,11 +171,11 @@ std::optional<RecordedMode> recorded_mode_from_text(std::string_view text) {
 }
 
 std::optional<RecordedMode> recorded_mode(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return recorded_mode_from_text(ss.str());
+  try {
+    return recorded_mode_from_text(read_text_file_bounded(path, path));
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;  // unreadable or too large: the shaper's own read reports it
+  }
 }
 
 std::string shaper_to_json(const Shaper& shaper) {
