@@ -61,6 +61,16 @@ void add_simulate(CLI::App& app, Emit emit) {
                                                 sc.settle_time, end - sc.stop_time));
     }
     sc.keep_trajectory = !args->csv.empty();
+    {  // the library's bound on output samples (crane.hpp), with the options named; --csv stores them
+      const double span = sc.stop_time + sc.settle_time;  // the command starts at 0
+      const double samples = span / sc.output_period;
+      const double limit = sc.keep_trajectory ? kMaxStoredSamples : kMaxOutputSamples;
+      if (samples > limit)
+        throw std::invalid_argument(fmt::format(
+            "--output-period: {:g} s over --stop-at + --settle = {} s is {:.4g} output samples, at most {:g}{}: use "
+            "--output-period >= {:.4g} s", sc.output_period, span, samples, limit,
+            sc.keep_trajectory ? " with --csv (they are kept in memory)" : "", span / limit));
+    }
     const Metrics m = [&] {
       Progress progress("simulate: simulated time", args->json);
       if (progress.active()) sc.progress = [&](double fraction) { progress.fraction(fraction); };

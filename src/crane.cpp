@@ -241,6 +241,23 @@ void simulate_nonlinear(const CraneParameters& c, const VelocityProfile& command
 
 }  // namespace
 
+namespace crane_detail {
+
+void check_output_samples(const VelocityProfile& command, const SimulationOptions& options, bool stored) {
+  const double span = options.end_time - command.start_time();
+  const double samples = span / options.output_period;
+  const double limit = stored ? kMaxStoredSamples : kMaxOutputSamples;
+  if (samples > limit)
+    detail::invalid(fmt::format(
+        "simulation: end_time {} s / output_period {:g} s = {:.4g} output samples{}, at most {:g}{}: an output_period "
+        ">= {:.4g} s for this end_time, or an end_time <= {:.6g} s for this output_period",
+        options.end_time, options.output_period, samples, stored ? " to store" : "", limit,
+        stored ? fmt::format(" ({:.2g} GB)", limit * sizeof(Sample) / 1e9) : std::string(),
+        span / limit, command.start_time() + limit * options.output_period));
+}
+
+}  // namespace crane_detail
+
 void simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
               const SimulationOptions& options, const std::function<void(const Sample&)>& observe) {
   validate(crane);
@@ -249,8 +266,7 @@ void simulate(const CraneParameters& crane, CraneModel model, const VelocityProf
   if (!(options.end_time >= command.start_time()))
     detail::invalid(fmt::format("simulation: end time ({} s) is before the command starts ({} s)", options.end_time,
                                 command.start_time()));
-  if ((options.end_time - command.start_time()) / options.output_period > 1e9)
-    detail::invalid("simulation: more than 1e9 output samples");
+  crane_detail::check_output_samples(command, options, false);
   if (options.cable_length_profile) {
     if (model != CraneModel::kNonlinear) detail::invalid("simulation: hoisting (a cable length profile) needs the nonlinear model");
     for (const VelocityPoint& p : options.cable_length_profile->points())
@@ -284,6 +300,10 @@ Extremes scan(const CraneParameters& crane, CraneModel model, const VelocityProf
               const SimulationOptions& options, double stop_time, double command_end, std::vector<Sample>* trajectory,
               const std::function<void(double)>& progress) {
   Extremes e;
+  if (trajectory) {
+    detail::require_positive(options.output_period, "simulation: output period [s]");
+    check_output_samples(command, options, true);
+  }
   // Progress: the fraction of the simulated time, reported at each whole percent (at most ~100
   // calls, so a slow observer cannot slow the simulation down).
   const double t_begin = command.start_time(), span = options.end_time - command.start_time();
@@ -311,8 +331,7 @@ Extremes scan(const CraneParameters& crane, CraneModel model, const VelocityProf
   }
   validate(crane);
   detail::require_positive(options.output_period, "simulation: output period [s]");
-  if ((options.end_time - command.start_time()) / options.output_period > 1e9)
-    detail::invalid("simulation: more than 1e9 output samples");
+  check_output_samples(command, options, false);
   const double inv_l = 1.0 / crane.cable_length;
   if (model == CraneModel::kLinear) {
     const double w = std::sqrt(crane.gravity / crane.cable_length);
@@ -333,6 +352,9 @@ Extremes scan(const CraneParameters& crane, CraneModel model, const VelocityProf
 
 std::vector<Sample> simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
                              const SimulationOptions& options) {
+  detail::require_positive(options.output_period, "simulation: output period [s]");
+  detail::require_finite(options.end_time, "simulation: end time [s]");
+  crane_detail::check_output_samples(command, options, true);  // before any sample is stored
   std::vector<Sample> out;
   simulate(crane, model, command, options, [&](const Sample& s) { out.push_back(s); });
   return out;

@@ -30,6 +30,10 @@ struct Extremes {
   double sin_angle_max = 0.0;                   // max |sin(angle)|
   double last_trolley = 0.0, last_payload = 0.0;
 };
+// Throws when (end_time - start) / output_period exceeds kMaxStoredSamples (stored) or
+// kMaxOutputSamples (streamed), naming both options and what would fit (crane.hpp).
+void check_output_samples(const VelocityProfile& command, const SimulationOptions& options, bool stored);
+
 Extremes scan(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
               const SimulationOptions& options, double stop_time, double command_end,
               std::vector<Sample>* trajectory, const std::function<void(double)>& progress = {});

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <numbers>
 #include <sstream>
+#include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -142,6 +143,26 @@ TEST(Cli, WholeFileReadsAreBounded) {
   const CliRun spec_in = run_shell("head -c 20000000 /dev/zero | timeout 20 " + std::string(INSHAPE_CLI) + " design multi --spec -");
   EXPECT_EQ(spec_in.exit_code, 2);
   EXPECT_NE(spec_in.err.find("larger than 16 MiB, not a design spec"), std::string::npos) << spec_in.err;
+}
+
+// Finding 44: the output samples of a simulation are bounded, in memory when --csv keeps them (1e7)
+// and in time when they only stream into the metrics (1e9); the message names the options and
+// the --output-period that fits. Refused before anything is simulated or written.
+TEST(Cli, SimulateOutputSamplesAreBounded) {
+  const std::string csv = testing::TempDir() + "inshape_sim_bound_" + std::to_string(getpid()) + ".csv";
+  CliRun r = run_cli("simulate --cable-length 5 --output-period 1e-7 --csv " + csv);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--output-period: 1e-07 s over --stop-at + --settle = 80 s is 8e+08 output samples, at most 1e+07 "
+                       "with --csv (they are kept in memory): use --output-period >= 8e-06 s"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  r = run_cli("simulate --cable-length 5 --output-period 1e-10");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is 8e+11 output samples, at most 1e+09: use --output-period >= 8e-08 s"), std::string::npos) << r.err;
+  r = run_cli("simulate --cable-length 5 --output-period 0.01 --csv " + csv);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(csv));
+  std::filesystem::remove(csv);
 }
 
 TEST(Cli, NumericalDesigns) {

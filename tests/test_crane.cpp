@@ -191,3 +191,31 @@ TEST(Crane, ScenarioProgressReportsTheSimulatedFraction) {
     for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_GT(seen[i], seen[i - 1]);
   }
 }
+
+// Finding 44: the stored simulations are bounded in memory (kMaxStoredSamples) before a sample is
+// simulated, with the options and what would fit named; so is a scenario that keeps its trajectory.
+TEST(Simulation, StoredOutputIsBoundedInMemory) {
+  const CraneParameters crane;
+  const VelocityProfile cmd = VelocityProfile::trapezoid(0, 0.35, 1, 5);
+  SimulationOptions o;
+  o.output_period = 1e-7;
+  try {
+    simulate(crane, CraneModel::kLinear, cmd, o);
+    FAIL() << "8e8 samples were stored";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "simulation: end_time 80 s / output_period 1e-07 s = 8e+08 output samples to store, at most 1e+07 (0.4 GB): "
+              "an output_period >= 8e-06 s for this end_time, or an end_time <= 1 s for this output_period");
+  }
+  o.output_period = 8e-6;  // 1e7 samples: allowed (checked only: the run itself is not needed here)
+  o.end_time = 0.01;       // ... and a short one runs
+  EXPECT_EQ(simulate(crane, CraneModel::kLinear, cmd, o).size(), 1251u);
+  Scenario sc;
+  sc.crane = crane;
+  sc.output_period = 1e-7;
+  sc.keep_trajectory = true;
+  EXPECT_THROW(run_scenario(sc), std::invalid_argument);
+  sc.keep_trajectory = false;  // streamed into the metrics: 8e8 samples are within the time bound 1e9
+  sc.output_period = 1e-11;
+  EXPECT_THROW(run_scenario(sc), std::invalid_argument);
+}

@@ -58,10 +58,18 @@ struct Sample {
   double angle;  // cable angle from vertical [rad] (the hook's cable for the double pendulum)
 };
 
+// The most output samples, (end_time - the command's start) / output_period, a simulation makes:
+// streamed to `observe`, a bound on its run time; stored (the overload returning them, a kept
+// trajectory), a bound on memory: a Sample is 40 bytes, so 1e7 of them are 0.4 GB (and as much again
+// in Python's five arrays). Beyond either, std::invalid_argument names output_period and end_time
+// and the output_period that would fit.
+inline constexpr double kMaxOutputSamples = 1e9;
+inline constexpr double kMaxStoredSamples = 1e7;
+
 // Calls `observe` for every output sample, in time order (nothing is stored).
 INSHAPE_API void simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
               const SimulationOptions& options, const std::function<void(const Sample&)>& observe);
-// The same, stored.
+// The same, stored (at most kMaxStoredSamples).
 INSHAPE_API std::vector<Sample> simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
                              const SimulationOptions& options = {});
 
