@@ -10,6 +10,8 @@
 // - every public function and class has a docstring saying what it returns and in which units.
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 
@@ -100,6 +102,30 @@ struct FilterBlock {
 };
 
 std::uint32_t status_int(Status s) { return static_cast<std::uint32_t>(s); }
+
+// OperatorFilter as Python holds it. The C++ filter has one control thread (update, predicted_stop,
+// reset) and at most one planning thread calling retune() concurrently (filter.hpp); update_block
+// releases the GIL, so two Python threads could otherwise run update() on one filter at once and
+// corrupt its state silently. `control` serializes the control-thread calls, `planner` the retunes;
+// a retune still runs while another thread's block is being filtered (the C++ handoff is lock free).
+struct PyOperatorFilter {
+  explicit PyOperatorFilter(const FilterConfig& config) : filter(config) {}
+  OperatorFilter filter;
+  std::mutex control, planner;
+};
+
+// Locks `m` without ever blocking on it while holding the GIL: the holder of `m` may be a thread
+// that released the GIL (update_block) and needs it back only after unlocking, so waiting with the
+// GIL held would stall every Python thread for the block, and would deadlock anyone who locks `m`
+// and then waits for the GIL.
+std::unique_lock<std::mutex> lock_releasing_gil(std::mutex& m) {
+  std::unique_lock<std::mutex> lock(m, std::try_to_lock);
+  if (!lock.owns_lock()) {
+    py::gil_scoped_release release;
+    lock.lock();
+  }
+  return lock;
+}
 
 void bind_mode_and_shaper(py::module_& m) {
   py::class_<Mode>(m, "Mode", "A vibration mode: natural (undamped) frequency [Hz] and damping ratio 0 <= zeta < 1.")
@@ -390,7 +416,7 @@ void bind_filter(py::module_& m) {
       .def_readonly("status", &FilterBlock::status, "Status bits per sample (uint32 array, see inshape.Status).")
       .def("__len__", [](const FilterBlock& b) { return b.velocity.size(); });
 
-  py::class_<OperatorFilter>(m, "OperatorFilter",
+  py::class_<PyOperatorFilter>(m, "OperatorFilter",
                              "The real-time operator filter: shapes a sampled velocity command, accelerations through "
                              "`accel`, decelerations through `decel` (seed IV-A), with limits and retuning.")
       .def(py::init([](double ts, const Mode& mode, const Shaper& accel, std::optional<Shaper> decel, bool estop,
@@ -405,7 +431,7 @@ void bind_filter(py::module_& m) {
              else throw std::invalid_argument("policy must be 'balanced' or 'paper', got '" + policy + "'");
              c.jitter_window_s = jitter_window;
              c.dip_return_fraction = dip_return_fraction;
-             return OperatorFilter(c);
+             return std::make_unique<PyOperatorFilter>(c);
            }), py::arg("sample_period"), py::arg("mode"), py::arg("accel"), py::arg("decel") = std::nullopt,
            py::arg("estop") = false, py::arg("max_shaper_duration") = 0.0,
            py::arg("max_velocity") = std::numeric_limits<double>::infinity(),
@@ -414,17 +440,20 @@ void bind_filter(py::module_& m) {
            py::arg("dip_return_fraction") = FilterConfig{}.dip_return_fraction,
            "OperatorFilter(sample_period [s], mode, accel, decel=None, ...). decel None: accel for both; "
            "max_shaper_duration 0: the shapers' own; policy 'balanced' (default) or 'paper' (the seed's rule).")
-      .def("predicted_stop", &OperatorFilter::predicted_stop,
-           "Where the output comes to rest if the command is 0 from the next sample (counts a pending retune).")
-      .def_property_readonly("policy", [](const OperatorFilter& f) {
-        return std::string(f.policy() == ChangePolicy::kBalanced ? "balanced" : "paper");
+      .def("predicted_stop", [](PyOperatorFilter& f) {
+        const auto lock = lock_releasing_gil(f.control);
+        return f.filter.predicted_stop();
+      }, "Where the output comes to rest if the command is 0 from the next sample (counts a pending retune).")
+      .def_property_readonly("policy", [](const PyOperatorFilter& f) {  // fixed at construction: no lock
+        return std::string(f.filter.policy() == ChangePolicy::kBalanced ? "balanced" : "paper");
       }, "'balanced' or 'paper'.")
-      .def("update", [](OperatorFilter& f, double u) {
+      .def("update", [](PyOperatorFilter& f, double u) {
         FilterOutput o;
-        f.update(u, o);
+        const auto lock = lock_releasing_gil(f.control);
+        f.filter.update(u, o);
         return o;
       }, py::arg("command"), "One sample: a FilterOutput (velocity, ideal_velocity, position, predicted_stop, status).")
-      .def("update_block", [](OperatorFilter& f, const Array& u) {
+      .def("update_block", [](PyOperatorFilter& f, const Array& u) {
         const std::vector<double> in = to_vector(u, "commands");
         const auto n = static_cast<py::ssize_t>(in.size());
         FilterBlock b{py::array_t<double>(n), py::array_t<double>(n), py::array_t<double>(n), py::array_t<double>(n),
@@ -435,23 +464,32 @@ void bind_filter(py::module_& m) {
         {
           // The new arrays are not visible to other threads yet: filled without the GIL, in chunks
           // (the filter streams, so chunks equal one block) to keep the scratch small.
+          // The lock is taken after the GIL is released and dropped before it is taken back.
           py::gil_scoped_release release;
+          const std::lock_guard<std::mutex> lock(f.control);
           std::vector<FilterOutput> out(std::min<std::size_t>(in.size(), 4096));
           for (std::size_t k = 0; k < in.size(); k += out.size()) {
             const std::size_t m = std::min(out.size(), in.size() - k);
-            f.update(std::span<const double>(in.data() + k, m), std::span<FilterOutput>(out.data(), m));
+            f.filter.update(std::span<const double>(in.data() + k, m), std::span<FilterOutput>(out.data(), m));
             for (std::size_t i = 0; i < m; ++i)
               v[k + i] = out[i].velocity, vi[k + i] = out[i].ideal_velocity, x[k + i] = out[i].position,
                   p[k + i] = out[i].predicted_stop, st[k + i] = status_int(out[i].status);
           }
         }
         return b;
-      }, py::arg("commands"), "A block of samples (the GIL released): a FilterBlock of arrays.")
-      .def("retune", [](OperatorFilter& f, const Shaper& accel, std::optional<Shaper> decel, const Mode& mode) {
-        return status_int(f.retune(f.prepare(accel, decel, mode)));
+      }, py::arg("commands"),
+         "A block of samples (the GIL released): a FilterBlock of arrays. Calls on one filter from several threads "
+         "run one after another (a per-filter lock), never interleaved.")
+      .def("retune", [](PyOperatorFilter& f, const Shaper& accel, std::optional<Shaper> decel, const Mode& mode) {
+        const auto lock = lock_releasing_gil(f.planner);  // one retune at a time; concurrent with update
+        return status_int(f.filter.retune(f.filter.prepare(accel, decel, mode)));
       }, py::arg("accel"), py::arg("decel"), py::arg("mode"),
-         "Switch to new shapers (without a jump in the output); returns the status bits (RETUNE_PENDING/REJECTED).")
-      .def("reset", &OperatorFilter::reset, "Back to rest at position 0.");
+         "Switch to new shapers (without a jump in the output); returns the status bits (RETUNE_PENDING/REJECTED). "
+         "May run while another thread filters a block.")
+      .def("reset", [](PyOperatorFilter& f) {
+        const auto lock = lock_releasing_gil(f.control);
+        f.filter.reset();
+      }, "Back to rest at position 0.");
 }
 
 void bind_crane(py::module_& m) {
