@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "common.hpp"
+#include "detail/from_chars.hpp"
 #include "output.hpp"
 #include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
@@ -23,15 +24,14 @@ namespace {
 // "A:B" -> (A, B), both finite numbers (the option named in the error).
 std::pair<double, double> parse_range(const std::string& text, const char* option) {
   const auto colon = text.find(':');
-  auto number = [&](const std::string& part) {
-    std::size_t used = 0;
+  auto number = [&](std::string part) {
+    while (!part.empty() && (part.front() == ' ' || part.front() == '\t')) part.erase(0, 1);  // as stod allowed
+    while (!part.empty() && (part.back() == ' ' || part.back() == '\t')) part.pop_back();
+    // from_chars_double, not std::stod: stod throws on an underflow (1e-400), a finite number.
+    const char* b = part.data() + (!part.empty() && part[0] == '+' ? 1 : 0);
     double v = 0;
-    try {
-      v = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (part.empty() || used != part.size() || !std::isfinite(v))
+    const auto [ptr, ec] = detail::from_chars_double(b, part.data() + part.size(), v);
+    if (part.empty() || ec != std::errc() || ptr != part.data() + part.size() || !std::isfinite(v))
       throw std::invalid_argument(fmt::format("{}: '{}' is not MIN:MAX with two finite numbers", option, text));
     return v;
   };

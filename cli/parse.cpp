@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "detail/from_chars.hpp"
+
 namespace inshape::cli {
 
 static std::string_view trim(std::string_view s) {
@@ -20,7 +22,7 @@ double parse_number(std::string_view token, std::string_view what) {
   const char* begin = t.data();
   const char* end = t.data() + t.size();
   if (!t.empty() && *begin == '+') ++begin;  // from_chars does not take a leading '+'
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  const auto [ptr, ec] = detail::from_chars_double(begin, end, value);  // 1e-400 reads as 0, 1e400 is an error
   if (t.empty() || ec != std::errc() || ptr != end)
     throw std::invalid_argument(fmt::format("{}: '{}' is not a number", what, t));
   if (!std::isfinite(value))

@@ -647,3 +647,41 @@ TEST(CliShaperFile, RecordedModeIsUsedOrWarnedAbout) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.err, "inshape shape: warning: @" + file + " was designed for")) << r.err;
 }
+
+// Finding 37: a finite number that underflows a double (1e-400; strtod's ERANGE, from_chars'
+// result_out_of_range) reads as 0 in every reader: shape's CSV gives the output of the same trace
+// with 0 there, identify's CSV reads it, a shaper CSV too; only an overflow (1e400) is refused.
+TEST(CliShape, UnderflowReadsAsZeroOverflowIsRefused) {
+  const std::string dir = temp_dir("underflow");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name) << text;
+    return dir + "/" + name;
+  };
+  const std::string tiny = write("dn.csv", "t,v\n0,0\n1,1e-400\n10,0.35\n11,-1e-99999\n");
+  const std::string zero = write("zero.csv", "t,v\n0,0\n1,0\n10,0.35\n11,-0\n");  // -1e-99999 is -0
+  const std::string args = " --output - --sample-time 0.01 --cable-length 5";
+  const CliRun a = run_cli("shape --input " + tiny + args), b = run_cli("shape --input " + zero + args);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_TRUE(a.out == b.out) << "1e-400 did not shape as 0";
+  EXPECT_GT(std::count(a.out.begin(), a.out.end(), '\n'), 1000);
+  const CliRun big = run_cli("shape --input " + write("big.csv", "t,v\n0,0\n1,1e400\n") + args);
+  EXPECT_EQ(big.exit_code, 2);
+  EXPECT_TRUE(contains(big.err, "velocity '1e400' is not a finite number")) << big.err;
+  std::string trace = "t,x,y\n";  // y (not identified) holds the underflow: it must be read
+  for (int i = 0; i < 600; ++i)
+    trace += fmt::format("{},{:.12g},{}\n", i * 0.05, std::exp(-0.01 * i * 0.05) * std::cos(2 * M_PI * 0.3 * i * 0.05),
+                         i == 7 ? "1e-400" : "0.5");
+  const CliRun id = run_cli("identify --input " + write("trace.csv", trace) + " --axis x --json");
+  ASSERT_EQ(id.exit_code, 0) << id.err;
+  EXPECT_NEAR(nlohmann::json::parse(id.out)["modes"][0]["frequency_hz"].get<double>(), 0.3, 3e-3);
+  const CliRun sh = run_cli("analyze --frequency 0.5 --input " + write("zv.csv", "amplitude,time\n0.5,1e-400\n0.5,1\n"));
+  ASSERT_EQ(sh.exit_code, 0) << sh.err;
+  EXPECT_TRUE(contains(sh.out, "0.5000000000    0.0000000000")) << sh.out;
+  const CliRun list = run_cli("analyze --frequency 0.5 --amplitudes 0.5,0.5 --times 1e-400,1");
+  const CliRun plain = run_cli("analyze --frequency 0.5 --amplitudes 0.5,0.5 --times 0,1");
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_EQ(list.out, plain.out);
+  EXPECT_EQ(run_cli("analyze --frequency 0.5 --amplitudes 0.5,0.5 --times 0,1e400").exit_code, 2);
+  std::filesystem::remove_all(dir);
+}

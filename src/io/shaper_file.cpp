@@ -11,6 +11,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "detail/from_chars.hpp"
+
 namespace inshape {
 
 namespace {
@@ -107,14 +109,11 @@ Shaper shaper_from_csv(std::string_view text, std::string_view source) {
   };
   const auto number = [&](std::string_view field, const char* what) {
     const std::string f(trim(field));
-    std::size_t used = 0;
+    // from_chars_double, not std::stod: stod throws on an underflow (1e-400), a finite number.
+    const char* b = f.data() + (!f.empty() && f[0] == '+' ? 1 : 0);
     double v = 0.0;
-    try {
-      v = std::stod(f, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (f.empty() || used != f.size() || !std::isfinite(v))
+    const auto [ptr, ec] = detail::from_chars_double(b, f.data() + f.size(), v);
+    if (f.empty() || ec != std::errc() || ptr != f.data() + f.size() || !std::isfinite(v))
       invalid(fmt::format("{}: line {}: {} must be a finite number, got '{}'", source, line_no, what, f));
     return v;
   };
