@@ -64,7 +64,13 @@ Identification IdentifyArgs::run() const {
   ro.skip_bad_rows = skip_bad_rows;
   std::vector<Trace> traces;
   for (const std::string& path : inputs) {
-    Trace t = for_option("--input", [&] { return read_trace_file(path, ro); });
+    Trace t = for_option("--input", [&] {
+      try {
+        return read_trace_file(path, ro);
+      } catch (const BadTraceRowError& e) {
+        throw std::invalid_argument(std::string(e.what()) + " (--skip-bad-rows drops such rows)");
+      }
+    });
     Trace kept = t;
     kept.names.clear();
     kept.columns.clear();
@@ -89,12 +95,18 @@ nlohmann::json identification_json(const Identification& id) {
                      {"damping_ci", {m.damping_ci_lo, m.damping_ci_hi}},
                      {"amplitude", m.amplitude},
                      {"axis", m.axis}});
-  return {{"modes", modes}, {"method", id.method}, {"samples", id.samples}, {"sample_rate_hz", id.sample_rate_hz},
+  return {{"modes", modes}, {"method", id.method}, {"samples", id.samples}, {"rows", id.rows}, {"sample_rate_hz", id.sample_rate_hz},
           {"warnings", id.warnings}, {"details", id.details}};
 }
 
 std::string identification_text(const Identification& id) {
-  std::string out = fmt::format("identify: {}, {} samples at {:.6g} Hz\n", id.method, id.samples, id.sample_rate_hz);
+  // Rows as the file has them; the fitted samples only when they differ (several axes, or a free
+  // decay fitted from its start): "645 samples" for a file of 400 rows read as a row count misleads.
+  std::string out = fmt::format("identify: {}, {} rows at {:.6g} Hz", id.method, id.rows, id.sample_rate_hz);
+  if (id.samples != id.rows)
+    out += fmt::format(" ({} samples fitted{})", id.samples,
+                       id.curves.size() > 1 ? fmt::format(", summed over {} axes", id.curves.size()) : "");
+  out += "\n";
   out += fmt::format("  {:<10} {:>14}  {:<22} {:>9}  {:<20} {:>11}\n", "axis", "frequency [Hz]", "95 % CI", "damping",
                      "95 % CI", id.method == "spectrum" ? "peak PSD" : "amplitude");
   for (const IdentifiedMode& m : id.modes) {

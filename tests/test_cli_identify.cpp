@@ -19,6 +19,11 @@ namespace {
 using inshape_test::CliRun;
 using inshape_test::run_cli;
 
+// The first line identify prints for r6.csv with two axes (400 rows at 20 Hz).
+std::string fmt_rows(int samples) {
+  return "identify: free-decay, 400 rows at 20 Hz (" + std::to_string(samples) + " samples fitted, summed over 2 axes)\n";
+}
+
 std::string temp(const std::string& name) { return testing::TempDir() + "inshape_id_" + std::to_string(getpid()) + "_" + name; }
 
 std::string write_decay(const std::string& name, double f, double zeta, unsigned seed) {
@@ -112,6 +117,48 @@ TEST(CliIdentify, BadInputNamesTheLine) {
   EXPECT_EQ(run_cli("identify --input /nonexistent.csv").exit_code, 2);
   EXPECT_EQ(run_cli("identify").exit_code, 2);
   EXPECT_EQ(run_cli("identify --cable-length 5 --band 3:1 --input " + path).exit_code, 2);
+}
+
+// Findings 33 and 36: a header naming a column twice is refused naming both columns (it mixed the
+// two modes into one that does not exist); the text counts rows, not the samples summed over the
+// axes; a bad row's message names the CLI's --skip-bad-rows (the library's names no option).
+TEST(CliIdentify, RepeatedColumnRowsAndTheSkipHint) {
+  const std::string path = temp("r6.csv");
+  const auto write = [&](const char* header) {
+    std::ofstream out(path);
+    out << header << "\n";
+    out.precision(12);
+    for (int i = 0; i < 400; ++i) {
+      const double t = i * 0.05;
+      out << t << "," << 0.05 * std::exp(-0.01 * t) * std::cos(2 * std::numbers::pi * 0.21 * t) << ","
+          << 0.03 * std::exp(-0.05 * t) * std::cos(2 * std::numbers::pi * 0.5 * t) << "\n";
+    }
+  };
+  write("time,x,x");
+  CliRun r = run_cli("identify --input " + path + " --axis all");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("r6.csv: line 1: column 'x' appears twice (columns 2 and 3)"), std::string::npos) << r.err;
+  write("time,x,y");
+  r = run_cli("identify --input " + path + " --axis all --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["modes"].size(), 2u);
+  EXPECT_NEAR(j["modes"][0]["frequency_hz"].get<double>(), 0.21, 1e-3);
+  EXPECT_NEAR(j["modes"][1]["frequency_hz"].get<double>(), 0.5, 1e-3);
+  EXPECT_EQ(j["rows"].get<int>(), 400);
+  EXPECT_GT(j["samples"].get<int>(), 400);  // fitted, summed over the two axes
+  r = run_cli("identify --input " + path + " --axis all");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind(fmt_rows(j["samples"].get<int>()), 0), 0u) << r.out;
+  {
+    std::ofstream out(path);
+    out << "t,angle\n0,0.1\n0.02,nan\n0.04,0.08\n";
+  }
+  r = run_cli("identify --input " + path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("line 3: column 'angle' is not finite ('nan') (--skip-bad-rows drops such rows)"), std::string::npos)
+      << r.err;
 }
 
 // Time stamps coarser than their spacing allows (a us epoch read as seconds plus a ms offset

@@ -439,6 +439,29 @@ TEST(TraceCsv, BadRowsNameTheLine) {
   expect_error("t,x\n" + rows(5), "5 data rows, at least 16");
 }
 
+// Findings 33, 36, 37: a repeated column name is an error naming both columns (results are keyed
+// by name); a bad row is a BadTraceRowError naming no CLI option (the front ends add theirs); a
+// value that underflows a double reads as 0, one that overflows is not finite.
+TEST(TraceCsv, RepeatedNamesBadRowTypeAndUnderflow) {
+  expect_error("time,x,x\n" + rows(20), "f.csv: line 1: column 'x' appears twice (columns 2 and 3)");
+  expect_error("t,a,b,a\n" + rows(20), "line 1: column 'a' appears twice (columns 2 and 4)");
+  std::istringstream bad("t,x\n" + rows(5) + "0.05,nan\n" + rows(20, 1.0));
+  try {
+    inshape::read_trace_csv(bad, "f.csv");
+    FAIL() << "no error for a NaN";
+  } catch (const inshape::BadTraceRowError& e) {
+    EXPECT_EQ(std::string(e.what()), "f.csv: line 7: column 'x' is not finite ('nan')");
+  }
+  std::istringstream tiny("t,x\n" + rows(20) + "5,1e-400\n6,-2.5e-99999\n7,1e-310\n");
+  const inshape::Trace t = inshape::read_trace_csv(tiny, "f.csv");
+  ASSERT_EQ(t.time.size(), 23u);
+  EXPECT_EQ(t.columns[0][20], 0.0);
+  EXPECT_EQ(t.columns[0][21], 0.0);
+  EXPECT_TRUE(std::signbit(t.columns[0][21]));
+  EXPECT_EQ(t.columns[0][22], 1e-310);  // a denormal reads as it is
+  expect_error("t,x\n" + rows(20) + "5,1e400\n", "line 22: column 'x' is not a number ('1e400')");
+}
+
 TEST(TraceCsv, SkipBadRowsCounts) {
   std::istringstream in("t,x\n" + rows(10) + "0.09,1\nbad,row\n0.5,nan\n" + std::string("1.0,2\n1.1,3\n1.2,4\n1.3,5\n1.4,6\n1.5,7\n1.6,8\n"));
   inshape::TraceReadOptions o;

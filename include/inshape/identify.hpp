@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <iosfwd>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,11 +40,20 @@ struct TraceReadOptions {
   bool skip_bad_rows = false;
 };
 
+// A data row that is not all numbers (text, NaN, a missing field) or whose time does not increase:
+// the rows TraceReadOptions::skip_bad_rows drops. Its own type so that each front end can say how
+// to drop them in its own terms (the CLI's --skip-bad-rows, Python's skip_bad_rows=True); the
+// library names no option.
+struct BadTraceRowError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
 // CSV with a header; the first column is time ("t", "time", or Klipper's "#time"), the others are
 // signals. Comment lines starting with '#' after the header and blank lines are ignored. Throws
 // std::invalid_argument naming `source`, the line number and the problem for a bad header, a row
 // that is not all numbers, a NaN, or a time that does not increase (a repeated timestamp), unless
-// skip_bad_rows; and when fewer than 16 rows remain.
+// skip_bad_rows (BadTraceRowError); a header naming a column twice; and when fewer than 16 rows
+// remain.
 Trace read_trace_csv(std::istream& in, const std::string& source, const TraceReadOptions& options = {});
 Trace read_trace_file(const std::string& path, const TraceReadOptions& options = {});
 
@@ -76,7 +86,9 @@ struct IdentifiedMode {
 struct Identification {
   std::vector<IdentifiedMode> modes;
   std::string method;                   // "free-decay" or "spectrum"
-  std::size_t samples = 0;              // rows used (all records and columns' rows)
+  std::size_t samples = 0;              // samples fitted, summed over the records and axes (a free
+                                        // decay's from its start on): 2 axes of 400 rows, up to 800
+  std::size_t rows = 0;                 // data rows read, summed over the records (each row holds every axis)
   double sample_rate_hz = 0.0;          // median of the records
   std::vector<std::string> warnings;    // uneven sampling, unresolved peaks, poor fits, ...
   std::string details;                  // how it was computed (window, overlap, fit), one line

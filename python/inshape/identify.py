@@ -62,6 +62,7 @@ class Identification:
     warnings: list = field(default_factory=list)
     details: str = ""
     curves: list = field(default_factory=list)
+    rows: int = 0  # data rows read (samples: fitted, summed over the axes)
 
     @staticmethod
     def from_dict(d: dict) -> "Identification":
@@ -72,7 +73,7 @@ class Identification:
         curves = [Curve(c["axis"], np.asarray(c["x"], dtype=float), np.asarray(c["data"], dtype=float),
                         np.asarray(c["model"], dtype=float)) for c in d.get("curves", [])]
         return Identification(modes, d["method"], int(d.get("samples", 0)), float(d.get("sample_rate_hz", math.nan)),
-                              list(d.get("warnings", [])), d.get("details", ""), curves)
+                              list(d.get("warnings", [])), d.get("details", ""), curves, int(d.get("rows", 0)))
 
     def to_dict(self) -> dict:
         """The schema of `inshape identify --json` (arrays as lists)."""

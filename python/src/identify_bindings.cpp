@@ -45,6 +45,7 @@ py::dict to_dict(const Identification& id) {
   out["modes"] = modes;
   out["method"] = id.method;
   out["samples"] = id.samples;
+  out["rows"] = id.rows;
   out["sample_rate_hz"] = id.sample_rate_hz;
   out["warnings"] = id.warnings;
   out["details"] = id.details;
@@ -111,7 +112,17 @@ PYBIND11_MODULE(_identify, m) {
       [](const std::string& path, bool skip_bad_rows) {
         TraceReadOptions ro;
         ro.skip_bad_rows = skip_bad_rows;
-        const Trace tr = read_trace_file(path, ro);
+        Trace tr;
+        try {
+          tr = read_trace_file(path, ro);
+        } catch (const BadTraceRowError& e) {
+          throw std::invalid_argument(std::string(e.what()) + " (skip_bad_rows=True drops such rows)");
+        }
+        // The time is the dict's "t": a signal column of that name would replace it.
+        for (std::size_t c = 0; c < tr.names.size(); ++c)
+          if (tr.names[c] == "t")
+            throw std::invalid_argument(path + ": signal column " + std::to_string(c + 2) +
+                                        " is named 't', the key read_csv gives the time column; rename it");
         py::dict d;
         d["t"] = to_array(tr.time);
         for (std::size_t c = 0; c < tr.names.size(); ++c)

@@ -350,6 +350,7 @@ Identification identify_free_decay(const std::vector<Trace>& traces, const FreeD
     throw std::invalid_argument(fmt::format("--band: [{}, {}] Hz must have 0 <= LO < HI", o.band_lo_hz, o.band_hi_hz));
   if (traces.empty()) throw std::invalid_argument("identify: no input records");
   Identification out;
+  for (const Trace& tr : traces) out.rows += tr.time.size();
   out.method = "free-decay";
   std::vector<double> rates;
   // Per axis: every record's fit.

@@ -202,6 +202,7 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
     throw std::invalid_argument(fmt::format("--band: [{}, {}] Hz must have 0 <= LO < HI", o.band_lo_hz, o.band_hi_hz));
   if (traces.empty()) throw std::invalid_argument("identify: no input records");
   Identification out;
+  for (const Trace& tr : traces) out.rows += tr.time.size();
   out.method = "spectrum";
   const double rate = sampling(traces.front().time).sample_rate_hz;  // common rate of every record
   out.sample_rate_hz = rate;
@@ -476,6 +477,7 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
     }
   }
   Identification out;
+  for (const Trace& tr : traces) out.rows += tr.time.size();
   if (method == IdentifyMethod::kFreeDecay) {
     FreeDecayOptions f;
     f.modes = o.modes;

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "detail/from_chars.hpp"
 #include "inshape/identify.hpp"
 
 namespace inshape {
@@ -47,7 +48,7 @@ bool parse_number(std::string_view field, double& value, std::string& problem) {
     return false;
   }
   const char* first = field.data() + (field[0] == '+' ? 1 : 0);
-  const auto [end, ec] = std::from_chars(first, field.data() + field.size(), value);
+  const auto [end, ec] = detail::from_chars_double(first, field.data() + field.size(), value);  // 1e-400: 0
   if (ec != std::errc() || end != field.data() + field.size()) {
     problem = fmt::format("is not a number ('{}')", field);
     return false;
@@ -94,6 +95,12 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
       for (std::size_t c = 1; c < names.size(); ++c) {
         if (names[c].empty())
           throw std::invalid_argument(fmt::format("{}: line {}: header column {} has no name", source, line_no, c + 1));
+        // A repeated name (a spreadsheet's copied column): per-axis results are keyed by name, so
+        // the two columns would be mixed (CLI) or one silently dropped (Python's dict).
+        for (std::size_t d = 1; d < c; ++d)
+          if (names[d] == names[c])
+            throw std::invalid_argument(fmt::format("{}: line {}: column '{}' appears twice (columns {} and {})", source,
+                                                    line_no, names[c], d + 1, c + 1));
         trace.names.push_back(names[c]);
       }
       width = names.size();
@@ -129,7 +136,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
         ++trace.skipped_rows;
         continue;
       }
-      throw std::invalid_argument(fmt::format("{}: line {}: {} (--skip-bad-rows drops such rows)", source, line_no, problem));
+      throw BadTraceRowError(fmt::format("{}: line {}: {}", source, line_no, problem));
     }
     trace.time.push_back(row[0]);
     for (std::size_t c = 1; c < width; ++c) trace.columns[c - 1].push_back(row[c]);
@@ -157,7 +164,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
 
 Trace read_trace_file(const std::string& path, const TraceReadOptions& options) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("--input: cannot read '{}'", path));
+  if (!in) throw std::invalid_argument(fmt::format("cannot read '{}'", path));
   return read_trace_csv(in, path, options);
 }
 
