@@ -137,6 +137,10 @@ TEST(Cli, WholeFileReadsAreBounded) {
   const CliRun piped = run_shell("head -c 20000000 /dev/zero | timeout 20 " + std::string(INSHAPE_CLI) + " analyze --input -");
   EXPECT_EQ(piped.exit_code, 2);
   EXPECT_NE(piped.err.find("--input stdin: larger than 16 MiB, not a shaper file"), std::string::npos) << piped.err;
+  const CliRun trace = run_shell("timeout 20 " + std::string(INSHAPE_CLI) + " identify --input /dev/zero");
+  EXPECT_EQ(trace.exit_code, 2);  // a CSV trace streams; its lines are bounded
+  EXPECT_NE(trace.err.find("/dev/zero: line 1: longer than 65536 bytes (not a CSV trace?)"), std::string::npos) << trace.err;
+  EXPECT_LT(trace.err.size(), 1000u);
   const CliRun spec = run_shell("timeout 20 " + std::string(INSHAPE_CLI) + " design multi --spec /dev/zero");
   EXPECT_EQ(spec.exit_code, 2);
   EXPECT_NE(spec.err.find("--spec /dev/zero: larger than 16 MiB, not a design spec"), std::string::npos) << spec.err;

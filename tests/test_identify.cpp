@@ -462,6 +462,18 @@ TEST(TraceCsv, RepeatedNamesBadRowTypeAndUnderflow) {
   expect_error("t,x\n" + rows(20) + "5,1e400\n", "line 22: column 'x' is not a number ('1e400')");
 }
 
+// A line longer than 64 KiB (a file without line ends: /dev/zero, a binary) is refused after that
+// much, not read whole; a line of exactly the bound is read.
+TEST(TraceCsv, LinesAreBounded) {
+  expect_error(std::string(70000, 'a'), "f.csv: line 1: longer than 65536 bytes (not a CSV trace?), starting 'aaaa");
+  expect_error(std::string(70000, '\0'), "starting '\\x00\\x00");
+  expect_error("t,x\n" + rows(3) + "0.5," + std::string(70000, '1') + "\n", "f.csv: line 5: longer than 65536 bytes");
+  std::istringstream exact("t," + std::string(65534, 'x') + "\n" + rows(20));  // 65536 bytes, then the '\n'
+  EXPECT_EQ(inshape::read_trace_csv(exact, "f.csv").time.size(), 20u);
+  std::istringstream last("t,x\n" + rows(20) + "5,1");  // the last line without a '\n' is read
+  EXPECT_EQ(inshape::read_trace_csv(last, "f.csv").time.back(), 5.0);
+}
+
 TEST(TraceCsv, SkipBadRowsCounts) {
   std::istringstream in("t,x\n" + rows(10) + "0.09,1\nbad,row\n0.5,nan\n" + std::string("1.0,2\n1.1,3\n1.2,4\n1.3,5\n1.4,6\n1.5,7\n1.6,8\n"));
   inshape::TraceReadOptions o;

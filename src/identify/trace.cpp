@@ -12,6 +12,7 @@
 
 #include "detail/from_chars.hpp"
 #include "inshape/identify.hpp"
+#include "inshape/trace_csv.hpp"
 
 namespace inshape {
 
@@ -60,6 +61,27 @@ bool parse_number(std::string_view field, double& value, std::string& problem) {
   return true;
 }
 
+// One line without its '\n', at most TraceCsvReader::kMaxLine bytes (shape's reader has the same
+// bound): std::getline would read a file without line ends (/dev/zero, a binary file) whole into
+// memory. False at the end of the input with nothing read, as getline.
+bool read_line(std::istream& in, std::string& line, std::size_t line_no, const std::string& source) {
+  line.clear();
+  std::streambuf* sb = in.rdbuf();
+  if (!in.good() || sb == nullptr) return false;
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return !line.empty();
+    }
+    if (c == '\n') return true;
+    if (line.size() == TraceCsvReader::kMaxLine)
+      throw std::invalid_argument(fmt::format("{}: line {}: longer than {} bytes (not a CSV trace?), starting '{}'", source,
+                                              line_no, TraceCsvReader::kMaxLine, escape_for_message(line)));
+    line.push_back(static_cast<char>(c));
+  }
+}
+
 }  // namespace
 
 Trace read_trace_csv(std::istream& in, const std::string& source, const TraceReadOptions& options) {
@@ -72,7 +94,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
   std::size_t width = 0;
   std::vector<std::string_view> fields;
   std::vector<double> row;
-  while (std::getline(in, line)) {
+  while (read_line(in, line, line_no + 1, source)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark (Excel)
@@ -87,7 +109,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
       if (first != "t" && first != "time" && first != "#time" && first != "# time")
         throw std::invalid_argument(fmt::format(
             "{}: line {}: the header's first column must be the time ('t', 'time' or Klipper's '#time'), got '{}'",
-            source, line_no, names[0]));
+            source, line_no, escape_for_message(names[0])));
       if (names.size() < 2)
         throw std::invalid_argument(fmt::format("{}: line {}: the header names no signal column after '{}'", source,
                                                 line_no, names[0]));
