@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <numbers>
 #include <sstream>
+#include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -121,6 +122,51 @@ TEST(Cli, ShaperFileFromStdinAndFifo) {
   EXPECT_EQ(empty.exit_code, 2);
   EXPECT_NE(empty.err.find("--input stdin: the file is empty"), std::string::npos) << empty.err;
   std::system(("rm -rf " + dir).c_str());
+}
+
+// Finding 29: the text files the CLI reads whole (@FILE shapers, analyze --input, design --spec,
+// from a path or stdin) are bounded: /dev/zero is refused at once with the cap named, not read
+// until memory runs out (nor reported as "not valid JSON").
+TEST(Cli, WholeFileReadsAreBounded) {
+  for (const std::string& args : {std::string("design @/dev/zero --frequency 1"), std::string("analyze --input /dev/zero"),
+                                  std::string("simulate --cable-length 5 --decel-shaper @/dev/zero")}) {
+    const CliRun r = run_shell("timeout 20 " + std::string(INSHAPE_CLI) + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("/dev/zero: larger than 16 MiB, not a shaper file"), std::string::npos) << args << ": " << r.err;
+  }
+  const CliRun piped = run_shell("head -c 20000000 /dev/zero | timeout 20 " + std::string(INSHAPE_CLI) + " analyze --input -");
+  EXPECT_EQ(piped.exit_code, 2);
+  EXPECT_NE(piped.err.find("--input stdin: larger than 16 MiB, not a shaper file"), std::string::npos) << piped.err;
+  const CliRun trace = run_shell("timeout 20 " + std::string(INSHAPE_CLI) + " identify --input /dev/zero");
+  EXPECT_EQ(trace.exit_code, 2);  // a CSV trace streams; its lines are bounded
+  EXPECT_NE(trace.err.find("/dev/zero: line 1: longer than 65536 bytes (not a CSV trace?)"), std::string::npos) << trace.err;
+  EXPECT_LT(trace.err.size(), 1000u);
+  const CliRun spec = run_shell("timeout 20 " + std::string(INSHAPE_CLI) + " design multi --spec /dev/zero");
+  EXPECT_EQ(spec.exit_code, 2);
+  EXPECT_NE(spec.err.find("--spec /dev/zero: larger than 16 MiB, not a design spec"), std::string::npos) << spec.err;
+  const CliRun spec_in = run_shell("head -c 20000000 /dev/zero | timeout 20 " + std::string(INSHAPE_CLI) + " design multi --spec -");
+  EXPECT_EQ(spec_in.exit_code, 2);
+  EXPECT_NE(spec_in.err.find("larger than 16 MiB, not a design spec"), std::string::npos) << spec_in.err;
+}
+
+// Finding 44: the output samples of a simulation are bounded, in memory when --csv keeps them (1e7)
+// and in time when they only stream into the metrics (1e9); the message names the options and
+// the --output-period that fits. Refused before anything is simulated or written.
+TEST(Cli, SimulateOutputSamplesAreBounded) {
+  const std::string csv = testing::TempDir() + "inshape_sim_bound_" + std::to_string(getpid()) + ".csv";
+  CliRun r = run_cli("simulate --cable-length 5 --output-period 1e-7 --csv " + csv);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--output-period: 1e-07 s over --stop-at + --settle = 80 s is 8e+08 output samples, at most 1e+07 "
+                       "with --csv (they are kept in memory): use --output-period >= 8e-06 s"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  r = run_cli("simulate --cable-length 5 --output-period 1e-10");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is 8e+11 output samples, at most 1e+09: use --output-period >= 8e-08 s"), std::string::npos) << r.err;
+  r = run_cli("simulate --cable-length 5 --output-period 0.01 --csv " + csv);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(csv));
+  std::filesystem::remove(csv);
 }
 
 TEST(Cli, NumericalDesigns) {

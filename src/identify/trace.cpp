@@ -10,7 +10,9 @@
 
 #include <fmt/format.h>
 
+#include "detail/from_chars.hpp"
 #include "inshape/identify.hpp"
+#include "inshape/trace_csv.hpp"
 
 namespace inshape {
 
@@ -47,7 +49,7 @@ bool parse_number(std::string_view field, double& value, std::string& problem) {
     return false;
   }
   const char* first = field.data() + (field[0] == '+' ? 1 : 0);
-  const auto [end, ec] = std::from_chars(first, field.data() + field.size(), value);
+  const auto [end, ec] = detail::from_chars_double(first, field.data() + field.size(), value);  // 1e-400: 0
   if (ec != std::errc() || end != field.data() + field.size()) {
     problem = fmt::format("is not a number ('{}')", field);
     return false;
@@ -57,6 +59,27 @@ bool parse_number(std::string_view field, double& value, std::string& problem) {
     return false;
   }
   return true;
+}
+
+// One line without its '\n', at most TraceCsvReader::kMaxLine bytes (shape's reader has the same
+// bound): std::getline would read a file without line ends (/dev/zero, a binary file) whole into
+// memory. False at the end of the input with nothing read, as getline.
+bool read_line(std::istream& in, std::string& line, std::size_t line_no, const std::string& source) {
+  line.clear();
+  std::streambuf* sb = in.rdbuf();
+  if (!in.good() || sb == nullptr) return false;
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return !line.empty();
+    }
+    if (c == '\n') return true;
+    if (line.size() == TraceCsvReader::kMaxLine)
+      throw std::invalid_argument(fmt::format("{}: line {}: longer than {} bytes (not a CSV trace?), starting '{}'", source,
+                                              line_no, TraceCsvReader::kMaxLine, escape_for_message(line)));
+    line.push_back(static_cast<char>(c));
+  }
 }
 
 }  // namespace
@@ -71,7 +94,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
   std::size_t width = 0;
   std::vector<std::string_view> fields;
   std::vector<double> row;
-  while (std::getline(in, line)) {
+  while (read_line(in, line, line_no + 1, source)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark (Excel)
@@ -86,7 +109,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
       if (first != "t" && first != "time" && first != "#time" && first != "# time")
         throw std::invalid_argument(fmt::format(
             "{}: line {}: the header's first column must be the time ('t', 'time' or Klipper's '#time'), got '{}'",
-            source, line_no, names[0]));
+            source, line_no, escape_for_message(names[0])));
       if (names.size() < 2)
         throw std::invalid_argument(fmt::format("{}: line {}: the header names no signal column after '{}'", source,
                                                 line_no, names[0]));
@@ -94,6 +117,12 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
       for (std::size_t c = 1; c < names.size(); ++c) {
         if (names[c].empty())
           throw std::invalid_argument(fmt::format("{}: line {}: header column {} has no name", source, line_no, c + 1));
+        // A repeated name (a spreadsheet's copied column): per-axis results are keyed by name, so
+        // the two columns would be mixed (CLI) or one silently dropped (Python's dict).
+        for (std::size_t d = 1; d < c; ++d)
+          if (names[d] == names[c])
+            throw std::invalid_argument(fmt::format("{}: line {}: column '{}' appears twice (columns {} and {})", source,
+                                                    line_no, names[c], d + 1, c + 1));
         trace.names.push_back(names[c]);
       }
       width = names.size();
@@ -129,7 +158,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
         ++trace.skipped_rows;
         continue;
       }
-      throw std::invalid_argument(fmt::format("{}: line {}: {} (--skip-bad-rows drops such rows)", source, line_no, problem));
+      throw BadTraceRowError(fmt::format("{}: line {}: {}", source, line_no, problem));
     }
     trace.time.push_back(row[0]);
     for (std::size_t c = 1; c < width; ++c) trace.columns[c - 1].push_back(row[c]);
@@ -157,7 +186,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
 
 Trace read_trace_file(const std::string& path, const TraceReadOptions& options) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("--input: cannot read '{}'", path));
+  if (!in) throw std::invalid_argument(fmt::format("cannot read '{}'", path));
   return read_trace_csv(in, path, options);
 }
 
