@@ -225,8 +225,8 @@ void add_design(CLI::App& app, Emit emit) {
       std::string text;
       try {
         text = read_shaper_file_text(path);
-      } catch (const std::invalid_argument&) {
-        throw std::invalid_argument(fmt::format("@{}: cannot read the file", path));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("@" + std::string(e.what()));  // the reader names the file and why
       }
       const bool mode_given = args->mode.frequency_hz || args->mode.period_s || args->mode.cable_length_m;
       if (!mode_given)
