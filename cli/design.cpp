@@ -236,10 +236,8 @@ void add_design(CLI::App& app, Emit emit) {
     }();
     const std::string name = parsed.name;
     // zv-zo:fit is the closed form, not the solver the zv-zo entry's summary describes (finding D18).
-    const bool closed_form = info && info->name == "zv-zo" && !parsed.design;
-    const std::string title = closed_form ? "Zero Vibration - Zero Overtravel (seed Section IV-A), closed-form Table I fit"
-                              : info      ? info->summary
-                                          : "shaper read from " + trim_blank(spec.substr(1));
+    const std::string title = info ? spec_report_title(info->name, info->summary, parsed.design ? &*parsed.design : nullptr)
+                                   : "shaper read from " + trim_blank(spec.substr(1));
     const ShaperReport r = report(parsed.shaper, mode, report_vtol);
     const auto curve = curve_of(parsed.shaper, mode);
     if (args->json) {

@@ -128,6 +128,9 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   // are (src/export/describe.cpp), so a tiny sample period is a clear error, not a multi-GB
   // allocation (std::bad_alloc) or the OOM killer. 2^20 entries: 32 MiB for a dual filter.
   const auto ring_for = [](std::size_t capacity) {
+    // Beyond the bound the exact power of two does not matter, and on a 32-bit size_t (wasm32) the
+    // doubling below would wrap to 0 and never end for a span of 2^31 samples or more.
+    if (capacity > kMaxRingEntries) return capacity;
     std::size_t r = 1;
     while (r < capacity + 2) r *= 2;
     return r;

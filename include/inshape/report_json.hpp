@@ -38,6 +38,11 @@ INSHAPE_API std::string report_json(const ShaperReport& report, const ReportJson
 // (ParsedShaper::name): family = name, title (the registry's summary of the name, or "shaper read
 // from FILE" for @FILE: the caller's, as the registry is the umbrella's), spec, times_unit "s",
 // source = the family's paper, or "Table I fit (docs/table1.md)" for the zv-zo fit, and design.
+// The title of a spec's report: the registry's summary of the name, except for zv-zo without a
+// design (its `fit` flag), which is the closed-form Table I fit, not the solver the summary describes.
+// One function for the CLI and the web module, so their reports agree.
+INSHAPE_API std::string spec_report_title(const std::string& name, const std::string& summary, const DesignResult* design);
+
 INSHAPE_API ReportJsonFields spec_report_fields(const std::string& spec, const std::string& name, const std::string& title,
                                                 const DesignResult* design);
 

@@ -78,6 +78,11 @@ std::string report_json(const ShaperReport& r, const ReportJsonFields& fields, i
   return j.dump(indent);
 }
 
+std::string spec_report_title(const std::string& name, const std::string& summary, const DesignResult* design) {
+  if (name == "zv-zo" && !design) return "Zero Vibration - Zero Overtravel (seed Section IV-A), closed-form Table I fit";
+  return summary;
+}
+
 ReportJsonFields spec_report_fields(const std::string& spec, const std::string& name, const std::string& title,
                                     const DesignResult* design) {
   ReportJsonFields f;

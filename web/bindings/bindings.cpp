@@ -167,7 +167,8 @@ val design(std::string spec, val mode_js) {
       if (const auto v = shaper_registry().resolve(spec).find("vtol")) vtol = *v;
     const ParsedShaper parsed = parse_shaper_detailed(spec, mode);
     const ShaperReport r = report(parsed.shaper, mode, vtol);
-    const std::string title = info ? info->summary : "shaper read from " + spec.substr(1);
+    const std::string title = info ? spec_report_title(parsed.name, info->summary, parsed.design ? &*parsed.design : nullptr)
+                                   : "shaper read from " + spec.substr(1);
     const std::string text =
         report_json(r, spec_report_fields(spec, parsed.name, title, parsed.design ? &*parsed.design : nullptr), -1);
     return val::global("JSON").call<val>("parse", val(text));
