@@ -38,6 +38,20 @@ auto for_option(const std::string& option, F&& f) -> decltype(f()) {
   }
 }
 
+// Runs `f`; the filter's ring-bound error (OperatorFilter: "sample period: the shapers span N
+// samples ...", also raised through the export's describe) comes back naming --sample-time, the
+// option that sets the sample period in shape and export.
+template <class F>
+auto naming_sample_time(F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what(), prefix = "sample period: ";
+    if (what.rfind(prefix, 0) == 0) throw std::invalid_argument("--sample-time: " + what.substr(prefix.size()));
+    throw;
+  }
+}
+
 // The real-time filter's checks of each shaper (DigitalShaper::from: unit gain, at most
 // DigitalShaper::kMaxTaps = 64 taps once digitized), one shaper at a time, so that the message
 // names --accel-shaper or --decel-shaper (the filter's own message cannot tell which).

@@ -130,9 +130,9 @@ void add_export(CLI::App& app, Emit emit) {
                                            : parse_range(args->frequency_range, "--frequency-range");
       range.gravity = args->mode.gravity;
       range.initial = range.by_cable_length ? args->mode.cable_length_m.value_or(0.0) : mode.frequency_hz();
-      d = describe_hoisting_filter(config, range, args->name, args->accel, args->decel);
+      d = naming_sample_time([&] { return describe_hoisting_filter(config, range, args->name, args->accel, args->decel); });
     } else {
-      d = describe_filter(config, args->name, args->accel, args->decel);
+      d = naming_sample_time([&] { return describe_filter(config, args->name, args->accel, args->decel); });
     }
     const auto files = export_filter(d, format, st_bench);  // everything generated before anything is written
     std::error_code ec;

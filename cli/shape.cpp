@@ -337,17 +337,7 @@ void add_shape(CLI::App& app, Emit emit) {
     const Mode mode = a.mode.mode();
     const FilterConfig config = filter_config(a, mode);
     check_filter_shapers(config);
-    // The filter's ring bound names the library's "sample period": here that is --sample-time.
-    OperatorFilter filter = [&] {
-      try {
-        return OperatorFilter(config);
-      } catch (const std::invalid_argument& e) {
-        const std::string_view what = e.what(), prefix = "sample period: ";
-        if (what.substr(0, prefix.size()) == prefix)
-          throw std::invalid_argument(fmt::format("--sample-time: {}", what.substr(prefix.size())));
-        throw;
-      }
-    }();
+    OperatorFilter filter = naming_sample_time([&] { return OperatorFilter(config); });
 
     std::ifstream file;
     const std::string source = a.input == "-" ? "stdin" : a.input;

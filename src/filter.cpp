@@ -137,9 +137,9 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   };
   const std::size_t shaper_span = std::max<std::size_t>(shapers.accel.max_delay(), shapers.decel.max_delay());
   if (ring_for(shaper_span) > kMaxRingEntries)
-    detail::invalid(fmt::format("sample period: the shapers span {} samples of {:g} s, a ring of {} entries; "
-                                "filters allow at most {} (use a longer sample period)",
-                                shaper_span, ts_, ring_for(shaper_span), kMaxRingEntries));
+    detail::invalid(fmt::format("sample period: the shapers span {} samples of {:g} s, more than a ring of "
+                                "at most {} entries holds (use a longer sample period)",
+                                shaper_span, ts_, kMaxRingEntries));
   const double wanted = std::ceil(config.max_shaper_duration_s / ts_) + 4;
   if (wanted + 2 > static_cast<double>(kMaxRingEntries))
     detail::invalid(fmt::format("filter: max shaper duration {:g} s is {:.0f} samples of {:g} s; filters allow at "

@@ -181,17 +181,9 @@ namespace {
 FilterDescription describe(const FilterConfig& given, const HoistRange* range, std::string_view name,
                            std::string_view accel_label, std::string_view decel_label) {
   const FilterConfig config = range ? hoisting_config(given, *range) : given;
-  const OperatorFilter filter = [&] {  // validates exactly as the library does
-    try {
-      return OperatorFilter(config);
-    } catch (const std::invalid_argument& e) {
-      // The ring bound (OperatorFilter::kMaxRingEntries) is the export's: name the export's option.
-      const std::string_view what = e.what(), prefix = "sample period: ";
-      if (what.substr(0, prefix.size()) == prefix)
-        throw std::invalid_argument(fmt::format("--sample-time: {}", what.substr(prefix.size())));
-      throw;
-    }
-  }();
+  // Validates exactly as the library does; the ring bound (OperatorFilter::kMaxRingEntries) is the
+  // export's too (the CLI names its option, cli/common.hpp naming_sample_time).
+  const OperatorFilter filter(config);
   const OperatorFilter::Prepared p = filter.prepare(config.accel_shaper, config.decel_shaper, config.mode);
   FilterDescription d;
   d.name = std::string(name);
