@@ -165,7 +165,16 @@ TEST(Properties, StreamingEqualsBatchAndDualLeavesNoVibration) {
       z += (y[k] - prev) * e, z_raw += (u[k] - prev_raw) * e;
       prev = y[k], prev_raw = u[k];
     }
-    EXPECT_LT(std::abs(z), 1e-6 * (1 + std::abs(z_raw))) << m.frequency_hz() << " Hz, Ts " << ts;
+    // Digitizing keeps each shaper's vibration exactly, except where a positive shaper would get a
+    // negative tap (second tester's finding 27): there the plain split is kept, whose residual is
+    // O((w Ts)^2). So the bound: every velocity change of the command leaves at most the largest
+    // digitized shaper's residual V (|e| <= 1 on the damped mode), plus the round-off allowance.
+    double v_digital = 0.0, variation = 0.0;
+    for (const Shaper* sh : {&accel, &decel, &accel2, &decel2})
+      v_digital = std::max(v_digital, residual_vibration(sh->digitized(ts, m), m));
+    for (std::size_t k = 1; k < u.size(); ++k) variation += std::abs(u[k] - u[k - 1]);
+    variation += std::abs(u.front());
+    EXPECT_LT(std::abs(z), 1e-6 * (1 + std::abs(z_raw)) + v_digital * variation) << m.frequency_hz() << " Hz, Ts " << ts;
     // Before the retune, the seed's rule streams exactly the batch dual convolution.
     if (policy == ChangePolicy::kPaper) {
       const std::vector<double> head(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(retune_at));
