@@ -1,12 +1,30 @@
 #include "inshape/filter.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <fmt/format.h>
 
 #include "detail/check.hpp"
+
+// The real-time step, written once (src/step/filter_state.h says how the exported C and ST are
+// printed from the same text). Natively the rings are run-time sized and a shaper slot holds
+// DigitalShaper::kMaxTaps taps.
+#ifdef INSHAPE_TRACE_GUARD
+#include <cstdio>
+#define ISF_TRACE(k, prev, command, x, lo, hi, feasible, out, low, nlo, reach) std::fprintf(stderr, "guard k %ld %g->%g pol %g lo %g hi %g feas %d out %g low %g nlo %ld reach %ld\n", (long)k, prev, command, x, lo, hi, (int)feasible, out, low, (long)nlo, (long)reach)
+#endif
+namespace inshape::step {
+#define ISF_MAX_TAPS 64
+#define ISF_RING(name) double* name
+using std::fabs;
+#include "step/filter_state.h"
+#include "step/filter_step.h"
+static_assert(ISF_MAX_TAPS == inshape::DigitalShaper::kMaxTaps);
+}  // namespace inshape::step
 
 // The filter needs IEEE floating point: update() holds the previous command on a NaN / inf one
 // (std::isfinite) and keeps the position as a Neumaier-compensated sum; -ffast-math
@@ -89,6 +107,55 @@ DigitalShaper DigitalShaper::identity() {
 
 // ---- construction --------------------------------------------------------------------------------
 
+struct OperatorFilter::Core {
+  step::isf_config cfg{};
+  step::isf_state st{};
+  std::vector<double> rings;  // accel U, accel P, decel U, decel P, the guard's future: 5 x ring size
+  std::size_t ring_size = 0;
+  void point() {
+    st.accel.u = rings.data();
+    st.accel.p = rings.data() + ring_size;
+    st.decel.u = rings.data() + 2 * ring_size;
+    st.decel.p = rings.data() + 3 * ring_size;
+    st.fut = rings.data() + 4 * ring_size;
+  }
+};
+
+namespace {
+step::isf_shaper to_step(const DigitalShaper& d) {
+  step::isf_shaper h{};
+  h.taps = static_cast<std::int32_t>(d.taps());
+  for (std::size_t j = 0; j < d.taps(); ++j) {
+    h.amp[j] = d.amplitude(j);
+    h.delay[j] = static_cast<std::int32_t>(d.delay(j));
+  }
+  h.moment = d.moment();
+  h.abs_sum = d.abs_sum();
+  h.pmax = d.max_partial_sum();
+  h.max_delay = static_cast<std::int32_t>(d.max_delay());
+  // The step response as steps in delay order (taps at one delay act as one impulse).
+  std::array<std::size_t, DigitalShaper::kMaxTaps> order{};
+  for (std::size_t j = 0; j < d.taps(); ++j) order[j] = j;
+  // Insertion sort, stable: this runs on the control thread (a retune's handoff), where
+  // std::stable_sort's temporary buffer would allocate.
+  for (std::size_t i = 1; i < d.taps(); ++i)
+    for (std::size_t j = i; j > 0 && d.delay(order[j - 1]) > d.delay(order[j]); --j) std::swap(order[j - 1], order[j]);
+  double partial = 0.0;
+  h.pmin = d.delay(order[0]) > 0 ? 0.0 : std::numeric_limits<double>::infinity();
+  h.steps = 0;
+  for (std::size_t i = 0; i < d.taps(); ++i) {
+    partial += d.amplitude(order[i]);
+    if (i + 1 == d.taps() || d.delay(order[i + 1]) != d.delay(order[i])) {
+      h.step_delay[h.steps] = static_cast<std::int32_t>(d.delay(order[i]));
+      h.step_sum[h.steps] = partial;
+      ++h.steps;
+      h.pmin = std::min(h.pmin, partial);
+    }
+  }
+  return h;
+}
+}  // namespace
+
 OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std::optional<Shaper>& decel,
                                                  const Mode& mode) const {
   // The same refusals as inshape_filter_retune (src/c_api.cpp): a dual filter given no deceleration
@@ -103,20 +170,20 @@ OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std:
 }
 
 OperatorFilter::OperatorFilter(const FilterConfig& config)
-    : ts_(config.sample_period),
+    : core_(std::make_unique<Core>()),
+      ts_(config.sample_period),
       dual_(config.decel_shaper.has_value() || config.estop),
       estop_(config.estop),
       policy_(config.policy),
-      limits_(config.limits),
-      max_command_(config.max_command),
-      dip_return_fraction_(config.dip_return_fraction) {
+      predict_(config.predict) {
   detail::require_positive(config.sample_period, "filter: sample period [s]");
   if (config.estop && config.decel_shaper)
     detail::invalid("filter: E-stop mode leaves the deceleration unshaped; give no deceleration shaper with it");
-  if (!(limits_.max_velocity > 0) || std::isnan(limits_.max_velocity))
-    detail::invalid(fmt::format("filter: max velocity must be > 0, got {}", limits_.max_velocity));
-  if (!(limits_.max_acceleration > 0) || std::isnan(limits_.max_acceleration))
-    detail::invalid(fmt::format("filter: max acceleration must be > 0, got {}", limits_.max_acceleration));
+  const DriveLimits& limits = config.limits;
+  if (!(limits.max_velocity > 0) || std::isnan(limits.max_velocity))
+    detail::invalid(fmt::format("filter: max velocity must be > 0, got {}", limits.max_velocity));
+  if (!(limits.max_acceleration > 0) || std::isnan(limits.max_acceleration))
+    detail::invalid(fmt::format("filter: max acceleration must be > 0, got {}", limits.max_acceleration));
   detail::require_range(config.max_shaper_duration_s, "filter: max shaper duration [s]", 0.0, 1e7);
   detail::require_range(config.max_command, "filter: max command", 0.0, 1e100, true);
   detail::require_range(config.jitter_window_s, "filter: jitter window [s]", 0.0, 1e4);
@@ -146,132 +213,72 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
                                 "most {} (a shorter duration or a longer sample period)",
                                 config.max_shaper_duration_s, wanted, ts_, kMaxRingEntries - 2));
   capacity_ = std::max<std::size_t>({shaper_span, static_cast<std::size_t>(wanted)});
+  std::size_t ring_size = 1;
+  while (ring_size < capacity_ + 2) ring_size *= 2;
+
+  step::isf_config& c = core_->cfg;
+  c.ts = ts_;
+  c.dual = dual_;
+  c.estop = estop_;
+  c.balanced = policy_ == ChangePolicy::kBalanced;
+  // The maneuver invariant needs a ZO pipeline to steer; the seed's literal rule stays literal.
+  c.guard = dual_ && !estop_ && c.balanced && config.guard;
+  c.max_command = config.max_command;
+  c.capacity = static_cast<std::int64_t>(capacity_);
+  c.ring_mask = static_cast<std::int64_t>(ring_size - 1);
   // The jitter window looks back in the ring: at most the capacity.
-  jitter_window_ = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / ts_)),
-                                          static_cast<std::int64_t>(capacity_));
-  ring_size_ = 1;
-  while (ring_size_ < capacity_ + 2) ring_size_ *= 2;
-  ring_mask_ = ring_size_ - 1;
-  for (Pipeline* p : {&accel_, &decel_}) {
-    p->u.assign(ring_size_, 0.0);
-    p->p.assign(ring_size_, 0.0);
-  }
-  accel_.active = shapers.accel;
-  decel_.active = shapers.decel;
+  c.jitter_window = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / ts_)),
+                                           static_cast<std::int64_t>(capacity_));
+  c.dip_return_fraction = config.dip_return_fraction;
+  c.limit_velocity = std::isfinite(limits.max_velocity);
+  c.limit_acceleration = std::isfinite(limits.max_acceleration);
+  c.clamp = limits.clamp;
+  c.max_velocity = limits.max_velocity;
+  c.max_acceleration = limits.max_acceleration;
+
+  core_->ring_size = ring_size;
+  core_->rings.assign(5 * ring_size, 0.0);
+  core_->point();
+  core_->st.accel.active = to_step(shapers.accel);
+  core_->st.decel.active = to_step(shapers.decel);
   reset();
 }
 
+OperatorFilter::OperatorFilter(const OperatorFilter& o)
+    : core_(std::make_unique<Core>(*o.core_)),
+      ts_(o.ts_),
+      dual_(o.dual_),
+      estop_(o.estop_),
+      policy_(o.policy_),
+      predict_(o.predict_),
+      capacity_(o.capacity_),
+      settled_(o.settled_),
+      slots_(o.slots_),
+      back_(o.back_),
+      front_(o.front_),
+      middle_(o.middle_),
+      busy_(o.busy_) {
+  core_->point();
+}
+
+OperatorFilter& OperatorFilter::operator=(const OperatorFilter& o) {
+  if (this != &o) *this = OperatorFilter(o);
+  return *this;
+}
+
+OperatorFilter::OperatorFilter(OperatorFilter&&) noexcept = default;
+OperatorFilter& OperatorFilter::operator=(OperatorFilter&&) noexcept = default;
+OperatorFilter::~OperatorFilter() = default;
+
 void OperatorFilter::reset() noexcept {
-  for (Pipeline* p : {&accel_, &decel_}) {
-    p->switching = false;
-    p->level = 0.0;
-    p->anchor_index = 0;  // everything before sample 0 reads 0
-    p->anchor_level = 0.0;
-  }
-  k_ = -1;
-  steady_ = 0;
+  step::isf_reset(&core_->st, &core_->cfg);
   settled_ = false;
-  last_command_ = last_output_ = position_ = position_comp_ = peak_ = excess_ = zero_sign_ = 0.0;
-  zero_since_ = 0;
-  last_clamp_ = -(std::int64_t(1) << 62);
-  prediction_status_ = Status::kOk;
-  busy_.store(pending_, std::memory_order_relaxed);
+  busy_.store(core_->st.pending, std::memory_order_relaxed);
 }
 
 bool OperatorFilter::valid_for(const DigitalShaper& s, std::size_t capacity) noexcept {
   return s.taps() >= 1 && s.taps() <= DigitalShaper::kMaxTaps && s.max_delay() <= capacity &&
          std::abs(s.gain() - 1.0) <= DigitalShaper::kGainTolerance;
-}
-
-// ---- ring access ---------------------------------------------------------------------------------
-
-namespace {
-// Ring slot of sample i: the mask is below the ring size, so the slot fits size_t also where that is
-// 32 bits (wasm32).
-std::size_t ring_index(std::int64_t i, std::uint64_t mask) noexcept {
-  return static_cast<std::size_t>(static_cast<std::uint64_t>(i) & mask);
-}
-}  // namespace
-
-double OperatorFilter::u_at(const Pipeline& p, std::int64_t i) const noexcept {
-  return i < p.anchor_index ? p.anchor_level : p.u[ring_index(i, ring_mask_)];
-}
-
-double OperatorFilter::p_at(const Pipeline& p, std::int64_t i) const noexcept {
-  return i < p.anchor_index ? static_cast<double>(i - p.anchor_index + 1) * p.anchor_level
-                            : p.p[ring_index(i, ring_mask_)];
-}
-
-double OperatorFilter::shaped(const Pipeline& p, std::int64_t k) const noexcept {
-  double y = 0.0;
-  const DigitalShaper& a = p.active;
-  if (!p.switching) {
-    for (std::size_t j = 0; j < a.taps(); ++j) y += a.amplitude(j) * u_at(p, k - a.delay(j));
-    return y;
-  }
-  // Changes up to the switch (U frozen at switch_index) finish through the retiring shaper; later
-  // changes (U minus its frozen part) go through the active one.
-  const std::int64_t ks = p.switch_index;
-  const DigitalShaper& r = p.retiring;
-  for (std::size_t j = 0; j < r.taps(); ++j) {
-    const std::int64_t i = k - r.delay(j);
-    y += r.amplitude(j) * (i >= ks ? p.u_at_switch : u_at(p, i));
-  }
-  for (std::size_t j = 0; j < a.taps(); ++j) {
-    const std::int64_t i = k - a.delay(j);
-    if (i >= ks) y += a.amplitude(j) * (u_at(p, i) - p.u_at_switch);
-  }
-  return y;
-}
-
-OperatorFilter::View OperatorFilter::view(const Pipeline& p) const noexcept {
-  return {&p.active, &p.retiring, p.switching, p.switch_index, p.u_at_switch, p.p_at_switch};
-}
-
-// The pipeline as it will be when a retune starts at the next update (start_switch at k_).
-OperatorFilter::View OperatorFilter::next_view(const Pipeline& p, const DigitalShaper* next) const noexcept {
-  return {next, &p.active, true, k_, p.level, p_at(p, k_)};
-}
-
-// sum_{m > k} (y_p[m] - U_f) when U stays at U_f after k: for a tap of delay d this is the window sum
-// of (U[i] - U_f) over i in (k - d, k], from prefix sums (differences first, for precision).
-double OperatorFilter::future_sum(const Pipeline& p, const View& v, std::int64_t k, double final_level) const noexcept {
-  const double pk = p_at(p, k);
-  double s = 0.0;
-  const DigitalShaper& a = *v.active;
-  if (!v.switching) {
-    for (std::size_t j = 0; j < a.taps(); ++j) s += a.amplitude(j) * (pk - p_at(p, k - a.delay(j)));
-    return s - a.moment() * final_level;
-  }
-  const std::int64_t ks = v.switch_index;
-  const double us = v.u_at_switch;
-  auto frozen_window = [&](std::uint32_t d) {  // sum of U[min(i, ks)] over i in (k - d, k]
-    const std::int64_t lo = k + 1 - d;
-    if (lo > ks) return d * us;
-    return (v.p_at_switch - p_at(p, lo - 1)) + static_cast<double>(k - ks) * us;
-  };
-  const DigitalShaper& r = *v.retiring;
-  for (std::size_t j = 0; j < r.taps(); ++j) {
-    const std::uint32_t d = r.delay(j);
-    s += r.amplitude(j) * (frozen_window(d) - d * us);
-  }
-  for (std::size_t j = 0; j < a.taps(); ++j) {
-    const std::uint32_t d = a.delay(j);
-    const double window = (pk - p_at(p, k - d)) - frozen_window(d);
-    s += a.amplitude(j) * (window - d * (final_level - us));
-  }
-  return s;
-}
-
-void OperatorFilter::start_switch(Pipeline& p, const DigitalShaper& next, std::int64_t k) noexcept {
-  // A switch in flight has ended before a new one starts (update() holds pending retunes), so the
-  // pipeline is the active shaper alone on U and the retiring one can be dropped.
-  p.retiring = p.active;
-  p.active = next;
-  p.switching = true;
-  p.switch_index = k;
-  p.u_at_switch = p.level;
-  p.p_at_switch = p_at(p, k);
 }
 
 // ---- retuning handoff (SPSC triple buffer) -------------------------------------------------------
@@ -283,272 +290,40 @@ Status OperatorFilter::retune(const Prepared& shapers) noexcept {
   return busy_.load(std::memory_order_relaxed) ? Status::kRetunePending : Status::kOk;
 }
 
+// The latest retune becomes the step's pending one (held until the switch in flight ends).
 void OperatorFilter::take_handoff() noexcept {
   if (!(middle_.load(std::memory_order_acquire) & kFresh)) return;
   front_ = middle_.exchange(front_, std::memory_order_acq_rel) & ~kFresh;
-  pending_shapers_ = slots_[front_];
-  pending_ = true;
-}
-
-static std::uint32_t reach(bool switching, const DigitalShaper& retiring, const DigitalShaper& active) {
-  return switching ? std::max(retiring.max_delay(), active.max_delay()) : 0;
-}
-
-bool OperatorFilter::switch_starts_next() const noexcept {
-  if (!pending_) return false;
-  for (const Pipeline* p : {&accel_, &decel_})
-    if (p->switching && k_ - p->switch_index <= static_cast<std::int64_t>(reach(true, p->retiring, p->active)))
-      return false;
-  return true;
+  step::isf_state& st = core_->st;
+  st.pending_accel = to_step(slots_[front_].accel);
+  st.pending_decel = to_step(slots_[front_].decel);
+  st.pending = true;
 }
 
 // ---- the update ----------------------------------------------------------------------------------
 
-namespace {
-double sign_of(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
-}  // namespace
-
 Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
-  Status status = Status::kOk;
-  if (!std::isfinite(command)) {
-    status |= Status::kInvalidCommand;
-    command = last_command_;
-  } else if (std::abs(command) > max_command_) {
-    status |= Status::kCommandOutOfRange;
-    command = last_command_;
-  }
   take_handoff();
-  // Switches in flight end once no tap can still see the frozen history.
-  for (Pipeline* p : {&accel_, &decel_})
-    if (p->switching && k_ - p->switch_index > static_cast<std::int64_t>(reach(true, p->retiring, p->active)))
-      p->switching = false;
-  if (pending_) {
-    if (accel_.switching || decel_.switching) {
-      status |= Status::kRetunePending;
-    } else {
-      start_switch(accel_, pending_shapers_.accel, k_);
-      if (dual_) start_switch(decel_, pending_shapers_.decel, k_);
-      pending_ = false;
-      steady_ = 0;
-    }
-  }
-  busy_.store(pending_ || accel_.switching || decel_.switching, std::memory_order_relaxed);
-
-  // Split the change between the pipelines (filter_config.hpp, ChangePolicy).
-  const double prev = last_command_;
-  double d_accel = 0.0, d_decel = 0.0;
-  if (!dual_) {
-    d_accel = command - prev;
-  } else {
-    double shrink = 0.0, grow = 0.0;  // the part of the change towards 0, and the part away from it
-    if (prev * command < 0.0) shrink = -prev, grow = command;
-    else if (std::abs(command) >= std::abs(prev)) grow = command - prev;
-    else shrink = command - prev;
-    d_accel = grow;
-    if (policy_ == ChangePolicy::kBalanced) {
-      split_balanced(prev, command, shrink, grow, d_accel, d_decel);
-    } else {
-      d_decel = shrink;
-    }
-  }
-  last_command_ = command;
-  ++k_;
-  steady_ = command == prev ? steady_ + 1 : 0;
-
-  const bool settled = steady_ > static_cast<std::int64_t>(capacity_) && !accel_.switching && !decel_.switching;
-  settled_ = settled;
-  if (settled) {
-    // Every U in reach of a tap equals the current level: re-anchor both pipelines so the levels
-    // and prefix sums cannot drift over long runs, and the output is exactly the command. The
-    // anchor moves with k, so nothing is written while the command holds.
-    accel_.level = command;
-    decel_.level = 0.0;
-    for (Pipeline* p : {&accel_, &decel_}) {
-      p->anchor_index = k_ + 1;
-      p->anchor_level = p->level;
-    }
-  } else {
-    if (estop_ && (prev * command < 0.0 || std::abs(command) < std::abs(prev))) {
-      // E-stop mode, a fall: the deceleration is unshaped, so the acceleration still in flight
-      // must not finish on top of it (a stop 0.2 s into a ZV acceleration was driven backwards at
-      // 45 % of the speed; finding 32). Drop it: the acceleration pipeline holds, from now on,
-      // the value it outputs now (a), and the fall goes straight to the command (to 0 first
-      // through a reversal, whose new direction then accelerates through the shaper). If the
-      // command is still above the output (a slow-down while accelerating), the output instead
-      // accelerates from where it is to the command. The output never passes the command.
-      const std::size_t slot = ring_index(k_, ring_mask_);
-      accel_.u[slot] = accel_.level;
-      accel_.p[slot] = p_at(accel_, k_ - 1) + accel_.level;
-      const double a = shaped(accel_, k_);
-      accel_.switching = false;  // every tap now reads a: the retiring shaper has nothing left
-      accel_.anchor_index = k_;
-      accel_.anchor_level = a;
-      const double s = sign_of(prev), held = a + decel_.level;  // the output now
-      const double to = prev * command < 0.0 ? 0.0 : command;
-      if (s * to <= s * held) {
-        decel_.level = to - a;
-        accel_.level = a + (command - to);
-      } else {
-        accel_.level = command - decel_.level;
-      }
-      excess_ = 0.0;
-      d_accel = d_decel = 0.0;
-    }
-    accel_.level += d_accel;
-    decel_.level += d_decel;
-    for (Pipeline* p : {&accel_, &decel_}) {
-      const std::size_t slot = ring_index(k_, ring_mask_);
-      p->u[slot] = p->level;
-      p->p[slot] = p_at(*p, k_ - 1) + p->level;
-    }
-  }
-
-  const double ideal = settled ? command : shaped(accel_, k_) + (dual_ ? shaped(decel_, k_) : 0.0);
-  double y = ideal;
-  const double max_step = limits_.max_acceleration * ts_;
-  if (std::abs(y - last_output_) > max_step * (1 + 1e-12)) {
-    status |= Status::kAccelerationLimit;
-    if (limits_.clamp) y = last_output_ + std::copysign(max_step, y - last_output_);
-  }
-  if (std::abs(y) > limits_.max_velocity * (1 + 1e-12)) {
-    status |= Status::kVelocityLimit;
-    if (limits_.clamp) y = std::copysign(limits_.max_velocity, y);
-  }
-  if (y != ideal) last_clamp_ = k_;
-  last_output_ = y;
-  // Neumaier-compensated position: 1e9 samples of Ts y keep ~1e-15 relative error.
-  const double step = ts_ * y;
-  const double t = position_ + step;
-  position_comp_ += std::abs(position_) >= std::abs(step) ? (position_ - t) + step : (step - t) + position_;
-  position_ = t;
-
-  out.velocity = y;
-  out.ideal_velocity = ideal;
-  out.position = position_ + position_comp_;
-  update_prediction_status(command, ideal);
-  out.predicted_stop = stop_from(command);
-  status |= prediction_status_;
-  out.status = status;
-  return status;
-}
-
-// The prediction assumes the output follows the ideal shaped command. Without clamping it does; with
-// clamping it is exact only if nothing clamps between now and the stop: flag it as an estimate when
-// something clamped within the shapers' reach, or when the release itself could clamp (bounded by the
-// sum of |amplitudes| of the shapers it enters).
-void OperatorFilter::update_prediction_status(double command, double ideal) noexcept {
-  prediction_status_ = Status::kOk;
-  if (!limits_.clamp) return;
-  const double gain = std::max(accel_.active.abs_sum(), decel_.active.abs_sum());
-  const bool recent = k_ - last_clamp_ <= static_cast<std::int64_t>(capacity_) + 1;
-  const bool release_may_clamp = std::abs(command) * gain > limits_.max_acceleration * ts_ ||
-                                 std::abs(ideal) + std::abs(command) * gain > limits_.max_velocity;
-  if (recent || release_may_clamp) prediction_status_ = Status::kPredictionEstimate;
+  step::isf_state& st = core_->st;
+  const step::isf_config& c = core_->cfg;
+  out.velocity = step::isf_step(&st, &c, command);
+  busy_.store(st.busy, std::memory_order_relaxed);
+  settled_ = st.settled;
+  out.ideal_velocity = st.last_ideal;
+  out.position = st.position + st.position_comp;
+  const std::uint32_t bits = st.status;
+  out.predicted_stop = predict_ ? step::isf_predicted_stop(&st, &c) : std::numeric_limits<double>::quiet_NaN();
+  out.status = static_cast<Status>(bits);
+  return out.status;
 }
 
 double OperatorFilter::predicted_stop() noexcept {
   take_handoff();
-  return stop_from(last_command_);
+  return step::isf_predicted_stop(&core_->st, &core_->cfg);
 }
 
-Status OperatorFilter::prediction_status() const noexcept { return prediction_status_; }
-
-// kBalanced (filter_config.hpp): the move's peak |u| P and the acceleration pipeline's excess e (its
-// level above what the move's peaks put there, along the direction of motion) decide.
-//  - A rise above P is a new acceleration: accelerate (the seed's rule).
-//  - A rise below P undoes a dip: back through the deceleration shaper the dip went through (a dip
-//    and its recovery are a pulse through one shaper: no lag, hence no bias) if the dip is younger
-//    than the jitter window and within dip_return_fraction x P; otherwise accelerate, and count it in
-//    e (a ZO shaper on a large rise would overshoot: seed IV-A).
-//  - A fall goes back through the acceleration shaper as far as e, and at least as far as the lag
-//    the acceleration pipeline still owes over the moment difference (the move's acceleration is still
-//    in flight: a stop then lands no short of "here + the unshaped stop", so a short jog never ends
-//    behind its start); the rest decelerates through the ZO shaper.
-// e and P are relative to fixed references (not sliding windows), so A stays within the jitter's
-// range of its reference: no ratchet, no drift. With no jitter e = 0 and the stop is the seed's.
-double OperatorFilter::owed_back(double s) const noexcept {
-  const bool next = switch_starts_next();
-  const View va = next ? next_view(accel_, &pending_shapers_.accel) : view(accel_);
-  const DigitalShaper& decel = next ? pending_shapers_.decel : decel_.active;
-  const double dm = va.active->moment() - decel.moment();
-  if (!(dm > 0.0)) return 0.0;
-  // Only the acceleration pipeline's lag counts: what the deceleration (ZO) pipeline has in flight
-  // is its own stop, which by design travels as far as the unshaped one.
-  return -s * future_sum(accel_, va, k_, accel_.level) / dm;
-}
-
-void OperatorFilter::split_balanced(double prev, double command, double shrink, double grow, double& d_accel,
-                                    double& d_decel) noexcept {
-  d_accel = d_decel = 0.0;
-  if (shrink != 0.0) {
-    const double s = sign_of(prev);
-    const double back = std::clamp(std::max(excess_, owed_back(s)), 0.0, std::abs(shrink));
-    excess_ = std::max(0.0, excess_ - back);
-    d_accel -= s * back;
-    d_decel += shrink + s * back;
-  }
-  // Through zero a new move starts. A move that reaches zero keeps P and e until the command
-  // leaves zero: back within the jitter window and the same way, the move resumes (a joystick
-  // chattering at its deadband edge reads 0 now and then); else a new move starts.
-  bool resume = false;
-  if (prev * command < 0.0) {
-    excess_ = peak_ = zero_sign_ = 0.0;
-  } else if (command == 0.0) {
-    if (prev != 0.0) zero_since_ = k_, zero_sign_ = sign_of(prev);
-  } else if (prev == 0.0) {
-    resume = sign_of(command) == zero_sign_ && k_ - zero_since_ <= jitter_window_;
-    if (!resume) excess_ = peak_ = 0.0;
-    zero_sign_ = 0.0;
-  }
-  if (grow != 0.0) {
-    const double s = sign_of(command);
-    const double from = std::abs(command) - std::abs(grow);  // |u| where the rise starts
-    const double above = std::max(0.0, std::abs(command) - std::max(from, peak_));
-    const double below = std::abs(grow) - above;
-    double back = 0.0;
-    if (below > 0.0) {
-      // A resumed move's rise goes through the acceleration shaper and counts in e, so the next
-      // fall goes back through it too: the chatter stays in the positive shaper (no ZO pulses of
-      // the full speed, whose negative tap drove the trolley backwards; finding 40).
-      if (!resume) {
-        const double young_dip = s * (u_at(decel_, k_ - jitter_window_) - decel_.level);
-        const double dip = excess_ + peak_ - from;  // how far D is below its level at the peak
-        back = std::clamp(std::min({young_dip, dip, dip_return_fraction_ * peak_}), 0.0, below);
-      }
-      excess_ += below - back;
-    }
-    d_accel += s * (std::abs(grow) - back);
-    d_decel += s * back;
-  }
-  peak_ = std::max(peak_, std::abs(command));
-}
-
-// Release now: the command goes to 0 at the next sample. future_sum is linear in the final level
-// with slope -moment of the shaper new changes enter, so the split of the release only moves it.
-double OperatorFilter::stop_from(double command) const noexcept {
-  const bool next = switch_starts_next();
-  const View va = next ? next_view(accel_, &pending_shapers_.accel) : view(accel_);
-  const View vd = next ? next_view(decel_, &pending_shapers_.decel) : view(decel_);
-  const double accel_future = future_sum(accel_, va, k_, accel_.level);
-  double future = accel_future;
-  double to_accel = -command, to_decel = 0.0;
-  if (dual_) {
-    future += future_sum(decel_, vd, k_, decel_.level);
-    double back = 0.0;
-    if (policy_ == ChangePolicy::kBalanced && command != 0.0) {
-      // owed_back() for the release, from the acceleration pipeline's future sum just computed (the
-      // same view, so the same value: no second pass over the taps on the real-time path).
-      const double dm = va.active->moment() - vd.active->moment();
-      const double owed = dm > 0.0 ? -sign_of(command) * accel_future / dm : 0.0;
-      back = std::clamp(std::max(excess_, owed), 0.0, std::abs(command));
-    }
-    to_accel = -sign_of(command) * back;
-    to_decel = -command - to_accel;
-  }
-  future -= va.active->moment() * to_accel + (dual_ ? vd.active->moment() * to_decel : 0.0);
-  // E-stop mode: a release drops what is in flight and stops the output at once (update()).
-  if (estop_ && command != 0.0) future = 0.0;
-  return position_ + position_comp_ + ts_ * future;
+Status OperatorFilter::prediction_status() const noexcept {
+  return static_cast<Status>(core_->st.prediction_status);
 }
 
 }  // namespace inshape

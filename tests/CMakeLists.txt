@@ -19,6 +19,7 @@ inshape_test(test_crane)
 inshape_test(test_crane_stepper)
 inshape_test(test_properties)
 inshape_test(test_operator_input)
+inshape_test(test_maneuvers)
 
 # Long runs (issue: the operator filter on real operator input): random jogging in both directions,
 # position against a reference built from the command alone. CI runs 1e7 samples; `make soak` 1e9.

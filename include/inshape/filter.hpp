@@ -25,6 +25,7 @@
 
 #include <array>
 #include <atomic>
+#include <memory>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -60,6 +61,12 @@ class INSHAPE_API OperatorFilter {
   // Throws std::invalid_argument on a bad config, also when the rings would exceed
   // kMaxRingEntries (a sample period far below the shapers' duration).
   explicit OperatorFilter(const FilterConfig& config);
+  // A copy is a snapshot (from the control thread while no retune() runs): its own rings.
+  OperatorFilter(const OperatorFilter& other);
+  OperatorFilter& operator=(const OperatorFilter& other);
+  OperatorFilter(OperatorFilter&&) noexcept;
+  OperatorFilter& operator=(OperatorFilter&&) noexcept;
+  ~OperatorFilter();
   static constexpr std::size_t kMaxRingEntries = std::size_t(1) << 20;
 
   // One sample. noexcept, allocation-free, O(taps).
@@ -101,70 +108,20 @@ class INSHAPE_API OperatorFilter {
   ChangePolicy policy() const { return policy_; }
 
  private:
-  struct Pipeline {
-    DigitalShaper active, retiring;
-    bool switching = false;
-    std::int64_t switch_index = 0;
-    double u_at_switch = 0.0, p_at_switch = 0.0;
-    double level = 0.0;  // accumulated changes U[k]
-    // Re-anchoring (long runs): for i < anchor_index, U[i] reads anchor_level and the prefix sum
-    // P[i] reads (i - anchor_index + 1) anchor_level, so that P[anchor_index - 1] = 0. Set when the
-    // pipeline has been constant longer than the capacity; keeps P small and the levels exact.
-    std::int64_t anchor_index = 0;
-    double anchor_level = 0.0;
-    std::vector<double> u, p;  // rings: U and prefix sums of U
-  };
-  // A view of a pipeline's shapers as they will be for the next change (with a virtual switch when
-  // a retune starts at the next update).
-  struct View {
-    const DigitalShaper* active;
-    const DigitalShaper* retiring;
-    bool switching;
-    std::int64_t switch_index;
-    double u_at_switch, p_at_switch;
-  };
-  double u_at(const Pipeline& p, std::int64_t i) const noexcept;
-  double p_at(const Pipeline& p, std::int64_t i) const noexcept;
-  double shaped(const Pipeline& p, std::int64_t k) const noexcept;
-  // sum_{m > k} (y_p[m] - final_level) when U stays at final_level after sample k.
-  double future_sum(const Pipeline& p, const View& v, std::int64_t k, double final_level) const noexcept;
-  View view(const Pipeline& p) const noexcept;
-  View next_view(const Pipeline& p, const DigitalShaper* next) const noexcept;
-  void start_switch(Pipeline& p, const DigitalShaper& next, std::int64_t k) noexcept;
+  // The step itself (state layout, update, split, guard, predicted stop, retune) is written once in
+  // src/step/filter_step.h and compiled here; the exported C and ST are printed from the same text.
+  struct Core;
   void take_handoff() noexcept;
-  bool switch_starts_next() const noexcept;
-  double stop_from(double command) const noexcept;  // predicted stop for the current state
-  double owed_back(double s) const noexcept;  // kBalanced: accel lag still owed / moment difference
-  void split_balanced(double prev, double command, double shrink, double grow, double& d_accel,
-                      double& d_decel) noexcept;
-  void update_prediction_status(double command, double ideal) noexcept;
   static bool valid_for(const DigitalShaper& s, std::size_t capacity) noexcept;
 
+  std::unique_ptr<Core> core_;
   double ts_;
   bool dual_;
-  bool estop_;  // dual with an unshaped (identity) deceleration: prepare() takes no decel shaper
+  bool estop_;
   ChangePolicy policy_;
-  DriveLimits limits_;
-  double max_command_;
-  double dip_return_fraction_;
-  double peak_ = 0.0;    // kBalanced: the move's largest |command|
-  double excess_ = 0.0;  // kBalanced: acceleration level above what the move's peaks put there
-  double zero_sign_ = 0.0;       // kBalanced: direction of the move that last reached 0 (0: none)
-  std::int64_t zero_since_ = 0;  // kBalanced: the sample (k_ at the split) it reached 0
+  bool predict_;
   std::size_t capacity_;
-  std::int64_t jitter_window_;  // samples
-  std::size_t ring_size_;       // a power of two > capacity + 1, so ring indices are masks
-  std::uint64_t ring_mask_;
-  Pipeline accel_, decel_;
-  std::int64_t k_ = -1;
-  std::int64_t steady_ = 0;  // samples since the command last changed
-  bool settled_ = false;     // the last update's output is the held command (settled())
-  double last_command_ = 0.0, last_output_ = 0.0;
-  double position_ = 0.0, position_comp_ = 0.0;  // Neumaier-compensated sum of Ts y
-  std::int64_t last_clamp_ = -(std::int64_t(1) << 62);  // sample of the last clamping
-  Status prediction_status_ = Status::kOk;
-  bool pending_ = false;
-  Prepared pending_shapers_;
+  bool settled_ = false;
   // SPSC triple buffer for retune(): the producer writes slots_[back], then swaps it with the
   // shared middle index (kFresh set); the consumer swaps a fresh middle with its own front.
   static constexpr unsigned kFresh = 4;

@@ -55,6 +55,15 @@ struct FilterConfig {
   // up to this fraction of the move's peak speed (the ZO shaper overshoots by ~0.82 x what it takes
   // of a rise, so this bounds that overshoot to ~0.82 x fraction x peak). 0: rises always accelerate.
   double dip_return_fraction = 0.25;
+  // kBalanced: the maneuver invariant (docs/operator-input.md): each change's split between the two
+  // shapers is moved, where needed, so that the output committed by the changes so far never takes
+  // the sign opposite to a held command, and returns after a stop by at most (max partial sum of the
+  // ZO shaper - 1) x the speed the fall started from. Off only to measure what it costs.
+  bool guard = true;
+  // update() fills FilterOutput::predicted_stop. While changes are in flight the prediction asks
+  // the guard how a release would split: O(capacity) per sample. false: update() leaves it NaN
+  // and predicted_stop() answers on demand (what a controller that reads it rarely wants).
+  bool predict = true;
   double max_shaper_duration_s = 0.0;  // capacity for retuning; 0: the given shapers' duration
   // Commands with |u| above this are rejected (Status::kCommandOutOfRange, previous command held):
   // far beyond any machine, and it keeps the accumulated levels and prefix sums finite.

@@ -16,6 +16,10 @@ enum class Status : std::uint32_t {
   kSizeMismatch = 1u << 5,        // block update with input and output of different sizes
   kCommandOutOfRange = 1u << 6,   // |command| > max_command (would overflow the state): previous held
   kPredictionEstimate = 1u << 7,  // predicted_stop is an estimate (clamping may change the real stop)
+  // The maneuver invariant's last resort (docs/operator-input.md): no split of the changes could keep
+  // the output on the held command's side (a re-engage smaller than a stop's return still in
+  // flight), so the output was held at 0 (or at the stop's return bound) instead of the shaped value.
+  kDirectionHeld = 1u << 8,
 };
 constexpr Status operator|(Status a, Status b) { return Status(std::uint32_t(a) | std::uint32_t(b)); }
 constexpr Status& operator|=(Status& a, Status b) { return a = a | b; }

@@ -1,0 +1,116 @@
+/* filter_state.h - the state of inshape's real-time operator filter step, written once.
+ *
+ * This file and filter_step.h are THE description of the real-time step (seed Section IV-A: each
+ * change of the operator's command goes through the acceleration shaper or the Zero Overtravel
+ * deceleration shaper). Three programs are produced from them and nowhere else:
+ *   - the native C++ OperatorFilter (src/filter.cpp compiles them as C++, with run-time sizes);
+ *   - `inshape export --format c`: this text, printed as C99 with isf_ renamed NAME_ and the
+ *     configuration as constants (src/export/print_c.cpp only adds the tables and the API shell);
+ *   - `inshape export --format st`: their translation to IEC 61131-3 Structured Text, made at build
+ *     time by scripts/step_to_st.py (src/export/print_st.cpp adds the declarations and the block's
+ *     interface).
+ * They are written in a small C subset the translator accepts (scripts/step_to_st.py states it):
+ * every name a program refers to is declared here, booleans are bool, integer types are int64_t
+ * (sample indices), int32_t (delays, tap counts, ring slots) and uint32_t (status bits), and every
+ * conversion between types is one of the ISF_* macros below.
+ *
+ * The embedding program defines before including this file:
+ *   ISF_MAX_TAPS          taps a shaper slot holds;
+ *   ISF_RING(name)        the declaration of a ring of doubles (a pointer natively, an array of
+ *                         NAME_RING in the export).
+ */
+#ifndef ISF_FILTER_STATE_H
+#define ISF_FILTER_STATE_H
+
+/* A shaper on the sample grid (inshape::DigitalShaper): taps in any order. */
+typedef struct isf_shaper {
+  int32_t taps;
+  double amp[ISF_MAX_TAPS];
+  int32_t delay[ISF_MAX_TAPS]; /* samples */
+  double moment;               /* sum amp * delay [samples], in tap order */
+  double abs_sum;              /* sum |amp|: bound on the gain to any change (clamping prediction) */
+  double pmax;                 /* largest partial sum in delay order (ZO shapers: > 1) */
+  double pmin;                 /* smallest partial sum (0 before a first tap later than 0) */
+  int32_t max_delay;
+  /* The step response as steps: at step_delay[i] (increasing) the partial sum becomes step_sum[i]. */
+  int32_t steps;
+  int32_t step_delay[ISF_MAX_TAPS];
+  double step_sum[ISF_MAX_TAPS];
+} isf_shaper;
+
+/* One pipeline: the accumulated changes U[k] it received, shaped by its shaper. While a retune is
+ * in flight (switching), changes up to switch_index finish through the retiring shaper. */
+typedef struct isf_pipe {
+  isf_shaper active;
+  isf_shaper retiring;
+  bool switching;
+  int64_t switch_index;
+  double u_at_switch;
+  double p_at_switch;
+  double level;         /* U[k] */
+  int64_t anchor_index; /* U[i] = anchor_level for i < anchor_index (re-anchoring when settled) */
+  double anchor_level;
+  ISF_RING(u);          /* ring: U */
+  ISF_RING(p);          /* ring: prefix sums of U */
+} isf_pipe;
+
+/* The configuration, fixed when the filter is built (constants in an export). */
+typedef struct isf_config {
+  double ts;                   /* sample period [s] */
+  bool dual;                   /* two pipelines: acceleration and deceleration shapers */
+  bool estop;                  /* dual with an unshaped deceleration */
+  bool balanced;               /* ChangePolicy::kBalanced (else the seed's literal rule) */
+  bool guard;                  /* the maneuver invariant (balanced, dual, not E-stop) */
+  double max_command;          /* |command| above it is refused */
+  int64_t capacity;            /* samples: the longest delay any shaper may have */
+  int64_t ring_mask;           /* ring length - 1 (a power of two) */
+  int64_t jitter_window;       /* samples */
+  double dip_return_fraction;
+  bool limit_velocity;         /* drive limits: check (and with clamp, clamp) */
+  bool limit_acceleration;
+  bool clamp;
+  double max_velocity;
+  double max_acceleration;
+} isf_config;
+
+typedef struct isf_state {
+  isf_pipe accel;
+  isf_pipe decel;
+  int64_t k;      /* sample index of the last step */
+  int64_t steady; /* samples since the command last changed */
+  bool settled;   /* the last output is the held command, and stays so while it holds */
+  double last_command;
+  double last_output;
+  double last_ideal;    /* the shaped command before the drive limits */
+  double position;      /* Neumaier-compensated sum of Ts y */
+  double position_comp;
+  double peak;          /* balanced: the move's largest |command| */
+  double excess;        /* balanced: acceleration level above what the move's peaks put there */
+  double zero_sign;     /* balanced: direction of the move that last reached 0 (0: none) */
+  int64_t zero_since;   /* balanced: the sample it reached 0 */
+  double fall_from;     /* guard: |command| where the current run of falls started */
+  int64_t reversed_at;  /* guard: the sample of the last reversal of the command */
+  double last_sign;     /* guard: the sign of the last nonzero command */
+  int64_t zero_at;      /* guard: the sample the command last reached 0 */
+  double return_bound;  /* guard: how far the output may return after the last stop */
+  /* The guard's view of the future (config guard only): with the command held, the output at sample
+     m in [k, k + capacity] will be fut_level + fut[m]; beyond, fut_level. */
+  ISF_RING(fut);
+  double fut_level;
+  double lb;            /* guard: lb_sign x that future output is >= lb everywhere */
+  double lb_sign;       /* 0: no bound known */
+  double guard_lo;      /* guard: the interval of the ZO share being narrowed */
+  double guard_hi;
+  bool guard_feasible;
+  double d_accel;       /* the split of the current change */
+  double d_decel;
+  int64_t last_clamp;   /* sample of the last clamping */
+  uint32_t prediction_status;
+  uint32_t status;
+  bool pending;         /* a retune waits for the switch in flight to end */
+  bool busy;            /* a switch is in flight or pending */
+  isf_shaper pending_accel;
+  isf_shaper pending_decel;
+} isf_state;
+
+#endif /* ISF_FILTER_STATE_H */

@@ -1,0 +1,137 @@
+// The maneuver campaign (issue 21): random sequences of what an operator does -- accelerate, hold,
+// slow to creep, creep, stop, pause, re-engage, reverse, tap, chatter, E-stop; stepped and ramped,
+// quantized or not -- over random modes, sample periods, shaper pairs and both directions, through
+// the default (balanced) dual filter. Asserted for every sequence: the maneuver invariant
+// (tests/maneuvers.hpp: no output against a held command, the stop return bounded by the ZO
+// shaper's own factor of the speed the fall started from, no move ending behind its start), the
+// output exactly 0 at rest, the predicted stop exact at random instants, and the residual vibration
+// no more than the digitized shapers' own. INSHAPE_MANEUVERS sets the count (CI: 1e5; make soak:
+// 1e7, tests/soak_filter.cpp runs the same check).
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "inshape/families.hpp"
+#include "inshape/filter.hpp"
+#include "inshape/named_designs.hpp"
+#include "maneuvers.hpp"
+
+using inshape::traces::residual_swing;
+
+using namespace inshape;
+
+namespace {
+
+struct Pair {
+  Mode mode;
+  std::string name;
+  Shaper accel, decel;
+};
+
+// A fixed set of modes (cable lengths 2-20 m) x shaper pairs, designed once.
+const std::vector<Pair>& pairs() {
+  static const std::vector<Pair> all = [] {
+    std::vector<Pair> p;
+    for (double length : {2.0, 3.5, 5.0, 8.0, 12.0, 20.0}) {
+      const Mode m = Mode::from_cable_length(length);
+      const Shaper si_zo = design_si_zo(m, 0.1).shaper;
+      p.push_back({m, "zv/zv-zo", zv(m), zv_zo(m)});
+      p.push_back({m, "zvd/zv-zo", zvd(m), zv_zo(m)});
+      p.push_back({m, "ei/si-zo", ei(m), si_zo});
+      p.push_back({m, "zv/si-zo", zv(m), si_zo});
+    }
+    return p;
+  }();
+  return all;
+}
+
+// The residual of a digitized shaper's unit step at the mode (what the filter can at best leave).
+double own_residual(const DigitalShaper& d, const Mode& m, double ts) {
+  std::vector<double> y(d.max_delay() + 1, 0.0);
+  for (std::size_t n = 0; n < y.size(); ++n)
+    for (std::size_t j = 0; j < d.taps(); ++j) y[n] += d.delay(j) <= n ? d.amplitude(j) : 0.0;
+  return residual_swing(y, m, ts);
+}
+
+std::size_t campaign_size() {
+  const char* e = std::getenv("INSHAPE_MANEUVERS");
+  return e ? static_cast<std::size_t>(std::atof(e)) : 100000;
+}
+
+}  // namespace
+
+TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
+  const std::size_t count = campaign_size();
+  inshape_test::Random r(2026);
+  const double periods[] = {0.005, 0.01, 0.02};
+  double worst = 0.0, worst_stop = 0.0, worst_residual = 0.0;
+  std::size_t predictions = 0, broken[4] = {0, 0, 0, 0};
+  int shown = 0;
+  bool dumped = false;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Pair& p = pairs()[static_cast<std::size_t>(r.integer(0, static_cast<int>(pairs().size()) - 1))];
+    const double ts = periods[r.integer(0, 2)];
+    FilterConfig cfg;
+    cfg.sample_period = ts;
+    cfg.mode = p.mode;
+    cfg.accel_shaper = p.accel;
+    cfg.decel_shaper = p.decel;
+    cfg.predict = false;
+    OperatorFilter f(cfg);
+    const std::size_t cap = f.capacity_samples();
+    const DigitalShaper da = DigitalShaper::from(p.accel, ts, p.mode), dd = DigitalShaper::from(p.decel, ts, p.mode);
+    const double rho = dd.max_partial_sum() - 1.0;
+    const maneuvers::Sequence q = maneuvers::generate(r, ts, 2 * cap + 4);
+    std::vector<double> y(q.u.size()), x(q.u.size());
+    // Release at a few random instants: the copy's rest position is the prediction, to 1e-9.
+    const std::size_t probes[3] = {static_cast<std::size_t>(r.integer(0, static_cast<int>(q.u.size()) - 1)),
+                                   static_cast<std::size_t>(r.integer(0, static_cast<int>(q.u.size()) - 1)),
+                                   static_cast<std::size_t>(r.integer(0, static_cast<int>(q.u.size()) - 1))};
+    FilterOutput o;
+    double variation = 0.0, prev = 0.0;
+    for (std::size_t k = 0; k < q.u.size(); ++k) {
+      f.update(q.u[k], o);
+      y[k] = o.velocity;
+      x[k] = o.position;
+      variation += std::abs(q.u[k] - prev);
+      prev = q.u[k];
+      if (k == probes[0] || k == probes[1] || k == probes[2]) {
+        OperatorFilter released = f;
+        const double predicted = released.predicted_stop();
+        FilterOutput z;
+        for (std::size_t n = 0; n < 2 * cap + 4; ++n) released.update(0.0, z);
+        const double err = std::abs(z.position - predicted) / std::max(1.0, std::abs(predicted));
+        worst_stop = std::max(worst_stop, err);
+        ASSERT_LT(err, 1e-9) << "sequence " << i << " (" << p.name << ", " << p.mode.frequency_hz() << " Hz, Ts " << ts
+                             << "): predicted " << predicted << ", stopped at " << z.position << "; " << q.log;
+        ++predictions;
+      }
+    }
+    const maneuvers::Violation v = maneuvers::check(q.u, y, x, cap, rho);
+    worst = std::max(worst, v.worst);
+    if (v.worst > 1e-9) ++broken[v.kind];
+    if (v.worst > 0.3 && !dumped && std::getenv("INSHAPE_MANEUVERS_DUMP") && (dumped = true)) {
+      FILE* fp = std::fopen(std::getenv("INSHAPE_MANEUVERS_DUMP"), "w");
+      std::fprintf(fp, "%s %.17g %.17g %zu\n", p.name.c_str(), p.mode.frequency_hz(), ts, v.at);
+      for (double c : q.u) std::fprintf(fp, "%.17g\n", c);
+      std::fclose(fp);
+    }
+    if (v.worst > 1e-9 && ++shown <= 8) ADD_FAILURE() << "sequence " << i << " (" << p.name << ", " << p.mode.frequency_hz() << " Hz, Ts " << ts
+                             << "): rule " << v.kind << " broken by " << v.worst << " x the top speed at sample "
+                             << v.at << " (u " << q.u[v.at] << ", y " << y[v.at] << "); " << q.log;
+    ASSERT_EQ(y.back(), 0.0) << "sequence " << i << ": not exactly at rest; " << q.log;
+    // Every part of every change went through a zero-vibration shaper: the residual is at most the
+    // digitized shapers' own, per unit of change, twice (a change may be split in two parts).
+    const double bound = 2.0 * std::max(own_residual(da, p.mode, ts), own_residual(dd, p.mode, ts)) * variation;
+    const double res = residual_swing(y, p.mode, ts);
+    worst_residual = std::max(worst_residual, res / std::max(variation, 1e-12));
+    ASSERT_LE(res, bound + 1e-12 * variation) << "sequence " << i << "; " << q.log;
+  }
+  EXPECT_EQ(broken[1] + broken[2] + broken[3], 0u) << "rule 1: " << broken[1] << ", rule 2: " << broken[2]
+                                                   << ", rule 3: " << broken[3];
+  std::printf("%zu sequences: worst invariant violation %.3g (<= 0 holds), %zu predicted stops exact to %.3g, "
+              "residual <= %.3g x the command's total variation\n",
+              count, worst, predictions, worst_stop, worst_residual);
+}
