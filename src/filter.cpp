@@ -230,6 +230,7 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   c.jitter_window = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / ts_)),
                                            static_cast<std::int64_t>(capacity_));
   c.dip_return_fraction = config.dip_return_fraction;
+  c.reserve = config.guard_reserve;
   c.limit_velocity = std::isfinite(limits.max_velocity);
   c.limit_acceleration = std::isfinite(limits.max_acceleration);
   c.clamp = limits.clamp;
@@ -311,9 +312,9 @@ Status OperatorFilter::update(double command, FilterOutput& out) noexcept {
   settled_ = st.settled;
   out.ideal_velocity = st.last_ideal;
   out.position = st.position + st.position_comp;
-  const std::uint32_t bits = st.status;
   out.predicted_stop = predict_ ? step::isf_predicted_stop(&st, &c) : std::numeric_limits<double>::quiet_NaN();
-  out.status = static_cast<Status>(bits);
+  // The prediction may flag itself an estimate (a release the guard cannot split within its bound).
+  out.status = static_cast<Status>(st.status | st.prediction_status);
   return out.status;
 }
 

@@ -116,8 +116,10 @@ inline Sequence generate(inshape_test::Random& r, double ts, std::size_t tail) {
 //  (1) while the command holds sign s, s y >= 0, except for `capacity` samples after the command
 //      reversed, directly or through 0 (the old direction's motion still being brought to rest);
 //  (2) while the command is 0 after a move in direction s, s y >= -rho x (the |command| where the
-//      current run of falls started: a rise or a reversal starts a run at the new |command|, a fall
-//      after a hold longer than the capacity starts one at the held |command|);
+//      current run of falls started: a rise or a reversal starts a run at the new |command| -- a
+//      re-engage within a capacity of a stop keeps the larger of the two, that stop's return may
+//      still be in flight --, a fall after a hold longer than the capacity starts one at the held
+//      |command|);
 //  (3) a move (rest to rest, no reversal) never ends behind its start.
 // Returns the worst violation relative to the sequence's largest |command| (<= 0: holds).
 struct Violation {
@@ -136,17 +138,21 @@ inline Violation check(const std::vector<double>& u, const std::vector<double>& 
     if (v > out.worst) out.worst = v, out.at = k, out.kind = kind;
   };
   double prev = 0.0, side = 0.0, fall_from = 0.0, move_start = 0.0, last_sign = 0.0;
-  std::int64_t reversed = -(std::int64_t(1) << 40), steady = 0, rest = 0;
+  std::int64_t reversed = -(std::int64_t(1) << 40), zero_at = -(std::int64_t(1) << 40), steady = 0, rest = 0;
   bool reversed_in_move = false;
   for (std::size_t k = 0; k < u.size(); ++k) {
     const double c = u[k];
     const double pos_before = k ? x[k - 1] : 0.0;
     // A reversal: the command's sign differs from the last nonzero one (directly or through 0).
     if (c * last_sign < 0.0) reversed = static_cast<std::int64_t>(k), reversed_in_move = true;
-    if (c != 0.0) last_sign = c > 0 ? 1.0 : -1.0;
-    if (prev * c < 0.0 || std::abs(c) > std::abs(prev)) fall_from = std::abs(c);
+    if (prev * c < 0.0 || c * last_sign < 0.0) fall_from = std::abs(c);
+    else if (std::abs(c) > std::abs(prev))  // a re-engage within a capacity of a stop keeps its bound
+      fall_from = prev == 0.0 && static_cast<std::int64_t>(k) - zero_at <= static_cast<std::int64_t>(capacity)
+                      ? std::max(fall_from, std::abs(c)) : std::abs(c);
     else if (std::abs(c) < std::abs(prev) && steady > static_cast<std::int64_t>(capacity)) fall_from = std::abs(prev);
     steady = c == prev ? steady + 1 : 0;
+    if (c != 0.0) last_sign = c > 0 ? 1.0 : -1.0;
+    else if (prev != 0.0) zero_at = static_cast<std::int64_t>(k);
     if (c != 0.0) {
       if (rest > static_cast<std::int64_t>(capacity)) move_start = pos_before, reversed_in_move = false;
       rest = 0;

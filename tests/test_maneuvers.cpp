@@ -9,6 +9,7 @@
 // 1e7, tests/soak_filter.cpp runs the same check).
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -67,7 +68,9 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
   inshape_test::Random r(2026);
   const double periods[] = {0.005, 0.01, 0.02};
   double worst = 0.0, worst_stop = 0.0, worst_residual = 0.0;
-  std::size_t predictions = 0, broken[4] = {0, 0, 0, 0};
+  std::size_t held_at_zero = 0, held_moving = 0;
+  std::vector<double> held_residuals;
+  std::size_t predictions = 0, estimates = 0, held_sequences = 0, broken[4] = {0, 0, 0, 0};
   int shown = 0;
   bool dumped = false;
   for (std::size_t i = 0; i < count; ++i) {
@@ -90,6 +93,7 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
                                    static_cast<std::size_t>(r.integer(0, static_cast<int>(q.u.size()) - 1)),
                                    static_cast<std::size_t>(r.integer(0, static_cast<int>(q.u.size()) - 1))};
     FilterOutput o;
+    bool held = false;
     double variation = 0.0, prev = 0.0;
     for (std::size_t k = 0; k < q.u.size(); ++k) {
       f.update(q.u[k], o);
@@ -97,13 +101,36 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
       x[k] = o.position;
       variation += std::abs(q.u[k] - prev);
       prev = q.u[k];
+      if (has(o.status, Status::kDirectionHeld)) {
+        if (!held) ++(q.u[k] == 0.0 ? held_at_zero : held_moving);
+        if (!held && q.u[k] != 0.0 && held_moving == 1 && std::getenv("INSHAPE_MANEUVERS_DUMP")) {
+          FILE* fp = std::fopen(std::getenv("INSHAPE_MANEUVERS_DUMP"), "w");
+          std::fprintf(fp, "%s %.17g %.17g %zu\n", p.name.c_str(), p.mode.frequency_hz(), ts, k);
+          for (double c : q.u) std::fprintf(fp, "%.17g\n", c);
+          std::fclose(fp);
+        }
+        if (!held && q.u[k] != 0.0 && held_moving <= 6 && std::getenv("INSHAPE_MANEUVERS_HOLDS"))
+          std::printf("hold at %zu (u %.4f, ideal %.4f) %s %.4g Hz Ts %g: %s\n", k, q.u[k], o.ideal_velocity,
+                      p.name.c_str(), p.mode.frequency_hz(), ts, q.log.c_str());
+        held = true;
+      }
       if (k == probes[0] || k == probes[1] || k == probes[2]) {
         OperatorFilter released = f;
         const double predicted = released.predicted_stop();
+        if (has(released.prediction_status(), Status::kPredictionEstimate)) {
+          ++estimates;
+          continue;
+        }
         FilterOutput z;
         for (std::size_t n = 0; n < 2 * cap + 4; ++n) released.update(0.0, z);
         const double err = std::abs(z.position - predicted) / std::max(1.0, std::abs(predicted));
         worst_stop = std::max(worst_stop, err);
+        if (err >= 1e-9 && std::getenv("INSHAPE_MANEUVERS_DUMP")) {
+          FILE* fp = std::fopen(std::getenv("INSHAPE_MANEUVERS_DUMP"), "w");
+          std::fprintf(fp, "%s %.17g %.17g %zu\n", p.name.c_str(), p.mode.frequency_hz(), ts, k);
+          for (double c : q.u) std::fprintf(fp, "%.17g\n", c);
+          std::fclose(fp);
+        }
         ASSERT_LT(err, 1e-9) << "sequence " << i << " (" << p.name << ", " << p.mode.frequency_hz() << " Hz, Ts " << ts
                              << "): predicted " << predicted << ", stopped at " << z.position << "; " << q.log;
         ++predictions;
@@ -124,14 +151,29 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
     ASSERT_EQ(y.back(), 0.0) << "sequence " << i << ": not exactly at rest; " << q.log;
     // Every part of every change went through a zero-vibration shaper: the residual is at most the
     // digitized shapers' own, per unit of change, twice (a change may be split in two parts).
+    if (held) {
+      // The hold is unshaped: measure what it leaves against the unshaped command's own residual.
+      ++held_sequences;
+      const double unshaped = residual_swing(q.u, p.mode, ts);
+      held_residuals.push_back(residual_swing(y, p.mode, ts) / std::max(unshaped, 1e-3 * variation));
+      continue;
+    }
     const double bound = 2.0 * std::max(own_residual(da, p.mode, ts), own_residual(dd, p.mode, ts)) * variation;
     const double res = residual_swing(y, p.mode, ts);
     worst_residual = std::max(worst_residual, res / std::max(variation, 1e-12));
     ASSERT_LE(res, bound + 1e-12 * variation) << "sequence " << i << "; " << q.log;
   }
+  std::printf("first hold with the command at 0: %zu, moving: %zu\n", held_at_zero, held_moving);
+  if (!held_residuals.empty()) {
+    std::sort(held_residuals.begin(), held_residuals.end());
+    std::printf("held sequences' residual / the unshaped command's: median %.3g, 95th %.3g, worst %.3g\n",
+                held_residuals[held_residuals.size() / 2], held_residuals[held_residuals.size() * 95 / 100],
+                held_residuals.back());
+  }
   EXPECT_EQ(broken[1] + broken[2] + broken[3], 0u) << "rule 1: " << broken[1] << ", rule 2: " << broken[2]
                                                    << ", rule 3: " << broken[3];
-  std::printf("%zu sequences: worst invariant violation %.3g (<= 0 holds), %zu predicted stops exact to %.3g, "
-              "residual <= %.3g x the command's total variation\n",
-              count, worst, predictions, worst_stop, worst_residual);
+  std::printf("%zu sequences: worst invariant violation %.3g (<= 0 holds); %zu with the output held (the last "
+              "resort); %zu predicted stops exact to %.3g (%zu flagged estimates); otherwise residual <= %.3g x the "
+              "command's total variation\n",
+              count, worst, held_sequences, predictions, worst_stop, estimates, worst_residual);
 }

@@ -66,6 +66,7 @@ typedef struct isf_config {
   int64_t ring_mask;           /* ring length - 1 (a power of two) */
   int64_t jitter_window;       /* samples */
   double dip_return_fraction;
+  double reserve;              /* guard: a slow-down's committed future stays >= reserve x |command| */
   bool limit_velocity;         /* drive limits: check (and with clamp, clamp) */
   bool limit_acceleration;
   bool clamp;
@@ -104,7 +105,8 @@ typedef struct isf_state {
   bool guard_feasible;
   double d_accel;       /* the split of the current change */
   double d_decel;
-  int64_t last_clamp;   /* sample of the last clamping */
+  int64_t last_clamp;   /* sample of the last clamping (drive limits or the guard's hold) */
+  int64_t held_until;   /* guard: the output may be held up to this sample (an infeasible change) */
   uint32_t prediction_status;
   uint32_t status;
   bool pending;         /* a retune waits for the switch in flight to end */

@@ -361,6 +361,9 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   double r = 0.0;
   double out = 0.0;
   double low = 0.0;
+  double ext = 0.0;
+  double blo = 0.0;
+  double bhi = 0.0;
   int64_t n = 0;
   int64_t nlo = 0;
   int64_t reach = 0;
@@ -370,6 +373,7 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   bool feasible = true;
   delta = command - prev;
   out = x;
+  s->guard_feasible = true;
   if (command != 0.0) {
     sg = isf_sign(command);
   } else {
@@ -399,6 +403,19 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
       }
       lo = isf_min(0.0, delta);
       hi = isf_max(0.0, delta);
+      /* A rise may also undo what the ZO pipeline still holds of earlier stops (a re-engage while a
+         stop's return is in flight: an up through the shaper its down went through cancels that
+         return, and the acceleration pipeline takes the difference). */
+      if (command != 0.0 && sg * delta > 0.0) {
+        ext = isf_max(0.0, -sg * s->decel.level);
+        if (sg > 0.0) {
+          hi = hi + ext;
+        } else {
+          lo = lo - ext;
+        }
+      }
+      blo = lo;
+      bhi = hi;
       /* Pass 0 narrows [lo, hi]; pass 1 (committing) records the bound for the split chosen. */
       for (pass = 0; pass < 2; ++pass) {
         if (pass == 0 || commit) {
@@ -442,15 +459,21 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
           if (feasible && lo <= hi) {
             out = isf_clamp(x, lo, hi);
           } else {
+            s->guard_feasible = false;
             /* No split keeps every future sample within the bound (a re-engage smaller than a return
                still in flight): the middle of the two binding sides. */
-            out = isf_clamp(0.5 * (lo + hi), isf_min(0.0, delta), isf_max(0.0, delta));
+            out = isf_clamp(0.5 * (lo + hi), blo, bhi);
           }
         }
       }
       if (commit) {
         s->lb = low;
         s->lb_sign = sg;
+        if (!s->guard_feasible) {
+          /* The committed future breaks the bound somewhere before k + reach: the output may be held
+             until then, so a predicted stop is an estimate. */
+          s->held_until = k + reach;
+        }
       }
 #ifdef ISF_TRACE
       ISF_TRACE(k, prev, command, x, lo, hi, feasible, out, low, nlo, reach);
@@ -579,6 +602,7 @@ static void isf_reset(isf_state *s, const isf_config *c) {
   s->lb = 0.0;
   s->lb_sign = 0.0;
   s->last_clamp = -(ISF_L(1) << 62);
+  s->held_until = -(ISF_L(1) << 62);
   s->prediction_status = 0u;
   s->status = 0u;
   s->busy = s->pending;
@@ -624,7 +648,7 @@ static void isf_prediction_flag(isf_state *s, const isf_config *c, double comman
   bool recent = false;
   bool may = false;
   s->prediction_status = 0u;
-  recent = s->k - s->last_clamp <= c->capacity + 1;
+  recent = s->k - s->last_clamp <= c->capacity + 1 || s->k <= s->held_until;
   if (c->clamp) {
     gain = isf_max(s->accel.active.abs_sum, s->decel.active.abs_sum);
     may = fabs(command) * gain > c->max_acceleration * c->ts ||
@@ -649,6 +673,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   double t = 0.0;
   double allow = 0.0;
   double x = 0.0;
+  double tol = 0.0;
   bool settled = false;
   bool start = false;
   /* NaN/inf (x - x is NaN for both; portable where isfinite() is not) or out of range: hold. */
@@ -726,6 +751,12 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
     if (command == 0.0) {
       allow = s->return_bound;
     }
+    if (command != 0.0 && fabs(command) < fabs(prev) && prev * command > 0.0) {
+      /* A slow-down keeps a reserve: the committed future stays above reserve x the new command, so
+         that a further slow-down (through the acceleration shaper, at most its own size) stays on
+         the command's side too. */
+      allow = -c->reserve * fabs(command);
+    }
     x = isf_guard(s, c, s->k + 1, prev, command, s->d_decel, allow, true);
     if (x != s->d_decel) {
       /* A rise moved into the ZO pipeline is not acceleration the next fall must return through the
@@ -787,12 +818,15 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
      side (isf_guard found no feasible share), the output is held at the bound instead. */
   y = ideal;
   if (c->guard && s->k - s->reversed_at > c->capacity) {
+    /* The guard works on its own sum of the committed future; the output's sum of the same taps
+       differs by rounding: below 1e-9 of the move's speed a crossing is rounding, not motion. */
+    tol = 1e-9 * s->fall_from;
     if (command != 0.0) {
-      if (isf_sign(command) * y < 0.0) {
+      if (isf_sign(command) * y < -tol) {
         y = 0.0;
         status |= ISF_STATUS_DIRECTION_HELD;
       }
-    } else if (s->last_sign * y < -s->return_bound) {
+    } else if (s->last_sign * y < -s->return_bound - tol) {
       y = -s->last_sign * s->return_bound;
       status |= ISF_STATUS_DIRECTION_HELD;
     }
@@ -897,6 +931,10 @@ static double isf_predicted_stop(isf_state *s, const isf_config *c) {
       ff = isf_fall_from(s, c, command, 0.0);
       allow = (s->decel.active.pmax - 1.0) * ff;
       x = isf_guard(s, c, s->k + 1, command, 0.0, to_decel, allow, false);
+      if (!s->guard_feasible) {
+        /* The release could not be split within the bound: the output would be held (isf_step). */
+        s->prediction_status = s->prediction_status | ISF_STATUS_PREDICTION_ESTIMATE;
+      }
       if (x != to_decel) {
         to_decel = x;
         to_accel = -command - x;
