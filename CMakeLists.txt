@@ -107,8 +107,26 @@ target_link_libraries(inshape_io PUBLIC inshape_core inshape_design PRIVATE $<BU
 # The C API (inshape.h) is in core; the umbrella gives it the whole shaper vocabulary
 # (src/c_api_vocabulary.cpp) and holds the filter exporters (filter_export.hpp): they name shapers
 # by spec string, which needs the whole vocabulary.
+# The exporters print the real-time step's own text (src/step/): embedded at build time, and
+# translated to Structured Text by scripts/step_to_st.py (Debian's python3, no packages).
+set(INSHAPE_STEP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/step/filter_state.h ${CMAKE_CURRENT_SOURCE_DIR}/src/step/filter_step.h)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/step_text.inc
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/step_text.inc
+          -DSTATE=${CMAKE_CURRENT_SOURCE_DIR}/src/step/filter_state.h -DSTEP=${CMAKE_CURRENT_SOURCE_DIR}/src/step/filter_step.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_step.cmake
+  DEPENDS ${INSHAPE_STEP_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_step.cmake VERBATIM)
+if(Python_EXECUTABLE AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE ${Python_EXECUTABLE})
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/step_st.inc
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/step_to_st.py ${INSHAPE_STEP_SOURCES}
+          -o ${CMAKE_CURRENT_BINARY_DIR}/generated/step_st.inc
+  DEPENDS ${INSHAPE_STEP_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/step_to_st.py VERBATIM)
 inshape_library(inshape inshape src/spec.cpp src/c_api_vocabulary.cpp src/export/describe.cpp src/export/print_c.cpp
-                src/export/print_st.cpp src/export/print_json.cpp src/export/shaper_names.cpp)
+                src/export/print_st.cpp src/export/print_json.cpp src/export/shaper_names.cpp
+                ${CMAKE_CURRENT_BINARY_DIR}/generated/step_text.inc ${CMAKE_CURRENT_BINARY_DIR}/generated/step_st.inc)
+target_include_directories(inshape PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(inshape PUBLIC inshape_core inshape_design inshape_sim inshape_io
                       PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Eigen3::Eigen>)
 

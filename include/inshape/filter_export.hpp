@@ -94,7 +94,23 @@ struct FilterDescription {
   // Drive limits (clamping), as the C++ filter's DriveLimits.
   DriveLimits limits;
   double clamp_gain = 1.0;  // max(sum |A| accel, sum |A| decel) as the C++ filter bounds a release
+  bool guard = false;        // the maneuver invariant (FilterConfig::guard, balanced dual only)
+  double guard_reserve = 0;  // FilterConfig::guard_reserve
+  OperatorFilter::Prepared shapers;  // the digitized shapers the filter starts with
+  // Hoisting: the grid of values (of the range's kind, increasing) the export retunes to, nearest in
+  // ratio, and the shapers prepared for each (hoist_tables[i] for hoist_grid[i]).
+  std::vector<double> hoist_grid;
+  std::vector<OperatorFilter::Prepared> hoist_tables;
 };
+
+// The hoisting export's grid: values of the range's kind from min to max, neighbours in a ratio of at
+// most kHoistGridRatio in frequency (a retune is then off by at most half of that, ~0.5 %). A retune
+// copies the nearest point's precomputed shapers: a bounded, cycle-sized cost on a controller.
+inline constexpr double kHoistGridRatio = 1.01;
+std::vector<double> hoist_grid(const HoistRange& range);
+// The grid point a retune to `value` (of the range's kind) takes: the nearest in ratio, as the
+// exported NAME_set_* find it (a binary search over the geometric midpoints of neighbours).
+std::size_t hoist_grid_index(const std::vector<double>& grid, double value);
 
 // The configuration the C++ OperatorFilter needs to behave as the hoisting export: config with
 // max_shaper_duration_s set to the longest shaper at the range's lowest frequency (throws unless

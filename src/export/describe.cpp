@@ -108,7 +108,7 @@ TestBench make_bench(const FilterConfig& config, const FilterDescription& d) {
   for (const auto& s : b.segments)
     for (std::int64_t i = 0; i < s.samples; ++i, ++k) {
       while (next_retune < b.retunes.size() && b.retunes[next_retune].sample == k)
-        f.retune(hoisting_prepare(f, config, d.hoist.frequency_of(b.retunes[next_retune++].value)));
+        f.retune(d.hoist_tables[hoist_grid_index(d.hoist_grid, b.retunes[next_retune++].value)]);
       f.update(bench_command(s, k), o);
       if (k % every == every - 1 || k + 1 == b.samples) {
         b.check_sample.push_back(k);
@@ -145,6 +145,30 @@ FilterDescription describe_hoisting_filter(const FilterConfig& config, const Hoi
   if (config.max_shaper_duration_s != 0.0)
     throw std::invalid_argument("export: the retune capacity is set by the hoisting range; leave max_shaper_duration_s 0");
   return describe(config, &range, name, accel_label, decel_label);
+}
+
+std::vector<double> hoist_grid(const HoistRange& range) {
+  // In cable length the frequency goes as L^-1/2: the same frequency ratio is its square.
+  const double ratio = range.by_cable_length ? kHoistGridRatio * kHoistGridRatio : kHoistGridRatio;
+  const std::size_t n =
+      range.max > range.min ? static_cast<std::size_t>(std::ceil(std::log(range.max / range.min) / std::log(ratio))) + 1 : 1;
+  std::vector<double> g;
+  for (std::size_t i = 0; i < n; ++i)
+    g.push_back(i + 1 == n ? range.max : range.min * std::pow(range.max / range.min, static_cast<double>(i) / static_cast<double>(n - 1)));
+  return g;
+}
+
+std::size_t hoist_grid_index(const std::vector<double>& grid, double value) {
+  // The exported code's search (src/export/print_c.cpp, print_st.cpp): over the midpoints
+  // sqrt(g[i] g[i+1]), the first one above the value.
+  std::size_t lo = 0, hi = grid.size() - 1;
+  for (int it = 0; it < 32; ++it)
+    if (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (value < std::sqrt(grid[mid] * grid[mid + 1])) hi = mid;
+      else lo = mid + 1;
+    }
+  return lo;
 }
 
 double HoistRange::frequency_of(double value) const {
@@ -235,6 +259,13 @@ FilterDescription describe(const FilterConfig& given, const HoistRange* range, s
                                                 e.what()));
       }
     }
+  }
+  d.guard = d.dual && !d.estop && d.policy == ChangePolicy::kBalanced && config.guard;
+  d.guard_reserve = config.guard_reserve;
+  d.shapers = p;
+  if (d.hoisting) {
+    d.hoist_grid = hoist_grid(d.hoist);
+    for (double v : d.hoist_grid) d.hoist_tables.push_back(hoisting_prepare(filter, config, d.hoist.frequency_of(v)));
   }
   d.bench = make_bench(config, d);
   check_not_reserved(d);

@@ -113,6 +113,7 @@ typedef struct isf_state {
   bool busy;            /* a switch is in flight or pending */
   isf_shaper pending_accel;
   isf_shaper pending_decel;
+  double tuned;         /* hoisting exports: the value (of the range's kind) of the last accepted retune */
 } isf_state;
 
 #endif /* ISF_FILTER_STATE_H */
