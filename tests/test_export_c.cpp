@@ -39,7 +39,7 @@ struct Generated {
   void (*init)(void*);
   double (*step)(void*, double);
   double (*position)(const void*);
-  double (*predicted_stop)(const void*);
+  double (*predicted_stop)(void*);  // it may flag an estimate in the status
   uint32_t (*status)(const void*);
   uint32_t (*retune)(void*, double) = nullptr;  // hoisting: NAME_set_cable_length / NAME_set_frequency
   std::size_t capacity = 0;                      // hoisting: NAME_CAPACITY
@@ -50,7 +50,7 @@ struct Generated {
             [](void* s) { N##_init(static_cast<N##_state*>(s)); },                                       \
             [](void* s, double u) { return N##_step(static_cast<N##_state*>(s), u); },                   \
             [](const void* s) { return N##_position(static_cast<const N##_state*>(s)); },                \
-            [](const void* s) { return N##_predicted_stop(static_cast<const N##_state*>(s)); },          \
+            [](void* s) { return N##_predicted_stop(static_cast<N##_state*>(s)); },                      \
             [](const void* s) { return N##_status(static_cast<const N##_state*>(s)); }, nullptr, 0}
 
 #define INSHAPE_GENERATED_HOIST(N, SET)                                                                   \
@@ -189,7 +189,10 @@ TEST_P(ExportC, MatchesTheCppFilterOnAMillionOperatorSamples) {
         ++rejected;
       } else {
         const double value = r.min + (r.max - r.min) * uni(rng);
-        const Status want = filter.retune(hoisting_prepare(filter, c.config, r.frequency_of(value)));
+        // The export retunes to the nearest point of its grid (precomputed tables).
+        const std::vector<double> grid = hoist_grid(r);
+        const double point = grid[hoist_grid_index(grid, value)];
+        const Status want = filter.retune(hoisting_prepare(filter, c.config, r.frequency_of(point)));
         ASSERT_EQ(c.gen.retune(c.gen.state.get(), value), static_cast<uint32_t>(want)) << c.name << " sample " << k;
         ++retunes;
         if (want == Status::kRetunePending) ++held;

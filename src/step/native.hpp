@@ -23,8 +23,13 @@ namespace inshape::step {
 #define ISF_MAX_TAPS 64
 #define ISF_RING(name) double* name
 using std::fabs;
+// The step's functions are static (as in the exported C); a file that includes this header only for
+// the types (the exporters) uses none of them.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
 #include "step/filter_state.h"
 #include "step/filter_step.h"
+#pragma GCC diagnostic pop
 static_assert(ISF_MAX_TAPS == inshape::DigitalShaper::kMaxTaps);
 
 inline isf_shaper to_step(const DigitalShaper& d) {
