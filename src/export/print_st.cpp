@@ -1,18 +1,15 @@
 // inshape export --format st: an IEC 61131-3 Structured Text FUNCTION_BLOCK, and the same block in a
-// PLCopen TC6 XML project file (imports into CODESYS, TwinCAT, Machine Expert).
+// PLCopen TC6 XML project file.
 //
-// Portable subset (tests/python/st_check.py checks every generated file against it): one
+// The body is not written here: it is inshape's real-time step (src/step/filter_step.h), translated at
+// build time by scripts/step_to_st.py (every call expanded inline, the state flattened into block
+// variables, loops that never run a single iteration). This printer adds the interface, the
+// configuration's constants and shaper tables, and the shell (reset, the hoisting retune from the
+// grid tables). Portable subset (tests/python/st_check.py checks every generated file against it): one
 // FUNCTION_BLOCK, VAR_INPUT / VAR_OUTPUT / VAR / VAR CONSTANT, types LREAL, BOOL, DWORD, DINT, LINT
 // and ARRAY[0..N] OF them, assignments, IF/ELSIF/ELSE, FOR, the standard functions ABS, MAX, MIN,
-// LIMIT and the *_TO_* conversions (the hoisting block adds SQRT, EXP, SIN, COS). No pointers, no
-// methods, no RETURN, no WHILE/EXIT (every loop has a fixed bound).
-//
-// The body is src/filter.cpp's update() and stop_from() as in print_c.cpp (with the drive limits):
-// the same expressions in the same order. The helpers u_at/p_at/shaped/future_sum are expanded
-// inline (functions could not reach the block's arrays without VAR_IN_OUT). One printer serves both
-// variants: with a hoisting range (d.hoisting) the same body gets its optional sections (the
-// shapers held in variables, the retune on a changed CableLength / Frequency input, the switch in
-// flight in shaped / future_sum, next_view in the predicted stop), as print_c.cpp's hoisting C.
+// LIMIT and the *_TO_* conversions. No pointers, no methods, no RETURN, no WHILE/EXIT, no real
+// literal beyond single precision's range.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -23,98 +20,14 @@
 
 #include "export/printers.hpp"
 #include "export/text.hpp"
+#include "step/native.hpp"
 
 namespace inshape::detail {
 
 namespace {
 
-struct Pipe {
-  const char* p;  // prefix: "A" (acceleration) or "D" (deceleration)
-  const char* tables;  // "ACCEL" or "DECEL"
-};
-constexpr Pipe kAccel{"A", "ACCEL"}, kDecel{"D", "DECEL"};
+#include "step_st.inc"
 
-std::string ring_index(const FilterDescription& d) { return fmt::format("LINT_TO_DINT(I MOD {})", d.ring_size); }
-
-// V := U[I] of the pipeline (src/filter.cpp u_at); I is set by the caller.
-std::string u_at(const FilterDescription& d, Pipe q, const std::string& ind, const std::string& target) {
-  return fmt::format("{0}IF I < {1}Anchor THEN\n{0}  {2} := {1}AnchorLevel;\n{0}ELSE\n{0}  {2} := {1}U[{3}];\n{0}END_IF;\n",
-                     ind, q.p, target, ring_index(d));
-}
-// V := P[I] (p_at).
-std::string p_at(const FilterDescription& d, Pipe q, const std::string& ind, const std::string& target) {
-  return fmt::format("{0}IF I < {1}Anchor THEN\n{0}  {2} := LINT_TO_LREAL(I - {1}Anchor + 1) * {1}AnchorLevel;\n"
-                     "{0}ELSE\n{0}  {2} := {1}P[{3}];\n{0}END_IF;\n",
-                     ind, q.p, target, ring_index(d));
-}
-std::size_t taps(const FilterDescription& d, Pipe q) {
-  return q.p[0] == 'A' ? d.accel.amplitude.size() : d.decel.amplitude.size();
-}
-// target := sum_j AMP[j] U[K - DELAY[j]] (shaped).
-std::string shaped(const FilterDescription& d, Pipe q, const std::string& ind, const std::string& target) {
-  return fmt::format("{0}{2} := 0.0;\n{0}FOR J := 0 TO {3} DO\n{0}  I := K - DINT_TO_LINT({1}_DELAY[J]);\n{4}"
-                     "{0}  {2} := {2} + {1}_AMP[J] * V;\n{0}END_FOR;\n",
-                     ind, q.tables, target, taps(d, q) - 1, u_at(d, q, ind + "  ", "V"));
-}
-// target := sum_{m > K} (y[m] - final) (future_sum).
-std::string future_sum(const FilterDescription& d, Pipe q, const std::string& ind, const std::string& final_level,
-                       const std::string& target) {
-  return fmt::format("{0}I := K;\n{5}{0}FS := 0.0;\n{0}FOR J := 0 TO {3} DO\n{0}  I := K - DINT_TO_LINT({1}_DELAY[J]);\n"
-                     "{4}{0}  FS := FS + {1}_AMP[J] * (PK - V);\n{0}END_FOR;\n{0}{2} := FS - {1}_MOMENT * {6};\n",
-                     ind, q.tables, target, taps(d, q) - 1, p_at(d, q, ind + "  ", "V"), p_at(d, q, ind, "PK"), final_level);
-}
-// OB := the acceleration lag still owed back, for direction SG (owed_back).
-std::string owed_back(const FilterDescription& d, const std::string& ind) {
-  return fmt::format("{0}DM := ACCEL_MOMENT - DECEL_MOMENT;\n{0}IF NOT (DM > 0.0) THEN\n{0}  OB := 0.0;\n{0}ELSE\n{1}"
-                     "{0}  OB := -SG * FA / DM;\n{0}END_IF;\n",
-                     ind, future_sum(d, kAccel, ind + "  ", "ALevel", "FA"));
-}
-std::string sign(const std::string& ind, const std::string& x) {
-  return fmt::format("{0}IF {1} > 0.0 THEN\n{0}  SG := 1.0;\n{0}ELSIF {1} < 0.0 THEN\n{0}  SG := -1.0;\n{0}ELSE\n"
-                     "{0}  SG := 0.0;\n{0}END_IF;\n",
-                     ind, x);
-}
-
-std::string reals(const std::vector<double>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    s += i ? ", " : "";
-    s += st_real(v[i]);
-  }
-  return s;
-}
-std::string dints(const std::vector<std::uint32_t>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{}", i ? ", " : "", v[i]);
-  return s;
-}
-std::string table_decl(const TapTable& t, const char* w, bool moment = true) {
-  return fmt::format("  {0}_AMP : ARRAY[0..{1}] OF LREAL := [{2}];\n  {0}_DELAY : ARRAY[0..{1}] OF DINT := [{3}];\n",
-                     w, t.amplitude.size() - 1, reals(t.amplitude), dints(t.delay)) +
-         (moment ? fmt::format("  {}_MOMENT : LREAL := {};\n", w, st_real(t.moment)) : std::string());
-}
-std::string pipe_vars(const FilterDescription& d, Pipe q) {
-  return fmt::format("  {0}U : ARRAY[0..{1}] OF LREAL; (* ring: accumulated changes U *)\n"
-                     "  {0}P : ARRAY[0..{1}] OF LREAL; (* ring: prefix sums of U *)\n"
-                     "  {0}Level : LREAL;\n  {0}Anchor : LINT;\n  {0}AnchorLevel : LREAL;\n",
-                     q.p, d.ring_size - 1);
-}
-std::string pipe_reset(const FilterDescription& d, Pipe q, const std::string& ind) {
-  return fmt::format("{0}{1}Level := 0.0;\n{0}{1}Anchor := 0;\n{0}{1}AnchorLevel := 0.0;\n{0}FOR J := 0 TO {2} DO\n"
-                     "{0}  {1}U[J] := 0.0;\n{0}  {1}P[J] := 0.0;\n{0}END_FOR;\n",
-                     ind, q.p, d.ring_size - 1);
-}
-std::string pipe_write(const FilterDescription& d, Pipe q, const std::string& ind) {
-  return fmt::format("{0}I := K - 1;\n{2}{0}I := K;\n{0}{1}U[{3}] := {1}Level;\n{0}{1}P[{3}] := V + {1}Level;\n", ind,
-                     q.p, p_at(d, q, ind, "V"), ring_index(d));
-}
-
-
-// ---- hoisting (d.hoisting): the shapers live in the block's variables and are re-digitized at run
-// time, as print_c.cpp's hoisting variant and src/filter.cpp retune() (switch in flight, held
-// retune, next_view). Shaper storage: slot S holds taps SAmp/SDelay[S * MAX_TAPS + J], STaps[S],
-// SMoment[S], SAbsSum[S], SMaxDelay[S]. Slots: 0/1 acceleration active/retiring, 2/3 deceleration
-// active/retiring, 4/5 the pending retune, 6/7 the digitizer's output before it is accepted.
 // The block's retune input starts at the export's value (so an unwired input never retunes).
 double hoist_initial(const FilterDescription& d) {
   const HoistRange& hr = d.hoist;
@@ -122,381 +35,79 @@ double hoist_initial(const FilterDescription& d) {
   return hr.initial > 0 ? hr.initial : hr.gravity / std::pow(2.0 * 3.141592653589793 * d.frequency_hz, 2);
 }
 
-struct HPipe {
-  const char* p;  // "A" or "D"
-  int active, retiring, pending, fresh;
-};
-constexpr HPipe kHA{"A", 0, 1, 4, 6}, kHD{"D", 2, 3, 5, 7};
+std::string st_bool(bool b) { return b ? "TRUE" : "FALSE"; }
 
-std::string tap(const std::string& arr, const std::string& slot, const std::string& j = "J") {
-  return fmt::format("{}[{} * MAX_TAPS + {}]", arr, slot, j);
-}
-// copy shaper slot src to dst (C struct assignment)
-std::string h_copy(int src, int dst, const std::string& ind) {
-  const std::string a = std::to_string(src), b = std::to_string(dst);
-  return fmt::format("{0}FOR J := 0 TO STaps[{1}] - 1 DO\n{0}  {3} := {4};\n{0}  {5} := {6};\n{0}END_FOR;\n"
-                     "{0}STaps[{2}] := STaps[{1}];\n{0}SMoment[{2}] := SMoment[{1}];\n{0}SAbsSum[{2}] := SAbsSum[{1}];\n"
-                     "{0}SMaxDelay[{2}] := SMaxDelay[{1}];\n",
-                     ind, a, b, tap("SAmp", b), tap("SAmp", a), tap("SDelay", b), tap("SDelay", a));
-}
-// DigitalShaper::finish (print_c.cpp NAME_shaper_finish): ShOk := the gain is 1 within 1e-9.
-std::string h_finish(const std::string& slot, const std::string& ind) {
-  return fmt::format("{0}Gain := 0.0;\n{0}SMoment[{1}] := 0.0;\n{0}SAbsSum[{1}] := 0.0;\n{0}SMaxDelay[{1}] := 0;\n"
-                     "{0}FOR J := 0 TO STaps[{1}] - 1 DO\n{0}  Gain := Gain + {2};\n"
-                     "{0}  SMoment[{1}] := SMoment[{1}] + {2} * DINT_TO_LREAL({3});\n"
-                     "{0}  SAbsSum[{1}] := SAbsSum[{1}] + ABS({2});\n{0}  IF {3} > SMaxDelay[{1}] THEN\n"
-                     "{0}    SMaxDelay[{1}] := {3};\n{0}  END_IF;\n{0}END_FOR;\n{0}ShOk := ABS(Gain - 1.0) <= 1.0E-9;\n",
-                     ind, slot, tap("SAmp", slot), tap("SDelay", slot));
-}
-std::string h_load(int slot, const char* table, std::size_t taps, const std::string& ind) {
-  const std::string s = std::to_string(slot);
-  return fmt::format("{0}FOR J := 0 TO {1} DO\n{0}  {2} := {3}_AMP[J];\n{0}  {4} := {3}_DELAY[J];\n{0}END_FOR;\n"
-                     "{0}STaps[{5}] := {6};\n",
-                     ind, taps - 1, tap("SAmp", s), table, tap("SDelay", s), s, taps) +
-         h_finish(s, ind);
-}
-std::string h_identity(int slot, const std::string& ind) {
-  const std::string s = std::to_string(slot);
-  return fmt::format("{0}{1} := 1.0;\n{0}{2} := 0;\n{0}STaps[{3}] := 1;\n", ind, tap("SAmp", s, "0"), tap("SDelay", s, "0"), s) +
-         h_finish(s, ind);
-}
-std::string h_pipe_reset(const FilterDescription& d, HPipe q, const std::string& ind) {
-  return fmt::format("{0}{1}Switching := FALSE;\n{0}{1}SwitchIndex := 0;\n{0}{1}USwitch := 0.0;\n{0}{1}PSwitch := 0.0;\n", ind,
-                     q.p) +
-         pipe_reset(d, q.p[0] == 'A' ? kAccel : kDecel, ind);
-}
-// Reach := the longest delay of the pipeline's active and retiring shapers (the switch's end).
-std::string h_reach(HPipe q, const std::string& ind) {
-  return fmt::format("{}Reach := DINT_TO_LINT(MAX(SMaxDelay[{}], SMaxDelay[{}]));\n", ind, q.retiring, q.active);
-}
-// start_switch: the retiring shaper finishes the changes made so far, the pending one takes the new.
-std::string h_start_switch(const FilterDescription& d, HPipe q, const std::string& ind) {
-  return h_copy(q.active, q.retiring, ind) + h_copy(q.pending, q.active, ind) +
-         fmt::format("{0}{1}Switching := TRUE;\n{0}{1}SwitchIndex := K;\n{0}{1}USwitch := {1}Level;\n{0}I := K;\n", ind, q.p) +
-         p_at(d, q.p[0] == 'A' ? kAccel : kDecel, ind, std::string(q.p) + "PSwitch");
-}
-// target := y_p[K] (shaped); with a switch in flight, changes up to the switch finish through the
-// retiring shaper.
-std::string h_shaped(const FilterDescription& d, HPipe q, const std::string& ind, const std::string& target) {
-  const Pipe pp = q.p[0] == 'A' ? kAccel : kDecel;
-  const std::string a = std::to_string(q.active), r = std::to_string(q.retiring), in2 = ind + "  ", in3 = ind + "    ";
-  std::string s = fmt::format("{0}{1} := 0.0;\n{0}IF NOT {2}Switching THEN\n", ind, target, q.p);
-  s += fmt::format("{0}FOR J := 0 TO STaps[{1}] - 1 DO\n{0}  I := K - DINT_TO_LINT({2});\n{3}{0}  {4} := {4} + {5} * V;\n"
-                   "{0}END_FOR;\n",
-                   in2, a, tap("SDelay", a), u_at(d, pp, in3, "V"), target, tap("SAmp", a));
-  s += ind + "ELSE\n";
-  s += fmt::format("{0}FOR J := 0 TO STaps[{1}] - 1 DO\n{0}  I := K - DINT_TO_LINT({2});\n{0}  IF I >= {3}SwitchIndex THEN\n"
-                   "{0}    V := {3}USwitch;\n{0}  ELSE\n{4}{0}  END_IF;\n{0}  {5} := {5} + {6} * V;\n{0}END_FOR;\n",
-                   in2, r, tap("SDelay", r), q.p, u_at(d, pp, in3 + "  ", "V"), target, tap("SAmp", r));
-  s += fmt::format("{0}FOR J := 0 TO STaps[{1}] - 1 DO\n{0}  I := K - DINT_TO_LINT({2});\n{0}  IF I >= {3}SwitchIndex THEN\n"
-                   "{4}{0}    {5} := {5} + {6} * (V - {3}USwitch);\n{0}  END_IF;\n{0}END_FOR;\n",
-                   in2, a, tap("SDelay", a), q.p, u_at(d, pp, in3, "V"), target, tap("SAmp", a));
-  return s + ind + "END_IF;\n";
-}
-// NextSw := a retune starts at the next step (switch_starts_next).
-std::string h_next(const FilterDescription& d, const std::string& ind) {
-  std::string s = fmt::format("{0}NextSw := Pending;\n", ind);
-  s += h_reach(kHA, ind) + fmt::format("{0}IF ASwitching AND (K - ASwitchIndex <= Reach) THEN\n{0}  NextSw := FALSE;\n{0}END_IF;\n", ind);
-  if (d.dual)
-    s += h_reach(kHD, ind) + fmt::format("{0}IF DSwitching AND (K - DSwitchIndex <= Reach) THEN\n{0}  NextSw := FALSE;\n{0}END_IF;\n", ind);
+template <class T, class F>
+std::string st_list(const std::vector<T>& v, F f) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    s += i ? ", " : "";
+    s += f(v[i]);
+  }
   return s;
 }
-// The view of pipeline q for the next change (view_of, or next_view when NextSw): VA/VR the slots
-// of its active/retiring shaper, VSw/VSi/VU/VP its switch.
-std::string h_view(const FilterDescription& d, HPipe q, const std::string& ind) {
-  const Pipe pp = q.p[0] == 'A' ? kAccel : kDecel;
-  return fmt::format("{0}IF NextSw THEN\n{0}  VA := {2};\n{0}  VR := {3};\n{0}  VSw := TRUE;\n{0}  VSi := K;\n{0}  VU := {1}Level;\n"
-                     "{0}  I := K;\n{5}{0}ELSE\n{0}  VA := {3};\n{0}  VR := {4};\n{0}  VSw := {1}Switching;\n{0}  VSi := {1}SwitchIndex;\n"
-                     "{0}  VU := {1}USwitch;\n{0}  VP := {1}PSwitch;\n{0}END_IF;\n",
-                     ind, q.p, q.pending, q.active, q.retiring, p_at(d, pp, ind + "  ", "VP"));
+
+std::size_t st_max_taps(const FilterDescription& d) {
+  std::size_t t = std::max(d.shapers.accel.taps(), d.shapers.decel.taps());
+  for (const auto& p : d.hoist_tables) t = std::max({t, p.accel.taps(), p.decel.taps()});
+  return t;
 }
-// PW := sum of U[min(i, VSi)] over i in (K - DD, K] (frozen_window).
-std::string h_frozen(const FilterDescription& d, Pipe pp, const std::string& ind) {
-  return fmt::format("{0}I := K + 1 - DINT_TO_LINT(DD);\n{0}IF I > VSi THEN\n{0}  PW := DINT_TO_LREAL(DD) * VU;\n{0}ELSE\n"
-                     "{0}  I := I - 1;\n{1}{0}  PW := (VP - PW) + LINT_TO_LREAL(K - VSi) * VU;\n{0}END_IF;\n",
-                     ind, p_at(d, pp, ind + "  ", "PW"));
-}
-// target := sum_{m > K} (y_p[m] - final) for the view (future_sum).
-std::string h_future(const FilterDescription& d, HPipe q, const std::string& ind, const std::string& final_level,
-                     const std::string& target) {
-  const Pipe pp = q.p[0] == 'A' ? kAccel : kDecel;
-  const std::string in2 = ind + "  ", in3 = ind + "    ";
-  std::string s = fmt::format("{0}I := K;\n{1}{0}FS := 0.0;\n{0}IF NOT VSw THEN\n", ind, p_at(d, pp, ind, "PK"));
-  s += fmt::format("{0}FOR J := 0 TO STaps[VA] - 1 DO\n{0}  I := K - DINT_TO_LINT({1});\n{2}{0}  FS := FS + {3} * (PK - V);\n"
-                   "{0}END_FOR;\n{0}{4} := FS - SMoment[VA] * {5};\n",
-                   in2, tap("SDelay", "VA"), p_at(d, pp, in3, "V"), tap("SAmp", "VA"), target, final_level);
-  s += ind + "ELSE\n";
-  s += fmt::format("{0}FOR J := 0 TO STaps[VR] - 1 DO\n{0}  DD := {1};\n{2}{0}  FS := FS + {3} * (PW - DINT_TO_LREAL(DD) * VU);\n"
-                   "{0}END_FOR;\n",
-                   in2, tap("SDelay", "VR"), h_frozen(d, pp, in3), tap("SAmp", "VR"));
-  s += fmt::format("{0}FOR J := 0 TO STaps[VA] - 1 DO\n{0}  DD := {1};\n{0}  I := K - DINT_TO_LINT(DD);\n{2}{3}"
-                   "{0}  FS := FS + {4} * (((PK - V) - PW) - DINT_TO_LREAL(DD) * ({5} - VU));\n{0}END_FOR;\n{0}{6} := FS;\n",
-                   in2, tap("SDelay", "VA"), p_at(d, pp, in3, "V"), h_frozen(d, pp, in3), tap("SAmp", "VA"), final_level, target);
-  return s + ind + "END_IF;\n";
-}
-// OB := the acceleration lag owed back for direction SG (owed_back with the views).
-std::string h_owed_back(const FilterDescription& d, const std::string& ind) {
-  return h_next(d, ind) + h_view(d, kHA, ind) +
-         fmt::format("{0}IF NextSw THEN\n{0}  DM := SMoment[VA] - SMoment[5];\n{0}ELSE\n{0}  DM := SMoment[VA] - SMoment[2];\n"
-                     "{0}END_IF;\n{0}IF NOT (DM > 0.0) THEN\n{0}  OB := 0.0;\n{0}ELSE\n{1}{0}  OB := -SG * FA / DM;\n{0}END_IF;\n",
-                     ind, h_future(d, kHA, ind + "  ", "ALevel", "FA"));
-}
-// Retune to NewF (OperatorFilter::prepare + retune; print_c.cpp NAME_set_frequency and
-// NAME_digitize: Shaper::retuned + Shaper::digitized(kSplitKeepMode), the same operations in the
-// same order). Ok := accepted (then the retune is pending).
-std::string h_retune(const FilterDescription& d) {
-  const bool shaped_decel = d.decel_shaper.has_value();
-  std::string s = "    Ok := (NewF >= F_MIN) AND (NewF <= F_MAX);\n";
-  s += fmt::format("    FOR W := 0 TO {} DO\n      IF Ok THEN\n", shaped_decel ? 1 : 0);
-  s += R"(        GB := IMP_BASE[W];
-        GN := IMP_COUNT[W];
-        GS := 6 + W;
-        Factor := F0 / NewF;
-        Omega := 2.0 * PI * NewF;
-        Root := SQRT(1.0 - DAMPING * DAMPING);
-        Wd := Omega * Root;
-        Sigma := Omega * DAMPING;
-        GM := 0;
-        Worst := 0.0;
-        IF NOT (NewF > 0.0) OR (TS > (1.0 / NewF) / Root / 4.0) THEN (* Mode::damped_period() / 4 *)
-          Ok := FALSE;
-        END_IF;
-      END_IF;
-      IF Ok THEN
-        FOR GI := 0 TO GN - 1 DO (* Shaper::time_scaled *)
-          GTm[GI] := IMP_T0[GB + GI] * Factor;
-        END_FOR;
-        Sum := 0.0;
-        FOR GI := 0 TO GN - 1 DO
-          Sum := Sum + IMP_A0[GB + GI];
-        END_FOR;
-        Mom := 0.0;
-        FOR GI := 0 TO GN - 1 DO
-          Mom := Mom + IMP_A0[GB + GI] * GTm[GI];
-        END_FOR;
-        FOR GI := 0 TO GN - 1 DO
-          Posn := GTm[GI] / TS;
-          IF NOT ((Posn >= 0.0) AND (Posn <= 1.0E9)) THEN
-            Ok := FALSE;
-          END_IF;
-          IF Ok THEN
-            (* floor(Posn) whichever way LREAL_TO_DINT rounds; then C round(): half away from zero *)
-            GK := LREAL_TO_DINT(Posn);
-            IF DINT_TO_LREAL(GK) > Posn THEN
-              GK := GK - 1;
-            END_IF;
-            Nearest := GK;
-            IF Posn - DINT_TO_LREAL(GK) >= 0.5 THEN
-              Nearest := GK + 1;
-            END_IF;
-            IF ABS(Posn - DINT_TO_LREAL(Nearest)) < 1.0E-9 THEN (* exact multiples are not split *)
-              GK := Nearest;
-              Fr := 0.0;
-            ELSE
-              Fr := Posn - DINT_TO_LREAL(GK);
-            END_IF;
-            FOR GP := 0 TO 1 DO
-              IF (GP = 0) OR (Fr > 0.0) THEN
-                KK := GK + GP;
-                IF GP = 0 THEN
-                  Part := IMP_A0[GB + GI] * (1.0 - Fr);
-                ELSE
-                  Part := IMP_A0[GB + GI] * Fr;
-                END_IF;
-                GC := 0;
-                FOR GJ := 0 TO GM - 1 DO
-                  IF (GC = GJ) AND (GKey[GJ] < KK) THEN
-                    GC := GJ + 1;
-                  END_IF;
-                END_FOR;
-                Found := FALSE;
-                IF GC < GM THEN
-                  IF GKey[GC] = KK THEN
-                    Found := TRUE;
-                  END_IF;
-                END_IF;
-                IF Found THEN
-                  GVal[GC] := GVal[GC] + Part;
-                ELSE
-                  FOR GJ := 0 TO GM - GC - 1 DO
-                    GKey[GM - GJ] := GKey[GM - GJ - 1];
-                    GVal[GM - GJ] := GVal[GM - GJ - 1];
-                  END_FOR;
-                  GKey[GC] := KK;
-                  GVal[GC] := 0.0 + Part;
-                  GM := GM + 1;
-                END_IF;
-              END_IF;
-            END_FOR;
-          END_IF;
-        END_FOR;
-      END_IF;
-      IF Ok THEN
-        FOR GJ := GM TO 3 DO
-          GKey[GJ] := GKey[GJ - 1] + 1;
-          GVal[GJ] := 0.0;
-        END_FOR;
-        IF GM < 4 THEN
-          GM := 4;
-        END_IF;
-        TRef := GTm[GN - 1]; (* Shaper::duration() *)
-        Re := 0.0;
-        Im := 0.0;
-        FOR GI := 0 TO GN - 1 DO (* detail::vibration_vector *)
-          G := IMP_A0[GB + GI] * EXP(Sigma * (GTm[GI] - TRef));
-          Re := Re + G * COS(Wd * GTm[GI]);
-          Im := Im + G * SIN(Wd * GTm[GI]);
-        END_FOR;
-        GWanted[0] := Sum;
-        GWanted[1] := Mom;
-        GWanted[2] := Re;
-        GWanted[3] := Im;
-        FOR GC := 0 TO GM - 1 DO
-          Tk := DINT_TO_LREAL(GKey[GC]) * TS;
-          G := EXP(Sigma * (Tk - TRef));
-          GQ[GC] := 1.0;
-          GQ[SLOTS + GC] := Tk;
-          GQ[2 * SLOTS + GC] := G * COS(Wd * Tk);
-          GQ[3 * SLOTS + GC] := G * SIN(Wd * Tk);
-        END_FOR;
-        FOR GI := 0 TO 3 DO
-          GResid[GI] := GWanted[GI];
-          FOR GC := 0 TO GM - 1 DO
-            GResid[GI] := GResid[GI] - GQ[GI * SLOTS + GC] * GVal[GC];
-          END_FOR;
-        END_FOR;
-        FOR GC := 0 TO GM - 1 DO
-          GSplit[GC] := GVal[GC];
-        END_FOR;
-        (* Rows R = Rg^T Q^T (Gram-Schmidt, twice for orthogonality); min-norm delta = Q z, Rg^T z = resid *)
-        FOR GI := 0 TO 3 DO
-          IF Ok THEN
-            Norm0 := 0.0;
-            Norm := 0.0;
-            FOR GC := 0 TO GM - 1 DO
-              Norm0 := Norm0 + GQ[GI * SLOTS + GC] * GQ[GI * SLOTS + GC];
-            END_FOR;
-            FOR GJ := 0 TO 3 DO
-              GR[GJ * 4 + GI] := 0.0;
-            END_FOR;
-            FOR GP := 0 TO 1 DO
-              FOR GJ := 0 TO GI - 1 DO
-                Dot := 0.0;
-                FOR GC := 0 TO GM - 1 DO
-                  Dot := Dot + GQ[GJ * SLOTS + GC] * GQ[GI * SLOTS + GC];
-                END_FOR;
-                FOR GC := 0 TO GM - 1 DO
-                  GQ[GI * SLOTS + GC] := GQ[GI * SLOTS + GC] - Dot * GQ[GJ * SLOTS + GC];
-                END_FOR;
-                GR[GJ * 4 + GI] := GR[GJ * 4 + GI] + Dot;
-              END_FOR;
-            END_FOR;
-            FOR GC := 0 TO GM - 1 DO
-              Norm := Norm + GQ[GI * SLOTS + GC] * GQ[GI * SLOTS + GC];
-            END_FOR;
-            Norm := SQRT(Norm);
-            IF NOT (Norm > 1.0E-13 * SQRT(Norm0)) THEN (* rank deficient *)
-              Ok := FALSE;
-            ELSE
-              GR[GI * 4 + GI] := Norm;
-              FOR GC := 0 TO GM - 1 DO
-                GQ[GI * SLOTS + GC] := GQ[GI * SLOTS + GC] / Norm;
-              END_FOR;
-            END_IF;
-          END_IF;
-        END_FOR;
-      END_IF;
-      IF Ok THEN
-        FOR GI := 0 TO 3 DO
-          GZ[GI] := GResid[GI];
-          FOR GJ := 0 TO GI - 1 DO
-            GZ[GI] := GZ[GI] - GR[GJ * 4 + GI] * GZ[GJ];
-          END_FOR;
-          GZ[GI] := GZ[GI] / GR[GI * 4 + GI];
-        END_FOR;
-        FOR GC := 0 TO GM - 1 DO
-          FOR GI := 0 TO 3 DO
-            GVal[GC] := GVal[GC] + GZ[GI] * GQ[GI * SLOTS + GC];
-          END_FOR;
-        END_FOR;
-        (* the constraints after the correction (the C++ check, 1e-9 x (1 + |sum A t|)) *)
-        Scale := 1.0 + ABS(Mom);
-        FOR GI := 0 TO 3 DO
-          Gap := GWanted[GI];
-          FOR GC := 0 TO GM - 1 DO
-            Tk := DINT_TO_LREAL(GKey[GC]) * TS;
-            G := EXP(Sigma * (Tk - TRef));
-            IF GI = 0 THEN
-              Row := 1.0;
-            ELSIF GI = 1 THEN
-              Row := Tk;
-            ELSIF GI = 2 THEN
-              Row := G * COS(Wd * Tk);
-            ELSE
-              Row := G * SIN(Wd * Tk);
-            END_IF;
-            Gap := Gap - Row * GVal[GC];
-          END_FOR;
-          IF ABS(Gap) > Worst THEN
-            Worst := ABS(Gap);
-          END_IF;
-        END_FOR;
-        IF NOT (Worst <= 1.0E-9 * Scale) THEN
-          Ok := FALSE;
-        END_IF;
-      END_IF;
-      IF Ok THEN (* a positive shaper stays positive, else the plain split (Shaper::digitized) *)
-        Positive := TRUE;
-        FOR GI := 0 TO GN - 1 DO
-          IF NOT (IMP_A0[GB + GI] >= 0.0) THEN
-            Positive := FALSE;
-          END_IF;
-        END_FOR;
-        StaysPositive := TRUE;
-        FOR GC := 0 TO GM - 1 DO
-          IF NOT (GVal[GC] >= 0.0) THEN
-            StaysPositive := FALSE;
-          END_IF;
-        END_FOR;
-        IF Positive AND NOT StaysPositive THEN
-          FOR GC := 0 TO GM - 1 DO
-            GVal[GC] := GSplit[GC];
-          END_FOR;
-        END_IF;
-      END_IF;
-      IF Ok THEN (* DigitalShaper::from: the occupied samples, in order *)
-        STaps[GS] := 0;
-        FOR GC := 0 TO GM - 1 DO
-          IF Ok AND ((GKey[GC] = 0) OR (GVal[GC] <> 0.0)) THEN
-            IF (STaps[GS] = MAX_TAPS) OR (DINT_TO_LINT(GKey[GC]) > CAPACITY) THEN
-              Ok := FALSE;
-            ELSE
-              SAmp[GS * MAX_TAPS + STaps[GS]] := GVal[GC];
-              SDelay[GS * MAX_TAPS + STaps[GS]] := GKey[GC];
-              STaps[GS] := STaps[GS] + 1;
-            END_IF;
-          END_IF;
-        END_FOR;
-      END_IF;
-      IF Ok THEN
-)";
-  s += h_finish("GS", "        ");
-  s += "        Ok := ShOk;\n      END_IF;\n    END_FOR;\n";
-  s += "    IF Ok THEN (* hand over: latest wins *)\n";
-  s += h_copy(6, 4, "      ");
-  if (shaped_decel) s += h_copy(7, 5, "      ");
-  s += "      Pending := TRUE;\n      TunedFrequency := NewF;\n    END_IF;\n";
+
+// The fields of a set of shapers (one, or one per grid point) as constant arrays PREFIX_FIELD, each
+// shaper's taps in `taps` slots (ARRAY[0..n * taps - 1]; a scalar field ARRAY[0..n - 1]).
+std::string st_shapers(const std::string& prefix, const std::vector<DigitalShaper>& ds, std::size_t taps) {
+  std::vector<double> amp, ss, moment, abs_sum, pmax, pmin;
+  std::vector<long> delay, sd, ntaps, max_delay, steps;
+  for (const DigitalShaper& d : ds) {
+    const step::isf_shaper h = step::to_step(d);
+    for (std::size_t j = 0; j < taps; ++j) {
+      const bool in = j < static_cast<std::size_t>(h.taps), st = j < static_cast<std::size_t>(h.steps);
+      amp.push_back(in ? h.amp[j] : 0.0);
+      delay.push_back(in ? h.delay[j] : 0);
+      sd.push_back(st ? h.step_delay[j] : 0);
+      ss.push_back(st ? h.step_sum[j] : 0.0);
+    }
+    ntaps.push_back(h.taps), moment.push_back(h.moment), abs_sum.push_back(h.abs_sum), pmax.push_back(h.pmax);
+    pmin.push_back(h.pmin), max_delay.push_back(h.max_delay), steps.push_back(h.steps);
+  }
+  const auto reals = [](const std::vector<double>& v) { return st_list(v, [](double x) { return st_real(x); }); };
+  const auto ints = [](const std::vector<long>& v) { return st_list(v, [](long x) { return std::to_string(x); }); };
+  const std::size_t n = ds.size(), nt = n * taps - 1;
+  std::string s;
+  s += fmt::format("  {}_AMP : ARRAY[0..{}] OF LREAL := [{}];\n", prefix, nt, reals(amp));
+  s += fmt::format("  {}_DELAY : ARRAY[0..{}] OF DINT := [{}];\n", prefix, nt, ints(delay));
+  s += fmt::format("  {}_STEP_DELAY : ARRAY[0..{}] OF DINT := [{}];\n", prefix, nt, ints(sd));
+  s += fmt::format("  {}_STEP_SUM : ARRAY[0..{}] OF LREAL := [{}];\n", prefix, nt, reals(ss));
+  for (const auto& [f, v] : {std::pair{"MOMENT", &moment}, {"ABS_SUM", &abs_sum}, {"PMAX", &pmax}, {"PMIN", &pmin}})
+    s += fmt::format("  {}_{} : ARRAY[0..{}] OF LREAL := [{}];\n", prefix, f, n - 1, reals(*v));
+  for (const auto& [f, v] : {std::pair{"TAPS", &ntaps}, {"MAX_DELAY", &max_delay}, {"STEPS", &steps}})
+    s += fmt::format("  {}_{} : ARRAY[0..{}] OF DINT := [{}];\n", prefix, f, n - 1, ints(*v));
   return s;
 }
+
+// Copy shaper `index` (an ST expression) of the constant set PREFIX into the state's slot SLOT
+// (S_ACCEL_ACTIVE, S_PENDING_DECEL, ...). Loops of MAX_TAPS + 1 > 1 iterations (no single-iteration FOR).
+std::string st_load(const std::string& slot, const std::string& prefix, const std::string& index, std::size_t taps,
+                    const std::string& ind) {
+  std::string s;
+  s += fmt::format("{0}FOR SHELL_J := 0 TO {1} DO\n{0}  IF SHELL_J < {1} THEN\n", ind, taps);
+  for (const char* f : {"AMP", "DELAY", "STEP_DELAY", "STEP_SUM"})
+    s += fmt::format("{0}    {1}_{2}[SHELL_J] := {3}_{2}[{4} * {5} + SHELL_J];\n", ind, slot, f, prefix, index, taps);
+  s += fmt::format("{0}  END_IF;\n{0}END_FOR;\n", ind);
+  for (const char* f : {"MOMENT", "ABS_SUM", "PMAX", "PMIN", "TAPS", "MAX_DELAY", "STEPS"})
+    s += fmt::format("{0}{1}_{2} := {3}_{2}[{4}];\n", ind, slot, f, prefix, index);
+  return s;
+}
+
 }  // namespace
 
 std::string print_st(const FilterDescription& d) {
-  const bool balanced = d.dual && d.policy == ChangePolicy::kBalanced;
-  const bool hoist = d.hoisting, shaped_decel = d.decel_shaper.has_value();
+  const bool hoist = d.hoisting;
   const HoistRange& hr = d.hoist;
-  // The retune input: CableLength [m] or Frequency [Hz], starting at the export's value.
   const std::string in_name = hr.by_cable_length ? "CableLength" : "Frequency";
   const double in0 = hoist_initial(d);
+  const std::size_t taps = st_max_taps(d);
+  const DriveLimits& l = d.limits;
   std::string s;
   s += fmt::format("(* {} - generated by `inshape export --format st`: an operator filter (input shaper), IEC 61131-3\n",
                    d.name);
@@ -504,21 +115,21 @@ std::string print_st(const FilterDescription& d) {
   s += describe_text(d, "   ");
   s += "   Call once every Ts (a cyclic task of exactly that period) with the operator's velocity Command.\n"
        "   Reset = TRUE: back to rest at position 0 (Command ignored while TRUE).\n"
-       "   Status bits: 16#4 invalid Command (NaN/inf), 16#40 |Command| out of range; the previous\n"
-       "   Command is held instead. Same algorithm as inshape's C++ OperatorFilter (no retune). *)\n";
-  if (hoist) {
-    // The fixed block's last line says "no retune": the hoisting block says what its retune does.
-    s.resize(s.size() - std::string(" (no retune). *)\n").size());
+       "   Status bits: 16#4 invalid Command (NaN/inf), 16#40 |Command| out of range (the previous\n"
+       "   Command is held instead); 16#1 / 16#2 drive limits; 16#80 the predicted stop is an estimate;\n"
+       "   16#100 the maneuver invariant held the output. The body is inshape's real-time step\n"
+       "   (src/step/filter_step.h), translated: the C++ OperatorFilter's numbers.";
+  if (hoist)
     s += fmt::format(
-        " with retune().\n"
-        "   Hoisting: {0} [{1}] in [{2}, {3}]; when it differs from the value of the previous cycle\n"
-        "   the shapers are re-digitized for it before this cycle's sample (allocation-free, bounded time):\n"
-        "   changes already made finish on their old timing, new ones use the new shapers (bumpless).\n"
-        "   Status 16#8: a retune waits for the switch in flight; 16#10: {0} is out of range (or NaN) or\n"
-        "   cannot be digitized, the tuning is unchanged (until a valid value arrives). Reset also returns\n"
-        "   the tuning to the export's ({4}); the next cycle retunes to {0} if it differs. *)\n",
-        in_name, hr.by_cable_length ? "m" : "Hz", st_real(hr.min), st_real(hr.max), st_real(in0));
-  }
+        "\n   Hoisting: {0} [{1}] in [{2}, {3}]; when it differs from the value of the previous cycle\n"
+        "   the block takes the shapers of the nearest of its {5} grid points (neighbours within {6} % in\n"
+        "   frequency; a table copy, bounded time): changes already made finish on their old timing, new\n"
+        "   ones use the new shapers (bumpless). Status 16#8: a retune waits for the switch in flight;\n"
+        "   16#10: {0} is out of range (or NaN), the tuning is unchanged (until a valid value arrives).\n"
+        "   Reset also returns the tuning to the export's ({4}); the next cycle retunes to {0} if it differs.",
+        in_name, hr.by_cable_length ? "m" : "Hz", st_real(hr.min), st_real(hr.max), st_real(in0), d.hoist_grid.size(),
+        (kHoistGridRatio - 1) * 100);
+  s += " *)\n";
   s += fmt::format("FUNCTION_BLOCK {}\n", d.name);
   s += "VAR_INPUT\n  Command : LREAL; (* velocity command *)\n  Reset : BOOL;\n";
   if (hoist)
@@ -528,307 +139,88 @@ std::string print_st(const FilterDescription& d) {
   s += "VAR_OUTPUT\n  Velocity : LREAL; (* shaped velocity command *)\n  Position : LREAL; (* integral of Velocity *)\n"
        "  PredictedStop : LREAL; (* rest position if Command is 0 from the next cycle *)\n  Status : DWORD;\n";
   if (hoist) s += "  TunedFrequency : LREAL; (* [Hz] of the last accepted retune *)\n";
-  s += "END_VAR\n";
-  s += "VAR CONSTANT\n";
-  s += fmt::format("  TS : LREAL := {}; (* sample period [s] *)\n", st_real(d.sample_period));
-  s += fmt::format("  CAPACITY : LINT := {};\n", d.capacity);
-  s += fmt::format("  MAX_COMMAND : LREAL := {};\n", st_real(d.max_command));
-  if (balanced) {
-    s += fmt::format("  JITTER_WINDOW : LINT := {};\n", d.jitter_window);
-    s += fmt::format("  DIP_RETURN_FRACTION : LREAL := {};\n", st_real(d.dip_return_fraction));
-  }
-  const DriveLimits& lim = d.limits;
-  const bool vlim = std::isfinite(lim.max_velocity), alim = std::isfinite(lim.max_acceleration);
-  if (vlim) s += fmt::format("  MAX_VELOCITY : LREAL := {};\n", st_real(lim.max_velocity));
-  if (alim) s += fmt::format("  MAX_ACCELERATION : LREAL := {}; (* per s: at most MAX_ACCELERATION * TS per cycle *)\n",
-                             st_real(lim.max_acceleration));
-  if (lim.clamp && !hoist)
-    s += fmt::format("  CLAMP_GAIN : LREAL := {}; (* max sum |A| of the shapers *)\n", st_real(d.clamp_gain));
-  if (!hoist) {
-    s += table_decl(d.accel, "ACCEL");
-    if (d.dual) s += table_decl(d.decel, "DECEL");
-  } else {
-    std::size_t nmax = d.accel_shaper.size();
-    if (shaped_decel) nmax = std::max(nmax, d.decel_shaper->size());
-    s += "  MAX_TAPS : DINT := 64;\n";
-    s += fmt::format("  SLOTS : DINT := {}; (* samples a digitized shaper can occupy: 2 per impulse + 4 *)\n", 2 * nmax + 4);
-    s += fmt::format("  F0 : LREAL := {}; (* [Hz]: the mode the shapers below were designed for *)\n", st_real(d.frequency_hz));
-    s += fmt::format("  DAMPING : LREAL := {};\n  F_MIN : LREAL := {};\n  F_MAX : LREAL := {};\n  PI : LREAL := 3.141592653589793;\n",
-                     st_real(d.damping), st_real(hr.frequency_min()), st_real(hr.frequency_max()));
-    if (hr.by_cable_length)
-      s += fmt::format("  GRAVITY : LREAL := {};\n  LENGTH_MIN : LREAL := {};\n  LENGTH_MAX : LREAL := {};\n",
-                       st_real(hr.gravity), st_real(hr.min), st_real(hr.max));
-    // The continuous shapers at F0, one after the other (Shaper::retuned scales their times by F0 / f).
-    std::vector<double> a0, t0;
-    for (std::size_t i = 0; i < d.accel_shaper.size(); ++i) a0.push_back(d.accel_shaper[i].amplitude), t0.push_back(d.accel_shaper[i].time);
-    if (shaped_decel)
-      for (std::size_t i = 0; i < d.decel_shaper->size(); ++i)
-        a0.push_back((*d.decel_shaper)[i].amplitude), t0.push_back((*d.decel_shaper)[i].time);
-    const std::size_t na = d.accel_shaper.size(), nw = shaped_decel ? 1 : 0;
-    s += "  (* the continuous shapers at F0: acceleration, then deceleration *)\n";
-    s += fmt::format("  IMP_A0 : ARRAY[0..{0}] OF LREAL := [{1}];\n  IMP_T0 : ARRAY[0..{0}] OF LREAL := [{2}]; (* [s] *)\n",
-                     a0.size() - 1, reals(a0), reals(t0));
-    s += fmt::format("  IMP_BASE : ARRAY[0..{0}] OF DINT := [{1}];\n  IMP_COUNT : ARRAY[0..{0}] OF DINT := [{2}];\n", nw,
-                     shaped_decel ? fmt::format("0, {}", na) : "0",
-                     shaped_decel ? fmt::format("{}, {}", na, d.decel_shaper->size()) : std::to_string(na));
-    s += "  (* the tables at F0, digitized by the C++ library at export (DigitalShaper::from) *)\n";
-    s += table_decl(d.accel, "ACCEL", false);
-    if (shaped_decel) s += table_decl(d.decel, "DECEL", false);
-  }
-  s += "END_VAR\nVAR\n";
-  s += pipe_vars(d, kAccel);
-  if (d.dual) s += pipe_vars(d, kDecel);
-  s += "  K : LINT := -1; (* sample index *)\n  Steady : LINT; (* samples since the command last changed *)\n"
-       "  LastCommand : LREAL;\n  Pos : LREAL;\n  PosComp : LREAL; (* Neumaier compensation *)\n"
-       "  Peak : LREAL;\n  Excess : LREAL;\n  EA : LREAL;\n  EHeld : LREAL;\n  ETo : LREAL;\n  ZeroSign : LREAL; (* direction of the move that last reached 0 *)\n"
-       "  ZeroSince : LINT; (* the sample it reached 0 *)\n  Resume : BOOL;\n"
-       "  (* temporaries *)\n  Cmd : LREAL;\n  Prev : LREAL;\n  DAccel : LREAL;\n  DDecel : LREAL;\n  Shrink : LREAL;\n"
-       "  Grow : LREAL;\n  Ideal : LREAL;\n  Y : LREAL;\n  YD : LREAL;\n  StepX : LREAL;\n  T : LREAL;\n  V : LREAL;\n"
-       "  PK : LREAL;\n  FS : LREAL;\n  FA : LREAL;\n  FD : LREAL;\n  DM : LREAL;\n  OB : LREAL;\n  SG : LREAL;\n"
-       "  Back : LREAL;\n  FromV : LREAL;\n  Above : LREAL;\n  Below : LREAL;\n  YoungDip : LREAL;\n  Dip : LREAL;\n"
-       "  Future : LREAL;\n  ToAccel : LREAL;\n  ToDecel : LREAL;\n  Settled : BOOL;\n  I : LINT;\n  J : DINT;\n"
-       "  St : DWORD;\n";
-  if (vlim || alim) s += "  LastOutput : LREAL;\n";
-  if (lim.clamp) s += "  LastClamp : LINT := -4611686018427387904; (* sample of the last clamping *)\n  PredStatus : DWORD;\n";
+  s += "END_VAR\nVAR CONSTANT\n";
+  s += subst(kStConfig, {{"@CFG_TS@", st_real(d.sample_period)},
+                         {"@CFG_DUAL@", st_bool(d.dual)},
+                         {"@CFG_ESTOP@", st_bool(d.estop)},
+                         {"@CFG_BALANCED@", st_bool(d.policy == ChangePolicy::kBalanced)},
+                         {"@CFG_GUARD@", st_bool(d.guard)},
+                         {"@CFG_MAX_COMMAND@", st_real(d.max_command)},
+                         {"@CFG_CAPACITY@", std::to_string(d.capacity)},
+                         {"@CFG_RING_MASK@", std::to_string(d.ring_size - 1)},
+                         {"@CFG_JITTER_WINDOW@", std::to_string(d.jitter_window)},
+                         {"@CFG_DIP_RETURN_FRACTION@", st_real(d.dip_return_fraction)},
+                         {"@CFG_RESERVE@", st_real(d.guard_reserve)},
+                         {"@CFG_LIMIT_VELOCITY@", st_bool(std::isfinite(l.max_velocity))},
+                         {"@CFG_LIMIT_ACCELERATION@", st_bool(std::isfinite(l.max_acceleration))},
+                         {"@CFG_CLAMP@", st_bool(l.clamp)},
+                         {"@CFG_MAX_VELOCITY@", st_real(std::isfinite(l.max_velocity) ? l.max_velocity : 0.0)},
+                         {"@CFG_MAX_ACCELERATION@", st_real(std::isfinite(l.max_acceleration) ? l.max_acceleration : 0.0)},
+                         {"@CFG_RING@", std::to_string(d.ring_size)}});
+  s += "\n";
+  s += "  (* the digitized shapers the block starts with *)\n";
+  s += st_shapers("ACCEL0", {d.shapers.accel}, taps);
+  s += st_shapers("DECEL0", {d.shapers.decel}, taps);
   if (hoist) {
-    std::size_t nmax = d.accel_shaper.size();
-    if (shaped_decel) nmax = std::max(nmax, d.decel_shaper->size());
-    const std::size_t slots = 2 * nmax + 4;
-    s += "  (* shapers on the sample grid: slot S at S * MAX_TAPS; 0/1 acceleration active/retiring,\n"
-         "     2/3 deceleration active/retiring, 4/5 pending retune, 6/7 digitizer output *)\n"
-         "  SAmp : ARRAY[0..511] OF LREAL;\n  SDelay : ARRAY[0..511] OF DINT;\n  STaps : ARRAY[0..7] OF DINT;\n"
-         "  SMoment : ARRAY[0..7] OF LREAL; (* sum A d [samples] *)\n  SAbsSum : ARRAY[0..7] OF LREAL;\n"
-         "  SMaxDelay : ARRAY[0..7] OF DINT;\n";
-    s += "  ASwitching : BOOL; (* a switch in flight: the retiring shaper finishes the older changes *)\n"
-         "  ASwitchIndex : LINT;\n  AUSwitch : LREAL;\n  APSwitch : LREAL;\n";
-    if (d.dual) s += "  DSwitching : BOOL;\n  DSwitchIndex : LINT;\n  DUSwitch : LREAL;\n  DPSwitch : LREAL;\n";
-    s += fmt::format("  Loaded : BOOL;\n  Pending : BOOL; (* a retune waits *)\n  Requested : LREAL := {}; (* {} of the last cycle *)\n"
-                     "  Rejected : BOOL;\n",
-                     st_real(in0), in_name);
-    s += "  NextSw : BOOL;\n  VA : DINT;\n  VR : DINT;\n  VSw : BOOL;\n  VSi : LINT;\n  VU : LREAL;\n  VP : LREAL;\n  PW : LREAL;\n"
-         "  DD : DINT;\n  Reach : LINT;\n  MA : LREAL;\n  MD : LREAL;\n  Gain : LREAL;\n  ShOk : BOOL;\n  Ok : BOOL;\n"
-         "  Found : BOOL;\n  NewF : LREAL;\n  Positive : BOOL;\n  StaysPositive : BOOL;\n";
-    s += "  (* the digitizer's temporaries *)\n  W : DINT;\n  GB : DINT;\n  GN : DINT;\n  GS : DINT;\n  GM : DINT;\n  GI : DINT;\n"
-         "  GJ : DINT;\n  GC : DINT;\n  GP : DINT;\n  GK : DINT;\n  Nearest : DINT;\n  KK : DINT;\n"
-         "  Factor : LREAL;\n  Omega : LREAL;\n  Root : LREAL;\n  Wd : LREAL;\n  Sigma : LREAL;\n  Worst : LREAL;\n  Sum : LREAL;\n"
-         "  Mom : LREAL;\n  Posn : LREAL;\n  Fr : LREAL;\n  Part : LREAL;\n  TRef : LREAL;\n  Re : LREAL;\n  Im : LREAL;\n"
-         "  G : LREAL;\n  Tk : LREAL;\n  Norm0 : LREAL;\n  Norm : LREAL;\n  Dot : LREAL;\n  Scale : LREAL;\n  Gap : LREAL;\n"
-         "  Row : LREAL;\n";
-    s += fmt::format("  GTm : ARRAY[0..{0}] OF LREAL;\n  GKey : ARRAY[0..{0}] OF DINT;\n  GVal : ARRAY[0..{0}] OF LREAL;\n  GSplit : ARRAY[0..{0}] OF LREAL;\n"
-                     "  GQ : ARRAY[0..{1}] OF LREAL;\n  GR : ARRAY[0..15] OF LREAL;\n  GWanted : ARRAY[0..3] OF LREAL;\n"
-                     "  GResid : ARRAY[0..3] OF LREAL;\n  GZ : ARRAY[0..3] OF LREAL;\n",
-                     slots - 1, 4 * slots - 1);
+    const std::size_t n = d.hoist_grid.size();
+    std::vector<double> edge, freq;
+    for (std::size_t i = 0; i + 1 < n; ++i) edge.push_back(std::sqrt(d.hoist_grid[i] * d.hoist_grid[i + 1]));
+    if (edge.empty()) edge.push_back(0.0);
+    for (double v : d.hoist_grid) freq.push_back(hr.frequency_of(v));
+    const auto reals = [](const std::vector<double>& v) { return st_list(v, [](double x) { return st_real(x); }); };
+    s += "  (* the retune grid: points, the geometric midpoints of neighbours, their frequencies and shapers *)\n";
+    s += fmt::format("  GRID : DINT := {};\n  GRID_VALUE : ARRAY[0..{}] OF LREAL := [{}];\n", n, n - 1, reals(d.hoist_grid));
+    s += fmt::format("  GRID_EDGE : ARRAY[0..{}] OF LREAL := [{}];\n", edge.size() - 1, reals(edge));
+    s += fmt::format("  GRID_FREQUENCY : ARRAY[0..{}] OF LREAL := [{}];\n", n - 1, reals(freq));
+    std::vector<DigitalShaper> ga, gd;
+    for (const auto& p : d.hoist_tables) ga.push_back(p.accel), gd.push_back(p.decel);
+    s += st_shapers("GRID_ACCEL", ga, taps);
+    s += st_shapers("GRID_DECEL", gd, taps);
   }
-  s += "END_VAR\n\n";
-
-  std::string b;  // the body
-  if (hoist) {
-    // NAME_init's shapers (the first call, and Reset).
-    b += "IF Reset OR NOT Loaded THEN (* the shapers at F0 *)\n";
-    b += h_load(0, "ACCEL", d.accel.amplitude.size(), "  ") + h_copy(0, 1, "  ") + h_copy(0, 4, "  ");
-    if (d.dual) b += (shaped_decel ? h_load(2, "DECEL", d.decel.amplitude.size(), "  ") : h_identity(2, "  ")) +
-                     h_copy(2, 3, "  ") + h_copy(2, 5, "  ");
-    b += h_pipe_reset(d, kHA, "  ");
-    if (d.dual) b += h_pipe_reset(d, kHD, "  ");
-    b += fmt::format("  Pending := FALSE;\n  Requested := {};\n  Rejected := FALSE;\n  TunedFrequency := F0;\n  Loaded := TRUE;\n"
-                     "END_IF;\n",
+  s += "END_VAR\nVAR\n  Initialized : BOOL;\n  SHELL_J : DINT;\n";
+  if (hoist)
+    s += fmt::format("  LastTuning : LREAL := {};\n  RetuneRejected : BOOL;\n  SHELL_LO : DINT;\n  SHELL_HI : DINT;\n"
+                     "  SHELL_MID : DINT;\n  SHELL_IT : DINT;\n",
                      st_real(in0));
-  }
-  b += "IF Reset THEN\n";
-  b += pipe_reset(d, kAccel, "  ");
-  if (d.dual) b += pipe_reset(d, kDecel, "  ");
-  b += "  K := -1;\n  Steady := 0;\n  LastCommand := 0.0;\n  Pos := 0.0;\n  PosComp := 0.0;\n  Peak := 0.0;\n"
-       "  Excess := 0.0;\n  ZeroSign := 0.0;\n  ZeroSince := 0;\n  Velocity := 0.0;\n  Position := 0.0;\n  PredictedStop := 0.0;\n  Status := 0;\n";
-  if (vlim || alim) b += "  LastOutput := 0.0;\n";
-  if (lim.clamp) b += "  LastClamp := -4611686018427387904;\n  PredStatus := 0;\n";
-  b += "ELSE\n";
+  s += "  (* the step's state (src/step/filter_state.h, flattened) and its functions' locals *)\n";
+  s += subst(kStDecls, {{"@RING1@", std::to_string(d.ring_size - 1)}, {"@TAPS1@", std::to_string(taps - 1)}});
+  s += "\nEND_VAR\n";
+  s += "IF Reset OR NOT Initialized THEN\n";
+  s += st_load("S_ACCEL_ACTIVE", "ACCEL0", "0", taps, "  ");
+  s += st_load("S_DECEL_ACTIVE", "DECEL0", "0", taps, "  ");
+  s += "  S_PENDING := FALSE;\n";
+  s += kStReset;
+  s += "\n";
+  if (hoist)
+    s += fmt::format("  S_TUNED := {};\n  LastTuning := {};\n  RetuneRejected := FALSE;\n  TunedFrequency := S_TUNED;\n",
+                     st_real(d.frequency_hz), st_real(in0));
+  s += "  Initialized := TRUE;\nEND_IF;\n";
+  s += "IF Reset THEN\n  Velocity := 0.0;\n  Position := 0.0;\n  PredictedStop := 0.0;\n  Status := 0;\nELSE\n";
   if (hoist) {
-    // NAME_set_cable_length / NAME_set_frequency, called before this cycle's step.
-    b += fmt::format("  IF {0} <> Requested THEN (* retune (NaN never equals: retried, rejected) *)\n"
-                     "    Requested := {0};\n    Rejected := TRUE;\n", in_name);
-    if (hr.by_cable_length) {
-      b += "    IF (CableLength >= LENGTH_MIN) AND (CableLength <= LENGTH_MAX) THEN (* Mode::from_cable_length *)\n"
-           "    NewF := SQRT(GRAVITY / CableLength) / (2.0 * PI);\n";
-      b += h_retune(d);
-      b += "    Rejected := NOT Ok;\n    END_IF;\n";
-    } else {
-      b += "    NewF := Frequency;\n";
-      b += h_retune(d);
-      b += "    Rejected := NOT Ok;\n";
-    }
-    b += "  END_IF;\n";
+    s += fmt::format("  IF {0} <> LastTuning THEN\n    LastTuning := {0};\n"
+                     "    IF ({0} >= GRID_VALUE[0]) AND ({0} <= GRID_VALUE[GRID - 1]) THEN\n"
+                     "      (* the nearest grid point in ratio: a binary search over the midpoints *)\n"
+                     "      SHELL_LO := 0;\n      SHELL_HI := GRID - 1;\n"
+                     "      FOR SHELL_IT := 0 TO 31 DO\n        IF SHELL_LO < SHELL_HI THEN\n"
+                     "          SHELL_MID := (SHELL_LO + SHELL_HI) / 2;\n"
+                     "          IF {0} < GRID_EDGE[SHELL_MID] THEN\n            SHELL_HI := SHELL_MID;\n"
+                     "          ELSE\n            SHELL_LO := SHELL_MID + 1;\n          END_IF;\n        END_IF;\n"
+                     "      END_FOR;\n",
+                     in_name);
+    s += st_load("S_PENDING_ACCEL", "GRID_ACCEL", "SHELL_LO", taps, "      ");
+    s += st_load("S_PENDING_DECEL", "GRID_DECEL", "SHELL_LO", taps, "      ");
+    s += "      S_PENDING := TRUE;\n      S_TUNED := GRID_FREQUENCY[SHELL_LO];\n      RetuneRejected := FALSE;\n"
+         "    ELSE\n      RetuneRejected := TRUE;\n    END_IF;\n  END_IF;\n";
   }
-  b += "  St := 0;\n  Cmd := Command;\n"
-       "  IF (Cmd <> Cmd) OR (ABS(Cmd) > 1.7976931348623157E308) THEN (* NaN or infinite *)\n"
-       "    St := St OR 16#00000004;\n    Cmd := LastCommand;\n"
-       "  ELSIF ABS(Cmd) > MAX_COMMAND THEN\n    St := St OR 16#00000040;\n    Cmd := LastCommand;\n  END_IF;\n";
-  if (hoist) {
-    b += "  (* switches in flight end once no tap can still see the frozen history *)\n";
-    b += h_reach(kHA, "  ") + "  IF ASwitching AND (K - ASwitchIndex > Reach) THEN\n    ASwitching := FALSE;\n  END_IF;\n";
-    if (d.dual)
-      b += h_reach(kHD, "  ") + "  IF DSwitching AND (K - DSwitchIndex > Reach) THEN\n    DSwitching := FALSE;\n  END_IF;\n";
-    b += std::string("  IF Pending THEN\n    IF ASwitching") + (d.dual ? " OR DSwitching" : "") +
-         " THEN\n      St := St OR 16#00000008;\n    ELSE\n";
-    b += h_start_switch(d, kHA, "      ");
-    if (d.dual) b += h_start_switch(d, kHD, "      ");
-    b += "      Pending := FALSE;\n      Steady := 0;\n    END_IF;\n  END_IF;\n";
-  }
-  b += "  Prev := LastCommand;\n  DAccel := 0.0;\n  DDecel := 0.0;\n";
-  if (!d.dual) {
-    b += "  DAccel := Cmd - Prev;\n";
-  } else {
-    b += "  Shrink := 0.0;\n  Grow := 0.0;\n  IF Prev * Cmd < 0.0 THEN\n    Shrink := -Prev;\n    Grow := Cmd;\n"
-         "  ELSIF ABS(Cmd) >= ABS(Prev) THEN\n    Grow := Cmd - Prev;\n  ELSE\n    Shrink := Cmd - Prev;\n  END_IF;\n";
-    if (!balanced) {
-      b += "  DAccel := Grow;\n  DDecel := Shrink;\n";
-    } else {
-      // split_balanced
-      b += "  (* balanced policy: src/filter.cpp split_balanced *)\n";
-      b += "  IF Shrink <> 0.0 THEN\n";
-      b += sign("    ", "Prev");
-      b += hoist ? h_owed_back(d, "    ") : owed_back(d, "    ");
-      b += "    Back := LIMIT(0.0, MAX(Excess, OB), ABS(Shrink));\n    Excess := MAX(0.0, Excess - Back);\n"
-           "    DAccel := DAccel - SG * Back;\n    DDecel := DDecel + (Shrink + SG * Back);\n  END_IF;\n";
-      // a move back from 0 within the jitter window, the same way, resumes (src/filter.cpp)
-      b += "  Resume := FALSE;\n  IF Prev * Cmd < 0.0 THEN\n    Excess := 0.0;\n    Peak := 0.0;\n    ZeroSign := 0.0;\n"
-           "  ELSIF Cmd = 0.0 THEN\n    IF Prev <> 0.0 THEN\n      ZeroSince := K;\n";
-      b += sign("      ", "Prev");
-      b += "      ZeroSign := SG;\n    END_IF;\n  ELSIF Prev = 0.0 THEN\n";
-      b += sign("    ", "Cmd");
-      b += "    Resume := (SG = ZeroSign) AND (K - ZeroSince <= JITTER_WINDOW);\n    IF NOT Resume THEN\n"
-           "      Excess := 0.0;\n      Peak := 0.0;\n    END_IF;\n    ZeroSign := 0.0;\n  END_IF;\n";
-      b += "  IF Grow <> 0.0 THEN\n";
-      b += sign("    ", "Cmd");
-      b += "    FromV := ABS(Cmd) - ABS(Grow);\n    Above := MAX(0.0, ABS(Cmd) - MAX(FromV, Peak));\n"
-           "    Below := ABS(Grow) - Above;\n    Back := 0.0;\n    IF (Below > 0.0) AND NOT Resume THEN\n"
-           "      I := K - JITTER_WINDOW;\n";
-      b += u_at(d, kDecel, "      ", "V");
-      b += "      YoungDip := SG * (V - DLevel);\n      Dip := Excess + Peak - FromV;\n"
-           "      Back := LIMIT(0.0, MIN(MIN(YoungDip, Dip), DIP_RETURN_FRACTION * Peak), Below);\n"
-           "    END_IF;\n    IF Below > 0.0 THEN\n      Excess := Excess + (Below - Back);\n    END_IF;\n"
-           "    DAccel := DAccel + SG * (ABS(Grow) - Back);\n    DDecel := DDecel + SG * Back;\n  END_IF;\n"
-           "  Peak := MAX(Peak, ABS(Cmd));\n";
-    }
-  }
-  b += "  LastCommand := Cmd;\n  K := K + 1;\n  IF Cmd = Prev THEN\n    Steady := Steady + 1;\n  ELSE\n    Steady := 0;\n"
-       "  END_IF;\n";
-  b += !hoist ? "  Settled := Steady > CAPACITY;\n"
-              : std::string("  Settled := (Steady > CAPACITY) AND NOT ASwitching") + (d.dual ? " AND NOT DSwitching" : "") + ";\n";
-  b += "  IF Settled THEN (* re-anchor: exact output, no drift *)\n"
-       "    ALevel := Cmd;\n    AAnchor := K + 1;\n    AAnchorLevel := ALevel;\n";
-  if (d.dual) b += "    DLevel := 0.0;\n    DAnchor := K + 1;\n    DAnchorLevel := DLevel;\n";
-  b += "  ELSE\n";
-  if (d.estop) {
-    // src/filter.cpp update(): an E-stop fall drops the acceleration in flight.
-    b += "    IF (Prev * Cmd < 0.0) OR (ABS(Cmd) < ABS(Prev)) THEN (* E-stop: drop the acceleration in flight *)\n";
-    b += pipe_write(d, kAccel, "      ");
-    b += hoist ? h_shaped(d, kHA, "      ", "EA") : shaped(d, kAccel, "      ", "EA");
-    if (hoist) b += "      ASwitching := FALSE;\n";
-    b += "      AAnchor := K;\n      AAnchorLevel := EA;\n";
-    b += sign("      ", "Prev");
-    b += "      EHeld := EA + DLevel;\n      IF Prev * Cmd < 0.0 THEN\n        ETo := 0.0;\n      ELSE\n        ETo := Cmd;\n"
-         "      END_IF;\n      IF SG * ETo <= SG * EHeld THEN\n        DLevel := ETo - EA;\n        ALevel := EA + (Cmd - ETo);\n"
-         "      ELSE\n        ALevel := Cmd - DLevel;\n      END_IF;\n";
-    if (balanced) b += "      Excess := 0.0;\n";
-    b += "      DAccel := 0.0;\n      DDecel := 0.0;\n    END_IF;\n";
-  }
-  b += "    ALevel := ALevel + DAccel;\n";
-  if (d.dual) b += "    DLevel := DLevel + DDecel;\n";
-  b += pipe_write(d, kAccel, "    ");
-  if (d.dual) b += pipe_write(d, kDecel, "    ");
-  b += "  END_IF;\n  IF Settled THEN\n    Ideal := Cmd;\n  ELSE\n";
-  b += hoist ? h_shaped(d, kHA, "    ", "Y") : shaped(d, kAccel, "    ", "Y");
-  if (d.dual) {
-    b += hoist ? h_shaped(d, kHD, "    ", "YD") : shaped(d, kDecel, "    ", "YD");
-    b += "    Ideal := Y + YD;\n";
-  } else {
-    b += "    Ideal := Y + 0.0;\n";
-  }
-  b += "  END_IF;\n  Y := Ideal;\n";
-  // src/filter.cpp update(): the drive limits (copysign written out: the difference is nonzero here).
-  if (alim) {
-    b += "  IF ABS(Y - LastOutput) > (MAX_ACCELERATION * TS) * (1.0 + 1.0E-12) THEN\n    St := St OR 16#00000002;\n";
-    if (lim.clamp)
-      b += "    IF Y - LastOutput > 0.0 THEN\n      Y := LastOutput + MAX_ACCELERATION * TS;\n    ELSE\n"
-           "      Y := LastOutput - MAX_ACCELERATION * TS;\n    END_IF;\n";
-    b += "  END_IF;\n";
-  }
-  if (vlim) {
-    b += "  IF ABS(Y) > MAX_VELOCITY * (1.0 + 1.0E-12) THEN\n    St := St OR 16#00000001;\n";
-    if (lim.clamp) b += "    IF Y > 0.0 THEN\n      Y := MAX_VELOCITY;\n    ELSE\n      Y := -MAX_VELOCITY;\n    END_IF;\n";
-    b += "  END_IF;\n";
-  }
-  if (lim.clamp) {
-    b += "  IF Y <> Ideal THEN\n    LastClamp := K;\n  END_IF;\n";
-    // update_prediction_status; a term with an unset (infinite) limit is always FALSE and left out.
-    // Hoisting: the gain of the active shapers (the single-mode deceleration is the identity tap).
-    const std::string gain = !hoist ? "CLAMP_GAIN" : d.dual ? "MAX(SAbsSum[0], SAbsSum[2])" : "MAX(SAbsSum[0], 1.0)";
-    std::string cond = "(K - LastClamp <= CAPACITY + 1)";
-    if (alim) cond += " OR (ABS(Cmd) * " + gain + " > MAX_ACCELERATION * TS)";
-    if (vlim) cond += " OR (ABS(Ideal) + ABS(Cmd) * " + gain + " > MAX_VELOCITY)";
-    b += "  PredStatus := 0;\n  IF " + cond + " THEN\n    PredStatus := 16#00000080;\n  END_IF;\n"
-         "  St := St OR PredStatus;\n";
-  }
-  if (vlim || alim) b += "  LastOutput := Y;\n";
-  b += ""
-       "  (* Neumaier-compensated position *)\n  StepX := TS * Y;\n  T := Pos + StepX;\n"
-       "  IF ABS(Pos) >= ABS(StepX) THEN\n    PosComp := PosComp + ((Pos - T) + StepX);\n  ELSE\n"
-       "    PosComp := PosComp + ((StepX - T) + Pos);\n  END_IF;\n  Pos := T;\n";
-  // stop_from(LastCommand)
-  b += "  (* predicted stop: src/filter.cpp stop_from *)\n";
-  if (hoist) {
-    // stop_from with a retune that starts at the next step counted (next_view).
-    b += h_next(d, "  ") + h_view(d, kHA, "  ") + "  MA := SMoment[VA];\n" + h_future(d, kHA, "  ", "ALevel", "FA") +
-         "  Future := FA;\n  ToAccel := -Cmd;\n  ToDecel := 0.0;\n";
-    if (d.dual) {
-      b += h_view(d, kHD, "  ") + "  MD := SMoment[VA];\n" + h_future(d, kHD, "  ", "DLevel", "FD") + "  Future := Future + FD;\n";
-      if (balanced) {
-        b += "  IF Cmd <> 0.0 THEN\n    DM := MA - MD;\n";
-        b += sign("    ", "Cmd");
-        b += "    IF DM > 0.0 THEN\n      OB := -SG * FA / DM;\n    ELSE\n      OB := 0.0;\n    END_IF;\n"
-             "    Back := LIMIT(0.0, MAX(Excess, OB), ABS(Cmd));\n  ELSE\n    Back := 0.0;\n  END_IF;\n";
-      } else {
-        b += "  Back := 0.0;\n";
-      }
-      b += sign("  ", "Cmd");
-      b += "  ToAccel := -SG * Back;\n  ToDecel := -Cmd - ToAccel;\n  Future := Future - (MA * ToAccel + MD * ToDecel);\n";
-    } else {
-      b += "  Future := Future - (MA * ToAccel + 0.0);\n";
-    }
-    b += "  IF Rejected THEN\n    St := St OR 16#00000010;\n  END_IF;\n";
-  } else {
-  b += future_sum(d, kAccel, "  ", "ALevel", "Future");
-  b += "  ToAccel := -Cmd;\n  ToDecel := 0.0;\n";
-  if (d.dual) {
-    b += future_sum(d, kDecel, "  ", "DLevel", "FD");
-    b += "  Future := Future + FD;\n";
-    if (balanced) {
-      b += "  IF Cmd <> 0.0 THEN\n";
-      b += sign("    ", "Cmd");
-      b += owed_back(d, "    ");
-      b += "    Back := LIMIT(0.0, MAX(Excess, OB), ABS(Cmd));\n  ELSE\n    Back := 0.0;\n  END_IF;\n";
-    } else {
-      b += "  Back := 0.0;\n";
-    }
-    b += sign("  ", "Cmd");
-    b += "  ToAccel := -SG * Back;\n  ToDecel := -Cmd - ToAccel;\n"
-         "  Future := Future - (ACCEL_MOMENT * ToAccel + DECEL_MOMENT * ToDecel);\n";
-  } else {
-    b += "  Future := Future - (ACCEL_MOMENT * ToAccel + 0.0);\n";
-  }
-  }
-  if (d.estop) b += "  IF Cmd <> 0.0 THEN (* E-stop: a release stops at once *)\n    Future := 0.0;\n  END_IF;\n";
-  b += "  Velocity := Y;\n  Position := Pos + PosComp;\n  PredictedStop := Pos + PosComp + TS * Future;\n"
-       "  Status := St;\nEND_IF;\n";
-  s += b;
-  s += "END_FUNCTION_BLOCK\n";
+  s += kStStep;
+  s += "\n  Position := S_POSITION + S_POSITION_COMP;\n";
+  s += kStPredict;
+  s += "\n  Status := S_STATUS OR S_PREDICTION_STATUS;\n";
+  if (hoist) s += "  IF RetuneRejected THEN\n    Status := Status OR 16#00000010;\n  END_IF;\n  TunedFrequency := S_TUNED;\n";
+  s += "END_IF;\nEND_FUNCTION_BLOCK\n";
   return s;
 }
 
-// PROGRAM NAME_TEST: one bench sample per cycle (no long loop to trip a PLC watchdog); Done is set
-// at the end, Failures counts checkpoints off by more than 1e-9 (relative to max(1, |x|)).
-// With tcunit: the same trace and vectors as FUNCTION_BLOCK FB_NAME_Test EXTENDS TcUnit.FB_TestSuite
-// (print_st_tcunit_bench below).
 std::string print_st_bench(const FilterDescription& d, bool tcunit) {
   const TestBench& b = d.bench;
   std::string lv, ls, lj, ks, vs, xs, ss;

@@ -36,6 +36,8 @@
 #define ISF_L(i) ((int64_t)(i))
 #define ISF_D(i) ((double)(i))
 #define ISF_SLOT(c, i) ((int32_t)((i) & (c)->ring_mask))
+/* A sample index long before any (2^40 samples: 35 years at 1 ms). */
+#define ISF_NEVER (-1099511627776)
 
 /* std::max, std::min, std::clamp as libstdc++ defines them (ST: MAX, MIN, LIMIT). */
 static double isf_max(double a, double b) {
@@ -542,11 +544,17 @@ static void isf_copy_shaper(isf_shaper *dst, const isf_shaper *src) {
     dst->amp[j] = src->amp[j];
     dst->delay[j] = src->delay[j];
   }
+  for (j = 0; j < src->steps; ++j) {
+    dst->step_delay[j] = src->step_delay[j];
+    dst->step_sum[j] = src->step_sum[j];
+  }
   dst->taps = src->taps;
   dst->moment = src->moment;
   dst->abs_sum = src->abs_sum;
   dst->pmax = src->pmax;
+  dst->pmin = src->pmin;
   dst->max_delay = src->max_delay;
+  dst->steps = src->steps;
 }
 
 /* A switch in flight has ended before a new one starts, so the pipeline is its active shaper alone
@@ -593,16 +601,16 @@ static void isf_reset(isf_state *s, const isf_config *c) {
   s->zero_since = 0;
   s->fall_from = 0.0;
   s->last_sign = 0.0;
-  s->zero_at = -(ISF_L(1) << 62);
+  s->zero_at = ISF_NEVER;
   s->return_bound = 0.0;
-  s->reversed_at = -(ISF_L(1) << 62);
+  s->reversed_at = ISF_NEVER;
   s->d_accel = 0.0;
   s->d_decel = 0.0;
   s->fut_level = 0.0;
   s->lb = 0.0;
   s->lb_sign = 0.0;
-  s->last_clamp = -(ISF_L(1) << 62);
-  s->held_until = -(ISF_L(1) << 62);
+  s->last_clamp = ISF_NEVER;
+  s->held_until = ISF_NEVER;
   s->prediction_status = 0u;
   s->status = 0u;
   s->busy = s->pending;
@@ -674,6 +682,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   double allow = 0.0;
   double x = 0.0;
   double tol = 0.0;
+  double sg = 0.0;
   bool settled = false;
   bool start = false;
   /* NaN/inf (x - x is NaN for both; portable where isfinite() is not) or out of range: hold. */
@@ -822,7 +831,8 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
        differs by rounding: below 1e-9 of the move's speed a crossing is rounding, not motion. */
     tol = 1e-9 * s->fall_from;
     if (command != 0.0) {
-      if (isf_sign(command) * y < -tol) {
+      sg = isf_sign(command);
+      if (sg * y < -tol) {
         y = 0.0;
         status |= ISF_STATUS_DIRECTION_HELD;
       }
@@ -883,6 +893,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
  * a release's ZO share to the acceleration shaper; the prediction reads that split (isf_guard),
  * so it stays the stop the next step will commit to. */
 static double isf_predicted_stop(isf_state *s, const isf_config *c) {
+  double sg = 0.0;
   double ff = 0.0;
   double allow = 0.0;
   double x = 0.0;
@@ -916,15 +927,16 @@ static double isf_predicted_stop(isf_state *s, const isf_config *c) {
     fd = isf_future(c, &s->decel, &s->pending_decel, next, s->k, s->decel.level);
     future += fd;
     back = 0.0;
+    sg = isf_sign(command);
     if (c->balanced && command != 0.0) {
       dm = ma - md;
       owed = 0.0;
       if (dm > 0.0) {
-        owed = -isf_sign(command) * fa / dm;
+        owed = -sg * fa / dm;
       }
       back = isf_clamp(isf_max(s->excess, owed), 0.0, fabs(command));
     }
-    to_accel = -isf_sign(command) * back;
+    to_accel = -sg * back;
     to_decel = -command - to_accel;
     if (c->guard && command != 0.0 && !next) {
       /* The release as the next step would split it (isf_step: the guard after the policy). */

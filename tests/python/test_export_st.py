@@ -147,14 +147,14 @@ def test_plcopen_xml_carries_the_same_block(tmp_path, name):
 
 
 @pytest.mark.parametrize("mutation,error", [
-    (("MAX_COMMAND : LREAL := ", "MAX_COMMAND : LREAL := 1 + "), "decimal point"),
-    (("Pos := T;", "Pos := K;"), "LINT where LREAL"),            # strong typing
-    (("Pos := T;", "TS := T;"), "assignment to constant"),
-    (("Pos := T;", "Pos := T2;"), "not declared"),
-    (("ABS(Cmd)", "TRUNC(Cmd)"), "not a function"),
-    (("DLevel := 0.0;", "DLevel := 0;"), "INT where LREAL"),
-    (("END_IF;\n  Settled", "END_IF\n  Settled"), "expected ;"),
-    (("  Peak : LREAL;", "  Left : LREAL;\n  Peak : LREAL;"), "shadows the standard function LEFT"),
+    (("CFG_MAX_COMMAND : LREAL := ", "CFG_MAX_COMMAND : LREAL := 1 + "), "decimal point"),
+    (("S_POSITION := STEP_T;", "S_POSITION := S_K;"), "LINT where LREAL"),            # strong typing
+    (("S_POSITION := STEP_T;", "CFG_TS := STEP_T;"), "assignment to constant"),
+    (("S_POSITION := STEP_T;", "S_POSITION := STEP_T2;"), "not declared"),
+    (("ABS(STEP_COMMAND)", "TRUNC(STEP_COMMAND)"), "not a function"),
+    (("S_DECEL_LEVEL := 0.0;", "S_DECEL_LEVEL := 0;"), "INT where LREAL"),
+    (("END_IF;\n  S_BUSY :=", "END_IF\n  S_BUSY :="), "expected ;"),
+    (("  Initialized : BOOL;", "  Left : LREAL;\n  Initialized : BOOL;"), "shadows the standard function LEFT"),
 ])
 def test_checker_rejects_what_a_compiler_would(tmp_path, mutation, error):
     export(tmp_path, "DualBalanced", CASES["DualBalanced"][0])
@@ -271,6 +271,27 @@ def hoist_frequency(kind, value):
     return math.sqrt(G / value) / (2.0 * math.pi) if kind == "length" else value
 
 
+def hoist_grid(kind, lo, hi):
+    """The export's retune grid (inshape's hoist_grid): geometric from lo to hi, neighbours within 1 % in
+    frequency (2.01 % in cable length), the same doubles."""
+    ratio = 1.01 * 1.01 if kind == "length" else 1.01
+    n = math.ceil(math.log(hi / lo) / math.log(ratio)) + 1 if hi > lo else 1
+    return [hi if i + 1 == n else lo * (hi / lo) ** (i / (n - 1)) for i in range(n)]
+
+
+def hoist_grid_point(grid, value):
+    """The grid point a retune to `value` takes: the nearest in ratio (inshape's hoist_grid_index)."""
+    lo, hi = 0, len(grid) - 1
+    for _ in range(32):
+        if lo < hi:
+            mid = (lo + hi) // 2
+            if value < math.sqrt(grid[mid] * grid[mid + 1]):
+                hi = mid
+            else:
+                lo = mid + 1
+    return grid[lo]
+
+
 def retune_schedule(n, lo, hi, seed):
     """Sample -> new input value: every 40-400 samples (so also while moving and reversing), a fifth
     within 2-20 samples of the last (held while that switch is in flight), some out of range or NaN
@@ -305,6 +326,7 @@ class HoistReference:
                                 max_acceleration=cfg.get("max_acceleration"), clamp=cfg.get("clamp", False),
                                 max_shaper_duration=longest * (self.f0 / f_lo))
         self.requested, self.rejected, self.retunes, self.accepted = v0, False, 0, v0
+        self.grid = hoist_grid(kind, lo, hi)
 
     def set(self, value):
         if value == self.requested:
@@ -313,6 +335,7 @@ class HoistReference:
         if not (self.lo <= value <= self.hi):
             self.rejected = True
             return
+        value = hoist_grid_point(self.grid, value)  # the export retunes to its nearest grid point
         f = hoist_frequency(self.kind, value)
         factor = self.f0 / f
         scaled = [(a, [t * factor for t in ts]) if a else None for a, ts in (self.accel, self.decel or (None, None))]
@@ -398,8 +421,8 @@ def test_hoisting_structured_text_runs_like_the_cpp_filter_and_the_c(tmp_path, n
 
 
 def test_hoisting_block_does_not_depend_on_how_the_runtime_rounds(tmp_path, monkeypatch):
-    """LREAL_TO_DINT rounds to nearest in IEC 61131-3; some runtimes truncate. The digitizer's
-    floor() is written to give the same keys either way: the bench passes with both."""
+    """LREAL_TO_DINT rounds to nearest in IEC 61131-3; some runtimes truncate. The block converts no
+    real to an integer (a retune is a table lookup): the bench passes with both."""
     name = "HoistDual"
     export(tmp_path, name, HOIST[name][0])
     for mode in ("round", "trunc"):
@@ -413,15 +436,15 @@ def test_hoisting_block_does_not_depend_on_how_the_runtime_rounds(tmp_path, monk
 
 
 @pytest.mark.parametrize("mutation", [
-    ("V := AUSwitch;", "V := ALevel;"),                            # the retiring shaper sees the live history
-    ("Omega := 2.0 * PI * NewF;", "Omega := 2.0 * PI * NewF * 1.0001;"),  # the digitizer's mode off by 1e-4
+    ("SHAPED_V := S_ACCEL_U_AT_SWITCH;", "SHAPED_V := S_ACCEL_LEVEL;"),  # the retiring shaper sees the live history
+    ("IF CableLength < GRID_EDGE[SHELL_MID] THEN", "IF CableLength < GRID_VALUE[SHELL_MID] THEN"),  # not the nearest point
 ])
 def test_hoisting_bench_catches_a_wrong_retune(tmp_path, mutation):
     name = "HoistDual"
     export(tmp_path, name, HOIST[name][0])
     text = (tmp_path / f"{name}.st").read_text()
     assert mutation[0] in text
-    block = st_check.Checker(text.replace(mutation[0], mutation[1], 1))
+    block = st_check.Checker(text.replace(mutation[0], mutation[1]))  # every expansion of the line
     bench = st_check.Checker((tmp_path / f"{name}_test.st").read_text(), blocks=[block])
     prog = bench.instance()
     while not prog.Done:
