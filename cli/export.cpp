@@ -48,8 +48,8 @@ std::pair<double, double> parse_range(const std::string& text, const char* optio
 void add_export(CLI::App& app, Emit emit) {
   auto* cmd = app.add_subcommand("export", "write the operator filter as self-contained C, IEC 61131-3 ST or JSON");
   struct Args {
-    std::string format, accel, decel, name = "inshape_filter", output, policy = "balanced", length_range, frequency_range,
-        st_test = "portable";
+    std::string format, accel, decel = "zv-zo", name = "inshape_filter", output, policy = "balanced", length_range, frequency_range,
+        st_test = "portable", plcopen_flavor = "beremiz";
     bool estop = false, clamp = false;
     double max_velocity = INFINITY, max_acceleration = INFINITY, max_command = FilterConfig{}.max_command;
     double sample_time = 0.0, jitter_window = FilterConfig{}.jitter_window_s,
@@ -64,9 +64,18 @@ void add_export(CLI::App& app, Emit emit) {
   cmd->add_option("--st-test", args->st_test,
                   "with --format st, the test bench: portable (PROGRAM NAME_TEST, IEC 61131-3 subset) or tcunit "
                   "(FB_NAME_Test.st, a TcUnit test suite for TwinCAT)")->capture_default_str();
+  cmd->add_option("--plcopen-flavor", args->plcopen_flavor,
+                  "with --format st, the ST body in NAME.xml: beremiz (<xhtml:p><![CDATA[...]]>, what Beremiz, "
+                  "OpenPLC Editor and CODESYS import) or codesys (<xhtml xmlns=...>, as CODESYS exports)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"beremiz", "codesys"}));
   cmd->add_option("--accel-shaper", args->accel, "shaper for accelerating changes: a family (zv, zvd, ei, ...), zv-zo, "
                                                  "si-zo or unshaped")->required();
-  auto* decel = cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes (dual mode)");
+  // The same defaults and vocabulary as `shape` (issue 21: one set of options is one filter
+  // everywhere): a ZV-ZO deceleration unless 'same' (single mode) or --estop.
+  auto* decel = cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes (dual mode); 'same' "
+                                                               "shapes everything with the acceleration shaper")
+                    ->capture_default_str();
   cmd->add_flag("--estop", args->estop, "dual mode with an unshaped deceleration (E-stop)")->excludes(decel);
   args->mode.add_to(*cmd);
   cmd->add_option("--sample-time", args->sample_time, "the controller's cycle time Ts [s]")->required()->check(positive());
@@ -108,8 +117,9 @@ void add_export(CLI::App& app, Emit emit) {
     config.sample_period = args->sample_time;
     config.mode = mode;
     config.accel_shaper = for_option("--accel-shaper", [&] { return shaper_from_name(args->accel, mode); });
-    if (!args->decel.empty())
+    if (!args->estop && args->decel != "same")
       config.decel_shaper = for_option("--decel-shaper", [&] { return shaper_from_name(args->decel, mode); });
+    const std::string decel_label = config.decel_shaper ? args->decel : std::string();
     config.estop = args->estop;
     check_filter_shapers(config);
     config.policy = args->policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
@@ -130,10 +140,13 @@ void add_export(CLI::App& app, Emit emit) {
                                            : parse_range(args->frequency_range, "--frequency-range");
       range.gravity = args->mode.gravity;
       range.initial = range.by_cable_length ? args->mode.cable_length_m.value_or(0.0) : mode.frequency_hz();
-      d = naming_sample_time([&] { return describe_hoisting_filter(config, range, args->name, args->accel, args->decel); });
+      d = naming_sample_time([&] { return describe_hoisting_filter(config, range, args->name, args->accel, decel_label); });
     } else {
-      d = naming_sample_time([&] { return describe_filter(config, args->name, args->accel, args->decel); });
+      d = naming_sample_time([&] { return describe_filter(config, args->name, args->accel, decel_label); });
     }
+    if (args->plcopen_flavor != "beremiz" && format != ExportFormat::kStructuredText)
+      throw std::invalid_argument(fmt::format("--plcopen-flavor: only with --format st (got --format {})", args->format));
+    d.plcopen_codesys = args->plcopen_flavor == "codesys";
     const auto files = export_filter(d, format, st_bench);  // everything generated before anything is written
     std::error_code ec;
     std::filesystem::create_directories(args->output, ec);

@@ -132,7 +132,7 @@ if(INSHAPE_BUILD_CLI)
     add_test(NAME export_bench_${name} COMMAND ${name}_bench)
   endfunction()
   inshape_export_case(exp_zv_zvzo --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --damping 0.02 --sample-time 0.002)
-  inshape_export_case(exp_ei_single --accel-shaper ei --frequency 0.8 --sample-time 0.004)
+  inshape_export_case(exp_ei_single --accel-shaper ei --decel-shaper same --frequency 0.8 --sample-time 0.004)
   inshape_export_case(exp_zvd_estop --accel-shaper zvd --estop --cable-length 5 --sample-time 0.005)
   inshape_export_case(exp_paper --accel-shaper zv --decel-shaper zv-zo --policy paper --frequency 1.2 --sample-time 0.001)
   inshape_export_case(exp_window --accel-shaper zvd --decel-shaper zv-zo --frequency 0.3 --damping 0.1 --sample-time 0.01
@@ -144,7 +144,7 @@ if(INSHAPE_BUILD_CLI)
                       --sample-time 0.004)
   inshape_export_case(exp_hoist_estop --accel-shaper zvd --estop --frequency 0.4 --damping 0.05
                       --frequency-range 0.25:0.7 --sample-time 0.005 --max-velocity 0.9 --max-acceleration 0.8 --clamp)
-  inshape_export_case(exp_hoist_single --accel-shaper ei --cable-length 3 --cable-length-range 1.5:8 --damping 0.02
+  inshape_export_case(exp_hoist_single --accel-shaper ei --decel-shaper same --cable-length 3 --cable-length-range 1.5:8 --damping 0.02
                       --sample-time 0.01)
   inshape_export_case(exp_hoist_paper --accel-shaper zvd --decel-shaper zv-zo --policy paper --frequency 0.5
                       --damping 0.1 --frequency-range 0.3:1 --sample-time 0.002)

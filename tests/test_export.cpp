@@ -1,7 +1,6 @@
 // `inshape export`: options and errors, the JSON tables against the C++ filter's digitized shapers
-// (parsed back and run through an independent convolution), and the Structured Text / PLCopen XML
-// output against golden files (tests/golden/; INSHAPE_UPDATE_GOLDEN=1 rewrites them). The ST is run
-// and syntax-checked by tests/python/test_export_st.py.
+// (parsed back and run through an independent convolution), what ties the ST, XML and C files to the
+// one real-time step. The C is run by tests/test_export_c.cpp, the ST by tests/python/test_export_st.py.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -127,42 +126,63 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
                 dir.string()).exit_code, 0);
 }
 
-// `file` in `dir` equals tests/golden/`file` (INSHAPE_UPDATE_GOLDEN=1 rewrites the golden file instead).
-void expect_golden(const fs::path& dir, const std::string& file) {
-  const fs::path golden = fs::path(INSHAPE_SOURCE_DIR) / "tests" / "golden" / file;
-  const std::string got = slurp((dir / file).string());
-  ASSERT_FALSE(got.empty()) << file;
-  if (std::getenv("INSHAPE_UPDATE_GOLDEN")) {
-    std::ofstream(golden, std::ios::binary) << got;
-    return;
-  }
-  EXPECT_EQ(got, slurp(golden.string())) << file << " differs from tests/golden/" << file
-                                         << " (INSHAPE_UPDATE_GOLDEN=1 ctest -R Export rewrites it after review)";
-}
 
-// Golden files: the exported ST and PLCopen XML for one configuration. A change in the printer or
-// in the digitized tables shows up here as a diff to review.
-TEST(Export, StructuredTextAndPlcOpenMatchGoldenFiles) {
+// The exported files are run, not pinned (tests/test_export_c.cpp runs the C against the C++ filter,
+// tests/python/test_export_st.py the ST): here what holds them together. The ST block is one text
+// whichever bench comes with it, and the XML carries that block's body and interface, in the
+// <xhtml:p><![CDATA[...]]> form every importer reads (--plcopen-flavor codesys: CODESYS's own form).
+TEST(Export, StructuredTextAndPlcOpenCarryOneBlock) {
   const fs::path dir = fresh_dir("st");
-  const inshape_test::CliRun r = cli("export --format st --accel-shaper zv --decel-shaper zv-zo:fit --frequency 0.5 --sample-time 0.05 "
-                    "--name CraneSway --output " + dir.string());
+  const std::string args = "export --format st --accel-shaper zv --decel-shaper zv-zo:fit --frequency 0.5 --sample-time 0.05 "
+                           "--name CraneSway --output ";
+  const inshape_test::CliRun r = cli(args + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"CraneSway.st", "CraneSway.xml", "CraneSway_test.st"}) expect_golden(dir, f);
-  // The TcUnit test suite of the same configuration (tests/python/test_export_st.py runs it and checks
-  // that it carries the portable bench's vectors).
   const fs::path tc_dir = fresh_dir("st_tcunit");
-  const inshape_test::CliRun t = cli("export --format st --st-test tcunit --accel-shaper zv --decel-shaper zv-zo:fit "
-                                     "--frequency 0.5 --sample-time 0.05 --name CraneSway --output " + tc_dir.string());
+  const inshape_test::CliRun t = cli(args + tc_dir.string() + " --st-test tcunit");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_FALSE(fs::exists(tc_dir / "CraneSway_test.st"));
-  EXPECT_EQ(slurp((tc_dir / "CraneSway.st").string()), slurp((dir / "CraneSway.st").string()));
-  expect_golden(tc_dir, "FB_CraneSway_Test.st");
-  fs::remove_all(tc_dir);
-  // The XML carries the ST body and the block interface.
+  EXPECT_TRUE(fs::exists(tc_dir / "FB_CraneSway_Test.st"));
+  const std::string st = slurp((dir / "CraneSway.st").string());
+  EXPECT_EQ(slurp((tc_dir / "CraneSway.st").string()), st);
   const std::string xml = slurp((dir / "CraneSway.xml").string());
   for (const char* s : {"pouType=\"functionBlock\"", "<inputVars>", "name=\"Command\"", "name=\"PredictedStop\"",
-                        "<localVars constant=\"true\">", "<ST>", "END_IF;"})
+                        "<localVars constant=\"true\">", "<ST>", "xmlns:xhtml=\"http://www.w3.org/1999/xhtml\"",
+                        "<xhtml:p><![CDATA["})
     EXPECT_NE(xml.find(s), std::string::npos) << s;
+  // The CDATA is the .st file's body, character for character.
+  const std::size_t c0 = xml.find("<![CDATA[") + 9, c1 = xml.find("]]></xhtml:p>");
+  ASSERT_NE(c1, std::string::npos);
+  const std::string body = xml.substr(c0, c1 - c0);
+  EXPECT_NE(st.find(body), std::string::npos);
+  EXPECT_NE(body.find("(* isf_step *)"), std::string::npos);  // the translated step
+  const fs::path cs_dir = fresh_dir("st_codesys");
+  const inshape_test::CliRun c = cli(args + cs_dir.string() + " --plcopen-flavor codesys");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const std::string cs = slurp((cs_dir / "CraneSway.xml").string());
+  EXPECT_NE(cs.find("<xhtml xmlns=\"http://www.w3.org/1999/xhtml\">"), std::string::npos);
+  EXPECT_EQ(cs.find("CDATA"), std::string::npos);
+  EXPECT_EQ(slurp((cs_dir / "CraneSway.st").string()), st);
+  const inshape_test::CliRun bad = cli("export --format c --accel-shaper zv --frequency 0.5 --sample-time 0.05 "
+                                       "--plcopen-flavor codesys --output " + cs_dir.string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--plcopen-flavor"), std::string::npos) << bad.err;
+  for (const fs::path& d : {dir, tc_dir, cs_dir}) fs::remove_all(d);
+}
+
+// The exported C is the step's own text (src/step/filter_step.h, unchanged) and its state layout
+// (src/step/filter_state.h, renamed): no second copy of the algorithm exists to drift.
+TEST(Export, TheCIsTheRealTimeStepsOwnText) {
+  const fs::path dir = fresh_dir("ctext");
+  const inshape_test::CliRun r = cli("export --format c --accel-shaper zv --decel-shaper zv-zo --cable-length 4 "
+                                     "--cable-length-range 2:8 --sample-time 0.05 --name hoist_crane --output " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string c = slurp((dir / "hoist_crane.c").string()), h = slurp((dir / "hoist_crane.h").string());
+  const std::string step = slurp((fs::path(INSHAPE_SOURCE_DIR) / "src" / "step" / "filter_step.h").string());
+  ASSERT_GT(step.size(), 10000u);
+  EXPECT_NE(c.find(step), std::string::npos) << "hoist_crane.c does not carry src/step/filter_step.h verbatim";
+  for (const char* s : {"typedef struct hoist_crane_isf_state", "double u[hoist_crane_RING];", "hoist_crane_set_cable_length",
+                        "hoist_crane_set_frequency", "hoist_crane_frequency"})
+    EXPECT_NE(h.find(s), std::string::npos) << s;
   fs::remove_all(dir);
 }
 
@@ -209,25 +229,6 @@ TEST(Export, WritesThroughSymlinksAndLeavesNoTemporaries) {
   std::size_t entries = 0;
   for (const auto& e : fs::directory_iterator(dir)) entries += e.path().filename() != "real";
   EXPECT_EQ(entries, 1u);  // crane_l.json only: no temporaries
-  fs::remove_all(dir);
-}
-
-// Golden files for the hoisting C and ST exports (the same configuration) and an ST block with
-// clamping drive limits.
-TEST(Export, HoistingCAndClampingStMatchGoldenFiles) {
-  const fs::path dir = fresh_dir("golden2");
-  const inshape_test::CliRun a = cli("export --format c --accel-shaper zv --decel-shaper zv-zo --cable-length 4 "
-                                     "--cable-length-range 2:8 --sample-time 0.05 --name hoist_crane --output " + dir.string());
-  ASSERT_EQ(a.exit_code, 0) << a.err;
-  const inshape_test::CliRun b = cli("export --format st --accel-shaper zv --decel-shaper zv-zo --frequency 0.5 --sample-time 0.05 "
-                                     "--max-velocity 0.8 --max-acceleration 0.5 --clamp --name ClampSway --output " + dir.string());
-  ASSERT_EQ(b.exit_code, 0) << b.err;
-  const inshape_test::CliRun c = cli("export --format st --accel-shaper zv --decel-shaper zv-zo --cable-length 4 "
-                                     "--cable-length-range 2:8 --sample-time 0.05 --name HoistSway --output " + dir.string());
-  ASSERT_EQ(c.exit_code, 0) << c.err;
-  for (const char* f : {"hoist_crane.h", "hoist_crane.c", "hoist_crane_test.c", "ClampSway.st", "HoistSway.st", "HoistSway.xml",
-                        "HoistSway_test.st"})
-    expect_golden(dir, f);
   fs::remove_all(dir);
 }
 

@@ -101,6 +101,9 @@ struct FilterDescription {
   // ratio, and the shapers prepared for each (hoist_tables[i] for hoist_grid[i]).
   std::vector<double> hoist_grid;
   std::vector<OperatorFilter::Prepared> hoist_tables;
+  // PLCopen XML: the ST body as CODESYS writes it (<xhtml xmlns=...>) instead of the
+  // <xhtml:p><![CDATA[...]]> form every importer (Beremiz, OpenPLC Editor, CODESYS) reads.
+  bool plcopen_codesys = false;
 };
 
 // The hoisting export's grid: values of the range's kind from min to max, neighbours in a ratio of at

@@ -483,7 +483,10 @@ std::string print_plcopen_xml(const FilterDescription& d) {
   }
   std::string x;
   x += "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n";
-  x += "<project xmlns=\"http://www.plcopen.org/xml/tc6_0201\">\n";
+  // Beremiz / OpenPLC Editor read an ST body only as <xhtml:p><![CDATA[...]]></xhtml:p>; CODESYS
+  // writes (and reads) <xhtml xmlns=...>text</xhtml>. Both validate against TC6 2.01 (xhtml content).
+  x += d.plcopen_codesys ? "<project xmlns=\"http://www.plcopen.org/xml/tc6_0201\">\n"
+                         : "<project xmlns=\"http://www.plcopen.org/xml/tc6_0201\" xmlns:xhtml=\"http://www.w3.org/1999/xhtml\">\n";
   x += "  <fileHeader companyName=\"inshape\" productName=\"inshape export\" productVersion=\"0.1.0\" "
        "creationDateTime=\"1970-01-01T00:00:00\" />\n";
   x += fmt::format("  <contentHeader name=\"{}\">\n    <coordinateInfo>\n      <fbd><scaling x=\"1\" y=\"1\" /></fbd>\n"
@@ -493,9 +496,17 @@ std::string print_plcopen_xml(const FilterDescription& d) {
   x += "  <types>\n    <dataTypes />\n    <pous>\n";
   x += fmt::format("      <pou name=\"{}\" pouType=\"functionBlock\">\n        <interface>\n", d.name);
   x += vars;
-  x += "        </interface>\n        <body>\n          <ST>\n            <xhtml xmlns=\"http://www.w3.org/1999/xhtml\">";
-  x += xml_escape(body);
-  x += "</xhtml>\n          </ST>\n        </body>\n      </pou>\n    </pous>\n  </types>\n";
+  x += "        </interface>\n        <body>\n          <ST>\n";
+  if (d.plcopen_codesys) {
+    x += "            <xhtml xmlns=\"http://www.w3.org/1999/xhtml\">";
+    x += xml_escape(body);
+    x += "</xhtml>\n";
+  } else {
+    x += "            <xhtml:p><![CDATA[";  // the body holds no "]]>"
+    x += body;
+    x += "]]></xhtml:p>\n";
+  }
+  x += "          </ST>\n        </body>\n      </pou>\n    </pous>\n  </types>\n";
   x += "  <instances>\n    <configurations />\n  </instances>\n</project>\n";
   return x;
 }

@@ -38,13 +38,13 @@ CASES = {
                      dict(accel="zv", decel="zv-zo", frequency=0.5, damping=0.02)),
     "DualPaper": (["--accel-shaper", "zvd", "--decel-shaper", "zv-zo", "--frequency", "0.4", "--policy", "paper"],
                   dict(accel="zvd", decel="zv-zo", frequency=0.4, policy="paper")),
-    "SingleEi": (["--accel-shaper", "ei", "--frequency", "0.6"], dict(accel="ei", frequency=0.6)),
+    "SingleEi": (["--accel-shaper", "ei", "--decel-shaper", "same", "--frequency", "0.6"], dict(accel="ei", frequency=0.6)),
     "Estop": (["--accel-shaper", "zv", "--estop", "--frequency", "0.5"], dict(accel="zv", frequency=0.5, estop=True)),
     # Drive limits: clamped (status bits 1, 2 and the prediction estimate 128), and flagged only.
     "Clamped": (["--accel-shaper", "zv", "--decel-shaper", "zv-zo", "--frequency", "0.5", "--max-velocity", "0.7",
                  "--max-acceleration", "0.9", "--clamp"],
                 dict(accel="zv", decel="zv-zo", frequency=0.5, max_velocity=0.7, max_acceleration=0.9, clamp=True)),
-    "Flagged": (["--accel-shaper", "ei", "--frequency", "0.6", "--max-velocity", "0.5"],
+    "Flagged": (["--accel-shaper", "ei", "--decel-shaper", "same", "--frequency", "0.6", "--max-velocity", "0.5"],
                 dict(accel="ei", frequency=0.6, max_velocity=0.5)),
 }
 TS = 0.02
@@ -260,7 +260,7 @@ HOIST = {
                     "--policy", "paper"], dict(accel="zvd", decel="zv-zo", policy="paper"), "frequency", (0.25, 0.6), 0.4),
     "HoistEstop": (["--accel-shaper", "zv", "--estop", "--frequency", "0.5", "--frequency-range", "0.3:0.8"],
                    dict(accel="zv", estop=True), "frequency", (0.3, 0.8), 0.5),
-    "HoistClamped": (["--accel-shaper", "ei", "--cable-length", "5", "--cable-length-range", "3:10", "--damping", "0.03",
+    "HoistClamped": (["--accel-shaper", "ei", "--decel-shaper", "same", "--cable-length", "5", "--cable-length-range", "3:10", "--damping", "0.03",
                       "--max-velocity", "0.7", "--max-acceleration", "0.9", "--clamp"],
                      dict(accel="ei", damping=0.03, max_velocity=0.7, max_acceleration=0.9, clamp=True), "length",
                      (3.0, 10.0), 5.0),
