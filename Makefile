@@ -72,7 +72,9 @@ SOAK_SECONDS ?= 1800
 SOAK_MODES ?= 1e6
 SOAK_DESIGNS ?= 200
 SOAK_PROPERTY_SECONDS ?= 1800
+SOAK_MANEUVERS ?= 1e6
 soak: build
+	@INSHAPE_MANEUVERS=$(SOAK_MANEUVERS) $(BUILD_DIR)/bin/test_maneuvers
 	@$(BUILD_DIR)/bin/inshape_soak --samples $(SOAK_SAMPLES) --seconds $(SOAK_SECONDS)
 	@$(BUILD_DIR)/bin/inshape_soak_properties --modes $(SOAK_MODES) --designs $(SOAK_DESIGNS) --seconds $(SOAK_PROPERTY_SECONDS)
 

@@ -43,6 +43,12 @@ std::vector<Trace> study_traces() {
   t.push_back(reversal(0.01));
   t.push_back(estop_mid_ramp(0.01));
   t.push_back(trapezoid(0.01, 1.0));
+  // Issue 21's maneuvers: slow to creep (step, ramped), stop and go, deadband chatter at 2-20/s.
+  t.push_back(slow_to_creep(0.01));
+  t.push_back(slow_to_creep(0.01, 0.5, 0.1, 1.0));
+  t.push_back(slow_to_creep(0.01, 0.5, 0.02));
+  for (double pause : {0.3, 1.0, 2.5}) t.push_back(stop_and_go(0.01, 0.4, pause));
+  for (double rate : {2.0, 5.0, 10.0, 20.0}) t.push_back(chatter_rate(0.01, rate));
   return t;
 }
 
@@ -65,6 +71,7 @@ int main(int argc, char** argv) {
       {"single ZV", [](FilterConfig& c) { c.decel_shaper.reset(); }},
       {"balanced, owed lag only", [](FilterConfig& c) { c.jitter_window_s = 0; c.dip_return_fraction = 0; }},
       {"balanced, no dip return", [](FilterConfig& c) { c.dip_return_fraction = 0; }},
+      {"balanced, no guard (before issue 21)", [](FilterConfig& c) { c.guard = false; }},
       {"**balanced (default)**", [](FilterConfig&) {}},
   };
   const std::vector<Trace> traces = study_traces();
@@ -77,16 +84,17 @@ int main(int argc, char** argv) {
                        m.frequency_hz(), m.period());
     out << "Worst case over the traces (targets for the default in the last row of the header):\n\n";
     out << "| policy | hold bias [% Vmax] | reverse in a hold [m/s] | stop return / (ZO return x V) | moves behind start "
-           "| residual sway [% unshaped] | stop error [m] (worst jog) |\n";
-    out << "|---|---|---|---|---|---|---|\n";
-    out << "| *target* | <= 0.5 | 0 | <= 1 | 0 | <= 10 | - |\n";
+           "| residual sway [% unshaped] | stop error [m] (worst jog) | chatter distance (worst, 2-20/s) | held samples |\n";
+    out << "|---|---|---|---|---|---|---|---|---|\n";
+    out << "| *target* | <= 0.5 | 0 | <= 1 | 0 | <= 10 | - | >= 0.90 | - |\n";
     std::ostringstream detail;
     for (const Option& opt : options) {
-      double bias = 0, hold_rev = 0, ret = 0, resid = 0, stop_err = 0;
+      double bias = 0, hold_rev = 0, ret = 0, resid = 0, stop_err = 0, chatter = 1.0;
       int behind = 0;
+      std::size_t held = 0;
       detail << fmt::format("\n{}, {:g} m\n\n| trace | hold bias [%] | hold reverse [m/s] | stop reverse [m/s] | "
-                            "final / commanded [m] | stop error [m] | residual [%] | stop lasts [s] |\n"
-                            "|---|---|---|---|---|---|---|---|\n",
+                            "final / commanded [m] | stop error [m] | residual [%] | stop lasts [s] | held |\n"
+                            "|---|---|---|---|---|---|---|---|---|\n",
                             opt.name, cable);
       for (const Trace& t : traces) {
         FilterConfig c;
@@ -96,19 +104,27 @@ int main(int argc, char** argv) {
         c.decel_shaper = zv_zo(m);
         opt.set(c);
         OperatorFilter f(c);
+        std::size_t trace_held = 0;
+        {
+          OperatorFilter g(c);
+          FilterOutput o;
+          for (double u : t.u) trace_held += has(g.update(u, o), Status::kDirectionHeld);
+        }
+        held += trace_held;
         const Metrics r = measure(t, run_filter(f, t.u), m, std::max(zv(m).duration(), zv_zo(m).duration()));
+        if (t.name.rfind("chatter to 0 at", 0) == 0) chatter = std::min(chatter, r.final_position / r.commanded);
         bias = std::max(bias, std::abs(r.hold_bias) * 100);
         hold_rev = std::max(hold_rev, r.hold_reverse);
         if (r.stop_speed > 0) ret = std::max(ret, r.stop_reverse / (zo_return * r.stop_speed));
         resid = std::max(resid, r.residual * 100);
         behind += r.final_position * r.motion_sign < 0;
         if (t.name.rfind("jog", 0) == 0) stop_err = std::max(stop_err, std::abs(r.stop_error));
-        detail << fmt::format("| {} | {:.3f} | {:.4f} | {:.4f} | {:.3f} / {:.3f} | {:+.4f} | {:.2g} | {:.2f} |\n", t.name,
+        detail << fmt::format("| {} | {:.3f} | {:.4f} | {:.4f} | {:.3f} / {:.3f} | {:+.4f} | {:.2g} | {:.2f} | {} |\n", t.name,
                               r.hold_bias * 100, r.hold_reverse, r.stop_reverse, r.final_position, r.commanded,
-                              r.stop_error, r.residual * 100, r.stop_duration);
+                              r.stop_error, r.residual * 100, r.stop_duration, trace_held);
       }
-      out << fmt::format("| {} | {:.3f} | {:.4f} | {:.3f} | {} | {:.2g} | {:.3f} |\n", opt.name, bias, hold_rev, ret, behind,
-                         resid, stop_err);
+      out << fmt::format("| {} | {:.3f} | {:.4f} | {:.3f} | {} | {:.2g} | {:.3f} | {:.3f} | {} |\n", opt.name, bias, hold_rev, ret,
+                         behind, resid, stop_err, chatter, held);
     }
     out << "\nPer trace:\n" << detail.str();
   }

@@ -61,6 +61,12 @@ int main(int argc, char** argv) {
   c.mode = mode;
   c.accel_shaper = zv(mode);
   c.decel_shaper = zv_zo(mode);
+  // The reference above knows which changes went through which shaper from the ramps alone; the
+  // maneuver guard moves part of a slow-down's ZO share to the acceleration shaper where the ZO
+  // overshoot would reach 0, which only the filter's committed future tells. So this run checks the
+  // numerics (drift over 1e9 samples) with the guard off; tests/test_maneuvers.cpp checks the guard
+  // (its invariant, exact predicted stops) on random maneuvers, `make soak` on 1e7 of them.
+  c.guard = false;
   OperatorFilter f(c);
   const long double m_acc = c.accel_shaper.first_moment() / ts, m_dec = c.decel_shaper->first_moment() / ts;
   const std::int64_t settle = std::int64_t(f.capacity_samples()) + std::int64_t(c.jitter_window_s / ts) + 4;

@@ -96,7 +96,8 @@ const double kTs = 0.01;
 const inshape::Mode kCrane = inshape::Mode::from_cable_length(5.0);
 // ZV acceleration, ZV-ZO deceleration on the 0.01 s grid: the CLI's defaults, checked against the
 // batch convolution of the sampled command (command.hpp), an implementation independent of the
-// streaming filter.
+// streaming filter. The batch convolution is the seed's rule, so these runs give --policy paper: on
+// ramped profiles the default's maneuver guard moves part of a ramp's ZO share (docs/operator-input.md).
 std::vector<double> reference(const std::vector<double>& u) {
   return inshape::convolve_samples_dual(u, inshape::zv(kCrane).digitized(kTs, kCrane),
                                         inshape::parse_shaper("zv-zo", kCrane).digitized(kTs, kCrane), kTs);
@@ -108,7 +109,7 @@ TEST(CliShape, BreakpointProfileIsShapedOnTheGrid) {
   const std::string dir = temp_dir("grid");
   const std::string in = dir + "/cmd.csv", out = dir + "/out.csv";
   std::ofstream(in) << "t,v\n0,0\n0.5,0.35\n20,0.35\n20.5,0\n40,0\n";
-  const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5 --position");
+  const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5 --position --policy paper");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.out.empty());
   EXPECT_TRUE(r.err.empty()) << r.err;  // a 5-row profile is breakpoints without a note
@@ -203,7 +204,13 @@ TEST(CliShape, OutputRunsUntilTheFilterSettles) {
           ASSERT_EQ(first_settled + 1, rows) << what;  // not one row early, nor late
           ASSERT_EQ(csv.rows.back()[1], 0.0) << what;
           ASSERT_NEAR(csv.rows.back()[0], static_cast<double>(first_settled) * ts, 1e-9) << what;
-          ASSERT_NEAR(csv.rows.back()[2], o.position, 1e-12) << what;
+          // The default's maneuver guard chooses each change's split by where the committed future
+          // meets its bound: a choice with edges, so ramps resampled 1 ulp apart (the CLI's breakpoint
+          // reader vs VelocityProfile::sample) may split one change differently (both on the safe
+          // side). Exact for the linear rules (paper, single, E-stop).
+          const bool guarded = std::string(policy) == "balanced" && std::string(pair.decel) != "same" &&
+                               std::string(pair.decel) != "estop";
+          ASSERT_NEAR(csv.rows.back()[2], o.position, guarded ? 1e-5 : 1e-12) << what;
           if (std::string(policy) == "paper" && std::string(pair.decel) != "estop") {
             const inshape::Shaper a = config.accel_shaper.digitized(ts, mode);
             const std::vector<double> y = config.decel_shaper
@@ -278,7 +285,7 @@ TEST(CliShape, SampledLogKeepsItsRowsAndEpochTimes) {
       u.push_back(v);
     }
   }
-  const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5");
+  const CliRun r = run_cli("shape --input " + in + " --output " + out + " --sample-time 0.01 --cable-length 5 --policy paper");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string text = slurp(out);
   const Csv csv = parse_csv(text);

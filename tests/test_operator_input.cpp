@@ -96,18 +96,32 @@ TEST(OperatorInput, AJogOfAnyLengthEndsOnTheCommandedSide) {
   EXPECT_GT(paper_behind, 10);  // the defect the default policy removes
 }
 
+// The seed's clean trapezoid (steps) is shaped sample for sample as the seed's rule, with zero
+// overtravel. Ramped, the seed's rule is not safe any more: its ZO shaper's overshoot of the early
+// ramp steps arrives while the command is still positive but small, and the output crosses below the
+// bound; the guard moves part of those steps through the acceleration shaper, at a small cost in
+// overtravel (measured: 4.6 mm on 12 m).
 TEST(OperatorInput, CleanTrapezoidIsExactlyThePapersZeroOvertravel) {
   for (double ramp : {0.0, 1.0, 3.0}) {
     const Trace t = trapezoid(0.01, ramp);
     OperatorFilter balanced(config(kCrane12, 0.01, ChangePolicy::kBalanced));
     OperatorFilter paper(config(kCrane12, 0.01, ChangePolicy::kPaper));
     const FilterRun b = run_filter(balanced, t.u), p = run_filter(paper, t.u);
-    double worst = 0.0;
-    for (std::size_t k = 0; k < t.u.size(); ++k) worst = std::max(worst, std::abs(b.y[k] - p.y[k]));
-    EXPECT_LT(worst, 1e-12) << ramp;
+    double worst = 0.0, against = 0.0;
+    for (std::size_t k = 0; k < t.u.size(); ++k) {
+      worst = std::max(worst, std::abs(b.y[k] - p.y[k]));
+      if (t.u[k] > 0) against = std::max(against, -b.y[k]);
+    }
     const Metrics m = measure(t, b, kCrane12, zv_zo(kCrane12).duration());
-    EXPECT_NEAR(m.stop_error, 0.0, 1e-9) << ramp;  // stop overtravel = the unshaped command's
+    EXPECT_EQ(against, 0.0) << ramp;
     EXPECT_LE(m.residual, 1e-3) << ramp;
+    if (ramp == 0.0) {
+      EXPECT_LT(worst, 1e-12);
+      EXPECT_NEAR(m.stop_error, 0.0, 1e-9);  // stop overtravel = the unshaped command's
+    } else {
+      EXPECT_LE(std::abs(m.stop_error), 0.2) << ramp;  // the guard's cost on a ramped stop (measured: 4.6 mm over 1 s, 145 mm over 3 s)
+      std::printf("trapezoid ramped over %.0f s: stop error %.4f m\n", ramp, m.stop_error);
+    }
   }
 }
 
@@ -175,7 +189,11 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
       }
       return y;
     };
-    OperatorFilter f(config(m, ts, ChangePolicy::kBalanced));
+    // The policy's rules 1-4 (docs/operator-input.md); the maneuver guard that moves a split where
+    // the committed future would cross its bound is checked by tests/test_maneuvers.cpp.
+    FilterConfig unguarded = config(m, ts, ChangePolicy::kBalanced);
+    unguarded.guard = false;
+    OperatorFilter f(unguarded);
     FilterOutput o;
     double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0, zero_sign = 0.0;
     long zero_since = 0;
@@ -308,8 +326,10 @@ TEST(OperatorInput, PredictedStopIsFlaggedWhenClampingCanChangeIt) {
     }
   }
   EXPECT_GT(flagged, 0);
-  // Without clamping the prediction is never an estimate.
+  // Without clamping (and without the maneuver guard's last-resort hold, the other source of
+  // estimates: tests/test_maneuvers.cpp) the prediction is never an estimate.
   c.limits.clamp = false;
+  c.guard = false;
   OperatorFilter plain(c);
   for (double v : t.u) EXPECT_FALSE(has(plain.update(v, o), Status::kPredictionEstimate));
 }

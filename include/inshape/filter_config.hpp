@@ -64,7 +64,7 @@ struct FilterConfig {
   // command (0: only on its side). A reserve keeps later, deeper slow-downs feasible: without one a
   // ramp down to creep can commit the ZO shaper's overshoot so close to 0 that the next step down
   // has no split left (docs/operator-input.md measures the choice).
-  double guard_reserve = 1.0;
+  double guard_reserve = 0.0;
   // update() fills FilterOutput::predicted_stop. While changes are in flight the prediction asks
   // the guard how a release would split: O(capacity) per sample. false: update() leaves it NaN
   // and predicted_stop() answers on demand (what a controller that reads it rarely wants).

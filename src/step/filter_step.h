@@ -363,7 +363,6 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   double r = 0.0;
   double out = 0.0;
   double low = 0.0;
-  double ext = 0.0;
   double blo = 0.0;
   double bhi = 0.0;
   int64_t n = 0;
@@ -376,6 +375,9 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   delta = command - prev;
   out = x;
   s->guard_feasible = true;
+  /* Rounding-level crossings (the committed future is a sum of many taps) do not bind: without this
+     slack, inputs 1 ulp apart could take different splits. */
+  allow = allow + 1e-12 * (fabs(prev) + fabs(command) + s->fall_from);
   if (command != 0.0) {
     sg = isf_sign(command);
   } else {
@@ -405,17 +407,6 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
       }
       lo = isf_min(0.0, delta);
       hi = isf_max(0.0, delta);
-      /* A rise may also undo what the ZO pipeline still holds of earlier stops (a re-engage while a
-         stop's return is in flight: an up through the shaper its down went through cancels that
-         return, and the acceleration pipeline takes the difference). */
-      if (command != 0.0 && sg * delta > 0.0) {
-        ext = isf_max(0.0, -sg * s->decel.level);
-        if (sg > 0.0) {
-          hi = hi + ext;
-        } else {
-          lo = lo - ext;
-        }
-      }
       blo = lo;
       bhi = hi;
       /* Pass 0 narrows [lo, hi]; pass 1 (committing) records the bound for the split chosen. */

@@ -23,6 +23,12 @@ struct Trace {
   double vmax = 1.0;
 };
 
+inline std::string fmt_ramp(const char* what, double ramp) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s over %.1f s", what, ramp);
+  return buf;
+}
+
 inline std::size_t samples(double seconds, double ts) { return static_cast<std::size_t>(std::llround(seconds / ts)); }
 
 // Ramp 0 -> v over `ramp` s, hold `hold` s with Gaussian jitter sigma (fraction of vmax) on every
@@ -124,6 +130,61 @@ inline Trace chatter_to_zero(double ts, unsigned seed, double duty = 0.8, int st
   t.ts = ts;
   t.vmax = vmax;
   for (std::size_t i = 0; i < samples(hold, ts); ++i) t.u.push_back(uni(rng) < duty ? vmax / steps : 0.0);
+  t.hold_begin = 0;
+  t.hold_end = t.stop = t.decel_begin = t.u.size();
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// Issue 21's maneuvers. Slow down from v to a creep c and hold it (the approach to every target):
+// a step, or a ramp over `ramp` s; the hold is the creep.
+inline Trace slow_to_creep(double ts, double v = 0.5, double creep = 0.1, double ramp = 0.0, double tail = 30.0) {
+  Trace t;
+  t.name = ramp > 0 ? fmt_ramp("slow to creep, ramped", ramp) : std::string("slow to creep, step");
+  t.ts = ts;
+  t.vmax = v;
+  t.u.assign(samples(10.0, ts), v);
+  const std::size_t n = samples(ramp, ts);
+  for (std::size_t i = 1; i <= n; ++i) t.u.push_back(v + (creep - v) * double(i) / double(n));
+  t.hold_begin = t.u.size();
+  t.u.resize(t.u.size() + samples(20.0, ts), creep);
+  t.hold_end = t.stop = t.decel_begin = t.u.size();
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// Stop, pause, go again the same way: v, stop, `pause` s at 0, v again and hold.
+inline Trace stop_and_go(double ts, double v = 0.4, double pause = 1.0, double tail = 30.0) {
+  Trace t;
+  t.name = "stop and go, " + std::to_string(int(pause * 1000)) + " ms pause";
+  t.ts = ts;
+  t.vmax = v;
+  t.u.assign(samples(10.0, ts), v);
+  t.u.resize(t.u.size() + samples(pause, ts), 0.0);
+  t.hold_begin = t.u.size();
+  t.u.resize(t.u.size() + samples(15.0, ts), v);
+  t.hold_end = t.stop = t.decel_begin = t.u.size();
+  t.u.resize(t.u.size() + samples(tail, ts), 0.0);
+  return t;
+}
+
+// Deadband chatter at a human rate: a joystick reading 0 or its first step (vmax / steps), `rate`
+// changes per second at random instants (exponential gaps), half the time on.
+inline Trace chatter_rate(double ts, double rate, unsigned seed = 3, int steps = 10, double vmax = 0.5,
+                          double hold = 30.0, double tail = 30.0) {
+  std::mt19937 rng(seed);
+  std::exponential_distribution<double> gap(rate);
+  Trace t;
+  t.name = "chatter to 0 at " + std::to_string(int(rate)) + " changes/s";
+  t.ts = ts;
+  t.vmax = vmax;
+  bool on = true;
+  while (t.u.size() < samples(hold, ts)) {
+    const std::size_t n = std::max<std::size_t>(1, samples(gap(rng), ts));
+    t.u.insert(t.u.end(), n, on ? vmax / steps : 0.0);
+    on = !on;
+  }
+  t.u.resize(samples(hold, ts));
   t.hold_begin = 0;
   t.hold_end = t.stop = t.decel_begin = t.u.size();
   t.u.resize(t.u.size() + samples(tail, ts), 0.0);
