@@ -117,6 +117,11 @@ OutputFile::OutputFile(const std::string& path, std::string option) : option_(st
   }
   // A regular file: a temporary beside the real target, renamed over it at commit().
   target_ = r.target;
+  // The rename would replace a file we may not write (a 0444 file in a writable directory), where
+  // the shell's `>` says "Permission denied": ask the kernel whether the target itself is writable
+  // by our effective ids, so root may (as with `>`) and a read-only file system says so.
+  if (r.exists && ::faccessat(AT_FDCWD, target_.c_str(), W_OK, AT_EACCESS) != 0)
+    throw std::invalid_argument(fmt::format("{}: cannot write '{}': {}", what, path, reason(errno)));
   const std::size_t slash = target_.rfind('/');
   std::string temp = target_.substr(0, slash + 1) + "." + target_.substr(slash + 1) + ".inshape-XXXXXX";
   if (temp.size() >= sizeof g_temp_path)
@@ -143,6 +148,20 @@ OutputFile::OutputFile(const std::string& path, std::string option) : option_(st
 }
 
 OutputFile::~OutputFile() {
+  // Written in place (stdout, a FIFO, a device) and not committed: an error is on its way. What was
+  // produced before it goes out first (shape's rows before a bad input row, as README promises);
+  // best effort, a second failure would only hide the first error.
+  if (temp_.empty() && fd_ >= 0 && !buffer_.empty()) {
+    const char* p = buffer_.data();
+    std::size_t left = buffer_.size();
+    while (left > 0) {
+      const ssize_t n = ::write(fd_, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  }
   if (owned_ && fd_ >= 0) ::close(fd_);
   if (!temp_.empty()) {
     ::unlink(temp_.c_str());
@@ -163,7 +182,9 @@ void OutputFile::flush() {
     const ssize_t n = ::write(fd_, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      write_failed(errno);
+      const int error = errno;
+      buffer_.clear();  // the target refuses it: the destructor must not try these bytes again
+      write_failed(error);
     }
     p += n;
     left -= static_cast<std::size_t>(n);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -10,6 +9,8 @@
 #include <cairo.h>
 #include <fontconfig/fontconfig.h>
 #include <fmt/format.h>
+
+#include "output.hpp"
 
 namespace inshape::cli {
 
@@ -152,23 +153,26 @@ void write_png(const std::string& path, const std::vector<PlotPanel>& panels) {
   cairo_paint(cr);
   for (std::size_t i = 0; i < panels.size(); ++i) draw_panel(cr, panels[i], static_cast<double>(i) * kPanelHeight);
   cairo_destroy(cr);
-  const std::string tmp = path + ".tmp-inshape";
-  const cairo_status_t status = cairo_surface_write_to_png(surface, tmp.c_str());
+  // Encoded in memory and written through the one output helper (output.hpp), as every other file
+  // the command writes: a regular file gets an unpredictable temporary beside it (O_EXCL, so a
+  // symlink planted at a guessable name is never followed) renamed over it with its mode kept;
+  // /dev/null, a FIFO or a device is written in place, never replaced; a failed write is exit 1.
+  std::string png;
+  const cairo_status_t status = cairo_surface_write_to_png_stream(
+      surface,
+      [](void* closure, const unsigned char* data, unsigned int length) {
+        static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+        return CAIRO_STATUS_SUCCESS;
+      },
+      &png);
   cairo_surface_destroy(surface);
   // Cairo's font cache holds fontconfig patterns for the life of the process; free both so leak
   // checkers (valgrind, LeakSanitizer in `make sanitize`) see nothing. The CLI draws one PNG per run.
   cairo_debug_reset_static_data();
   FcFini();
-  std::error_code ec;
-  if (status != CAIRO_STATUS_SUCCESS) {
-    std::filesystem::remove(tmp, ec);
-    throw std::invalid_argument(fmt::format("--plot: cannot write '{}': {}", path, cairo_status_to_string(status)));
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::invalid_argument(fmt::format("--plot: cannot write '{}'", path));
-  }
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(fmt::format("--plot: cannot encode the PNG for '{}': {}", path, cairo_status_to_string(status)));
+  write_output(path, "--plot", png);
 }
 
 }  // namespace inshape::cli

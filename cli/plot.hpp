@@ -24,8 +24,9 @@ struct PlotPanel {
   double y_max = 0;                // > 0: fixed top of the y axis (linear axes)
 };
 
-// Panels stacked vertically, 900 px wide. Written to a temporary file and renamed; throws
-// std::invalid_argument naming `path` when it cannot be written.
+// Panels stacked vertically, 900 px wide, written through write_output() (output.hpp) as "--plot":
+// std::invalid_argument naming `path` when it cannot be opened (exit 2), std::runtime_error when a
+// write fails (exit 1, e.g. /dev/full).
 void write_png(const std::string& path, const std::vector<PlotPanel>& panels);
 
 }  // namespace inshape::cli

@@ -15,7 +15,17 @@ namespace inshape {
 double residual_vibration(const Shaper& shaper, double frequency_hz, double zeta) {
   detail::require_positive(frequency_hz, "frequency [Hz]");
   detail::require_range(zeta, "damping ratio", 0.0, 1.0, false, true);
-  return std::abs(detail::vibration_vector(shaper.impulses(), 2.0 * std::numbers::pi * frequency_hz, zeta, shaper.duration()));
+  // V is measured from the last impulse that acts: a trailing zero-amplitude impulse changes nothing
+  // the machine sees, but as t_ref it would shrink V by exp(-zeta w (t_zero - t_last)) on a damped
+  // mode (issue 27: an unshaped step reported V = 1e-10 at damping 0.95).
+  const std::span<const Impulse> p = shaper.impulses();
+  double t_ref = p.front().time;
+  for (std::size_t i = p.size(); i-- > 1;)
+    if (p[i].amplitude != 0.0) {
+      t_ref = p[i].time;
+      break;
+    }
+  return std::abs(detail::vibration_vector(p, 2.0 * std::numbers::pi * frequency_hz, zeta, t_ref));
 }
 
 std::vector<double> residual_vibration(const Shaper& shaper, std::span<const double> frequencies_hz,

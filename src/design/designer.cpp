@@ -340,8 +340,22 @@ struct Certificate {
   std::vector<double> vibration_at_modes;
 };
 
+// An impulse the solver drove to (numerically) zero amplitude acts on nothing; the amplitudes are
+// O(1) (sum 1, ZO bounds |A| <= 1), so below this they are zero to the printed ten decimals.
+constexpr double kZeroAmplitude = 1e-10;
+
+// The time residual vibration is measured from: the last impulse that acts (issue 27). A trailing
+// zero-amplitude impulse must not move it: on a damped mode V decays as exp(-zeta w t_ref), so
+// zv-zo at damping 0.95 "certified" [1, 0, -0] at [0, 0.0088, 3.845] s (the unshaped step) with
+// V = 1.1e-10 only because the zero at 3.845 s measured V 3.8 periods late.
+double reference_time(const std::vector<Impulse>& p) {
+  for (std::size_t i = p.size(); i-- > 1;)
+    if (std::abs(p[i].amplitude) > kZeroAmplitude) return p[i].time;
+  return p.front().time;
+}
+
 double band_vibration(const std::vector<Impulse>& p, double omega, double zeta) {
-  return std::abs(detail::vibration_vector(p, omega, zeta, p.back().time));
+  return std::abs(detail::vibration_vector(p, omega, zeta, reference_time(p)));
 }
 
 // V at count + 1 evenly spaced frequencies w_lo + k dw, without a sin/cos/exp per sample: each
@@ -352,7 +366,7 @@ double band_vibration(const std::vector<Impulse>& p, double omega, double zeta) 
 void band_grid(const std::vector<Impulse>& p, double w_lo, double dw, double zeta, int count, std::vector<double>& v) {
   constexpr int kReseed = 128;
   const Eigen::Index n = static_cast<Eigen::Index>(p.size());
-  const double tn = p.back().time, root = std::sqrt(1 - zeta * zeta);
+  const double tn = reference_time(p), root = std::sqrt(1 - zeta * zeta);
   Eigen::ArrayXcd q(n), ratio(n), term(n);
   Eigen::ArrayXd amp(n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -411,12 +425,13 @@ Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
     cert.vibration_at_modes.push_back(band_vibration(p, omega0, vc.mode.damping()));
     if (vc.kind == VibrationConstraint::Kind::kZeroVibration) {
       for (double z : zero_dampings(vc)) {
+        const double t_ref = reference_time(p);
         for (int k = 0; k <= vc.derivatives; ++k) {
           std::complex<double> w = 0.0;
           const double sigma = z * omega0, wd = omega0 * std::sqrt(1 - z * z);
           for (const Impulse& q : p)
             w += q.amplitude * std::pow(q.time, k) *
-                 std::exp(std::complex<double>(sigma * (q.time - p.back().time), wd * q.time));
+                 std::exp(std::complex<double>(sigma * (q.time - t_ref), wd * q.time));
           note(std::abs(w) / kZeroTolerance, fmt::format("zero vibration at mode {} (derivative {})", c + 1, k));
         }
       }
@@ -756,7 +771,16 @@ std::string describe(const DesignSpec& spec) {
 
 DesignResult finish(const Context& ctx, const Attempt& a, const Counters& counters, double seconds,
                     std::vector<ImpulseCountRow> table, const char* path) {
-  std::vector<Impulse> p = a.impulses;
+  // Zero-amplitude impulses are not reported (issue 27): the shaper is the impulses that act. The
+  // first stays (it is t = 0); the sum is restored (what is dropped is below kZeroAmplitude each).
+  std::vector<Impulse> p;
+  for (std::size_t i = 0; i < a.impulses.size(); ++i)
+    if (i == 0 || std::abs(a.impulses[i].amplitude) > kZeroAmplitude) p.push_back(a.impulses[i]);
+  if (p.size() < a.impulses.size() && ctx.spec.amplitudes != AmplitudeClass::kUnityMagnitude) {
+    double sum = 0.0;
+    for (const Impulse& q : p) sum += q.amplitude;
+    for (Impulse& q : p) q.amplitude /= sum;
+  }
   for (Impulse& q : p) q.time *= ctx.tau_ref;
   p.front().time = 0.0;
   Shaper shaper(std::move(p));

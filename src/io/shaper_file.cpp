@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "detail/from_chars.hpp"
+#include "detail/json_where.hpp"
 
 namespace inshape {
 
@@ -70,6 +71,9 @@ Shaper shaper_from_json(std::string_view text, const Mode& mode, std::string_vie
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::out_of_range& e) {  // a number beyond a double: 1e400
+    const std::string where = detail::json_number_overflow(text, e);
+    invalid(where.empty() ? fmt::format("{}: not valid JSON ({})", source, e.what()) : fmt::format("{}: {}", source, where));
   } catch (const nlohmann::json::parse_error& e) {
     invalid(fmt::format("{}: not valid JSON ({})", source, e.what()));
   }
