@@ -68,6 +68,10 @@ void add_analyze(CLI::App& app, std::function<void(Output)> emit) {
     const Shaper shaper = listed ? [&] {
                                      std::vector<double> a = parse_list(args->amplitudes, "--amplitudes");  // first: its error first
                                      std::vector<double> t = parse_list(args->times, "--times");
+                                     if (a.size() > kMaxShaperFileImpulses)  // the bound of --input's files
+                                       throw std::invalid_argument(fmt::format(
+                                           "--amplitudes: {} impulses, more than the {} inshape reports on (the cost "
+                                           "grows as about impulses^2)", a.size(), kMaxShaperFileImpulses));
                                      try {
                                        return Shaper(std::move(a), std::move(t));
                                      } catch (const std::invalid_argument& e) {  // name the option at fault

@@ -67,6 +67,10 @@ if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli_progress)
   target_compile_definitions(test_cli_progress PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_progress inshape_cli)
+  # Issue 27: every write through one helper, bounded inputs and designs.
+  inshape_test(test_cli_writes)
+  target_compile_definitions(test_cli_writes PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
+  add_dependencies(test_cli_writes inshape_cli)
 endif()
 
 # The core library carries no solver, ODE or JSON code; the designer's library does (the check

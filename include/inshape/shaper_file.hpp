@@ -39,6 +39,10 @@ INSHAPE_API std::string read_shaper_file_text(const std::string& path);
 // what is read into memory, so an endless source (`@/dev/zero`, a FIFO that never closes on a log)
 // or a file named by mistake is refused after at most that much, not read until memory runs out.
 inline constexpr std::size_t kMaxShaperFileBytes = std::size_t{16} << 20;
+// And at most this many impulses (issue 27): reporting on a shaper costs O(impulses^2) (the
+// insensitivity scan's steps grow with the duration), 100 000 took 4 min; 10 000 take about 2.5 s.
+// Designs have at most 40 and the real-time filter 64 taps. More is refused naming the count.
+inline constexpr std::size_t kMaxShaperFileImpulses = 10000;
 // The stream to its end, read by chunks: throws std::invalid_argument "SOURCE: larger than 16 MiB,
 // not WHAT" as soon as more than max_bytes arrive, "SOURCE: cannot read ..." on a read error.
 // For stdin and the other text files of the front ends (design specs).

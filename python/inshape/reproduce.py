@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import html
+import io
 import os
 import time
 
@@ -16,6 +17,7 @@ import numpy as np  # noqa: E402
 
 import inshape  # noqa: E402
 from inshape import plots  # noqa: E402
+from inshape._files import write_file  # noqa: E402
 
 V, L = 0.35, 5.0  # the paper's industrial crane (Section III)
 CRANE = inshape.CraneParameters(cable_length=L, max_velocity=V)
@@ -33,7 +35,9 @@ class Report:
     def figure(self, name, fig, title, claims, text=""):
         path = os.path.join("figures", name + ".png")
         fig.tight_layout()
-        fig.savefig(os.path.join(self.out, path), dpi=110)
+        png = io.BytesIO()  # then through write_file: no half-written figure, nothing planted followed
+        fig.savefig(png, format="png", dpi=110)
+        write_file(os.path.join(self.out, path), png.getvalue())
         plt.close(fig)
         self.sections.append((title, path, claims, text))
 
@@ -64,8 +68,7 @@ class Report:
                 parts.append(f"<div class='claim'><b>Paper:</b> {html.escape(paper)}<br><b>Measured:</b> "
                              f"{html.escape(measured)} &mdash; {mark}</div>")
         parts.append("</body></html>")
-        with open(os.path.join(self.out, "index.html"), "w") as f:
-            f.write("\n".join(parts))
+        write_file(os.path.join(self.out, "index.html"), "\n".join(parts))
 
 
 def scenario(ramp, case, keep=False, crane=CRANE, mode=MODE):

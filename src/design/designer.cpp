@@ -730,7 +730,20 @@ struct FixedResult {
   std::optional<Attempt> closest;   // smallest violation, when nothing certified
 };
 
+// A given impulse count's search is bounded in time (issue 27: si-zo with n=30 ran for minutes, its
+// cost grows as about n^4). After each start the time the whole count would take is projected from
+// the starts done; when it exceeds this, the design stops with that projection (a DesignError)
+// instead of running on unseen.
+constexpr double kFixedCountBudgetS = 30.0;
+
+std::string human_seconds(double s) {
+  if (s < 120) return fmt::format("{:.0f} s", s);
+  if (s < 7200) return fmt::format("{:.0f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+
 FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* previous, int starts, Counters& counters) {
+  const auto began = std::chrono::steady_clock::now();
   Problem problem = make_problem(ctx, n);
   Random random(ctx.spec.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(n));
   DesignSpec local = ctx.spec;
@@ -744,6 +757,13 @@ FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* p
   for (std::vector<double>& x : points) {
     Attempt a = run_start(ctx, problem, std::move(x), counters);
     if (ctx.spec.progress) ctx.spec.progress({n, ++done, static_cast<int>(points.size())});
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    const double projected = spent / done * static_cast<double>(points.size());
+    if (done < static_cast<int>(points.size()) && projected > kFixedCountBudgetS)
+      throw DesignError(fmt::format(
+          "design: {} impulses would take about {} ({} of {} starts took {:.1f} s; the search for a given count "
+          "is bounded at {:.0f} s): give fewer impulses (the cost grows as about n^4) or leave n automatic",
+          n, human_seconds(projected), done, points.size(), spent, kFixedCountBudgetS));
     if (a.impulses.empty()) continue;
     if (a.certificate.violation <= 1.0) {
       if (!result.best || a.objective < result.best->objective - 1e-12) result.best = std::move(a);
@@ -850,7 +870,12 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
     std::string hint;
     const std::vector<Impulse>* prev = nullptr;
     for (int n = fixed + step; n <= std::min(fixed + 4 * step, 40); n += step) {
-      FixedResult probe = solve_fixed(ctx, n, prev, std::max(4, spec.starts / 2), counters);
+      FixedResult probe;
+      try {
+        probe = solve_fixed(ctx, n, prev, std::max(4, spec.starts / 2), counters);
+      } catch (const DesignError&) {
+        break;  // the next count is beyond the time bound: no hint
+      }
       if (probe.best) {
         hint = fmt::format("; needs at least {} impulses", n);
         break;
@@ -1323,8 +1348,24 @@ DesignResult named(const VibrationConstraint& constraint, OvertravelConstraint o
 
 }  // namespace
 
+// The highest damping at which the 3-impulse ZV-ZO certifies (measured at 0.1-50 Hz: certified at
+// 0.92, none at 0.925-0.999). Its second and third impulses shrink as the damping grows (0.69 at
+// 0.6, 0.02 at 0.8, 8e-6 at 0.9, 6e-7 at 0.92): the mode's own decay does the work and the shaper
+// tends to the unshaped step; past this the solver only found that step (issue 27: [1, 0, -0]
+// "certified" at 0.95 by a zero-amplitude impulse 3.8 periods late, now measured from t = 0, V = 1).
+constexpr double kZvZoMaxDamping = 0.92;
+
 DesignResult design_zv_zo(const Mode& mode) {
-  return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kZero, AmplitudeClass::kBounded, 3);
+  try {
+    return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kZero, AmplitudeClass::kBounded, 3);
+  } catch (const DesignError&) {
+    // The designer's hint ("needs at least 4 impulses") does not apply: zv-zo is 3 impulses.
+    throw DesignError(fmt::format(
+        "zv-zo: no certified ZV-ZO at damping {}: its second and third impulses shrink to 0 as the damping "
+        "grows (8e-6 of the step at 0.9) and the design degenerates to the unshaped step; zv-zo is certified "
+        "for damping ratio in [0, {}]",
+        mode.damping(), kZvZoMaxDamping));
+  }
 }
 
 DesignResult design_si_zo(const Mode& mode, double insensitivity_width, double vtol, std::optional<int> impulses) {

@@ -23,6 +23,9 @@ std::vector<double> numbers(const nlohmann::json& j, const char* key, std::strin
   if (!j.contains(key)) invalid(fmt::format("{}: no \"{}\" array", source, key));
   const nlohmann::json& a = j.at(key);
   if (!a.is_array() || a.empty()) invalid(fmt::format("{}: \"{}\" must be a non-empty array of numbers", source, key));
+  if (a.size() > kMaxShaperFileImpulses)
+    invalid(fmt::format("{}: \"{}\" has {} elements, more than the {} impulses a shaper file may hold (reporting on "
+                        "a shaper costs about impulses^2)", source, key, a.size(), kMaxShaperFileImpulses));
   std::vector<double> out;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!a[i].is_number()) invalid(fmt::format("{}: \"{}\"[{}] is not a number", source, key, i));
@@ -135,6 +138,9 @@ Shaper shaper_from_csv(std::string_view text, std::string_view source) {
       continue;
     }
     seen_data = true;
+    if (a.size() == kMaxShaperFileImpulses)
+      invalid(fmt::format("{}: line {}: more than the {} impulses a shaper file may hold (reporting on a shaper costs "
+                          "about impulses^2)", source, line_no, kMaxShaperFileImpulses));
     a.push_back(number(line.substr(0, comma), "the amplitude"));
     t.push_back(number(line.substr(comma + 1), "the time"));
   }
