@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -200,22 +201,31 @@ TEST(CliWrites, StreamedRowsBeforeAnInputErrorReachStdout) {
     f << "20,oops\n";
   }
   const std::string shape = "shape --input " + in + " --input-kind samples --sample-time 0.01 --cable-length 5 --output ";
-  CliRun r = run_cli(shape + "-");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(contains(r.err, ":2002: velocity 'oops' is not a finite number")) << r.err;
-  std::size_t lines = 0;
-  for (char c : r.out) lines += c == '\n';
-  EXPECT_EQ(lines, 2001u) << "header + one row per good sample";  // was 0
-  EXPECT_EQ(r.out.substr(0, 4), "t,v\n");
-  // The same through a FIFO-like in-place target, /dev/stdout.
-  r = run_cli(shape + "/dev/stdout");
-  EXPECT_EQ(r.exit_code, 2);
-  lines = 0;
-  for (char c : r.out) lines += c == '\n';
-  EXPECT_EQ(lines, 2001u);
+  // What the 2000 good rows give, for comparison: the rows streamed before the error are its start.
+  const std::string good = dir + "/good.csv";
+  {
+    std::ofstream f(good);
+    f << slurp(in).substr(0, slurp(in).rfind("20,oops"));
+  }
+  const CliRun full = run_cli("shape --input " + good + " --input-kind samples --sample-time 0.01 --cable-length 5 --output -");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const auto lines_of = [](const std::string& text) {
+    std::size_t lines = 0;
+    for (char c : text) lines += c == '\n';
+    return lines;
+  };
+  for (const std::string& target : {std::string("-"), std::string("/dev/stdout")}) {
+    const CliRun r = run_cli(shape + target);
+    EXPECT_EQ(r.exit_code, 2) << target;
+    EXPECT_TRUE(contains(r.err, ":2002: velocity 'oops' is not a finite number")) << r.err;
+    // Header + a row per good sample, the last one held until the next row is read (was 0 rows).
+    EXPECT_GE(lines_of(r.out), 2000u) << target;
+    EXPECT_EQ(full.out.compare(0, r.out.size(), r.out), 0) << target << ": not the start of the good rows' output";
+    EXPECT_EQ(r.out.back(), '\n') << "whole rows only";
+  }
   // A regular file is still all or nothing.
   std::ofstream(dir + "/out.csv") << "previous\n";
-  r = run_cli(shape + dir + "/out.csv");
+  const CliRun r = run_cli(shape + dir + "/out.csv");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(slurp(dir + "/out.csv"), "previous\n");
   std::filesystem::remove_all(dir);
@@ -278,13 +288,13 @@ TEST(CliWrites, InputSizesAndLongDesignsAreBounded) {
 }
 
 TEST(CliWrites, GivenImpulseCountIsBoundedInTime) {
-  // si-zo with n=30 ran past 120 s: now refused with the projected time once the first starts
-  // show it would exceed the 30 s bound.
+  // si-zo with n=30 ran past 120 s: now refused once a start shows the count would exceed the 30 s
+  // bound (a start past 2 x 30 s / 24 starts), with the time it would take at least.
   const auto t0 = std::chrono::steady_clock::now();
   const CliRun r = run_cli("design si-zo:insensitivity=0.3,n=30");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_TRUE(contains(r.err, "design: 30 impulses would take about ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "design: 30 impulses would take more than 60 s (start 1 of 24 ran past 2.5 s")) << r.err;
   EXPECT_TRUE(contains(r.err, "the search for a given count is bounded at 30 s")) << r.err;
   EXPECT_LT(seconds, 25.0);
   EXPECT_TRUE(r.out.empty());

@@ -474,6 +474,7 @@ Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
 }
 
 struct Attempt {
+  bool timed_out = false;         // stopped by StartLimits::deadline
   std::vector<Impulse> impulses;  // normalized time
   Certificate certificate;
   std::string status;
@@ -550,22 +551,30 @@ struct Stall {
 struct Callback {
   Problem* problem;
   Stall stall;
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  bool timed_out = false;
 };
 
+// `deadline`: a wall-clock bound of the start (issue 27), unset: none; a start past it ends with
+// Attempt::timed_out and no impulses.
 Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, Counters& counters,
-                  StartLimits limits = {}) {
+                  StartLimits limits = {}, std::optional<std::chrono::steady_clock::time_point> deadline = {}) {
   Attempt attempt;
   const int dim = problem.dimension();
   for (int round = 0; round <= limits.rounds; ++round) {
     nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(dim));
     opt.set_lower_bounds(problem.lower);
     opt.set_upper_bounds(problem.upper);
-    Callback callback{&problem, Stall{}};
+    Callback callback{&problem, Stall{}, deadline};
     callback.stall.window = limits.stall;
     opt.set_min_objective(
         [](unsigned, const double* xv, double* grad, void* data) {
           Callback* c = static_cast<Callback*>(data);
           if (c->stall.next()) throw nlopt::forced_stop();
+          if (c->deadline && std::chrono::steady_clock::now() > *c->deadline) {
+            c->timed_out = true;
+            throw nlopt::forced_stop();
+          }
           return c->problem->objective_value(xv, grad);
         },
         &callback);
@@ -606,6 +615,11 @@ Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, C
     }
     counters.evaluations += opt.get_numevals();
     ++counters.runs;
+    if (callback.timed_out) {
+      attempt.timed_out = true;
+      attempt.impulses.clear();
+      return attempt;
+    }
     std::vector<double> a, t;
     problem.decode(x.data(), a, t);
     if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) break;
@@ -754,10 +768,23 @@ FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* p
   if (problem.equality_count() > problem.dimension()) return result;
   std::vector<std::vector<double>> points = starting_points(local_ctx, problem, previous, random);
   int done = 0;
+  // One start may take twice its share of the bound: a start past that means the count would take
+  // at least twice the bound, and it is stopped there rather than finished first (si-zo, n=30:
+  // one start took 13 s).
+  const double per_start = 2.0 * kFixedCountBudgetS / static_cast<double>(std::max<std::size_t>(points.size(), 1));
   for (std::vector<double>& x : points) {
-    Attempt a = run_start(ctx, problem, std::move(x), counters);
-    if (ctx.spec.progress) ctx.spec.progress({n, ++done, static_cast<int>(points.size())});
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                                 std::chrono::duration<double>(per_start));
+    Attempt a = run_start(ctx, problem, std::move(x), counters, {}, deadline);
+    ++done;
+    if (ctx.spec.progress) ctx.spec.progress({n, done, static_cast<int>(points.size())});
     const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    if (a.timed_out)
+      throw DesignError(fmt::format(
+          "design: {} impulses would take more than {} (start {} of {} ran past {:.1f} s; the search for a given "
+          "count is bounded at {:.0f} s): give fewer impulses (the cost grows as about n^4) or leave n automatic",
+          n, human_seconds(per_start * static_cast<double>(points.size())), done, points.size(), per_start,
+          kFixedCountBudgetS));
     const double projected = spent / done * static_cast<double>(points.size());
     if (done < static_cast<int>(points.size()) && projected > kFixedCountBudgetS)
       throw DesignError(fmt::format(
