@@ -17,13 +17,26 @@ namespace inshape::cli {
 
 namespace {
 
-// The temporary file in flight, for the signal handler (async-signal-safe: a fixed buffer and
-// unlink()). One output is written at a time.
-char g_temp_path[PATH_MAX + 64];
-volatile std::sig_atomic_t g_temp_active = 0;
+// The temporary files in flight, for the signal handler (async-signal-safe: fixed buffers and
+// unlink()). `export` has one per generated file open at once (all renamed only when all are
+// complete); past kSlots the extra ones are not removed on a signal (none writes that many).
+constexpr int kSlots = 16;
+char g_temp_path[kSlots][PATH_MAX + 64];
+volatile std::sig_atomic_t g_temp_active[kSlots] = {};
+
+int claim_slot(const std::string& temp) {
+  for (int i = 0; i < kSlots; ++i)
+    if (!g_temp_active[i]) {
+      std::memcpy(g_temp_path[i], temp.c_str(), temp.size() + 1);
+      g_temp_active[i] = 1;
+      return i;
+    }
+  return -1;
+}
 
 extern "C" void remove_temp_and_reraise(int sig) {
-  if (g_temp_active) ::unlink(g_temp_path);
+  for (int i = 0; i < kSlots; ++i)
+    if (g_temp_active[i]) ::unlink(g_temp_path[i]);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -124,7 +137,7 @@ OutputFile::OutputFile(const std::string& path, std::string option) : option_(st
     throw std::invalid_argument(fmt::format("{}: cannot write '{}': {}", what, path, reason(errno)));
   const std::size_t slash = target_.rfind('/');
   std::string temp = target_.substr(0, slash + 1) + "." + target_.substr(slash + 1) + ".inshape-XXXXXX";
-  if (temp.size() >= sizeof g_temp_path)
+  if (temp.size() >= sizeof g_temp_path[0])
     throw std::invalid_argument(fmt::format("{}: cannot write '{}': path too long", what, path));
   install_cleanup_handlers();
   fd_ = ::mkostemp(temp.data(), O_CLOEXEC);
@@ -133,8 +146,7 @@ OutputFile::OutputFile(const std::string& path, std::string option) : option_(st
                                             path, target_.substr(0, std::max<std::size_t>(slash, 1)), reason(errno)));
   owned_ = true;
   temp_ = temp;
-  std::memcpy(g_temp_path, temp.c_str(), temp.size() + 1);
-  g_temp_active = 1;
+  slot_ = claim_slot(temp);
   if (r.exists) {
     // Keep the replaced file's permissions and, where we may (root), its owner.
     ::fchmod(fd_, r.st.st_mode & 07777);
@@ -165,7 +177,7 @@ OutputFile::~OutputFile() {
   if (owned_ && fd_ >= 0) ::close(fd_);
   if (!temp_.empty()) {
     ::unlink(temp_.c_str());
-    g_temp_active = 0;
+    if (slot_ >= 0) g_temp_active[slot_] = 0;
   }
 }
 
@@ -204,7 +216,8 @@ void OutputFile::commit() {
     const int error = errno;
     throw std::runtime_error(fmt::format("{}: cannot replace '{}': {}", option_, target_, reason(error)));
   }
-  g_temp_active = 0;
+  if (slot_ >= 0) g_temp_active[slot_] = 0;
+  slot_ = -1;
   temp_.clear();
 }
 

@@ -7,9 +7,14 @@
 //   off a FIFO.
 // - A regular file (or a name that does not exist yet) is written to a temporary file in the
 //   directory of the real target (symlinks followed: the target is replaced, the link kept) and
-//   renamed over it by commit(), with the target's permissions (and owner, where allowed). Until
-//   then the old file is untouched; on an error, an exception or SIGINT/SIGTERM/SIGHUP the
-//   temporary is removed.
+//   renamed over it by commit(), with the target's permissions (and owner, where allowed). The
+//   temporary's name is mkstemp's (unpredictable, created O_EXCL: a symlink planted in a shared
+//   directory is never followed), and it is fsynced before the rename. Until then the old file is
+//   untouched; on an error, an exception or SIGINT/SIGTERM/SIGHUP the temporary is removed.
+// - A target the user may not write (a 0444 file, unless root) is refused as the shell's `>`
+//   refuses it ("Permission denied"), although the rename would only need the directory.
+// - Written in place and destroyed without commit() (an error is on its way): what is buffered
+//   goes out first, so rows streamed before an input error reach stdout or a FIFO.
 // Failures throw: opening -> std::invalid_argument ("--output: cannot write 'x': reason", exit 2),
 // writing (a full disk, `> /dev/full`) -> std::runtime_error ("--output: writing 'x' failed: No
 // space left on device", exit 1).
@@ -51,6 +56,7 @@ class OutputFile {
 
   std::string option_, path_, target_, temp_;
   int fd_ = -1;
+  int slot_ = -1;       // the signal handler's record of temp_ (output.cpp)
   bool owned_ = false;  // fd_ is ours to close (not stdout)
   std::string buffer_;
 };
