@@ -239,7 +239,7 @@ TEST(CliWrites, NumberBeyondADoubleNamesTheFileAndKey) {
   for (const std::string& args : {"design @" + f, "analyze --input " + f, "simulate --decel-shaper @" + f}) {
     const CliRun r = run_cli(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
-    EXPECT_TRUE(contains(r.err, f + ": line 3, key amplitudes[1]: number 1e400 is beyond the range of a double")) << args << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, f + ": not valid JSON: line 3, key amplitudes[1]: number 1e400 is beyond the range of a double")) << args << ": " << r.err;
     EXPECT_FALSE(contains(r.err, "json.exception")) << r.err;
     EXPECT_TRUE(r.out.empty());
   }
@@ -247,7 +247,7 @@ TEST(CliWrites, NumberBeyondADoubleNamesTheFileAndKey) {
   std::ofstream(spec) << R"({"modes": [{"frequency_hz": 1e999}]})";
   const CliRun r = run_cli("design multi --spec " + spec);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "--spec: design spec: line 1, key modes[0].frequency_hz: number 1e999 is beyond")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--spec: design spec: not valid JSON: line 1, key modes[0].frequency_hz: number 1e999 is beyond")) << r.err;
   std::filesystem::remove_all(dir);
 }
 

@@ -768,10 +768,13 @@ FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* p
   if (problem.equality_count() > problem.dimension()) return result;
   std::vector<std::vector<double>> points = starting_points(local_ctx, problem, previous, random);
   int done = 0;
-  // One start may take twice its share of the bound: a start past that means the count would take
-  // at least twice the bound, and it is stopped there rather than finished first (si-zo, n=30:
-  // one start took 13 s).
-  const double per_start = 2.0 * kFixedCountBudgetS / static_cast<double>(std::max<std::size_t>(points.size(), 1));
+  // The bound is for the default 24 starts and grows with more (a thorough search of 240 starts may
+  // take ten times as long). One start may take twice its share: a start past that means the count
+  // would take at least twice the bound, and it is stopped there rather than finished first
+  // (si-zo, n=30: one start took 13 s).
+  const double default_starts = DesignSpec{}.starts;
+  const double budget = kFixedCountBudgetS * std::max(1.0, static_cast<double>(points.size()) / default_starts);
+  const double per_start = 2.0 * kFixedCountBudgetS / default_starts;
   for (std::vector<double>& x : points) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                                  std::chrono::duration<double>(per_start));
@@ -783,14 +786,13 @@ FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* p
       throw DesignError(fmt::format(
           "design: {} impulses would take more than {} (start {} of {} ran past {:.1f} s; the search for a given "
           "count is bounded at {:.0f} s): give fewer impulses (the cost grows as about n^4) or leave n automatic",
-          n, human_seconds(per_start * static_cast<double>(points.size())), done, points.size(), per_start,
-          kFixedCountBudgetS));
+          n, human_seconds(per_start * static_cast<double>(points.size())), done, points.size(), per_start, budget));
     const double projected = spent / done * static_cast<double>(points.size());
-    if (done < static_cast<int>(points.size()) && projected > kFixedCountBudgetS)
+    if (done < static_cast<int>(points.size()) && projected > budget)
       throw DesignError(fmt::format(
           "design: {} impulses would take about {} ({} of {} starts took {:.1f} s; the search for a given count "
           "is bounded at {:.0f} s): give fewer impulses (the cost grows as about n^4) or leave n automatic",
-          n, human_seconds(projected), done, points.size(), spent, kFixedCountBudgetS));
+          n, human_seconds(projected), done, points.size(), spent, budget));
     if (a.impulses.empty()) continue;
     if (a.certificate.violation <= 1.0) {
       if (!result.best || a.objective < result.best->objective - 1e-12) result.best = std::move(a);

@@ -109,7 +109,7 @@ DesignSpec design_spec_from_json(const std::string& json_text) {
     j = json::parse(json_text, watch);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
     const std::string where = detail::json_number_overflow(json_text, e);  // that one named by line and key
-    detail::invalid(where.empty() ? fmt::format("design spec: not valid JSON: {}", e.what()) : "design spec: " + where);
+    detail::invalid(where.empty() ? fmt::format("design spec: not valid JSON: {}", e.what()) : "design spec: not valid JSON: " + where);
   }
   if (!duplicate.empty()) detail::invalid(fmt::format("design spec: duplicate key '{}' (each key once)", duplicate));
   if (!j.is_object()) detail::invalid("design spec: the top level must be a JSON object");

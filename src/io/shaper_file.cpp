@@ -76,7 +76,7 @@ Shaper shaper_from_json(std::string_view text, const Mode& mode, std::string_vie
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::out_of_range& e) {  // a number beyond a double: 1e400
     const std::string where = detail::json_number_overflow(text, e);
-    invalid(where.empty() ? fmt::format("{}: not valid JSON ({})", source, e.what()) : fmt::format("{}: {}", source, where));
+    invalid(where.empty() ? fmt::format("{}: not valid JSON ({})", source, e.what()) : fmt::format("{}: not valid JSON: {}", source, where));
   } catch (const nlohmann::json::parse_error& e) {
     invalid(fmt::format("{}: not valid JSON ({})", source, e.what()));
   }
