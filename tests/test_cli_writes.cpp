@@ -276,10 +276,11 @@ TEST(CliWrites, InputSizesAndLongDesignsAreBounded) {
   EXPECT_TRUE(contains(r.err, csv + ": line 10002: more than the 10000 impulses")) << r.err;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(seconds, 10.0) << "refused only after " << seconds << " s";
-  // 10 000 impulses (the bound) are reported.
+  // 10 000 impulses (the bound) are reported (spread over 0.1 periods: V is near 1 at once and the
+  // insensitivity scan stops there, so this is quick also under the sanitizers).
   {
     std::ofstream c(csv);
-    for (int k = 0; k < 10000; ++k) c << "1e-4," << k * 1e-3 << "\n";
+    for (int k = 0; k < 10000; ++k) c << "1e-4," << k * 1e-5 << "\n";
   }
   r = run_cli("analyze --input " + csv + " --json");
   EXPECT_EQ(r.exit_code, 0) << r.err;

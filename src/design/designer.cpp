@@ -474,7 +474,7 @@ Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
 }
 
 struct Attempt {
-  bool timed_out = false;         // stopped by StartLimits::deadline
+  bool timed_out = false;         // stopped by run_start's deadline
   std::vector<Impulse> impulses;  // normalized time
   Certificate certificate;
   std::string status;
@@ -746,8 +746,8 @@ struct FixedResult {
 
 // A given impulse count's search is bounded in time (issue 27: si-zo with n=30 ran for minutes, its
 // cost grows as about n^4). After each start the time the whole count would take is projected from
-// the starts done; when it exceeds this, the design stops with that projection (a DesignError)
-// instead of running on unseen.
+// the starts done, and one start past twice its share stops it at once; past the bound the design
+// stops with the time it would take (a DesignError) instead of running on unseen.
 constexpr double kFixedCountBudgetS = 30.0;
 
 std::string human_seconds(double s) {
@@ -1388,6 +1388,7 @@ DesignResult design_zv_zo(const Mode& mode) {
   try {
     return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kZero, AmplitudeClass::kBounded, 3);
   } catch (const DesignError&) {
+    if (!(mode.damping() > kZvZoMaxDamping)) throw;
     // The designer's hint ("needs at least 4 impulses") does not apply: zv-zo is 3 impulses.
     throw DesignError(fmt::format(
         "zv-zo: no certified ZV-ZO at damping {}: its second and third impulses shrink to 0 as the damping "
