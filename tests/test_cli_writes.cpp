@@ -159,8 +159,10 @@ TEST(CliWrites, ReadOnlyTargetIsRefusedUnlessRoot) {
   chmod(in.c_str(), 0644);
   const std::string writers[] = {"simulate --csv " + csv + " > /dev/null", plot_to(png),
                                  "shape --input " + in + " --sample-time 0.01 --frequency 0.5 --output " + csv};
-  const std::string user = unprivileged("--version");
+  const std::string user = unprivileged("--version > /dev/null");
   if (user.empty()) GTEST_SKIP() << "running as root without setpriv or runuser";
+  // As `nobody` the binary must be reachable (a build tree under a 0700 home is not).
+  if (run_shell(user).exit_code != 0) GTEST_SKIP() << "the command cannot run as nobody: " << user;
   for (const std::string& args : writers) {
     for (const std::string& path : {csv, png}) {
       std::filesystem::remove(path);

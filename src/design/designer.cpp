@@ -756,7 +756,10 @@ std::string human_seconds(double s) {
   return fmt::format("{:.1f} h", s / 3600);
 }
 
-FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* previous, int starts, Counters& counters) {
+// `bounded`: a count the caller gave (the time bound above applies); the automatic search's counts
+// are bounded by its largest count instead (15 for the named designs).
+FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* previous, int starts, Counters& counters,
+                        bool bounded = false) {
   const auto began = std::chrono::steady_clock::now();
   Problem problem = make_problem(ctx, n);
   Random random(ctx.spec.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(n));
@@ -776,8 +779,10 @@ FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* p
   const double budget = kFixedCountBudgetS * std::max(1.0, static_cast<double>(points.size()) / default_starts);
   const double per_start = 2.0 * kFixedCountBudgetS / default_starts;
   for (std::vector<double>& x : points) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                                 std::chrono::duration<double>(per_start));
+    std::optional<std::chrono::steady_clock::time_point> deadline;
+    if (bounded)
+      deadline = std::chrono::steady_clock::now() +
+                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(per_start));
     Attempt a = run_start(ctx, problem, std::move(x), counters, {}, deadline);
     ++done;
     if (ctx.spec.progress) ctx.spec.progress({n, done, static_cast<int>(points.size())});
@@ -788,7 +793,7 @@ FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* p
           "count is bounded at {:.0f} s): give fewer impulses (the cost grows as about n^4) or leave n automatic",
           n, human_seconds(per_start * static_cast<double>(points.size())), done, points.size(), per_start, budget));
     const double projected = spent / done * static_cast<double>(points.size());
-    if (done < static_cast<int>(points.size()) && projected > budget)
+    if (bounded && done < static_cast<int>(points.size()) && projected > budget)
       throw DesignError(fmt::format(
           "design: {} impulses would take about {} ({} of {} starts took {:.1f} s; the search for a given count "
           "is bounded at {:.0f} s): give fewer impulses (the cost grows as about n^4) or leave n automatic",
@@ -889,7 +894,7 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
 
   if (spec.impulses) {
     const int fixed = *spec.impulses;
-    FixedResult r = solve_fixed(ctx, fixed, nullptr, spec.starts, counters);
+    FixedResult r = solve_fixed(ctx, fixed, nullptr, spec.starts, counters, true);
     if (r.best) {
       keep(fixed, *r.best);
       return finish(ctx, *r.best, counters, elapsed(), {{fixed, true, r.best->impulses.back().time * tau_ref}},
@@ -901,7 +906,7 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
     for (int n = fixed + step; n <= std::min(fixed + 4 * step, 40); n += step) {
       FixedResult probe;
       try {
-        probe = solve_fixed(ctx, n, prev, std::max(4, spec.starts / 2), counters);
+        probe = solve_fixed(ctx, n, prev, std::max(4, spec.starts / 2), counters, true);
       } catch (const DesignError&) {
         break;  // the next count is beyond the time bound: no hint
       }
