@@ -340,8 +340,22 @@ struct Certificate {
   std::vector<double> vibration_at_modes;
 };
 
+// An impulse the solver drove to (numerically) zero amplitude acts on nothing; the amplitudes are
+// O(1) (sum 1, ZO bounds |A| <= 1), so below this they are zero to the printed ten decimals.
+constexpr double kZeroAmplitude = 1e-10;
+
+// The time residual vibration is measured from: the last impulse that acts (issue 27). A trailing
+// zero-amplitude impulse must not move it: on a damped mode V decays as exp(-zeta w t_ref), so
+// zv-zo at damping 0.95 "certified" [1, 0, -0] at [0, 0.0088, 3.845] s (the unshaped step) with
+// V = 1.1e-10 only because the zero at 3.845 s measured V 3.8 periods late.
+double reference_time(const std::vector<Impulse>& p) {
+  for (std::size_t i = p.size(); i-- > 1;)
+    if (std::abs(p[i].amplitude) > kZeroAmplitude) return p[i].time;
+  return p.front().time;
+}
+
 double band_vibration(const std::vector<Impulse>& p, double omega, double zeta) {
-  return std::abs(detail::vibration_vector(p, omega, zeta, p.back().time));
+  return std::abs(detail::vibration_vector(p, omega, zeta, reference_time(p)));
 }
 
 // V at count + 1 evenly spaced frequencies w_lo + k dw, without a sin/cos/exp per sample: each
@@ -352,7 +366,7 @@ double band_vibration(const std::vector<Impulse>& p, double omega, double zeta) 
 void band_grid(const std::vector<Impulse>& p, double w_lo, double dw, double zeta, int count, std::vector<double>& v) {
   constexpr int kReseed = 128;
   const Eigen::Index n = static_cast<Eigen::Index>(p.size());
-  const double tn = p.back().time, root = std::sqrt(1 - zeta * zeta);
+  const double tn = reference_time(p), root = std::sqrt(1 - zeta * zeta);
   Eigen::ArrayXcd q(n), ratio(n), term(n);
   Eigen::ArrayXd amp(n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -411,12 +425,13 @@ Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
     cert.vibration_at_modes.push_back(band_vibration(p, omega0, vc.mode.damping()));
     if (vc.kind == VibrationConstraint::Kind::kZeroVibration) {
       for (double z : zero_dampings(vc)) {
+        const double t_ref = reference_time(p);
         for (int k = 0; k <= vc.derivatives; ++k) {
           std::complex<double> w = 0.0;
           const double sigma = z * omega0, wd = omega0 * std::sqrt(1 - z * z);
           for (const Impulse& q : p)
             w += q.amplitude * std::pow(q.time, k) *
-                 std::exp(std::complex<double>(sigma * (q.time - p.back().time), wd * q.time));
+                 std::exp(std::complex<double>(sigma * (q.time - t_ref), wd * q.time));
           note(std::abs(w) / kZeroTolerance, fmt::format("zero vibration at mode {} (derivative {})", c + 1, k));
         }
       }
@@ -459,6 +474,7 @@ Certificate certify(const Context& ctx, const std::vector<Impulse>& p) {
 }
 
 struct Attempt {
+  bool timed_out = false;         // stopped by run_start's deadline
   std::vector<Impulse> impulses;  // normalized time
   Certificate certificate;
   std::string status;
@@ -535,22 +551,30 @@ struct Stall {
 struct Callback {
   Problem* problem;
   Stall stall;
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  bool timed_out = false;
 };
 
+// `deadline`: a wall-clock bound of the start (issue 27), unset: none; a start past it ends with
+// Attempt::timed_out and no impulses.
 Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, Counters& counters,
-                  StartLimits limits = {}) {
+                  StartLimits limits = {}, std::optional<std::chrono::steady_clock::time_point> deadline = {}) {
   Attempt attempt;
   const int dim = problem.dimension();
   for (int round = 0; round <= limits.rounds; ++round) {
     nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(dim));
     opt.set_lower_bounds(problem.lower);
     opt.set_upper_bounds(problem.upper);
-    Callback callback{&problem, Stall{}};
+    Callback callback{&problem, Stall{}, deadline};
     callback.stall.window = limits.stall;
     opt.set_min_objective(
         [](unsigned, const double* xv, double* grad, void* data) {
           Callback* c = static_cast<Callback*>(data);
           if (c->stall.next()) throw nlopt::forced_stop();
+          if (c->deadline && std::chrono::steady_clock::now() > *c->deadline) {
+            c->timed_out = true;
+            throw nlopt::forced_stop();
+          }
           return c->problem->objective_value(xv, grad);
         },
         &callback);
@@ -591,6 +615,11 @@ Attempt run_start(const Context& ctx, Problem& problem, std::vector<double> x, C
     }
     counters.evaluations += opt.get_numevals();
     ++counters.runs;
+    if (callback.timed_out) {
+      attempt.timed_out = true;
+      attempt.impulses.clear();
+      return attempt;
+    }
     std::vector<double> a, t;
     problem.decode(x.data(), a, t);
     if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) break;
@@ -715,7 +744,23 @@ struct FixedResult {
   std::optional<Attempt> closest;   // smallest violation, when nothing certified
 };
 
-FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* previous, int starts, Counters& counters) {
+// A given impulse count's search is bounded in time (issue 27: si-zo with n=30 ran for minutes, its
+// cost grows as about n^4). After each start the time the whole count would take is projected from
+// the starts done, and one start past twice its share stops it at once; past the bound the design
+// stops with the time it would take (a DesignError) instead of running on unseen.
+constexpr double kFixedCountBudgetS = 30.0;
+
+std::string human_seconds(double s) {
+  if (s < 120) return fmt::format("{:.0f} s", s);
+  if (s < 7200) return fmt::format("{:.0f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+
+// `bounded`: a count the caller gave (the time bound above applies); the automatic search's counts
+// are bounded by its largest count instead (15 for the named designs).
+FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* previous, int starts, Counters& counters,
+                        bool bounded = false) {
+  const auto began = std::chrono::steady_clock::now();
   Problem problem = make_problem(ctx, n);
   Random random(ctx.spec.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(n));
   DesignSpec local = ctx.spec;
@@ -726,9 +771,33 @@ FixedResult solve_fixed(const Context& ctx, int n, const std::vector<Impulse>* p
   if (problem.equality_count() > problem.dimension()) return result;
   std::vector<std::vector<double>> points = starting_points(local_ctx, problem, previous, random);
   int done = 0;
+  // The bound is for the default 24 starts and grows with more (a thorough search of 240 starts may
+  // take ten times as long). One start may take twice its share: a start past that means the count
+  // would take at least twice the bound, and it is stopped there rather than finished first
+  // (si-zo, n=30: one start took 13 s).
+  const double default_starts = DesignSpec{}.starts;
+  const double budget = kFixedCountBudgetS * std::max(1.0, static_cast<double>(points.size()) / default_starts);
+  const double per_start = 2.0 * kFixedCountBudgetS / default_starts;
   for (std::vector<double>& x : points) {
-    Attempt a = run_start(ctx, problem, std::move(x), counters);
-    if (ctx.spec.progress) ctx.spec.progress({n, ++done, static_cast<int>(points.size())});
+    std::optional<std::chrono::steady_clock::time_point> deadline;
+    if (bounded)
+      deadline = std::chrono::steady_clock::now() +
+                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(per_start));
+    Attempt a = run_start(ctx, problem, std::move(x), counters, {}, deadline);
+    ++done;
+    if (ctx.spec.progress) ctx.spec.progress({n, done, static_cast<int>(points.size())});
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    if (a.timed_out)
+      throw DesignError(fmt::format(
+          "design: {} impulses would take more than {} (start {} of {} ran past {:.1f} s; the search for a given "
+          "count is bounded at {:.0f} s): give fewer impulses (the cost grows as about n^4) or leave n automatic",
+          n, human_seconds(per_start * static_cast<double>(points.size())), done, points.size(), per_start, budget));
+    const double projected = spent / done * static_cast<double>(points.size());
+    if (bounded && done < static_cast<int>(points.size()) && projected > budget)
+      throw DesignError(fmt::format(
+          "design: {} impulses would take about {} ({} of {} starts took {:.1f} s; the search for a given count "
+          "is bounded at {:.0f} s): give fewer impulses (the cost grows as about n^4) or leave n automatic",
+          n, human_seconds(projected), done, points.size(), spent, budget));
     if (a.impulses.empty()) continue;
     if (a.certificate.violation <= 1.0) {
       if (!result.best || a.objective < result.best->objective - 1e-12) result.best = std::move(a);
@@ -756,7 +825,16 @@ std::string describe(const DesignSpec& spec) {
 
 DesignResult finish(const Context& ctx, const Attempt& a, const Counters& counters, double seconds,
                     std::vector<ImpulseCountRow> table, const char* path) {
-  std::vector<Impulse> p = a.impulses;
+  // Zero-amplitude impulses are not reported (issue 27): the shaper is the impulses that act. The
+  // first stays (it is t = 0); the sum is restored (what is dropped is below kZeroAmplitude each).
+  std::vector<Impulse> p;
+  for (std::size_t i = 0; i < a.impulses.size(); ++i)
+    if (i == 0 || std::abs(a.impulses[i].amplitude) > kZeroAmplitude) p.push_back(a.impulses[i]);
+  if (p.size() < a.impulses.size() && ctx.spec.amplitudes != AmplitudeClass::kUnityMagnitude) {
+    double sum = 0.0;
+    for (const Impulse& q : p) sum += q.amplitude;
+    for (Impulse& q : p) q.amplitude /= sum;
+  }
   for (Impulse& q : p) q.time *= ctx.tau_ref;
   p.front().time = 0.0;
   Shaper shaper(std::move(p));
@@ -816,7 +894,7 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
 
   if (spec.impulses) {
     const int fixed = *spec.impulses;
-    FixedResult r = solve_fixed(ctx, fixed, nullptr, spec.starts, counters);
+    FixedResult r = solve_fixed(ctx, fixed, nullptr, spec.starts, counters, true);
     if (r.best) {
       keep(fixed, *r.best);
       return finish(ctx, *r.best, counters, elapsed(), {{fixed, true, r.best->impulses.back().time * tau_ref}},
@@ -826,7 +904,12 @@ DesignResult multistart(const DesignSpec& spec, std::vector<design_detail::Count
     std::string hint;
     const std::vector<Impulse>* prev = nullptr;
     for (int n = fixed + step; n <= std::min(fixed + 4 * step, 40); n += step) {
-      FixedResult probe = solve_fixed(ctx, n, prev, std::max(4, spec.starts / 2), counters);
+      FixedResult probe;
+      try {
+        probe = solve_fixed(ctx, n, prev, std::max(4, spec.starts / 2), counters, true);
+      } catch (const DesignError&) {
+        break;  // the next count is beyond the time bound: no hint
+      }
       if (probe.best) {
         hint = fmt::format("; needs at least {} impulses", n);
         break;
@@ -1299,8 +1382,25 @@ DesignResult named(const VibrationConstraint& constraint, OvertravelConstraint o
 
 }  // namespace
 
+// The highest damping at which the 3-impulse ZV-ZO certifies (measured at 0.1-50 Hz: certified at
+// 0.92, none at 0.925-0.999). Its second and third impulses shrink as the damping grows (0.69 at
+// 0.6, 0.02 at 0.8, 8e-6 at 0.9, 6e-7 at 0.92): the mode's own decay does the work and the shaper
+// tends to the unshaped step; past this the solver only found that step (issue 27: [1, 0, -0]
+// "certified" at 0.95 by a zero-amplitude impulse 3.8 periods late, now measured from t = 0, V = 1).
+constexpr double kZvZoMaxDamping = 0.92;
+
 DesignResult design_zv_zo(const Mode& mode) {
-  return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kZero, AmplitudeClass::kBounded, 3);
+  try {
+    return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kZero, AmplitudeClass::kBounded, 3);
+  } catch (const DesignError&) {
+    if (!(mode.damping() > kZvZoMaxDamping)) throw;
+    // The designer's hint ("needs at least 4 impulses") does not apply: zv-zo is 3 impulses.
+    throw DesignError(fmt::format(
+        "zv-zo: no certified ZV-ZO at damping {}: its second and third impulses shrink to 0 as the damping "
+        "grows (8e-6 of the step at 0.9) and the design degenerates to the unshaped step; zv-zo is certified "
+        "for damping ratio in [0, {}]",
+        mode.damping(), kZvZoMaxDamping));
+  }
 }
 
 DesignResult design_si_zo(const Mode& mode, double insensitivity_width, double vtol, std::optional<int> impulses) {

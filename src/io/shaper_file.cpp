@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "detail/from_chars.hpp"
+#include "detail/json_where.hpp"
 
 namespace inshape {
 
@@ -22,6 +23,9 @@ std::vector<double> numbers(const nlohmann::json& j, const char* key, std::strin
   if (!j.contains(key)) invalid(fmt::format("{}: no \"{}\" array", source, key));
   const nlohmann::json& a = j.at(key);
   if (!a.is_array() || a.empty()) invalid(fmt::format("{}: \"{}\" must be a non-empty array of numbers", source, key));
+  if (a.size() > kMaxShaperFileImpulses)
+    invalid(fmt::format("{}: \"{}\" has {} elements, more than the {} impulses a shaper file may hold (reporting on "
+                        "a shaper costs about impulses^2)", source, key, a.size(), kMaxShaperFileImpulses));
   std::vector<double> out;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!a[i].is_number()) invalid(fmt::format("{}: \"{}\"[{}] is not a number", source, key, i));
@@ -70,6 +74,9 @@ Shaper shaper_from_json(std::string_view text, const Mode& mode, std::string_vie
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::out_of_range& e) {  // a number beyond a double: 1e400
+    const std::string where = detail::json_number_overflow(text, e);
+    invalid(where.empty() ? fmt::format("{}: not valid JSON ({})", source, e.what()) : fmt::format("{}: not valid JSON: {}", source, where));
   } catch (const nlohmann::json::parse_error& e) {
     invalid(fmt::format("{}: not valid JSON ({})", source, e.what()));
   }
@@ -131,6 +138,9 @@ Shaper shaper_from_csv(std::string_view text, std::string_view source) {
       continue;
     }
     seen_data = true;
+    if (a.size() == kMaxShaperFileImpulses)
+      invalid(fmt::format("{}: line {}: more than the {} impulses a shaper file may hold (reporting on a shaper costs "
+                          "about impulses^2)", source, line_no, kMaxShaperFileImpulses));
     a.push_back(number(line.substr(0, comma), "the amplitude"));
     t.push_back(number(line.substr(comma + 1), "the time"));
   }
