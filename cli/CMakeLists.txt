@@ -15,7 +15,7 @@ target_link_libraries(inshape_cli PRIVATE inshape_cli_core inshape_warnings)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
-add_library(inshape_cli_identify STATIC identify.cpp recommend.cpp plot.cpp)
+add_library(inshape_cli_identify STATIC identify.cpp recommend.cpp recommend_printer.cpp plot.cpp)
 target_link_libraries(inshape_cli_identify PUBLIC inshape_cli_core inshape::identify PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG inshape_warnings)
 target_link_libraries(inshape_cli PRIVATE inshape_cli_identify)
 

@@ -1,7 +1,9 @@
 // `inshape identify --input FILE ...`: modes (frequency, damping, 95 % CIs) from recorded data, and
 // the pendulum estimate from a cable length.
 #include <algorithm>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -13,13 +15,35 @@
 
 namespace inshape::cli {
 
-namespace {
-
-// Does column `name` belong to axis `axis` ("x" matches "x", "accel_x", "ax"...)?
 bool on_axis(const std::string& name, const std::string& axis) {
   if (axis == "all") return true;
   return name == axis || (name.size() > axis.size() && name.compare(name.size() - axis.size(), axis.size(), axis) == 0 &&
                           (name[name.size() - axis.size() - 1] == '_' || name.size() == axis.size() + 1));
+}
+
+const std::string& stdin_text() {
+  static const std::string text = [] {
+    std::string out;
+    char buf[65536];
+    while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
+      out.append(buf, static_cast<std::size_t>(std::cin.gcount()));
+      if (out.size() > (std::size_t{1} << 30)) throw std::invalid_argument("--input -: standard input is larger than 1 GiB");
+    }
+    return out;
+  }();
+  return text;
+}
+
+namespace {
+
+std::string header_of(const std::string& path) {
+  if (path == "-") {
+    std::istringstream in(stdin_text());
+    return first_header_line(in);
+  }
+  std::ifstream in(path);
+  if (!in) return {};
+  return first_header_line(in);
 }
 
 }  // namespace
@@ -27,8 +51,8 @@ bool on_axis(const std::string& name, const std::string& axis) {
 void IdentifyArgs::add_to(CLI::App& app, bool inputs_required) {
   auto* in = app.add_option("--input", inputs, "CSV file(s) with a header; first column time (t, time or Klipper's #time); '-': stdin");
   if (inputs_required) in->required();
-  app.add_option("--signal", signal, "what the columns are: angle, position or acceleration (labels only)")
-      ->check(CLI::IsMember({"angle", "position", "acceleration"}))->capture_default_str();
+  app.add_option("--signal", signal, "what the columns are: angle, position or acceleration (labels only; auto: acceleration for Klipper files, else angle)")
+      ->check(CLI::IsMember({"auto", "angle", "position", "acceleration"}))->capture_default_str();
   app.add_option("--axis", axis, "columns to use: x, y, z (matches 'x', 'accel_x', ...) or all")
       ->check(CLI::IsMember({"x", "y", "z", "all"}))->capture_default_str();
   app.add_option("--modes", modes, "modes per axis, 1..8")->capture_default_str()->check(integer_in(1, 8));
@@ -46,7 +70,9 @@ void IdentifyArgs::add_to(CLI::App& app, bool inputs_required) {
   app.add_flag("--skip-bad-rows", skip_bad_rows, "drop rows that are not numbers or whose time does not increase");
 }
 
-Identification IdentifyArgs::run() const {
+Identification IdentifyArgs::run() const { return run(read()); }
+
+Identification IdentifyArgs::run(const std::vector<Trace>& traces) const {
   IdentifyOptions o;
   o.method = parse_identify_method(method);
   o.modes = modes;
@@ -62,6 +88,34 @@ Identification IdentifyArgs::run() const {
   if (start_time) o.start_time = *start_time;
   o.segment = segment;
   if (input_exponent) o.input_exponent = *input_exponent;
+  return identify(traces, o);
+}
+
+std::vector<KlipperPsd> IdentifyArgs::read_psd_files() const {
+  std::vector<KlipperPsd> out;
+  std::size_t psd = 0;
+  for (const std::string& path : inputs) psd += is_klipper_psd_header(header_of(path));
+  if (psd == 0) return out;
+  if (psd != inputs.size())
+    throw std::invalid_argument("--input: Klipper's processed PSD files (freq,psd_x,...) cannot be mixed with time series; "
+                                "give the PSD files alone, or the raw files alone");
+  for (const std::string& path : inputs)
+    out.push_back(for_option("--input", [&] {
+      if (path == "-") {
+        std::istringstream in(stdin_text());
+        return read_klipper_psd(in, "stdin");
+      }
+      return read_klipper_psd_file(path);
+    }));
+  return out;
+}
+
+std::string IdentifyArgs::signal_for(const Identification& id) const {
+  if (signal != "auto") return signal;
+  return id.klipper ? "acceleration" : "angle";
+}
+
+std::vector<Trace> IdentifyArgs::read() const {
   TraceReadOptions ro;
   ro.skip_bad_rows = skip_bad_rows;
   std::vector<Trace> traces;
@@ -71,7 +125,11 @@ Identification IdentifyArgs::run() const {
     // '-' is standard input, as for analyze --input and shape --input (finding E21).
     Trace t = for_option("--input", [&] {
       try {
-        return path == "-" ? read_trace_csv(std::cin, "stdin", ro) : read_trace_file(path, ro);
+        if (path == "-") {
+          std::istringstream in(stdin_text());
+          return read_trace_csv(in, "stdin", ro);
+        }
+        return read_trace_file(path, ro);
       } catch (const BadTraceRowError& e) {
         throw std::invalid_argument(std::string(e.what()) + " (--skip-bad-rows drops such rows)");
       }
@@ -88,7 +146,7 @@ Identification IdentifyArgs::run() const {
     }
     traces.push_back(std::move(kept));
   }
-  return identify(traces, o);
+  return traces;
 }
 
 nlohmann::json identification_json(const Identification& id) {
@@ -101,13 +159,14 @@ nlohmann::json identification_json(const Identification& id) {
                      {"amplitude", m.amplitude},
                      {"axis", m.axis}});
   return {{"modes", modes}, {"method", id.method}, {"samples", id.samples}, {"rows", id.rows}, {"sample_rate_hz", id.sample_rate_hz},
-          {"warnings", id.warnings}, {"details", id.details}};
+          {"warnings", id.warnings}, {"details", id.details}, {"excitation", excitation_name(id.excitation)}, {"klipper", id.klipper}};
 }
 
 std::string identification_text(const Identification& id) {
   // Rows as the file has them; the fitted samples only when they differ (several axes, or a free
   // decay fitted from its start): "645 samples" for a file of 400 rows read as a row count misleads.
   std::string out = fmt::format("identify: {}, {} rows at {:.6g} Hz", id.method, id.rows, id.sample_rate_hz);
+  if (id.excitation != Excitation::kUnknown) out += fmt::format(", record read as a {}", excitation_name(id.excitation));
   if (id.samples != id.rows)
     out += fmt::format(" ({} samples fitted{})", id.samples,
                        id.curves.size() > 1 ? fmt::format(", summed over {} axes", id.curves.size()) : "");
@@ -141,7 +200,7 @@ std::vector<PlotPanel> identification_panels(const Identification& id, const std
     } else {
       p.title = fmt::format("{}: Welch PSD, peaks marked", c.axis);
       p.x_label = "frequency [Hz]";
-      p.y_label = "PSD [unit^2/Hz] (log10)";
+      p.y_label = signal == "acceleration" ? "PSD [(mm/s^2)^2/Hz] (log10)" : fmt::format("PSD [{}^2/Hz] (log10)", signal == "angle" ? "rad" : "unit");
       p.log_y = true;
       std::vector<double> f, d;
       for (std::size_t i = 1; i < c.x.size(); ++i) f.push_back(c.x[i]), d.push_back(c.data[i]);
@@ -179,11 +238,11 @@ void add_identify(CLI::App& app, Emit emit) {
     if (!args->id.inputs.empty()) id = args->id.run();
     if (!args->plot.empty()) {
       if (!id) throw std::invalid_argument("--plot: needs --input data");
-      write_png(args->plot, identification_panels(*id, args->id.signal));
+      write_png(args->plot, identification_panels(*id, args->id.signal_for(*id)));
     }
     if (args->json) {
       nlohmann::json j = id ? identification_json(*id) : nlohmann::json{{"modes", nlohmann::json::array()}, {"method", "pendulum"}};
-      j["signal"] = args->id.signal;
+      j["signal"] = id ? args->id.signal_for(*id) : args->id.signal;
       if (pendulum)
         j["pendulum"] = {{"cable_length_m", *args->cable_length}, {"gravity", args->gravity},
                          {"frequency_hz", pendulum->frequency_hz()}, {"period_s", pendulum->period()}};

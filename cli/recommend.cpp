@@ -51,7 +51,8 @@ void add_recommend(CLI::App& app, Emit emit) {
     std::optional<double> frequency, uncertainty, max_overtravel;
     std::optional<std::string> cable_length, damping_range;
     double damping = 0.0, gravity = kStandardGravity, vtol = 0.05;
-    std::string candidates, plot;
+    std::string candidates, plot, target = "auto";
+    double max_smoothing = 0.0, scv = 5.0;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -64,7 +65,7 @@ void add_recommend(CLI::App& app, Emit emit) {
       ->check(number_in(0, 1, false, true));
   cmd->add_option("--damping-range", args->damping_range, "damping range LO:HI the shaper must cover");
   cmd->add_option("--uncertainty", args->uncertainty,
-                  "relative frequency uncertainty: band f(1 +- U) (default 0.1; with --input the CI, widened to U if given)")
+                  "relative frequency spread: band f(1 +- U) (default 0.1; with --input the CI widened to +-U, default 0.05)")
       ->check(number_in(0, 1, false, true));
   cmd->add_option("--max-overtravel", args->max_overtravel, "bound on xbar+ (seed eq 2); 0 asks for a Zero Overtravel shaper")
       ->check(number_in(0, INFINITY, false, true));
@@ -73,6 +74,16 @@ void add_recommend(CLI::App& app, Emit emit) {
       ->check(number_in(0, 1, true, true));
   cmd->add_option("--candidates", args->candidates, "comma-separated shaper specs (default zv,mzv,zvd,zvdd,ei,ei2,ei3,zv-zo,si,si-zo)");
   cmd->add_option("--plot", args->plot, "write a PNG: each candidate's sensitivity curve over the band");
+  cmd->add_option("--target", args->target,
+                  "printer (Klipper's shapers scored over the measured PSD; default for Klipper files), crane (the band; default "
+                  "otherwise, e.g. --cable-length), or auto")
+      ->check(CLI::IsMember({"auto", "printer", "crane"}))
+      ->capture_default_str();
+  cmd->add_option("--max-smoothing", args->max_smoothing, "printer: bound on Klipper's smoothing (as its --max_smoothing)")
+      ->check(number_in(0, INFINITY, false, true));
+  cmd->add_option("--scv", args->scv, "printer: square corner velocity [mm/s] for the smoothing")
+      ->capture_default_str()
+      ->check(number_in(0, INFINITY, true, true));
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->callback([args, emit] {
     const int sources = !args->id.inputs.empty() + args->frequency.has_value() + args->cable_length.has_value();
@@ -81,10 +92,74 @@ void add_recommend(CLI::App& app, Emit emit) {
     std::optional<Identification> id;
     std::string source;
     if (!args->id.inputs.empty()) {
-      id = args->id.run();
-      o = recommend_options_from(*id, args->uncertainty.value_or(0.0));
-      source = fmt::format("identified {} {:.6g} Hz (95 % CI [{:.6g}, {:.6g}])", id->method, o.frequency_hz,
-                           id->modes.front().frequency_ci_lo, id->modes.front().frequency_ci_hi);
+      // Printers: Klipper files (processed PSD or raw accelerometer records), scored over the PSD.
+      const std::vector<KlipperPsd> psds = args->id.read_psd_files();
+      std::vector<Trace> traces;
+      if (psds.empty()) traces = args->id.read();
+      const bool klipper = !psds.empty() || traces.front().klipper;
+      if (!psds.empty() && args->target == "crane")
+        throw std::invalid_argument("--target crane: Klipper's processed PSD files are a printer's; give the crane's time series");
+      if (args->target == "printer" || (args->target == "auto" && klipper && !args->max_overtravel)) {
+        PrinterRecommendArgs pa;
+        pa.max_smoothing = args->max_smoothing;
+        pa.scv = args->scv;
+        pa.plot = args->plot;
+        pa.json = args->json;
+        if (!args->candidates.empty()) pa.candidates = split_candidates(args->candidates);
+        pa.axis_name = klipper_axis_from_name(args->id.inputs.front());
+        if (pa.axis_name.empty() && (args->id.axis == "x" || args->id.axis == "y")) pa.axis_name = args->id.axis;
+        KlipperPsd psd;
+        std::string what;
+        if (!psds.empty()) {
+          psd = psds.front();
+          for (std::size_t i = 1; i < psds.size(); ++i) {  // several files: averaged (Klipper's join)
+            if (psds[i].frequency_hz != psd.frequency_hz)
+              throw std::invalid_argument(fmt::format("--input: '{}' has other frequency bins than '{}'", psds[i].source, psd.source));
+            for (std::size_t b = 0; b < psd.psd_xyz.size(); ++b) {
+              const double n = static_cast<double>(i);
+              psd.psd_x[b] = (psd.psd_x[b] * n + psds[i].psd_x[b]) / (n + 1);
+              psd.psd_y[b] = (psd.psd_y[b] * n + psds[i].psd_y[b]) / (n + 1);
+              psd.psd_z[b] = (psd.psd_z[b] * n + psds[i].psd_z[b]) / (n + 1);
+              psd.psd_xyz[b] = (psd.psd_xyz[b] * n + psds[i].psd_xyz[b]) / (n + 1);
+            }
+          }
+          // The axes asked for: psd_xyz for all (Klipper's psd_sum), else that axis' column.
+          if (args->id.axis != "all")
+            psd.psd_xyz = args->id.axis == "x" ? psd.psd_x : args->id.axis == "y" ? psd.psd_y : psd.psd_z;
+          what = fmt::format("Klipper {} file '{}'{} ({}{})", psd.format == "resonances" ? "resonances (TEST_RESONANCES)" : "calibration_data (SHAPER_CALIBRATE)",
+                             psd.source, psds.size() > 1 ? fmt::format(" and {} more, averaged", psds.size() - 1) : "",
+                             args->id.axis == "all" ? "psd_xyz" : "psd_" + args->id.axis,
+                             psd.normalized ? ", already normalized" : "");
+          if (!psd.shaper_names.empty()) {
+            what += "; its own shapers:";
+            for (std::size_t i = 0; i < psd.shaper_names.size(); ++i)
+              what += fmt::format(" {}({:.1f})", psd.shaper_names[i], psd.shaper_frequencies_hz[i]);
+          }
+        } else {
+          psd = klipper_psd(traces);
+          try {
+            id = args->id.run(traces);
+          } catch (const std::exception& e) {
+            id.reset();  // the PSD scoring does not need the modes; say why they are missing
+            what += fmt::format(" (no modes identified: {})", e.what());
+          }
+          std::string axes;
+          for (const std::string& n : traces.front().names) axes += (axes.empty() ? "" : "+") + n;
+          what = fmt::format("Klipper raw accelerometer file '{}'{}{} (Klipper's PSD of {}){}", traces.front().source,
+                             traces.size() > 1 ? fmt::format(" and {} more", traces.size() - 1) : "",
+                             id && id->excitation != Excitation::kUnknown ? fmt::format(", a {}", excitation_name(id->excitation)) : "",
+                             axes, what);
+        }
+        nlohmann::json j;
+        const std::string text = printer_recommendation(psd, what, id, pa, args->json ? &j : nullptr);
+        emit({args->json ? j.dump(2) + "\n" : text});
+        return;
+      }
+      id = args->id.run(traces);
+      o = recommend_options_from(*id, args->uncertainty.value_or(kDefaultSpread));
+      source = fmt::format("identified {} {:.6g} Hz{} (95 % CI [{:.6g}, {:.6g}]) +- {:g} % spread{}", id->method, o.frequency_hz,
+                           o.mode_axis.empty() ? "" : " on " + o.mode_axis, o.mode_ci_lo_hz, o.mode_ci_hi_hz, 100 * o.spread,
+                           args->uncertainty ? "" : " (the default: what a real machine's mode moves by; --uncertainty to change)");
     } else {
       const double u = args->uncertainty.value_or(0.1);
       if (!(u >= 0 && u < 1)) throw std::invalid_argument(fmt::format("--uncertainty: must be a number in [0, 1), got {}", u));
@@ -119,6 +194,10 @@ void add_recommend(CLI::App& app, Emit emit) {
     o.vtol = args->vtol;
     if (args->max_overtravel) o.max_overtravel = *args->max_overtravel;
     if (!args->candidates.empty()) o.candidates = split_candidates(args->candidates);
+    for (std::string& c : o.candidates) {  // Klipper's names as aliases
+      if (c == "2hump_ei" || c.rfind("2hump_ei:", 0) == 0) c = "ei2" + c.substr(8);
+      if (c == "3hump_ei" || c.rfind("3hump_ei:", 0) == 0) c = "ei3" + c.substr(8);
+    }
     for (const std::string& c : o.candidates)  // the names, before any design runs
       if (c.front() != '@' && !shaper_registry().find(c.substr(0, c.find(':'))))
         throw std::invalid_argument(fmt::format("--candidates: '{}' is not a known shaper; known shapers: {}", c.substr(0, c.find(':')),
@@ -151,7 +230,7 @@ void add_recommend(CLI::App& app, Emit emit) {
       }
       std::vector<PlotPanel> panels{p};
       if (id) {
-        std::vector<PlotPanel> more = identification_panels(*id, args->id.signal);
+        std::vector<PlotPanel> more = identification_panels(*id, args->id.signal_for(*id));
         panels.insert(panels.begin(), more.begin(), more.begin() + 1);
       }
       write_png(args->plot, panels);
@@ -181,7 +260,8 @@ void add_recommend(CLI::App& app, Emit emit) {
         }
         cands.push_back(j);
       }
-      nlohmann::json j{{"recommended", rec.candidates[static_cast<std::size_t>(rec.best)].spec},
+      nlohmann::json j{{"target", args->cable_length || args->max_overtravel || args->target == "crane" ? "crane" : "band"},
+                       {"recommended", rec.candidates[static_cast<std::size_t>(rec.best)].spec},
                        {"line", rec.line},
                        {"band_hz", {o.band_lo_hz, o.band_hi_hz}},
                        {"frequency_hz", o.frequency_hz},
@@ -194,7 +274,12 @@ void add_recommend(CLI::App& app, Emit emit) {
       emit({j.dump(2) + "\n"});
       return;
     }
-    std::string out = fmt::format("Band [{:.6g}, {:.6g}] Hz from {}; damping [{:.3g}, {:.3g}]; V <= {:g} %{}\n", o.band_lo_hz,
+    const bool crane = args->cable_length || args->max_overtravel || args->target == "crane";
+    std::string out = crane ? fmt::format("recommend: crane{}{}: every candidate (ZO shapers included) over the band\n",
+                                          args->cable_length ? fmt::format(", cable length {} m", *args->cable_length) : "",
+                                          args->max_overtravel ? fmt::format(", --max-overtravel {:g}", *args->max_overtravel) : "")
+                            : std::string();
+    out += fmt::format("Band [{:.6g}, {:.6g}] Hz from {}; damping [{:.3g}, {:.3g}]; V <= {:g} %{}\n", o.band_lo_hz,
                                   o.band_hi_hz, source, o.damping_lo, o.damping_hi, 100 * o.vtol,
                                   std::isnan(o.max_overtravel) ? "" : fmt::format(", xbar+ <= {:g}", o.max_overtravel));
     out += fmt::format("  {:<52} {:>12} {:>9} {:>10} {:>11}  {}\n", "candidate", "duration [s]", "worst V", "at [Hz]",

@@ -199,6 +199,11 @@ if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli_identify)
   target_compile_definitions(test_cli_identify PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_identify inshape_cli)
+  # Issue 24: Klipper's files and Klipper's metric (klipper_reference.hpp reimplements its algorithm).
+  inshape_test(test_klipper_recommend)
+  target_link_libraries(test_klipper_recommend PRIVATE inshape::identify nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_klipper_recommend PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
+  add_dependencies(test_klipper_recommend inshape_cli)
 endif()
 if(INSHAPE_BUILD_CLI AND INSHAPE_BUILD_PYTHON)
   # identify against SciPy (welch, curve_fit): an independent check of the numbers; and the Python API.

@@ -32,6 +32,7 @@ struct Trace {
   std::vector<std::vector<double>> columns;  // columns[c][i] is signal c at time[i]
   std::size_t skipped_rows = 0;              // bad rows dropped under skip_bad_rows
   bool klipper = false;                      // header was Klipper's "#time,accel_x,accel_y,accel_z"
+  std::vector<std::string> preamble;         // Klipper 2020-21 '##' lines before the header ("##drops=0,...")
 };
 
 struct TraceReadOptions {
@@ -48,7 +49,10 @@ struct BadTraceRowError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// CSV with a header; the first column is time ("t", "time", or Klipper's "#time"), the others are
+// CSV with a header; '##' lines before it (Klipper's 2020-21 raw files start "##drops=0,overflows=0,..."
+// before "#time,...") are kept in Trace::preamble. Klipper's processed files (a "freq,psd_x,..."
+// header) are refused with a message naming that format (read them with read_klipper_psd). The
+// first column is time ("t", "time", or Klipper's "#time"), the others are
 // signals. Comment lines starting with '#' after the header and blank lines are ignored. Throws
 // std::invalid_argument naming `source`, the line number and the problem for a bad header, a row
 // that is not all numbers, a NaN, or a time that does not increase (a repeated timestamp), unless
@@ -56,6 +60,43 @@ struct BadTraceRowError : std::invalid_argument {
 // remain.
 Trace read_trace_csv(std::istream& in, const std::string& source, const TraceReadOptions& options = {});
 Trace read_trace_file(const std::string& path, const TraceReadOptions& options = {});
+
+// ---------------------------------------------------------------------------------------------
+// Klipper's processed files: resonances_<axis>_*.csv (TEST_RESONANCES) and
+// calibration_data_<axis>_*.csv (SHAPER_CALIBRATE, scripts/calibrate_shaper.py --csv), written by
+// Klipper's shaper_calibrate.py save_calibration_data: "freq,psd_x,psd_y,psd_z,psd_xyz" and, when
+// shapers were fitted, their response columns "zv(61.6),mzv(55.2),..." (older versions put a
+// "shapers:" marker column before them). The PSD is of the accelerometer's acceleration.
+// ---------------------------------------------------------------------------------------------
+
+struct KlipperPsd {
+  std::string source;
+  std::string format;                          // "resonances" (no shaper columns) or "calibration_data"
+  std::vector<double> frequency_hz, psd_x, psd_y, psd_z, psd_xyz;
+  std::vector<std::string> shaper_names;       // "zv", ...: the shaper columns, in order
+  std::vector<double> shaper_frequencies_hz;   // the frequency each was fitted at
+  std::vector<std::vector<double>> shaper_response;  // [shaper][bin]
+  // Klipper's normalize_to_frequencies already applied (psd / (f + 0.1), 0 below 5 Hz): every PSD
+  // value below 5 Hz is exactly 0 (SHAPER_CALIBRATE's files); TEST_RESONANCES' are raw.
+  bool normalized = false;
+};
+
+// True for a header line "freq,psd_x,..." (case-insensitive, spaces allowed).
+bool is_klipper_psd_header(std::string_view line);
+// The first line that is not blank and not a '##' preamble line (the header), or "" if none.
+std::string first_header_line(std::istream& in);
+// Throws std::invalid_argument naming `source`, the format, the line and the problem (a field that
+// is not a number, a wrong number of fields, a frequency that does not increase, a negative PSD,
+// fewer than 8 rows).
+KlipperPsd read_klipper_psd(std::istream& in, const std::string& source);
+KlipperPsd read_klipper_psd_file(const std::string& path);
+
+// Klipper's PSD of raw accelerometer records, as shaper_calibrate.py calc_freq_response computes it:
+// rate N / T, window 2^ceil(log2(rate / 2)) samples (about 0.5 s), Kaiser (beta 6), 50 % overlap,
+// each window's mean removed, one-sided density. Columns go to psd_x / psd_y / psd_z by their name's
+// last letter (accel_x ...), psd_xyz is their sum; several records are averaged (Klipper's join,
+// interpolated to the first record's bins). Bins below 200 Hz (Klipper's MAX_FREQ) are kept.
+KlipperPsd klipper_psd(const std::vector<Trace>& traces);
 
 // Sampling of a time column: its rate and how uneven it is.
 struct Sampling {
@@ -73,6 +114,22 @@ std::vector<double> resample_uniform(const std::vector<double>& time, const std:
 // ---------------------------------------------------------------------------------------------
 // Identification
 // ---------------------------------------------------------------------------------------------
+
+// How a record was excited, as told from the data (method auto): a resonance sweep (the dominant
+// frequency climbs through the record: Klipper's TEST_RESONANCES), a pluck or tap (short bursts that
+// die out: a belt plucked for its tension), a free decay after a stop, or a steady shake (neither).
+enum class Excitation { kUnknown, kSweep, kPluck, kFreeDecay, kShake };
+const char* excitation_name(Excitation e);
+
+// Method auto's reading of a Klipper accelerometer record (windows of ~0.25 s: energy and dominant
+// frequency): a sweep when the dominant frequency climbs (rank correlation >= 0.7, across a factor 2),
+// else plucks when the energy comes in bursts (the largest window >= 30x the median), else a shake.
+struct ExcitationReading {
+  Excitation excitation = Excitation::kUnknown;
+  double sweep_correlation = 0, burstiness = 0;
+  std::string why;
+};
+ExcitationReading classify_excitation(const Trace& trace);
 
 struct IdentifiedMode {
   double frequency_hz;                  // undamped natural frequency
@@ -92,6 +149,8 @@ struct Identification {
   double sample_rate_hz = 0.0;          // median of the records
   std::vector<std::string> warnings;    // uneven sampling, unresolved peaks, poor fits, ...
   std::string details;                  // how it was computed (window, overlap, fit), one line
+  Excitation excitation = Excitation::kUnknown;  // method auto's reading of the record
+  bool klipper = false;                 // the records were Klipper accelerometer files
 
   // For plots: the data analysed and what the method made of it (first record/axis for free
   // decay; every axis for the spectrum).

@@ -253,11 +253,27 @@ RecordFit fit_from(const std::vector<double>& t_all, const std::vector<double>& 
   mean_x /= n;
   for (double v : x) var_x += (v - mean_x) * (v - mean_x);
   const double r2 = var_x > 0 ? 1.0 - r.squaredNorm() / var_x : 0.0;
+  // A fit that leaves much of the signal unexplained, in residuals that are not noise (correlated:
+  // an unmodelled motion, a click, another mode), gives intervals that describe the noise of the
+  // wrong model. Below half the variance explained: refused. Below 90 %: the intervals are widened
+  // by sqrt((1 - R^2) / 0.1) on top of the AR(1) factor (1 at R^2 = 0.9, 2.2x at 0.5; a stated
+  // heuristic, docs/identify.md). Uncorrelated residuals (white noise) keep their intervals.
+  if (r2 < 0.5 && rho > 0.5)
+    throw std::runtime_error(fmt::format(
+        "{}: the fit explains only {:.0f} % of the signal's variance and its residuals are correlated (lag-1 r = {:.2f}): "
+        "an unmodelled motion, not noise, so no honest interval can be given; narrow --band to the mode, raise --modes, "
+        "or use --method spectrum", where, 100 * r2, rho));
   if (r2 < 0.5) warnings.push_back(fmt::format("{}: the fit explains only {:.0f} % of the signal's variance", where, 100 * r2));
+  double widen = 1.0;
+  if (r2 < 0.9 && rho > 0.2) {
+    widen = std::sqrt((1.0 - r2) / 0.1);
+    warnings.push_back(fmt::format("{}: the fit explains {:.0f} % of the signal's variance (correlated residuals): confidence "
+                                   "intervals widened a further {:.2f}x", where, 100 * r2, widen));
+  }
 
   for (int k = 0; k < m; ++k) {
     const double w = p(4 * k), z = p(4 * k + 1);
-    const double sw = std::sqrt(std::max(cov(4 * k, 4 * k), 0.0)), sz = std::sqrt(std::max(cov(4 * k + 1, 4 * k + 1), 0.0));
+    const double sw = widen * std::sqrt(std::max(cov(4 * k, 4 * k), 0.0)), sz = widen * std::sqrt(std::max(cov(4 * k + 1, 4 * k + 1), 0.0));
     if (z < 0) warnings.push_back(fmt::format("{}: mode at {:.4g} Hz grows (damping {:.3g} < 0)", where, w / kTwoPi, z));
     if (w / kTwoPi < band_lo || w / kTwoPi > band_hi || z >= 0.95) {
       warnings.push_back(fmt::format("{}: dropped a fitted term at {:.4g} Hz with damping {:.3g} (outside the band or "

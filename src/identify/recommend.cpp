@@ -153,8 +153,15 @@ RecommendOptions recommend_options_from(const Identification& id, double uncerta
     throw std::invalid_argument(fmt::format("uncertainty: must be a number in [0, 1), got {}", uncertainty));
   std::vector<IdentifiedMode> modes = id.modes;
   std::sort(modes.begin(), modes.end(), [](const IdentifiedMode& a, const IdentifiedMode& b) { return a.frequency_hz < b.frequency_hz; });
-  if (index >= modes.size())
+  if (index != kStrongestMode && index >= modes.size())
     throw std::invalid_argument(fmt::format("--mode: {} is not in 1..{}", index + 1, modes.size()));
+  if (index == kStrongestMode) {
+    // The strongest mode (largest amplitude over every axis), not the lowest: a Z peak 600x weaker
+    // than the X peak is not the resonance to shape (issue 24).
+    index = 0;
+    for (std::size_t i = 1; i < modes.size(); ++i)
+      if (modes[i].amplitude > modes[index].amplitude) index = i;
+  }
   const IdentifiedMode& m = modes[index];
   RecommendOptions o;
   o.frequency_hz = m.frequency_hz;
@@ -163,6 +170,10 @@ RecommendOptions recommend_options_from(const Identification& id, double uncerta
   o.damping = std::clamp(m.damping, 0.0, 0.95);
   o.damping_lo = std::clamp(m.damping_ci_lo, 0.0, o.damping);
   o.damping_hi = std::clamp(m.damping_ci_hi, o.damping, 0.95);
+  o.mode_axis = m.axis;
+  o.mode_ci_lo_hz = m.frequency_ci_lo;
+  o.mode_ci_hi_hz = m.frequency_ci_hi;
+  o.spread = uncertainty;
   return o;
 }
 

@@ -329,7 +329,11 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
           lo_hz, hi_hz);
       if (pk.empty()) text = fmt::format("{}: the strongest component ({:.4g} Hz) lies outside the search band [{:.4g}, {:.4g}] Hz",
                                           axes[a], f, lo_hz, hi_hz);
-      if (top < lo_bin && !given_band)
+      if (top < lo_bin && klipper && !given_band)
+        // A sweep's low end (the test's own motion, not a resonance): a longer segment would smear
+        // the sweep and read its peaks too narrow (finding of issue 24), so no segment advice.
+        text += "; below the band: the test's own low-frequency motion, not a resonance (ignored)";
+      else if (top < lo_bin && !given_band)
         text += fmt::format(", below what {:.4g} Hz bins resolve: {}", delta, resolution_advice(std::max(f, delta)));
       else
         text += "; --band LO:HI to search there";
@@ -392,8 +396,11 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
       if (!hp.resolved) {
         m.damping_ci_lo = 0.0;
         out.warnings.push_back(fmt::format("{}: the peak at {:.4g} Hz is no wider than the window's resolution ({:.3g} Hz "
-                                           "bins): damping {:.3g} is an upper bound; use a longer --segment or free decay",
-                                           axes[a], peak_hz, delta, hp.damping));
+                                           "bins): damping {:.3g} is an upper bound; {}",
+                                           axes[a], peak_hz, delta, hp.damping,
+                                           klipper ? "a longer --segment would not help on a sweep (each segment would span more "
+                                                     "of the sweep: the peak would read narrower than it is); a free decay (a tap) measures it"
+                                                   : "use a longer --segment or free decay"));
       }
       found.push_back(m);
     }
@@ -407,6 +414,7 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
                                          "decay? --method free-decay)", seg, delta, why));
   }
   const std::size_t segs = sums.empty() ? 0 : sums.front().segments;
+  out.klipper = klipper;
   out.details = fmt::format("Welch PSD, Hann window of {} samples ({:.4g} Hz bins), 50 % overlap, {} segments per axis, "
                             "mean removed per segment; peaks read off PSD / f^{:g} (the excitation's spectrum); damping from the half-power bandwidth matched to the base-excited "
                             "|T|^2 smeared by the window; 95 % CIs from the PSD variance at the half-power points (noise only)",
@@ -426,16 +434,136 @@ Identification identify_spectrum(const std::vector<double>& t, const std::vector
   return identify_spectrum(std::vector<Trace>{tr}, o);
 }
 
+const char* excitation_name(Excitation e) {
+  switch (e) {
+    case Excitation::kSweep: return "sweep";
+    case Excitation::kPluck: return "pluck";
+    case Excitation::kFreeDecay: return "free decay";
+    case Excitation::kShake: return "shake";
+    default: return "unknown";
+  }
+}
+
+ExcitationReading classify_excitation(const Trace& tr) {
+  ExcitationReading out;
+  const double rate = sampling(tr.time).sample_rate_hz;
+  // Windows of ~0.25 s (a power of two, >= 64 samples): energy and dominant frequency in
+  // [5, min(200, 0.45 rate)] Hz of the sum of the axes' periodograms (each window's mean removed).
+  std::size_t win = 64;
+  while (static_cast<double>(win * 2) <= 0.25 * rate) win *= 2;
+  const std::size_t count = tr.time.size() / win;
+  if (count < 8) {
+    out.why = fmt::format("{} windows of {} samples: too short to tell", count, win);
+    return out;
+  }
+  const std::vector<double> w = identify_detail::hann(win);
+  identify_detail::PowerSpectrum fft(win);
+  std::vector<double> energy(count), dominant(count), buf(win), p;
+  const double f_lo = 5.0, f_hi = std::min(200.0, 0.45 * rate);
+  for (std::size_t j = 0; j < count; ++j) {
+    std::vector<double> sum(win / 2 + 1, 0.0);
+    double e = 0;
+    for (const std::vector<double>& x : tr.columns) {
+      double mean = 0;
+      for (std::size_t i = 0; i < win; ++i) mean += x[j * win + i];
+      mean /= static_cast<double>(win);
+      for (std::size_t i = 0; i < win; ++i) {
+        const double v = x[j * win + i] - mean;
+        e += v * v;
+        buf[i] = v * w[i];
+      }
+      fft(buf, p);
+      for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += p[k];
+    }
+    energy[j] = e;
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < sum.size(); ++k) {
+      const double f = static_cast<double>(k) * rate / static_cast<double>(win);
+      if (f >= f_lo && f <= f_hi && (best == 0 || sum[k] > sum[best])) best = k;
+    }
+    dominant[j] = static_cast<double>(best) * rate / static_cast<double>(win);
+  }
+  std::vector<double> sorted = energy;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = std::max(sorted[count / 2], 1e-300), top = sorted.back();
+  // Sweep: over the windows carrying energy, the dominant frequency rises with time (Spearman rank
+  // correlation >= 0.7) across at least a factor 2.
+  std::vector<double> tj, fj;
+  for (std::size_t j = 0; j < count; ++j)
+    if (energy[j] >= 0.05 * median) tj.push_back(static_cast<double>(j)), fj.push_back(dominant[j]);
+  const auto ranks = [](const std::vector<double>& v) {
+    std::vector<std::size_t> idx(v.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+    std::vector<double> r(v.size());
+    for (std::size_t i = 0; i < idx.size();) {
+      std::size_t k = i;
+      while (k + 1 < idx.size() && v[idx[k + 1]] == v[idx[i]]) ++k;
+      for (std::size_t m = i; m <= k; ++m) r[idx[m]] = 0.5 * static_cast<double>(i + k);
+      i = k + 1;
+    }
+    return r;
+  };
+  double rho = 0;
+  if (tj.size() >= 8) {
+    const std::vector<double> a = ranks(tj), b = ranks(fj);
+    double ma = 0, mb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) ma += a[i], mb += b[i];
+    ma /= static_cast<double>(a.size()), mb /= static_cast<double>(b.size());
+    double sab = 0, saa = 0, sbb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
+    rho = saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
+  }
+  std::vector<double> fs = fj;
+  std::sort(fs.begin(), fs.end());
+  const double f10 = fs.empty() ? 0 : fs[fs.size() / 10], f90 = fs.empty() ? 0 : fs[fs.size() * 9 / 10];
+  out.burstiness = top / median;
+  out.sweep_correlation = rho;
+  if (rho >= 0.7 && f10 > 0 && f90 >= 2 * f10) {
+    out.excitation = Excitation::kSweep;
+    out.why = fmt::format("the dominant frequency climbs from {:.3g} to {:.3g} Hz through the record (rank correlation {:.2f}): a "
+                          "resonance sweep", f10, f90, rho);
+  } else if (out.burstiness >= 30) {
+    out.excitation = Excitation::kPluck;
+    out.why = fmt::format("short bursts {:.3g}x the median energy of its {:.2g} s windows, at a steady frequency (rank correlation "
+                          "{:.2f}): plucks or taps, each a free decay", out.burstiness, static_cast<double>(win) / rate, rho);
+  } else {
+    out.excitation = Excitation::kShake;
+    out.why = fmt::format("neither a sweep (rank correlation {:.2f}) nor bursts ({:.3g}x the median energy): a steady shake", rho,
+                          out.burstiness);
+  }
+  return out;
+}
+
 Identification identify(const std::vector<Trace>& traces, const IdentifyOptions& o) {
   if (traces.empty()) throw std::invalid_argument("identify: no input records");
   IdentifyMethod method = o.method;
   std::string why;
   double steady_start = std::numeric_limits<double>::quiet_NaN();  // auto: a steady sway's fit start
+  Excitation excitation = Excitation::kUnknown;
+  double exponent = o.input_exponent;
+  double band_lo = o.band_lo_hz, band_hi = o.band_hi_hz;
+  if (traces.front().klipper) {
+    const ExcitationReading r = classify_excitation(traces.front());
+    excitation = r.excitation;
+    if (method == IdentifyMethod::kAuto) {
+      if (r.excitation == Excitation::kPluck) {
+        method = IdentifyMethod::kFreeDecay;
+        // Plucked belts ring at 50-200 Hz; the accelerometer's clicks (a kHz transient) are not a mode.
+        const double rate = sampling(traces.front().time).sample_rate_hz;
+        if (band_lo == 0 && band_hi == 0) band_lo = 5.0, band_hi = std::min(400.0, 0.45 * rate);
+        why = fmt::format("Klipper accelerometer data, {}: free decay{}", r.why,
+                          o.band_lo_hz == 0 && o.band_hi_hz == 0 ? fmt::format(" in [{:g}, {:.4g}] Hz (--band to change)", band_lo, band_hi) : "");
+      } else {
+        method = IdentifyMethod::kSpectrum;
+        if (r.excitation == Excitation::kShake && std::isnan(exponent)) exponent = 0.0;
+        why = fmt::format("Klipper accelerometer data, {}: spectrum{}", r.why,
+                          r.excitation == Excitation::kShake ? " with a flat excitation (--input-exponent 0)" : "");
+      }
+    }
+  }
   if (method == IdentifyMethod::kAuto) {
-    if (traces.front().klipper) {
-      method = IdentifyMethod::kSpectrum;
-      why = "Klipper accelerometer data: spectrum";
-    } else {
+    {
       // A free decay loses energy: RMS of the last quarter well below the first quarter's.
       // From the fit's start (given, or the largest deviation), as the free-decay fit would.
       std::vector<double> y = identify_detail::detrended(traces.front().time, traces.front().columns.front());
@@ -481,8 +609,8 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
   if (method == IdentifyMethod::kFreeDecay) {
     FreeDecayOptions f;
     f.modes = o.modes;
-    f.band_lo_hz = o.band_lo_hz;
-    f.band_hi_hz = o.band_hi_hz;
+    f.band_lo_hz = band_lo;
+    f.band_hi_hz = band_hi;
     f.start_time = std::isnan(o.start_time) ? steady_start : o.start_time;
     out = identify_free_decay(traces, f);
   } else {
@@ -491,10 +619,13 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
     s.band_lo_hz = o.band_lo_hz;
     s.band_hi_hz = o.band_hi_hz;
     s.segment = o.segment;
-    s.input_exponent = o.input_exponent;
+    s.input_exponent = exponent;
     out = identify_spectrum(traces, s);
   }
   if (!why.empty()) out.warnings.insert(out.warnings.begin(), "method auto: " + why);
+  out.klipper = traces.front().klipper;
+  if (excitation != Excitation::kUnknown) out.excitation = excitation;
+  else if (!why.empty()) out.excitation = method == IdentifyMethod::kFreeDecay ? Excitation::kFreeDecay : Excitation::kShake;
   return out;
 }
 

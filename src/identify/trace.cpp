@@ -101,6 +101,16 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
     const std::string_view t = trim(line);
     if (t.empty()) continue;
     any_text = true;
+    if (!have_header && t.rfind("##", 0) == 0) {  // Klipper 2020-21: "##drops=0,overflows=0,..." before "#time,..."
+      trace.preamble.emplace_back(t);
+      continue;
+    }
+    if (!have_header && is_klipper_psd_header(t))
+      throw std::invalid_argument(fmt::format(
+          "{}: line {}: this is Klipper's processed PSD file ('{}...': resonances_*.csv from TEST_RESONANCES or "
+          "calibration_data_*.csv from SHAPER_CALIBRATE), not a time series: `inshape recommend --input {}` scores "
+          "shapers over its PSD; identification needs the raw accelerometer data ('#time,accel_x,accel_y,accel_z')",
+          source, line_no, escape_for_message(std::string(t.substr(0, 40))), source));
     if (!have_header) {
       std::vector<std::string_view> views;
       split(t, views);
@@ -108,12 +118,13 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
       const std::string first = lower(names[0]);
       if (first != "t" && first != "time" && first != "#time" && first != "# time")
         throw std::invalid_argument(fmt::format(
-            "{}: line {}: the header's first column must be the time ('t', 'time' or Klipper's '#time'), got '{}'",
-            source, line_no, escape_for_message(names[0])));
+            "{}: line {}: the header's first column must be the time ('t', 'time' or Klipper's '#time'), got '{}'{}",
+            source, line_no, escape_for_message(names[0]),
+            first == "freq" ? " (a frequency column: a spectrum? Klipper's processed files start 'freq,psd_x,...')" : ""));
       if (names.size() < 2)
         throw std::invalid_argument(fmt::format("{}: line {}: the header names no signal column after '{}'", source,
                                                 line_no, names[0]));
-      trace.klipper = first[0] == '#';
+      trace.klipper = first[0] == '#' || !trace.preamble.empty();
       for (std::size_t c = 1; c < names.size(); ++c) {
         if (names[c].empty())
           throw std::invalid_argument(fmt::format("{}: line {}: header column {} has no name", source, line_no, c + 1));

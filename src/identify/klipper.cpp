@@ -1,0 +1,582 @@
+// Klipper's processed files, Klipper's PSD of raw records, and shapers scored over a PSD as Klipper's
+// shaper_calibrate.py does (its definitions reimplemented; see recommend.hpp).
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <istream>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "detail.hpp"
+#include "detail/from_chars.hpp"
+#include "inshape/identify.hpp"
+#include "inshape/recommend.hpp"
+#include "inshape/trace_csv.hpp"
+
+namespace inshape {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr const char* kPsdFormat =
+    "Klipper's processed PSD file (freq,psd_x,psd_y,psd_z,psd_xyz[,shaper columns]: resonances_*.csv from TEST_RESONANCES, "
+    "calibration_data_*.csv from SHAPER_CALIBRATE)";
+
+std::string_view trim(std::string_view s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return s.substr(a, b - a);
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+bool number(std::string_view f, double& v) {
+  if (f.empty()) return false;
+  const char* first = f.data() + (f[0] == '+' ? 1 : 0);
+  const auto [end, ec] = detail::from_chars_double(first, f.data() + f.size(), v);
+  return ec == std::errc() && end == f.data() + f.size() && std::isfinite(v);
+}
+
+// Bounded line read (no getline on a file without line ends), '\r' dropped.
+bool read_line(std::istream& in, std::string& line) {
+  line.clear();
+  std::streambuf* sb = in.rdbuf();
+  if (!in.good() || sb == nullptr) return false;
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      break;
+    }
+    if (c == '\n') break;
+    if (line.size() == TraceCsvReader::kMaxLine) throw std::invalid_argument("a line is longer than the reader's bound (not a CSV file?)");
+    line.push_back(static_cast<char>(c));
+  }
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
+}
+
+}  // namespace
+
+bool is_klipper_psd_header(std::string_view line) {
+  const std::vector<std::string_view> f = split(trim(line));
+  return f.size() >= 2 && lower(f[0]) == "freq" && lower(f[1]).rfind("psd_", 0) == 0;
+}
+
+std::string first_header_line(std::istream& in) {
+  std::string line;
+  bool first = true;
+  while (read_line(in, line)) {
+    if (first && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    first = false;
+    const std::string_view t = trim(line);
+    if (t.empty() || t.rfind("##", 0) == 0) continue;
+    return std::string(t);
+  }
+  return {};
+}
+
+KlipperPsd read_klipper_psd(std::istream& in, const std::string& source) {
+  KlipperPsd out;
+  out.source = source;
+  std::string line;
+  std::size_t line_no = 0, width = 0, marker = std::string::npos;
+  bool header = false;
+  std::vector<std::size_t> psd_col(4, std::string::npos);  // x, y, z, xyz
+  std::vector<std::size_t> shaper_col;
+  while (read_line(in, line)) {
+    ++line_no;
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    const std::string_view t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    const std::vector<std::string_view> f = split(t);
+    if (!header) {
+      if (!is_klipper_psd_header(t))
+        throw std::invalid_argument(fmt::format("{}: line {}: not {}: the header is '{}'", source, line_no, kPsdFormat,
+                                                escape_for_message(std::string(t.substr(0, 80)))));
+      width = f.size();
+      for (std::size_t c = 1; c < f.size(); ++c) {
+        const std::string name = lower(f[c]);
+        if (name == "psd_x") psd_col[0] = c;
+        else if (name == "psd_y") psd_col[1] = c;
+        else if (name == "psd_z") psd_col[2] = c;
+        else if (name == "psd_xyz") psd_col[3] = c;
+        else if (name == "shapers:") marker = c;
+        else {
+          // "mzv(55.2)": a fitted shaper's response column.
+          const std::size_t open = f[c].find('('), close = f[c].rfind(')');
+          double freq = NAN;
+          if (open == std::string_view::npos || close != f[c].size() - 1 || !number(f[c].substr(open + 1, close - open - 1), freq))
+            throw std::invalid_argument(fmt::format("{}: line {}: {}: column {} '{}' is neither psd_x/psd_y/psd_z/psd_xyz, "
+                                                    "'shapers:' nor a shaper column NAME(FREQ)",
+                                                    source, line_no, kPsdFormat, c + 1, escape_for_message(std::string(f[c]))));
+          out.shaper_names.emplace_back(f[c].substr(0, open));
+          out.shaper_frequencies_hz.push_back(freq);
+          shaper_col.push_back(c);
+        }
+      }
+      if (psd_col[3] == std::string::npos && (psd_col[0] == std::string::npos || psd_col[1] == std::string::npos ||
+                                              psd_col[2] == std::string::npos))
+        throw std::invalid_argument(fmt::format("{}: line {}: {}: the header has neither psd_xyz nor all of psd_x, psd_y, psd_z",
+                                                source, line_no, kPsdFormat));
+      out.shaper_response.assign(shaper_col.size(), {});
+      header = true;
+      continue;
+    }
+    // Older Klipper wrote the "shapers:" marker in the header only: rows then have one field fewer.
+    std::size_t skip = std::string::npos;
+    if (marker != std::string::npos && f.size() == width - 1) skip = marker;
+    else if (f.size() != width)
+      throw std::invalid_argument(fmt::format("{}: line {}: {}: the row has {} fields, the header {}{}", source, line_no,
+                                              kPsdFormat, f.size(), width,
+                                              marker != std::string::npos ? fmt::format(" (or {} without the 'shapers:' field)", width - 1) : ""));
+    const auto field = [&](std::size_t c) {
+      const std::size_t at = skip != std::string::npos && c > skip ? c - 1 : c;
+      double v = NAN;
+      if (!number(f[at], v))
+        throw std::invalid_argument(fmt::format("{}: line {}: {}: column {} is not a finite number ('{}')", source, line_no,
+                                                kPsdFormat, c + 1, escape_for_message(std::string(f[at]))));
+      return v;
+    };
+    const double freq = field(0);
+    if (!out.frequency_hz.empty() && !(freq > out.frequency_hz.back()))
+      throw std::invalid_argument(fmt::format("{}: line {}: {}: frequency {} does not increase (previous {})", source, line_no,
+                                              kPsdFormat, freq, out.frequency_hz.back()));
+    if (freq < 0) throw std::invalid_argument(fmt::format("{}: line {}: {}: frequency {} < 0", source, line_no, kPsdFormat, freq));
+    double v[4] = {0, 0, 0, 0};
+    for (int k = 0; k < 4; ++k) {
+      if (psd_col[static_cast<std::size_t>(k)] == std::string::npos) continue;
+      v[k] = field(psd_col[static_cast<std::size_t>(k)]);
+      if (v[k] < 0)
+        throw std::invalid_argument(fmt::format("{}: line {}: {}: a PSD value {} < 0 (a PSD is a power)", source, line_no, kPsdFormat, v[k]));
+    }
+    if (psd_col[3] == std::string::npos) v[3] = v[0] + v[1] + v[2];
+    out.frequency_hz.push_back(freq);
+    out.psd_x.push_back(v[0]);
+    out.psd_y.push_back(v[1]);
+    out.psd_z.push_back(v[2]);
+    out.psd_xyz.push_back(v[3]);
+    for (std::size_t s = 0; s < shaper_col.size(); ++s) out.shaper_response[s].push_back(field(shaper_col[s]));
+  }
+  if (!header) throw std::invalid_argument(fmt::format("{}: no header line: not {}", source, kPsdFormat));
+  if (out.frequency_hz.size() < 8)
+    throw std::invalid_argument(fmt::format("{}: {}: {} rows, at least 8 are needed", source, kPsdFormat, out.frequency_hz.size()));
+  out.format = shaper_col.empty() ? "resonances" : "calibration_data";
+  bool any_low = false, all_zero = true;
+  for (std::size_t i = 0; i < out.frequency_hz.size() && out.frequency_hz[i] < 5.0; ++i) {
+    any_low = true;
+    all_zero = all_zero && out.psd_xyz[i] == 0.0 && out.psd_x[i] == 0.0 && out.psd_y[i] == 0.0 && out.psd_z[i] == 0.0;
+  }
+  out.normalized = any_low && all_zero;
+  return out;
+}
+
+KlipperPsd read_klipper_psd_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(fmt::format("cannot read '{}'", path));
+  return read_klipper_psd(in, path);
+}
+
+KlipperPsd klipper_psd(const std::vector<Trace>& traces) {
+  if (traces.empty()) throw std::invalid_argument("klipper_psd: no records");
+  KlipperPsd out;
+  out.source = traces.front().source;
+  out.format = "raw";
+  int sets = 0;
+  for (const Trace& tr : traces) {
+    const double n = static_cast<double>(tr.time.size());
+    const double fs = n / (tr.time.back() - tr.time.front());  // Klipper: SAMPLING_FREQ = N / T
+    // M = 1 << int(fs * WINDOW_T_SEC - 1).bit_length()
+    const auto m0 = static_cast<long>(fs * 0.5 - 1);
+    std::size_t m = 1;
+    while (m0 > 0 && static_cast<long>(m) <= m0) m <<= 1;
+    if (tr.time.size() <= m)
+      throw std::invalid_argument(fmt::format("{}: {} samples at {:.6g} Hz: Klipper's PSD needs more than one {}-sample window", tr.source,
+                                              tr.time.size(), fs, m));
+    std::vector<double> w(m);
+    const double beta = 6.0, i0b = std::cyl_bessel_i(0.0, beta);
+    for (std::size_t i = 0; i < m; ++i) {  // numpy.kaiser(M, 6)
+      const double r = 2.0 * static_cast<double>(i) / static_cast<double>(m - 1) - 1.0;
+      w[i] = std::cyl_bessel_i(0.0, beta * std::sqrt(std::max(0.0, 1.0 - r * r))) / i0b;
+    }
+    double w2 = 0;
+    for (double x : w) w2 += x * x;
+    const std::size_t bins = m / 2 + 1, step = m - m / 2;
+    std::vector<double> freq(bins);
+    for (std::size_t k = 0; k < bins; ++k) freq[k] = static_cast<double>(k) * fs / static_cast<double>(m);
+    std::vector<double> px(bins, 0), py(bins, 0), pz(bins, 0), buf(m), p;
+    identify_detail::PowerSpectrum fft(m);
+    for (std::size_t c = 0; c < tr.columns.size(); ++c) {
+      const std::string& name = tr.names[c];
+      std::vector<double>* dst = name.back() == 'x' ? &px : name.back() == 'y' ? &py : name.back() == 'z' ? &pz : &px;
+      const std::vector<double>& x = tr.columns[c];
+      const std::size_t windows = (x.size() - m / 2) / step;
+      std::vector<double> acc(bins, 0);
+      for (std::size_t j = 0; j < windows; ++j) {
+        double mean = 0;
+        for (std::size_t i = 0; i < m; ++i) mean += x[j * step + i];
+        mean /= static_cast<double>(m);
+        for (std::size_t i = 0; i < m; ++i) buf[i] = (x[j * step + i] - mean) * w[i];
+        fft(buf, p);
+        for (std::size_t k = 0; k < bins; ++k) acc[k] += p[k] * (k == 0 || k == bins - 1 ? 1.0 : 2.0) / (w2 * fs);
+      }
+      for (std::size_t k = 0; k < bins; ++k) (*dst)[k] += acc[k] / static_cast<double>(windows);
+    }
+    // Bins below MAX_FREQ (200 Hz), as save_calibration_data writes them.
+    std::size_t keep = 0;
+    while (keep < bins && freq[keep] < 200.0) ++keep;
+    freq.resize(keep), px.resize(keep), py.resize(keep), pz.resize(keep);
+    if (sets == 0) {
+      out.frequency_hz = freq, out.psd_x = px, out.psd_y = py, out.psd_z = pz;
+    } else {
+      // Klipper's CalibrationData.join: the other record interpolated to the first one's bins.
+      const auto interp = [&](double f, const std::vector<double>& v) {
+        if (f <= freq.front()) return v.front();
+        if (f >= freq.back()) return v.back();
+        const auto it = std::upper_bound(freq.begin(), freq.end(), f);
+        const std::size_t k = static_cast<std::size_t>(it - freq.begin());
+        const double u = (f - freq[k - 1]) / (freq[k] - freq[k - 1]);
+        return v[k - 1] + u * (v[k] - v[k - 1]);
+      };
+      for (std::size_t k = 0; k < out.frequency_hz.size(); ++k) {
+        const double f = out.frequency_hz[k];
+        out.psd_x[k] = (out.psd_x[k] * sets + interp(f, px)) / (sets + 1);
+        out.psd_y[k] = (out.psd_y[k] * sets + interp(f, py)) / (sets + 1);
+        out.psd_z[k] = (out.psd_z[k] * sets + interp(f, pz)) / (sets + 1);
+      }
+    }
+    ++sets;
+  }
+  out.psd_xyz.resize(out.frequency_hz.size());
+  for (std::size_t k = 0; k < out.psd_xyz.size(); ++k) out.psd_xyz[k] = out.psd_x[k] + out.psd_y[k] + out.psd_z[k];
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Klipper's shapers and metrics
+// ---------------------------------------------------------------------------------------------
+
+const std::vector<KlipperShaperInfo>& klipper_shapers() {
+  // Klipper's shaper_defs.py INPUT_SHAPERS (name, min_freq).
+  static const std::vector<KlipperShaperInfo> list = {{"zv", 21.0},  {"mzv", 23.0},      {"zvd", 29.0},
+                                                      {"ei", 29.0},  {"2hump_ei", 39.0}, {"3hump_ei", 48.0}};
+  return list;
+}
+
+std::string klipper_shaper_name(std::string_view name) {
+  const std::string n = lower(name);
+  if (n == "ei2" || n == "2hump_ei") return "2hump_ei";
+  if (n == "ei3" || n == "3hump_ei") return "3hump_ei";
+  for (const KlipperShaperInfo& s : klipper_shapers())
+    if (n == s.name) return n;
+  return {};
+}
+
+KlipperImpulses klipper_shaper(std::string_view name_in, double f, double zeta) {
+  const std::string name = klipper_shaper_name(name_in);
+  if (name.empty()) throw std::invalid_argument(fmt::format("'{}' is not one of Klipper's shapers (zv, mzv, zvd, ei, 2hump_ei, 3hump_ei)", name_in));
+  if (!(f > 0) || !std::isfinite(f)) throw std::invalid_argument(fmt::format("shaper frequency {} must be > 0", f));
+  if (!(zeta >= 0 && zeta < 1)) throw std::invalid_argument(fmt::format("damping ratio {} must be in [0, 1)", zeta));
+  const double vtol = 0.05;  // Klipper's 1 / SHAPER_VIBRATION_REDUCTION
+  const double df = std::sqrt(1 - zeta * zeta);
+  const double K = std::exp(-zeta * kPi / df), td = 1.0 / (f * df);
+  KlipperImpulses s;
+  if (name == "zv") {
+    s.a = {1.0, K};
+    s.t = {0.0, 0.5 * td};
+  } else if (name == "zvd") {
+    s.a = {1.0, 2 * K, K * K};
+    s.t = {0.0, 0.5 * td, td};
+  } else if (name == "mzv") {
+    const double k = std::exp(-0.75 * zeta * kPi / df);
+    const double a1 = 1 - 1 / std::sqrt(2.0), a2 = (std::sqrt(2.0) - 1) * k, a3 = a1 * k * k;
+    s.a = {a1, a2, a3};
+    s.t = {0.0, 0.375 * td, 0.75 * td};
+  } else if (name == "ei") {
+    const double a1 = 0.25 * (1 + vtol), a2 = 0.5 * (1 - vtol) * K, a3 = a1 * K * K;
+    s.a = {a1, a2, a3};
+    s.t = {0.0, 0.5 * td, td};
+  } else if (name == "2hump_ei") {
+    const double v2 = vtol * vtol, x = std::cbrt(v2 * (std::sqrt(1 - v2) + 1));
+    const double a1 = (3 * x * x + 2 * x + 3 * v2) / (16 * x), a2 = (0.5 - a1) * K, a3 = a2 * K, a4 = a1 * K * K * K;
+    s.a = {a1, a2, a3, a4};
+    s.t = {0.0, 0.5 * td, td, 1.5 * td};
+  } else {
+    const double k2 = K * K;
+    const double a1 = 0.0625 * (1 + 3 * vtol + 2 * std::sqrt(2 * (vtol + 1) * vtol)), a2 = 0.25 * (1 - vtol) * K;
+    const double a3 = (0.5 * (1 + vtol) - 2 * a1) * k2, a4 = a2 * k2, a5 = a1 * k2 * k2;
+    s.a = {a1, a2, a3, a4, a5};
+    s.t = {0.0, 0.5 * td, td, 1.5 * td, 2 * td};
+  }
+  return s;
+}
+
+double klipper_residual(const KlipperImpulses& s, double f, double zeta) {
+  double sum = 0;
+  for (double a : s.a) sum += a;
+  const double w = 2 * kPi * f, wd = w * std::sqrt(1 - zeta * zeta);
+  double S = 0, C = 0;
+  for (std::size_t i = 0; i < s.a.size(); ++i) {
+    const double W = s.a[i] * std::exp(-zeta * w * (s.t.back() - s.t[i]));
+    S += W * std::sin(wd * s.t[i]);
+    C += W * std::cos(wd * s.t[i]);
+  }
+  return std::sqrt(S * S + C * C) / sum;
+}
+
+double klipper_smoothing(const KlipperImpulses& s, double accel, double scv) {
+  const double half = accel * 0.5;
+  double sum = 0, ts = 0;
+  for (std::size_t i = 0; i < s.a.size(); ++i) sum += s.a[i], ts += s.a[i] * s.t[i];
+  ts /= sum;
+  double o90 = 0, o180 = 0;
+  for (std::size_t i = 0; i < s.a.size(); ++i) {
+    const double d = s.t[i] - ts;
+    if (s.t[i] >= ts) o90 += s.a[i] * (scv + half * d) * d;
+    o180 += s.a[i] * half * d * d;
+  }
+  return std::max(o90 * std::sqrt(2.0) / sum, o180 / sum);
+}
+
+double klipper_max_accel(const KlipperImpulses& s, double scv) {
+  // find_shaper_max_accel: _bisect for the acceleration at which the smoothing is TARGET_SMOOTHING.
+  const auto ok = [&](double a) { return klipper_smoothing(s, a, scv) <= 0.12; };
+  if (!ok(1e-9)) return 0.0;
+  double left = 1, right = 1;
+  while (!ok(left)) right = left, left *= 0.5;
+  if (right == left)
+    while (ok(right)) right *= 2;
+  while (right - left > 1e-8) {
+    const double mid = (left + right) / 2;
+    (ok(mid) ? left : right) = mid;
+  }
+  return left;
+}
+
+ScoredPsd klipper_scored_psd(const std::vector<double>& f, const std::vector<double>& psd, bool normalized, double max_freq) {
+  if (f.size() != psd.size()) throw std::invalid_argument("klipper_scored_psd: frequency and PSD lengths differ");
+  ScoredPsd out;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    if (!(f[k] <= max_freq)) break;
+    double v = normalized ? psd[k] : psd[k] / (f[k] + 0.1);  // normalize_to_frequencies
+    if (f[k] < 5.0) v = 0.0;
+    out.frequency_hz.push_back(f[k]);
+    out.psd.push_back(v);
+  }
+  return out;
+}
+
+double klipper_remaining_vibrations(const KlipperImpulses& s, const ScoredPsd& p, const std::vector<double>& dampings) {
+  const double pmax = *std::max_element(p.psd.begin(), p.psd.end());
+  const double thr = pmax / 20.0;  // SHAPER_VIBRATION_REDUCTION
+  double all = 0;
+  for (double v : p.psd) all += std::max(v - thr, 0.0);
+  all = std::max(all, 1e-10);
+  double worst = 0;
+  for (double z : dampings) {
+    double rem = 0;
+    for (std::size_t k = 0; k < p.psd.size(); ++k) rem += std::max(klipper_residual(s, p.frequency_hz[k], z) * p.psd[k] - thr, 0.0);
+    worst = std::max(worst, rem / all);
+  }
+  return worst;
+}
+
+std::vector<double> PsdRecommendation::response(const PsdCandidate& c) const {
+  const KlipperImpulses s = klipper_shaper(c.shaper, c.frequency_hz, c.damping_ratio);
+  std::vector<double> v(psd.frequency_hz.size(), 0.0);
+  for (double z : test_dampings)
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = std::max(v[k], klipper_residual(s, psd.frequency_hz[k], z));
+  return v;
+}
+
+namespace {
+
+// Remaining vibration of an equally spaced shaper (every Klipper shaper: t_i = i tau) over the
+// bins, the worst over the test dampings: sum_i a_i e^{-zeta w (t_n - t_i)} e^{j w_d t_i} by
+// recurrence in r = e^{-zeta w tau} and e^{j w_d tau}: one exp and one sincos per bin instead of one
+// per impulse (the tests check it against the direct sum).
+struct FastScorer {
+  const ScoredPsd& p;
+  std::vector<double> zetas;
+  double thr = 0, all = 0;
+  std::vector<std::size_t> active;  // bins with psd > 0: the others add nothing (max(0 - thr, 0))
+  FastScorer(const ScoredPsd& psd, const std::vector<double>& z) : p(psd), zetas(z) {
+    const double pmax = *std::max_element(p.psd.begin(), p.psd.end());
+    thr = pmax / 20.0;
+    for (double v : p.psd) all += std::max(v - thr, 0.0);
+    all = std::max(all, 1e-10);
+    for (std::size_t k = 0; k < p.psd.size(); ++k)
+      if (p.psd[k] > thr) active.push_back(k);  // v <= 1: v p - thr > 0 needs p > thr
+  }
+  double operator()(const KlipperImpulses& s) const {
+    const std::size_t n = s.a.size();
+    const double tau = s.t[1] - s.t[0];
+    double sum = 0;
+    for (double a : s.a) sum += a;
+    double worst = 0;
+    for (double z : zetas) {
+      const double zd = std::sqrt(1 - z * z);
+      double rem = 0;
+      for (std::size_t k : active) {
+        const double w = 2 * kPi * p.frequency_hz[k];
+        // sum_i a_i e^{-z w (T - t_i)} e^{j wd t_i} = e^{-z w T} sum_i a_i q^i, q = e^{(z w + j wd) tau};
+        // computed as sum_i a_i r^{n-1-i} e^{j wd i tau} with r = e^{-z w tau} <= 1 (no overflow).
+        const double r = std::exp(-z * w * tau);
+        const std::complex<double> rot = std::polar(1.0, w * zd * tau);
+        std::complex<double> acc(0, 0), ph(1, 0);
+        double rp = std::pow(r, static_cast<double>(n - 1));
+        const double rinv = r > 0 ? 1.0 / r : 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          acc += s.a[i] * rp * ph;
+          ph *= rot;
+          rp *= rinv;
+        }
+        const double v = std::abs(acc) / sum;
+        rem += std::max(v * p.psd[k] - thr, 0.0);
+      }
+      worst = std::max(worst, rem / all);
+    }
+    return worst;
+  }
+};
+
+double score_of(double smoothing, double v) { return smoothing * (std::pow(v, 1.5) + 0.2 * v + 0.01); }
+
+}  // namespace
+
+PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions& o) {
+  if (psd.frequency_hz.size() != psd.psd.size() || psd.psd.size() < 8)
+    throw std::invalid_argument(fmt::format("recommend: the PSD has {} bins, at least 8 are needed", psd.psd.size()));
+  if (!(*std::max_element(psd.psd.begin(), psd.psd.end()) > 0))
+    throw std::invalid_argument("recommend: the PSD is zero above 5 Hz: nothing to shape");
+  if (o.shapers.empty()) throw std::invalid_argument("--candidates: the list is empty");
+  if (!(o.frequency_step_hz > 0)) throw std::invalid_argument(fmt::format("frequency step {} must be > 0", o.frequency_step_hz));
+  for (double z : o.design_dampings)
+    if (!(z > 0 && z < 1)) throw std::invalid_argument(fmt::format("--damping-ratio: {} is not in (0, 1)", z));
+  for (double z : o.test_dampings)
+    if (!(z >= 0 && z < 1)) throw std::invalid_argument(fmt::format("test damping {} is not in [0, 1)", z));
+  if (!(o.max_smoothing >= 0)) throw std::invalid_argument(fmt::format("--max-smoothing: {} must be >= 0", o.max_smoothing));
+  std::vector<std::string> names;
+  for (const std::string& s : o.shapers) {
+    const std::string k = klipper_shaper_name(s);
+    if (k.empty())
+      throw std::invalid_argument(fmt::format("--candidates: '{}' is not a shaper Klipper runs; for a printer: zv, mzv, zvd, ei, "
+                                              "2hump_ei (ei2), 3hump_ei (ei3)", s));
+    if (std::find(names.begin(), names.end(), k) == names.end()) names.push_back(k);
+  }
+  PsdRecommendation rec;
+  rec.psd = psd;
+  rec.test_dampings = o.test_dampings;
+  const FastScorer score(rec.psd, o.test_dampings);
+  const auto min_freq = [](const std::string& n) {
+    for (const KlipperShaperInfo& s : klipper_shapers())
+      if (n == s.name) return s.min_freq_hz;
+    return 0.0;
+  };
+  const auto evaluate = [&](const std::string& n, double f, double z) {
+    PsdCandidate c;
+    c.shaper = n;
+    c.frequency_hz = f;
+    c.damping_ratio = z;
+    const KlipperImpulses s = klipper_shaper(n, f, z);
+    c.smoothing = klipper_smoothing(s, 5000.0, o.scv);
+    c.vibration = score(s);
+    c.score = score_of(c.smoothing, c.vibration);
+    return c;
+  };
+  // Klipper's own pick: AUTOTUNE_SHAPERS at DEFAULT_DAMPING_RATIO, fit_shaper then find_best_shaper.
+  {
+    for (const char* n : {"zv", "mzv", "ei", "2hump_ei", "3hump_ei"}) {
+      std::vector<PsdCandidate> results;
+      PsdCandidate best;
+      bool have = false;
+      const double f0 = min_freq(n);
+      const auto count = static_cast<long>(std::ceil((o.max_shaper_frequency_hz - f0) / 0.2 - 1e-9));  // np.arange
+      for (long i = count - 1; i >= 0; --i) {
+        const double f = f0 + 0.2 * static_cast<double>(i);
+        PsdCandidate c = evaluate(n, f, 0.1);
+        if (o.max_smoothing > 0 && c.smoothing > o.max_smoothing && have) break;
+        results.push_back(c);
+        if (!have || best.vibration > c.vibration) best = c, have = true;
+      }
+      PsdCandidate selected = best;
+      for (auto it = results.rbegin(); it != results.rend(); ++it)
+        if (it->vibration < best.vibration * 1.1 && it->score < selected.score) selected = *it;
+      rec.klipper_per_shaper.push_back(selected);
+    }
+    PsdCandidate pick = rec.klipper_per_shaper.front();
+    for (const PsdCandidate& s : rec.klipper_per_shaper)
+      if (s.score * 1.2 < pick.score || (s.score * 1.05 < pick.score && s.smoothing * 1.1 < pick.smoothing)) pick = s;
+    rec.klipper_pick = pick;
+  }
+  // Every shaper asked for, at every grid frequency and design damping.
+  std::vector<PsdCandidate> all;
+  for (const std::string& n : names) {
+    const double f0 = min_freq(n);
+    const auto count = static_cast<long>(std::ceil((o.max_shaper_frequency_hz - f0) / o.frequency_step_hz - 1e-9));
+    for (double z : o.design_dampings)
+      for (long i = 0; i < count; ++i) all.push_back(evaluate(n, f0 + o.frequency_step_hz * static_cast<double>(i), z));
+  }
+  for (const PsdCandidate& c : rec.klipper_per_shaper) all.push_back(c);  // Klipper's own points, exactly
+  std::sort(all.begin(), all.end(), [](const PsdCandidate& a, const PsdCandidate& b) {
+    return a.smoothing != b.smoothing ? a.smoothing < b.smoothing : a.vibration < b.vibration;
+  });
+  double least = INFINITY;
+  for (const PsdCandidate& c : all)
+    if (c.vibration < least) rec.front.push_back(c), least = c.vibration;
+  const PsdCandidate& k = rec.klipper_pick;
+  const auto within = [&](const PsdCandidate& c) { return o.max_smoothing <= 0 || c.smoothing <= o.max_smoothing; };
+  const PsdCandidate* chosen = nullptr;
+  for (const PsdCandidate& c : rec.front)
+    if (c.vibration <= k.vibration && c.smoothing <= k.smoothing && within(c) && (!chosen || c.score < chosen->score)) chosen = &c;
+  if (!chosen) {
+    // Klipper's pick exceeds max_smoothing: the least vibration within it, else the least smoothing.
+    for (const PsdCandidate& c : rec.front)
+      if (within(c) && (!chosen || c.vibration < chosen->vibration)) chosen = &c;
+    if (!chosen) {
+      chosen = &rec.front.front();
+      rec.warnings.push_back(fmt::format("no shaper keeps the smoothing within --max-smoothing {:g}; the least smoothing is {:.3g}",
+                                         o.max_smoothing, chosen->smoothing));
+    }
+  }
+  rec.chosen = *chosen;
+  rec.dominates_klipper = rec.chosen.vibration <= k.vibration && rec.chosen.smoothing <= k.smoothing;
+  // Per shaper: its eligible point (no worse than Klipper's pick in both) of lowest score, else its
+  // least vibration within max_smoothing: the table's rows.
+  for (const std::string& n : names) {
+    const PsdCandidate* b = nullptr;
+    for (const PsdCandidate& c : all)
+      if (c.shaper == n && c.vibration <= k.vibration && c.smoothing <= k.smoothing && within(c) && (!b || c.score < b->score)) b = &c;
+    if (!b)
+      for (const PsdCandidate& c : all)
+        if (c.shaper == n && within(c) && (!b || c.vibration < b->vibration)) b = &c;
+    if (b) rec.best_per_shaper.push_back(*b);
+  }
+  for (PsdCandidate* c : {&rec.chosen, &rec.klipper_pick}) c->max_accel = klipper_max_accel(klipper_shaper(c->shaper, c->frequency_hz, c->damping_ratio), o.scv);
+  for (auto* list : {&rec.best_per_shaper, &rec.klipper_per_shaper})
+    for (PsdCandidate& c : *list) c.max_accel = klipper_max_accel(klipper_shaper(c.shaper, c.frequency_hz, c.damping_ratio), o.scv);
+  return rec;
+}
+
+}  // namespace inshape
