@@ -93,7 +93,7 @@ void printer_plot(const std::string& path, const KlipperPsd& psd, const PsdRecom
 std::string printer_recommendation(const KlipperPsd& psd, const std::string& what, const std::optional<Identification>& id,
                                    const PrinterRecommendArgs& args, nlohmann::json* json) {
   PsdRecommendOptions o;
-  if (!args.candidates.empty()) o.shapers = args.candidates;
+  if (!args.candidates.empty()) o.shapers = o.klipper_shapers = args.candidates;
   o.max_smoothing = args.max_smoothing;
   o.scv = args.scv;
   // Design dampings searched: Klipper's default 0.1 and, from a raw record, the identified damping
@@ -115,7 +115,7 @@ std::string printer_recommendation(const KlipperPsd& psd, const std::string& wha
   const PsdCandidate& c = rec.chosen;
   const PsdCandidate& k = rec.klipper_pick;
   std::string cfg = fmt::format("[input_shaper]\nshaper_type_{}: {}\nshaper_freq_{}: {:.1f}\n", axis, c.shaper, axis, c.frequency_hz);
-  if (std::abs(c.damping_ratio - 0.1) > 1e-9) cfg += fmt::format("damping_ratio_{}: {:.3g}\n", axis, c.damping_ratio);
+  if (std::abs(c.damping_ratio - 0.1) > 1e-9) cfg += fmt::format("damping_ratio_{}: {:.3f}\n", axis, c.damping_ratio);
   std::string advice = fmt::format("[printer] max_accel <= {:.0f} mm/s^2 (smoothing 0.12 there; Klipper's TARGET_SMOOTHING)",
                                    accel_advice(c.max_accel));
   if (!args.plot.empty()) printer_plot(args.plot, psd, rec, what);

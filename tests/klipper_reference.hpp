@@ -149,23 +149,24 @@ inline Psd calc_freq_response(const std::vector<double>& t, const std::vector<st
   while (static_cast<long>(M) <= m0) M <<= 1;
   std::vector<double> w(M);
   for (std::size_t n = 0; n < M; ++n) {
-    const double r = 2.0 * n / (M - 1) - 1;
+    const double r = 2.0 * static_cast<double>(n) / static_cast<double>(M - 1) - 1;
     w[n] = std::cyl_bessel_i(0.0, 6.0 * std::sqrt(std::max(0.0, 1 - r * r))) / std::cyl_bessel_i(0.0, 6.0);
   }
   double scale = 0;
   for (double v : w) scale += v * v;
   scale = 1 / scale;
   std::size_t bins = 0;
-  while (bins <= M / 2 && bins * fs / M < 200.0) ++bins;
+  const double Md = static_cast<double>(M);
+  while (bins <= M / 2 && static_cast<double>(bins) * fs / Md < 200.0) ++bins;
   std::vector<double> cs(bins * M), sn(bins * M);
   for (std::size_t k = 0; k < bins; ++k)
     for (std::size_t n = 0; n < M; ++n) {
-      const double ph = 2 * kPi * static_cast<double>((k * n) % M) / M;
+      const double ph = 2 * kPi * static_cast<double>((k * n) % M) / Md;
       cs[k * M + n] = std::cos(ph), sn[k * M + n] = std::sin(ph);
     }
   const std::size_t overlap = M / 2, step = M - overlap, windows = (t.size() - overlap) / step;
   Psd out;
-  for (std::size_t k = 0; k < bins; ++k) out.f.push_back(k * fs / M);
+  for (std::size_t k = 0; k < bins; ++k) out.f.push_back(static_cast<double>(k) * fs / Md);
   std::vector<double>* dst[3] = {&out.x, &out.y, &out.z};
   std::vector<double> seg(M);
   for (int a = 0; a < 3; ++a) {
@@ -173,12 +174,12 @@ inline Psd calc_freq_response(const std::vector<double>& t, const std::vector<st
     for (std::size_t j = 0; j < windows; ++j) {
       double mean = 0;
       for (std::size_t n = 0; n < M; ++n) mean += xyz[a][j * step + n];
-      mean /= M;
+      mean /= Md;
       for (std::size_t n = 0; n < M; ++n) seg[n] = w[n] * (xyz[a][j * step + n] - mean);
       for (std::size_t k = 0; k < bins; ++k) {
         double re = 0, im = 0;
         for (std::size_t n = 0; n < M; ++n) re += seg[n] * cs[k * M + n], im -= seg[n] * sn[k * M + n];
-        (*dst[a])[k] += (re * re + im * im) * scale / fs * (k == 0 || k == M / 2 ? 1.0 : 2.0) / windows;
+        (*dst[a])[k] += (re * re + im * im) * scale / fs * (k == 0 || k == M / 2 ? 1.0 : 2.0) / static_cast<double>(windows);
       }
     }
   }

@@ -48,7 +48,7 @@ std::vector<SweepCase> sweep_cases() {
       {"mpu 1000 Hz, two modes 45 + 95 Hz", 1000, {{45, 0.06, 0.6}, {95, 0.04, 0.3}}, 3.0, 100, 0, 2},
       {"lis2dw 400 Hz jittered, one mode 38 Hz z 0.08", 400, {{38, 0.08, 0.9}}, 2.0, 80, 1, 3},
       {"adxl345 3200 Hz, three modes 40 + 68 + 110 Hz", 3200, {{40, 0.07, 0.3}, {68, 0.05, 0.5}, {110, 0.03, 0.15}}, 4.0, 200, 0, 4},
-      {"800 Hz, two close modes 55 + 63 Hz", 800, {{55, 0.04, 0.4}, {63, 0.05, 0.5}}, 3.0, 120, 0, 5},
+      {"800 Hz, two close modes 55 + 63 Hz", 800, {{55, 0.05, 0.3}, {63, 0.05, 0.6}}, 3.0, 120, 0, 5},
       {"1600 Hz, a stiff printer 95 Hz z 0.03, noisy", 1600, {{95, 0.03, 0.9}}, 4.0, 600, 0, 6},
   };
 }
@@ -95,12 +95,12 @@ TEST(KlipperRecommend, BeatsKlippersPickOnItsOwnMetricOnTheSweepSet) {
     std::printf("  %-48s Klipper %-8s %6.1f Hz vibr %5.2f %% sm %.4f | inshape %-8s %6.1f Hz z %.3g vibr %5.2f %% sm %.4f\n", c.label,
                 kp.name.c_str(), kp.freq, 100 * kp.vibrs, kp.smoothing, rec.chosen.shaper.c_str(), rec.chosen.frequency_hz,
                 rec.chosen.damping_ratio, 100 * v, sm);
-    // Identification: the strongest mode is the dominant true mode (largest participation).
+    // Identification: the strongest mode is the dominant true mode (largest peak: participation / damping).
     const inshape::Identification id = inshape::identify({tr});
     EXPECT_EQ(id.excitation, inshape::Excitation::kSweep);
     const klipper_ref::Mode* dominant = &c.modes.front();
     for (const klipper_ref::Mode& m : c.modes)
-      if (m.g > dominant->g) dominant = &m;
+      if (m.g / m.zeta > dominant->g / dominant->zeta) dominant = &m;
     const inshape::RecommendOptions o = inshape::recommend_options_from(id, inshape::kDefaultSpread);
     EXPECT_NEAR(o.frequency_hz, dominant->f, 0.04 * dominant->f);
     EXPECT_LE(o.band_lo_hz, dominant->f);
@@ -123,7 +123,10 @@ TEST(KlipperRecommend, MetricsMatchTheReferenceDefinitions) {
         const inshape::KlipperImpulses li = inshape::klipper_shaper(n, fr, z);
         const klipper_ref::Shaper rs = klipper_ref::shaper(n, fr, z);
         ASSERT_EQ(li.a.size(), rs.a.size());
-        for (std::size_t i = 0; i < li.a.size(); ++i) EXPECT_DOUBLE_EQ(li.a[i], rs.a[i]), EXPECT_DOUBLE_EQ(li.t[i], rs.t[i]);
+        for (std::size_t i = 0; i < li.a.size(); ++i) {
+          EXPECT_DOUBLE_EQ(li.a[i], rs.a[i]);
+          EXPECT_DOUBLE_EQ(li.t[i], rs.t[i]);
+        }
         EXPECT_NEAR(inshape::klipper_remaining_vibrations(li, sp), klipper_ref::vibrations(rs, f, p), 1e-12);
         EXPECT_NEAR(inshape::klipper_smoothing(li), klipper_ref::smoothing(rs), 1e-15);
         const double a = inshape::klipper_max_accel(li);
@@ -288,8 +291,9 @@ TEST(KlipperRecommend, RightIntervalBesideTheRightModeAndTheDefaultSpread) {
   const inshape_test::CliRun txt = run_cli("recommend --input " + file + " --modes 2");
   ASSERT_EQ(txt.exit_code, 0) << txt.err;
   // The header: the 0.9 Hz mode beside its own interval (which contains it), and the spread stated.
-  const std::size_t at = txt.out.find("identified free-decay 0.9");
+  const std::size_t at = txt.out.find("identified free-decay ");
   ASSERT_NE(at, std::string::npos) << txt.out;
+  EXPECT_NEAR(std::stod(txt.out.substr(at + 22)), 0.9, 0.005) << txt.out;
   const std::size_t ci = txt.out.find("95 % CI [", at);
   ASSERT_NE(ci, std::string::npos);
   const double ci_lo = std::stod(txt.out.substr(ci + 9)), ci_hi = std::stod(txt.out.substr(txt.out.find(", ", ci) + 2));

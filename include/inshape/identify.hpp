@@ -31,8 +31,8 @@ struct Trace {
   std::vector<std::string> names;            // signal column names, e.g. "accel_x"
   std::vector<std::vector<double>> columns;  // columns[c][i] is signal c at time[i]
   std::size_t skipped_rows = 0;              // bad rows dropped under skip_bad_rows
-  bool klipper = false;                      // header was Klipper's "#time,accel_x,accel_y,accel_z"
-  std::vector<std::string> preamble;         // Klipper 2020-21 '##' lines before the header ("##drops=0,...")
+  bool klipper = false;                      // header was Klipper's "#time,accel_x,accel_y,accel_z" (or
+                                             // its 2020-21 form, "##drops=0,..." lines before it)
 };
 
 struct TraceReadOptions {
@@ -50,7 +50,7 @@ struct BadTraceRowError : std::invalid_argument {
 };
 
 // CSV with a header; '##' lines before it (Klipper's 2020-21 raw files start "##drops=0,overflows=0,..."
-// before "#time,...") are kept in Trace::preamble. Klipper's processed files (a "freq,psd_x,..."
+// before "#time,...") are skipped. Klipper's processed files (a "freq,psd_x,..."
 // header) are refused with a message naming that format (read them with read_klipper_psd). The
 // first column is time ("t", "time", or Klipper's "#time"), the others are
 // signals. Comment lines starting with '#' after the header and blank lines are ignored. Throws
@@ -127,6 +127,8 @@ const char* excitation_name(Excitation e);
 struct ExcitationReading {
   Excitation excitation = Excitation::kUnknown;
   double sweep_correlation = 0, burstiness = 0;
+  // Plucks: the strongest burst, from its window to the next burst (or the end) [s, record's times].
+  double pluck_start = 0, pluck_end = 0;
   std::string why;
 };
 ExcitationReading classify_excitation(const Trace& trace);

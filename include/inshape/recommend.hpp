@@ -125,7 +125,13 @@ double klipper_remaining_vibrations(const KlipperImpulses& s, const ScoredPsd& p
 struct PsdRecommendOptions {
   // Klipper names or inshape's aliases (ei2 = 2hump_ei, ei3 = 3hump_ei).
   std::vector<std::string> shapers = {"zv", "mzv", "zvd", "ei", "2hump_ei", "3hump_ei"};
-  std::vector<double> design_dampings = {0.1};     // damping_ratio_x values searched
+  // Klipper's pick (the reference the choice must not be worse than) is over these: AUTOTUNE_SHAPERS
+  // by default; the CLI sets it to --candidates when given (as Klipper's --shapers).
+  std::vector<std::string> klipper_shapers = {"zv", "mzv", "ei", "2hump_ei", "3hump_ei"};
+  std::vector<double> design_dampings = {0.1};     // damping_ratio_x values searched on the whole grid
+  // Then around each shaper's best points: frequencies +-refine_hz at 0.1 Hz (what shaper_freq_x
+  // is written with) and design dampings 0.05..0.2 at 0.005 (0: no refinement).
+  double refine_hz = 1.0;
   std::vector<double> test_dampings = {0.075, 0.1, 0.15};
   double scv = 5.0;
   double max_smoothing = 0.0;                      // 0: no bound (Klipper's --max_smoothing)

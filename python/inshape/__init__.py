@@ -72,7 +72,9 @@ from .identify import (  # noqa: E402,F401  (issue 13)
     Recommendation,
     identify,
     read_csv,
+    read_klipper_psd,
     recommend,
+    recommend_psd,
 )
 
 __all__ = [
@@ -85,7 +87,7 @@ __all__ = [
     "design", "design_result", "design_spec", "mode", "family", "family_names", "insensitivity", "report",
     "residual_vibration", "run_scenario", "shape", "shape_dual", "simulate", "sweep", "pendulum_mode",
     "double_pendulum_modes", "zv_zo_fit", "shaper", "shaper_vocabulary", "design_reduced_overtravel",
-    "design_si", "design_si_zo", "design_sna", "design_um_si", "design_zv_zo", "identify", "read_csv", "recommend",
+    "design_si", "design_si_zo", "design_sna", "design_um_si", "design_zv_zo", "identify", "read_csv", "read_klipper_psd", "recommend", "recommend_psd",
     # modules
     "plots", "reproduce",
 ]

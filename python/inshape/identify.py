@@ -197,3 +197,21 @@ def recommend(frequency: Optional[float] = None, *, damping: float = 0.0, uncert
     cands = [Candidate(**c) for c in d["candidates"]]
     return Recommendation(d["recommended"], d["line"], tuple(d["band_hz"]), tuple(d["damping_range"]), float(d["vtol"]),
                           cands)
+
+
+def read_klipper_psd(path: str) -> dict:
+    """Klipper's processed PSD file (resonances_*.csv, calibration_data_*.csv, with or without the
+    shaper columns) as {"format", "normalized", "freq", "psd_x", "psd_y", "psd_z", "psd_xyz",
+    "shapers": [(name, freq, response), ...]}; errors name the format and the line."""
+    return _identify.read_klipper_psd(path)
+
+
+def recommend_psd(freq, psd, *, normalized: bool = False, shapers: Sequence[str] = (),
+                  design_dampings: Sequence[float] = (), max_smoothing: float = 0.0, scv: float = 5.0) -> dict:
+    """A printer's shaper scored over a measured PSD with Klipper's metric (shaper_calibrate.py's
+    remaining vibrations, smoothing, max_accel; docs/identify.md): {"recommended", "klipper_pick",
+    "dominates_klipper", "shapers", "pareto_front", "freq", "psd", "response", "warnings"}.
+    `normalized`: the PSD is already divided by f + 0.1 (SHAPER_CALIBRATE's calibration_data files).
+    `shapers`: Klipper names or the aliases ei2 / ei3 (default zv, mzv, zvd, ei, 2hump_ei, 3hump_ei)."""
+    return _identify.recommend_psd(np.asarray(freq, dtype=float), np.asarray(psd, dtype=float), bool(normalized),
+                                   list(shapers), [float(z) for z in design_dampings], float(max_smoothing), float(scv))

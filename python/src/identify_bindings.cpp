@@ -181,6 +181,74 @@ PYBIND11_MODULE(_identify, m) {
       py::arg("damping_hi") = 0.0, py::arg("vtol") = 0.05, py::arg("max_overtravel") = std::nan(""),
       py::arg("candidates") = std::vector<std::string>{});
   m.def(
+      "read_klipper_psd",
+      [](const std::string& path) {
+        const KlipperPsd k = read_klipper_psd_file(path);
+        py::dict d;
+        d["source"] = k.source;
+        d["format"] = k.format;
+        d["normalized"] = k.normalized;
+        d["freq"] = to_array(k.frequency_hz);
+        d["psd_x"] = to_array(k.psd_x);
+        d["psd_y"] = to_array(k.psd_y);
+        d["psd_z"] = to_array(k.psd_z);
+        d["psd_xyz"] = to_array(k.psd_xyz);
+        py::list shapers;
+        for (std::size_t i = 0; i < k.shaper_names.size(); ++i)
+          shapers.append(py::make_tuple(k.shaper_names[i], k.shaper_frequencies_hz[i], to_array(k.shaper_response[i])));
+        d["shapers"] = shapers;
+        return d;
+      },
+      py::arg("path"));
+  m.def(
+      "recommend_psd",
+      [](Array freq, Array psd, bool normalized, std::vector<std::string> shapers, std::vector<double> design_dampings,
+         double max_smoothing, double scv) {
+        const std::vector<double> f = to_vector(freq, "freq"), p = to_vector(psd, "psd");
+        if (f.size() != p.size()) throw std::invalid_argument("recommend_psd: freq and psd must have the same length");
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          if (!std::isfinite(f[i]) || !std::isfinite(p[i]) || p[i] < 0)
+            throw std::invalid_argument("recommend_psd: bin " + std::to_string(i) + " is not a finite frequency and PSD >= 0");
+          if (i > 0 && !(f[i] > f[i - 1])) throw std::invalid_argument("recommend_psd: freq[" + std::to_string(i) + "] does not increase");
+        }
+        PsdRecommendOptions o;
+        if (!shapers.empty()) o.shapers = std::move(shapers);
+        if (!design_dampings.empty()) o.design_dampings = std::move(design_dampings);
+        o.max_smoothing = max_smoothing;
+        o.scv = scv;
+        PsdRecommendation r;
+        {
+          py::gil_scoped_release release;
+          r = recommend_psd(klipper_scored_psd(f, p, normalized), o);
+        }
+        const auto cand = [](const PsdCandidate& c) {
+          py::dict d;
+          d["shaper"] = c.shaper;
+          d["frequency_hz"] = c.frequency_hz;
+          d["damping_ratio"] = c.damping_ratio;
+          d["vibration"] = c.vibration;
+          d["smoothing"] = c.smoothing;
+          d["max_accel"] = c.max_accel;
+          return d;
+        };
+        py::dict out;
+        out["recommended"] = cand(r.chosen);
+        out["klipper_pick"] = cand(r.klipper_pick);
+        out["dominates_klipper"] = r.dominates_klipper;
+        py::list per, front;
+        for (const PsdCandidate& c : r.best_per_shaper) per.append(cand(c));
+        for (const PsdCandidate& c : r.front) front.append(cand(c));
+        out["shapers"] = per;
+        out["pareto_front"] = front;
+        out["freq"] = to_array(r.psd.frequency_hz);
+        out["psd"] = to_array(r.psd.psd);
+        out["response"] = to_array(r.response(r.chosen));
+        out["warnings"] = r.warnings;
+        return out;
+      },
+      py::arg("freq"), py::arg("psd"), py::arg("normalized") = false, py::arg("shapers") = std::vector<std::string>{},
+      py::arg("design_dampings") = std::vector<double>{}, py::arg("max_smoothing") = 0.0, py::arg("scv") = 5.0);
+  m.def(
       "band_from_identification",
       [](const py::dict& id, double uncertainty) {
         const RecommendOptions o = recommend_options_from(from_dict(id), uncertainty);

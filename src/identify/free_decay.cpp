@@ -372,6 +372,7 @@ Identification identify_free_decay(const std::vector<Trace>& traces, const FreeD
   // Per axis: every record's fit.
   std::vector<std::string> axes;
   std::vector<std::vector<RecordFit>> fits;
+  std::vector<std::string> refused;  // axes whose fit was refused
   for (const Trace& tr : traces) {
     const Sampling s = sampling(tr.time);
     rates.push_back(s.sample_rate_hz);
@@ -382,7 +383,17 @@ Identification identify_free_decay(const std::vector<Trace>& traces, const FreeD
     if (tr.skipped_rows > 0) out.warnings.push_back(fmt::format("{}: {} bad rows skipped", tr.source, tr.skipped_rows));
     for (std::size_t c = 0; c < tr.columns.size(); ++c) {
       const std::string where = tr.source + " " + tr.names[c];
-      RecordFit f = fit_record(tr.time, tr.columns[c], tr.names[c], o, out.warnings, where);
+      RecordFit f;
+      try {
+        f = fit_record(tr.time, tr.columns[c], tr.names[c], o, out.warnings, where);
+      } catch (const std::runtime_error& e) {
+        // One axis of several that gives no (honest) mode: the others still can; said, and the
+        // error stands when no axis is left.
+        if (traces.size() * tr.columns.size() == 1) throw;
+        out.warnings.push_back(fmt::format("{} (axis left out)", e.what()));
+        refused.push_back(e.what());
+        continue;
+      }
       out.samples += f.tau.size();
       const auto it = std::find(axes.begin(), axes.end(), tr.names[c]);
       if (it == axes.end()) {
@@ -402,6 +413,7 @@ Identification identify_free_decay(const std::vector<Trace>& traces, const FreeD
       }
     }
   }
+  if (fits.empty()) throw std::runtime_error(refused.empty() ? "identify: no mode found" : refused.front());
   std::sort(rates.begin(), rates.end());
   out.sample_rate_hz = rates[rates.size() / 2];
   // Several records of one axis: inverse-variance weighted means, mode by mode (sorted by frequency).

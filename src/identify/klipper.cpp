@@ -507,7 +507,18 @@ PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions&
   };
   // Klipper's own pick: AUTOTUNE_SHAPERS at DEFAULT_DAMPING_RATIO, fit_shaper then find_best_shaper.
   {
-    for (const char* n : {"zv", "mzv", "ei", "2hump_ei", "3hump_ei"}) {
+    std::vector<std::string> kset;
+    for (const std::string& s : o.klipper_shapers) {
+      const std::string k = klipper_shaper_name(s);
+      if (k.empty()) throw std::invalid_argument(fmt::format("'{}' is not one of Klipper's shapers", s));
+      kset.push_back(k);
+    }
+    if (kset.empty()) throw std::invalid_argument("recommend: Klipper's shaper list is empty");
+    // find_best_shaper goes through INPUT_SHAPERS in their order.
+    std::vector<std::string> ordered;
+    for (const KlipperShaperInfo& s : klipper_shapers())
+      if (std::find(kset.begin(), kset.end(), s.name) != kset.end()) ordered.push_back(s.name);
+    for (const std::string& n : ordered) {
       std::vector<PsdCandidate> results;
       PsdCandidate best;
       bool have = false;
@@ -538,7 +549,33 @@ PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions&
     for (double z : o.design_dampings)
       for (long i = 0; i < count; ++i) all.push_back(evaluate(n, f0 + o.frequency_step_hz * static_cast<double>(i), z));
   }
-  for (const PsdCandidate& c : rec.klipper_per_shaper) all.push_back(c);  // Klipper's own points, exactly
+  for (const PsdCandidate& c : rec.klipper_per_shaper)  // Klipper's own points, exactly
+    if (std::find(names.begin(), names.end(), c.shaper) != names.end()) all.push_back(c);
+  // Refinement: around each shaper's point of least score among those no worse than Klipper's pick
+  // (else its least vibration), and around Klipper's pick, the frequency at 0.1 Hz and the design
+  // damping at 0.005: a point there can beat Klipper's in both vibration and smoothing.
+  if (o.refine_hz > 0) {
+    std::vector<PsdCandidate> seeds;
+    const PsdCandidate& kp = rec.klipper_pick;
+    for (const std::string& n : names) {
+      const PsdCandidate* b = nullptr;
+      for (const PsdCandidate& c : all)
+        if (c.shaper == n && c.vibration <= kp.vibration && c.smoothing <= kp.smoothing && (!b || c.score < b->score)) b = &c;
+      if (!b)
+        for (const PsdCandidate& c : all)
+          if (c.shaper == n && (!b || c.score < b->score)) b = &c;
+      if (b) seeds.push_back(*b);
+      if (n == kp.shaper) seeds.push_back(kp);
+    }
+    for (const PsdCandidate& seed : seeds) {
+      const double lo = std::max(min_freq(seed.shaper), seed.frequency_hz - o.refine_hz);
+      for (double f = std::round(lo * 10) / 10; f <= seed.frequency_hz + o.refine_hz + 1e-9; f += 0.1)
+        for (int j = 0; j <= 30; ++j) {
+          const double z = 0.05 + 0.005 * j;
+          all.push_back(evaluate(seed.shaper, std::round(f * 10) / 10, z));
+        }
+    }
+  }
   std::sort(all.begin(), all.end(), [](const PsdCandidate& a, const PsdCandidate& b) {
     return a.smoothing != b.smoothing ? a.smoothing < b.smoothing : a.vibration < b.vibration;
   });

@@ -525,6 +525,22 @@ ExcitationReading classify_excitation(const Trace& tr) {
                           "resonance sweep", f10, f90, rho);
   } else if (out.burstiness >= 30) {
     out.excitation = Excitation::kPluck;
+    // The strongest burst, up to where the next one starts (the energy falls below 1/100 of the
+    // peak, then rises above 1/10 again), so the free decay fits one pluck.
+    std::size_t jmax = 0;
+    for (std::size_t j = 1; j < count; ++j)
+      if (energy[j] > energy[jmax]) jmax = j;
+    std::size_t jend = count;
+    bool quiet = false;
+    for (std::size_t j = jmax + 1; j < count; ++j) {
+      if (energy[j] < 0.01 * top) quiet = true;
+      if (quiet && energy[j] > 0.1 * top) {
+        jend = j;
+        break;
+      }
+    }
+    out.pluck_start = tr.time[jmax * win];
+    out.pluck_end = tr.time[std::min(jend * win, tr.time.size()) - 1];
     out.why = fmt::format("short bursts {:.3g}x the median energy of its {:.2g} s windows, at a steady frequency (rank correlation "
                           "{:.2f}): plucks or taps, each a free decay", out.burstiness, static_cast<double>(win) / rate, rho);
   } else {
@@ -543,6 +559,7 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
   Excitation excitation = Excitation::kUnknown;
   double exponent = o.input_exponent;
   double band_lo = o.band_lo_hz, band_hi = o.band_hi_hz;
+  std::vector<Trace> cut;  // plucks: each record cut to its strongest pluck
   if (traces.front().klipper) {
     const ExcitationReading r = classify_excitation(traces.front());
     excitation = r.excitation;
@@ -552,8 +569,20 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
         // Plucked belts ring at 50-200 Hz; the accelerometer's clicks (a kHz transient) are not a mode.
         const double rate = sampling(traces.front().time).sample_rate_hz;
         if (band_lo == 0 && band_hi == 0) band_lo = 5.0, band_hi = std::min(400.0, 0.45 * rate);
-        why = fmt::format("Klipper accelerometer data, {}: free decay{}", r.why,
-                          o.band_lo_hz == 0 && o.band_hi_hz == 0 ? fmt::format(" in [{:g}, {:.4g}] Hz (--band to change)", band_lo, band_hi) : "");
+        why = fmt::format("Klipper accelerometer data, {}: free decay{} of the strongest pluck (t = {:.6g} .. {:.6g} s)", r.why,
+                          o.band_lo_hz == 0 && o.band_hi_hz == 0 ? fmt::format(" in [{:g}, {:.4g}] Hz (--band to change)", band_lo, band_hi) : "",
+                          r.pluck_start, r.pluck_end);
+        for (const Trace& tr : traces) {
+          Trace c = tr;
+          c.time.clear();
+          for (auto& col : c.columns) col.clear();
+          for (std::size_t i = 0; i < tr.time.size(); ++i)
+            if (tr.time[i] >= r.pluck_start && tr.time[i] <= r.pluck_end) {
+              c.time.push_back(tr.time[i]);
+              for (std::size_t k = 0; k < tr.columns.size(); ++k) c.columns[k].push_back(tr.columns[k][i]);
+            }
+          if (c.time.size() >= 64) cut.push_back(std::move(c));
+        }
       } else {
         method = IdentifyMethod::kSpectrum;
         if (r.excitation == Excitation::kShake && std::isnan(exponent)) exponent = 0.0;
@@ -612,7 +641,11 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
     f.band_lo_hz = band_lo;
     f.band_hi_hz = band_hi;
     f.start_time = std::isnan(o.start_time) ? steady_start : o.start_time;
-    out = identify_free_decay(traces, f);
+    out = identify_free_decay(cut.empty() ? traces : cut, f);
+    if (!cut.empty()) {
+      out.rows = 0;
+      for (const Trace& tr : traces) out.rows += tr.time.size();
+    }
   } else {
     SpectrumOptions s;
     s.modes = o.modes;

@@ -91,6 +91,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
   std::size_t line_no = 0;
   std::size_t time_line = 0;  // line of the last accepted row
   bool have_header = false, any_text = false;
+  std::size_t preamble = 0;  // '##' lines before the header
   std::size_t width = 0;
   std::vector<std::string_view> fields;
   std::vector<double> row;
@@ -102,7 +103,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
     if (t.empty()) continue;
     any_text = true;
     if (!have_header && t.rfind("##", 0) == 0) {  // Klipper 2020-21: "##drops=0,overflows=0,..." before "#time,..."
-      trace.preamble.emplace_back(t);
+      ++preamble;
       continue;
     }
     if (!have_header && is_klipper_psd_header(t))
@@ -124,7 +125,7 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
       if (names.size() < 2)
         throw std::invalid_argument(fmt::format("{}: line {}: the header names no signal column after '{}'", source,
                                                 line_no, names[0]));
-      trace.klipper = first[0] == '#' || !trace.preamble.empty();
+      trace.klipper = first[0] == '#' || preamble > 0;
       for (std::size_t c = 1; c < names.size(); ++c) {
         if (names[c].empty())
           throw std::invalid_argument(fmt::format("{}: line {}: header column {} has no name", source, line_no, c + 1));
