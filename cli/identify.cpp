@@ -166,7 +166,7 @@ std::string identification_text(const Identification& id) {
   // Rows as the file has them; the fitted samples only when they differ (several axes, or a free
   // decay fitted from its start): "645 samples" for a file of 400 rows read as a row count misleads.
   std::string out = fmt::format("identify: {}, {} rows at {:.6g} Hz", id.method, id.rows, id.sample_rate_hz);
-  if (id.excitation != Excitation::kUnknown) out += fmt::format(", record read as a {}", excitation_name(id.excitation));
+  if (id.klipper && id.excitation != Excitation::kUnknown) out += fmt::format(", record read as a {}", excitation_name(id.excitation));
   if (id.samples != id.rows)
     out += fmt::format(" ({} samples fitted{})", id.samples,
                        id.curves.size() > 1 ? fmt::format(", summed over {} axes", id.curves.size()) : "");

@@ -1,5 +1,6 @@
 // `inshape recommend` for a printer: Klipper's shapers scored over the measured PSD (recommend_psd,
 // Klipper's shaper_calibrate.py metric), the [input_shaper] lines, and a Klipper-like graph.
+#include <algorithm>
 #include <cmath>
 #include <regex>
 
@@ -35,8 +36,10 @@ void printer_plot(const std::string& path, const KlipperPsd& psd, const PsdRecom
   // Panel 1 (Klipper's graph): the PSD per axis and their sum, as scored (normalized to frequency),
   // and what remains after the recommended shaper.
   PlotPanel p;
-  p.title = fmt::format("{}: PSD per axis and their sum (Klipper's normalization), and after {} at {:.1f} Hz", what, rec.chosen.shaper,
+  (void)what;
+  p.title = fmt::format("PSD per axis, their sum, and after {} at {:.1f} Hz (dashed: Klipper's threshold, max / 20)", rec.chosen.shaper,
                         rec.chosen.frequency_hz);
+  p.hline = *std::max_element(rec.psd.psd.begin(), rec.psd.psd.end()) / 20.0;
   p.x_label = "frequency [Hz]";
   p.y_label = "PSD / (f + 0.1) [(mm/s^2)^2/Hz^2]";
   const ScoredPsd sx = klipper_scored_psd(psd.frequency_hz, psd.psd_x, psd.normalized);
@@ -45,7 +48,7 @@ void printer_plot(const std::string& path, const KlipperPsd& psd, const PsdRecom
   p.series.push_back({sx.frequency_hz, sx.psd, "X", 0.84, 0.15, 0.16, 1.0});
   p.series.push_back({sy.frequency_hz, sy.psd, "Y", 0.17, 0.63, 0.17, 1.0});
   p.series.push_back({sz.frequency_hz, sz.psd, "Z", 0.12, 0.47, 0.71, 1.0});
-  p.series.push_back({rec.psd.frequency_hz, rec.psd.psd, "scored PSD (sum of the axes asked for)", 0.45, 0.1, 0.6, 2.0});
+  p.series.push_back({rec.psd.frequency_hz, rec.psd.psd, "scored (sum)", 0.45, 0.1, 0.6, 2.0});
   const std::vector<double> v = rec.response(rec.chosen);
   std::vector<double> after(v.size());
   for (std::size_t k = 0; k < v.size(); ++k) after[k] = v[k] * rec.psd.psd[k];
@@ -56,7 +59,7 @@ void printer_plot(const std::string& path, const KlipperPsd& psd, const PsdRecom
   // Panel 2: every candidate's response (the worst over the test dampings), legend with vibration,
   // smoothing and max accel; Klipper's pick named.
   PlotPanel q;
-  q.title = "Each shaper's residual v(f) (worst over damping 0.075..0.15); legend: vibrations, smoothing, max_accel";
+  q.title = "Each shaper's v(f), worst of damping 0.075..0.15 (vibrations, smoothing, max_accel)";
   q.x_label = "frequency [Hz]";
   q.y_label = "residual vibration v(f)";
   q.y_max = 1.05;
@@ -65,25 +68,26 @@ void printer_plot(const std::string& path, const KlipperPsd& psd, const PsdRecom
     const double* rgb = palette[colour++ % 8];
     const bool chosen = c.shaper == rec.chosen.shaper && c.frequency_hz == rec.chosen.frequency_hz;
     q.series.push_back({rec.psd.frequency_hz, rec.response(c),
-                        fmt::format("{}{} {:.1f} Hz: vibr {:.1f} %, sm {:.3f}, accel <= {:.0f}", chosen ? "* " : "", c.shaper, c.frequency_hz,
+                        fmt::format("{}{} {:.1f}: {:.1f} %, {:.3f}, {:.0f}", chosen ? "* " : "", c.shaper, c.frequency_hz,
                                     100 * c.vibration, c.smoothing, accel_advice(c.max_accel)),
                         rgb[0], rgb[1], rgb[2], chosen ? 3.0 : 1.2});
   }
   const PsdCandidate& k = rec.klipper_pick;
   q.series.push_back({rec.psd.frequency_hz, rec.response(k),
-                      fmt::format("Klipper's pick {} {:.1f} Hz: vibr {:.1f} %, sm {:.3f}", k.shaper, k.frequency_hz, 100 * k.vibration, k.smoothing),
+                      fmt::format("Klipper: {} {:.1f}: {:.1f} %, {:.3f}", k.shaper, k.frequency_hz, 100 * k.vibration, k.smoothing),
                       0.3, 0.3, 0.3, 1.0});
   // Panel 3: the trade-off, the Pareto front (smoothing, vibration), Klipper's pick and the choice.
   PlotPanel r;
-  r.title = "Pareto front of every shaper x frequency: remaining vibration against smoothing";
+  r.title = "Pareto front (every shaper, frequency, damping_ratio) near Klipper's pick";
   r.x_label = "smoothing (Klipper's, at 5000 mm/s^2)";
   r.y_label = "remaining vibrations [%]";
   std::vector<double> xs, ys;
-  for (const PsdCandidate& c : rec.front) xs.push_back(c.smoothing), ys.push_back(100 * c.vibration);
+  for (const PsdCandidate& c : rec.front)  // around Klipper's pick: 0.6x .. 1.4x its smoothing
+    if (c.smoothing >= 0.6 * k.smoothing && c.smoothing <= 1.4 * k.smoothing) xs.push_back(c.smoothing), ys.push_back(100 * c.vibration);
   r.series.push_back({xs, ys, "front", 0.12, 0.47, 0.71, 1.5});
   r.markers = {k.smoothing, rec.chosen.smoothing};
   r.hline = 100 * k.vibration;
-  r.series.push_back({{k.smoothing, k.smoothing}, {0.0, 100 * k.vibration}, "Klipper's pick (line: its vibration)", 0.3, 0.3, 0.3, 1.0});
+  r.series.push_back({{k.smoothing, k.smoothing}, {0.0, 100 * k.vibration}, "Klipper's pick (dashed: its vibrations)", 0.3, 0.3, 0.3, 1.0});
   r.series.push_back({{rec.chosen.smoothing, rec.chosen.smoothing}, {0.0, 100 * rec.chosen.vibration}, "recommended", 0, 0, 0, 3.0});
   write_png(path, {p, q, r});
 }

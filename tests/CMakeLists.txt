@@ -200,7 +200,11 @@ if(INSHAPE_BUILD_CLI)
   target_compile_definitions(test_cli_identify PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_identify inshape_cli)
   # Issue 24: Klipper's files and Klipper's metric (klipper_reference.hpp reimplements its algorithm).
-  inshape_test(test_klipper_recommend)
+  # Not inshape_test(): its tests are named recommend.KlipperRecommend.* so `ctest -R recommend` runs them.
+  add_executable(test_klipper_recommend test_klipper_recommend.cpp)
+  target_link_libraries(test_klipper_recommend PRIVATE inshape::inshape GTest::gtest_main inshape_warnings)
+  target_include_directories(test_klipper_recommend PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  gtest_discover_tests(test_klipper_recommend DISCOVERY_TIMEOUT 60 TEST_PREFIX "recommend.")
   target_link_libraries(test_klipper_recommend PRIVATE inshape::identify nlohmann_json::nlohmann_json)
   target_compile_definitions(test_klipper_recommend PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_klipper_recommend inshape_cli)

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -212,6 +213,9 @@ TEST(KlipperRecommend, EveryProcessedFormatGoesStraightToRecommend) {
   ASSERT_EQ(alias.exit_code, 0) << alias.err;
   const std::string picked = nlohmann::json::parse(alias.out)["recommended"]["shaper"];
   EXPECT_TRUE(picked == "2hump_ei" || picked == "3hump_ei") << picked;
+  for (const std::string& f : files) std::remove(f.c_str());
+  std::remove(bad.c_str());
+  std::remove(neg.c_str());
 }
 
 // Raw files: both headers, the text report with the lines to paste, the plot, and the time on a
@@ -243,6 +247,8 @@ TEST(KlipperRecommend, RawSweepEndToEndUnderASecond) {
   EXPECT_EQ(j["signal"], "acceleration");
   EXPECT_EQ(j["excitation"], "sweep");
   EXPECT_NEAR(j["modes"][0]["frequency_hz"].get<double>(), 64.0, 1.5);
+  std::remove(file.c_str());  // 19 MB
+  std::remove(png.c_str());
 }
 
 // Plucks, shakes and sweeps told apart; a plucked belt read as a free decay at its tone.
@@ -317,6 +323,8 @@ TEST(KlipperRecommend, RightIntervalBesideTheRightModeAndTheDefaultSpread) {
   const inshape_test::CliRun crane = run_cli("recommend --cable-length 5 --max-overtravel 0");
   ASSERT_EQ(crane.exit_code, 0) << crane.err;
   EXPECT_TRUE(contains(crane.out, "recommend: crane, cable length 5 m, --max-overtravel 0")) << crane.out;
+  std::remove(file.c_str());
+  std::remove(f2.c_str());
 }
 
 }  // namespace
