@@ -20,6 +20,19 @@
 #include "inshape/recommend.hpp"
 #include "klipper_reference.hpp"
 
+// Sanitized builds (make sanitize: clang, ASan + UBSan) run several times slower: there the full
+// 3200 Hz sweep is shortened and its time not asserted.
+#if defined(__SANITIZE_ADDRESS__)
+#define INSHAPE_K24_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define INSHAPE_K24_SANITIZED 1
+#endif
+#endif
+#ifndef INSHAPE_K24_SANITIZED
+#define INSHAPE_K24_SANITIZED 0
+#endif
+
 namespace {
 
 using inshape_test::contains;
@@ -221,7 +234,8 @@ TEST(KlipperRecommend, EveryProcessedFormatGoesStraightToRecommend) {
 // Raw files: both headers, the text report with the lines to paste, the plot, and the time on a
 // full 3200 Hz sweep (Klipper's default 1 Hz/s, 5..133 Hz: 410 000 rows).
 TEST(KlipperRecommend, RawSweepEndToEndUnderASecond) {
-  const klipper_ref::Record r = klipper_ref::simulate(3200, 5, 133, 1.0, {{64, 0.05, 0.8}, {95, 0.04, 0.1}}, 0.3, 0.02, 150, 21);
+  const double hz_per_s = INSHAPE_K24_SANITIZED ? 4.0 : 1.0;  // Klipper's default 1 Hz/s
+  const klipper_ref::Record r = klipper_ref::simulate(3200, 5, 133, hz_per_s, {{64, 0.05, 0.8}, {95, 0.04, 0.1}}, 0.3, 0.02, 150, 21);
   const std::string file = write("raw_data_y_old.csv", klipper_ref::raw_text(r, true));
   const std::string png = temp("rec.png");
   const auto t0 = std::chrono::steady_clock::now();
@@ -229,7 +243,7 @@ TEST(KlipperRecommend, RawSweepEndToEndUnderASecond) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(run.exit_code, 0) << run.err;
   std::printf("  recommend on a 3200 Hz, 128 s sweep (%zu rows): %.3f s\n", r.t.size(), seconds);
-  EXPECT_LT(seconds, 3.0);  // 1 s on an idle machine (docs/performance.md); slack for a loaded CI
+  if (!INSHAPE_K24_SANITIZED) EXPECT_LT(seconds, 3.0);  // < 1 s on an idle machine (docs/performance.md); slack for a loaded CI
   EXPECT_TRUE(contains(run.out, "recommend: printer; Klipper raw accelerometer file")) << run.out;
   EXPECT_TRUE(contains(run.out, ", a sweep")) << run.out;
   EXPECT_TRUE(contains(run.out, "Klipper's choice: ")) << run.out;

@@ -164,7 +164,8 @@ def recommend(frequency: Optional[float] = None, *, damping: float = 0.0, uncert
     Recommendation.
 
     The band is `band`, else frequency*(1 +- uncertainty) (default 0.1), else the identification's
-    95 % CI widened to +-uncertainty. `identification` is an Identification (or its dict form).
+    95 % CI of its strongest mode widened to +-uncertainty (default 0.05, the spread a real machine's
+    mode shows; 0 for the CI alone). `identification` is an Identification (or its dict form).
     `candidates` are shaper spec strings (default: the CLI's list). Arguments that do not apply
     raise ValueError.
     """
@@ -176,7 +177,7 @@ def recommend(frequency: Optional[float] = None, *, damping: float = 0.0, uncert
         if isinstance(identification, dict):
             identification = Identification.from_dict(identification)
         b = _identify.band_from_identification(identification.to_dict(),
-                                               0.0 if uncertainty is None else float(uncertainty))
+                                               0.05 if uncertainty is None else float(uncertainty))
         f, lo, hi, z, zlo, zhi = b["frequency"], b["band_lo"], b["band_hi"], b["damping"], b["damping_lo"], b["damping_hi"]
     else:
         if frequency is None:
