@@ -88,6 +88,8 @@ void add_recommend(CLI::App& app, Emit emit) {
   cmd->callback([args, emit] {
     const int sources = !args->id.inputs.empty() + args->frequency.has_value() + args->cable_length.has_value();
     if (sources != 1) throw std::invalid_argument("recommend: give exactly one of --input FILE..., --frequency HZ, --cable-length M");
+    if (args->target == "printer" && args->id.inputs.empty())
+      throw std::invalid_argument("--target printer: needs --input (a Klipper file: raw, resonances_* or calibration_data_*)");
     RecommendOptions o;
     std::optional<Identification> id;
     std::string source;
@@ -151,7 +153,18 @@ void add_recommend(CLI::App& app, Emit emit) {
                              axes, what);
         }
         nlohmann::json j;
-        const std::string text = printer_recommendation(psd, what, id, pa, args->json ? &j : nullptr);
+        std::string text = printer_recommendation(psd, what, id, pa, args->json ? &j : nullptr);
+        std::vector<std::string> unused;
+        if (args->uncertainty) unused.push_back("--uncertainty");
+        if (args->damping_range) unused.push_back("--damping-range");
+        if (args->vtol != 0.05) unused.push_back("--vtol");
+        if (!unused.empty()) {
+          std::string names;
+          for (const std::string& u : unused) names += (names.empty() ? "" : ", ") + u;
+          const std::string note = fmt::format("{} apply to the band recommendation (--target crane), not to a printer's PSD scoring: ignored", names);
+          if (args->json) j["warnings"].push_back(note);
+          else text += "  note: " + note + "\n";
+        }
         emit({args->json ? j.dump(2) + "\n" : text});
         return;
       }
