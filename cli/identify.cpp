@@ -72,7 +72,9 @@ void IdentifyArgs::add_to(CLI::App& app, bool inputs_required) {
 
 Identification IdentifyArgs::run() const { return run(read()); }
 
-Identification IdentifyArgs::run(const std::vector<Trace>& traces) const {
+Identification IdentifyArgs::run(const std::vector<Trace>& traces) const { return identify(traces, options()); }
+
+IdentifyOptions IdentifyArgs::options() const {
   IdentifyOptions o;
   o.method = parse_identify_method(method);
   o.modes = modes;
@@ -88,7 +90,7 @@ Identification IdentifyArgs::run(const std::vector<Trace>& traces) const {
   if (start_time) o.start_time = *start_time;
   o.segment = segment;
   if (input_exponent) o.input_exponent = *input_exponent;
-  return identify(traces, o);
+  return o;
 }
 
 std::vector<KlipperPsd> IdentifyArgs::read_psd_files() const {
@@ -116,6 +118,7 @@ std::string IdentifyArgs::signal_for(const Identification& id) const {
 }
 
 std::vector<Trace> IdentifyArgs::read() const {
+  (void)options();  // the options' errors (--band) before the files are read, as before
   TraceReadOptions ro;
   ro.skip_bad_rows = skip_bad_rows;
   std::vector<Trace> traces;

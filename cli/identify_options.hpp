@@ -26,6 +26,7 @@ struct IdentifyArgs {
   Identification run() const;
   std::vector<Trace> read() const;                       // the files, columns of --axis kept
   Identification run(const std::vector<Trace>& traces) const;
+  IdentifyOptions options() const;                       // --method, --band, ... checked
   // Klipper's processed PSD files among --input (recognized by the header, not the name): all or none.
   std::vector<KlipperPsd> read_psd_files() const;
   // --signal auto: acceleration for Klipper accelerometer files, else angle.

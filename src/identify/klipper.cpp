@@ -467,7 +467,8 @@ double score_of(double smoothing, double v) { return smoothing * (std::pow(v, 1.
 
 PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions& o) {
   if (psd.frequency_hz.size() != psd.psd.size() || psd.psd.size() < 8)
-    throw std::invalid_argument(fmt::format("recommend: the PSD has {} bins, at least 8 are needed", psd.psd.size()));
+    throw std::invalid_argument(fmt::format("recommend: the PSD has {} bins up to 200 Hz, at least 8 are needed (a record sampled "
+                                            "at >= 400 Hz, as Klipper's accelerometers are)", psd.psd.size()));
   if (!(*std::max_element(psd.psd.begin(), psd.psd.end()) > 0))
     throw std::invalid_argument("recommend: the PSD is zero above 5 Hz: nothing to shape");
   if (o.shapers.empty()) throw std::invalid_argument("--candidates: the list is empty");
