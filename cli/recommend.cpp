@@ -244,7 +244,11 @@ void add_recommend(CLI::App& app, Emit emit) {
       std::vector<PlotPanel> panels{p};
       if (id) {
         std::vector<PlotPanel> more = identification_panels(*id, args->id.signal_for(*id));
-        panels.insert(panels.begin(), more.begin(), more.begin() + 1);
+        // The panel of the axis the band was built on (the strongest mode's), above its V(f).
+        std::size_t at = 0;
+        for (std::size_t i = 0; i < id->curves.size() && i < more.size(); ++i)
+          if (id->curves[i].axis == o.mode_axis) at = i;
+        if (!more.empty()) panels.insert(panels.begin(), more[at]);
       }
       write_png(args->plot, panels);
     }
