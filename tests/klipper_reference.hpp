@@ -101,8 +101,10 @@ struct Result {
   double freq = 0, vibrs = 0, smoothing = 0, score = 0;
 };
 
-// fit_shaper (no max_smoothing): test_freqs = arange(min_freq, 150, 0.2), from the top down.
-inline Result fit_shaper(const std::string& name, const std::vector<double>& f, const std::vector<double>& psd) {
+// fit_shaper: test_freqs = arange(min_freq, 150, 0.2), from the top down; with max_smoothing > 0
+// it returns the best so far at the first frequency that smooths more.
+inline Result fit_shaper(const std::string& name, const std::vector<double>& f, const std::vector<double>& psd,
+                         double max_smoothing = 0) {
   std::vector<double> test;
   for (int i = 0;; ++i) {
     const double x = min_freq(name) + 0.2 * i;
@@ -115,6 +117,7 @@ inline Result fit_shaper(const std::string& name, const std::vector<double>& f, 
   for (auto it = test.rbegin(); it != test.rend(); ++it) {
     const Shaper s = shaper(name, *it, 0.1);  // DEFAULT_DAMPING_RATIO
     Result r{name, *it, vibrations(s, f, psd), smoothing(s), 0};
+    if (max_smoothing > 0 && r.smoothing > max_smoothing && have) return best;
     r.score = r.smoothing * (std::pow(r.vibrs, 1.5) + r.vibrs * 0.2 + 0.01);
     results.push_back(r);
     if (!have || best.vibrs > r.vibrs) best = r, have = true;
@@ -126,11 +129,11 @@ inline Result fit_shaper(const std::string& name, const std::vector<double>& f, 
 }
 
 // find_best_shaper over AUTOTUNE_SHAPERS.
-inline Result find_best_shaper(const std::vector<double>& f, const std::vector<double>& psd) {
+inline Result find_best_shaper(const std::vector<double>& f, const std::vector<double>& psd, double max_smoothing = 0) {
   Result best;
   bool have = false;
   for (const char* n : {"zv", "mzv", "ei", "2hump_ei", "3hump_ei"}) {
-    const Result s = fit_shaper(n, f, psd);
+    const Result s = fit_shaper(n, f, psd, max_smoothing);
     if (!have || s.score * 1.2 < best.score || (s.score * 1.05 < best.score && s.smoothing * 1.1 < best.smoothing)) best = s, have = true;
   }
   return best;

@@ -147,6 +147,23 @@ TEST(KlipperRecommend, MetricsMatchTheReferenceDefinitions) {
         EXPECT_LE(klipper_ref::smoothing(rs, a), 0.12);
         EXPECT_GT(klipper_ref::smoothing(rs, a + 1e-6 * a + 1e-7), 0.12 - 1e-9);
       }
+  // Klipper's --max_smoothing: its pick as the reference makes it, and the recommendation within it.
+  for (double ms : {0.0, 0.08, 0.05}) {
+    SCOPED_TRACE(ms);
+    const klipper_ref::Result kp = klipper_ref::find_best_shaper(f, p, ms);
+    inshape::PsdRecommendOptions o;
+    o.max_smoothing = ms;
+    const inshape::PsdRecommendation rec = inshape::recommend_psd(sp, o);
+    EXPECT_EQ(rec.klipper_pick.shaper, kp.name);
+    EXPECT_NEAR(rec.klipper_pick.frequency_hz, kp.freq, 1e-6);
+    EXPECT_NEAR(rec.klipper_pick.vibration, kp.vibrs, 1e-9);
+    const klipper_ref::Shaper s = klipper_ref::shaper(rec.chosen.shaper, rec.chosen.frequency_hz, rec.chosen.damping_ratio);
+    EXPECT_LE(klipper_ref::vibrations(s, f, p), kp.vibrs + 1e-12);
+    EXPECT_LE(klipper_ref::smoothing(s), kp.smoothing + 1e-12);
+    if (ms > 0) {
+      EXPECT_LE(klipper_ref::smoothing(s), ms);
+    }
+  }
   EXPECT_EQ(inshape::klipper_shaper_name("ei2"), "2hump_ei");
   EXPECT_EQ(inshape::klipper_shaper_name("EI3"), "3hump_ei");
   EXPECT_EQ(inshape::klipper_shaper_name("si"), "");
@@ -243,7 +260,9 @@ TEST(KlipperRecommend, RawSweepEndToEndUnderASecond) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(run.exit_code, 0) << run.err;
   std::printf("  recommend on a 3200 Hz, 128 s sweep (%zu rows): %.3f s\n", r.t.size(), seconds);
-  if (!INSHAPE_K24_SANITIZED) EXPECT_LT(seconds, 3.0);  // < 1 s on an idle machine (docs/performance.md); slack for a loaded CI
+  if (!INSHAPE_K24_SANITIZED) {
+    EXPECT_LT(seconds, 3.0);  // < 1 s on an idle machine (docs/performance.md); slack for a loaded CI
+  }
   EXPECT_TRUE(contains(run.out, "recommend: printer; Klipper raw accelerometer file")) << run.out;
   EXPECT_TRUE(contains(run.out, ", a sweep")) << run.out;
   EXPECT_TRUE(contains(run.out, "Klipper's choice: ")) << run.out;

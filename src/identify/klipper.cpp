@@ -522,18 +522,21 @@ PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions&
     for (const std::string& n : ordered) {
       std::vector<PsdCandidate> results;
       PsdCandidate best;
-      bool have = false;
+      bool have = false, stopped = false;
       const double f0 = min_freq(n);
       const auto count = static_cast<long>(std::ceil((o.max_shaper_frequency_hz - f0) / 0.2 - 1e-9));  // np.arange
       for (long i = count - 1; i >= 0; --i) {
         const double f = f0 + 0.2 * static_cast<double>(i);
         PsdCandidate c = evaluate(n, f, 0.1);
-        if (o.max_smoothing > 0 && c.smoothing > o.max_smoothing && have) break;
+        if (o.max_smoothing > 0 && c.smoothing > o.max_smoothing && have) {
+          stopped = true;  // fit_shaper returns best_res here, without the lower-score selection
+          break;
+        }
         results.push_back(c);
         if (!have || best.vibration > c.vibration) best = c, have = true;
       }
       PsdCandidate selected = best;
-      for (auto it = results.rbegin(); it != results.rend(); ++it)
+      for (auto it = results.rbegin(); it != results.rend() && !stopped; ++it)
         if (it->vibration < best.vibration * 1.1 && it->score < selected.score) selected = *it;
       rec.klipper_per_shaper.push_back(selected);
     }
@@ -570,7 +573,8 @@ PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions&
     }
     for (const PsdCandidate& seed : seeds) {
       const double lo = std::max(min_freq(seed.shaper), seed.frequency_hz - o.refine_hz);
-      for (double f = std::round(lo * 10) / 10; f <= seed.frequency_hz + o.refine_hz + 1e-9; f += 0.1)
+      const double hi = std::min(o.max_shaper_frequency_hz, seed.frequency_hz + o.refine_hz);
+      for (double f = std::round(lo * 10) / 10; f <= hi + 1e-9; f += 0.1)
         for (int j = 0; j <= 30; ++j) {
           const double z = 0.05 + 0.005 * j;
           all.push_back(evaluate(seed.shaper, std::round(f * 10) / 10, z));
