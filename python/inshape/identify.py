@@ -164,7 +164,8 @@ def recommend(frequency: Optional[float] = None, *, damping: float = 0.0, uncert
     Recommendation.
 
     The band is `band`, else frequency*(1 +- uncertainty) (default 0.1), else the identification's
-    95 % CI widened to +-uncertainty. `identification` is an Identification (or its dict form).
+    95 % CI of its strongest mode widened to +-uncertainty (default 0.05, the spread a real machine's
+    mode shows; 0 for the CI alone). `identification` is an Identification (or its dict form).
     `candidates` are shaper spec strings (default: the CLI's list). Arguments that do not apply
     raise ValueError.
     """
@@ -176,7 +177,7 @@ def recommend(frequency: Optional[float] = None, *, damping: float = 0.0, uncert
         if isinstance(identification, dict):
             identification = Identification.from_dict(identification)
         b = _identify.band_from_identification(identification.to_dict(),
-                                               0.0 if uncertainty is None else float(uncertainty))
+                                               0.05 if uncertainty is None else float(uncertainty))
         f, lo, hi, z, zlo, zhi = b["frequency"], b["band_lo"], b["band_hi"], b["damping"], b["damping_lo"], b["damping_hi"]
     else:
         if frequency is None:
@@ -197,3 +198,21 @@ def recommend(frequency: Optional[float] = None, *, damping: float = 0.0, uncert
     cands = [Candidate(**c) for c in d["candidates"]]
     return Recommendation(d["recommended"], d["line"], tuple(d["band_hz"]), tuple(d["damping_range"]), float(d["vtol"]),
                           cands)
+
+
+def read_klipper_psd(path: str) -> dict:
+    """Klipper's processed PSD file (resonances_*.csv, calibration_data_*.csv, with or without the
+    shaper columns) as {"format", "normalized", "freq", "psd_x", "psd_y", "psd_z", "psd_xyz",
+    "shapers": [(name, freq, response), ...]}; errors name the format and the line."""
+    return _identify.read_klipper_psd(path)
+
+
+def recommend_psd(freq, psd, *, normalized: bool = False, shapers: Sequence[str] = (),
+                  design_dampings: Sequence[float] = (), max_smoothing: float = 0.0, scv: float = 5.0) -> dict:
+    """A printer's shaper scored over a measured PSD with Klipper's metric (shaper_calibrate.py's
+    remaining vibrations, smoothing, max_accel; docs/identify.md): {"recommended", "klipper_pick",
+    "dominates_klipper", "shapers", "pareto_front", "freq", "psd", "response", "warnings"}.
+    `normalized`: the PSD is already divided by f + 0.1 (SHAPER_CALIBRATE's calibration_data files).
+    `shapers`: Klipper names or the aliases ei2 / ei3 (default zv, mzv, zvd, ei, 2hump_ei, 3hump_ei)."""
+    return _identify.recommend_psd(np.asarray(freq, dtype=float), np.asarray(psd, dtype=float), bool(normalized),
+                                   list(shapers), [float(z) for z in design_dampings], float(max_smoothing), float(scv))
