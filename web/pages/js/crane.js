@@ -6,10 +6,10 @@
 'use strict';
 
 (async () => {
-  const {number, errorText, el} = Inshape;
+  const {number, errorText, el, fixed, normalizeSpec} = Inshape;
   let M;
   try {
-    M = await Inshape.load();
+    M = await Inshape.load(Inshape.showProgress);
   } catch (e) {
     Inshape.fatal(e);
     return;
@@ -24,11 +24,18 @@
   const SETTLE_HOLD = 2.0;          // the payload stays in the band this long with the trolley at rest [s]
   const PRESETS = {
     'unshaped': ['unshaped', ''], 'zv/zv': ['zv', 'zv'], 'zv/zv-zo': ['zv', 'zv-zo'],
-    'ei/si-zo': ['ei', 'si-zo'],
+    // SI-ZO needs its insensitivity: 0.4 is EI's own (V <= 5 % over +-20 %, seed Section IV-B).
+    'ei/si-zo': ['ei', 'si-zo:insensitivity=0.4'],
   };
+  // The settings the URL carries (crane.html?preset=zv/zv-zo&cable=5...): preset, or accel/decel
+  // for "any spec"; the page rewrites them after every new run so a link reproduces it.
+  const URL_FIELDS = [['cable', 'cable'], ['zeta', 'zeta'], ['vmax', 'vmax'], ['ramp', 'ramp'], ['target', 'target'],
+                      ['tol', 'tol']];
 
   // ---- inputs ----
   const keys = {left: false, right: false, up: false, down: false};
+  const touch = {left: new Set(), right: new Set(), up: new Set(), down: new Set()};  // pointer ids held
+  const held = k => keys[k] || touch[k].size > 0;
   let stopLatch = false, estopLatch = false;
   let params = null;     // validated settings of the current run
   let sim = null;        // the running simulation
@@ -36,16 +43,32 @@
   const results = [];
   let lastError = '';
 
-  for (const [k, id] of [['preset', 'preset'], ['cable', 'cable'], ['zeta', 'zeta'], ['vmax', 'vmax'],
-                         ['ramp', 'ramp'], ['target', 'target'], ['tol', 'tol'], ['accel', 'accel-spec'],
-                         ['decel', 'decel-spec']]) {
+  let presetError = '';
+  for (const [k, id] of [...URL_FIELDS, ['accel', 'accel-spec'], ['decel', 'decel-spec']]) {
     if (query.has(k)) $(id).value = query.get(k);
+  }
+  if (query.has('accel') || query.has('decel')) $('preset').value = 'custom';
+  if (query.has('preset')) {
+    const want = query.get('preset').trim().toLowerCase();
+    if (PRESETS[want] || want === 'custom') $('preset').value = want;
+    else presetError = `preset: unknown "${query.get('preset')}" (one of ${Object.keys(PRESETS).join(', ')}, custom)`;
   }
   function syncPreset() {
     const p = PRESETS[$('preset').value];
     if (p) { $('accel-spec').value = p[0]; $('decel-spec').value = p[1]; }
   }
-  if (!query.has('accel') && !query.has('decel')) syncPreset();
+  if ($('preset').value !== 'custom') syncPreset();
+
+  function writeUrl() {
+    const q = new URLSearchParams(location.search);
+    q.set('preset', $('preset').value);
+    for (const [k, id] of URL_FIELDS) q.set(k, $(id).value.trim());
+    if ($('preset').value === 'custom') {
+      q.set('accel', $('accel-spec').value.trim()); q.set('decel', $('decel-spec').value.trim());
+    } else { q.delete('accel'); q.delete('decel'); }
+    const url = location.pathname + '?' + q.toString() + location.hash;
+    if (url !== location.pathname + location.search + location.hash) history.replaceState(null, '', url);
+  }
 
   function readParams() {
     const checks = {
@@ -59,8 +82,8 @@
     const bad = Object.values(checks).find(c => c.error);
     if (bad) return {error: bad.error};
     const p = Object.fromEntries(Object.entries(checks).map(([k, c]) => [k, c.value]));
-    p.accel = $('accel-spec').value.trim();
-    p.decel = $('decel-spec').value.trim();
+    p.accel = normalizeSpec($('accel-spec').value);
+    p.decel = normalizeSpec($('decel-spec').value);
     if (p.accel === '') return {error: 'accel spec: enter a shaper spec, e.g. zv (unshaped: "unshaped")'};
     p.preset = $('preset').value;
     return p;
@@ -76,6 +99,13 @@
   function durationAt(spec, L, zeta) {
     return spec ? M.design(spec, mode(L, zeta)).duration : 0;
   }
+  // How long a change stays in flight in a filter tuned at L: its longest shaper.
+  function filterDelay(accel, decel, L, zeta) {
+    return Math.max(durationAt(accel, L, zeta), durationAt(decel, L, zeta));
+  }
+  function maxDuration(accel, decel, zeta) {
+    return filterDelay(accel, decel, CABLE_MAX, zeta) * 1.05 + 10 * TS;
+  }
 
   function freeSim() {
     if (!sim) return;
@@ -83,17 +113,32 @@
     sim = null;
   }
 
+  // A rejected setting ends the run: the old shapers never keep running under a menu that names
+  // others. The scene and the status line say why; a valid setting (or "new run") starts again.
+  function stopRun(message, box) {
+    freeSim();
+    params = null;
+    lastError = message;
+    stoppedBy = message;
+    box.textContent = message;
+    for (const k in keys) keys[k] = false;
+    for (const k in touch) touch[k].clear();
+    for (const b of document.querySelectorAll('#touch-pad button')) b.classList.remove('on');
+    return false;
+  }
+  let stoppedBy = '';
+
   // A new run: both cranes at rest at x = 0 with the current settings.
   function newRun() {
-    const p = readParams();
-    const msgBox = p.error && /spec/.test(p.error) ? $('shaping-msg') : $('crane-msg');
+    writeUrl();
+    const p = presetError ? {error: presetError} : readParams();
+    const msgBox = p.error && /spec|preset/.test(p.error) ? $('shaping-msg') : $('crane-msg');
     $('shaping-msg').textContent = ''; $('crane-msg').textContent = '';
-    if (p.error) { msgBox.textContent = p.error; lastError = p.error; return false; }
+    if (p.error) return stopRun(p.error, msgBox);
     let f = null, g = null, c = null, cg = null;
     try {
-      const cap = Math.max(durationAt(p.accel, CABLE_MAX, p.zeta), durationAt(p.decel, CABLE_MAX, p.zeta));
       const cfg = filterConfig(p.accel, p.decel, p.cable, p.zeta);
-      cfg.max_shaper_duration_s = cap * 1.05 + 10 * TS;
+      cfg.max_shaper_duration_s = maxDuration(p.accel, p.decel, p.zeta);
       f = new M.OperatorFilter(cfg);
       g = new M.OperatorFilter(filterConfig('unshaped', '', p.cable, p.zeta));
       const crane = {cable_length_m: p.cable, damping: p.zeta, min_cable_length_m: CABLE_MIN, max_cable_length_m: CABLE_MAX};
@@ -101,15 +146,15 @@
       cg = new M.Crane(crane);
     } catch (e) {
       for (const o of [f, g, c, cg]) if (o) o.delete();
-      lastError = errorText(e);
-      $('shaping-msg').textContent = lastError;
-      return false;
+      return stopRun(errorText(e), $('shaping-msg'));
     }
     freeSim();
     lastError = '';
+    stoppedBy = '';
     params = p;
     const s0 = {t: 0, trolley_x: 0, trolley_v: 0, payload_x: 0, payload_y: -p.cable, angle: 0, cable_length_m: p.cable};
     sim = {f, g, c, cg, t: 0, u: 0, raw: 0, L: p.cable, tunedL: p.cable, hoistRate: 0, lastRetune: -1, retunePending: false,
+           uChangedAt: -Infinity, inFlight: filterDelay(p.accel, p.decel, p.cable, p.zeta), rebuilt: 0,
            out: {velocity: 0, position: 0, predicted_stop: 0, status: 'ok'}, gout: {velocity: 0, position: 0, predicted_stop: 0},
            cs: {...s0}, gs: {...s0}, off: 0, goff: 0, pred: 0, gpred: 0, stopRef: null, wasMoving: false,
            rest: {since: 0, residual_sway: 0}, grest: {since: 0, residual_sway: 0}, estop: false,
@@ -131,7 +176,7 @@
   let pad = null;
   function rawCommand() {
     if (estopLatch || stopLatch) return 0;
-    let dir = (keys.right ? 1 : 0) - (keys.left ? 1 : 0);
+    let dir = (held('right') ? 1 : 0) - (held('left') ? 1 : 0);
     if (dir === 0 && pad && pad.x !== 0) dir = pad.x;
     return dir * params.vmax;
   }
@@ -155,6 +200,7 @@
     if (pad && pad.stop) stopLatch = true;
     if (pad && pad.estop && !estopLatch) doEstop();
     s.raw = rawCommand();
+    const uBefore = s.u;
     // The drive's ramp (finite acceleration), seed Section III.
     if (params.ramp <= 0) s.u = s.raw;
     else {
@@ -162,9 +208,10 @@
       s.u += Math.max(-du, Math.min(du, s.raw - s.u));
       if (Math.abs(s.u - s.raw) < 1e-12) s.u = s.raw;
     }
+    if (s.u !== uBefore) s.uChangedAt = s.t;
     // Hoisting: the cable winds at a constant rate (the model's 2 L' th' term), the filter is
     // retuned for the new length every RETUNE_EVERY and when the hoist stops (bumpless).
-    let rate = (keys.down ? HOIST_RATE : 0) - (keys.up ? HOIST_RATE : 0) + (pad ? HOIST_RATE * pad.y : 0);
+    let rate = (held('down') ? HOIST_RATE : 0) - (held('up') ? HOIST_RATE : 0) + (pad ? HOIST_RATE * pad.y : 0);
     if ((rate > 0 && s.L >= CABLE_MAX) || (rate < 0 && s.L <= CABLE_MIN)) rate = 0;
     if (rate !== s.hoistRate) {
       setHoist(s, rate);
@@ -226,11 +273,38 @@
     }
   }
 
+  // At rest nothing is in flight (the command has not changed for longer than the longest shaper
+  // the filter has held): a new filter for the new length is exact and takes effect at once, where
+  // retune() would hold it behind the previous switch for a shaper's duration (issue 25: driving in
+  // that window left 28 mm of sway).
+  function atRest(s) {
+    return !s.estop && s.u === 0 && s.out.velocity === 0 && s.t - s.uChangedAt > s.inFlight + 2 * TS;
+  }
   function retune() {
     const s = sim;
     s.retunePending = false;
     s.lastRetune = s.t;
+    if (atRest(s)) {
+      try {
+        const cfg = filterConfig(params.accel, params.decel, s.L, params.zeta);
+        cfg.max_shaper_duration_s = maxDuration(params.accel, params.decel, params.zeta);
+        const f = new M.OperatorFilter(cfg);
+        s.f.delete();
+        s.f = f;
+        s.out = {velocity: 0, position: 0, predicted_stop: 0, status: 'ok'};
+        s.inFlight = filterDelay(params.accel, params.decel, s.L, params.zeta);
+        s.tunedL = s.L;
+        s.rebuilt++;
+        s.run.retuned = true;
+        $('shaping-msg').textContent = '';
+      } catch (e) {
+        lastError = 'retune at L = ' + s.L.toFixed(2) + ' m: ' + errorText(e);
+        $('shaping-msg').textContent = lastError;
+      }
+      return;
+    }
     try {
+      s.inFlight = Math.max(s.inFlight, filterDelay(params.accel, params.decel, s.L, params.zeta));
       const cfg = {accel_spec: params.accel, mode: mode(s.L, params.zeta)};
       if (params.decel) cfg.decel_spec = params.decel;
       const r = s.f.retune(cfg);
@@ -299,8 +373,7 @@
     if (KEYMAP[e.key]) {
       e.preventDefault();
       if (!keys[KEYMAP[e.key]] && (e.key === 'ArrowLeft' || e.key === 'ArrowRight')) {
-        stopLatch = false;                      // a new press after Space drives again
-        if (estopLatch && sim && sim.rest.since != null) recoverFromEstop();
+        startDriving();                         // a new press after Space drives again
       }
       keys[KEYMAP[e.key]] = true;
     } else if (e.key === ' ' || e.code === 'Space') {
@@ -316,13 +389,41 @@
   });
   window.addEventListener('blur', () => { for (const k in keys) keys[k] = false; });
 
+  // Touch (and mouse, pen): hold-to-drive buttons on pointer events. Each pointer holds its own
+  // button (captured until it lifts), so one finger drives while another hoists.
+  function startDriving() {
+    stopLatch = false;
+    if (estopLatch && sim && sim.rest.since != null) recoverFromEstop();
+  }
+  function release(e) {
+    const b = e.currentTarget, k = b.dataset.control;
+    if (!touch[k] || !touch[k].delete(e.pointerId)) return;
+    if (touch[k].size === 0) b.classList.remove('on');
+  }
+  for (const b of document.querySelectorAll('#touch-pad button')) {
+    const k = b.dataset.control;
+    b.addEventListener('contextmenu', e => e.preventDefault());  // a long press is a hold, not a menu
+    b.addEventListener('pointerdown', e => {
+      e.preventDefault();
+      if (k === 'stop') { stopLatch = true; return; }
+      if (k === 'estop') { doEstop(); return; }
+      try { b.setPointerCapture(e.pointerId); } catch (err) { /* synthetic pointer */ }
+      if ((k === 'left' || k === 'right') && !held(k)) startDriving();
+      touch[k].add(e.pointerId);
+      b.classList.add('on');
+    });
+    if (touch[k]) for (const ev of ['pointerup', 'pointercancel', 'lostpointercapture']) b.addEventListener(ev, release);
+    b.addEventListener('click', e => e.preventDefault());
+  }
+
   // After an E-stop at rest: a fresh filter (the E-stop filter has no shaped deceleration), same crane.
   function recoverFromEstop() {
     try {
       const cfg = filterConfig(params.accel, params.decel, sim.L, params.zeta);
-      cfg.max_shaper_duration_s = Math.max(durationAt(params.accel, CABLE_MAX, params.zeta),
-                                           durationAt(params.decel, CABLE_MAX, params.zeta)) * 1.05 + 10 * TS;
+      cfg.max_shaper_duration_s = maxDuration(params.accel, params.decel, params.zeta);
       const f = new M.OperatorFilter(cfg);
+      sim.inFlight = filterDelay(params.accel, params.decel, sim.L, params.zeta);
+      sim.tunedL = sim.L;
       sim.f.delete();
       sim.f = f;
       sim.out = {velocity: 0, position: 0, predicted_stop: 0, status: 'ok'};
@@ -343,7 +444,9 @@
     // Enter commits the field (its change event starts the new run) and hands the keys back to the crane.
     $(id).addEventListener('keydown', e => { if (e.key === 'Enter') { e.target.blur(); $('scene').focus(); } });
   }
-  $('new-run').addEventListener('click', () => { newRun(); $('new-run').blur(); $('scene').focus(); });
+  $('new-run').addEventListener('click', () => { presetError = ''; newRun(); $('new-run').blur(); $('scene').focus(); });
+  $('preset').addEventListener('change', () => { presetError = ''; }, true);
+  const copyLink = Inshape.wireCopyLink($('copy-link'), $('copy-msg'), () => { writeUrl(); return location.href; });
 
   // ---- drawing ----
   const canvas = $('scene');
@@ -408,32 +511,76 @@
       ctx.font = '11px sans-serif'; ctx.fillText(label, px(x), railY - 14 - 1.6 * size);
     };
     markerX = sim.pred;
-    tri(sim.gpred, '#8a96a3', '', 6);
+    // Where each trolley was when the operator let go: overtravel is measured from there.
+    if (sim.stopRef) {
+      const tick = (x, color, label, up) => {
+        ctx.fillStyle = color;
+        ctx.fillRect(px(x) - 1, railY - 8, 2, 26);
+        ctx.font = '10px sans-serif';
+        ctx.fillText(label, px(x), railY + 30 + (up ? 0 : 11));
+      };
+      tick(sim.stopRef.ghost_x, '#8a96a3', 'ghost release', false);
+      tick(sim.stopRef.x, '#1f6fd1', 'release', true);
+    }
+    tri(sim.gpred, '#8a96a3', 'unshaped', 6);
     tri(sim.pred, '#1f6fd1', 'stop', 8);
   }
 
-  function readouts() {
-    if (!sim) return;
+  const esc = t => String(t).replace(/&/g, '&amp;').replace(/</g, '&lt;');
+  // What the crane is doing now, for the status line (and the test hook).
+  function phase() {
     const s = sim;
-    $('r-speed').textContent = s.cs.trolley_v.toFixed(3);
+    if (!s) return 'stopped';
+    if (s.run.done) return 'settled';
+    if (s.estop && Math.abs(s.cs.trolley_v) > 1e-6) return 'estop';
+    if (s.raw !== 0) return 'driving';
+    if (Math.abs(s.cs.trolley_v) > 1e-6 || s.u !== 0) return 'stopping';
+    if (s.run.t0 == null) return 'ready';
+    if (s.run.inBandSince != null) return 'in_band';
+    return 'at_rest';
+  }
+  function readouts() {
+    const s = sim;
+    if (!s) {
+      $('task-line').innerHTML = `<b>Stopped:</b> <span style="color:#b3261e">${esc(stoppedBy || lastError || 'no run')}</span>` +
+        ' — no crane runs with this setting; correct it (or pick a preset) to start a new run.';
+      $('r-status').textContent = 'stopped';
+      return;
+    }
+    $('r-speed').textContent = fixed(s.cs.trolley_v, 3);
     const sw = sway(s.cs);
-    $('r-sway').textContent = `${(s.cs.angle * 180 / Math.PI).toFixed(2)} (${(100 * sw).toFixed(1)})`;
-    const over = 100 * overtravelVsUnshaped();
-    $('r-over').textContent = (Math.abs(over) < 0.05 ? 0 : over).toFixed(1);  // no "-0.0"
-    $('r-cable').textContent = s.L.toFixed(2);
-    $('r-stop').textContent = `${s.pred.toFixed(3)} (${s.gpred.toFixed(3)})`;
-    $('r-target').textContent = (s.cs.payload_x - params.target).toFixed(3);
+    $('r-sway').textContent = `${fixed(s.cs.angle * 180 / Math.PI, 2)} (${fixed(100 * sw, 1)})`;
+    $('r-over').textContent = fixed(100 * overtravelVsUnshaped(), 1);
+    $('r-cable').textContent = fixed(s.L, 2);
+    $('r-stop').textContent = `${fixed(s.pred, 3)} (${fixed(s.gpred, 3)})`;
+    $('r-target').textContent = fixed(s.cs.payload_x - params.target, 3);
     const r = s.run;
-    $('r-time').textContent = r.t0 == null ? '0.0' : ((r.done ? r.settle_time : s.t - r.t0)).toFixed(1);
+    $('r-time').textContent = r.t0 == null ? '0.0' : fixed(r.done ? r.settle_time : s.t - r.t0, 1);
     const st = String(s.out.status || 'ok');
     $('r-status').textContent = s.estop ? 'E-STOP' + (st !== 'estop' && st !== 'ok' ? ' ' + st : '') : st;
-    let line;
-    if (r.done) line = `<b>Run ${r.n} settled</b> in ${r.settle_time.toFixed(2)} s — press N for a new run (change the shaping first to compare).`;
-    else if (r.t0 == null) line = `<b>Task:</b> bring the payload over the target at ${params.target} m (±${params.tol} m) and let it settle for ${SETTLE_HOLD} s. Hold → to drive.`;
-    else if (r.inBandSince != null) line = 'In the band — hold still…';
-    else line = 'Driving…';
-    if (lastError) line += ` <span style="color:#b3261e">${lastError.replace(/</g, '&lt;')}</span>`;
-    $('task-line').innerHTML = line;
+    const ph = phase();
+    const toGo = fixed(Math.abs(s.pred - s.cs.trolley_x), 3);
+    const off = fixed(s.cs.payload_x - params.target, 2);
+    const line = {
+      settled: `<b>Run ${r.n} settled</b> in ${fixed(r.settle_time, 2)} s — press N (or new run) for another run (change the shaping first to compare).`,
+      ready: `<b>Task:</b> bring the payload over the target at ${params.target} m (±${params.tol} m) and let it settle for ${SETTLE_HOLD} s. Hold → (or ▶) to drive.`,
+      driving: `<b>Driving…</b> let go when the stop triangle is on the target.`,
+      estop: '<b>E-stop:</b> braking without shaping.',
+      stopping: `<b>Stopping…</b> the shaped deceleration runs on, ${toGo} m to go.`,
+      in_band: '<b>In the band</b> — holding still…',
+      at_rest: `<b>At rest</b>, the payload ${off} m from the target — drive again.`,
+    }[ph];
+    let html = line;
+    if (sim.stopRef && ph !== 'driving') {
+      const ref = sim.stopRef;
+      $('release-line').textContent =
+        `Released at ${fixed(ref.x, 3)} m (ghost ${fixed(ref.ghost_x, 3)} m): the shaped trolley stops at ${fixed(s.pred, 3)} m, ` +
+        `${fixed(s.pred - ref.x, 3)} m after its release; the unshaped ghost at ${fixed(s.gpred, 3)} m, ` +
+        `${fixed(s.gpred - ref.ghost_x, 3)} m after its own. Overtravel beyond the unshaped stop: ${fixed(100 * overtravelVsUnshaped(), 1)} cm ` +
+        `(the ${fixed(ref.ghost_x - ref.x, 3)} m between them is the ghost's lead at release).`;
+    }
+    if (lastError) html += ` <span style="color:#b3261e">${esc(lastError)}</span>`;
+    $('task-line').innerHTML = html;
   }
 
   // If the operator lets go now (or since the stop was commanded): how much farther the shaped crane
@@ -469,7 +616,9 @@
       const s = sim;
       return JSON.parse(JSON.stringify({
         page: 'crane', version: M.version, clock: MANUAL ? 'manual' : 'real', ts: TS, error: lastError || null,
-        params, keys: {...keys}, stop_latch: stopLatch, estop_latch: estopLatch,
+        running: !!s, stopped_by: stoppedBy || null, phase: phase(), preset: $('preset').value, url: location.href,
+        params, keys: {...keys}, touch: Object.fromEntries(Object.entries(touch).map(([k, v]) => [k, v.size])),
+        stop_latch: stopLatch, estop_latch: estopLatch, filter_rebuilt_at_rest: s ? s.rebuilt : 0, load: Inshape.loadStats,
         design: params ? {accel_spec: params.accel, decel_spec: params.decel || null, mode: mode(s ? s.tunedL : params.cable, params.zeta)} : null,
         crane: s ? {t: s.t, command: s.raw, ramped_command: s.u, filter: s.out, ...snapshot(s.cs), predicted_stop: s.pred,
                     marker_x: markerX, rest: s.rest, stop_ref: s.stopRef, overtravel_vs_unshaped: overtravelVsUnshaped()} : null,
@@ -478,6 +627,7 @@
       }));
     },
     // Manual clock (?clock=manual): run the fixed-step simulation for `seconds` now.
+    copyLink: () => copyLink(),
     advance(seconds) {
       if (!sim) return false;
       const n = Math.round(seconds / TS);

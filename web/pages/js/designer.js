@@ -1,15 +1,16 @@
 // Page 1: the shaper designer (issue 15). Every number comes from the inshape library compiled to
 // WebAssembly (inshape.js, the API in web/inshape.d.ts); this file only wires inputs, plots and
-// exports. Closed-form families are recomputed on every animation frame while a slider moves;
-// numerical designs (kind "design": zv-zo, si-zo, ro, si, ...) are debounced and show a spinner and
-// their solve time.
+// exports. Every input is solved at once (no debounce): the events of one task are coalesced into
+// one update, run right after the task, so a result is never older than the inputs it shows (a
+// stale one is never drawn); numerical designs (kind "design": zv-zo, si-zo, ro, si, ...) show
+// their solve time. inshapeApp.latency() reports input-to-page times (issue 25).
 'use strict';
 
 (async () => {
-  const {COLORS, number, errorText, el, fmt, download} = Inshape;
+  const {COLORS, number, errorText, el, fmt, fixed, download, normalizeSpec} = Inshape;
   let M;
   try {
-    M = await Inshape.load();
+    M = await Inshape.load(Inshape.showProgress);
   } catch (e) {
     Inshape.fatal(e);
     return;
@@ -35,7 +36,6 @@
   const byName = new Map(vocab.map(v => [v.name, v]));
 
   const MAX_SHAPERS = 4;
-  const DEBOUNCE_MS = 150;
   const MODE_UI = {
     frequency: {label: 'frequency [Hz]', min: 0.05, max: 3, step: 0.001, def: '0.5', name: 'frequency', unit: 'Hz'},
     period: {label: 'period [s]', min: 0.3, max: 20, step: 0.01, def: '2', name: 'period', unit: 's'},
@@ -48,7 +48,6 @@
   const state = {...DEFAULTS, shapers: DEFAULTS.shapers.slice()};
   const rows = [];            // per shaper: {spec, result, error, pending, last, wallMs}
   const cache = new Map();    // spec|mode -> {result} | {error}
-  let solveTimer = null;
   let frameQueued = false;
   let renderCount = 0;
 
@@ -56,7 +55,7 @@
 
   // ---- spec strings: NAME[:key=value,...] ----
   function parseSpec(spec) {
-    const s = spec.trim();
+    const s = normalizeSpec(spec);
     const colon = s.indexOf(':');
     const name = colon < 0 ? s : s.slice(0, colon);
     const values = {};
@@ -98,6 +97,7 @@
   const modeKey = m => JSON.stringify(m.mode);
 
   function design(spec, m) {
+    spec = normalizeSpec(spec);
     const key = spec + '|' + modeKey(m);
     if (cache.has(key)) return cache.get(key);
     let entry;
@@ -107,7 +107,7 @@
         throw new Error(`"${spec}": shaper files (@FILE) cannot be read in the browser; type NAME[:key=value,...]`);
       }
       if (spec.trim() === '') throw new Error('empty spec: choose a shaper or type NAME[:key=value,...]');
-      entry = {result: M.design(spec.trim(), m.mode)};
+      entry = {result: M.design(spec, m.mode)};
     } catch (e) {
       entry = {error: errorText(e)};
     }
@@ -122,8 +122,8 @@
   };
 
   // ---- shaper rows (UI) ----
-  function shaperOptions(selected) {
-    const sel = el('select', {'aria-label': 'shaper'});
+  function shaperOptions(selected, index) {
+    const sel = el('select', {'aria-label': `shaper ${index + 1}: name`});
     for (const [kind, label] of [['family', 'closed-form families'], ['design', 'numerical designs (solved, certified)']]) {
       const g = el('optgroup', {label});
       for (const v of vocab.filter(v => v.kind === kind)) {
@@ -144,14 +144,15 @@
       const v = byName.get(name);
       const box = el('div', {class: 'shaper', 'data-index': i});
       box.style.borderLeftColor = COLORS[i];
-      const sel = shaperOptions(name);
+      const sel = shaperOptions(name, i);
       const spin = el('span', {class: 'spinner', hidden: true, title: 'solving'});
-      const remove = el('button', {text: '×', title: 'remove this shaper', 'aria-label': 'remove'});
+      const remove = el('button', {text: '×', title: 'remove this shaper', 'aria-label': `remove shaper ${i + 1} (${spec.trim() || 'empty'})`});
       remove.disabled = state.shapers.length <= 1;
       box.append(el('div', {class: 'head'}, sel, spin, remove));
-      const specInput = el('input', {type: 'text', class: 'spec mono', value: spec, 'aria-label': 'spec string',
+      const specInput = el('input', {type: 'text', class: 'spec mono', value: spec, id: `spec-${i}`,
                                      spellcheck: 'false', autocomplete: 'off'});
-      box.append(el('label', {text: 'spec'}), specInput);
+      box.append(el('label', {for: `spec-${i}`, text: 'spec', 'aria-label': `shaper ${i + 1}: spec string`}), specInput);
+      specInput.setAttribute('aria-label', `shaper ${i + 1}: spec string`);
       const keys = el('div', {class: 'keys'});
       if (v) {
         for (const k of v.keys) {
@@ -159,11 +160,13 @@
           if (k.flag) {
             const cb = el('input', {type: 'checkbox', id, 'data-key': k.key});
             cb.checked = values[k.key] === true || values[k.key] === 'true';
+            cb.setAttribute('aria-label', `shaper ${i + 1}: ${k.key}`);
             keys.append(el('label', {title: k.help}, cb, `${k.key}`));
           } else {
             const inp = el('input', {type: 'text', id, 'data-key': k.key, inputmode: 'decimal',
                                      placeholder: k.default == null ? (k.automatic ? 'auto' : '') : String(k.default),
                                      value: values[k.key] == null ? '' : String(values[k.key])});
+            inp.setAttribute('aria-label', `shaper ${i + 1}: ${k.key} ${k.range}`.trim());
             keys.append(el('div', {}, el('label', {for: id, title: k.help, text: `${k.key} ${k.range}`.trim()}), inp));
           }
         }
@@ -180,16 +183,16 @@
         if (sel.value === '__custom') list.children[i].querySelector('input.spec').focus();
         schedule();
       });
-      specInput.addEventListener('input', () => { state.shapers[i] = specInput.value; schedule(); });
+      specInput.addEventListener('input', e => { state.shapers[i] = specInput.value; schedule(e); });
       specInput.addEventListener('change', () => { buildShaperList(); schedule(); });
-      keys.addEventListener('input', () => {
+      keys.addEventListener('input', e => {
         const vals = {...parseSpec(state.shapers[i]).values};
         for (const inp of keys.querySelectorAll('[data-key]')) {
           vals[inp.dataset.key] = inp.type === 'checkbox' ? inp.checked : inp.value.trim();
         }
         state.shapers[i] = buildSpec(name, vals);
         specInput.value = state.shapers[i];
-        schedule();
+        schedule(e);
       });
       remove.addEventListener('click', () => {
         state.shapers.splice(i, 1);
@@ -239,17 +242,17 @@
     $('mode-value').addEventListener('input', e => {
       state.value = e.target.value;
       if (Number.isFinite(Number(state.value)) && state.value.trim() !== '') $('mode-slider').value = state.value;
-      schedule();
+      schedule(e);
     });
-    $('mode-slider').addEventListener('input', e => { state.value = e.target.value; $('mode-value').value = state.value; schedule(); });
+    $('mode-slider').addEventListener('input', e => { state.value = e.target.value; $('mode-value').value = state.value; schedule(e); });
     $('damping').addEventListener('input', e => {
       state.damping = e.target.value;
       if (Number.isFinite(Number(state.damping)) && state.damping.trim() !== '') $('damping-slider').value = state.damping;
-      schedule();
+      schedule(e);
     });
-    $('damping-slider').addEventListener('input', e => { state.damping = e.target.value; $('damping').value = state.damping; schedule(); });
+    $('damping-slider').addEventListener('input', e => { state.damping = e.target.value; $('damping').value = state.damping; schedule(e); });
     for (const [id, k] of [['speed', 'speed'], ['t-vmax', 'vmax'], ['t-ramp', 'ramp'], ['t-dist', 'dist']]) {
-      $(id).addEventListener('input', e => { state[k] = e.target.value; schedule(); });
+      $(id).addEventListener('input', e => { state[k] = e.target.value; schedule(e); });
     }
     $('add-shaper').addEventListener('click', () => {
       if (state.shapers.length >= MAX_SHAPERS) return;
@@ -261,13 +264,7 @@
     $('export-which').addEventListener('change', e => { state.exp = e.target.value; schedule(); });
     $('dl-json').addEventListener('click', () => exportDesign('json'));
     $('dl-csv').addEventListener('click', () => exportDesign('csv'));
-    $('copy-link').addEventListener('click', () => {
-      const msg = $('export-msg');
-      if (navigator.clipboard) {
-        navigator.clipboard.writeText(location.href).then(() => { msg.textContent = ''; },
-          () => { msg.textContent = 'the browser refused the clipboard; copy the address bar instead'; });
-      }
-    });
+    copyLink = Inshape.wireCopyLink($('copy-link'), $('copy-msg'), () => { writeHash(); return location.href; });
     if (typeof M.export_filter === 'function') {
       $('filter-export').hidden = false;
       $('dl-c').addEventListener('click', () => exportFilter('c'));
@@ -281,6 +278,7 @@
 
   // ---- URL hash ----
   let lastHash = '';
+  let copyLink = null;
   function readHash() {
     const p = new URLSearchParams(location.hash.replace(/^#/, ''));
     for (const k of ['by', 'value', 'damping', 'speed', 'vmax', 'ramp', 'dist', 'exp']) {
@@ -302,10 +300,30 @@
   }
 
   // ---- the update loop ----
-  function schedule() {
+  // Coalesced, not delayed: the inputs of one task (a keystroke, a slider step) update the page in
+  // one pass run as soon as that task ends (a message-channel task, not a timer: no 4 ms clamp, no
+  // frame wait). An input that arrives while an update runs is handled by the next one, so the page
+  // never shows a result older than its inputs and a slow solve is never queued behind stale ones.
+  const soon = new MessageChannel();
+  soon.port1.onmessage = () => { frameQueued = false; update(); };
+  let inputSince = null;            // the oldest input (event time) not yet on the page
+  const latencies = [];             // [{update_ms, paint_ms, solves}] per update that followed an input
+  function schedule(e) {
+    const t = e && e.timeStamp > 0 ? e.timeStamp : performance.now();
+    if (inputSince == null || t < inputSince) inputSince = t;
     if (frameQueued) return;
     frameQueued = true;
-    requestAnimationFrame(() => { frameQueued = false; update(); });
+    soon.port2.postMessage(0);
+  }
+  // After an update: the time from the input to the page updated (DOM and canvases drawn: uPlot
+  // draws in a microtask of the update, so this is read in a later one) and to the next frame.
+  function recordLatency(t0, solves) {
+    queueMicrotask(() => queueMicrotask(() => {
+      const sample = {update_ms: performance.now() - t0, paint_ms: null, solves};
+      latencies.push(sample);
+      if (latencies.length > 500) latencies.shift();
+      requestAnimationFrame(() => { sample.paint_ms = performance.now() - t0; });
+    }));
   }
 
   function update() {
@@ -316,41 +334,25 @@
     $('mode-derived').textContent = m.error ? '' :
       `f = ${m.hz.toPrecision(6)} Hz, T = ${(1 / m.hz).toPrecision(6)} s, L = ${m.cable.toPrecision(6)} m (pendulum), ζ = ${m.damping}`;
     rows.length = state.shapers.length;
-    let needSolve = false;
+    const t0 = inputSince;
+    inputSince = null;
+    let solves = 0;
     state.shapers.forEach((spec, i) => {
       const prev = rows[i] && rows[i].spec === spec ? rows[i] : null;
       const row = {spec, result: null, error: null, pending: false, last: prev ? (prev.result || prev.last) : null, wallMs: null};
       if (m.error) {
         row.error = 'no design until the mode is valid: ' + m.error;
       } else {
-        const key = spec + '|' + modeKey(m);
-        if (cache.has(key) || !isNumerical(spec)) {
-          const e = design(spec, m);
-          row.result = e.result || null; row.error = e.error || null; row.wallMs = e.wallMs;
-        } else {
-          row.pending = true;
-          needSolve = true;
-        }
+        const key = normalizeSpec(spec) + '|' + modeKey(m);
+        if (!cache.has(key) && isNumerical(spec)) solves++;
+        const e = design(spec, m);
+        row.result = e.result || null; row.error = e.error || null; row.wallMs = e.wallMs;
       }
       rows[i] = row;
     });
-    if (needSolve) {
-      clearTimeout(solveTimer);
-      solveTimer = setTimeout(solvePending, DEBOUNCE_MS);
-    }
     render(m);
     writeHash();
-  }
-
-  // Numerical designs, debounced: solved one at a time so the spinner keeps turning between them.
-  function solvePending() {
-    solveTimer = null;
-    const m = readMode();
-    if (m.error) return;
-    const i = rows.findIndex(r => r && r.pending);
-    if (i < 0) return;
-    design(rows[i].spec, m);
-    update();
+    if (t0 != null) recordLatency(t0, solves);
   }
 
   // ---- rendering ----
@@ -411,7 +413,7 @@
       tb.append(el('tr', {}, el('th', {text: 'i'}), el('th', {text: 'amplitude'}), el('th', {text: 'time [s]'}), el('th', {text: 't/τ'})));
       res.amplitudes.forEach((a, k) => {
         tb.append(el('tr', {}, el('td', {text: String(k + 1)}), el('td', {text: a.toFixed(10)}),
-                        el('td', {text: res.times[k].toFixed(10)}), el('td', {text: (res.times[k] / T).toFixed(6)})));
+                        el('td', {text: fixed(res.times[k], 10)}), el('td', {text: fixed(res.times[k] / T, 6)})));
       });
       card.append(tb);
       const kv = el('dl', {class: 'kv'});
@@ -430,6 +432,12 @@
       if (res.certification) add('certified', res.certification.certified ? 'yes' : 'NO');
       if (res.solver) add('solver', `${res.solver.algorithm || ''} ${res.solver.path ? '(' + res.solver.path + ')' : ''}`.trim());
       card.append(kv);
+      const link = driveLink(r, m);
+      if (link) {
+        card.append(el('a', {class: 'drive-link', href: link.href, text: 'drive it on the crane ▸',
+                             'aria-label': `drive shaper ${i + 1} (${r.spec.trim()}) on the crane`,
+                             title: link.hint || (link.zo ? 'ZV acceleration, this shaper decelerating' : 'this shaper accelerating and decelerating')}));
+      }
       cards.append(card);
     });
   }
@@ -507,6 +515,7 @@
     };
   }
   const plotStats = {};
+  let freqHz = 1;     // the design frequency the ratio axis divides by (the chart is kept across modes)
   function renderPlots(m) {
     const msg = $('plot-msg');
     const items = rows.map((r, i) => ({r, i, res: shown(r)})).filter(x => x.res);
@@ -549,13 +558,24 @@
     });
     const vtol = items[0].res.insensitivity ? items[0].res.insensitivity.vtol : 0.05;
     overlay.freq.push({hline: 100 * vtol, label: `Vtol ${+(100 * vtol).toFixed(3)} %`});
+    freqHz = m.hz;
     chart('freq', sig, () => ({
       series: [{label: 'f [Hz]'}, ...items.map(x => series(x.r.spec, x.i))],
-      axes: [{label: 'frequency [Hz]'}, {label: 'V [%]'}],
+      // Bottom: the frequency; top: the same axis as the ratio to the design frequency f/f0 (ticks
+      // at round ratios, placed at f0 times them), where the families' curves are the same at any f0.
+      axes: [{label: 'frequency [Hz]'}, {label: 'V [%]'},
+             {scale: 'x', side: 0, label: 'frequency ratio f / f₀', size: 40, grid: {show: false},
+              splits: (u, ax, lo, hi) => {
+                const out = [];
+                for (let r = Math.ceil(lo / freqHz / 0.25) * 0.25; r * freqHz <= hi + 1e-12; r += 0.25) out.push(r * freqHz);
+                return out;
+              },
+              values: (u, splits) => splits.map(v => { const r = v / freqHz; return Math.abs(r - Math.round(r * 2) / 2) < 1e-9 ? +r.toFixed(2) : ''; })}],
       scales: {x: {time: false}, y: {range: (u, lo, hi) => [0, Math.max(10, Math.min(110, hi * 1.05))]}},
       hooks: {draw: [drawBands('freq')]},
     }), [fs, ...freqY]);
-    plotStats.freq = {series: items.length, x0: fs[0], x1: fs[N - 1], y_sum: freqY.flat().reduce((a, b) => a + (b || 0), 0)};
+    plotStats.freq = {series: items.length, x0: fs[0], x1: fs[N - 1], y_sum: freqY.flat().reduce((a, b) => a + (b || 0), 0),
+                      ratio_axis: {f0_hz: m.hz, label: 'frequency ratio f / f₀'}};
 
     // Sensitivity over damping at the design frequency.
     const zmax = Math.max(0.3, 2 * m.damping + 0.1);
@@ -621,13 +641,36 @@
     const i = Number(state.exp) || 0;
     return rows[i] ? rows[i] : rows[0];
   }
-  function renderExport() {
+  // The crane page for a designed shaper: a zero-overtravel shaper (negative impulses, x+ = 0)
+  // shapes the deceleration behind a ZV acceleration, as in the paper; any other both.
+  const CRANE_CABLE = [1, 12];   // what the crane page takes (crane.js CABLE_MIN, CABLE_MAX)
+  function driveLink(r, m) {
+    if (!r || !r.result || m.error) return null;
+    const zo = Math.abs(r.result.normalized_overtravel) < 1e-9 && r.result.amplitudes.some(a => a < 0);
+    const spec = normalizeSpec(r.spec);
+    const q = new URLSearchParams({preset: 'custom', accel: zo ? 'zv' : spec, decel: zo ? spec : '',
+                                   cable: String(Number(m.cable.toPrecision(6))), zeta: String(m.damping)});
+    const L = m.cable;
+    const hint = L < CRANE_CABLE[0] || L > CRANE_CABLE[1]
+      ? `this mode is a ${fixed(L, 3)} m pendulum: the crane page takes ${CRANE_CABLE[0]}-${CRANE_CABLE[1]} m and will say so` : '';
+    return {href: 'crane.html?' + q.toString(), hint, zo};
+  }
+  function renderExport(m) {
     const r = exportRow();
     if (!r) return;
     $('export-spec').value = r.spec.trim();
     $('export-cli').value = cliCommand(r.spec);
     const ok = !!r.result;
     for (const id of ['dl-json', 'dl-csv', 'dl-c', 'dl-st']) $(id).disabled = !ok;
+    const link = driveLink(r, m);
+    const a = $('drive-link');
+    a.hidden = !link;
+    if (link) {
+      a.href = link.href;
+      a.textContent = `drive ${r.spec.trim()} on the crane ▸`;
+      a.setAttribute('aria-label', `drive shaper ${Number(state.exp) + 1} (${r.spec.trim()}) on the crane`);
+    }
+    $('drive-hint').textContent = link ? link.hint : '';
   }
   function safeName(spec) { return spec.trim().replace(/[^\w.-]+/g, '_') || 'shaper'; }
   function exportDesign(kind) {
@@ -688,9 +731,13 @@
         pending: frameQueued || rows.some(r => r && r.pending),
         designs: rows.map(r => ({spec: r.spec, pending: r.pending, error: r.error, result: r.result})),
         plots: plotStats, plot_canvas: Object.fromEntries(Object.keys(charts).map(k => [k, canvasHash(k)])),
-        render_count: renderCount, hash: location.hash,
+        render_count: renderCount, hash: location.hash, load: Inshape.loadStats,
       }));
     },
+    // Input-to-page times of the last updates that followed an input (schedule() above).
+    latency() { return JSON.parse(JSON.stringify(latencies)); },
+    clearLatency() { latencies.length = 0; },
+    copyLink: () => copyLink(),
   };
 
   // ---- start ----

@@ -58,8 +58,25 @@ def cli_design(cli):
 
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):
+    """Serves the site as docs/web.md tells a server to: a file with a precompressed FILE.gz beside it
+    (scripts/build-web writes them) goes out gzip-encoded to a browser that accepts gzip."""
     extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map,
                       ".wasm": "application/wasm", ".js": "text/javascript"}
+
+    def send_head(self):
+        path = self.translate_path(self.path.split("?", 1)[0].split("#", 1)[0])
+        gz = path + ".gz"
+        if ("gzip" in self.headers.get("Accept-Encoding", "") and os.path.isfile(path)
+                and os.path.isfile(gz) and os.path.getmtime(gz) >= os.path.getmtime(path)):
+            f = open(gz, "rb")
+            self.send_response(200)
+            self.send_header("Content-Type", self.guess_type(path))
+            self.send_header("Content-Encoding", "gzip")
+            self.send_header("Vary", "Accept-Encoding")
+            self.send_header("Content-Length", str(os.fstat(f.fileno()).st_size))
+            self.end_headers()
+            return f
+        return super().send_head()
 
     def log_message(self, *args):
         pass
@@ -144,3 +161,43 @@ def screenshot_path(name):
     d = Path(os.environ.get("INSHAPE_SCREENSHOT_DIR", default))
     d.mkdir(parents=True, exist_ok=True)
     return str(d / name)
+
+
+# Phone, tablet and desktop sizes (CSS pixels) for the responsive tests; the phone and tablet with
+# touch emulation (Chromium's mobile emulation through CDP, in the one shared browser session).
+PHONE = (390, 844)
+SIZES = {"phone-360": (360, 740), "phone-390": PHONE, "phone-430": (430, 932), "tablet": (820, 1180),
+         "desktop": (1400, 1000)}
+
+
+def emulate(driver, width, height, touch=True):
+    mobile = width < 1000
+    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                           {"width": width, "height": height, "deviceScaleFactor": 2 if mobile else 1, "mobile": mobile})
+    driver.execute_cdp_cmd("Emulation.setTouchEmulationEnabled", {"enabled": touch, "maxTouchPoints": 5})
+
+
+def clear_emulation(driver):
+    driver.execute_cdp_cmd("Emulation.clearDeviceMetricsOverride", {})
+    driver.execute_cdp_cmd("Emulation.setTouchEmulationEnabled", {"enabled": False})
+
+
+def horizontal_overflow(driver):
+    """How far the page is wider than the viewport [CSS px] (0: no horizontal scroll)."""
+    return driver.execute_script(
+        "const d = document.documentElement;"
+        "return Math.max(d.scrollWidth, document.body.scrollWidth) - d.clientWidth;")
+
+
+def center_of(driver, css):
+    """The viewport coordinates of an element's centre, scrolled into view first."""
+    return driver.execute_script(
+        "const e = document.querySelector(arguments[0]); e.scrollIntoView({block: 'center'});"
+        "const r = e.getBoundingClientRect(); return [r.left + r.width / 2, r.top + r.height / 2];", css)
+
+
+def touches(driver, kind, points):
+    """A CDP touch event: kind touchStart / touchMove / touchEnd, points the fingers still down
+    [(id, x, y)]; Chromium turns each changed finger into pointer events of type touch."""
+    driver.execute_cdp_cmd("Input.dispatchTouchEvent", {
+        "type": kind, "touchPoints": [{"x": x, "y": y, "id": i, "radiusX": 4, "radiusY": 4} for i, x, y in points]})

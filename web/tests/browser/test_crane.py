@@ -205,12 +205,11 @@ def test_crane_bad_input_shows_a_message(driver, server, field, text, expect):
     assert expect in s["error"]
     shown = driver.find_element(By.ID, "crane-msg").text + driver.find_element(By.ID, "shaping-msg").text
     assert expect in shown
-    # The previous run keeps going: the page is not blank and the crane still drives.
-    driver.find_element(By.ID, "scene").click()
-    keys(driver).key_down(Keys.ARROW_RIGHT).perform()
-    s = advance(driver, 2)
-    keys(driver).key_up(Keys.ARROW_RIGHT).perform()
-    assert s["crane"]["trolley_x"] > 0.2
+    # Issue 25: the previous run does not keep going under settings the page rejected: the run
+    # stops, the page says so (not blank), and nothing drives until a valid setting starts a new run.
+    assert not s["running"] and s["crane"] is None and s["phase"] == "stopped"
+    assert "Stopped" in driver.find_element(By.ID, "task-line").text
+    assert driver.execute_script("return window.inshapeApp.advance(1)") is False
     assert console_errors(driver) == []
 
 

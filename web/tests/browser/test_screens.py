@@ -1,0 +1,384 @@
+"""Issue 25: both pages at phone, tablet and desktop sizes (Chromium's mobile emulation, touch on),
+the crane driven by touch alone, every crane preset running (by URL and by menu), a rejected setting
+stopping the run, the redesign latency measured by the designer's own hook, the compressed transfer,
+the crane's URL state, "drive this shaper", copy link, case-insensitive names, accessible names,
+negative zeros, a status that follows the crane, and a retune at rest that takes effect at once."""
+import gzip
+import re
+import statistics
+import time
+from pathlib import Path
+from urllib.parse import parse_qs, urlencode, urlparse
+
+import pytest
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+from selenium.webdriver.support.ui import Select
+
+from conftest import (PHONE, SIZES, app_state, center_of, clear_emulation, console_errors, emulate,
+                      horizontal_overflow, open_page, screenshot_path, touches, wait_for)
+
+PRESETS = {"unshaped": ("unshaped", None), "zv/zv": ("zv", "zv"), "zv/zv-zo": ("zv", "zv-zo"),
+           "ei/si-zo": ("ei", "si-zo:insensitivity=0.4")}
+NEG_ZERO = re.compile(r"-0(\.0+)?(?![0-9.]*[1-9])\b")
+
+
+def crane_url(server, **params):
+    q = {"clock": "manual", "cable": 5, "vmax": 0.35, "ramp": 0.5, **params}
+    return f"{server}/crane.html?" + urlencode(q)
+
+
+def advance(driver, seconds):
+    assert driver.execute_script(f"return window.inshapeApp.advance({seconds})")
+    return app_state(driver)
+
+
+@pytest.fixture
+def phone(driver):
+    emulate(driver, *PHONE)
+    yield driver
+    clear_emulation(driver)
+
+
+@pytest.mark.parametrize("size", list(SIZES))
+def test_no_horizontal_scroll(driver, server, size):
+    w, h = SIZES[size]
+    emulate(driver, w, h, touch=size != "desktop")
+    try:
+        # The designer with four shapers (the widest view), the crane page with a finished run.
+        open_page(driver, f"{server}/index.html#" + urlencode(
+            [("by", "cable"), ("value", "5"), *[("s", s) for s in ("zv", "ei", "zv-zo", "si-zo:insensitivity=0.3")]]))
+        wait_for(driver, lambda s: not s["pending"], what="the designs")
+        assert horizontal_overflow(driver) <= 0, f"designer at {w} px scrolls sideways"
+        # Every plot and card lies within the viewport.
+        right = driver.execute_script("return Math.max(...[...document.querySelectorAll('.plot, .card, .panel')]"
+                                      ".map(e => e.getBoundingClientRect().right))")
+        assert right <= w + 0.5, (size, right)
+        open_page(driver, crane_url(server))
+        assert horizontal_overflow(driver) <= 0, f"crane page at {w} px scrolls sideways"
+        pad = driver.execute_script("return [...document.querySelectorAll('#touch-pad button')]"
+                                    ".map(b => {const r = b.getBoundingClientRect(); return [r.width, r.height, r.right];})")
+        assert len(pad) == 6
+        for bw, bh, br in pad:
+            assert br <= w + 0.5
+            if size.startswith("phone"):
+                assert bw >= 44 and bh >= 44, "touch targets below 44 px"
+        if size == "phone-390":
+            driver.save_screenshot(screenshot_path("web_crane_phone.png"))
+    finally:
+        clear_emulation(driver)
+    assert console_errors(driver) == []
+
+
+def test_crane_driven_to_a_target_by_touch_alone(phone, server):
+    driver = phone
+    target = 3.0
+    open_page(driver, crane_url(server, preset="zv/zv-zo", target=target, tol=0.1))
+    assert driver.execute_script("return navigator.maxTouchPoints") >= 1
+    right = center_of(driver, "#touch-pad [data-control=right]")
+    touches(driver, "touchStart", [(0, *right)])
+    s = app_state(driver)
+    assert s["touch"]["right"] == 1 and not s["keys"]["right"]
+    for _ in range(2000):
+        gap = target - s["crane"]["predicted_stop"]
+        if gap <= 0:
+            break
+        s = advance(driver, 0.02 if gap < 0.2 else 0.25)
+    assert s["crane"]["command"] == pytest.approx(0.35)  # the finger drives at full speed
+    touches(driver, "touchEnd", [])
+    s = advance(driver, 0.01)
+    assert s["touch"]["right"] == 0 and s["crane"]["command"] == 0
+    assert s["phase"] == "stopping"
+    assert "Driving" not in driver.find_element(By.ID, "task-line").text
+    s = advance(driver, 20)
+    assert len(s["results"]) == 1, s["run"]
+    assert abs(s["crane"]["payload_x"] - target) < 0.1
+    assert s["phase"] == "settled"
+    # Two fingers: drive right and lower the payload at once; lifting one keeps the other.
+    open_page(driver, crane_url(server, preset="zv/zv-zo"))
+    right, down = center_of(driver, "#touch-pad [data-control=right]"), center_of(driver, "#touch-pad [data-control=down]")
+    touches(driver, "touchStart", [(0, *right)])
+    touches(driver, "touchStart", [(0, *right), (1, *down)])
+    s = advance(driver, 2.0)
+    assert s["touch"] == {"left": 0, "right": 1, "up": 0, "down": 1}
+    assert s["crane"]["cable_length_m"] == pytest.approx(6.0, abs=0.02) and s["crane"]["trolley_x"] > 0.3
+    touches(driver, "touchEnd", [(0, *right)])
+    s = advance(driver, 0.5)
+    assert s["touch"]["down"] == 0 and s["touch"]["right"] == 1 and s["crane"]["command"] > 0
+    touches(driver, "touchEnd", [])
+    s = advance(driver, 0.01)
+    assert s["touch"]["right"] == 0 and s["crane"]["command"] == 0
+    # The stop button (a tap) latches a stop while a finger still holds drive.
+    touches(driver, "touchStart", [(0, *right)])
+    advance(driver, 1)
+    stop = center_of(driver, "#touch-pad [data-control=stop]")
+    touches(driver, "touchStart", [(0, *right), (1, *stop)])
+    touches(driver, "touchEnd", [(0, *right)])
+    s = advance(driver, 0.01)
+    assert s["stop_latch"] and s["crane"]["command"] == 0
+    touches(driver, "touchEnd", [])
+    assert console_errors(driver) == []
+
+
+@pytest.mark.parametrize("preset", list(PRESETS))
+def test_every_preset_runs_by_url(driver, server, preset):
+    accel, decel = PRESETS[preset]
+    # Upper case in the URL too: names are case-insensitive.
+    open_page(driver, crane_url(server, preset=preset.upper()))
+    s = app_state(driver)
+    assert s["running"] and s["error"] is None, s["error"]
+    assert s["preset"] == preset
+    assert s["design"]["accel_spec"] == accel and s["design"]["decel_spec"] == decel
+    ActionChains(driver).key_down(Keys.ARROW_RIGHT).perform()
+    advance(driver, 8)
+    ActionChains(driver).key_up(Keys.ARROW_RIGHT).perform()
+    s = advance(driver, 20)
+    ref = s["crane"]["stop_ref"]
+    over = s["crane"]["overtravel_vs_unshaped"]
+    assert s["crane"]["rest"]["since"] is not None and s["crane"]["trolley_x"] > 2
+    if decel and "zo" in decel:
+        assert abs(over) < 1e-3, (preset, over)                        # zero overtravel
+        assert s["crane"]["rest"]["residual_sway"] < 0.02 * s["ghost"]["rest"]["residual_sway"]
+    elif preset == "zv/zv":
+        assert over > 0.05
+    else:
+        assert abs(over) < 1e-9 and ref is not None                    # unshaped: it is the ghost
+    assert console_errors(driver) == []
+
+
+def test_every_preset_runs_by_menu_and_a_bad_setting_stops_the_run(driver, server):
+    open_page(driver, crane_url(server))
+    for preset, (accel, decel) in PRESETS.items():
+        Select(driver.find_element(By.ID, "preset")).select_by_value(preset)
+        s = app_state(driver)
+        assert s["running"] and s["error"] is None, (preset, s["error"])
+        assert s["design"]["accel_spec"] == accel and s["design"]["decel_spec"] == decel
+        assert parse_qs(urlparse(s["url"]).query)["preset"] == [preset]
+        driver.find_element(By.ID, "scene").click()
+        ActionChains(driver).key_down(Keys.ARROW_RIGHT).perform()
+        s = advance(driver, 1.5)
+        ActionChains(driver).key_up(Keys.ARROW_RIGHT).perform()
+        assert s["crane"]["trolley_x"] > 0.1, preset
+    # SI-ZO without its insensitivity: the run stops (no old shaper keeps running) and says why.
+    box = driver.find_element(By.ID, "decel-spec")
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys("si-zo", Keys.ENTER)
+    s = wait_for(driver, lambda s: not s["running"], what="the run to stop")
+    assert "insensitivity" in s["error"] and s["phase"] == "stopped" and s["crane"] is None
+    assert s["preset"] == "custom"
+    assert "insensitivity" in driver.find_element(By.ID, "shaping-msg").text
+    assert "Stopped" in driver.find_element(By.ID, "task-line").text
+    driver.find_element(By.ID, "scene").click()
+    ActionChains(driver).key_down(Keys.ARROW_RIGHT).perform()
+    assert driver.execute_script("return window.inshapeApp.advance(1)") is False  # nothing drives
+    ActionChains(driver).key_up(Keys.ARROW_RIGHT).perform()
+    # A valid spec starts a new run with it.
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys("SI-ZO:insensitivity=0.3", Keys.ENTER)
+    s = wait_for(driver, lambda s: s["running"], what="the new run")
+    assert s["design"]["decel_spec"] == "si-zo:insensitivity=0.3" and s["error"] is None
+    # A bad number stops the run too.
+    box = driver.find_element(By.ID, "cable")
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys("40", Keys.ENTER)
+    s = wait_for(driver, lambda s: not s["running"], what="the run to stop")
+    assert "cable length: 40 is out of range" in s["error"]
+    assert "cable length" in driver.find_element(By.ID, "crane-msg").text
+    open_page(driver, crane_url(server, preset="nonsense"))
+    s = app_state(driver)
+    assert not s["running"] and "preset" in s["error"]
+    assert console_errors(driver) == []
+
+
+def test_crane_settings_live_in_the_url_and_copy_link(driver, server):
+    open_page(driver, crane_url(server, preset="zv/zv"))
+    for field, value in (("cable", "7"), ("target", "6")):
+        box = driver.find_element(By.ID, field)
+        box.send_keys(Keys.CONTROL, "a")
+        box.send_keys(value, Keys.ENTER)
+    url = app_state(driver)["url"]
+    q = parse_qs(urlparse(url).query)
+    assert q["cable"] == ["7"] and q["target"] == ["6"] and q["preset"] == ["zv/zv"]
+    open_page(driver, url)
+    s = app_state(driver)
+    assert s["params"]["cable"] == 7 and s["params"]["target"] == 6 and s["design"]["decel_spec"] == "zv"
+    # Copy link: "copied" where the clipboard works (or execCommand does) ...
+    driver.find_element(By.ID, "copy-link").click()
+    wait_for(driver, lambda s: driver.find_element(By.ID, "copy-msg").text != "", what="copy feedback")
+    msg = driver.find_element(By.ID, "copy-msg")
+    if msg.text == "copied":
+        assert msg.get_attribute("data-copied") == driver.current_url
+    # ... and with neither (plain http off localhost), the link to copy by hand, selected.
+    driver.execute_script("Object.defineProperty(navigator, 'clipboard', {value: undefined});"
+                          "document.execCommand = () => false;")
+    driver.find_element(By.ID, "copy-link").click()
+    box = driver.find_element(By.ID, "copy-link-fallback")
+    assert box.get_attribute("value") == driver.current_url
+    assert "by hand" in driver.find_element(By.ID, "copy-msg").text
+    assert console_errors(driver) == []
+
+
+def test_status_follows_the_crane_and_readouts_have_no_negative_zero(driver, server):
+    open_page(driver, crane_url(server, preset="zv/zv-zo"))
+    assert app_state(driver)["phase"] == "ready"
+    driver.find_element(By.ID, "scene").click()
+    ActionChains(driver).key_down(Keys.ARROW_LEFT).perform()   # leftwards: negative positions
+    s = advance(driver, 3)
+    assert s["phase"] == "driving" and "Driving" in driver.find_element(By.ID, "task-line").text
+    ActionChains(driver).key_up(Keys.ARROW_LEFT).perform()
+    s = advance(driver, 0.2)
+    assert s["phase"] == "stopping" and "Stopping" in driver.find_element(By.ID, "task-line").text
+    s = advance(driver, 25)
+    assert s["phase"] == "at_rest"
+    line = driver.find_element(By.ID, "task-line").text
+    assert "At rest" in line and "Driving" not in line
+    # The release explained: where each trolley was, how far each went after it.
+    ref = s["crane"]["stop_ref"]
+    rel = driver.find_element(By.ID, "release-line").text
+    assert f"{ref['x']:.3f}" in rel and f"{ref['ghost_x']:.3f}" in rel
+    texts = [e.text for e in driver.find_elements(By.CSS_SELECTOR, ".readout .v")] + [rel]
+    for t in texts:
+        assert not NEG_ZERO.search(t), texts
+    assert console_errors(driver) == []
+
+
+def test_retune_at_rest_takes_effect_at_once(driver, server):
+    open_page(driver, crane_url(server, preset="zv/zv-zo"))
+    driver.find_element(By.ID, "scene").click()
+    advance(driver, 5)                                      # at rest, nothing in flight
+    ActionChains(driver).key_down(Keys.ARROW_DOWN).perform()
+    advance(driver, 2)                                      # lower 1 m at rest
+    ActionChains(driver).key_up(Keys.ARROW_DOWN).perform()
+    s = advance(driver, 0.01)
+    assert s["design"]["mode"]["cable_length_m"] == pytest.approx(6.0, abs=0.01)
+    assert s["filter_rebuilt_at_rest"] > 0 and s["crane"]["filter"]["status"] == "ok"
+    ActionChains(driver).key_down(Keys.ARROW_RIGHT).perform()   # drive at once
+    advance(driver, 8)
+    ActionChains(driver).key_up(Keys.ARROW_RIGHT).perform()
+    s = advance(driver, 25)
+    assert s["ghost"]["rest"]["residual_sway"] > 0.05
+    # Issue 25: 28 mm when the retune waited behind the last switch; tuned at once it is ~0.1 mm.
+    assert s["crane"]["rest"]["residual_sway"] < 0.003, s["crane"]["rest"]
+    assert abs(s["crane"]["overtravel_vs_unshaped"]) < 1e-3
+    assert console_errors(driver) == []
+
+
+def designer(driver, server, specs, **fields):
+    f = {"by": "cable", "value": "5", "damping": "0", **fields}
+    open_page(driver, f"{server}/index.html#" + urlencode([*f.items(), *[("s", s) for s in specs]]))
+    return wait_for(driver, lambda s: not s["pending"], what="the designs")
+
+
+def test_redesign_latency_zv_zo(driver, server):
+    designer(driver, server, ["zv-zo"])
+    box = driver.find_element(By.ID, "mode-value")
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys("4")
+    wait_for(driver, lambda s: not s["pending"], what="4 m")
+    driver.execute_script("window.inshapeApp.clearLatency()")
+    # One keystroke at a time, each a new cable length: a new ZV-ZO solve per keystroke.
+    for ch in ".1234567891" + "3579":
+        box.send_keys(ch)
+        time.sleep(0.03)
+    s = wait_for(driver, lambda s: not s["pending"], what="the last design")
+    lat = driver.execute_script("return window.inshapeApp.latency()")
+    solved = [x for x in lat if x["solves"] == 1]
+    assert len(solved) >= 10, lat
+    med = statistics.median(x["update_ms"] for x in solved)
+    paint = statistics.median(x["paint_ms"] for x in solved if x["paint_ms"] is not None)
+    print(f"\nZV-ZO redesign: median {med:.1f} ms to the page updated, {paint:.1f} ms to the next frame "
+          f"({len(solved)} solves; max {max(x['update_ms'] for x in solved):.1f} ms)")
+    assert med < 30, solved
+    # The page shows the last value typed, solved (not a stale result).
+    assert s["inputs"]["value"] == "4.12345678913579"
+    assert s["designs"][0]["result"]["frequency_hz"] == pytest.approx((9.80665 / 4.12345678913579) ** 0.5 / (2 * 3.141592653589793), rel=1e-12)
+    assert console_errors(driver) == []
+
+
+def test_transfer_is_compressed_and_small(driver, server, web_dir):
+    designer(driver, server, ["zv"])
+    res = driver.execute_script(
+        "return performance.getEntriesByType('resource').map(e => [e.name, e.transferSize, e.encodedBodySize, e.decodedBodySize])")
+    js = [r for r in res if re.search(r"\.(js|wasm)$", urlparse(r[0]).path)]
+    names = {Path(urlparse(r[0]).path).name for r in js}
+    assert {"inshape.wasm", "inshape.js", "common.js", "designer.js", "uPlot.iife.min.js"} <= names, names
+    encoded = sum(r[2] for r in js)
+    decoded = sum(r[3] for r in js)
+    wasm = next(r for r in js if r[0].endswith("inshape.wasm"))
+    assert wasm[2] < wasm[3]  # sent compressed
+    print(f"\ndesigner wasm+js: {encoded / 1024:.0f} KiB transferred (gzip), {decoded / 1024:.0f} KiB uncompressed")
+    assert encoded <= 450 * 1024
+    # The .gz files are the files (the server would otherwise send stale bytes).
+    for name in ("inshape.wasm", "inshape.js"):
+        assert gzip.decompress((web_dir / (name + ".gz")).read_bytes()) == (web_dir / name).read_bytes()
+    load = app_state(driver)["load"]
+    assert load["wasm_bytes"] == (web_dir / "inshape.wasm").stat().st_size
+
+
+def test_loading_shows_progress(driver, server):
+    # A slow link (about 2 Mbit/s): the loading line counts what has arrived.
+    driver.execute_cdp_cmd("Network.enable", {})
+    driver.execute_cdp_cmd("Network.emulateNetworkConditions",
+                           {"offline": False, "latency": 20, "downloadThroughput": 250000, "uploadThroughput": 250000})
+    try:
+        driver.get("about:blank")
+        driver.execute_cdp_cmd("Network.setCacheDisabled", {"cacheDisabled": True})
+        driver.get(f"{server}/crane.html")
+        seen = set()
+        t0 = time.time()
+        while time.time() - t0 < 30:
+            txt = driver.execute_script("const l = document.querySelector('.loading'); return l ? l.innerText : null")
+            if txt is None:
+                break
+            if "KB" in txt:
+                seen.add(txt)
+            time.sleep(0.05)
+        assert len(seen) >= 2, seen   # the count moved while loading
+    finally:
+        driver.execute_cdp_cmd("Network.setCacheDisabled", {"cacheDisabled": False})
+        driver.execute_cdp_cmd("Network.emulateNetworkConditions",
+                               {"offline": False, "latency": 0, "downloadThroughput": -1, "uploadThroughput": -1})
+        driver.execute_cdp_cmd("Network.disable", {})
+
+
+def test_designer_names_links_and_axis(phone, server):
+    driver = phone
+    s = designer(driver, server, ["ZV", "Zv-Zo", "ei", "si-zo:insensitivity=0.3"], speed="0.35")
+    # Case-insensitive names: ZV is zv.
+    assert all(d["error"] is None for d in s["designs"]), [d["error"] for d in s["designs"]]
+    assert s["designs"][0]["result"]["amplitudes"] == [0.5, 0.5]
+    # Distinct accessible names for every shaper row's controls.
+    names = [e.accessible_name for e in driver.find_elements(By.CSS_SELECTOR, "#shaper-list select, #shaper-list input, #shaper-list button")]
+    assert len(names) == len(set(names)), names
+    assert "shaper 2: spec string" in names and "shaper 4: insensitivity" in " ".join(names)
+    # No negative zeros on the cards (ZV-ZO's overtravel is ~-1e-17).
+    for card in driver.find_elements(By.CSS_SELECTOR, ".card"):
+        assert not NEG_ZERO.search(card.text), card.text
+    # The sensitivity plot has the frequency-ratio axis.
+    assert "frequency ratio f / f₀" in driver.find_element(By.ID, "plot-freq").text
+    assert s["plots"]["freq"]["ratio_axis"]["f0_hz"] == pytest.approx(s["designs"][0]["result"]["frequency_hz"])
+    # "drive this shaper": a zero-overtravel shaper decelerates behind ZV; the crane page runs it.
+    link = driver.find_element(By.CSS_SELECTOR, ".card[data-index='1'] a.drive-link")
+    q = parse_qs(urlparse(link.get_attribute("href")).query)
+    assert q["accel"] == ["zv"] and q["decel"] == ["zv-zo"] and float(q["cable"][0]) == 5
+    ei = parse_qs(urlparse(driver.find_element(By.CSS_SELECTOR, ".card[data-index='2'] a.drive-link").get_attribute("href")).query)
+    assert ei["accel"] == ["ei"] and ei.get("decel", [""]) == [""]
+    driver.execute_script("arguments[0].scrollIntoView({block: 'center'})", link)
+    link.click()
+    t0 = time.time()
+    while time.time() - t0 < 30 and not driver.execute_script("return !!(window.inshapeApp && window.inshapeApp.state().page === 'crane')"):
+        time.sleep(0.05)
+    s = app_state(driver)
+    assert s["running"] and s["design"]["accel_spec"] == "zv" and s["design"]["decel_spec"] == "zv-zo"
+    assert s["params"]["cable"] == 5
+    # Copy link in the designer, with no clipboard at all: the link by hand, selected.
+    designer(driver, server, ["zv"])
+    driver.execute_script("Object.defineProperty(navigator, 'clipboard', {value: undefined});"
+                          "document.execCommand = () => false;")
+    btn = driver.find_element(By.ID, "copy-link")
+    driver.execute_script("arguments[0].scrollIntoView({block: 'center'})", btn)
+    btn.click()
+    box = driver.find_element(By.ID, "copy-link-fallback")
+    assert box.get_attribute("value") == driver.current_url and "#" in box.get_attribute("value")
+    assert console_errors(driver) == []
