@@ -44,7 +44,9 @@ add_library(inshape_wasm STATIC
 target_include_directories(inshape_wasm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include ${CMAKE_CURRENT_BINARY_DIR}/include
                            PRIVATE ${src})
 target_include_directories(inshape_wasm SYSTEM PUBLIC ${INSHAPE_WEB_ISYSTEM} ${INSHAPE_WEB_NLOPT}/include)
-target_link_libraries(inshape_wasm PUBLIC ${INSHAPE_WEB_NLOPT}/lib/libnlopt.a)
+# NLopt with SLSQP only (scripts/build-web step 1b, web/nlopt/slsqp_only.c): ~300 KB less wasm.
+set(INSHAPE_WEB_NLOPT_LIBRARY ${INSHAPE_WEB_NLOPT}/lib/libnlopt-slsqp.a CACHE FILEPATH "the NLopt archive linked")
+target_link_libraries(inshape_wasm PUBLIC ${INSHAPE_WEB_NLOPT_LIBRARY})
 # The same warnings as the native build: wasm32's 32-bit size_t/long show up under -Wconversion.
 target_compile_options(inshape_wasm PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 

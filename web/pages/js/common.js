@@ -115,6 +115,7 @@ const Inshape = (() => {
 
   // toFixed without negative zeros: -1e-17 is "0.0000", not "-0.0000".
   function fixed(v, digits) {
+    if (typeof v !== 'number' || !Number.isFinite(v)) return '—';
     const s = v.toFixed(digits);
     return /^-0(\.0*)?$/.test(s) ? s.slice(1) : s;
   }

@@ -278,6 +278,8 @@
 
   // ---- URL hash ----
   let lastHash = '';
+  let hashTimer = null;
+  const HASH_IDLE_MS = 200;
   let copyLink = null;
   function readHash() {
     const p = new URLSearchParams(location.hash.replace(/^#/, ''));
@@ -307,7 +309,8 @@
   const soon = new MessageChannel();
   soon.port1.onmessage = () => { frameQueued = false; update(); };
   let inputSince = null;            // the oldest input (event time) not yet on the page
-  const latencies = [];             // [{update_ms, paint_ms, solves}] per update that followed an input
+  const latencies = [];
+  const phaseMs = {};               // where the last update's time went             // [{update_ms, paint_ms, solves}] per update that followed an input
   function schedule(e) {
     const t = e && e.timeStamp > 0 ? e.timeStamp : performance.now();
     if (inputSince == null || t < inputSince) inputSince = t;
@@ -319,7 +322,7 @@
   // draws in a microtask of the update, so this is read in a later one) and to the next frame.
   function recordLatency(t0, solves) {
     queueMicrotask(() => queueMicrotask(() => {
-      const sample = {update_ms: performance.now() - t0, paint_ms: null, solves};
+      const sample = {update_ms: performance.now() - t0, paint_ms: null, solves, phases: {...phaseMs}};
       latencies.push(sample);
       if (latencies.length > 500) latencies.shift();
       requestAnimationFrame(() => { sample.paint_ms = performance.now() - t0; });
@@ -335,6 +338,7 @@
       `f = ${m.hz.toPrecision(6)} Hz, T = ${(1 / m.hz).toPrecision(6)} s, L = ${m.cable.toPrecision(6)} m (pendulum), ζ = ${m.damping}`;
     rows.length = state.shapers.length;
     const t0 = inputSince;
+    const tu = performance.now();
     inputSince = null;
     let solves = 0;
     state.shapers.forEach((spec, i) => {
@@ -350,8 +354,15 @@
       }
       rows[i] = row;
     });
+    const tr = performance.now();
     render(m);
-    writeHash();
+    phaseMs.solve = tr - tu;
+    phaseMs.render = performance.now() - tr;
+    // The URL follows after the frame: history.replaceState costs ~10 ms in Chromium (a round trip
+    // to the browser process), too much to pay on every keystroke before the page shows the result.
+    // Written once the inputs pause (HASH_IDLE_MS), so it never holds up the next keystroke either.
+    clearTimeout(hashTimer);
+    hashTimer = setTimeout(() => { hashTimer = null; const t = performance.now(); writeHash(); phaseMs.hash = performance.now() - t; }, HASH_IDLE_MS);
     if (t0 != null) recordLatency(t0, solves);
   }
 
@@ -386,9 +397,11 @@
         solve.textContent = `solved in ${(res.solve_time_s * 1000).toFixed(1)} ms (library), ${r.wallMs.toFixed(1)} ms in the browser`;
       } else solve.textContent = '';
     });
-    renderCards(m);
-    renderPlots(m);
-    renderExport(m);
+    let t = performance.now();
+    const lap = k => { const n = performance.now(); phaseMs[k] = n - t; t = n; };
+    renderCards(m); lap('cards');
+    renderPlots(m, lap);
+    renderExport(m); lap('export');
   }
 
   function shown(r) { return r.result || (r.pending ? r.last : null); }
@@ -516,7 +529,7 @@
   }
   const plotStats = {};
   let freqHz = 1;     // the design frequency the ratio axis divides by (the chart is kept across modes)
-  function renderPlots(m) {
+  function renderPlots(m, lap = () => {}) {
     const msg = $('plot-msg');
     const items = rows.map((r, i) => ({r, i, res: shown(r)})).filter(x => x.res);
     const sig = items.map(x => x.i + ':' + x.r.spec).join('|');
@@ -543,6 +556,7 @@
       hooks: {draw: [drawStems]},
     }), impData);
     plotStats.impulses = {series: items.length, points: allT.length};
+    lap('impulses');
 
     // Sensitivity over frequency: V(f) in %, with each shaper's I(vtol) band and the vtol line.
     const N = 301, fmax = 2.5 * m.hz;
@@ -575,7 +589,8 @@
       hooks: {draw: [drawBands('freq')]},
     }), [fs, ...freqY]);
     plotStats.freq = {series: items.length, x0: fs[0], x1: fs[N - 1], y_sum: freqY.flat().reduce((a, b) => a + (b || 0), 0),
-                      ratio_axis: {f0_hz: m.hz, label: 'frequency ratio f / f₀'}};
+                      ratio_axis: {f0_hz: m.hz, label: 'frequency ratio f / f₀'},
+                      axes: charts.freq.u.axes.map(a => a.label || null)};
 
     // Sensitivity over damping at the design frequency.
     const zmax = Math.max(0.3, 2 * m.damping + 0.1);
@@ -592,6 +607,7 @@
       hooks: {draw: [drawBands('damping')]},
     }), [zs, ...dampY]);
     plotStats.damping = {series: items.length, y_sum: dampY.flat().reduce((a, b) => a + (b || 0), 0)};
+    lap('sensitivity');
 
     // The shaped trapezoid on the nonlinear crane.
     const vmax = number(state.vmax, 'trapezoid Vmax', {min: 0, minOpen: true, unit: 'm/s'});
@@ -626,6 +642,7 @@
           final_payload: sims.map(s => s.s.payload_x[n - 1])};
       }
     }
+    lap('trapezoid');
     msg.textContent = problems.join('\n');
   }
 
@@ -728,7 +745,7 @@
         mode: m.error ? null : m.mode, mode_error: m.error || null,
         // An input event already in `state` but not yet through update() (it runs in the next
         // animation frame) is pending work too: without it a test could read the old designs.
-        pending: frameQueued || rows.some(r => r && r.pending),
+        pending: frameQueued || !!hashTimer || rows.some(r => r && r.pending),
         designs: rows.map(r => ({spec: r.spec, pending: r.pending, error: r.error, result: r.result})),
         plots: plotStats, plot_canvas: Object.fromEntries(Object.keys(charts).map(k => [k, canvasHash(k)])),
         render_count: renderCount, hash: location.hash, load: Inshape.loadStats,

@@ -197,7 +197,8 @@ def center_of(driver, css):
 
 
 def touches(driver, kind, points):
-    """A CDP touch event: kind touchStart / touchMove / touchEnd, points the fingers still down
-    [(id, x, y)]; Chromium turns each changed finger into pointer events of type touch."""
+    """A CDP touch event, points [(id, x, y)]: touchStart with every finger down (the new ones are
+    pressed), touchMove with the fingers that move, touchEnd with the fingers that lift (Chromium 156:
+    the others stay down). Chromium turns each changed finger into pointer events of type touch."""
     driver.execute_cdp_cmd("Input.dispatchTouchEvent", {
         "type": kind, "touchPoints": [{"x": x, "y": y, "id": i, "radiusX": 4, "radiusY": 4} for i, x, y in points]})

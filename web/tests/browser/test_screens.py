@@ -86,7 +86,7 @@ def test_crane_driven_to_a_target_by_touch_alone(phone, server):
             break
         s = advance(driver, 0.02 if gap < 0.2 else 0.25)
     assert s["crane"]["command"] == pytest.approx(0.35)  # the finger drives at full speed
-    touches(driver, "touchEnd", [])
+    touches(driver, "touchEnd", [(0, *right)])
     s = advance(driver, 0.01)
     assert s["touch"]["right"] == 0 and s["crane"]["command"] == 0
     assert s["phase"] == "stopping"
@@ -103,10 +103,10 @@ def test_crane_driven_to_a_target_by_touch_alone(phone, server):
     s = advance(driver, 2.0)
     assert s["touch"] == {"left": 0, "right": 1, "up": 0, "down": 1}
     assert s["crane"]["cable_length_m"] == pytest.approx(6.0, abs=0.02) and s["crane"]["trolley_x"] > 0.3
-    touches(driver, "touchEnd", [(0, *right)])
+    touches(driver, "touchEnd", [(1, *down)])   # the second finger lifts, the first stays
     s = advance(driver, 0.5)
     assert s["touch"]["down"] == 0 and s["touch"]["right"] == 1 and s["crane"]["command"] > 0
-    touches(driver, "touchEnd", [])
+    touches(driver, "touchEnd", [(0, *right)])
     s = advance(driver, 0.01)
     assert s["touch"]["right"] == 0 and s["crane"]["command"] == 0
     # The stop button (a tap) latches a stop while a finger still holds drive.
@@ -114,10 +114,10 @@ def test_crane_driven_to_a_target_by_touch_alone(phone, server):
     advance(driver, 1)
     stop = center_of(driver, "#touch-pad [data-control=stop]")
     touches(driver, "touchStart", [(0, *right), (1, *stop)])
-    touches(driver, "touchEnd", [(0, *right)])
+    touches(driver, "touchEnd", [(1, *stop)])
     s = advance(driver, 0.01)
     assert s["stop_latch"] and s["crane"]["command"] == 0
-    touches(driver, "touchEnd", [])
+    touches(driver, "touchEnd", [(0, *right)])
     assert console_errors(driver) == []
 
 
@@ -139,7 +139,9 @@ def test_every_preset_runs_by_url(driver, server, preset):
     assert s["crane"]["rest"]["since"] is not None and s["crane"]["trolley_x"] > 2
     if decel and "zo" in decel:
         assert abs(over) < 1e-3, (preset, over)                        # zero overtravel
-        assert s["crane"]["rest"]["residual_sway"] < 0.02 * s["ghost"]["rest"]["residual_sway"]
+        # ZV-ZO vanishes at the design frequency; SI-ZO keeps V <= Vtol (5 %) over its band.
+        vtol = 0.01 if decel == "zv-zo" else 0.05
+        assert s["crane"]["rest"]["residual_sway"] < vtol * s["ghost"]["rest"]["residual_sway"]
     elif preset == "zv/zv":
         assert over > 0.05
     else:
@@ -289,6 +291,7 @@ def test_redesign_latency_zv_zo(driver, server):
     paint = statistics.median(x["paint_ms"] for x in solved if x["paint_ms"] is not None)
     print(f"\nZV-ZO redesign: median {med:.1f} ms to the page updated, {paint:.1f} ms to the next frame "
           f"({len(solved)} solves; max {max(x['update_ms'] for x in solved):.1f} ms)")
+    print(solved[-3:])
     assert med < 30, solved
     # The page shows the last value typed, solved (not a stale result).
     assert s["inputs"]["value"] == "4.12345678913579"
@@ -356,7 +359,7 @@ def test_designer_names_links_and_axis(phone, server):
     for card in driver.find_elements(By.CSS_SELECTOR, ".card"):
         assert not NEG_ZERO.search(card.text), card.text
     # The sensitivity plot has the frequency-ratio axis.
-    assert "frequency ratio f / f₀" in driver.find_element(By.ID, "plot-freq").text
+    assert "frequency ratio f / f₀" in s["plots"]["freq"]["axes"]
     assert s["plots"]["freq"]["ratio_axis"]["f0_hz"] == pytest.approx(s["designs"][0]["result"]["frequency_hz"])
     # "drive this shaper": a zero-overtravel shaper decelerates behind ZV; the crane page runs it.
     link = driver.find_element(By.CSS_SELECTOR, ".card[data-index='1'] a.drive-link")
