@@ -47,17 +47,29 @@ target_include_directories(inshape_wasm SYSTEM PUBLIC ${INSHAPE_WEB_ISYSTEM} ${I
 # NLopt with SLSQP only (scripts/build-web step 1b, web/nlopt/slsqp_only.c): ~300 KB less wasm.
 set(INSHAPE_WEB_NLOPT_LIBRARY ${INSHAPE_WEB_NLOPT}/lib/libnlopt-slsqp.a CACHE FILEPATH "the NLopt archive linked")
 target_link_libraries(inshape_wasm PUBLIC ${INSHAPE_WEB_NLOPT_LIBRARY})
+# Link-time optimization of the library and the module (docs/performance.md, "Web app on every
+# screen": 25 kB less gzipped wasm at -Oz); the gtest program links the same bitcode.
+option(INSHAPE_WEB_LTO "compile the library and the module with -flto" ON)
+if(INSHAPE_WEB_LTO)
+  target_compile_options(inshape_wasm PRIVATE -flto)
+endif()
 # The same warnings as the native build: wasm32's 32-bit size_t/long show up under -Wconversion.
 target_compile_options(inshape_wasm PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 # The module: embind bindings, MODULARIZE'd as createInshape() for node and the browser.
+# -sFILESYSTEM=0: the module reads no files (a page has none; @FILE specs then fail with the library's
+# "cannot read" message), and emscripten's file system is 13 kB of the gzipped JS (docs/performance.md).
 set(module_link -sALLOW_MEMORY_GROWTH=1 -sMODULARIZE=1 -sEXPORT_NAME=createInshape -sENVIRONMENT=web,worker,node
-    -sINITIAL_MEMORY=16777216 --bind)
+    -sINITIAL_MEMORY=16777216 -sFILESYSTEM=0 --bind)
 add_executable(inshape ${CMAKE_CURRENT_SOURCE_DIR}/bindings/bindings.cpp)
 target_link_libraries(inshape PRIVATE inshape_wasm)
 target_include_directories(inshape PRIVATE ${src})
 target_compile_options(inshape PRIVATE -Wall -Wextra -Wconversion -Wno-sign-conversion)
 target_link_options(inshape PRIVATE ${module_link})
+if(INSHAPE_WEB_LTO)
+  target_compile_options(inshape PRIVATE -flto)
+  target_link_options(inshape PRIVATE -flto)
+endif()
 set_target_properties(inshape PROPERTIES SUFFIX ".js")
 
 if(INSHAPE_WEB_TESTS)

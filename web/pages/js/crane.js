@@ -522,7 +522,7 @@
       tick(sim.stopRef.ghost_x, '#8a96a3', 'ghost release', false);
       tick(sim.stopRef.x, '#1f6fd1', 'release', true);
     }
-    tri(sim.gpred, '#8a96a3', 'unshaped', 6);
+    tri(sim.gpred, '#8a96a3', Math.abs(px(sim.gpred) - px(sim.pred)) > 60 ? 'unshaped' : '', 6);
     tri(sim.pred, '#1f6fd1', 'stop', 8);
   }
 

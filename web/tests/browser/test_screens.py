@@ -41,22 +41,23 @@ def phone(driver):
     clear_emulation(driver)
 
 
-@pytest.mark.parametrize("size", list(SIZES))
-def test_no_horizontal_scroll(driver, server, size):
-    w, h = SIZES[size]
-    emulate(driver, w, h, touch=size != "desktop")
-    try:
-        # The designer with four shapers (the widest view), the crane page with a finished run.
-        open_page(driver, f"{server}/index.html#" + urlencode(
-            [("by", "cable"), ("value", "5"), *[("s", s) for s in ("zv", "ei", "zv-zo", "si-zo:insensitivity=0.3")]]))
-        wait_for(driver, lambda s: not s["pending"], what="the designs")
-        assert horizontal_overflow(driver) <= 0, f"designer at {w} px scrolls sideways"
-        # Every plot and card lies within the viewport.
+def overflow_at_every_size(driver, page, check):
+    """Each size in turn on the loaded page (the layout follows a resize, as on a rotated phone)."""
+    for size, (w, h) in SIZES.items():
+        emulate(driver, w, h, touch=size != "desktop")
+        time.sleep(0.15)  # the resize event, uPlot's setSize
+        assert horizontal_overflow(driver) <= 0, f"{page} at {w} px scrolls sideways"
+        check(size, w)
+
+
+def test_no_horizontal_scroll(driver, server):
+    def designer_check(size, w):
+        # Every plot, card and panel lies within the viewport.
         right = driver.execute_script("return Math.max(...[...document.querySelectorAll('.plot, .card, .panel')]"
                                       ".map(e => e.getBoundingClientRect().right))")
         assert right <= w + 0.5, (size, right)
-        open_page(driver, crane_url(server))
-        assert horizontal_overflow(driver) <= 0, f"crane page at {w} px scrolls sideways"
+
+    def crane_check(size, w):
         pad = driver.execute_script("return [...document.querySelectorAll('#touch-pad button')]"
                                     ".map(b => {const r = b.getBoundingClientRect(); return [r.width, r.height, r.right];})")
         assert len(pad) == 6
@@ -66,6 +67,17 @@ def test_no_horizontal_scroll(driver, server, size):
                 assert bw >= 44 and bh >= 44, "touch targets below 44 px"
         if size == "phone-390":
             driver.save_screenshot(screenshot_path("web_crane_phone.png"))
+
+    try:
+        # The designer with four shapers (the widest view), loaded at phone size.
+        emulate(driver, *PHONE)
+        open_page(driver, f"{server}/index.html#" + urlencode(
+            [("by", "cable"), ("value", "5"), *[("s", s) for s in ("zv", "ei", "zv-zo", "si-zo:insensitivity=0.3")]]))
+        wait_for(driver, lambda s: not s["pending"], what="the designs")
+        overflow_at_every_size(driver, "designer", designer_check)
+        emulate(driver, *PHONE)
+        open_page(driver, crane_url(server))
+        overflow_at_every_size(driver, "crane page", crane_check)
     finally:
         clear_emulation(driver)
     assert console_errors(driver) == []
@@ -309,9 +321,14 @@ def test_transfer_is_compressed_and_small(driver, server, web_dir):
     encoded = sum(r[2] for r in js)
     decoded = sum(r[3] for r in js)
     wasm = next(r for r in js if r[0].endswith("inshape.wasm"))
+    module = [r for r in js if Path(urlparse(r[0]).path).name in ("inshape.wasm", "inshape.js")]
     assert wasm[2] < wasm[3]  # sent compressed
-    print(f"\ndesigner wasm+js: {encoded / 1024:.0f} KiB transferred (gzip), {decoded / 1024:.0f} KiB uncompressed")
-    assert encoded <= 450 * 1024
+    sent = sum(r[2] for r in module)
+    print(f"\nthe module (inshape.wasm + inshape.js): {sent / 1000:.1f} kB sent gzip-encoded, "
+          f"{sum(r[3] for r in module) / 1000:.1f} kB decoded; the designer's wasm + every script: "
+          f"{encoded / 1000:.1f} kB sent, {decoded / 1000:.1f} kB decoded")
+    # Issue 25: the wasm + js transfer at most 450 kB gzipped (636 kB before: 603 wasm + 33 js).
+    assert sent <= 450_000, sent
     # The .gz files are the files (the server would otherwise send stale bytes).
     for name in ("inshape.wasm", "inshape.js"):
         assert gzip.decompress((web_dir / (name + ".gz")).read_bytes()) == (web_dir / name).read_bytes()
@@ -320,10 +337,10 @@ def test_transfer_is_compressed_and_small(driver, server, web_dir):
 
 
 def test_loading_shows_progress(driver, server):
-    # A slow link (about 2 Mbit/s): the loading line counts what has arrived.
+    # A slow link (about 3 Mbit/s): the loading line counts what has arrived.
     driver.execute_cdp_cmd("Network.enable", {})
     driver.execute_cdp_cmd("Network.emulateNetworkConditions",
-                           {"offline": False, "latency": 20, "downloadThroughput": 250000, "uploadThroughput": 250000})
+                           {"offline": False, "latency": 20, "downloadThroughput": 400000, "uploadThroughput": 400000})
     try:
         driver.get("about:blank")
         driver.execute_cdp_cmd("Network.setCacheDisabled", {"cacheDisabled": True})
