@@ -308,21 +308,74 @@
   // never shows a result older than its inputs and a slow solve is never queued behind stale ones.
   const soon = new MessageChannel();
   soon.port1.onmessage = () => { frameQueued = false; update(); };
-  let inputSince = null;            // the oldest input (event time) not yet on the page
-  const latencies = [];
-  const phaseMs = {};               // where the last update's time went             // [{update_ms, paint_ms, solves}] per update that followed an input
+  let inputSince = null;            // the oldest input (event time) whose designs are not all shown yet
+  let solvesSince = 0;              // numerical solves done for those inputs
+  let solveWallSince = 0;           // and their time in the worker
+  const latencies = [];             // [{update_ms, paint_ms, solves, phases}] per input shown
+  const phaseMs = {};               // where the last update's time went
   function schedule(e) {
     const t = e && e.timeStamp > 0 ? e.timeStamp : performance.now();
     if (inputSince == null || t < inputSince) inputSince = t;
+    queueUpdate();
+  }
+  function queueUpdate() {
     if (frameQueued) return;
     frameQueued = true;
     soon.port2.postMessage(0);
   }
+
+  // ---- numerical designs in a worker ----
+  // A robust design (si-zo, ro, ...) can take 20-600 ms (docs/performance.md), far beyond a frame,
+  // so numerical designs are solved by a second instance of the module in a worker (js/solver.js)
+  // while the page stays live and shows the last result "updating…". One request is in flight at a
+  // time; when it returns, the worker gets whatever the inputs need *now*: intermediate inputs are
+  // never solved, and a result for inputs already changed is cached but never drawn as current.
+  // Closed forms, cached designs, numerical designs whose family solved within INLINE_MS lately
+  // (ZV-ZO: ~0.5 ms; a round trip to the worker would cost a second render) and, until the worker
+  // is up (or without workers), everything else are solved inline.
+  const solver = {worker: null, ready: false, inFlight: null, solved: 0, stale: 0};
+  const INLINE_MS = 8;
+  const recentMs = new Map();       // shaper name -> smoothed solve time [ms]
+  function noteSolve(spec, ms) {
+    const name = parseSpec(spec).name;
+    const old = recentMs.get(name);
+    recentMs.set(name, old == null ? ms : 0.6 * old + 0.4 * ms);
+  }
+  const inlineOk = spec => (recentMs.get(parseSpec(spec).name) ?? Infinity) < INLINE_MS;
+  function startSolver() {
+    if (typeof Worker !== 'function' || location.protocol === 'file:') return;
+    try { solver.worker = new Worker('js/solver.js'); } catch (e) { return; }
+    solver.worker.onmessage = e => {
+      const msg = e.data;
+      if (msg.ready) { solver.ready = true; queueUpdate(); return; }
+      const entry = msg.error != null ? {error: msg.error} : {result: msg.result};
+      entry.wallMs = msg.wallMs;
+      noteSolve(msg.key.split('|')[0], msg.wallMs);
+      if (cache.size > 400) cache.clear();
+      cache.set(msg.key, entry);
+      solver.inFlight = null;
+      solver.solved++;
+      solvesSince++;
+      solveWallSince += msg.wallMs;
+      if (!rows.some(r => r && r.key === msg.key)) solver.stale++;
+      queueUpdate();
+    };
+    solver.worker.onerror = () => {  // no worker after all: solve inline from now on
+      solver.worker = null; solver.ready = false; solver.inFlight = null; queueUpdate();
+    };
+  }
+  function pump() {
+    if (!solver.ready || solver.inFlight) return;
+    const r = rows.find(x => x && x.pending && !cache.has(x.key));
+    if (!r) return;
+    solver.inFlight = r.key;
+    solver.worker.postMessage({key: r.key, spec: r.norm, mode: r.mode});
+  }
   // After an update: the time from the input to the page updated (DOM and canvases drawn: uPlot
   // draws in a microtask of the update, so this is read in a later one) and to the next frame.
-  function recordLatency(t0, solves) {
+  function recordLatency(t0, solves, workerMs) {
     queueMicrotask(() => queueMicrotask(() => {
-      const sample = {update_ms: performance.now() - t0, paint_ms: null, solves, phases: {...phaseMs}};
+      const sample = {update_ms: performance.now() - t0, paint_ms: null, solves, worker_ms: workerMs, phases: {...phaseMs}};
       latencies.push(sample);
       if (latencies.length > 500) latencies.shift();
       requestAnimationFrame(() => { sample.paint_ms = performance.now() - t0; });
@@ -339,21 +392,27 @@
     rows.length = state.shapers.length;
     const t0 = inputSince;
     const tu = performance.now();
-    inputSince = null;
-    let solves = 0;
     state.shapers.forEach((spec, i) => {
       const prev = rows[i] && rows[i].spec === spec ? rows[i] : null;
       const row = {spec, result: null, error: null, pending: false, last: prev ? (prev.result || prev.last) : null, wallMs: null};
       if (m.error) {
         row.error = 'no design until the mode is valid: ' + m.error;
       } else {
-        const key = normalizeSpec(spec) + '|' + modeKey(m);
-        if (!cache.has(key) && isNumerical(spec)) solves++;
-        const e = design(spec, m);
-        row.result = e.result || null; row.error = e.error || null; row.wallMs = e.wallMs;
+        const norm = normalizeSpec(spec);
+        row.key = norm + '|' + modeKey(m);
+        const numerical = isNumerical(spec);
+        if (numerical && !cache.has(row.key) && solver.ready && !inlineOk(norm)) {
+          row.pending = true; row.norm = norm; row.mode = m.mode;
+        } else {
+          const solving = numerical && !cache.has(row.key);
+          const e = design(spec, m);
+          if (solving) { solvesSince++; noteSolve(norm, e.wallMs); }
+          row.result = e.result || null; row.error = e.error || null; row.wallMs = e.wallMs;
+        }
       }
       rows[i] = row;
     });
+    pump();
     const tr = performance.now();
     render(m);
     phaseMs.solve = tr - tu;
@@ -363,7 +422,13 @@
     // Written once the inputs pause (HASH_IDLE_MS), so it never holds up the next keystroke either.
     clearTimeout(hashTimer);
     hashTimer = setTimeout(() => { hashTimer = null; const t = performance.now(); writeHash(); phaseMs.hash = performance.now() - t; }, HASH_IDLE_MS);
-    if (t0 != null) recordLatency(t0, solves);
+    // An input is on the page when every design it asked for is shown.
+    if (t0 != null && !rows.some(r => r && r.pending)) {
+      recordLatency(t0, solvesSince, solveWallSince);
+      inputSince = null;
+      solvesSince = 0;
+      solveWallSince = 0;
+    }
   }
 
   // ---- rendering ----
@@ -753,6 +818,7 @@
     },
     // Input-to-page times of the last updates that followed an input (schedule() above).
     latency() { return JSON.parse(JSON.stringify(latencies)); },
+    solver: () => ({worker: !!solver.worker, ready: solver.ready, solved: solver.solved, stale: solver.stale}),
     clearLatency() { latencies.length = 0; },
     copyLink: () => copyLink(),
   };
@@ -765,4 +831,5 @@
   buildShaperList();
   wireInputs();
   update();
+  startSolver();
 })().catch(e => Inshape.fatal(e));

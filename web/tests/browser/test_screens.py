@@ -311,6 +311,29 @@ def test_redesign_latency_zv_zo(driver, server):
     assert console_errors(driver) == []
 
 
+def test_slow_designs_run_in_the_worker_and_skip_stale_inputs(driver, server, cli_design):
+    designer(driver, server, ["zv", "si-zo:insensitivity=0.3"])
+    t0 = time.time()
+    while not driver.execute_script("return window.inshapeApp.solver().ready") and time.time() - t0 < 30:
+        time.sleep(0.05)
+    before = driver.execute_script("return window.inshapeApp.solver()")
+    assert before["worker"] and before["ready"]
+    box = driver.find_element(By.CSS_SELECTOR, ".shaper[data-index='1'] input[data-key=insensitivity]")
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys("0.417")                       # five values in a row: "", 0, 0., 0.4, 0.41, 0.417
+    s = wait_for(driver, lambda s: not s["pending"], timeout=60, what="the last SI-ZO")
+    after = driver.execute_script("return window.inshapeApp.solver()")
+    d = s["designs"][1]
+    assert d["spec"] == "si-zo:insensitivity=0.417" and d["error"] is None, d
+    # Solved off the main thread, and not every intermediate value: a solve takes >= 20 ms, the
+    # keystrokes come ~1 ms apart, so the worker got the latest inputs, never the queue of them.
+    assert 1 <= after["solved"] - before["solved"] < 5, (before, after)
+    ref = cli_design("si-zo:insensitivity=0.417", "--cable-length", "5")
+    for a, b in zip(d["result"]["amplitudes"] + d["result"]["times"], ref["amplitudes"] + ref["times"]):
+        assert abs(a - b) <= 1e-8 * max(1, abs(b))
+    assert console_errors(driver) == []
+
+
 def test_transfer_is_compressed_and_small(driver, server, web_dir):
     designer(driver, server, ["zv"])
     res = driver.execute_script(
