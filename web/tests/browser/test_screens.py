@@ -161,7 +161,17 @@ def test_every_preset_runs_by_url(driver, server, preset):
     assert console_errors(driver) == []
 
 
-def test_every_preset_runs_by_menu_and_a_bad_setting_stops_the_run(driver, server):
+def touch_hold(driver, control, seconds):
+    """Hold a drive-pad button with one finger for `seconds` of simulated time."""
+    p = center_of(driver, f"#touch-pad [data-control={control}]")
+    touches(driver, "touchStart", [(0, *p)])
+    s = advance(driver, seconds)
+    touches(driver, "touchEnd", [(0, *p)])
+    return s
+
+
+def test_every_preset_runs_by_menu_and_a_bad_setting_stops_the_run(phone, server):
+    driver = phone
     open_page(driver, crane_url(server))
     for preset, (accel, decel) in PRESETS.items():
         Select(driver.find_element(By.ID, "preset")).select_by_value(preset)
@@ -169,10 +179,7 @@ def test_every_preset_runs_by_menu_and_a_bad_setting_stops_the_run(driver, serve
         assert s["running"] and s["error"] is None, (preset, s["error"])
         assert s["design"]["accel_spec"] == accel and s["design"]["decel_spec"] == decel
         assert parse_qs(urlparse(s["url"]).query)["preset"] == [preset]
-        driver.find_element(By.ID, "scene").click()
-        ActionChains(driver).key_down(Keys.ARROW_RIGHT).perform()
-        s = advance(driver, 1.5)
-        ActionChains(driver).key_up(Keys.ARROW_RIGHT).perform()
+        s = touch_hold(driver, "right", 1.5)
         assert s["crane"]["trolley_x"] > 0.1, preset
     # SI-ZO without its insensitivity: the run stops (no old shaper keeps running) and says why.
     box = driver.find_element(By.ID, "decel-spec")
@@ -183,10 +190,10 @@ def test_every_preset_runs_by_menu_and_a_bad_setting_stops_the_run(driver, serve
     assert s["preset"] == "custom"
     assert "insensitivity" in driver.find_element(By.ID, "shaping-msg").text
     assert "Stopped" in driver.find_element(By.ID, "task-line").text
-    driver.find_element(By.ID, "scene").click()
-    ActionChains(driver).key_down(Keys.ARROW_RIGHT).perform()
+    p = center_of(driver, "#touch-pad [data-control=right]")
+    touches(driver, "touchStart", [(0, *p)])
     assert driver.execute_script("return window.inshapeApp.advance(1)") is False  # nothing drives
-    ActionChains(driver).key_up(Keys.ARROW_RIGHT).perform()
+    touches(driver, "touchEnd", [(0, *p)])
     # A valid spec starts a new run with it.
     box.send_keys(Keys.CONTROL, "a")
     box.send_keys("SI-ZO:insensitivity=0.3", Keys.ENTER)
@@ -233,14 +240,15 @@ def test_crane_settings_live_in_the_url_and_copy_link(driver, server):
     assert console_errors(driver) == []
 
 
-def test_status_follows_the_crane_and_readouts_have_no_negative_zero(driver, server):
+def test_status_follows_the_crane_and_readouts_have_no_negative_zero(phone, server):
+    driver = phone
     open_page(driver, crane_url(server, preset="zv/zv-zo"))
     assert app_state(driver)["phase"] == "ready"
-    driver.find_element(By.ID, "scene").click()
-    ActionChains(driver).key_down(Keys.ARROW_LEFT).perform()   # leftwards: negative positions
+    p = center_of(driver, "#touch-pad [data-control=left]")
+    touches(driver, "touchStart", [(0, *p)])                   # leftwards: negative positions
     s = advance(driver, 3)
     assert s["phase"] == "driving" and "Driving" in driver.find_element(By.ID, "task-line").text
-    ActionChains(driver).key_up(Keys.ARROW_LEFT).perform()
+    touches(driver, "touchEnd", [(0, *p)])
     s = advance(driver, 0.2)
     assert s["phase"] == "stopping" and "Stopping" in driver.find_element(By.ID, "task-line").text
     s = advance(driver, 25)
@@ -257,19 +265,15 @@ def test_status_follows_the_crane_and_readouts_have_no_negative_zero(driver, ser
     assert console_errors(driver) == []
 
 
-def test_retune_at_rest_takes_effect_at_once(driver, server):
+def test_retune_at_rest_takes_effect_at_once(phone, server):
+    driver = phone
     open_page(driver, crane_url(server, preset="zv/zv-zo"))
-    driver.find_element(By.ID, "scene").click()
     advance(driver, 5)                                      # at rest, nothing in flight
-    ActionChains(driver).key_down(Keys.ARROW_DOWN).perform()
-    advance(driver, 2)                                      # lower 1 m at rest
-    ActionChains(driver).key_up(Keys.ARROW_DOWN).perform()
+    touch_hold(driver, "down", 2)                           # lower 1 m at rest, by touch
     s = advance(driver, 0.01)
     assert s["design"]["mode"]["cable_length_m"] == pytest.approx(6.0, abs=0.01)
     assert s["filter_rebuilt_at_rest"] > 0 and s["crane"]["filter"]["status"] == "ok"
-    ActionChains(driver).key_down(Keys.ARROW_RIGHT).perform()   # drive at once
-    advance(driver, 8)
-    ActionChains(driver).key_up(Keys.ARROW_RIGHT).perform()
+    touch_hold(driver, "right", 8)                          # drive at once
     s = advance(driver, 25)
     assert s["ghost"]["rest"]["residual_sway"] > 0.05
     # Issue 25: 28 mm when the retune waited behind the last switch; tuned at once it is ~0.1 mm.
