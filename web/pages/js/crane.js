@@ -481,7 +481,7 @@
       ctx.fillRect(px(params.target - params.tol), railY + 8, px(params.target + params.tol) - px(params.target - params.tol), floorY - railY - 8);
       ctx.fillStyle = '#1b8f5a';
       ctx.fillRect(px(params.target) - 1, railY + 8, 2, floorY - railY - 8);
-      ctx.fillText(`target ±${params.tol} m`, px(params.target), railY + 24);
+      ctx.fillText(`target ±${params.tol} m`, px(params.target), floorY - 8);
     }
     // bridge (rail)
     ctx.fillStyle = '#3a4654'; ctx.fillRect(0, railY - 8, w, 8);

@@ -65,8 +65,6 @@ def test_no_horizontal_scroll(driver, server):
             assert br <= w + 0.5
             if size.startswith("phone"):
                 assert bw >= 44 and bh >= 44, "touch targets below 44 px"
-        if size == "phone-390":
-            driver.save_screenshot(screenshot_path("web_crane_phone.png"))
 
     try:
         # The designer with four shapers (the widest view), loaded at phone size.
@@ -103,7 +101,10 @@ def test_crane_driven_to_a_target_by_touch_alone(phone, server):
     assert s["touch"]["right"] == 0 and s["crane"]["command"] == 0
     assert s["phase"] == "stopping"
     assert "Driving" not in driver.find_element(By.ID, "task-line").text
-    s = advance(driver, 20)
+    advance(driver, 2.5)
+    driver.execute_script("window.scrollTo(0, 0)")
+    driver.save_screenshot(screenshot_path("web_crane_phone.png"))   # the README's phone picture
+    s = advance(driver, 17.5)
     assert len(s["results"]) == 1, s["run"]
     assert abs(s["crane"]["payload_x"] - target) < 0.1
     assert s["phase"] == "settled"
