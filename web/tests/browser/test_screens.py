@@ -308,7 +308,6 @@ def test_redesign_latency_zv_zo(driver, server):
     paint = statistics.median(x["paint_ms"] for x in solved if x["paint_ms"] is not None)
     print(f"\nZV-ZO redesign: median {med:.1f} ms to the page updated, {paint:.1f} ms to the next frame "
           f"({len(solved)} solves; max {max(x['update_ms'] for x in solved):.1f} ms)")
-    print(solved[-3:])
     assert med < 30, solved
     # The page shows the last value typed, solved (not a stale result).
     assert s["inputs"]["value"] == "4.12345678913579"
