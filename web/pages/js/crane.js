@@ -96,8 +96,18 @@
     return cfg;
   }
   // Shaper durations at the longest cable the hoist allows: the filter's capacity for live retuning.
+  // A shaper's times are fixed multiples of the period at a given damping, so its duration in
+  // periods is designed once per spec and damping and scaled by the period at L (a robust design
+  // takes 10-100 ms: hoisting retunes four times a second and must not design it again each time).
+  const periods = new Map();
   function durationAt(spec, L, zeta) {
-    return spec ? M.design(spec, mode(L, zeta)).duration : 0;
+    if (!spec) return 0;
+    const key = spec + '|' + zeta;
+    if (!periods.has(key)) {
+      const d = M.design(spec, mode(L, zeta));
+      periods.set(key, d.duration / d.period_s);
+    }
+    return periods.get(key) / Inshape.hzFromCableLength(L);
   }
   // How long a change stays in flight in a filter tuned at L: its longest shaper.
   function filterDelay(accel, decel, L, zeta) {
