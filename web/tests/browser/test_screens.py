@@ -14,7 +14,6 @@ import pytest
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
-from selenium.webdriver.support.ui import Select
 
 from conftest import (PHONE, SIZES, app_state, center_of, clear_emulation, console_errors, emulate,
                       horizontal_overflow, open_page, screenshot_path, touches, wait_for)
@@ -39,6 +38,20 @@ def phone(driver):
     emulate(driver, *PHONE)
     yield driver
     clear_emulation(driver)
+
+
+@pytest.fixture
+def phone_tab(driver):
+    """A phone in a tab of its own, closed afterwards: after a two-finger sequence, Chromium 156's
+    CDP touch emulation delivers no touches to the next page loaded in that tab."""
+    main = driver.current_window_handle
+    driver.switch_to.new_window("tab")
+    emulate(driver, *PHONE)
+    try:
+        yield driver
+    finally:
+        driver.close()
+        driver.switch_to.window(main)
 
 
 def overflow_at_every_size(driver, page, check):
@@ -81,8 +94,8 @@ def test_no_horizontal_scroll(driver, server):
     assert console_errors(driver) == []
 
 
-def test_crane_driven_to_a_target_by_touch_alone(phone, server):
-    driver = phone
+def test_crane_driven_to_a_target_by_touch_alone(phone_tab, server):
+    driver = phone_tab
     target = 3.0
     open_page(driver, crane_url(server, preset="zv/zv-zo", target=target, tol=0.1))
     assert driver.execute_script("return navigator.maxTouchPoints") >= 1
@@ -166,6 +179,7 @@ def touch_hold(driver, control, seconds):
     """Hold a drive-pad button with one finger for `seconds` of simulated time."""
     p = center_of(driver, f"#touch-pad [data-control={control}]")
     touches(driver, "touchStart", [(0, *p)])
+    assert app_state(driver)["touch"][control] == 1, f"the touch on {control} did not reach the button"
     s = advance(driver, seconds)
     touches(driver, "touchEnd", [(0, *p)])
     return s
@@ -175,7 +189,10 @@ def test_every_preset_runs_by_menu_and_a_bad_setting_stops_the_run(phone, server
     driver = phone
     open_page(driver, crane_url(server))
     for preset, (accel, decel) in PRESETS.items():
-        Select(driver.find_element(By.ID, "preset")).select_by_value(preset)
+        # Picked from the menu as a phone does (its picker is native UI that WebDriver cannot
+        # tap: the value and the change event it sends; Select() on the desktop in test_crane.py).
+        driver.execute_script("const m = document.getElementById('preset'); m.value = arguments[0];"
+                              "m.dispatchEvent(new Event('change', {bubbles: true}));", preset)
         s = app_state(driver)
         assert s["running"] and s["error"] is None, (preset, s["error"])
         assert s["design"]["accel_spec"] == accel and s["design"]["decel_spec"] == decel
