@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test web web-test web-test-run web-screenshots demo bench table1 maps sanitize fuzz soak operator-study static-core clean
+.PHONY: all deps configure build test web web-test web-test-run web-screenshots demo bench table1 maps sanitize fuzz soak operator-study static-core mcu-check clean
 
 all: build
 
@@ -120,3 +120,14 @@ static-core: deps
 	@cmake --build $(STATIC_DIR) -j $(JOBS) --target inshape_core inshape_cli
 	@cmake -DLIBRARY=$(STATIC_DIR)/lib/libinshape_core.a -P tests/package/core_symbols.cmake
 	@$(STATIC_DIR)/bin/inshape design zv-zo:fit --json > /dev/null && echo "static inshape: ok"
+
+# The exported C filters cross-compiled for Cortex-M4F and M7 (arm-none-eabi-gcc + newlib) and run
+# under qemu-system-arm (mps2-an386 / mps2-an500, semihosting), bit-identical to the host and to
+# `inshape shape`; reports instructions per step, flash, RAM, stack (scripts/mcu-check). Not in CI
+# (the QEMU runs take minutes); MCU_CONFIGS picks configurations, MCU_CHECK_FLAGS=--compile-only
+# skips QEMU.
+MCU_CONFIGS ?=
+MCU_CHECK_FLAGS ?=
+mcu-check: build
+	@INSHAPE_MCU=1 INSHAPE_BUILD_DIR=$(BUILD_DIR) bash scripts/install-deps
+	@BUILD_DIR=$(BUILD_DIR) bash scripts/mcu-check $(MCU_CHECK_FLAGS) $(MCU_CONFIGS)
