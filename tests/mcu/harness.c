@@ -134,7 +134,9 @@ static uint32_t insns(uint32_t ticks) {
 struct stat {
   uint64_t sum;
   uint32_t n, worst, first, stack;
+  long worst_k; /* the sample of the worst call */
 };
+static long cur_k;
 static struct stat st_step, st_stop, st_init;
 #ifdef MCU_HOIST
 static struct stat st_retune;
@@ -144,7 +146,10 @@ static void record(struct stat *x, uint32_t insn, uint32_t stack) {
   if (x->n == 0) x->first = insn;
   x->sum += insn;
   ++x->n;
-  if (insn > x->worst) x->worst = insn;
+  if (insn > x->worst) {
+    x->worst = insn;
+    x->worst_k = cur_k;
+  }
   if (stack > x->stack) x->stack = stack;
 }
 #endif
@@ -153,8 +158,8 @@ static void report(const char *name, const struct stat *x) {
   printf("mcu: %s calls=%lu", name, (unsigned long)x->n);
 #ifdef MCU_TARGET
   if (x->n)
-    printf(" mean=%lu worst=%lu first=%lu stack=%lu", (unsigned long)((x->sum + x->n / 2) / x->n),
-           (unsigned long)x->worst, (unsigned long)x->first, (unsigned long)x->stack);
+    printf(" mean=%lu worst=%lu worst_at=%ld first=%lu stack=%lu", (unsigned long)((x->sum + x->n / 2) / x->n),
+           (unsigned long)x->worst, x->worst_k, (unsigned long)x->first, (unsigned long)x->stack);
 #endif
   printf("\n");
 }
@@ -186,6 +191,7 @@ int main(int argc, char **argv) {
     long n = (long)(trace[seg].seconds / ts + 0.5), i;
     for (i = 0; i < n; ++i, ++k) {
       double u = trace[seg].level, y;
+      cur_k = k;
       if (trace[seg].jitter) {
         /* LCG (Numerical Recipes), its top bits: -0.01, 0 or +0.01 */
         static uint32_t lcg = 12345u;
