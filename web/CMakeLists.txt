@@ -32,7 +32,19 @@ add_compile_options(${common_flags})
 add_link_options(${common_flags})
 add_compile_definitions(FMT_HEADER_ONLY=1)
 
-add_library(inshape_wasm STATIC
+# The exporters print the real-time step's own text (src/step/), as in the native build
+# (CMakeLists.txt): embedded, and translated to Structured Text by scripts/step_to_st.py.
+set(step_sources ${src}/step/filter_state.h ${src}/step/filter_step.h)
+set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
+find_program(INSHAPE_WEB_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_custom_command(OUTPUT ${generated}/step_text.inc
+  COMMAND ${CMAKE_COMMAND} -DOUT=${generated}/step_text.inc -DSTATE=${src}/step/filter_state.h -DSTEP=${src}/step/filter_step.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/embed_step.cmake
+  DEPENDS ${step_sources} ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/embed_step.cmake VERBATIM)
+add_custom_command(OUTPUT ${generated}/step_st.inc
+  COMMAND ${INSHAPE_WEB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/step_to_st.py ${step_sources} -o ${generated}/step_st.inc
+  DEPENDS ${step_sources} ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/step_to_st.py VERBATIM)
+add_library(inshape_wasm STATIC ${generated}/step_text.inc ${generated}/step_st.inc
   ${src}/mode.cpp ${src}/shaper.cpp ${src}/analysis.cpp ${src}/families/positive.cpp ${src}/families/negative.cpp
   ${src}/families/registry.cpp ${src}/families/zv_zo_fit.cpp ${src}/registry.cpp ${src}/command.cpp
   ${src}/trace_csv.cpp ${src}/filter.cpp
@@ -42,7 +54,7 @@ add_library(inshape_wasm STATIC
   ${src}/spec.cpp ${src}/export/describe.cpp ${src}/export/print_c.cpp ${src}/export/print_st.cpp
   ${src}/export/print_json.cpp ${src}/export/shaper_names.cpp)
 target_include_directories(inshape_wasm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include ${CMAKE_CURRENT_BINARY_DIR}/include
-                           PRIVATE ${src})
+                           PRIVATE ${src} ${generated})
 target_include_directories(inshape_wasm SYSTEM PUBLIC ${INSHAPE_WEB_ISYSTEM} ${INSHAPE_WEB_NLOPT}/include)
 # NLopt with SLSQP only (scripts/build-web step 1b, web/nlopt/slsqp_only.c): ~300 KB less wasm.
 set(INSHAPE_WEB_NLOPT_LIBRARY ${INSHAPE_WEB_NLOPT}/lib/libnlopt-slsqp.a CACHE FILEPATH "the NLopt archive linked")
