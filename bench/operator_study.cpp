@@ -84,12 +84,16 @@ int main(int argc, char** argv) {
                        m.frequency_hz(), m.period());
     out << "Worst case over the traces (targets for the default in the last row of the header):\n\n";
     out << "| policy | hold bias [% Vmax] | reverse in a hold [m/s] | stop return / (ZO return x V) | moves behind start "
-           "| residual sway [% unshaped] | stop error [m] (worst jog) | chatter distance (worst, 2-20/s) | held samples |\n";
-    out << "|---|---|---|---|---|---|---|---|---|\n";
-    out << "| *target* | <= 0.5 | 0 | <= 1 | 0 | <= 10 | - | >= 0.90 | - |\n";
+           "| residual sway [% unshaped] | stop error [m] (worst jog) |\n";
+    out << "|---|---|---|---|---|---|---|\n";
+    out << "| *target* | <= 0.5 | 0 | <= 1 | 0 | <= 10 | - |\n";
+    std::ostringstream maneuver;
+    maneuver << "\nIssue 21's maneuvers (slow to creep, stop and go, deadband chatter at 2-20 changes/s): worst over them\n\n"
+                "| policy | against a held command [m/s] | chatter distance / commanded (worst) | held samples | "
+                "residual sway [% unshaped] |\n|---|---|---|---|---|\n| *target* | 0 | >= 0.90 | - | <= 10 |\n";
     std::ostringstream detail;
     for (const Option& opt : options) {
-      double bias = 0, hold_rev = 0, ret = 0, resid = 0, stop_err = 0, chatter = 1.0;
+      double bias = 0, hold_rev = 0, ret = 0, resid = 0, stop_err = 0, chatter = 1.0, against = 0, m_resid = 0;
       int behind = 0;
       std::size_t held = 0;
       detail << fmt::format("\n{}, {:g} m\n\n| trace | hold bias [%] | hold reverse [m/s] | stop reverse [m/s] | "
@@ -111,21 +115,33 @@ int main(int argc, char** argv) {
           for (double u : t.u) trace_held += has(g.update(u, o), Status::kDirectionHeld);
         }
         held += trace_held;
-        const Metrics r = measure(t, run_filter(f, t.u), m, std::max(zv(m).duration(), zv_zo(m).duration()));
+        const FilterRun run = run_filter(f, t.u);
+        const Metrics r = measure(t, run, m, std::max(zv(m).duration(), zv_zo(m).duration()));
+        const bool is_maneuver = t.name.rfind("slow to creep", 0) == 0 || t.name.rfind("stop and go", 0) == 0 ||
+                                 t.name.rfind("chatter to 0 at", 0) == 0;
         if (t.name.rfind("chatter to 0 at", 0) == 0) chatter = std::min(chatter, r.final_position / r.commanded);
-        bias = std::max(bias, std::abs(r.hold_bias) * 100);
-        hold_rev = std::max(hold_rev, r.hold_reverse);
-        if (r.stop_speed > 0) ret = std::max(ret, r.stop_reverse / (zo_return * r.stop_speed));
-        resid = std::max(resid, r.residual * 100);
+        if (is_maneuver) {
+          for (std::size_t k = 0; k < t.u.size(); ++k)
+            if (t.u[k] != 0.0) against = std::max(against, -(t.u[k] > 0 ? 1.0 : -1.0) * run.y[k]);
+          m_resid = std::max(m_resid, r.residual * 100);
+        }
+        if (!is_maneuver) bias = std::max(bias, std::abs(r.hold_bias) * 100);
+        if (!is_maneuver) {
+          hold_rev = std::max(hold_rev, r.hold_reverse);
+          if (r.stop_speed > 0) ret = std::max(ret, r.stop_reverse / (zo_return * r.stop_speed));
+          resid = std::max(resid, r.residual * 100);
+        }
         behind += r.final_position * r.motion_sign < 0;
         if (t.name.rfind("jog", 0) == 0) stop_err = std::max(stop_err, std::abs(r.stop_error));
         detail << fmt::format("| {} | {:.3f} | {:.4f} | {:.4f} | {:.3f} / {:.3f} | {:+.4f} | {:.2g} | {:.2f} | {} |\n", t.name,
                               r.hold_bias * 100, r.hold_reverse, r.stop_reverse, r.final_position, r.commanded,
                               r.stop_error, r.residual * 100, r.stop_duration, trace_held);
       }
-      out << fmt::format("| {} | {:.3f} | {:.4f} | {:.3f} | {} | {:.2g} | {:.3f} | {:.3f} | {} |\n", opt.name, bias, hold_rev, ret,
-                         behind, resid, stop_err, chatter, held);
+      out << fmt::format("| {} | {:.3f} | {:.4f} | {:.3f} | {} | {:.2g} | {:.3f} |\n", opt.name, bias, hold_rev, ret, behind,
+                         resid, stop_err);
+      maneuver << fmt::format("| {} | {:.4f} | {:.3f} | {} | {:.2g} |\n", opt.name, against, chatter, held, m_resid);
     }
+    out << maneuver.str();
     out << "\nPer trace:\n" << detail.str();
   }
   out << "<!-- study:end -->\n";

@@ -144,6 +144,7 @@ TEST(Properties, StreamingEqualsBatchAndDualLeavesNoVibration) {
     const std::size_t retune_at = u.size() / 3;
     std::vector<double> y;
     FilterOutput o, o2;
+    bool held = false;  // the maneuver guard's last resort (unshaped): then no residual bound
     for (std::size_t k = 0; k < u.size(); ++k) {
       if (k == retune_at) {
         f.retune(f.prepare(accel2, decel2, m));
@@ -151,6 +152,7 @@ TEST(Properties, StreamingEqualsBatchAndDualLeavesNoVibration) {
       }
       f.update(u[k], o);
       twin.update(u[k], o2);
+      held = held || has(o.status, Status::kDirectionHeld);
       ASSERT_EQ(o.velocity, o2.velocity);  // deterministic, bit for bit
       ASSERT_TRUE(std::isfinite(o.velocity) && std::isfinite(o.predicted_stop));
       y.push_back(o.velocity);
@@ -174,7 +176,10 @@ TEST(Properties, StreamingEqualsBatchAndDualLeavesNoVibration) {
       v_digital = std::max(v_digital, residual_vibration(sh->digitized(ts, m), m));
     for (std::size_t k = 1; k < u.size(); ++k) variation += std::abs(u[k] - u[k - 1]);
     variation += std::abs(u.front());
-    EXPECT_LT(std::abs(z), 1e-6 * (1 + std::abs(z_raw)) + v_digital * variation) << m.frequency_hz() << " Hz, Ts " << ts;
+    // (Where the guard held the output, it was not shaped: tests/test_maneuvers.cpp measures that.)
+    if (!held) {
+      EXPECT_LT(std::abs(z), 1e-6 * (1 + std::abs(z_raw)) + v_digital * variation) << m.frequency_hz() << " Hz, Ts " << ts;
+    }
     // Before the retune, the seed's rule streams exactly the batch dual convolution.
     if (policy == ChangePolicy::kPaper) {
       const std::vector<double> head(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(retune_at));
