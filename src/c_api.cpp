@@ -32,6 +32,7 @@ static_assert(INSHAPE_STATUS_RETUNE_REJECTED == unsigned(inshape::Status::kRetun
 static_assert(INSHAPE_STATUS_SIZE_MISMATCH == unsigned(inshape::Status::kSizeMismatch));
 static_assert(INSHAPE_STATUS_COMMAND_OUT_OF_RANGE == unsigned(inshape::Status::kCommandOutOfRange));
 static_assert(INSHAPE_STATUS_PREDICTION_ESTIMATE == unsigned(inshape::Status::kPredictionEstimate));
+static_assert(INSHAPE_STATUS_DIRECTION_HELD == unsigned(inshape::Status::kDirectionHeld));
 static_assert(sizeof(inshape_output) >= 4 * sizeof(double) + sizeof(uint32_t));
 
 struct inshape_filter {

@@ -79,7 +79,7 @@ export interface FilterOptions {
 export interface FilterSample {
   velocity: number; position: number; predicted_stop: number;
   /** "ok", "estop", or flags joined by "|": velocity_limit, acceleration_limit, invalid_command,
-   *  retune_pending, retune_rejected, command_out_of_range, prediction_estimate */
+   *  retune_pending, retune_rejected, command_out_of_range, prediction_estimate, direction_held */
   status: string; status_code: number;
 }
 export declare class OperatorFilter {

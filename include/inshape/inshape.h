@@ -49,6 +49,8 @@ const char *inshape_last_error(void);
 #define INSHAPE_STATUS_SIZE_MISMATCH (1u << 5)
 #define INSHAPE_STATUS_COMMAND_OUT_OF_RANGE (1u << 6) /* |command| > max_command: previous held */
 #define INSHAPE_STATUS_PREDICTION_ESTIMATE (1u << 7)
+/* The maneuver guard's last resort held the output at its bound (docs/operator-input.md). */
+#define INSHAPE_STATUS_DIRECTION_HELD (1u << 8)
 
 /* How a dual-mode filter splits a change between its shapers (filter_config.hpp ChangePolicy). */
 typedef enum inshape_policy {

@@ -442,6 +442,7 @@ void bind_filter(py::module_& m) {
     d["SIZE_MISMATCH"] = status_int(Status::kSizeMismatch);
     d["COMMAND_OUT_OF_RANGE"] = status_int(Status::kCommandOutOfRange);
     d["PREDICTION_ESTIMATE"] = status_int(Status::kPredictionEstimate);
+    d["DIRECTION_HELD"] = status_int(Status::kDirectionHeld);
     return d;
   }, "The status bits of the operator filter, name -> int (use inshape.Status).");
 

@@ -416,7 +416,8 @@ std::string status_text(Status s) {
       {Status::kVelocityLimit, "velocity_limit"},       {Status::kAccelerationLimit, "acceleration_limit"},
       {Status::kInvalidCommand, "invalid_command"},     {Status::kRetunePending, "retune_pending"},
       {Status::kRetuneRejected, "retune_rejected"},     {Status::kSizeMismatch, "size_mismatch"},
-      {Status::kCommandOutOfRange, "command_out_of_range"}, {Status::kPredictionEstimate, "prediction_estimate"}};
+      {Status::kCommandOutOfRange, "command_out_of_range"}, {Status::kPredictionEstimate, "prediction_estimate"},
+      {Status::kDirectionHeld, "direction_held"}};
   std::string out;
   for (const auto& [flag, name] : names)
     if (has(s, flag)) out += (out.empty() ? "" : "|") + std::string(name);

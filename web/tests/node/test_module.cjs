@@ -133,7 +133,10 @@ test('OperatorFilter equals `inshape shape` on a jittery trace', () => {
     let worst = 0, moved = 0;
     for (let k = 0; k < csv.length; k++) {
       const out = f.update(k < n ? cmd[k] : 0);
-      assert.equal(out.status, 'ok');
+      // The trace reverses while the earlier stop's return is in flight: the maneuver guard may
+      // flag its prediction (or hold the output); the CLI runs the same filter, so the rows agree.
+      assert.ok(/^(ok|prediction_estimate|direction_held)(\|(prediction_estimate|direction_held))*$/.test(out.status),
+                out.status);
       worst = Math.max(worst, Math.abs(out.velocity - csv[k][1]), Math.abs(out.position - csv[k][2]));
       moved = Math.max(moved, Math.abs(out.position));
     }
