@@ -225,6 +225,21 @@ static bool isf_switch_starts_next(const isf_state *s) {
   return r;
 }
 
+/* How far back a tap can still see: the longest delay of the shapers in use (the retiring ones
+ * too while a switch is in flight). The guard's windows are this, not the capacity (which a filter
+ * built for retuning makes longer), so they depend on the shapers alone. */
+static int64_t isf_reach(const isf_state *s) {
+  int64_t r = 0;
+  r = ISF_L(isf_max_i(s->accel.active.max_delay, s->decel.active.max_delay));
+  if (s->accel.switching) {
+    r = isf_max_i(r, ISF_L(s->accel.retiring.max_delay));
+  }
+  if (s->decel.switching) {
+    r = isf_max_i(r, ISF_L(s->decel.retiring.max_delay));
+  }
+  return r;
+}
+
 /* isf_future_* for pipeline p as it will be for the next change: with the switch to `next` that
  * starts at the next step when `starts` (next_view), else as it is. */
 static double isf_future(const isf_config *c, const isf_pipe *p, const isf_shaper *next, bool starts,
@@ -367,6 +382,7 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   double bhi = 0.0;
   int64_t n = 0;
   int64_t nlo = 0;
+  int64_t window = 0;
   int64_t reach = 0;
   int32_t ia = 0;
   int32_t id = 0;
@@ -385,7 +401,8 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   }
   /* The reversal exception: until the old direction's motion is at rest (a capacity after the
      command reversed), only the samples after that must be on the new side. */
-  nlo = isf_max_i(0, s->reversed_at + c->capacity + 1 - k);
+  window = isf_reach(s);
+  nlo = isf_max_i(0, s->reversed_at + window + 1 - k);
   if (delta != 0.0) {
     /* First the bound the last scan left: a change moves the future by at most its size times the
        largest partial sum against sg, and by at least its size times the smallest along it. */
@@ -508,20 +525,22 @@ static void isf_fut_add(isf_state *s, const isf_config *c, int64_t k) {
 /* The speed a fall from prev to command starts from (the guard's bound after a stop): a rise or a
  * reversal sets it to the new |command|; a fall after a hold longer than every delay starts a new
  * run of falls at |prev|; a fall within a run keeps it. */
-static double isf_fall_from(const isf_state *s, const isf_config *c, double prev, double command) {
+static double isf_fall_from(const isf_state *s, double prev, double command) {
   double f = 0.0;
+  int64_t window = 0;
+  window = isf_reach(s);
   f = s->fall_from;
   if (prev * command < 0.0 || command * s->last_sign < 0.0) {
     f = fabs(command);
   } else if (fabs(command) > fabs(prev)) {
     /* A rise starts a new run, unless it re-engages within a capacity of a stop whose return may
        still be in flight: that return keeps its bound. */
-    if (prev == 0.0 && s->k + 1 - s->zero_at <= c->capacity) {
+    if (prev == 0.0 && s->k + 1 - s->zero_at <= window) {
       f = isf_max(f, fabs(command));
     } else {
       f = fabs(command);
     }
-  } else if (fabs(command) < fabs(prev) && s->steady > c->capacity) {
+  } else if (fabs(command) < fabs(prev) && s->steady > window) {
     f = fabs(prev);
   }
   return f;
@@ -674,6 +693,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   double x = 0.0;
   double tol = 0.0;
   double sg = 0.0;
+  int64_t window = 0;
   bool settled = false;
   bool start = false;
   /* NaN/inf (x - x is NaN for both; portable where isfinite() is not) or out of range: hold. */
@@ -733,7 +753,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
     }
   }
   /* The guard's bookkeeping: where the current run of falls started, when the command last reversed. */
-  s->fall_from = isf_fall_from(s, c, prev, command);
+  s->fall_from = isf_fall_from(s, prev, command);
   if (command * s->last_sign < 0.0) {
     /* The command reversed, directly or through 0 (a stop, then the other way). */
     s->reversed_at = s->k + 1;
@@ -817,7 +837,8 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   /* The invariant's last resort: where no split could keep the committed future on the command's
      side (isf_guard found no feasible share), the output is held at the bound instead. */
   y = ideal;
-  if (c->guard && s->k - s->reversed_at > c->capacity) {
+  window = isf_reach(s);
+  if (c->guard && s->k - s->reversed_at > window) {
     /* The guard works on its own sum of the committed future; the output's sum of the same taps
        differs by rounding: below 1e-9 of the move's speed a crossing is rounding, not motion. */
     tol = 1e-9 * s->fall_from;
@@ -931,7 +952,7 @@ static double isf_predicted_stop(isf_state *s, const isf_config *c) {
     to_decel = -command - to_accel;
     if (c->guard && command != 0.0 && !next) {
       /* The release as the next step would split it (isf_step: the guard after the policy). */
-      ff = isf_fall_from(s, c, command, 0.0);
+      ff = isf_fall_from(s, command, 0.0);
       allow = (s->decel.active.pmax - 1.0) * ff;
       x = isf_guard(s, c, s->k + 1, command, 0.0, to_decel, allow, false);
       if (!s->guard_feasible) {
