@@ -164,7 +164,12 @@ def test_every_preset_runs_by_url(driver, server, preset):
     over = s["crane"]["overtravel_vs_unshaped"]
     assert s["crane"]["rest"]["since"] is not None and s["crane"]["trolley_x"] > 2
     if decel and "zo" in decel:
-        assert abs(over) < 1e-3, (preset, over)                        # zero overtravel
+        # Zero overtravel, where the maneuver guard leaves the stop to the ZO shaper (ZV-ZO here). The
+        # page's release is ramped; on EI / SI-ZO the guard moves part of that ramp's ZO share to the
+        # acceleration shaper so the output does not cross below 0 while the command is still
+        # positive: measured 0.36 m further than the unshaped stop (docs/operator-input.md, the guard's cost).
+        assert abs(over) < (1e-3 if decel == "zv-zo" else 0.5), (preset, over)
+        print(f"\n{preset}: overtravel vs the unshaped stop {over:+.4f} m")
         # ZV-ZO vanishes at the design frequency; SI-ZO keeps V <= Vtol (5 %) over its band.
         vtol = 0.01 if decel == "zv-zo" else 0.05
         assert s["crane"]["rest"]["residual_sway"] < vtol * s["ghost"]["rest"]["residual_sway"]
