@@ -64,6 +64,9 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   config.limits.max_velocity = a.max_velocity;
   config.limits.max_acceleration = a.max_acceleration;
   config.limits.clamp = a.clamp;
+  // shape prints no predicted stop: skip it (while changes are in flight it costs O(capacity) a
+  // sample: the guard asks how a release would split).
+  config.predict = false;
   if (a.estop) {
     config.estop = true;
   } else if (a.decel != "same") {
