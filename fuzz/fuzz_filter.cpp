@@ -43,11 +43,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!std::isfinite(o.velocity) || !std::isfinite(o.position) || !std::isfinite(o.predicted_stop)) __builtin_trap();
   }
   const double predicted = f.predicted_stop();
+  // An estimate (clamping, or the maneuver guard's hold in reach: docs/operator-input.md) is not exact.
+  const bool estimate = has(f.prediction_status(), inshape::Status::kPredictionEstimate);
   for (std::size_t k = 0; k < f.capacity_samples() + 3; ++k) f.update(0.0, o);
   if (o.velocity != 0.0) __builtin_trap();
   const double rest = o.position;
   f.update(0.0, o);
   if (o.position != rest) __builtin_trap();
-  if (std::abs(predicted - rest) > 1e-9 * (1.0 + std::abs(rest))) __builtin_trap();
+  if (!estimate && std::abs(predicted - rest) > 1e-9 * (1.0 + std::abs(rest))) __builtin_trap();
   return 0;
 }
