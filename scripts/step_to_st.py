@@ -17,7 +17,7 @@ configuration into CFG_* constants (their values are filled in by the printer: @
 become FOR loops that never run a single iteration (one open-source compiler runs `FOR J := 0 TO 0`
 zero times): `for (v = 0; v < n; ++v) B` is `FOR V := 0 TO n DO IF V < n THEN B END_IF; END_FOR;`.
 
-The output is a C++ include with four raw strings: kStDecls (the VAR declarations, with @RING1@ and
+The output is a C++ include with four raw strings: kStDecls (the VAR declarations, with @RING1@, @BLOCKS1@ and
 @TAPS1@ for the array bounds), kStConfig (the VAR CONSTANT lines), kStReset, kStStep and kStPredict
 (the bodies of isf_reset(s, c), Velocity := isf_step(s, c, Command) and
 PredictedStop := isf_predicted_stop(s, c)).
@@ -108,13 +108,13 @@ class Parser:
             self.take("{")
             fields = []
             while not self.at("}"):
-                if self.peek()[1] == "ISF_RING":
-                    self.take("ISF_RING")
+                if self.peek()[1] in ("ISF_RING", "ISF_BLOCKS"):
+                    kind = self.take(kind="id")[1][4:]
                     self.take("(")
                     name = self.take(kind="id")[1]
                     self.take(")")
                     self.take(";")
-                    fields.append((name, "double", "RING"))
+                    fields.append((name, "double", kind))
                     continue
                 typ = self.take(kind="id")[1]
                 name = self.take(kind="id")[1]
@@ -323,6 +323,8 @@ class Translator:
                 self.flatten(full, ftyp, out)
             elif size == "RING":
                 out.append((full, f"ARRAY[0..@RING1@] OF {TYPES[ftyp]}"))
+            elif size == "BLOCKS":
+                out.append((full, f"ARRAY[0..@BLOCKS1@] OF {TYPES[ftyp]}"))
             elif size == "TAPS":
                 out.append((full, f"ARRAY[0..@TAPS1@] OF {TYPES[ftyp]}"))
             else:

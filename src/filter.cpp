@@ -11,6 +11,7 @@
 #include "detail/check.hpp"
 
 #include "step/native.hpp"
+#include "step/sizes.hpp"
 
 // The filter needs IEEE floating point: update() holds the previous command on a NaN / inf one
 // (std::isfinite) and keeps the position as a Neumaier-compensated sum; -ffast-math
@@ -96,14 +97,20 @@ DigitalShaper DigitalShaper::identity() {
 struct OperatorFilter::Core {
   step::isf_config cfg{};
   step::isf_state st{};
-  std::vector<double> rings;  // accel U, accel P, decel U, decel P, the guard's future: 5 x ring size
+  // accel U, accel P, decel U, decel P, the guard's future: 5 x ring size; then the guard's blocks:
+  // fut_add, fut_lo, fut_hi, 3 x blocks.
+  std::vector<double> rings;
   std::size_t ring_size = 0;
+  std::size_t blocks = 0;
   void point() {
     st.accel.u = rings.data();
     st.accel.p = rings.data() + ring_size;
     st.decel.u = rings.data() + 2 * ring_size;
     st.decel.p = rings.data() + 3 * ring_size;
     st.fut = rings.data() + 4 * ring_size;
+    st.fut_add = rings.data() + 5 * ring_size;
+    st.fut_lo = st.fut_add + blocks;
+    st.fut_hi = st.fut_lo + blocks;
   }
 };
 
@@ -147,14 +154,7 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   // The rings hold (shaper delay / Ts) samples: bound them before allocating, as the exported filters
   // are (src/export/describe.cpp), so a tiny sample period is a clear error, not a multi-GB
   // allocation (std::bad_alloc) or the OOM killer. 2^20 entries: 32 MiB for a dual filter.
-  const auto ring_for = [](std::size_t capacity) {
-    // Beyond the bound the exact power of two does not matter, and on a 32-bit size_t (wasm32) the
-    // doubling below would wrap to 0 and never end for a span of 2^31 samples or more.
-    if (capacity > kMaxRingEntries) return capacity;
-    std::size_t r = 1;
-    while (r < capacity + 2) r *= 2;
-    return r;
-  };
+  const auto ring_for = [](std::size_t capacity) { return step::ring_for(capacity, kMaxRingEntries); };
   const std::size_t shaper_span = std::max<std::size_t>(shapers.accel.max_delay(), shapers.decel.max_delay());
   if (ring_for(shaper_span) > kMaxRingEntries)
     detail::invalid(fmt::format("sample period: the shapers span {} samples of {:g} s, more than a ring of "
@@ -166,8 +166,8 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
                                 "most {} (a shorter duration or a longer sample period)",
                                 config.max_shaper_duration_s, wanted, ts_, kMaxRingEntries - 2));
   capacity_ = std::max<std::size_t>({shaper_span, static_cast<std::size_t>(wanted)});
-  std::size_t ring_size = 1;
-  while (ring_size < capacity_ + 2) ring_size *= 2;
+  const std::size_t ring_size = ring_for(capacity_);
+  const std::size_t block = step::block_for(ring_size);
 
   step::isf_config& c = core_->cfg;
   c.ts = ts_;
@@ -179,6 +179,8 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   c.max_command = config.max_command;
   c.capacity = static_cast<std::int64_t>(capacity_);
   c.ring_mask = static_cast<std::int64_t>(ring_size - 1);
+  c.block = static_cast<std::int32_t>(block);
+  c.blocks = static_cast<std::int32_t>(ring_size / block);
   // The jitter window looks back in the ring: at most the capacity.
   c.jitter_window = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / ts_)),
                                            static_cast<std::int64_t>(capacity_));
@@ -191,7 +193,8 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   c.max_acceleration = limits.max_acceleration;
 
   core_->ring_size = ring_size;
-  core_->rings.assign(5 * ring_size, 0.0);
+  core_->blocks = ring_size / block;
+  core_->rings.assign(5 * ring_size + 3 * core_->blocks, 0.0);
   core_->point();
   core_->st.accel.active = to_step(shapers.accel);
   core_->st.decel.active = to_step(shapers.decel);

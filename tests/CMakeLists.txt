@@ -20,6 +20,8 @@ inshape_test(test_crane_stepper)
 inshape_test(test_properties)
 inshape_test(test_operator_input)
 inshape_test(test_maneuvers)
+inshape_test(test_step_blocks)
+target_include_directories(test_step_blocks PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the step's own text (internal)
 
 # Long runs (issue: the operator filter on real operator input): random jogging in both directions,
 # position against a reference built from the command alone. CI runs 1e7 samples; `make soak` 1e9.

@@ -82,7 +82,8 @@ struct FilterDescription {
   double dip_return_fraction = 0;
   double max_command = 0;
   std::size_t capacity = 0;   // samples (the longest delay)
-  std::size_t ring_size = 0;  // a power of two >= capacity + 2
+  std::size_t ring_size = 0;  // a power of two >= capacity + 2 (src/step/sizes.hpp)
+  std::size_t block = 1;      // samples per block of the guard's ring
   TapTable accel, decel;      // decel: the identity tap for E-stop, empty in single mode
   std::string accel_label, decel_label;  // how the shapers were named (comments only)
   TestBench bench;                       // computed by the C++ OperatorFilter

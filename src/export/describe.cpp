@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "export/printers.hpp"
+#include "step/sizes.hpp"
 #include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 
@@ -218,12 +219,12 @@ FilterDescription describe(const FilterConfig& given, const HoistRange* range, s
   d.estop = config.estop;
   d.policy = config.policy;
   d.capacity = filter.capacity_samples();
-  // As OperatorFilter's constructor: the window in samples, at most the capacity; the ring a power
-  // of two >= capacity + 2.
+  // As OperatorFilter's constructor: the window in samples, at most the capacity; the rings as
+  // src/step/sizes.hpp sizes them.
   d.jitter_window = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / config.sample_period)),
                                            static_cast<std::int64_t>(d.capacity));
-  d.ring_size = 1;
-  while (d.ring_size < d.capacity + 2) d.ring_size *= 2;
+  d.ring_size = step::ring_for(d.capacity, OperatorFilter::kMaxRingEntries);
+  d.block = step::block_for(d.ring_size);
   // Each pipeline keeps two rings of doubles; beyond 2^20 entries (32 MiB for a dual filter) no
   // controller has the memory, and the ST index conversion would no longer be portable.
   if (d.ring_size > OperatorFilter::kMaxRingEntries)

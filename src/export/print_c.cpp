@@ -56,6 +56,9 @@ std::string header_state() {
   t = subst(t, {{"ISF_RING(u);", "double u[@N@_RING];"},
                 {"ISF_RING(p);", "double p[@N@_RING];"},
                 {"ISF_RING(fut);", "double fut[@N@_GUARD_RING];"},
+                {"ISF_BLOCKS(fut_add);", "double fut_add[@N@_GUARD_BLOCKS];"},
+                {"ISF_BLOCKS(fut_lo);", "double fut_lo[@N@_GUARD_BLOCKS];"},
+                {"ISF_BLOCKS(fut_hi);", "double fut_hi[@N@_GUARD_BLOCKS];"},
                 {"ISF_MAX_TAPS", "@N@_MAX_TAPS"},
                 {"ISF_FILTER_STATE_H", "@N@_ISF_STATE_H"},
                 {"isf_", "@N@_isf_"}});
@@ -122,6 +125,7 @@ extern "C" {
 
 #define @N@_RING @R@ /* ring buffer length (a power of two >= capacity + 2) */
 #define @N@_GUARD_RING @GR@ /* the maneuver guard's ring (1 when the guard is off) */
+#define @N@_GUARD_BLOCKS @GB@ /* its blocks of @BL@ samples (1 when the guard is off) */
 #define @N@_CAPACITY @CAP@ /* samples: the longest delay a shaper may have */
 #define @N@_SAMPLE_PERIOD @TS@ /* Ts [s] */
 #define @N@_MAX_TAPS @MT@ /* taps a shaper slot holds */
@@ -137,7 +141,7 @@ double @N@_step(@N@_state *s, double command);
 double @N@_position(const @N@_state *s);
 /* Where the position comes to rest if the command is 0 from the next sample on@STOP_NOTE@. It
  * flags @N@_STATUS_PREDICTION_ESTIMATE in @N@_status when the release could not be split within
- * the guard's bound; O(capacity) while changes are in flight. */
+ * the guard's bound; O(taps x sqrt(ring)) while changes are in flight. */
 double @N@_predicted_stop(@N@_state *s);
 uint32_t @N@_status(const @N@_state *s);
 @API@
@@ -159,6 +163,8 @@ uint32_t @N@_status(const @N@_state *s);
                 {"@DESC@", describe_text(d, " * ")},
                 {"@R@", std::to_string(d.ring_size)},
                 {"@GR@", std::to_string(d.guard ? d.ring_size : 1)},
+                {"@GB@", std::to_string(d.guard ? d.ring_size / d.block : 1)},
+                {"@BL@", std::to_string(d.block)},
                 {"@CAP@", std::to_string(d.capacity)},
                 {"@MT@", std::to_string(max_taps(d))},
                 {"@TS@", c_real(d.sample_period)},
@@ -171,11 +177,13 @@ std::string print_c_source(const FilterDescription& d) {
   std::string cfg = fmt::format(
       "static const isf_config @N@_cfg = {{\n"
       "    {}, /* ts */\n    {}, /* dual */\n    {}, /* estop */\n    {}, /* balanced */\n    {}, /* guard */\n"
-      "    {}, /* max_command */\n    {}, /* capacity */\n    {}, /* ring_mask */\n    {}, /* jitter_window */\n"
+      "    {}, /* max_command */\n    {}, /* capacity */\n    {}, /* ring_mask */\n    {}, /* block */\n"
+      "    {}, /* blocks */\n    {}, /* jitter_window */\n"
       "    {}, /* dip_return_fraction */\n    {}, /* reserve */\n    {}, /* limit_velocity */\n"
       "    {}, /* limit_acceleration */\n    {}, /* clamp */\n    {}, /* max_velocity */\n    {} /* max_acceleration */\n}};\n",
       c_real(d.sample_period), c_bool(d.dual), c_bool(d.estop), c_bool(d.policy == ChangePolicy::kBalanced),
-      c_bool(d.guard), c_real(d.max_command), d.capacity, d.ring_size - 1, d.jitter_window,
+      c_bool(d.guard), c_real(d.max_command), d.capacity, d.ring_size - 1, d.block,
+      d.ring_size / d.block, d.jitter_window,
       c_real(d.dip_return_fraction), c_real(d.guard_reserve), c_bool(std::isfinite(l.max_velocity)),
       c_bool(std::isfinite(l.max_acceleration)), c_bool(l.clamp),
       c_real(std::isfinite(l.max_velocity) ? l.max_velocity : 0.0),

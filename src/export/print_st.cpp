@@ -148,6 +148,8 @@ std::string print_st(const FilterDescription& d) {
                          {"@CFG_MAX_COMMAND@", st_real(d.max_command)},
                          {"@CFG_CAPACITY@", std::to_string(d.capacity)},
                          {"@CFG_RING_MASK@", std::to_string(d.ring_size - 1)},
+                         {"@CFG_BLOCK@", std::to_string(d.block)},
+                         {"@CFG_BLOCKS@", std::to_string(d.ring_size / d.block)},
                          {"@CFG_JITTER_WINDOW@", std::to_string(d.jitter_window)},
                          {"@CFG_DIP_RETURN_FRACTION@", st_real(d.dip_return_fraction)},
                          {"@CFG_RESERVE@", st_real(d.guard_reserve)},
@@ -183,7 +185,9 @@ std::string print_st(const FilterDescription& d) {
                      "  SHELL_MID : DINT;\n  SHELL_IT : DINT;\n",
                      st_real(in0));
   s += "  (* the step's state (src/step/filter_state.h, flattened) and its functions' locals *)\n";
-  s += subst(kStDecls, {{"@RING1@", std::to_string(d.ring_size - 1)}, {"@TAPS1@", std::to_string(taps - 1)}});
+  s += subst(kStDecls, {{"@RING1@", std::to_string(d.ring_size - 1)},
+                        {"@BLOCKS1@", std::to_string(d.ring_size / d.block - 1)},
+                        {"@TAPS1@", std::to_string(taps - 1)}});
   s += "\nEND_VAR\n";
   s += "IF Reset OR NOT Initialized THEN\n";
   s += st_load("S_ACCEL_ACTIVE", "ACCEL0", "0", taps, "  ");

@@ -17,7 +17,9 @@
  * The embedding program defines before including this file:
  *   ISF_MAX_TAPS          taps a shaper slot holds;
  *   ISF_RING(name)        the declaration of a ring of doubles (a pointer natively, an array of
- *                         NAME_RING in the export).
+ *                         NAME_RING in the export);
+ *   ISF_BLOCKS(name)      the declaration of one double per block of the guard's ring (a pointer
+ *                         natively, an array of NAME_GUARD_BLOCKS in the export).
  */
 #ifndef ISF_FILTER_STATE_H
 #define ISF_FILTER_STATE_H
@@ -64,6 +66,9 @@ typedef struct isf_config {
   double max_command;          /* |command| above it is refused */
   int64_t capacity;            /* samples: the longest delay any shaper may have */
   int64_t ring_mask;           /* ring length - 1 (a power of two) */
+  int32_t block;               /* guard: samples per block of its ring (a power of two; the ring is
+                                  >= capacity + block + 1, so a block is cleared whole before use) */
+  int32_t blocks;              /* guard: blocks in its ring (ring length / block; 1 without guard) */
   int64_t jitter_window;       /* samples */
   double dip_return_fraction;
   double reserve;              /* guard: a slow-down's committed future stays >= reserve x |command| */
@@ -73,6 +78,17 @@ typedef struct isf_config {
   double max_velocity;
   double max_acceleration;
 } isf_config;
+
+/* The guard's walk over a change's future (isf_cursor_next): on samples [n, end] after the change
+ * both shapers' partial sums are constant (pa, pd); ia / id are the next steps of each. */
+typedef struct isf_cursor {
+  int32_t ia;
+  int32_t id;
+  double pa;
+  double pd;
+  int64_t n;
+  int64_t end;
+} isf_cursor;
 
 typedef struct isf_state {
   isf_pipe accel;
@@ -95,8 +111,13 @@ typedef struct isf_state {
   int64_t zero_at;      /* guard: the sample the command last reached 0 */
   double return_bound;  /* guard: how far the output may return after the last stop */
   /* The guard's view of the future (config guard only): with the command held, the output at sample
-     m in [k, k + capacity] will be fut_level + fut[m]; beyond, fut_level. */
+     m in [k, k + capacity] will be fut_level + fut[m] + fut_add[b], b the block of m's slot; beyond,
+     fut_level. fut_lo / fut_hi: each block's smallest and largest fut[] (without fut_add). */
   ISF_RING(fut);
+  ISF_BLOCKS(fut_add);
+  ISF_BLOCKS(fut_lo);
+  ISF_BLOCKS(fut_hi);
+  isf_cursor cur;
   double fut_level;
   double lb;            /* guard: lb_sign x that future output is >= lb everywhere */
   double lb_sign;       /* 0: no bound known */

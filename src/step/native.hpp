@@ -22,6 +22,7 @@
 namespace inshape::step {
 #define ISF_MAX_TAPS 64
 #define ISF_RING(name) double* name
+#define ISF_BLOCKS(name) double* name
 using std::fabs;
 // The step's functions are static (as in the exported C); a file that includes this header only for
 // the types (the exporters) uses none of them.
