@@ -8,6 +8,8 @@
 // numbers bit for bit with IEEE doubles and no FMA contraction (C99 mode's default in GCC), and a
 // change to the step reaches the C without touching this file (tests/test_export_c.cpp runs both).
 #include <cmath>
+#include <map>
+#include <regex>
 #include <string>
 
 #include <fmt/format.h>
@@ -65,6 +67,43 @@ std::string header_state() {
   // The file's own comment says how it is embedded; the export's header says what it is.
   const std::size_t body = t.find("#ifndef");
   return "/* The state: src/step/filter_state.h of inshape, renamed. */\n" + t.substr(body);
+}
+
+// sizeof(NAME_state), from the state's own text (filter_state.h) with this export's array sizes and
+// the C layout rules of the ABIs that align 8-byte types to 8 (AAPCS on Cortex-M, x86-64): each
+// field at a multiple of its alignment, a struct padded to its largest. NAME.c checks it there.
+std::size_t state_bytes(const FilterDescription& d) {
+  const std::size_t ring = d.ring_size, guard_ring = d.guard ? d.ring_size : 1;
+  const std::size_t guard_blocks = d.guard ? d.ring_size / d.block : 1, taps = max_taps(d);
+  struct Layout {
+    std::size_t size = 0, align = 1;
+  };
+  std::map<std::string, Layout> types = {{"bool", {1, 1}}, {"int32_t", {4, 4}}, {"uint32_t", {4, 4}},
+                                         {"int64_t", {8, 8}}, {"double", {8, 8}}};
+  const std::string text = kStepState;
+  const std::regex strukt(R"(typedef struct (\w+) \{([^}]*)\} (\w+);)");
+  const std::regex field(R"((?:ISF_(RING|BLOCKS)\((\w+)\))|(?:(\w+) (\w+)(\[ISF_MAX_TAPS\])?);)");
+  for (auto s = std::sregex_iterator(text.begin(), text.end(), strukt); s != std::sregex_iterator(); ++s) {
+    Layout l;
+    std::string body = (*s)[2];
+    body = std::regex_replace(body, std::regex(R"(/\*[\s\S]*?\*/)"), "");
+    for (auto f = std::sregex_iterator(body.begin(), body.end(), field); f != std::sregex_iterator(); ++f) {
+      Layout e;
+      std::size_t n = 1;
+      if ((*f)[1].matched) {
+        e = types.at("double");
+        n = (*f)[1] == "BLOCKS" ? guard_blocks : (*f)[2] == "fut" ? guard_ring : ring;
+      } else {
+        e = types.at((*f)[3]);
+        if ((*f)[5].matched) n = taps;
+      }
+      l.size = (l.size + e.align - 1) / e.align * e.align + n * e.size;
+      l.align = std::max(l.align, e.align);
+    }
+    l.size = (l.size + l.align - 1) / l.align * l.align;
+    types[(*s)[3]] = l;
+  }
+  return types.at("isf_state").size;
 }
 
 std::string status_bits(const FilterDescription& d) {
@@ -126,6 +165,9 @@ extern "C" {
 #define @N@_RING @R@ /* ring buffer length (a power of two >= capacity + 2) */
 #define @N@_GUARD_RING @GR@ /* the maneuver guard's ring (1 when the guard is off) */
 #define @N@_GUARD_BLOCKS @GB@ /* its blocks of @BL@ samples (1 when the guard is off) */
+/* RAM: sizeof(@N@_state) where 8-byte types align to 8 (Cortex-M AAPCS, x86-64; @N@.c checks it
+ * there): @RAMDETAIL@. */
+#define @N@_STATE_BYTES @SB@
 #define @N@_CAPACITY @CAP@ /* samples: the longest delay a shaper may have */
 #define @N@_SAMPLE_PERIOD @TS@ /* Ts [s] */
 #define @N@_MAX_TAPS @MT@ /* taps a shaper slot holds */
@@ -164,6 +206,13 @@ uint32_t @N@_status(const @N@_state *s);
                 {"@R@", std::to_string(d.ring_size)},
                 {"@GR@", std::to_string(d.guard ? d.ring_size : 1)},
                 {"@GB@", std::to_string(d.guard ? d.ring_size / d.block : 1)},
+                {"@SB@", std::to_string(state_bytes(d))},
+                {"@RAMDETAIL@", fmt::format("the rings 4 x {} doubles{}, the rest {} B", d.ring_size,
+                                            d.guard ? fmt::format(", the guard's {} + {} doubles", d.ring_size,
+                                                                  3 * (d.ring_size / d.block))
+                                                    : std::string(),
+                                            state_bytes(d) - 8 * (4 * d.ring_size +
+                                                                  (d.guard ? d.ring_size + 3 * (d.ring_size / d.block) : 4)))},
                 {"@BL@", std::to_string(d.block)},
                 {"@CAP@", std::to_string(d.capacity)},
                 {"@MT@", std::to_string(max_taps(d))},
@@ -258,6 +307,11 @@ uint32_t @N@_set_frequency(@N@_state *s, double frequency_hz) {{
 #include <math.h>
 
 #include "@N@.h"
+
+#if defined(__ARM_EABI__) || defined(__x86_64__)
+/* @N@_STATE_BYTES is right here (a negative array size otherwise). */
+typedef char @N@_state_bytes_check[sizeof(@N@_state) == @N@_STATE_BYTES ? 1 : -1];
+#endif
 
 #if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
 #error "@N@.c needs IEEE floating point: build it without -ffast-math / -ffinite-math-only (they remove the NaN guard and the compensated position sum)"
