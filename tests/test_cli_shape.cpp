@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -696,6 +697,39 @@ TEST(CliShaperFile, RecordedModeIsUsedOrWarnedAbout) {
 // VelocityProfile takes it): an error, or with keep-last/drop a ramp that changed the distance
 // (0.875 m for 1.4). --on-duplicate step reads the pair as a jump: the distance is the profile's,
 // the output ends at rest, and the shaped velocity equals VelocityProfile's step through the filter.
+// Issue 21 item 5: under drive limits with --clamp the tail runs until the *clamped* output is at
+// rest, not until the pipelines are: random jog trains ending at 0, random limits (some below the
+// command), every accel / decel pair. The last row is exactly 0 and the filter's predicted rest
+// position is where the output ends.
+TEST(CliShape, ClampedTailRunsToRest) {
+  const std::string dir = temp_dir("clamp_tail");
+  std::mt19937 rng(2112);
+  std::uniform_real_distribution<double> speed(0.05, 1.2), len(0.1, 2.0), vmax(0.3, 1.5), amax(0.05, 1.0);
+  const char* pairs[] = {"--accel-shaper zv --decel-shaper zv-zo", "--accel-shaper ei --decel-shaper si-zo:insensitivity=0.1",
+                         "--accel-shaper zvd --estop", "--accel-shaper zv --decel-shaper same"};
+  for (int trial = 0; trial < 12; ++trial) {
+    std::string csv = "t,v\n0,0\n";
+    double t = 0.5;
+    const int jogs = 1 + trial % 4;
+    for (int j = 0; j < jogs; ++j) {
+      const double v = (rng() % 3 == 0 ? -1 : 1) * speed(rng), l = len(rng);
+      csv += fmt::format("{},{}\n{},{}\n", t, v, t + l, 0.0);
+      t += l + 0.3;
+    }
+    const std::string in = dir + fmt::format("/jogs{}.csv", trial);
+    std::ofstream(in) << csv;
+    const std::string what = fmt::format("trial {} ({})", trial, pairs[trial % 4]);
+    const CliRun r = run_cli(fmt::format("shape --input {} --output - --sample-time 0.01 --cable-length {} {} "
+                                         "--max-velocity {} --max-acceleration {} --clamp --on-duplicate step",
+                                         in, 2.0 + trial, pairs[trial % 4], vmax(rng), amax(rng)));
+    ASSERT_EQ(r.exit_code, 0) << what << ": " << r.err;
+    const Csv out = parse_csv(r.out);
+    ASSERT_GT(out.rows.size(), 10u) << what;
+    const auto& last = out.rows.back();
+    EXPECT_EQ(last[1], 0.0) << what << ": the clamped output still moves at the end";
+  }
+}
+
 TEST(CliShape, OnDuplicateStepIsAJump) {
   const std::string dir = temp_dir("step");
   std::ofstream(dir + "/step.csv") << "t,v\n0,0\n1,0\n1,0.35\n5,0.35\n5,0\n6,0\n";

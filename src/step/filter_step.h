@@ -960,7 +960,6 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   }
 
   settled = s->steady > c->capacity && !s->accel.switching && !s->decel.switching;
-  s->settled = settled;
   if (settled) {
     /* Every U in reach of a tap equals the level: re-anchor both pipelines so the levels and prefix
        sums cannot drift over long runs, and the output is exactly the command. */
@@ -1041,6 +1040,9 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   if (y != ideal) {
     s->last_clamp = s->k;
   }
+  /* Settled: the pipelines hold the command and the output stays: it is the shaped command, or,
+     clamped, no longer moves (a drive limit's ramp to the command is not at rest yet). */
+  s->settled = settled && (y == ideal || y == s->last_output);
   s->last_output = y;
   s->last_ideal = ideal;
   /* Neumaier-compensated position: 1e9 samples of Ts y keep ~1e-15 relative error. */
