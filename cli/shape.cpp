@@ -274,7 +274,9 @@ void add_shape(CLI::App& app, Emit emit) {
                                                               "with the acceleration shaper")->capture_default_str();
   // --estop leaves the deceleration unshaped, so a deceleration shaper with it would be ignored.
   cmd->add_flag("--estop", args->estop, "leave the deceleration unshaped (E-stop)")->excludes(decel);
-  cmd->add_flag("--position", args->position, "also write the position column x");
+  cmd->add_flag("--position", args->position,
+                "also write the position column x: the integral of v through the end of its row (at t + Ts), as an "
+                "exported filter's NAME_position after the step of t");
   cmd->add_option("--input-kind", args->kind_name,
                   "auto: samples when the rows are Ts apart, resample when evenly spaced at another period, else "
                   "breakpoints; breakpoints: linear between rows, shaped every Ts; samples: one filter sample per "

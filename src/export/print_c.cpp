@@ -179,7 +179,8 @@ typedef @N@_isf_state @N@_state;
 void @N@_init(@N@_state *s);
 /* One sample: the shaped velocity. */
 double @N@_step(@N@_state *s, double command);
-/* Integral of the shaped velocity since init [command unit x s]. */
+/* Integral of the shaped velocity since init [command unit x s], through the end of the last step's
+ * sample: after the step of t_k, the position at t_k + Ts (inshape shape --position's x on row t_k). */
 double @N@_position(const @N@_state *s);
 /* Where the position comes to rest if the command is 0 from the next sample on@STOP_NOTE@. It
  * flags @N@_STATUS_PREDICTION_ESTIMATE in @N@_status when the release could not be split within

@@ -136,7 +136,7 @@ std::string print_st(const FilterDescription& d) {
     s += fmt::format("  {} : LREAL := {}; (* [{}]: retunes when it changes *)\n", in_name, st_real(in0),
                      hr.by_cable_length ? "m" : "Hz");
   s += "END_VAR\n";
-  s += "VAR_OUTPUT\n  Velocity : LREAL; (* shaped velocity command *)\n  Position : LREAL; (* integral of Velocity *)\n"
+  s += "VAR_OUTPUT\n  Velocity : LREAL; (* shaped velocity command *)\n  Position : LREAL; (* integral of Velocity through the end of this cycle (at t + Ts) *)\n"
        "  PredictedStop : LREAL; (* rest position if Command is 0 from the next cycle *)\n  Status : DWORD;\n";
   if (hoist) s += "  TunedFrequency : LREAL; (* [Hz] of the last accepted retune *)\n";
   s += "END_VAR\nVAR CONSTANT\n";
