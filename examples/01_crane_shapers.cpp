@@ -1,5 +1,6 @@
 // 01: the shapers of the seed paper for its 5 m industrial bridge crane, with their overtravel
-// (seed eq 1-2) and insensitivity. `make demo` runs this.
+// (seed eq 1-2) and insensitivity. `make demo` runs this; 01_crane_shapers.py is its Python twin
+// (the same numbers on stdout; the solve times, which vary, go to stderr).
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -30,8 +31,9 @@ int main() {
                 r.normalized_overtravel, s.overtravel(v_max), r.residual_vibration_at_design,
                 r.insensitivity_5pct.width);
   }
-  std::printf("\nZV-ZO solved in %.1f ms (%d SLSQP starts), SI-ZO in %.1f ms (%d starts).\n",
-              1e3 * zv_zo.solve_time_s, zv_zo.starts_run, 1e3 * si_zo.solve_time_s, si_zo.starts_run);
+  std::printf("\n");
+  std::fprintf(stderr, "ZV-ZO solved in %.1f ms (%d SLSQP starts), SI-ZO in %.1f ms (%d starts).\n",
+               1e3 * zv_zo.solve_time_s, zv_zo.starts_run, 1e3 * si_zo.solve_time_s, si_zo.starts_run);
   std::printf("x+ is the distance the crane travels beyond an unshaped stop from Vmax (seed eq 1).\n");
   for (const auto& [name, s] : shapers) {
     std::printf("\n%s impulses (amplitude @ time):", name.c_str());

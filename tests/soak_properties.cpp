@@ -6,7 +6,7 @@
 // ms each) on every K-th mode (--solved-every, default 100). Each shaper is checked against its defining properties with
 // code independent of the library's analysis:
 //   - sum A_i = 1;
-//   - V at the mode from the Singer & Seering sum written out here (reference/shapers.md) equals the
+//   - V at the mode from the Singer & Seering sum written out here (docs/theory.md) equals the
 //     family's design value (0, or vtol at the mode for EI, UM-EI, 3-hump EI);
 //   - ZV-D^n families: the first n derivatives of the vibration vector vanish at the mode;
 //   - overtravel: seed eq 2 (xbar+ = sum_{i>=2} A_i t_i / tau) written out here agrees with
@@ -50,7 +50,7 @@ using Clock = std::chrono::steady_clock;
 
 using inshape_test::Random;
 
-// Singer & Seering residual vibration (reference/shapers.md), written out independently of
+// Singer & Seering residual vibration (docs/theory.md), written out independently of
 // analysis.cpp: V = exp(-zeta w t_n) |sum A_i exp(zeta w t_i) exp(j w_d t_i)|, at frequency f [Hz].
 // Exponents are taken relative to t_n so that nothing overflows at high frequency x duration.
 double vibration(const Shaper& s, double f_hz, double zeta) {

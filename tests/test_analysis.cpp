@@ -44,7 +44,7 @@ TEST(Analysis, ResidualVibrationAgreesWithSimulatedOscillator) {
 }
 
 TEST(Analysis, ZvTypeClosedFormOfTheSensitivityCurve) {
-  // Undamped ZV-D^(n-1): V = |cos(pi r / 2)|^n (shapers.md).
+  // Undamped ZV-D^(n-1): V = |cos(pi r / 2)|^n (docs/theory.md).
   const Mode m(1.0);
   for (int n = 1; n <= 3; ++n) {
     const Shaper s = zv_dn(m, n - 1);

@@ -133,7 +133,7 @@ TEST(Families, EiShapersPeakAtVtolAndTouchZeroOnBothSides) {
 }
 
 TEST(Families, MultiHumpFitsStayNearVtol) {
-  // shapers.md: the published multi-hump fits peak slightly above Vtol (5.2-5.5 %), and miss the
+  // docs/theory.md: the published multi-hump fits peak slightly above Vtol (5.2-5.5 %), and miss the
   // mode by up to 0.36 % (two-hump) / 4.43-5.05 % instead of 5 % (three-hump).
   for (double zeta : {0.05, 0.1, 0.2}) {
     const Mode m(1.0, zeta);
@@ -237,7 +237,7 @@ TEST(Families, RegistryByName) {
   EXPECT_THROW(ei(Mode(1.0), 1.0), std::invalid_argument);
 }
 
-// ---- Regression tests for the pitfalls of shapers.md --------------------------------------------
+// ---- Regression tests for the pitfalls of docs/theory.md --------------------------------------------
 
 TEST(Pitfalls, MzvMustUseKToTheThreeQuarters) {
   // One firmware used K instead of K^0.75: V at the mode 1.4 / 2.5 / 3.7 % at zeta 0.05 / 0.1 / 0.2.
@@ -273,7 +273,7 @@ TEST(Pitfalls, CubicTermsOfTheFitsAreThere) {
   const Mode m(1.0, 0.3);
   EXPECT_LT(residual_vibration(ei2_fit(m), m), 1.2e-3);
   const Shaper s = ei2_fit(m);
-  // t2 = 0.4989 + 0.1627 z - 0.54262 z^2 + 6.1618 z^3 (shapers.md), checked at z = 0.3.
+  // t2 = 0.4989 + 0.1627 z - 0.54262 z^2 + 6.1618 z^3 (docs/theory.md), checked at z = 0.3.
   EXPECT_NEAR(s[1].time, 0.4989 + 0.1627 * 0.3 - 0.54262 * 0.09 + 6.1618 * 0.027, 1e-12);
 }
 

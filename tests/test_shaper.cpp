@@ -147,7 +147,7 @@ TEST(Shaper, DigitizeSplitKeepsSumAndMomentButNotVibration) {
   EXPECT_NEAR(d.first_moment(), s.first_moment(), 1e-14);
   for (const Impulse& p : d.impulses())
     EXPECT_NEAR(p.time / ts, std::round(p.time / ts), 1e-9);
-  // The pitfall of shapers.md: linear splitting leaves O((w Ts)^2) vibration.
+  // A pitfall of public implementations (docs/theory.md): linear splitting leaves O((w Ts)^2) vibration.
   const double v = residual_vibration(d, m);
   const double wts = m.omega() * ts;
   EXPECT_GT(v, 0.01 * wts * wts);

@@ -37,7 +37,7 @@ INSHAPE_API Shaper ei2(const Mode& mode, double vtol = 0.05);
 // Three-hump EI: V = vtol at the mode and at two side humps, zero at four frequencies. Damped:
 // solved exactly, zeta <= 0.2.
 INSHAPE_API Shaper ei3(const Mode& mode, double vtol = 0.05);
-// The published V = 5 % curve fits of the two- and three-hump EI (shapers.md), for comparison:
+// The published V = 5 % curve fits of the two- and three-hump EI (docs/theory.md), for comparison:
 // 0 <= zeta <= 0.3 / 0.2; they leave up to 0.36 % (two-hump) and 4.43-5.05 % (three-hump) at the mode.
 INSHAPE_API Shaper ei2_fit(const Mode& mode, double vtol = 0.05);
 INSHAPE_API Shaper ei3_fit(const Mode& mode, double vtol = 0.05);

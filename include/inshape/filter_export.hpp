@@ -124,8 +124,8 @@ FilterConfig hoisting_config(const FilterConfig& config, const HoistRange& range
 OperatorFilter::Prepared hoisting_prepare(const OperatorFilter& filter, const FilterConfig& config, double frequency_hz);
 
 // Validates the configuration as OperatorFilter does (throws std::invalid_argument) and describes
-// it. Throws also when the configuration uses what the export does not carry: drive limits,
-// a retune capacity (max_shaper_duration_s). `name` must be a C and ST identifier (letters, digits,
+// it; drive limits are carried (FilterDescription::limits). Throws also for a retune capacity
+// (max_shaper_duration_s: a hoisting range sets it). `name` must be a C and ST identifier (letters, digits,
 // '_', not starting with a digit, at most 40 characters).
 FilterDescription describe_filter(const FilterConfig& config, std::string_view name,
                                   std::string_view accel_label = "", std::string_view decel_label = "");

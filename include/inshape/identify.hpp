@@ -63,7 +63,7 @@ Trace read_trace_file(const std::string& path, const TraceReadOptions& options =
 
 // ---------------------------------------------------------------------------------------------
 // Klipper's processed files: resonances_<axis>_*.csv (TEST_RESONANCES) and
-// calibration_data_<axis>_*.csv (SHAPER_CALIBRATE, scripts/calibrate_shaper.py --csv), written by
+// calibration_data_<axis>_*.csv (SHAPER_CALIBRATE, Klipper's scripts/calibrate_shaper.py --csv), written by
 // Klipper's shaper_calibrate.py save_calibration_data: "freq,psd_x,psd_y,psd_z,psd_xyz" and, when
 // shapers were fitted, their response columns "zv(61.6),mzv(55.2),..." (older versions put a
 // "shapers:" marker column before them). The PSD is of the accelerometer's acceleration.

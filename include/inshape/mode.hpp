@@ -17,7 +17,7 @@ inline constexpr double kMinFrequencyHz = 1e-12;
 inline constexpr double kMaxFrequencyHz = 1e12;
 
 // One lightly damped second-order mode, w_n = 2*pi*frequency_hz, 0 <= damping < 1.
-// Conventions (shared/reference/shapers.md): tau = 2*pi/w_n is the undamped period, the one the
+// Conventions (docs/theory.md, Published shaper formulas): tau = 2*pi/w_n is the undamped period, the one the
 // seed paper normalizes overtravel by (eq 2); Td = tau/sqrt(1 - zeta^2) the damped period.
 class INSHAPE_API Mode {
  public:

@@ -1,6 +1,6 @@
 // Negative-impulse families: unity-magnitude ZV / ZVD / EI and specified-negative-amplitude ZV.
 //
-// With damping, the published curve fits (Singhose, Singer & Seering 1997; shapers.md) are only
+// With damping, the published curve fits (Singhose, Singer & Seering 1997; docs/theory.md) are only
 // approximations; each is used as the start of a Newton solve of the family's exact conditions,
 // so the delivered shaper meets them to 1e-13 rather than to fit accuracy.
 #include <cmath>
@@ -58,7 +58,7 @@ std::vector<Impulse> solve_unity_magnitude(std::string_view name, Eigen::VectorX
 }  // namespace
 
 // UM-ZV: A = [1, -1, 1]; undamped t = [0, 1/6, 1/3] tau (Singhose, Singer & Seering 1997).
-// Damped fit (times in tau, shapers.md): t2 = 0.16658 + 0.29277 z + 0.075438 z^2 + 0.21335 z^3,
+// Damped fit (times in tau, docs/theory.md): t2 = 0.16658 + 0.29277 z + 0.075438 z^2 + 0.21335 z^3,
 // t3 = 0.33323 + 0.0053322 z + 0.17914 z^2 + 0.20125 z^3.
 Shaper um_zv(const Mode& mode) {
   check_damping("um-zv", mode, kUnityMagnitudeMaxDamping);
@@ -69,7 +69,7 @@ Shaper um_zv(const Mode& mode) {
   return in_seconds(solve_unity_magnitude("um-zv", t, z, false), mode);
 }
 
-// UM-ZVD: A = [1, -1, 1, -1, 1], fit times in tau (shapers.md), solved for V = 0 and dV/dw = 0.
+// UM-ZVD: A = [1, -1, 1, -1, 1], fit times in tau (docs/theory.md), solved for V = 0 and dV/dw = 0.
 Shaper um_zvd(const Mode& mode) {
   check_damping("um-zvd", mode, kUnityMagnitudeMaxDamping);
   const double z = mode.damping();
@@ -79,7 +79,7 @@ Shaper um_zvd(const Mode& mode) {
   return in_seconds(solve_unity_magnitude("um-zvd", t, z, true), mode);
 }
 
-// UM-EI: A = [1, -1, 1, -1, 1]; fit for V = 5 % (shapers.md), solved to the exact EI conditions
+// UM-EI: A = [1, -1, 1, -1, 1]; fit for V = 5 % (docs/theory.md), solved to the exact EI conditions
 // (families/ei_type.hpp). Other tolerances are reached by continuation in vtol from 5 %.
 Shaper um_ei(const Mode& mode, double vtol) {
   detail::require_range(vtol, "um-ei: vibration tolerance", 0.0, 1.0, true, true);
@@ -104,7 +104,7 @@ Shaper um_ei(const Mode& mode, double vtol) {
   return in_seconds(std::move(*solved), mode);
 }
 
-// SNA ZV-type (Singhose, Biediger, Chen & Mills 2004; shapers.md): A = [(1+N)/2, -N, (1+N)/2],
+// SNA ZV-type (Singhose, Biediger, Chen & Mills 2004; docs/theory.md): A = [(1+N)/2, -N, (1+N)/2],
 // t = [0, theta, 2 theta]/w_n, theta = acos(N/(1+N)) undamped. Damped: amplitudes [A1, -N, A3]
 // with A1 + A3 = 1 + N; the imaginary part of the vibration vector fixes A3 for given (t2, t3),
 // the real part leaves one equation F(t2, t3) = 0, and the shortest shaper on that curve has

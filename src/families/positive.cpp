@@ -15,7 +15,7 @@ using namespace families_detail;
 
 Shaper zv(const Mode& mode) { return zv_dn(mode, 0); }
 
-// ZV-D^n (Singer & Seering 1990; shapers.md): the ZV shaper convolved with itself n times,
+// ZV-D^n (Singer & Seering 1990; docs/theory.md): the ZV shaper convolved with itself n times,
 // A_i = C(n+1, i) K^i / (1+K)^(n+1), t_i = i Td / 2. Exact for any damping.
 Shaper zv_dn(const Mode& mode, int derivatives) {
   if (derivatives < 0 || derivatives > 40)
@@ -32,10 +32,10 @@ Shaper zv_dn(const Mode& mode, int derivatives) {
   return Shaper(std::move(p));
 }
 
-// MZV (shapers.md, "as used in 3D-printer firmware"): impulses at 0, 3/8, 3/4 Td with
+// MZV (as Klipper's shaper_defs.py; docs/theory.md): impulses at 0, 3/8, 3/4 Td with
 // A ~ [1 - 1/sqrt2, (sqrt2 - 1) K', (1 - 1/sqrt2) K'^2], K' = exp(-0.75 zeta pi / sqrt(1 - zeta^2)).
 // The vectors close exactly with damping: exp(sigma * 3/8 Td) = 1/K'. (Using K instead of K' is
-// the firmware bug of shapers.md; tests/test_families.cpp guards it.)
+// a firmware bug, docs/theory.md Pitfalls; tests/test_families.cpp guards it.)
 Shaper mzv(const Mode& mode) {
   const double z = mode.damping();
   const double kp = std::exp(-0.75 * z * std::numbers::pi / std::sqrt(1.0 - z * z));
@@ -48,7 +48,7 @@ Shaper mzv(const Mode& mode) {
 }
 
 // EI. Undamped closed form (Singhose, Seering & Singer 1994): A = [(1+V)/4, (1-V)/2, (1+V)/4],
-// t = [0, tau/2, tau]. Damped: the published fit (times in Td, shapers.md) solved to the exact EI
+// t = [0, tau/2, tau]. Damped: the published fit (times in Td, docs/theory.md) solved to the exact EI
 // conditions by Newton (families/ei_type.hpp).
 Shaper ei(const Mode& mode, double vtol) {
   detail::require_range(vtol, "ei: vibration tolerance", 0.0, 1.0, true, true);
@@ -94,10 +94,10 @@ void check_hump_fit(std::string_view name, const Mode& mode, double vtol, double
 
 }  // namespace
 
-// Two-hump EI. Undamped closed form (Singhose, Seering & Singer 1994; shapers.md):
+// Two-hump EI. Undamped closed form (Singhose, Seering & Singer 1994; docs/theory.md):
 // X = (V^2 (sqrt(1 - V^2) + 1))^(1/3), A1 = A4 = (3X^2 + 2X + 3V^2)/(16X), A2 = A3 = 1/2 - A1,
 // t = [0, 0.5, 1, 1.5] tau. Damped: the V = 5 % fit with times in the UNDAMPED period (scaling
-// them by Td is the firmware bug of shapers.md).
+// them by Td is a firmware bug, docs/theory.md Pitfalls).
 Shaper ei2_fit(const Mode& mode, double vtol) {
   detail::require_range(vtol, "ei2: vibration tolerance", 0.0, 1.0, true, true);
   check_hump_fit("ei2", mode, vtol, 0.3);

@@ -1,4 +1,4 @@
-"""The second new-user tester's findings 29, 33, 36, 42, 44 (docs: /work/helpers/findings2.md), from
+"""The second new-user tester's findings 29, 33, 36, 42, 44 (a review round), from
 Python: bounded shaper files, repeated CSV columns, Python's own hints, one filter shared by
 threads, a simulation bounded in memory."""
 import math
