@@ -125,9 +125,21 @@ def citations(text):
         yield path
 
 
+# A public header named as it is included: inshape/filter.hpp is include/inshape/filter.hpp (or a
+# header the build generates from cmake/NAME.hpp.in).
+HEADER = re.compile(r"(?<![\w./-])(inshape/[\w]+\.hpp)\b")
+
+
+def header_exists(path):
+    name = path.split("/", 1)[1]
+    return os.path.exists(os.path.join(ROOT, "include", path)) or os.path.exists(os.path.join(ROOT, "cmake", name + ".in"))
+
+
 @pytest.mark.parametrize("rel", [f for f in SOURCES + MARKDOWN if f != THIS])
 def test_cited_repository_files_exist(rel):
-    missing = sorted({p for p in citations(read(rel)) if not exists(p, rel)})
+    text = read(rel)
+    missing = sorted({p for p in citations(text) if not exists(p, rel)} |
+                     {p for p in HEADER.findall(text) if not header_exists(p)})
     assert not missing, f"{rel} cites files that do not exist: {missing}"
 
 
@@ -152,6 +164,8 @@ def test_the_checks_catch_what_they_are_for():
     assert list(citations("Klipper's scripts/calibrate_shaper.py, tests/test_NAME.cpp, src/x.cpp")) == ["src/x.cpp"]
     assert not exists("src/no_such_file.cpp", "src/families/positive.cpp")
     assert exists("src/bindings.cpp", "python/CMakeLists.txt")
+    assert HEADER.findall("#include <inshape/filter.hpp> (include/inshape/mode.hpp)") == ["inshape/filter.hpp"]
+    assert header_exists("inshape/version.hpp") and not header_exists("inshape/no_such_header.hpp")
     assert OUTSIDE.search("(shapers.md)") and OUTSIDE.search("/work/shared/seed") and OUTSIDE.search("../shared/x")
     assert not OUTSIDE.search("my_shapers.md") and not OUTSIDE.search("docs/shapers.md")
     assert slug("Overtravel (seed eq 1-4)") == "overtravel-seed-eq-1-4"
