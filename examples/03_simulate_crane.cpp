@@ -1,5 +1,5 @@
 // 03: simulate the seed's bridge crane (5 m cable, Vmax 0.35 m/s, Section III) through the "stop now"
-// maneuver of its Figs. 2-4 and 7: ramp to Vmax, hold, stop, with the acceleration and deceleration
+// maneuver of its Figs. 3, 7 and 9: ramp to Vmax, hold, stop, with the acceleration and deceleration
 // shaped. Linear (exact) and nonlinear (full pendulum) models. 03_simulate_crane.py is its Python
 // twin (the same numbers).
 #include <cstdio>
@@ -21,7 +21,7 @@ int main() {
     const char* name;
     std::optional<Shaper> accel, decel;
   };
-  // E-stop: the acceleration shaped, the stop unshaped. ZV / ZV-ZO: the seed's proposal (Section V).
+  // E-stop: the acceleration shaped, the stop unshaped. ZV / ZV-ZO: the seed's proposal (Section IV-A).
   const std::vector<Case> cases{{"unshaped", std::nullopt, std::nullopt},
                                 {"ZV", zv_shaper, zv_shaper},
                                 {"E-stop", zv_shaper, std::nullopt},

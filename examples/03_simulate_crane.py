@@ -1,5 +1,5 @@
 """03: simulate the seed's bridge crane (5 m cable, Vmax 0.35 m/s, Section III) through the "stop
-now" maneuver of its Figs. 2-4 and 7: ramp to Vmax, hold, stop, with the acceleration and
+now" maneuver of its Figs. 3, 7 and 9: ramp to Vmax, hold, stop, with the acceleration and
 deceleration shaped. Linear (exact) and nonlinear (full pendulum) models. The Python twin of
 03_simulate_crane.cpp (the same numbers). Run with PYTHONPATH=build/python."""
 import inshape
@@ -7,7 +7,7 @@ import inshape
 crane = inshape.CraneParameters()  # 5 m, Vmax 0.35 m/s, undamped
 mode = inshape.pendulum_mode(crane)
 zv, zv_zo = inshape.shaper("zv", mode), inshape.design_zv_zo(mode).shaper
-# E-stop: the acceleration shaped, the stop unshaped. ZV / ZV-ZO: the seed's proposal (Section V).
+# E-stop: the acceleration shaped, the stop unshaped. ZV / ZV-ZO: the seed's proposal (Section IV-A).
 cases = [("unshaped", None, None), ("ZV", zv, zv), ("E-stop", zv, None), ("ZV / ZV-ZO", zv, zv_zo)]
 print("Stop now from %.2f m/s, ramp 0.5 s, cable %.1f m (f = %.4f Hz)"
       % (crane.max_velocity, crane.cable_length, mode.frequency_hz))
