@@ -92,10 +92,12 @@ target_link_libraries(inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 # issue 14) keep default visibility so that API stays exported. Everything else is hidden unless
 # its declaration says INSHAPE_API.
 set_source_files_properties(src/c_api.cpp src/export/describe.cpp src/export/print_c.cpp src/export/print_st.cpp
-  src/export/print_json.cpp src/export/shaper_names.cpp PROPERTIES COMPILE_OPTIONS "-fvisibility=default")
+  src/export/print_json.cpp PROPERTIES COMPILE_OPTIONS "-fvisibility=default")
 
 inshape_library(inshape_design design src/design/problem.cpp src/design/designer.cpp src/design/named_registry.cpp
-                src/design/maps.cpp)
+                src/design/maps.cpp
+                src/design/spec_checks.cpp src/design/problem_setup.cpp src/design/certify.cpp src/design/slsqp.cpp
+                src/design/starts.cpp src/design/multistart.cpp src/design/map_starts.cpp src/design/named_designs.cpp)
 target_link_libraries(inshape_design PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> NLoptCxx::NLoptCxx)
 
 inshape_library(inshape_sim sim src/crane.cpp src/crane_stepper.cpp src/metrics.cpp)
@@ -124,7 +126,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/step_st.inc
           -o ${CMAKE_CURRENT_BINARY_DIR}/generated/step_st.inc
   DEPENDS ${INSHAPE_STEP_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/step_to_st.py VERBATIM)
 inshape_library(inshape inshape src/spec.cpp src/c_api_vocabulary.cpp src/export/describe.cpp src/export/print_c.cpp
-                src/export/print_st.cpp src/export/print_json.cpp src/export/shaper_names.cpp
+                src/export/print_st.cpp src/export/print_json.cpp
                 ${CMAKE_CURRENT_BINARY_DIR}/generated/step_text.inc ${CMAKE_CURRENT_BINARY_DIR}/generated/step_st.inc)
 target_include_directories(inshape PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(inshape PUBLIC inshape_core inshape_design inshape_sim inshape_io

@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "inshape/filter_export.hpp"
+#include "inshape/spec.hpp"
 #include "inshape/filter.hpp"
 #include "inshape/inshape.h"
 
@@ -31,8 +32,8 @@ FilterConfig config() {
   FilterConfig c;
   c.sample_period = kTs;
   c.mode = kMode;
-  c.accel_shaper = shaper_from_name("zv", kMode);
-  c.decel_shaper = shaper_from_name("zv-zo", kMode);
+  c.accel_shaper = parse_shaper("zv", kMode);
+  c.decel_shaper = parse_shaper("zv-zo", kMode);
   return c;
 }
 

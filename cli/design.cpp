@@ -65,6 +65,12 @@ std::string vocabulary_text() {
       out += fmt::format("      {:<15} {:<42} {}\n", k.name, describe_key(k), k.summary);
   }
   out += "\n  @FILE\n      a shaper saved by `inshape design ... --json`: amplitudes, times, times_unit \"s\" or \"periods\"\n";
+  // The table's other rows: aliases, and the deceleration choices of shape / simulate / export.
+  for (const ShaperSpecInfo& row : shaper_registry().rows()) {
+    if (row.kind == ShaperSpecKind::kAlias) out += fmt::format("\n  {}\n      {} (an alias: the same keys)\n", row.name, row.summary);
+    if (row.kind == ShaperSpecKind::kSameAsAcceleration || row.kind == ShaperSpecKind::kEstop)
+      out += fmt::format("\n  {}\n      (a deceleration shaper only) {}\n", row.name, row.summary);
+  }
   out += "\n  multi --spec FILE   (design only) a JSON design spec, docs/design-spec.md\n";
   return out;
 }

@@ -14,6 +14,7 @@
 #include "detail/from_chars.hpp"
 #include "output.hpp"
 #include "inshape/filter_export.hpp"
+#include "inshape/spec.hpp"
 #include "inshape/filter.hpp"
 #include "subcommands.hpp"
 
@@ -60,7 +61,6 @@ void add_export(CLI::App& app, Emit emit) {
   cmd->add_option("--format", args->format, "c (NAME.h, NAME.c), st (NAME.st, NAME.xml PLCopen) or json (NAME.json)")
       ->required()
       ->check(CLI::IsMember({"c", "st", "json"}));
-  // SHIM (issue 14): shaper names through shaper_from_name until spec strings (parse_shaper) are merged.
   cmd->add_option("--st-test", args->st_test,
                   "with --format st, the test bench: portable (PROGRAM NAME_TEST, IEC 61131-3 subset) or tcunit "
                   "(FB_NAME_Test.st, a TcUnit test suite for TwinCAT)")->capture_default_str();
@@ -116,11 +116,15 @@ void add_export(CLI::App& app, Emit emit) {
     FilterConfig config;
     config.sample_period = args->sample_time;
     config.mode = mode;
-    config.accel_shaper = for_option("--accel-shaper", [&] { return shaper_from_name(args->accel, mode); });
-    if (!args->estop && args->decel != "same")
-      config.decel_shaper = for_option("--decel-shaper", [&] { return shaper_from_name(args->decel, mode); });
+    config.accel_shaper = for_option("--accel-shaper", [&] { return parse_shaper(args->accel, mode); });
+    // `same` and `estop` are rows of the shaper table (registry.hpp ShaperSpecKind).
+    const ShaperSpecKind decel_kind = args->estop ? ShaperSpecKind::kEstop : for_option("--decel-shaper", [&] {
+      return shaper_registry().kind_of(args->decel);
+    });
+    if (decel_kind == ShaperSpecKind::kShaper)
+      config.decel_shaper = for_option("--decel-shaper", [&] { return parse_shaper(args->decel, mode); });
     const std::string decel_label = config.decel_shaper ? args->decel : std::string();
-    config.estop = args->estop;
+    config.estop = decel_kind == ShaperSpecKind::kEstop;
     check_filter_shapers(config);
     config.policy = args->policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
     config.jitter_window_s = args->jitter_window;

@@ -67,9 +67,12 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   // shape prints no predicted stop: skip it (while changes are in flight it costs O(capacity) a
   // sample: the guard asks how a release would split).
   config.predict = false;
-  if (a.estop) {
+  const ShaperSpecKind decel_kind = a.estop ? ShaperSpecKind::kEstop : for_option("--decel-shaper", [&] {
+    return shaper_registry().kind_of(a.decel);
+  });
+  if (decel_kind == ShaperSpecKind::kEstop) {
     config.estop = true;
-  } else if (a.decel != "same") {
+  } else if (decel_kind != ShaperSpecKind::kSameAsAcceleration) {
     config.decel_shaper = for_option("--decel-shaper", [&] { return parse_shaper(a.decel, mode); });
     warn_if_recorded_mode_differs(a.decel, mode, "shape");
   }

@@ -52,9 +52,13 @@ void add_simulate(CLI::App& app, Emit emit) {
                                               "the stop-now instant", sc.ramp_time, sc.stop_time));
     sc.accel = for_option("--accel-shaper", [&] { return parse_shaper(args->accel, mode); });
     warn_if_recorded_mode_differs(args->accel, mode, "simulate");
-    if (!args->estop && args->decel != "same") warn_if_recorded_mode_differs(args->decel, mode, "simulate");
-    if (args->estop) sc.decel.reset();
-    else sc.decel = args->decel == "same" ? sc.accel : for_option("--decel-shaper", [&] { return parse_shaper(args->decel, mode); });
+    // `same` and `estop` are rows of the shaper table (registry.hpp ShaperSpecKind).
+    const ShaperSpecKind decel_kind = args->estop ? ShaperSpecKind::kEstop : for_option("--decel-shaper", [&] {
+      return shaper_registry().kind_of(args->decel);
+    });
+    if (decel_kind == ShaperSpecKind::kShaper) warn_if_recorded_mode_differs(args->decel, mode, "simulate");
+    if (decel_kind == ShaperSpecKind::kEstop) sc.decel.reset();
+    else sc.decel = decel_kind == ShaperSpecKind::kSameAsAcceleration ? sc.accel : for_option("--decel-shaper", [&] { return parse_shaper(args->decel, mode); });
     {  // the library's check (metrics.cpp), with the options named
       const Shaper identity({{1.0, 0.0}});
       const VelocityProfile command = VelocityProfile::trapezoid(0.0, sc.crane.max_velocity, sc.ramp_time, sc.stop_time);

@@ -82,14 +82,20 @@ bool ShaperSpecValues::given(std::string_view key) const {
 }
 
 void ShaperRegistry::add(ShaperSpecInfo info, Factory factory) {
-  for (std::size_t i = 0; i < infos_.size(); ++i)
+  bool replaced = false;
+  for (std::size_t i = 0; i < infos_.size() && !replaced; ++i)
     if (infos_[i].name == info.name) {
       infos_[i] = std::move(info);
       factories_[i] = std::move(factory);
-      return;
+      replaced = true;
     }
-  infos_.push_back(std::move(info));
-  factories_.push_back(std::move(factory));
+  if (!replaced) {
+    infos_.push_back(std::move(info));
+    factories_.push_back(std::move(factory));
+  }
+  shapers_.clear();
+  for (const ShaperSpecInfo& row : infos_)
+    if (row.kind == ShaperSpecKind::kShaper) shapers_.push_back(row);
 }
 
 const ShaperSpecInfo* ShaperRegistry::find(std::string_view name) const {
@@ -100,7 +106,7 @@ const ShaperSpecInfo* ShaperRegistry::find(std::string_view name) const {
 
 std::string ShaperRegistry::names() const {
   std::string out;
-  for (const ShaperSpecInfo& info : infos_) out += (out.empty() ? "" : ", ") + info.name;
+  for (const ShaperSpecInfo& info : shapers_) out += (out.empty() ? "" : ", ") + info.name;
   if (file_loader_) out += ", @FILE";
   return out;
 }
@@ -112,6 +118,11 @@ ShaperSpecValues ShaperRegistry::resolve(std::string_view spec_in) const {
   if (name.empty()) invalid(fmt::format("shaper spec '{}': no name; known shapers: {}", spec_in, names()));
   const ShaperSpecInfo* info = find(name);
   if (!info) invalid(fmt::format("unknown shaper '{}'; known shapers: {}", name, names()));
+  if (info->kind == ShaperSpecKind::kAlias) {  // the row it names, keys and all
+    const ShaperSpecInfo* alias = info;
+    info = find(alias->alias_of);
+    if (!info) invalid(fmt::format("shaper '{}' names '{}', which is not in this registry", name, alias->alias_of));
+  }
   std::map<std::string, double, std::less<>> values;
   std::vector<std::string> given;
   if (colon != std::string_view::npos) {
@@ -162,10 +173,24 @@ ShaperRegistry::Built ShaperRegistry::build(std::string_view spec_in, const Mode
     if (path.empty()) invalid("shaper spec '@': no file name after '@'");
     return {file_loader_(path, mode), {}};
   }
-  const ShaperSpecValues values = resolve(spec);
+  return build(resolve(spec), mode);
+}
+
+ShaperRegistry::Built ShaperRegistry::build(const ShaperSpecValues& values, const Mode& mode) const {
+  const ShaperSpecInfo& row = values.info();
+  if (row.kind == ShaperSpecKind::kSameAsAcceleration || row.kind == ShaperSpecKind::kEstop)
+    invalid(fmt::format("'{}' is no shaper: it names a deceleration ({}), allowed only where a deceleration shaper "
+                        "is asked",
+                        row.name, row.summary));
   for (std::size_t i = 0; i < infos_.size(); ++i)
-    if (&infos_[i] == &values.info()) return factories_[i](mode, values);
-  invalid(fmt::format("shaper '{}' has no factory", values.info().name));
+    if (&infos_[i] == &row && factories_[i]) return factories_[i](mode, values);
+  invalid(fmt::format("shaper '{}' has no factory", row.name));
+}
+
+ShaperSpecKind ShaperRegistry::kind_of(std::string_view spec_in) const {
+  const std::string_view spec = trim(spec_in);
+  if (!spec.empty() && spec.front() == '@') return ShaperSpecKind::kShaper;
+  return resolve(spec).info().kind;
 }
 
 std::string describe_keys(const ShaperSpecInfo& info) {

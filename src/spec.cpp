@@ -65,10 +65,14 @@ std::vector<std::string> split_shaper_list(std::string_view list) {
 SweepCase sweep_case(std::string_view spec, const Mode& mode) {
   SweepCase c{std::string(spec), std::nullopt, std::nullopt};
   if (spec == "unshaped") return c;
-  if (spec == "estop") {
+  const ShaperSpecKind kind = shaper_registry().kind_of(spec);
+  if (kind == ShaperSpecKind::kEstop) {  // the table's `estop` row: ZV accelerating, an unshaped stop
     c.accel = zv(mode);
     return c;
   }
+  if (kind == ShaperSpecKind::kSameAsAcceleration)
+    throw std::invalid_argument("sweep case 'same': a sweep case names both shapers; give a shaper spec (it shapes "
+                                "both changes), estop or unshaped");
   const Shaper s = parse_shaper(spec, mode);
   if (std::abs(s.normalized_overtravel(mode.period())) <= 1e-9) {
     c.accel = zv(mode);

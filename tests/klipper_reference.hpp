@@ -1,7 +1,7 @@
 // Klipper's resonance analysis reimplemented for the tests from its documented definitions
 // (Klipper's shaper_calibrate.py and shaper_defs.py): its PSD of raw accelerometer data, its shapers,
 // the remaining-vibration metric, smoothing, max_accel, fit_shaper and find_best_shaper. Written
-// independently of src/identify/klipper.cpp (direct sums, a plain DFT, no shared code) so that the
+// independently of src/identify/klipper.cpp and klipper_psd.cpp (direct sums, a plain DFT, no shared code) so that the
 // tests check the library two ways. Plus a simulated printer under Klipper's TEST_RESONANCES, and
 // Klipper's file formats (raw, resonances_*, calibration_data_*).
 #pragma once

@@ -175,7 +175,7 @@ void closed_forms(Campaign& c, Random& r, long modes, long solved_every) {
       } timer{c.tally[name].seconds, t_family};
       FamilyOptions o;
       if (f.uses_vtol) o.vtol = r.uniform(0.01, 0.15);
-      if (f.uses_derivatives) o.derivatives = r.integer(0, 6);
+      if (f.uses_n) o.n = r.integer(0, 6);
       if (f.uses_negative) o.negative = r.uniform(0.01, 1.0);
       // The fitted families (ei2/ei3 fits, UM) are published for V = 5 %: keep their own vtol.
       if (name == "ei2" || name == "ei3" || name == "um-ei") o.vtol = 0.05;
@@ -200,7 +200,7 @@ void closed_forms(Campaign& c, Random& r, long modes, long solved_every) {
       c.check(name + " V at mode", std::abs(vibration(s, m.frequency_hz(), m.damping()) - expected_v(name, o.vtol)), 1e-9,
               where(m));
       if (name == "zvd" || name == "zvdd" || name == "zvdn") {
-        const int n = name == "zvd" ? 1 : name == "zvdd" ? 2 : o.derivatives;
+        const int n = name == "zvd" ? 1 : name == "zvdd" ? 2 : o.n;
         for (int d = 1; d <= n; ++d) c.check(name + " derivatives", derivative_ratio(s, m, d), 1e-9, where(m));
       }
       const double xbar = eq2(s, m.period());

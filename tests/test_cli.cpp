@@ -270,7 +270,7 @@ TEST(Cli, VersionComesFromCMake) {
 TEST(Cli, DesignListShowsEveryNameAndRange) {
   const CliRun r = run_cli("design --list");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* part : {"zvdn[:n=...]", "si-zo[:insensitivity=...,vtol=...,n=...]", "zv-zo[:fit]", "@FILE", "um-si",
+  for (const char* part : {"2hump_ei", "estop", "same", "zvdn[:n=...]", "si-zo[:insensitivity=...,vtol=...,n=...,damping_lo=...,damping_hi=...]", "zv-zo[:fit]", "@FILE", "um-si",
                            "an integer in [0, 40]", "in (0, 2)", "required", "default 0.05"})
     EXPECT_TRUE(contains(r.out, part)) << part;
   const CliRun j = run_cli("design --list --json");

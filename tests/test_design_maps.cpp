@@ -187,7 +187,7 @@ TEST(DesignMaps, MapPathNoWorseThanMultiStartOffGrid) {
   }
 }
 
-// The cells where the map path's SI-ZO polishes stall (src/design/designer.cpp, Stall): every
+// The cells where the map path's SI-ZO polishes stall (src/design/slsqp.cpp, Stall): every
 // corner's start for the count the map predicts shortest fails there, and at I 0.26375 zeta 0.07
 // only a slow polish certifies the 6-impulse shaper (the stalled start's second, patient polish).
 // The multi-start takes 4-5 s per cell, so its durations are read from the committed bench

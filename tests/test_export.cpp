@@ -17,6 +17,7 @@
 
 #include "cli_run.hpp"
 #include "inshape/filter_export.hpp"
+#include "inshape/spec.hpp"
 #include "inshape/filter.hpp"
 
 namespace {
@@ -50,8 +51,8 @@ TEST(Export, JsonTablesAreTheFiltersAndReproduceItsOutput) {
   FilterConfig c;
   c.sample_period = 0.01;
   c.mode = mode;
-  c.accel_shaper = shaper_from_name("zv", mode);
-  c.decel_shaper = shaper_from_name("zv-zo", mode);
+  c.accel_shaper = parse_shaper("zv", mode);
+  c.decel_shaper = parse_shaper("zv-zo", mode);
   const DigitalShaper a = DigitalShaper::from(*&c.accel_shaper, 0.01, mode);
   ASSERT_EQ(j["accel"]["amplitude"].size(), a.taps());
   for (std::size_t i = 0; i < a.taps(); ++i) {
@@ -189,7 +190,7 @@ TEST(Export, TheCIsTheRealTimeStepsOwnText) {
 TEST(Export, DescribeCarriesDriveLimitsAndTheHoistingCapacity) {
   FilterConfig c;
   c.sample_period = 0.01;
-  c.accel_shaper = shaper_from_name("zv", c.mode);
+  c.accel_shaper = parse_shaper("zv", c.mode);
   c.limits.max_velocity = 1.0;
   c.limits.clamp = true;
   const FilterDescription d = describe_filter(c, "x");

@@ -15,6 +15,7 @@
 
 #include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
+#include "inshape/spec.hpp"
 
 extern "C" {
 #include "exp_clamp.h"
@@ -114,8 +115,8 @@ FilterConfig config(const char* accel, const char* decel, bool estop, const Mode
   FilterConfig c;
   c.sample_period = ts;
   c.mode = mode;
-  c.accel_shaper = shaper_from_name(accel, mode);
-  if (decel) c.decel_shaper = shaper_from_name(decel, mode);
+  c.accel_shaper = parse_shaper(accel, mode);
+  if (decel) c.decel_shaper = parse_shaper(decel, mode);
   c.estop = estop;
   c.policy = policy;
   return c;
@@ -284,8 +285,8 @@ TEST(ExportCHoist, ScalingTheTimesIsTheDesignAtTheNewFrequency) {
   for (const char* name : {"zv", "zvd", "ei", "zv-zo"})
     for (double zeta : {0.0, 0.05, 0.1}) {
       const Mode m0(0.5, zeta), m1(0.27, zeta);
-      const Shaper scaled = shaper_from_name(name, m0).retuned(0.5, 0.27);
-      const Shaper direct = shaper_from_name(name, m1);
+      const Shaper scaled = parse_shaper(name, m0).retuned(0.5, 0.27);
+      const Shaper direct = parse_shaper(name, m1);
       ASSERT_EQ(scaled.size(), direct.size()) << name;
       for (std::size_t i = 0; i < direct.size(); ++i) {
         EXPECT_NEAR(scaled[i].amplitude, direct[i].amplitude, 1e-12) << name << " zeta " << zeta;

@@ -225,7 +225,7 @@ TEST(Families, SpecifiedNegativeAmplitude) {
 
 TEST(Families, RegistryByName) {
   EXPECT_EQ(families().size(), 12u);
-  EXPECT_EQ(design_family("zvdn", Mode(1.0), {.derivatives = 4}).size(), 6u);
+  EXPECT_EQ(design_family("zvdn", Mode(1.0), {.n = 4}).size(), 6u);
   EXPECT_EQ(design_family("sna", Mode(1.0), {.negative = 0.3})[1].amplitude, -0.3);
   try {
     design_family("zz", Mode(1.0));

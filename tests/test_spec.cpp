@@ -2,6 +2,7 @@
 // errors list what is allowed, files round-trip, and core's registry works without the solver.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -146,6 +147,70 @@ TEST(Spec, CoreRegistryHasTheFamiliesOnly) {
   const auto& all = shaper_vocabulary();
   ASSERT_GT(all.size(), core.vocabulary().size());
   for (std::size_t i = 0; i < core.vocabulary().size(); ++i) EXPECT_EQ(all[i].name, core.vocabulary()[i].name);
+}
+
+// One table of shapers (registry.hpp): families, designs, aliases, `same` and `estop` are rows;
+// FamilyInfo, design_family and the designer's starts are views of it.
+TEST(Spec, OneTableOfShapers) {
+  const ShaperRegistry& table = shaper_registry();
+  // The family view: every family is a row with its title, source and keys, and design_family
+  // builds the row (each key as an option).
+  ASSERT_EQ(families().size(), 12u);
+  std::vector<int> ranks;
+  for (const FamilyInfo& f : families()) {
+    const ShaperSpecInfo* row = family_registry().find(f.name);
+    ASSERT_NE(row, nullptr) << f.name;
+    ASSERT_TRUE(row->family.has_value()) << f.name;
+    EXPECT_EQ(row->family->title, f.title);
+    EXPECT_EQ(row->family->max_damping, f.max_damping);
+    EXPECT_EQ(design_family(f.name, Mode(0.7, 0.05)), table.parse(f.name, Mode(0.7, 0.05))) << f.name;
+    if (row->family->start_rank) ranks.push_back(*row->family->start_rank);
+  }
+  EXPECT_EQ(design_family("zvdn", kMode, {.n = 3}), parse_shaper("zvdn:n=3", kMode));
+  EXPECT_EQ(design_family("ei2", kMode, {.vtol = 0.03}), parse_shaper("ei2:vtol=0.03", kMode));
+  // The designer's closed-form starts: every family once, ranks 0..11.
+  std::sort(ranks.begin(), ranks.end());
+  ASSERT_EQ(ranks.size(), 12u);
+  for (std::size_t i = 0; i < ranks.size(); ++i) EXPECT_EQ(ranks[i], static_cast<int>(i));
+  // Aliases: Klipper's names are the rows they name, keys and all.
+  EXPECT_EQ(parse_shaper("2hump_ei:vtol=0.03", kMode), parse_shaper("ei2:vtol=0.03", kMode));
+  EXPECT_EQ(parse_shaper_detailed("3hump_ei", kMode).name, "ei3");
+  EXPECT_TRUE(contains(error_of("2hump_ei:n=3", table), "ei2: unknown key 'n'"));
+  // `same` and `estop` are rows, named where a deceleration is asked, and no shapers.
+  EXPECT_EQ(table.kind_of("same"), ShaperSpecKind::kSameAsAcceleration);
+  EXPECT_EQ(table.kind_of(" estop "), ShaperSpecKind::kEstop);
+  EXPECT_EQ(table.kind_of("ei:vtol=0.1"), ShaperSpecKind::kShaper);
+  EXPECT_EQ(table.kind_of("2hump_ei"), ShaperSpecKind::kShaper);
+  EXPECT_EQ(table.kind_of("@x.json"), ShaperSpecKind::kShaper);
+  EXPECT_THROW(table.kind_of("bogus"), std::invalid_argument);
+  EXPECT_TRUE(contains(error_of("estop", table), "'estop' is no shaper: it names a deceleration"));
+  EXPECT_TRUE(contains(error_of("same", table), "'same' is no shaper"));
+  EXPECT_THROW(sweep_case("same", kMode), std::invalid_argument);
+  // Listings of shapers hold the shapers only; the table holds every row.
+  for (const ShaperSpecInfo& row : shaper_vocabulary())
+    EXPECT_EQ(row.kind, ShaperSpecKind::kShaper) << row.name;
+  for (const char* name : {"same", "estop", "2hump_ei", "3hump_ei"}) {
+    EXPECT_NE(table.find(name), nullptr) << name;
+    EXPECT_FALSE(contains(table.names(), name)) << name;
+  }
+}
+
+// SI, SI-ZO and UM-SI take a damping range as keys: the designer's damping-range constraint.
+TEST(Spec, InsensitivityDesignsTakeADampingRange) {
+  const Mode m(0.4, 0.02);
+  VibrationConstraint c = VibrationConstraint::specified_insensitivity(m, 0.3, 0.05);
+  c.damping_range = VibrationConstraint::DampingRange{0.0, 0.05};
+  DesignSpec spec;
+  spec.constraints = {c};
+  const DesignResult direct = design(spec);
+  EXPECT_EQ(parse_shaper("si:insensitivity=0.3,damping_lo=0,damping_hi=0.05", m), direct.shaper);
+  ASSERT_EQ(direct.bands.size(), 1u);
+  EXPECT_EQ(direct.bands[0].damping_lo, 0.0);
+  EXPECT_EQ(direct.bands[0].damping_hi, 0.05);
+  // Without the keys: the named design, at the mode's damping alone.
+  EXPECT_EQ(parse_shaper("si:insensitivity=0.3", m), design_si(m, 0.3).shaper);
+  EXPECT_TRUE(contains(error_of("si:insensitivity=0.3,damping_lo=0"), "damping_lo and damping_hi go together"));
+  EXPECT_TRUE(contains(error_of("si-zo:insensitivity=0.3,damping_lo=0,damping_hi=1"), "damping_hi must be in [0, 1)"));
 }
 
 TEST(Spec, FilesRoundTripInSecondsAndPeriods) {

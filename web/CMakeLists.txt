@@ -49,10 +49,12 @@ add_library(inshape_wasm STATIC ${generated}/step_text.inc ${generated}/step_st.
   ${src}/families/registry.cpp ${src}/families/zv_zo_fit.cpp ${src}/registry.cpp ${src}/command.cpp
   ${src}/trace_csv.cpp ${src}/filter.cpp
   ${src}/design/problem.cpp ${src}/design/designer.cpp ${src}/design/named_registry.cpp ${src}/design/maps.cpp
+  ${src}/design/spec_checks.cpp ${src}/design/problem_setup.cpp ${src}/design/certify.cpp ${src}/design/slsqp.cpp
+  ${src}/design/starts.cpp ${src}/design/multistart.cpp ${src}/design/map_starts.cpp ${src}/design/named_designs.cpp
   ${src}/crane.cpp ${src}/crane_stepper.cpp ${src}/metrics.cpp
   ${src}/design/spec_json.cpp ${src}/io/shaper_file.cpp ${src}/io/report_json.cpp
   ${src}/spec.cpp ${src}/export/describe.cpp ${src}/export/print_c.cpp ${src}/export/print_st.cpp
-  ${src}/export/print_json.cpp ${src}/export/shaper_names.cpp)
+  ${src}/export/print_json.cpp)
 target_include_directories(inshape_wasm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include ${CMAKE_CURRENT_BINARY_DIR}/include
                            PRIVATE ${src} ${generated})
 target_include_directories(inshape_wasm SYSTEM PUBLIC ${INSHAPE_WEB_ISYSTEM} ${INSHAPE_WEB_NLOPT}/include)

@@ -37,7 +37,7 @@ INSHAPE_API Shaper ei2(const Mode& mode, double vtol = 0.05);
 // Three-hump EI: V = vtol at the mode and at two side humps, zero at four frequencies. Damped:
 // solved exactly, zeta <= 0.2.
 INSHAPE_API Shaper ei3(const Mode& mode, double vtol = 0.05);
-// The published V = 5 % curve fits of the two- and three-hump EI (shapers.md), for comparison:
+// The published V = 5 % curve fits of the two- and three-hump EI, for comparison:
 // 0 <= zeta <= 0.3 / 0.2; they leave up to 0.36 % (two-hump) and 4.43-5.05 % (three-hump) at the mode.
 INSHAPE_API Shaper ei2_fit(const Mode& mode, double vtol = 0.05);
 INSHAPE_API Shaper ei3_fit(const Mode& mode, double vtol = 0.05);
@@ -55,10 +55,12 @@ INSHAPE_API Shaper sna(const Mode& mode, double negative);
 // (named_designs.hpp design_zv_zo) by tests. Throws DesignError outside the fitted range.
 INSHAPE_API Shaper zv_zo(const Mode& mode);
 
-// Parameters of a family chosen by name.
+// The classic families as a view of the shaper table (registry.hpp, family_registry()): the rows
+// that are closed-form families, with their keys as options.
+// Parameters of a family chosen by name: the values of its spec keys (vtol, n, negative).
 struct FamilyOptions {
   double vtol = 0.05;     // EI-type families
-  int derivatives = 2;    // zvdn
+  int n = 2;              // zvdn: the number of zero derivatives
   double negative = 0.5;  // sna
 };
 
@@ -67,15 +69,16 @@ struct FamilyInfo {
   std::string_view title;      // "Zero Vibration"
   std::string_view source;     // literature reference
   double max_damping;          // largest zeta the family supports (exclusive 1 for closed forms)
-  bool uses_vtol;
-  bool uses_derivatives;
-  bool uses_negative;
+  bool uses_vtol;              // has the spec key `vtol`
+  bool uses_n;                 // `n`
+  bool uses_negative;          // `negative`
 };
 
-// Every family inshape knows, in a stable order.
+// Every family inshape knows, in the table's order.
 INSHAPE_API std::span<const FamilyInfo> families();
 // Throws std::invalid_argument for an unknown name (the message lists the known ones).
 INSHAPE_API const FamilyInfo& family_info(std::string_view name);
+// The family's row of the table built with `options` as its key values.
 INSHAPE_API Shaper design_family(std::string_view name, const Mode& mode, const FamilyOptions& options = {});
 
 }  // namespace inshape

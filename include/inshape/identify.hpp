@@ -213,17 +213,6 @@ struct Psd {
 };
 Psd welch_psd(const std::vector<double>& x, double rate_hz, std::size_t segment);
 
-// Half-power (-3 dB) damping of a resonance measured through a Welch PSD with a Hann window of
-// `segment` samples at `rate_hz`: the model |T(f)|^2 of a base-excited mode (transmissibility,
-// flat input) smeared by the window's spectral kernel is matched to the measured peak frequency
-// and half-power width. Returns {natural frequency, damping}; resolved = false when the measured
-// width is within 10 % of the window's own, where the damping is only an upper bound.
-struct HalfPowerResult {
-  double frequency_hz, damping;
-  bool resolved;
-};
-HalfPowerResult half_power_corrected(double peak_hz, double width_hz, double rate_hz, std::size_t segment);
-
 enum class IdentifyMethod { kAuto, kFreeDecay, kSpectrum };
 struct IdentifyOptions {
   IdentifyMethod method = IdentifyMethod::kAuto;

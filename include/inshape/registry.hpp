@@ -44,11 +44,37 @@ struct INSHAPE_API ShaperSpecKey {
   bool accepts(double value) const;  // in range (and whole when integer)
 };
 
+// What a row of the table names. Besides the shapers, a spec can name another row (Klipper's
+// `2hump_ei` is inshape's `ei2`) or, where a deceleration shaper is asked, a deceleration that is no
+// shaper of its own: `same` (the acceleration shaper decelerates too: one mode) and `estop` (the
+// deceleration is left unshaped: the E-stop of seed Section V).
+enum class ShaperSpecKind { kShaper, kAlias, kSameAsAcceleration, kEstop };
+
 struct ShaperSpecInfo {
   std::string name;     // "ei", "si-zo", ...
   std::string summary;  // one line: what it is and its source
   std::vector<ShaperSpecKey> keys;
+  ShaperSpecKind kind = ShaperSpecKind::kShaper;
+  std::string alias_of;  // kAlias: the row it names
+  // A closed-form family (families.hpp): its title and source, the largest damping it supports,
+  // and its rank among the designer's closed-form starts (designer.hpp; unset: not a start).
+  struct Family {
+    std::string title, source;
+    double max_damping;
+    std::optional<int> start_rank;
+    bool start_with_spec_vtol = false;  // a start with the spec's vtol, not the row's default
+  };
+  std::optional<Family> family;
 };
+
+// A shaper row with its keys (the other fields at their defaults).
+inline ShaperSpecInfo shaper_row(std::string name, std::string summary, std::vector<ShaperSpecKey> keys = {}) {
+  ShaperSpecInfo row;
+  row.name = std::move(name);
+  row.summary = std::move(summary);
+  row.keys = std::move(keys);
+  return row;
+}
 
 // The key values of one spec, checked against its entry (defaults filled in).
 class INSHAPE_API ShaperSpecValues {
@@ -89,8 +115,15 @@ class INSHAPE_API ShaperRegistry {
   void add(ShaperSpecInfo info, Factory factory);
   void set_file_loader(FileLoader loader) { file_loader_ = std::move(loader); }
 
-  const std::vector<ShaperSpecInfo>& vocabulary() const { return infos_; }
+  // Every row, in listing order: shapers, aliases, `same` and `estop`.
+  const std::vector<ShaperSpecInfo>& rows() const { return infos_; }
+  // The shaper rows only (what a listing of shapers shows; no aliases, no deceleration choices).
+  const std::vector<ShaperSpecInfo>& vocabulary() const { return shapers_; }
   const ShaperSpecInfo* find(std::string_view name) const;  // nullptr when unknown
+
+  // What `spec` names: kShaper for a shaper (an alias is resolved, `@FILE` is a shaper), or
+  // kSameAsAcceleration / kEstop. Unknown names throw as resolve() does.
+  ShaperSpecKind kind_of(std::string_view spec) const;
 
   // The syntax and the keys of `spec` (not `@FILE`): unknown names and keys, missing values,
   // duplicate keys and out-of-range values throw std::invalid_argument listing what is allowed.
@@ -98,12 +131,15 @@ class INSHAPE_API ShaperRegistry {
   // The shaper `spec` names at `mode`; `@FILE` goes to the file loader.
   Built build(std::string_view spec, const Mode& mode) const;
   Shaper parse(std::string_view spec, const Mode& mode) const { return build(spec, mode).shaper; }
+  // The row's factory on values already resolved (values.info() must be a row of this registry).
+  Built build(const ShaperSpecValues& values, const Mode& mode) const;
 
   // "zv, zvd, ..." for error messages.
   std::string names() const;
 
  private:
   std::vector<ShaperSpecInfo> infos_;
+  std::vector<ShaperSpecInfo> shapers_;  // the kShaper rows of infos_, in order
   std::vector<Factory> factories_;
   FileLoader file_loader_;
 };
@@ -115,7 +151,8 @@ INSHAPE_API std::string describe_key(const ShaperSpecKey& key);
 // Just the range: "in (0, 1)", "an integer in [2, 40]", "an integer in [2, 40] or auto", "flag".
 INSHAPE_API std::string describe_range(const ShaperSpecKey& key);
 
-// Core: the classic families, `unshaped`, and `zv-zo:fit` (the Table I closed form).
+// Core: the classic families, `unshaped`, `zv-zo:fit` (the Table I closed form), Klipper's names
+// of the multi-hump EI (`2hump_ei`, `3hump_ei`), and the deceleration choices `same` and `estop`.
 INSHAPE_API void register_families(ShaperRegistry& registry);
 // A registry with register_families() only (no solver, no files).
 INSHAPE_API const ShaperRegistry& family_registry();

@@ -304,7 +304,7 @@ void bind_registry(py::module_& m) {
     for (const FamilyInfo& f : families()) names.emplace_back(f.name);
     return names;
   }, "The names of the closed-form shaper families (zv, zvd, ei, ...).");
-  m.def("family", [](const std::string& name, const Mode& mode, std::optional<double> vtol, std::optional<int> derivatives,
+  m.def("family", [](const std::string& name, const Mode& mode, std::optional<double> vtol, std::optional<int> n,
                      std::optional<double> negative) {
     // An option the family does not take raises instead of being ignored.
     const FamilyInfo& info = family_info(name);
@@ -312,17 +312,18 @@ void bind_registry(py::module_& m) {
       throw std::invalid_argument(std::string("family '") + name + "' takes no " + option + " (only " + who + " do)");
     };
     if (vtol && !info.uses_vtol) reject("vtol", "the EI types");
-    if (derivatives && !info.uses_derivatives) reject("derivatives", "zvdn");
+    if (n && !info.uses_n) reject("n", "zvdn");
     if (negative && !info.uses_negative) reject("negative", "sna");
     FamilyOptions o;
     if (vtol) o.vtol = *vtol;
-    if (derivatives) o.derivatives = *derivatives;
+    if (n) o.n = *n;
     if (negative) o.negative = *negative;
     return with_design_mode(design_family(name, mode, o), mode);
-  }, py::arg("name"), py::arg("mode"), py::arg("vtol") = py::none(), py::arg("derivatives") = py::none(),
+  }, py::arg("name"), py::arg("mode"), py::arg("vtol") = py::none(), py::arg("n") = py::none(),
      py::arg("negative") = py::none(),
-     "A closed-form family at `mode`: vtol (EI types, default 0.05), derivatives (zvdn, default 2), negative (sna, "
-     "default 0.5); an option the family does not take raises ValueError. shaper(spec, mode) takes the same as keys.");
+     "A closed-form family at `mode` with its spec keys: vtol (EI types, default 0.05), n (zvdn: zero derivatives, "
+     "default 2), negative (sna, default 0.5); a key the family does not take raises ValueError. shaper(spec, mode) "
+     "takes the same keys.");
   m.def("shaper", [](const std::string& spec, const Mode& mode) {
     std::optional<Shaper> s;
     {
@@ -377,19 +378,19 @@ void bind_design(py::module_& m) {
   m.def("design_zv_zo", &design_zv_zo, py::arg("mode"), Release(), "ZV-ZO (seed eq 6) solved at `mode`.");
   m.def("zv_zo_fit", &zv_zo, py::arg("mode"), "The closed-form ZV-ZO of our Table I fit (damping <= its fitted range).");
   m.def("design_si_zo", &design_si_zo, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05,
-        py::arg("impulses") = py::none(), Release(),
-        "SI-ZO: zero overtravel, V <= vtol over the band I (impulses None: automatic; a count in [2, 40]).");
+        py::arg("n") = py::none(), Release(),
+        "SI-ZO: zero overtravel, V <= vtol over the band I (n: the impulse count, None: automatic; a count in [2, 40]).");
   m.def("design_reduced_overtravel", &design_reduced_overtravel, py::arg("mode"), py::arg("max_overtravel"),
-        py::arg("impulses") = 3, Release(),
-        "RO: zero vibration with xbar+ <= max_overtravel (seed Section II-C); impulses None: automatic.");
+        py::arg("n") = 3, Release(),
+        "RO: zero vibration with xbar+ <= max_overtravel (seed Section II-C); n: the impulse count, None: automatic.");
   m.def("design_si", &design_si, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05,
-        py::arg("impulses") = py::none(), Release(),
-        "Specified-insensitivity shaper with positive amplitudes (impulses None: automatic; a count in [2, 40]).");
+        py::arg("n") = py::none(), Release(),
+        "Specified-insensitivity shaper with positive amplitudes (n: the impulse count, None: automatic; a count in [2, 40]).");
   m.def("design_um_si", &design_um_si, py::arg("mode"), py::arg("insensitivity"), py::arg("vtol") = 0.05,
-        py::arg("impulses") = py::none(), Release(),
-        "Unity-magnitude SI shaper (amplitudes +-1; impulses None: automatic; an odd count in [3, 39]).");
-  m.def("design_sna", &design_sna, py::arg("mode"), py::arg("negative"), py::arg("impulses") = 3, Release(),
-        "Specified-negative-amplitude shaper: zero vibration, amplitudes >= -negative (impulses None: automatic).");
+        py::arg("n") = py::none(), Release(),
+        "Unity-magnitude SI shaper (amplitudes +-1; n: the impulse count, None: automatic; an odd count in [3, 39]).");
+  m.def("design_sna", &design_sna, py::arg("mode"), py::arg("negative"), py::arg("n") = 3, Release(),
+        "Specified-negative-amplitude shaper: zero vibration, amplitudes >= -negative (n: the impulse count, None: automatic).");
   m.def("design_spec_json", [](const std::string& text) { return design(design_spec_from_json(text)); }, py::arg("json_text"),
         Release(), "Design from a JSON spec (docs/design-spec.md); use inshape.design_spec.");
 }

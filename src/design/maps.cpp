@@ -47,7 +47,7 @@ DesignSpec grid_spec(Family family, double insensitivity, double damping) {
   }
   spec.solution_maps = false;
   // cluster_window_s stays unset: the maps are made under the same cluster rule (issue 11,
-  // designer.cpp cluster_window, a third of the period) that design() applies at run time, so a
+  // problem_setup.cpp cluster_window, a third of the period) that design() applies at run time, so a
   // stored shaper is a certified optimum of the problem the run time polishes.
   return spec;
 }

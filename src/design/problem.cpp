@@ -197,7 +197,7 @@ void Problem::inequalities(const double* x, double* values, double* gradient) co
       emit(sign * (partial - limit));
     }
   }
-  // Runs of consecutive impulses act as one impulse when they are close (see designer.cpp):
+  // Runs of consecutive impulses act as one impulse when they are close (see problem_setup.cpp, cluster_window):
   // +-(A_i + ... + A_j) - bound - (t_j - t_i) / window <= 0, linear in x.
   if (cluster_window > 0) {
     for (std::size_t i = 0; i + 1 < un; ++i)

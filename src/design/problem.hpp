@@ -36,7 +36,7 @@ struct Problem {
   DesignObjective objective = DesignObjective::kMinimumDuration;
   double max_duration = 0.0;            // normalized
   double max_partial_sum = NAN, min_partial_sum = NAN;  // NaN: unbounded
-  // Clusters (designer.cpp, cluster_window): for every run of consecutive impulses i..j,
+  // Clusters (problem_setup.cpp, cluster_window): for every run of consecutive impulses i..j,
   // |A_i + ... + A_j| <= cluster_bound + (t_j - t_i) / cluster_window. 0: no such rows.
   double cluster_window = 0.0;  // normalized
   double cluster_bound = 1.0;

@@ -3,7 +3,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
-add_library(inshape_identify SHARED trace.cpp fft.cpp free_decay.cpp spectrum.cpp recommend.cpp klipper.cpp)
+add_library(inshape_identify SHARED trace.cpp fft.cpp free_decay.cpp spectrum.cpp recommend.cpp klipper.cpp
+            excitation.cpp klipper_psd.cpp)
 add_library(inshape::identify ALIAS inshape_identify)
 target_include_directories(inshape_identify PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -9,7 +9,6 @@
 #include <fmt/format.h>
 
 #include "inshape/analysis.hpp"
-#include "inshape/design.hpp"
 #include "inshape/error.hpp"
 #include "inshape/mode.hpp"
 #include "inshape/spec.hpp"
@@ -57,21 +56,19 @@ Worst worst_vibration(const Shaper& s, const RecommendOptions& o) {
 
 std::string trimmed(double x) { return fmt::format("{:.4g}", x); }
 
-// SI / SI-ZO / UM-SI over the band and the damping range: the designer's specified-insensitivity
-// constraint with its damping range (design.hpp), the amplitude and overtravel classes of the
-// named designs (design_si, design_si_zo, design_um_si).
-Shaper sized_design(const std::string& name, const Mode& mode, double insensitivity, const RecommendOptions& o) {
-  VibrationConstraint c = VibrationConstraint::specified_insensitivity(mode, insensitivity, o.vtol);
-  c.damping_range = VibrationConstraint::DampingRange{o.damping_lo, o.damping_hi};
-  DesignSpec spec;
-  spec.constraints = {c};
-  if (name == "si-zo") {
-    spec.overtravel = OvertravelConstraint::kZero;
-    spec.amplitudes = AmplitudeClass::kBounded;
-  } else if (name == "um-si") {
-    spec.amplitudes = AmplitudeClass::kUnityMagnitude;
-  }
-  return design(spec).shaper;
+// A candidate the band sizes: a row of the shaper table whose `insensitivity` key is required,
+// named without keys (si, si-zo, um-si). It is designed at the band's centre with I = (hi - lo) /
+// centre, and over the damping range through the row's damping_lo / damping_hi keys (the designer's
+// damping-range constraint), so the spec it reports is the spec designed: `inshape design` gives the
+// same shaper from it.
+bool sized_by_band(const std::string& candidate) {
+  if (candidate.empty() || candidate.find(':') != std::string::npos || candidate.front() == '@') return false;
+  const ShaperSpecInfo* row = shaper_registry().find(candidate);
+  if (row && row->kind == ShaperSpecKind::kAlias) row = shaper_registry().find(row->alias_of);
+  if (!row || row->kind != ShaperSpecKind::kShaper) return false;
+  for (const ShaperSpecKey& k : row->keys)
+    if (k.name == "insensitivity") return !k.default_value;
+  return false;
 }
 
 }  // namespace
@@ -98,18 +95,16 @@ Recommendation recommend(const RecommendOptions& o) {
     r.spec = cand;
     r.design_frequency_hz = f;
     r.design_damping = o.damping;
-    const bool sized = (cand == "si" || cand == "si-zo" || cand == "um-si");
+    const bool sized = sized_by_band(cand);
     try {
       if (sized) {
-        // Sized to exactly the band (designed at its centre, I = (hi - lo) / centre) and, through the
-        // designer's damping-range constraint, to the damping range as well.
         r.design_frequency_hz = centre;
         r.spec = fmt::format("{}:insensitivity={},vtol={}", cand, trimmed(std::max(ins, 1e-3)), trimmed(o.vtol));
+        // The damping range as the designer takes it (exact: the spec reproduces the design).
+        if (o.damping_hi > o.damping_lo) r.spec += fmt::format(",damping_lo={},damping_hi={}", o.damping_lo, o.damping_hi);
       }
       const Mode mode(r.design_frequency_hz, r.design_damping);
-      Shaper s = sized && o.damping_hi > o.damping_lo ? sized_design(cand, mode, std::max(ins, 1e-3), o) : parse_shaper(r.spec, mode);
-      if (sized && o.damping_hi > o.damping_lo)
-        r.spec += fmt::format(" (damping {:.3g}..{:.3g})", o.damping_lo, o.damping_hi);
+      Shaper s = parse_shaper(r.spec, mode);
       const Worst w = worst_vibration(s, o);
       r.worst_vibration = w.v;
       r.worst_at_hz = w.f;

@@ -42,9 +42,13 @@ def test_impulses_none_is_automatic_and_zero_raises():
         with pytest.raises(ValueError, match=r"impulses must be an integer in \[2, 40\]"):
             inshape.design_si_zo(m, 0.3, 0.05, bad)
     with pytest.raises(ValueError, match=r"impulses must be an integer in \[2, 40\]"):
-        inshape.design_sna(m, 0.5, impulses=0)
+        inshape.design_sna(m, 0.5, n=0)
     assert inshape.design_reduced_overtravel(m, 0.1).impulses == 3
-    assert len(inshape.design_reduced_overtravel(m, 0.1, impulses=None).impulse_table) >= 2
+    assert len(inshape.design_reduced_overtravel(m, 0.1, n=None).impulse_table) >= 2
+    # One name for the impulse count everywhere: `n`, as in the specs (si-zo:n=5); no `impulses=`.
+    assert inshape.design_si_zo(m, 0.3, 0.05, n=5).impulses == 5
+    with pytest.raises(TypeError):
+        inshape.design_si_zo(m, 0.3, 0.05, impulses=5)
     # The spec-string spelling: n left out or None is automatic, n=0 raises naming the key.
     assert inshape.design("si-zo", insensitivity=0.3, n=None) == auto.shaper
     assert inshape.design("si-zo", insensitivity=0.3, n="auto") == auto.shaper
@@ -73,6 +77,13 @@ def test_arguments_that_do_not_apply_raise():
     with pytest.raises(ValueError, match="family 'ei' takes no negative"):
         inshape.family("ei", inshape.Mode(1.0), negative=0.2)
     assert inshape.family("sna", inshape.Mode(1.0), negative=0.3) == inshape.shaper("sna:negative=0.3", inshape.Mode(1.0))
+    # family() takes the spec keys: zvdn's `n` (ZV-D^4: 6 impulses), not a `derivatives` of its own.
+    assert inshape.family("zvdn", inshape.Mode(1.0), n=4) == inshape.shaper("zvdn:n=4", inshape.Mode(1.0))
+    assert len(inshape.family("zvdn", inshape.Mode(1.0), n=4)) == 6
+    with pytest.raises(ValueError, match="family 'zv' takes no n"):
+        inshape.family("zv", inshape.Mode(1.0), n=2)
+    with pytest.raises(TypeError):
+        inshape.family("zvdn", inshape.Mode(1.0), derivatives=4)
     with pytest.raises(TypeError):
         inshape.OperatorFilter(0.01, inshape.Mode(1.0), inshape.design("zv"), bogus=1)
 

@@ -370,10 +370,18 @@ ChangePolicy policy_of(const val& o, const std::string& what) {
   bad(fmt::format("{}: policy must be balanced or paper, got '{}'", what, p));
 }
 
+// `estop` and `same` are rows of the shaper table (registry.hpp ShaperSpecKind).
+ShaperSpecKind decel_kind(const val& o) {
+  if (!has(o, "decel_spec") || !is_a(o["decel_spec"], "string")) return ShaperSpecKind::kShaper;
+  return shaper_registry().kind_of(o["decel_spec"].as<std::string>());
+}
+
 bool estop_of(const val& o) {
-  return (has(o, "estop") && o["estop"].as<bool>()) ||
-         (has(o, "decel_spec") && is_a(o["decel_spec"], "string") &&
-          o["decel_spec"].as<std::string>() == "estop");
+  return (has(o, "estop") && o["estop"].as<bool>()) || decel_kind(o) == ShaperSpecKind::kEstop;
+}
+
+bool decel_shaped(const val& o) {
+  return has(o, "decel_spec") && !estop_of(o) && decel_kind(o) != ShaperSpecKind::kSameAsAcceleration;
 }
 
 // issue 14's exporter, as `inshape export` (cli/export.cpp), returning the files' text.
@@ -388,12 +396,12 @@ val export_filter_js(std::string format, val o) {
       bad(fmt::format("{}: sample_time_s must be a finite number > 0, got {}", what, config.sample_period));
     config.mode = mode;
     const std::string accel = text(o, "accel_spec", what);
-    config.accel_shaper = shaper_from_name(accel, mode);
+    config.accel_shaper = parse_shaper(accel, mode);
     config.estop = estop_of(o);
     std::string decel;
-    if (!config.estop && has(o, "decel_spec")) {
+    if (decel_shaped(o)) {
       decel = text(o, "decel_spec", what);
-      config.decel_shaper = shaper_from_name(decel, mode);
+      config.decel_shaper = parse_shaper(decel, mode);
     }
     config.policy = policy_of(o, what);
     const std::string name = has(o, "name") ? text(o, "name", what) : "inshape_filter";
@@ -442,7 +450,7 @@ class WebFilter {
     accel_ = text(o, "accel_spec", what);
     c.accel_shaper = parse_shaper(accel_, mode);
     c.estop = estop_of(o);
-    if (!c.estop && has(o, "decel_spec")) {
+    if (decel_shaped(o)) {
       decel_ = text(o, "decel_spec", what);
       c.decel_shaper = parse_shaper(decel_, mode);
     }
