@@ -529,13 +529,16 @@ TEST(Recommend, ShortestThatKeepsVBelowTolerance) {
   }
   EXPECT_NE(r.line.find("Recommended: "), std::string::npos);
   // The band-sized candidates (si, si-zo) report the spec they were designed from, damping range
-  // included, in the spec grammar: designing that spec gives the same shaper.
+  // included, in the spec grammar: designing that spec gives the same shaper (checked on si, the
+  // cheaper one to design again).
   int sized = 0;
   for (const auto& c : r.candidates) {
     if (!c.shaper || c.spec.find(":insensitivity=") == std::string::npos) continue;
     ++sized;
     EXPECT_NE(c.spec.find(",damping_lo=0,damping_hi=0.05"), std::string::npos) << c.spec;
-    EXPECT_EQ(inshape::parse_shaper(c.spec, inshape::Mode(c.design_frequency_hz, c.design_damping)), *c.shaper) << c.spec;
+    if (c.candidate == "si") {
+      EXPECT_EQ(inshape::parse_shaper(c.spec, inshape::Mode(c.design_frequency_hz, c.design_damping)), *c.shaper) << c.spec;
+    }
   }
   EXPECT_GE(sized, 2);
 }

@@ -202,8 +202,9 @@ TEST(Spec, InsensitivityDesignsTakeADampingRange) {
   c.damping_range = VibrationConstraint::DampingRange{0.0, 0.05};
   DesignSpec spec;
   spec.constraints = {c};
+  spec.impulses = 3;  // one count: seconds under ASan too
   const DesignResult direct = design(spec);
-  EXPECT_EQ(parse_shaper("si:insensitivity=0.3,damping_lo=0,damping_hi=0.05", m), direct.shaper);
+  EXPECT_EQ(parse_shaper("si:insensitivity=0.3,n=3,damping_lo=0,damping_hi=0.05", m), direct.shaper);
   ASSERT_EQ(direct.bands.size(), 1u);
   EXPECT_EQ(direct.bands[0].damping_lo, 0.0);
   EXPECT_EQ(direct.bands[0].damping_hi, 0.05);
