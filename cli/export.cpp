@@ -74,7 +74,7 @@ void add_export(CLI::App& app, Emit emit) {
   // The same defaults and vocabulary as `shape` (issue 21: one set of options is one filter
   // everywhere): a ZV-ZO deceleration unless 'same' (single mode) or --estop.
   auto* decel = cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes (dual mode); 'same' "
-                                                               "shapes everything with the acceleration shaper")
+                                                               "shapes everything with the acceleration shaper, 'estop' is --estop")
                     ->capture_default_str();
   cmd->add_flag("--estop", args->estop, "dual mode with an unshaped deceleration (E-stop)")->excludes(decel);
   args->mode.add_to(*cmd);

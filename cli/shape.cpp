@@ -274,7 +274,7 @@ void add_shape(CLI::App& app, Emit emit) {
   cmd->add_option("--accel-shaper", args->accel, "shaper spec for accelerating changes (inshape design --list), e.g. zv, ei:vtol=0.02, unshaped")
       ->capture_default_str();
   auto* decel = cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes; 'same' shapes everything "
-                                                              "with the acceleration shaper")->capture_default_str();
+                                                              "with the acceleration shaper, 'estop' is --estop")->capture_default_str();
   // --estop leaves the deceleration unshaped, so a deceleration shaper with it would be ignored.
   cmd->add_flag("--estop", args->estop, "leave the deceleration unshaped (E-stop)")->excludes(decel);
   cmd->add_flag("--position", args->position, "also write the position column x");

@@ -37,7 +37,7 @@ void add_simulate(CLI::App& app, Emit emit) {
       ->capture_default_str()
       ->check(number_in(0, 1e6));
   cmd->add_option("--accel-shaper", args->accel, "acceleration shaper spec (inshape design --list)")->capture_default_str();
-  auto* decel = cmd->add_option("--decel-shaper", args->decel, "deceleration shaper spec ('same': the acceleration shaper)")
+  auto* decel = cmd->add_option("--decel-shaper", args->decel, "deceleration shaper spec ('same': the acceleration shaper, 'estop': unshaped, as --estop)")
                     ->capture_default_str();
   // --estop leaves the deceleration unshaped, so a deceleration shaper with it would be ignored.
   cmd->add_flag("--estop", args->estop, "unshaped deceleration (E-stop)")->excludes(decel);

@@ -228,6 +228,26 @@ TEST(CliShape, OutputRunsUntilTheFilterSettles) {
 
 // Time stamps too coarse for Ts (an epoch in ns or us read as seconds): an error naming the line
 // and the allowed range, before anything is written; and a bound on the rows a grid may have.
+// `same` and `estop` are rows of the shaper table: --decel-shaper estop is --estop, `same` the
+// single mode, and neither is a shaper where a shaper is asked.
+TEST(CliShape, DecelerationRowsOfTheTable) {
+  const std::string dir = temp_dir("decel_rows");
+  const std::string in = dir + "/trap.csv";
+  std::ofstream(in) << "t,v\n0,0\n1,0.35\n10,0.35\n11,0\n";
+  const auto shape = [&](const std::string& decel) {
+    const CliRun r = run_cli(fmt::format("shape --input {} --output - --sample-time 0.01 --frequency 0.5 --accel-shaper zv{}", in, decel));
+    EXPECT_EQ(r.exit_code, 0) << decel << ": " << r.err;
+    return r.out;
+  };
+  const std::string estop = shape(" --estop");
+  EXPECT_EQ(shape(" --decel-shaper estop"), estop);
+  EXPECT_NE(shape(" --decel-shaper zv-zo"), estop);
+  EXPECT_NE(shape(" --decel-shaper same"), estop);  // single mode: ZV shapes the stop too
+  const CliRun bad = run_cli(fmt::format("shape --input {} --output - --sample-time 0.01 --frequency 0.5 --accel-shaper same", in));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("'same' is no shaper"), std::string::npos) << bad.err;
+}
+
 TEST(CliShape, TimesCoarserThanTheSampleTimeAreAnError) {
   const std::string dir = temp_dir("coarse");
   const std::string in = dir + "/ns.csv", out = dir + "/out.csv";
