@@ -67,9 +67,12 @@ FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
   // shape prints no predicted stop: skip it (while changes are in flight it costs O(capacity) a
   // sample: the guard asks how a release would split).
   config.predict = false;
-  if (a.estop) {
+  const ShaperSpecKind decel_kind = a.estop ? ShaperSpecKind::kEstop : for_option("--decel-shaper", [&] {
+    return shaper_registry().kind_of(a.decel);
+  });
+  if (decel_kind == ShaperSpecKind::kEstop) {
     config.estop = true;
-  } else if (a.decel != "same") {
+  } else if (decel_kind != ShaperSpecKind::kSameAsAcceleration) {
     config.decel_shaper = for_option("--decel-shaper", [&] { return parse_shaper(a.decel, mode); });
     warn_if_recorded_mode_differs(a.decel, mode, "shape");
   }
@@ -271,7 +274,7 @@ void add_shape(CLI::App& app, Emit emit) {
   cmd->add_option("--accel-shaper", args->accel, "shaper spec for accelerating changes (inshape design --list), e.g. zv, ei:vtol=0.02, unshaped")
       ->capture_default_str();
   auto* decel = cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes; 'same' shapes everything "
-                                                              "with the acceleration shaper")->capture_default_str();
+                                                              "with the acceleration shaper, 'estop' is --estop")->capture_default_str();
   // --estop leaves the deceleration unshaped, so a deceleration shaper with it would be ignored.
   cmd->add_flag("--estop", args->estop, "leave the deceleration unshaped (E-stop)")->excludes(decel);
   cmd->add_flag("--position", args->position,
