@@ -90,8 +90,8 @@
   }
 
   function mode(L, zeta) { return {cable_length_m: L, damping: zeta}; }
-  function filterConfig(accel, decel, L, zeta) {
-    const cfg = {accel_spec: accel, mode: mode(L, zeta), sample_time_s: TS, policy: 'balanced'};
+  function filterConfig(accel, decel, L, zeta, policy = 'balanced') {
+    const cfg = {accel_spec: accel, mode: mode(L, zeta), sample_time_s: TS, policy};
     if (decel) cfg.decel_spec = decel;
     return cfg;
   }
@@ -137,18 +137,23 @@
     return false;
   }
   let stoppedBy = '';
+  let exp = null;        // the experiment's controller in experiment mode (js/experiment.js)
 
-  // A new run: both cranes at rest at x = 0 with the current settings.
-  function newRun() {
-    writeUrl();
-    const p = presetError ? {error: presetError} : readParams();
+  // A new run: both cranes at rest at x = 0 with the current settings. In experiment mode only the
+  // experiment starts runs, with its trial's settings (`trial`: at rest at trial.start, no hoisting).
+  function newRun(trial) {
+    if (exp && !trial) return false;
+    if (!exp) writeUrl();
+    const p = trial || (presetError ? {error: presetError} : readParams());
     const msgBox = p.error && /spec|preset/.test(p.error) ? $('shaping-msg') : $('crane-msg');
     $('shaping-msg').textContent = ''; $('crane-msg').textContent = '';
     if (p.error) return stopRun(p.error, msgBox);
     let f = null, g = null, c = null, cg = null;
     try {
-      const cfg = filterConfig(p.accel, p.decel, p.cable, p.zeta);
-      cfg.max_shaper_duration_s = maxDuration(p.accel, p.decel, p.zeta);
+      const cfg = filterConfig(p.accel, p.decel, p.cable, p.zeta, p.policy);
+      // An experiment's filter is the module's default one (no hoisting, no room for retunes): the
+      // filter `inshape study --human` rebuilds from the file.
+      if (!p.experiment) cfg.max_shaper_duration_s = maxDuration(p.accel, p.decel, p.zeta);
       f = new M.OperatorFilter(cfg);
       g = new M.OperatorFilter(filterConfig('unshaped', '', p.cable, p.zeta));
       const crane = {cable_length_m: p.cable, damping: p.zeta, min_cable_length_m: CABLE_MIN, max_cable_length_m: CABLE_MAX};
@@ -162,11 +167,12 @@
     lastError = '';
     stoppedBy = '';
     params = p;
-    const s0 = {t: 0, trolley_x: 0, trolley_v: 0, payload_x: 0, payload_y: -p.cable, angle: 0, cable_length_m: p.cable};
+    p.start = p.start || 0;
+    const s0 = {t: 0, trolley_x: p.start, trolley_v: 0, payload_x: p.start, payload_y: -p.cable, angle: 0, cable_length_m: p.cable};
     sim = {f, g, c, cg, t: 0, u: 0, raw: 0, L: p.cable, tunedL: p.cable, hoistRate: 0, lastRetune: -1, retunePending: false,
            uChangedAt: -Infinity, inFlight: filterDelay(p.accel, p.decel, p.cable, p.zeta), rebuilt: 0,
            out: {velocity: 0, position: 0, predicted_stop: 0, status: 'ok'}, gout: {velocity: 0, position: 0, predicted_stop: 0},
-           cs: {...s0}, gs: {...s0}, off: 0, goff: 0, pred: 0, gpred: 0, stopRef: null, wasMoving: false,
+           cs: {...s0}, gs: {...s0}, off: p.start, goff: p.start, pred: p.start, gpred: p.start, stopRef: null, wasMoving: false,
            rest: {since: 0, residual_sway: 0}, grest: {since: 0, residual_sway: 0}, estop: false,
            run: {n: ++runCount, t0: null, peak_sway_deg: 0, overshoot: 0, inBandSince: null, done: false,
                  estop: false, retuned: false, settle_time: null}};
@@ -209,6 +215,7 @@
     const s = sim;
     if (pad && pad.stop) stopLatch = true;
     if (pad && pad.estop && !estopLatch) doEstop();
+    if (exp && !exp.stepping(rawCommand())) return;  // between trials, or before the trial's first move
     s.raw = rawCommand();
     const uBefore = s.u;
     // The drive's ramp (finite acceleration), seed Section III.
@@ -222,6 +229,7 @@
     // Hoisting: the cable winds at a constant rate (the model's 2 L' th' term), the filter is
     // retuned for the new length every RETUNE_EVERY and when the hoist stops (bumpless).
     let rate = (held('down') ? HOIST_RATE : 0) - (held('up') ? HOIST_RATE : 0) + (pad ? HOIST_RATE * pad.y : 0);
+    if (exp) rate = 0;  // an experiment's trial keeps its cable length (the file has one)
     if ((rate > 0 && s.L >= CABLE_MAX) || (rate < 0 && s.L <= CABLE_MIN)) rate = 0;
     if (rate !== s.hoistRate) {
       setHoist(s, rate);
@@ -243,6 +251,9 @@
     }
     s.cs = s.c.step(s.out.velocity, TS);
     s.gs = s.cg.step(s.gout.velocity, TS);
+    if (params.start) {  // the stepper starts at 0: world positions from the run's start
+      for (const st of [s.cs, s.gs]) { st.trolley_x += params.start; st.payload_x += params.start; }
+    }
     const L = s.cs.cable_length_m != null ? s.cs.cable_length_m : s.cs.cable_length;
     if (Number.isFinite(L)) s.L = L;
     s.t += TS;
@@ -269,7 +280,8 @@
         rest.residual_sway = Math.max(rest.residual_sway, Math.abs(sway(st)));
       }
     }
-    scoreRun();
+    if (exp) exp.afterStep(s);  // records the sample; may end the trial (the experiment scores it)
+    else scoreRun();
   }
 
   function setHoist(s, rate) {
@@ -330,6 +342,7 @@
   }
 
   function doEstop() {
+    if (exp) return;  // no E-stop in an experiment: its unshaped stop is not in the recorded command
     estopLatch = true;
     if (!sim) return;
     sim.estop = true;
@@ -392,6 +405,8 @@
       doEstop();
     } else if (e.key === 'n' || e.key === 'N') {
       newRun();
+    } else if (exp && (e.key === 'Enter' || e.key === 'd' || e.key === 'D')) {
+      e.preventDefault(); exp.enter();
     }
   });
   window.addEventListener('keyup', e => {
@@ -511,6 +526,7 @@
       ctx.strokeStyle = ghost ? '#6b7888' : '#8a5a00'; ctx.lineWidth = 1; ctx.strokeRect(ppx - 18, ppy, 36, 26);
       ctx.globalAlpha = 1;
     };
+    if (exp) { drawCrane(sim.cs, false); return; }  // the person sees the crane and the target only
     drawCrane(sim.gs, true);
     drawCrane(sim.cs, false);
     // predicted stops: where each crane comes to rest if the operator lets go now
@@ -550,6 +566,7 @@
     return 'at_rest';
   }
   function readouts() {
+    if (exp) { $('task-line').innerHTML = exp.status(); return; }
     const s = sim;
     if (!s) {
       $('task-line').innerHTML = `<b>Stopped:</b> <span style="color:#b3261e">${esc(stoppedBy || lastError || 'no run')}</span>` +
@@ -605,7 +622,7 @@
   let acc = 0, lastFrame = null;
   function frame(now) {
     pad = gamepad();
-    if (!MANUAL && sim) {
+    if (!MANUAL && sim && (!exp || exp.running())) {
       if (lastFrame != null) acc += Math.min(0.1, (now - lastFrame) / 1000);  // a hidden tab does not catch up
       lastFrame = now;
       try {
@@ -633,20 +650,36 @@
         crane: s ? {t: s.t, command: s.raw, ramped_command: s.u, filter: s.out, ...snapshot(s.cs), predicted_stop: s.pred,
                     marker_x: markerX, rest: s.rest, stop_ref: s.stopRef, overtravel_vs_unshaped: overtravelVsUnshaped()} : null,
         ghost: s ? {filter: s.gout, ...snapshot(s.gs), predicted_stop: s.gpred, rest: s.grest} : null,
-        run: s ? s.run : null, results,
+        run: s ? s.run : null, results, experiment: exp ? exp.state() : null,
       }));
     },
+    // Experiment mode: the positions finished trial i was scored on (for the browser test).
+    experimentTrace: i => (exp ? exp.trace(i) : null),
     // Manual clock (?clock=manual): run the fixed-step simulation for `seconds` now.
     copyLink: () => copyLink(),
     advance(seconds) {
       if (!sim) return false;
       const n = Math.round(seconds / TS);
-      for (let k = 0; k < n; k++) step();
+      for (let k = 0; k < n && (!exp || exp.running()); k++) step();
       draw(); readouts();
       return true;
     },
   };
 
+  if (query.get('experiment') === '1') {
+    exp = InshapeExperiment.attach({
+      ts: TS, $,
+      baseParams: readParams,
+      startRun: trial => (newRun(trial) ? true : (lastError || 'the trial could not start')),
+      releaseInputs() {
+        for (const k in keys) keys[k] = false;
+        for (const k in touch) touch[k].clear();
+        for (const b of document.querySelectorAll('#touch-pad button')) b.classList.remove('on');
+        stopLatch = false;
+      },
+      focusScene: () => canvas.focus(),
+    }, query);
+  }
   document.querySelector('.loading').remove();
   $('app').hidden = false;
   newRun();
