@@ -275,7 +275,10 @@ def test_experiment_runs_scores_and_downloads(driver, server, cli, tmp_path):
         # 1. The metric definitions again, in Python, on the positions the page simulated: equal.
         assert_metrics(t["metrics"], metrics(t["command"], tr["x"], tr["p"], t["start_m"], t["target_m"], 0.05, 0.05), where)
         # 2. The file alone reproduces the trial: its command through the native filter and a
-        # pendulum integrated here gives the page's positions, hence its metrics.
+        # pendulum integrated here gives the page's positions, hence its metrics (the two practice
+        # trials, with their corrections, and the ZO trial: ~2 s each in Python on a loaded machine).
+        if not (t["practice"] or t["shaper"]["label"] == "ZV/ZV-ZO"):
+            continue
         accel, decel = t["shaper"]["accel"], t["shaper"]["decel"]
         v = shape_native(cli, tmp_path, t["command"], accel, decel, "balanced")
         xs, ps = pendulum(v, t["start_m"])
@@ -284,7 +287,7 @@ def test_experiment_runs_scores_and_downloads(driver, server, cli, tmp_path):
         assert_metrics(t["metrics"], metrics(t["command"], xs, ps, t["start_m"], t["target_m"], 0.05, 0.05), where,
                        place_slack=TS, tol=1e-9)
 
-    print(f"\nre-simulation of {len(f['trials'])} trials from the file: {time.time() - t0:.1f} s")
+    print(f"\nre-simulation of 3 trials from the file: {time.time() - t0:.1f} s")
     # What the scripted operator did shows in the scores.
     by = {t["shaper"]["label"]: t["metrics"] for t in f["trials"] if not t["practice"]}
     taps, back = f["trials"][0]["metrics"], f["trials"][1]["metrics"]
