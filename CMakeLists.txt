@@ -134,6 +134,7 @@ set(INSHAPE_LIBRARIES inshape_core inshape_design inshape_sim inshape_io inshape
 
 # Identification and recommendation (issue 13): inshape::identify, with FFTW.
 add_subdirectory(src/identify)
+add_subdirectory(src/study)  # issue 23: the placement study
 
 if(INSHAPE_BUILD_CLI)
   add_subdirectory(cli)

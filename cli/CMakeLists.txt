@@ -23,3 +23,7 @@ install(TARGETS inshape_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Issue 14: `inshape export`.
 target_sources(inshape_cli_core PRIVATE export.cpp)
+
+# Issue 23: `inshape study` (its --plot uses plot.cpp, in inshape_cli_identify).
+target_sources(inshape_cli_identify PRIVATE study.cpp)
+target_link_libraries(inshape_cli_identify PUBLIC inshape::study)

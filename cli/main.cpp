@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   inshape::cli::add_sweep(app, emit);
   inshape::cli::add_identify(app, emit);
   inshape::cli::add_recommend(app, emit);
+  inshape::cli::add_study(app, emit);  // issue 23
   // Help and version go through std::cout: a failed write there is an error too.
   const auto printed = [](int code) {
     if (std::cout.flush() && std::fflush(stdout) == 0) return code;

@@ -19,5 +19,6 @@ void add_sweep(CLI::App& app, Emit emit);
 void add_export(CLI::App& app, Emit emit);
 void add_identify(CLI::App& app, Emit emit);    // issue 13
 void add_recommend(CLI::App& app, Emit emit);   // issue 13
+void add_study(CLI::App& app, Emit emit);       // issue 23
 
 }  // namespace inshape::cli

@@ -219,3 +219,11 @@ if(INSHAPE_BUILD_CLI AND INSHAPE_BUILD_PYTHON)
   add_test(NAME identify_scipy COMMAND ${Python_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/python_identify -p no:cacheprovider)
   set_tests_properties(identify_scipy PROPERTIES ENVIRONMENT "INSHAPE_CLI=$<TARGET_FILE:inshape_cli>;PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg" TIMEOUT 120)
 endif()
+
+# Issue 23: the placement study (library and `inshape study`).
+if(INSHAPE_BUILD_CLI)
+  inshape_test(test_study)
+  target_link_libraries(test_study PRIVATE inshape::study nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_study PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
+  add_dependencies(test_study inshape_cli)
+endif()
