@@ -128,7 +128,7 @@ std::vector<double> parse_lengths(const std::string& text) {
 void add_study(CLI::App& app, Emit emit) {
   auto* cmd = app.add_subcommand("study", "virtual operators (or people: --human) place a load with each shaper case (issue 23)");
   struct Args {
-    int operators = 200, targets = 1;
+    int operators = 50, targets = 1;
     std::string shapers, models = "release,creep,corrector,crossover", cables = "5", plot;
     double damping = 0.0, max_speed = 0.35, tolerance = 0.05, settle_sway = 0.05;
     std::uint64_t seed = 1;
@@ -137,7 +137,7 @@ void add_study(CLI::App& app, Emit emit) {
     std::vector<std::string> human;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--operators", args->operators, "virtual operators per operator model")
+  cmd->add_option("--operators", args->operators, "virtual operators per operator model (4 models x 50: 200 per shaper case)")
       ->check(integer_in(1, 1000000))->capture_default_str();
   cmd->add_option("--targets", args->targets, "targets per operator")->check(integer_in(1, 1000))->capture_default_str();
   cmd->add_option("--shapers", args->shapers,

@@ -4,7 +4,7 @@ find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_inshape NO_EXTRAS src/bindings.cpp)
-target_link_libraries(_inshape PRIVATE inshape::inshape)
+target_link_libraries(_inshape PRIVATE inshape::inshape inshape::study)  # study: issue 23
 set(INSHAPE_PY_DIR ${CMAKE_BINARY_DIR}/python/inshape)
 set_target_properties(_inshape PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${INSHAPE_PY_DIR}
                       BUILD_RPATH "$<TARGET_FILE_DIR:inshape>" INSTALL_RPATH "$ORIGIN/../../..")

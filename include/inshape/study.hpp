@@ -151,7 +151,7 @@ INSHAPE_API WilcoxonResult wilcoxon_signed_rank(std::span<const double> a, std::
 // ---- the virtual study ----
 
 struct StudyConfig {
-  int operators = 200;  // per operator kind
+  int operators = 50;  // per operator kind: 4 kinds x 50 = 200 operators per shaper case
   int targets = 1;      // per operator
   std::vector<OperatorKind> kinds = {OperatorKind::kRelease, OperatorKind::kCreep, OperatorKind::kCorrector,
                                      OperatorKind::kCrossover};

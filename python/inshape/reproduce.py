@@ -374,6 +374,98 @@ def portable_crane(rep):
                "Acceleration ramp 0.2 s, ZV-shaped except in the unshaped case.")
 
 
+def placement_study(rep):
+    # Issue 23: virtual operators place a load with each shaper case on the nonlinear crane, through
+    # the library's real-time filter (inshape study; docs/study.md has the models and the metrics).
+    import json
+    study = json.loads(inshape._inshape.study_json(operators=50, seed=1))
+    shapers = [s["label"] for s in study["config"]["shapers"]]
+    models = study["config"]["models"]
+    summ = {(s["model"], s["shaper"]): s for s in study["summaries"]}
+    cmp = {(c["model"], c["a"], c["b"], c["metric"]): c for c in study["comparisons"]}
+    fig, axes = plt.subplots(3, len(models), figsize=(4 * len(models), 9.5), sharex=True)
+    rows = [("overshoot_payload_m", "payload overshoot [m]"), ("time_to_place_s", "time to place [s]"),
+            ("corrections", "corrective moves")]
+    x = np.arange(len(shapers))
+    for j, model in enumerate(models):
+        for i, (metric, label) in enumerate(rows):
+            ax = axes[i][j]
+            med, lo, hi = [], [], []
+            for s in shapers:
+                m = summ[(model, s)]["metrics"][metric]
+                big = 1e3  # never placed: drawn off the top, the bar says so
+                med.append(big if m["median"] is None else m["median"])
+                lo.append(med[-1] - (med[-1] if m["lo"] is None else m["lo"]))
+                hi.append((big if m["hi"] is None else m["hi"]) - med[-1])
+            ax.bar(x, med, color="#4a78b5", alpha=0.8)
+            ax.errorbar(x, med, yerr=[np.maximum(lo, 0), np.maximum(hi, 0)], fmt="none", ecolor="k", capsize=3)
+            finite = [v for v in med if v < 1e3]
+            ax.set_ylim(0, 1.3 * max(finite + [hi_v + m_v for hi_v, m_v in zip(hi, med) if hi_v + m_v < 1e3] + [1e-3]))
+            ax.set_title(f"{model}: {label}", fontsize=9)
+            ax.grid(alpha=0.3, axis="y")
+            if i == len(rows) - 1:
+                ax.set_xticks(x, shapers, rotation=60, ha="right", fontsize=7)
+    fig.suptitle("Virtual operators: median and 95 % interval per shaper case "
+                 f"({study['config']['operators']} operators per model, 5 m cable, Vmax 0.35 m/s)", fontsize=10)
+
+    def c(model, a, b, metric="overshoot_payload_m"):
+        return cmp[(model, a, b, metric)]
+
+    def d(x):  # a median difference is null when it is infinite (never placed on one side)
+        return float("inf") if x is None else x
+
+    def med(model, s, metric="overshoot_payload_m"):
+        return summ[(model, s)]["metrics"][metric]["median"]
+
+    rel = c("release", "ZV/ZV-ZO", "ZV")
+    rel_t = c("release", "ZV/ZV-ZO", "ZV", "overshoot_trolley_m")
+    creep = c("creep", "ZV/ZV-ZO", "ZV")
+    corr = c("corrector", "ZV/ZV-ZO", "ZV", "corrections")
+    corr_t = c("corrector", "ZV/ZV-ZO", "ZV", "time_to_place_s")
+    xo_t = c("crossover", "ZV/ZV-ZO", "ZV", "time_to_place_s")
+    holds = rel["median_difference"] < 0 and rel["p_value"] < 0.05
+    claims = [
+        ("ZO shapers reduce the overshoot of a human-operated crane: an operator who releases when the load "
+         "reaches the target overshoots less with ZV/ZV-ZO than with ZV.",
+         f"release model, payload overshoot: ZV/ZV-ZO median {med('release', 'ZV/ZV-ZO'):.3f} m vs ZV "
+         f"{med('release', 'ZV'):.3f} m (unshaped {med('release', 'unshaped'):.3f} m); paired median difference "
+         f"{rel['median_difference']:.3f} m, Wilcoxon p = {rel['p_value']:.2g}, rank-biserial r = "
+         f"{rel['rank_biserial']:.2f}; trolley overshoot difference {rel_t['median_difference']:.3f} m", holds),
+        ("(extension) The same holds for an operator who creeps up to the target.",
+         f"creep model, payload overshoot: ZV/ZV-ZO {med('creep', 'ZV/ZV-ZO'):.3f} m vs ZV {med('creep', 'ZV'):.3f} m; "
+         f"median difference {creep['median_difference']:.3f} m, p = {creep['p_value']:.2g}, r = "
+         f"{creep['rank_biserial']:.2f}", creep["median_difference"] < 0 and creep["p_value"] < 0.05),
+        ("(extension) ... and for an operator who corrects with taps (fewer corrective moves, placed sooner).",
+         f"corrector model: corrections ZV/ZV-ZO {med('corrector', 'ZV/ZV-ZO', 'corrections'):.1f} vs ZV "
+         f"{med('corrector', 'ZV', 'corrections'):.1f} (median difference {corr['median_difference']:.2f}, p = "
+         f"{corr['p_value']:.2g}); time to place difference {d(corr_t['median_difference']):.2f} s (p = "
+         f"{corr_t['p_value']:.2g}); but EI/SI-ZO needs more taps than EI: "
+         f"{c('corrector', 'EI/SI-ZO', 'EI', 'corrections')['median_difference']:+.1f} (p = "
+         f"{c('corrector', 'EI/SI-ZO', 'EI', 'corrections')['p_value']:.2g})",
+         corr["median_difference"] <= 0 and d(corr_t["median_difference"]) <= 0),
+        ("(extension) ... and for an operator who tracks the load continuously (McRuer's crossover model).",
+         f"crossover model, time to place ZV/ZV-ZO vs ZV: median difference {d(xo_t['median_difference']):+.1f} s "
+         f"(p = {xo_t['p_value']:.2g}, r = {xo_t['rank_biserial']:.2f}); placed "
+         f"{100 * summ[('crossover', 'ZV/ZV-ZO')]['placed_fraction']:.0f} % vs "
+         f"{100 * summ[('crossover', 'ZV')]['placed_fraction']:.0f} %",
+         d(xo_t["median_difference"]) <= 0),
+        ("(the seed's policy) Every decreasing change through the ZO shaper (Section IV-A) serves people's input.",
+         "placed with the seed's policy vs the balanced default, ZV/ZV-ZO: corrector "
+         f"{100 * summ[('corrector', 'ZV/ZV-ZO paper')]['placed_fraction']:.0f} % vs "
+         f"{100 * summ[('corrector', 'ZV/ZV-ZO')]['placed_fraction']:.0f} %, crossover "
+         f"{100 * summ[('crossover', 'ZV/ZV-ZO paper')]['placed_fraction']:.0f} % vs "
+         f"{100 * summ[('crossover', 'ZV/ZV-ZO')]['placed_fraction']:.0f} % (short taps and jittery input "
+         "leave the acceleration's lag behind: the trolley stops short)",
+         summ[('corrector', 'ZV/ZV-ZO paper')]['placed_fraction'] >= summ[('corrector', 'ZV/ZV-ZO')]['placed_fraction']),
+    ]
+    rep.figure("study_virtual_operators", fig, "Issue 23 - Virtual operators placing a load (inshape study)", claims,
+               "Four operator models (docs/study.md) with reaction time 0.15-0.4 s, perception noise, speed and "
+               "target distance drawn per operator, each driving every shaper case on the same target through the "
+               "library's real-time filter and nonlinear crane; paired Wilcoxon signed-rank tests. "
+               f"Computed in {study['elapsed_s']:.1f} s by <code>inshape._inshape.study_json</code> "
+               "(<code>inshape study --operators 50 --json</code>).")
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--out", default="report")
@@ -381,7 +473,8 @@ def main(argv=None):
     start = time.perf_counter()
     rep = Report(args.out)
     from .identify_report import crane_identification  # issue 13
-    for step in (fig1, fig2, fig6, fig7, fig8_9, fig10_12, table1, portable_crane, crane_identification):
+    for step in (fig1, fig2, fig6, fig7, fig8_9, fig10_12, table1, portable_crane, crane_identification,
+                 placement_study):
         step(rep)
     rep.write(time.perf_counter() - start)
     print(os.path.abspath(os.path.join(args.out, "index.html")))

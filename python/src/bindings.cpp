@@ -8,6 +8,7 @@
 // - anything that can run for more than a few microseconds (designs, simulations, sweeps, block
 //   filtering, analysis over a grid) releases the GIL while the C++ code runs;
 // - every public function and class has a docstring saying what it returns and in which units.
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -29,6 +30,7 @@
 #include "inshape/filter.hpp"
 #include "inshape/metrics.hpp"
 #include "inshape/spec.hpp"
+#include "inshape/study.hpp"
 
 namespace py = pybind11;
 using namespace inshape;
@@ -666,6 +668,29 @@ void bind_crane(py::module_& m) {
      "run_scenario for every ramp time x shaper spec (on all cores); list[SweepRow] ordered by ramp time then shaper.");
 }
 
+// Issue 23: the placement study, as `inshape study --json` prints it (the report reads it with json.loads).
+void bind_study(py::module_& m) {
+  m.def("study_json", [](int operators, const std::vector<std::string>& models, const std::vector<std::string>& shapers,
+                         const std::vector<double>& cable_lengths, std::uint64_t seed, unsigned threads) {
+    study::StudyConfig c;
+    c.operators = operators, c.seed = seed, c.threads = threads, c.cable_lengths = cable_lengths;
+    c.kinds.clear();
+    for (const std::string& k : models) c.kinds.push_back(study::operator_kind_from_name(k));
+    if (!shapers.empty()) {
+      c.shapers.clear();
+      for (const std::string& s : shapers) c.shapers.push_back(study::shaper_case_from_text(s));
+    }
+    py::gil_scoped_release release;
+    const auto t0 = std::chrono::steady_clock::now();
+    const study::StudyResult r = study::run_study(c);
+    return study::study_json(r, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }, py::arg("operators") = 50, py::arg("models") = std::vector<std::string>{"release", "creep", "corrector", "crossover"},
+     py::arg("shapers") = std::vector<std::string>{}, py::arg("cable_lengths") = std::vector<double>{5.0},
+     py::arg("seed") = 1, py::arg("threads") = 0,
+     "The virtual-operator placement study (issue 23) on all cores: the JSON text of `inshape study --json` "
+     "(shapers: case labels or ACCEL[/DECEL][@paper]; empty: the default cases).");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_inshape, m) {
@@ -678,4 +703,5 @@ PYBIND11_MODULE(_inshape, m) {
   bind_command(m);
   bind_filter(m);
   bind_crane(m);
+  bind_study(m);
 }

@@ -135,16 +135,21 @@ double VirtualOperator::update(double trolley, double payload) {
       }
       return dir_ * t_.creep_speed_mps;
     case Phase::kWait: {
-      // First the crane must be seen to stop (a shaped stop coasts on for the shaper's duration),
-      // then the sway to settle, or the patience to run out.
-      if (still_for_ < 0.2) return 0.0;
+      // First the crane must be seen to stop (a shaped stop coasts on for the shaper's duration; what
+      // is seen lags the reaction time behind, so the wait is at least that), then the sway to
+      // settle, or the patience to run out.
+      if (still_for_ < 0.2 || phase_time_ < t_.reaction_time_s + 0.2) return 0.0;
       const bool calm = std::abs(p - x) <= sway_;
       if (!calm && still_for_ < 0.2 + t_.patience_s) return 0.0;
       // A swinging load is judged by the trolley (the centre of the swing), a calm one by itself.
       const double err = target_ - (calm ? p : x);
       if (std::abs(err) <= tol_ || taps_ >= t_.max_taps) {
-        enter(Phase::kDone);
-        done_ = true;
+        // "Done" once it has looked placed and still for 1.5 s: a ZV-shaped tap shorter than half a
+        // period stops and then moves again by itself (its second impulse).
+        if (still_for_ >= 1.5 || taps_ >= t_.max_taps) {
+          enter(Phase::kDone);
+          done_ = true;
+        }
         return 0.0;
       }
       // The press an unshaped crane would need: the operator's model of the machine.

@@ -204,9 +204,10 @@ VirtualTrial run_virtual_trial(const TrialSetup& setup, const FilterConfig& conf
   VirtualOperator person(op, setup.start, setup.target, setup.sample_time, setup.tolerance, setup.settle_sway);
   const auto max_n = static_cast<std::size_t>(std::lround(max_time_s / setup.sample_time));
   VirtualTrial out;
-  std::vector<double> x{sim.trolley()}, p{sim.payload()};
+  // The trajectory is kept per thread: a fresh 1 MB a run cost a tenth of the study in page faults.
+  thread_local std::vector<double> x, p;
+  x.assign(1, sim.trolley()), p.assign(1, sim.payload());
   out.command.reserve(max_n);
-  x.reserve(max_n + tail_samples(setup.sample_time) + 1), p.reserve(x.capacity());
   // The operator sees the crane at t_k and sets the command applied over [t_k, t_k+1).
   while (out.command.size() < max_n) {
     const double u = person.update(x.back(), p.back());
