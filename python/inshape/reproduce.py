@@ -378,29 +378,29 @@ def placement_study(rep):
     # Issue 23: virtual operators place a load with each shaper case on the nonlinear crane, through
     # the library's real-time filter (inshape study; docs/study.md has the models and the metrics).
     import json
-    study = json.loads(inshape._inshape.study_json(operators=50, seed=1))
+    study = json.loads(inshape._inshape.study_json(operators=25, seed=1))  # 100 operators per case: seconds
     shapers = [s["label"] for s in study["config"]["shapers"]]
     models = study["config"]["models"]
     summ = {(s["model"], s["shaper"]): s for s in study["summaries"]}
     cmp = {(c["model"], c["a"], c["b"], c["metric"]): c for c in study["comparisons"]}
     fig, axes = plt.subplots(3, len(models), figsize=(4 * len(models), 9.5), sharex=True)
-    rows = [("overshoot_payload_m", "payload overshoot [m]"), ("time_to_place_s", "time to place [s]"),
+    rows = [("overshoot_payload_m", "payload overshoot [m]"), ("placed", "placed and settled [%]"),
             ("corrections", "corrective moves")]
     x = np.arange(len(shapers))
     for j, model in enumerate(models):
         for i, (metric, label) in enumerate(rows):
             ax = axes[i][j]
-            med, lo, hi = [], [], []
-            for s in shapers:
-                m = summ[(model, s)]["metrics"][metric]
-                big = 1e3  # never placed: drawn off the top, the bar says so
-                med.append(big if m["median"] is None else m["median"])
-                lo.append(med[-1] - (med[-1] if m["lo"] is None else m["lo"]))
-                hi.append((big if m["hi"] is None else m["hi"]) - med[-1])
-            ax.bar(x, med, color="#4a78b5", alpha=0.8)
-            ax.errorbar(x, med, yerr=[np.maximum(lo, 0), np.maximum(hi, 0)], fmt="none", ecolor="k", capsize=3)
-            finite = [v for v in med if v < 1e3]
-            ax.set_ylim(0, 1.3 * max(finite + [hi_v + m_v for hi_v, m_v in zip(hi, med) if hi_v + m_v < 1e3] + [1e-3]))
+            if metric == "placed":  # a fraction: "never placed" has no time to draw
+                ax.bar(x, [100 * summ[(model, s)]["placed_fraction"] for s in shapers], color="#1a7f37", alpha=0.8)
+                ax.set_ylim(0, 105)
+            else:
+                m = [summ[(model, s)]["metrics"][metric] for s in shapers]
+                med = np.array([v["median"] for v in m], dtype=float)
+                lo = np.array([v["median"] if v["lo"] is None else v["lo"] for v in m], dtype=float)
+                hi = np.array([v["median"] if v["hi"] is None else v["hi"] for v in m], dtype=float)
+                ax.bar(x, med, color="#4a78b5", alpha=0.8)
+                ax.errorbar(x, med, yerr=[med - lo, hi - med], fmt="none", ecolor="k", capsize=3)
+                ax.set_ylim(0, max(1.15 * hi.max(), 1.0 if metric == "corrections" else 0.05))
             ax.set_title(f"{model}: {label}", fontsize=9)
             ax.grid(alpha=0.3, axis="y")
             if i == len(rows) - 1:
@@ -439,7 +439,7 @@ def placement_study(rep):
          f"corrector model: corrections ZV/ZV-ZO {med('corrector', 'ZV/ZV-ZO', 'corrections'):.1f} vs ZV "
          f"{med('corrector', 'ZV', 'corrections'):.1f} (median difference {corr['median_difference']:.2f}, p = "
          f"{corr['p_value']:.2g}); time to place difference {d(corr_t['median_difference']):.2f} s (p = "
-         f"{corr_t['p_value']:.2g}); but EI/SI-ZO needs more taps than EI: "
+         f"{corr_t['p_value']:.2g}); EI/SI-ZO vs EI taps: "
          f"{c('corrector', 'EI/SI-ZO', 'EI', 'corrections')['median_difference']:+.1f} (p = "
          f"{c('corrector', 'EI/SI-ZO', 'EI', 'corrections')['p_value']:.2g})",
          corr["median_difference"] <= 0 and d(corr_t["median_difference"]) <= 0),
@@ -463,7 +463,8 @@ def placement_study(rep):
                "target distance drawn per operator, each driving every shaper case on the same target through the "
                "library's real-time filter and nonlinear crane; paired Wilcoxon signed-rank tests. "
                f"Computed in {study['elapsed_s']:.1f} s by <code>inshape._inshape.study_json</code> "
-               "(<code>inshape study --operators 50 --json</code>).")
+               "(<code>inshape study --operators 25 --json</code>; the README and docs/study.md quote the 50-operator "
+               "default).")
 
 
 def main(argv=None):
