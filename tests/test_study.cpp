@@ -18,7 +18,8 @@ using namespace inshape::study;
 using inshape_test::contains;
 using inshape_test::run_cli;
 
-// A hand-made trace, Ts = 0.5 s, start 0, target 1: two moves (corrections 1), placed at k = 5.
+// A hand-made trace, Ts = 0.5 s, start 0, target 1, samples k = 0..8 (u[k] = 0 from k = 6): two
+// moves (corrections 1), placed at k = 5.
 struct Hand {
   std::vector<double> u = {1, 1, 0, 0, -1, 0};
   std::vector<double> x = {0, 0.5, 1.1, 1.2, 1.1, 1.0, 1.0, 1.0, 1.0};
@@ -33,14 +34,14 @@ TEST(StudyMetrics, HandMadeTraceHasKnownAnswers) {
   EXPECT_NEAR(m.overshoot_trolley_m, 0.2, 1e-12);
   EXPECT_NEAR(m.overshoot_payload_m, 0.3, 1e-12);
   EXPECT_EQ(m.corrections, 1);
-  EXPECT_NEAR(m.residual_sway_m, 0.05, 1e-12);  // k >= 8 - 4: |1.15 - 1.1| (k = 3's 0.1 is older)
+  EXPECT_NEAR(m.residual_sway_m, 0.02, 1e-12);  // k >= 9 - 4: |1.02 - 1.0| (k = 4's 0.05 is older)
   EXPECT_NEAR(m.distance_driven_m, 1.4, 1e-12);
   EXPECT_NEAR(m.final_error_m, 0.0, 1e-12);
 }
 
 TEST(StudyMetrics, PlacementWaitsForTheLastCommand) {
   Hand h;
-  h.x[4] = 1.03, h.p[4] = 1.04;  // in the band at k = 4, but u[4] = -1 is still applied from t_4
+  h.x[4] = 1.03, h.p[4] = 1.04;  // in the band at k = 4, but u[4] = -1 is applied from t_4
   const TrialMetrics m = metrics_from_samples(h.u, h.x, h.p, 0.5, 0.0, 1.0, 0.05, 0.05);
   EXPECT_DOUBLE_EQ(*m.time_to_place_s, 2.5);
   h.u[4] = 0;  // now a single move, and k = 4 counts
@@ -65,7 +66,7 @@ TEST(StudyMetrics, NeverPlacedAndMirrored) {
 
 TEST(StudyMetrics, RejectsTooFewSamples) {
   Hand h;
-  h.x.resize(5), h.p.resize(5);
+  h.x.resize(5), h.p.resize(5);  // fewer samples than commands
   EXPECT_THROW(metrics_from_samples(h.u, h.x, h.p, 0.5, 0.0, 1.0, 0.05, 0.05), std::invalid_argument);
 }
 
@@ -86,7 +87,7 @@ TEST(StudyTrial, ClosedFormsOfAReleasedMove) {
   const std::size_t n = 8000;  // 8 s at full speed
   std::vector<double> u(n, v);
   const TrialMetrics un = trial_metrics(setup_for("unshaped"), u);
-  EXPECT_NEAR(un.distance_driven_m, v * 8.0, 1e-9);
+  EXPECT_NEAR(un.distance_driven_m, v * (8.0 - 0.001), 1e-9);  // from sample 0, after the first step
   EXPECT_EQ(un.corrections, 0);
   const TrialMetrics zo = trial_metrics(setup_for("ZV/ZV-ZO"), u);
   const double lag = v * std::numbers::pi / 2 * std::sqrt(5.0 / kStandardGravity);  // ZV: 1/2 at T/2

@@ -5,20 +5,19 @@
 //
 // One trial: a joystick command u[i] (m/s, one per filter sample, from t = 0) goes through the
 // OperatorFilter; the shaped velocity drives a CraneStepper for one sample period. After the last
-// recorded command the trial runs on for kTailSeconds of zero command (not stored). Samples k = 0..M
-// are the crane's state at t_k = k Ts (k = 0 the rest state at the start, k >= 1 after k steps),
-// M = commands + round(kTailSeconds / Ts). x = trolley, p = payload position along the rail,
-// s = sign(target - start) (+1 when they are equal). The metrics (docs/study.md; the web page's
-// experiment mode computes the same):
-//  - time_to_place_s: the first t_k with |p_k - target| <= tolerance, |x_k - target| <= tolerance,
-//    |p_k - x_k| <= settle_sway for every sample from k to M, and u[i] = 0 for every i >= k (the
-//    command applied from t_k on); none if there is no such k.
+// recorded command the trial runs on for kTailSeconds of zero command (not stored). Sample k =
+// 0..M-1 is taken at the filter's sample instant k after stepping: u[k] through the filter, the
+// crane stepped, then x_k = trolley and p_k = payload position along the rail, at t_k = k Ts; M =
+// commands + round(kTailSeconds / Ts) and u[k] = 0 for k >= commands. s = sign(target - start) (+1
+// when they are equal). The metrics (docs/study.md; the web page's experiment mode computes the same):
+//  - time_to_place_s: the first t_k with |p_j - target| <= tolerance, |x_j - target| <= tolerance,
+//    |p_j - x_j| <= settle_sway and |u[j]| <= 1e-9 for every j from k to M-1; none if there is none.
 //  - overshoot_trolley_m: max(0, max_k s (x_k - target)); overshoot_payload_m: the same with p.
 //  - corrections: moves - 1 (0 for at most one move); a move starts where |u| > 1e-9 after a zero
 //    (or at the start) and ends where u returns to 0.
-//  - residual_sway_m: max |p_k - x_k| over the samples with k >= M - round(2 / Ts) (the last 2 s).
+//  - residual_sway_m: max |p_k - x_k| over the samples k >= M - round(2 / Ts) (the last 2 s).
 //  - distance_driven_m: sum over k of |x_{k+1} - x_k|.
-//  - final_error_m: s (p_M - target).
+//  - final_error_m: s (p_{M-1} - target).
 #pragma once
 
 #include <cstddef>
@@ -82,8 +81,8 @@ INSHAPE_API double metric_value(const TrialMetrics& m, std::string_view name);
 // std::invalid_argument naming the spec for a bad one.
 INSHAPE_API FilterConfig trial_filter_config(const TrialSetup& setup);
 
-// The metrics from a sampled trial: command u[0..n-1], x and p at t_k = k Ts for k = 0..M
-// (M + 1 samples, M >= n). Hand-made traces go here; trial_metrics() simulates them.
+// The metrics from a sampled trial: command u[0..n-1], x and p at t_k = k Ts for k = 0..M-1
+// (M >= n samples). Hand-made traces go here; trial_metrics() simulates them.
 INSHAPE_API TrialMetrics metrics_from_samples(std::span<const double> command, std::span<const double> trolley,
                                               std::span<const double> payload, double sample_time, double start,
                                               double target, double tolerance, double settle_sway);

@@ -112,28 +112,25 @@ FilterConfig trial_filter_config(const TrialSetup& setup) {
 
 TrialMetrics metrics_from_samples(std::span<const double> u, std::span<const double> x, std::span<const double> p,
                                   double ts, double start, double target, double tol, double sway) {
-  if (x.size() != p.size() || x.empty() || x.size() < u.size() + 1)
-    throw std::invalid_argument(fmt::format("metrics: need M + 1 >= commands + 1 samples of x and p, got {} and {} for {} commands",
+  if (x.size() != p.size() || x.empty() || x.size() < u.size())
+    throw std::invalid_argument(fmt::format("metrics: need M >= commands samples of x and p (M >= 1), got {} and {} for {} commands",
                                             x.size(), p.size(), u.size()));
-  const std::size_t m = x.size() - 1;
+  const std::size_t m = x.size();
   const double s = target >= start ? 1.0 : -1.0;
   TrialMetrics r;
-  // Placement: scan backwards for the longest tail in which every condition holds.
-  std::size_t last_move = 0;  // u[i] = 0 for every i >= last_move
-  for (std::size_t i = u.size(); i-- > 0;)
-    if (u[i] != 0.0) {
-      last_move = i + 1;
-      break;
-    }
+  // Placement: scan backwards for the longest tail in which every condition holds, the command
+  // of the sample included (u[k] is applied from t_k on).
+  auto cmd = [&](std::size_t k) { return k < u.size() ? u[k] : 0.0; };
   std::optional<std::size_t> placed;
-  for (std::size_t k = m + 1; k-- > 0;) {
-    const bool ok = std::abs(p[k] - target) <= tol && std::abs(x[k] - target) <= tol && std::abs(p[k] - x[k]) <= sway;
-    if (!ok || k < last_move) break;
+  for (std::size_t k = m; k-- > 0;) {
+    const bool ok = std::abs(p[k] - target) <= tol && std::abs(x[k] - target) <= tol && std::abs(p[k] - x[k]) <= sway &&
+                    std::abs(cmd(k)) <= 1e-9;
+    if (!ok) break;
     placed = k;
   }
   if (placed) r.time_to_place_s = static_cast<double>(*placed) * ts;
   double ot = 0, op = 0;
-  for (std::size_t k = 0; k <= m; ++k) ot = std::max(ot, s * (x[k] - target)), op = std::max(op, s * (p[k] - target));
+  for (std::size_t k = 0; k < m; ++k) ot = std::max(ot, s * (x[k] - target)), op = std::max(op, s * (p[k] - target));
   r.overshoot_trolley_m = ot, r.overshoot_payload_m = op;
   int moves = 0;
   bool moving = false;
@@ -145,12 +142,12 @@ TrialMetrics metrics_from_samples(std::span<const double> u, std::span<const dou
   r.corrections = std::max(0, moves - 1);  // an int into the double
   const auto tail = static_cast<std::size_t>(std::lround(2.0 / ts));
   double rs = 0;
-  for (std::size_t k = m >= tail ? m - tail : 0; k <= m; ++k) rs = std::max(rs, std::abs(p[k] - x[k]));
+  for (std::size_t k = m > tail ? m - tail : 0; k < m; ++k) rs = std::max(rs, std::abs(p[k] - x[k]));
   r.residual_sway_m = rs;
   double dist = 0;
-  for (std::size_t k = 0; k < m; ++k) dist += std::abs(x[k + 1] - x[k]);
+  for (std::size_t k = 0; k + 1 < m; ++k) dist += std::abs(x[k + 1] - x[k]);
   r.distance_driven_m = dist;
-  r.final_error_m = s * (p[m] - target);
+  r.final_error_m = s * (p[m - 1] - target);
   return r;
 }
 
@@ -188,11 +185,10 @@ TrialMetrics trial_metrics(const TrialSetup& setup, const FilterConfig& config, 
   check_command(command);
   TrialSimulator sim(setup, config);
   const std::size_t m = command.size() + tail_samples(setup.sample_time);
-  std::vector<double> x(m + 1), p(m + 1);
-  x[0] = sim.trolley(), p[0] = sim.payload();
+  std::vector<double> x(m), p(m);
   for (std::size_t k = 0; k < m; ++k) {
     sim.step(k < command.size() ? command[k] : 0.0);
-    x[k + 1] = sim.trolley(), p[k + 1] = sim.payload();
+    x[k] = sim.trolley(), p[k] = sim.payload();
   }
   return metrics_from_samples(command, x, p, setup.sample_time, setup.start, setup.target, setup.tolerance,
                               setup.settle_sway);
@@ -206,11 +202,11 @@ VirtualTrial run_virtual_trial(const TrialSetup& setup, const FilterConfig& conf
   VirtualTrial out;
   // The trajectory is kept per thread: a fresh 1 MB a run cost a tenth of the study in page faults.
   thread_local std::vector<double> x, p;
-  x.assign(1, sim.trolley()), p.assign(1, sim.payload());
+  x.clear(), p.clear();
   out.command.reserve(max_n);
-  // The operator sees the crane at t_k and sets the command applied over [t_k, t_k+1).
+  // The operator sees the crane as it is at the start of each sample and sets that sample's command.
   while (out.command.size() < max_n) {
-    const double u = person.update(x.back(), p.back());
+    const double u = person.update(sim.trolley(), sim.payload());
     if (person.done()) break;
     out.command.push_back(u);
     sim.step(u);
