@@ -288,6 +288,7 @@ std::vector<std::string> write_experiments(const std::string& prefix) {
         t.practice = rep == 0 && label == std::string("unshaped");
         t.shaper = shaper_case_from_text(label);
         t.shaper.label = label;
+        if (t.shaper.label == std::string("ZV")) t.shaper.decel = "zv";  // as the web page writes it: zv / zv
         t.start = 0.0, t.target = 1.5 + 0.5 * rep;
         TrialSetup s = f.setup;
         s.shaper = t.shaper, s.start = t.start, s.target = t.target;

@@ -110,12 +110,14 @@ void summarize(StudyResult& result, std::size_t n_cables, const std::vector<Shap
   // a paper-policy case against its balanced twin.
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
   for (std::size_t i = 1; i < shapers.size(); ++i) pairs.emplace_back(i, 0);
+  // A case whose decel is its accel (the web page's "ZV": zv / zv) shapes like the single-mode one.
+  auto single = [](const ShaperCase& c) { return c.decel == "same" || c.decel == c.accel; };
   for (std::size_t i = 0; i < shapers.size(); ++i) {
     const ShaperCase& a = shapers[i];
-    if (a.decel == "same" || a.decel == "none") continue;
+    if (single(a) || a.decel == "none") continue;
     for (std::size_t j = 0; j < shapers.size(); ++j) {
       const ShaperCase& b = shapers[j];
-      if (j != 0 && b.accel == a.accel && b.decel == "same" && a.policy == ChangePolicy::kBalanced) pairs.emplace_back(i, j);
+      if (j != 0 && b.accel == a.accel && single(b) && a.policy == ChangePolicy::kBalanced) pairs.emplace_back(i, j);
       if (a.policy == ChangePolicy::kPaper && b.policy == ChangePolicy::kBalanced && b.accel == a.accel &&
           b.decel == a.decel)
         pairs.emplace_back(i, j);
