@@ -1,8 +1,8 @@
 """The crane page's experiment mode (issue 23, part 3) in headless Chromium: scripted key presses run a
 short experiment (2 practice trials + one trial per shaper), the JSON the page offers for download is
-checked against the file format, and its metrics are recomputed two ways: in Python from the positions
-the page simulated, and from the recorded command alone (the native `inshape shape` filter and a
-Python integration of the nonlinear pendulum), which is what `inshape study --human` relies on. A phone
+checked against the file format, and its metrics are recomputed three ways: by `inshape study
+--human` (C++, from the file), in Python from the positions the page simulated, and from the recorded
+command alone (the native `inshape shape` filter and a Python integration of the nonlinear pendulum). A phone
 runs a trial by touch alone. The file of the run is left in the build tree (EXPERIMENT_FIXTURE) for the
 C++ side's cross-check."""
 import json
@@ -266,6 +266,13 @@ def test_experiment_runs_scores_and_downloads(driver, server, cli, tmp_path):
     assert f["person"] == "P01"
     fixture = os.environ.get("EXPERIMENT_FIXTURE") or str(Path(os.environ["INSHAPE_WEB_DIR"]).parent / "experiment-P01.json")
     Path(fixture).write_text(text)
+    # 0. The library reads the file back (`inshape study --human`): it re-simulates every trial in
+    # C++ from the command and finds the page's metrics (no metric differs by more than 1e-6).
+    out = subprocess.run([cli, "study", "--human", fixture, "--json"], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    study = json.loads(out.stdout)
+    assert study["mismatches"] == [] and "warning" not in out.stderr, out.stderr
+    assert study["people"] == ["P01"] and study["trials"] == 7 and study["practice_trials"] == 2, study
 
     t0 = time.time()
     for i, t in enumerate(f["trials"]):
@@ -275,9 +282,9 @@ def test_experiment_runs_scores_and_downloads(driver, server, cli, tmp_path):
         # 1. The metric definitions again, in Python, on the positions the page simulated: equal.
         assert_metrics(t["metrics"], metrics(t["command"], tr["x"], tr["p"], t["start_m"], t["target_m"], 0.05, 0.05), where)
         # 2. The file alone reproduces the trial: its command through the native filter and a
-        # pendulum integrated here gives the page's positions, hence its metrics (the two practice
-        # trials, with their corrections, and the ZO trial: ~2 s each in Python on a loaded machine).
-        if not (t["practice"] or t["shaper"]["label"] == "ZV/ZV-ZO"):
+        # pendulum integrated here gives the page's positions, hence its metrics (the first trial,
+        # with its corrections: 3-8 s in Python on the loaded machine; step 0 replayed them all).
+        if i > 0:
             continue
         accel, decel = t["shaper"]["accel"], t["shaper"]["decel"]
         v = shape_native(cli, tmp_path, t["command"], accel, decel, "balanced")
@@ -287,7 +294,7 @@ def test_experiment_runs_scores_and_downloads(driver, server, cli, tmp_path):
         assert_metrics(t["metrics"], metrics(t["command"], xs, ps, t["start_m"], t["target_m"], 0.05, 0.05), where,
                        place_slack=TS, tol=1e-9)
 
-    print(f"\nre-simulation of 3 trials from the file: {time.time() - t0:.1f} s")
+    print(f"\nPython replay of trial 1 from the file: {time.time() - t0:.1f} s")
     # What the scripted operator did shows in the scores.
     by = {t["shaper"]["label"]: t["metrics"] for t in f["trials"] if not t["practice"]}
     taps, back = f["trials"][0]["metrics"], f["trials"][1]["metrics"]
