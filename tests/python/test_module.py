@@ -121,13 +121,13 @@ def test_report_writes_every_figure(tmp_path):
     reproduce.main(["--out", str(tmp_path)])
     html = (tmp_path / "index.html").read_text()
     figures = sorted(os.listdir(tmp_path / "figures"))
-    assert len(figures) == 11  # the paper's 10, and identify/recommend on a simulated crane (issue 13)
+    assert len(figures) == 12  # the paper's 10, identify/recommend (issue 13), the placement study (issue 23)
     for name in figures:
         assert f"figures/{name}" in html
         assert (tmp_path / "figures" / name).stat().st_size > 10000
     assert html.count("class='claim'") >= 18
     for title in ("Fig. 1 ", "Figs. 2 and 5", "Fig. 6 ", "Fig. 7 ", "Fig. 8 ", "Fig. 9 ", "Fig. 10 ", "Fig. 11 ",
-                  "Fig. 12 ", "Table I", "Figs. 14-15", "Measure, then shape"):
+                  "Fig. 12 ", "Table I", "Figs. 14-15", "Measure, then shape", "Virtual operators placing a load"):
         assert title in html
 
 
