@@ -44,14 +44,19 @@ add_library(inshape_warnings INTERFACE)
 target_compile_options(inshape_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
 
-# The library in layers, so a controller links the real-time part without a solver:
-#   inshape::core    mode, shaper, families (+ the ZV-ZO fit), analysis, spec registry, command,
-#                    filter: the standard library and Eigen only (fmt compiled in header-only, no
-#                    runtime dependency); builds static with -DBUILD_SHARED_LIBS=OFF
-#   inshape::design  the certified designer and the named designs (NLopt)
-#   inshape::sim     crane models and the paper's metrics (Boost.Odeint, headers only)
-#   inshape::io      JSON design specs, shaper files, report JSON and operator-trace CSV (nlohmann-json, headers only)
-#   inshape::inshape the umbrella: all of the above and the full spec vocabulary (spec.hpp)
+# The library in layers, one folder of src/ per target (src/CMakeLists.txt lists them), so a
+# controller links the real-time part without a solver:
+#   inshape::core     src/core: mode, shaper, families (+ the ZV-ZO fit), analysis, spec registry,
+#                     command, filter, the C API and the real-time step (src/core/step): the standard
+#                     library and Eigen only (fmt compiled in header-only, no runtime dependency);
+#                     builds static with -DBUILD_SHARED_LIBS=OFF
+#   inshape::design   src/design: the certified designer, the named designs and JSON design specs (NLopt)
+#   inshape::sim      src/sim: crane models and the paper's metrics (Boost.Odeint, headers only)
+#   inshape::io       src/io: shaper files, report JSON and operator-trace CSV (nlohmann-json, headers only)
+#   inshape::spec     src/spec: the full spec vocabulary (spec.hpp: families, named designs, @FILE)
+#   inshape::export   src/export: the filter exporters (C, Structured Text, JSON)
+#   inshape::identify src/identify: identification and recommendation (FFTW)
+#   inshape::inshape  src/inshape: the umbrella, all of the above but identify, and the C API's whole vocabulary
 # Symbols are hidden by default; the public API is marked INSHAPE_API (include/inshape/export.hpp).
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 set(CMAKE_CXX_VISIBILITY_PRESET hidden)
@@ -61,79 +66,30 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # static core can still go into the Pyt
 # The version, from project() above, for the headers and `inshape --version`.
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/inshape/version.hpp @ONLY)
 
+# One library of the project (called from each folder of src/): public headers from include/,
+# internal headers from src/ (src/detail/ is shared by the layers, header only).
 function(inshape_library name export_name)
   add_library(${name} ${ARGN})
   add_library(inshape::${export_name} ALIAS ${name})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name} VERSION ${PROJECT_VERSION}
                         SOVERSION ${PROJECT_VERSION_MAJOR} INSTALL_RPATH "$ORIGIN")
   target_include_directories(${name}
-    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_features(${name} PUBLIC cxx_std_20)
   target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:fmt::fmt-header-only> $<BUILD_INTERFACE:inshape_warnings>)
 endfunction()
 
-inshape_library(inshape_core core
-  src/mode.cpp
-  src/shaper.cpp
-  src/analysis.cpp
-  src/families/positive.cpp
-  src/families/negative.cpp
-  src/families/registry.cpp
-  src/families/zv_zo_fit.cpp
-  src/registry.cpp
-  src/command.cpp
-  src/filter.cpp
-  src/c_api.cpp
-)
-target_link_libraries(inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
-# Sources whose headers do not mark their API with INSHAPE_API yet (the C API and the exporters,
-# issue 14) keep default visibility so that API stays exported. Everything else is hidden unless
-# its declaration says INSHAPE_API.
-set_source_files_properties(src/c_api.cpp src/export/describe.cpp src/export/print_c.cpp src/export/print_st.cpp
-  src/export/print_json.cpp src/export/shaper_names.cpp PROPERTIES COMPILE_OPTIONS "-fvisibility=default")
-
-inshape_library(inshape_design design src/design/problem.cpp src/design/designer.cpp src/design/named_registry.cpp
-                src/design/maps.cpp)
-target_link_libraries(inshape_design PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> NLoptCxx::NLoptCxx)
-
-inshape_library(inshape_sim sim src/crane.cpp src/crane_stepper.cpp src/metrics.cpp)
-target_link_libraries(inshape_sim PUBLIC inshape_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers> Threads::Threads)
-
-inshape_library(inshape_io io src/design/spec_json.cpp src/io/shaper_file.cpp src/io/report_json.cpp src/trace_csv.cpp)
-target_link_libraries(inshape_io PUBLIC inshape_core inshape_design PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
-
-# The C API (inshape.h) is in core; the umbrella gives it the whole shaper vocabulary
-# (src/c_api_vocabulary.cpp) and holds the filter exporters (filter_export.hpp): they name shapers
-# by spec string, which needs the whole vocabulary.
-# The exporters print the real-time step's own text (src/step/): embedded at build time, and
-# translated to Structured Text by scripts/step_to_st.py (Debian's python3, no packages).
-set(INSHAPE_STEP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/step/filter_state.h ${CMAKE_CURRENT_SOURCE_DIR}/src/step/filter_step.h)
-add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/step_text.inc
-  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/step_text.inc
-          -DSTATE=${CMAKE_CURRENT_SOURCE_DIR}/src/step/filter_state.h -DSTEP=${CMAKE_CURRENT_SOURCE_DIR}/src/step/filter_step.h
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_step.cmake
-  DEPENDS ${INSHAPE_STEP_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_step.cmake VERBATIM)
 if(Python_EXECUTABLE AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE ${Python_EXECUTABLE})
 endif()
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
-add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/step_st.inc
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/step_to_st.py ${INSHAPE_STEP_SOURCES}
-          -o ${CMAKE_CURRENT_BINARY_DIR}/generated/step_st.inc
-  DEPENDS ${INSHAPE_STEP_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/step_to_st.py VERBATIM)
-inshape_library(inshape inshape src/spec.cpp src/c_api_vocabulary.cpp src/export/describe.cpp src/export/print_c.cpp
-                src/export/print_st.cpp src/export/print_json.cpp src/export/shaper_names.cpp
-                ${CMAKE_CURRENT_BINARY_DIR}/generated/step_text.inc ${CMAKE_CURRENT_BINARY_DIR}/generated/step_st.inc)
-target_include_directories(inshape PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(inshape PUBLIC inshape_core inshape_design inshape_sim inshape_io
-                      PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Eigen3::Eigen>)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)  # scripts/step_to_st.py at build time (src/export)
 
-set(INSHAPE_LIBRARIES inshape_core inshape_design inshape_sim inshape_io inshape)
-
-# Identification and recommendation (issue 13): inshape::identify, with FFTW.
-add_subdirectory(src/identify)
+add_subdirectory(src)
+# Installed and exported (find_package(inshape COMPONENTS ...)); src/CMakeLists.txt sets the list.
+set(INSHAPE_LIBRARIES inshape_core inshape_design inshape_sim inshape_io inshape_spec inshape_export inshape
+    inshape_identify)
 
 if(INSHAPE_BUILD_CLI)
   add_subdirectory(cli)
@@ -155,8 +111,8 @@ if(INSHAPE_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# Installation and the CMake package: find_package(inshape [COMPONENTS core design sim io]) ->
-# inshape::core, inshape::design, inshape::sim, inshape::io and the umbrella inshape::inshape.
+# Installation and the CMake package: find_package(inshape [COMPONENTS core design sim io spec export
+# identify inshape]) -> inshape::core, ... and the umbrella inshape::inshape (cmake/inshapeConfig.cmake.in).
 include(CMakePackageConfigHelpers)
 install(TARGETS ${INSHAPE_LIBRARIES} EXPORT inshapeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

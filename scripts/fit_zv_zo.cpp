@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     return s + "};\n";
   };
   inc += coeffs("kZvZoT2", c2) + coeffs("kZvZoT3", c3);
-  std::ofstream(root + "/src/families/zv_zo_fit_table.inc") << inc;
+  std::ofstream(root + "/src/core/families/zv_zo_fit_table.inc") << inc;
 
   std::string md =
       "# Table I, computed: ZV-ZO shapers for damped systems\n\n"

@@ -37,8 +37,8 @@ add_test(NAME soak_properties_small COMMAND inshape_soak_properties --modes 2000
 # one small program (the rest of the suite is not), a planner thread retuning while the control
 # thread updates. Skipped under other sanitizers (they do not combine with TSan).
 if(NOT INSHAPE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_executable(test_filter_tsan filter_tsan.cpp ${PROJECT_SOURCE_DIR}/src/filter.cpp
-                 ${PROJECT_SOURCE_DIR}/src/shaper.cpp ${PROJECT_SOURCE_DIR}/src/mode.cpp)
+  add_executable(test_filter_tsan filter_tsan.cpp ${PROJECT_SOURCE_DIR}/src/core/filter.cpp
+                 ${PROJECT_SOURCE_DIR}/src/core/shaper.cpp ${PROJECT_SOURCE_DIR}/src/core/mode.cpp)
   target_include_directories(test_filter_tsan PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(test_filter_tsan PRIVATE -fsanitize=thread -O1 -g)
   target_link_options(test_filter_tsan PRIVATE -fsanitize=thread)

@@ -177,7 +177,7 @@ TEST(Export, TheCIsTheRealTimeStepsOwnText) {
                                      "--cable-length-range 2:8 --sample-time 0.05 --name hoist_crane --output " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string c = slurp((dir / "hoist_crane.c").string()), h = slurp((dir / "hoist_crane.h").string());
-  const std::string step = slurp((fs::path(INSHAPE_SOURCE_DIR) / "src" / "step" / "filter_step.h").string());
+  const std::string step = slurp((fs::path(INSHAPE_SOURCE_DIR) / "src" / "core" / "step" / "filter_step.h").string());
   ASSERT_GT(step.size(), 10000u);
   EXPECT_NE(c.find(step), std::string::npos) << "hoist_crane.c does not carry src/step/filter_step.h verbatim";
   for (const char* s : {"typedef struct hoist_crane_isf_state", "double u[hoist_crane_RING];", "hoist_crane_set_cable_length",

@@ -1,6 +1,6 @@
 # The WebAssembly build of the library (docs/web.md): configured by scripts/build-web with
-# emscripten's toolchain file, over the same sources as ../CMakeLists.txt (core + design + sim + io
-# and the spec vocabulary; no CLI, no identify/FFTW). The top-level find_package chain does not work
+# emscripten's toolchain file, over the same sources as the native build (the lists of src/*/sources.cmake:
+# core + design + sim + io + spec + export; no CLI, no identify/FFTW). The top-level find_package chain does not work
 # under emcmake (root-path mode, fmt's 64-bit version check, imported targets carrying
 # /usr/include), so the header-only dependencies come from a staged folder (INSHAPE_WEB_ISYSTEM)
 # and NLopt from the wasm build scripts/build-web makes (INSHAPE_WEB_NLOPT).
@@ -32,27 +32,28 @@ add_compile_options(${common_flags})
 add_link_options(${common_flags})
 add_compile_definitions(FMT_HEADER_ONLY=1)
 
-# The exporters print the real-time step's own text (src/step/), as in the native build
-# (CMakeLists.txt): embedded, and translated to Structured Text by scripts/step_to_st.py.
-set(step_sources ${src}/step/filter_state.h ${src}/step/filter_step.h)
+# The library's sources: the lists of the native build's folders (src/*/sources.cmake), so the web
+# build compiles exactly the layers it needs (core + design + sim + io + spec + export; no identify/FFTW,
+# no umbrella: the C API is not bound here).
+foreach(layer core design sim io spec export)
+  include(${src}/${layer}/sources.cmake)
+endforeach()
+# The exporters print the real-time step's own text (src/core/step/), as in the native build
+# (src/export/CMakeLists.txt): embedded, and translated to Structured Text by scripts/step_to_st.py.
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_program(INSHAPE_WEB_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+list(GET inshape_step_sources 0 step_state)
+list(GET inshape_step_sources 1 step_step)
 add_custom_command(OUTPUT ${generated}/step_text.inc
-  COMMAND ${CMAKE_COMMAND} -DOUT=${generated}/step_text.inc -DSTATE=${src}/step/filter_state.h -DSTEP=${src}/step/filter_step.h
+  COMMAND ${CMAKE_COMMAND} -DOUT=${generated}/step_text.inc -DSTATE=${step_state} -DSTEP=${step_step}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/embed_step.cmake
-  DEPENDS ${step_sources} ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/embed_step.cmake VERBATIM)
+  DEPENDS ${inshape_step_sources} ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/embed_step.cmake VERBATIM)
 add_custom_command(OUTPUT ${generated}/step_st.inc
-  COMMAND ${INSHAPE_WEB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/step_to_st.py ${step_sources} -o ${generated}/step_st.inc
-  DEPENDS ${step_sources} ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/step_to_st.py VERBATIM)
+  COMMAND ${INSHAPE_WEB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/step_to_st.py ${inshape_step_sources} -o ${generated}/step_st.inc
+  DEPENDS ${inshape_step_sources} ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/step_to_st.py VERBATIM)
 add_library(inshape_wasm STATIC ${generated}/step_text.inc ${generated}/step_st.inc
-  ${src}/mode.cpp ${src}/shaper.cpp ${src}/analysis.cpp ${src}/families/positive.cpp ${src}/families/negative.cpp
-  ${src}/families/registry.cpp ${src}/families/zv_zo_fit.cpp ${src}/registry.cpp ${src}/command.cpp
-  ${src}/trace_csv.cpp ${src}/filter.cpp
-  ${src}/design/problem.cpp ${src}/design/designer.cpp ${src}/design/named_registry.cpp ${src}/design/maps.cpp
-  ${src}/crane.cpp ${src}/crane_stepper.cpp ${src}/metrics.cpp
-  ${src}/design/spec_json.cpp ${src}/io/shaper_file.cpp ${src}/io/report_json.cpp
-  ${src}/spec.cpp ${src}/export/describe.cpp ${src}/export/print_c.cpp ${src}/export/print_st.cpp
-  ${src}/export/print_json.cpp ${src}/export/shaper_names.cpp)
+  ${inshape_core_sources} ${inshape_design_sources} ${inshape_sim_sources} ${inshape_io_sources}
+  ${inshape_spec_sources} ${inshape_export_sources})
 target_include_directories(inshape_wasm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include ${CMAKE_CURRENT_BINARY_DIR}/include
                            PRIVATE ${src} ${generated})
 target_include_directories(inshape_wasm SYSTEM PUBLIC ${INSHAPE_WEB_ISYSTEM} ${INSHAPE_WEB_NLOPT}/include)

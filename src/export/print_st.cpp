@@ -20,7 +20,7 @@
 
 #include "export/printers.hpp"
 #include "export/text.hpp"
-#include "step/native.hpp"
+#include "core/step/native.hpp"
 
 namespace inshape::detail {
 

@@ -9,8 +9,8 @@
 
 #include "detail/check.hpp"
 #include "detail/newton.hpp"
-#include "families/common.hpp"
-#include "families/ei_type.hpp"
+#include "core/families/common.hpp"
+#include "core/families/ei_type.hpp"
 #include "inshape/families.hpp"
 
 namespace inshape {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "detail/newton.hpp"
-#include "families/common.hpp"
+#include "core/families/common.hpp"
 
 namespace inshape::families_detail {
 

@@ -4,9 +4,9 @@
 #include <fmt/format.h>
 
 #include "detail/check.hpp"
-#include "families/common.hpp"
-#include "families/ei_type.hpp"
-#include "families/multi_hump.hpp"
+#include "core/families/common.hpp"
+#include "core/families/ei_type.hpp"
+#include "core/families/multi_hump.hpp"
 #include "inshape/families.hpp"
 
 namespace inshape {

@@ -9,7 +9,7 @@
 namespace inshape {
 
 namespace {
-#include "families/zv_zo_fit_table.inc"
+#include "core/families/zv_zo_fit_table.inc"
 
 template <std::size_t N>
 double horner(const double (&c)[N], double z) {

@@ -8,7 +8,7 @@
 #include <optional>
 
 #include "detail/newton.hpp"
-#include "families/common.hpp"
+#include "core/families/common.hpp"
 
 namespace inshape::families_detail {
 

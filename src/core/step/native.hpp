@@ -27,8 +27,8 @@ using std::fabs;
 // the types (the exporters) uses none of them.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
-#include "step/filter_state.h"
-#include "step/filter_step.h"
+#include "core/step/filter_state.h"
+#include "core/step/filter_step.h"
 #pragma GCC diagnostic pop
 static_assert(ISF_MAX_TAPS == inshape::DigitalShaper::kMaxTaps);
 

@@ -10,7 +10,7 @@
 
 #include "detail/check.hpp"
 
-#include "step/native.hpp"
+#include "core/step/native.hpp"
 
 // The filter needs IEEE floating point: update() holds the previous command on a NaN / inf one
 // (std::isfinite) and keeps the position as a Neumaier-compensated sum; -ffast-math
