@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include "inshape/command.hpp"
-#include "inshape/design.hpp"
 #include "inshape/families.hpp"
 #include "inshape/filter.hpp"
 
@@ -99,17 +98,6 @@ TEST(Filter, StreamingEqualsBatchSingleMode) {
   }
 }
 
-TEST(Filter, StreamingEqualsBatchDualMode) {
-  const Shaper accel = zv(kCrane), decel = design_si_zo(kCrane, 0.06).shaper;
-  OperatorFilter f(dual_config(accel, decel));
-  const std::vector<double> u = operator_trace(2, 30000);
-  const std::vector<FilterOutput> out = run(f, u);
-  const std::vector<double> batch = convolve_samples_dual(u, accel.digitized(kTs, kCrane), decel.digitized(kTs, kCrane), kTs);
-  double err = 0.0;
-  for (std::size_t k = 0; k < u.size(); ++k) err = std::max(err, std::abs(out[k].velocity - batch[k]));
-  EXPECT_LT(err, 1e-12);
-}
-
 TEST(Filter, UpdateNeverAllocates) {
   OperatorFilter f(dual_config(ei(kCrane), zv_zo(kCrane)));
   const std::vector<double> u = operator_trace(3, 5000);
@@ -134,59 +122,6 @@ TEST(Filter, DualModeLeavesNoResidualVibration) {
     // digitization had a negative tap, finding 27), V ~ 1e-5 of the unshaped trace's swing.
     EXPECT_LT(residual(y, kCrane), 3e-5 * residual(u, kCrane)) << seed;
     EXPECT_GT(residual(u, kCrane), 1e-3) << seed;   // the unshaped trace does swing
-  }
-}
-
-TEST(Filter, StopNowOvertravel) {
-  // Hold 0.35 m/s, then release: seed eq 1 with the deceleration shaper.
-  std::vector<double> u(6000, 0.35);
-  for (int i = 0; i < 50; ++i) u[static_cast<std::size_t>(i)] = 0.35 * (i + 1) / 50.0;
-  const std::size_t stop = 4000;
-  for (std::size_t k = stop; k < u.size(); ++k) u[k] = 0.0;
-  auto overtravel = [&](const FilterConfig& c) {
-    OperatorFilter f(c);
-    const std::vector<FilterOutput> out = run(f, u);
-    return out.back().position - out[stop - 1].position;
-  };
-  FilterConfig unshaped = dual_config(Shaper({{1.0, 0.0}}), Shaper({{1.0, 0.0}}));
-  const double base = overtravel(unshaped);
-  EXPECT_NEAR(base, 0.0, 1e-12);  // a step release on the sample grid stops at once
-  EXPECT_NEAR(overtravel(dual_config(zv(kCrane), design_zv_zo(kCrane).shaper)), base, 1e-12);
-  const Shaper zvd_digital = zvd(kCrane).digitized(kTs, kCrane);
-  EXPECT_NEAR(overtravel(dual_config(zv(kCrane), zvd(kCrane))), 0.35 * zvd_digital.first_moment(), 1e-12);
-  FilterConfig estop = dual_config(zv(kCrane), zv(kCrane));
-  estop.decel_shaper.reset();
-  estop.estop = true;
-  EXPECT_NEAR(overtravel(estop), base, 1e-12);
-}
-
-TEST(Filter, PredictedStopIsWhereItStops) {
-  const std::vector<double> u = operator_trace(7, 6000);
-  for (int variant : {0, 1, 2}) {
-    const bool dual = variant > 0;
-    FilterConfig c = dual_config(zv(kCrane), design_zv_zo(kCrane).shaper,
-                                 variant == 2 ? ChangePolicy::kBalanced : ChangePolicy::kPaper);
-    if (!dual) c.decel_shaper.reset();
-    OperatorFilter f(c);
-    FilterOutput o;
-    for (std::size_t k = 0; k < u.size(); ++k) {
-      f.update(u[k], o);
-      if (k % 997 == 500) {
-        if (k == 2494) {
-          std::optional<Shaper> decel;
-          if (dual) decel = design_zv_zo(kCrane.with_frequency(0.25)).shaper;
-          f.retune(f.prepare(zv(kCrane.with_frequency(0.25)), decel, kCrane.with_frequency(0.25)));
-        }
-        OperatorFilter released = f;  // the operator lets go now
-        FilterOutput r;
-        for (int i = 0; i < 2000; ++i) released.update(0.0, r);
-        // Counting the retune just handed over (it starts at the next update).
-        EXPECT_NEAR(f.predicted_stop(), r.position, 1e-9) << "k " << k << " variant " << variant;
-        if (k != 2494) {
-          EXPECT_NEAR(o.predicted_stop, r.position, 1e-9) << "k " << k << " variant " << variant;
-        }
-      }
-    }
   }
 }
 

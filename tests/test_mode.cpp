@@ -6,7 +6,6 @@
 
 #include "inshape/analysis.hpp"
 #include "inshape/mode.hpp"
-#include "inshape/named_designs.hpp"
 #include "inshape/registry.hpp"
 
 using inshape::Mode;
@@ -64,10 +63,6 @@ TEST(Mode, FrequencyRangeEndsWorkAndOutsideIsNamed) {
         EXPECT_NEAR(s[i].time * f, unit[i].time, 1e-9 * (1 + unit[i].time)) << spec << " at " << f;
       }
     }
-  }
-  for (const double f : {inshape::kMinFrequencyHz, inshape::kMaxFrequencyHz}) {
-    const inshape::Shaper zo = inshape::design_zv_zo(Mode(f, 0.1)).shaper;
-    EXPECT_LT(inshape::residual_vibration(zo, Mode(f, 0.1)), 1e-9) << f;
   }
   for (const double f : {5e-324, 1e-13, 1e13, 1e308}) {
     try {

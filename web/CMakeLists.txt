@@ -93,7 +93,7 @@ if(INSHAPE_WEB_TESTS)
   set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
   add_subdirectory(/usr/src/googletest ${CMAKE_CURRENT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
   set(tests ${CMAKE_CURRENT_SOURCE_DIR}/../tests)
-  set(INSHAPE_WEB_GTESTS mode shaper families analysis command filter spec crane crane_stepper CACHE STRING
+  set(INSHAPE_WEB_GTESTS mode shaper families analysis command filter designed_shapers trace_csv spec crane crane_stepper CACHE STRING
       "tests/test_NAME.cpp files in the wasm gtest program")
   set(test_sources)
   foreach(t ${INSHAPE_WEB_GTESTS})
