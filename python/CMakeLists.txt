@@ -1,5 +1,7 @@
 # The Python module: build/python/inshape/ holds the native _inshape extension and the pure-Python
-# package, so PYTHONPATH=build/python imports it from the build tree.
+# package, so PYTHONPATH=build/python imports it from the build tree. Installed, the extensions find
+# the libraries in the prefix's lib/ ($ORIGIN/../../..) or beside them ($ORIGIN: the wheel that
+# `pip install .` builds carries them there, setup.py).
 find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
@@ -7,7 +9,7 @@ pybind11_add_module(_inshape NO_EXTRAS src/bindings.cpp)
 target_link_libraries(_inshape PRIVATE inshape::inshape)
 set(INSHAPE_PY_DIR ${CMAKE_BINARY_DIR}/python/inshape)
 set_target_properties(_inshape PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${INSHAPE_PY_DIR}
-                      BUILD_RPATH "$<TARGET_FILE_DIR:inshape>" INSTALL_RPATH "$ORIGIN/../../..")
+                      BUILD_RPATH "$<TARGET_FILE_DIR:inshape>" INSTALL_RPATH "$ORIGIN/../../..;$ORIGIN")
 file(GLOB INSHAPE_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/inshape/*.py ${CMAKE_CURRENT_SOURCE_DIR}/inshape/*.pyi
      ${CMAKE_CURRENT_SOURCE_DIR}/inshape/py.typed)
 add_custom_target(inshape_python_files ALL
@@ -23,6 +25,6 @@ install(FILES ${INSHAPE_PY_SOURCES} DESTINATION ${INSHAPE_PYTHON_INSTALL_DIR})
 pybind11_add_module(_identify NO_EXTRAS src/identify_bindings.cpp)
 target_link_libraries(_identify PRIVATE inshape::identify)
 set_target_properties(_identify PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${INSHAPE_PY_DIR}
-                      BUILD_RPATH "$<TARGET_FILE_DIR:inshape>" INSTALL_RPATH "$ORIGIN/../../..")
+                      BUILD_RPATH "$<TARGET_FILE_DIR:inshape>" INSTALL_RPATH "$ORIGIN/../../..;$ORIGIN")
 add_dependencies(_identify inshape_python_files)
 install(TARGETS _identify LIBRARY DESTINATION ${INSHAPE_PYTHON_INSTALL_DIR})

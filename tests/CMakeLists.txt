@@ -114,6 +114,11 @@ if(INSHAPE_BUILD_PYTHON)
     set(inshape_cli_env ";INSHAPE_CLI=$<TARGET_FILE:inshape_cli>")
   endif()
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg;INSHAPE_C_LIBRARY=$<TARGET_FILE:inshape>${inshape_cli_env}" TIMEOUT 300)
+  # `pip install .` into a fresh venv, then `import inshape` without PYTHONPATH (tests/package/pip_install.cmake).
+  add_test(NAME python_pip_install
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${CMAKE_BINARY_DIR}
+                   -DPYTHON=${Python_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/tests/package/pip_install.cmake)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 300)
 endif()
 
 # ---- issue 14: the C API from C, and `inshape export` -------------------------------------------
