@@ -1,9 +1,9 @@
-# Embeds the real-time step's source (src/step/*.h) in the library as C++ raw strings, so that
+# Embeds the real-time step's source (src/core/step/*.h) in the library as C++ raw strings, so that
 # `inshape export --format c` prints the very text the native filter compiles (src/export/print_c.cpp).
 # -DOUT=file -DSTATE=filter_state.h -DSTEP=filter_step.h
 file(READ ${STATE} state)
 file(READ ${STEP} step)
-set(text "// Generated from src/step/ by cmake/embed_step.cmake: do not edit.\n")
+set(text "// Generated from src/core/step/ by cmake/embed_step.cmake: do not edit.\n")
 string(APPEND text "static const char kStepState[] = R\"ISF_TEXT(${state})ISF_TEXT\";\n")
 string(APPEND text "static const char kStepCode[] = R\"ISF_TEXT(${step})ISF_TEXT\";\n")
 if(EXISTS ${OUT})

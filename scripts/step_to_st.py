@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Translates inshape's real-time step (src/step/filter_state.h, src/step/filter_step.h) into IEC 61131-3
+"""Translates inshape's real-time step (src/core/step/filter_state.h, src/core/step/filter_step.h) into IEC 61131-3
 Structured Text, at build time, for `inshape export --format st` (src/export/print_st.cpp).
 
 The step is written once, in a C subset this translator enforces (anything else is an error naming
@@ -519,7 +519,7 @@ def main(argv):
         return f'static const char {name}[] = R"ISF_ST(\n' + "\n".join(lines) + '\n)ISF_ST";\n'
 
     with open(out_path, "w") as f:
-        f.write("// Generated from src/step/ by scripts/step_to_st.py: do not edit.\n")
+        f.write("// Generated from src/core/step/ by scripts/step_to_st.py: do not edit.\n")
         f.write(raw("kStDecls", decls) + raw("kStConfig", config) + raw("kStReset", reset) + raw("kStStep", step)
                 + raw("kStPredict", predict))
 
@@ -528,4 +528,4 @@ if __name__ == "__main__":
     try:
         main(sys.argv)
     except Error as e:
-        sys.exit(f"step_to_st.py: src/step/filter_step.h: {e}")
+        sys.exit(f"step_to_st.py: src/core/step/filter_step.h: {e}")

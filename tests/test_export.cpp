@@ -169,8 +169,8 @@ TEST(Export, StructuredTextAndPlcOpenCarryOneBlock) {
   for (const fs::path& d : {dir, tc_dir, cs_dir}) fs::remove_all(d);
 }
 
-// The exported C is the step's own text (src/step/filter_step.h, unchanged) and its state layout
-// (src/step/filter_state.h, renamed): no second copy of the algorithm exists to drift.
+// The exported C is the step's own text (src/core/step/filter_step.h, unchanged) and its state layout
+// (src/core/step/filter_state.h, renamed): no second copy of the algorithm exists to drift.
 TEST(Export, TheCIsTheRealTimeStepsOwnText) {
   const fs::path dir = fresh_dir("ctext");
   const inshape_test::CliRun r = cli("export --format c --accel-shaper zv --decel-shaper zv-zo --cable-length 4 "
@@ -179,7 +179,7 @@ TEST(Export, TheCIsTheRealTimeStepsOwnText) {
   const std::string c = slurp((dir / "hoist_crane.c").string()), h = slurp((dir / "hoist_crane.h").string());
   const std::string step = slurp((fs::path(INSHAPE_SOURCE_DIR) / "src" / "core" / "step" / "filter_step.h").string());
   ASSERT_GT(step.size(), 10000u);
-  EXPECT_NE(c.find(step), std::string::npos) << "hoist_crane.c does not carry src/step/filter_step.h verbatim";
+  EXPECT_NE(c.find(step), std::string::npos) << "hoist_crane.c does not carry src/core/step/filter_step.h verbatim";
   for (const char* s : {"typedef struct hoist_crane_isf_state", "double u[hoist_crane_RING];", "hoist_crane_set_cable_length",
                         "hoist_crane_set_frequency", "hoist_crane_frequency"})
     EXPECT_NE(h.find(s), std::string::npos) << s;

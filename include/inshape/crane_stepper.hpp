@@ -3,7 +3,7 @@
 // simulation (the web page's crane) or a hardware-in-the-loop test, where the command is not known
 // in advance as simulate() needs it.
 //
-// Same model as simulate()'s kNonlinear (src/crane.cpp): the full pendulum with hoisting,
+// Same model as simulate()'s kNonlinear (src/sim/crane.cpp): the full pendulum with hoisting,
 //   L th'' + 2 L' th' + g sin th + a cos th = -2 zeta w_n(L) L th',   w_n(L) = sqrt(g / L),
 // a velocity-driven trolley (the drive follows the command exactly, seed Section III) and the
 // command held constant over each step (zero-order hold), so a change of command between steps is

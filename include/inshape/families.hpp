@@ -6,7 +6,7 @@
 // equations when those form a square system (EI, UM-ZV, UM-ZVD, UM-EI, SNA); the multi-hump EI are
 // solved by continuation in the damping from their closed forms. Outside a range, or when a solve
 // fails: DesignError, never a shaper that misses its conditions.
-// The source of each formula is cited where it is implemented (src/families/).
+// The source of each formula is cited where it is implemented (src/core/families/).
 #pragma once
 
 #include <span>

@@ -3,7 +3,7 @@
 //
 // One internal description (FilterDescription: the digitized tap tables exactly as the C++
 // OperatorFilter holds them, its capacity, ring size and policy parameters) is the single source the
-// printers read. The generated code is the algorithm of src/filter.cpp, drive limits (clamping)
+// printers read. The generated code is the algorithm of src/core/filter.cpp, drive limits (clamping)
 // included: for a filter that is never retuned (no switch in flight, no pending retune), or, with a
 // hoisting range (C only), with retune() and a run-time digitizer. The arithmetic is written in the
 // same order, so with IEEE doubles and no FMA contraction it gives the C++ filter's numbers (the

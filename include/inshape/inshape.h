@@ -14,7 +14,7 @@
  *  - Threading: as the C++ OperatorFilter (filter.hpp): one control thread updates; retune may be
  *    called from one other thread at the same time.
  *  - Floating point: the library must be built with IEEE semantics (no -ffast-math): the filter's
- *    NaN guard (isfinite) and compensated position sum would be optimised away; src/filter.cpp
+ *    NaN guard (isfinite) and compensated position sum would be optimised away; src/core/filter.cpp
  *    refuses such a build with #error. Code calling this API may use any flags.
  */
 #ifndef INSHAPE_INSHAPE_H

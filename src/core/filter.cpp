@@ -17,7 +17,7 @@
 // (-ffinite-math-only, -fassociative-math) lets the compiler delete both (the exported C showed it:
 // status 0 instead of 4 on a NaN command, then a NaN position for good). Refuse such a build.
 #if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
-#error "src/filter.cpp needs IEEE floating point: build inshape without -ffast-math / -ffinite-math-only (they remove the NaN guard and the compensated position sum)"
+#error "src/core/filter.cpp needs IEEE floating point: build inshape without -ffast-math / -ffinite-math-only (they remove the NaN guard and the compensated position sum)"
 #endif
 
 namespace inshape {
@@ -111,7 +111,7 @@ using step::to_step;
 
 OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std::optional<Shaper>& decel,
                                                  const Mode& mode) const {
-  // The same refusals as inshape_filter_retune (src/c_api.cpp): a dual filter given no deceleration
+  // The same refusals as inshape_filter_retune (src/core/c_api.cpp): a dual filter given no deceleration
   // shaper would put the identity in the ZO pipeline and silently make every later stop unshaped.
   if (decel && (!dual_ || estop_))
     detail::invalid(estop_ ? "decel shaper: an E-stop filter keeps its deceleration unshaped; give none"

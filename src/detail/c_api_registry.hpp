@@ -3,7 +3,7 @@
 // The C API is built into inshape::core (no NLopt): by default it names shapers through
 // family_registry() (the classic families and the ZV-ZO Table I fit). The umbrella library
 // inshape::inshape, when it is loaded, installs the full vocabulary (shaper_registry(): numerical
-// designs, @FILE) at static initialization (src/c_api_vocabulary.cpp).
+// designs, @FILE) at static initialization (src/inshape/c_api_vocabulary.cpp).
 #pragma once
 
 #include "inshape/export.hpp"

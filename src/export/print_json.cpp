@@ -15,8 +15,8 @@ std::string print_json(const FilterDescription& d) {
   j["format"] = "inshape-filter-export";
   j["version"] = 1;
   j["name"] = d.name;
-  j["algorithm"] = d.hoisting ? "inshape OperatorFilter (src/filter.cpp) with retune over a hoisting range; docs/deploy.md"
-                              : "inshape OperatorFilter (src/filter.cpp) without retune; docs/deploy.md";
+  j["algorithm"] = d.hoisting ? "inshape OperatorFilter (src/core/filter.cpp) with retune over a hoisting range; docs/deploy.md"
+                              : "inshape OperatorFilter (src/core/filter.cpp) without retune; docs/deploy.md";
   j["sample_period_s"] = d.sample_period;
   j["mode"] = {{"frequency_hz", d.frequency_hz}, {"damping", d.damping}};
   j["kind"] = d.estop ? "estop" : (d.dual ? "dual" : "single");

@@ -1,7 +1,7 @@
 // inshape export --format st: an IEC 61131-3 Structured Text FUNCTION_BLOCK, and the same block in a
 // PLCopen TC6 XML project file.
 //
-// The body is not written here: it is inshape's real-time step (src/step/filter_step.h), translated at
+// The body is not written here: it is inshape's real-time step (src/core/step/filter_step.h), translated at
 // build time by scripts/step_to_st.py (every call expanded inline, the state flattened into block
 // variables, loops that never run a single iteration). This printer adds the interface, the
 // configuration's constants and shaper tables, and the shell (reset, the hoisting retune from the
@@ -118,7 +118,7 @@ std::string print_st(const FilterDescription& d) {
        "   Status bits: 16#4 invalid Command (NaN/inf), 16#40 |Command| out of range (the previous\n"
        "   Command is held instead); 16#1 / 16#2 drive limits; 16#80 the predicted stop is an estimate;\n"
        "   16#100 the maneuver invariant held the output. The body is inshape's real-time step\n"
-       "   (src/step/filter_step.h), translated: the C++ OperatorFilter's numbers.";
+       "   (src/core/step/filter_step.h), translated: the C++ OperatorFilter's numbers.";
   if (hoist)
     s += fmt::format(
         "\n   Hoisting: {0} [{1}] in [{2}, {3}]; when it differs from the value of the previous cycle\n"
@@ -182,7 +182,7 @@ std::string print_st(const FilterDescription& d) {
     s += fmt::format("  LastTuning : LREAL := {};\n  RetuneRejected : BOOL;\n  SHELL_LO : DINT;\n  SHELL_HI : DINT;\n"
                      "  SHELL_MID : DINT;\n  SHELL_IT : DINT;\n",
                      st_real(in0));
-  s += "  (* the step's state (src/step/filter_state.h, flattened) and its functions' locals *)\n";
+  s += "  (* the step's state (src/core/step/filter_state.h, flattened) and its functions' locals *)\n";
   s += subst(kStDecls, {{"@RING1@", std::to_string(d.ring_size - 1)}, {"@TAPS1@", std::to_string(taps - 1)}});
   s += "\nEND_VAR\n";
   s += "IF Reset OR NOT Initialized THEN\n";

@@ -65,13 +65,13 @@ const CraneState& CraneStepper::step(double trolley_velocity, double dt) {
   detail::require_finite(trolley_velocity, "crane stepper: trolley velocity [m/s]");
   detail::require_range(dt, "crane stepper: time step [s]", 0.0, 10.0, true, false);
   // State [th, th', L]; the trolley's velocity step at the start of the tick is an acceleration
-  // impulse (src/crane.cpp applies the same jump at a step of the command).
+  // impulse (src/sim/crane.cpp applies the same jump at a step of the command).
   using State = std::array<double, 3>;
   State y{state_.angle, state_.angular_velocity, state_.cable_length};
   y[1] -= (trolley_velocity - state_.trolley_v) * std::cos(y[0]) / y[2];
   const double g = crane_.gravity, zeta = crane_.damping;
   double rate = 0.0;
-  // The kNonlinear right-hand side of src/crane.cpp with a = 0 inside the tick (constant velocity).
+  // The kNonlinear right-hand side of src/sim/crane.cpp with a = 0 inside the tick (constant velocity).
   auto rhs = [&](const State& s, State& ds, double) {
     const double l = s[2];
     ds[0] = s[1];

@@ -3,7 +3,7 @@
  * This file and filter_step.h are THE description of the real-time step (seed Section IV-A: each
  * change of the operator's command goes through the acceleration shaper or the Zero Overtravel
  * deceleration shaper). Three programs are produced from them and nowhere else:
- *   - the native C++ OperatorFilter (src/filter.cpp compiles them as C++, with run-time sizes);
+ *   - the native C++ OperatorFilter (src/core/filter.cpp compiles them as C++, with run-time sizes);
  *   - `inshape export --format c`: this text, printed as C99 with isf_ renamed NAME_ and the
  *     configuration as constants (src/export/print_c.cpp only adds the tables and the API shell);
  *   - `inshape export --format st`: their translation to IEC 61131-3 Structured Text, made at build

@@ -1,4 +1,4 @@
-// src/step/native.hpp - the real-time step compiled into the library (src/filter.cpp) and read by
+// src/core/step/native.hpp - the real-time step compiled into the library (src/core/filter.cpp) and read by
 // the exporters (src/export/): the step's own types, with run-time ring sizes and shaper slots of
 // DigitalShaper::kMaxTaps taps, and the conversion of a DigitalShaper into the step's shaper.
 #pragma once
