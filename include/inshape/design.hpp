@@ -1,6 +1,6 @@
 // inshape/design.hpp - everything about numerical designs in one include: the designer
 // (designer.hpp), the named designs (named_designs.hpp) and JSON design specs (design_spec_json.hpp,
-// inshape::io). The ZV-ZO closed-form fit zv_zo() is a family (families.hpp).
+// inshape::design). The ZV-ZO closed-form fit zv_zo() is a family (families.hpp).
 #pragma once
 
 #include "inshape/design_spec_json.hpp"

@@ -1,5 +1,5 @@
 // inshape/design_spec_json.hpp - a DesignSpec from JSON text (schema: docs/design-spec.md); part
-// of inshape::io.
+// of inshape::design (the spec builds the designer's constraints).
 #pragma once
 
 #include <string>

@@ -7,7 +7,7 @@
 //   - inshape::design  register_designs():  the numerical designs (named_designs.hpp); it replaces
 //                      core's `zv-zo` entry (fit only) by one that also solves
 //   - inshape::io      the `@FILE` loader (shaper_file.hpp)
-// and spec.hpp (the umbrella inshape::inshape) assembles all three into shaper_registry(). A
+// and spec.hpp (inshape::spec, in the umbrella) assembles all three into shaper_registry(). A
 // controller linking only inshape::core uses family_registry(): the same strings, minus the solver.
 #pragma once
 

@@ -6,8 +6,8 @@
 //                          "amplitudes", "times" and "times_unit": "s" | "periods")
 //
 // The vocabulary is the registry of registry.hpp with the families (core), the numerical designs
-// (inshape::design) and the file loader (inshape::io) in it; this header is the umbrella target's
-// (inshape::inshape). `inshape design --list` prints it.
+// (inshape::design) and the file loader (inshape::io) in it; this header is inshape::spec's (in
+// the umbrella inshape::inshape too). `inshape design --list` prints it.
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-// The umbrella vocabulary (spec.hpp): core's families, inshape::design's named designs and
+// The full vocabulary (spec.hpp, inshape::spec): core's families, inshape::design's named designs and
 // inshape::io's file loader in one registry.
 #include "inshape/spec.hpp"
 
