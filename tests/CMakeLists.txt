@@ -1,46 +1,64 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Tests by layer: inshape_test(NAME [LAYER layer] [sources...]) links only that layer's library
+# (core, design, sim, io, spec, export, identify; `none` for tests of the command that run its binary
+# and use no library header; default: the umbrella), so a test that reaches above its layer does
+# not link: the layers are enforced by the tests too.
 function(inshape_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
-  target_link_libraries(${name} PRIVATE inshape::inshape GTest::gtest_main inshape_warnings)
+  cmake_parse_arguments(T "" "LAYER" "" ${ARGN})
+  if(NOT T_LAYER)
+    set(T_LAYER inshape)
+  endif()
+  add_executable(${name} ${name}.cpp ${T_UNPARSED_ARGUMENTS})
+  if(NOT T_LAYER STREQUAL "none")
+    target_link_libraries(${name} PRIVATE inshape::${T_LAYER})
+  endif()
+  target_link_libraries(${name} PRIVATE GTest::gtest_main inshape_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-inshape_test(test_mode)
-inshape_test(test_shaper)
-inshape_test(test_families)
-inshape_test(test_analysis)
-inshape_test(test_design)
-inshape_test(test_command)
-inshape_test(test_filter)
-inshape_test(test_crane)
-inshape_test(test_crane_stepper)
-inshape_test(test_properties)
-inshape_test(test_operator_input)
-inshape_test(test_maneuvers)
-inshape_test(test_step_blocks)
-target_include_directories(test_step_blocks PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the step's own text (internal)
+# inshape::core: the real-time part alone (no NLopt, Boost or JSON).
+inshape_test(test_mode LAYER core)
+inshape_test(test_shaper LAYER core)
+inshape_test(test_families LAYER core)
+inshape_test(test_analysis LAYER core)
+inshape_test(test_command LAYER core)
+inshape_test(test_filter LAYER core)
+inshape_test(test_operator_input LAYER core)
+# inshape::design: the designer, and the core's shaping with designed shapers.
+inshape_test(test_design LAYER design)
+inshape_test(test_designed_shapers LAYER design)
+inshape_test(test_properties LAYER design)
+inshape_test(test_maneuvers LAYER design)
+# The guard's blocks against a dense array: the step's own text (internal), core alone.
+inshape_test(test_step_blocks LAYER core)
+target_include_directories(test_step_blocks PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# inshape::sim; test_crane sweeps spec strings (sweep_case), the spec layer.
+inshape_test(test_crane_stepper LAYER sim)
+inshape_test(test_crane LAYER spec)
+# inshape::io: the CSV readers.
+inshape_test(test_trace_csv LAYER io)
 
 # Long runs (issue: the operator filter on real operator input): random jogging in both directions,
 # position against a reference built from the command alone. CI runs 1e7 samples; `make soak` 1e9.
 add_executable(inshape_soak soak_filter.cpp)
-target_link_libraries(inshape_soak PRIVATE inshape::inshape inshape_warnings)
+target_link_libraries(inshape_soak PRIVATE inshape::core inshape_warnings)
 target_include_directories(inshape_soak PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME soak_filter_1e7 COMMAND inshape_soak --samples 10000000 --seconds 300)
 # The property tests at scale (issue 11, docs/reliability.md): `make soak` runs 1e6 random modes x
 # every family and the named designs; CI a small count.
 add_executable(inshape_soak_properties soak_properties.cpp)
-target_link_libraries(inshape_soak_properties PRIVATE inshape::inshape inshape_warnings)
+target_link_libraries(inshape_soak_properties PRIVATE inshape::design inshape_warnings)
 add_test(NAME soak_properties_small COMMAND inshape_soak_properties --modes 2000 --designs 2 --seconds 300)
 
 # The retune handoff under ThreadSanitizer: the filter's sources compiled with -fsanitize=thread into
 # one small program (the rest of the suite is not), a planner thread retuning while the control
 # thread updates. Skipped under other sanitizers (they do not combine with TSan).
 if(NOT INSHAPE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_executable(test_filter_tsan filter_tsan.cpp ${PROJECT_SOURCE_DIR}/src/filter.cpp
-                 ${PROJECT_SOURCE_DIR}/src/shaper.cpp ${PROJECT_SOURCE_DIR}/src/mode.cpp)
+  add_executable(test_filter_tsan filter_tsan.cpp ${PROJECT_SOURCE_DIR}/src/core/filter.cpp
+                 ${PROJECT_SOURCE_DIR}/src/core/shaper.cpp ${PROJECT_SOURCE_DIR}/src/core/mode.cpp)
   target_include_directories(test_filter_tsan PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(test_filter_tsan PRIVATE -fsanitize=thread -O1 -g)
   target_link_options(test_filter_tsan PRIVATE -fsanitize=thread)
@@ -48,30 +66,31 @@ if(NOT INSHAPE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_test(NAME filter_retune_tsan COMMAND test_filter_tsan)
   set_tests_properties(filter_retune_tsan PROPERTIES ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
 endif()
-inshape_test(test_design_maps)
+inshape_test(test_design_maps LAYER design)
 target_include_directories(test_design_maps PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the map data (internal)
 target_link_libraries(test_design_maps PRIVATE fmt::fmt)
 target_compile_definitions(test_design_maps PRIVATE INSHAPE_ANCHORS_CSV="${PROJECT_SOURCE_DIR}/scripts/design_map_anchors.csv"
                                                    INSHAPE_MULTISTART_CSV="${PROJECT_SOURCE_DIR}/bench/design_grid_multistart.csv")
-inshape_test(test_spec)
+inshape_test(test_spec LAYER spec)
 
 if(INSHAPE_BUILD_CLI)
-  inshape_test(test_cli)
+  # The command's tests: the CLI layer (inshape_cli_core), or no library when they only run the binary.
+  inshape_test(test_cli LAYER none)
   target_link_libraries(test_cli PRIVATE inshape_cli_core)
   target_compile_definitions(test_cli PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli inshape_cli)
-  inshape_test(test_cli_shape)
+  inshape_test(test_cli_shape LAYER spec)
   target_link_libraries(test_cli_shape PRIVATE fmt::fmt)
   target_compile_definitions(test_cli_shape PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_shape inshape_cli)
-  inshape_test(test_cli_errors)
+  inshape_test(test_cli_errors LAYER none)
   target_compile_definitions(test_cli_errors PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_errors inshape_cli)
-  inshape_test(test_cli_progress)
+  inshape_test(test_cli_progress LAYER none)
   target_compile_definitions(test_cli_progress PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_progress inshape_cli)
   # Issue 27: every write through one helper, bounded inputs and designs.
-  inshape_test(test_cli_writes)
+  inshape_test(test_cli_writes LAYER none)
   target_compile_definitions(test_cli_writes PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_writes inshape_cli)
 endif()
@@ -84,9 +103,9 @@ add_test(NAME design_symbols_check_can_fail COMMAND ${CMAKE_COMMAND} -DLIBRARY=$
          -P ${PROJECT_SOURCE_DIR}/tests/package/core_symbols.cmake)
 set_tests_properties(design_symbols_check_can_fail PROPERTIES WILL_FAIL TRUE)
 # No file in src/ over 600 lines (issue 26), and the check can fail (src/ has files over 100).
-# src/step/filter_step.h (978 lines) is its owner's to split.
+# src/core/step/filter_step.h (the real-time step, one text printed to C and ST) is not split yet.
 add_test(NAME source_files_at_most_600_lines COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/src -DLIMIT=600
-         -DEXCEPT=step/filter_step.h -P ${PROJECT_SOURCE_DIR}/tests/package/source_lines.cmake)
+         -DEXCEPT=core/step/filter_step.h -P ${PROJECT_SOURCE_DIR}/tests/package/source_lines.cmake)
 add_test(NAME source_lines_check_can_fail COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/src -DLIMIT=100
          -P ${PROJECT_SOURCE_DIR}/tests/package/source_lines.cmake)
 set_tests_properties(source_lines_check_can_fail PROPERTIES WILL_FAIL TRUE)
@@ -105,6 +124,11 @@ if(INSHAPE_BUILD_PYTHON)
     set(inshape_cli_env ";INSHAPE_CLI=$<TARGET_FILE:inshape_cli>")
   endif()
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg;INSHAPE_C_LIBRARY=$<TARGET_FILE:inshape>${inshape_cli_env}" TIMEOUT 300)
+  # `pip install .` into a fresh venv, then `import inshape` without PYTHONPATH (tests/package/pip_install.cmake).
+  add_test(NAME python_pip_install
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${CMAKE_BINARY_DIR}
+                   -DPYTHON=${Python_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/tests/package/pip_install.cmake)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 300)
 endif()
 
 # ---- issue 14: the C API from C, and `inshape export` -------------------------------------------
@@ -165,7 +189,7 @@ if(INSHAPE_BUILD_CLI)
   set_target_properties(inshape_export_c PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(inshape_export_c PRIVATE -Wall -Wextra -Werror -pedantic -O2)
   target_include_directories(inshape_export_c PUBLIC ${INSHAPE_EXPORT_DIR})
-  inshape_test(test_export_c)
+  inshape_test(test_export_c LAYER export)
   target_link_libraries(test_export_c PRIVATE inshape_export_c m)
   # The same comparison with the generated C compiled by clang (when installed).
   find_program(INSHAPE_CLANG clang)
@@ -180,7 +204,7 @@ if(INSHAPE_BUILD_CLI)
       list(APPEND clang_objects ${obj})
     endforeach()
     add_executable(test_export_c_clang test_export_c.cpp ${clang_objects})
-    target_link_libraries(test_export_c_clang PRIVATE inshape::inshape GTest::gtest_main inshape_warnings m)
+    target_link_libraries(test_export_c_clang PRIVATE inshape::export GTest::gtest_main inshape_warnings m)
     target_include_directories(test_export_c_clang PRIVATE ${INSHAPE_EXPORT_DIR})
     target_compile_definitions(test_export_c_clang PRIVATE INSHAPE_GENERATED_BY_CLANG)
     gtest_discover_tests(test_export_c_clang TEST_PREFIX "clang." DISCOVERY_TIMEOUT 60)
@@ -199,7 +223,7 @@ if(INSHAPE_BUILD_CLI)
              COMMAND ${CMAKE_COMMAND} -DCC=${cc} -DDIR=${INSHAPE_EXPORT_DIR} -P ${PROJECT_SOURCE_DIR}/tests/export_compile.cmake)
   endforeach()
   # `inshape export` options and errors; ST/XML/JSON output (golden file, ST subset checker).
-  inshape_test(test_export)
+  inshape_test(test_export LAYER export)
   target_link_libraries(test_export PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(test_export PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>"
                              INSHAPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -207,16 +231,15 @@ if(INSHAPE_BUILD_CLI)
 endif()
 
 # Identification and recommendation (issue 13).
-inshape_test(test_identify)
-target_link_libraries(test_identify PRIVATE inshape::identify)
+inshape_test(test_identify LAYER identify)
 if(INSHAPE_BUILD_CLI)
-  inshape_test(test_cli_identify)
+  inshape_test(test_cli_identify LAYER none)
   target_compile_definitions(test_cli_identify PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_identify inshape_cli)
   # Issue 24: Klipper's files and Klipper's metric (klipper_reference.hpp reimplements its algorithm).
   # Not inshape_test(): its tests are named recommend.KlipperRecommend.* so `ctest -R recommend` runs them.
   add_executable(test_klipper_recommend test_klipper_recommend.cpp)
-  target_link_libraries(test_klipper_recommend PRIVATE inshape::inshape GTest::gtest_main inshape_warnings)
+  target_link_libraries(test_klipper_recommend PRIVATE inshape::identify GTest::gtest_main inshape_warnings)
   target_include_directories(test_klipper_recommend PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   gtest_discover_tests(test_klipper_recommend DISCOVERY_TIMEOUT 60 TEST_PREFIX "recommend.")
   target_link_libraries(test_klipper_recommend PRIVATE inshape::identify nlohmann_json::nlohmann_json)

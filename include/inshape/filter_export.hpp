@@ -3,7 +3,7 @@
 //
 // One internal description (FilterDescription: the digitized tap tables exactly as the C++
 // OperatorFilter holds them, its capacity, ring size and policy parameters) is the single source the
-// printers read. The generated code is the algorithm of src/filter.cpp, drive limits (clamping)
+// printers read. The generated code is the algorithm of src/core/filter.cpp, drive limits (clamping)
 // included: for a filter that is never retuned (no switch in flight, no pending retune), or, with a
 // hoisting range (C only), with retune() and a run-time digitizer. The arithmetic is written in the
 // same order, so with IEEE doubles and no FMA contraction it gives the C++ filter's numbers (the
@@ -82,7 +82,7 @@ struct FilterDescription {
   double dip_return_fraction = 0;
   double max_command = 0;
   std::size_t capacity = 0;   // samples (the longest delay)
-  std::size_t ring_size = 0;  // a power of two >= capacity + 2 (src/step/sizes.hpp)
+  std::size_t ring_size = 0;  // a power of two >= capacity + 2 (src/core/step/sizes.hpp)
   std::size_t block = 1;      // samples per block of the guard's ring
   TapTable accel, decel;      // decel: the identity tap for E-stop, empty in single mode
   std::string accel_label, decel_label;  // how the shapers were named (comments only)

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "export/printers.hpp"
-#include "step/sizes.hpp"
+#include "core/step/sizes.hpp"
 #include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 
@@ -220,7 +220,7 @@ FilterDescription describe(const FilterConfig& given, const HoistRange* range, s
   d.policy = config.policy;
   d.capacity = filter.capacity_samples();
   // As OperatorFilter's constructor: the window in samples, at most the capacity; the rings as
-  // src/step/sizes.hpp sizes them.
+  // src/core/step/sizes.hpp sizes them.
   d.jitter_window = std::min<std::int64_t>(static_cast<std::int64_t>(std::llround(config.jitter_window_s / config.sample_period)),
                                            static_cast<std::int64_t>(d.capacity));
   d.ring_size = step::ring_for(d.capacity, OperatorFilter::kMaxRingEntries);

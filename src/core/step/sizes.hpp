@@ -1,5 +1,5 @@
-// src/step/sizes.hpp - the sizes of the real-time step's rings, one rule for the native filter
-// (src/filter.cpp) and the exports (src/export/describe.cpp).
+// src/core/step/sizes.hpp - the sizes of the real-time step's rings, one rule for the native filter
+// (src/core/filter.cpp) and the exports (src/export/describe.cpp).
 #pragma once
 
 #include <cstddef>

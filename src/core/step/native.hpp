@@ -1,4 +1,4 @@
-// src/step/native.hpp - the real-time step compiled into the library (src/filter.cpp) and read by
+// src/core/step/native.hpp - the real-time step compiled into the library (src/core/filter.cpp) and read by
 // the exporters (src/export/): the step's own types, with run-time ring sizes and shaper slots of
 // DigitalShaper::kMaxTaps taps, and the conversion of a DigitalShaper into the step's shaper.
 #pragma once
@@ -28,8 +28,8 @@ using std::fabs;
 // the types (the exporters) uses none of them.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
-#include "step/filter_state.h"
-#include "step/filter_step.h"
+#include "core/step/filter_state.h"
+#include "core/step/filter_step.h"
 #pragma GCC diagnostic pop
 static_assert(ISF_MAX_TAPS == inshape::DigitalShaper::kMaxTaps);
 
