@@ -153,9 +153,5 @@ std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat
 ExportFormat export_format_from_name(std::string_view name);  // "c", "st", "json"; throws otherwise
 StTestBench st_test_bench_from_name(std::string_view name);   // "portable", "tcunit"; throws otherwise
 
-// SHIM (issue 14): a shaper from a name (zv, zvd, ei, ..., zv-zo, si-zo, none) until the shaper spec
-// strings (spec.hpp parse_shaper) are merged; src/export/shaper_names.cpp. Throws
-// std::invalid_argument for an unknown name.
-Shaper shaper_from_name(std::string_view name, const Mode& mode);
 
 }  // namespace inshape
