@@ -13,8 +13,8 @@
 #include <fmt/format.h>
 
 #include "parse.hpp"
-#include "inshape/digital_shaper.hpp"
 #include "inshape/shaper_file.hpp"
+#include "inshape/spec.hpp"
 
 namespace inshape::cli {
 
@@ -53,21 +53,129 @@ CLI::Validator integer_in(long long lo, long long hi) {
   });
 }
 
-void check_filter_shapers(const FilterConfig& config) {
-  const auto check = [&](const Shaper& s, const char* option) {
-    for_option(option, [&] {
-      try {
-        return DigitalShaper::from(s, config.sample_period, config.mode);
-      } catch (const std::invalid_argument& e) {
-        const std::string what = e.what();
-        if (what.find("taps") == std::string::npos) throw;
-        throw std::invalid_argument(what + " (the real-time filter's limit; an impulse between samples takes two "
-                                           "taps, so at most about 32 impulses: e.g. zvdn with a lower n)");
-      }
-    });
+// The one table (common.hpp option_for). The filter's fields first, in FilterConfig's order: every
+// field of filter_config_keys() but `predict` (shape prints no predicted stop and an export's code
+// always predicts) and `max_shaper_duration_s` (no retune in shape; an export sizes it from
+// --cable-length-range / --frequency-range), tests/test_cli_errors.cpp checks that.
+const std::vector<std::pair<std::string_view, std::string_view>>& option_table() {
+  static const std::vector<std::pair<std::string_view, std::string_view>> table = {
+      {"sample_period", "--sample-time"},
+      {"mode", "--frequency"},
+      {"accel_shaper", "--accel-shaper"},
+      {"decel_shaper", "--decel-shaper"},
+      {"estop", "--estop"},
+      {"policy", "--policy"},
+      {"jitter_window_s", "--jitter-window"},
+      {"dip_return_fraction", "--dip-return-fraction"},
+      {"guard", "--no-guard"},
+      {"guard_reserve", "--guard-reserve"},
+      {"max_command", "--max-command"},
+      {"max_velocity", "--max-velocity"},
+      {"max_acceleration", "--max-acceleration"},
+      {"clamp", "--clamp"},
+      // export (filter_export.hpp)
+      {"name", "--name"},
+      {"format", "--format"},
+      {"st_test", "--st-test"},
+      {"cable_length_range", "--cable-length-range"},
+      {"frequency_range", "--frequency-range"},
+      // identify and recommend (identify.hpp, recommend.hpp)
+      {"vtol", "--vtol"},
+      {"max_overtravel", "--max-overtravel"},
+      {"candidates", "--candidates"},
+      {"shapers", "--candidates"},
+      {"max_smoothing", "--max-smoothing"},
+      {"modes", "--modes"},
+      {"band", "--band"},
+      {"input_exponent", "--input-exponent"},
+      {"segment", "--segment"},
+      {"method", "--method"},
   };
-  check(config.accel_shaper, "--accel-shaper");
-  if (config.decel_shaper) check(*config.decel_shaper, "--decel-shaper");
+  return table;
+}
+
+const char* option_for(std::string_view field) {
+  for (const auto& [f, option] : option_table())
+    if (f == field) return option.data();
+  return nullptr;
+}
+
+std::string cli_message(const std::invalid_argument& e) {
+  if (const auto* ia = dynamic_cast<const InvalidArgument*>(&e))
+    if (const char* option = option_for(ia->field)) return ia->renamed(option);
+  return e.what();
+}
+
+// A number (the library checks its range): the message names the option (CLI11 prefixes it).
+static CLI::Validator a_number() {
+  return number_check("a number", [](double) { return true; });
+}
+
+void FilterOptions::add_to(CLI::App& app, bool accel_required) {
+  app.add_option("--sample-time", sample_time, "filter sample period Ts [s] (the controller's cycle time)")
+      ->required()
+      ->check(a_number());
+  auto* a = app.add_option("--accel-shaper", accel,
+                           "shaper spec for accelerating changes (inshape design --list), e.g. zv, ei:vtol=0.02, "
+                           "unshaped");
+  if (accel_required) a->required();
+  else a->capture_default_str();
+  auto* decel_option = app.add_option("--decel-shaper", decel,
+                               "shaper for decelerating changes (dual mode); 'same' shapes everything with the "
+                               "acceleration shaper")
+                    ->capture_default_str();
+  // --estop leaves the deceleration unshaped, so a deceleration shaper with it would be ignored.
+  app.add_flag("--estop", estop, "dual mode with an unshaped deceleration (E-stop)")->excludes(decel_option);
+  app.add_option("--policy", policy,
+                 "which shaper each change goes through in dual mode: balanced (safe on jittery, quantized and short "
+                 "commands; docs/operator-input.md) or paper (seed IV-A literally: |v| grows -> acceleration shaper)")
+      ->capture_default_str();
+  app.add_option("--jitter-window", jitter_window,
+                 "balanced: a dip younger than this [s] is undone through the shaper it went through")
+      ->capture_default_str()
+      ->check(a_number());
+  app.add_option("--dip-return-fraction", dip_return_fraction, "balanced policy: dip return fraction 0..1")
+      ->capture_default_str()
+      ->check(a_number());
+  app.add_flag("--no-guard", no_guard,
+               "balanced: drop the maneuver invariant (no reversal after a stop; docs/operator-input.md), only to "
+               "measure what it costs");
+  app.add_option("--guard-reserve", guard_reserve,
+                 "balanced: on a slow-down the committed output stays above this fraction of the new command")
+      ->capture_default_str()
+      ->check(a_number());
+  app.add_option("--max-velocity", max_velocity, "drive limit on |velocity| (flagged; clamped with --clamp)")
+      ->check(a_number());
+  app.add_option("--max-acceleration", max_acceleration, "drive limit on |change| / Ts (flagged; clamped with --clamp)")
+      ->check(a_number());
+  app.add_flag("--clamp", clamp, "clamp the output to --max-velocity / --max-acceleration");
+  app.add_option("--max-command", max_command, "|command| above this is rejected (previous held, a status note)")
+      ->capture_default_str()
+      ->check(a_number());
+}
+
+FilterConfig FilterOptions::config(const Mode& mode, const std::string& command) const {
+  FilterConfig c;
+  c.sample_period = sample_time;
+  c.mode = mode;
+  c.accel_shaper = for_option("--accel-shaper", [&] { return parse_shaper(accel, mode); });
+  warn_if_recorded_mode_differs(accel, mode, command);
+  if (estop) {
+    c.estop = true;
+  } else if (decel != "same") {
+    c.decel_shaper = for_option("--decel-shaper", [&] { return parse_shaper(decel, mode); });
+    warn_if_recorded_mode_differs(decel, mode, command);
+  }
+  c.policy = change_policy_from_name(policy);
+  c.jitter_window_s = jitter_window;
+  c.dip_return_fraction = dip_return_fraction;
+  c.guard = !no_guard;
+  c.guard_reserve = guard_reserve;
+  c.max_command = max_command;
+  c.limits.max_velocity = max_velocity;
+  c.limits.max_acceleration = max_acceleration;
+  c.limits.clamp = clamp;
+  return c;
 }
 
 void ModeOptions::add_to(CLI::App& app) {

@@ -10,7 +10,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <string_view>
+#include <utility>
+#include <vector>
+
 #include "inshape/analysis.hpp"
+#include "inshape/error.hpp"
 #include "inshape/filter_config.hpp"
 #include "inshape/mode.hpp"
 
@@ -24,13 +29,26 @@ CLI::Validator number_in(double lo, double hi, bool lo_open = false, bool hi_ope
 inline CLI::Validator positive() { return number_in(0.0, INFINITY, true, true); }
 // A whole number in [lo, hi].
 CLI::Validator integer_in(long long lo, long long hi);
+// The CLI's one table of names: a library field (InvalidArgument::field: a FilterConfig member,
+// an option struct's member such as RecommendOptions::vtol) -> the option that sets it. main()
+// reports every InvalidArgument under its option through it; nullptr for a field no option sets.
+const char* option_for(std::string_view field);
+// The rows of the table (tests/test_cli_errors.cpp runs a bad value of each filter option).
+const std::vector<std::pair<std::string_view, std::string_view>>& option_table();
+// e's message with its field named by option_for (the message as it is for a field not in it).
+std::string cli_message(const std::invalid_argument& e);
+
 // Runs `f`; an std::invalid_argument it throws comes back prefixed with `option` (a shaper spec
 // or a file the option names: "--accel-shaper: unknown shaper 'x'; known shapers: ..."); a message
-// that starts with an option name already is passed on as it is.
+// that starts with an option name already, or an InvalidArgument whose field the table names, is
+// passed on as it is.
 template <class F>
 auto for_option(const std::string& option, F&& f) -> decltype(f()) {
   try {
     return f();
+  } catch (const InvalidArgument& e) {
+    if (option_for(e.field) != nullptr) throw;
+    throw std::invalid_argument(option + ": " + e.what());
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
     if (what.rfind("--", 0) == 0) throw;  // already names its option (this one or, e.g., --output)
@@ -38,24 +56,25 @@ auto for_option(const std::string& option, F&& f) -> decltype(f()) {
   }
 }
 
-// Runs `f`; the filter's ring-bound error (OperatorFilter: "sample period: the shapers span N
-// samples ...", also raised through the export's describe) comes back naming --sample-time, the
-// option that sets the sample period in shape and export.
-template <class F>
-auto naming_sample_time(F&& f) -> decltype(f()) {
-  try {
-    return f();
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what(), prefix = "sample period: ";
-    if (what.rfind(prefix, 0) == 0) throw std::invalid_argument("--sample-time: " + what.substr(prefix.size()));
-    throw;
-  }
-}
+// The operator filter's options, shared by shape and export (one set of options is one filter
+// everywhere): each sets one field of the library's FilterConfig, and the library checks every one
+// (validate_filter_config when the filter is built; a bad value is reported under its option by
+// option_for). CLI11 checks only that a number is a number.
+struct FilterOptions {
+  double sample_time = 0.0;
+  std::string accel = "zv", decel = "zv-zo", policy = "balanced";
+  bool estop = false, clamp = false, no_guard = false;
+  double jitter_window = FilterConfig{}.jitter_window_s;
+  double dip_return_fraction = FilterConfig{}.dip_return_fraction;
+  double guard_reserve = FilterConfig{}.guard_reserve;
+  double max_velocity = INFINITY, max_acceleration = INFINITY, max_command = FilterConfig{}.max_command;
 
-// The real-time filter's checks of each shaper (DigitalShaper::from: unit gain, at most
-// DigitalShaper::kMaxTaps = 64 taps once digitized), one shaper at a time, so that the message
-// names --accel-shaper or --decel-shaper (the filter's own message cannot tell which).
-void check_filter_shapers(const FilterConfig& config);
+  // `accel_required`: export has no default acceleration shaper.
+  void add_to(CLI::App& app, bool accel_required);
+  // The configuration (shapers parsed once, for `mode`); `command` names the subcommand in the
+  // warning about a shaper file recorded for another mode.
+  FilterConfig config(const Mode& mode, const std::string& command) const;
+};
 
 // --frequency HZ | --period S | --cable-length M, --damping Z, --gravity G.
 struct ModeOptions {

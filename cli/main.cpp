@@ -9,6 +9,7 @@
 #include <string>
 
 #include "inshape/error.hpp"
+#include "common.hpp"
 #include "output.hpp"
 #include "inshape/version.hpp"
 #include "subcommands.hpp"
@@ -48,7 +49,8 @@ int main(int argc, char** argv) {
     std::cerr << "inshape: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "inshape: error: " << e.what() << "\n";
+    // A library InvalidArgument names its field; the CLI's table names the option (common.hpp).
+    std::cerr << "inshape: error: " << inshape::cli::cli_message(e) << "\n";
     return 2;
   } catch (const inshape::DesignError& e) {
     std::cerr << "inshape: design failed: " << e.what() << "\n";

@@ -32,49 +32,15 @@ enum class InputKind { kAuto, kBreakpoints, kSamples, kResample };
 
 struct ShapeArgs {
   std::string input, output;
-  double sample_time = 0.0;
   ModeOptions mode;
-  std::string accel = "zv", decel = "zv-zo";
-  bool estop = false, position = false;
+  FilterOptions filter;  // as export's (common.hpp), so that shape previews an exported filter
+  bool position = false;
   std::string kind_name = "auto", duplicates_name = "error";
   InputKind kind = InputKind::kAuto;
   DuplicateTimes duplicates = DuplicateTimes::kError;
   double spacing_tolerance = 0.1;  // fraction of Ts
   double max_rows = 1e8;           // breakpoints and resample: output rows at most
-  std::string policy = "balanced";
-  double jitter_window = FilterConfig{}.jitter_window_s;
-  // As export's options (second tester's finding 39), so that shape previews an exported filter.
-  double dip_return_fraction = FilterConfig{}.dip_return_fraction;
-  double max_velocity = INFINITY, max_acceleration = INFINITY, max_command = FilterConfig{}.max_command;
-  bool clamp = false;
 };
-
-// The one place the filter is configured from the options: a new filter setting (e.g. the
-// change-classification policy) is one add_option in add_shape and one line here.
-FilterConfig filter_config(const ShapeArgs& a, const Mode& mode) {
-  FilterConfig config;
-  config.sample_period = a.sample_time;
-  config.mode = mode;
-  config.accel_shaper = for_option("--accel-shaper", [&] { return parse_shaper(a.accel, mode); });
-  warn_if_recorded_mode_differs(a.accel, mode, "shape");
-  config.policy = a.policy == "paper" ? ChangePolicy::kPaper : ChangePolicy::kBalanced;
-  config.jitter_window_s = a.jitter_window;
-  config.dip_return_fraction = a.dip_return_fraction;
-  config.max_command = a.max_command;
-  config.limits.max_velocity = a.max_velocity;
-  config.limits.max_acceleration = a.max_acceleration;
-  config.limits.clamp = a.clamp;
-  // shape prints no predicted stop: skip it (while changes are in flight it costs O(capacity) a
-  // sample: the guard asks how a release would split).
-  config.predict = false;
-  if (a.estop) {
-    config.estop = true;
-  } else if (a.decel != "same") {
-    config.decel_shaper = for_option("--decel-shaper", [&] { return parse_shaper(a.decel, mode); });
-    warn_if_recorded_mode_differs(a.decel, mode, "shape");
-  }
-  return config;
-}
 
 // The largest |t| whose neighbouring doubles are at most Ts / 1000 apart: beyond it the times
 // cannot carry the Ts grid (t + Ts rounds to t, or to a time a visible part of a sample off), e.g.
@@ -133,7 +99,7 @@ void note(const std::string& text) { std::cerr << "inshape shape: note: " << tex
 // evenly spaced corners (0,0 / 1,1 / 2,1 / 3,0) is still interpolated as the profile it is.
 InputKind detect(const std::vector<TraceRow>& head, const ShapeArgs& a, const std::string& source) {
   if (head.size() < 2) return InputKind::kBreakpoints;
-  const double ts = a.sample_time, tol = a.spacing_tolerance;
+  const double ts = a.filter.sample_time, tol = a.spacing_tolerance;
   bool at_ts = true, even = true;
   const double mean = (head.back().time - head.front().time) / static_cast<double>(head.size() - 1);
   for (std::size_t i = 1; i < head.size(); ++i) {
@@ -194,7 +160,7 @@ class Grid {
 // is the settled command: exactly the last velocity, and the position where the shaped move ends.
 Status run(Rows& rows, InputKind kind, const ShapeArgs& a, OperatorFilter& filter, Writer& w,
            const std::string& source) {
-  const double ts = a.sample_time;
+  const double ts = a.filter.sample_time;
   Status status = Status::kOk;
   FilterOutput o;
   TraceRow first;
@@ -264,16 +230,10 @@ void add_shape(CLI::App& app, Emit emit) {
   auto args = std::make_shared<ShapeArgs>();
   cmd->add_option("--input", args->input, "velocity trace CSV with header t,v[,...] ('-': stdin)")->required();
   cmd->add_option("--output", args->output, "shaped CSV t,v[,x] ('-': stdout)")->required();
-  cmd->add_option("--sample-time", args->sample_time, "filter sample period Ts [s]")->required()->check(positive());
   // shape has no default mode (the callback requires one): its help says so, not "default 1".
   args->mode.frequency_help = "mode frequency [Hz] (the mode is required: --frequency, --period or --cable-length)";
   args->mode.add_to(*cmd);
-  cmd->add_option("--accel-shaper", args->accel, "shaper spec for accelerating changes (inshape design --list), e.g. zv, ei:vtol=0.02, unshaped")
-      ->capture_default_str();
-  auto* decel = cmd->add_option("--decel-shaper", args->decel, "shaper for decelerating changes; 'same' shapes everything "
-                                                              "with the acceleration shaper")->capture_default_str();
-  // --estop leaves the deceleration unshaped, so a deceleration shaper with it would be ignored.
-  cmd->add_flag("--estop", args->estop, "leave the deceleration unshaped (E-stop)")->excludes(decel);
+  args->filter.add_to(*cmd, false);
   cmd->add_flag("--position", args->position, "also write the position column x");
   cmd->add_option("--input-kind", args->kind_name,
                   "auto: samples when the rows are Ts apart, resample when evenly spaced at another period, else "
@@ -286,27 +246,6 @@ void add_shape(CLI::App& app, Emit emit) {
                   "ignored) or step (breakpoints: the two rows are the values before and after a jump)")
       ->check(CLI::IsMember({"error", "keep-last", "drop", "step"}))
       ->capture_default_str();
-  cmd->add_option("--policy", args->policy,
-                  "which shaper each change goes through in dual mode: balanced (safe on jittery, quantized and short "
-                  "commands; docs/operator-input.md) or paper (seed IV-A literally: |v| grows -> acceleration shaper)")
-      ->check(CLI::IsMember({"balanced", "paper"}))
-      ->capture_default_str();
-  cmd->add_option("--jitter-window", args->jitter_window,
-                  "balanced: a dip younger than this [s] is undone through the shaper it went through")
-      ->check(number_in(0.0, 1e4))
-      ->capture_default_str();
-  // The filter's ranges (filter.cpp), checked here so that the message names the option (as export).
-  cmd->add_option("--dip-return-fraction", args->dip_return_fraction, "balanced policy: dip return fraction 0..1")
-      ->capture_default_str()
-      ->check(number_in(0, 1));
-  cmd->add_option("--max-velocity", args->max_velocity, "drive limit on |velocity| (flagged; clamped with --clamp)")
-      ->check(positive());
-  cmd->add_option("--max-acceleration", args->max_acceleration, "drive limit on |change| / Ts (flagged; clamped with --clamp)")
-      ->check(positive());
-  cmd->add_flag("--clamp", args->clamp, "clamp the output to --max-velocity / --max-acceleration");
-  cmd->add_option("--max-command", args->max_command, "|command| above this is rejected (previous held, a status note)")
-      ->capture_default_str()
-      ->check(number_in(0, FilterConfig{}.max_command, true, false));
   cmd->add_option("--spacing-tolerance", args->spacing_tolerance,
                   "how far row spacing may stray from Ts and still count as one sample, as a fraction of Ts")
       ->capture_default_str()
@@ -327,20 +266,18 @@ void add_shape(CLI::App& app, Emit emit) {
     args->kind = kinds.at(args->kind_name);
     args->duplicates = dups.at(args->duplicates_name);
     const ShapeArgs& a = *args;
-    if (!(a.sample_time > 0) || !std::isfinite(a.sample_time))
-      throw std::invalid_argument(fmt::format("--sample-time must be a finite number > 0, got {}", a.sample_time));
     if (!(a.spacing_tolerance > 0 && a.spacing_tolerance < 0.5))
       throw std::invalid_argument(fmt::format("--spacing-tolerance must be in (0, 0.5), got {}", a.spacing_tolerance));
     // No default mode here: shaping for a made-up 1 Hz would be silently wrong for a real crane.
     if (!a.mode.frequency_hz && !a.mode.period_s && !a.mode.cable_length_m)
       throw std::invalid_argument("shape: the mode to shape for is required: --frequency HZ, --period S or "
                                   "--cable-length M (the crane's pendulum)");
-    if (a.clamp && std::isinf(a.max_velocity) && std::isinf(a.max_acceleration))
-      throw std::invalid_argument("--clamp: give --max-velocity and/or --max-acceleration to clamp to");
     const Mode mode = a.mode.mode();
-    const FilterConfig config = filter_config(a, mode);
-    check_filter_shapers(config);
-    OperatorFilter filter = naming_sample_time([&] { return OperatorFilter(config); });
+    FilterConfig config = a.filter.config(mode, "shape");
+    // shape prints no predicted stop: skip it (while changes are in flight it costs O(capacity) a
+    // sample: the guard asks how a release would split).
+    config.predict = false;
+    OperatorFilter filter(config);  // validates every field once, digitizes each shaper once
 
     std::ifstream file;
     const std::string source = a.input == "-" ? "stdin" : a.input;
@@ -359,7 +296,7 @@ void add_shape(CLI::App& app, Emit emit) {
       TraceCsvReader reader(in, source, a.duplicates);
       // The numeric bound (the default max_command), not --max-command: a command above a smaller
       // --max-command is the filter's to hold (Status::kCommandOutOfRange), as in an export.
-      Rows rows(reader, a.sample_time, FilterConfig{}.max_command);
+      Rows rows(reader, a.filter.sample_time, FilterConfig{}.max_command);
       if (rows.head().empty()) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
       const InputKind kind = a.kind == InputKind::kAuto ? detect(rows.head(), a, source) : a.kind;
       // Input errors found above leave the output untouched; from here rows stream out (to a

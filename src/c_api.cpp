@@ -44,6 +44,38 @@ namespace {
 
 thread_local std::string g_error;
 
+// The C API's one table of field names: the library's FilterConfig field (filter_config.hpp) ->
+// the inshape_filter_config member (inshape.h) that sets it. An InvalidArgument about a field is
+// reported under the C name; tests/test_c_api.c checks a bad value of each.
+struct CName {
+  const char* field;
+  const char* c_name;
+};
+constexpr CName kCNames[] = {
+    {"sample_period", "sample_period"},
+    {"mode", "frequency_hz"},
+    {"accel_shaper", "accel"},
+    {"decel_shaper", "decel"},
+    {"estop", "estop"},
+    {"policy", "policy"},
+    {"jitter_window_s", "jitter_window_s"},
+    {"dip_return_fraction", "dip_return_fraction"},
+    {"guard", "guard"},
+    {"guard_reserve", "guard_reserve"},
+    {"predict", "predict"},
+    {"max_shaper_duration_s", "max_shaper_duration_s"},
+    {"max_command", "max_command"},
+    {"max_velocity", "max_velocity"},
+    {"max_acceleration", "max_acceleration"},
+    {"clamp", "clamp"},
+};
+
+std::string c_message(const inshape::InvalidArgument& e) {
+  for (const CName& n : kCNames)
+    if (e.field == n.field) return e.renamed(n.c_name);
+  return e.what();
+}
+
 std::atomic<inshape::detail::RegistryGetter> g_registry{nullptr};
 
 const inshape::ShaperRegistry& c_api_registry() {
@@ -62,6 +94,8 @@ inshape_error guarded(F&& f) noexcept {
   try {
     g_error.clear();
     return f();
+  } catch (const inshape::InvalidArgument& e) {
+    return fail(INSHAPE_ERROR_INVALID_ARGUMENT, c_message(e));
   } catch (const std::invalid_argument& e) {
     return fail(INSHAPE_ERROR_INVALID_ARGUMENT, e.what());
   } catch (const inshape::DesignError& e) {
@@ -75,14 +109,18 @@ inshape_error guarded(F&& f) noexcept {
   }
 }
 
-inshape::Shaper to_shaper(const inshape_impulses& s, const char* what) {
+// `field`: the library's name of the shaper (accel_shaper, decel_shaper; "shaper" elsewhere).
+inshape::Shaper to_shaper(const inshape_impulses& s, const char* field) {
+  const std::string count = std::to_string(s.count);
   if (s.count == 0 || s.amplitudes == nullptr || s.times == nullptr)
-    throw std::invalid_argument(fmt::format("{}: no impulses (count {}, amplitudes and times must be non-NULL)", what, s.count));
-  if (s.count > 100000) throw std::invalid_argument(fmt::format("{}: {} impulses; at most 100000", what, s.count));
+    throw inshape::InvalidArgument(field, count, "1 to 100000 impulses",
+                                   fmt::format("no impulses (count {}, amplitudes and times must be non-NULL)", s.count));
+  if (s.count > 100000)
+    throw inshape::InvalidArgument(field, count, "1 to 100000 impulses", fmt::format("{} impulses; at most 100000", s.count));
   try {
     return inshape::Shaper(std::span<const double>(s.amplitudes, s.count), std::span<const double>(s.times, s.count));
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(fmt::format("{}: {}", what, e.what()));
+    throw inshape::InvalidArgument(field, count, "impulses with finite amplitudes and non-decreasing times", e.what());
   }
 }
 
@@ -109,10 +147,13 @@ void inshape_filter_config_init(inshape_filter_config* c) {
   const inshape::FilterConfig d;
   std::memset(c, 0, sizeof *c);
   c->sample_period = d.sample_period;
-  c->frequency_hz = d.mode.frequency_hz();
-  c->damping = d.mode.damping();
+  c->frequency_hz = NAN;  // required (FilterConfig::mode has no default): create refuses it unset
+  c->damping = 0.0;
   c->estop = 0;
   c->policy = INSHAPE_POLICY_BALANCED;
+  c->guard = d.guard ? 1 : 0;
+  c->guard_reserve = d.guard_reserve;
+  c->predict = d.predict ? 1 : 0;
   c->jitter_window_s = d.jitter_window_s;
   c->dip_return_fraction = d.dip_return_fraction;
   c->max_shaper_duration_s = d.max_shaper_duration_s;
@@ -128,15 +169,26 @@ inshape_error inshape_filter_create(const inshape_filter_config* c, inshape_filt
     if (c == nullptr || out == nullptr) return fail(INSHAPE_ERROR_INVALID_ARGUMENT, "inshape_filter_create: config and out must be non-NULL");
     if (c->policy != INSHAPE_POLICY_BALANCED && c->policy != INSHAPE_POLICY_PAPER)
       return fail(INSHAPE_ERROR_INVALID_ARGUMENT, fmt::format("policy: {} is not INSHAPE_POLICY_BALANCED (0) or INSHAPE_POLICY_PAPER (1)", int(c->policy)));
+    // Every field of the schema (filter_config.hpp); the library validates them all.
     inshape::FilterConfig config;
     config.sample_period = c->sample_period;
-    config.mode = inshape::Mode(c->frequency_hz, c->damping);
-    config.accel_shaper = to_shaper(c->accel, "accel shaper");
-    if (c->decel.count > 0) config.decel_shaper = to_shaper(c->decel, "decel shaper");
+    if (!std::isnan(c->frequency_hz)) {
+      try {
+        config.mode = inshape::Mode(c->frequency_hz, c->damping);
+      } catch (const std::invalid_argument& e) {
+        throw inshape::InvalidArgument("mode", fmt::format("{} Hz, damping {}", c->frequency_hz, c->damping),
+                                       "a frequency in [1e-12, 1e12] Hz and a damping in [0, 1)", e.what());
+      }
+    }
+    config.accel_shaper = to_shaper(c->accel, "accel_shaper");
+    if (c->decel.count > 0) config.decel_shaper = to_shaper(c->decel, "decel_shaper");
     config.estop = c->estop != 0;
     config.policy = c->policy == INSHAPE_POLICY_PAPER ? inshape::ChangePolicy::kPaper : inshape::ChangePolicy::kBalanced;
     config.jitter_window_s = c->jitter_window_s;
     config.dip_return_fraction = c->dip_return_fraction;
+    config.guard = c->guard != 0;
+    config.guard_reserve = c->guard_reserve;
+    config.predict = c->predict != 0;
     config.max_shaper_duration_s = c->max_shaper_duration_s;
     config.max_command = c->max_command;
     config.limits.max_velocity = c->max_velocity;
@@ -186,14 +238,9 @@ inshape_error inshape_filter_retune(inshape_filter* f, inshape_impulses accel, i
     const inshape::Mode mode(frequency_hz, damping);
     std::optional<inshape::Shaper> d;
     if (decel.count > 0) {
-      if (!f->filter.dual() || f->estop)
-        return fail(INSHAPE_ERROR_INVALID_ARGUMENT, f->estop ? "decel shaper: an E-stop filter keeps its deceleration unshaped; give none"
-                                                             : "decel shaper: a single-mode filter has none; give none");
-      d = to_shaper(decel, "decel shaper");
-    } else if (f->filter.dual() && !f->estop) {
-      return fail(INSHAPE_ERROR_INVALID_ARGUMENT, "decel shaper: a dual-mode filter needs one for the retune");
+      d = to_shaper(decel, "decel_shaper");  // prepare() refuses one an E-stop or single-mode filter has none of
     }
-    const auto prepared = f->filter.prepare(to_shaper(accel, "accel shaper"), d, mode);
+    const auto prepared = f->filter.prepare(to_shaper(accel, "accel_shaper"), d, mode);
     const inshape::Status s = f->filter.retune(prepared);
     if (status != nullptr) *status = static_cast<uint32_t>(s);
     if (inshape::has(s, inshape::Status::kRetuneRejected))

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "detail/check.hpp"
+#include "inshape/error.hpp"
 
 #include "step/native.hpp"
 
@@ -65,19 +66,21 @@ void DigitalShaper::finish() {
 
 DigitalShaper DigitalShaper::from(const Shaper& shaper, double sample_period, const Mode& mode) {
   if (std::abs(shaper.sum() - 1.0) > kGainTolerance)
-    detail::invalid(fmt::format("filter: the shaper's amplitudes sum to {:.17g}; a filter shaper must sum to 1 "
+    detail::invalid(fmt::format("the shaper's amplitudes sum to {:.17g}; a filter shaper must sum to 1 "
                                 "(within {:g}), or the output settles at that multiple of the command "
                                 "(Shaper::normalized() divides by the sum)",
                                 shaper.sum(), kGainTolerance));
   const Shaper d = shaper.digitized(sample_period, mode, DigitizeMethod::kSplitKeepMode);
   if (d.size() > kMaxTaps)
-    detail::invalid(fmt::format("filter: the digitized shaper has {} taps, more than the {} a DigitalShaper holds",
+    detail::invalid(fmt::format("the digitized shaper has {} taps, more than the {} a DigitalShaper holds (the "
+                                "real-time filter's limit; an impulse between samples takes two taps, so at most "
+                                "about 32 impulses: e.g. zvdn with a lower n)",
                                 d.size(), kMaxTaps));
   DigitalShaper out;
   out.taps_ = d.size();
   for (std::size_t i = 0; i < d.size(); ++i) {
     const double k = std::round(d[i].time / sample_period);
-    if (k > 4e9) detail::invalid("filter: shaper longer than 4e9 samples");
+    if (k > 4e9) detail::invalid("the shaper is longer than 4e9 samples");
     out.amplitude_[i] = d[i].amplitude;
     out.delay_[i] = static_cast<std::uint32_t>(k);
   }
@@ -89,6 +92,150 @@ DigitalShaper DigitalShaper::identity() {
   const double a = 1.0;
   const std::uint32_t d = 0;
   return DigitalShaper(std::span<const double>(&a, 1), std::span<const std::uint32_t>(&d, 1));
+}
+
+// ---- the configuration's schema ------------------------------------------------------------------
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The one table of FilterConfig's fields (filter_config.hpp). The ranges are the filter's: beyond
+// them the step's arithmetic is not meaningful (a window or duration in samples past 2^53, a
+// fraction above 1) or a limit is not a limit.
+constexpr FilterConfigKey kKeys[] = {
+    {"sample_period", FilterFieldKind::kNumber, "sample period Ts [s]", 0, kInf, true, true, 0.001},
+    {"mode", FilterFieldKind::kMode, "the design mode the shapers are digitized for (frequency, damping)", 0, 0,
+     false, false, std::numeric_limits<double>::quiet_NaN(), true},
+    {"accel_shaper", FilterFieldKind::kShaper, "the shaper of accelerating changes (of every change in single mode)",
+     0, 0, false, false, std::numeric_limits<double>::quiet_NaN(), true},
+    {"decel_shaper", FilterFieldKind::kShaper, "dual mode: the shaper of decelerating changes (none: single mode)"},
+    {"estop", FilterFieldKind::kFlag, "dual mode with an unshaped deceleration (E-stop)", 0, 1, false, false, 0},
+    {"policy", FilterFieldKind::kPolicy, "how a dual-mode filter splits a change: balanced or paper"},
+    {"jitter_window_s", FilterFieldKind::kNumber, "balanced: how long an acceleration counts as just made [s]", 0,
+     1e4, false, false, 0.25},
+    {"dip_return_fraction", FilterFieldKind::kNumber, "balanced: the share of the peak a rise after a dip returns "
+     "through the deceleration shaper", 0, 1, false, false, 0.25},
+    {"guard", FilterFieldKind::kFlag, "balanced: the maneuver invariant (no reversal, bounded return)", 0, 1, false,
+     false, 1},
+    {"guard_reserve", FilterFieldKind::kNumber, "the guard: the fraction of a new command the committed output "
+     "stays above on a slow-down", 0, 1, false, false, 0},
+    {"predict", FilterFieldKind::kFlag, "update() fills predicted_stop", 0, 1, false, false, 1},
+    {"max_shaper_duration_s", FilterFieldKind::kNumber, "capacity for retuning [s] (0: the given shapers')", 0, 1e7,
+     false, false, 0},
+    {"max_command", FilterFieldKind::kNumber, "|command| above this is rejected, the previous one held", 0, 1e100,
+     true, false, 1e12},
+    {"max_velocity", FilterFieldKind::kNumber, "drive limit on |velocity| (infinity: none)", 0, kInf, true, false,
+     kInf},
+    {"max_acceleration", FilterFieldKind::kNumber, "drive limit on |change| / Ts (infinity: none)", 0, kInf, true,
+     false, kInf},
+    {"clamp", FilterFieldKind::kFlag, "clamp the output to the drive limits", 0, 1, false, false, 0},
+};
+
+std::string number_text(double v) { return fmt::format("{}", v); }
+
+double* number_slot(FilterConfig& c, std::string_view name) {
+  if (name == "sample_period") return &c.sample_period;
+  if (name == "jitter_window_s") return &c.jitter_window_s;
+  if (name == "dip_return_fraction") return &c.dip_return_fraction;
+  if (name == "guard_reserve") return &c.guard_reserve;
+  if (name == "max_shaper_duration_s") return &c.max_shaper_duration_s;
+  if (name == "max_command") return &c.max_command;
+  if (name == "max_velocity") return &c.limits.max_velocity;
+  if (name == "max_acceleration") return &c.limits.max_acceleration;
+  return nullptr;
+}
+bool* flag_slot(FilterConfig& c, std::string_view name) {
+  if (name == "estop") return &c.estop;
+  if (name == "guard") return &c.guard;
+  if (name == "predict") return &c.predict;
+  if (name == "clamp") return &c.limits.clamp;
+  return nullptr;
+}
+
+bool in_range(const FilterConfigKey& k, double v) {
+  // An infinite end is open and unbounded; infinity itself is a value only where it means "none".
+  const bool finite_ok = std::isfinite(v) || (std::isinf(k.max) && !k.max_open && v == kInf);
+  return finite_ok && (k.min_open ? v > k.min : v >= k.min) && (k.max_open ? v < k.max : v <= k.max);
+}
+
+}  // namespace
+
+std::span<const FilterConfigKey> filter_config_keys() { return kKeys; }
+
+const FilterConfigKey& filter_config_key(std::string_view name) {
+  for (const FilterConfigKey& k : kKeys)
+    if (k.name == name) return k;
+  throw InvalidArgument("filter_config_key", std::string(name), "a FilterConfig field",
+                        fmt::format("'{}' is not a FilterConfig field", name));
+}
+
+std::string allowed_values(const FilterConfigKey& k) {
+  switch (k.kind) {
+    case FilterFieldKind::kFlag: return "true or false";
+    case FilterFieldKind::kPolicy: return "balanced or paper";
+    case FilterFieldKind::kMode: return "a mode (frequency in [1e-12, 1e12] Hz, damping in [0, 1))";
+    case FilterFieldKind::kShaper: return "a shaper with amplitudes summing to 1";
+    case FilterFieldKind::kNumber: break;
+  }
+  if (std::isinf(k.max) && !k.max_open)
+    return fmt::format("a number {} {:g} (infinity: no limit)", k.min_open ? ">" : ">=", k.min);
+  if (std::isinf(k.max)) return fmt::format("a finite number {} {:g}", k.min_open ? ">" : ">=", k.min);
+  return fmt::format("a number in {}{:g}, {:g}{}", k.min_open ? "(" : "[", k.min, k.max, k.max_open ? ")" : "]");
+}
+
+double filter_field(const FilterConfig& config, std::string_view name) {
+  FilterConfig& c = const_cast<FilterConfig&>(config);  // the slots are only read here
+  if (const double* d = number_slot(c, name)) return *d;
+  if (const bool* b = flag_slot(c, name)) return *b ? 1.0 : 0.0;
+  throw InvalidArgument(std::string(filter_config_key(name).name), "", "a number or flag field",
+                        "is not a number or flag field; set it as a member");
+}
+
+void set_filter_field(FilterConfig& config, std::string_view name, double value) {
+  if (double* d = number_slot(config, name)) {
+    *d = value;
+    return;
+  }
+  if (bool* b = flag_slot(config, name)) {
+    *b = value != 0.0;
+    return;
+  }
+  throw InvalidArgument(std::string(filter_config_key(name).name), number_text(value), "a number or flag field",
+                        "is not a number or flag field; set it as a member");
+}
+
+ChangePolicy change_policy_from_name(std::string_view name) {
+  if (name == "balanced") return ChangePolicy::kBalanced;
+  if (name == "paper") return ChangePolicy::kPaper;
+  throw InvalidArgument("policy", std::string(name), "balanced or paper",
+                        fmt::format("'{}' is not balanced or paper", name));
+}
+
+std::string_view change_policy_name(ChangePolicy policy) {
+  return policy == ChangePolicy::kPaper ? "paper" : "balanced";
+}
+
+void validate_filter_config(const FilterConfig& config) {
+  FilterConfig& c = const_cast<FilterConfig&>(config);  // number_slot only reads here
+  for (const FilterConfigKey& k : kKeys)
+    if (k.kind == FilterFieldKind::kNumber) {
+      const double v = *number_slot(c, k.name);
+      if (!in_range(k, v)) throw InvalidArgument(std::string(k.name), number_text(v), allowed_values(k));
+    }
+  if (!config.mode)
+    throw InvalidArgument("mode", "", allowed_values(filter_config_key("mode")),
+                          "is required: the mode the shapers are digitized for (a made-up 1 Hz would be silently "
+                          "wrong for a real crane)");
+  if (config.policy != ChangePolicy::kPaper && config.policy != ChangePolicy::kBalanced)
+    throw InvalidArgument("policy", std::to_string(static_cast<int>(config.policy)), "balanced or paper",
+                          "is not a ChangePolicy");
+  if (config.estop && config.decel_shaper)
+    throw InvalidArgument("decel_shaper", "a shaper", "none with estop",
+                          "E-stop mode leaves the deceleration unshaped; give no deceleration shaper with it");
+  if (config.limits.clamp && std::isinf(config.limits.max_velocity) && std::isinf(config.limits.max_acceleration))
+    throw InvalidArgument("clamp", "true", "true only with a finite max_velocity and/or max_acceleration",
+                          "needs a drive limit to clamp to (a finite maximum velocity and/or acceleration)");
 }
 
 // ---- construction --------------------------------------------------------------------------------
@@ -114,11 +261,23 @@ OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std:
   // The same refusals as inshape_filter_retune (src/c_api.cpp): a dual filter given no deceleration
   // shaper would put the identity in the ZO pipeline and silently make every later stop unshaped.
   if (decel && (!dual_ || estop_))
-    detail::invalid(estop_ ? "decel shaper: an E-stop filter keeps its deceleration unshaped; give none"
-                           : "decel shaper: a single-mode filter has none; give none");
-  if (!decel && dual_ && !estop_) detail::invalid("decel shaper: a dual-mode filter needs one for the retune");
-  Prepared p{DigitalShaper::from(accel, ts_, mode), DigitalShaper::identity()};
-  if (decel) p.decel = DigitalShaper::from(*decel, ts_, mode);
+    throw InvalidArgument("decel_shaper", "a shaper", "none for this filter",
+                          estop_ ? "an E-stop filter keeps its deceleration unshaped; give none"
+                                 : "a single-mode filter has none; give none");
+  if (!decel && dual_ && !estop_)
+    throw InvalidArgument("decel_shaper", "", "a shaper", "a dual-mode filter needs one for the retune");
+  // Each shaper digitized once; a failure names the shaper it is about.
+  const auto digitize = [&](const Shaper& s, const char* field) {
+    try {
+      return DigitalShaper::from(s, ts_, mode);
+    } catch (const InvalidArgument&) {
+      throw;
+    } catch (const std::invalid_argument& e) {
+      throw InvalidArgument(field, "", "a shaper with unit gain and at most 64 taps once digitized", e.what());
+    }
+  };
+  Prepared p{digitize(accel, "accel_shaper"), DigitalShaper::identity()};
+  if (decel) p.decel = digitize(*decel, "decel_shaper");
   return p;
 }
 
@@ -129,21 +288,10 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
       estop_(config.estop),
       policy_(config.policy),
       predict_(config.predict) {
-  detail::require_positive(config.sample_period, "filter: sample period [s]");
-  if (config.estop && config.decel_shaper)
-    detail::invalid("filter: E-stop mode leaves the deceleration unshaped; give no deceleration shaper with it");
+  validate_filter_config(config);  // the one check of every field (filter_config.hpp's schema)
   const DriveLimits& limits = config.limits;
-  if (!(limits.max_velocity > 0) || std::isnan(limits.max_velocity))
-    detail::invalid(fmt::format("filter: max velocity must be > 0, got {}", limits.max_velocity));
-  if (!(limits.max_acceleration > 0) || std::isnan(limits.max_acceleration))
-    detail::invalid(fmt::format("filter: max acceleration must be > 0, got {}", limits.max_acceleration));
-  detail::require_range(config.max_shaper_duration_s, "filter: max shaper duration [s]", 0.0, 1e7);
-  detail::require_range(config.max_command, "filter: max command", 0.0, 1e100, true);
-  detail::require_range(config.jitter_window_s, "filter: jitter window [s]", 0.0, 1e4);
-  detail::require_range(config.dip_return_fraction, "filter: dip return fraction", 0.0, 1.0);
-  if (config.policy != ChangePolicy::kPaper && config.policy != ChangePolicy::kBalanced)
-    detail::invalid("filter: unknown change policy");
-  const Prepared shapers = prepare(config.accel_shaper, config.decel_shaper, config.mode);
+  initial_ = prepare(config.accel_shaper, config.decel_shaper, *config.mode);
+  const Prepared& shapers = initial_;
   // The rings hold (shaper delay / Ts) samples: bound them before allocating, as the exported filters
   // are (src/export/describe.cpp), so a tiny sample period is a clear error, not a multi-GB
   // allocation (std::bad_alloc) or the OOM killer. 2^20 entries: 32 MiB for a dual filter.
@@ -157,14 +305,17 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   };
   const std::size_t shaper_span = std::max<std::size_t>(shapers.accel.max_delay(), shapers.decel.max_delay());
   if (ring_for(shaper_span) > kMaxRingEntries)
-    detail::invalid(fmt::format("sample period: the shapers span {} samples of {:g} s, more than a ring of "
-                                "at most {} entries holds (use a longer sample period)",
-                                shaper_span, ts_, kMaxRingEntries));
+    throw InvalidArgument("sample_period", number_text(ts_), "a sample period the shapers span at most 2^20 samples of",
+                          fmt::format("the shapers span {} samples of {:g} s, more than a ring of at most {} entries "
+                                      "holds (use a longer sample period)",
+                                      shaper_span, ts_, kMaxRingEntries));
   const double wanted = std::ceil(config.max_shaper_duration_s / ts_) + 4;
   if (wanted + 2 > static_cast<double>(kMaxRingEntries))
-    detail::invalid(fmt::format("filter: max shaper duration {:g} s is {:.0f} samples of {:g} s; filters allow at "
-                                "most {} (a shorter duration or a longer sample period)",
-                                config.max_shaper_duration_s, wanted, ts_, kMaxRingEntries - 2));
+    throw InvalidArgument("max_shaper_duration_s", number_text(config.max_shaper_duration_s),
+                          fmt::format("at most {} samples", kMaxRingEntries - 2),
+                          fmt::format("{:g} s is {:.0f} samples of {:g} s; filters allow at most {} (a shorter "
+                                      "duration or a longer sample period)",
+                                      config.max_shaper_duration_s, wanted, ts_, kMaxRingEntries - 2));
   capacity_ = std::max<std::size_t>({shaper_span, static_cast<std::size_t>(wanted)});
   std::size_t ring_size = 1;
   while (ring_size < capacity_ + 2) ring_size *= 2;
@@ -207,6 +358,7 @@ OperatorFilter::OperatorFilter(const OperatorFilter& o)
       predict_(o.predict_),
       capacity_(o.capacity_),
       settled_(o.settled_),
+      initial_(o.initial_),
       slots_(o.slots_),
       back_(o.back_),
       front_(o.front_),

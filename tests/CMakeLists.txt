@@ -52,6 +52,9 @@ target_link_libraries(test_design_maps PRIVATE fmt::fmt)
 target_compile_definitions(test_design_maps PRIVATE INSHAPE_ANCHORS_CSV="${PROJECT_SOURCE_DIR}/scripts/design_map_anchors.csv"
                                                    INSHAPE_MULTISTART_CSV="${PROJECT_SOURCE_DIR}/bench/design_grid_multistart.csv")
 inshape_test(test_spec)
+# Issue 26: errors as data, the filter configuration's one schema.
+inshape_test(test_filter_config)
+target_link_libraries(test_filter_config PRIVATE inshape::identify)
 
 if(INSHAPE_BUILD_CLI)
   inshape_test(test_cli)
@@ -63,6 +66,7 @@ if(INSHAPE_BUILD_CLI)
   target_compile_definitions(test_cli_shape PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_shape inshape_cli)
   inshape_test(test_cli_errors)
+  target_link_libraries(test_cli_errors PRIVATE inshape_cli_core)  # the CLI's table of option names
   target_compile_definitions(test_cli_errors PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
   add_dependencies(test_cli_errors inshape_cli)
   inshape_test(test_cli_progress)

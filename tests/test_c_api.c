@@ -170,10 +170,11 @@ static void test_errors_and_vibration(void) {
 
   inshape_filter_config_init(&c);
   c.accel.amplitudes = zv_a, c.accel.times = zv_t, c.accel.count = 2;
+  c.frequency_hz = 1.0;
   c.sample_period = -0.001;
   CHECK(inshape_filter_create(&c, &f) == INSHAPE_ERROR_INVALID_ARGUMENT);
   CHECK(f == NULL);
-  CHECK(strstr(inshape_last_error(), "sample period") != NULL);
+  CHECK(strstr(inshape_last_error(), "sample_period") != NULL);
   c.sample_period = 0.001;
   c.accel.amplitudes = bad_a;
   CHECK(inshape_filter_create(&c, &f) == INSHAPE_ERROR_INVALID_ARGUMENT);
@@ -223,7 +224,72 @@ static void test_vocabulary(void) {
   NEAR(t[2], 2.0, 1e-12); /* EI spans one period */
 }
 
+/* Issue 26: a bad field is reported under its inshape_filter_config member (the C API's one table
+ * of names over the library's InvalidArgument field), the message starting with it; the mode is
+ * required (init leaves frequency_hz NAN). */
+static int starts_with(const char *s, const char *prefix) { return strncmp(s, prefix, strlen(prefix)) == 0; }
+
+static void test_field_names(void) {
+  const double zv_a[2] = {0.5, 0.5}, zv_t[2] = {0.0, 0.5};
+  const double bad_a[2] = {0.5, 0.4};
+  inshape_filter_config c;
+  inshape_filter *f = NULL;
+  int i;
+  struct {
+    const char *member;
+    const char *allowed;
+  } cases[] = {{"frequency_hz", "required"},        {"sample_period", "> 0"},
+               {"jitter_window_s", "[0, 10000]"},    {"dip_return_fraction", "[0, 1]"},
+               {"guard_reserve", "[0, 1]"},          {"max_shaper_duration_s", "[0, 1e+07]"},
+               {"max_command", "(0, 1e+100]"},       {"max_velocity", "> 0"},
+               {"max_acceleration", "> 0"},          {"clamp", "drive limit"},
+               {"accel", "sum"},                     {"decel", "E-stop"},
+               {"policy", "INSHAPE_POLICY_PAPER"}};
+  for (i = 0; i < (int)(sizeof cases / sizeof cases[0]); ++i) {
+    inshape_filter_config_init(&c);
+    c.frequency_hz = 1.0;
+    c.accel.amplitudes = zv_a, c.accel.times = zv_t, c.accel.count = 2;
+    switch (i) {
+      case 0: c.frequency_hz = NAN; break;
+      case 1: c.sample_period = 0.0; break;
+      case 2: c.jitter_window_s = 2e4; break;
+      case 3: c.dip_return_fraction = 1.5; break;
+      case 4: c.guard_reserve = -0.5; break;
+      case 5: c.max_shaper_duration_s = -1.0; break;
+      case 6: c.max_command = 0.0; break;
+      case 7: c.max_velocity = -1.0; break;
+      case 8: c.max_acceleration = NAN; break;
+      case 9: c.clamp = 1; break;
+      case 10: c.accel.amplitudes = bad_a; break;
+      case 11: c.estop = 1, c.decel.amplitudes = zv_a, c.decel.times = zv_t, c.decel.count = 2; break;
+      default: c.policy = (inshape_policy)7; break;
+    }
+    CHECK(inshape_filter_create(&c, &f) == INSHAPE_ERROR_INVALID_ARGUMENT);
+    CHECK(f == NULL);
+    if (!starts_with(inshape_last_error(), cases[i].member) || inshape_last_error()[strlen(cases[i].member)] != ':' ||
+        strstr(inshape_last_error(), cases[i].allowed) == NULL || strstr(inshape_last_error(), "--") != NULL) {
+      fprintf(stderr, "field %s: '%s' does not name it and say '%s'\n", cases[i].member, inshape_last_error(),
+              cases[i].allowed);
+      ++failures;
+    }
+  }
+  /* The new members reach the filter: predict 0 leaves predicted_stop NaN. */
+  inshape_filter_config_init(&c);
+  CHECK(c.guard == 1 && c.predict == 1 && c.guard_reserve == 0.0);
+  c.frequency_hz = 1.0;
+  c.accel.amplitudes = zv_a, c.accel.times = zv_t, c.accel.count = 2;
+  c.predict = 0;
+  CHECK(inshape_filter_create(&c, &f) == INSHAPE_OK);
+  {
+    inshape_output o;
+    inshape_filter_update(f, 1.0, &o);
+    CHECK(o.predicted_stop != o.predicted_stop); /* NaN */
+  }
+  inshape_filter_destroy(f);
+}
+
 int main(void) {
+  test_field_names();
   test_vocabulary();
   test_step_through_zv();
   test_dual_named_block_and_retune();

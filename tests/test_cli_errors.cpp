@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <filesystem>
+#include <set>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -12,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "cli_run.hpp"
+#include "common.hpp"
+#include "inshape/filter_config.hpp"
 
 using inshape_test::CliRun;
 using inshape_test::contains;
@@ -157,7 +160,7 @@ TEST(CliErrors, Analyze) {
 TEST(CliErrors, Shape) {
   const Files f;
   check(f, {
-      {"shape --input CRLF --output OUT --sample-time 0", "--sample-time", "> 0"},
+      {"shape --input CRLF --output OUT --sample-time 0 --frequency 1", "--sample-time", "> 0"},
       {"shape --input CRLF --output OUT --sample-time 0.01 --frequency 1 --estop --decel-shaper zv-zo", "--estop", "excludes"},
       {"shape --input CRLF --output OUT --sample-time abc --frequency 1", "--sample-time", "number"},
       {"shape --input CRLF --output OUT --sample-time 0.01 --frequency 0", "--frequency", "> 0"},
@@ -236,7 +239,7 @@ TEST(CliErrors, Export) {
       {"export --format c --accel-shaper zv --frequency 1 --sample-time 0.01 --output OUTDIR --max-command 0", "--max-command", "(0, 1e+100]"},
       {"export --format c --accel-shaper zv --frequency 1 --sample-time 0.01 --output OUTDIR --cable-length-range 5", "--cable-length-range", "MIN:MAX"},
       {"export --format c --accel-shaper zv --frequency 1 --sample-time 0.01 --output OUTDIR --frequency-range 2:1", "--frequency-range", "MIN <= MAX"},
-      {"export --format c --accel-shaper zv --frequency 1 --sample-time 0.01 --output OUTDIR --clamp", "--clamp", "--max-velocity"},
+      {"export --format c --accel-shaper zv --frequency 1 --sample-time 0.01 --output OUTDIR --clamp", "--clamp: ", "drive limit"},
       {"export --format c --accel-shaper zv --frequency 1 --sample-time 0.01 --output OUTDIR --name '1bad'", "--name", "identifier"},
       {"export --format c --accel-shaper zv --frequency 1 --sample-time 0.01", "--output", "required"},
       {"export --format st --accel-shaper zv --decel-shaper bogus --frequency 1 --sample-time 0.01 --output OUTDIR", "--decel-shaper", "zv"},
@@ -325,8 +328,8 @@ TEST(CliErrors, ShapeVelocityBeyondTheCommandRange) {
 TEST(CliErrors, TapLimitNamesTheShaperOption) {
   const Files f;
   check(f, {
-      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=40", "--accel-shaper: filter: the digitized shaper has 83 taps", "more than the 64"},
-      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --decel-shaper zvdn:n=40", "--decel-shaper: filter: the digitized shaper has 83 taps", "more than the 64"},
+      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=40", "--accel-shaper: the digitized shaper has 83 taps", "more than the 64"},
+      {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --decel-shaper zvdn:n=40", "--decel-shaper: the digitized shaper has 83 taps", "more than the 64"},
       {"shape --input CRLF --output OUT --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=31", "--accel-shaper", "65 taps, more than the 64"},
       {"export --format c --accel-shaper zvdn:n=40 --sample-time 0.01 --cable-length 5 --output OUTDIR", "--accel-shaper", "more than the 64"},
       {"export --format c --accel-shaper zv --decel-shaper zvdn:n=40 --sample-time 0.01 --cable-length 5 --output OUTDIR", "--decel-shaper", "more than the 64"},
@@ -334,4 +337,61 @@ TEST(CliErrors, TapLimitNamesTheShaperOption) {
   const CliRun ok = run_cli("shape --input " + (f.dir / "crlf.csv").string() +
                             " --output - --sample-time 0.01 --cable-length 5 --accel-shaper zvdn:n=30");
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
+// Issue 26: the library reports a bad field under its own name (InvalidArgument::field); the CLI
+// names the option through its one table (cli/common.cpp option_table). Every filter field but two
+// has an option in it, each option exists in both shape and export, and a bad value of each is
+// reported as "--OPTION: ..." (the message starts with it), by the library's check, not a copy.
+TEST(CliErrors, FilterFieldsAreReportedUnderTheirOption) {
+  std::set<std::string> missing;
+  for (const inshape::FilterConfigKey& k : inshape::filter_config_keys())
+    if (inshape::cli::option_for(k.name) == nullptr) missing.insert(std::string(k.name));
+  // predict: shape prints no predicted stop, an export's code always predicts; max_shaper_duration_s:
+  // shape never retunes, an export sizes it from its hoisting range.
+  EXPECT_EQ(missing, (std::set<std::string>{"predict", "max_shaper_duration_s"}));
+  const CliRun shape_help = run_cli("shape --help"), export_help = run_cli("export --help");
+  for (const inshape::FilterConfigKey& k : inshape::filter_config_keys()) {
+    const char* option = inshape::cli::option_for(k.name);
+    if (option == nullptr || std::string(k.name) == "mode") continue;  // mode: --frequency | --period | --cable-length
+    EXPECT_TRUE(contains(shape_help.out, std::string(option) + " ")) << option << " is not a shape option";
+    EXPECT_TRUE(contains(export_help.out, std::string(option) + " ")) << option << " is not an export option";
+  }
+  const Files f;
+  struct Bad {
+    std::string args, option, allowed;
+  };
+  const std::vector<Bad> bad = {
+      {"--sample-time 0", "--sample-time", "> 0"},
+      {"--sample-time 1e-7", "--sample-time", "ring"},
+      {"--sample-time abc", "--sample-time", "number"},
+      {"--jitter-window 2e4", "--jitter-window", "[0, 10000]"},
+      {"--dip-return-fraction 1.5", "--dip-return-fraction", "[0, 1]"},
+      {"--guard-reserve -0.1", "--guard-reserve", "[0, 1]"},
+      {"--max-command 0", "--max-command", "(0, 1e+100]"},
+      {"--max-velocity -1", "--max-velocity", "> 0"},
+      {"--max-acceleration 0", "--max-acceleration", "> 0"},
+      {"--clamp", "--clamp", "drive limit"},
+      {"--policy fast", "--policy", "balanced or paper"},
+      {"--accel-shaper zvdn:n=40", "--accel-shaper", "more than the 64"},
+      {"--decel-shaper zvdn:n=40", "--decel-shaper", "more than the 64"},
+  };
+  for (const Bad& b : bad)
+    for (const std::string& command : {std::string("shape --input CRLF --output OUT"),
+                                       std::string("export --format c --output OUTDIR")}) {
+      const std::string args = f.expand(command + " --cable-length 5 " +
+                                        (contains(b.args, "--accel-shaper") ? "" : "--accel-shaper zv ") +
+                                        (contains(b.args, "--sample-time") ? "" : "--sample-time 0.01 ") + b.args);
+      const CliRun r = run_cli(args + " < /dev/null");
+      EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+      // "inshape: error: --OPTION: ..." (the library's check) or "inshape: --OPTION: ..." (CLI11's).
+      const bool starts = r.err.rfind("inshape: error: " + b.option + ": ", 0) == 0 ||
+                          r.err.rfind("inshape: " + b.option + ": ", 0) == 0;
+      EXPECT_TRUE(starts) << args << "\n  does not start with " << b.option << ": " << r.err;
+      EXPECT_TRUE(contains(r.err, b.allowed)) << args << "\n  does not say '" << b.allowed << "': " << r.err;
+      EXPECT_FALSE(contains(r.err, "sample_period") || contains(r.err, "_shaper") || contains(r.err, "max_command"))
+          << args << " names a library field: " << r.err;
+      std::filesystem::remove_all(f.out());
+      std::filesystem::remove_all(f.outdir());
+    }
 }

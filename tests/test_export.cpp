@@ -189,7 +189,8 @@ TEST(Export, TheCIsTheRealTimeStepsOwnText) {
 TEST(Export, DescribeCarriesDriveLimitsAndTheHoistingCapacity) {
   FilterConfig c;
   c.sample_period = 0.01;
-  c.accel_shaper = shaper_from_name("zv", c.mode);
+  c.mode = Mode(1.0);  // required (issue 26): a filter is never silently 1 Hz
+  c.accel_shaper = shaper_from_name("zv", *c.mode);
   c.limits.max_velocity = 1.0;
   c.limits.clamp = true;
   const FilterDescription d = describe_filter(c, "x");

@@ -63,16 +63,24 @@ export interface Metrics {
   trajectory?: Trajectory;
 }
 
-export interface ExportOptions {
-  accel_spec: string; decel_spec?: string | "estop"; estop?: boolean; mode: ModeInput;
-  sample_time_s: number; name?: string; policy?: "balanced" | "paper";
-}
-
-export interface FilterOptions {
+/** The library's filter configuration (filter_config.hpp), every field; unset fields take the
+ * library's defaults. A bad field throws an Error naming this key ("max_command: must be ..."). */
+export interface FilterFields {
   accel_spec: string;
   /** unset: single mode (the acceleration shaper shapes every change); "estop": unshaped deceleration */
   decel_spec?: string; estop?: boolean;
-  mode: ModeInput; sample_time_s: number; policy?: "balanced" | "paper"; max_command?: number;
+  mode: ModeInput; sample_time_s: number; policy?: "balanced" | "paper";
+  jitter_window_s?: number; dip_return_fraction?: number; guard?: boolean; guard_reserve?: number;
+  predict?: boolean; max_command?: number;
+  /** drive limits (unset: none); clamp needs at least one */
+  max_velocity?: number; max_acceleration?: number; clamp?: boolean;
+}
+
+export interface ExportOptions extends FilterFields {
+  name?: string;
+}
+
+export interface FilterOptions extends FilterFields {
   /** room for retune(): default 3x the first shapers' total duration (a cable up to 9x longer) */
   max_shaper_duration_s?: number;
 }

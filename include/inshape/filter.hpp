@@ -9,7 +9,8 @@
 //
 // Real time: memory is allocated in the constructor only; update() is noexcept, allocates nothing,
 // costs O(taps) and reports problems in its Status. Off the real-time path (constructor,
-// prepare()), bad configuration throws std::invalid_argument.
+// prepare()), bad configuration throws InvalidArgument (error.hpp) naming the FilterConfig field
+// (filter_config.hpp validate_filter_config, then each shaper digitized once).
 //
 // Threading: one control thread calls update(), predicted_stop() and reset(). retune() may be called
 // from one other thread (a planner that redesigns when the cable hoists) at the same time: it hands
@@ -58,8 +59,8 @@ struct CopyableAtomic : std::atomic<T> {
 
 class INSHAPE_API OperatorFilter {
  public:
-  // Throws std::invalid_argument on a bad config, also when the rings would exceed
-  // kMaxRingEntries (a sample period far below the shapers' duration).
+  // Throws InvalidArgument on a bad config (its field: the FilterConfig member), also when the rings
+  // would exceed kMaxRingEntries (field sample_period: a sample period far below the shapers' duration).
   explicit OperatorFilter(const FilterConfig& config);
   // A copy is a snapshot (from the control thread while no retune() runs): its own rings.
   OperatorFilter(const OperatorFilter& other);
@@ -81,7 +82,8 @@ class INSHAPE_API OperatorFilter {
   struct Prepared {
     DigitalShaper accel, decel;
   };
-  // Off the real-time path: digitize shapers for retune(). Throws std::invalid_argument, also when
+  // Off the real-time path: digitize shapers for retune(). Throws InvalidArgument (field accel_shaper
+  // or decel_shaper), also when
   // decel does not fit the filter: a dual-mode (ZO) filter needs one (without it every later stop
   // would be unshaped), a single-mode or E-stop filter takes none (as the C API's retune).
   Prepared prepare(const Shaper& accel, const std::optional<Shaper>& decel, const Mode& mode) const;
@@ -106,6 +108,9 @@ class INSHAPE_API OperatorFilter {
   bool dual() const { return dual_; }
   bool estop() const { return estop_; }
   ChangePolicy policy() const { return policy_; }
+  // The shapers the constructor digitized (each once), as retune() would take them: what an export
+  // writes out, without digitizing again.
+  const Prepared& initial_shapers() const { return initial_; }
 
  private:
   // The step itself (state layout, update, split, guard, predicted stop, retune) is written once in
@@ -122,6 +127,7 @@ class INSHAPE_API OperatorFilter {
   bool predict_;
   std::size_t capacity_;
   bool settled_ = false;
+  Prepared initial_;
   // SPSC triple buffer for retune(): the producer writes slots_[back], then swaps it with the
   // shared middle index (kFresh set); the consumer swaps a fresh middle with its own front.
   static constexpr unsigned kFresh = 4;

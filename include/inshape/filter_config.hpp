@@ -1,9 +1,17 @@
-// inshape/filter_config.hpp - what an OperatorFilter is built from (off the real-time path).
+// inshape/filter_config.hpp - what an OperatorFilter is built from (off the real-time path), and
+// its schema: every field with its library name, kind, range and default (filter_config_keys()),
+// checked in one place (validate_filter_config, which OperatorFilter's constructor runs). Every front
+// end (CLI, Python, C API, web) builds a FilterConfig and names the fields through its own one
+// table; a bad field throws InvalidArgument (error.hpp) carrying the library name of the field.
 #pragma once
 
 #include <limits>
 #include <optional>
+#include <span>
+#include <string>
+#include <string_view>
 
+#include "inshape/export.hpp"
 #include "inshape/mode.hpp"
 #include "inshape/shaper.hpp"
 
@@ -40,7 +48,9 @@ enum class ChangePolicy {
 
 struct FilterConfig {
   double sample_period = 0.001;  // Ts [s]
-  Mode mode{1.0};                // the design mode, for digitizing
+  // The design mode, for digitizing (DigitizeMethod::kSplitKeepMode keeps the shapers' zero vibration
+  // at this mode). Required: no default, so a filter is never silently tuned to a made-up 1 Hz.
+  std::optional<Mode> mode;
   Shaper accel_shaper = Shaper({{1.0, 0.0}});
   // Dual mode when set: this shaper for the decelerating changes. Unset: single mode, the
   // acceleration shaper shapes every change.
@@ -75,5 +85,46 @@ struct FilterConfig {
   double max_command = 1e12;
   DriveLimits limits;
 };
+
+// ---- the schema ------------------------------------------------------------------------------------
+
+enum class FilterFieldKind { kNumber, kFlag, kMode, kShaper, kPolicy };
+
+// One field of FilterConfig. `name` is the library's name (the member; DriveLimits' members by their
+// own names: max_velocity, max_acceleration, clamp), the name InvalidArgument::field carries.
+// Numbers lie in [min, max] (an end strict when *_open; an infinite end is unbounded, and
+// allowed itself only for the drive limits, where infinity means "no limit").
+struct FilterConfigKey {
+  std::string_view name;
+  FilterFieldKind kind;
+  std::string_view summary;
+  double min = 0, max = 0;
+  bool min_open = false, max_open = false;
+  double default_value = std::numeric_limits<double>::quiet_NaN();  // numbers and flags (0 / 1)
+  bool required = false;                                            // no default (mode, accel_shaper)
+};
+
+// Every field, in the order of FilterConfig.
+INSHAPE_API std::span<const FilterConfigKey> filter_config_keys();
+// The row of `name`; throws InvalidArgument (field "filter_config_key") for an unknown name.
+INSHAPE_API const FilterConfigKey& filter_config_key(std::string_view name);
+// "a finite number > 0", "a number in [0, 1]", "true or false", ...: what the field allows.
+INSHAPE_API std::string allowed_values(const FilterConfigKey& key);
+// A number or flag field by name (flags as 0 / 1): what front ends that take fields by name use,
+// so that a new field is one row in the table. Throws InvalidArgument for a field of another kind.
+INSHAPE_API double filter_field(const FilterConfig& config, std::string_view name);
+INSHAPE_API void set_filter_field(FilterConfig& config, std::string_view name, double value);
+
+// The policy by name ("balanced", "paper") and back: the one parser of the name. Throws
+// InvalidArgument (field "policy").
+INSHAPE_API ChangePolicy change_policy_from_name(std::string_view name);
+INSHAPE_API std::string_view change_policy_name(ChangePolicy policy);
+
+// Every check of the configuration that needs no digitizing: each field's range, a mode given, the
+// combinations (estop with a decel shaper, clamp without a limit). Throws InvalidArgument naming the
+// field. OperatorFilter's constructor runs it, then digitizes each shaper once (a shaper that does
+// not digitize, or a ring too large for the sample period, is also an InvalidArgument naming
+// accel_shaper, decel_shaper or sample_period).
+INSHAPE_API void validate_filter_config(const FilterConfig& config);
 
 }  // namespace inshape

@@ -117,7 +117,7 @@ std::size_t hoist_grid_index(const std::vector<double>& grid, double value);
 
 // The configuration the C++ OperatorFilter needs to behave as the hoisting export: config with
 // max_shaper_duration_s set to the longest shaper at the range's lowest frequency (throws unless
-// config.mode.frequency_hz() lies in the range).
+// config.mode lies in the range).
 FilterConfig hoisting_config(const FilterConfig& config, const HoistRange& range);
 // What the exported NAME_set_frequency(f) hands the filter: config's shapers retuned from its mode's
 // frequency to f and digitized (OperatorFilter::prepare). Throws as prepare() does.

@@ -80,9 +80,15 @@ typedef struct inshape_filter_config {
   double max_velocity;         /* drive limits (INFINITY: none) */
   double max_acceleration;
   int clamp;                   /* nonzero: clamp the output to the limits */
+  int guard;                   /* kBalanced dual: the maneuver invariant (nonzero, the default) */
+  double guard_reserve;        /* the guard's reserve on a slow-down, 0..1 */
+  int predict;                 /* nonzero (the default): update fills predicted_stop */
 } inshape_filter_config;
 
-/* The C++ defaults (filter_config.hpp): Ts 1 ms, 1 Hz, balanced policy, no limits, no shapers. */
+/* The C++ defaults (filter_config.hpp): Ts 1 ms, balanced policy, no limits, no shapers, and no mode:
+ * frequency_hz is NAN, which inshape_filter_create refuses (a filter is never silently tuned to a
+ * made-up frequency). A bad field's message names the member of this struct ("max_command: must be
+ * ..."), the library's schema checking every field. */
 void inshape_filter_config_init(inshape_filter_config *config);
 
 typedef struct inshape_filter inshape_filter;

@@ -20,6 +20,7 @@
 #include <pybind11/stl.h>
 
 #include "arrays.hpp"
+#include "field_names.hpp"
 #include "inshape/analysis.hpp"
 #include "inshape/command.hpp"
 #include "inshape/crane.hpp"
@@ -482,16 +483,21 @@ void bind_filter(py::module_& m) {
                              "`accel`, decelerations through `decel` (seed IV-A), with limits and retuning.")
       .def(py::init([](double ts, const Mode& mode, const Shaper& accel, std::optional<Shaper> decel, bool estop,
                        double max_duration, double vmax, double amax, bool clamp, const std::string& policy,
-                       double jitter_window, double dip_return_fraction) {
+                       double jitter_window, double dip_return_fraction, double max_command, bool guard,
+                       double guard_reserve, bool predict) {
+             // Every field of the library's schema (filter_config.hpp); the library checks them all and
+             // a bad one is a ValueError naming its keyword (field_names.hpp).
              FilterConfig c;
              c.sample_period = ts, c.mode = mode, c.accel_shaper = accel, c.decel_shaper = decel, c.estop = estop;
              c.max_shaper_duration_s = max_duration;
              c.limits = {vmax, amax, clamp};
-             if (policy == "balanced") c.policy = ChangePolicy::kBalanced;
-             else if (policy == "paper") c.policy = ChangePolicy::kPaper;
-             else throw std::invalid_argument("policy must be 'balanced' or 'paper', got '" + policy + "'");
+             c.policy = change_policy_from_name(policy);
              c.jitter_window_s = jitter_window;
              c.dip_return_fraction = dip_return_fraction;
+             c.max_command = max_command;
+             c.guard = guard;
+             c.guard_reserve = guard_reserve;
+             c.predict = predict;
              return std::make_unique<PyOperatorFilter>(c);
            }), py::arg("sample_period"), py::arg("mode"), py::arg("accel"), py::arg("decel") = std::nullopt,
            py::arg("estop") = false, py::arg("max_shaper_duration") = 0.0,
@@ -499,14 +505,19 @@ void bind_filter(py::module_& m) {
            py::arg("max_acceleration") = std::numeric_limits<double>::infinity(), py::arg("clamp") = false,
            py::arg("policy") = "balanced", py::arg("jitter_window") = FilterConfig{}.jitter_window_s,
            py::arg("dip_return_fraction") = FilterConfig{}.dip_return_fraction,
+           py::arg("max_command") = FilterConfig{}.max_command, py::arg("guard") = FilterConfig{}.guard,
+           py::arg("guard_reserve") = FilterConfig{}.guard_reserve, py::arg("predict") = FilterConfig{}.predict,
            "OperatorFilter(sample_period [s], mode, accel, decel=None, ...). decel None: accel for both; "
-           "max_shaper_duration 0: the shapers' own; policy 'balanced' (default) or 'paper' (the seed's rule).")
+           "max_shaper_duration 0: the shapers' own; policy 'balanced' (default) or 'paper' (the seed's rule); "
+           "max_command: |command| above it is rejected; guard, guard_reserve: the balanced policy's maneuver "
+           "invariant; predict False: update() leaves predicted_stop NaN. A bad value raises ValueError naming "
+           "the keyword.")
       .def("predicted_stop", [](PyOperatorFilter& f) {
         const auto lock = lock_releasing_gil(f.control);
         return f.filter.predicted_stop();
       }, "Where the output comes to rest if the command is 0 from the next sample (counts a pending retune).")
       .def_property_readonly("policy", [](const PyOperatorFilter& f) {  // fixed at construction: no lock
-        return std::string(f.filter.policy() == ChangePolicy::kBalanced ? "balanced" : "paper");
+        return std::string(change_policy_name(f.filter.policy()));
       }, "'balanced' or 'paper'.")
       .def("update", [](PyOperatorFilter& f, double u) {
         FilterOutput o;
@@ -671,6 +682,7 @@ void bind_crane(py::module_& m) {
 PYBIND11_MODULE(_inshape, m) {
   m.doc() = "inshape native module: input shapers with Zero Overtravel (Vaughan & Singhose)";
   py::register_exception<DesignError>(m, "DesignError", PyExc_RuntimeError);
+  inshape::python::register_field_names();
   bind_mode_and_shaper(m);
   bind_analysis(m);
   bind_registry(m);

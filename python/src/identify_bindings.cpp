@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "arrays.hpp"
+#include "field_names.hpp"
 #include "inshape/error.hpp"
 #include "inshape/identify.hpp"
 #include "inshape/recommend.hpp"
@@ -75,6 +76,7 @@ Identification from_dict(const py::dict& d) {
 }  // namespace
 
 PYBIND11_MODULE(_identify, m) {
+  inshape::python::register_field_names();
   m.doc() = "inshape identification (free decay, Welch spectrum) and shaper recommendation";
   m.def(
       "identify",

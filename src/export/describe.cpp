@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "export/printers.hpp"
+#include "inshape/error.hpp"
 #include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
 
@@ -35,10 +36,11 @@ void check_name(std::string_view name) {
   // ST identifiers may not contain "__" or end with "_" (IEC 61131-3 6.1.2).
   ok = ok && name.find("__") == std::string_view::npos && name.back() != '_';
   if (!ok)
-    throw std::invalid_argument(fmt::format("--name: '{}' is not usable as a C and Structured Text identifier "
-                                            "(1 to 40 letters, digits and single '_', starting with a letter, "
-                                            "not ending with '_')",
-                                            name));
+    throw InvalidArgument("name", std::string(name), "a C and Structured Text identifier",
+                          fmt::format("'{}' is not usable as a C and Structured Text identifier "
+                                      "(1 to 40 letters, digits and single '_', starting with a letter, "
+                                      "not ending with '_')",
+                                      name));
 }
 
 // ST is case-insensitive and the block's name shares the namespace of its keywords and of the
@@ -77,19 +79,21 @@ void check_not_reserved(const FilterDescription& d) {
   std::string upper_name;
   for (char c : d.name) upper_name += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   if (used.count(upper_name))
-    throw std::invalid_argument(fmt::format("--name: '{}' is a Structured Text keyword or a name the generated block "
-                                            "uses (ST ignores case); choose another, e.g. '{}_Filter'",
-                                            d.name, d.name));
+    throw InvalidArgument("name", d.name, "a name the generated block does not use",
+                          fmt::format("'{}' is a Structured Text keyword or a name the generated block "
+                                      "uses (ST ignores case); choose another, e.g. '{}_Filter'",
+                                      d.name, d.name));
 }
 
-TestBench make_bench(const FilterConfig& config, const FilterDescription& d) {
+// `filter`: the described filter, fresh; the bench runs a copy of it (its shapers digitized once).
+TestBench make_bench(const OperatorFilter& filter, const FilterDescription& d) {
   const auto c = static_cast<std::int64_t>(d.capacity);
   const std::int64_t step = std::max<std::int64_t>(1, c / 8);
   TestBench b;
   b.segments = {{0.0, 5, false},   {0.25, step, false}, {0.5, step, false},   {0.75, step, false},
                 {1.0, 2 * c, true}, {0.0, c + 10, false}, {-0.6, c, true},     {0.6, c, false},
                 {0.0, c / 2 + 1, false}, {0.3, std::max<std::int64_t>(2, c / 10), false}, {0.0, c + 10, false}};
-  OperatorFilter f(config);
+  OperatorFilter f = filter;
   for (const auto& s : b.segments) b.samples += s.samples;
   if (d.hoisting) {
     // Hoisting segment: retune while accelerating, while holding with jitter, while reversing and
@@ -135,7 +139,8 @@ FilterDescription describe_filter(const FilterConfig& config, std::string_view n
                                   std::string_view decel_label) {
   check_name(name);
   if (config.max_shaper_duration_s != 0.0)
-    throw std::invalid_argument("export: a retune capacity is set by the hoisting range (describe_hoisting_filter)");
+    throw InvalidArgument("max_shaper_duration_s", fmt::format("{}", config.max_shaper_duration_s), "0 in an export",
+                          "an export's retune capacity is set by the hoisting range (describe_hoisting_filter)");
   return describe(config, nullptr, name, accel_label, decel_label);
 }
 
@@ -143,7 +148,8 @@ FilterDescription describe_hoisting_filter(const FilterConfig& config, const Hoi
                                            std::string_view accel_label, std::string_view decel_label) {
   check_name(name);
   if (config.max_shaper_duration_s != 0.0)
-    throw std::invalid_argument("export: the retune capacity is set by the hoisting range; leave max_shaper_duration_s 0");
+    throw InvalidArgument("max_shaper_duration_s", fmt::format("{}", config.max_shaper_duration_s), "0 in an export",
+                          "the retune capacity is set by the hoisting range; leave it 0");
   return describe(config, &range, name, accel_label, decel_label);
 }
 
@@ -178,14 +184,18 @@ double HoistRange::frequency_min() const { return frequency_of(by_cable_length ?
 double HoistRange::frequency_max() const { return frequency_of(by_cable_length ? min : max); }
 
 FilterConfig hoisting_config(const FilterConfig& config, const HoistRange& range) {
-  const char* opt = range.by_cable_length ? "--cable-length-range" : "--frequency-range";
+  const char* field = range.by_cable_length ? "cable_length_range" : "frequency_range";
+  const std::string given = fmt::format("{}:{}", range.min, range.max);
   if (!(range.min > 0) || !(range.max >= range.min) || !std::isfinite(range.max))
-    throw std::invalid_argument(fmt::format("{}: needs 0 < MIN <= MAX (finite), got {}:{}", opt, range.min, range.max));
-  const double f0 = config.mode.frequency_hz();
+    throw InvalidArgument(field, given, "0 < MIN <= MAX (finite)",
+                          fmt::format("needs 0 < MIN <= MAX (finite), got {}", given));
+  if (!config.mode) validate_filter_config(config);  // names the missing mode
+  const double f0 = config.mode->frequency_hz();
   const double lo = range.frequency_min(), hi = range.frequency_max();
   if (!(f0 >= lo * (1 - 1e-12) && f0 <= hi * (1 + 1e-12)))
-    throw std::invalid_argument(fmt::format("{}: the export's mode ({:.6g} Hz) must lie in the range ({:.6g} to {:.6g} Hz)",
-                                            opt, f0, lo, hi));
+    throw InvalidArgument(field, given, "a range holding the export's mode",
+                          fmt::format("the export's mode ({:.6g} Hz) must lie in the range ({:.6g} to {:.6g} Hz)", f0,
+                                      lo, hi));
   FilterConfig c = config;
   double longest = config.accel_shaper.duration();
   if (config.decel_shaper) longest = std::max(longest, config.decel_shaper->duration());
@@ -194,10 +204,11 @@ FilterConfig hoisting_config(const FilterConfig& config, const HoistRange& range
 }
 
 OperatorFilter::Prepared hoisting_prepare(const OperatorFilter& filter, const FilterConfig& config, double frequency_hz) {
-  const double f0 = config.mode.frequency_hz();
+  if (!config.mode) validate_filter_config(config);  // names the missing mode
+  const double f0 = config.mode->frequency_hz();
   std::optional<Shaper> decel;
   if (config.decel_shaper) decel = config.decel_shaper->retuned(f0, frequency_hz);
-  return filter.prepare(config.accel_shaper.retuned(f0, frequency_hz), decel, config.mode.with_frequency(frequency_hz));
+  return filter.prepare(config.accel_shaper.retuned(f0, frequency_hz), decel, config.mode->with_frequency(frequency_hz));
 }
 
 namespace {
@@ -205,15 +216,15 @@ namespace {
 FilterDescription describe(const FilterConfig& given, const HoistRange* range, std::string_view name,
                            std::string_view accel_label, std::string_view decel_label) {
   const FilterConfig config = range ? hoisting_config(given, *range) : given;
-  // Validates exactly as the library does; the ring bound (OperatorFilter::kMaxRingEntries) is the
-  // export's too (the CLI names its option, cli/common.hpp naming_sample_time).
+  // Validates exactly as the library does, digitizing each shaper once; the ring bound
+  // (OperatorFilter::kMaxRingEntries) is the export's too (an InvalidArgument naming sample_period).
   const OperatorFilter filter(config);
-  const OperatorFilter::Prepared p = filter.prepare(config.accel_shaper, config.decel_shaper, config.mode);
+  const OperatorFilter::Prepared& p = filter.initial_shapers();
   FilterDescription d;
   d.name = std::string(name);
   d.sample_period = config.sample_period;
-  d.frequency_hz = config.mode.frequency_hz();
-  d.damping = config.mode.damping();
+  d.frequency_hz = config.mode->frequency_hz();
+  d.damping = config.mode->damping();
   d.dual = filter.dual();
   d.estop = config.estop;
   d.policy = config.policy;
@@ -227,9 +238,10 @@ FilterDescription describe(const FilterConfig& given, const HoistRange* range, s
   // Each pipeline keeps two rings of doubles; beyond 2^20 entries (32 MiB for a dual filter) no
   // controller has the memory, and the ST index conversion would no longer be portable.
   if (d.ring_size > OperatorFilter::kMaxRingEntries)
-    throw std::invalid_argument(fmt::format("--sample-time: the shapers span {} samples of {:g} s, a ring of {} entries; "
-                                            "exported filters allow at most 1048576 (use a longer sample time)",
-                                            d.capacity, d.sample_period, d.ring_size));
+    throw InvalidArgument("sample_period", fmt::format("{}", d.sample_period), "a ring of at most 1048576 entries",
+                          fmt::format("the shapers span {} samples of {:g} s, a ring of {} entries; exported filters "
+                                      "allow at most 1048576 (use a longer sample period)",
+                                      d.capacity, d.sample_period, d.ring_size));
   d.dip_return_fraction = config.dip_return_fraction;
   d.max_command = config.max_command;
   d.accel = taps_of(p.accel);
@@ -254,9 +266,9 @@ FilterDescription describe(const FilterConfig& given, const HoistRange* range, s
         if (std::max(q.accel.max_delay(), q.decel.max_delay()) > d.capacity)
           throw std::invalid_argument("the shapers exceed the capacity");
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(fmt::format("{}: at {:.6g} Hz the shapers cannot be digitized: {}",
-                                                range->by_cable_length ? "--cable-length-range" : "--frequency-range", f,
-                                                e.what()));
+        throw InvalidArgument(range->by_cable_length ? "cable_length_range" : "frequency_range",
+                              fmt::format("{}:{}", range->min, range->max), "a range every mode of which digitizes",
+                              fmt::format("at {:.6g} Hz the shapers cannot be digitized: {}", f, e.what()));
       }
     }
   }
@@ -267,7 +279,7 @@ FilterDescription describe(const FilterConfig& given, const HoistRange* range, s
     d.hoist_grid = hoist_grid(d.hoist);
     for (double v : d.hoist_grid) d.hoist_tables.push_back(hoisting_prepare(filter, config, d.hoist.frequency_of(v)));
   }
-  d.bench = make_bench(config, d);
+  d.bench = make_bench(filter, d);
   check_not_reserved(d);
   return d;
 }
@@ -278,13 +290,14 @@ ExportFormat export_format_from_name(std::string_view name) {
   if (name == "c") return ExportFormat::kC;
   if (name == "st") return ExportFormat::kStructuredText;
   if (name == "json") return ExportFormat::kJson;
-  throw std::invalid_argument(fmt::format("--format: '{}' is not one of c, st, json", name));
+  throw InvalidArgument("format", std::string(name), "c, st or json", fmt::format("'{}' is not one of c, st, json", name));
 }
 
 StTestBench st_test_bench_from_name(std::string_view name) {
   if (name == "portable") return StTestBench::kPortable;
   if (name == "tcunit") return StTestBench::kTcUnit;
-  throw std::invalid_argument(fmt::format("--st-test: '{}' is not one of portable, tcunit", name));
+  throw InvalidArgument("st_test", std::string(name), "portable or tcunit",
+                        fmt::format("'{}' is not one of portable, tcunit", name));
 }
 
 std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format, StTestBench st_bench) {

@@ -1,4 +1,5 @@
 // Free-decay identification: matrix pencil start, Levenberg-Marquardt refinement, covariance CIs.
+#include "inshape/error.hpp"
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -261,8 +262,8 @@ RecordFit fit_from(const std::vector<double>& t_all, const std::vector<double>& 
   if (r2 < 0.5 && rho > 0.5)
     throw std::runtime_error(fmt::format(
         "{}: the fit explains only {:.0f} % of the signal's variance and its residuals are correlated (lag-1 r = {:.2f}): "
-        "an unmodelled motion, not noise, so no honest interval can be given; narrow --band to the mode, raise --modes, "
-        "or use --method spectrum", where, 100 * r2, rho));
+        "an unmodelled motion, not noise, so no honest interval can be given; narrow the band to the mode, raise the mode "
+        "count, or use the spectrum method", where, 100 * r2, rho));
   if (r2 < 0.5) warnings.push_back(fmt::format("{}: the fit explains only {:.0f} % of the signal's variance", where, 100 * r2));
   double widen = 1.0;
   if (r2 < 0.9 && rho > 0.2) {
@@ -361,9 +362,10 @@ RecordFit fit_record(const std::vector<double>& t_all, const std::vector<double>
 }  // namespace
 
 Identification identify_free_decay(const std::vector<Trace>& traces, const FreeDecayOptions& o) {
-  if (o.modes < 1 || o.modes > 8) throw std::invalid_argument(fmt::format("--modes: {} is not in 1..8", o.modes));
+  if (o.modes < 1 || o.modes > 8) throw InvalidArgument("modes", fmt::format("{}", o.modes), "1..8", fmt::format("{} is not in 1..8", o.modes));
   if (o.band_lo_hz < 0 || o.band_hi_hz < 0 || (o.band_hi_hz > 0 && o.band_hi_hz <= o.band_lo_hz))
-    throw std::invalid_argument(fmt::format("--band: [{}, {}] Hz must have 0 <= LO < HI", o.band_lo_hz, o.band_hi_hz));
+    throw InvalidArgument("band", fmt::format("[{}, {}]", o.band_lo_hz, o.band_hi_hz), "0 <= LO < HI [Hz]",
+                          fmt::format("[{}, {}] Hz must have 0 <= LO < HI", o.band_lo_hz, o.band_hi_hz));
   if (traces.empty()) throw std::invalid_argument("identify: no input records");
   Identification out;
   for (const Trace& tr : traces) out.rows += tr.time.size();

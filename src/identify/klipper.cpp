@@ -1,5 +1,6 @@
 // Klipper's processed files, Klipper's PSD of raw records, and shapers scored over a PSD as Klipper's
 // shaper_calibrate.py does (its definitions reimplemented; see recommend.hpp).
+#include "inshape/error.hpp"
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -471,18 +472,19 @@ PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions&
                                             "at >= 400 Hz, as Klipper's accelerometers are)", psd.psd.size()));
   if (!(*std::max_element(psd.psd.begin(), psd.psd.end()) > 0))
     throw std::invalid_argument("recommend: the PSD is zero above 5 Hz: nothing to shape");
-  if (o.shapers.empty()) throw std::invalid_argument("--candidates: the list is empty");
+  if (o.shapers.empty()) throw InvalidArgument("shapers", "", "a non-empty list of Klipper shapers", "the list is empty");
   if (!(o.frequency_step_hz > 0)) throw std::invalid_argument(fmt::format("frequency step {} must be > 0", o.frequency_step_hz));
   for (double z : o.design_dampings)
-    if (!(z > 0 && z < 1)) throw std::invalid_argument(fmt::format("--damping-ratio: {} is not in (0, 1)", z));
+    if (!(z > 0 && z < 1)) throw InvalidArgument("design_dampings", fmt::format("{}", z), "numbers in (0, 1)", fmt::format("{} is not in (0, 1)", z));
   for (double z : o.test_dampings)
     if (!(z >= 0 && z < 1)) throw std::invalid_argument(fmt::format("test damping {} is not in [0, 1)", z));
-  if (!(o.max_smoothing >= 0)) throw std::invalid_argument(fmt::format("--max-smoothing: {} must be >= 0", o.max_smoothing));
+  if (!(o.max_smoothing >= 0)) throw InvalidArgument("max_smoothing", fmt::format("{}", o.max_smoothing), "a number >= 0",
+                          fmt::format("{} must be >= 0", o.max_smoothing));
   std::vector<std::string> names;
   for (const std::string& s : o.shapers) {
     const std::string k = klipper_shaper_name(s);
     if (k.empty())
-      throw std::invalid_argument(fmt::format("--candidates: '{}' is not a shaper Klipper runs; for a printer: zv, mzv, zvd, ei, "
+      throw InvalidArgument("shapers", s, "zv, mzv, zvd, ei, 2hump_ei, 3hump_ei", fmt::format("'{}' is not a shaper Klipper runs; for a printer: zv, mzv, zvd, ei, "
                                               "2hump_ei (ei2), 3hump_ei (ei3)", s));
     if (std::find(names.begin(), names.end(), k) == names.end()) names.push_back(k);
   }

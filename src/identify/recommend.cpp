@@ -84,10 +84,10 @@ Recommendation recommend(const RecommendOptions& o) {
   if (!(o.damping_lo >= 0) || !(o.damping_lo <= o.damping) || !(o.damping <= o.damping_hi) || !(o.damping_hi < 1))
     throw std::invalid_argument(fmt::format("recommend: the damping range [{}, {}] must satisfy 0 <= lo <= damping {} <= hi < 1",
                                             o.damping_lo, o.damping_hi, o.damping));
-  if (!(o.vtol > 0 && o.vtol < 1)) throw std::invalid_argument(fmt::format("--vtol: {} is not in (0, 1)", o.vtol));
+  if (!(o.vtol > 0 && o.vtol < 1)) throw InvalidArgument("vtol", fmt::format("{}", o.vtol), "a number in (0, 1)");
   if (!std::isnan(o.max_overtravel) && !(o.max_overtravel >= 0))
-    throw std::invalid_argument(fmt::format("--max-overtravel: {} must be >= 0", o.max_overtravel));
-  if (o.candidates.empty()) throw std::invalid_argument("--candidates: the list is empty");
+    throw InvalidArgument("max_overtravel", fmt::format("{}", o.max_overtravel), "a number >= 0 (NaN: no limit)");
+  if (o.candidates.empty()) throw InvalidArgument("candidates", "", "a non-empty list of shaper specs", "the list is empty");
   Recommendation rec;
   rec.options = o;
   const double centre = (o.band_lo_hz + o.band_hi_hz) / 2;
@@ -119,7 +119,7 @@ Recommendation recommend(const RecommendOptions& o) {
       r.shaper = std::move(s);
     } catch (const std::invalid_argument& e) {
       // A spec that names no shaper or a bad parameter is the user's input, not an unmet design.
-      throw std::invalid_argument(fmt::format("--candidates: '{}': {}", cand, e.what()));
+      throw InvalidArgument("candidates", cand, "shaper specs", fmt::format("'{}': {}", cand, e.what()));
     } catch (const DesignError& e) {
       r.error = e.what();
     }
@@ -154,7 +154,8 @@ RecommendOptions recommend_options_from(const Identification& id, double uncerta
   std::vector<IdentifiedMode> modes = id.modes;
   std::sort(modes.begin(), modes.end(), [](const IdentifiedMode& a, const IdentifiedMode& b) { return a.frequency_hz < b.frequency_hz; });
   if (index != kStrongestMode && index >= modes.size())
-    throw std::invalid_argument(fmt::format("--mode: {} is not in 1..{}", index + 1, modes.size()));
+    throw InvalidArgument("mode_index", fmt::format("{}", index + 1), fmt::format("1..{}", modes.size()),
+                          fmt::format("{} is not in 1..{}", index + 1, modes.size()));
   if (index == kStrongestMode) {
     // The strongest mode (largest amplitude over every axis), not the lowest: a Z peak 600x weaker
     // than the X peak is not the resonance to shape (issue 24).

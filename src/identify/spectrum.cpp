@@ -1,4 +1,5 @@
 // Forced-response identification: Welch PSD, peaks, half-power damping corrected for the window.
+#include "inshape/error.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -197,9 +198,10 @@ HalfPowerResult half_power_corrected(double peak_hz, double width_hz, double rat
 }
 
 Identification identify_spectrum(const std::vector<Trace>& traces, const SpectrumOptions& o) {
-  if (o.modes < 1 || o.modes > 8) throw std::invalid_argument(fmt::format("--modes: {} is not in 1..8", o.modes));
+  if (o.modes < 1 || o.modes > 8) throw InvalidArgument("modes", fmt::format("{}", o.modes), "1..8", fmt::format("{} is not in 1..8", o.modes));
   if (o.band_lo_hz < 0 || o.band_hi_hz < 0 || (o.band_hi_hz > 0 && o.band_hi_hz <= o.band_lo_hz))
-    throw std::invalid_argument(fmt::format("--band: [{}, {}] Hz must have 0 <= LO < HI", o.band_lo_hz, o.band_hi_hz));
+    throw InvalidArgument("band", fmt::format("[{}, {}]", o.band_lo_hz, o.band_hi_hz), "0 <= LO < HI [Hz]",
+                          fmt::format("[{}, {}] Hz must have 0 <= LO < HI", o.band_lo_hz, o.band_hi_hz));
   if (traces.empty()) throw std::invalid_argument("identify: no input records");
   Identification out;
   for (const Trace& tr : traces) out.rows += tr.time.size();
@@ -211,7 +213,8 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
   const bool klipper = traces.front().klipper;
   const double exponent = std::isnan(o.input_exponent) ? (klipper ? 2.0 : 0.0) : o.input_exponent;
   if (!std::isfinite(exponent) || std::abs(exponent) > 4)
-    throw std::invalid_argument(fmt::format("--input-exponent: {} is not in [-4, 4]", exponent));
+    throw InvalidArgument("input_exponent", fmt::format("{}", exponent), "[-4, 4]",
+                          fmt::format("{} is not in [-4, 4]", exponent));
   const bool given_band = o.band_lo_hz > 0 || o.band_hi_hz > 0;
   // Each record's columns, on the common rate.
   std::vector<std::pair<const Trace*, std::vector<std::vector<double>>>> records;
@@ -232,8 +235,8 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
     records.emplace_back(&tr, std::move(columns));
   }
   if (o.segment != 0 && (o.segment < 16 || o.segment > shortest))
-    throw std::invalid_argument(
-        fmt::format("--segment: {} samples must be in [16, {}] (the shortest record)", o.segment, shortest));
+    throw InvalidArgument("segment", fmt::format("{}", o.segment), fmt::format("[16, {}]", shortest),
+                          fmt::format("{} samples must be in [16, {}] (the shortest record)", o.segment, shortest));
   const double nyq = rate / 2;
   const auto welch_all = [&](std::size_t segment, std::vector<std::string>& names, std::vector<WelchSums>& acc) {
     names.clear();
@@ -293,10 +296,10 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
   const auto resolution_advice = [&](double f) {
     const std::size_t need = segment_for(f);
     if (need <= shortest)
-      return fmt::format("use --segment {} or more ({:.4g} s; the record has {} samples)", need,
+      return fmt::format("use a segment of {} samples or more ({:.4g} s; the record has {} samples)", need,
                          static_cast<double>(need) / rate, shortest);
     return fmt::format("the record ({:.4g} s) holds {:.2g} cycles of it, {} are needed: record longer, or use "
-                       "--method free-decay", static_cast<double>(shortest) / rate,
+                       "the free-decay method", static_cast<double>(shortest) / rate,
                        f * static_cast<double>(shortest) / rate, kMinPeakBins);
   };
   std::vector<std::string> problems;  // why an axis gave no mode, for the error when none does
@@ -336,7 +339,7 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
       else if (top < lo_bin && !given_band)
         text += fmt::format(", below what {:.4g} Hz bins resolve: {}", delta, resolution_advice(std::max(f, delta)));
       else
-        text += "; --band LO:HI to search there";
+        text += "; give a band around it to search there";
       // With the default band a peak found beside a stronger ignored component would be read
       // confidently and wrongly (a crane mode below 1 % of Nyquist): no mode from this axis.
       // With a band given, the user chose to look there: a warning.
@@ -398,9 +401,9 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
         out.warnings.push_back(fmt::format("{}: the peak at {:.4g} Hz is no wider than the window's resolution ({:.3g} Hz "
                                            "bins): damping {:.3g} is an upper bound; {}",
                                            axes[a], peak_hz, delta, hp.damping,
-                                           klipper ? "a longer --segment would not help on a sweep (each segment would span more "
+                                           klipper ? "a longer segment would not help on a sweep (each segment would span more "
                                                      "of the sweep: the peak would read narrower than it is); a free decay (a tap) measures it"
-                                                   : "use a longer --segment or free decay"));
+                                                   : "use a longer segment or free decay"));
       }
       found.push_back(m);
     }
@@ -411,7 +414,7 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
     std::string why;
     for (const std::string& p : problems) why += "; " + p;
     throw std::runtime_error(fmt::format("identify: spectrum: no mode found ({} samples, {:.4g} Hz bins){} (a free "
-                                         "decay? --method free-decay)", seg, delta, why));
+                                         "decay? the free-decay method)", seg, delta, why));
   }
   const std::size_t segs = sums.empty() ? 0 : sums.front().segments;
   out.klipper = klipper;

@@ -1,4 +1,5 @@
 // Reading recorded traces (CSV) and handling their sampling.
+#include "inshape/error.hpp"
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -256,7 +257,8 @@ IdentifyMethod parse_identify_method(std::string_view name) {
   if (name == "auto") return IdentifyMethod::kAuto;
   if (name == "free-decay") return IdentifyMethod::kFreeDecay;
   if (name == "spectrum") return IdentifyMethod::kSpectrum;
-  throw std::invalid_argument(fmt::format("--method: '{}' is not one of auto, free-decay, spectrum", name));
+  throw InvalidArgument("method", std::string(name), "auto, free-decay or spectrum",
+                        fmt::format("'{}' is not one of auto, free-decay, spectrum", name));
 }
 
 }  // namespace inshape

@@ -32,7 +32,8 @@ class FilterConfig(ctypes.Structure):
                 ("accel", Impulses), ("decel", Impulses), ("estop", ctypes.c_int), ("policy", ctypes.c_int),
                 ("jitter_window_s", ctypes.c_double), ("dip_return_fraction", ctypes.c_double),
                 ("max_shaper_duration_s", ctypes.c_double), ("max_command", ctypes.c_double),
-                ("max_velocity", ctypes.c_double), ("max_acceleration", ctypes.c_double), ("clamp", ctypes.c_int)]
+                ("max_velocity", ctypes.c_double), ("max_acceleration", ctypes.c_double), ("clamp", ctypes.c_int),
+                ("guard", ctypes.c_int), ("guard_reserve", ctypes.c_double), ("predict", ctypes.c_int)]
 
 
 class Output(ctypes.Structure):

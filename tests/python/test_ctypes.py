@@ -58,7 +58,7 @@ def test_single_mode_is_the_convolution_of_the_sampled_command():
 def test_errors_come_back_as_codes_and_messages():
     with pytest.raises(ic.InshapeError, match="no-such"):
         ic.design(lib, "no-such", 1.0)
-    with pytest.raises(ic.InshapeError, match="sample period"):
+    with pytest.raises(ic.InshapeError, match="^inshape error 1: sample_period: must be a finite number > 0"):
         ic.Filter(lib, -1.0, 1.0, ([1.0], [0.0]))
     f = ic.Filter(lib, 0.001, 1.0, ([0.5, 0.5], [0.0, 0.5]), decel=ic.design(lib, "zv-zo", 1.0))
     o = f.update(float("nan"))

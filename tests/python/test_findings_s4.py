@@ -115,4 +115,4 @@ def test_shape_has_exports_filter_options_and_matches_the_filter():
     assert all(float(line.split(",")[1]) == 0.0 for line in r.stdout.splitlines()[1:])
     r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
                         "--clamp"], input=text, capture_output=True, text=True)
-    assert r.returncode == 2 and "--clamp: give --max-velocity" in r.stderr and r.stdout == ""
+    assert r.returncode == 2 and "--clamp: needs a drive limit" in r.stderr and r.stdout == ""

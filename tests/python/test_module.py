@@ -219,5 +219,5 @@ def test_python_rough_edges():
 def test_operator_filter_tiny_sample_period_is_a_value_error():
     # Finding 30: OperatorFilter(1e-9, ...) allocated (delay / Ts)-entry rings: MemoryError or OOM.
     m = inshape.mode(cable_length=5)
-    with pytest.raises(ValueError, match="sample period: the shapers span .* at most 1048576"):
+    with pytest.raises(ValueError, match="^sample_period: the shapers span .* at most 1048576"):
         inshape.OperatorFilter(1e-9, m, inshape.shaper("zv", m))

@@ -10,6 +10,8 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <emscripten/bind.h>
@@ -21,6 +23,7 @@
 #include "inshape/command.hpp"
 #include "inshape/crane.hpp"
 #include "inshape/crane_stepper.hpp"
+#include "inshape/error.hpp"
 #include "inshape/families.hpp"
 #include "inshape/filter.hpp"
 #include "inshape/filter_export.hpp"
@@ -40,11 +43,44 @@ namespace {
   __builtin_unreachable();
 }
 
+// The web front end's one table of names: a library field (InvalidArgument::field, a FilterConfig
+// member or an export input) -> the key of the JS object that sets it (web/inshape.d.ts). Every
+// FilterConfig field has a row; the filter's options are read through it (filter_config_of).
+constexpr std::pair<std::string_view, std::string_view> kWebNames[] = {
+    {"sample_period", "sample_time_s"},
+    {"mode", "mode"},
+    {"accel_shaper", "accel_spec"},
+    {"decel_shaper", "decel_spec"},
+    {"estop", "estop"},
+    {"policy", "policy"},
+    {"jitter_window_s", "jitter_window_s"},
+    {"dip_return_fraction", "dip_return_fraction"},
+    {"guard", "guard"},
+    {"guard_reserve", "guard_reserve"},
+    {"predict", "predict"},
+    {"max_shaper_duration_s", "max_shaper_duration_s"},
+    {"max_command", "max_command"},
+    {"max_velocity", "max_velocity"},
+    {"max_acceleration", "max_acceleration"},
+    {"clamp", "clamp"},
+    {"name", "name"},
+    {"format", "format"},
+};
+
+std::string_view web_name(std::string_view field) {
+  for (const auto& [f, key] : kWebNames)
+    if (f == field) return key;
+  return {};
+}
+
 template <class F>
 auto guarded(F&& f) -> decltype(f()) {
   std::string message;
   try {
     return f();
+  } catch (const InvalidArgument& e) {
+    const std::string_view key = web_name(e.field);
+    message = key.empty() ? std::string(e.what()) : e.renamed(key);
   } catch (const std::exception& e) {
     message = e.what();
   } catch (...) {
@@ -362,18 +398,43 @@ val run_scenario_js(val o) {
   });
 }
 
-ChangePolicy policy_of(const val& o, const std::string& what) {
-  if (!has(o, "policy")) return ChangePolicy::kBalanced;
-  const std::string p = text(o, "policy", what);
-  if (p == "balanced") return ChangePolicy::kBalanced;
-  if (p == "paper") return ChangePolicy::kPaper;
-  bad(fmt::format("{}: policy must be balanced or paper, got '{}'", what, p));
-}
-
 bool estop_of(const val& o) {
   return (has(o, "estop") && o["estop"].as<bool>()) ||
          (has(o, "decel_spec") && is_a(o["decel_spec"], "string") &&
           o["decel_spec"].as<std::string>() == "estop");
+}
+
+// The filter's configuration from a page's object, for OperatorFilter and export_filter alike: every
+// field of the library's schema (filter_config.hpp) through kWebNames; the library checks them all.
+// `decel_text` gets the deceleration spec ("" when none).
+FilterConfig filter_config_of(const val& o, const std::string& what, std::string& accel_text, std::string& decel_text) {
+  const Mode mode = mode_of(o["mode"]);
+  FilterConfig c;
+  c.mode = mode;
+  c.sample_period = number(o, "sample_time_s", what);  // required: a page states its control period
+  accel_text = text(o, "accel_spec", what);
+  c.accel_shaper = parse_shaper(accel_text, mode);
+  c.estop = estop_of(o);
+  decel_text.clear();
+  if (!c.estop && has(o, "decel_spec")) {
+    decel_text = text(o, "decel_spec", what);
+    c.decel_shaper = parse_shaper(decel_text, mode);
+  }
+  if (has(o, "policy")) c.policy = change_policy_from_name(text(o, "policy", what));
+  for (const FilterConfigKey& k : filter_config_keys()) {
+    if (k.kind != FilterFieldKind::kNumber && k.kind != FilterFieldKind::kFlag) continue;
+    if (k.name == "estop" || k.name == "sample_period") continue;  // above (estop: also decel_spec 'estop')
+    const std::string key(web_name(k.name));
+    if (!has(o, key.c_str())) continue;
+    const val v = o[key];
+    if (k.kind == FilterFieldKind::kFlag) {
+      if (!is_a(v, "boolean")) bad(fmt::format("{}: '{}' must be true or false", what, key));
+      set_filter_field(c, k.name, v.as<bool>() ? 1.0 : 0.0);
+    } else {
+      set_filter_field(c, k.name, number(o, key.c_str(), what));
+    }
+  }
+  return c;
 }
 
 // issue 14's exporter, as `inshape export` (cli/export.cpp), returning the files' text.
@@ -381,21 +442,8 @@ val export_filter_js(std::string format, val o) {
   return guarded([&] {
     const std::string what = "export_filter";
     const ExportFormat f = export_format_from_name(format);
-    const Mode mode = mode_of(o["mode"]);
-    FilterConfig config;
-    config.sample_period = number(o, "sample_time_s", what);
-    if (!(config.sample_period > 0) || !std::isfinite(config.sample_period))
-      bad(fmt::format("{}: sample_time_s must be a finite number > 0, got {}", what, config.sample_period));
-    config.mode = mode;
-    const std::string accel = text(o, "accel_spec", what);
-    config.accel_shaper = shaper_from_name(accel, mode);
-    config.estop = estop_of(o);
-    std::string decel;
-    if (!config.estop && has(o, "decel_spec")) {
-      decel = text(o, "decel_spec", what);
-      config.decel_shaper = shaper_from_name(decel, mode);
-    }
-    config.policy = policy_of(o, what);
+    std::string accel, decel;
+    const FilterConfig config = filter_config_of(o, what, accel, decel);
     const std::string name = has(o, "name") ? text(o, "name", what) : "inshape_filter";
     const auto files = export_filter(describe_filter(config, name, accel, decel), f);
     val list = val::array();
@@ -435,23 +483,13 @@ class WebFilter {
  public:
   explicit WebFilter(const val& o) {
     const std::string what = "OperatorFilter";
-    Mode mode = mode_of(o["mode"]);
-    FilterConfig c;
-    c.sample_period = number(o, "sample_time_s", what);
-    c.mode = mode;
-    accel_ = text(o, "accel_spec", what);
-    c.accel_shaper = parse_shaper(accel_, mode);
-    c.estop = estop_of(o);
-    if (!c.estop && has(o, "decel_spec")) {
-      decel_ = text(o, "decel_spec", what);
-      c.decel_shaper = parse_shaper(decel_, mode);
-    }
-    c.policy = policy_of(o, what);
-    c.max_command = number_or(o, "max_command", c.max_command, what);
+    FilterConfig c = filter_config_of(o, what, accel_, decel_);
     // Room for live retuning (hoisting lengthens the shapers): by default three times the first
     // shapers' duration (a cable up to 9x longer), or what the page asks.
-    const double longest = c.accel_shaper.duration() + (c.decel_shaper ? c.decel_shaper->duration() : 0.0);
-    c.max_shaper_duration_s = number_or(o, "max_shaper_duration_s", 3 * longest + 4 * c.sample_period, what);
+    if (!has(o, "max_shaper_duration_s")) {
+      const double longest = c.accel_shaper.duration() + (c.decel_shaper ? c.decel_shaper->duration() : 0.0);
+      c.max_shaper_duration_s = 3 * longest + 4 * c.sample_period;
+    }
     filter_ = std::make_unique<OperatorFilter>(c);
   }
 

@@ -279,3 +279,32 @@ test('Shaper handle: the module functions\' results, converted once', () => {
   assert.equal(viaHandle.trolley_overtravel_final, viaSpec.trolley_overtravel_final);
   zvzo.delete();
 });
+
+// Issue 26: the library reports a bad field under its own name; the web module names its key
+// (web/bindings/bindings.cpp kWebNames), the message starting with it, for the filter and the
+// export alike (the export takes every field now: drive limits too).
+test('a bad filter field is reported under its web key', () => {
+  const base = { accel_spec: 'zv', decel_spec: 'zv-zo', mode: { cable_length_m: 5 }, sample_time_s: 0.01 };
+  const cases = [
+    ['sample_time_s', 0, /^sample_time_s: must be a finite number > 0, got 0/],
+    ['jitter_window_s', 2e4, /^jitter_window_s: must be a number in \[0, 10000\]/],
+    ['dip_return_fraction', 1.5, /^dip_return_fraction: must be a number in \[0, 1\]/],
+    ['guard_reserve', -0.1, /^guard_reserve: must be a number in \[0, 1\]/],
+    ['max_command', 0, /^max_command: must be a number in \(0, 1e\+100\]/],
+    ['max_velocity', -1, /^max_velocity: must be a number > 0/],
+    ['max_acceleration', 0, /^max_acceleration: must be a number > 0/],
+    ['clamp', true, /^clamp: needs a drive limit/],
+    ['policy', 'fast', /^policy: 'fast' is not balanced or paper/],
+  ];
+  for (const [key, value, re] of cases) {
+    assert.throws(() => new M.OperatorFilter({ ...base, [key]: value }), (e) => re.test(e.message), key);
+    assert.throws(() => M.export_filter('c', { ...base, [key]: value }), (e) => re.test(e.message), `export ${key}`);
+  }
+  assert.throws(() => new M.OperatorFilter({ ...base, max_shaper_duration_s: -1 }), /^max_shaper_duration_s: /);
+  assert.throws(() => M.export_filter('c', { ...base, name: '1bad' }), /^name: '1bad' is not usable/);
+  // The export carries the drive limits it is given.
+  const files = M.export_filter('json', { ...base, max_velocity: 0.3, clamp: true }).files;
+  const j = JSON.parse(files[0].text);
+  assert.equal(j.limits.max_velocity, 0.3);
+  assert.equal(j.limits.clamp, true);
+});
