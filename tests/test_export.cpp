@@ -109,7 +109,7 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
       {"--format st --accel-shaper zv --cable-length 5 --cable-length-range 12:2 --sample-time 0.01", "--cable-length-range"},
       {"--format st --accel-shaper zv --frequency 1 --frequency-range 0.5:3 --sample-time 0.1", "--frequency-range: at"},
       {"--format c --accel-shaper zv --sample-time 0.01 --clamp", "--clamp"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --max-velocity 0", "--max-velocity: must be a finite number > 0, got 0"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --max-velocity 0", "--max-velocity: must be a number > 0 (infinity: no limit), got 0"},
       // the TcUnit bench is an ST option; its names (Passed, TolV, ...) are reserved as the bench's
       {"--format st --accel-shaper zv --sample-time 0.01 --st-test junit", "--st-test: 'junit' is not one of portable, tcunit"},
       {"--format c --accel-shaper zv --sample-time 0.01 --st-test tcunit", "--st-test: only with --format st"},

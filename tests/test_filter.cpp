@@ -315,7 +315,7 @@ TEST(Filter, RingsAreBoundedBeforeAllocating) {
       ADD_FAILURE() << ts << " accepted";
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
-      EXPECT_NE(what.find("sample period: the shapers span"), std::string::npos) << what;
+      EXPECT_NE(what.find("sample_period: the shapers span"), std::string::npos) << what;
       EXPECT_NE(what.find("at most 1048576"), std::string::npos) << what;
     }
     EXPECT_LT(g_allocations - before, 100u);  // the digitizing's few vectors, no ring
