@@ -342,14 +342,14 @@ TEST(Spectrum, StrongestComponentOutsideTheBandOrUnresolvedIsSaid) {
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("the strongest component (0.1953 Hz"), std::string::npos) << m;
-    EXPECT_NE(m.find("use --segment 1024 or more"), std::string::npos) << m;
+    EXPECT_NE(m.find("use a segment of 1024 samples or more"), std::string::npos) << m;
   }
   o.segment = 512;  // the peak at 2.2 bins
   try {
     inshape::identify_spectrum(t, x, o);
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("fewer than the 4 needed to resolve it: use --segment 942 or more"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("fewer than the 4 needed to resolve it: use a segment of 942 samples or more"), std::string::npos)
         << e.what();
   }
   o.segment = 1024;  // 4.3 bins: found

@@ -300,8 +300,9 @@ test('a bad filter field is reported under its web key', () => {
     assert.throws(() => new M.OperatorFilter({ ...base, [key]: value }), (e) => re.test(e.message), key);
     assert.throws(() => M.export_filter('c', { ...base, [key]: value }), (e) => re.test(e.message), `export ${key}`);
   }
-  assert.throws(() => new M.OperatorFilter({ ...base, max_shaper_duration_s: -1 }), /^max_shaper_duration_s: /);
-  assert.throws(() => M.export_filter('c', { ...base, name: '1bad' }), /^name: '1bad' is not usable/);
+  assert.throws(() => new M.OperatorFilter({ ...base, max_shaper_duration_s: -1 }),
+                (e) => /^max_shaper_duration_s: must be a number in \[0, 1e\+07\]/.test(e.message));
+  assert.throws(() => M.export_filter('c', { ...base, name: '1bad' }), (e) => /^name: '1bad' is not usable/.test(e.message));
   // The export carries the drive limits it is given.
   const files = M.export_filter('json', { ...base, max_velocity: 0.3, clamp: true }).files;
   const j = JSON.parse(files[0].text);
