@@ -104,32 +104,24 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // them the step's arithmetic is not meaningful (a window or duration in samples past 2^53, a
 // fraction above 1) or a limit is not a limit.
 constexpr FilterConfigKey kKeys[] = {
-    {"sample_period", FilterFieldKind::kNumber, "sample period Ts [s]", 0, kInf, true, true, 0.001},
-    {"mode", FilterFieldKind::kMode, "the design mode the shapers are digitized for (frequency, damping)", 0, 0,
-     false, false, std::numeric_limits<double>::quiet_NaN(), true},
-    {"accel_shaper", FilterFieldKind::kShaper, "the shaper of accelerating changes (of every change in single mode)",
-     0, 0, false, false, std::numeric_limits<double>::quiet_NaN(), true},
-    {"decel_shaper", FilterFieldKind::kShaper, "dual mode: the shaper of decelerating changes (none: single mode)"},
-    {"estop", FilterFieldKind::kFlag, "dual mode with an unshaped deceleration (E-stop)", 0, 1, false, false, 0},
-    {"policy", FilterFieldKind::kPolicy, "how a dual-mode filter splits a change: balanced or paper"},
-    {"jitter_window_s", FilterFieldKind::kNumber, "balanced: how long an acceleration counts as just made [s]", 0,
-     1e4, false, false, 0.25},
-    {"dip_return_fraction", FilterFieldKind::kNumber, "balanced: the share of the peak a rise after a dip returns "
-     "through the deceleration shaper", 0, 1, false, false, 0.25},
-    {"guard", FilterFieldKind::kFlag, "balanced: the maneuver invariant (no reversal, bounded return)", 0, 1, false,
-     false, 1},
-    {"guard_reserve", FilterFieldKind::kNumber, "the guard: the fraction of a new command the committed output "
-     "stays above on a slow-down", 0, 1, false, false, 0},
-    {"predict", FilterFieldKind::kFlag, "update() fills predicted_stop", 0, 1, false, false, 1},
-    {"max_shaper_duration_s", FilterFieldKind::kNumber, "capacity for retuning [s] (0: the given shapers')", 0, 1e7,
-     false, false, 0},
-    {"max_command", FilterFieldKind::kNumber, "|command| above this is rejected, the previous one held", 0, 1e100,
-     true, false, 1e12},
-    {"max_velocity", FilterFieldKind::kNumber, "drive limit on |velocity| (infinity: none)", 0, kInf, true, false,
-     kInf},
-    {"max_acceleration", FilterFieldKind::kNumber, "drive limit on |change| / Ts (infinity: none)", 0, kInf, true,
-     false, kInf},
-    {"clamp", FilterFieldKind::kFlag, "clamp the output to the drive limits", 0, 1, false, false, 0},
+    // name, kind, summary (short: the table is in the web module too), range, default, required
+    {"sample_period", FilterFieldKind::kNumber, "Ts [s]", 0, kInf, true, true, 0.001},
+    {"mode", FilterFieldKind::kMode, "design mode", 0, 0, false, false, std::numeric_limits<double>::quiet_NaN(), true},
+    {"accel_shaper", FilterFieldKind::kShaper, "accelerating changes", 0, 0, false, false,
+     std::numeric_limits<double>::quiet_NaN(), true},
+    {"decel_shaper", FilterFieldKind::kShaper, "decelerating changes"},
+    {"estop", FilterFieldKind::kFlag, "unshaped deceleration", 0, 1, false, false, 0},
+    {"policy", FilterFieldKind::kPolicy, "change policy"},
+    {"jitter_window_s", FilterFieldKind::kNumber, "jitter window [s]", 0, 1e4, false, false, 0.25},
+    {"dip_return_fraction", FilterFieldKind::kNumber, "dip return fraction", 0, 1, false, false, 0.25},
+    {"guard", FilterFieldKind::kFlag, "maneuver invariant", 0, 1, false, false, 1},
+    {"guard_reserve", FilterFieldKind::kNumber, "guard reserve", 0, 1, false, false, 0},
+    {"predict", FilterFieldKind::kFlag, "fill predicted_stop", 0, 1, false, false, 1},
+    {"max_shaper_duration_s", FilterFieldKind::kNumber, "retune capacity [s]", 0, 1e7, false, false, 0},
+    {"max_command", FilterFieldKind::kNumber, "|command| bound", 0, 1e100, true, false, 1e12},
+    {"max_velocity", FilterFieldKind::kNumber, "|velocity| limit", 0, kInf, true, false, kInf},
+    {"max_acceleration", FilterFieldKind::kNumber, "|change| / Ts limit", 0, kInf, true, false, kInf},
+    {"clamp", FilterFieldKind::kFlag, "clamp to the limits", 0, 1, false, false, 0},
 };
 
 std::string number_text(double v) { return fmt::format("{}", v); }
