@@ -104,24 +104,24 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // them the step's arithmetic is not meaningful (a window or duration in samples past 2^53, a
 // fraction above 1) or a limit is not a limit.
 constexpr FilterConfigKey kKeys[] = {
-    // name, kind, summary (short: the table is in the web module too), range, default, required
-    {"sample_period", FilterFieldKind::kNumber, "Ts [s]", 0, kInf, true, true, 0.001},
-    {"mode", FilterFieldKind::kMode, "design mode", 0, 0, false, false, std::numeric_limits<double>::quiet_NaN(), true},
-    {"accel_shaper", FilterFieldKind::kShaper, "accelerating changes", 0, 0, false, false,
+    // name, kind, range, default, required (what each field is: filter_config.hpp, FilterConfig)
+    {"sample_period", FilterFieldKind::kNumber, 0, kInf, true, true, 0.001},
+    {"mode", FilterFieldKind::kMode, 0, 0, false, false, std::numeric_limits<double>::quiet_NaN(), true},
+    {"accel_shaper", FilterFieldKind::kShaper, 0, 0, false, false,
      std::numeric_limits<double>::quiet_NaN(), true},
-    {"decel_shaper", FilterFieldKind::kShaper, "decelerating changes"},
-    {"estop", FilterFieldKind::kFlag, "unshaped deceleration", 0, 1, false, false, 0},
-    {"policy", FilterFieldKind::kPolicy, "change policy"},
-    {"jitter_window_s", FilterFieldKind::kNumber, "jitter window [s]", 0, 1e4, false, false, 0.25},
-    {"dip_return_fraction", FilterFieldKind::kNumber, "dip return fraction", 0, 1, false, false, 0.25},
-    {"guard", FilterFieldKind::kFlag, "maneuver invariant", 0, 1, false, false, 1},
-    {"guard_reserve", FilterFieldKind::kNumber, "guard reserve", 0, 1, false, false, 0},
-    {"predict", FilterFieldKind::kFlag, "fill predicted_stop", 0, 1, false, false, 1},
-    {"max_shaper_duration_s", FilterFieldKind::kNumber, "retune capacity [s]", 0, 1e7, false, false, 0},
-    {"max_command", FilterFieldKind::kNumber, "|command| bound", 0, 1e100, true, false, 1e12},
-    {"max_velocity", FilterFieldKind::kNumber, "|velocity| limit", 0, kInf, true, false, kInf},
-    {"max_acceleration", FilterFieldKind::kNumber, "|change| / Ts limit", 0, kInf, true, false, kInf},
-    {"clamp", FilterFieldKind::kFlag, "clamp to the limits", 0, 1, false, false, 0},
+    {"decel_shaper", FilterFieldKind::kShaper},
+    {"estop", FilterFieldKind::kFlag, 0, 1, false, false, 0},
+    {"policy", FilterFieldKind::kPolicy},
+    {"jitter_window_s", FilterFieldKind::kNumber, 0, 1e4, false, false, 0.25},
+    {"dip_return_fraction", FilterFieldKind::kNumber, 0, 1, false, false, 0.25},
+    {"guard", FilterFieldKind::kFlag, 0, 1, false, false, 1},
+    {"guard_reserve", FilterFieldKind::kNumber, 0, 1, false, false, 0},
+    {"predict", FilterFieldKind::kFlag, 0, 1, false, false, 1},
+    {"max_shaper_duration_s", FilterFieldKind::kNumber, 0, 1e7, false, false, 0},
+    {"max_command", FilterFieldKind::kNumber, 0, 1e100, true, false, 1e12},
+    {"max_velocity", FilterFieldKind::kNumber, 0, kInf, true, false, kInf},
+    {"max_acceleration", FilterFieldKind::kNumber, 0, kInf, true, false, kInf},
+    {"clamp", FilterFieldKind::kFlag, 0, 1, false, false, 0},
 };
 
 std::string number_text(double v) { return fmt::format("{}", v); }
@@ -217,8 +217,7 @@ void validate_filter_config(const FilterConfig& config) {
     }
   if (!config.mode)
     throw InvalidArgument("mode", "", allowed_values(filter_config_key("mode")),
-                          "is required: the mode the shapers are digitized for (a made-up 1 Hz would be silently "
-                          "wrong for a real crane)");
+                          "is required: the mode the shapers are digitized for");
   if (config.policy != ChangePolicy::kPaper && config.policy != ChangePolicy::kBalanced)
     throw InvalidArgument("policy", std::to_string(static_cast<int>(config.policy)), "balanced or paper",
                           "is not a ChangePolicy");

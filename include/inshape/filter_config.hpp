@@ -97,7 +97,6 @@ enum class FilterFieldKind { kNumber, kFlag, kMode, kShaper, kPolicy };
 struct FilterConfigKey {
   std::string_view name;
   FilterFieldKind kind;
-  std::string_view summary;
   double min = 0, max = 0;
   bool min_open = false, max_open = false;
   double default_value = std::numeric_limits<double>::quiet_NaN();  // numbers and flags (0 / 1)
