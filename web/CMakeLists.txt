@@ -38,6 +38,9 @@ add_compile_definitions(FMT_HEADER_ONLY=1)
 foreach(layer core design sim io spec export)
   include(${src}/${layer}/sources.cmake)
 endforeach()
+# The C API (core's c_api.cpp) is not bound here; its functions are exported (default visibility),
+# so the linker would keep them: leave it out.
+list(FILTER inshape_core_sources EXCLUDE REGEX "/c_api\\.cpp$")
 # The exporters print the real-time step's own text (src/core/step/), as in the native build
 # (src/export/CMakeLists.txt): embedded, and translated to Structured Text by scripts/step_to_st.py.
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)

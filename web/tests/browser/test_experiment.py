@@ -16,7 +16,9 @@ from urllib.parse import urlencode
 
 import pytest
 from selenium.webdriver.common.action_chains import ActionChains
+from selenium.common.exceptions import TimeoutException
 from selenium.webdriver.common.by import By
+from selenium.webdriver.support.ui import WebDriverWait
 from selenium.webdriver.common.keys import Keys
 
 from conftest import (PHONE, app_state, center_of, console_errors, emulate, horizontal_overflow, open_page,
@@ -243,8 +245,14 @@ def test_experiment_runs_scores_and_downloads(driver, server, cli, tmp_path):
     kinds = ["taps", "back"] + ["release"] * 5
     seen = []
     for i, kind in enumerate(kinds):
+        want = "Practice 1 of 2" if i == 0 else "Practice 2 of 2" if i == 1 else f"Trial {i - 1} of 5"
+        # The line is redrawn on the page's next frame after Enter: wait for it (up to 5 s), then check.
+        try:
+            WebDriverWait(driver, 5).until(lambda d: d.find_element(By.ID, "task-line").text.startswith(want))
+        except TimeoutException:
+            pass
         line = driver.find_element(By.ID, "task-line").text
-        assert line.startswith("Practice 1 of 2" if i == 0 else "Practice 2 of 2" if i == 1 else f"Trial {i - 1} of 5"), line
+        assert line.startswith(want), line
         d = run_trial(driver, kind)
         seen.append(d)
         text = visible_text(driver)
