@@ -167,8 +167,13 @@ inshape_error inshape_filter_create(const inshape_filter_config* c, inshape_filt
   if (out != nullptr) *out = nullptr;
   return guarded([&] {
     if (c == nullptr || out == nullptr) return fail(INSHAPE_ERROR_INVALID_ARGUMENT, "inshape_filter_create: config and out must be non-NULL");
-    if (c->policy != INSHAPE_POLICY_BALANCED && c->policy != INSHAPE_POLICY_PAPER)
-      return fail(INSHAPE_ERROR_INVALID_ARGUMENT, fmt::format("policy: {} is not INSHAPE_POLICY_BALANCED (0) or INSHAPE_POLICY_PAPER (1)", int(c->policy)));
+    // A C caller may store any int in the enum; reading it as the C++ enum type would be undefined
+    // for values outside its range (UBSan: "not a valid value"), so read the int it holds.
+    int policy = 0;
+    static_assert(sizeof(policy) == sizeof(c->policy));
+    std::memcpy(&policy, &c->policy, sizeof policy);
+    if (policy != INSHAPE_POLICY_BALANCED && policy != INSHAPE_POLICY_PAPER)
+      return fail(INSHAPE_ERROR_INVALID_ARGUMENT, fmt::format("policy: {} is not INSHAPE_POLICY_BALANCED (0) or INSHAPE_POLICY_PAPER (1)", policy));
     // Every field of the schema (filter_config.hpp); the library validates them all.
     inshape::FilterConfig config;
     config.sample_period = c->sample_period;
@@ -183,7 +188,7 @@ inshape_error inshape_filter_create(const inshape_filter_config* c, inshape_filt
     config.accel_shaper = to_shaper(c->accel, "accel_shaper");
     if (c->decel.count > 0) config.decel_shaper = to_shaper(c->decel, "decel_shaper");
     config.estop = c->estop != 0;
-    config.policy = c->policy == INSHAPE_POLICY_PAPER ? inshape::ChangePolicy::kPaper : inshape::ChangePolicy::kBalanced;
+    config.policy = policy == INSHAPE_POLICY_PAPER ? inshape::ChangePolicy::kPaper : inshape::ChangePolicy::kBalanced;
     config.jitter_window_s = c->jitter_window_s;
     config.dip_return_fraction = c->dip_return_fraction;
     config.guard = c->guard != 0;
