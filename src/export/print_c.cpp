@@ -9,7 +9,8 @@
 // change to the step reaches the C without touching this file (tests/test_export_c.cpp runs both).
 #include <cmath>
 #include <map>
-#include <regex>
+#include <stdexcept>
+#include <string_view>
 #include <string>
 
 #include <fmt/format.h>
@@ -72,38 +73,69 @@ std::string header_state() {
 // sizeof(NAME_state), from the state's own text (filter_state.h) with this export's array sizes and
 // the C layout rules of the ABIs that align 8-byte types to 8 (AAPCS on Cortex-M, x86-64): each
 // field at a multiple of its alignment, a struct padded to its largest. NAME.c checks it there.
+// The text is read by hand, not with <regex>: std::regex put 27 kB of code (11 kB gzipped) into the
+// web module, which exports C too (docs/performance.md, "Web module size"). The state is written in
+// the step's C subset (filter_state.h says so): `typedef struct NAME { FIELDS } NAME;`, one field
+// per statement, `TYPE NAME;`, `TYPE NAME[ISF_MAX_TAPS];`, `ISF_RING(NAME);` or `ISF_BLOCKS(NAME);`.
 std::size_t state_bytes(const FilterDescription& d) {
   const std::size_t ring = d.ring_size, guard_ring = d.guard ? d.ring_size : 1;
   const std::size_t guard_blocks = d.guard ? d.ring_size / d.block : 1, taps = max_taps(d);
   struct Layout {
     std::size_t size = 0, align = 1;
   };
-  std::map<std::string, Layout> types = {{"bool", {1, 1}}, {"int32_t", {4, 4}}, {"uint32_t", {4, 4}},
-                                         {"int64_t", {8, 8}}, {"double", {8, 8}}};
-  const std::string text = kStepState;
-  const std::regex strukt(R"(typedef struct (\w+) \{([^}]*)\} (\w+);)");
-  const std::regex field(R"((?:ISF_(RING|BLOCKS)\((\w+)\))|(?:(\w+) (\w+)(\[ISF_MAX_TAPS\])?);)");
-  for (auto s = std::sregex_iterator(text.begin(), text.end(), strukt); s != std::sregex_iterator(); ++s) {
-    Layout l;
-    std::string body = (*s)[2];
-    body = std::regex_replace(body, std::regex(R"(/\*[\s\S]*?\*/)"), "");
-    for (auto f = std::sregex_iterator(body.begin(), body.end(), field); f != std::sregex_iterator(); ++f) {
-      Layout e;
-      std::size_t n = 1;
-      if ((*f)[1].matched) {
-        e = types.at("double");
-        n = (*f)[1] == "BLOCKS" ? guard_blocks : (*f)[2] == "fut" ? guard_ring : ring;
+  std::map<std::string, Layout, std::less<>> types = {{"bool", {1, 1}}, {"int32_t", {4, 4}}, {"uint32_t", {4, 4}},
+                                                      {"int64_t", {8, 8}}, {"double", {8, 8}}};
+  const std::string_view text = kStepState;
+  const auto type_of = [&](std::string_view name) -> const Layout& {
+    const auto t = types.find(name);
+    if (t == types.end()) throw std::logic_error(fmt::format("filter_state.h: unknown field type '{}'", name));
+    return t->second;
+  };
+  const auto trim = [](std::string_view v) {
+    const std::size_t a = v.find_first_not_of(" \t\n");
+    return a == std::string_view::npos ? std::string_view{} : v.substr(a, v.find_last_not_of(" \t\n") - a + 1);
+  };
+  constexpr std::string_view kOpen = "typedef struct ";
+  for (std::size_t at = text.find(kOpen); at != std::string_view::npos; at = text.find(kOpen, at)) {
+    const std::size_t brace = text.find('{', at), close = text.find('}', brace);
+    const std::size_t semi = text.find(';', close);
+    if (brace == std::string_view::npos || close == std::string_view::npos || semi == std::string_view::npos)
+      throw std::logic_error("filter_state.h: an unterminated typedef struct");
+    std::string body;  // the fields, comments removed
+    for (std::size_t i = brace + 1; i < close;) {
+      if (text.compare(i, 2, "/*") == 0) {
+        const std::size_t end = text.find("*/", i + 2);
+        i = end == std::string_view::npos || end > close ? close : end + 2;
       } else {
-        e = types.at((*f)[3]);
-        if ((*f)[5].matched) n = taps;
+        body += text[i++];
       }
-      l.size = (l.size + e.align - 1) / e.align * e.align + n * e.size;
-      l.align = std::max(l.align, e.align);
+    }
+    Layout l;
+    for (std::size_t i = 0; i < body.size();) {
+      std::size_t e = body.find(';', i);
+      if (e == std::string::npos) e = body.size();
+      const std::string_view f = trim(std::string_view(body).substr(i, e - i));
+      i = e + 1;
+      if (f.empty()) continue;
+      Layout t;
+      std::size_t n = 1;
+      if (f.starts_with("ISF_RING(") || f.starts_with("ISF_BLOCKS(")) {
+        t = type_of("double");
+        n = f.starts_with("ISF_BLOCKS(") ? guard_blocks : f == "ISF_RING(fut)" ? guard_ring : ring;
+      } else {
+        const std::size_t space = f.find(' ');
+        if (space == std::string_view::npos) throw std::logic_error(fmt::format("filter_state.h: field '{}'", f));
+        t = type_of(f.substr(0, space));
+        if (f.ends_with("[ISF_MAX_TAPS]")) n = taps;
+      }
+      l.size = (l.size + t.align - 1) / t.align * t.align + n * t.size;
+      l.align = std::max(l.align, t.align);
     }
     l.size = (l.size + l.align - 1) / l.align * l.align;
-    types[(*s)[3]] = l;
+    types[std::string(trim(text.substr(close + 1, semi - close - 1)))] = l;
+    at = semi;
   }
-  return types.at("isf_state").size;
+  return type_of("isf_state").size;
 }
 
 std::string status_bits(const FilterDescription& d) {
