@@ -30,7 +30,11 @@ configure_file(../cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/insha
 set(common_flags -fwasm-exceptions)
 add_compile_options(${common_flags})
 add_link_options(${common_flags})
-add_compile_definitions(FMT_HEADER_ONLY=1)
+# FMT_STATIC_THOUSANDS_SEPARATOR: fmt's locale-aware formatting ({:L}, which the library does not use)
+# takes a fixed separator instead of std::locale, the last user of libc++'s locales in the module
+# (28 kB of the gzipped wasm + js; docs/performance.md, "Web module size"). The C locale's grouping is
+# none, so {:L} would print as natively.
+add_compile_definitions(FMT_HEADER_ONLY=1 FMT_STATIC_THOUSANDS_SEPARATOR=0)
 
 # The library's sources: the lists of the native build's folders (src/*/sources.cmake), so the web
 # build compiles exactly the layers it needs (core + design + sim + io + spec + export; no identify/FFTW,
@@ -41,6 +45,11 @@ endforeach()
 # The C API (core's c_api.cpp) is not bound here; its functions are exported (default visibility),
 # so the linker would keep them: leave it out.
 list(FILTER inshape_core_sources EXCLUDE REGEX "/c_api\\.cpp$")
+# The module reads no files (-sFILESYSTEM=0 below): it compiles src/io/shaper_file.cpp through
+# no_file_system.cpp, whose reader of @FILE specs refuses at once, as opening would, without
+# std::ifstream and std::filesystem, which pulled libc++'s streams and locales (~70 kB of code) into
+# the module (docs/performance.md, "Web module size"). The gtest program compiles the file as it is.
+list(FILTER inshape_io_sources EXCLUDE REGEX "/shaper_file\\.cpp$")
 # The exporters print the real-time step's own text (src/core/step/), as in the native build
 # (src/export/CMakeLists.txt): embedded, and translated to Structured Text by scripts/step_to_st.py.
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -77,7 +86,7 @@ target_compile_options(inshape_wasm PRIVATE -Wall -Wextra -Wpedantic -Wshadow -W
 # "cannot read" message), and emscripten's file system is 13 kB of the gzipped JS (docs/performance.md).
 set(module_link -sALLOW_MEMORY_GROWTH=1 -sMODULARIZE=1 -sEXPORT_NAME=createInshape -sENVIRONMENT=web,worker,node
     -sINITIAL_MEMORY=16777216 -sFILESYSTEM=0 --bind)
-add_executable(inshape ${CMAKE_CURRENT_SOURCE_DIR}/bindings/bindings.cpp)
+add_executable(inshape ${CMAKE_CURRENT_SOURCE_DIR}/bindings/bindings.cpp ${CMAKE_CURRENT_SOURCE_DIR}/no_file_system.cpp)
 target_link_libraries(inshape PRIVATE inshape_wasm)
 target_include_directories(inshape PRIVATE ${src})
 target_compile_options(inshape PRIVATE -Wall -Wextra -Wconversion -Wno-sign-conversion)
@@ -102,7 +111,7 @@ if(INSHAPE_WEB_TESTS)
   foreach(t ${INSHAPE_WEB_GTESTS})
     list(APPEND test_sources ${tests}/test_${t}.cpp)
   endforeach()
-  add_executable(inshape_gtest ${test_sources})
+  add_executable(inshape_gtest ${test_sources} ${src}/io/shaper_file.cpp)
   target_link_libraries(inshape_gtest PRIVATE inshape_wasm gtest_main)
   target_include_directories(inshape_gtest PRIVATE ${tests} ${src})
   target_link_options(inshape_gtest PRIVATE -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=node -sNODERAWFS=1 -sEXIT_RUNTIME=1)

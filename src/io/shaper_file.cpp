@@ -57,6 +57,13 @@ std::string read_text_bounded(std::istream& in, std::string_view source, std::st
 
 std::string read_text_file_bounded(const std::string& path, std::string_view source, std::string_view what,
                                    std::size_t max_bytes) {
+#ifdef INSHAPE_NO_FILE_SYSTEM
+  // The web module has no file system (-sFILESYSTEM=0; web/no_file_system.cpp defines this): opening
+  // fails there as it would below, and leaving std::ifstream and std::filesystem out keeps libc++'s
+  // streams and locales (about 70 kB of code) out of the module (docs/performance.md, "Web module size").
+  (void)path, (void)what, (void)max_bytes;
+  invalid(fmt::format("{}: cannot read the file", source));
+#else
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   if (!ec && std::filesystem::is_directory(st)) invalid(fmt::format("{}: is a directory, not {}", source, what));
@@ -68,6 +75,7 @@ std::string read_text_file_bounded(const std::string& path, std::string_view sou
   std::ifstream in(path, std::ios::binary);
   if (!in) invalid(fmt::format("{}: cannot read the file", source));
   return read_text_bounded(in, source, what, max_bytes);  // FIFOs and devices: bounded while reading
+#endif
 }
 
 Shaper shaper_from_json(std::string_view text, const Mode& mode, std::string_view source) {

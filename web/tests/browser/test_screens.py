@@ -378,10 +378,10 @@ def test_transfer_is_compressed_and_small(driver, server, web_dir):
           f"{sum(r[3] for r in module) / 1000:.1f} kB decoded; the designer's wasm + every script: "
           f"{encoded / 1000:.1f} kB sent, {decoded / 1000:.1f} kB decoded")
     # Issue 25: the wasm + js transfer at most 450 kB gzipped (636 kB before: 603 wasm + 33 js).
-    # Issue 26's merges (one table of shapers, the designer split, errors as data and the filter
-    # schema) grew it to 477.6 kB (2026-12-24); the budget is 480 kB until that growth is found and
-    # cut (the closing note of that session says so).
-    assert sent <= 480_000, sent
+    # It had grown to 477.6 kB, std::regex in the C export's state size the most of it; without it,
+    # libc++'s streams and locales (the file reader, fmt's {:L}) left out: 416.8 kB (2026-12-25,
+    # docs/performance.md "Web module size").
+    assert sent <= 450_000, sent
     # The .gz files are the files (the server would otherwise send stale bytes).
     for name in ("inshape.wasm", "inshape.js"):
         assert gzip.decompress((web_dir / (name + ".gz")).read_bytes()) == (web_dir / name).read_bytes()

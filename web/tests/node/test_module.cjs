@@ -309,3 +309,48 @@ test('a bad filter field is reported under its web key', () => {
   assert.equal(j.limits.max_velocity, 0.3);
   assert.equal(j.limits.clamp, true);
 });
+
+// The module has no file system (-sFILESYSTEM=0): an @FILE spec is refused with the library's own
+// message naming it, as the native library refuses a file it cannot open (before, libc++'s
+// std::ifstream reached a missing JS syscall and threw "SYSCALLS.getStreamFromFD is not a function").
+test('an @FILE spec is refused naming the file', () => {
+  const mode = { cable_length_m: 5 };
+  assert.throws(() => new M.Shaper('@shaper.json', mode), (e) => /^@shaper\.json: cannot read the file/.test(e.message));
+  assert.throws(() => new M.OperatorFilter({ accel_spec: 'zv', decel_spec: '@stop.json', mode, sample_time_s: 0.01 }),
+                (e) => /@stop\.json: cannot read the file/.test(e.message));
+  assert.throws(() => M.export_filter('c', { accel_spec: '@a.json', mode, sample_time_s: 0.01 }),
+                (e) => /@a\.json: cannot read the file/.test(e.message));
+});
+
+// The C export's header (the state's layout and NAME_STATE_BYTES, computed from filter_state.h by
+// src/export/print_c.cpp) is the CLI's byte for byte; the .c differs only in the shapers' last
+// digits where a design is solved numerically (wasm's libm).
+test('export_filter C header equals `inshape export --format c`', () => {
+  const cases = [
+    [{ accel_spec: 'zv', decel_spec: 'zv-zo', mode: { cable_length_m: 5 }, sample_time_s: 0.004 },
+     ['--accel-shaper', 'zv', '--decel-shaper', 'zv-zo', '--cable-length', '5', '--sample-time', '0.004']],
+    [{ accel_spec: 'zvd', estop: true, mode: { frequency_hz: 0.4, damping: 0.05 }, sample_time_s: 0.005,
+       max_velocity: 0.9, max_acceleration: 0.8, clamp: true },
+     ['--accel-shaper', 'zvd', '--estop', '--frequency', '0.4', '--damping', '0.05', '--sample-time', '0.005',
+      '--max-velocity', '0.9', '--max-acceleration', '0.8', '--clamp']],
+    [{ accel_spec: 'ei', mode: { frequency_hz: 0.8 }, sample_time_s: 0.004 },
+     ['--accel-shaper', 'ei', '--decel-shaper', 'same', '--frequency', '0.8', '--sample-time', '0.004']],
+    [{ accel_spec: 'zv', decel_spec: 'zv-zo', policy: 'paper', mode: { frequency_hz: 1.2 }, sample_time_s: 0.001 },
+     ['--accel-shaper', 'zv', '--decel-shaper', 'zv-zo', '--policy', 'paper', '--frequency', '1.2', '--sample-time', '0.001']],
+  ];
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'inshape-export-'));
+  try {
+    cases.forEach(([fields, args], i) => {
+      const name = `exp${i}`;
+      const files = M.export_filter('c', { ...fields, name }).files;
+      runCli(['export', '--format', 'c', '--name', name, '--output', dir, ...args]);
+      const h = files.find((f) => f.name === `${name}.h`);
+      assert.ok(h, `${name}.h from the module`);
+      assert.match(h.text, new RegExp(`#define ${name}_STATE_BYTES \\d+`));
+      assert.equal(h.text, fs.readFileSync(path.join(dir, `${name}.h`), 'utf8'), `${name}.h`);
+      assert.deepEqual(files.map((f) => f.name).sort(), [`${name}.c`, `${name}.h`, `${name}_test.c`]);
+    });
+  } finally {
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
+});
