@@ -73,7 +73,7 @@ std::string header_state() {
 // sizeof(NAME_state), from the state's own text (filter_state.h) with this export's array sizes and
 // the C layout rules of the ABIs that align 8-byte types to 8 (AAPCS on Cortex-M, x86-64): each
 // field at a multiple of its alignment, a struct padded to its largest. NAME.c checks it there.
-// The text is read by hand, not with <regex>: std::regex put 27 kB of code (11 kB gzipped) into the
+// The text is read by hand, not with <regex>: std::regex put 27 kB of code (15 kB gzipped) into the
 // web module, which exports C too (docs/performance.md, "Web module size"). The state is written in
 // the step's C subset (filter_state.h says so): `typedef struct NAME { FIELDS } NAME;`, one field
 // per statement, `TYPE NAME;`, `TYPE NAME[ISF_MAX_TAPS];`, `ISF_RING(NAME);` or `ISF_BLOCKS(NAME);`.
