@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Translates inshape's real-time step (src/core/step/filter_state.h, src/core/step/filter_step.h) into IEC 61131-3
+"""Translates inshape's real-time step (src/core/step/filter_state.h and the step's parts, filter_step.h first) into IEC 61131-3
 Structured Text, at build time, for `inshape export --format st` (src/export/print_st.cpp).
 
 The step is written once, in a C subset this translator enforces (anything else is an error naming
@@ -499,7 +499,9 @@ def main(argv):
     paths = [a for a in argv[1:] if a != "-o"]
     out_path = argv[argv.index("-o") + 1]
     paths.remove(out_path)
-    state_text, step_text = (open(p).read() for p in paths)
+    # The state, then the step's parts in order (src/core/sources.cmake inshape_step_sources).
+    state_text = open(paths[0]).read()
+    step_text = "".join(open(p).read() for p in paths[1:])
     structs = Parser(strip_preprocessor(tokenize(state_text))).typedefs()
     funcs = Parser(strip_preprocessor(tokenize(step_text))).functions()
     tr = Translator(structs, funcs)
@@ -530,4 +532,4 @@ if __name__ == "__main__":
     try:
         main(sys.argv)
     except Error as e:
-        sys.exit(f"step_to_st.py: src/core/step/filter_step.h: {e}")
+        sys.exit(f"step_to_st.py: src/core/step/: {e}")

@@ -107,9 +107,8 @@ add_test(NAME design_symbols_check_can_fail COMMAND ${CMAKE_COMMAND} -DLIBRARY=$
          -P ${PROJECT_SOURCE_DIR}/tests/package/core_symbols.cmake)
 set_tests_properties(design_symbols_check_can_fail PROPERTIES WILL_FAIL TRUE)
 # No file in src/ over 600 lines (issue 26), and the check can fail (src/ has files over 100).
-# src/core/step/filter_step.h (the real-time step, one text printed to C and ST) is not split yet.
 add_test(NAME source_files_at_most_600_lines COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/src -DLIMIT=600
-         -DEXCEPT=core/step/filter_step.h -P ${PROJECT_SOURCE_DIR}/tests/package/source_lines.cmake)
+         -P ${PROJECT_SOURCE_DIR}/tests/package/source_lines.cmake)
 add_test(NAME source_lines_check_can_fail COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/src -DLIMIT=100
          -P ${PROJECT_SOURCE_DIR}/tests/package/source_lines.cmake)
 set_tests_properties(source_lines_check_can_fail PROPERTIES WILL_FAIL TRUE)

@@ -170,7 +170,7 @@ TEST(Export, StructuredTextAndPlcOpenCarryOneBlock) {
   for (const fs::path& d : {dir, tc_dir, cs_dir}) fs::remove_all(d);
 }
 
-// The exported C is the step's own text (src/core/step/filter_step.h, unchanged) and its state layout
+// The exported C is the step's own text (src/core/step/filter_step.h and step_*.h, unchanged) and its state layout
 // (src/core/step/filter_state.h, renamed): no second copy of the algorithm exists to drift.
 TEST(Export, TheCIsTheRealTimeStepsOwnText) {
   const fs::path dir = fresh_dir("ctext");
@@ -178,9 +178,16 @@ TEST(Export, TheCIsTheRealTimeStepsOwnText) {
                                      "--cable-length-range 2:8 --sample-time 0.05 --name hoist_crane --output " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string c = slurp((dir / "hoist_crane.c").string()), h = slurp((dir / "hoist_crane.h").string());
-  const std::string step = slurp((fs::path(INSHAPE_SOURCE_DIR) / "src" / "core" / "step" / "filter_step.h").string());
-  ASSERT_GT(step.size(), 10000u);
-  EXPECT_NE(c.find(step), std::string::npos) << "hoist_crane.c does not carry src/core/step/filter_step.h verbatim";
+  // Every part of the step (src/core/sources.cmake lists them in order), verbatim and in that order.
+  std::size_t at = 0, total = 0;
+  for (const char* part : {"filter_step.h", "step_rings.h", "step_split.h", "step_guard.h", "step_update.h", "step_predict.h"}) {
+    const std::string step = slurp((fs::path(INSHAPE_SOURCE_DIR) / "src" / "core" / "step" / part).string());
+    total += step.size();
+    const std::size_t found = c.find(step, at);
+    EXPECT_NE(found, std::string::npos) << "hoist_crane.c does not carry src/core/step/" << part << " verbatim, in order";
+    if (found != std::string::npos) at = found + step.size();
+  }
+  ASSERT_GT(total, 10000u);
   for (const char* s : {"typedef struct hoist_crane_isf_state", "double u[hoist_crane_RING];", "hoist_crane_set_cable_length",
                         "hoist_crane_set_frequency", "hoist_crane_frequency"})
     EXPECT_NE(h.find(s), std::string::npos) << s;

@@ -1,4 +1,4 @@
-// The guard's committed future kept in blocks (src/core/step/filter_step.h, isf_fut_range_add /
+// The guard's committed future kept in blocks (src/core/step/step_guard.h, isf_fut_range_add /
 // isf_fut_extreme / isf_fut_clear) against a dense independent check: a plain array that takes every
 // addition slot by slot and is scanned for its extremes.
 #include <gtest/gtest.h>

@@ -114,7 +114,7 @@ class INSHAPE_API OperatorFilter {
 
  private:
   // The step itself (state layout, update, split, guard, predicted stop, retune) is written once in
-  // src/core/step/filter_step.h and compiled here; the exported C and ST are printed from the same text.
+  // src/core/step/ (filter_step.h and its parts) and compiled here; the exported C and ST are printed from the same text.
   struct Core;
   void take_handoff() noexcept;
   static bool valid_for(const DigitalShaper& s, std::size_t capacity) noexcept;

@@ -11,5 +11,9 @@ set(inshape_core_sources
   ${CMAKE_CURRENT_LIST_DIR}/command.cpp
   ${CMAKE_CURRENT_LIST_DIR}/filter.cpp
   ${CMAKE_CURRENT_LIST_DIR}/c_api.cpp)
-# The real-time step (C99 text compiled by filter.cpp, printed by the exporters of src/export).
-set(inshape_step_sources ${CMAKE_CURRENT_LIST_DIR}/step/filter_state.h ${CMAKE_CURRENT_LIST_DIR}/step/filter_step.h)
+# The real-time step (C99 text compiled by filter.cpp, printed by the exporters of src/export): the
+# state, then the parts of the step in the order they are compiled (native.hpp includes them so).
+set(inshape_step_sources ${CMAKE_CURRENT_LIST_DIR}/step/filter_state.h
+  ${CMAKE_CURRENT_LIST_DIR}/step/filter_step.h ${CMAKE_CURRENT_LIST_DIR}/step/step_rings.h
+  ${CMAKE_CURRENT_LIST_DIR}/step/step_split.h ${CMAKE_CURRENT_LIST_DIR}/step/step_guard.h
+  ${CMAKE_CURRENT_LIST_DIR}/step/step_update.h ${CMAKE_CURRENT_LIST_DIR}/step/step_predict.h)

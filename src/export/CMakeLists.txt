@@ -6,9 +6,11 @@ include(sources.cmake)
 include(${PROJECT_SOURCE_DIR}/src/core/sources.cmake)  # inshape_step_sources
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 list(GET inshape_step_sources 0 step_state)
-list(GET inshape_step_sources 1 step_step)
+set(step_parts ${inshape_step_sources})
+list(REMOVE_AT step_parts 0)
+string(REPLACE ";" "," step_parts "${step_parts}")  # one -D value: the parts, comma-separated
 add_custom_command(OUTPUT ${generated}/step_text.inc
-  COMMAND ${CMAKE_COMMAND} -DOUT=${generated}/step_text.inc -DSTATE=${step_state} -DSTEP=${step_step}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${generated}/step_text.inc -DSTATE=${step_state} -DSTEP=${step_parts}
           -P ${PROJECT_SOURCE_DIR}/cmake/embed_step.cmake
   DEPENDS ${inshape_step_sources} ${PROJECT_SOURCE_DIR}/cmake/embed_step.cmake VERBATIM)
 add_custom_command(OUTPUT ${generated}/step_st.inc

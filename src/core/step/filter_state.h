@@ -1,6 +1,6 @@
 /* filter_state.h - the state of inshape's real-time operator filter step, written once.
  *
- * This file and filter_step.h are THE description of the real-time step (seed Section IV-A: each
+ * This file and the step (filter_step.h and its parts step_*.h) are THE description of the real-time step (seed Section IV-A: each
  * change of the operator's command goes through the acceleration shaper or the Zero Overtravel
  * deceleration shaper). Three programs are produced from them and nowhere else:
  *   - the native C++ OperatorFilter (src/core/filter.cpp compiles them as C++, with run-time sizes);

@@ -30,6 +30,11 @@ using std::fabs;
 #pragma GCC diagnostic ignored "-Wunused-function"
 #include "core/step/filter_state.h"
 #include "core/step/filter_step.h"
+#include "core/step/step_rings.h"
+#include "core/step/step_split.h"
+#include "core/step/step_guard.h"
+#include "core/step/step_update.h"
+#include "core/step/step_predict.h"
 #pragma GCC diagnostic pop
 static_assert(ISF_MAX_TAPS == inshape::DigitalShaper::kMaxTaps);
 

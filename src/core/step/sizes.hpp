@@ -6,7 +6,7 @@
 
 namespace inshape::step {
 
-// The guard's ring is read and added to in blocks (filter_step.h, isf_fut_range_add): about
+// The guard's ring is read and added to in blocks (step_guard.h, isf_fut_range_add): about
 // sqrt(ring) samples each, so a range costs O(block + blocks) instead of O(range).
 inline std::size_t block_for(std::size_t ring) {
   std::size_t b = 1;

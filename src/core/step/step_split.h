@@ -1,0 +1,102 @@
+/* step_split.h - inshape's real-time step: the split of a change between the two pipelines (the
+ * change policies).
+ * The step is written once in parts: filter_step.h opens it and states the C subset, and
+ * src/core/sources.cmake lists the parts in order (compiled by filter.cpp, embedded in the C
+ * export, translated to Structured Text). */
+#ifndef ISF_STEP_SPLIT_H
+#define ISF_STEP_SPLIT_H
+
+/* ---- the split of a change (seed Section IV-A; filter_config.hpp ChangePolicy) ---------------- */
+
+/* kBalanced: the acceleration pipeline's lag still owed, over the moment difference. Only the
+ * acceleration pipeline counts: what the ZO pipeline has in flight is its own stop, which by design
+ * travels as far as the unshaped one. */
+static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) {
+  double ob = 0.0;
+  double dm = 0.0;
+  double fa = 0.0;
+  bool next = false;
+  next = isf_switch_starts_next(s);
+  if (next) {
+    dm = s->pending_accel.moment - s->pending_decel.moment;
+  } else {
+    dm = s->accel.active.moment - s->decel.active.moment;
+  }
+  if (dm > 0.0) {
+    fa = isf_future(c, &s->accel, &s->pending_accel, next, s->k, s->accel.level);
+    ob = -sg * fa / dm;
+  }
+  return ob;
+}
+
+/* kBalanced (filter_config.hpp): the move's peak |u| P and the acceleration pipeline's excess e decide.
+ *  - A rise above P is a new acceleration: accelerate (the seed's rule).
+ *  - A rise below P undoes a dip: back through the deceleration shaper the dip went through if the
+ *    dip is younger than the jitter window and within dip_return_fraction x P; otherwise accelerate,
+ *    and count it in e.
+ *  - A fall goes back through the acceleration shaper as far as e, and at least as far as the lag the
+ *    acceleration pipeline still owes (a short jog never ends behind its start); the rest
+ *    decelerates through the ZO shaper.
+ *  - A move that reaches 0 and comes back the same way within the jitter window resumes. */
+static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, double command, double shrink,
+                               double grow) {
+  double sg = 0.0;
+  double back = 0.0;
+  double ob = 0.0;
+  double from = 0.0;
+  double above = 0.0;
+  double below = 0.0;
+  double young = 0.0;
+  double dip = 0.0;
+  double v = 0.0;
+  bool resume = false;
+  s->d_accel = 0.0;
+  s->d_decel = 0.0;
+  if (shrink != 0.0) {
+    sg = isf_sign(prev);
+    ob = isf_owed_back(s, c, sg);
+    back = isf_clamp(isf_max(s->excess, ob), 0.0, fabs(shrink));
+    s->excess = isf_max(0.0, s->excess - back);
+    s->d_accel -= sg * back;
+    s->d_decel += shrink + sg * back;
+  }
+  if (prev * command < 0.0) {
+    s->excess = 0.0;
+    s->peak = 0.0;
+    s->zero_sign = 0.0;
+  } else if (command == 0.0) {
+    if (prev != 0.0) {
+      s->zero_since = s->k;
+      s->zero_sign = isf_sign(prev);
+    }
+  } else if (prev == 0.0) {
+    sg = isf_sign(command);
+    resume = sg == s->zero_sign && s->k - s->zero_since <= c->jitter_window;
+    if (!resume) {
+      s->excess = 0.0;
+      s->peak = 0.0;
+    }
+    s->zero_sign = 0.0;
+  }
+  if (grow != 0.0) {
+    sg = isf_sign(command);
+    from = fabs(command) - fabs(grow);
+    above = isf_max(0.0, fabs(command) - isf_max(from, s->peak));
+    below = fabs(grow) - above;
+    back = 0.0;
+    if (below > 0.0) {
+      if (!resume) {
+        v = isf_u_at(c, &s->decel, s->k - c->jitter_window);
+        young = sg * (v - s->decel.level);
+        dip = s->excess + s->peak - from;
+        back = isf_clamp(isf_min(isf_min(young, dip), c->dip_return_fraction * s->peak), 0.0, below);
+      }
+      s->excess += below - back;
+    }
+    s->d_accel += sg * (fabs(grow) - back);
+    s->d_decel += sg * back;
+  }
+  s->peak = isf_max(s->peak, fabs(command));
+}
+
+#endif /* ISF_STEP_SPLIT_H */
