@@ -196,7 +196,8 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
     OperatorFilter f(unguarded);
     FilterOutput o;
     double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0, zero_sign = 0.0;
-    long zero_since = 0;
+    long zero_since = 0, last_rise = -1000000, move_start = -1000000;
+    const long reach_a = *std::max_element(da.begin(), da.end());
     const double rho = 0.25;
     for (long k = 0; k < long(n); ++k) {
       const double c = u[std::size_t(k)];
@@ -208,25 +209,32 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
       double dA = 0, dD = 0;
       if (shrink != 0) {
         const double s = prev > 0 ? 1 : -1;
-        double owed = 0;  // sum over the future of (level - output) of the acceleration pipeline, level held
-        for (long mm = k; mm < k + 200; ++mm) owed += A0 - y_of(a, da, A, mm, k - 1, A0);
+        // The move's own owed lag: the sum over the future of (level - output) of the acceleration
+        // pipeline with the level held, less the same sum for the history frozen at the move's start.
+        const double As = at(A, move_start);
+        double owed = 0;
+        for (long mm = k; mm < k + 200; ++mm)
+          owed += (A0 - y_of(a, da, A, mm, k - 1, A0)) - (As - y_of(a, da, A, mm, move_start, As));
         const double back = std::clamp(std::max(excess, s * owed / (ma - md)), 0.0, std::abs(shrink));
         excess = std::max(0.0, excess - back);
         dA -= s * back;
         dD += shrink + s * back;
       }
-      // A move that reaches 0 resumes if the command comes back the same way within the window.
+      // A move that reaches 0 resumes if the command comes back the same way within the window,
+      // ... or while its last rise is still in the acceleration shaper (chatter, tap trains).
       bool resume = false;
       if (prev * c < 0) {
         excess = peak = zero_sign = 0;
+        move_start = k - 1;
       } else if (c == 0) {
         if (prev != 0) zero_since = k, zero_sign = prev > 0 ? 1 : -1;
       } else if (prev == 0) {
-        resume = (c > 0 ? 1.0 : -1.0) == zero_sign && k - zero_since <= window;
-        if (!resume) excess = peak = 0;
+        resume = (c > 0 ? 1.0 : -1.0) == zero_sign && (k - zero_since <= window || k - last_rise <= reach_a);
+        if (!resume) excess = peak = 0, move_start = k - 1;
         zero_sign = 0;
       }
       if (grow != 0) {
+        last_rise = k;
         const double s = c > 0 ? 1 : -1;
         const double from = std::abs(c) - std::abs(grow);
         const double above = std::max(0.0, std::abs(c) - std::max(from, peak));

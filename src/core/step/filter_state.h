@@ -105,6 +105,8 @@ typedef struct isf_state {
   double excess;        /* balanced: acceleration level above what the move's peaks put there */
   double zero_sign;     /* balanced: direction of the move that last reached 0 (0: none) */
   int64_t zero_since;   /* balanced: the sample it reached 0 */
+  int64_t move_start;   /* balanced: the last sample before the move's first change (its lag is its own) */
+  int64_t last_rise;    /* balanced: the sample before the move's last rise */
   double fall_from;     /* guard: |command| where the current run of falls started */
   int64_t reversed_at;  /* guard: the sample of the last reversal of the command */
   double last_sign;     /* guard: the sign of the last nonzero command */

@@ -8,13 +8,36 @@
 
 /* ---- the split of a change (seed Section IV-A; filter_config.hpp ChangePolicy) ---------------- */
 
-/* kBalanced: the acceleration pipeline's lag still owed, over the moment difference. Only the
- * acceleration pipeline counts: what the ZO pipeline has in flight is its own stop, which by design
- * travels as far as the unshaped one. */
+/* The part of isf_future_plain that the changes up to ks alone commit pipeline p to: its input
+ * frozen at U[ks] from ks on (sum_{m > k} (y_p[m] - U[ks])). */
+static double isf_future_before(const isf_config *c, const isf_pipe *p, const isf_shaper *h, int64_t k, int64_t ks) {
+  double s = 0.0;
+  double us = 0.0;
+  double ps = 0.0;
+  double w = 0.0;
+  int32_t j = 0;
+  us = isf_u_at(c, p, ks);
+  ps = isf_p_at(c, p, ks);
+  for (j = 0; j < h->taps; ++j) {
+    w = isf_frozen_window(c, p, k, h->delay[j], ks, us, ps);
+    s += h->amp[j] * (w - ISF_D(h->delay[j]) * us);
+  }
+  return s;
+}
+
+/* kBalanced: the acceleration pipeline's lag still owed by this move, over the moment difference.
+ * Only the acceleration pipeline counts: what the ZO pipeline has in flight is its own stop, which by
+ * design travels as far as the unshaped one. Only this move's changes count: an earlier move's fall
+ * still in flight through the acceleration shaper was that move's own return (it lands that move
+ * where its stop said); counted here it cancelled this move's lag, and taps and chatter whose gaps
+ * are shorter than the shaper travelled a fraction of an isolated tap (finding 38). The pipeline is
+ * linear: the move's own part is the whole future less what the input frozen at the move's start
+ * commits (isf_future_before). During a retune's switch the whole future counts (as before). */
 static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) {
   double ob = 0.0;
   double dm = 0.0;
   double fa = 0.0;
+  double fb = 0.0;
   bool next = false;
   next = isf_switch_starts_next(s);
   if (next) {
@@ -24,6 +47,10 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
   }
   if (dm > 0.0) {
     fa = isf_future(c, &s->accel, &s->pending_accel, next, s->k, s->accel.level);
+    if (!next && !s->accel.switching && s->k - s->move_start < ISF_L(s->accel.active.max_delay)) {
+      fb = isf_future_before(c, &s->accel, &s->accel.active, s->k, s->move_start);
+      fa = fa - fb;
+    }
     ob = -sg * fa / dm;
   }
   return ob;
@@ -49,6 +76,7 @@ static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, d
   double young = 0.0;
   double dip = 0.0;
   double v = 0.0;
+  int64_t window = 0;
   bool resume = false;
   s->d_accel = 0.0;
   s->d_decel = 0.0;
@@ -64,6 +92,7 @@ static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, d
     s->excess = 0.0;
     s->peak = 0.0;
     s->zero_sign = 0.0;
+    s->move_start = s->k;
   } else if (command == 0.0) {
     if (prev != 0.0) {
       s->zero_since = s->k;
@@ -71,14 +100,21 @@ static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, d
     }
   } else if (prev == 0.0) {
     sg = isf_sign(command);
-    resume = sg == s->zero_sign && s->k - s->zero_since <= c->jitter_window;
+    /* The move resumes after a zero shorter than the jitter window (a deadband reading), or while
+       its last rise is still in the acceleration shaper (chatter, a train of taps: the operator
+       cannot have watched the load stop). A re-engage after a held move is a new move: its stop
+       keeps the seed's promise. */
+    window = ISF_L(s->accel.active.max_delay);
+    resume = sg == s->zero_sign && (s->k - s->zero_since <= c->jitter_window || s->k - s->last_rise <= window);
     if (!resume) {
       s->excess = 0.0;
       s->peak = 0.0;
+      s->move_start = s->k;
     }
     s->zero_sign = 0.0;
   }
   if (grow != 0.0) {
+    s->last_rise = s->k;
     sg = isf_sign(command);
     from = fabs(command) - fabs(grow);
     above = isf_max(0.0, fabs(command) - isf_max(from, s->peak));

@@ -99,6 +99,8 @@ static void isf_reset(isf_state *s, const isf_config *c) {
   s->excess = 0.0;
   s->zero_sign = 0.0;
   s->zero_since = 0;
+  s->move_start = ISF_NEVER;
+  s->last_rise = ISF_NEVER;
   s->fall_from = 0.0;
   s->last_sign = 0.0;
   s->zero_at = ISF_NEVER;
