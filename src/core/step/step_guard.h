@@ -203,6 +203,7 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   double low = 0.0;
   double blo = 0.0;
   double bhi = 0.0;
+  double room = 0.0;
   int64_t n = 0;
   int64_t nlo = 0;
   int64_t window = 0;
@@ -214,6 +215,8 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   delta = command - prev;
   out = x;
   s->guard_feasible = true;
+  s->guard_room = fabs(delta);
+  room = fabs(delta);
   /* Rounding-level crossings (the committed future is a sum of many taps) do not bind: without this
      slack, inputs 1 ulp apart could take different splits. */
   allow = allow + 1e-12 * (fabs(prev) + fabs(command) + s->fall_from);
@@ -245,10 +248,17 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
       if (s->accel.switching || s->decel.switching) {
         reach = c->capacity;
       }
-      lo = isf_min(0.0, delta);
-      hi = isf_max(0.0, delta);
-      blo = lo;
-      bhi = hi;
+      /* The split's own range is [min(0, delta), max(0, delta)] (each pipeline takes a part of the
+         change). Beyond it one pipeline takes more than the change and the other the difference the
+         other way: a distance-neutral pair through two zero-vibration shapers (PD - PA), which can lift
+         a committed future no split within the range keeps on the command's side (a ramped slow-down
+         after the ZO overshoot of its earlier steps, a re-engage into a stop's return). It moves the
+         rest position by the pair's size x (M_acc - M_dec), forward, instead of holding the output
+         (unshaped). clamp(x, lo, hi) picks the range's own point whenever one is feasible. */
+      blo = isf_min(0.0, delta);
+      bhi = isf_max(0.0, delta);
+      lo = blo - 2.0 * (fabs(prev) + fabs(command));
+      hi = bhi + 2.0 * (fabs(prev) + fabs(command));
       /* Pass 0 narrows [lo, hi]; pass 1 (committing) records the bound for the split chosen. On each
          interval of constant partial sums the bound binds where the committed future is lowest
          along sg, and every expression below is monotone in it: its extreme gives the interval's. */
@@ -266,6 +276,11 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
                 pa = s->cur.pa;
                 pd = s->cur.pd;
                 if (pass == 0) {
+                  /* A slow-down all through the acceleration shaper keeps this interval on the
+                     command's side up to this size (isf_step defers the rest). */
+                  if (pa > 0.0) {
+                    room = isf_min(room, (sg * f0 + allow) / pa);
+                  }
                   r = -allow - sg * (f0 + delta * pa);
                   qd = sg * (pd - pa);
                   if (qd > 0.0) {
@@ -283,6 +298,7 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
           }
         }
         if (pass == 0) {
+          s->guard_room = isf_max(0.0, room);
           if (feasible && lo <= hi) {
             out = isf_clamp(x, lo, hi);
           } else {
