@@ -288,7 +288,8 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
          sample, against the last one taken): every part stays shaped, so the output is not held
          (unshaped) and leaves no sway. The slow-down ends later, so the crane travels further.
          The split of the part is the policy's (the excess restored, the slow-down re-split). */
-      command = prev - isf_sign(prev) * (0.999999 * s->guard_room);
+      sg = isf_sign(prev);
+      command = prev - sg * (0.999999 * s->guard_room);
       s->excess = excess0;
       s->held_until = held0;
       shrink = command - prev;
