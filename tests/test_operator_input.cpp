@@ -99,8 +99,9 @@ TEST(OperatorInput, AJogOfAnyLengthEndsOnTheCommandedSide) {
 // The seed's clean trapezoid (steps) is shaped sample for sample as the seed's rule, with zero
 // overtravel. Ramped, the seed's rule is not safe any more: its ZO shaper's overshoot of the early
 // ramp steps arrives while the command is still positive but small, and the output crosses below the
-// bound; the guard moves part of those steps through the acceleration shaper, at a small cost in
-// overtravel (measured: 4.6 mm on 12 m).
+// bound; the guard moves part of those steps through the acceleration shaper, or defers the part of
+// a step no split keeps on the command's side, at a small cost in overtravel (measured on 12 m:
+// 50 mm over a 1 s ramp, 56 mm over 3 s).
 TEST(OperatorInput, CleanTrapezoidIsExactlyThePapersZeroOvertravel) {
   for (double ramp : {0.0, 1.0, 3.0}) {
     const Trace t = trapezoid(0.01, ramp);
@@ -119,7 +120,7 @@ TEST(OperatorInput, CleanTrapezoidIsExactlyThePapersZeroOvertravel) {
       EXPECT_LT(worst, 1e-12);
       EXPECT_NEAR(m.stop_error, 0.0, 1e-9);  // stop overtravel = the unshaped command's
     } else {
-      EXPECT_LE(std::abs(m.stop_error), 0.2) << ramp;  // the guard's cost on a ramped stop (measured: 4.6 mm over 1 s, 145 mm over 3 s)
+      EXPECT_LE(std::abs(m.stop_error), 0.2) << ramp;  // the guard's cost on a ramped stop (measured: 50 mm over 1 s, 56 mm over 3 s)
       std::printf("trapezoid ramped over %.0f s: stop error %.4f m\n", ramp, m.stop_error);
     }
   }
