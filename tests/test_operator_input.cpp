@@ -216,7 +216,9 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
         double owed = 0;
         for (long mm = k; mm < k + 200; ++mm)
           owed += (A0 - y_of(a, da, A, mm, k - 1, A0)) - (As - y_of(a, da, A, mm, move_start, As));
-        const double back = std::clamp(std::max(excess, s * owed / (ma - md)), 0.0, std::abs(shrink));
+        double ob = s * owed / (ma - md);
+        if (k - 1 - move_start <= reach_a) ob = std::max(ob, s * (A0 - As));  // a young move: all of it
+        const double back = std::clamp(std::max(excess, ob), 0.0, std::abs(shrink));
         excess = std::max(0.0, excess - back);
         dA -= s * back;
         dD += shrink + s * back;
