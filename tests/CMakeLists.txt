@@ -32,6 +32,7 @@ inshape_test(test_design LAYER design)
 inshape_test(test_designed_shapers LAYER design)
 inshape_test(test_properties LAYER design)
 inshape_test(test_maneuvers LAYER design)
+target_link_libraries(test_maneuvers PRIVATE Threads::Threads)  # the campaign runs on every core
 # The guard's blocks against a dense array: the step's own text (internal), core alone.
 inshape_test(test_step_blocks LAYER core)
 target_include_directories(test_step_blocks PRIVATE ${PROJECT_SOURCE_DIR}/src)

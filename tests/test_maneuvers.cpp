@@ -4,13 +4,24 @@
 // the default (balanced) dual filter. Asserted for every sequence: the maneuver invariant
 // (tests/maneuvers.hpp: no output against a held command, the stop return bounded by the ZO
 // shaper's own factor of the speed the fall started from, no move ending behind its start), the
-// output exactly 0 at rest, the predicted stop exact at random instants, and the residual vibration
-// no more than the digitized shapers' own. INSHAPE_MANEUVERS sets the count (CI: 2e4, about 35 s on
-// this machine; `make soak`: 1e6).
+// output exactly 0 at rest, the predicted stop exact at random instants, the residual vibration
+// no more than the digitized shapers' own, and the filter's settled() claim (the output equals the
+// command while it holds). Printed: the campaign's statistics and the distance deadband chatter
+// travels (issue 21 item 2). INSHAPE_MANEUVERS sets the count (CI: 1e5; `make soak`: 1e7),
+// INSHAPE_MANEUVERS_THREADS the threads (default: every core); the results do not depend on the
+// thread count (sequence i draws from its own stream, maneuvers::stream_seed(seed, i)).
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -25,8 +36,12 @@ using namespace inshape;
 
 namespace {
 
+const char* const kPairNames[] = {"zv/zv-zo", "zvd/zv-zo", "ei/si-zo", "zv/si-zo"};
+constexpr std::size_t kPairKinds = 4;
+
 struct Pair {
   Mode mode;
+  std::size_t kind;  // index into kPairNames
   std::string name;
   Shaper accel, decel;
 };
@@ -38,15 +53,18 @@ const std::vector<Pair>& pairs() {
     for (double length : {2.0, 3.5, 5.0, 8.0, 12.0, 20.0}) {
       const Mode m = Mode::from_cable_length(length);
       const Shaper si_zo = design_si_zo(m, 0.1).shaper;
-      p.push_back({m, "zv/zv-zo", zv(m), zv_zo(m)});
-      p.push_back({m, "zvd/zv-zo", zvd(m), zv_zo(m)});
-      p.push_back({m, "ei/si-zo", ei(m), si_zo});
-      p.push_back({m, "zv/si-zo", zv(m), si_zo});
+      p.push_back({m, 0, kPairNames[0], zv(m), zv_zo(m)});
+      p.push_back({m, 1, kPairNames[1], zvd(m), zv_zo(m)});
+      p.push_back({m, 2, kPairNames[2], ei(m), si_zo});
+      p.push_back({m, 3, kPairNames[3], zv(m), si_zo});
     }
     return p;
   }();
   return all;
 }
+
+constexpr double kPeriods[] = {0.005, 0.01, 0.02};
+constexpr std::size_t kPeriodCount = 3;
 
 // The residual of a digitized shaper's unit step at the mode (what the filter can at best leave).
 double own_residual(const DigitalShaper& d, const Mode& m, double ts) {
@@ -54,6 +72,39 @@ double own_residual(const DigitalShaper& d, const Mode& m, double ts) {
   for (std::size_t n = 0; n < y.size(); ++n)
     for (std::size_t j = 0; j < d.taps(); ++j) y[n] += d.delay(j) <= n ? d.amplitude(j) : 0.0;
   return residual_swing(y, m, ts);
+}
+
+// What a sequence's pair and period fix, computed once per (pair, period) instead of per sequence.
+struct Case {
+  const Pair* pair = nullptr;
+  double ts = 0.0;
+  FilterConfig config;
+  std::size_t capacity = 0;
+  double rho = 0.0;   // the ZO shaper's return factor (max partial sum - 1), rule 2
+  double own = 0.0;   // max of the two digitized shapers' own residuals
+  maneuvers::Residual residual;
+};
+
+const std::vector<Case>& cases() {
+  static const std::vector<Case> all = [] {
+    std::vector<Case> c;
+    for (const Pair& p : pairs())
+      for (double ts : kPeriods) {
+        FilterConfig cfg;
+        cfg.sample_period = ts;
+        cfg.mode = p.mode;
+        cfg.accel_shaper = p.accel;
+        cfg.decel_shaper = p.decel;
+        cfg.predict = false;
+        const OperatorFilter f(cfg);
+        const DigitalShaper da = DigitalShaper::from(p.accel, ts, p.mode), dd = DigitalShaper::from(p.decel, ts, p.mode);
+        c.push_back({&p, ts, cfg, f.capacity_samples(), dd.max_partial_sum() - 1.0,
+                     std::max(own_residual(da, p.mode, ts), own_residual(dd, p.mode, ts)),
+                     maneuvers::Residual(p.mode, ts)});
+      }
+    return c;
+  }();
+  return all;
 }
 
 // Under AddressSanitizer (make sanitize) a sequence costs ~10x: a smaller campaign there.
@@ -70,128 +121,352 @@ std::size_t campaign_size() {
 #ifdef INSHAPE_UNDER_ASAN
   const std::size_t fallback = 2000;
 #else
-  const std::size_t fallback = 20000;
+  const std::size_t fallback = 100000;
 #endif
   return e ? static_cast<std::size_t>(std::atof(e)) : fallback;
 }
 
+// The debugging aids (a dump of the first offending sequence, the first holds printed) mean "the
+// first in sequence order": they run the campaign on one thread.
+bool debugging() { return std::getenv("INSHAPE_MANEUVERS_DUMP") || std::getenv("INSHAPE_MANEUVERS_HOLDS"); }
+
+std::size_t thread_count(std::size_t count) {
+  if (debugging()) return 1;
+  std::size_t n = std::thread::hardware_concurrency();
+  if (const char* e = std::getenv("INSHAPE_MANEUVERS_THREADS")) n = static_cast<std::size_t>(std::atoi(e));
+  return std::clamp<std::size_t>(n, 1, std::max<std::size_t>(1, count / 64));
+}
+
+void dump(const Pair& p, double ts, std::size_t at, const std::vector<double>& u) {
+  FILE* fp = std::fopen(std::getenv("INSHAPE_MANEUVERS_DUMP"), "w");
+  if (!fp) return;
+  std::fprintf(fp, "%s %.17g %.17g %zu\n", p.name.c_str(), p.mode.frequency_hz(), ts, at);
+  for (double c : u) std::fprintf(fp, "%.17g\n", c);
+  std::fclose(fp);
+}
+
+// The checks that fail the test, each reported (the first few, in sequence order) with its sequence.
+enum Check { kPrediction, kInvariant, kAtRest, kResidual, kSettled, kProbeSettled, kFastResidual, kChatter, kChecks };
+const char* const kCheckNames[] = {"predicted stop", "invariant (rules 1, 2)", "not at rest", "residual bound",
+                                   "settled() claim", "probe settled", "fast residual", "chatter distance two ways"};
+constexpr std::size_t kShown = 8;
+
+struct Failure {
+  std::size_t sequence;
+  std::string message;
+};
+
+// One thread's tallies; merged (sums, maxima, concatenations: independent of the thread count).
+struct Tally {
+  double worst = 0.0, worst_stop = 0.0, worst_residual = 0.0, worst_fast = 0.0;
+  std::size_t held_at_zero = 0, held_moving = 0, predictions = 0, estimates = 0, held_sequences = 0;
+  std::size_t broken[4] = {0, 0, 0, 0}, verified_probes = 0, fast_checked = 0;
+  std::vector<double> held_residuals;
+  std::vector<maneuvers::ChatterDistance> chatter[kPairKinds];  // every chatter action from rest, released
+  std::size_t chatter_actions[kPairKinds] = {0, 0, 0, 0}, chatter_from_rest[kPairKinds] = {0, 0, 0, 0};
+  std::size_t chatter_rest_to_rest = 0;  // of those, the run's own rest (the copy's result checked against it)
+  std::size_t failed[kChecks] = {};
+  bool dumped = false;  // INSHAPE_MANEUVERS_DUMP (one thread): the first large violation written
+  std::vector<Failure> failures[kChecks];  // the first kShown of each, in this thread's (increasing) order
+
+  void fail(Check c, std::size_t i, const std::string& message) {
+    if (failed[c]++ < kShown) failures[c].push_back({i, message});
+  }
+  void merge(const Tally& t) {
+    worst = std::max(worst, t.worst);
+    worst_stop = std::max(worst_stop, t.worst_stop);
+    worst_residual = std::max(worst_residual, t.worst_residual);
+    worst_fast = std::max(worst_fast, t.worst_fast);
+    held_at_zero += t.held_at_zero, held_moving += t.held_moving, predictions += t.predictions;
+    estimates += t.estimates, held_sequences += t.held_sequences, verified_probes += t.verified_probes;
+    fast_checked += t.fast_checked;
+    for (int k = 0; k < 4; ++k) broken[k] += t.broken[k];
+    held_residuals.insert(held_residuals.end(), t.held_residuals.begin(), t.held_residuals.end());
+    for (std::size_t k = 0; k < kPairKinds; ++k) {
+      chatter[k].insert(chatter[k].end(), t.chatter[k].begin(), t.chatter[k].end());
+      chatter_actions[k] += t.chatter_actions[k];
+      chatter_from_rest[k] += t.chatter_from_rest[k];
+    }
+    chatter_rest_to_rest += t.chatter_rest_to_rest;
+    for (std::size_t c = 0; c < kChecks; ++c) {
+      failed[c] += t.failed[c];
+      failures[c].insert(failures[c].end(), t.failures[c].begin(), t.failures[c].end());
+      std::sort(failures[c].begin(), failures[c].end(),
+                [](const Failure& a, const Failure& b) { return a.sequence < b.sequence; });
+      if (failures[c].size() > kShown) failures[c].resize(kShown);
+    }
+  }
+};
+
+// A thread's buffers, reused from sequence to sequence.
+struct Buffers {
+  maneuvers::Sequence q;
+  std::vector<double> y, x;
+  std::vector<unsigned char> settled;
+  std::vector<maneuvers::ChatterDistance> rested;                  // the run's own rest-to-rest chatter
+  std::vector<std::optional<maneuvers::ChatterDistance>> released;  // per chatter action, released
+};
+
+// Every Nth sequence runs its probes' releases the full 2 x capacity + 4 samples (checking that
+// nothing moves after the copy reported settled) and its residuals both ways.
+constexpr std::size_t kVerifyEvery = 16;
+
+std::string where(std::size_t i, const Case& c) {
+  std::ostringstream s;
+  s << "sequence " << i << " (" << c.pair->name << ", " << c.pair->mode.frequency_hz() << " Hz, Ts " << c.ts << ")";
+  return s.str();
+}
+
+void run_sequence(std::size_t i, Tally& t, Buffers& b) {
+  inshape_test::Random r(maneuvers::stream_seed(2026, i));
+  const std::size_t pair_index = static_cast<std::size_t>(r.integer(0, static_cast<int>(pairs().size()) - 1));
+  const std::size_t period_index = static_cast<std::size_t>(r.integer(0, static_cast<int>(kPeriodCount) - 1));
+  const Case& c = cases()[pair_index * kPeriodCount + period_index];
+  const Pair& p = *c.pair;
+  const double ts = c.ts;
+  const std::size_t cap = c.capacity;
+  OperatorFilter f(c.config);
+  maneuvers::Sequence& q = b.q;
+  maneuvers::generate(r, ts, 2 * cap + 4, q);
+  const std::size_t n = q.u.size();
+  std::vector<double>& y = b.y;
+  std::vector<double>& x = b.x;
+  y.resize(n), x.resize(n), b.settled.resize(n);
+  // Release at a few random instants: the copy's rest position is the prediction, to 1e-9.
+  const std::size_t probes[3] = {static_cast<std::size_t>(r.integer(0, static_cast<int>(n) - 1)),
+                                 static_cast<std::size_t>(r.integer(0, static_cast<int>(n) - 1)),
+                                 static_cast<std::size_t>(r.integer(0, static_cast<int>(n) - 1))};
+  const bool verify = i % kVerifyEvery == 0;
+  b.released.assign(q.chatter.size(), std::nullopt);
+  std::size_t next_chatter = 0;
+  FilterOutput o;
+  bool held = false, claim = false;
+  double variation = 0.0, prev = 0.0, claim_command = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    f.update(q.u[k], o);
+    y[k] = o.velocity;
+    x[k] = o.position;
+    b.settled[k] = f.settled();
+    variation += std::abs(q.u[k] - prev);
+    prev = q.u[k];
+    // settled(): the output is exactly the command, and stays so while the command holds (the
+    // probes below stop a release there, and the chatter distances are measured there).
+    // A chatter action's closing 0 (issue 21 item 2): from rest, released there (a copy).
+    for (; next_chatter < q.chatter.size() && q.chatter[next_chatter].end - 1 == k; ++next_chatter)
+      if (maneuvers::from_rest(q.chatter[next_chatter], b.settled)) {
+        ++t.chatter_from_rest[p.kind];
+        b.released[next_chatter] = maneuvers::chatter_released(q, next_chatter, y, x, f, 2 * cap + 4, ts);
+        if (b.released[next_chatter]) t.chatter[p.kind].push_back(*b.released[next_chatter]);
+      }
+    if (claim && q.u[k] != claim_command) claim = false;
+    if (f.settled()) claim = true, claim_command = q.u[k];
+    if (claim && o.velocity != q.u[k]) {
+      std::ostringstream s;
+      s << where(i, c) << ": settled, but the output " << o.velocity << " is not the command " << q.u[k]
+        << " at sample " << k << "; " << q.log;
+      t.fail(kSettled, i, s.str());
+      claim = false;
+    }
+    if (has(o.status, Status::kDirectionHeld)) {
+      if (!held) ++(q.u[k] == 0.0 ? t.held_at_zero : t.held_moving);
+      if (!held && q.u[k] != 0.0 && t.held_moving == 1 && std::getenv("INSHAPE_MANEUVERS_DUMP")) dump(p, ts, k, q.u);
+      if (!held && q.u[k] != 0.0 && t.held_moving <= 6 && std::getenv("INSHAPE_MANEUVERS_HOLDS"))
+        std::printf("hold at %zu (u %.4f, ideal %.4f) %s %.4g Hz Ts %g: %s\n", k, q.u[k], o.ideal_velocity,
+                    p.name.c_str(), p.mode.frequency_hz(), ts, q.log.c_str());
+      held = true;
+    }
+    if (k == probes[0] || k == probes[1] || k == probes[2]) {
+      OperatorFilter released = f;
+      const double predicted = released.predicted_stop();
+      if (has(released.prediction_status(), Status::kPredictionEstimate)) {
+        ++t.estimates;
+        continue;
+      }
+      // The release runs until the copy reports settled (its output 0 from then on, so its
+      // position final), at most 2 x capacity + 4 samples.
+      FilterOutput z;
+      const std::size_t full = 2 * cap + 4;
+      std::size_t m = 0;
+      do released.update(0.0, z), ++m;  // (the copy's settled() is the original's until it updates)
+      while (m < full && !released.settled());
+      if (!released.settled()) {
+        t.fail(kProbeSettled, i, where(i, c) + ": a release at sample " + std::to_string(k) + " not settled after " +
+                                     std::to_string(full) + " samples; " + q.log);
+      } else if (verify) {  // the rest of the old fixed length: nothing moves
+        const double at_settle = z.position;
+        bool moved = false;
+        for (; m < full; ++m) released.update(0.0, z), moved = moved || z.velocity != 0.0 || z.position != at_settle;
+        ++t.verified_probes;
+        if (moved)
+          t.fail(kProbeSettled, i, where(i, c) + ": a release at sample " + std::to_string(k) +
+                                       " moved after it reported settled; " + q.log);
+      }
+      const double err = std::abs(z.position - predicted) / std::max(1.0, std::abs(predicted));
+      t.worst_stop = std::max(t.worst_stop, err);
+      if (err >= 1e-9 && std::getenv("INSHAPE_MANEUVERS_DUMP")) dump(p, ts, k, q.u);
+      if (!(err < 1e-9)) {
+        std::ostringstream s;
+        s << where(i, c) << ": predicted " << predicted << ", stopped at " << z.position << "; " << q.log;
+        t.fail(kPrediction, i, s.str());
+      }
+      ++t.predictions;
+    }
+  }
+  const maneuvers::Violation v = maneuvers::check(q.u, y, x, cap, c.rho);
+  t.worst = std::max(t.worst, v.worst);
+  if (v.worst > 1e-9) ++t.broken[v.kind];
+  if (v.worst > 0.3 && !t.dumped && std::getenv("INSHAPE_MANEUVERS_DUMP")) t.dumped = true, dump(p, ts, v.at, q.u);
+  if (v.worst > 1e-9 && v.kind != 3) {
+    std::ostringstream s;
+    s << where(i, c) << ": rule " << v.kind << " broken by " << v.worst << " x the top speed at sample " << v.at
+      << " (u " << q.u[v.at] << ", y " << y[v.at] << "); " << q.log;
+    t.fail(kInvariant, i, s.str());
+  }
+  if (y.back() != 0.0) t.fail(kAtRest, i, where(i, c) + ": not exactly at rest; " + q.log);
+  // Deadband chatter's travelled distance (issue 21 item 2): measured, not asserted yet.
+  t.chatter_actions[p.kind] += q.chatter.size();
+  b.rested.clear();
+  maneuvers::chatter_distances(q, y, x, b.settled, ts, b.rested);
+  for (const maneuvers::ChatterDistance& d : b.rested) {
+    ++t.chatter_rest_to_rest;
+    const auto& rel = b.released[d.action];
+    if (!rel || rel->fraction != d.fraction || rel->reverse != d.reverse) {
+      std::ostringstream s;
+      s << where(i, c) << ": chatter action " << d.action << " travelled " << d.fraction << " (reverse " << d.reverse
+        << ") to the run's rest, " << (rel ? rel->fraction : std::nan("")) << " (" << (rel ? rel->reverse : std::nan(""))
+        << ") released; " << q.log;
+      t.fail(kChatter, i, s.str());
+    }
+  }
+  // The fast residual against residual_swing's direct sum, on a subsample.
+  const double res = c.residual(y), unshaped = held || verify ? c.residual(q.u) : 0.0;
+  if (verify) {
+    const double slow = residual_swing(y, p.mode, ts), slow_u = residual_swing(q.u, p.mode, ts);
+    const double diff = std::max(std::abs(res - slow), std::abs(unshaped - slow_u)) / std::max(variation, 1e-300);
+    t.worst_fast = std::max(t.worst_fast, diff);
+    ++t.fast_checked;
+    if (!(diff <= c.residual.tolerance(n))) {
+      std::ostringstream s;
+      s << where(i, c) << ": residual " << res << " (" << unshaped << " unshaped), residual_swing " << slow << " ("
+        << slow_u << ")";
+      t.fail(kFastResidual, i, s.str());
+    }
+  }
+  // Every part of every change went through a zero-vibration shaper: the residual is at most the
+  // digitized shapers' own, per unit of change, twice (a change may be split in two parts).
+  if (held) {
+    // The hold is unshaped: measure what it leaves against the unshaped command's own residual.
+    ++t.held_sequences;
+    t.held_residuals.push_back(res / std::max(unshaped, 1e-3 * variation));
+    return;
+  }
+  const double bound = 2.0 * c.own * variation;
+  t.worst_residual = std::max(t.worst_residual, res / std::max(variation, 1e-12));
+  if (!(res <= bound + 1e-12 * variation)) {
+    std::ostringstream s;
+    s << where(i, c) << ": residual " << res << " > " << bound << "; " << q.log;
+    t.fail(kResidual, i, s.str());
+  }
+}
+
+double percentile(const std::vector<double>& sorted, double p) {
+  return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(p * static_cast<double>(sorted.size())))];
+}
+
 }  // namespace
+
+TEST(Maneuvers, TheFastResidualIsResidualSwing) {
+  // Two ways to one sum: the blocked phasors (maneuvers::Residual) and the direct exponentials.
+  inshape_test::Random r(7);
+  double worst = 0.0;  // the largest difference, in units of the tolerance
+  for (int trial = 0; trial < 200; ++trial) {
+    const Mode m(r.log_uniform(0.05, 5.0), trial % 2 ? r.uniform(0.0, 0.2) : 0.0);
+    const double ts = r.uniform(0.001, 0.05);
+    std::vector<double> y(static_cast<std::size_t>(r.integer(1, 5000)));
+    double v = 0.0, variation = 0.0;
+    for (double& s : y) {
+      if (r.integer(0, 9) == 0) variation += std::abs(r.uniform(-1, 1) - v), v = r.uniform(-1, 1);
+      s = v;
+    }
+    variation += std::abs(v);
+    const maneuvers::Residual fast(m, ts);
+    const double slow = residual_swing(y, m, ts);
+    EXPECT_LE(std::abs(fast(y) - slow), fast.tolerance(y.size()) * variation)
+        << "trial " << trial << ": " << fast(y) << " vs " << slow;
+    worst = std::max(worst, std::abs(fast(y) - slow) / (fast.tolerance(y.size()) * variation));
+  }
+  std::printf("fast residual - residual_swing: worst %.3g x the tolerance\n", worst);
+  EXPECT_EQ(maneuvers::Residual(Mode(1.0, 0.0), 0.01)(std::vector<double>(100, 0.0)), 0.0);
+}
 
 TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
   const std::size_t count = campaign_size();
-  inshape_test::Random r(2026);
-  const double periods[] = {0.005, 0.01, 0.02};
-  double worst = 0.0, worst_stop = 0.0, worst_residual = 0.0;
-  std::size_t held_at_zero = 0, held_moving = 0;
-  std::vector<double> held_residuals;
-  std::size_t predictions = 0, estimates = 0, held_sequences = 0, broken[4] = {0, 0, 0, 0};
-  int shown = 0;
-  bool dumped = false;
-  for (std::size_t i = 0; i < count; ++i) {
-    const Pair& p = pairs()[static_cast<std::size_t>(r.integer(0, static_cast<int>(pairs().size()) - 1))];
-    const double ts = periods[r.integer(0, 2)];
-    FilterConfig cfg;
-    cfg.sample_period = ts;
-    cfg.mode = p.mode;
-    cfg.accel_shaper = p.accel;
-    cfg.decel_shaper = p.decel;
-    cfg.predict = false;
-    OperatorFilter f(cfg);
-    const std::size_t cap = f.capacity_samples();
-    const DigitalShaper da = DigitalShaper::from(p.accel, ts, p.mode), dd = DigitalShaper::from(p.decel, ts, p.mode);
-    const double rho = dd.max_partial_sum() - 1.0;
-    const maneuvers::Sequence q = maneuvers::generate(r, ts, 2 * cap + 4);
-    std::vector<double> y(q.u.size()), x(q.u.size());
-    // Release at a few random instants: the copy's rest position is the prediction, to 1e-9.
-    const std::size_t probes[3] = {static_cast<std::size_t>(r.integer(0, static_cast<int>(q.u.size()) - 1)),
-                                   static_cast<std::size_t>(r.integer(0, static_cast<int>(q.u.size()) - 1)),
-                                   static_cast<std::size_t>(r.integer(0, static_cast<int>(q.u.size()) - 1))};
-    FilterOutput o;
-    bool held = false;
-    double variation = 0.0, prev = 0.0;
-    for (std::size_t k = 0; k < q.u.size(); ++k) {
-      f.update(q.u[k], o);
-      y[k] = o.velocity;
-      x[k] = o.position;
-      variation += std::abs(q.u[k] - prev);
-      prev = q.u[k];
-      if (has(o.status, Status::kDirectionHeld)) {
-        if (!held) ++(q.u[k] == 0.0 ? held_at_zero : held_moving);
-        if (!held && q.u[k] != 0.0 && held_moving == 1 && std::getenv("INSHAPE_MANEUVERS_DUMP")) {
-          FILE* fp = std::fopen(std::getenv("INSHAPE_MANEUVERS_DUMP"), "w");
-          std::fprintf(fp, "%s %.17g %.17g %zu\n", p.name.c_str(), p.mode.frequency_hz(), ts, k);
-          for (double c : q.u) std::fprintf(fp, "%.17g\n", c);
-          std::fclose(fp);
-        }
-        if (!held && q.u[k] != 0.0 && held_moving <= 6 && std::getenv("INSHAPE_MANEUVERS_HOLDS"))
-          std::printf("hold at %zu (u %.4f, ideal %.4f) %s %.4g Hz Ts %g: %s\n", k, q.u[k], o.ideal_velocity,
-                      p.name.c_str(), p.mode.frequency_hz(), ts, q.log.c_str());
-        held = true;
-      }
-      if (k == probes[0] || k == probes[1] || k == probes[2]) {
-        OperatorFilter released = f;
-        const double predicted = released.predicted_stop();
-        if (has(released.prediction_status(), Status::kPredictionEstimate)) {
-          ++estimates;
-          continue;
-        }
-        FilterOutput z;
-        for (std::size_t n = 0; n < 2 * cap + 4; ++n) released.update(0.0, z);
-        const double err = std::abs(z.position - predicted) / std::max(1.0, std::abs(predicted));
-        worst_stop = std::max(worst_stop, err);
-        if (err >= 1e-9 && std::getenv("INSHAPE_MANEUVERS_DUMP")) {
-          FILE* fp = std::fopen(std::getenv("INSHAPE_MANEUVERS_DUMP"), "w");
-          std::fprintf(fp, "%s %.17g %.17g %zu\n", p.name.c_str(), p.mode.frequency_hz(), ts, k);
-          for (double c : q.u) std::fprintf(fp, "%.17g\n", c);
-          std::fclose(fp);
-        }
-        ASSERT_LT(err, 1e-9) << "sequence " << i << " (" << p.name << ", " << p.mode.frequency_hz() << " Hz, Ts " << ts
-                             << "): predicted " << predicted << ", stopped at " << z.position << "; " << q.log;
-        ++predictions;
-      }
-    }
-    const maneuvers::Violation v = maneuvers::check(q.u, y, x, cap, rho);
-    worst = std::max(worst, v.worst);
-    if (v.worst > 1e-9) ++broken[v.kind];
-    if (v.worst > 0.3 && !dumped && std::getenv("INSHAPE_MANEUVERS_DUMP") && (dumped = true)) {
-      FILE* fp = std::fopen(std::getenv("INSHAPE_MANEUVERS_DUMP"), "w");
-      std::fprintf(fp, "%s %.17g %.17g %zu\n", p.name.c_str(), p.mode.frequency_hz(), ts, v.at);
-      for (double c : q.u) std::fprintf(fp, "%.17g\n", c);
-      std::fclose(fp);
-    }
-    if (v.worst > 1e-9 && v.kind != 3 && ++shown <= 8) ADD_FAILURE() << "sequence " << i << " (" << p.name << ", " << p.mode.frequency_hz() << " Hz, Ts " << ts
-                             << "): rule " << v.kind << " broken by " << v.worst << " x the top speed at sample "
-                             << v.at << " (u " << q.u[v.at] << ", y " << y[v.at] << "); " << q.log;
-    ASSERT_EQ(y.back(), 0.0) << "sequence " << i << ": not exactly at rest; " << q.log;
-    // Every part of every change went through a zero-vibration shaper: the residual is at most the
-    // digitized shapers' own, per unit of change, twice (a change may be split in two parts).
-    if (held) {
-      // The hold is unshaped: measure what it leaves against the unshaped command's own residual.
-      ++held_sequences;
-      const double unshaped = residual_swing(q.u, p.mode, ts);
-      held_residuals.push_back(residual_swing(y, p.mode, ts) / std::max(unshaped, 1e-3 * variation));
-      continue;
-    }
-    const double bound = 2.0 * std::max(own_residual(da, p.mode, ts), own_residual(dd, p.mode, ts)) * variation;
-    const double res = residual_swing(y, p.mode, ts);
-    worst_residual = std::max(worst_residual, res / std::max(variation, 1e-12));
-    ASSERT_LE(res, bound + 1e-12 * variation) << "sequence " << i << "; " << q.log;
+  const std::size_t threads = thread_count(count);
+  cases();  // designed once, before the threads start
+  std::vector<Tally> tallies(threads);
+  std::atomic<std::size_t> next{0};
+  constexpr std::size_t kChunk = 64;
+  auto work = [&](Tally& t) {
+    Buffers b;
+    for (std::size_t start; (start = next.fetch_add(kChunk)) < count;)
+      for (std::size_t i = start; i < std::min(count, start + kChunk); ++i) run_sequence(i, t, b);
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t k = 1; k < threads; ++k) pool.emplace_back(work, std::ref(tallies[k]));
+  work(tallies[0]);
+  for (std::thread& th : pool) th.join();
+  Tally t;
+  for (const Tally& part : tallies) t.merge(part);
+
+  for (std::size_t c = 0; c < kChecks; ++c) {
+    EXPECT_EQ(t.failed[c], 0u) << kCheckNames[c] << " failed in " << t.failed[c] << " sequences";
+    for (const Failure& fl : t.failures[c]) ADD_FAILURE() << kCheckNames[c] << ": " << fl.message;
   }
-  std::printf("first hold with the command at 0: %zu, moving: %zu\n", held_at_zero, held_moving);
-  if (!held_residuals.empty()) {
-    std::sort(held_residuals.begin(), held_residuals.end());
+  std::printf("%zu sequences on %zu threads\n", count, threads);
+  std::printf("first hold with the command at 0: %zu, moving: %zu\n", t.held_at_zero, t.held_moving);
+  if (!t.held_residuals.empty()) {
+    std::sort(t.held_residuals.begin(), t.held_residuals.end());
     std::printf("held sequences' residual / the unshaped command's: median %.3g, 95th %.3g, worst %.3g\n",
-                held_residuals[held_residuals.size() / 2], held_residuals[held_residuals.size() * 95 / 100],
-                held_residuals.back());
+                percentile(t.held_residuals, 0.5), percentile(t.held_residuals, 0.95), t.held_residuals.back());
   }
   // Rules 1 and 2 hold on every sequence (the hold is their last resort). Rule 3 (no move ends
   // behind its start) is not guaranteed: a handful of chatter and tap sequences break it (measured
   // and stated in docs/operator-input.md); at most 1 in 1000 is asserted.
-  EXPECT_EQ(broken[1] + broken[2], 0u) << "rule 1: " << broken[1] << ", rule 2: " << broken[2];
-  EXPECT_LE(broken[3], count / 1000) << "rule 3: " << broken[3];
-  std::printf("rule 3 (a move ends behind its start) broken in %zu of %zu sequences\n", broken[3], count);
+  EXPECT_EQ(t.broken[1] + t.broken[2], 0u) << "rule 1: " << t.broken[1] << ", rule 2: " << t.broken[2];
+  EXPECT_LE(t.broken[3], count / 1000) << "rule 3: " << t.broken[3];
+  std::printf("rule 3 (a move ends behind its start) broken in %zu of %zu sequences\n", t.broken[3], count);
   std::printf("%zu sequences: worst invariant violation %.3g (<= 0 holds); %zu with the output held (the last "
-              "resort); %zu predicted stops exact to %.3g (%zu flagged estimates); otherwise residual <= %.3g x the "
-              "command's total variation\n",
-              count, worst, held_sequences, predictions, worst_stop, estimates, worst_residual);
+              "resort); %zu predicted stops exact to %.3g (%zu flagged estimates; %zu releases run past settled); "
+              "otherwise residual <= %.3g x the command's total variation (fast residual within %.2g of "
+              "residual_swing on %zu sequences)\n",
+              count, t.worst, t.held_sequences, t.predictions, t.worst_stop, t.estimates, t.verified_probes,
+              t.worst_residual, t.worst_fast, t.fast_checked);
+  // Issue 21 item 2 (target: deadband chatter at 2-20 changes/s travels >= 90 % of the commanded
+  // distance, with no reverse): printed, not asserted yet.
+  std::size_t from_rest = 0, actions = 0;
+  for (std::size_t k = 0; k < kPairKinds; ++k) from_rest += t.chatter_from_rest[k], actions += t.chatter_actions[k];
+  std::printf("deadband chatter from rest, released at its closing 0 (%zu of %zu chatter actions; %zu of them rest in "
+              "the run itself, where the run's distance equals the copy's), travelled / commanded distance (median by "
+              "changes/s):\n", from_rest, actions, t.chatter_rest_to_rest);
+  for (std::size_t k = 0; k < kPairKinds; ++k) {
+    const std::vector<maneuvers::ChatterDistance>& d = t.chatter[k];
+    if (d.empty()) continue;
+    std::vector<double> all, band[3];
+    double reverse = 0.0;
+    for (const auto& e : d) {
+      all.push_back(e.fraction), reverse = std::max(reverse, e.reverse);
+      band[e.rate < 5.0 ? 0 : (e.rate < 10.0 ? 1 : 2)].push_back(e.fraction);
+    }
+    std::sort(all.begin(), all.end());
+    auto median = [](std::vector<double>& v) {
+      if (v.empty()) return std::nan("");
+      std::sort(v.begin(), v.end());
+      return percentile(v, 0.5);
+    };
+    std::printf("  %-10s %zu actions: worst %.3f, 5th percentile %.3f, median %.3f (2-5/s %.3f, 5-10/s %.3f, "
+                "10-20/s %.3f), best %.3f; worst reverse %.3f x the step\n",
+                kPairNames[k], d.size(), all.front(),
+                percentile(all, 0.05), percentile(all, 0.5), median(band[0]), median(band[1]), median(band[2]),
+                all.back(), reverse);
+  }
 }
