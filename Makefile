@@ -72,7 +72,9 @@ SOAK_SECONDS ?= 1800
 SOAK_MODES ?= 1e6
 SOAK_DESIGNS ?= 200
 SOAK_PROPERTY_SECONDS ?= 1800
-SOAK_MANEUVERS ?= 1e6
+# ... first the maneuver campaign (issue 21, tests/test_maneuvers.cpp) at SOAK_MANEUVERS random
+# operator sequences on every core (1e7: ~2.5e3 s of CPU, docs/operator-input.md).
+SOAK_MANEUVERS ?= 1e7
 soak: build
 	@INSHAPE_MANEUVERS=$(SOAK_MANEUVERS) $(BUILD_DIR)/bin/test_maneuvers
 	@$(BUILD_DIR)/bin/inshape_soak --samples $(SOAK_SAMPLES) --seconds $(SOAK_SECONDS)

@@ -4,9 +4,9 @@ include(GoogleTest)
 # Tests by layer: inshape_test(NAME [LAYER layer] [sources...]) links only that layer's library
 # (core, design, sim, io, spec, export, identify; `none` for tests of the command that run its binary
 # and use no library header; default: the umbrella), so a test that reaches above its layer does
-# not link: the layers are enforced by the tests too.
+# not link: the layers are enforced by the tests too. PROPERTIES: ctest properties of its tests.
 function(inshape_test name)
-  cmake_parse_arguments(T "" "LAYER" "" ${ARGN})
+  cmake_parse_arguments(T "" "LAYER" "PROPERTIES" ${ARGN})
   if(NOT T_LAYER)
     set(T_LAYER inshape)
   endif()
@@ -16,7 +16,11 @@ function(inshape_test name)
   endif()
   target_link_libraries(${name} PRIVATE GTest::gtest_main inshape_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(T_PROPERTIES)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${T_PROPERTIES})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # inshape::core: the real-time part alone (no NLopt, Boost or JSON).
@@ -31,8 +35,9 @@ inshape_test(test_operator_input LAYER core)
 inshape_test(test_design LAYER design)
 inshape_test(test_designed_shapers LAYER design)
 inshape_test(test_properties LAYER design)
-inshape_test(test_maneuvers LAYER design)
-target_link_libraries(test_maneuvers PRIVATE Threads::Threads)  # the campaign runs on every core
+# The maneuver campaign (1e5 sequences, ~25 s of CPU) runs on every core: ctest reserves 2 for it.
+inshape_test(test_maneuvers LAYER design PROPERTIES PROCESSORS 2 TIMEOUT 300)
+target_link_libraries(test_maneuvers PRIVATE Threads::Threads)
 # The guard's blocks against a dense array: the step's own text (internal), core alone.
 inshape_test(test_step_blocks LAYER core)
 target_include_directories(test_step_blocks PRIVATE ${PROJECT_SOURCE_DIR}/src)

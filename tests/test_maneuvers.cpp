@@ -249,8 +249,6 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
     b.settled[k] = f.settled();
     variation += std::abs(q.u[k] - prev);
     prev = q.u[k];
-    // settled(): the output is exactly the command, and stays so while the command holds (the
-    // probes below stop a release there, and the chatter distances are measured there).
     // A chatter action's closing 0 (issue 21 item 2): from rest, released there (a copy).
     for (; next_chatter < q.chatter.size() && q.chatter[next_chatter].end - 1 == k; ++next_chatter)
       if (maneuvers::from_rest(q.chatter[next_chatter], b.settled)) {
@@ -258,6 +256,8 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
         b.released[next_chatter] = maneuvers::chatter_released(q, next_chatter, y, x, f, 2 * cap + 4, ts);
         if (b.released[next_chatter]) t.chatter[p.kind].push_back(*b.released[next_chatter]);
       }
+    // settled(): the output is exactly the command, and stays so while the command holds (the
+    // releases stop there, and the chatter distances are measured there).
     if (claim && q.u[k] != claim_command) claim = false;
     if (f.settled()) claim = true, claim_command = q.u[k];
     if (claim && o.velocity != q.u[k]) {
