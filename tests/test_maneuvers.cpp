@@ -306,7 +306,8 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
       if (err >= 1e-9 && std::getenv("INSHAPE_MANEUVERS_DUMP")) dump(p, ts, k, q.u);
       if (!(err < 1e-9)) {
         std::ostringstream s;
-        s << where(i, c) << ": predicted " << predicted << ", stopped at " << z.position << "; " << q.log;
+        s << where(i, c) << ", released at sample " << k << ": predicted " << predicted << ", stopped at "
+          << z.position << "; " << q.log;
         t.fail(kPrediction, i, s.str());
       }
       ++t.predictions;
@@ -419,7 +420,7 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
   for (const Tally& part : tallies) t.merge(part);
 
   for (std::size_t c = 0; c < kChecks; ++c) {
-    EXPECT_EQ(t.failed[c], 0u) << kCheckNames[c] << " failed in " << t.failed[c] << " sequences";
+    EXPECT_EQ(t.failed[c], 0u) << kCheckNames[c] << " failed " << t.failed[c] << " times";
     for (const Failure& fl : t.failures[c]) ADD_FAILURE() << kCheckNames[c] << ": " << fl.message;
   }
   std::printf("%zu sequences on %zu threads\n", count, threads);
