@@ -73,7 +73,7 @@ SOAK_MODES ?= 1e6
 SOAK_DESIGNS ?= 200
 SOAK_PROPERTY_SECONDS ?= 1800
 # ... first the maneuver campaign (issue 21, tests/test_maneuvers.cpp) at SOAK_MANEUVERS random
-# operator sequences on every core (1e7: ~2.5e3 s of CPU, docs/operator-input.md).
+# operator sequences on every core (1e7: ~2.4e3 s of CPU, docs/performance.md).
 SOAK_MANEUVERS ?= 1e7
 soak: build
 	@INSHAPE_MANEUVERS=$(SOAK_MANEUVERS) $(BUILD_DIR)/bin/test_maneuvers
