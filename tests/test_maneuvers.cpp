@@ -354,14 +354,17 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
     }
   }
   // Every part of every change went through a zero-vibration shaper: the residual is at most the
-  // digitized shapers' own, per unit of change, twice (a change may be split in two parts).
+  // digitized shapers' own per unit of what the shapers received. A change delta is split in two
+  // parts, x and delta - x, with x within [min(0, delta) - |delta|, max(0, delta) + |delta|] (the
+  // guard's distance-neutral pair beyond the split's own range, src/core/step/step_guard.h), so
+  // the parts add up to at most 3 |delta|.
   if (held) {
     // The hold is unshaped: measure what it leaves against the unshaped command's own residual.
     ++t.held_sequences;
     t.held_residuals.push_back(res / std::max(unshaped, 1e-3 * variation));
     return;
   }
-  const double bound = 2.0 * c.own * variation;
+  const double bound = 3.0 * c.own * variation;
   t.worst_residual = std::max(t.worst_residual, res / std::max(variation, 1e-12));
   if (!(res <= bound + 1e-12 * variation)) {
     std::ostringstream s;

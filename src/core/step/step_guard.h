@@ -254,11 +254,13 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
          a committed future no split within the range keeps on the command's side (a ramped slow-down
          after the ZO overshoot of its earlier steps, a re-engage into a stop's return). It moves the
          rest position by the pair's size x (M_acc - M_dec), forward, instead of holding the output
-         (unshaped). clamp(x, lo, hi) picks the range's own point whenever one is feasible. */
+         (unshaped). By at most |delta| either side: the two parts then add up to at most
+         3 |delta|, which bounds the residual vibration of the digitized shapers (the campaign
+         asserts it). clamp(x, lo, hi) picks the range's own point whenever one is feasible. */
       blo = isf_min(0.0, delta);
       bhi = isf_max(0.0, delta);
-      lo = blo - 2.0 * (fabs(prev) + fabs(command));
-      hi = bhi + 2.0 * (fabs(prev) + fabs(command));
+      lo = blo - fabs(delta);
+      hi = bhi + fabs(delta);
       /* Pass 0 narrows [lo, hi]; pass 1 (committing) records the bound for the split chosen. On each
          interval of constant partial sums the bound binds where the committed future is lowest
          along sg, and every expression below is monotone in it: its extreme gives the interval's. */
