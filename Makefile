@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test web web-test web-test-run web-screenshots demo bench table1 maps sanitize fuzz soak operator-study static-core mcu-check clean
+.PHONY: all deps configure build test web web-test web-test-run web-screenshots demo bench table1 maps sanitize fuzz soak operator-study static-core mcu-check plc-check clean
 
 all: build
 
@@ -133,3 +133,11 @@ MCU_CHECK_FLAGS ?=
 mcu-check: build
 	@INSHAPE_MCU=1 INSHAPE_BUILD_DIR=$(BUILD_DIR) bash scripts/install-deps
 	@BUILD_DIR=$(BUILD_DIR) bash scripts/mcu-check $(MCU_CHECK_FLAGS) $(MCU_CONFIGS)
+
+# The exported Structured Text compiled by MatIEC (the IEC 61131-3 compiler of Beremiz / OpenPLC)
+# and run, bit-identical to the exported C and to `inshape shape` (scripts/plc-check). MatIEC is not
+# a Debian package and not in CI: MATIEC=/path/to/a/matiec/build (iec2c and lib/C); unset, the
+# check says so and skips. PLC_CONFIGS picks configurations.
+PLC_CONFIGS ?=
+plc-check: build
+	@BUILD_DIR=$(BUILD_DIR) bash scripts/plc-check $(PLC_CONFIGS)

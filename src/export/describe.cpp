@@ -308,6 +308,7 @@ std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat
               {d.name + ".c", detail::print_c_source(d)},
               {d.name + "_test.c", detail::print_c_bench(d)}};
     case ExportFormat::kStructuredText:
+      detail::check_st_literals(d);
       return {{d.name + ".st", detail::print_st(d)},
               {d.name + ".xml", detail::print_plcopen_xml(d)},
               st_bench == StTestBench::kTcUnit ? ExportedFile{"FB_" + d.name + "_Test.st", detail::print_st_bench(d, true)}

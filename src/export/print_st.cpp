@@ -11,7 +11,11 @@
 // LIMIT and the *_TO_* conversions. No pointers, no methods, no RETURN, no WHILE/EXIT, no real
 // literal beyond single precision's range.
 #include <algorithm>
+#include <cctype>
+#include <cfloat>
 #include <cmath>
+#include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +25,7 @@
 #include "export/printers.hpp"
 #include "export/text.hpp"
 #include "core/step/native.hpp"
+#include "inshape/error.hpp"
 
 namespace inshape::detail {
 
@@ -99,7 +104,77 @@ std::string st_load(const std::string& slot, const std::string& prefix, const st
   return s;
 }
 
+// A REAL literal every compiler reads as its double: 0 or a magnitude in single precision's normal
+// range. MatIEC (Beremiz, OpenPLC) parses real literals with strtof and rejects one out of its
+// range (a "Data type mismatch"); inside it, the C it generates keeps the literal's text.
+bool st_literal_fits(double v) {
+  const double a = std::fabs(v);
+  return a == 0.0 || (a >= static_cast<double>(FLT_MIN) && a <= static_cast<double>(FLT_MAX));
+}
+
+// The real literals of ST text (outside (* comments *) and 'strings'), in order.
+std::vector<std::pair<std::string, double>> st_real_literals(const std::string& t) {
+  std::vector<std::pair<std::string, double>> out;
+  const auto digit = [&](std::size_t i) { return i < t.size() && t[i] >= '0' && t[i] <= '9'; };
+  const auto word = [&](std::size_t i) {
+    return i < t.size() && (std::isalnum(static_cast<unsigned char>(t[i])) || t[i] == '_' || t[i] == '#');
+  };
+  std::size_t i = 0;
+  while (i < t.size()) {
+    if (t.compare(i, 2, "(*") == 0) {
+      const std::size_t e = t.find("*)", i + 2);
+      i = e == std::string::npos ? t.size() : e + 2;
+    } else if (t[i] == '\'') {
+      const std::size_t e = t.find('\'', i + 1);
+      i = e == std::string::npos ? t.size() : e + 1;
+    } else if (digit(i) && (i == 0 || !word(i - 1))) {
+      std::size_t j = i;
+      while (word(j)) ++j;
+      if (t.compare(j, 1, ".") == 0 && digit(j + 1)) {  // a real: digits '.' digits [E [sign] digits]
+        ++j;
+        while (digit(j)) ++j;
+        if (j < t.size() && (t[j] == 'E' || t[j] == 'e')) {
+          ++j;
+          if (j < t.size() && (t[j] == '+' || t[j] == '-')) ++j;
+          while (digit(j)) ++j;
+        }
+        const std::string lit = t.substr(i, j - i);
+        out.emplace_back(lit, std::strtod(lit.c_str(), nullptr));
+      }
+      i = j;
+    } else {
+      ++i;
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+void check_st_literals(const FilterDescription& d) {
+  const auto check = [](const char* field, double v) {
+    if (!st_literal_fits(v))
+      throw InvalidArgument(field, fmt::format("{}", v), "0 or a magnitude in [1.17549e-38, 3.40282e+38] in an ST export",
+                            fmt::format("must be 0 or a magnitude in [{:g}, {:g}] in a Structured Text export, got {}: "
+                                        "the block writes it as a REAL literal, and IEC 61131-3 compilers such as MatIEC "
+                                        "(Beremiz, OpenPLC) read real literals in single precision",
+                                        static_cast<double>(FLT_MIN), static_cast<double>(FLT_MAX), v));
+  };
+  // The inputs the block writes as literals, by name; then every literal of the text (the shapers,
+  // the bench's vectors: derived values, out of range only for a configuration no crane has).
+  // (the limits first: without --max-command the command limit is --max-velocity)
+  if (std::isfinite(d.limits.max_velocity)) check("max_velocity", d.limits.max_velocity);
+  if (std::isfinite(d.limits.max_acceleration)) check("max_acceleration", d.limits.max_acceleration);
+  check("max_command", d.max_command);
+  check("sample_period", d.sample_period);
+  for (const std::string& text : {print_st(d), print_st_bench(d), print_st_bench(d, true)})
+    for (const auto& [lit, v] : st_real_literals(text))
+      if (!st_literal_fits(v))
+        throw std::invalid_argument(fmt::format(
+            "Structured Text export: the generated code needs the value {} (a shaper's or the test bench's), "
+            "outside single precision's range, which IEC 61131-3 compilers such as MatIEC read real literals in; "
+            "change the configuration (sample time, mode, limits)", lit));
+}
 
 std::string print_st(const FilterDescription& d) {
   const bool hoist = d.hoisting;

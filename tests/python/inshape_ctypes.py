@@ -114,7 +114,7 @@ class Filter:
 
     def __init__(self, lib, sample_period, frequency_hz, accel, decel=None, damping=0.0, estop=False,
                  policy="balanced", jitter_window=None, dip_return_fraction=None, max_velocity=None,
-                 max_acceleration=None, clamp=False, max_shaper_duration=None):
+                 max_acceleration=None, clamp=False, max_shaper_duration=None, max_command=None):
         self.lib = lib
         self.damping = damping
         c = FilterConfig()
@@ -136,6 +136,8 @@ class Filter:
         if max_acceleration is not None:
             c.max_acceleration = max_acceleration
         c.clamp = int(clamp)
+        if max_command is not None:
+            c.max_command = max_command
         if max_shaper_duration is not None:
             c.max_shaper_duration_s = max_shaper_duration
         self.handle = ctypes.c_void_p()

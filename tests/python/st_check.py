@@ -24,7 +24,10 @@ functions of one numeric variable") and DINT_TO_LREAL, LREAL_TO_DINT (Table 22, 
 functions"; a real-to-integer conversion rounds to the nearest integer, 6.6.2.5.6; the generated
 code corrects the result to floor() whichever way a runtime rounds, and the translator can run with
 truncation too: REAL_TO_INT_MODE).
-Real literals need a decimal point.
+Real literals need a decimal point and must fit single precision (0, or a magnitude in [FLT_MIN,
+FLT_MAX]); a FOR loop may not run exactly one iteration when its bounds are constant, nor assign in
+its body what its bounds or control variable read: MatIEC (Beremiz, OpenPLC) rejects such literals and
+runs such loops differently (FLT_MAX, FOR_MODE below; scripts/plc-check runs the real compiler).
 
 TcUnit mode (Checker(..., tcunit=True)), for the optional TcUnit test bench only (`--st-test tcunit`),
 clearly apart from the portable subset: the POU may be `FUNCTION_BLOCK id EXTENDS TcUnit.FB_TestSuite`
@@ -66,6 +69,20 @@ STANDARD_NAMES = FUNCTIONS | {
     "SHL", "SHR", "ROL", "ROR", "SEL", "MUX", "GT", "GE", "EQ", "LE", "LT", "NE", "LEN", "LEFT", "RIGHT", "MID",
     "CONCAT", "INSERT", "DELETE", "REPLACE", "FIND",
 }
+# Real literals must fit single precision (IEEE binary32: 0 or a magnitude in [FLT_MIN, FLT_MAX]).
+# MatIEC, the compiler of Beremiz and OpenPLC, reads every real literal with strtof (its
+# extract_real_value in stage3/constant_folding.cc picks strtof whatever real64_t is) and refuses
+# one strtof reports out of range: `ABS(x) > 1.7976931348623157E308` is "Data type mismatch", a
+# LREAL constant `:= 1.0E-50` "incompatible data type". (The C it generates copies the literal's
+# text, so a literal inside the range keeps its double value.)
+FLT_MAX = 3.4028234663852886e38
+FLT_MIN = 1.1754943508222875e-38
+# How the translator runs FOR: "iec" (IEC 61131-3 7.3.3.4.2: FOR J := a TO b runs for J = a..b, once
+# when a = b) or "matiec" (MatIEC since its commit 8a06b3b of 2024, "Add CONTINUE statement": the
+# loop is `J := a; while (J < b) { if (not first) J := J + 1; body }`, which runs J = a..b when a < b
+# and not at all when a = b). The generated code must give the same result either way: a FOR whose
+# bounds are constant and equal is refused, and the tests run every block in both modes.
+FOR_MODE = "iec"
 # How the translator runs LREAL_TO_DINT: "round" (IEC 61131-3 6.6.2.5.6: to the nearest, ties away from
 # zero) or "trunc" (as some runtimes do); the generated code must give the same result either way.
 REAL_TO_INT_MODE = "round"
@@ -97,6 +114,11 @@ def tokenize(text):
             continue
         line = text.count("\n", 0, m.start()) + 1
         value = m.group()
+        if kind == "real":
+            x = abs(float(value))
+            if x != 0.0 and not FLT_MIN <= x <= FLT_MAX:
+                raise STError(f"line {line}: real literal {value} is outside single precision's range "
+                              f"[{FLT_MIN!r}, {FLT_MAX!r}] (MatIEC reads real literals with strtof and rejects it)")
         if kind == "id":
             if "__" in value or value.endswith("_"):
                 raise STError(f"line {line}: identifier {value!r} has '__' or a trailing '_'")
@@ -286,10 +308,22 @@ class Checker:
             self.take("TO")
             hi = self.expect_type(self.parse_expr(), v["type"], t[2])
             self.take("DO")
+            cl, ch = self.constant_value(lo), self.constant_value(hi)
+            if cl is not None and cl == ch:
+                raise STError(f"line {t[2]}: FOR {var} runs a single iteration ({cl} TO {ch}): MatIEC runs it "
+                              "zero times (its loop tests the control variable < the end before the first pass)")
             body = self.parse_statements({"END_FOR"}, ind + 1) or [pad + "    pass"]
             self.take("END_FOR")
             self.take(";")
-            return [f"{pad}for s.{var} in range({lo}, ({hi}) + 1):"] + body
+            # MatIEC evaluates the end again before every pass, IEC once: the body must not change
+            # what the bounds read, nor the control variable (IEC 61131-3 7.3.3.4.2).
+            read = set(re.findall(r"\bs\.(\w+)", f"{lo} {hi}")) | {var}
+            for b in body:
+                m = re.match(r"\s*(?:for )?s\.(\w+)", b)
+                if m and m.group(1) in read:
+                    raise STError(f"line {t[2]}: the body of FOR {var} assigns {m.group(1)}, which the loop's "
+                                  "control or bounds use")
+            return [f"{pad}for s.{var} in _for_range({lo}, {hi}):"] + body
         # assignment, or a call of a block instance (or, in TcUnit mode, of TcUnit's API)
         name, line = self.take(kind="id")[1:]
         if self.extends and name in ("TEST", "TEST_FINISHED") + tuple(TCUNIT_ASSERTS):
@@ -313,6 +347,26 @@ class Checker:
         value = self.expect_type(self.parse_expr(), v["type"], line)
         self.take(";")
         return [f"{pad}{target} = {value}"]
+
+    HELPERS = {
+        "_max": lambda a, b: b if a < b else a,   # std::max
+        "_min": lambda a, b: b if b < a else a,   # std::min
+        "_mod": lambda a, b: int(abs(a) % abs(b)) * (1 if a >= 0 else -1),  # truncating, as IEC/C
+        "_div": lambda a, b: int(a / b),
+    }
+
+    def constant_value(self, code):
+        """The value of a translated expression that reads only literals and scalar constants, else None."""
+        class Constants:
+            pass
+        c = Constants()
+        for n, v in self.vars.items():
+            if v["kind"] == "constant" and not v["array"]:
+                setattr(c, n, v["init"])
+        try:
+            return eval(code, dict(self.HELPERS), {"s": c})  # noqa: S307 - our own checked translation
+        except Exception:  # a variable (not a constant): known at run time only
+            return None
 
     def lookup(self, name, line):
         if name not in self.vars:
@@ -529,15 +583,13 @@ class Checker:
     def instance(self):
         """A Python object running the block: set inputs, call .run(), read outputs."""
         src = ["def _body(s):"] + ["    " + line for line in self.py] + ["    pass"]
-        env = {
-            "_max": lambda a, b: b if a < b else a,   # std::max
-            "_min": lambda a, b: b if b < a else a,   # std::min
-            "_mod": lambda a, b: int(abs(a) % abs(b)) * (1 if a >= 0 else -1),  # truncating, as IEC/C
-            "_div": lambda a, b: int(a / b),
+        env = dict(self.HELPERS)
+        env.update({
+            "_for_range": self._for_range,
             "_to_dint": self._to_dint,
             "_real_to_dint": self._real_to_dint,
             "_math": math,
-        }
+        })
         exec("\n".join(src), env)  # noqa: S102 - our own checked translation
         body = env["_body"]
         vars_ = self.vars
@@ -561,6 +613,12 @@ class Checker:
                 body(self)
 
         return Instance()
+
+    @staticmethod
+    def _for_range(lo, hi):
+        if FOR_MODE == "matiec":
+            return range(lo, hi + 1) if lo < hi else range(0)
+        return range(lo, hi + 1)
 
     @staticmethod
     def _real_to_dint(x):

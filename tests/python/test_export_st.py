@@ -41,11 +41,15 @@ CASES = {
     "SingleEi": (["--accel-shaper", "ei", "--decel-shaper", "same", "--frequency", "0.6"], dict(accel="ei", frequency=0.6)),
     "Estop": (["--accel-shaper", "zv", "--estop", "--frequency", "0.5"], dict(accel="zv", frequency=0.5, estop=True)),
     # Drive limits: clamped (status bits 1, 2 and the prediction estimate 128), and flagged only.
+    # Without --max-command the command limit is --max-velocity (commands beyond it held, 16#40).
     "Clamped": (["--accel-shaper", "zv", "--decel-shaper", "zv-zo", "--frequency", "0.5", "--max-velocity", "0.7",
                  "--max-acceleration", "0.9", "--clamp"],
-                dict(accel="zv", decel="zv-zo", frequency=0.5, max_velocity=0.7, max_acceleration=0.9, clamp=True)),
-    "Flagged": (["--accel-shaper", "ei", "--decel-shaper", "same", "--frequency", "0.6", "--max-velocity", "0.5"],
-                dict(accel="ei", frequency=0.6, max_velocity=0.5)),
+                dict(accel="zv", decel="zv-zo", frequency=0.5, max_velocity=0.7, max_acceleration=0.9, clamp=True,
+                     max_command=0.7)),
+    # An explicit --max-command above the drive limit: commands up to 1 pass and the limit is flagged.
+    "Flagged": (["--accel-shaper", "ei", "--decel-shaper", "same", "--frequency", "0.6", "--max-velocity", "0.5",
+                 "--max-command", "2"],
+                dict(accel="ei", frequency=0.6, max_velocity=0.5, max_command=2.0)),
 }
 TS = 0.02
 
@@ -94,7 +98,8 @@ def test_structured_text_checks_and_runs_like_the_cpp_filter(tmp_path, name):
     decel = ic.design(lib, cfg["decel"], mode_f, z) if "decel" in cfg else None
     ref = ic.Filter(lib, TS, mode_f, accel, decel, damping=z, estop=cfg.get("estop", False),
                     policy=cfg.get("policy", "balanced"), max_velocity=cfg.get("max_velocity"),
-                    max_acceleration=cfg.get("max_acceleration"), clamp=cfg.get("clamp", False))
+                    max_acceleration=cfg.get("max_acceleration"), clamp=cfg.get("clamp", False),
+                    max_command=cfg.get("max_command"))
     flagged = 0
     fb = block.instance()
     worst = 0.0
@@ -262,7 +267,8 @@ HOIST = {
                    dict(accel="zv", estop=True), "frequency", (0.3, 0.8), 0.5),
     "HoistClamped": (["--accel-shaper", "ei", "--decel-shaper", "same", "--cable-length", "5", "--cable-length-range", "3:10", "--damping", "0.03",
                       "--max-velocity", "0.7", "--max-acceleration", "0.9", "--clamp"],
-                     dict(accel="ei", damping=0.03, max_velocity=0.7, max_acceleration=0.9, clamp=True), "length",
+                     dict(accel="ei", damping=0.03, max_velocity=0.7, max_acceleration=0.9, clamp=True, max_command=0.7),
+                     "length",
                      (3.0, 10.0), 5.0),
 }
 
@@ -324,7 +330,7 @@ class HoistReference:
         self.filter = ic.Filter(lib, TS, self.f0, self.accel, self.decel, damping=z, estop=cfg.get("estop", False),
                                 policy=cfg.get("policy", "balanced"), max_velocity=cfg.get("max_velocity"),
                                 max_acceleration=cfg.get("max_acceleration"), clamp=cfg.get("clamp", False),
-                                max_shaper_duration=longest * (self.f0 / f_lo))
+                                max_shaper_duration=longest * (self.f0 / f_lo), max_command=cfg.get("max_command"))
         self.requested, self.rejected, self.retunes, self.accepted = v0, False, 0, v0
         self.grid = hoist_grid(kind, lo, hi)
 
@@ -451,3 +457,164 @@ def test_hoisting_bench_catches_a_wrong_retune(tmp_path, mutation):
         prog.run()
     first_retune = bench.vars["RETUNE_SAMPLE"]["init"][0]
     assert prog.Failures > 0 and prog.FirstFailure > first_retune
+
+
+# ---- what MatIEC (the compiler of Beremiz and OpenPLC) gets wrong: the checker refuses it ------------
+# scripts/plc-check (`make plc-check`, MatIEC built outside the repository) compiles every block
+# with the real compiler and compares it with the exported C; these tests keep the constructs out
+# without it.
+@pytest.mark.parametrize("mutation,error", [
+    # MatIEC reads real literals with strtof: beyond single precision's range it rejects the block.
+    (("CFG_MAX_COMMAND : LREAL := 1000000000000.0", "CFG_MAX_COMMAND : LREAL := 1.7976931348623157E308"),
+     "outside single precision"),
+    (("IF ((STEP_COMMAND <> STEP_COMMAND) OR ((STEP_COMMAND - STEP_COMMAND) <> 0.0)) THEN",
+      "IF ABS(STEP_COMMAND) > 1.7976931348623157E308 THEN"), "outside single precision"),  # the old NaN/inf guard
+    (("CFG_DIP_RETURN_FRACTION : LREAL := 0.25", "CFG_DIP_RETURN_FRACTION : LREAL := 1.0E-40"), "outside single precision"),
+    # MatIEC runs FOR J := a TO a zero times.
+    (("FOR GUARD_PASS := 0 TO 2 DO", "FOR GUARD_PASS := 0 TO 0 DO"), "single iteration"),
+    (("FOR RESET_J := 0 TO CFG_BLOCKS DO", "FOR RESET_J := CFG_BLOCKS TO CFG_BLOCKS DO"), "single iteration"),
+    # MatIEC evaluates the end before every pass: the body may not change it.
+    (("FOR RESET_N := 0 TO CFG_RING_MASK + 1 DO", "FOR RESET_N := 0 TO S_K DO S_K := S_K + 1;"), "assigns S_K"),
+])
+def test_checker_rejects_what_matiec_rejects_or_miscomputes(tmp_path, mutation, error):
+    export(tmp_path, "DualBalanced", CASES["DualBalanced"][0])
+    text = (tmp_path / "DualBalanced.st").read_text()
+    old, new = mutation
+    assert old in text
+    st_check.Checker(text)
+    with pytest.raises(st_check.STError, match=error):
+        st_check.Checker(text.replace(old, new, 1))
+
+
+def test_for_modes_run_as_iec_61131_and_as_matiec(monkeypatch):
+    """FOR J := 0 TO N: N + 1 passes in IEC 61131-3, also for N = 0; MatIEC's while loop (J := 0;
+    while (J < N) ...) runs none for N = 0 (checked with MatIEC's iec2c of 2024-10-16, 6bb2c33)."""
+    text = """FUNCTION_BLOCK Loops
+VAR_INPUT
+  N : DINT;
+END_VAR
+VAR_OUTPUT
+  Passes : DINT;
+END_VAR
+VAR
+  J : DINT;
+END_VAR
+Passes := 0;
+FOR J := 0 TO N DO
+  Passes := Passes + 1;
+END_FOR;
+END_FUNCTION_BLOCK
+"""
+    for mode, want in (("iec", {0: 1, 1: 2, 5: 6, -1: 0}), ("matiec", {0: 0, 1: 2, 5: 6, -1: 0})):
+        monkeypatch.setattr(st_check, "FOR_MODE", mode)
+        fb = st_check.Checker(text).instance()
+        for n, passes in want.items():
+            fb.N = n
+            fb.run()
+            assert fb.Passes == passes, (mode, n)
+
+
+@pytest.mark.parametrize("name", sorted(CASES) + sorted(HOIST))
+def test_blocks_do_not_depend_on_how_the_compiler_runs_for_loops(tmp_path, monkeypatch, name):
+    """Every block runs value for value the same with IEC's FOR and with MatIEC's (which skips a
+    loop whose bounds are equal): the generated loops never depend on a single iteration."""
+    args = CASES[name][0] if name in CASES else HOIST[name][0]
+    export(tmp_path, name, args)
+    text = (tmp_path / f"{name}.st").read_text()
+    n = 1000
+    cmds = operator_input(n, seed=3 + len(name))
+    schedule = retune_schedule(n, *HOIST[name][3], seed=len(name)) if name in HOIST else {}
+    in_name = ("CableLength" if HOIST[name][2] == "length" else "Frequency") if name in HOIST else None
+    runs = {}
+    block = st_check.Checker(text)
+    for mode in ("iec", "matiec"):  # (the translation reads FOR_MODE as it runs)
+        monkeypatch.setattr(st_check, "FOR_MODE", mode)
+        fb = block.instance()
+        out = []
+        for k, cmd in enumerate(cmds):
+            if k in schedule:
+                setattr(fb, in_name, schedule[k])
+            fb.Command, fb.Reset = cmd, False
+            fb.run()
+            out.append((fb.Velocity, fb.Position, fb.PredictedStop, fb.Status))
+        runs[mode] = out
+    assert runs["iec"] == runs["matiec"]
+    assert any(o[0] != 0.0 for o in runs["iec"])
+
+
+@pytest.mark.parametrize("value,option", [("1e50", "--max-command"), ("1e-40", "--max-velocity")])
+def test_structured_text_export_refuses_a_literal_beyond_single_precision(tmp_path, value, option):
+    r = subprocess.run([CLI, "export", "--format", "st", "--accel-shaper", "zv", "--frequency", "0.5",
+                        "--sample-time", "0.01", option, value, "--output", str(tmp_path / "out")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert f"{option}: must be 0 or a magnitude in [1.17549e-38, 3.40282e+38]" in r.stderr and "MatIEC" in r.stderr
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+    # The C export writes doubles: the same configuration exports (a huge --max-command only).
+    if option == "--max-command":
+        export(tmp_path / "c", "Big", ["--accel-shaper", "zv", "--frequency", "0.5", option, value], fmt="c")
+
+
+# ---- the command limit defaults to the drive's max speed (issue 22) --------------------------------
+def c_driver(tmp_path, name, cmds):
+    """The exported C of `name`, compiled and run on cmds: (velocity, position, stop, status) per sample."""
+    (tmp_path / "drive_plain.c").write_text(f"""#include <stdio.h>
+#include "{name}.h"
+static {name}_state s;
+int main(void) {{
+  double u;
+  {name}_init(&s);
+  while (scanf("%lf", &u) == 1) {{
+    double y = {name}_step(&s, u);
+    printf("%.17g %.17g %.17g %u\\n", y, {name}_position(&s), {name}_predicted_stop(&s), {name}_status(&s));
+  }}
+  return 0;
+}}
+""")
+    exe = tmp_path / "drive_plain"
+    subprocess.run(["cc", "-std=c99", "-O2", "-o", str(exe), str(tmp_path / f"{name}.c"), str(tmp_path / "drive_plain.c"),
+                    "-lm"], check=True)
+    lines = "".join(f"{u!r}\n" for u in cmds).replace("nan", "NAN")
+    out = subprocess.run([str(exe)], input=lines, capture_output=True, text=True, check=True).stdout
+    return [tuple(float(x) for x in line.split()) for line in out.splitlines()]
+
+
+def test_command_limit_defaults_to_max_velocity_in_st_c_and_shape(tmp_path):
+    """--max-velocity 0.6 without --max-command: the command limit is 0.6 in the ST block, the C and
+    `shape` (the C++ filter): a command beyond it is held and flagged 16#40, value for value alike."""
+    name, vmax = "Limited", 0.6
+    args = ["--accel-shaper", "zv", "--decel-shaper", "zv-zo", "--frequency", "0.5", "--max-velocity", str(vmax)]
+    export(tmp_path, name, args)
+    export(tmp_path, name, args, fmt="c")
+    text = (tmp_path / f"{name}.st").read_text()
+    assert "  CFG_MAX_COMMAND : LREAL := 0.59999999999999998;" in text
+    assert "|command| > 0.6: the previous command was held" in (tmp_path / f"{name}.h").read_text()
+    n = 2500
+    cmds = [c for c in operator_input(n, seed=11) if math.isfinite(c) and abs(c) < 2]  # shape takes finite values
+    assert sum(abs(c) > vmax for c in cmds) > 200
+    fb = st_check.Checker(text).instance()
+    c_out = c_driver(tmp_path, name, cmds)
+    ref = ic.Filter(lib, TS, 0.5, ic.design(lib, "zv", 0.5, 0.0), ic.design(lib, "zv-zo", 0.5, 0.0),
+                    max_velocity=vmax, max_command=vmax)
+    csv = tmp_path / "cmd.csv"
+    csv.write_text("t,v\n" + "".join(f"{k * TS!r},{c!r}\n" for k, c in enumerate(cmds)))
+    r = subprocess.run([CLI, "shape", "--input", str(csv), "--output", str(tmp_path / "shaped.csv"), "--position",
+                        "--input-kind", "samples", "--sample-time", str(TS)] + args, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    shaped = [tuple(float(x) for x in line.split(",")) for line in (tmp_path / "shaped.csv").read_text().splitlines()[1:]]
+    held = 0
+    for k, cmd in enumerate(cmds):
+        fb.Command, fb.Reset = cmd, False
+        fb.run()
+        o = ref.update(cmd)
+        st = (fb.Velocity, fb.Position, fb.PredictedStop, fb.Status)
+        assert st == c_out[k] == (o.velocity, o.position, o.predicted_stop, o.status), f"sample {k}"
+        assert (fb.Velocity, fb.Position) == shaped[k][1:], f"sample {k}: shape"
+        assert bool(fb.Status & 0x40) == (abs(cmd) > vmax), f"sample {k}: command {cmd}"
+        held += abs(cmd) > vmax
+    assert held > 200
+    # An explicit --max-command is the limit; without --max-velocity the default stays 1e12.
+    export(tmp_path / "explicit", name, args + ["--max-command", "5"])
+    assert "  CFG_MAX_COMMAND : LREAL := 5.0;" in (tmp_path / "explicit" / f"{name}.st").read_text()
+    export(tmp_path / "none", name, args[:6])
+    assert "  CFG_MAX_COMMAND : LREAL := 1000000000000.0;" in (tmp_path / "none" / f"{name}.st").read_text()
