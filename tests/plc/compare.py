@@ -34,6 +34,8 @@ for k, (a, b) in enumerate(zip(st, c)):
             worst[n] = max(worst[n], abs(x - y))
             first = first or f"k={k} {n}: ST {x!r} C {y!r}"
 ok = ok and differ == 0
+bits = {b: sum(int(r[3]) & b != 0 for r in st) for b in (0x4, 0x40, 0x10, 0x3)}
+parts.append(f"Status 16#4 on {bits[0x4]}, 16#40 on {bits[0x40]}, 16#10 on {bits[0x10]}, limits on {bits[0x3]} samples")
 parts.append(f"ST vs C: {differ} of {4 * len(st)} values differ, max |diff| "
              + " ".join(f"{n} {worst[n]:.3g}" for n in names))
 if first:

@@ -4,6 +4,7 @@ block to Python, IEEE doubles) against the C++ filter through the C API, sample 
 PLCopen XML must carry the same block."""
 
 import math
+import re
 import os
 import subprocess
 import xml.etree.ElementTree as ET
@@ -618,3 +619,36 @@ def test_command_limit_defaults_to_max_velocity_in_st_c_and_shape(tmp_path):
     assert "  CFG_MAX_COMMAND : LREAL := 5.0;" in (tmp_path / "explicit" / f"{name}.st").read_text()
     export(tmp_path / "none", name, args[:6])
     assert "  CFG_MAX_COMMAND : LREAL := 1000000000000.0;" in (tmp_path / "none" / f"{name}.st").read_text()
+
+
+def naive_loops(text):
+    """The translator's guarded loops `FOR J := 0 TO N DO IF J < N THEN` rewritten to the plain
+    `FOR J := 0 TO N - 1 DO` (the same passes in IEC 61131-3, none in MatIEC when N = 1)."""
+    loop = re.compile(r"FOR (\w+) := 0 TO ([\w ()+\-]+?) DO\n(\s*)IF \1 < \2 THEN")
+    return loop.subn(lambda m: f"FOR {m.group(1)} := 0 TO {m.group(2)} - 1 DO\n{m.group(3)}IF {m.group(1)} < {m.group(2)} THEN",
+                     text)
+
+
+def test_for_mode_catches_a_loop_that_matiec_runs_differently(tmp_path, monkeypatch):
+    """Negative control of the test above: the E-stop block with plain loops (its unshaped
+    deceleration has one tap, so `0 TO TAPS - 1` is `0 TO 0`) is right in IEC mode and wrong in
+    MatIEC's. (scripts/plc-check PLC_NAIVE_LOOPS=1 shows the same with MatIEC itself, and MatIEC's
+    outputs equal this translation's in "matiec" mode bit for bit.)"""
+    export(tmp_path, "Estop", CASES["Estop"][0])
+    original = (tmp_path / "Estop.st").read_text()
+    text, n = naive_loops(original)
+    assert n > 20
+    cmds = operator_input(1000, seed=5)
+    runs = {}
+    for mode, block in (("iec", st_check.Checker(text)), ("matiec", st_check.Checker(text)),
+                        ("original", st_check.Checker(original))):
+        monkeypatch.setattr(st_check, "FOR_MODE", "matiec" if mode == "matiec" else "iec")
+        fb = block.instance()
+        runs[mode] = []
+        for cmd in cmds:
+            fb.Command, fb.Reset = cmd, False
+            fb.run()
+            runs[mode].append((fb.Velocity, fb.Position))
+    assert runs["iec"] == runs["original"]
+    worst = max(abs(a[0] - b[0]) for a, b in zip(runs["iec"], runs["matiec"]))
+    assert worst > 0.1, worst
