@@ -9,7 +9,9 @@
 // FUNCTION_BLOCK, VAR_INPUT / VAR_OUTPUT / VAR / VAR CONSTANT, types LREAL, BOOL, DWORD, DINT, LINT
 // and ARRAY[0..N] OF them, assignments, IF/ELSIF/ELSE, FOR, the standard functions ABS, MAX, MIN,
 // LIMIT and the *_TO_* conversions. No pointers, no methods, no RETURN, no WHILE/EXIT, no real
-// literal beyond single precision's range.
+// literal beyond single precision's range (check_st_literals refuses an export that would need one:
+// MatIEC rejects it), no loop that depends on a single pass (MatIEC runs `FOR J := a TO a` zero
+// times); scripts/plc-check compiles every block with MatIEC.
 #include <algorithm>
 #include <cctype>
 #include <cfloat>
