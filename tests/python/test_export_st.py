@@ -524,7 +524,15 @@ def test_blocks_do_not_depend_on_how_the_compiler_runs_for_loops(tmp_path, monke
     text = (tmp_path / f"{name}.st").read_text()
     n = 1000
     cmds = operator_input(n, seed=3 + len(name))
-    schedule = retune_schedule(n, *HOIST[name][3], seed=len(name)) if name in HOIST else {}
+    schedule = {}
+    if name in HOIST:  # a new value every 20-120 samples, some rejected (NaN, out of range)
+        lo, hi = HOIST[name][3]
+        rng = np.random.default_rng(len(name))
+        k = 10
+        while k < n:
+            r = rng.uniform()
+            schedule[k] = float("nan") if r < 0.1 else (hi * 1.5 if r < 0.2 else rng.uniform(lo, hi))
+            k += int(rng.integers(20, 120))
     in_name = ("CableLength" if HOIST[name][2] == "length" else "Frequency") if name in HOIST else None
     runs = {}
     block = st_check.Checker(text)

@@ -93,7 +93,10 @@ def test_shape_has_exports_filter_options_and_matches_the_filter():
     rng = np.random.default_rng(7)
     cmd = np.r_[np.full(150, 0.35), np.full(40, 0.2), np.full(150, 0.35) + 0.01 * rng.normal(size=150), np.zeros(600)]
     text = "t,v\n" + "".join(f"{i * ts:.2f},{v!r}\n" for i, v in enumerate(cmd))
-    opts = ["--max-velocity", "0.3", "--max-acceleration", "0.5", "--clamp", "--dip-return-fraction", "0.6"]
+    # (--max-command 1: without it the CLI's command limit is --max-velocity, and the commands of 0.35
+    # would be held instead of clamped; the library's default limit is 1e12)
+    opts = ["--max-velocity", "0.3", "--max-acceleration", "0.5", "--clamp", "--dip-return-fraction", "0.6",
+            "--max-command", "1"]
     r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
                         "--input-kind", "samples", *opts], input=text, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
@@ -105,9 +108,15 @@ def test_shape_has_exports_filter_options_and_matches_the_filter():
     assert got.max() <= 0.3 and np.max(np.abs(np.diff(got))) <= 0.5 * ts + 1e-15
     # Without --clamp the limits are flagged (a status note), not applied.
     r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
-                        "--max-velocity", "0.3"], input=text, capture_output=True, text=True)
+                        "--max-velocity", "0.3", "--max-command", "1"], input=text, capture_output=True, text=True)
     assert r.returncode == 0 and "status flags" in r.stderr, r.stderr
     assert max(float(line.split(",")[1]) for line in r.stdout.splitlines()[1:]) > 0.3
+    # Without --max-command the command limit is --max-velocity (issue 22): the commands of 0.35 are
+    # held (the previous command, a status note), so the output stays at the accepted 0.2.
+    r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
+                        "--max-velocity", "0.3"], input=text, capture_output=True, text=True)
+    assert r.returncode == 0 and "status flags" in r.stderr, r.stderr
+    assert max(float(line.split(",")[1]) for line in r.stdout.splitlines()[1:]) <= 0.2 + 1e-12
     # --max-command below the command: held (zeros out), a note; --clamp alone is an error naming it.
     r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
                         "--max-command", "0.1"], input=text, capture_output=True, text=True)
