@@ -522,7 +522,7 @@ def test_blocks_do_not_depend_on_how_the_compiler_runs_for_loops(tmp_path, monke
     args = CASES[name][0] if name in CASES else HOIST[name][0]
     export(tmp_path, name, args)
     text = (tmp_path / f"{name}.st").read_text()
-    n = 1000
+    n = 1000  # (CI seconds; scripts/plc-check runs 30 000 samples through MatIEC itself)
     cmds = operator_input(n, seed=3 + len(name))
     schedule = {}
     if name in HOIST:  # a new value every 20-120 samples, some rejected (NaN, out of range)
