@@ -457,7 +457,8 @@ def test_hoisting_bench_catches_a_wrong_retune(tmp_path, mutation):
     while not prog.Done:
         prog.run()
     first_retune = bench.vars["RETUNE_SAMPLE"]["init"][0]
-    assert prog.Failures > 0 and prog.FirstFailure > first_retune
+    # Caught, and not before the first retune: the retune takes effect in the step of its sample.
+    assert prog.Failures > 0 and prog.FirstFailure >= first_retune
 
 
 # ---- what MatIEC (the compiler of Beremiz and OpenPLC) gets wrong: the checker refuses it ------------
