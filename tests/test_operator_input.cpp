@@ -99,8 +99,9 @@ TEST(OperatorInput, AJogOfAnyLengthEndsOnTheCommandedSide) {
 // The seed's clean trapezoid (steps) is shaped sample for sample as the seed's rule, with zero
 // overtravel. Ramped, the seed's rule is not safe any more: its ZO shaper's overshoot of the early
 // ramp steps arrives while the command is still positive but small, and the output crosses below the
-// bound; the guard moves part of those steps through the acceleration shaper, at a small cost in
-// overtravel (measured: 4.6 mm on 12 m).
+// bound; the guard moves part of those steps through the acceleration shaper, or defers the part of
+// a step no split keeps on the command's side, at a small cost in overtravel (measured on 12 m:
+// 50 mm over a 1 s ramp, 56 mm over 3 s).
 TEST(OperatorInput, CleanTrapezoidIsExactlyThePapersZeroOvertravel) {
   for (double ramp : {0.0, 1.0, 3.0}) {
     const Trace t = trapezoid(0.01, ramp);
@@ -119,7 +120,7 @@ TEST(OperatorInput, CleanTrapezoidIsExactlyThePapersZeroOvertravel) {
       EXPECT_LT(worst, 1e-12);
       EXPECT_NEAR(m.stop_error, 0.0, 1e-9);  // stop overtravel = the unshaped command's
     } else {
-      EXPECT_LE(std::abs(m.stop_error), 0.2) << ramp;  // the guard's cost on a ramped stop (measured: 4.6 mm over 1 s, 145 mm over 3 s)
+      EXPECT_LE(std::abs(m.stop_error), 0.2) << ramp;  // the guard's cost on a ramped stop (measured: 50 mm over 1 s, 56 mm over 3 s)
       std::printf("trapezoid ramped over %.0f s: stop error %.4f m\n", ramp, m.stop_error);
     }
   }
@@ -196,7 +197,8 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
     OperatorFilter f(unguarded);
     FilterOutput o;
     double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0, zero_sign = 0.0;
-    long zero_since = 0;
+    long zero_since = 0, last_rise = -1000000, move_start = -1000000;
+    const long reach_a = *std::max_element(da.begin(), da.end());
     const double rho = 0.25;
     for (long k = 0; k < long(n); ++k) {
       const double c = u[std::size_t(k)];
@@ -208,25 +210,34 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
       double dA = 0, dD = 0;
       if (shrink != 0) {
         const double s = prev > 0 ? 1 : -1;
-        double owed = 0;  // sum over the future of (level - output) of the acceleration pipeline, level held
-        for (long mm = k; mm < k + 200; ++mm) owed += A0 - y_of(a, da, A, mm, k - 1, A0);
-        const double back = std::clamp(std::max(excess, s * owed / (ma - md)), 0.0, std::abs(shrink));
+        // The move's own owed lag: the sum over the future of (level - output) of the acceleration
+        // pipeline with the level held, less the same sum for the history frozen at the move's start.
+        const double As = at(A, move_start);
+        double owed = 0;
+        for (long mm = k; mm < k + 200; ++mm)
+          owed += (A0 - y_of(a, da, A, mm, k - 1, A0)) - (As - y_of(a, da, A, mm, move_start, As));
+        double ob = s * owed / (ma - md);
+        if (k - 1 - move_start <= reach_a) ob = std::max(ob, s * (A0 - As));  // a young move: all of it
+        const double back = std::clamp(std::max(excess, ob), 0.0, std::abs(shrink));
         excess = std::max(0.0, excess - back);
         dA -= s * back;
         dD += shrink + s * back;
       }
-      // A move that reaches 0 resumes if the command comes back the same way within the window.
+      // A move that reaches 0 resumes if the command comes back the same way within the window,
+      // ... or while its last rise is still in the acceleration shaper (chatter, tap trains).
       bool resume = false;
       if (prev * c < 0) {
         excess = peak = zero_sign = 0;
+        move_start = k - 1;
       } else if (c == 0) {
         if (prev != 0) zero_since = k, zero_sign = prev > 0 ? 1 : -1;
       } else if (prev == 0) {
-        resume = (c > 0 ? 1.0 : -1.0) == zero_sign && k - zero_since <= window;
-        if (!resume) excess = peak = 0;
+        resume = (c > 0 ? 1.0 : -1.0) == zero_sign && (k - zero_since <= window || k - last_rise <= reach_a);
+        if (!resume) excess = peak = 0, move_start = k - 1;
         zero_sign = 0;
       }
       if (grow != 0) {
+        last_rise = k;
         const double s = c > 0 ? 1 : -1;
         const double from = std::abs(c) - std::abs(grow);
         const double above = std::max(0.0, std::abs(c) - std::max(from, peak));

@@ -1,6 +1,6 @@
 /* filter_state.h - the state of inshape's real-time operator filter step, written once.
  *
- * This file and filter_step.h are THE description of the real-time step (seed Section IV-A: each
+ * This file and the step (filter_step.h and its parts step_*.h) are THE description of the real-time step (seed Section IV-A: each
  * change of the operator's command goes through the acceleration shaper or the Zero Overtravel
  * deceleration shaper). Three programs are produced from them and nowhere else:
  *   - the native C++ OperatorFilter (src/core/filter.cpp compiles them as C++, with run-time sizes);
@@ -105,6 +105,8 @@ typedef struct isf_state {
   double excess;        /* balanced: acceleration level above what the move's peaks put there */
   double zero_sign;     /* balanced: direction of the move that last reached 0 (0: none) */
   int64_t zero_since;   /* balanced: the sample it reached 0 */
+  int64_t move_start;   /* balanced: the last sample before the move's first change (its lag is its own) */
+  int64_t last_rise;    /* balanced: the sample before the move's last rise */
   double fall_from;     /* guard: |command| where the current run of falls started */
   int64_t reversed_at;  /* guard: the sample of the last reversal of the command */
   double last_sign;     /* guard: the sign of the last nonzero command */
@@ -124,6 +126,9 @@ typedef struct isf_state {
   double guard_lo;      /* guard: the interval of the ZO share being narrowed */
   double guard_hi;
   bool guard_feasible;
+  double op_last;       /* guard: the operator's last command (a deferred slow-down takes part of it) */
+  int64_t op_steady;    /* guard: samples the operator's command has not changed */
+  double guard_room;    /* guard: how much of a slow-down the acceleration shaper alone keeps on its side */
   double d_accel;       /* the split of the current change */
   double d_decel;
   int64_t last_clamp;   /* sample of the last clamping (drive limits or the guard's hold) */
