@@ -55,9 +55,11 @@ list(FILTER inshape_io_sources EXCLUDE REGEX "/shaper_file\\.cpp$")
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_program(INSHAPE_WEB_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 list(GET inshape_step_sources 0 step_state)
-list(GET inshape_step_sources 1 step_step)
+set(step_parts ${inshape_step_sources})  # the step's parts, in order, as src/export/CMakeLists.txt
+list(REMOVE_AT step_parts 0)
+string(REPLACE ";" "," step_parts "${step_parts}")  # one -D value: the parts, comma-separated
 add_custom_command(OUTPUT ${generated}/step_text.inc
-  COMMAND ${CMAKE_COMMAND} -DOUT=${generated}/step_text.inc -DSTATE=${step_state} -DSTEP=${step_step}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${generated}/step_text.inc -DSTATE=${step_state} -DSTEP=${step_parts}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/embed_step.cmake
   DEPENDS ${inshape_step_sources} ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/embed_step.cmake VERBATIM)
 add_custom_command(OUTPUT ${generated}/step_st.inc

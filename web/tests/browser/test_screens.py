@@ -379,7 +379,7 @@ def test_transfer_is_compressed_and_small(driver, server, web_dir):
           f"{encoded / 1000:.1f} kB sent, {decoded / 1000:.1f} kB decoded")
     # Issue 25: the wasm + js transfer at most 450 kB gzipped (636 kB before: 603 wasm + 33 js).
     # It had grown to 477.6 kB, std::regex in the C export's state size the most of it; without it,
-    # libc++'s streams and locales (the file reader, fmt's {:L}) left out: 416.8 kB (2026-12-25,
+    # libc++'s streams and locales (the file reader, fmt's {:L}) left out: 416.8 kB, 425.3 kB on main 7e8a600 (2026-12-25,
     # docs/performance.md "Web module size").
     assert sent <= 450_000, sent
     # The .gz files are the files (the server would otherwise send stale bytes).

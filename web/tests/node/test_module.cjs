@@ -323,16 +323,17 @@ test('an @FILE spec is refused naming the file', () => {
 });
 
 // The C export's header (the state's layout and NAME_STATE_BYTES, computed from filter_state.h by
-// src/export/print_c.cpp) is the CLI's byte for byte; the .c differs only in the shapers' last
-// digits where a design is solved numerically (wasm's libm).
+// src/export/print_c.cpp) is the CLI's byte for byte, and so is the .c (the step's embedded parts,
+// every one of them) where the shapers have closed forms; ZV-ZO's numerical design differs in its
+// last digits under wasm's libm.
 test('export_filter C header equals `inshape export --format c`', () => {
   const cases = [
     [{ accel_spec: 'zv', decel_spec: 'zv-zo', mode: { cable_length_m: 5 }, sample_time_s: 0.004 },
      ['--accel-shaper', 'zv', '--decel-shaper', 'zv-zo', '--cable-length', '5', '--sample-time', '0.004']],
     [{ accel_spec: 'zvd', estop: true, mode: { frequency_hz: 0.4, damping: 0.05 }, sample_time_s: 0.005,
-       max_velocity: 0.9, max_acceleration: 0.8, clamp: true },
+       max_velocity: 0.9, max_acceleration: 0.8, clamp: true, max_command: 2 },
      ['--accel-shaper', 'zvd', '--estop', '--frequency', '0.4', '--damping', '0.05', '--sample-time', '0.005',
-      '--max-velocity', '0.9', '--max-acceleration', '0.8', '--clamp']],
+      '--max-velocity', '0.9', '--max-acceleration', '0.8', '--clamp', '--max-command', '2']],
     [{ accel_spec: 'ei', mode: { frequency_hz: 0.8 }, sample_time_s: 0.004 },
      ['--accel-shaper', 'ei', '--decel-shaper', 'same', '--frequency', '0.8', '--sample-time', '0.004']],
     [{ accel_spec: 'zv', decel_spec: 'zv-zo', policy: 'paper', mode: { frequency_hz: 1.2 }, sample_time_s: 0.001 },
@@ -348,6 +349,10 @@ test('export_filter C header equals `inshape export --format c`', () => {
       assert.ok(h, `${name}.h from the module`);
       assert.match(h.text, new RegExp(`#define ${name}_STATE_BYTES \\d+`));
       assert.equal(h.text, fs.readFileSync(path.join(dir, `${name}.h`), 'utf8'), `${name}.h`);
+      if (!JSON.stringify(fields).includes('zv-zo')) {
+        const c = files.find((f) => f.name === `${name}.c`);
+        assert.equal(c.text, fs.readFileSync(path.join(dir, `${name}.c`), 'utf8'), `${name}.c`);
+      }
       assert.deepEqual(files.map((f) => f.name).sort(), [`${name}.c`, `${name}.h`, `${name}_test.c`]);
     });
   } finally {
