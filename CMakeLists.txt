@@ -67,7 +67,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # static core can still go into the Pyt
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/inshape/version.hpp @ONLY)
 
 # One library of the project (called from each folder of src/): public headers from include/,
-# internal headers from src/ (src/detail/ is shared by the layers, header only).
+# internal headers from src/ (src/core/detail/: internals core owns and the layers above share, header only).
 function(inshape_library name export_name)
   add_library(${name} ${ARGN})
   add_library(inshape::${export_name} ALIAS ${name})

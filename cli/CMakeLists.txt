@@ -4,7 +4,7 @@ find_package(CLI11 REQUIRED)
 add_library(inshape_cli_core STATIC parse.cpp common.cpp design.cpp analyze.cpp shape.cpp crane_options.cpp simulate.cpp sweep.cpp
             output.cpp)
 target_include_directories(inshape_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                           PRIVATE ${PROJECT_SOURCE_DIR}/src)  # detail/from_chars.hpp (header only)
+                           PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/detail/from_chars.hpp (header only)
 target_link_libraries(inshape_cli_core PUBLIC inshape::inshape CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
                       PRIVATE inshape_warnings)
 

@@ -90,6 +90,7 @@ const std::vector<std::pair<std::string_view, std::string_view>>& option_table()
       {"input_exponent", "--input-exponent"},
       {"segment", "--segment"},
       {"method", "--method"},
+      {"start_time", "--start"},
   };
   return table;
 }
@@ -98,6 +99,20 @@ const char* option_for(std::string_view field) {
   for (const auto& [f, option] : option_table())
     if (f == field) return option.data();
   return nullptr;
+}
+
+std::string cli_text(std::string_view text) {
+  return rename_fields(text, [](std::string_view field) {
+    const char* option = option_for(field);
+    return option ? std::string_view(option) : std::string_view();
+  });
+}
+
+std::vector<std::string> cli_texts(const std::vector<std::string>& texts) {
+  std::vector<std::string> out;
+  out.reserve(texts.size());
+  for (const std::string& t : texts) out.push_back(cli_text(t));
+  return out;
 }
 
 std::string cli_message(const std::invalid_argument& e) {
@@ -201,6 +216,13 @@ Mode ModeOptions::mode() const {
   if (cable_length_m) return for_option("--cable-length", [&] { return Mode::from_cable_length(*cable_length_m, damping, gravity); });
   if (period_s) return Mode::from_period(*period_s, damping);
   return Mode(frequency_hz.value_or(1.0), damping);
+}
+
+Mode ModeOptions::required_mode(const std::string& command, const std::string& purpose) const {
+  if (!frequency_hz && !period_s && !cable_length_m)
+    throw std::invalid_argument(fmt::format("{}: the mode {} is required: --frequency HZ, --period S or --cable-length M "
+                                            "(the crane's pendulum)", command, purpose));
+  return mode();
 }
 
 void warn_if_recorded_mode_differs(const std::string& spec, const Mode& mode, const std::string& command) {

@@ -37,6 +37,9 @@ const char* option_for(std::string_view field);
 const std::vector<std::pair<std::string_view, std::string_view>>& option_table();
 // e's message with its field named by option_for (the message as it is for a field not in it).
 std::string cli_message(const std::invalid_argument& e);
+// A library warning or note with each `field` it names shown as its option (error.hpp rename_fields).
+std::string cli_text(std::string_view text);
+std::vector<std::string> cli_texts(const std::vector<std::string>& texts);
 
 // Runs `f`; an std::invalid_argument it throws comes back prefixed with `option` (a shaper spec
 // or a file the option names: "--accel-shaper: unknown shaper 'x'; known shapers: ..."); a message
@@ -48,7 +51,11 @@ auto for_option(const std::string& option, F&& f) -> decltype(f()) {
     return f();
   } catch (const InvalidArgument& e) {
     if (option_for(e.field) != nullptr) throw;
-    throw std::invalid_argument(option + ": " + e.what());
+    // A field that is the whole text the option gave (a shaper spec, a list of them, an operator
+    // model's name: its problem quotes the text): the option is its name here.
+    const bool whole = e.field == "spec" || e.field == "list" || e.field == "text" || e.field == "operator_model" ||
+                       e.field == "family" || e.field == "klipper_shaper" || e.field == "metric";
+    throw std::invalid_argument(option + ": " + (whole ? e.problem : std::string(e.what())));
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
     if (what.rfind("--", 0) == 0) throw;  // already names its option (this one or, e.g., --output)
@@ -87,6 +94,9 @@ struct ModeOptions {
 
   void add_to(CLI::App& app);
   Mode mode() const;  // default 1 Hz, so times read in periods
+  // The mode with no default, for a filter (shape, export): one built for a made-up 1 Hz would be
+  // silently wrong for a real crane. `purpose`: "to shape for", "to export the filter for".
+  Mode required_mode(const std::string& command, const std::string& purpose) const;
 };
 
 // `spec` "@FILE" recording a design mode other than `mode` with times in seconds: a warning on

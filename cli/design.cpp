@@ -153,7 +153,10 @@ void add_design(CLI::App& app, Emit emit) {
         const std::size_t body = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;  // a UTF-8 byte order mark
         if (text.find_first_not_of(" \t\r\n", body) == std::string::npos)
           throw std::invalid_argument(fmt::format("'{}' is empty (expected a JSON design spec, docs/design-spec.md)", args->spec));
-        return design_spec_from_json(text);
+        std::vector<std::string> warnings;  // keys under their old names ("impulses", "derivatives")
+        DesignSpec parsed = design_spec_from_json(text, &warnings);
+        for (const std::string& w : warnings) std::cerr << "inshape design: warning: " << w << "\n";
+        return parsed;
       });
       mode = ds.constraints.front().mode;
       const DesignResult result = design(ds);

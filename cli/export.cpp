@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 
 #include "common.hpp"
-#include "detail/from_chars.hpp"
+#include "core/detail/from_chars.hpp"
 #include "output.hpp"
 #include "inshape/filter_export.hpp"
 #include "inshape/filter.hpp"
@@ -66,6 +66,7 @@ void add_export(CLI::App& app, Emit emit) {
       ->capture_default_str()
       ->check(CLI::IsMember({"beremiz", "codesys"}));
   args->filter.add_to(*cmd, true);
+  args->mode.frequency_help = "mode frequency [Hz] (the mode is required: --frequency, --period or --cable-length)";
   args->mode.add_to(*cmd);
   cmd->add_option("--name", args->name, "C / ST identifier of the generated filter")->capture_default_str();
   cmd->add_option("--output", args->output, "directory for the files (created if missing)")->required();
@@ -79,7 +80,7 @@ void add_export(CLI::App& app, Emit emit) {
     const StTestBench st_bench = st_test_bench_from_name(args->st_test);
     if (st_bench != StTestBench::kPortable && format != ExportFormat::kStructuredText)
       throw std::invalid_argument(fmt::format("--st-test: only with --format st (got --format {})", args->format));
-    const Mode mode = args->mode.mode();
+    const Mode mode = args->mode.required_mode("export", "to export the filter for");
     const FilterConfig config = args->filter.config(mode, "export");
     const std::string decel_label = config.decel_shaper ? args->filter.decel : std::string();
     FilterDescription d;

@@ -135,6 +135,15 @@ std::vector<Trace> IdentifyArgs::read() const {
         return read_trace_file(path, ro);
       } catch (const BadTraceRowError& e) {
         throw std::invalid_argument(std::string(e.what()) + " (--skip-bad-rows drops such rows)");
+      } catch (const std::invalid_argument& e) {
+        // The library names the format; the CLI adds its command for it.
+        bool psd = false;
+        try {
+          psd = path != "-" && is_klipper_psd_header(header_of(path));
+        } catch (const std::exception&) {  // a file without line ends: the reader's own error stands
+        }
+        if (psd) throw std::invalid_argument(fmt::format("{} (`inshape recommend --input {}` does)", e.what(), path));
+        throw;
       }
     });
     Trace kept = t;
@@ -162,7 +171,7 @@ nlohmann::json identification_json(const Identification& id) {
                      {"amplitude", m.amplitude},
                      {"axis", m.axis}});
   return {{"modes", modes}, {"method", id.method}, {"samples", id.samples}, {"rows", id.rows}, {"sample_rate_hz", id.sample_rate_hz},
-          {"warnings", id.warnings}, {"details", id.details}, {"excitation", excitation_name(id.excitation)}, {"klipper", id.klipper}};
+          {"warnings", cli_texts(id.warnings)}, {"details", cli_text(id.details)}, {"excitation", excitation_name(id.excitation)}, {"klipper", id.klipper}};
 }
 
 std::string identification_text(const Identification& id) {
@@ -182,8 +191,8 @@ std::string identification_text(const Identification& id) {
     out += fmt::format("  {:<10} {:>14.6g}  {:<22} {:>9.4g}  {:<20} {:>11.4g}\n", m.axis, m.frequency_hz, fci, m.damping,
                        zci, m.amplitude);
   }
-  out += "  method: " + id.details + "\n";
-  for (const std::string& w : id.warnings) out += "  warning: " + w + "\n";
+  out += "  method: " + cli_text(id.details) + "\n";
+  for (const std::string& w : id.warnings) out += "  warning: " + cli_text(w) + "\n";
   return out;
 }
 

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "detail/from_chars.hpp"
+#include "core/detail/from_chars.hpp"
 
 namespace inshape::cli {
 

@@ -313,7 +313,7 @@ void add_recommend(CLI::App& app, Emit emit) {
     }
     out += rec.line + "\n";
     if (id)
-      for (const std::string& w : id->warnings) out += "  warning: " + w + "\n";
+      for (const std::string& w : id->warnings) out += "  warning: " + cli_text(w) + "\n";
     if (!args->plot.empty()) out += "  plot: " + args->plot + "\n";
     emit({out});
   });

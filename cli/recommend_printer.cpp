@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "common.hpp"
 #include "identify_options.hpp"
 #include "inshape/recommend.hpp"
 #include "plot.hpp"
@@ -144,7 +145,7 @@ std::string printer_recommendation(const KlipperPsd& psd, const std::string& wha
              {"scv", o.scv},
              {"config", cfg},
              {"max_accel_advice", accel_advice(c.max_accel)},
-             {"warnings", rec.warnings}};
+             {"warnings", cli_texts(rec.warnings)}};
     if (args.max_smoothing > 0) (*json)["max_smoothing"] = args.max_smoothing;
     if (id) (*json)["identification"] = identification_json(*id);
     return {};
@@ -178,9 +179,9 @@ std::string printer_recommendation(const KlipperPsd& psd, const std::string& wha
   out += "\nPaste into printer.cfg" +
          std::string(args.axis_name.empty() ? " (the file name does not say which axis: shown for x)" : "") + ":\n" + cfg +
          "# " + advice + "\n";
-  for (const std::string& w : rec.warnings) out += "  warning: " + w + "\n";
+  for (const std::string& w : rec.warnings) out += "  warning: " + cli_text(w) + "\n";
   if (id)
-    for (const std::string& w : id->warnings) out += "  warning: " + w + "\n";
+    for (const std::string& w : id->warnings) out += "  warning: " + cli_text(w) + "\n";
   if (!args.plot.empty()) out += "  plot: " + args.plot + "\n";
   return out;
 }

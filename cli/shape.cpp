@@ -268,11 +268,7 @@ void add_shape(CLI::App& app, Emit emit) {
     const ShapeArgs& a = *args;
     if (!(a.spacing_tolerance > 0 && a.spacing_tolerance < 0.5))
       throw std::invalid_argument(fmt::format("--spacing-tolerance must be in (0, 0.5), got {}", a.spacing_tolerance));
-    // No default mode here: shaping for a made-up 1 Hz would be silently wrong for a real crane.
-    if (!a.mode.frequency_hz && !a.mode.period_s && !a.mode.cable_length_m)
-      throw std::invalid_argument("shape: the mode to shape for is required: --frequency HZ, --period S or "
-                                  "--cable-length M (the crane's pendulum)");
-    const Mode mode = a.mode.mode();
+    const Mode mode = a.mode.required_mode("shape", "to shape for");
     FilterConfig config = a.filter.config(mode, "shape");
     // shape prints no predicted stop: skip it (while changes are in flight it costs O(capacity) a
     // sample: the guard asks how a release would split).

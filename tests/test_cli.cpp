@@ -471,7 +471,7 @@ TEST(Cli, DesignSpecReaderIsStrict) {
   const Case cases[] = {
       {R"({"modes": [{"frequency_hz": 1}], "max_duration_s": 3})", 2, "max_duration_s needs"},
       {R"({"modes": [{"frequency_hz": 1}], "negative_amplitude": 0.5})", 2, "negative_amplitude needs"},
-      {R"({"modes": [{"frequency_hz": 1, "gravity": 9.7}]})", 2, "gravity applies to cable_length_m"},
+      {R"({"modes": [{"frequency_hz": 1, "gravity": 9.7}]})", 2, "modes[0].gravity: applies to cable_length_m only"},
       {R"({"modes": [{"frequency_hz": 1}], "amplitudes": "bounded", "amplitudes": "positive"})", 2, "duplicate key 'amplitudes'"},
   };
   for (const Case& c : cases) {

@@ -249,7 +249,7 @@ TEST(CliWrites, NumberBeyondADoubleNamesTheFileAndKey) {
   std::ofstream(spec) << R"({"modes": [{"frequency_hz": 1e999}]})";
   const CliRun r = run_cli("design multi --spec " + spec);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "--spec: design spec: not valid JSON: line 1, key modes[0].frequency_hz: number 1e999 is beyond")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--spec: design_spec: not valid JSON: line 1, key modes[0].frequency_hz: number 1e999 is beyond")) << r.err;
   std::filesystem::remove_all(dir);
 }
 

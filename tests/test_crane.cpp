@@ -204,7 +204,7 @@ TEST(Simulation, StoredOutputIsBoundedInMemory) {
     FAIL() << "8e8 samples were stored";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()),
-              "simulation: end_time 80 s / output_period 1e-07 s = 8e+08 output samples to store, at most 1e+07 (0.4 GB): "
+              "output_period: end_time 80 s / output_period 1e-07 s = 8e+08 output samples to store, at most 1e+07 (0.4 GB): "
               "an output_period >= 8e-06 s for this end_time, or an end_time <= 1 s for this output_period");
   }
   o.output_period = 8e-6;  // 1e7 samples: allowed (checked only: the run itself is not needed here)

@@ -116,7 +116,7 @@ TEST(CraneStepper, BadInputNamesIt) {
     stepper.step(0.1, 0.0);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("dt: must be in (0, 10] [s], got 0"), std::string::npos) << e.what();
   }
   EXPECT_THROW(stepper.step(NAN, 0.01), std::invalid_argument);
   EXPECT_THROW(stepper.set_cable_length(0.01), std::invalid_argument);

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -286,7 +287,7 @@ TEST(Design, ImpulsesIsOptionalWithoutSentinel) {
       ADD_FAILURE() << "impulses " << bad << " accepted";
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
-      EXPECT_NE(what.find("impulses must be an integer in [2, 40]"), std::string::npos) << what;
+      EXPECT_NE(what.find("impulses: must be an integer in [2, 40]"), std::string::npos) << what;
       EXPECT_NE(what.find("got " + std::to_string(bad)), std::string::npos) << what;
     }
   }
@@ -318,12 +319,41 @@ TEST(Design, ImpulsesIsOptionalWithoutSentinel) {
 TEST(DesignSpecJson, ImpulsesAutoOrARealCount) {
   const auto message = spec_json_error;
   EXPECT_FALSE(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}]})").impulses.has_value());
-  EXPECT_FALSE(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "impulses": "auto"})").impulses.has_value());
-  EXPECT_EQ(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "impulses": 5})").impulses, 5);
+  EXPECT_FALSE(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "n": "auto"})").impulses.has_value());
+  EXPECT_EQ(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "n": 5})").impulses, 5);
   for (const char* bad : {"0", "1", "-3", "41", "1e12", "99999999999999999999", "\"seven\"", "null", "2.5"}) {
-    const std::string m = message(std::string(R"({"modes": [{"frequency_hz": 1}], "impulses": )") + bad + "}");
-    EXPECT_NE(m.find("\"impulses\" must be an integer in [2, 40] or \"auto\""), std::string::npos) << bad << ": " << m;
+    const std::string m = message(std::string(R"({"modes": [{"frequency_hz": 1}], "n": )") + bad + "}");
+    EXPECT_EQ(m.rfind("n: must be an integer in [2, 40] or \"auto\", got ", 0), 0u) << bad << ": " << m;
   }
+}
+
+// One key name per concept (issue 26): the JSON says `n` as the spec grammar does (si-zo:n=5 the
+// impulse count, zvdn:n=2 the zero derivatives). The names earlier versions wrote still load, to
+// the same spec, with a warning naming the new key; both names at once is an error.
+TEST(DesignSpecJson, OldKeyNamesLoadWithAWarning) {
+  std::vector<std::string> warnings;
+  const DesignSpec now = design_spec_from_json(R"({"modes": [{"frequency_hz": 1, "n": 2}], "n": 7})", &warnings);
+  EXPECT_TRUE(warnings.empty());
+  const DesignSpec old = design_spec_from_json(R"({"modes": [{"frequency_hz": 1, "derivatives": 2}], "impulses": 7})", &warnings);
+  EXPECT_EQ(old.impulses, 7);
+  EXPECT_EQ(now.impulses, 7);
+  ASSERT_EQ(old.constraints.size(), 1u);
+  EXPECT_EQ(old.constraints[0].derivatives, 2);
+  EXPECT_EQ(now.constraints[0].derivatives, 2);
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[0].find("\"impulses\" is the old name of \"n\""), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[1].find("modes[0]: \"derivatives\" is the old name of \"n\""), std::string::npos) << warnings[1];
+  EXPECT_NO_THROW(design_spec_from_json(R"({"modes": [{"frequency_hz": 1}], "impulses": 3})"));  // no sink: silent
+  try {
+    design_spec_from_json(R"({"modes": [{"frequency_hz": 1, "n": 1, "derivatives": 1}]})");
+    ADD_FAILURE() << "both names accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(e.field, "modes[0].derivatives") << e.what();
+  }
+  EXPECT_NE(spec_json_error(R"({"modes": [{"frequency_hz": 1}], "n": 3, "impulses": 3})").find("old name of \"n\""),
+            std::string::npos);
+  // An old file's bad value is reported under the key it is now read as.
+  EXPECT_EQ(spec_json_error(R"({"modes": [{"frequency_hz": 1}], "impulses": 41})").rfind("n: ", 0), 0u);
 }
 
 // Issue 11: DesignSpec::progress sees every multi-start start (the impulse count, starts done of
@@ -368,7 +398,7 @@ TEST(DesignSpecJson, ParsesEveryField) {
     "modes": [{"cable_length_m": 5, "damping": 0.01},
               {"frequency_hz": 1.2, "constraint": "si", "insensitivity": 0.2, "vtol": 0.03,
                "damping_range": [0.0, 0.1]}],
-    "overtravel": "at-most", "max_overtravel": 0.1, "amplitudes": "bounded", "impulses": "auto",
+    "overtravel": "at-most", "max_overtravel": 0.1, "amplitudes": "bounded", "n": "auto",
     "max_impulses": 9, "improvement": 0.02, "min_spacing_s": 0.01, "starts": 8, "seed": 3,
     "max_partial_sum": 1.9})");
   ASSERT_EQ(s.constraints.size(), 2u);
@@ -396,11 +426,11 @@ TEST(DesignSpecJson, ErrorsNameTheKey) {
   EXPECT_NE(message(R"({"modes": []})").find("'modes' must be a non-empty array"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "overtavel": "zero"})").find("unknown key 'overtavel'"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "period_s": 1}]})").find("exactly one of"), std::string::npos);
-  EXPECT_NE(message(R"({"modes": [{"frequency_hz": "1"}]})").find("modes[0].frequency_hz must be a number"), std::string::npos);
-  EXPECT_NE(message(R"({"modes": [{"frequency_hz": -1}]})").find("frequency [Hz] must be a finite number > 0"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": "1"}]})").find("modes[0].frequency_hz: must be a number"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": -1}]})").find("modes[0].frequency_hz: must be a finite number > 0 [Hz], got -1"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "constraint": "si"}]})").find("exactly one of insensitivity, band_hz"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "amplitudes": "weird"})").find("amplitudes must be"), std::string::npos);
-  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "impulses": 2.5})").find("must be an integer"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "n": 2.5})").find("must be an integer"), std::string::npos);
 }
 
 // Issue 11: a cluster of same-sign impulses acts as one impulse of their summed amplitude (two +1
@@ -531,8 +561,8 @@ TEST(DesignSpecJson, RejectsKeysThatDoNotApplyAndDuplicates) {
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "negative_amplitude": 0.5})").find("negative_amplitude needs"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "amplitudes": "bounded", "negative_amplitude": 0.5})")
                 .find("negative_amplitude needs"), std::string::npos);
-  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "gravity": 9.7}]})").find("gravity applies to cable_length_m"), std::string::npos);
-  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "impulses": 3, "max_impulses": 7})").find("max_impulses applies"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "gravity": 9.7}]})").find("modes[0].gravity: applies to cable_length_m only"), std::string::npos);
+  EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "n": 3, "max_impulses": 7})").find("max_impulses applies"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1}], "overtravel": "zero", "overtravel": "none"})").find("duplicate key 'overtravel'"), std::string::npos);
   EXPECT_NE(message(R"({"modes": [{"frequency_hz": 1, "damping": 0.1, "damping": 0.2}]})").find("duplicate key 'damping'"), std::string::npos);
   // The same key in different objects is fine, and the keys that do apply are accepted.

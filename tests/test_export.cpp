@@ -88,19 +88,19 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
   struct Bad {
     std::string args, message;
   } bad[] = {
-      {"--format fortran --accel-shaper zv --sample-time 0.01", "--format"},
-      {"--format c --accel-shaper nope --sample-time 0.01", "nope"},
-      {"--format c --accel-shaper zv --sample-time -1", "--sample-time"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --name 9lives", "--name"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --name a__b", "--name"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --policy lazy", "--policy"},
-      {"--format c --accel-shaper zv --sample-time 0.4", "sampl"},  // too coarse for a 1 Hz mode
-      {"--format c --accel-shaper zv --decel-shaper zv-zo --sample-time 0.01 --dip-return-fraction 2", "--dip-return-fraction: must be a number in [0, 1], got 2"},
+      {"--format fortran --accel-shaper zv --sample-time 0.01 --frequency 1", "--format"},
+      {"--format c --accel-shaper nope --sample-time 0.01 --frequency 1", "nope"},
+      {"--format c --accel-shaper zv --sample-time -1 --frequency 1", "--sample-time"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --name 9lives --frequency 1", "--name"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --name a__b --frequency 1", "--name"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --policy lazy --frequency 1", "--policy"},
+      {"--format c --accel-shaper zv --sample-time 0.4 --frequency 1", "sampl"},  // too coarse for a 1 Hz mode
+      {"--format c --accel-shaper zv --decel-shaper zv-zo --sample-time 0.01 --dip-return-fraction 2 --frequency 1", "--dip-return-fraction: must be a number in [0, 1], got 2"},
       {"--format st --accel-shaper zv --decel-shaper zv-zo --frequency 0.001 --sample-time 0.0005", "ring of"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --name crane-x", "--name"},
-      {"--format st --accel-shaper zv --sample-time 0.01 --name filter", "Structured Text keyword"},  // the bench's instance
-      {"--format c --accel-shaper zv --sample-time 0.01 --name end_if", "Structured Text keyword"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --name _x", "--name"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --name crane-x --frequency 1", "--name"},
+      {"--format st --accel-shaper zv --sample-time 0.01 --name filter --frequency 1", "Structured Text keyword"},  // the bench's instance
+      {"--format c --accel-shaper zv --sample-time 0.01 --name end_if --frequency 1", "Structured Text keyword"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --name _x --frequency 1", "--name"},
       // hoisting and limits
       {"--format c --accel-shaper zv --cable-length 5 --cable-length-range 12:2 --sample-time 0.01", "--cable-length-range"},
       {"--format c --accel-shaper zv --cable-length 5 --cable-length-range two:12 --sample-time 0.01", "MIN:MAX"},
@@ -109,12 +109,14 @@ TEST(Export, BadInputIsRejectedNamingItAndWritesNothing) {
       {"--format c --accel-shaper zv --frequency 1 --frequency-range 0.5:3 --sample-time 0.1", "--frequency-range: at"},
       {"--format st --accel-shaper zv --cable-length 5 --cable-length-range 12:2 --sample-time 0.01", "--cable-length-range"},
       {"--format st --accel-shaper zv --frequency 1 --frequency-range 0.5:3 --sample-time 0.1", "--frequency-range: at"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --clamp", "--clamp"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --max-velocity 0", "--max-velocity: must be a number > 0 (infinity: no limit), got 0"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --clamp --frequency 1", "--clamp"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --max-velocity 0 --frequency 1", "--max-velocity: must be a number > 0 (infinity: no limit), got 0"},
       // the TcUnit bench is an ST option; its names (Passed, TolV, ...) are reserved as the bench's
-      {"--format st --accel-shaper zv --sample-time 0.01 --st-test junit", "--st-test: 'junit' is not one of portable, tcunit"},
-      {"--format c --accel-shaper zv --sample-time 0.01 --st-test tcunit", "--st-test: only with --format st"},
-      {"--format st --accel-shaper zv --sample-time 0.01 --name Passed", "Structured Text keyword"},
+      {"--format st --accel-shaper zv --sample-time 0.01 --st-test junit --frequency 1", "--st-test: 'junit' is not one of portable, tcunit"},
+      {"--format c --accel-shaper zv --sample-time 0.01 --st-test tcunit --frequency 1", "--st-test: only with --format st"},
+      {"--format st --accel-shaper zv --sample-time 0.01 --name Passed --frequency 1", "Structured Text keyword"},
+      // a mode is required (no silent 1 Hz), as shape requires one
+      {"--format c --accel-shaper zv --sample-time 0.01", "export: the mode to export the filter for is required: --frequency HZ"},
   };
   for (const Bad& b : bad) {
     const inshape_test::CliRun r = cli("export " + b.args + " --output " + dir.string());

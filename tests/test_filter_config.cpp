@@ -217,3 +217,31 @@ TEST(LibraryMessages, NameNoCliOption) {
   fd.band_lo_hz = 3, fd.band_hi_hz = 2;
   expect_field([&] { identify_free_decay(t, x, fd); }, "band", "free decay band");
 }
+
+// Warnings too: a library warning names its input by the library's field in backquotes, never by a
+// CLI option, and each front end shows it under its own name through rename_fields (error.hpp).
+// Klipper's recommend with a smoothing bound no shaper meets used to warn "within --max-smoothing".
+TEST(LibraryMessages, WarningsNameFieldsNotCliOptions) {
+  std::vector<double> f, psd;
+  for (int i = 0; i < 400; ++i) {
+    f.push_back(1.0 + 0.5 * i);
+    psd.push_back(std::exp(-std::pow((f.back() - 40.0) / 3.0, 2)) + 1e-4);
+  }
+  PsdRecommendOptions o;
+  o.max_smoothing = 1e-6;  // below every shaper's smoothing
+  const PsdRecommendation r = recommend_psd(klipper_scored_psd(f, psd, false), o);
+  bool named = false;
+  for (const std::string& w : r.warnings) {
+    EXPECT_EQ(w.find("--"), std::string::npos) << "names a CLI option: " << w;
+    named = named || w.find("`max_smoothing`") != std::string::npos;
+  }
+  EXPECT_TRUE(named) << "no warning names `max_smoothing`";
+  // A front end's table renames a quoted field; a field not in it loses only its quotes; other
+  // quoted text and an unclosed quote stay as they are.
+  const auto table = [](std::string_view field) {
+    return field == "max_smoothing" ? std::string_view("--max-smoothing") : std::string_view();
+  };
+  EXPECT_EQ(rename_fields("within `max_smoothing` 0.1; `band` to change", table), "within --max-smoothing 0.1; band to change");
+  EXPECT_EQ(rename_fields("run `inshape design --list` or `max_smoothing", table), "run `inshape design --list` or `max_smoothing");
+  EXPECT_EQ(rename_fields("", table), "");
+}

@@ -243,6 +243,18 @@ TEST(KlipperRecommend, EveryProcessedFormatGoesStraightToRecommend) {
   ASSERT_EQ(alias.exit_code, 0) << alias.err;
   const std::string picked = nlohmann::json::parse(alias.out)["recommended"]["shaper"];
   EXPECT_TRUE(picked == "2hump_ei" || picked == "3hump_ei") << picked;
+  // A library warning names its field (`max_smoothing`); the CLI shows it as its option, in the text
+  // and in the JSON (issue 26: the library used to write the option itself).
+  const inshape_test::CliRun tight = run_cli("recommend --input " + files[0] + " --max-smoothing 0.000001");
+  ASSERT_EQ(tight.exit_code, 0) << tight.err;
+  EXPECT_TRUE(contains(tight.out, "warning: no shaper keeps the smoothing within --max-smoothing 1e-06")) << tight.out;
+  EXPECT_FALSE(contains(tight.out, "`")) << tight.out;
+  const inshape_test::CliRun tight_json = run_cli("recommend --input " + files[0] + " --max-smoothing 0.000001 --json");
+  ASSERT_EQ(tight_json.exit_code, 0) << tight_json.err;
+  const nlohmann::json tj = nlohmann::json::parse(tight_json.out);
+  bool json_named = false;
+  for (const auto& w : tj["warnings"]) json_named = json_named || contains(w.get<std::string>(), "within --max-smoothing");
+  EXPECT_TRUE(json_named) << tight_json.out;
   for (const std::string& f : files) std::remove(f.c_str());
   std::remove(bad.c_str());
   std::remove(neg.c_str());

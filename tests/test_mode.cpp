@@ -44,7 +44,7 @@ TEST(Mode, RejectsBadInput) {
     Mode(1.0, 1.5);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("damping ratio must be in [0, 1)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("damping: must be in [0, 1), got 1.5"), std::string::npos) << e.what();
   }
 }
 
@@ -69,7 +69,7 @@ TEST(Mode, FrequencyRangeEndsWorkAndOutsideIsNamed) {
       Mode m(f);
       ADD_FAILURE() << f << " accepted";
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("frequency [Hz] must be in [1e-12, 1e+12]"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("frequency_hz: must be in [1e-12, 1e+12] [Hz]"), std::string::npos) << e.what();
     }
   }
   EXPECT_THROW(Mode::from_period(1e13), std::invalid_argument);
@@ -77,7 +77,7 @@ TEST(Mode, FrequencyRangeEndsWorkAndOutsideIsNamed) {
     Mode::from_cable_length(1e30);
     ADD_FAILURE() << "1e30 m accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("cable length [m] 1e+30"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cable_length_m: 1e+30 m with gravity"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("outside [1e-12, 1e+12] Hz"), std::string::npos) << e.what();
   }
 }

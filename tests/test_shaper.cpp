@@ -76,11 +76,11 @@ TEST(Shaper, RejectsBadData) {
   const double a[] = {1.0, 2.0}, t[] = {0.0};
   EXPECT_TRUE(contains(error_of([&] { Shaper(a, t); }), "2 amplitudes but 1 times"));
   const Shaper ok({{1.0, 0.0}});
-  EXPECT_TRUE(contains(error_of([&] { (void)ok.normalized_overtravel(0.0); }), "design period"));
-  EXPECT_TRUE(contains(error_of([&] { (void)ok.overtravel(NAN); }), "stop velocity"));
-  EXPECT_TRUE(contains(error_of([&] { (void)ok.merged(-1.0); }), "merge tolerance"));
-  EXPECT_TRUE(contains(error_of([&] { (void)ok.time_scaled(0.0); }), "time scale factor"));
-  EXPECT_TRUE(contains(error_of([&] { (void)ok.digitized(0.0, Mode(1.0)); }), "sample period"));
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.normalized_overtravel(0.0); }), "design_period: must be a finite number > 0 [s], got 0"));
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.overtravel(NAN); }), "v_stop: must be a finite number [m/s], got nan"));
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.merged(-1.0); }), "tolerance: must be a finite number >= 0 [s], got -1"));
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.time_scaled(0.0); }), "factor: must be a finite number > 0, got 0"));
+  EXPECT_TRUE(contains(error_of([&] { (void)ok.digitized(0.0, Mode(1.0)); }), "sample_period: must be a finite number > 0 [s], got 0"));
 }
 
 TEST(Shaper, ConvolutionOfZvWithItselfIsZvd) {
@@ -217,7 +217,7 @@ TEST(Shaper, DigitizeOnAFarSlowerModeSaysWhy) {
 // 0 (two impulses then merge at t = 0 silently); both are errors naming the factor.
 TEST(Shaper, TimeScalingRejectsOverflowAndUnderflow) {
   const Shaper s(std::vector<Impulse>{{0.5, 0.0}, {0.5, 0.5}});
-  EXPECT_TRUE(contains(error_of([&] { (void)s.retuned(1.0, 1e-320); }), "time scale factor"));  // 1/1e-320 = inf
+  EXPECT_TRUE(contains(error_of([&] { (void)s.retuned(1.0, 1e-320); }), "factor: must be a finite number > 0, got inf"));  // 1/1e-320 = inf
   EXPECT_TRUE(contains(error_of([&] { (void)s.retuned(1.0, 1e308); }), "0.5 s becomes 5e-309 s, outside the normal"));
   EXPECT_TRUE(contains(error_of([&] { (void)s.time_scaled(1e308).time_scaled(10.0); }), "time scale factor 10: impulse "
                                                                                           "time 5e+307 s becomes inf s"));

@@ -6,6 +6,10 @@
 // web) renames the field through its one table of names (its option, keyword or struct member), so a
 // library message never names one front end's option. A design that cannot be met throws
 // inshape::DesignError. The real-time path (filter.hpp) never throws: it returns a Status.
+//
+// Warnings and notes (Identification::warnings, Recommendation::warnings, ...) are text; where one
+// is about an input it names the field in backquotes (`max_smoothing`), and a front end shows it
+// through rename_fields with its own table.
 #pragma once
 
 #include <stdexcept>
@@ -41,6 +45,36 @@ class INSHAPE_API InvalidArgument : public std::invalid_argument {
     return f + ": " + (p.empty() ? "must be " + a + ", got " + v : p);
   }
 };
+
+// `text` with each backquoted field name (`max_smoothing`: letters, digits and '_') replaced by
+// name_of(field) (a std::string_view; empty: the field itself, without its quotes).
+// Other backquoted text stays as it is.
+template <class NameOf>
+std::string rename_fields(std::string_view text, NameOf&& name_of) {
+  std::string out;
+  out.reserve(text.size());
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const std::size_t open = text.find('`', i);
+    const std::size_t close = open == std::string_view::npos ? open : text.find('`', open + 1);
+    if (close == std::string_view::npos) break;
+    const std::string_view field = text.substr(open + 1, close - open - 1);
+    bool is_field = !field.empty();
+    for (const char c : field)
+      is_field = is_field && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_');
+    out.append(text.substr(i, open - i));
+    if (is_field) {
+      const std::string_view name = name_of(field);
+      out.append(name.empty() ? field : name);
+      i = close + 1;
+    } else {
+      out.push_back('`');
+      i = open + 1;
+    }
+  }
+  out.append(text.substr(i));
+  return out;
+}
 
 // A requested design that is well-formed but cannot be delivered (infeasible, solver failed,
 // outside the validity range of a published curve fit and no numerical fallback).

@@ -394,8 +394,16 @@ void bind_design(py::module_& m) {
         "Unity-magnitude SI shaper (amplitudes +-1; n: the impulse count, None: automatic; an odd count in [3, 39]).");
   m.def("design_sna", &design_sna, py::arg("mode"), py::arg("negative"), py::arg("n") = 3, Release(),
         "Specified-negative-amplitude shaper: zero vibration, amplitudes >= -negative (n: the impulse count, None: automatic).");
-  m.def("design_spec_json", [](const std::string& text) { return design(design_spec_from_json(text)); }, py::arg("json_text"),
-        Release(), "Design from a JSON spec (docs/design-spec.md); use inshape.design_spec.");
+  m.def("design_spec_json", [](const std::string& text) {
+          // Keys under their old names ("impulses", "derivatives") are read, with a FutureWarning
+          // (a warning for the user of a file, shown by default).
+          std::vector<std::string> warnings;
+          const DesignSpec spec = design_spec_from_json(text, &warnings);
+          for (const std::string& w : warnings)
+            if (PyErr_WarnEx(PyExc_FutureWarning, w.c_str(), 1) < 0) throw py::error_already_set();
+          py::gil_scoped_release release;
+          return design(spec);
+        }, py::arg("json_text"), "Design from a JSON spec (docs/design-spec.md); use inshape.design_spec.");
 }
 
 void bind_command(py::module_& m) {

@@ -4,8 +4,10 @@
 // (tests/python/test_field_names.py checks a bad value of each OperatorFilter keyword).
 #pragma once
 
+#include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include <pybind11/pybind11.h>
 
@@ -13,42 +15,35 @@
 
 namespace inshape::python {
 
-// Every FilterConfig field (filter_config.hpp filter_config_keys()) has a row.
+// A field without a row is its own keyword (identity is the default).
 inline constexpr std::pair<std::string_view, std::string_view> kKeywords[] = {
-    {"sample_period", "sample_period"},
-    {"mode", "mode"},
     {"accel_shaper", "accel"},
     {"decel_shaper", "decel"},
-    {"estop", "estop"},
-    {"policy", "policy"},
     {"jitter_window_s", "jitter_window"},
-    {"dip_return_fraction", "dip_return_fraction"},
-    {"guard", "guard"},
-    {"guard_reserve", "guard_reserve"},
-    {"predict", "predict"},
     {"max_shaper_duration_s", "max_shaper_duration"},
-    {"max_command", "max_command"},
-    {"max_velocity", "max_velocity"},
-    {"max_acceleration", "max_acceleration"},
-    {"clamp", "clamp"},
+    // DesignSpec::impulses: the named designs' keyword is the spec grammar's n
+    {"impulses", "n"},
     // identify and recommend (_identify)
     {"band", "band_lo, band_hi"},
-    {"vtol", "vtol"},
-    {"max_overtravel", "max_overtravel"},
-    {"candidates", "candidates"},
-    {"shapers", "shapers"},
-    {"design_dampings", "design_dampings"},
-    {"max_smoothing", "max_smoothing"},
-    {"modes", "modes"},
-    {"input_exponent", "input_exponent"},
-    {"segment", "segment"},
-    {"method", "method"},
 };
 
+inline std::string_view keyword_for(std::string_view field) {
+  for (const auto& [f, keyword] : kKeywords)
+    if (f == field) return keyword;
+  return {};
+}
+
 inline std::string python_message(const InvalidArgument& e) {
-  for (const auto& [field, keyword] : kKeywords)
-    if (e.field == field) return e.renamed(keyword);
-  return e.what();
+  const std::string_view keyword = keyword_for(e.field);
+  return keyword.empty() ? std::string(e.what()) : e.renamed(keyword);
+}
+
+// A library warning or note with each `field` it names shown as its keyword (error.hpp rename_fields).
+inline std::string python_text(std::string_view text) { return rename_fields(text, keyword_for); }
+inline std::vector<std::string> python_texts(const std::vector<std::string>& texts) {
+  std::vector<std::string> out;
+  for (const std::string& t : texts) out.push_back(python_text(t));
+  return out;
 }
 
 // An InvalidArgument escaping a binding becomes a ValueError naming the keyword.

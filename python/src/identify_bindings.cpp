@@ -48,8 +48,8 @@ py::dict to_dict(const Identification& id) {
   out["samples"] = id.samples;
   out["rows"] = id.rows;
   out["sample_rate_hz"] = id.sample_rate_hz;
-  out["warnings"] = id.warnings;
-  out["details"] = id.details;
+  out["warnings"] = inshape::python::python_texts(id.warnings);
+  out["details"] = inshape::python::python_text(id.details);
   out["curves"] = curves;
   return out;
 }
@@ -245,7 +245,7 @@ PYBIND11_MODULE(_identify, m) {
         out["freq"] = to_array(r.psd.frequency_hz);
         out["psd"] = to_array(r.psd.psd);
         out["response"] = to_array(r.response(r.chosen));
-        out["warnings"] = r.warnings;
+        out["warnings"] = inshape::python::python_texts(r.warnings);
         return out;
       },
       py::arg("freq"), py::arg("psd"), py::arg("normalized") = false, py::arg("shapers") = std::vector<std::string>{},

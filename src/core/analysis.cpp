@@ -6,15 +6,15 @@
 
 #include <fmt/format.h>
 
-#include "detail/check.hpp"
-#include "detail/vibration.hpp"
+#include "core/detail/check.hpp"
+#include "core/detail/vibration.hpp"
 
 namespace inshape {
 
 // Singer & Seering (1990) percentage residual vibration, as a fraction.
 double residual_vibration(const Shaper& shaper, double frequency_hz, double zeta) {
-  detail::require_positive(frequency_hz, "frequency [Hz]");
-  detail::require_range(zeta, "damping ratio", 0.0, 1.0, false, true);
+  detail::require_positive(frequency_hz, "frequency_hz", "Hz");
+  detail::require_range(zeta, "zeta", 0.0, 1.0, false, true);
   // V is measured from the last impulse that acts: a trailing zero-amplitude impulse changes nothing
   // the machine sees, but as t_ref it would shrink V by exp(-zeta w (t_zero - t_last)) on a damped
   // mode (issue 27: an unshaped step reported V = 1e-10 at damping 0.95).
@@ -46,11 +46,12 @@ static std::vector<double> linspace(double lo, double hi, int points) {
 
 SensitivityCurve frequency_sensitivity(const Shaper& shaper, double f_lo, double f_hi, int points,
                                        double zeta) {
-  detail::require_positive(f_lo, "lowest frequency [Hz]");
-  detail::require_positive(f_hi, "highest frequency [Hz]");
+  detail::require_positive(f_lo, "f_lo", "Hz");
+  detail::require_positive(f_hi, "f_hi", "Hz");
   if (!(f_hi > f_lo))
-    detail::invalid(fmt::format("highest frequency ({} Hz) must exceed the lowest ({} Hz)", f_hi, f_lo));
-  if (points < 2) detail::invalid(fmt::format("curve points must be >= 2, got {}", points));
+    detail::invalid("f_hi", detail::value_text(f_hi), fmt::format("> f_lo = {} Hz", f_lo),
+                    fmt::format("the highest frequency ({} Hz) must exceed the lowest ({} Hz)", f_hi, f_lo));
+  if (points < 2) detail::invalid("points", std::to_string(points), "an integer >= 2");
   SensitivityCurve curve;
   curve.parameter = linspace(f_lo, f_hi, points);
   curve.vibration = residual_vibration(shaper, curve.parameter, zeta);
@@ -59,12 +60,13 @@ SensitivityCurve frequency_sensitivity(const Shaper& shaper, double f_lo, double
 
 SensitivityCurve damping_sensitivity(const Shaper& shaper, double zeta_lo, double zeta_hi, int points,
                                      double frequency_hz) {
-  detail::require_positive(frequency_hz, "frequency [Hz]");
-  detail::require_range(zeta_lo, "lowest damping ratio", 0.0, 1.0, false, true);
-  detail::require_range(zeta_hi, "highest damping ratio", 0.0, 1.0, false, true);
+  detail::require_positive(frequency_hz, "frequency_hz", "Hz");
+  detail::require_range(zeta_lo, "zeta_lo", 0.0, 1.0, false, true);
+  detail::require_range(zeta_hi, "zeta_hi", 0.0, 1.0, false, true);
   if (!(zeta_hi > zeta_lo))
-    detail::invalid(fmt::format("highest damping ({}) must exceed the lowest ({})", zeta_hi, zeta_lo));
-  if (points < 2) detail::invalid(fmt::format("curve points must be >= 2, got {}", points));
+    detail::invalid("zeta_hi", detail::value_text(zeta_hi), fmt::format("> zeta_lo = {}", zeta_lo),
+                    fmt::format("the highest damping ({}) must exceed the lowest ({})", zeta_hi, zeta_lo));
+  if (points < 2) detail::invalid("points", std::to_string(points), "an integer >= 2");
   SensitivityCurve curve;
   curve.parameter = linspace(zeta_lo, zeta_hi, points);
   for (double z : curve.parameter) curve.vibration.push_back(residual_vibration(shaper, frequency_hz, z));
@@ -72,7 +74,7 @@ SensitivityCurve damping_sensitivity(const Shaper& shaper, double zeta_lo, doubl
 }
 
 Insensitivity insensitivity(const Shaper& shaper, const Mode& design, double vtol) {
-  detail::require_range(vtol, "vibration tolerance", 0.0, 1.0, true, true);
+  detail::require_range(vtol, "vtol", 0.0, 1.0, true, true);
   const double f0 = design.frequency_hz();
   const double zeta = design.damping();
   const double limit = vtol * (1.0 + 1e-6);

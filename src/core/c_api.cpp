@@ -19,7 +19,7 @@
 
 #include "inshape/analysis.hpp"
 #include "inshape/error.hpp"
-#include "detail/c_api_registry.hpp"
+#include "core/detail/c_api_registry.hpp"
 #include "inshape/registry.hpp"
 #include "inshape/filter.hpp"
 
@@ -46,28 +46,16 @@ thread_local std::string g_error;
 
 // The C API's one table of field names: the library's FilterConfig field (filter_config.hpp) ->
 // the inshape_filter_config member (inshape.h) that sets it. An InvalidArgument about a field is
-// reported under the C name; tests/test_c_api.c checks a bad value of each.
+// reported under the C name (a field without a row is its own member name); tests/test_c_api.c
+// checks a bad value of each.
 struct CName {
   const char* field;
   const char* c_name;
 };
 constexpr CName kCNames[] = {
-    {"sample_period", "sample_period"},
     {"mode", "frequency_hz"},
     {"accel_shaper", "accel"},
     {"decel_shaper", "decel"},
-    {"estop", "estop"},
-    {"policy", "policy"},
-    {"jitter_window_s", "jitter_window_s"},
-    {"dip_return_fraction", "dip_return_fraction"},
-    {"guard", "guard"},
-    {"guard_reserve", "guard_reserve"},
-    {"predict", "predict"},
-    {"max_shaper_duration_s", "max_shaper_duration_s"},
-    {"max_command", "max_command"},
-    {"max_velocity", "max_velocity"},
-    {"max_acceleration", "max_acceleration"},
-    {"clamp", "clamp"},
 };
 
 std::string c_message(const inshape::InvalidArgument& e) {

@@ -5,18 +5,20 @@
 
 #include <fmt/format.h>
 
-#include "detail/check.hpp"
+#include "core/detail/check.hpp"
 
 namespace inshape {
 
 VelocityProfile::VelocityProfile(std::vector<VelocityPoint> points) : points_(std::move(points)) {
-  if (points_.empty()) detail::invalid("velocity profile: needs at least one point");
+  if (points_.empty()) detail::invalid("points", "none", "at least one point", "a velocity profile needs at least one point");
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const VelocityPoint& p = points_[i];
     if (!std::isfinite(p.time) || !std::isfinite(p.velocity))
-      detail::invalid(fmt::format("velocity profile: point {} (t = {}, v = {}) must be finite", i + 1, p.time, p.velocity));
+      detail::invalid("points", fmt::format("t = {}, v = {}", p.time, p.velocity), "finite times and velocities",
+                      fmt::format("velocity profile point {} (t = {}, v = {}) must be finite", i + 1, p.time, p.velocity));
     if (i > 0 && p.time < points_[i - 1].time)
-      detail::invalid(fmt::format("velocity profile: times must be non-decreasing, point {} (t = {}) comes "
+      detail::invalid("points", fmt::format("t = {}", p.time), "non-decreasing times",
+                      fmt::format("velocity profile times must be non-decreasing, point {} (t = {}) comes "
                                   "before point {} (t = {})", i + 1, p.time, i, points_[i - 1].time));
   }
 }
@@ -26,17 +28,18 @@ VelocityProfile VelocityProfile::step(double t0, double velocity) {
 }
 
 VelocityProfile VelocityProfile::trapezoid(double t0, double velocity, double ramp_time, double stop_time) {
-  detail::require_finite(t0, "trapezoid start time [s]");
-  detail::require_finite(velocity, "trapezoid velocity");
-  detail::require_range(ramp_time, "trapezoid ramp time [s]", 0.0, 1e9);
+  detail::require_finite(t0, "t0", "s");
+  detail::require_finite(velocity, "velocity");
+  detail::require_range(ramp_time, "ramp_time", 0.0, 1e9, false, false, "s");
   if (!(stop_time >= t0 + ramp_time))
-    detail::invalid(fmt::format("trapezoid: the stop time ({} s) must come after the start ramp ends ({} s)",
+    detail::invalid("stop_time", detail::value_text(stop_time), fmt::format(">= t0 + ramp_time = {} s", t0 + ramp_time),
+                    fmt::format("the trapezoid's stop time ({} s) must come after the start ramp ends ({} s)",
                                 stop_time, t0 + ramp_time));
   return VelocityProfile({{t0, 0.0}, {t0 + ramp_time, velocity}, {stop_time, velocity}, {stop_time + ramp_time, 0.0}});
 }
 
 VelocityProfile VelocityProfile::trapezoid_accel(double t0, double velocity, double max_accel, double stop_time) {
-  detail::require_positive(max_accel, "trapezoid acceleration limit");
+  detail::require_positive(max_accel, "max_accel");
   return trapezoid(t0, velocity, std::abs(velocity) / max_accel, stop_time);
 }
 
@@ -112,7 +115,7 @@ double VelocityProfile::position(double t) const {
 }
 
 std::vector<double> VelocityProfile::sample(double t0, double sample_period, std::size_t count) const {
-  detail::require_positive(sample_period, "sample period [s]");
+  detail::require_positive(sample_period, "sample_period", "s");
   std::vector<double> u(count);
   for (std::size_t k = 0; k < count; ++k) u[k] = velocity(t0 + static_cast<double>(k) * sample_period);
   return u;
@@ -154,12 +157,13 @@ VelocityProfile shape_dual(const VelocityProfile& command, const Shaper& accel, 
 namespace {
 
 std::vector<std::pair<std::size_t, double>> taps_of(const Shaper& s, double ts) {
-  detail::require_positive(ts, "sample period [s]");
+  detail::require_positive(ts, "sample_period", "s");
   std::vector<std::pair<std::size_t, double>> taps;
   for (const Impulse& p : s.impulses()) {
     const double k = std::round(p.time / ts);
     if (std::abs(p.time / ts - k) > 1e-6)
-      detail::invalid(fmt::format("shaper impulse at {} s is not on the {} s sample grid; digitize it first", p.time, ts));
+      detail::invalid("shaper", fmt::format("an impulse at {} s", p.time), fmt::format("impulses on the {} s sample grid", ts),
+                      fmt::format("impulse at {} s is not on the {} s sample grid; digitize it first", p.time, ts));
     taps.push_back({static_cast<std::size_t>(k), p.amplitude});
   }
   return taps;

@@ -3,30 +3,32 @@
 #include <cmath>
 #include <numbers>
 
-#include "detail/check.hpp"
+#include "core/detail/check.hpp"
 
 namespace inshape {
 
 Mode::Mode(double frequency_hz, double damping) : frequency_hz_(frequency_hz), damping_(damping) {
-  detail::require_positive(frequency_hz, "frequency [Hz]");
-  detail::require_range(frequency_hz, "frequency [Hz]", kMinFrequencyHz, kMaxFrequencyHz);
-  detail::require_range(damping, "damping ratio", 0.0, 1.0, false, true);
+  detail::require_positive(frequency_hz, "frequency_hz", "Hz");
+  detail::require_range(frequency_hz, "frequency_hz", kMinFrequencyHz, kMaxFrequencyHz, false, false, "Hz");
+  detail::require_range(damping, "damping", 0.0, 1.0, false, true);
 }
 
 Mode Mode::from_period(double period_s, double damping) {
-  detail::require_positive(period_s, "period [s]");
-  detail::require_range(period_s, "period [s]", 1.0 / kMaxFrequencyHz, 1.0 / kMinFrequencyHz);
+  detail::require_positive(period_s, "period_s", "s");
+  detail::require_range(period_s, "period_s", 1.0 / kMaxFrequencyHz, 1.0 / kMinFrequencyHz, false, false, "s");
   return Mode(1.0 / period_s, damping);
 }
 
 Mode Mode::from_cable_length(double cable_length_m, double damping, double gravity) {
-  detail::require_positive(cable_length_m, "cable length [m]");
-  detail::require_positive(gravity, "gravity [m/s^2]");
+  detail::require_positive(cable_length_m, "cable_length_m", "m");
+  detail::require_positive(gravity, "gravity", "m/s^2");
   // Small-angle simple pendulum: w_n = sqrt(g/L).
   const double f = std::sqrt(gravity / cable_length_m) / (2.0 * std::numbers::pi);
   if (!(f >= kMinFrequencyHz && f <= kMaxFrequencyHz))
-    detail::invalid(fmt::format("cable length [m] {} with gravity {} m/s^2 gives a frequency of {:g} Hz, outside "
-                                "[{:g}, {:g}] Hz", cable_length_m, gravity, f, kMinFrequencyHz, kMaxFrequencyHz));
+    detail::invalid("cable_length_m", detail::value_text(cable_length_m),
+                    fmt::format("a length giving a frequency in [{:g}, {:g}] Hz", kMinFrequencyHz, kMaxFrequencyHz),
+                    fmt::format("{} m with gravity {} m/s^2 gives a frequency of {:g} Hz, outside [{:g}, {:g}] Hz",
+                                cable_length_m, gravity, f, kMinFrequencyHz, kMaxFrequencyHz));
   return Mode(f, damping);
 }
 

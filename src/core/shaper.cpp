@@ -8,42 +8,49 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "detail/check.hpp"
-#include "detail/vibration.hpp"
+#include "core/detail/check.hpp"
+#include "core/detail/vibration.hpp"
 #include "inshape/mode.hpp"
 
 namespace inshape {
 
 Shaper::Shaper(std::vector<Impulse> impulses) : impulses_(std::move(impulses)) {
-  using detail::invalid;
-  if (impulses_.empty()) invalid("shaper: needs at least one impulse, got none");
+  // The field is the constructor's `impulses`; the problem says which impulse.
+  const auto invalid = [](std::string value, std::string allowed, std::string problem) {
+    detail::invalid("impulses", std::move(value), std::move(allowed), std::move(problem));
+  };
+  if (impulses_.empty()) invalid("none", "at least one impulse", "a shaper needs at least one impulse, got none");
   double sum = 0.0, abs_sum = 0.0;
   for (std::size_t i = 0; i < impulses_.size(); ++i) {
     const Impulse& p = impulses_[i];
     if (!std::isfinite(p.amplitude))
-      invalid(fmt::format("shaper: amplitude of impulse {} must be finite, got {}", i + 1, p.amplitude));
+      invalid(detail::value_text(p.amplitude), "finite amplitudes",
+              fmt::format("amplitude of impulse {} must be finite, got {}", i + 1, p.amplitude));
     if (!std::isfinite(p.time))
-      invalid(fmt::format("shaper: time of impulse {} must be finite, got {}", i + 1, p.time));
+      invalid(detail::value_text(p.time), "finite times", fmt::format("time of impulse {} must be finite, got {}", i + 1, p.time));
     if (p.time < 0.0)
-      invalid(fmt::format("shaper: time of impulse {} must be >= 0 s, got {}", i + 1, p.time));
+      invalid(detail::value_text(p.time), "times >= 0 s", fmt::format("time of impulse {} must be >= 0 s, got {}", i + 1, p.time));
     if (i > 0 && p.time < impulses_[i - 1].time)
-      invalid(fmt::format("shaper: times must be non-decreasing, but impulse {} (t = {}) comes before "
+      invalid(detail::value_text(p.time), "non-decreasing times",
+              fmt::format("times must be non-decreasing, but impulse {} (t = {}) comes before "
                           "impulse {} (t = {})", i + 1, p.time, i, impulses_[i - 1].time));
     sum += p.amplitude;
     abs_sum += std::abs(p.amplitude);
   }
   if (impulses_.front().time != 0.0)
-    invalid(fmt::format("shaper: the first impulse must be at t = 0 s, got t = {} (shift all times by "
+    invalid(detail::value_text(impulses_.front().time), "a first impulse at t = 0 s",
+            fmt::format("first impulse must be at t = 0 s, got t = {} (shift all times by "
                         "-{})", impulses_.front().time, impulses_.front().time));
   if (!(std::abs(sum) > 1e-12 * std::max(1.0, abs_sum)))
-    invalid(fmt::format("shaper: amplitudes must not sum to zero (sum = {}); a shaper passes a "
+    invalid(detail::value_text(sum), "amplitudes with a nonzero sum",
+            fmt::format("amplitudes must not sum to zero (sum = {}); a shaper passes a "
                         "constant command with gain sum A_i", sum));
 }
 
 static std::vector<Impulse> zip(std::span<const double> amplitudes, std::span<const double> times) {
   if (amplitudes.size() != times.size())
-    detail::invalid(fmt::format("shaper: {} amplitudes but {} times; they must pair up",
-                                amplitudes.size(), times.size()));
+    detail::invalid("times", std::to_string(times.size()), fmt::format("{} times, one per amplitude", amplitudes.size()),
+                    fmt::format("a shaper's {} amplitudes but {} times; they must pair up", amplitudes.size(), times.size()));
   std::vector<Impulse> out(amplitudes.size());
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = {amplitudes[i], times[i]};
   return out;
@@ -80,13 +87,13 @@ double Shaper::first_moment() const {
 
 // Seed eq 2. t_1 = 0, so the sum from i = 2 equals the whole first moment.
 double Shaper::normalized_overtravel(double design_period) const {
-  detail::require_positive(design_period, "design period [s]");
+  detail::require_positive(design_period, "design_period", "s");
   return first_moment() / design_period;
 }
 
 // Seed eq 1.
 double Shaper::overtravel(double v_stop) const {
-  detail::require_finite(v_stop, "stop velocity [m/s]");
+  detail::require_finite(v_stop, "v_stop", "m/s");
   return v_stop * first_moment();
 }
 
@@ -121,7 +128,7 @@ Shaper Shaper::convolve(const Shaper& other) const {
 
 Shaper Shaper::merged(double tolerance) const {
   if (!std::isfinite(tolerance) || tolerance < 0.0)
-    detail::invalid(fmt::format("merge tolerance [s] must be a finite number >= 0, got {}", tolerance));
+    detail::invalid("tolerance", detail::value_text(tolerance), "a finite number >= 0 [s]");
   std::vector<Impulse> out;
   std::size_t i = 0;
   while (i < impulses_.size()) {
@@ -143,14 +150,15 @@ Shaper Shaper::merged(double tolerance) const {
 }
 
 Shaper Shaper::time_scaled(double factor) const {
-  detail::require_positive(factor, "time scale factor");
+  detail::require_positive(factor, "factor");
   std::vector<Impulse> out = impulses_;
   for (Impulse& p : out) {
     const double t = p.time * factor;
     // A time that overflows, or a nonzero one that underflows to a denormal or 0 (merging impulses
     // at t = 0 silently), is an error naming the factor, not "time of impulse i must be finite".
     if (p.time > 0 && !(std::isfinite(t) && t >= std::numeric_limits<double>::min()))
-      detail::invalid(fmt::format("time scale factor {:g}: impulse time {:g} s becomes {:g} s, outside the normal "
+      detail::invalid("factor", detail::value_text(factor), "a factor keeping every impulse time a normal double",
+                      fmt::format("time scale factor {:g}: impulse time {:g} s becomes {:g} s, outside the normal "
                                   "double range [{:g}, {:g}] (retuned to a mode of unusable frequency?)", factor, p.time,
                                   t, std::numeric_limits<double>::min(), std::numeric_limits<double>::max()));
     p.time = t;
@@ -159,19 +167,20 @@ Shaper Shaper::time_scaled(double factor) const {
 }
 
 Shaper Shaper::retuned(double from_hz, double to_hz) const {
-  detail::require_positive(from_hz, "design frequency [Hz]");
-  detail::require_positive(to_hz, "new frequency [Hz]");
+  detail::require_positive(from_hz, "from_hz", "Hz");
+  detail::require_positive(to_hz, "to_hz", "Hz");
   return time_scaled(from_hz / to_hz);
 }
 
 Shaper Shaper::digitized(double sample_period, const Mode& mode, DigitizeMethod method) const {
-  detail::require_positive(sample_period, "sample period [s]");
+  detail::require_positive(sample_period, "sample_period", "s");
   const double ts = sample_period;
   std::map<long long, double> samples;  // sample index -> amplitude
   for (const Impulse& p : impulses_) {
     const double position = p.time / ts;
-    if (position > 1e15) detail::invalid(fmt::format("sample period {} s is too small for a shaper of "
-                                                     "duration {} s", ts, duration()));
+    if (position > 1e15)
+      detail::invalid("sample_period", detail::value_text(ts), fmt::format(">= {} s (at most 1e15 samples)", duration() / 1e15),
+                      fmt::format("{} s is too small for a shaper of duration {} s", ts, duration()));
     if (method == DigitizeMethod::kNearest) {
       samples[std::llround(position)] += p.amplitude;
       continue;
@@ -187,7 +196,8 @@ Shaper Shaper::digitized(double sample_period, const Mode& mode, DigitizeMethod 
 
   if (method == DigitizeMethod::kSplitKeepMode) {
     if (ts > mode.damped_period() / 4)
-      detail::invalid(fmt::format("sample period {} s is too coarse to keep the vibration of the {} Hz mode "
+      detail::invalid("sample_period", detail::value_text(ts), fmt::format("at most a quarter period, {} s", mode.damped_period() / 4),
+                      fmt::format("{} s is too coarse to keep the vibration of the {} Hz mode "
                                   "(use at most a quarter period, {} s)", ts, mode.frequency_hz(),
                                   mode.damped_period() / 4));
     // Restore sum A, sum A t and the vibration vector at the design mode by the minimum-norm change
@@ -263,12 +273,13 @@ Shaper Shaper::digitized(double sample_period, const Mode& mode, DigitizeMethod 
       // the correction is singular, and such a shaper was made for another mode.
       const double periods = duration() / mode.damped_period();
       if (periods < 1e-2)
-        detail::invalid(fmt::format(
+        detail::invalid("mode", fmt::format("{:g} Hz", mode.frequency_hz()), "the mode the shaper was made for", fmt::format(
             "cannot keep the vibration of the {:g} Hz mode when digitizing: the shaper lasts {:g} s, {:.3g} of the "
             "mode's {:g} s period, too short for its vibration at that mode to be corrected on the {} s grid (the "
             "correction is singular); a shaper this short was made for a faster mode: digitize it at that mode, or "
             "with the split method", mode.frequency_hz(), duration(), periods, mode.damped_period(), ts));
-      detail::invalid(fmt::format("cannot keep the vibration of the {:g} Hz mode when digitizing on the {} s grid: the "
+      detail::invalid("sample_period", detail::value_text(ts), "a grid the correction meets",
+                      fmt::format("cannot keep the vibration of the {:g} Hz mode when digitizing on the {} s grid: the "
                                   "correction leaves a residual of {:.3g} (allowed {:.3g})", mode.frequency_hz(), ts,
                                   worst, 1e-9 * scale));
     }

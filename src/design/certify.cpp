@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "design/designer_detail.hpp"
-#include "detail/vibration.hpp"
+#include "core/detail/vibration.hpp"
 
 namespace inshape::design_detail {
 

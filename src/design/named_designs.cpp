@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "detail/check.hpp"
+#include "core/detail/check.hpp"
 #include "inshape/error.hpp"
 #include "inshape/named_designs.hpp"
 
@@ -54,7 +54,7 @@ DesignResult design_si_zo(const Mode& mode, double insensitivity_width, double v
 }
 
 DesignResult design_reduced_overtravel(const Mode& mode, double max_overtravel, std::optional<int> impulses) {
-  detail::require_range(max_overtravel, "reduced overtravel: max xbar+", 0.0, 10.0);
+  detail::require_range(max_overtravel, "max_overtravel", 0.0, 10.0);
   return named(VibrationConstraint::zero_vibration(mode), OvertravelConstraint::kAtMost, AmplitudeClass::kBounded,
                impulses, max_overtravel);
 }

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include "inshape/error.hpp"
 #include "inshape/families.hpp"
 #include "inshape/named_designs.hpp"
 
@@ -45,8 +46,9 @@ DesignResult insensitive(const Mode& mode, const ShaperSpecValues& v, Overtravel
   VibrationConstraint c = VibrationConstraint::specified_insensitivity(mode, v.get("insensitivity"), v.get("vtol"));
   const std::optional<double> lo = v.find("damping_lo"), hi = v.find("damping_hi");
   if (lo.has_value() != hi.has_value())
-    throw std::invalid_argument(fmt::format("{}: damping_lo and damping_hi go together (the damping range [lo, hi]), "
-                                            "got only {}", v.info().name, lo ? "damping_lo" : "damping_hi"));
+    throw InvalidArgument("spec", v.info().name, "damping_lo and damping_hi together",
+                          fmt::format("{}: damping_lo and damping_hi go together (the damping range [lo, hi]), "
+                                      "got only {}", v.info().name, lo ? "damping_lo" : "damping_hi"));
   if (lo) c.damping_range = VibrationConstraint::DampingRange{*lo, *hi};
   DesignSpec spec;
   spec.constraints = {c};

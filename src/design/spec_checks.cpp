@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "design/designer_detail.hpp"
-#include "detail/check.hpp"
+#include "core/detail/check.hpp"
 
 namespace inshape {
 
@@ -22,8 +22,8 @@ VibrationConstraint VibrationConstraint::zero_vibration(const Mode& mode, int de
 
 VibrationConstraint VibrationConstraint::specified_insensitivity(const Mode& mode, double insensitivity,
                                                                  double vtol) {
-  detail::require_range(insensitivity, "insensitivity I", 0.0, 2.0, true, true);
-  detail::require_range(vtol, "vibration tolerance", 0.0, 1.0, true, true);
+  detail::require_range(insensitivity, "insensitivity", 0.0, 2.0, true, true);
+  detail::require_range(vtol, "vtol", 0.0, 1.0, true, true);
   VibrationConstraint c;
   c.mode = mode;
   c.kind = Kind::kSpecifiedInsensitivity;
@@ -54,52 +54,61 @@ std::string to_string(OvertravelConstraint o) {
 
 namespace design_detail {
 
+// The fields are DesignSpec's members (constraints[i].vtol: VibrationConstraint's).
 void validate(const DesignSpec& spec) {
   using detail::invalid;
-  if (spec.constraints.empty()) invalid("design: at least one vibration constraint (mode) is needed");
+  if (spec.constraints.empty())
+    invalid("constraints", "none", "at least one vibration constraint (mode)",
+            "a design needs at least one vibration constraint (mode)");
   for (std::size_t i = 0; i < spec.constraints.size(); ++i) {
     const VibrationConstraint& c = spec.constraints[i];
-    const std::string where = fmt::format("design: constraint {}", i + 1);
+    const std::string where = fmt::format("constraints[{}].", i);
     if (c.derivatives < 0 || c.derivatives > 6)
-      invalid(fmt::format("{}: derivatives must be in [0, 6], got {}", where, c.derivatives));
+      invalid(where + "derivatives", std::to_string(c.derivatives), "an integer in [0, 6]");
     if (c.kind == VibrationConstraint::Kind::kSpecifiedInsensitivity) {
-      detail::require_range(c.vtol, where + ": vtol", 0.0, 1.0, true, true);
-      detail::require_positive(c.band_lo_hz, where + ": band low edge [Hz]");
-      detail::require_positive(c.band_hi_hz, where + ": band high edge [Hz]");
+      detail::require_range(c.vtol, where + "vtol", 0.0, 1.0, true, true);
+      detail::require_positive(c.band_lo_hz, where + "band_lo_hz", "Hz");
+      detail::require_positive(c.band_hi_hz, where + "band_hi_hz", "Hz");
       if (!(c.band_hi_hz > c.band_lo_hz))
-        invalid(fmt::format("{}: band high edge ({} Hz) must exceed the low edge ({} Hz)", where, c.band_hi_hz,
-                            c.band_lo_hz));
+        invalid(where + "band_hi_hz", detail::value_text(c.band_hi_hz), fmt::format("> band_lo_hz = {} Hz", c.band_lo_hz),
+                fmt::format("the band's high edge ({} Hz) must exceed the low edge ({} Hz)", c.band_hi_hz, c.band_lo_hz));
     }
     if (const auto& r = c.damping_range) {
-      detail::require_range(r->lo, where + ": damping range low", 0.0, 1.0, false, true);
-      detail::require_range(r->hi, where + ": damping range high", 0.0, 1.0, false, true);
+      detail::require_range(r->lo, where + "damping_range.lo", 0.0, 1.0, false, true);
+      detail::require_range(r->hi, where + "damping_range.hi", 0.0, 1.0, false, true);
       if (!(r->hi >= r->lo))
-        invalid(fmt::format("{}: damping range high ({}) must be >= low ({})", where, r->hi, r->lo));
+        invalid(where + "damping_range.hi", detail::value_text(r->hi), fmt::format(">= lo = {}", r->lo),
+                fmt::format("the damping range's high end ({}) must be >= its low end ({})", r->hi, r->lo));
     }
   }
   if (spec.overtravel == OvertravelConstraint::kAtMost)
-    detail::require_finite(spec.max_overtravel, "design: max overtravel");
+    detail::require_finite(spec.max_overtravel, "max_overtravel");
   if (spec.amplitudes == AmplitudeClass::kSpecifiedNegative)
-    detail::require_range(spec.negative_amplitude, "design: negative amplitude N", 0.0, 1.0, true, false);
+    detail::require_range(spec.negative_amplitude, "negative_amplitude", 0.0, 1.0, true, false);
   if (spec.impulses && (*spec.impulses < 2 || *spec.impulses > 40))
-    invalid(fmt::format("design: impulses must be an integer in [2, 40] (unset: automatic), got {}", *spec.impulses));
+    invalid("impulses", std::to_string(*spec.impulses), "an integer in [2, 40] (unset: automatic)");
   if (spec.max_impulses < 2 || spec.max_impulses > 40)
-    invalid(fmt::format("design: max impulses must be in [2, 40], got {}", spec.max_impulses));
-  detail::require_range(spec.improvement_threshold, "design: improvement threshold", 0.0, 1.0);
-  if (spec.objective == DesignObjective::kMinimumOvertravel)
-    detail::require_positive(spec.max_duration_s.value_or(0.0), "design: max duration [s] (needed by the minimum-overtravel objective)");
-  else if (spec.max_duration_s)
-    invalid("design: max duration applies to the minimum-overtravel objective only");
-  if (spec.min_spacing_s) detail::require_range(*spec.min_spacing_s, "design: minimum spacing [s]", 0.0, 1e9);
-  if (spec.reference_period_s) detail::require_range(*spec.reference_period_s, "design: reference period [s]", 0.0, 1e9, true);
-  if (spec.max_partial_sum) detail::require_finite(*spec.max_partial_sum, "design: max partial sum");
-  if (spec.min_partial_sum) detail::require_finite(*spec.min_partial_sum, "design: min partial sum");
-  if (spec.cluster_window_s) detail::require_range(*spec.cluster_window_s, "design: cluster window [s]", 0.0, 1e9);
+    invalid("max_impulses", std::to_string(spec.max_impulses), "an integer in [2, 40]");
+  detail::require_range(spec.improvement_threshold, "improvement_threshold", 0.0, 1.0);
+  if (spec.objective == DesignObjective::kMinimumOvertravel) {
+    if (!(spec.max_duration_s.value_or(0.0) > 0.0) || !std::isfinite(*spec.max_duration_s))
+      invalid("max_duration_s", spec.max_duration_s ? detail::value_text(*spec.max_duration_s) : "unset",
+              "a finite number > 0 [s] (needed by the minimum-overtravel objective)");
+  } else if (spec.max_duration_s) {
+    invalid("max_duration_s", detail::value_text(*spec.max_duration_s), "unset unless the objective is minimum overtravel",
+            "max duration applies to the minimum-overtravel objective only");
+  }
+  if (spec.min_spacing_s) detail::require_range(*spec.min_spacing_s, "min_spacing_s", 0.0, 1e9, false, false, "s");
+  if (spec.reference_period_s) detail::require_range(*spec.reference_period_s, "reference_period_s", 0.0, 1e9, true, false, "s");
+  if (spec.max_partial_sum) detail::require_finite(*spec.max_partial_sum, "max_partial_sum");
+  if (spec.min_partial_sum) detail::require_finite(*spec.min_partial_sum, "min_partial_sum");
+  if (spec.cluster_window_s) detail::require_range(*spec.cluster_window_s, "cluster_window_s", 0.0, 1e9, false, false, "s");
   if (spec.starts < 1 || spec.starts > 10000)
-    invalid(fmt::format("design: starts must be in [1, 10000], got {}", spec.starts));
+    invalid("starts", std::to_string(spec.starts), "an integer in [1, 10000]");
   if ((spec.amplitudes == AmplitudeClass::kUnityMagnitude || spec.amplitudes == AmplitudeClass::kSpecifiedNegative) &&
       spec.impulses && *spec.impulses % 2 == 0)
-    invalid(fmt::format("design: {} amplitudes alternate and need an odd number of impulses, got impulses {}",
+    invalid("impulses", std::to_string(*spec.impulses), "an odd number",
+            fmt::format("{} amplitudes alternate and need an odd number of impulses, got {}",
                         to_string(spec.amplitudes), *spec.impulses));
 }
 

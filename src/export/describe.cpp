@@ -265,7 +265,8 @@ FilterDescription describe(const FilterConfig& given, const HoistRange* range, s
       try {
         const auto q = hoisting_prepare(filter, config, f);
         if (std::max(q.accel.max_delay(), q.decel.max_delay()) > d.capacity)
-          throw std::invalid_argument("the shapers exceed the capacity");
+          throw InvalidArgument("max_shaper_duration_s", fmt::format("{} samples", d.capacity), "a capacity the shapers fit",
+                                "the shapers exceed the capacity");
       } catch (const std::invalid_argument& e) {
         throw InvalidArgument(range->by_cable_length ? "cable_length_range" : "frequency_range",
                               fmt::format("{}:{}", range->min, range->max), "a range every mode of which digitizes",
@@ -315,7 +316,7 @@ std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat
     case ExportFormat::kJson:
       return {{d.name + ".json", detail::print_json(d)}};
   }
-  throw std::invalid_argument("export: unknown format");
+  throw InvalidArgument("format", std::to_string(static_cast<int>(format)), "c, st or json", "export: unknown format");
 }
 
 }  // namespace inshape

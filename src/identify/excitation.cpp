@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "detail.hpp"
+#include "inshape/error.hpp"
 #include "inshape/identify.hpp"
 
 namespace inshape {
@@ -167,7 +168,7 @@ ExcitationReading classify_excitation(const Trace& tr) {
 }
 
 Identification identify(const std::vector<Trace>& traces, const IdentifyOptions& o) {
-  if (traces.empty()) throw std::invalid_argument("identify: no input records");
+  if (traces.empty()) throw InvalidArgument("traces", "none", "at least one record", "identify: no input records");
   IdentifyMethod method = o.method;
   std::string why;
   double steady_start = std::numeric_limits<double>::quiet_NaN();  // auto: a steady sway's fit start
@@ -185,7 +186,7 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
         const double rate = sampling(traces.front().time).sample_rate_hz;
         if (band_lo == 0 && band_hi == 0) band_lo = 5.0, band_hi = std::min(400.0, 0.45 * rate);
         why = fmt::format("Klipper accelerometer data, {}: free decay{} of the strongest pluck (t = {:.6g} .. {:.6g} s)", r.why,
-                          o.band_lo_hz == 0 && o.band_hi_hz == 0 ? fmt::format(" in [{:g}, {:.4g}] Hz (--band to change)", band_lo, band_hi) : "",
+                          o.band_lo_hz == 0 && o.band_hi_hz == 0 ? fmt::format(" in [{:g}, {:.4g}] Hz (`band` to change)", band_lo, band_hi) : "",
                           r.pluck_start, r.pluck_end);
         for (const Trace& tr : traces) {
           Trace c = tr;
@@ -202,7 +203,7 @@ Identification identify(const std::vector<Trace>& traces, const IdentifyOptions&
         method = IdentifyMethod::kSpectrum;
         if (r.excitation == Excitation::kShake && std::isnan(exponent)) exponent = 0.0;
         why = fmt::format("Klipper accelerometer data, {}: spectrum{}", r.why,
-                          r.excitation == Excitation::kShake ? " with a flat excitation (--input-exponent 0)" : "");
+                          r.excitation == Excitation::kShake ? " with a flat excitation (`input_exponent` 0)" : "");
       }
     }
   }

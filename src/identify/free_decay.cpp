@@ -140,8 +140,9 @@ RecordFit fit_from(const std::vector<double>& t_all, const std::vector<double>& 
   const double band_lo = o.band_lo_hz, band_hi = o.band_hi_hz > 0 ? o.band_hi_hz : nyquist;
   const std::size_t min_rows = static_cast<std::size_t>(8 * o.modes + 16);
   if (t_all.size() - start < min_rows)
-    throw std::invalid_argument(fmt::format("{}: only {} samples after the start of the decay at t = {} s, need {}", where,
-                                            t_all.size() - start, t_all[std::min(start, t_all.size() - 1)], min_rows));
+    throw InvalidArgument(where, fmt::format("{} samples", t_all.size() - start), fmt::format("at least {} samples after the start", min_rows),
+                          fmt::format("only {} samples after the start of the decay at t = {} s, need {}",
+                                      t_all.size() - start, t_all[std::min(start, t_all.size() - 1)], min_rows));
   RecordFit fit;
   fit.t0 = t_all[start];
   std::vector<double> tau(t_all.size() - start), x(t_all.size() - start);
@@ -353,7 +354,7 @@ RecordFit fit_record(const std::vector<double>& t_all, const std::vector<double>
   if (best.t0 != t_all[starts[0]])
     best_warnings.insert(best_warnings.begin(),
                          fmt::format("{}: the decay taken to start at t = {:.6g} s (from the largest deviation at {:.6g} s "
-                                     "the residuals stay correlated: a forced part? --start sets it)",
+                                     "the residuals stay correlated: a forced part? `start_time` sets it)",
                                      where, best.t0, t_all[starts[0]]));
   warnings.insert(warnings.end(), best_warnings.begin(), best_warnings.end());
   return best;
@@ -366,7 +367,7 @@ Identification identify_free_decay(const std::vector<Trace>& traces, const FreeD
   if (o.band_lo_hz < 0 || o.band_hi_hz < 0 || (o.band_hi_hz > 0 && o.band_hi_hz <= o.band_lo_hz))
     throw InvalidArgument("band", fmt::format("[{}, {}]", o.band_lo_hz, o.band_hi_hz), "0 <= LO < HI [Hz]",
                           fmt::format("[{}, {}] Hz must have 0 <= LO < HI", o.band_lo_hz, o.band_hi_hz));
-  if (traces.empty()) throw std::invalid_argument("identify: no input records");
+  if (traces.empty()) throw InvalidArgument("traces", "none", "at least one record", "identify: no input records");
   Identification out;
   for (const Trace& tr : traces) out.rows += tr.time.size();
   out.method = "free-decay";
@@ -470,12 +471,16 @@ Identification identify_free_decay(const std::vector<Trace>& traces, const FreeD
 }
 
 Identification identify_free_decay(const std::vector<double>& t, const std::vector<double>& x, const FreeDecayOptions& o) {
-  if (t.size() != x.size()) throw std::invalid_argument("identify: t and x must have the same length");
-  if (t.size() < 16) throw std::invalid_argument("identify: at least 16 samples are needed");
+  if (t.size() != x.size())
+    throw InvalidArgument("x", std::to_string(x.size()), fmt::format("{} samples, as t", t.size()),
+                          "identify: t and x must have the same length");
+  if (t.size() < 16) throw InvalidArgument("t", std::to_string(t.size()), "at least 16 samples", "identify: at least 16 samples are needed");
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!std::isfinite(t[i]) || !std::isfinite(x[i]))
-      throw std::invalid_argument(fmt::format("identify: sample {} is not finite", i));
-    if (i > 0 && !(t[i] > t[i - 1])) throw std::invalid_argument(fmt::format("identify: t[{}] does not increase", i));
+      throw InvalidArgument(std::isfinite(t[i]) ? "x" : "t", fmt::format("{}", std::isfinite(t[i]) ? x[i] : t[i]),
+                            "finite samples", fmt::format("identify: sample {} is not finite", i));
+    if (i > 0 && !(t[i] > t[i - 1]))
+      throw InvalidArgument("t", fmt::format("{}", t[i]), "increasing times", fmt::format("identify: t[{}] does not increase", i));
   }
   Trace tr{"signal", t, {"x"}, {x}, 0, false};
   return identify_free_decay(std::vector<Trace>{tr}, o);

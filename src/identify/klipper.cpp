@@ -46,9 +46,11 @@ std::string klipper_shaper_name(std::string_view name) {
 
 KlipperImpulses klipper_shaper(std::string_view name_in, double f, double zeta) {
   const std::string name = klipper_shaper_name(name_in);
-  if (name.empty()) throw std::invalid_argument(fmt::format("'{}' is not one of Klipper's shapers (zv, mzv, zvd, ei, 2hump_ei, 3hump_ei)", name_in));
-  if (!(f > 0) || !std::isfinite(f)) throw std::invalid_argument(fmt::format("shaper frequency {} must be > 0", f));
-  if (!(zeta >= 0 && zeta < 1)) throw std::invalid_argument(fmt::format("damping ratio {} must be in [0, 1)", zeta));
+  if (name.empty())
+    throw InvalidArgument("klipper_shaper", std::string(name_in), "zv, mzv, zvd, ei, 2hump_ei, 3hump_ei",
+                          fmt::format("'{}' is not one of Klipper's shapers (zv, mzv, zvd, ei, 2hump_ei, 3hump_ei)", name_in));
+  if (!(f > 0) || !std::isfinite(f)) throw InvalidArgument("frequency_hz", fmt::format("{}", f), "a finite number > 0 [Hz]");
+  if (!(zeta >= 0 && zeta < 1)) throw InvalidArgument("damping_ratio", fmt::format("{}", zeta), "a number in [0, 1)");
   const double vtol = 0.05;  // Klipper's 1 / SHAPER_VIBRATION_REDUCTION
   const double df = std::sqrt(1 - zeta * zeta);
   const double K = std::exp(-zeta * kPi / df), td = 1.0 / (f * df);
@@ -126,7 +128,9 @@ double klipper_max_accel(const KlipperImpulses& s, double scv) {
 }
 
 ScoredPsd klipper_scored_psd(const std::vector<double>& f, const std::vector<double>& psd, bool normalized, double max_freq) {
-  if (f.size() != psd.size()) throw std::invalid_argument("klipper_scored_psd: frequency and PSD lengths differ");
+  if (f.size() != psd.size())
+    throw InvalidArgument("psd", std::to_string(psd.size()), fmt::format("{} values, one per frequency", f.size()),
+                          "klipper_scored_psd: frequency and PSD lengths differ");
   ScoredPsd out;
   for (std::size_t k = 0; k < f.size(); ++k) {
     if (!(f[k] <= max_freq)) break;
@@ -218,16 +222,17 @@ double score_of(double smoothing, double v) { return smoothing * (std::pow(v, 1.
 
 PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions& o) {
   if (psd.frequency_hz.size() != psd.psd.size() || psd.psd.size() < 8)
-    throw std::invalid_argument(fmt::format("recommend: the PSD has {} bins up to 200 Hz, at least 8 are needed (a record sampled "
-                                            "at >= 400 Hz, as Klipper's accelerometers are)", psd.psd.size()));
+    throw InvalidArgument("psd", fmt::format("{} bins", psd.psd.size()), "at least 8 bins up to 200 Hz",
+                          fmt::format("the PSD has {} bins up to 200 Hz, at least 8 are needed (a record sampled "
+                                      "at >= 400 Hz, as Klipper's accelerometers are)", psd.psd.size()));
   if (!(*std::max_element(psd.psd.begin(), psd.psd.end()) > 0))
-    throw std::invalid_argument("recommend: the PSD is zero above 5 Hz: nothing to shape");
+    throw InvalidArgument("psd", "zero", "a PSD with power above 5 Hz", "the PSD is zero above 5 Hz: nothing to shape");
   if (o.shapers.empty()) throw InvalidArgument("shapers", "", "a non-empty list of Klipper shapers", "the list is empty");
-  if (!(o.frequency_step_hz > 0)) throw std::invalid_argument(fmt::format("frequency step {} must be > 0", o.frequency_step_hz));
+  if (!(o.frequency_step_hz > 0)) throw InvalidArgument("frequency_step_hz", fmt::format("{}", o.frequency_step_hz), "a number > 0 [Hz]");
   for (double z : o.design_dampings)
     if (!(z > 0 && z < 1)) throw InvalidArgument("design_dampings", fmt::format("{}", z), "numbers in (0, 1)", fmt::format("{} is not in (0, 1)", z));
   for (double z : o.test_dampings)
-    if (!(z >= 0 && z < 1)) throw std::invalid_argument(fmt::format("test damping {} is not in [0, 1)", z));
+    if (!(z >= 0 && z < 1)) throw InvalidArgument("test_dampings", fmt::format("{}", z), "numbers in [0, 1)", fmt::format("{} is not in [0, 1)", z));
   if (!(o.max_smoothing >= 0)) throw InvalidArgument("max_smoothing", fmt::format("{}", o.max_smoothing), "a number >= 0",
                           fmt::format("{} must be >= 0", o.max_smoothing));
   std::vector<std::string> names;
@@ -263,10 +268,11 @@ PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions&
     std::vector<std::string> kset;
     for (const std::string& s : o.klipper_shapers) {
       const std::string k = klipper_shaper_name(s);
-      if (k.empty()) throw std::invalid_argument(fmt::format("'{}' is not one of Klipper's shapers", s));
+      if (k.empty())
+        throw InvalidArgument("klipper_shapers", s, "zv, mzv, zvd, ei, 2hump_ei, 3hump_ei", fmt::format("'{}' is not one of Klipper's shapers", s));
       kset.push_back(k);
     }
-    if (kset.empty()) throw std::invalid_argument("recommend: Klipper's shaper list is empty");
+    if (kset.empty()) throw InvalidArgument("klipper_shapers", "", "a non-empty list of Klipper shapers", "the list is empty");
     // find_best_shaper goes through INPUT_SHAPERS in their order.
     std::vector<std::string> ordered;
     for (const KlipperShaperInfo& s : klipper_shapers())
@@ -350,7 +356,7 @@ PsdRecommendation recommend_psd(const ScoredPsd& psd, const PsdRecommendOptions&
       if (within(c) && (!chosen || c.vibration < chosen->vibration)) chosen = &c;
     if (!chosen) {
       chosen = &rec.front.front();
-      rec.warnings.push_back(fmt::format("no shaper keeps the smoothing within --max-smoothing {:g}; the least smoothing is {:.3g}",
+      rec.warnings.push_back(fmt::format("no shaper keeps the smoothing within `max_smoothing` {:g}; the least smoothing is {:.3g}",
                                          o.max_smoothing, chosen->smoothing));
     }
   }

@@ -12,7 +12,8 @@
 #include <fmt/format.h>
 
 #include "detail.hpp"
-#include "detail/from_chars.hpp"
+#include "core/detail/from_chars.hpp"
+#include "inshape/error.hpp"
 #include "inshape/identify.hpp"
 #include "inshape/recommend.hpp"
 #include "inshape/trace_csv.hpp"
@@ -70,7 +71,7 @@ bool read_line(std::istream& in, std::string& line) {
       break;
     }
     if (c == '\n') break;
-    if (line.size() == TraceCsvReader::kMaxLine) throw std::invalid_argument("a line is longer than the reader's bound (not a CSV file?)");
+    if (line.size() == TraceCsvReader::kMaxLine) throw InvalidArgument("line", "", "lines of at most 65536 bytes", "a line is longer than the reader's bound (not a CSV file?)");
     line.push_back(static_cast<char>(c));
   }
   if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -113,7 +114,7 @@ KlipperPsd read_klipper_psd(std::istream& in, const std::string& source) {
     const std::vector<std::string_view> f = split(t);
     if (!header) {
       if (!is_klipper_psd_header(t))
-        throw std::invalid_argument(fmt::format("{}: line {}: not {}: the header is '{}'", source, line_no, kPsdFormat,
+        throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("line {}: not {}: the header is '{}'", line_no, kPsdFormat,
                                                 escape_for_message(std::string(t.substr(0, 80)))));
       width = f.size();
       for (std::size_t c = 1; c < f.size(); ++c) {
@@ -128,9 +129,8 @@ KlipperPsd read_klipper_psd(std::istream& in, const std::string& source) {
           const std::size_t open = f[c].find('('), close = f[c].rfind(')');
           double freq = NAN;
           if (open == std::string_view::npos || close != f[c].size() - 1 || !number(f[c].substr(open + 1, close - open - 1), freq))
-            throw std::invalid_argument(fmt::format("{}: line {}: {}: column {} '{}' is neither psd_x/psd_y/psd_z/psd_xyz, "
-                                                    "'shapers:' nor a shaper column NAME(FREQ)",
-                                                    source, line_no, kPsdFormat, c + 1, escape_for_message(std::string(f[c]))));
+            throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("line {}: {}: column {} '{}' is neither psd_x/psd_y/psd_z/psd_xyz, "
+                                                    "'shapers:' nor a shaper column NAME(FREQ)", line_no, kPsdFormat, c + 1, escape_for_message(std::string(f[c]))));
           out.shaper_names.emplace_back(f[c].substr(0, open));
           out.shaper_frequencies_hz.push_back(freq);
           shaper_col.push_back(c);
@@ -138,8 +138,7 @@ KlipperPsd read_klipper_psd(std::istream& in, const std::string& source) {
       }
       if (psd_col[3] == std::string::npos && (psd_col[0] == std::string::npos || psd_col[1] == std::string::npos ||
                                               psd_col[2] == std::string::npos))
-        throw std::invalid_argument(fmt::format("{}: line {}: {}: the header has neither psd_xyz nor all of psd_x, psd_y, psd_z",
-                                                source, line_no, kPsdFormat));
+        throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("line {}: {}: the header has neither psd_xyz nor all of psd_x, psd_y, psd_z", line_no, kPsdFormat));
       out.shaper_response.assign(shaper_col.size(), {});
       header = true;
       continue;
@@ -148,28 +147,28 @@ KlipperPsd read_klipper_psd(std::istream& in, const std::string& source) {
     std::size_t skip = std::string::npos;
     if (marker != std::string::npos && f.size() == width - 1) skip = marker;
     else if (f.size() != width)
-      throw std::invalid_argument(fmt::format("{}: line {}: {}: the row has {} fields, the header {}{}", source, line_no,
+      throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("line {}: {}: the row has {} fields, the header {}{}", line_no,
                                               kPsdFormat, f.size(), width,
                                               marker != std::string::npos ? fmt::format(" (or {} without the 'shapers:' field)", width - 1) : ""));
     const auto field = [&](std::size_t c) {
       const std::size_t at = skip != std::string::npos && c > skip ? c - 1 : c;
       double v = NAN;
       if (!number(f[at], v))
-        throw std::invalid_argument(fmt::format("{}: line {}: {}: column {} is not a finite number ('{}')", source, line_no,
+        throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("line {}: {}: column {} is not a finite number ('{}')", line_no,
                                                 kPsdFormat, c + 1, escape_for_message(std::string(f[at]))));
       return v;
     };
     const double freq = field(0);
     if (!out.frequency_hz.empty() && !(freq > out.frequency_hz.back()))
-      throw std::invalid_argument(fmt::format("{}: line {}: {}: frequency {} does not increase (previous {})", source, line_no,
+      throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("line {}: {}: frequency {} does not increase (previous {})", line_no,
                                               kPsdFormat, freq, out.frequency_hz.back()));
-    if (freq < 0) throw std::invalid_argument(fmt::format("{}: line {}: {}: frequency {} < 0", source, line_no, kPsdFormat, freq));
+    if (freq < 0) throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("line {}: {}: frequency {} < 0", line_no, kPsdFormat, freq));
     double v[4] = {0, 0, 0, 0};
     for (int k = 0; k < 4; ++k) {
       if (psd_col[static_cast<std::size_t>(k)] == std::string::npos) continue;
       v[k] = field(psd_col[static_cast<std::size_t>(k)]);
       if (v[k] < 0)
-        throw std::invalid_argument(fmt::format("{}: line {}: {}: a PSD value {} < 0 (a PSD is a power)", source, line_no, kPsdFormat, v[k]));
+        throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("line {}: {}: a PSD value {} < 0 (a PSD is a power)", line_no, kPsdFormat, v[k]));
     }
     if (psd_col[3] == std::string::npos) v[3] = v[0] + v[1] + v[2];
     out.frequency_hz.push_back(freq);
@@ -179,9 +178,9 @@ KlipperPsd read_klipper_psd(std::istream& in, const std::string& source) {
     out.psd_xyz.push_back(v[3]);
     for (std::size_t s = 0; s < shaper_col.size(); ++s) out.shaper_response[s].push_back(field(shaper_col[s]));
   }
-  if (!header) throw std::invalid_argument(fmt::format("{}: no header line: not {}", source, kPsdFormat));
+  if (!header) throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("no header line: not {}", kPsdFormat));
   if (out.frequency_hz.size() < 8)
-    throw std::invalid_argument(fmt::format("{}: {}: {} rows, at least 8 are needed", source, kPsdFormat, out.frequency_hz.size()));
+    throw InvalidArgument(std::string(source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("{}: {} rows, at least 8 are needed", kPsdFormat, out.frequency_hz.size()));
   out.format = shaper_col.empty() ? "resonances" : "calibration_data";
   bool any_low = false, all_zero = true;
   for (std::size_t i = 0; i < out.frequency_hz.size() && out.frequency_hz[i] < 5.0; ++i) {
@@ -194,12 +193,12 @@ KlipperPsd read_klipper_psd(std::istream& in, const std::string& source) {
 
 KlipperPsd read_klipper_psd_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("cannot read '{}'", path));
+  if (!in) throw InvalidArgument(path, "", "a readable file", fmt::format("cannot read '{}'", path));
   return read_klipper_psd(in, path);
 }
 
 KlipperPsd klipper_psd(const std::vector<Trace>& traces) {
-  if (traces.empty()) throw std::invalid_argument("klipper_psd: no records");
+  if (traces.empty()) throw InvalidArgument("traces", "none", "at least one record", "klipper_psd: no records");
   KlipperPsd out;
   out.source = traces.front().source;
   out.format = "raw";
@@ -212,7 +211,7 @@ KlipperPsd klipper_psd(const std::vector<Trace>& traces) {
     std::size_t m = 1;
     while (m0 > 0 && static_cast<long>(m) <= m0) m <<= 1;
     if (tr.time.size() <= m)
-      throw std::invalid_argument(fmt::format("{}: {} samples at {:.6g} Hz: Klipper's PSD needs more than one {}-sample window", tr.source,
+      throw InvalidArgument(std::string(tr.source), "", "Klipper's PSD CSV (freq,psd_x,psd_y,psd_z,psd_xyz)", fmt::format("{} samples at {:.6g} Hz: Klipper's PSD needs more than one {}-sample window",
                                               tr.time.size(), fs, m));
     std::vector<double> w(m);
     const double beta = 6.0, i0b = std::cyl_bessel_i(0.0, beta);

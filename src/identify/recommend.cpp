@@ -76,11 +76,13 @@ bool sized_by_band(const std::string& candidate) {
 Recommendation recommend(const RecommendOptions& o) {
   const double f = o.frequency_hz;
   if (!(o.band_lo_hz > 0) || !(o.band_lo_hz <= f) || !(f <= o.band_hi_hz) || !std::isfinite(o.band_hi_hz))
-    throw std::invalid_argument(fmt::format("recommend: the band [{}, {}] Hz must satisfy 0 < lo <= frequency {} <= hi",
-                                            o.band_lo_hz, o.band_hi_hz, f));
+    throw InvalidArgument("band", fmt::format("[{}, {}]", o.band_lo_hz, o.band_hi_hz), fmt::format("0 < LO <= frequency {} <= HI [Hz]", f),
+                          fmt::format("the band [{}, {}] Hz must satisfy 0 < lo <= frequency {} <= hi", o.band_lo_hz, o.band_hi_hz, f));
   if (!(o.damping_lo >= 0) || !(o.damping_lo <= o.damping) || !(o.damping <= o.damping_hi) || !(o.damping_hi < 1))
-    throw std::invalid_argument(fmt::format("recommend: the damping range [{}, {}] must satisfy 0 <= lo <= damping {} <= hi < 1",
-                                            o.damping_lo, o.damping_hi, o.damping));
+    throw InvalidArgument("damping_range", fmt::format("[{}, {}]", o.damping_lo, o.damping_hi),
+                          fmt::format("0 <= LO <= damping {} <= HI < 1", o.damping),
+                          fmt::format("the damping range [{}, {}] must satisfy 0 <= lo <= damping {} <= hi < 1",
+                                      o.damping_lo, o.damping_hi, o.damping));
   if (!(o.vtol > 0 && o.vtol < 1)) throw InvalidArgument("vtol", fmt::format("{}", o.vtol), "a number in (0, 1)");
   if (!std::isnan(o.max_overtravel) && !(o.max_overtravel >= 0))
     throw InvalidArgument("max_overtravel", fmt::format("{}", o.max_overtravel), "a number >= 0 (NaN: no limit)");
@@ -143,9 +145,10 @@ Recommendation recommend(const RecommendOptions& o) {
 }
 
 RecommendOptions recommend_options_from(const Identification& id, double uncertainty, std::size_t index) {
-  if (id.modes.empty()) throw std::invalid_argument("recommend: the identification found no mode");
+  if (id.modes.empty())
+    throw InvalidArgument("id", "no mode", "an identification with a mode", "recommend: the identification found no mode");
   if (!(uncertainty >= 0 && uncertainty < 1))
-    throw std::invalid_argument(fmt::format("uncertainty: must be a number in [0, 1), got {}", uncertainty));
+    throw InvalidArgument("uncertainty", fmt::format("{}", uncertainty), "a number in [0, 1)");
   std::vector<IdentifiedMode> modes = id.modes;
   std::sort(modes.begin(), modes.end(), [](const IdentifiedMode& a, const IdentifiedMode& b) { return a.frequency_hz < b.frequency_hz; });
   if (index != kStrongestMode && index >= modes.size())

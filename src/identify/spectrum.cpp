@@ -126,7 +126,7 @@ Measured measure_model(double fn, double zeta, double delta) {
 
 Psd welch_psd(const std::vector<double>& x, double rate_hz, std::size_t segment) {
   if (segment < 8 || segment > x.size())
-    throw std::invalid_argument(fmt::format("welch_psd: segment {} must be in [8, {}] samples", segment, x.size()));
+    throw InvalidArgument("segment", std::to_string(segment), fmt::format("[8, {}] samples", x.size()));
   WelchSums acc;
   welch_accumulate(x, rate_hz, segment, acc);
   Psd psd;
@@ -152,7 +152,9 @@ struct HalfPowerResult {
 };
 HalfPowerResult half_power_corrected(double peak_hz, double width_hz, double rate_hz, std::size_t segment) {
   if (!(peak_hz > 0) || !(width_hz > 0) || !(rate_hz > 0) || segment < 8)
-    throw std::invalid_argument("half_power_corrected: peak, width and rate must be > 0, segment >= 8");
+    throw InvalidArgument(!(peak_hz > 0) ? "peak_hz" : !(width_hz > 0) ? "width_hz" : !(rate_hz > 0) ? "rate_hz" : "segment",
+                          fmt::format("{}", !(peak_hz > 0) ? peak_hz : !(width_hz > 0) ? width_hz : !(rate_hz > 0) ? rate_hz : static_cast<double>(segment)),
+                          "peak, width and rate > 0, segment >= 8", "half_power_corrected: peak, width and rate must be > 0, segment >= 8");
   const double delta = rate_hz / static_cast<double>(segment);
   // The window alone (Hann: 1.44 bins at -3 dB) sets the narrowest peak a PSD can show.
   const double window_width = measure_model(peak_hz, 1e-7, delta).width_hz;
@@ -181,7 +183,7 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
   if (o.band_lo_hz < 0 || o.band_hi_hz < 0 || (o.band_hi_hz > 0 && o.band_hi_hz <= o.band_lo_hz))
     throw InvalidArgument("band", fmt::format("[{}, {}]", o.band_lo_hz, o.band_hi_hz), "0 <= LO < HI [Hz]",
                           fmt::format("[{}, {}] Hz must have 0 <= LO < HI", o.band_lo_hz, o.band_hi_hz));
-  if (traces.empty()) throw std::invalid_argument("identify: no input records");
+  if (traces.empty()) throw InvalidArgument("traces", "none", "at least one record", "identify: no input records");
   Identification out;
   for (const Trace& tr : traces) out.rows += tr.time.size();
   out.method = "spectrum";
@@ -405,12 +407,16 @@ Identification identify_spectrum(const std::vector<Trace>& traces, const Spectru
 }
 
 Identification identify_spectrum(const std::vector<double>& t, const std::vector<double>& x, const SpectrumOptions& o) {
-  if (t.size() != x.size()) throw std::invalid_argument("identify: t and x must have the same length");
-  if (t.size() < 64) throw std::invalid_argument("identify: the spectrum needs at least 64 samples");
+  if (t.size() != x.size())
+    throw InvalidArgument("x", std::to_string(x.size()), fmt::format("{} samples, as t", t.size()),
+                          "identify: t and x must have the same length");
+  if (t.size() < 64) throw InvalidArgument("t", std::to_string(t.size()), "at least 64 samples", "identify: the spectrum needs at least 64 samples");
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!std::isfinite(t[i]) || !std::isfinite(x[i]))
-      throw std::invalid_argument(fmt::format("identify: sample {} is not finite", i));
-    if (i > 0 && !(t[i] > t[i - 1])) throw std::invalid_argument(fmt::format("identify: t[{}] does not increase", i));
+      throw InvalidArgument(std::isfinite(t[i]) ? "x" : "t", fmt::format("{}", std::isfinite(t[i]) ? x[i] : t[i]),
+                            "finite samples", fmt::format("identify: sample {} is not finite", i));
+    if (i > 0 && !(t[i] > t[i - 1]))
+      throw InvalidArgument("t", fmt::format("{}", t[i]), "increasing times", fmt::format("identify: t[{}] does not increase", i));
   }
   Trace tr{"signal", t, {"x"}, {x}, 0, false};
   return identify_spectrum(std::vector<Trace>{tr}, o);

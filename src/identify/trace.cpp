@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "detail/from_chars.hpp"
+#include "core/detail/from_chars.hpp"
 #include "inshape/identify.hpp"
 #include "inshape/trace_csv.hpp"
 
@@ -77,7 +77,7 @@ bool read_line(std::istream& in, std::string& line, std::size_t line_no, const s
     }
     if (c == '\n') return true;
     if (line.size() == TraceCsvReader::kMaxLine)
-      throw std::invalid_argument(fmt::format("{}: line {}: longer than {} bytes (not a CSV trace?), starting '{}'", source,
+      throw InvalidArgument(std::string(source), "", "a CSV time series with a header (e.g. t,x)", fmt::format("line {}: longer than {} bytes (not a CSV trace?), starting '{}'",
                                               line_no, TraceCsvReader::kMaxLine, escape_for_message(line)));
     line.push_back(static_cast<char>(c));
   }
@@ -108,33 +108,30 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
       continue;
     }
     if (!have_header && is_klipper_psd_header(t))
-      throw std::invalid_argument(fmt::format(
-          "{}: line {}: this is Klipper's processed PSD file ('{}...': resonances_*.csv from TEST_RESONANCES or "
-          "calibration_data_*.csv from SHAPER_CALIBRATE), not a time series: `inshape recommend --input {}` scores "
-          "shapers over its PSD; identification needs the raw accelerometer data ('#time,accel_x,accel_y,accel_z')",
-          source, line_no, escape_for_message(std::string(t.substr(0, 40))), source));
+      throw InvalidArgument(std::string(source), "", "a CSV time series with a header (e.g. t,x)", fmt::format("line {}: this is Klipper's processed PSD file ('{}...': resonances_*.csv from TEST_RESONANCES or "
+          "calibration_data_*.csv from SHAPER_CALIBRATE), not a time series: read it with read_klipper_psd "
+          "to score shapers over its PSD (a recommendation); identification needs the raw accelerometer data "
+          "('#time,accel_x,accel_y,accel_z')", line_no, escape_for_message(std::string(t.substr(0, 40)))));
     if (!have_header) {
       std::vector<std::string_view> views;
       split(t, views);
       std::vector<std::string> names(views.begin(), views.end());
       const std::string first = lower(names[0]);
       if (first != "t" && first != "time" && first != "#time" && first != "# time")
-        throw std::invalid_argument(fmt::format(
-            "{}: line {}: the header's first column must be the time ('t', 'time' or Klipper's '#time'), got '{}'{}",
-            source, line_no, escape_for_message(names[0]),
+        throw InvalidArgument(std::string(source), "", "a CSV time series with a header (e.g. t,x)", fmt::format("line {}: the header's first column must be the time ('t', 'time' or Klipper's '#time'), got '{}'{}", line_no, escape_for_message(names[0]),
             first == "freq" ? " (a frequency column: a spectrum? Klipper's processed files start 'freq,psd_x,...')" : ""));
       if (names.size() < 2)
-        throw std::invalid_argument(fmt::format("{}: line {}: the header names no signal column after '{}'", source,
+        throw InvalidArgument(std::string(source), "", "a CSV time series with a header (e.g. t,x)", fmt::format("line {}: the header names no signal column after '{}'",
                                                 line_no, names[0]));
       trace.klipper = first[0] == '#' || preamble > 0;
       for (std::size_t c = 1; c < names.size(); ++c) {
         if (names[c].empty())
-          throw std::invalid_argument(fmt::format("{}: line {}: header column {} has no name", source, line_no, c + 1));
+          throw InvalidArgument(std::string(source), "", "a CSV time series with a header (e.g. t,x)", fmt::format("line {}: header column {} has no name", line_no, c + 1));
         // A repeated name (a spreadsheet's copied column): per-axis results are keyed by name, so
         // the two columns would be mixed (CLI) or one silently dropped (Python's dict).
         for (std::size_t d = 1; d < c; ++d)
           if (names[d] == names[c])
-            throw std::invalid_argument(fmt::format("{}: line {}: column '{}' appears twice (columns {} and {})", source,
+            throw InvalidArgument(std::string(source), "", "a CSV time series with a header (e.g. t,x)", fmt::format("line {}: column '{}' appears twice (columns {} and {})",
                                                     line_no, names[c], d + 1, c + 1));
         trace.names.push_back(names[c]);
       }
@@ -171,16 +168,17 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
         ++trace.skipped_rows;
         continue;
       }
-      throw BadTraceRowError(fmt::format("{}: line {}: {}", source, line_no, problem));
+      throw BadTraceRowError(std::string(source), "", "rows of finite numbers with increasing times",
+                             fmt::format("line {}: {}", line_no, problem));
     }
     trace.time.push_back(row[0]);
     for (std::size_t c = 1; c < width; ++c) trace.columns[c - 1].push_back(row[c]);
     time_line = line_no;
   }
   if (!have_header)
-    throw std::invalid_argument(fmt::format("{}: {}no header line (expected e.g. 't,x')", source, any_text ? "" : "the file is empty: "));
+    throw InvalidArgument(std::string(source), "", "a CSV time series with a header (e.g. t,x)", fmt::format("{}no header line (expected e.g. 't,x')", any_text ? "" : "the file is empty: "));
   if (trace.time.size() < 16)
-    throw std::invalid_argument(fmt::format("{}: {} data rows, at least 16 are needed", source, trace.time.size()));
+    throw InvalidArgument(std::string(source), "", "a CSV time series with a header (e.g. t,x)", fmt::format("{} data rows, at least 16 are needed", trace.time.size()));
   // Times too large for their spacing (an epoch in ns or us read as seconds, or a large offset):
   // the doubles near them are coarser than 1/1000 of the mean sample spacing, so the rate and
   // every frequency would carry that quantization.
@@ -189,22 +187,20 @@ Trace read_trace_csv(std::istream& in, const std::string& source, const TraceRea
   const double ulp = std::nextafter(largest, INFINITY) - largest;
   if (!(ulp <= 1e-3 * spacing)) {
     const double allowed = std::ldexp(1.0, static_cast<int>(std::floor(std::log2(1e-3 * spacing))) + 53);
-    throw std::invalid_argument(fmt::format(
-        "{}: times near {} are too large for their {:.4g} s spacing: doubles there are {:.3g} s apart, more than "
-        "1/1000 of it; allowed |t| < {:.6g} s (give times in seconds, or subtract the first time)",
-        source, largest, spacing, ulp, allowed));
+    throw InvalidArgument(std::string(source), "", "a CSV time series with a header (e.g. t,x)", fmt::format("times near {} are too large for their {:.4g} s spacing: doubles there are {:.3g} s apart, more than "
+        "1/1000 of it; allowed |t| < {:.6g} s (give times in seconds, or subtract the first time)", largest, spacing, ulp, allowed));
   }
   return trace;
 }
 
 Trace read_trace_file(const std::string& path, const TraceReadOptions& options) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("cannot read '{}'", path));
+  if (!in) throw InvalidArgument(path, "", "a readable file", fmt::format("cannot read '{}'", path));
   return read_trace_csv(in, path, options);
 }
 
 Sampling sampling(const std::vector<double>& time) {
-  if (time.size() < 2) throw std::invalid_argument("sampling: at least two samples are needed");
+  if (time.size() < 2) throw InvalidArgument("time", std::to_string(time.size()), "at least two samples", "sampling: at least two samples are needed");
   std::vector<double> dt(time.size() - 1);
   for (std::size_t i = 0; i + 1 < time.size(); ++i) dt[i] = time[i + 1] - time[i];
   std::vector<double> sorted = dt;
@@ -237,9 +233,10 @@ Sampling sampling(const std::vector<double>& time) {
 
 std::vector<double> resample_uniform(const std::vector<double>& time, const std::vector<double>& x, double rate_hz) {
   if (time.size() != x.size() || time.size() < 2)
-    throw std::invalid_argument("resample_uniform: time and signal must have the same length >= 2");
+    throw InvalidArgument("x", std::to_string(x.size()), fmt::format("{} samples, as time (>= 2)", time.size()),
+                          "resample_uniform: time and x must have the same length >= 2");
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
-    throw std::invalid_argument("resample_uniform: rate must be finite and > 0");
+    throw InvalidArgument("rate_hz", fmt::format("{}", rate_hz), "a finite number > 0 [Hz]");
   const double span = time.back() - time.front();
   const std::size_t n = static_cast<std::size_t>(std::floor(span * rate_hz + 1e-9)) + 1;
   std::vector<double> out(n);

@@ -1,7 +1,7 @@
 // The umbrella library gives the C API (built into inshape::core) the full shaper vocabulary:
 // with libinshape loaded, inshape_design_named("si-zo:insensitivity=0.3", ...) reaches the designer.
-// src/detail/c_api_registry.hpp explains the split.
-#include "detail/c_api_registry.hpp"
+// src/core/detail/c_api_registry.hpp explains the split.
+#include "core/detail/c_api_registry.hpp"
 #include "inshape/export.hpp"
 #include "inshape/inshape.h"
 #include "inshape/spec.hpp"

@@ -1,4 +1,5 @@
 // Shapers as JSON files (shaper_file.hpp).
+#include "inshape/error.hpp"
 #include "inshape/shaper_file.hpp"
 
 #include <cmath>
@@ -11,24 +12,27 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "detail/from_chars.hpp"
-#include "detail/json_where.hpp"
+#include "core/detail/from_chars.hpp"
+#include "core/detail/json_where.hpp"
 
 namespace inshape {
 
 namespace {
-[[noreturn]] void invalid(const std::string& message) { throw std::invalid_argument(message); }
+// A bad shaper file is an InvalidArgument whose field is the file's name as the caller gave it (a
+// path, "stdin"): the message reads "SOURCE: PROBLEM".
+constexpr const char* kShaperFileForm =
+    "a shaper file: JSON {\"amplitudes\", \"times\", \"times_unit\"} or CSV lines 'amplitude,time'";
 
 std::vector<double> numbers(const nlohmann::json& j, const char* key, std::string_view source) {
-  if (!j.contains(key)) invalid(fmt::format("{}: no \"{}\" array", source, key));
+  if (!j.contains(key)) throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("no \"{}\" array", key));
   const nlohmann::json& a = j.at(key);
-  if (!a.is_array() || a.empty()) invalid(fmt::format("{}: \"{}\" must be a non-empty array of numbers", source, key));
+  if (!a.is_array() || a.empty()) throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("\"{}\" must be a non-empty array of numbers", key));
   if (a.size() > kMaxShaperFileImpulses)
-    invalid(fmt::format("{}: \"{}\" has {} elements, more than the {} impulses a shaper file may hold (reporting on "
-                        "a shaper costs about impulses^2)", source, key, a.size(), kMaxShaperFileImpulses));
+    throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("\"{}\" has {} elements, more than the {} impulses a shaper file may hold (reporting on "
+                        "a shaper costs about impulses^2)", key, a.size(), kMaxShaperFileImpulses));
   std::vector<double> out;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].is_number()) invalid(fmt::format("{}: \"{}\"[{}] is not a number", source, key, i));
+    if (!a[i].is_number()) throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("\"{}\"[{}] is not a number", key, i));
     out.push_back(a[i].get<double>());
   }
   return out;
@@ -48,10 +52,10 @@ std::string read_text_bounded(std::istream& in, std::string_view source, std::st
     in.read(chunk, sizeof chunk);
     const auto got = static_cast<std::size_t>(in.gcount());
     if (text.size() + got > max_bytes)
-      invalid(fmt::format("{}: larger than {}, not {}", source, mib(max_bytes), what));
+      throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("larger than {}, not {}", mib(max_bytes), what));
     text.append(chunk, got);
   }
-  if (in.bad()) invalid(fmt::format("{}: cannot read it (read error)", source));
+  if (in.bad()) throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("cannot read it (read error)"));
   return text;
 }
 
@@ -59,14 +63,14 @@ std::string read_text_file_bounded(const std::string& path, std::string_view sou
                                    std::size_t max_bytes) {
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::is_directory(st)) invalid(fmt::format("{}: is a directory, not {}", source, what));
+  if (!ec && std::filesystem::is_directory(st)) throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("is a directory, not {}", what));
   if (!ec && std::filesystem::is_regular_file(st)) {
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
     if (!ec && size > max_bytes)
-      invalid(fmt::format("{}: {} bytes, larger than {}, not {}", source, size, mib(max_bytes), what));
+      throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("{} bytes, larger than {}, not {}", size, mib(max_bytes), what));
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) invalid(fmt::format("{}: cannot read the file", source));
+  if (!in) throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("cannot read the file"));
   return read_text_bounded(in, source, what, max_bytes);  // FIFOs and devices: bounded while reading
 }
 
@@ -76,27 +80,28 @@ Shaper shaper_from_json(std::string_view text, const Mode& mode, std::string_vie
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::out_of_range& e) {  // a number beyond a double: 1e400
     const std::string where = detail::json_number_overflow(text, e);
-    invalid(where.empty() ? fmt::format("{}: not valid JSON ({})", source, e.what()) : fmt::format("{}: not valid JSON: {}", source, where));
+    throw InvalidArgument(std::string(source), "", kShaperFileForm,
+                          where.empty() ? fmt::format("not valid JSON ({})", e.what()) : fmt::format("not valid JSON: {}", where));
   } catch (const nlohmann::json::parse_error& e) {
-    invalid(fmt::format("{}: not valid JSON ({})", source, e.what()));
+    throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("not valid JSON ({})", e.what()));
   }
-  if (!j.is_object()) invalid(fmt::format("{}: must be a JSON object with \"amplitudes\", \"times\", \"times_unit\"", source));
+  if (!j.is_object()) throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("must be a JSON object with \"amplitudes\", \"times\", \"times_unit\""));
   const std::vector<double> a = numbers(j, "amplitudes", source);
   std::vector<double> t = numbers(j, "times", source);
   if (a.size() != t.size())
-    invalid(fmt::format("{}: {} amplitudes but {} times", source, a.size(), t.size()));
+    throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("{} amplitudes but {} times", a.size(), t.size()));
   if (!j.contains("times_unit") || !j["times_unit"].is_string())
-    invalid(fmt::format("{}: \"times_unit\" must state the unit of \"times\": \"s\" or \"periods\"", source));
+    throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("\"times_unit\" must state the unit of \"times\": \"s\" or \"periods\""));
   const std::string unit = j["times_unit"].get<std::string>();
   if (unit == "periods") {
     for (double& x : t) x *= mode.period();
   } else if (unit != "s") {
-    invalid(fmt::format("{}: \"times_unit\" must be \"s\" or \"periods\", got \"{}\"", source, unit));
+    throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("\"times_unit\" must be \"s\" or \"periods\", got \"{}\"", unit));
   }
   try {
     return Shaper(a, t);
   } catch (const std::invalid_argument& e) {
-    invalid(fmt::format("{}: {}", source, e.what()));
+    throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("{}", e.what()));
   }
 }
 
@@ -121,7 +126,7 @@ Shaper shaper_from_csv(std::string_view text, std::string_view source) {
     double v = 0.0;
     const auto [ptr, ec] = detail::from_chars_double(b, f.data() + f.size(), v);
     if (f.empty() || ec != std::errc() || ptr != f.data() + f.size() || !std::isfinite(v))
-      invalid(fmt::format("{}: line {}: {} must be a finite number, got '{}'", source, line_no, what, f));
+      throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("line {}: {} must be a finite number, got '{}'", line_no, what, f));
     return v;
   };
   while (!text.empty()) {
@@ -132,23 +137,23 @@ Shaper shaper_from_csv(std::string_view text, std::string_view source) {
     if (line.empty() || line.front() == '#') continue;
     const std::size_t comma = line.find(',');
     if (comma == std::string_view::npos || line.find(',', comma + 1) != std::string_view::npos)
-      invalid(fmt::format("{}: line {}: expected two fields 'amplitude,time', got '{}'", source, line_no, line));
+      throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("line {}: expected two fields 'amplitude,time', got '{}'", line_no, line));
     if (!seen_data && trim(line.substr(0, comma)) == "amplitude" && trim(line.substr(comma + 1)) == "time") {
       seen_data = true;  // the header
       continue;
     }
     seen_data = true;
     if (a.size() == kMaxShaperFileImpulses)
-      invalid(fmt::format("{}: line {}: more than the {} impulses a shaper file may hold (reporting on a shaper costs "
-                          "about impulses^2)", source, line_no, kMaxShaperFileImpulses));
+      throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("line {}: more than the {} impulses a shaper file may hold (reporting on a shaper costs "
+                          "about impulses^2)", line_no, kMaxShaperFileImpulses));
     a.push_back(number(line.substr(0, comma), "the amplitude"));
     t.push_back(number(line.substr(comma + 1), "the time"));
   }
-  if (a.empty()) invalid(fmt::format("{}: no impulses (expected lines 'amplitude,time')", source));
+  if (a.empty()) throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("no impulses (expected lines 'amplitude,time')"));
   try {
     return Shaper(a, t);
   } catch (const std::invalid_argument& e) {
-    invalid(fmt::format("{}: {}", source, e.what()));
+    throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("{}", e.what()));
   }
 }
 
@@ -158,7 +163,7 @@ std::string read_shaper_file_text(const std::string& path) { return read_text_fi
 Shaper shaper_from_text(std::string_view text, const Mode& mode, std::string_view source) {
   const std::size_t first = text.find_first_not_of(" \t\r\n", text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0);
   if (first == std::string::npos)
-    invalid(fmt::format("{}: the file is empty (expected JSON as `design --json` writes it, or CSV lines 'amplitude,time')", source));
+    throw InvalidArgument(std::string(source), "", kShaperFileForm, fmt::format("the file is empty (expected shaper JSON as shaper_to_json writes it, or CSV lines 'amplitude,time')"));
   if (text[first] == '{') return shaper_from_json(text, mode, source);
   return shaper_from_csv(text, source);
 }

@@ -1,6 +1,7 @@
 #include "inshape/trace_csv.hpp"
+#include "inshape/error.hpp"
 
-#include "detail/from_chars.hpp"
+#include "core/detail/from_chars.hpp"
 #include <cmath>
 #include <vector>
 
@@ -55,7 +56,7 @@ TraceCsvReader::TraceCsvReader(std::istream& in, std::string source, DuplicateTi
     : in_(in), source_(std::move(source)), policy_(duplicates), buffer_(kMaxLine + 1, '\0') {
   std::string_view header;
   if (!read_line(header))
-    throw std::invalid_argument(fmt::format("{}: empty input; expected a header line 't,v'", source_));
+    throw InvalidArgument(std::string(source_), "", "a CSV trace: a header t,v and rows of numbers", fmt::format("empty input; expected a header line 't,v'"));
   std::string_view t, v;
   columns_ = split2(header, t, v);
   if (columns_ < 2 || t != "t" || v != "v") {
@@ -63,8 +64,7 @@ TraceCsvReader::TraceCsvReader(std::istream& in, std::string source, DuplicateTi
     const bool utf16 = header.substr(0, 2) == "\xFF\xFE" || header.substr(0, 2) == "\xFE\xFF";
     const char* hint = utf16 ? " (UTF-16 text? save it as UTF-8)"
                        : header.find(';') != std::string_view::npos ? " (the separator is ',', not ';')" : "";
-    throw std::invalid_argument(fmt::format("{}:{}: expected the header 't,v' (further columns allowed), got '{}'{}",
-                                            source_, line_, escape_for_message(header), hint));
+    throw InvalidArgument(fmt::format("{}:{}", source_, line_), "", "a CSV trace: a header t,v and rows of numbers", fmt::format("expected the header 't,v' (further columns allowed), got '{}'{}", escape_for_message(header), hint));
   }
 }
 
@@ -75,8 +75,7 @@ bool TraceCsvReader::read_line(std::string_view& line) {
     if (got == 0 && !in_) return false;  // end of input (or a read error, same to us)
     ++line_;
     if (in_.fail() && !in_.eof())  // buffer full before the line end
-      throw std::invalid_argument(fmt::format("{}:{}: line longer than {} bytes (not a CSV trace?), starting '{}'",
-                                              source_, line_, kMaxLine, escape_for_message(buffer_)));
+      throw InvalidArgument(fmt::format("{}:{}", source_, line_), "", "a CSV trace: a header t,v and rows of numbers", fmt::format("line longer than {} bytes (not a CSV trace?), starting '{}'", kMaxLine, escape_for_message(buffer_)));
     std::string_view s(buffer_.data(), in_.eof() ? got : got - 1);  // without the '\n'
     if (line_ == 1 && s.substr(0, 3) == "\xEF\xBB\xBF") s.remove_prefix(3);  // UTF-8 byte order mark
     const std::string_view content = trim(s);
@@ -94,7 +93,7 @@ bool TraceCsvReader::read_raw(TraceRow& row) {
   std::string_view fields[2];
   const std::size_t count = split2(s, fields[0], fields[1]);
   if (count != columns_)
-    throw std::invalid_argument(fmt::format("{}:{}: expected {} values as in the header, got {}: '{}'", source_, line_,
+    throw InvalidArgument(fmt::format("{}:{}", source_, line_), "", "a CSV trace: a header t,v and rows of numbers", fmt::format("expected {} values as in the header, got {}: '{}'",
                                             columns_, count, escape_for_message(s)));
   double values[2];
   for (int k = 0; k < 2; ++k) {
@@ -103,7 +102,7 @@ bool TraceCsvReader::read_raw(TraceRow& row) {
     if (b != e && *b == '+') ++b;
     const auto [ptr, ec] = detail::from_chars_double(b, e, values[k]);
     if (fields[k].empty() || ec != std::errc() || ptr != e || !std::isfinite(values[k]))
-      throw std::invalid_argument(fmt::format("{}:{}: {} '{}' is not a finite number", source_, line_,
+      throw InvalidArgument(fmt::format("{}:{}", source_, line_), "", "a CSV trace: a header t,v and rows of numbers", fmt::format("{} '{}' is not a finite number",
                                               k == 0 ? "time" : "velocity", escape_for_message(fields[k])));
   }
   row = {values[0], values[1], line_};
@@ -126,8 +125,8 @@ bool TraceCsvReader::next(TraceRow& out) {
     }
     if (row.time == pending_.time && policy_ == DuplicateTimes::kStep) {
       if (pending_is_step_)
-        throw std::invalid_argument(fmt::format("{}:{}: a third row at time {} (lines {} and before): a step is two rows "
-                                                "at one time, the value before and the value after", source_, row.line,
+        throw InvalidArgument(fmt::format("{}:{}", source_, row.line), "", "a CSV trace: a header t,v and rows of numbers", fmt::format("a third row at time {} (lines {} and before): a step is two rows "
+                                                "at one time, the value before and the value after",
                                                 row.time, pending_.line));
       out = pending_;
       pending_ = row;
@@ -149,8 +148,7 @@ bool TraceCsvReader::next(TraceRow& out) {
       ++duplicates_;
       continue;
     }
-    throw std::invalid_argument(fmt::format("{}:{}: time {} must be greater than the previous time {} (line {})",
-                                            source_, row.line, row.time, pending_.time, pending_.line));
+    throw InvalidArgument(fmt::format("{}:{}", source_, row.line), "", "a CSV trace: a header t,v and rows of numbers", fmt::format("time {} must be greater than the previous time {} (line {})", row.time, pending_.time, pending_.line));
   }
   if (!has_pending_) return false;
   out = pending_;
@@ -163,7 +161,7 @@ VelocityProfile read_velocity_csv(std::istream& in, const std::string& source, D
   std::vector<VelocityPoint> points;
   TraceRow row;
   while (reader.next(row)) points.push_back({row.time, row.velocity});
-  if (points.empty()) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
+  if (points.empty()) throw InvalidArgument(std::string(source), "", "a CSV trace: a header t,v and rows of numbers", fmt::format("no data rows after the header"));
   return VelocityProfile(std::move(points));
 }
 

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "crane_detail.hpp"
-#include "detail/check.hpp"
+#include "core/detail/check.hpp"
 
 namespace inshape {
 
@@ -34,13 +34,13 @@ std::vector<Event> events_of(const VelocityProfile& command) {
 }  // namespace crane_detail
 
 void validate(const CraneParameters& c) {
-  detail::require_positive(c.cable_length, "crane: cable length [m]");
-  detail::require_positive(c.gravity, "crane: gravity [m/s^2]");
-  detail::require_range(c.damping, "crane: damping ratio", 0.0, 1.0, false, true);
-  detail::require_positive(c.max_velocity, "crane: max velocity [m/s]");
-  detail::require_positive(c.hook_mass, "crane: hook mass [kg]");
-  detail::require_positive(c.payload_mass, "crane: payload mass [kg]");
-  detail::require_positive(c.rigging_length, "crane: rigging length [m]");
+  detail::require_positive(c.cable_length, "cable_length", "m");
+  detail::require_positive(c.gravity, "gravity", "m/s^2");
+  detail::require_range(c.damping, "damping", 0.0, 1.0, false, true);
+  detail::require_positive(c.max_velocity, "max_velocity", "m/s");
+  detail::require_positive(c.hook_mass, "hook_mass", "kg");
+  detail::require_positive(c.payload_mass, "payload_mass", "kg");
+  detail::require_positive(c.rigging_length, "rigging_length", "m");
 }
 
 Mode pendulum_mode(const CraneParameters& crane) {
@@ -248,8 +248,9 @@ void check_output_samples(const VelocityProfile& command, const SimulationOption
   const double samples = span / options.output_period;
   const double limit = stored ? kMaxStoredSamples : kMaxOutputSamples;
   if (samples > limit)
-    detail::invalid(fmt::format(
-        "simulation: end_time {} s / output_period {:g} s = {:.4g} output samples{}, at most {:g}{}: an output_period "
+    detail::invalid("output_period", detail::value_text(options.output_period),
+                    fmt::format(">= {:.4g} s for end_time {} s", span / limit, options.end_time), fmt::format(
+        "end_time {} s / output_period {:g} s = {:.4g} output samples{}, at most {:g}{}: an output_period "
         ">= {:.4g} s for this end_time, or an end_time <= {:.6g} s for this output_period",
         options.end_time, options.output_period, samples, stored ? " to store" : "", limit,
         stored ? fmt::format(" ({:.2g} GB)", limit * sizeof(Sample) / 1e9) : std::string(),
@@ -261,20 +262,23 @@ void check_output_samples(const VelocityProfile& command, const SimulationOption
 void simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
               const SimulationOptions& options, const std::function<void(const Sample&)>& observe) {
   validate(crane);
-  detail::require_positive(options.output_period, "simulation: output period [s]");
-  detail::require_finite(options.end_time, "simulation: end time [s]");
+  detail::require_positive(options.output_period, "output_period", "s");
+  detail::require_finite(options.end_time, "end_time", "s");
   if (!(options.end_time >= command.start_time()))
-    detail::invalid(fmt::format("simulation: end time ({} s) is before the command starts ({} s)", options.end_time,
+    detail::invalid("end_time", detail::value_text(options.end_time), fmt::format(">= the command's start, {} s", command.start_time()),
+                    fmt::format("the simulation's end time ({} s) is before the command starts ({} s)", options.end_time,
                                 command.start_time()));
   crane_detail::check_output_samples(command, options, false);
   if (options.cable_length_profile) {
-    if (model != CraneModel::kNonlinear) detail::invalid("simulation: hoisting (a cable length profile) needs the nonlinear model");
+    if (model != CraneModel::kNonlinear)
+      detail::invalid("cable_length_profile", "a profile", "none with a linear model",
+                      "hoisting (a cable length profile) needs the nonlinear model");
     for (const VelocityPoint& p : options.cable_length_profile->points())
-      detail::require_positive(p.velocity, "simulation: cable length profile [m]");
+      detail::require_positive(p.velocity, "cable_length_profile", "m");
   }
   if (model == CraneModel::kNonlinear) {
-    detail::require_positive(options.relative_tolerance, "simulation: relative tolerance");
-    detail::require_positive(options.absolute_tolerance, "simulation: absolute tolerance");
+    detail::require_positive(options.relative_tolerance, "relative_tolerance");
+    detail::require_positive(options.absolute_tolerance, "absolute_tolerance");
     simulate_nonlinear(crane, command, options, observe);
     return;
   }
@@ -301,7 +305,7 @@ Extremes scan(const CraneParameters& crane, CraneModel model, const VelocityProf
               const std::function<void(double)>& progress) {
   Extremes e;
   if (trajectory) {
-    detail::require_positive(options.output_period, "simulation: output period [s]");
+    detail::require_positive(options.output_period, "output_period", "s");
     check_output_samples(command, options, true);
   }
   // Progress: the fraction of the simulated time, reported at each whole percent (at most ~100
@@ -330,7 +334,7 @@ Extremes scan(const CraneParameters& crane, CraneModel model, const VelocityProf
     return e;
   }
   validate(crane);
-  detail::require_positive(options.output_period, "simulation: output period [s]");
+  detail::require_positive(options.output_period, "output_period", "s");
   check_output_samples(command, options, false);
   const double inv_l = 1.0 / crane.cable_length;
   if (model == CraneModel::kLinear) {
@@ -352,8 +356,8 @@ Extremes scan(const CraneParameters& crane, CraneModel model, const VelocityProf
 
 std::vector<Sample> simulate(const CraneParameters& crane, CraneModel model, const VelocityProfile& command,
                              const SimulationOptions& options) {
-  detail::require_positive(options.output_period, "simulation: output period [s]");
-  detail::require_finite(options.end_time, "simulation: end time [s]");
+  detail::require_positive(options.output_period, "output_period", "s");
+  detail::require_finite(options.end_time, "end_time", "s");
   crane_detail::check_output_samples(command, options, true);  // before any sample is stored
   std::vector<Sample> out;
   simulate(crane, model, command, options, [&](const Sample& s) { out.push_back(s); });

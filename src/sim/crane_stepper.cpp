@@ -7,18 +7,20 @@
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <fmt/format.h>
 
-#include "detail/check.hpp"
+#include "core/detail/check.hpp"
 
 namespace inshape::sim {
 
 
 namespace {
 void check_options(const CraneStepper::Options& o) {
-  detail::require_positive(o.max_step, "crane stepper: max step [s]");
-  detail::require_positive(o.min_cable_length, "crane stepper: min cable length [m]");
-  detail::require_finite(o.max_cable_length, "crane stepper: max cable length [m]");
+  detail::require_positive(o.max_step, "max_step", "s");
+  detail::require_positive(o.min_cable_length, "min_cable_length", "m");
+  detail::require_finite(o.max_cable_length, "max_cable_length", "m");
   if (!(o.max_cable_length >= o.min_cable_length))
-    detail::invalid(fmt::format("crane stepper: max cable length ({} m) is below the min ({} m)", o.max_cable_length,
+    detail::invalid("max_cable_length", detail::value_text(o.max_cable_length),
+                    fmt::format(">= min_cable_length = {} m", o.min_cable_length),
+                    fmt::format("the crane stepper's max cable length ({} m) is below the min ({} m)", o.max_cable_length,
                                 o.min_cable_length));
 }
 }  // namespace
@@ -26,13 +28,13 @@ void check_options(const CraneStepper::Options& o) {
 CraneStepper::CraneStepper(const CraneParameters& crane) : CraneStepper(crane, Options{}) {}
 
 CraneStepper::CraneStepper(const CraneParameters& crane, const Options& options) : crane_(crane), options_(options) {
-  detail::require_positive(crane.cable_length, "crane: cable length [m]");
-  detail::require_positive(crane.gravity, "crane: gravity [m/s^2]");
-  detail::require_range(crane.damping, "crane: damping ratio", 0.0, 1.0, false, true);
+  detail::require_positive(crane.cable_length, "cable_length", "m");
+  detail::require_positive(crane.gravity, "gravity", "m/s^2");
+  detail::require_range(crane.damping, "damping", 0.0, 1.0, false, true);
   check_options(options);
   if (crane.cable_length < options.min_cable_length || crane.cable_length > options.max_cable_length)
-    detail::invalid(fmt::format("crane stepper: cable length must be in [{}, {}] m, got {}", options.min_cable_length,
-                                options.max_cable_length, crane.cable_length));
+    detail::require_range(crane.cable_length, "cable_length", options.min_cable_length, options.max_cable_length, false,
+                          false, "m");
   reset();
 }
 
@@ -48,22 +50,19 @@ void CraneStepper::refresh() {
 }
 
 void CraneStepper::set_hoist_rate(double rate) {
-  detail::require_finite(rate, "crane stepper: hoist rate [m/s]");
+  detail::require_finite(rate, "rate", "m/s");
   state_.hoist_rate = rate;
 }
 
 void CraneStepper::set_cable_length(double length) {
-  detail::require_finite(length, "crane stepper: cable length [m]");
-  if (length < options_.min_cable_length || length > options_.max_cable_length)
-    detail::invalid(fmt::format("crane stepper: cable length must be in [{}, {}] m, got {}", options_.min_cable_length,
-                                options_.max_cable_length, length));
+  detail::require_range(length, "length", options_.min_cable_length, options_.max_cable_length, false, false, "m");
   state_.cable_length = length;
   refresh();
 }
 
 const CraneState& CraneStepper::step(double trolley_velocity, double dt) {
-  detail::require_finite(trolley_velocity, "crane stepper: trolley velocity [m/s]");
-  detail::require_range(dt, "crane stepper: time step [s]", 0.0, 10.0, true, false);
+  detail::require_finite(trolley_velocity, "trolley_velocity", "m/s");
+  detail::require_range(dt, "dt", 0.0, 10.0, true, false, "s");
   // State [th, th', L]; the trolley's velocity step at the start of the tick is an acceleration
   // impulse (src/sim/crane.cpp applies the same jump at a step of the command).
   using State = std::array<double, 3>;

@@ -9,17 +9,18 @@
 #include <fmt/format.h>
 
 #include "crane_detail.hpp"
-#include "detail/check.hpp"
+#include "core/detail/check.hpp"
 #include "inshape/command.hpp"
 
 namespace inshape {
 
 Metrics run_scenario(const Scenario& sc) {
-  detail::require_range(sc.ramp_time, "scenario: ramp time [s]", 0.0, 1e6);
-  detail::require_positive(sc.stop_time, "scenario: stop time [s]");
-  detail::require_positive(sc.settle_time, "scenario: settle time [s]");
+  detail::require_range(sc.ramp_time, "ramp_time", 0.0, 1e6, false, false, "s");
+  detail::require_positive(sc.stop_time, "stop_time", "s");
+  detail::require_positive(sc.settle_time, "settle_time", "s");
   if (!(sc.stop_time >= sc.ramp_time))
-    detail::invalid(fmt::format("scenario: the stop-now time ({} s) must come after the ramp ({} s)", sc.stop_time, sc.ramp_time));
+    detail::invalid("stop_time", detail::value_text(sc.stop_time), fmt::format(">= ramp_time = {} s", sc.ramp_time),
+                    fmt::format("the scenario's stop-now time ({} s) must come after the ramp ({} s)", sc.stop_time, sc.ramp_time));
   const VelocityProfile command = VelocityProfile::trapezoid(0.0, sc.crane.max_velocity, sc.ramp_time, sc.stop_time);
   const Shaper identity({{1.0, 0.0}});
   const VelocityProfile shaped = shape_dual(command, sc.accel.value_or(identity), sc.decel.value_or(identity));
@@ -31,7 +32,9 @@ Metrics run_scenario(const Scenario& sc) {
   opt.end_time = sc.stop_time + sc.settle_time;
   opt.cable_length_profile = sc.cable_length_profile;
   if (m.command_end_time >= opt.end_time)
-    detail::invalid(fmt::format("scenario: the settle time must outlast the shaped command (ends at {} s)", m.command_end_time));
+    detail::invalid("settle_time", detail::value_text(sc.settle_time),
+                    fmt::format("> {} s (the shaped command ends at {} s)", m.command_end_time - sc.stop_time, m.command_end_time),
+                    fmt::format("the scenario's settle time must outlast the shaped command (ends at {} s)", m.command_end_time));
   const crane_detail::Extremes e = crane_detail::scan(sc.crane, sc.model, shaped, opt, sc.stop_time, m.command_end_time,
                                                       sc.keep_trajectory ? &m.trajectory : nullptr, sc.progress);
   m.trolley_overtravel_max = e.after_stop_trolley_max - x_stop;

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "inshape/error.hpp"
 #include "inshape/families.hpp"
 #include "inshape/named_designs.hpp"
 #include "inshape/shaper_file.hpp"
@@ -47,11 +48,14 @@ std::vector<std::string> split_shaper_list(std::string_view list) {
     std::string piece(list.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     while (!piece.empty() && piece.front() == ' ') piece.erase(piece.begin());
     while (!piece.empty() && piece.back() == ' ') piece.pop_back();
-    if (piece.empty()) throw std::invalid_argument(fmt::format("shaper list '{}': empty entry", list));
+    if (piece.empty())
+      throw InvalidArgument("list", std::string(list), "comma-separated shaper specs", fmt::format("shaper list '{}': empty entry", list));
     const bool continues = piece.find('=') != std::string::npos && piece.find(':') == std::string::npos &&
                            piece.front() != '@';
     if (continues) {
-      if (out.empty()) throw std::invalid_argument(fmt::format("shaper list '{}': '{}' has no shaper name before it", list, piece));
+      if (out.empty())
+        throw InvalidArgument("list", std::string(list), "comma-separated shaper specs",
+                              fmt::format("shaper list '{}': '{}' has no shaper name before it", list, piece));
       out.back() += (out.back().find(':') == std::string::npos ? ":" : ",") + piece;
     } else {
       out.push_back(piece);
@@ -71,8 +75,9 @@ SweepCase sweep_case(std::string_view spec, const Mode& mode) {
     return c;
   }
   if (kind == ShaperSpecKind::kSameAsAcceleration)
-    throw std::invalid_argument("sweep case 'same': a sweep case names both shapers; give a shaper spec (it shapes "
-                                "both changes), estop or unshaped");
+    throw InvalidArgument("spec", "same", "a shaper spec, estop or unshaped",
+                          "sweep case 'same': a sweep case names both shapers; give a shaper spec (it shapes "
+                          "both changes), estop or unshaped");
   const Shaper s = parse_shaper(spec, mode);
   if (std::abs(s.normalized_overtravel(mode.period())) <= 1e-9) {
     c.accel = zv(mode);

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "inshape/error.hpp"
 #include "inshape/study.hpp"
 
 namespace inshape::study {
@@ -105,8 +106,9 @@ struct Where {
   const std::string& file;
   int trial;  // 0: the file's header
   [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    if (trial > 0) throw std::invalid_argument(fmt::format("{}: trial {}: {}: {}", file, trial, field, what));
-    throw std::invalid_argument(fmt::format("{}: {}: {}", file, field, what));
+    // The field is the key's place in the file ("run.json: trial 3: command"): the message as before.
+    if (trial > 0) throw InvalidArgument(fmt::format("{}: trial {}: {}", file, trial, field), "", "an experiment file", what);
+    throw InvalidArgument(fmt::format("{}: {}", file, field), "", "an experiment file", what);
   }
   const json& at(const json& o, const std::string& key, const std::string& field) const {
     if (!o.is_object() || !o.contains(key)) fail(field, "missing");
@@ -136,7 +138,7 @@ ExperimentFile parse_experiment(std::string_view text, const std::string& name) 
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw std::invalid_argument(fmt::format("{}: not valid JSON: {}", name, e.what()));
+    throw InvalidArgument(name, "", "an experiment file (JSON)", fmt::format("not valid JSON: {}", e.what()));
   }
   const Where w{name, 0};
   if (!j.is_object()) w.fail("the file", "must be a JSON object");
@@ -273,7 +275,7 @@ HumanStudy analyze_experiments(const std::vector<ExperimentFile>& files) {
         try {
           configs.emplace(key, trial_filter_config(setup));
         } catch (const std::invalid_argument& e) {
-          throw std::invalid_argument(fmt::format("{}: trial {}: shaper: {}", f.name, t.trial, e.what()));
+          throw InvalidArgument(fmt::format("{}: trial {}: shaper", f.name, t.trial), "", "a shaper case", e.what());
         }
       }
       const TrialMetrics m = trial_metrics(setup, configs.at(key), t.command);
@@ -298,8 +300,9 @@ HumanStudy analyze_experiments(const std::vector<ExperimentFile>& files) {
         const ShaperCase& s = h.shapers[it->second];
         if (s.accel != t.shaper.accel || s.decel != t.shaper.decel || s.policy != t.shaper.policy) {
           const auto& [file0, trial0] = label_seen[t.shaper.label];
-          throw std::invalid_argument(fmt::format(
-              "{}: trial {}: shaper.label: '{}' names {}/{} ({}) here but {}/{} ({}) in {} trial {}", f.name, t.trial,
+          throw InvalidArgument(fmt::format("{}: trial {}: shaper.label", f.name, t.trial), t.shaper.label,
+                                "one shaper case per label", fmt::format(
+              "'{}' names {}/{} ({}) here but {}/{} ({}) in {} trial {}",
               t.shaper.label, t.shaper.accel, t.shaper.decel, t.shaper.policy == ChangePolicy::kPaper ? "paper" : "balanced",
               s.accel, s.decel, s.policy == ChangePolicy::kPaper ? "paper" : "balanced", file0, trial0));
         }

@@ -1,4 +1,5 @@
 // Virtual operators (operator_model.hpp).
+#include "inshape/error.hpp"
 #include "inshape/operator_model.hpp"
 
 #include <algorithm>
@@ -23,8 +24,8 @@ std::string_view operator_kind_name(OperatorKind kind) {
 OperatorKind operator_kind_from_name(std::string_view name) {
   for (OperatorKind k : {OperatorKind::kRelease, OperatorKind::kCreep, OperatorKind::kCorrector, OperatorKind::kCrossover})
     if (operator_kind_name(k) == name) return k;
-  throw std::invalid_argument(
-      fmt::format("unknown operator model '{}'; known: release, creep, corrector, crossover", name));
+  throw InvalidArgument("operator_model", std::string(name), "release, creep, corrector or crossover",
+                        fmt::format("unknown operator model '{}'; known: release, creep, corrector, crossover", name));
 }
 
 namespace {
@@ -57,7 +58,7 @@ double Random::normal() {
 
 OperatorTraits random_operator(OperatorKind kind, std::uint64_t seed, std::uint64_t index, double max_speed) {
   if (!(max_speed > 0) || !std::isfinite(max_speed))
-    throw std::invalid_argument(fmt::format("max speed must be a finite number > 0 m/s, got {}", max_speed));
+    throw InvalidArgument("max_speed", fmt::format("{}", max_speed), "a finite number > 0 [m/s]");
   // One stream per (seed, kind, index): an operator does not change when N or the kinds do.
   Random r(seed * 0x100000001B3ull ^ (static_cast<std::uint64_t>(kind) + 1) * 0xC2B2AE3D27D4EB4Full ^ (index + 1) * 0x165667B19E3779F9ull);
   OperatorTraits t;
@@ -79,9 +80,9 @@ VirtualOperator::VirtualOperator(const OperatorTraits& traits, double start, dou
                                  double tolerance, double settle_sway)
     : t_(traits), target_(target), ts_(sample_time), tol_(tolerance), sway_(settle_sway),
       dir_(target >= start ? 1.0 : -1.0), rng_(traits.noise_seed), last_seen_x_(start) {
-  if (!(sample_time > 0)) throw std::invalid_argument("operator: sample time must be > 0");
+  if (!(sample_time > 0)) throw InvalidArgument("sample_time", fmt::format("{}", sample_time), "a number > 0 [s]");
   if (!(traits.reaction_time_s >= 0) || traits.reaction_time_s > 10)
-    throw std::invalid_argument(fmt::format("operator: reaction time must be in [0, 10] s, got {}", traits.reaction_time_s));
+    throw InvalidArgument("reaction_time_s", fmt::format("{}", traits.reaction_time_s), "in [0, 10] s");
   const auto delay = static_cast<std::size_t>(std::lround(traits.reaction_time_s / sample_time));
   seen_x_.assign(delay + 1, start);
   seen_p_.assign(delay + 1, start);

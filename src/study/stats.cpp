@@ -5,6 +5,9 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
+#include "inshape/error.hpp"
 #include "inshape/study.hpp"
 
 namespace inshape::study {
@@ -36,7 +39,7 @@ double normal_sf(double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); }
 
 MedianInterval median_interval(std::vector<double> v) {
   for (double x : v)
-    if (std::isnan(x)) throw std::invalid_argument("median_interval: a value is NaN");
+    if (std::isnan(x)) throw InvalidArgument("v", "NaN", "numbers", "median_interval: a value is NaN");
   std::sort(v.begin(), v.end());
   MedianInterval r;
   r.n = v.size();
@@ -51,11 +54,12 @@ MedianInterval median_interval(std::vector<double> v) {
 }
 
 WilcoxonResult wilcoxon_signed_rank(std::span<const double> a, std::span<const double> b) {
-  if (a.size() != b.size()) throw std::invalid_argument("wilcoxon: a and b must have the same length");
+  if (a.size() != b.size())
+    throw InvalidArgument("b", std::to_string(b.size()), fmt::format("{} values, as a", a.size()), "wilcoxon: a and b must have the same length");
   WilcoxonResult r;
   std::vector<double> all, d;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::isnan(a[i]) || std::isnan(b[i])) throw std::invalid_argument("wilcoxon: a value is NaN");
+    if (std::isnan(a[i]) || std::isnan(b[i])) throw InvalidArgument(std::isnan(a[i]) ? "a" : "b", "NaN", "numbers", "wilcoxon: a value is NaN");
     double di = (std::isinf(a[i]) && a[i] == b[i]) ? 0.0 : a[i] - b[i];
     all.push_back(di);
     if (di != 0.0) d.push_back(di);

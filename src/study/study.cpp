@@ -9,26 +9,31 @@
 
 #include <fmt/format.h>
 
+#include "inshape/error.hpp"
 #include "inshape/study.hpp"
 
 namespace inshape::study {
 
 namespace {
 void check(const StudyConfig& c) {
-  auto bad = [](const std::string& m) { throw std::invalid_argument(m); };
-  if (c.operators < 1 || c.operators > 1000000) bad(fmt::format("operators: must be in [1, 1000000], got {}", c.operators));
-  if (c.targets < 1 || c.targets > 1000) bad(fmt::format("targets: must be in [1, 1000], got {}", c.targets));
-  if (c.kinds.empty()) bad("operator models: give at least one");
-  if (c.shapers.empty()) bad("shapers: give at least one");
-  if (c.cable_lengths.empty()) bad("cable lengths: give at least one");
+  // StudyConfig's members are the fields.
+  const auto bad = [](const char* field, const std::string& value, const std::string& allowed) {
+    throw InvalidArgument(field, value, allowed);
+  };
+  const auto text = [](double v) { return fmt::format("{}", v); };
+  if (c.operators < 1 || c.operators > 1000000) bad("operators", std::to_string(c.operators), "in [1, 1000000]");
+  if (c.targets < 1 || c.targets > 1000) bad("targets", std::to_string(c.targets), "in [1, 1000]");
+  if (c.kinds.empty()) bad("kinds", "none", "at least one operator model");
+  if (c.shapers.empty()) bad("shapers", "none", "at least one shaper case");
+  if (c.cable_lengths.empty()) bad("cable_lengths", "none", "at least one cable length");
   for (double l : c.cable_lengths)
-    if (!(l >= 0.1 && l <= 1000)) bad(fmt::format("cable lengths: each must be in [0.1, 1000] m, got {}", l));
-  if (!(c.max_speed > 0 && c.max_speed <= 10)) bad(fmt::format("max speed: must be in (0, 10] m/s, got {}", c.max_speed));
-  if (!(c.tolerance > 0 && c.tolerance <= 10)) bad(fmt::format("tolerance: must be in (0, 10] m, got {}", c.tolerance));
-  if (!(c.settle_sway > 0 && c.settle_sway <= 10)) bad(fmt::format("settle sway: must be in (0, 10] m, got {}", c.settle_sway));
+    if (!(l >= 0.1 && l <= 1000)) bad("cable_lengths", text(l), "each in [0.1, 1000] m");
+  if (!(c.max_speed > 0 && c.max_speed <= 10)) bad("max_speed", text(c.max_speed), "in (0, 10] m/s");
+  if (!(c.tolerance > 0 && c.tolerance <= 10)) bad("tolerance", text(c.tolerance), "in (0, 10] m");
+  if (!(c.settle_sway > 0 && c.settle_sway <= 10)) bad("settle_sway", text(c.settle_sway), "in (0, 10] m");
   if (!(c.min_distance > 0 && c.max_distance >= c.min_distance && c.max_distance <= 1000))
-    bad(fmt::format("target distances: need 0 < min <= max <= 1000 m, got {} and {}", c.min_distance, c.max_distance));
-  if (!(c.max_time_s > 0 && c.max_time_s <= 3600)) bad(fmt::format("max time: must be in (0, 3600] s, got {}", c.max_time_s));
+    bad("max_distance", fmt::format("[{}, {}]", c.min_distance, c.max_distance), "0 < min_distance <= max_distance <= 1000 m");
+  if (!(c.max_time_s > 0 && c.max_time_s <= 3600)) bad("max_time_s", text(c.max_time_s), "in (0, 3600] s");
 }
 }  // namespace
 

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "inshape/error.hpp"
 #include "inshape/spec.hpp"
 #include "inshape/study.hpp"
 
@@ -37,7 +38,7 @@ ShaperCase shaper_case_from_text(const std::string& text) {
   const std::string want = lower(text);
   for (const ShaperCase& c : default_shaper_cases())
     if (lower(c.label) == want) return c;
-  if (text.empty()) throw std::invalid_argument("empty shaper case");
+  if (text.empty()) throw InvalidArgument("text", "", "ACCEL[/DECEL][@paper|@balanced]", "empty shaper case");
   ShaperCase c;
   c.label = text;
   std::string body = text;
@@ -46,14 +47,16 @@ ShaperCase shaper_case_from_text(const std::string& text) {
     if (policy == "paper") c.policy = ChangePolicy::kPaper;
     else if (policy == "balanced") c.policy = ChangePolicy::kBalanced;
     else
-      throw std::invalid_argument(fmt::format("shaper case '{}': policy must be @paper or @balanced, got '@{}'", text, policy));
+      throw InvalidArgument("text", text, "ACCEL[/DECEL][@paper|@balanced]",
+                            fmt::format("shaper case '{}': policy must be @paper or @balanced, got '@{}'", text, policy));
     body = body.substr(0, at);
   }
   const auto slash = body.find('/');
   c.accel = body.substr(0, slash);
   c.decel = slash == std::string::npos ? "same" : body.substr(slash + 1);
   if (c.accel.empty() || c.decel.empty())
-    throw std::invalid_argument(fmt::format("shaper case '{}': give ACCEL[/DECEL][@paper|@balanced], e.g. zv/zv-zo", text));
+    throw InvalidArgument("text", text, "ACCEL[/DECEL][@paper|@balanced]",
+                          fmt::format("shaper case '{}': give ACCEL[/DECEL][@paper|@balanced], e.g. zv/zv-zo", text));
   if (c.accel == "unshaped") c.accel = "none";
   if (c.decel == "unshaped") c.decel = "none";
   return c;
@@ -74,23 +77,22 @@ double metric_value(const TrialMetrics& m, std::string_view name) {
   if (name == "residual_sway_m") return m.residual_sway_m;
   if (name == "distance_driven_m") return m.distance_driven_m;
   if (name == "final_error_m") return m.final_error_m;
-  throw std::invalid_argument(fmt::format("unknown metric '{}'", name));
+  throw InvalidArgument("metric", std::string(name), "a metric_names() entry", fmt::format("unknown metric '{}'", name));
 }
 
 FilterConfig trial_filter_config(const TrialSetup& setup) {
   const auto& cr = setup.crane;
   if (!(cr.cable_length > 0) || !std::isfinite(cr.cable_length))
-    throw std::invalid_argument(fmt::format("cable length must be a finite number > 0 m, got {}", cr.cable_length));
-  if (!(cr.damping >= 0 && cr.damping < 1))
-    throw std::invalid_argument(fmt::format("damping must be in [0, 1), got {}", cr.damping));
+    throw InvalidArgument("cable_length", fmt::format("{}", cr.cable_length), "a finite number > 0 [m]");
+  if (!(cr.damping >= 0 && cr.damping < 1)) throw InvalidArgument("damping", fmt::format("{}", cr.damping), "in [0, 1)");
   if (!(setup.sample_time > 0 && setup.sample_time <= 0.1))
-    throw std::invalid_argument(fmt::format("sample time must be in (0, 0.1] s, got {}", setup.sample_time));
+    throw InvalidArgument("sample_time", fmt::format("{}", setup.sample_time), "in (0, 0.1] s");
   const Mode mode = Mode::from_cable_length(cr.cable_length, cr.damping, cr.gravity);
   auto shaper = [&](const std::string& spec, const char* which) {
     try {
       return parse_shaper(spec == "none" ? "unshaped" : spec, mode);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(fmt::format("shaper '{}': {} spec: {}", setup.shaper.label, which, e.what()));
+      throw InvalidArgument(which, spec, "a shaper spec", fmt::format("shaper case '{}': {}", setup.shaper.label, e.what()));
     }
   };
   FilterConfig c;
@@ -113,8 +115,10 @@ FilterConfig trial_filter_config(const TrialSetup& setup) {
 TrialMetrics metrics_from_samples(std::span<const double> u, std::span<const double> x, std::span<const double> p,
                                   double ts, double start, double target, double tol, double sway) {
   if (x.size() != p.size() || x.empty() || x.size() < u.size())
-    throw std::invalid_argument(fmt::format("metrics: need M >= commands samples of x and p (M >= 1), got {} and {} for {} commands",
-                                            x.size(), p.size(), u.size()));
+    throw InvalidArgument("x", fmt::format("{} and {} samples of x and p", x.size(), p.size()),
+                          fmt::format("M >= {} samples of x and p each (M >= 1)", u.size()),
+                          fmt::format("metrics: need M >= commands samples of x and p (M >= 1), got {} and {} for {} commands",
+                                      x.size(), p.size(), u.size()));
   const std::size_t m = x.size();
   const double s = target >= start ? 1.0 : -1.0;
   TrialMetrics r;
@@ -173,7 +177,7 @@ std::size_t tail_samples(double ts) { return static_cast<std::size_t>(std::lroun
 void check_command(std::span<const double> command) {
   for (std::size_t i = 0; i < command.size(); ++i)
     if (!std::isfinite(command[i]))
-      throw std::invalid_argument(fmt::format("command[{}]: must be a finite number, got {}", i, command[i]));
+      throw InvalidArgument(fmt::format("command[{}]", i), fmt::format("{}", command[i]), "a finite number");
 }
 }  // namespace
 

@@ -60,3 +60,25 @@ def test_recommend_names_keywords_not_options():
             inshape.recommend(0.3, band=(0.2, 0.4), **{kw: value})
         assert str(e.value).startswith(kw + ": "), str(e.value)
         assert "--" not in str(e.value)
+
+
+def test_design_spec_keys_are_the_grammars_and_old_files_load_with_a_warning():
+    """One key name per concept: `n` (as si-zo:n=3, zvdn:n=1); "impulses"/"derivatives" still load."""
+    new = inshape.design_spec({"modes": [{"frequency_hz": 1.0, "n": 1}], "n": 5})
+    with pytest.warns(FutureWarning, match='"impulses" is the old name of "n"'):
+        old = inshape.design_spec({"modes": [{"frequency_hz": 1.0, "n": 1}], "impulses": 5})
+    assert len(old.shaper.times) == len(new.shaper.times)
+    assert max(abs(a - b) for a, b in zip(old.shaper.times, new.shaper.times)) < 1e-9
+    with pytest.raises(ValueError, match=r'^modes\[0\]\.derivatives: is the old name of "n"'):
+        inshape.design_spec({"modes": [{"frequency_hz": 1.0, "n": 1, "derivatives": 1}]})
+
+
+def test_library_warnings_name_keywords():
+    """A library warning names its input by the library's field (`max_smoothing`); the module shows
+    it as the keyword, never as a CLI option (Klipper recommend used to say --max-smoothing)."""
+    import numpy as np
+    f = np.linspace(1.0, 200.0, 400)
+    psd = np.exp(-((f - 40.0) / 3.0) ** 2) + 1e-4
+    r = inshape.recommend_psd(f, psd, max_smoothing=1e-6)
+    assert any("max_smoothing" in w for w in r["warnings"]), r["warnings"]
+    assert not any("--" in w for w in r["warnings"]), r["warnings"]

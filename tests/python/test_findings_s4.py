@@ -72,9 +72,9 @@ def test_shaper_from_design_carries_its_mode_and_damping_defaults_to_it():
 def test_mode_frequency_range_is_stated():
     # C6: 5e-324 Hz reached the shaper as "time of impulse 1 must be finite, got -nan".
     for f in (5e-324, 1e-13, 1e13, 1e308):
-        with pytest.raises(ValueError, match=r"frequency \[Hz\] must be in \[1e-12, 1e\+12\]"):
+        with pytest.raises(ValueError, match=r"^frequency_hz: must be in \[1e-12, 1e\+12\] \[Hz\]"):
             inshape.Mode(f)
-        with pytest.raises(ValueError, match=r"frequency \[Hz\] must be in \[1e-12, 1e\+12\]"):
+        with pytest.raises(ValueError, match=r"^frequency_hz: must be in \[1e-12, 1e\+12\] \[Hz\]"):
             inshape.design("zv", f)
     for f in (1e-12, 1e12):
         s = inshape.design("zvdn:n=40", f)

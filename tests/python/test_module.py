@@ -66,7 +66,7 @@ def test_design_spec_dict():
 
 
 def test_errors_are_mapped_with_the_message():
-    with pytest.raises(ValueError, match=r"damping ratio must be in \[0, 1\)"):
+    with pytest.raises(ValueError, match=r"^damping: must be in \[0, 1\), got 1.2"):
         inshape.design("zv", damping=1.2)
     with pytest.raises(ValueError, match="unknown shaper family"):
         inshape.family("bogus", inshape.Mode(1.0))
@@ -207,7 +207,7 @@ def test_python_rough_edges():
     assert eval(repr(m), {"Mode": inshape.Mode}) == m  # full precision
     c = inshape.CraneParameters(rigging_length=0.7, hook_mass=2.0)
     assert (c.rigging_length, c.hook_mass, c.payload_mass, c.gravity) == (0.7, 2.0, 1.0, 9.80665)
-    with pytest.raises(ValueError, match=r"cable length \[m\] must be a finite number > 0"):
+    with pytest.raises(ValueError, match=r"^cable_length: must be a finite number > 0 \[m\]"):
         inshape.CraneParameters(cable_length=0.0)
     assert callable(inshape.plots.sensitivity)  # no separate import needed
     for name in inshape.__all__:

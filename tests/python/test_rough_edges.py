@@ -39,9 +39,9 @@ def test_impulses_none_is_automatic_and_zero_raises():
     fixed = inshape.design_si_zo(m, 0.3, 0.05, auto.impulses)
     assert fixed.impulses == auto.impulses and fixed.duration_s == pytest.approx(auto.duration_s, rel=1e-6)
     for bad in (0, 1, -2, 41):
-        with pytest.raises(ValueError, match=r"impulses must be an integer in \[2, 40\]"):
+        with pytest.raises(ValueError, match=r"^n: must be an integer in \[2, 40\]"):
             inshape.design_si_zo(m, 0.3, 0.05, bad)
-    with pytest.raises(ValueError, match=r"impulses must be an integer in \[2, 40\]"):
+    with pytest.raises(ValueError, match=r"^n: must be an integer in \[2, 40\]"):
         inshape.design_sna(m, 0.5, n=0)
     assert inshape.design_reduced_overtravel(m, 0.1).impulses == 3
     assert len(inshape.design_reduced_overtravel(m, 0.1, n=None).impulse_table) >= 2
@@ -277,12 +277,12 @@ def test_crane_parameters_every_field_and_validation():
         assert getattr(c, k) == v, k
     assert eval(repr(c), {"CraneParameters": inshape.CraneParameters}).cable_length == 7.5
     for bad in (0.0, -1.0, math.nan):
-        with pytest.raises(ValueError, match=r"cable length \[m\] must be a finite number > 0"):
+        with pytest.raises(ValueError, match=r"^cable_length: must be a finite number > 0 \[m\]"):
             inshape.CraneParameters(cable_length=bad)
-        with pytest.raises(ValueError, match=r"cable length \[m\] must be a finite number > 0"):
+        with pytest.raises(ValueError, match=r"^cable_length: must be a finite number > 0 \[m\]"):
             c.cable_length = bad
     assert c.cable_length == 7.5  # a rejected assignment leaves the crane as it was
-    with pytest.raises(ValueError, match="hook mass"):
+    with pytest.raises(ValueError, match="^hook_mass: must be a finite number > 0 \\[kg\\]"):
         c.hook_mass = 0.0
     c.cable_length = 2.0
     assert inshape.pendulum_mode(c).frequency_hz == pytest.approx(math.sqrt(9.7 / 2.0) / (2 * math.pi))

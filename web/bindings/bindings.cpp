@@ -44,33 +44,18 @@ namespace {
 }
 
 // The web front end's one table of names: a library field (InvalidArgument::field, a FilterConfig
-// member or an export input) -> the key of the JS object that sets it (web/inshape.d.ts). Every
-// FilterConfig field has a row; the filter's options are read through it (filter_config_of).
+// member or an export input) -> the key of the JS object that sets it (web/inshape.d.ts); a field
+// without a row is its own key. The filter's options are read through it (filter_config_of).
 constexpr std::pair<std::string_view, std::string_view> kWebNames[] = {
     {"sample_period", "sample_time_s"},
-    {"mode", "mode"},
     {"accel_shaper", "accel_spec"},
     {"decel_shaper", "decel_spec"},
-    {"estop", "estop"},
-    {"policy", "policy"},
-    {"jitter_window_s", "jitter_window_s"},
-    {"dip_return_fraction", "dip_return_fraction"},
-    {"guard", "guard"},
-    {"guard_reserve", "guard_reserve"},
-    {"predict", "predict"},
-    {"max_shaper_duration_s", "max_shaper_duration_s"},
-    {"max_command", "max_command"},
-    {"max_velocity", "max_velocity"},
-    {"max_acceleration", "max_acceleration"},
-    {"clamp", "clamp"},
-    {"name", "name"},
-    {"format", "format"},
 };
 
 std::string_view web_name(std::string_view field) {
   for (const auto& [f, key] : kWebNames)
     if (f == field) return key;
-  return {};
+  return field;
 }
 
 template <class F>
@@ -79,8 +64,7 @@ auto guarded(F&& f) -> decltype(f()) {
   try {
     return f();
   } catch (const InvalidArgument& e) {
-    const std::string_view key = web_name(e.field);
-    message = key.empty() ? std::string(e.what()) : e.renamed(key);
+    message = e.renamed(web_name(e.field));
   } catch (const std::exception& e) {
     message = e.what();
   } catch (...) {

@@ -9,7 +9,7 @@
 
 #include <Eigen/Dense>
 
-#include "detail/vibration.hpp"
+#include "core/detail/vibration.hpp"
 #include "inshape/error.hpp"
 #include "inshape/mode.hpp"
 #include "inshape/shaper.hpp"

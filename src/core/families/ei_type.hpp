@@ -7,7 +7,7 @@
 #include <functional>
 #include <optional>
 
-#include "detail/newton.hpp"
+#include "core/detail/newton.hpp"
 #include "core/families/common.hpp"
 
 namespace inshape::families_detail {

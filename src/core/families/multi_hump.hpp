@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "detail/newton.hpp"
+#include "core/detail/newton.hpp"
 #include "core/families/common.hpp"
 
 namespace inshape::families_detail {

@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "detail/check.hpp"
-#include "detail/newton.hpp"
+#include "core/detail/check.hpp"
+#include "core/detail/newton.hpp"
 #include "core/families/common.hpp"
 #include "core/families/ei_type.hpp"
 #include "inshape/families.hpp"
@@ -82,7 +82,7 @@ Shaper um_zvd(const Mode& mode) {
 // UM-EI: A = [1, -1, 1, -1, 1]; fit for V = 5 % (docs/theory.md), solved to the exact EI conditions
 // (families/ei_type.hpp). Other tolerances are reached by continuation in vtol from 5 %.
 Shaper um_ei(const Mode& mode, double vtol) {
-  detail::require_range(vtol, "um-ei: vibration tolerance", 0.0, 1.0, true, true);
+  detail::require_range(vtol, "vtol", 0.0, 1.0, true, true);
   check_damping("um-ei", mode, kUnityMagnitudeMaxDamping);
   const double z = mode.damping();
   Eigen::Vector4d t(poly({0.09374, 0.31903, 0.13582, 0.65274}, z),
@@ -110,7 +110,7 @@ Shaper um_ei(const Mode& mode, double vtol) {
 // the real part leaves one equation F(t2, t3) = 0, and the shortest shaper on that curve has
 // dF/dt2 = 0. Newton on (F, dF/dt2) from the undamped solution.
 Shaper sna(const Mode& mode, double negative) {
-  detail::require_range(negative, "sna: negative amplitude N", 0.0, 1.0, true, false);
+  detail::require_range(negative, "negative", 0.0, 1.0, true, false);
   const double n = negative;
   const double z = mode.damping();
   const double theta = std::acos(n / (1.0 + n));

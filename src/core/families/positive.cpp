@@ -3,7 +3,7 @@
 
 #include <fmt/format.h>
 
-#include "detail/check.hpp"
+#include "core/detail/check.hpp"
 #include "core/families/common.hpp"
 #include "core/families/ei_type.hpp"
 #include "core/families/multi_hump.hpp"
@@ -19,7 +19,8 @@ Shaper zv(const Mode& mode) { return zv_dn(mode, 0); }
 // A_i = C(n+1, i) K^i / (1+K)^(n+1), t_i = i Td / 2. Exact for any damping.
 Shaper zv_dn(const Mode& mode, int derivatives) {
   if (derivatives < 0 || derivatives > 40)
-    detail::invalid(fmt::format("zv-dn: number of zero derivatives must be in [0, 40], got {}", derivatives));
+    detail::invalid("derivatives", std::to_string(derivatives), "an integer in [0, 40]",
+                    fmt::format("zv-dn: the number of zero derivatives must be in [0, 40], got {}", derivatives));
   const double k = mode.decay_per_half_period();
   const int n = derivatives + 1;
   std::vector<Impulse> p;
@@ -51,7 +52,7 @@ Shaper mzv(const Mode& mode) {
 // t = [0, tau/2, tau]. Damped: the published fit (times in Td, docs/theory.md) solved to the exact EI
 // conditions by Newton (families/ei_type.hpp).
 Shaper ei(const Mode& mode, double vtol) {
-  detail::require_range(vtol, "ei: vibration tolerance", 0.0, 1.0, true, true);
+  detail::require_range(vtol, "vtol", 0.0, 1.0, true, true);
   const double z = mode.damping();
   if (z == 0.0)
     return in_seconds({{(1 + vtol) / 4, 0.0}, {(1 - vtol) / 2, 0.5}, {(1 + vtol) / 4, 1.0}}, mode);
@@ -99,7 +100,7 @@ void check_hump_fit(std::string_view name, const Mode& mode, double vtol, double
 // t = [0, 0.5, 1, 1.5] tau. Damped: the V = 5 % fit with times in the UNDAMPED period (scaling
 // them by Td is a firmware bug, docs/theory.md Pitfalls).
 Shaper ei2_fit(const Mode& mode, double vtol) {
-  detail::require_range(vtol, "ei2: vibration tolerance", 0.0, 1.0, true, true);
+  detail::require_range(vtol, "vtol", 0.0, 1.0, true, true);
   check_hump_fit("ei2", mode, vtol, 0.3);
   const double z = mode.damping();
   if (z == 0.0) {
@@ -122,7 +123,7 @@ Shaper ei2_fit(const Mode& mode, double vtol) {
 // A2 = A4 = (1 - V)/4, A3 = 1 - 2(A1 + A2), t = [0, .5, 1, 1.5, 2] tau. Damped: the V = 5 % fit,
 // times in the undamped period, 0 <= zeta <= 0.2.
 Shaper ei3_fit(const Mode& mode, double vtol) {
-  detail::require_range(vtol, "ei3: vibration tolerance", 0.0, 1.0, true, true);
+  detail::require_range(vtol, "vtol", 0.0, 1.0, true, true);
   check_hump_fit("ei3", mode, vtol, 0.2);
   const double z = mode.damping();
   if (z == 0.0) {
@@ -151,7 +152,7 @@ namespace {
 
 // Exact damped multi-hump EI: the undamped closed form continued in zeta (families/multi_hump.hpp).
 Shaper multi_hump(std::string_view name, const Mode& mode, double vtol, int humps, double max_damping) {
-  detail::require_range(vtol, fmt::format("{}: vibration tolerance", name), 0.0, 1.0, true, true);
+  detail::require_range(vtol, "vtol", 0.0, 1.0, true, true);
   const double z = mode.damping();
   const Shaper undamped = humps == 2 ? ei2_fit(Mode(1.0), vtol) : ei3_fit(Mode(1.0), vtol);
   if (z == 0.0) return undamped.time_scaled(mode.period());

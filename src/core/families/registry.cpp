@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "detail/check.hpp"
+#include "core/detail/check.hpp"
 #include "inshape/families.hpp"
 #include "inshape/registry.hpp"
 
@@ -85,8 +85,9 @@ void register_families(ShaperRegistry& registry) {
                 {{"fit", "the closed-form Table I fit (docs/table1.md), zeta <= 0.3", 0, 1, 0, true, false, false, true}}),
                [](const Mode& mode, const ShaperSpecValues& v) {
                  if (v.get("fit") != 1.0)
-                   throw std::invalid_argument("zv-zo: solving needs inshape::design (parse_shaper in spec.hpp); "
-                                               "inshape::core has only the fit, zv-zo:fit");
+                   throw InvalidArgument("spec", "zv-zo", "zv-zo:fit (inshape::core)",
+                                         "zv-zo: solving needs inshape::design (parse_shaper in spec.hpp); "
+                                         "inshape::core has only the fit, zv-zo:fit");
                  return Built{zv_zo(mode), {}};
                });
   // Klipper's names (its shaper_defs.py) of the multi-hump EI.
@@ -135,7 +136,7 @@ const FamilyInfo& family_info(std::string_view name) {
     if (f.name == name) return f;
   std::string known;
   for (const FamilyInfo& f : families()) known += (known.empty() ? "" : ", ") + std::string(f.name);
-  detail::invalid(fmt::format("unknown shaper family '{}'; known families: {}", name, known));
+  detail::invalid("family", std::string(name), known, fmt::format("unknown shaper family '{}'; known families: {}", name, known));
 }
 
 Shaper design_family(std::string_view name, const Mode& mode, const FamilyOptions& options) {

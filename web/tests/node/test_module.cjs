@@ -178,7 +178,7 @@ test('errors arrive as JS Error with the library message', () => {
     });
   }
   // A bad mode: the library's message (the CLI's option check says the same with the option's name).
-  assert.throws(() => M.design('zv', { frequency_hz: -1 }), /frequency \[Hz\] must be a finite number > 0, got -1/);
+  assert.throws(() => M.design('zv', { frequency_hz: -1 }), /frequency_hz: must be a finite number > 0 \[Hz\], got -1/);
   assert.ok(cliError(['design', 'zv', '--frequency=-1']).includes('--frequency: must be a finite number > 0, got -1'));
   assert.throws(() => M.design('zv', {}), /exactly one of frequency_hz, period_s, cable_length_m/);
   assert.throws(() => M.residual_vibration({ amplitudes: [1], times: [0, 1] }, [1], 0), /1 amplitudes but 2 times/);
