@@ -184,7 +184,7 @@ test('errors arrive as JS Error with the library message', () => {
   assert.throws(() => M.residual_vibration({ amplitudes: [1], times: [0, 1] }, [1], 0), /1 amplitudes but 2 times/);
   assert.throws(() => new M.OperatorFilter({ accel_spec: 'zv', mode: { frequency_hz: 1 }, sample_time_s: 0 }), Error);
   const c = new M.Crane({ cable_length_m: 5 });
-  assert.throws(() => c.step(0.1, 0), /time step/);
+  assert.throws(() => c.step(0.1, 0), /^Error: dt: must be in \(0, 10\] \[s\], got 0/);
   c.delete();
   // The module still works after errors.
   assert.equal(M.design('zv', { frequency_hz: 1 }).amplitudes.length, 2);
