@@ -126,9 +126,6 @@ typedef struct isf_state {
   double guard_lo;      /* guard: the interval of the ZO share being narrowed */
   double guard_hi;
   bool guard_feasible;
-  double op_last;       /* guard: the operator's last command (a deferred slow-down takes part of it) */
-  int64_t op_steady;    /* guard: samples the operator's command has not changed */
-  double guard_room;    /* guard: how much of a slow-down the acceleration shaper alone keeps on its side */
   double d_accel;       /* the split of the current change */
   double d_decel;
   int64_t last_clamp;   /* sample of the last clamping (drive limits or the guard's hold) */

@@ -203,7 +203,6 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   double low = 0.0;
   double blo = 0.0;
   double bhi = 0.0;
-  double room = 0.0;
   int64_t n = 0;
   int64_t nlo = 0;
   int64_t window = 0;
@@ -215,8 +214,7 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   delta = command - prev;
   out = x;
   s->guard_feasible = true;
-  s->guard_room = fabs(delta);
-  room = fabs(delta);
+
   /* Rounding-level crossings (the committed future is a sum of many taps) do not bind: without this
      slack, inputs 1 ulp apart could take different splits. */
   allow = allow + 1e-12 * (fabs(prev) + fabs(command) + s->fall_from);
@@ -278,11 +276,6 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
                 pa = s->cur.pa;
                 pd = s->cur.pd;
                 if (pass == 0) {
-                  /* A slow-down all through the acceleration shaper keeps this interval on the
-                     command's side up to this size (isf_step defers the rest). */
-                  if (pa > 0.0) {
-                    room = isf_min(room, (sg * f0 + allow) / pa);
-                  }
                   r = -allow - sg * (f0 + delta * pa);
                   qd = sg * (pd - pa);
                   if (qd > 0.0) {
@@ -300,7 +293,6 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
           }
         }
         if (pass == 0) {
-          s->guard_room = isf_max(0.0, room);
           if (feasible && lo <= hi) {
             out = isf_clamp(x, lo, hi);
           } else {

@@ -54,7 +54,7 @@ static double isf_predicted_stop(isf_state *s, const isf_config *c) {
     to_decel = -command - to_accel;
     if (c->guard && command != 0.0 && !next) {
       /* The release as the next step would split it (isf_step: the guard after the policy). */
-      ff = isf_fall_from(s, s->op_last, 0.0);
+      ff = isf_fall_from(s, command, 0.0);
       allow = (s->decel.active.pmax - 1.0) * ff;
       x = isf_guard(s, c, s->k + 1, command, 0.0, to_decel, allow, false);
       if (!s->guard_feasible) {

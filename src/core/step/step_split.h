@@ -33,16 +33,18 @@ static double isf_future_before(const isf_config *c, const isf_pipe *p, const is
  * are shorter than the shaper travelled a fraction of an isolated tap (finding 38). The pipeline is
  * linear: the move's own part is the whole future less what the input frozen at the move's start
  * commits (isf_future_before). During a retune's switch the whole future counts (as before).
- * A young move (it started within the acceleration shaper's duration: a tap, the first pulse of
- * chatter) returns all of its acceleration: the operator cannot have watched its load come to
- * rest, so its stop lands where the unshaped command's does (the standard shaper's stop), not at
- * "here + the unshaped stop", which left a tap half its distance. */
+ * A tap (a move that stops within the jitter window of its start, and within the acceleration
+ * shaper's duration: a tap, chatter's first pulse) returns all of its acceleration: shorter than an
+ * operator can watch, it lands where the unshaped command does (the standard shaper's stop), not at
+ * "here + the unshaped stop", which left it half its distance. A longer jog keeps the ZO stop (the
+ * seed's promise to an operator who lets go when the load is at the target). */
 static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) {
   double ob = 0.0;
   double dm = 0.0;
   double fa = 0.0;
   double fb = 0.0;
   double own = 0.0;
+  int64_t young = 0;
   bool next = false;
   next = isf_switch_starts_next(s);
   if (next) {
@@ -57,7 +59,8 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
       fa = fa - fb;
     }
     ob = -sg * fa / dm;
-    if (s->k - s->move_start <= ISF_L(s->accel.active.max_delay)) {
+    young = isf_min_i(c->jitter_window, ISF_L(s->accel.active.max_delay));
+    if (s->k - s->move_start <= young) {
       own = isf_u_at(c, &s->accel, s->move_start);
       own = sg * (s->accel.level - own);
       ob = isf_max(ob, own);

@@ -8,8 +8,7 @@
 
 /* The speed a fall from prev to command starts from (the guard's bound after a stop): a rise or a
  * reversal sets it to the new |command|; a fall after a hold longer than every delay starts a new
- * run of falls at |prev|; a fall within a run keeps it. prev and the hold are the operator's (the
- * invariant is stated on the operator's command), not the part of a deferred slow-down taken. */
+ * run of falls at |prev|; a fall within a run keeps it. */
 static double isf_fall_from(const isf_state *s, double prev, double command) {
   double f = 0.0;
   int64_t window = 0;
@@ -25,7 +24,7 @@ static double isf_fall_from(const isf_state *s, double prev, double command) {
     } else {
       f = fabs(command);
     }
-  } else if (fabs(command) < fabs(prev) && s->op_steady > window) {
+  } else if (fabs(command) < fabs(prev) && s->steady > window) {
     f = fabs(prev);
   }
   return f;
@@ -101,9 +100,6 @@ static void isf_reset(isf_state *s, const isf_config *c) {
   s->zero_sign = 0.0;
   s->zero_since = 0;
   s->move_start = ISF_NEVER;
-  s->guard_room = 0.0;
-  s->op_last = 0.0;
-  s->op_steady = 0;
   s->last_rise = ISF_NEVER;
   s->fall_from = 0.0;
   s->last_sign = 0.0;
@@ -187,9 +183,6 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   double t = 0.0;
   double allow = 0.0;
   double x = 0.0;
-  double excess0 = 0.0;
-  double wanted = 0.0;
-  int64_t held0 = 0;
   double tol = 0.0;
   double sg = 0.0;
   int64_t window = 0;
@@ -226,7 +219,6 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
     }
     s->pending = false;
     s->steady = 0;
-    s->op_steady = 0;
   }
   s->busy = s->pending || s->accel.switching || s->decel.switching;
 
@@ -246,7 +238,6 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
       shrink = command - prev;
     }
     s->d_accel = grow;
-    excess0 = s->excess;
     if (c->balanced) {
       isf_split_balanced(s, c, prev, command, shrink, grow);
     } else {
@@ -254,8 +245,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
     }
   }
   /* The guard's bookkeeping: where the current run of falls started, when the command last reversed. */
-  s->fall_from = isf_fall_from(s, s->op_last, command);
-  wanted = command;
+  s->fall_from = isf_fall_from(s, prev, command);
   if (command * s->last_sign < 0.0) {
     /* The command reversed, directly or through 0 (a stop, then the other way). */
     s->reversed_at = s->k + 1;
@@ -279,32 +269,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
          the command's side too. */
       allow = -c->reserve * fabs(command);
     }
-    held0 = s->held_until;
     x = isf_guard(s, c, s->k + 1, prev, command, s->d_decel, allow, true);
-    if (!s->guard_feasible && prev * command > 0.0 && fabs(command) < fabs(prev)) {
-      /* A slow-down that no split keeps on the command's side (the ZO overshoot of its earlier
-         steps still in flight: a ramp down to creep). Take now the part the acceleration shaper
-         alone keeps there, and the rest at the next samples (the command is read again every
-         sample, against the last one taken): every part stays shaped, so the output is not held
-         (unshaped) and leaves no sway. The slow-down ends later, so the crane travels further.
-         The split of the part is the policy's (the excess restored, the slow-down re-split). */
-      sg = isf_sign(prev);
-      command = prev - sg * (0.999999 * s->guard_room);
-      s->excess = excess0;
-      s->held_until = held0;
-      shrink = command - prev;
-      s->d_accel = 0.0;
-      s->d_decel = shrink;
-      if (c->balanced) {
-        isf_split_balanced(s, c, prev, command, shrink, 0.0);
-      }
-      allow = -c->reserve * fabs(command);
-      x = s->d_decel;
-      s->guard_feasible = true;
-      if (command != prev) {
-        x = isf_guard(s, c, s->k + 1, prev, command, s->d_decel, allow, true);
-      }
-    }
     if (x != s->d_decel) {
       /* A rise moved into the ZO pipeline is not acceleration the next fall must return through the
          acceleration shaper (an up and its down through one shaper: no lag, no ratchet). */
@@ -322,12 +287,6 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   } else {
     s->steady = 0;
   }
-  if (wanted == s->op_last) {
-    s->op_steady = s->op_steady + 1;
-  } else {
-    s->op_steady = 0;
-  }
-  s->op_last = wanted;
 
   settled = s->steady > c->capacity && !s->accel.switching && !s->decel.switching;
   if (settled) {
