@@ -66,7 +66,7 @@ std::string read_text_file_bounded(const std::string& path, std::string_view sou
   // fails there as it would below, and leaving std::ifstream and std::filesystem out keeps libc++'s
   // streams and locales (about 70 kB of code) out of the module (docs/performance.md, "Web module size").
   (void)path, (void)what, (void)max_bytes;
-  invalid(fmt::format("{}: cannot read the file", source));
+  throw InvalidArgument(std::string(source), "", kShaperFileForm, "cannot read the file");
 #else
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
