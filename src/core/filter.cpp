@@ -28,9 +28,11 @@ namespace inshape {
 
 DigitalShaper::DigitalShaper(std::span<const double> amplitudes, std::span<const std::uint32_t> delays) {
   if (amplitudes.size() != delays.size())
-    detail::invalid(fmt::format("digital shaper: {} amplitudes but {} delays", amplitudes.size(), delays.size()));
+    detail::invalid("delays", std::to_string(delays.size()), fmt::format("{} delays, one per amplitude", amplitudes.size()),
+                    fmt::format("{} amplitudes but {} delays", amplitudes.size(), delays.size()));
   if (amplitudes.empty() || amplitudes.size() > kMaxTaps)
-    detail::invalid(fmt::format("digital shaper: {} taps; allowed 1 to {}", amplitudes.size(), kMaxTaps));
+    detail::invalid("amplitudes", std::to_string(amplitudes.size()), fmt::format("1 to {} taps", kMaxTaps),
+                    fmt::format("{} taps; allowed 1 to {}", amplitudes.size(), kMaxTaps));
   taps_ = amplitudes.size();
   std::copy(amplitudes.begin(), amplitudes.end(), amplitude_.begin());
   std::copy(delays.begin(), delays.end(), delay_.begin());
@@ -43,7 +45,8 @@ void DigitalShaper::finish() {
   std::array<std::size_t, kMaxTaps> order{};
   for (std::size_t i = 0; i < taps_; ++i) {
     if (!std::isfinite(amplitude_[i]))
-      detail::invalid(fmt::format("digital shaper: amplitude {} is {}", i + 1, amplitude_[i]));
+      detail::invalid("amplitudes", detail::value_text(amplitude_[i]), "finite amplitudes",
+                      fmt::format("amplitude {} is {}", i + 1, amplitude_[i]));
     gain_ += amplitude_[i];
     moment_ += amplitude_[i] * delay_[i];
     abs_sum_ += std::abs(amplitude_[i]);
@@ -51,7 +54,8 @@ void DigitalShaper::finish() {
     order[i] = i;
   }
   if (std::abs(gain_ - 1.0) > kGainTolerance)
-    detail::invalid(fmt::format("digital shaper: the amplitudes sum to {:.17g}; they must sum to 1 (within {:g}), "
+    detail::invalid("amplitudes", fmt::format("{:.17g}", gain_), fmt::format("amplitudes summing to 1 (within {:g})", kGainTolerance),
+                    fmt::format("the amplitudes sum to {:.17g}; they must sum to 1 (within {:g}), "
                                 "or the shaped command settles at {:.6g} x the command",
                                 gain_, kGainTolerance, gain_));
   std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(taps_),
@@ -67,13 +71,15 @@ void DigitalShaper::finish() {
 
 DigitalShaper DigitalShaper::from(const Shaper& shaper, double sample_period, const Mode& mode) {
   if (std::abs(shaper.sum() - 1.0) > kGainTolerance)
-    detail::invalid(fmt::format("the shaper's amplitudes sum to {:.17g}; a filter shaper must sum to 1 "
+    detail::invalid("shaper", fmt::format("{:.17g}", shaper.sum()), fmt::format("amplitudes summing to 1 (within {:g})", kGainTolerance),
+                    fmt::format("the shaper's amplitudes sum to {:.17g}; a filter shaper must sum to 1 "
                                 "(within {:g}), or the output settles at that multiple of the command "
                                 "(Shaper::normalized() divides by the sum)",
                                 shaper.sum(), kGainTolerance));
   const Shaper d = shaper.digitized(sample_period, mode, DigitizeMethod::kSplitKeepMode);
   if (d.size() > kMaxTaps)
-    detail::invalid(fmt::format("the digitized shaper has {} taps, more than the {} a DigitalShaper holds (the "
+    detail::invalid("shaper", std::to_string(d.size()), fmt::format("at most {} taps once digitized", kMaxTaps),
+                    fmt::format("the digitized shaper has {} taps, more than the {} a DigitalShaper holds (the "
                                 "real-time filter's limit; an impulse between samples takes two taps, so at most "
                                 "about 32 impulses: e.g. zvdn with a lower n)",
                                 d.size(), kMaxTaps));
@@ -81,7 +87,9 @@ DigitalShaper DigitalShaper::from(const Shaper& shaper, double sample_period, co
   out.taps_ = d.size();
   for (std::size_t i = 0; i < d.size(); ++i) {
     const double k = std::round(d[i].time / sample_period);
-    if (k > 4e9) detail::invalid("the shaper is longer than 4e9 samples");
+    if (k > 4e9)
+      detail::invalid("shaper", detail::value_text(d[i].time), "a duration of at most 4e9 samples",
+                      "the shaper is longer than 4e9 samples");
     out.amplitude_[i] = d[i].amplitude;
     out.delay_[i] = static_cast<std::uint32_t>(k);
   }
@@ -268,10 +276,11 @@ OperatorFilter::Prepared OperatorFilter::prepare(const Shaper& accel, const std:
   const auto digitize = [&](const Shaper& s, const char* field) {
     try {
       return DigitalShaper::from(s, ts_, mode);
-    } catch (const InvalidArgument&) {
+    } catch (const InvalidArgument& e) {
+      // DigitalShaper's own checks are about the shaper given: named as this filter's field.
+      if (e.field == "shaper" || e.field == "amplitudes" || e.field == "delays")
+        throw InvalidArgument(field, e.value, e.allowed, e.problem);
       throw;
-    } catch (const std::invalid_argument& e) {
-      throw InvalidArgument(field, "", "a shaper with unit gain and at most 64 taps once digitized", e.what());
     }
   };
   Prepared p{digitize(accel, "accel_shaper"), DigitalShaper::identity()};

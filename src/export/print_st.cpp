@@ -172,10 +172,11 @@ void check_st_literals(const FilterDescription& d) {
   for (const std::string& text : {print_st(d), print_st_bench(d), print_st_bench(d, true)})
     for (const auto& [lit, v] : st_real_literals(text))
       if (!st_literal_fits(v))
-        throw std::invalid_argument(fmt::format(
-            "Structured Text export: the generated code needs the value {} (a shaper's or the test bench's), "
-            "outside single precision's range, which IEC 61131-3 compilers such as MatIEC read real literals in; "
-            "change the configuration (sample time, mode, limits)", lit));
+        throw InvalidArgument("format", lit, "a configuration whose Structured Text literals fit single precision",
+                              fmt::format("Structured Text export: the generated code needs the value {} (a shaper's or "
+                                          "the test bench's), outside single precision's range, which IEC 61131-3 "
+                                          "compilers such as MatIEC read real literals in; change the configuration "
+                                          "(sample time, mode, limits)", lit));
 }
 
 std::string print_st(const FilterDescription& d) {

@@ -22,9 +22,6 @@ inline std::string value_text(double value) { return fmt::format("{}", value); }
   throw InvalidArgument(std::string(field), std::move(value), std::move(allowed), std::move(problem));
 }
 
-// A message without a field: only for the callers not yet converted (src/core/filter.cpp's
-// DigitalShaper checks, being split by the lead of issue 26); new code names the field above.
-[[noreturn]] inline void invalid(const std::string& message) { throw std::invalid_argument(message); }
 
 // `unit` (e.g. "s", "Hz"): appended to the allowed range ("a finite number > 0 [s]").
 inline std::string with_unit(std::string allowed, std::string_view unit) {
