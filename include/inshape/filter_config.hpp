@@ -40,9 +40,11 @@ enum class ChangePolicy {
   // change goes back through the acceleration shaper as far as (a) the acceleration changes of the
   // last `jitter_window_s` have not yet been returned (jitter and chatter: an up and its down form a
   // pulse through one shaper, which keeps position and adds no lag), and at least as far as (b) the
-  // lag the pipelines still owe (the move's acceleration is still in flight: a short jog). The rest
-  // goes through the deceleration shaper. Once an acceleration is older than the window and has
-  // finished, a stop is the paper's: pure ZO, overtravel = the unshaped command's.
+  // lag the move's own acceleration still owes (still in flight: a short jog); a move that stops
+  // within `jitter_window_s` of its start (a tap) returns all of it. The rest goes through the
+  // deceleration shaper. Once an acceleration is older than the window and has finished, a stop is
+  // the paper's: pure ZO, overtravel = the unshaped command's. The rules in full, with the maneuver
+  // guard on top: docs/operator-input.md.
   kBalanced,
 };
 
@@ -59,7 +61,8 @@ struct FilterConfig {
   ChangePolicy policy = ChangePolicy::kBalanced;
   // kBalanced: how long an acceleration counts as "just made", so that a decrease returns it through
   // the acceleration shaper [s]. Covers sensor jitter and joystick chatter (tens of ms to a few
-  // hundred ms); 0 leaves only rule (b). At most the capacity.
+  // hundred ms), and the longest move that counts as a tap; 0 leaves only rule (b). At most the
+  // capacity.
   double jitter_window_s = 0.25;
   // kBalanced: a rise that undoes a dip of the last window goes back through the deceleration shaper,
   // up to this fraction of the move's peak speed (the ZO shaper overshoots by ~0.82 x what it takes

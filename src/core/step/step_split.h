@@ -75,9 +75,10 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
  *    dip is younger than the jitter window and within dip_return_fraction x P; otherwise accelerate,
  *    and count it in e.
  *  - A fall goes back through the acceleration shaper as far as e, and at least as far as the lag the
- *    acceleration pipeline still owes (a short jog never ends behind its start); the rest
- *    decelerates through the ZO shaper.
- *  - A move that reaches 0 and comes back the same way within the jitter window resumes. */
+ *    acceleration pipeline still owes for this move (a short jog never ends behind its start; a tap,
+ *    all of its acceleration: isf_owed_back); the rest decelerates through the ZO shaper.
+ *  - A move that reaches 0 and comes back the same way within the jitter window, or while its last
+ *    rise is still in the acceleration shaper (chatter, tap trains), resumes. */
 static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, double command, double shrink,
                                double grow) {
   double sg = 0.0;
