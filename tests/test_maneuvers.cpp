@@ -9,7 +9,10 @@
 // command while it holds). Printed: the campaign's statistics and the distance deadband chatter
 // travels (issue 21 item 2). INSHAPE_MANEUVERS sets the count (CI: 1e5; `make soak`: 1e7),
 // INSHAPE_MANEUVERS_THREADS the threads (default: every core); the results do not depend on the
-// thread count (sequence i draws from its own stream, maneuvers::stream_seed(seed, i)).
+// thread count (sequence i draws from its own stream, maneuvers::stream_seed(seed, i)). Debugging
+// aids: INSHAPE_MANEUVERS_FIRST=i starts the campaign at sequence i (with INSHAPE_MANEUVERS=1: that
+// sequence alone), INSHAPE_MANEUVERS_TRACE=i prints sequence i's command, output and position,
+// INSHAPE_MANEUVERS_RULE3 prints every sequence that breaks rule 3.
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -21,6 +24,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -314,8 +318,16 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
     }
   }
   const maneuvers::Violation v = maneuvers::check(q.u, y, x, cap, c.rho);
+  if (const char* e = std::getenv("INSHAPE_MANEUVERS_TRACE"); e && std::strtoull(e, nullptr, 10) == i) {
+    // A debugging aid: the whole sequence (command, output, position) on stdout.
+    std::printf("trace %s cap %zu rho %.6g worst %.6g at %zu kind %d\n", where(i, c).c_str(), cap, c.rho, v.worst,
+                v.at, v.kind);
+    for (std::size_t k = 0; k < n; ++k) std::printf("T %zu %.17g %.17g %.17g\n", k, q.u[k], y[k], x[k]);
+  }
   t.worst = std::max(t.worst, v.worst);
   if (v.worst > 1e-9) ++t.broken[v.kind];
+  if (v.worst > 1e-9 && v.kind == 3 && std::getenv("INSHAPE_MANEUVERS_RULE3"))
+    std::printf("rule 3: %s, %.3g x the top speed at sample %zu; %s\n", where(i, c).c_str(), v.worst, v.at, q.log.c_str());
   if (v.worst > 0.3 && !t.dumped && std::getenv("INSHAPE_MANEUVERS_DUMP")) t.dumped = true, dump(p, ts, v.at, q.u);
   if (v.worst > 1e-9 && v.kind != 3) {
     std::ostringstream s;
@@ -405,6 +417,9 @@ TEST(Maneuvers, TheFastResidualIsResidualSwing) {
 
 TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
   const std::size_t count = campaign_size();
+  // INSHAPE_MANEUVERS_FIRST: start at that sequence (a debugging aid: one sequence's trace).
+  const char* from = std::getenv("INSHAPE_MANEUVERS_FIRST");
+  const std::size_t first = from ? std::strtoull(from, nullptr, 10) : 0;
   const std::size_t threads = thread_count(count);
   cases();  // designed once, before the threads start
   std::vector<Tally> tallies(threads);
@@ -413,7 +428,7 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
   auto work = [&](Tally& t) {
     Buffers b;
     for (std::size_t start; (start = next.fetch_add(kChunk)) < count;)
-      for (std::size_t i = start; i < std::min(count, start + kChunk); ++i) run_sequence(i, t, b);
+      for (std::size_t i = start; i < std::min(count, start + kChunk); ++i) run_sequence(first + i, t, b);
   };
   std::vector<std::thread> pool;
   for (std::size_t k = 1; k < threads; ++k) pool.emplace_back(work, std::ref(tallies[k]));
@@ -473,4 +488,49 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
                 percentile(all, 0.05), percentile(all, 0.5), median(band[0]), median(band[1]), median(band[2]),
                 all.back(), reverse);
   }
+}
+
+namespace {
+
+// One sequence of (command, samples) runs through the campaign's filter for a pair (its name and cable
+// length) and sample period, then checked against the invariant; returns the violation and the
+// final position (to print).
+struct RunResult {
+  maneuvers::Violation v;
+  double final_position = 0.0;
+};
+RunResult run_runs(const char* pair, double length, double ts, std::initializer_list<std::pair<double, int>> runs) {
+  const Case* found = nullptr;
+  for (const Case& c : cases())
+    if (c.pair->name == pair && std::abs(c.pair->mode.frequency_hz() - Mode::from_cable_length(length).frequency_hz()) < 1e-12 &&
+        c.ts == ts)
+      found = &c;
+  EXPECT_NE(found, nullptr) << pair << " " << length << " m, Ts " << ts;
+  if (!found) return {};
+  std::vector<double> u, y, x;
+  for (const auto& [v, n] : runs) u.insert(u.end(), static_cast<std::size_t>(n), v);
+  u.insert(u.end(), 2 * found->capacity + 4, 0.0);
+  OperatorFilter f(found->config);
+  FilterOutput o;
+  for (double c : u) f.update(c, o), y.push_back(o.velocity), x.push_back(o.position);
+  return {maneuvers::check(u, y, x, found->capacity, found->rho), x.back()};
+}
+
+}  // namespace
+
+// Campaign sequence 90317 (zv/si-zo, 20 m, 20 ms: go, E-stop, pause, go, creep chatter), simplified:
+// a re-engage into a stop's return, then creep chatter, every change infeasible for the guard. Its
+// last resort took the middle of the two binding sides, which sent every fall through the ZO shaper
+// and every rise through the standard one (the seed's rule): the acceleration level ratcheted, the
+// shaped output reached -1.66 m/s after the stop and the move ended 1.1 m behind its start. The
+// middle may now add to the excess only up to dip_return_fraction x the peak.
+TEST(Maneuvers, CreepChatterIntoAStopsReturnDoesNotRatchetBehindTheStart) {
+  const RunResult r = run_runs("zv/si-zo", 20.0, 0.02,
+                         {{0.2, 140}, {0.0, 310}, {0.4, 45}, {0.135, 6}, {0.4, 5}, {0.135, 6}, {0.4, 5}, {0.135, 6},
+                          {0.4, 5}, {0.135, 6}, {0.4, 5}, {0.135, 6}, {0.4, 5}, {0.135, 6}, {0.4, 5}, {0.135, 6},
+                          {0.4, 5}, {0.135, 6}, {0.4, 5}, {0.135, 6}, {0.4, 5}, {0.135, 6}, {0.4, 5}, {0.135, 130}});
+  EXPECT_LE(r.v.worst, 1e-9) << "rule " << r.v.kind << " at sample " << r.v.at << "; rest at " << r.final_position;
+  EXPECT_GT(r.final_position, 0.0);
+  std::printf("creep chatter into a stop's return: rests at %.4f m (worst violation %.3g, rule %d)\n", r.final_position,
+              r.v.worst, r.v.kind);
 }

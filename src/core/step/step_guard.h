@@ -203,6 +203,7 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
   double low = 0.0;
   double blo = 0.0;
   double bhi = 0.0;
+  double cap = 0.0;
   int64_t n = 0;
   int64_t nlo = 0;
   int64_t window = 0;
@@ -298,8 +299,19 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
           } else {
             s->guard_feasible = false;
             /* No split keeps every future sample within the bound (a re-engage smaller than a return
-               still in flight): the middle of the two binding sides. */
+               still in flight): the middle of the two binding sides, as far as the acceleration
+               pipeline's excess allows. Moving a fall's share from the standard shaper into the ZO
+               one, or a rise's the other way, leaves acceleration level the policy would not have
+               (isf_step counts it in e); repeated on every change of creep chatter into a stop's
+               return, it was the seed's rule (rises accelerate, falls decelerate), whose lag ratchets:
+               the move ended up to 2.7 x its top speed [m/s -> m] behind its start (rule 3). So
+               the middle may add to e only up to dip_return_fraction x the move's peak. */
             out = isf_clamp(0.5 * (lo + hi), blo, bhi);
+            cap = c->dip_return_fraction * s->peak;
+            if (sg * (out - x) < isf_min(0.0, s->excess - cap)) {
+              out = x + sg * isf_min(0.0, s->excess - cap);
+            }
+            out = isf_clamp(out, blo, bhi);
           }
         }
       }

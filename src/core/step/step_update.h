@@ -272,9 +272,16 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
     x = isf_guard(s, c, s->k + 1, prev, command, s->d_decel, allow, true);
     if (x != s->d_decel) {
       /* A rise moved into the ZO pipeline is not acceleration the next fall must return through the
-         acceleration shaper (an up and its down through one shaper: no lag, no ratchet). */
-      if (command * (x - s->d_decel) > 0.0) {
+         acceleration shaper (an up and its down through one shaper: no lag, no ratchet); a fall
+         moved out of the acceleration pipeline, or a rise into it, is (the guard's last resort). */
+      sg = isf_sign(command);
+      if (command == 0.0) {
+        sg = isf_sign(prev);
+      }
+      if (sg * (x - s->d_decel) > 0.0) {
         s->excess = isf_max(0.0, s->excess - fabs(x - s->d_decel));
+      } else {
+        s->excess = s->excess + fabs(x - s->d_decel);
       }
       s->d_decel = x;
       s->d_accel = (command - prev) - x;
