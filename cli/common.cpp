@@ -164,10 +164,10 @@ void FilterOptions::add_to(CLI::App& app, bool accel_required) {
   app.add_option("--max-acceleration", max_acceleration, "drive limit on |change| / Ts (flagged; clamped with --clamp)")
       ->check(a_number());
   app.add_flag("--clamp", clamp, "clamp the output to --max-velocity / --max-acceleration");
-  max_command_option = app.add_option("--max-command", max_command,
-                                      "|command| above this is rejected (previous held, a status note); default "
-                                      "--max-velocity when given, else 1e12")
-                           ->check(a_number());
+  app.add_option("--max-command", max_command,
+                 "|command| above this is rejected (previous held, a status note); 0 (default): "
+                 "--max-velocity when given, else 1e12")
+      ->check(a_number());
 }
 
 FilterConfig FilterOptions::config(const Mode& mode, const std::string& command) const {
@@ -190,14 +190,10 @@ FilterConfig FilterOptions::config(const Mode& mode, const std::string& command)
   c.dip_return_fraction = dip_return_fraction;
   c.guard = !no_guard;
   c.guard_reserve = guard_reserve;
-  // Issue 22: a command beyond the drive's max speed is an operator (or wiring) error, not a speed
-  // to shape: without --max-command the command limit is --max-velocity (at most the numeric bound
-  // 1e12), so such a command is held and flagged COMMAND_OUT_OF_RANGE (status 64) as any command
-  // beyond the limit; shape and every export read this one configuration, so they agree.
-  const bool limit_given = max_command_option != nullptr && max_command_option->count() > 0;
-  c.max_command = !limit_given && std::isfinite(max_velocity) && max_velocity > 0
-                      ? std::min(max_velocity, FilterConfig{}.max_command)
-                      : max_command;
+  // Without --max-command the library's default (0) applies: the limit is --max-velocity when given,
+  // else the numeric bound (inshape::command_limit; issue 22): a command beyond it is held and
+  // flagged COMMAND_OUT_OF_RANGE (status 64); shape and every export read this one configuration.
+  c.max_command = max_command;
   c.limits.max_velocity = max_velocity;
   c.limits.max_acceleration = max_acceleration;
   c.limits.clamp = clamp;

@@ -75,8 +75,6 @@ struct FilterOptions {
   double dip_return_fraction = FilterConfig{}.dip_return_fraction;
   double guard_reserve = FilterConfig{}.guard_reserve;
   double max_velocity = INFINITY, max_acceleration = INFINITY, max_command = FilterConfig{}.max_command;
-  // Set by add_to: whether --max-command was given (without it the limit follows --max-velocity).
-  CLI::Option* max_command_option = nullptr;
 
   // `accel_required`: export has no default acceleration shaper.
   void add_to(CLI::App& app, bool accel_required);

@@ -80,7 +80,7 @@ class Rows {
     // all zeros out for 1e200 in. An input file holding it is an error, as NaN is.
     if (!(std::abs(row.velocity) <= max_command_))
       throw std::invalid_argument(fmt::format(
-          "{}:{}: velocity {} is beyond the filter's command range: allowed |v| <= {:g} (FilterConfig::max_command)",
+          "{}:{}: velocity {} is beyond the filter's command range: allowed |v| <= {:g} (inshape::kCommandBound)",
           reader_.source(), row.line, row.velocity, max_command_));
     return true;
   }
@@ -290,9 +290,9 @@ void add_shape(CLI::App& app, Emit emit) {
     for_option("--input", [&] {  // errors in the input file name the option (--output's name theirs)
     try {
       TraceCsvReader reader(in, source, a.duplicates);
-      // The numeric bound (the default max_command), not --max-command: a command above a smaller
+      // The numeric bound (inshape::kCommandBound), not the command limit: a command above a smaller
       // --max-command is the filter's to hold (Status::kCommandOutOfRange), as in an export.
-      Rows rows(reader, a.filter.sample_time, FilterConfig{}.max_command);
+      Rows rows(reader, a.filter.sample_time, kCommandBound);
       if (rows.head().empty()) throw std::invalid_argument(fmt::format("{}: no data rows after the header", source));
       const InputKind kind = a.kind == InputKind::kAuto ? detect(rows.head(), a, source) : a.kind;
       // Input errors found above leave the output untouched; from here rows stream out (to a

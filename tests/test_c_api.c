@@ -68,6 +68,13 @@ static void test_step_through_zv(void) {
   inshape_filter_update(f, 0.0, &out);
   NEAR(out.position, 0.0, 0.0);
   inshape_filter_destroy(f);
+  /* max_command 0 (the default): the limit is the max velocity when one is given (issue 22). */
+  c.max_velocity = 0.8;
+  CHECK(inshape_filter_create(&c, &f) == INSHAPE_OK);
+  CHECK((inshape_filter_update(f, 0.8, &out) & INSHAPE_STATUS_COMMAND_OUT_OF_RANGE) == 0);
+  CHECK((inshape_filter_update(f, 0.9, &out) & INSHAPE_STATUS_COMMAND_OUT_OF_RANGE) != 0);
+  inshape_filter_destroy(f);
+  c.max_velocity = INFINITY;
 }
 
 static void test_dual_named_block_and_retune(void) {
@@ -241,7 +248,7 @@ static void test_field_names(void) {
   } cases[] = {{"frequency_hz", "required"},        {"sample_period", "> 0"},
                {"jitter_window_s", "[0, 10000]"},    {"dip_return_fraction", "[0, 1]"},
                {"guard_reserve", "[0, 1]"},          {"max_shaper_duration_s", "[0, 1e+07]"},
-               {"max_command", "(0, 1e+100]"},       {"max_velocity", "> 0"},
+               {"max_command", "[0, 1e+100]"},       {"max_velocity", "> 0"},
                {"max_acceleration", "> 0"},          {"clamp", "drive limit"},
                {"accel", "sum"},                     {"decel", "E-stop"},
                {"policy", "INSHAPE_POLICY_PAPER"}};
@@ -256,7 +263,7 @@ static void test_field_names(void) {
       case 3: c.dip_return_fraction = 1.5; break;
       case 4: c.guard_reserve = -0.5; break;
       case 5: c.max_shaper_duration_s = -1.0; break;
-      case 6: c.max_command = 0.0; break;
+      case 6: c.max_command = -1.0; break;
       case 7: c.max_velocity = -1.0; break;
       case 8: c.max_acceleration = NAN; break;
       case 9: c.clamp = 1; break;

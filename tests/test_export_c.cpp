@@ -139,7 +139,7 @@ std::vector<Case> cases() {
   cl.limits.max_velocity = 0.8;
   cl.limits.max_acceleration = 0.6;
   cl.limits.clamp = true;
-  cl.max_command = 0.8;  // the export's default without --max-command: the max velocity (issue 22)
+  // max_command left 0: the command limit is the max velocity in the native filter and the export alike
   v.push_back({"exp_clamp", INSHAPE_GENERATED(exp_clamp), cl, std::nullopt});
   const HoistRange h1 = hoist(true, 2, 12), h2 = hoist(false, 0.25, 0.7), h3 = hoist(true, 1.5, 8),
                    h4 = hoist(false, 0.3, 1.0);
@@ -149,7 +149,6 @@ std::vector<Case> cases() {
   he.limits.max_velocity = 0.9;
   he.limits.max_acceleration = 0.8;
   he.limits.clamp = true;
-  he.max_command = 0.9;  // as the export defaults it
   v.push_back({"exp_hoist_estop", INSHAPE_GENERATED_HOIST(exp_hoist_estop, set_frequency), hoisting_config(he, h2), h2});
   v.push_back({"exp_hoist_single", INSHAPE_GENERATED_HOIST(exp_hoist_single, set_cable_length),
                hoisting_config(config("ei", nullptr, false, Mode::from_cable_length(3.0, 0.02), 0.01), h3), h3});

@@ -245,3 +245,34 @@ TEST(LibraryMessages, WarningsNameFieldsNotCliOptions) {
   EXPECT_EQ(rename_fields("run `inshape design --list` or `max_smoothing", table), "run `inshape design --list` or `max_smoothing");
   EXPECT_EQ(rename_fields("", table), "");
 }
+
+// Issue 22: the command limit defaults to the drive's max velocity (a command beyond the drive's speed
+// is an operator or wiring error, held and flagged), else the numeric bound; an explicit one wins.
+// One rule for the native filter, the exports (describe) and every front end: command_limit().
+TEST(FilterConfigSchema, TheCommandLimitDefaultsToTheMaxVelocity) {
+  FilterConfig c = good();
+  EXPECT_EQ(c.max_command, 0.0);
+  EXPECT_EQ(command_limit(c), kCommandBound);
+  c.limits.max_velocity = 0.8;
+  EXPECT_EQ(command_limit(c), 0.8);
+  c.limits.max_velocity = 1e300;  // a "limit" beyond the numeric bound does not lift it
+  EXPECT_EQ(command_limit(c), kCommandBound);
+  c.limits.max_velocity = 0.8;
+  c.max_command = 2.0;
+  EXPECT_EQ(command_limit(c), 2.0);
+
+  const auto out_of_range = [](const FilterConfig& config, double command) {
+    OperatorFilter f(config);
+    FilterOutput out;
+    return has(f.update(command, out), Status::kCommandOutOfRange);
+  };
+  FilterConfig limited = good();
+  limited.limits.max_velocity = 0.8;
+  EXPECT_FALSE(out_of_range(limited, 0.8));
+  EXPECT_TRUE(out_of_range(limited, std::nextafter(0.8, 1.0)));
+  EXPECT_TRUE(out_of_range(limited, -0.81));
+  EXPECT_FALSE(out_of_range(good(), 9e11));
+  EXPECT_TRUE(out_of_range(good(), 2e12));
+  limited.max_command = 2.0;
+  EXPECT_FALSE(out_of_range(limited, 1.5));
+}

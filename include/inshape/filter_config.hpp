@@ -83,11 +83,21 @@ struct FilterConfig {
   // and predicted_stop() answers on demand (what a controller that reads it rarely wants).
   bool predict = true;
   double max_shaper_duration_s = 0.0;  // capacity for retuning; 0: the given shapers' duration
-  // Commands with |u| above this are rejected (Status::kCommandOutOfRange, previous command held):
-  // far beyond any machine, and it keeps the accumulated levels and prefix sums finite.
-  double max_command = 1e12;
+  // Commands with |u| above this are rejected (Status::kCommandOutOfRange, previous command held).
+  // 0 (the default): the drive's limits.max_velocity when it is finite (a command beyond the drive's
+  // speed is an operator or wiring error, not a speed to shape: issue 22), else kCommandBound.
+  // command_limit() resolves it; every front end and export reads it through that function.
+  double max_command = 0;
   DriveLimits limits;
 };
+
+// The numeric bound on |command| when neither max_command nor a max velocity is given: far beyond
+// any machine, and it keeps the accumulated levels and prefix sums of the step finite.
+inline constexpr double kCommandBound = 1e12;
+
+// The command limit the filter applies: max_command if set (> 0), else limits.max_velocity when it
+// is finite and positive (at most kCommandBound), else kCommandBound.
+INSHAPE_API double command_limit(const FilterConfig& config);
 
 // ---- the schema ------------------------------------------------------------------------------------
 

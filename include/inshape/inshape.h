@@ -76,7 +76,7 @@ typedef struct inshape_filter_config {
   double jitter_window_s;      /* kBalanced jitter window [s] */
   double dip_return_fraction;  /* kBalanced, 0..1 */
   double max_shaper_duration_s;/* capacity for retuning; 0: the given shapers' duration */
-  double max_command;          /* |command| above this is rejected */
+  double max_command;          /* |command| above this is rejected; 0: max_velocity if finite, else 1e12 */
   double max_velocity;         /* drive limits (INFINITY: none) */
   double max_acceleration;
   int clamp;                   /* nonzero: clamp the output to the limits */

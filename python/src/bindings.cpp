@@ -520,7 +520,7 @@ void bind_filter(py::module_& m) {
            py::arg("guard_reserve") = FilterConfig{}.guard_reserve, py::arg("predict") = FilterConfig{}.predict,
            "OperatorFilter(sample_period [s], mode, accel, decel=None, ...). decel None: accel for both; "
            "max_shaper_duration 0: the shapers' own; policy 'balanced' (default) or 'paper' (the seed's rule); "
-           "max_command: |command| above it is rejected; guard, guard_reserve: the balanced policy's maneuver "
+           "max_command: |command| above it is rejected (0: max_velocity if finite, else 1e12); guard, guard_reserve: the balanced policy's maneuver "
            "invariant; predict False: update() leaves predicted_stop NaN. A bad value raises ValueError naming "
            "the keyword.")
       .def("predicted_stop", [](PyOperatorFilter& f) {

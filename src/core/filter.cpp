@@ -127,7 +127,7 @@ constexpr FilterConfigKey kKeys[] = {
     {"guard_reserve", FilterFieldKind::kNumber, 0, 1, false, false, 0},
     {"predict", FilterFieldKind::kFlag, 0, 1, false, false, 1},
     {"max_shaper_duration_s", FilterFieldKind::kNumber, 0, 1e7, false, false, 0},
-    {"max_command", FilterFieldKind::kNumber, 0, 1e100, true, false, 1e12},
+    {"max_command", FilterFieldKind::kNumber, 0, 1e100, false, false, 0},  // 0: command_limit()
     {"max_velocity", FilterFieldKind::kNumber, 0, kInf, true, false, kInf},
     {"max_acceleration", FilterFieldKind::kNumber, 0, kInf, true, false, kInf},
     {"clamp", FilterFieldKind::kFlag, 0, 1, false, false, 0},
@@ -163,6 +163,12 @@ bool in_range(const FilterConfigKey& k, double v) {
 }  // namespace
 
 std::span<const FilterConfigKey> filter_config_keys() { return kKeys; }
+
+double command_limit(const FilterConfig& config) {
+  if (config.max_command > 0) return config.max_command;
+  const double v = config.limits.max_velocity;
+  return std::isfinite(v) && v > 0 ? std::min(v, kCommandBound) : kCommandBound;
+}
 
 const FilterConfigKey& filter_config_key(std::string_view name) {
   for (const FilterConfigKey& k : kKeys)
@@ -327,7 +333,7 @@ OperatorFilter::OperatorFilter(const FilterConfig& config)
   c.balanced = policy_ == ChangePolicy::kBalanced;
   // The maneuver invariant needs a ZO pipeline to steer; the seed's literal rule stays literal.
   c.guard = dual_ && !estop_ && c.balanced && config.guard;
-  c.max_command = config.max_command;
+  c.max_command = command_limit(config);
   c.capacity = static_cast<std::int64_t>(capacity_);
   c.ring_mask = static_cast<std::int64_t>(ring_size - 1);
   c.block = static_cast<std::int32_t>(block);

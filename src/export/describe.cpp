@@ -244,7 +244,7 @@ FilterDescription describe(const FilterConfig& given, const HoistRange* range, s
                                       "allow at most 1048576 (use a longer sample period)",
                                       d.capacity, d.sample_period, d.ring_size));
   d.dip_return_fraction = config.dip_return_fraction;
-  d.max_command = config.max_command;
+  d.max_command = command_limit(config);  // as the native filter resolves it
   d.accel = taps_of(p.accel);
   if (d.dual) d.decel = taps_of(p.decel);
   // The C++ filter's bound on the gain to a change (update_prediction_status): both pipelines'

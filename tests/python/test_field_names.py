@@ -23,7 +23,7 @@ def filt(**kw):
     ("dip_return_fraction", 1.5, "[0, 1]"),
     ("guard_reserve", -0.1, "[0, 1]"),
     ("max_shaper_duration", -1.0, "[0, 1e+07]"),
-    ("max_command", 0.0, "(0, 1e+100]"),
+    ("max_command", -1.0, "[0, 1e+100]"),
     ("max_velocity", -1.0, "> 0"),
     ("max_acceleration", math.nan, "> 0"),
     ("clamp", True, "drive limit"),
@@ -52,6 +52,20 @@ def test_every_field_is_a_keyword():
     assert math.isnan(o.predicted_stop)  # predict=False
     assert o.velocity > 0
     assert f.update(3.0).status & int(inshape.Status.COMMAND_OUT_OF_RANGE)  # |3| > max_command 2
+
+
+def test_the_command_limit_defaults_to_the_max_velocity():
+    """Issue 22: without max_command, a command beyond the drive's max speed is held and flagged, as
+    `inshape shape` and every export do; without a max velocity the limit is the numeric bound."""
+    limited = filt(max_velocity=0.8)
+    assert limited.update(0.8).status & int(inshape.Status.COMMAND_OUT_OF_RANGE) == 0
+    held = limited.update(0.81)
+    assert held.status & int(inshape.Status.COMMAND_OUT_OF_RANGE)
+    unlimited = filt()
+    assert unlimited.update(5e11).status & int(inshape.Status.COMMAND_OUT_OF_RANGE) == 0
+    assert unlimited.update(2e12).status & int(inshape.Status.COMMAND_OUT_OF_RANGE)
+    explicit = filt(max_velocity=0.8, max_command=2.0)  # an explicit limit wins
+    assert explicit.update(1.5).status & int(inshape.Status.COMMAND_OUT_OF_RANGE) == 0
 
 
 def test_recommend_names_keywords_not_options():

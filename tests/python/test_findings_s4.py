@@ -93,8 +93,8 @@ def test_shape_has_exports_filter_options_and_matches_the_filter():
     rng = np.random.default_rng(7)
     cmd = np.r_[np.full(150, 0.35), np.full(40, 0.2), np.full(150, 0.35) + 0.01 * rng.normal(size=150), np.zeros(600)]
     text = "t,v\n" + "".join(f"{i * ts:.2f},{v!r}\n" for i, v in enumerate(cmd))
-    # (--max-command 1: without it the CLI's command limit is --max-velocity, and the commands of 0.35
-    # would be held instead of clamped; the library's default limit is 1e12)
+    # (--max-command 1 / max_command=1: without it the command limit is the max velocity, in the CLI and
+    # the library alike, and the commands of 0.35 would be held instead of clamped)
     opts = ["--max-velocity", "0.3", "--max-acceleration", "0.5", "--clamp", "--dip-return-fraction", "0.6",
             "--max-command", "1"]
     r = subprocess.run([cli, "shape", "--input", "-", "--output", "-", "--sample-time", "0.01", "--cable-length", "5",
@@ -102,7 +102,7 @@ def test_shape_has_exports_filter_options_and_matches_the_filter():
     assert r.returncode == 0, r.stderr
     got = np.array([float(line.split(",")[1]) for line in r.stdout.splitlines()[1:]])
     f = inshape.OperatorFilter(ts, m, inshape.shaper("zv", m), inshape.shaper("zv-zo", m), max_velocity=0.3,
-                               max_acceleration=0.5, clamp=True, dip_return_fraction=0.6)
+                               max_acceleration=0.5, clamp=True, dip_return_fraction=0.6, max_command=1.0)
     want = f.update_block(np.r_[cmd, np.full(got.size - cmd.size, cmd[-1])]).velocity
     assert np.array_equal(got, want)
     assert got.max() <= 0.3 and np.max(np.abs(np.diff(got))) <= 0.5 * ts + 1e-15

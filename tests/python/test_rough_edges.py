@@ -246,7 +246,7 @@ def test_mode_equality_and_full_precision_repr():
 
 def test_filter_update_returns_a_named_result_and_block_status_integers():
     s = inshape.design("zv", cable_length=5.0)
-    f = inshape.OperatorFilter(0.01, MODE, s, max_velocity=0.2, clamp=True)
+    f = inshape.OperatorFilter(0.01, MODE, s, max_velocity=0.2, clamp=True, max_command=1.0)  # 0.5 > 0.2: clamped, not held
     out = f.update(0.5)
     assert isinstance(out, inshape.FilterOutput)
     assert out.ideal_velocity == pytest.approx(0.5 * s.amplitudes[0]) and out.ideal_velocity > 0.2
@@ -256,12 +256,12 @@ def test_filter_update_returns_a_named_result_and_block_status_integers():
     v, x, p, st = out  # the old tuple form still unpacks
     assert (v, x, p, st) == (out.velocity, out.position, out.predicted_stop, out.status)
     assert repr(out).startswith("FilterOutput(velocity=")
-    g = inshape.OperatorFilter(0.01, MODE, s, max_velocity=0.2, clamp=True)
+    g = inshape.OperatorFilter(0.01, MODE, s, max_velocity=0.2, clamp=True, max_command=1.0)
     u = np.concatenate([np.full(400, 0.5), [np.nan], np.zeros(400)])
     block = g.update_block(u)
     assert isinstance(block, inshape.FilterBlock) and len(block) == u.size
     assert block.status.dtype == np.uint32
-    h = inshape.OperatorFilter(0.01, MODE, s, max_velocity=0.2, clamp=True)
+    h = inshape.OperatorFilter(0.01, MODE, s, max_velocity=0.2, clamp=True, max_command=1.0)
     single = [h.update(x) for x in u]
     np.testing.assert_array_equal(block.status, [o.status for o in single])
     np.testing.assert_array_equal(block.ideal_velocity, [o.ideal_velocity for o in single])

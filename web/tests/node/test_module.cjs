@@ -164,6 +164,13 @@ test('OperatorFilter: predicted stop, retune, estop', () => {
   f.reset();
   assert.equal(f.update(0).position, 0);
   f.delete();
+  // Issue 22: without max_command the command limit is the drive's max velocity (the library's
+  // command_limit, as the CLI and the exports): a command beyond it is held and flagged.
+  const g = new M.OperatorFilter({ accel_spec: 'zv', decel_spec: 'zv-zo', mode: { cable_length_m: 5 },
+                                   sample_time_s: 0.01, max_velocity: 0.8 });
+  assert.equal(g.update(0.8).status, 'ok');
+  assert.match(g.update(0.9).status, /command_out_of_range/);
+  g.delete();
 });
 
 test('errors arrive as JS Error with the library message', () => {
@@ -290,7 +297,7 @@ test('a bad filter field is reported under its web key', () => {
     ['jitter_window_s', 2e4, /^jitter_window_s: must be a number in \[0, 10000\]/],
     ['dip_return_fraction', 1.5, /^dip_return_fraction: must be a number in \[0, 1\]/],
     ['guard_reserve', -0.1, /^guard_reserve: must be a number in \[0, 1\]/],
-    ['max_command', 0, /^max_command: must be a number in \(0, 1e\+100\]/],
+    ['max_command', -1, /^max_command: must be a number in \[0, 1e\+100\]/],
     ['max_velocity', -1, /^max_velocity: must be a number > 0/],
     ['max_acceleration', 0, /^max_acceleration: must be a number > 0/],
     ['clamp', true, /^clamp: needs a drive limit/],
@@ -334,6 +341,9 @@ test('export_filter C header equals `inshape export --format c`', () => {
        max_velocity: 0.9, max_acceleration: 0.8, clamp: true, max_command: 2 },
      ['--accel-shaper', 'zvd', '--estop', '--frequency', '0.4', '--damping', '0.05', '--sample-time', '0.005',
       '--max-velocity', '0.9', '--max-acceleration', '0.8', '--clamp', '--max-command', '2']],
+    [{ accel_spec: 'zv', decel_spec: 'zv-zo', mode: { cable_length_m: 5 }, sample_time_s: 0.01, max_velocity: 0.8 },
+     ['--accel-shaper', 'zv', '--decel-shaper', 'zv-zo', '--cable-length', '5', '--sample-time', '0.01',
+      '--max-velocity', '0.8']],
     [{ accel_spec: 'ei', mode: { frequency_hz: 0.8 }, sample_time_s: 0.004 },
      ['--accel-shaper', 'ei', '--decel-shaper', 'same', '--frequency', '0.8', '--sample-time', '0.004']],
     [{ accel_spec: 'zv', decel_spec: 'zv-zo', policy: 'paper', mode: { frequency_hz: 1.2 }, sample_time_s: 0.001 },
