@@ -34,11 +34,13 @@ TOKEN = re.compile(r"""
     (?P<op>->|\+\+|--|\+=|-=|\|=|&&|\|\||==|!=|<=|>=|<<|[-+*/%<>=!&|(){}\[\];,.])
 """, re.VERBOSE | re.DOTALL)
 
-TYPES = {"double": "LREAL", "bool": "BOOL", "int64_t": "LINT", "int32_t": "DINT", "uint32_t": "DWORD"}
+TYPES = {"double": "LREAL", "isf_real": "LREAL", "bool": "BOOL", "int64_t": "LINT", "int32_t": "DINT", "uint32_t": "DWORD"}
 STATUS = {"ISF_STATUS_VELOCITY_LIMIT": 1, "ISF_STATUS_ACCELERATION_LIMIT": 2, "ISF_STATUS_INVALID_COMMAND": 4,
           "ISF_STATUS_RETUNE_PENDING": 8, "ISF_STATUS_COMMAND_OUT_OF_RANGE": 64,
           "ISF_STATUS_PREDICTION_ESTIMATE": 128, "ISF_STATUS_DIRECTION_HELD": 256}
-CONSTANTS = {"ISF_NEVER": "-1099511627776"}
+# The rounding slacks of filter_step.h for double (the ST translation is LREAL throughout).
+CONSTANTS = {"ISF_NEVER": "-1099511627776", "ISF_SLACK_GUARD": "1.0E-12", "ISF_SLACK_OUTPUT": "1.0E-9",
+             "ISF_SLACK_LIMIT": "1.0E-12"}
 INTRINSICS = {"isf_max": "MAX", "isf_min": "MIN", "isf_max_i": "MAX", "fabs": "ABS"}
 
 
@@ -103,13 +105,20 @@ class Parser:
         structs = {}
         while self.peek()[0] != "eof":
             self.take("typedef")
+            if self.peek()[1] == "ISF_REAL":
+                # typedef ISF_REAL isf_real; (LREAL in ST: TYPES)
+                self.take("ISF_REAL")
+                self.take("isf_real")
+                self.take(";")
+                continue
             self.take("struct")
             self.take(kind="id")
             self.take("{")
             fields = []
             while not self.at("}"):
-                if self.peek()[1] in ("ISF_RING", "ISF_BLOCKS"):
+                if self.peek()[1] in ("ISF_RING", "ISF_SUMS", "ISF_BLOCKS"):
                     kind = self.take(kind="id")[1][4:]
+                    kind = "RING" if kind == "SUMS" else kind
                     self.take("(")
                     name = self.take(kind="id")[1]
                     self.take(")")

@@ -57,6 +57,9 @@ struct FilterDescription {
   // PLCopen XML: the ST body as CODESYS writes it (<xhtml xmlns=...>) instead of the
   // <xhtml:p><![CDATA[...]]> form every importer (Beremiz, OpenPLC Editor, CODESYS) reads.
   bool plcopen_codesys = false;
+  // C: the step's isf_real as float (`export --precision float`, issue 22: a single-precision FPU
+  // such as the Cortex-M4F's); positions, prefix sums, levels and the predicted stop stay double.
+  bool single_precision = false;
 };
 
 // Validates the configuration as OperatorFilter does (throws std::invalid_argument) and describes

@@ -27,6 +27,9 @@ namespace {
 
 std::string c_bool(bool b) { return b ? "true" : "false"; }
 
+// The C type of the step's isf_real (filter_state.h): float for `export --precision float`.
+const char* real_type(const FilterDescription& d) { return d.single_precision ? "float" : "double"; }
+
 // The largest tap count any shaper of this export has (its state's shaper slots hold that many).
 std::size_t max_taps(const FilterDescription& d) {
   std::size_t t = std::max(d.shapers.accel.taps(), d.shapers.decel.taps());
@@ -54,14 +57,16 @@ std::string c_shaper(const DigitalShaper& ds, std::size_t taps) {
 
 // The state text for the header: the step's types renamed NAME_isf_* (two exports in one program
 // do not clash), their shaper slots and rings sized for this configuration.
-std::string header_state() {
+std::string header_state(const FilterDescription& d) {
   std::string t = kStepState;
-  t = subst(t, {{"ISF_RING(u);", "double u[@N@_RING];"},
-                {"ISF_RING(p);", "double p[@N@_RING];"},
-                {"ISF_RING(fut);", "double fut[@N@_GUARD_RING];"},
-                {"ISF_BLOCKS(fut_add);", "double fut_add[@N@_GUARD_BLOCKS];"},
-                {"ISF_BLOCKS(fut_lo);", "double fut_lo[@N@_GUARD_BLOCKS];"},
-                {"ISF_BLOCKS(fut_hi);", "double fut_hi[@N@_GUARD_BLOCKS];"},
+  const std::string real = real_type(d);  // the rings as the C type, which says what they cost
+  t = subst(t, {{"ISF_RING(u);", real + " u[@N@_RING];"},
+                {"ISF_SUMS(p);", "double p[@N@_RING];"},
+                {"ISF_RING(fut);", real + " fut[@N@_GUARD_RING];"},
+                {"ISF_BLOCKS(fut_add);", real + " fut_add[@N@_GUARD_BLOCKS];"},
+                {"ISF_BLOCKS(fut_lo);", real + " fut_lo[@N@_GUARD_BLOCKS];"},
+                {"ISF_BLOCKS(fut_hi);", real + " fut_hi[@N@_GUARD_BLOCKS];"},
+                {"typedef ISF_REAL isf_real;", "typedef " + real + " isf_real;"},
                 {"ISF_MAX_TAPS", "@N@_MAX_TAPS"},
                 {"ISF_FILTER_STATE_H", "@N@_ISF_STATE_H"},
                 {"isf_", "@N@_isf_"}});
@@ -83,8 +88,9 @@ std::size_t state_bytes(const FilterDescription& d) {
   struct Layout {
     std::size_t size = 0, align = 1;
   };
-  std::map<std::string, Layout, std::less<>> types = {{"bool", {1, 1}}, {"int32_t", {4, 4}}, {"uint32_t", {4, 4}},
-                                                      {"int64_t", {8, 8}}, {"double", {8, 8}}};
+  const std::size_t real = d.single_precision ? 4 : 8;
+  std::map<std::string, Layout, std::less<>> types = {{"bool", {1, 1}},    {"int32_t", {4, 4}}, {"uint32_t", {4, 4}},
+                                                      {"int64_t", {8, 8}}, {"double", {8, 8}},  {"isf_real", {real, real}}};
   const std::string_view text = kStepState;
   const auto type_of = [&](std::string_view name) -> const Layout& {
     const auto t = types.find(name);
@@ -119,8 +125,11 @@ std::size_t state_bytes(const FilterDescription& d) {
       if (f.empty()) continue;
       Layout t;
       std::size_t n = 1;
-      if (f.starts_with("ISF_RING(") || f.starts_with("ISF_BLOCKS(")) {
+      if (f.starts_with("ISF_SUMS(")) {
         t = type_of("double");
+        n = ring;
+      } else if (f.starts_with("ISF_RING(") || f.starts_with("ISF_BLOCKS(")) {
+        t = type_of("isf_real");
         n = f.starts_with("ISF_BLOCKS(") ? guard_blocks : f == "ISF_RING(fut)" ? guard_ring : ring;
       } else {
         const std::size_t space = f.find(' ');
@@ -232,7 +241,7 @@ uint32_t @N@_status(const @N@_state *s);
                                 " * on their old timing, new ones use the new shapers (bumpless, as inshape's OperatorFilter::retune).\n *"
                               : ""},
                 {"@STOP_NOTE@", h ? " (counting a retune\n * set since the last step)" : ""},
-                {"@STATE@", header_state()},
+                {"@STATE@", header_state(d)},
                 {"@API@", api},
                 {"@STATUS@", status_bits(d)},
                 {"@DESC@", describe_text(d, " * ")},
@@ -351,6 +360,7 @@ typedef char @N@_state_bytes_check[sizeof(@N@_state) == @N@_STATE_BYTES ? 1 : -1
 #error "@N@.c needs IEEE floating point: build it without -ffast-math / -ffinite-math-only (they remove the NaN guard and the compensated position sum)"
 #endif
 
+typedef @N@_isf_real isf_real;
 typedef @N@_isf_shaper isf_shaper;
 typedef @N@_isf_pipe isf_pipe;
 typedef @N@_isf_config isf_config;

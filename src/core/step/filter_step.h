@@ -46,24 +46,32 @@
 #define ISF_SLOT(c, i) ((int32_t)((i) & (c)->ring_mask))
 /* A sample index long before any (2^40 samples: 35 years at 1 ms). */
 #define ISF_NEVER (-1099511627776)
+/* Rounding slacks, relative to a speed, sized for isf_real's rounding (these are double's, 2^-53;
+ * a float export, 2^-24, defines wider ones before this file): the guard's own (isf_guard), the
+ * output's sum against the guard's sum of the same taps (isf_step), the drive limits' (isf_step). */
+#ifndef ISF_SLACK_GUARD
+#define ISF_SLACK_GUARD 1e-12
+#define ISF_SLACK_OUTPUT 1e-9
+#define ISF_SLACK_LIMIT 1e-12
+#endif
 
 /* std::max, std::min, std::clamp as libstdc++ defines them (ST: MAX, MIN, LIMIT). */
-static double isf_max(double a, double b) {
-  double r = a;
+static isf_real isf_max(isf_real a, isf_real b) {
+  isf_real r = a;
   if (a < b) {
     r = b;
   }
   return r;
 }
-static double isf_min(double a, double b) {
-  double r = a;
+static isf_real isf_min(isf_real a, isf_real b) {
+  isf_real r = a;
   if (b < a) {
     r = b;
   }
   return r;
 }
-static double isf_clamp(double v, double lo, double hi) {
-  double r = v;
+static isf_real isf_clamp(isf_real v, isf_real lo, isf_real hi) {
+  isf_real r = v;
   if (v < lo) {
     r = lo;
   } else if (hi < v) {
@@ -86,8 +94,8 @@ static int64_t isf_min_i(int64_t a, int64_t b) {
   return r;
 }
 
-static double isf_sign(double v) {
-  double r = 0.0;
+static isf_real isf_sign(isf_real v) {
+  isf_real r = 0.0;
   if (v > 0.0) {
     r = 1.0;
   } else if (v < 0.0) {

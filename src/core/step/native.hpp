@@ -21,7 +21,9 @@
 
 namespace inshape::step {
 #define ISF_MAX_TAPS 64
+#define ISF_REAL double
 #define ISF_RING(name) double* name
+#define ISF_SUMS(name) double* name
 #define ISF_BLOCKS(name) double* name
 using std::fabs;
 // The step's functions are static (as in the exported C); a file that includes this header only for

@@ -15,9 +15,9 @@
  * exactly the smallest value (rounding is monotone). O(block + blocks) per range, not O(range):
  * about 2 sqrt(ring) where scanning the reach took up to a ring. */
 static void isf_block_bounds(isf_state *s, const isf_config *c, int32_t b) {
-  double lo = 0.0;
-  double hi = 0.0;
-  double v = 0.0;
+  isf_real lo = 0.0;
+  isf_real hi = 0.0;
+  isf_real v = 0.0;
   int32_t base = 0;
   int32_t j = 0;
   base = b * c->block;
@@ -33,7 +33,7 @@ static void isf_block_bounds(isf_state *s, const isf_config *c, int32_t b) {
 }
 
 /* Adds v to the committed future at samples a..b (a <= b, within the capacity ahead). */
-static void isf_fut_range_add(isf_state *s, const isf_config *c, int64_t a, int64_t b, double v) {
+static void isf_fut_range_add(isf_state *s, const isf_config *c, int64_t a, int64_t b, isf_real v) {
   int64_t size = 0;
   int64_t first = 0;
   int64_t count = 0;
@@ -67,9 +67,9 @@ static void isf_fut_range_add(isf_state *s, const isf_config *c, int64_t a, int6
 
 /* The committed future's value at samples a..b (a <= b) that is lowest along sg: its minimum for
  * sg > 0, its maximum for sg < 0. */
-static double isf_fut_extreme(const isf_state *s, const isf_config *c, int64_t a, int64_t b, double sg) {
-  double r = 0.0;
-  double v = 0.0;
+static isf_real isf_fut_extreme(const isf_state *s, const isf_config *c, int64_t a, int64_t b, isf_real sg) {
+  isf_real r = 0.0;
+  isf_real v = 0.0;
   int64_t size = 0;
   int64_t first = 0;
   int64_t count = 0;
@@ -184,25 +184,25 @@ static bool isf_cursor_next(isf_state *s, int64_t reach) {
  * predicted stop exact (isf_predicted_stop asks the same question for the release). Returns the ZO
  * share. O(taps x (block + blocks)) (isf_fut_extreme), only where something is in flight. k: the
  * sample of the change. */
-static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double prev, double command, double x,
-                        double allow, bool commit) {
-  double delta = 0.0;
-  double sg = 0.0;
-  double wmax = 0.0;
-  double wmin = 0.0;
-  double bound = 0.0;
-  double lo = 0.0;
-  double hi = 0.0;
-  double f0 = 0.0;
-  double pa = 0.0;
-  double pd = 0.0;
-  double qd = 0.0;
-  double r = 0.0;
-  double v = 0.0;
-  double out = 0.0;
-  double low = 0.0;
-  double blo = 0.0;
-  double bhi = 0.0;
+static isf_real isf_guard(isf_state *s, const isf_config *c, int64_t k, isf_real prev, isf_real command, isf_real x,
+                          isf_real allow, bool commit) {
+  isf_real delta = 0.0;
+  isf_real sg = 0.0;
+  isf_real wmax = 0.0;
+  isf_real wmin = 0.0;
+  isf_real bound = 0.0;
+  isf_real lo = 0.0;
+  isf_real hi = 0.0;
+  isf_real f0 = 0.0;
+  isf_real pa = 0.0;
+  isf_real pd = 0.0;
+  isf_real qd = 0.0;
+  isf_real r = 0.0;
+  isf_real v = 0.0;
+  isf_real out = 0.0;
+  isf_real low = 0.0;
+  isf_real blo = 0.0;
+  isf_real bhi = 0.0;
   int64_t n = 0;
   int64_t nlo = 0;
   int64_t window = 0;
@@ -217,7 +217,7 @@ static double isf_guard(isf_state *s, const isf_config *c, int64_t k, double pre
 
   /* Rounding-level crossings (the committed future is a sum of many taps) do not bind: without this
      slack, inputs 1 ulp apart could take different splits. */
-  allow = allow + 1e-12 * (fabs(prev) + fabs(command) + s->fall_from);
+  allow = allow + ISF_SLACK_GUARD * (fabs(prev) + fabs(command) + s->fall_from);
   if (command != 0.0) {
     sg = isf_sign(command);
   } else {

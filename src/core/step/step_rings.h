@@ -8,8 +8,8 @@
 
 /* ---- rings ---------------------------------------------------------------------------------- */
 
-static double isf_u_at(const isf_config *c, const isf_pipe *p, int64_t i) {
-  double v = 0.0;
+static isf_real isf_u_at(const isf_config *c, const isf_pipe *p, int64_t i) {
+  isf_real v = 0.0;
   if (i < p->anchor_index) {
     v = p->anchor_level;
   } else {
@@ -38,9 +38,9 @@ static void isf_write(const isf_config *c, isf_pipe *p, int64_t k) {
 /* The pipeline's output at sample m with U read no later than kc (kc = k: the output now; kc < m:
  * the output the changes made up to kc commit the pipeline to). Changes up to a switch finish
  * through the retiring shaper; later ones (U minus its frozen part) go through the active one. */
-static double isf_shaped(const isf_config *c, const isf_pipe *p, int64_t m, int64_t kc) {
-  double y = 0.0;
-  double v = 0.0;
+static isf_real isf_shaped(const isf_config *c, const isf_pipe *p, int64_t m, int64_t kc) {
+  isf_real y = 0.0;
+  isf_real v = 0.0;
   int64_t i = 0;
   int32_t j = 0;
   if (!p->switching) {

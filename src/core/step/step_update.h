@@ -9,8 +9,8 @@
 /* The speed a fall from prev to command starts from (the guard's bound after a stop): a rise or a
  * reversal sets it to the new |command|; a fall after a hold longer than every delay starts a new
  * run of falls at |prev|; a fall within a run keeps it. */
-static double isf_fall_from(const isf_state *s, double prev, double command) {
-  double f = 0.0;
+static isf_real isf_fall_from(const isf_state *s, isf_real prev, isf_real command) {
+  isf_real f = 0.0;
   int64_t window = 0;
   window = isf_reach(s);
   f = s->fall_from;
@@ -153,8 +153,8 @@ static void isf_estop_fall(isf_state *s, const isf_config *c, double prev, doubl
 /* The prediction assumes the output follows the ideal shaped command; with clamping it is exact only
  * if nothing clamps between now and the stop: an estimate when something clamped within the shapers'
  * reach, or when the release itself could clamp (bounded by the sum of |amplitudes|). */
-static void isf_prediction_flag(isf_state *s, const isf_config *c, double command, double ideal) {
-  double gain = 0.0;
+static void isf_prediction_flag(isf_state *s, const isf_config *c, isf_real command, isf_real ideal) {
+  isf_real gain = 0.0;
   bool recent = false;
   bool may = false;
   s->prediction_status = 0u;
@@ -170,21 +170,22 @@ static void isf_prediction_flag(isf_state *s, const isf_config *c, double comman
 }
 
 /* One sample: returns the shaped velocity; s->status holds the status bits. */
-static double isf_step(isf_state *s, const isf_config *c, double command) {
+static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
   uint32_t status = 0u;
-  double prev = 0.0;
+  double prev = 0.0; /* double: the split of command - prev is exact (filter_state.h) */
   double shrink = 0.0;
   double grow = 0.0;
-  double ideal = 0.0;
-  double yd = 0.0;
-  double y = 0.0;
-  double max_step = 0.0;
+  isf_real ideal = 0.0;
+  isf_real yd = 0.0;
+  isf_real y = 0.0;
+  isf_real max_step = 0.0;
   double step = 0.0;
   double t = 0.0;
-  double allow = 0.0;
-  double x = 0.0;
-  double tol = 0.0;
-  double sg = 0.0;
+  isf_real allow = 0.0;
+  isf_real x = 0.0;
+  isf_real share = 0.0;
+  isf_real tol = 0.0;
+  isf_real sg = 0.0;
   int64_t window = 0;
   bool settled = false;
   bool start = false;
@@ -269,8 +270,11 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
          the command's side too. */
       allow = -c->reserve * fabs(command);
     }
-    x = isf_guard(s, c, s->k + 1, prev, command, s->d_decel, allow, true);
-    if (x != s->d_decel) {
+    /* The policy's share as the guard sees it (a float export's guard works in isf_real): moved only
+       if the guard moved it. */
+    share = s->d_decel;
+    x = isf_guard(s, c, s->k + 1, prev, command, share, allow, true);
+    if (x != share) {
       /* A rise moved into the ZO pipeline is not acceleration the next fall must return through the
          acceleration shaper (an up and its down through one shaper: no lag, no ratchet). */
       if (command * (x - s->d_decel) > 0.0) {
@@ -332,7 +336,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   if (c->guard && s->k - s->reversed_at > window) {
     /* The guard works on its own sum of the committed future; the output's sum of the same taps
        differs by rounding: below 1e-9 of the move's speed a crossing is rounding, not motion. */
-    tol = 1e-9 * s->fall_from;
+    tol = ISF_SLACK_OUTPUT * s->fall_from;
     if (command != 0.0) {
       sg = isf_sign(command);
       if (sg * y < -tol) {
@@ -346,7 +350,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
   }
   /* Drive limits. */
   max_step = c->max_acceleration * c->ts;
-  if (c->limit_acceleration && fabs(y - s->last_output) > max_step * (1.0 + 1e-12)) {
+  if (c->limit_acceleration && fabs(y - s->last_output) > max_step * (1.0 + ISF_SLACK_LIMIT)) {
     status |= ISF_STATUS_ACCELERATION_LIMIT;
     if (c->clamp) {
       if (y - s->last_output < 0.0) {
@@ -356,7 +360,7 @@ static double isf_step(isf_state *s, const isf_config *c, double command) {
       }
     }
   }
-  if (c->limit_velocity && fabs(y) > c->max_velocity * (1.0 + 1e-12)) {
+  if (c->limit_velocity && fabs(y) > c->max_velocity * (1.0 + ISF_SLACK_LIMIT)) {
     status |= ISF_STATUS_VELOCITY_LIMIT;
     if (c->clamp) {
       if (y < 0.0) {
