@@ -534,3 +534,17 @@ TEST(Maneuvers, CreepChatterIntoAStopsReturnDoesNotRatchetBehindTheStart) {
   std::printf("creep chatter into a stop's return: rests at %.4f m (worst violation %.3g, rule %d)\n", r.final_position,
               r.v.worst, r.v.kind);
 }
+
+// Campaign sequence 25999 (zvd/zv-zo, 8 m, 20 ms: tap, pause, tap): the second, larger tap resumes
+// the move (rule 4: the first tap's rise is still in the acceleration shaper) while the first tap's
+// ZO stop is in flight. The final stop's owed lag counted the acceleration pipeline alone, and the
+// move ended 1.4 mm behind its start; now it counts the ZO future of the changes up to the resume.
+TEST(Maneuvers, ATapResumedDuringTheFirstStopsReturnEndsOnItsSide) {
+  for (const double sign : {1.0, -1.0}) {
+    const RunResult r = run_runs("zvd/zv-zo", 8.0, 0.02, {{-0.207 * sign, 19}, {0.0, 93}, {-0.24 * sign, 9}});
+    EXPECT_LE(r.v.worst, 1e-9) << "rule " << r.v.kind << " at sample " << r.v.at << "; rest at " << r.final_position;
+    EXPECT_LT(sign * r.final_position, 0.0);
+    std::printf("tap, 1.86 s, larger tap: rests at %.5f m (worst violation %.3g, rule %d)\n", r.final_position,
+                r.v.worst, r.v.kind);
+  }
+}

@@ -171,6 +171,13 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
     std::uniform_real_distribution<double> level(-0.5, 0.5);
     std::vector<double> u;
     while (u.size() < 3000) {  // jogs, holds with jitter, reversals, chatter to 0 (short zeros)
+      if (rng() % 6 == 0) {  // a tap, a zero longer than the window, a larger tap: the move resumes
+        const double tap = level(rng);  // (rule 4) with the first stop's ZO part still in flight
+        u.insert(u.end(), 10 + rng() % 40, tap);
+        u.insert(u.end(), 30 + rng() % 100, 0.0);
+        u.insert(u.end(), 10 + rng() % 40, tap * (1.1 + 0.1 * double(rng() % 5)));
+        continue;
+      }
       const double target = rng() % 3 == 0 ? 0.0 : level(rng);
       const int n = target == 0.0 && rng() % 2 ? 1 + int(rng() % 40) : 5 + int(rng() % 150);
       const bool jittery = rng() % 2;
@@ -196,7 +203,7 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
     OperatorFilter f(unguarded);
     FilterOutput o;
     double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0, zero_sign = 0.0;
-    long zero_since = 0, last_rise = -1000000, move_start = -1000000;
+    long zero_since = 0, last_rise = -1000000, move_start = -1000000, resumed_at = -1000000;
     const long reach_a = *std::max_element(da.begin(), da.end());
     const double rho = 0.25;
     for (long k = 0; k < long(n); ++k) {
@@ -215,6 +222,13 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
         double owed = 0;
         for (long mm = k; mm < k + 200; ++mm)
           owed += (A0 - y_of(a, da, A, mm, k - 1, A0)) - (As - y_of(a, da, A, mm, move_start, As));
+        // A resumed move (rule 4): the ZO future of its changes up to the last resume (an earlier
+        // stop's return still in flight) is the move's too.
+        if (resumed_at > move_start) {
+          const double Dr = at(D, resumed_at), Ds = at(D, move_start);
+          for (long mm = k; mm < k + 400; ++mm)
+            owed += (Dr - y_of(d, dd, D, mm, resumed_at, Dr)) - (Ds - y_of(d, dd, D, mm, move_start, Ds));
+        }
         double ob = s * owed / (ma - md);
         if (k - 1 - move_start <= std::min(window, reach_a)) ob = std::max(ob, s * (A0 - As));  // a tap: all of it
         const double back = std::clamp(std::max(excess, ob), 0.0, std::abs(shrink));
@@ -233,6 +247,7 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
       } else if (prev == 0) {
         resume = (c > 0 ? 1.0 : -1.0) == zero_sign && (k - zero_since <= window || k - last_rise <= reach_a);
         if (!resume) excess = peak = 0, move_start = k - 1;
+        else resumed_at = k - 1;
         zero_sign = 0;
       }
       if (grow != 0) {

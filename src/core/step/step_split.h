@@ -43,6 +43,7 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
   double dm = 0.0;
   double fa = 0.0;
   double fb = 0.0;
+  double fd = 0.0;
   double own = 0.0;
   int64_t young = 0;
   bool next = false;
@@ -57,6 +58,20 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
     if (!next && !s->accel.switching && s->k - s->move_start < ISF_L(s->accel.active.max_delay)) {
       fb = isf_future_before(c, &s->accel, &s->accel.active, s->k, s->move_start);
       fa = fa - fb;
+    }
+    /* A move that resumed (rule 4) after a stop whose ZO part is still in flight: that stop's rest
+       of the ZO future is this move's too (the stop no longer ends the move; the output already
+       carried its early part), so the final stop lands the whole move, not only its acceleration.
+       Uncounted, two taps 1.9 s apart on 8 m (ZVD / ZV-ZO) ended 1.4 mm behind their start (rule
+       3). The ZO changes up to the resume, less those before the move's start. */
+    if (!next && !s->decel.switching && s->resumed_at > s->move_start &&
+        s->k - s->resumed_at < ISF_L(s->decel.active.max_delay)) {
+      fd = isf_future_before(c, &s->decel, &s->decel.active, s->k, s->resumed_at);
+      if (s->k - s->move_start < ISF_L(s->decel.active.max_delay)) {
+        fb = isf_future_before(c, &s->decel, &s->decel.active, s->k, s->move_start);
+        fd = fd - fb;
+      }
+      fa = fa + fd;
     }
     ob = -sg * fa / dm;
     young = isf_min_i(c->jitter_window, ISF_L(s->accel.active.max_delay));
@@ -124,6 +139,8 @@ static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, d
       s->excess = 0.0;
       s->peak = 0.0;
       s->move_start = s->k;
+    } else {
+      s->resumed_at = s->k;
     }
     s->zero_sign = 0.0;
   }

@@ -101,6 +101,7 @@ static void isf_reset(isf_state *s, const isf_config *c) {
   s->zero_since = 0;
   s->move_start = ISF_NEVER;
   s->last_rise = ISF_NEVER;
+  s->resumed_at = ISF_NEVER;
   s->fall_from = 0.0;
   s->last_sign = 0.0;
   s->zero_at = ISF_NEVER;
