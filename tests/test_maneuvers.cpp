@@ -548,3 +548,17 @@ TEST(Maneuvers, ATapResumedDuringTheFirstStopsReturnEndsOnItsSide) {
                 r.v.worst, r.v.kind);
   }
 }
+
+// Campaign sequence 308757 of 1e6 (zvd/zv-zo, 12 m, 20 ms: tap, 2.6 s at 0, a 60 ms tap): the first
+// tap's ZO return has carried the output behind the start when the second tap resumes the move, so
+// a stop that lands "no short of here" still ends behind (1.3 mm). The resumed part's changes must
+// now travel forward on their own: the move lands no short of where it would have at the resume.
+TEST(Maneuvers, ATapResumedAfterTheReturnCarriedTheOutputBackEndsOnItsSide) {
+  for (const double sign : {1.0, -1.0}) {
+    const RunResult r = run_runs("zvd/zv-zo", 12.0, 0.02, {{-0.1337 * sign, 27}, {0.0, 130}, {-0.1604 * sign, 3}});
+    EXPECT_LE(r.v.worst, 1e-9) << "rule " << r.v.kind << " at sample " << r.v.at << "; rest at " << r.final_position;
+    EXPECT_LT(sign * r.final_position, 0.0);
+    std::printf("tap, 2.6 s, 60 ms tap: rests at %.5f m (worst violation %.3g, rule %d)\n", r.final_position,
+                r.v.worst, r.v.kind);
+  }
+}

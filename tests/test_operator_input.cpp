@@ -201,6 +201,7 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
     FilterConfig unguarded = config(m, ts, ChangePolicy::kBalanced);
     unguarded.guard = false;
     OperatorFilter f(unguarded);
+    const std::size_t capacity = f.capacity_samples();
     FilterOutput o;
     double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0, zero_sign = 0.0;
     long zero_since = 0, last_rise = -1000000, move_start = -1000000, resumed_at = -1000000;
@@ -230,6 +231,13 @@ TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecifica
             owed += (Dr - y_of(d, dd, D, mm, resumed_at, Dr)) - (Ds - y_of(d, dd, D, mm, move_start, Ds));
         }
         double ob = s * owed / (ma - md);
+        // ... and no short of where it would have landed at the resume: the changes since then,
+        // this fall included, travel forward on their own (sum u - (ma - md) x their acceleration).
+        if (resumed_at > move_start && k - 1 - resumed_at < long(capacity)) {
+          double since = 0;
+          for (long i = resumed_at + 1; i <= k - 1; ++i) since += u[std::size_t(i)];
+          ob = std::max(ob, s * (A0 - at(A, resumed_at)) - s * since / (ma - md));
+        }
         if (k - 1 - move_start <= std::min(window, reach_a)) ob = std::max(ob, s * (A0 - As));  // a tap: all of it
         const double back = std::clamp(std::max(excess, ob), 0.0, std::abs(shrink));
         excess = std::max(0.0, excess - back);

@@ -121,6 +121,7 @@ typedef struct isf_state {
   int64_t move_start;   /* balanced: the last sample before the move's first change (its lag is its own) */
   int64_t last_rise;    /* balanced: the sample before the move's last rise */
   int64_t resumed_at;   /* balanced: the sample before the move's last resume (rule 4) */
+  double resume_sum;    /* balanced: the sum of the commands since then [samples x command] */
   isf_real fall_from;   /* guard: |command| where the current run of falls started */
   int64_t reversed_at;  /* guard: the sample of the last reversal of the command */
   isf_real last_sign;   /* guard: the sign of the last nonzero command */

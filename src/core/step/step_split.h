@@ -44,6 +44,7 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
   double fa = 0.0;
   double fb = 0.0;
   double fd = 0.0;
+  double ar = 0.0;
   double own = 0.0;
   int64_t young = 0;
   bool next = false;
@@ -74,6 +75,17 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
       fa = fa + fd;
     }
     ob = -sg * fa / dm;
+    /* And no short of where the move would have landed at the resume: the changes since the
+       resume, this fall included, must travel forward on their own (sum u - dm x their
+       acceleration level along sg >= 0: each change d through a shaper of moment M travels
+       d x (its time to the end - M), and they add up to 0). "Here" is not enough there: the
+       earlier stop's ZO return may already have carried the output behind the start (a tap, 2.6 s
+       at 0, a 60 ms tap on 12 m: 1.3 mm behind). */
+    if (!next && !s->accel.switching && s->resumed_at > s->move_start &&
+        s->k - s->resumed_at < c->capacity) {
+      ar = isf_u_at(c, &s->accel, s->resumed_at);
+      ob = isf_max(ob, sg * (s->accel.level - ar) - sg * s->resume_sum / dm);
+    }
     young = isf_min_i(c->jitter_window, ISF_L(s->accel.active.max_delay));
     if (s->k - s->move_start <= young) {
       own = isf_u_at(c, &s->accel, s->move_start);
@@ -141,6 +153,7 @@ static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, d
       s->move_start = s->k;
     } else {
       s->resumed_at = s->k;
+      s->resume_sum = 0.0;
     }
     s->zero_sign = 0.0;
   }

@@ -102,6 +102,7 @@ static void isf_reset(isf_state *s, const isf_config *c) {
   s->move_start = ISF_NEVER;
   s->last_rise = ISF_NEVER;
   s->resumed_at = ISF_NEVER;
+  s->resume_sum = 0.0;
   s->fall_from = 0.0;
   s->last_sign = 0.0;
   s->zero_at = ISF_NEVER;
@@ -293,6 +294,7 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
     }
   }
   s->last_command = command;
+  s->resume_sum = s->resume_sum + command;
   s->k = s->k + 1;
   if (command == prev) {
     s->steady = s->steady + 1;
