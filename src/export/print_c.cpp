@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "export/cost_model.hpp"
 #include "export/printers.hpp"
 #include "export/text.hpp"
 #include "core/step/native.hpp"
@@ -77,7 +78,7 @@ std::string header_state() {
 // web module, which exports C too (docs/performance.md, "Web module size"). The state is written in
 // the step's C subset (filter_state.h says so): `typedef struct NAME { FIELDS } NAME;`, one field
 // per statement, `TYPE NAME;`, `TYPE NAME[ISF_MAX_TAPS];`, `ISF_RING(NAME);` or `ISF_BLOCKS(NAME);`.
-std::size_t state_bytes(const FilterDescription& d) {
+std::size_t state_bytes(const FilterDescription& d, std::string_view type = "isf_state") {
   const std::size_t ring = d.ring_size, guard_ring = d.guard ? d.ring_size : 1;
   const std::size_t guard_blocks = d.guard ? d.ring_size / d.block : 1, taps = max_taps(d);
   struct Layout {
@@ -135,7 +136,7 @@ std::size_t state_bytes(const FilterDescription& d) {
     types[std::string(trim(text.substr(close + 1, semi - close - 1)))] = l;
     at = semi;
   }
-  return type_of("isf_state").size;
+  return type_of(type).size;
 }
 
 std::string status_bits(const FilterDescription& d) {
@@ -153,6 +154,8 @@ std::string status_bits(const FilterDescription& d) {
 }
 
 }  // namespace
+
+std::size_t c_shaper_bytes(const FilterDescription& d) { return state_bytes(d, "isf_shaper"); }
 
 std::string print_c_header(const FilterDescription& d) {
   const bool h = d.hoisting;
@@ -203,7 +206,7 @@ extern "C" {
 #define @N@_CAPACITY @CAP@ /* samples: the longest delay a shaper may have */
 #define @N@_SAMPLE_PERIOD @TS@ /* Ts [s] */
 #define @N@_MAX_TAPS @MT@ /* taps a shaper slot holds */
-/* Status bits (the C++ inshape::Status values). */
+@COST@/* Status bits (the C++ inshape::Status values). */
 @STATUS@
 @STATE@
 typedef @N@_isf_state @N@_state;
@@ -235,6 +238,7 @@ uint32_t @N@_status(const @N@_state *s);
                 {"@STATE@", header_state()},
                 {"@API@", api},
                 {"@STATUS@", status_bits(d)},
+                {"@COST@", cost_header_text(d)},
                 {"@DESC@", describe_text(d, " * ")},
                 {"@R@", std::to_string(d.ring_size)},
                 {"@GR@", std::to_string(d.guard ? d.ring_size : 1)},

@@ -3,5 +3,6 @@
 set(inshape_export_sources
   ${CMAKE_CURRENT_LIST_DIR}/describe.cpp
   ${CMAKE_CURRENT_LIST_DIR}/print_c.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/cost_model.cpp
   ${CMAKE_CURRENT_LIST_DIR}/print_st.cpp
   ${CMAKE_CURRENT_LIST_DIR}/print_json.cpp)
