@@ -237,6 +237,9 @@ if(INSHAPE_BUILD_CLI)
   target_compile_definitions(test_export PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>"
                              INSHAPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_export inshape_cli)
+  # The exported header's cost model (issue 22): its loop counts against the step's own code.
+  inshape_test(test_cost_model LAYER export)
+  target_include_directories(test_cost_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
 endif()
 
 # Identification and recommendation (issue 13).

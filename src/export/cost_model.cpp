@@ -73,25 +73,18 @@ std::span<const CostConstants> cost_targets() { return kTargets; }
 
 RangeScan range_scan(std::uint64_t length, std::uint64_t block) {
   // isf_fut_extreme / isf_fut_range_add over [a, a + length - 1], o = a % block: the q loop runs
-  // (o + length - 1) / block + 1 times; a block is whole when the range covers it, else its slots
-  // in the range are visited one by one (at most two such blocks: the first and the last).
+  // (o + length - 1) / block + 1 times, most for o = block - 1; a block is whole when the range
+  // covers it, else its slots in the range are visited one by one (at most two such blocks: the
+  // first and the last). The guard scans from max(n, nlo), a range shortened at its start, and the
+  // slots are not monotone in the length (2 block - 2 samples can be all in two partial blocks,
+  // one more fills one of them): the counts are the largest over every length up to `length` and
+  // every alignment: min(length, 2 (block - 1)) slots in min(length, 2) partial blocks.
   RangeScan w;
   if (length == 0 || block == 0) return w;
-  for (std::uint64_t o = 0; o < block; ++o) {
-    RangeScan r;
-    const std::uint64_t end = o + length;  // one past the range, relative to the first block's start
-    r.visits = (end - 1) / block + 1;
-    for (std::uint64_t q = 0; q < r.visits; ++q) {
-      const std::uint64_t lo = std::max(o, q * block), hi = std::min(end, (q + 1) * block);
-      if (hi - lo != block) {
-        r.slots += hi - lo;
-        ++r.partial_blocks;
-      }
-      if (q == 0 && r.visits > 2) q = r.visits - 2;  // the middle blocks are whole
-    }
-    w.visits = std::max(w.visits, r.visits);
-    w.slots = std::max(w.slots, r.slots);
-    w.partial_blocks = std::max(w.partial_blocks, r.partial_blocks);
+  w.visits = (length + block - 2) / block + 1;
+  if (block > 1) {
+    w.slots = std::min(length, 2 * (block - 1));
+    w.partial_blocks = std::min<std::uint64_t>(length, 2);
   }
   return w;
 }
