@@ -246,7 +246,7 @@ std::string cost_header_text(const FilterDescription& d, const char* precision) 
   const std::string loops = fmt::format(
       "shaper taps {} (isf_shaped), {} (a fall's owed lag) / {} (predicted stop: isf_future){}{}",
       n.shaped_taps, n.step_future_taps, n.stop_future_taps,
-      d.hoisting ? fmt::format("; a switch's copies {}; a retune's search turns {}, {} B copied", n.copies,
+      d.hoisting ? fmt::format(";\n *   a switch's copies {}; a retune's search turns {}, {} B copied", n.copies,
                                n.retune_turns, n.retune_bytes)
                  : std::string(),
       d.guard ? fmt::format(";\n *   the guard's cursor {} turns, its scans {} block visits + {} slots (2 passes; {} + {} "
