@@ -127,9 +127,10 @@ static-core: deps
 
 # The exported C filters cross-compiled for Cortex-M4F and M7 (arm-none-eabi-gcc + newlib) and run
 # under qemu-system-arm (mps2-an386 / mps2-an500, semihosting), bit-identical to the host and to
-# `inshape shape`; reports instructions per step, flash, RAM, stack (scripts/mcu-check). Not in CI
-# (the QEMU runs take minutes); MCU_CONFIGS picks configurations, MCU_CHECK_FLAGS=--compile-only
-# skips QEMU.
+# `inshape shape`; reports instructions per step, flash, RAM, stack (scripts/mcu-check) and fails
+# when one exceeds the bound NAME.h states. Not in CI (the QEMU runs take minutes); MCU_CONFIGS
+# picks configurations, MCU_CHECK_FLAGS=--compile-only skips QEMU, --costs measures the constants
+# of the header's cost model (src/export/cost_model.cpp).
 MCU_CONFIGS ?=
 MCU_CHECK_FLAGS ?=
 mcu-check: build
