@@ -207,8 +207,9 @@ TEST(CostModel, HeaderStatesTheModelsFigures) {
     }
   }
   // A precision no target row was measured for says so instead of printing figures.
-  const FilterDescription d = describe_filter(config("zv", "zv-zo", 0.01), "x");
-  const std::string none = cost_header_text(d, "float");
+  FilterDescription d = describe_filter(config("zv", "zv-zo", 0.01), "x");
+  d.single_precision = true;  // export --precision float: no measured row yet
+  const std::string none = cost_header_text(d);
   EXPECT_NE(none.find("not measured"), std::string::npos);
   EXPECT_EQ(none.find("WCET"), std::string::npos);
 }

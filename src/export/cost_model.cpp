@@ -21,7 +21,7 @@ namespace {
 // Measured by scripts/mcu-check --costs (tests/mcu/costs.c) on QEMU 7.2.22 (Debian bookworm's
 // qemu-system-arm 1:7.2+dfsg-7+deb12u18, -icount shift=7: instructions, not cycles; deterministic,
 // the same on any host), 2026-12-25, on the shared 2-core AMD EPYC build VM; the step of main
-// 9071226 compiled by Debian's arm-none-eabi-gcc 12.2.rel1 (newlib 3.3.0) with -std=c99 -O2
+// e3d7ff8 (isf_real = double) compiled by Debian's arm-none-eabi-gcc 12.2.rel1 (newlib 3.3.0) with -std=c99 -O2
 // -ffp-contract=off, the CPU flags of scripts/mcu-check. Re-measure after a change to a loop of the
 // step or to the toolchain (make mcu-check MCU_CHECK_FLAGS=--costs prints these rows' numbers). Stack: the deepest painted stack of the entry points over
 // mcu-check's configurations and costs.c, + 25 %, rounded up to 32 bytes (the stack does not grow
@@ -33,7 +33,7 @@ constexpr std::array<CostConstants, 2> kTargets = {{
      14841, 9445, 6808, 5179, 472, 52, 0.5312, 800, 640, 96},
     {"m7", "Cortex-M7", "double", "arm-none-eabi-gcc 12.2 -O2, double FPU",
      "QEMU mps2-an500, 2026-12-25", 31.25, 97.47, 10.88, 20.97, 12.98, 59.95, 536.42, 272.21, 261.38,
-     5205, 2925, 2084, 1482, 282, 7, 0.5312, 736, 576, 32},
+     5198, 2925, 2085, 1482, 282, 7, 0.5312, 736, 576, 32},
 }};
 
 // The API shell around the step's functions (NAME_step's call of isf_step, NAME_predicted_stop's
@@ -218,7 +218,8 @@ CostBound cost_bound(const LoopCounts& n, const CostConstants& k) {
   return b;
 }
 
-std::string cost_header_text(const FilterDescription& d, const char* precision) {
+std::string cost_header_text(const FilterDescription& d) {
+  const char* precision = d.single_precision ? "float" : "double";
   const LoopCounts n = loop_counts(d);
   const std::string retune_fn = d.hoisting ? (d.hoist.by_cable_length ? "set_cable_length" : "set_frequency") : "";
   std::string lines, macros;

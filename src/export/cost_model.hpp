@@ -86,8 +86,9 @@ struct CostBound {
 };
 CostBound cost_bound(const LoopCounts& n, const CostConstants& k);
 
-// The header's comment and macros (NAME_WCET_STEP_M4F, ...), one line per target of `precision`.
-std::string cost_header_text(const FilterDescription& d, const char* precision = "double");
+// The header's comment and macros (NAME_WCET_STEP_M4F, ...), one line per target measured for the
+// export's precision (d.single_precision: "float", else "double").
+std::string cost_header_text(const FilterDescription& d);
 
 // sizeof(NAME_isf_shaper) of an export (print_c.cpp reads the state's text).
 std::size_t c_shaper_bytes(const FilterDescription& d);

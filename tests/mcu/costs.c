@@ -25,8 +25,14 @@
 
 #define ISF_MAX_TAPS 32
 #define RING 4096
-#define ISF_RING(name) double name[RING]
-#define ISF_BLOCKS(name) double name[RING]
+/* The step's real type (filter_state.h): double, or -DCOSTS_REAL=float for the float export's row. */
+#ifndef COSTS_REAL
+#define COSTS_REAL double
+#endif
+#define ISF_REAL COSTS_REAL
+#define ISF_RING(name) COSTS_REAL name[RING]
+#define ISF_SUMS(name) double name[RING]
+#define ISF_BLOCKS(name) COSTS_REAL name[RING]
 #include "filter_state.h"
 #include "filter_step.h"
 #include "step_rings.h"
