@@ -21,12 +21,14 @@ namespace {
 // Measured by scripts/mcu-check --costs (tests/mcu/costs.c) on QEMU 7.2.22 (Debian bookworm's
 // qemu-system-arm 1:7.2+dfsg-7+deb12u18, -icount shift=7: instructions, not cycles; deterministic,
 // the same on any host), 2026-12-25, on the shared 2-core AMD EPYC build VM; the step of main
-// e3d7ff8 (isf_real = double) compiled by Debian's arm-none-eabi-gcc 12.2.rel1 (newlib 3.3.0) with -std=c99 -O2
-// -ffp-contract=off, the CPU flags of scripts/mcu-check. Re-measure after a change to a loop of the
-// step or to the toolchain (make mcu-check MCU_CHECK_FLAGS=--costs prints these rows' numbers). Stack: the deepest painted stack of the entry points over
-// mcu-check's configurations and costs.c, + 25 %, rounded up to 32 bytes (the stack does not grow
-// with the configuration: no recursion, no arrays on the stack; it depends on the compiler's
-// inlining, hence the margin). A float variant of the step adds rows with precision "float".
+// e3d7ff8 (isf_real = double) compiled by Debian's arm-none-eabi-gcc 12.2.rel1 (newlib 3.3.0)
+// with -std=c99 -O2 -ffp-contract=off and the CPU flags of scripts/mcu-check. Re-measure after a
+// change to a loop of the step or to the toolchain (make mcu-check MCU_CHECK_FLAGS=--costs prints
+// these rows' numbers). Stack: the deepest painted stack of the entry points over mcu-check's
+// configurations and costs.c, + 25 %, rounded up to 32 bytes (the stack does not grow with the
+// configuration: no recursion, no arrays on the stack; it depends on the compiler's inlining,
+// hence the margin). A float variant of the step (export --precision float) adds rows with
+// precision "float" (costs.c built with -DCOSTS_REAL=float, its own stack measurements).
 constexpr std::array<CostConstants, 2> kTargets = {{
     {"m4f", "Cortex-M4F", "double", "arm-none-eabi-gcc 12.2 -O2, soft double",
      "QEMU mps2-an386, 2026-12-25", 221.03, 712.50, 10.88, 200.28, 102.73, 275.75, 1654.08, 1166.75, 515.92,
