@@ -449,10 +449,12 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
                 percentile(t.held_residuals, 0.5), percentile(t.held_residuals, 0.95), t.held_residuals.back());
   }
   // Rules 1 and 2 hold on every sequence (the hold is their last resort). Rule 3 (no move ends
-  // behind its start) is not guaranteed: a handful of chatter and tap sequences break it (measured
-  // and stated in docs/operator-input.md); at most 1 in 1000 is asserted.
+  // behind its start) holds on every one of the 1e5, but is not guaranteed: a resumed move whose
+  // owed lag exceeds the falls left to return it (a 0.28 s tap at 0.73 m/s, a re-engage at 0.27
+  // and a creep) still breaks it about once in 1e6 (docs/operator-input.md); at most 1 in 1e5 is
+  // asserted (make soak's 1e7 may meet it).
   EXPECT_EQ(t.broken[1] + t.broken[2], 0u) << "rule 1: " << t.broken[1] << ", rule 2: " << t.broken[2];
-  EXPECT_LE(t.broken[3], count / 1000) << "rule 3: " << t.broken[3];
+  EXPECT_LE(t.broken[3], count / 100000) << "rule 3: " << t.broken[3];
   std::printf("rule 3 (a move ends behind its start) broken in %zu of %zu sequences\n", t.broken[3], count);
   std::printf("%zu sequences: worst invariant violation %.3g (<= 0 holds); %zu with the output held (the last "
               "resort); %zu predicted stops exact to %.3g (%zu flagged estimates; %zu releases run past settled); "
