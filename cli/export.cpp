@@ -49,7 +49,7 @@ void add_export(CLI::App& app, Emit emit) {
   auto* cmd = app.add_subcommand("export", "write the operator filter as self-contained C, IEC 61131-3 ST or JSON");
   struct Args {
     std::string format, name = "inshape_filter", output, length_range, frequency_range, st_test = "portable",
-                        plcopen_flavor = "beremiz";
+                        plcopen_flavor = "beremiz", precision = "double";
     ModeOptions mode;
     FilterOptions filter;  // as shape's (common.hpp): one set of options is one filter everywhere
   };
@@ -65,6 +65,12 @@ void add_export(CLI::App& app, Emit emit) {
                   "OpenPLC Editor and CODESYS import) or codesys (<xhtml xmlns=...>, as CODESYS exports)")
       ->capture_default_str()
       ->check(CLI::IsMember({"beremiz", "codesys"}));
+  cmd->add_option("--precision", args->precision,
+                  "with --format c, the real type: double (bit-identical to inshape's filter) or float (velocities, "
+                  "amplitudes and rings in float for a single-precision FPU such as the Cortex-M4F; position and "
+                  "predicted stop stay double: docs/deploy.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"double", "float"}));
   args->filter.add_to(*cmd, true);
   args->mode.frequency_help = "mode frequency [Hz] (the mode is required: --frequency, --period or --cable-length)";
   args->mode.add_to(*cmd);
@@ -99,6 +105,11 @@ void add_export(CLI::App& app, Emit emit) {
     if (args->plcopen_flavor != "beremiz" && format != ExportFormat::kStructuredText)
       throw std::invalid_argument(fmt::format("--plcopen-flavor: only with --format st (got --format {})", args->format));
     d.plcopen_codesys = args->plcopen_flavor == "codesys";
+    if (args->precision != "double" && format != ExportFormat::kC)
+      throw std::invalid_argument(fmt::format(
+          "--precision {}: only with --format c (the Structured Text and JSON exports are double; got --format {})",
+          args->precision, args->format));
+    d.single_precision = args->precision == "float";
     const auto files = export_filter(d, format, st_bench);  // everything generated before anything is written
     std::error_code ec;
     std::filesystem::create_directories(args->output, ec);

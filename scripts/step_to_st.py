@@ -40,7 +40,7 @@ STATUS = {"ISF_STATUS_VELOCITY_LIMIT": 1, "ISF_STATUS_ACCELERATION_LIMIT": 2, "I
           "ISF_STATUS_PREDICTION_ESTIMATE": 128, "ISF_STATUS_DIRECTION_HELD": 256}
 # The rounding slacks of filter_step.h for double (the ST translation is LREAL throughout).
 CONSTANTS = {"ISF_NEVER": "-1099511627776", "ISF_SLACK_GUARD": "1.0E-12", "ISF_SLACK_OUTPUT": "1.0E-9",
-             "ISF_SLACK_LIMIT": "1.0E-12"}
+             "ISF_SLACK_LIMIT": "1.0E-12", "ISF_SLACK_ULPS": "0.0"}
 INTRINSICS = {"isf_max": "MAX", "isf_min": "MIN", "isf_max_i": "MAX", "fabs": "ABS"}
 
 
@@ -396,6 +396,8 @@ class Translator:
                 return f"LINT_TO_LREAL({self.ex(a[0], env)})"
             if f == "ISF_L":
                 return f"DINT_TO_LINT({self.ex(a[0], env)})"
+            if f == "ISF_CENTER":
+                return "0.0"  # filter_step.h: the double step's centre (ST is LREAL)
             if f == "ISF_D":
                 return f"DINT_TO_LREAL({self.ex(a[0], env)})"
             if f == "ISF_SLOT":

@@ -231,6 +231,63 @@ if(INSHAPE_BUILD_CLI)
     add_test(NAME export_c_strict_${cc_name}
              COMMAND ${CMAKE_COMMAND} -DCC=${cc} -DDIR=${INSHAPE_EXPORT_DIR} -P ${PROJECT_SOURCE_DIR}/tests/export_compile.cmake)
   endforeach()
+  # `inshape export --format c --precision float` (issue 22): each configuration exported once per
+  # compiler and optimization (the names differ), built with the strict flags by gcc and clang (when
+  # installed) at -O0 and -O2, and run against the C++ filter by test_export_float.
+  set(INSHAPE_FLOAT_DIR ${CMAKE_CURRENT_BINARY_DIR}/export_float)
+  set(INSHAPE_FLOAT_OBJECTS "")
+  set(INSHAPE_FLOAT_HEADERS "")
+  set(float_compilers "gcc|${CMAKE_C_COMPILER}")
+  if(INSHAPE_CLANG AND NOT INSHAPE_SANITIZE)
+    list(APPEND float_compilers "clang|${INSHAPE_CLANG}")
+  endif()
+  function(inshape_float_case base)
+    set(objects ${INSHAPE_FLOAT_OBJECTS})
+    set(headers ${INSHAPE_FLOAT_HEADERS})
+    foreach(entry ${float_compilers})
+      string(REPLACE "|" ";" entry "${entry}")
+      list(GET entry 0 cc_id)
+      list(GET entry 1 cc)
+      foreach(opt O0 O2)
+        set(name ${base}_${cc_id}_${opt})
+        add_custom_command(OUTPUT ${INSHAPE_FLOAT_DIR}/${name}.c ${INSHAPE_FLOAT_DIR}/${name}.h
+                           COMMAND inshape_cli export --format c --precision float --name ${name}
+                                   --output ${INSHAPE_FLOAT_DIR} ${ARGN}
+                           DEPENDS inshape_cli VERBATIM)
+        add_custom_command(OUTPUT ${INSHAPE_FLOAT_DIR}/${name}.o
+                           COMMAND ${cc} -std=c99 -Wall -Wextra -Werror -pedantic -ffp-contract=off -${opt}
+                                   -c ${INSHAPE_FLOAT_DIR}/${name}.c -o ${INSHAPE_FLOAT_DIR}/${name}.o
+                           DEPENDS ${INSHAPE_FLOAT_DIR}/${name}.c VERBATIM)
+        list(APPEND objects ${INSHAPE_FLOAT_DIR}/${name}.o)
+        list(APPEND headers ${name}.h)
+      endforeach()
+    endforeach()
+    set(INSHAPE_FLOAT_OBJECTS ${objects} PARENT_SCOPE)
+    set(INSHAPE_FLOAT_HEADERS ${headers} PARENT_SCOPE)
+  endfunction()
+  inshape_float_case(flt_zvzo --accel-shaper zv --decel-shaper zv-zo --cable-length 5 --sample-time 0.001)
+  inshape_float_case(flt_estop --accel-shaper zv --estop --cable-length 5 --sample-time 0.01)
+  inshape_float_case(flt_clamp --accel-shaper zv --decel-shaper zv-zo --cable-length 5 --sample-time 0.01
+                     --max-velocity 0.8 --max-acceleration 0.6 --clamp)
+  inshape_float_case(flt_hoist --accel-shaper zv --decel-shaper zv-zo --cable-length 5 --cable-length-range 2:12
+                     --sample-time 0.004)
+  set(flt_all "")
+  foreach(h ${INSHAPE_FLOAT_HEADERS})
+    string(APPEND flt_all "#include \"${h}\"\n")
+  endforeach()
+  file(GENERATE OUTPUT ${INSHAPE_FLOAT_DIR}/flt_all.h CONTENT "${flt_all}")
+  inshape_test(test_export_float LAYER export ${INSHAPE_FLOAT_OBJECTS})
+  target_include_directories(test_export_float PRIVATE ${INSHAPE_FLOAT_DIR})
+  target_link_libraries(test_export_float PRIVATE m)
+  target_compile_definitions(test_export_float PRIVATE INSHAPE_CLI="$<TARGET_FILE:inshape_cli>")
+  add_dependencies(test_export_float inshape_cli)
+  if(NOT (INSHAPE_CLANG AND NOT INSHAPE_SANITIZE))
+    target_compile_definitions(test_export_float PRIVATE INSHAPE_FLOAT_NO_CLANG)
+  endif()
+  # The float export's drift over 1e9 samples (`make float-drift`; minutes, not a test).
+  add_executable(float_drift float_drift.cpp ${INSHAPE_FLOAT_OBJECTS})
+  target_link_libraries(float_drift PRIVATE inshape::export inshape_warnings m)
+  target_include_directories(float_drift PRIVATE ${INSHAPE_FLOAT_DIR} ${PROJECT_SOURCE_DIR}/tests)
   # `inshape export` options and errors; ST/XML/JSON output (golden file, ST subset checker).
   inshape_test(test_export LAYER export)
   target_link_libraries(test_export PRIVATE nlohmann_json::nlohmann_json)

@@ -303,6 +303,10 @@ StTestBench st_test_bench_from_name(std::string_view name) {
 }
 
 std::vector<ExportedFile> export_filter(const FilterDescription& d, ExportFormat format, StTestBench st_bench) {
+  // The float variant is the C export's (a single-precision FPU); ST and JSON are double only.
+  if (d.single_precision && format != ExportFormat::kC)
+    throw InvalidArgument("single_precision", "true", "false with the ST and JSON exports",
+                          "float precision is for the C export only (ST and JSON are double)");
   switch (format) {
     case ExportFormat::kC:
       return {{d.name + ".h", detail::print_c_header(d)},

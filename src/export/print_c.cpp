@@ -30,6 +30,51 @@ std::string c_bool(bool b) { return b ? "true" : "false"; }
 // The C type of the step's isf_real (filter_state.h): float for `export --precision float`.
 const char* real_type(const FilterDescription& d) { return d.single_precision ? "float" : "double"; }
 
+// The step's text for a float export: its real literals single precision (0.5 -> 0.5f), so that
+// isf_real arithmetic stays in the FPU's float (C promotes float op double-literal to double: a
+// soft-float call on a Cortex-M4F). Every literal of the step is exact in float or a tolerance
+// (filter_step.h's slacks are defined wider for float), and where it meets a double (the position,
+// the prefix sums) it promotes exactly. Comments are left as they are.
+std::string float_literals(std::string_view code) {
+  std::string out;
+  out.reserve(code.size() + code.size() / 50);
+  const auto digit = [](char ch) { return ch >= '0' && ch <= '9'; };
+  const auto ident = [&](char ch) { return digit(ch) || ch == '_' || std::isalpha(static_cast<unsigned char>(ch)); };
+  for (std::size_t i = 0; i < code.size();) {
+    if (code.compare(i, 2, "/*") == 0) {
+      const std::size_t e = code.find("*/", i + 2);
+      const std::size_t end = e == std::string_view::npos ? code.size() : e + 2;
+      out.append(code.substr(i, end - i));
+      i = end;
+    } else if (digit(code[i]) && (i == 0 || !ident(code[i - 1]))) {
+      std::size_t j = i;
+      while (j < code.size() && digit(code[j])) ++j;
+      bool real = false;
+      if (j < code.size() && code[j] == '.') {
+        real = true;
+        for (++j; j < code.size() && digit(code[j]);) ++j;
+      }
+      if (j < code.size() && (code[j] == 'e' || code[j] == 'E')) {
+        real = true;
+        ++j;
+        if (j < code.size() && (code[j] == '+' || code[j] == '-')) ++j;
+        while (j < code.size() && digit(code[j])) ++j;
+      }
+      out.append(code.substr(i, j - i));
+      if (real) out += 'f';
+      i = j;
+    } else if (ident(code[i])) {
+      std::size_t j = i;
+      while (j < code.size() && ident(code[j])) ++j;
+      out.append(code.substr(i, j - i));
+      i = j;
+    } else {
+      out += code[i++];
+    }
+  }
+  return out;
+}
+
 // The largest tap count any shaper of this export has (its state's shaper slots hold that many).
 std::size_t max_taps(const FilterDescription& d) {
   std::size_t t = std::max(d.shapers.accel.taps(), d.shapers.decel.taps());
@@ -147,6 +192,19 @@ std::size_t state_bytes(const FilterDescription& d) {
   return type_of("isf_state").size;
 }
 
+// What the state's bytes are (the header's RAM line): the rings, the guard's ring and blocks, the rest.
+std::string ram_detail(const FilterDescription& d) {
+  const std::size_t ring = d.ring_size, blocks = d.guard ? d.ring_size / d.block : 1;
+  const std::size_t guard_ring = d.guard ? d.ring_size : 1, real = d.single_precision ? 4 : 8;
+  const std::size_t rings = 2 * ring * (real + 8) + (guard_ring + 3 * blocks) * real;
+  const std::string guard = d.guard ? fmt::format(", the guard's {} + {} {}s", d.ring_size, 3 * blocks, real_type(d))
+                                    : std::string();
+  if (!d.single_precision)
+    return fmt::format("the rings 4 x {} doubles{}, the rest {} B", d.ring_size, guard, state_bytes(d) - rings);
+  return fmt::format("the rings 2 x {} floats (U) + 2 x {} doubles (prefix sums){}, the rest {} B", d.ring_size,
+                     d.ring_size, guard, state_bytes(d) - rings);
+}
+
 std::string status_bits(const FilterDescription& d) {
   std::string s = "#define @N@_STATUS_OK 0u\n";
   s += "#define @N@_STATUS_VELOCITY_LIMIT 1u      /* |velocity| above the limit (clamped with clamping) */\n"
@@ -173,26 +231,24 @@ std::string print_c_header(const FilterDescription& d) {
                        " * @N@_STATUS_OK, @N@_STATUS_RETUNE_PENDING (applied once the switch in flight ends) or\n"
                        " * @N@_STATUS_RETUNE_REJECTED (outside the range or NaN: the tuning is unchanged). A table copy:\n"
                        " * O(taps), allocation-free; same caller as @N@_step. */\n"
-                       "uint32_t @N@_set_cable_length(@N@_state *s, double length_m);\n",
+                       "uint32_t @N@_set_cable_length(@N@_state *s, @REAL@ length_m);\n",
                        r.min, r.max, d.hoist_grid.size(), (kHoistGridRatio - 1) * 100);
   if (h && !r.by_cable_length)
     api += fmt::format("/* Retune for a frequency [Hz] in [{:.17g}, {:.17g}]: the shapers of the nearest point of the\n"
                        " * export's grid ({} points, neighbours within {:g} %). Returns as NAME_set_cable_length. */\n"
-                       "uint32_t @N@_set_frequency(@N@_state *s, double frequency_hz);\n",
+                       "uint32_t @N@_set_frequency(@N@_state *s, @REAL@ frequency_hz);\n",
                        r.min, r.max, d.hoist_grid.size(), (kHoistGridRatio - 1) * 100);
   if (h && r.by_cable_length)
     api += "/* The same for a frequency [Hz] (the cable length of a pendulum of that frequency). */\n"
-           "uint32_t @N@_set_frequency(@N@_state *s, double frequency_hz);\n";
+           "uint32_t @N@_set_frequency(@N@_state *s, @REAL@ frequency_hz);\n";
   if (h)
     api += "/* The frequency [Hz] of the last accepted retune (of its grid point; the export's at init). */\n"
-           "double @N@_frequency(const @N@_state *s);\n";
+           "@REAL@ @N@_frequency(const @N@_state *s);\n";
   return subst(R"(/* @N@.h - generated by `inshape export --format c`: an operator filter (input shaper)@KIND@, self-contained C99 (no allocation, no library).
 @DESC@ *
  * Call @N@_init once, then @N@_step every Ts with the operator's velocity command; it returns
  * the shaped velocity command for the drive.@USAGE@ Not thread-safe: one state per axis, one caller.
- * Build with IEEE doubles and no FMA contraction (GCC/Clang: -ffp-contract=off; C99 mode is GCC's
- * default) for the C++ filter's numbers bit for bit.
- */
+@BUILD@ */
 #ifndef @N@_H_INCLUDED
 #define @N@_H_INCLUDED
 
@@ -219,7 +275,7 @@ typedef @N@_isf_state @N@_state;
 
 void @N@_init(@N@_state *s);
 /* One sample: the shaped velocity. */
-double @N@_step(@N@_state *s, double command);
+@REAL@ @N@_step(@N@_state *s, @REAL@ command);
 /* Integral of the shaped velocity since init [command unit x s], through the end of the last step's
  * sample: after the step of t_k, the position at t_k + Ts (inshape shape --position's x on row t_k). */
 double @N@_position(const @N@_state *s);
@@ -241,6 +297,15 @@ uint32_t @N@_status(const @N@_state *s);
                                 " * on their old timing, new ones use the new shapers (bumpless, as inshape's OperatorFilter::retune).\n *"
                               : ""},
                 {"@STOP_NOTE@", h ? " (counting a retune\n * set since the last step)" : ""},
+                {"@BUILD@",
+                 d.single_precision
+                     ? " * Single precision (`export --precision float`): velocities, amplitudes and the rings of U and of\n"
+                       " * the guard are float, for a single-precision FPU (Cortex-M4F); the position, the prefix sums, the\n"
+                       " * levels and the predicted stop are double, so they do not drift (docs/deploy.md, \"Float\": the\n"
+                       " * measured difference to inshape's double filter). Build with IEEE floating point and no FMA\n"
+                       " * contraction (GCC/Clang: -ffp-contract=off) for the same bits on every target.\n"
+                     : " * Build with IEEE doubles and no FMA contraction (GCC/Clang: -ffp-contract=off; C99 mode is GCC's\n"
+                       " * default) for the C++ filter's numbers bit for bit.\n"},
                 {"@STATE@", header_state(d)},
                 {"@API@", api},
                 {"@STATUS@", status_bits(d)},
@@ -249,18 +314,26 @@ uint32_t @N@_status(const @N@_state *s);
                 {"@GR@", std::to_string(d.guard ? d.ring_size : 1)},
                 {"@GB@", std::to_string(d.guard ? d.ring_size / d.block : 1)},
                 {"@SB@", std::to_string(state_bytes(d))},
-                {"@RAMDETAIL@", fmt::format("the rings 4 x {} doubles{}, the rest {} B", d.ring_size,
-                                            d.guard ? fmt::format(", the guard's {} + {} doubles", d.ring_size,
-                                                                  3 * (d.ring_size / d.block))
-                                                    : std::string(),
-                                            state_bytes(d) - 8 * (4 * d.ring_size +
-                                                                  (d.guard ? d.ring_size + 3 * (d.ring_size / d.block) : 4)))},
+                {"@RAMDETAIL@", ram_detail(d)},
                 {"@BL@", std::to_string(d.block)},
                 {"@CAP@", std::to_string(d.capacity)},
                 {"@MT@", std::to_string(max_taps(d))},
                 {"@TS@", c_real(d.sample_period)},
+                {"@REAL@", real_type(d)},
                 {"@N@", d.name}});
 }
+
+// The float export's rounding slacks (filter_step.h; float rounds at 2^-24 where double does at
+// 2^-53): the guard's sum of a change's future is a sum over every change in reach (thousands while
+// a jitter is in flight at 1 ms), its rounding ~sqrt(changes) x 2^-24 of the speed; the output's
+// sum against it; the drive limits against a clamped value computed in float; the acceleration
+// limit's change y - last_output rounds at 2^-24 of the velocities (1e-4 of max_acceleration x Ts
+// at 1 ms): 4 of those keep a ramp clamped exactly at the limit from flagging.
+constexpr const char* kFloatSlacks =
+    "/* The step's rounding slacks for float (filter_step.h; <tgmath.h> makes its fabs fabsf on floats). */\n"
+    "#define ISF_SLACK_GUARD 1e-5f\n#define ISF_SLACK_OUTPUT 1e-4f\n#define ISF_SLACK_LIMIT 1e-6f\n#define ISF_SLACK_ULPS 2.5e-7f\n"
+    "/* The shaped sums centred on the level (filter_step.h, ISF_CENTER). */\n"
+    "#define ISF_CENTER(level) ((isf_real)(level))\n\n";
 
 std::string print_c_source(const FilterDescription& d) {
   const std::size_t taps = max_taps(d);
@@ -298,8 +371,8 @@ std::string print_c_source(const FilterDescription& d) {
       gd += c_shaper(d.hoist_tables[i].decel, taps);
     }
     if (n == 1) edge = "0.0";
-    tables += fmt::format("#define @N@_GRID {}\nstatic const double @N@_grid[{}] = {{{}}};\n"
-                          "static const double @N@_grid_edge[{}] = {{{}}}; /* geometric midpoints of neighbours */\n"
+    tables += fmt::format("#define @N@_GRID {}\nstatic const @REAL@ @N@_grid[{}] = {{{}}};\n"
+                          "static const @REAL@ @N@_grid_edge[{}] = {{{}}}; /* geometric midpoints of neighbours */\n"
                           "static const isf_shaper @N@_grid_accel[{}] = {{\n{}}};\n"
                           "static const isf_shaper @N@_grid_decel[{}] = {{\n{}}};\n",
                           n, n, grid, std::max<std::size_t>(1, n - 1), edge, n, ga, n, gd);
@@ -308,12 +381,12 @@ std::string print_c_source(const FilterDescription& d) {
       gf += i ? ", " : "";
       gf += c_real(d.hoist.frequency_of(d.hoist_grid[i]));
     }
-    tables += fmt::format("static const double @N@_grid_frequency[{}] = {{{}}}; /* [Hz] of each point */\n", n, gf);
+    tables += fmt::format("static const @REAL@ @N@_grid_frequency[{}] = {{{}}}; /* [Hz] of each point */\n", n, gf);
     const char* fn = d.hoist.by_cable_length ? "set_cable_length" : "set_frequency";
     const char* arg = d.hoist.by_cable_length ? "length_m" : "frequency_hz";
     shell += fmt::format(R"(
 /* The grid point nearest in ratio (the same search as inshape's hoist_grid_index). */
-uint32_t @N@_{0}(@N@_state *s, double {1}) {{
+uint32_t @N@_{0}(@N@_state *s, @REAL@ {1}) {{
   int lo = 0, hi = @N@_GRID - 1, it;
   if (!({1} >= @N@_grid[0] && {1} <= @N@_grid[@N@_GRID - 1])) return @N@_STATUS_RETUNE_REJECTED;
   for (it = 0; it < 32; ++it) {{
@@ -330,16 +403,16 @@ uint32_t @N@_{0}(@N@_state *s, double {1}) {{
   return s->busy ? @N@_STATUS_RETUNE_PENDING : @N@_STATUS_OK;
 }}
 
-double @N@_frequency(const @N@_state *s) {{ return s->tuned; }}
+@REAL@ @N@_frequency(const @N@_state *s) {{ return s->tuned; }}
 )",
                          fn, arg);
     if (d.hoist.by_cable_length)
       shell += fmt::format(R"(
 /* A frequency [Hz] as the cable length of the pendulum (L = g / (2 pi f)^2, g = {0}). */
-uint32_t @N@_set_frequency(@N@_state *s, double frequency_hz) {{
-  const double w = 2.0 * 3.141592653589793 * frequency_hz;
-  if (!(frequency_hz > 0.0)) return @N@_STATUS_RETUNE_REJECTED;
-  return @N@_set_cable_length(s, {0} / (w * w));
+uint32_t @N@_set_frequency(@N@_state *s, @REAL@ frequency_hz) {{
+  const @REAL@ w = 2.0@F@ * 3.141592653589793@F@ * frequency_hz;
+  if (!(frequency_hz > 0.0@F@)) return @N@_STATUS_RETUNE_REJECTED;
+  return @N@_set_cable_length(s, {0}@F@ / (w * w));
 }}
 )",
                            c_real(d.hoist.gravity));
@@ -347,7 +420,7 @@ uint32_t @N@_set_frequency(@N@_state *s, double frequency_hz) {{
   return subst(R"C(/* @N@.c - generated by `inshape export --format c` (see @N@.h). The functions below the
  * configuration are src/core/step/filter_step.h and step_*.h of inshape, unchanged: the step the C++
  * filter runs. */
-#include <math.h>
+#include <@MATH@>
 
 #include "@N@.h"
 
@@ -366,7 +439,7 @@ typedef @N@_isf_pipe isf_pipe;
 typedef @N@_isf_config isf_config;
 typedef @N@_isf_state isf_state;
 
-/* The configuration. */
+@SLACK@/* The configuration. */
 @CFG@
 /* The digitized shapers (taps, then the step response as steps). */
 @TABLES@
@@ -381,7 +454,7 @@ void @N@_init(@N@_state *s) {
   isf_reset(s, &@N@_cfg);@INIT_TUNED@
 }
 
-double @N@_step(@N@_state *s, double command) { return isf_step(s, &@N@_cfg, command); }
+@REAL@ @N@_step(@N@_state *s, @REAL@ command) { return isf_step(s, &@N@_cfg, command); }
 
 double @N@_position(const @N@_state *s) { return s->position + s->position_comp; }
 
@@ -397,8 +470,12 @@ uint32_t @N@_status(const @N@_state *s) { return s->status; }
                 {"@TABLES@", tables},
                 {"@TUNED@", ""},
                 {"@INIT_TUNED@", d.hoisting ? "\n  s->tuned = " + c_real(d.frequency_hz) + ";" : ""},
-                {"@STEP@", std::string(kStepCode)},
+                {"@STEP@", d.single_precision ? float_literals(kStepCode) : std::string(kStepCode)},
                 {"@SHELL@", shell},
+                {"@MATH@", d.single_precision ? "tgmath.h" : "math.h"},
+                {"@SLACK@", d.single_precision ? kFloatSlacks : ""},
+                {"@REAL@", real_type(d)},
+                {"@F@", d.single_precision ? "f" : ""},
                 {"@N@", d.name}});
 }
 
@@ -436,7 +513,7 @@ std::string print_c_bench(const FilterDescription& d) {
   }
   return subst(R"(/* @N@_test.c - generated by `inshape export --format c`: the test bench of @N@.c. Runs a
  * realistic operator trace (joystick steps, hold with jitter, stop, reverse, jog) and compares the
- * output with inshape's C++ OperatorFilter at @NC@ checkpoints (relative to max(1, |x|), 1e-9).
+ * output with inshape's C++ OperatorFilter at @NC@ checkpoints (relative to max(1, |x|), @TOL@@TOLNOTE@).
  * Build and run: cc -std=c99 -O2 @N@.c @N@_test.c -lm -o @N@_test && ./@N@_test */
 #include <math.h>
 #include <stdio.h>
@@ -455,7 +532,7 @@ static const double check_velocity[@NC@] = {@VS@};
 static const double check_position[@NC@] = {@XS@};
 static const double check_stop[@NC@] = {@SS@};
 @RETUNES@
-static int differs(double got, double want) { return !(fabs(got - want) <= 1e-9 * (fabs(want) > 1.0 ? fabs(want) : 1.0)); }
+static int differs(double got, double want) { return !(fabs(got - want) <= @TOL@ * (fabs(want) > 1.0 ? fabs(want) : 1.0)); }
 
 int main(void) {
   static @N@_state s;
@@ -491,7 +568,9 @@ int main(void) {
   return failures ? 1 : 0;
 }
 )",
-               {{"@RETUNES@", retunes}, {"@RVAR@", rvar}, {"@RCALL@", rcall}, {"@SEGS@", segs}, {"@KS@", ks}, {"@VS@", vs}, {"@XS@", xs}, {"@SS@", ss},
+               {{"@TOL@", d.single_precision ? "1e-4" : "1e-9"},
+                {"@TOLNOTE@", d.single_precision ? ": a float filter against the double one, docs/deploy.md" : ""},
+                {"@RETUNES@", retunes}, {"@RVAR@", rvar}, {"@RCALL@", rcall}, {"@SEGS@", segs}, {"@KS@", ks}, {"@VS@", vs}, {"@XS@", xs}, {"@SS@", ss},
                 {"@NC@", std::to_string(b.check_sample.size())}, {"@N@", d.name}});
 }
 

@@ -48,11 +48,22 @@
 #define ISF_NEVER (-1099511627776)
 /* Rounding slacks, relative to a speed, sized for isf_real's rounding (these are double's, 2^-53;
  * a float export, 2^-24, defines wider ones before this file): the guard's own (isf_guard), the
- * output's sum against the guard's sum of the same taps (isf_step), the drive limits' (isf_step). */
+ * output's sum against the guard's sum of the same taps (isf_step), the drive limits' (isf_step),
+ * and the acceleration limit's rounding of the change y - last_output, relative to the velocities
+ * (0 in double, where the relative slack covers it; in float it is 100x max_acceleration x Ts at 1 ms). */
 #ifndef ISF_SLACK_GUARD
 #define ISF_SLACK_GUARD 1e-12
 #define ISF_SLACK_OUTPUT 1e-9
 #define ISF_SLACK_LIMIT 1e-12
+#define ISF_SLACK_ULPS 0.0
+#endif
+/* The centre of a pipeline's shaped sum (isf_shaped): 0 in double, the literal sum_j A_j U[k - D_j];
+ * a float export centres it on the level, level + sum_j A_j (U[k - D_j] - level), equal since
+ * sum_j A_j = 1 (seed eq 1-4's unity gain): its rounding then scales with the changes in flight, not
+ * with the speed, and a pipeline at rest outputs its level exactly (the output is exactly 0 at rest
+ * without waiting for the re-anchoring, which a retune's switch can hold off). */
+#ifndef ISF_CENTER
+#define ISF_CENTER(level) 0.0
 #endif
 
 /* std::max, std::min, std::clamp as libstdc++ defines them (ST: MAX, MIN, LIMIT). */

@@ -41,8 +41,11 @@ static void isf_write(const isf_config *c, isf_pipe *p, int64_t k) {
 static isf_real isf_shaped(const isf_config *c, const isf_pipe *p, int64_t m, int64_t kc) {
   isf_real y = 0.0;
   isf_real v = 0.0;
+  isf_real mid = 0.0;
   int64_t i = 0;
   int32_t j = 0;
+  /* (filter_step.h, ISF_CENTER: 0 in double, where v - 0 and y + 0 leave every bit as it was) */
+  mid = ISF_CENTER(p->level);
   if (!p->switching) {
     for (j = 0; j < p->active.taps; ++j) {
       i = m - ISF_L(p->active.delay[j]);
@@ -50,7 +53,7 @@ static isf_real isf_shaped(const isf_config *c, const isf_pipe *p, int64_t m, in
         i = kc;
       }
       v = isf_u_at(c, p, i);
-      y += p->active.amp[j] * v;
+      y += p->active.amp[j] * (v - mid);
     }
   } else {
     for (j = 0; j < p->retiring.taps; ++j) {
@@ -63,7 +66,7 @@ static isf_real isf_shaped(const isf_config *c, const isf_pipe *p, int64_t m, in
       } else {
         v = isf_u_at(c, p, i);
       }
-      y += p->retiring.amp[j] * v;
+      y += p->retiring.amp[j] * (v - mid);
     }
     for (j = 0; j < p->active.taps; ++j) {
       i = m - ISF_L(p->active.delay[j]);
@@ -76,6 +79,7 @@ static isf_real isf_shaped(const isf_config *c, const isf_pipe *p, int64_t m, in
       }
     }
   }
+  y = y + mid;
   return y;
 }
 

@@ -350,7 +350,8 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
   }
   /* Drive limits. */
   max_step = c->max_acceleration * c->ts;
-  if (c->limit_acceleration && fabs(y - s->last_output) > max_step * (1.0 + ISF_SLACK_LIMIT)) {
+  if (c->limit_acceleration && fabs(y - s->last_output) >
+                                    max_step * (1.0 + ISF_SLACK_LIMIT) + ISF_SLACK_ULPS * (fabs(y) + fabs(s->last_output))) {
     status |= ISF_STATUS_ACCELERATION_LIMIT;
     if (c->clamp) {
       if (y - s->last_output < 0.0) {
