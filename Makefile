@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) -DPYTHON_EXECUTABLE=$(PYTHON)
 
-.PHONY: all deps configure build test web web-test web-test-run web-screenshots demo bench table1 maps sanitize fuzz soak operator-study static-core mcu-check plc-check clean
+.PHONY: all deps configure build test web web-test web-test-run web-screenshots demo bench table1 maps sanitize fuzz soak operator-study static-core mcu-check float-drift plc-check clean
 
 all: build
 
@@ -135,6 +135,14 @@ MCU_CHECK_FLAGS ?=
 mcu-check: build
 	@INSHAPE_MCU=1 INSHAPE_BUILD_DIR=$(BUILD_DIR) bash scripts/install-deps
 	@BUILD_DIR=$(BUILD_DIR) bash scripts/mcu-check $(MCU_CHECK_FLAGS) $(MCU_CONFIGS)
+
+# `export --precision float` against the double filter on 1e9 samples of random maneuvers
+# (tests/float_drift.cpp; minutes per configuration, not in CI). FLOAT_DRIFT_SAMPLES, FLOAT_DRIFT_CONFIGS
+# (zvzo-1ms estop-10ms clamp-10ms hoist-4ms) pick the run.
+FLOAT_DRIFT_SAMPLES ?= 1e9
+FLOAT_DRIFT_CONFIGS ?=
+float-drift: build
+	@$(BUILD_DIR)/bin/float_drift $(FLOAT_DRIFT_SAMPLES) $(FLOAT_DRIFT_CONFIGS)
 
 # The exported Structured Text compiled by MatIEC (the IEC 61131-3 compiler of Beremiz / OpenPLC)
 # and run, bit-identical to the exported C and to `inshape shape` (scripts/plc-check). MatIEC is not

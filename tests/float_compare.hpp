@@ -108,6 +108,12 @@ struct Drift {
   std::size_t flagged = 0;         // samples with a status bit
   std::optional<std::size_t> first_status_diff;
   std::optional<std::size_t> first_rest_not_zero;
+  // The float filter against itself (no double filter): its position against an independent sum of
+  // Ts x its own float outputs (long double, compensated), and its predicted stop at a release
+  // against where it then came to rest.
+  double dx_own = 0;        // max |NAME_position - sum Ts y|
+  double stop_own = 0;      // max |predicted stop after a release - the position at rest|
+  std::size_t releases = 0; // releases that came to rest (the command 0 until settled)
   double rest_float = 0, rest_double = 0;  // the outputs there
 };
 
@@ -128,6 +134,9 @@ inline Drift compare(const inshape::FilterConfig& config, const std::optional<in
   std::vector<double> grid;
   if (range) grid = hoist_grid(*range);
   std::size_t zero_run = 0;  // samples the command has been 0
+  long double own = 0, own_c = 0;  // Neumaier sum of Ts y
+  double release_stop = 0;
+  bool released = false;
   for (std::size_t k = 0; k < n; ++k) {
     if (k == next_retune) {
       next_retune += gap();
@@ -159,12 +168,29 @@ inline Drift compare(const inshape::FilterConfig& config, const std::optional<in
     if (s != Status::kOk) ++d.flagged;
     d.dv = std::max(d.dv, std::abs(static_cast<double>(y) - out.velocity) / std::max(1.0, std::abs(out.velocity)));
     const double x = g.position(g.state.get());
+    {
+      const long double step = static_cast<long double>(config.sample_period) * y, sum = own + step;
+      own_c += std::abs(own) >= std::abs(step) ? (own - sum) + step : (step - sum) + own;
+      own = sum;
+      d.dx_own = std::max(d.dx_own, std::abs(static_cast<double>(x - (own + own_c))));
+    }
     d.dx = std::max(d.dx, std::abs(x - out.position));
     d.dx_end = x - out.position;
     d.max_x = std::max(d.max_x, std::abs(out.position));
     // At rest (the command 0 for longer than every delay: both filters re-anchor, seed eq 1-4's shaped
     // step complete) the output is 0 exactly; before, float and double may differ by rounding.
     zero_run = u == 0.0f ? zero_run + 1 : 0;
+    if (zero_run == 1 && !range) {
+      // A release: where the float filter says it will come to rest (no retunes in between).
+      release_stop = g.predicted_stop(g.state.get());
+      released = (g.status(g.state.get()) & static_cast<std::uint32_t>(Status::kPredictionEstimate)) == 0;
+    }
+    if (zero_run == 0) released = false;
+    if (released && zero_run > filter.capacity_samples() + 1 && y == 0.0f) {
+      d.stop_own = std::max(d.stop_own, std::abs(release_stop - x));
+      ++d.releases;
+      released = false;
+    }
     if (zero_run > filter.capacity_samples() + 1 && out.velocity == 0.0) {
       ++d.at_rest;
       if (y != 0.0f) {

@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
                 r.name, d.samples, static_cast<double>(d.samples) * r.config.sample_period / 3600.0,
                 r.config.sample_period, d.dv, d.dx, d.dx_end, d.max_x, d.ds, d.status_differs, d.rest_not_zero,
                 d.at_rest, d.retunes, d.rejected, d.retune_differs);
+    std::printf("  the float filter on its own: position against sum Ts y %.3g; predicted stop at %zu releases against "
+                "the rest reached %.3g\n",
+                d.dx_own, d.releases, d.stop_own);
     if (d.first_status_diff) std::printf("  first status difference at sample %zu\n", *d.first_status_diff);
     std::fflush(stdout);
   }

@@ -3,7 +3,8 @@
 // runs 2e5 samples of random operator maneuvers (tests/float_compare.hpp) and must stay within the
 // float variant's stated bounds (docs/deploy.md, "Float"): velocity within 1e-4 of max(1, |v|),
 // position and predicted stop within 1e-4 command unit x s (E-stop: 1e-6 and 1e-5), exactly 0 at rest,
-// the same status bits and retune results. With clamping 2e-3 / 3e-3, and the status may differ on a
+// the same status bits and retune results; on its own, its position is the sum of Ts x its float
+// outputs (1e-9) and a release comes to rest where its predicted stop said (1e-6). With clamping 2e-3 / 3e-3, and the status may differ on a
 // few samples: a change within float rounding of the acceleration limit is clamped by one filter only,
 // and the clamped output feeds the next sample's limit (the guard's binding bounds amplify the same way).
 // The drift over 1e9 samples is measured by `make float-drift` (tests/float_drift.cpp), not here.
@@ -100,11 +101,17 @@ TEST_P(ExportFloat, FollowsTheDoubleFilterOnRandomManeuvers) {
               "(|x| up to %.3g); status differs on %zu, %zu at rest (%zu not 0), %zu retunes, %zu rejected\n",
               c.name.c_str(), d.samples, d.dv, d.dx, d.ds, d.max_x, d.status_differs, d.at_rest, d.rest_not_zero,
               d.retunes, d.rejected);
+  std::printf("  on its own: position against sum Ts y %.3g, predicted stop at %zu releases against the rest %.3g\n",
+              d.dx_own, d.releases, d.stop_own);
   EXPECT_LT(d.dv, c.tol_v) << c.name;
   EXPECT_LT(d.dx, c.tol_x) << c.name;
   EXPECT_LT(d.ds, c.tol_x) << c.name;
   EXPECT_LE(d.status_differs, c.status_may_differ) << c.name << " first at sample " << d.first_status_diff.value_or(0);
   EXPECT_GT(d.at_rest, 2000u) << c.name;  // rests were reached
+  // On its own: the position is the sum of its own float outputs, and a release stops where it said.
+  EXPECT_LT(d.dx_own, 1e-9) << c.name;
+  EXPECT_LT(d.stop_own, 1e-6) << c.name;  // the release's float outputs round (2^-24 of the speed)
+  if (!c.range) EXPECT_GE(d.releases, 3u) << c.name;
   EXPECT_EQ(d.rest_not_zero, 0u) << c.name << " first at sample " << d.first_rest_not_zero.value_or(0) << ": float "
                                  << d.rest_float << ", double " << d.rest_double;
   EXPECT_GT(d.flagged, 0u) << c.name;  // the invalid samples were exercised
