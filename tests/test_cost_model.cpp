@@ -191,6 +191,7 @@ TEST(CostModel, HeaderStatesTheModelsFigures) {
     const std::string h = print_c_header(d);
     const LoopCounts n = loop_counts(d);
     for (const CostConstants& k : cost_targets()) {
+      if (std::string(k.precision) != "double") continue;  // a double export's rows
       const CostBound b = cost_bound(n, k);
       std::string id = k.id;
       for (char& c : id) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -206,12 +207,22 @@ TEST(CostModel, HeaderStatesTheModelsFigures) {
       }
     }
   }
-  // A precision no target row was measured for says so instead of printing figures.
-  FilterDescription d = describe_filter(config("zv", "zv-zo", 0.01), "x");
-  d.single_precision = true;  // export --precision float: no measured row yet
-  const std::string none = cost_header_text(d);
-  EXPECT_NE(none.find("not measured"), std::string::npos);
-  EXPECT_EQ(none.find("WCET"), std::string::npos);
+  // export --precision float has rows of its own: the M4F's single-precision FPU makes its bound a
+  // fraction of the soft double's; the M7's double FPU costs about the same either way.
+  const FilterDescription dd = describe_filter(config("zv", "zv-zo", 0.001), "x");
+  FilterDescription df = dd;
+  df.single_precision = true;
+  const std::string hf = cost_header_text(df);
+  EXPECT_EQ(hf.find("not measured"), std::string::npos) << hf;
+  EXPECT_NE(hf.find("single-precision FPU"), std::string::npos) << hf;
+  const auto m4f_step = [](const FilterDescription& x) {
+    for (const CostConstants& k : cost_targets())
+      if (std::string(k.id) == "m4f" && std::string(k.precision) == (x.single_precision ? "float" : "double"))
+        return cost_bound(loop_counts(x), k).step;
+    ADD_FAILURE() << "no m4f row";
+    return std::uint64_t{0};
+  };
+  EXPECT_LT(3 * m4f_step(df), m4f_step(dd));
 }
 
 }  // namespace

@@ -29,13 +29,21 @@ namespace {
 // configuration: no recursion, no arrays on the stack; it depends on the compiler's inlining,
 // hence the margin). A float variant of the step (export --precision float) adds rows with
 // precision "float" (costs.c built with -DCOSTS_REAL=float, its own stack measurements).
-constexpr std::array<CostConstants, 2> kTargets = {{
+constexpr std::array<CostConstants, 4> kTargets = {{
     {"m4f", "Cortex-M4F", "double", "arm-none-eabi-gcc 12.2 -O2, soft double",
      "QEMU mps2-an386, 2026-12-25", 221.03, 712.50, 10.88, 200.28, 102.73, 275.75, 1654.08, 1166.75, 515.92,
      14841, 9445, 6808, 5179, 472, 52, 0.5312, 800, 640, 96},
     {"m7", "Cortex-M7", "double", "arm-none-eabi-gcc 12.2 -O2, double FPU",
      "QEMU mps2-an500, 2026-12-25", 31.25, 97.47, 10.88, 20.97, 12.98, 59.95, 536.42, 272.21, 261.38,
      5198, 2925, 2085, 1482, 282, 7, 0.5312, 736, 576, 32},
+    // `export --precision float` (MCU_COSTS_REAL=float scripts/mcu-check --costs; stacks: the float
+    // configurations fixed-1ms-float, estop-10ms-float, clamp-10ms-float, hoist-1ms-float and costs.c).
+    {"m4f", "Cortex-M4F", "float", "arm-none-eabi-gcc 12.2 -O2, single-precision FPU",
+     "QEMU mps2-an386, 2026-12-25", 30.31, 724.38, 7.91, 20.93, 12.98, 52.83, 538.58, 272.04, 545.79,
+     9550, 7677, 5752, 5269, 491, 52, 0.5312, 800, 640, 96},
+    {"m7", "Cortex-M7", "float", "arm-none-eabi-gcc 12.2 -O2, FPU",
+     "QEMU mps2-an500, 2026-12-25", 31.28, 98.47, 7.91, 20.97, 13.98, 60.95, 534.25, 269.92, 263.46,
+     5245, 2934, 2016, 1488, 285, 7, 0.5312, 736, 576, 32},
 }};
 
 // The API shell around the step's functions (NAME_step's call of isf_step, NAME_predicted_stop's
