@@ -117,8 +117,10 @@ TEST(CostModel, CountsFollowTheConfiguration) {
   const step::isf_shaper a = step::to_step(zv.shapers.accel), z = step::to_step(zv.shapers.decel);
   const LoopCounts n = loop_counts(zv);
   EXPECT_EQ(n.shaped_taps, static_cast<std::uint64_t>(a.taps + z.taps));
-  EXPECT_EQ(n.step_future_taps, static_cast<std::uint64_t>(2 * a.taps));  // isf_future_plain + isf_future_before
-  EXPECT_EQ(n.stop_future_taps, static_cast<std::uint64_t>(3 * a.taps + z.taps));
+  // isf_future_plain + isf_future_before over the acceleration taps, and a resumed move's two
+  // isf_future_before over the deceleration taps (isf_owed_back)
+  EXPECT_EQ(n.step_future_taps, static_cast<std::uint64_t>(2 * a.taps + 2 * z.taps));
+  EXPECT_EQ(n.stop_future_taps, static_cast<std::uint64_t>(3 * a.taps + 3 * z.taps));
   EXPECT_EQ(n.guard_turns, static_cast<std::uint64_t>(a.steps + z.steps + 1));
   EXPECT_EQ(n.copies, 0u);  // never retuned
   EXPECT_TRUE(n.guard);

@@ -144,8 +144,10 @@ LoopCounts loop_counts(const FilterDescription& d) {
     // the E-stop fall (isf_estop_fall) shapes the acceleration pipeline once more.
     c.shaped_taps = (ta + other_a) * (d.estop ? 2 : 1) + (d.dual ? td + other_d : 0);
     // A fall (isf_split_balanced -> isf_owed_back): isf_future (plain: taps; switching or a switch
-    // starting next: active + retiring / next) and isf_future_before (plain only: taps).
-    const std::uint64_t owed = d.dual && d.policy == ChangePolicy::kBalanced ? ta + std::max(ta, other_a) : 0;
+    // starting next: active + retiring / next) and isf_future_before (plain only: taps); a move that
+    // resumed after a stop adds the ZO future since the resume and before the move's start (two
+    // isf_future_before over the deceleration shaper's taps).
+    const std::uint64_t owed = d.dual && d.policy == ChangePolicy::kBalanced ? ta + std::max(ta, other_a) + 2 * td : 0;
     c.step_future_taps = owed;
     // A switch starting (isf_start_switch): retiring <- active, active <- next, per pipeline; each
     // isf_copy_shaper copies its source's taps and steps.
