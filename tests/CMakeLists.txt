@@ -38,6 +38,8 @@ inshape_test(test_properties LAYER design)
 # The maneuver campaign (1e5 sequences, ~25 s of CPU) runs on every core: ctest reserves 2 for it.
 inshape_test(test_maneuvers LAYER design PROPERTIES PROCESSORS 2 TIMEOUT 300)
 target_link_libraries(test_maneuvers PRIVATE Threads::Threads)
+# The last resort's hold, shaped (isf_hold_pulse): residual sway and the predicted stop.
+inshape_test(test_shaped_hold LAYER design)
 # The guard's blocks against a dense array: the step's own text (internal), core alone.
 inshape_test(test_step_blocks LAYER core)
 target_include_directories(test_step_blocks PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -145,6 +145,7 @@ typedef struct isf_state {
   double d_decel;
   int64_t last_clamp;   /* sample of the last clamping (drive limits or the guard's hold) */
   int64_t held_until;   /* guard: the output may be held up to this sample (an infeasible change) */
+  int64_t pulsed_until; /* guard: a held sample's pulse (isf_hold_pulse) is in reach of a tap up to here */
   uint32_t prediction_status;
   uint32_t status;
   bool pending;         /* a retune waits for the switch in flight to end */

@@ -349,4 +349,52 @@ static void isf_fut_add(isf_state *s, const isf_config *c, int64_t k) {
   }
 }
 
+/* The last resort, shaped. Where no split keeps the committed future on the command's side, the
+ * output at sample k is held at the bound (isf_step): it differs from the shaped output by h, an
+ * unshaped pulse that would leave residual sway (13 % of the unshaped command's on a ramped slow-down
+ * to creep). Sent into the acceleration pipeline as a one-sample pulse of U of h / A0 (A0: the
+ * shaper's taps at delay 0), it puts out exactly that h now and h A_j / A0 at k + d_j: the pulse goes
+ * through a zero-vibration shaper (seed Section II), so the hold leaves only the digitized shaper's
+ * own residual, and the predicted stop reads the rest of it from the prefix sums like any change.
+ * Those later taps must not break the bound themselves: they point where h points (the command's
+ * side, or the stopped move's), so they are used only when every tap is >= 0 (ZV, ZVD, EI; a shaper
+ * with a negative tap, or none at delay 0, keeps the unshaped hold). The cost is distance on the
+ * command's side: the hold's h Ts becomes h Ts / A0 (ZV on an undamped mode: 2 h Ts; ZVD, EI: 4). */
+static bool isf_hold_pulse(isf_state *s, const isf_config *c, double h) {
+  isf_real a0 = 0.0;
+  double q = 0.0;
+  int32_t j = 0;
+  int32_t slot = 0;
+  isf_real sg = 0.0;
+  bool ok = true;
+  for (j = 0; j < s->accel.active.taps; ++j) {
+    if (s->accel.active.amp[j] < 0.0) {
+      ok = false;
+    }
+    if (s->accel.active.delay[j] == 0) {
+      a0 = a0 + s->accel.active.amp[j];
+    }
+  }
+  ok = ok && a0 > 0.0;
+  if (ok) {
+    q = h / a0;
+    slot = ISF_SLOT(c, s->k);
+    s->accel.u[slot] = s->accel.u[slot] + q;
+    s->accel.p[slot] = s->accel.p[slot] + q;
+    for (j = 0; j < s->accel.active.taps; ++j) {
+      if (s->accel.active.delay[j] > 0) {
+        isf_fut_range_add(s, c, s->k + ISF_L(s->accel.active.delay[j]), s->k + ISF_L(s->accel.active.delay[j]),
+                          q * s->accel.active.amp[j]);
+      }
+    }
+    sg = isf_sign(h);
+    if (sg * s->lb_sign < 0.0) {
+      /* The bound from the last scan holds for additions on its side only. */
+      s->lb_sign = 0.0;
+    }
+    s->pulsed_until = s->k + ISF_L(s->accel.active.max_delay);
+  }
+  return ok;
+}
+
 #endif /* ISF_STEP_GUARD_H */

@@ -115,6 +115,7 @@ static void isf_reset(isf_state *s, const isf_config *c) {
   s->lb_sign = 0.0;
   s->last_clamp = ISF_NEVER;
   s->held_until = ISF_NEVER;
+  s->pulsed_until = ISF_NEVER;
   s->prediction_status = 0u;
   s->status = 0u;
   s->busy = s->pending;
@@ -178,6 +179,7 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
   double shrink = 0.0;
   double grow = 0.0;
   isf_real ideal = 0.0;
+  bool shaped_hold = false;
   isf_real yd = 0.0;
   isf_real y = 0.0;
   isf_real max_step = 0.0;
@@ -302,7 +304,7 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
     s->steady = 0;
   }
 
-  settled = s->steady > c->capacity && !s->accel.switching && !s->decel.switching;
+  settled = s->steady > c->capacity && !s->accel.switching && !s->decel.switching && s->k > s->pulsed_until;
   if (settled) {
     /* Every U in reach of a tap equals the level: re-anchor both pipelines so the levels and prefix
        sums cannot drift over long runs, and the output is exactly the command. */
@@ -356,6 +358,15 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
     } else if (s->last_sign * y < -s->return_bound - tol) {
       y = -s->last_sign * s->return_bound;
       status |= ISF_STATUS_DIRECTION_HELD;
+    }
+    if (y != ideal && s->k <= s->held_until) {
+      /* The held sample, shaped (isf_hold_pulse): the pipelines then put out y. Only within the
+         reach of a change that had no split: a hold after it is rounding (levels a few ulps off
+         at rest, on every sample until the pipelines settle), which a pulse would only prolong. */
+      shaped_hold = isf_hold_pulse(s, c, y - ideal);
+      if (shaped_hold) {
+        ideal = y;
+      }
     }
   }
   /* Drive limits. */
