@@ -308,8 +308,8 @@ void add_shape(CLI::App& app, Emit emit) {
         note(fmt::format("{}: {} row(s) repeating a time {}", source, reader.duplicates(),
                          a.duplicates == DuplicateTimes::kKeepLast ? "replaced the earlier row" : "dropped"));
       if (status != Status::kOk)
-        note(fmt::format("the filter raised status flags {:#x} (filter.hpp Status) on some samples",
-                         static_cast<std::uint32_t>(status)));
+        note(fmt::format("the filter raised status flags {} ({:#x}, inshape/status.hpp) on some samples",
+                         status_names(status), static_cast<std::uint32_t>(status)));
     } catch (const DuplicateTimeError& e) {
       throw std::invalid_argument(fmt::format("{}; --on-duplicate keep-last or drop accepts repeated times, step reads the two rows as a jump (breakpoints)", e.what()));
     }

@@ -49,7 +49,8 @@ const char *inshape_last_error(void);
 #define INSHAPE_STATUS_SIZE_MISMATCH (1u << 5)
 #define INSHAPE_STATUS_COMMAND_OUT_OF_RANGE (1u << 6) /* |command| > max_command: previous held */
 #define INSHAPE_STATUS_PREDICTION_ESTIMATE (1u << 7)
-/* The maneuver guard's last resort held the output at its bound (docs/operator-input.md). */
+/* The maneuver guard's last resort held the output at its bound (docs/operator-input.md); the hold
+   is shaped (the difference goes through the acceleration shaper), so it leaves no sway of its own. */
 #define INSHAPE_STATUS_DIRECTION_HELD (1u << 8)
 
 /* How a dual-mode filter splits a change between its shapers (filter_config.hpp ChangePolicy). */

@@ -450,19 +450,7 @@ val export_filter_js(std::string format, val o) {
   });
 }
 
-std::string status_text(Status s) {
-  if (s == Status::kOk) return "ok";
-  static const std::pair<Status, const char*> names[] = {
-      {Status::kVelocityLimit, "velocity_limit"},       {Status::kAccelerationLimit, "acceleration_limit"},
-      {Status::kInvalidCommand, "invalid_command"},     {Status::kRetunePending, "retune_pending"},
-      {Status::kRetuneRejected, "retune_rejected"},     {Status::kSizeMismatch, "size_mismatch"},
-      {Status::kCommandOutOfRange, "command_out_of_range"}, {Status::kPredictionEstimate, "prediction_estimate"},
-      {Status::kDirectionHeld, "direction_held"}};
-  std::string out;
-  for (const auto& [flag, name] : names)
-    if (has(s, flag)) out += (out.empty() ? "" : "|") + std::string(name);
-  return out;
-}
+std::string status_text(Status s) { return inshape::status_names(s); }
 
 struct FilterSample {
   double velocity, position, predicted_stop;
