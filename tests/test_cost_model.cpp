@@ -116,9 +116,9 @@ TEST(CostModel, CountsFollowTheConfiguration) {
   const FilterDescription zv = describe_filter(config("zv", "zv-zo", 0.01), "x");
   const step::isf_shaper a = step::to_step(zv.shapers.accel), z = step::to_step(zv.shapers.decel);
   const LoopCounts n = loop_counts(zv);
-  // isf_shaped over both pipelines, and a held sample's pulse (isf_hold_pulse: two loops over the
+  // isf_shaped over both pipelines, and a held sample's pulse (isf_hold_pulse: three loops over the
   // acceleration taps)
-  EXPECT_EQ(n.shaped_taps, static_cast<std::uint64_t>(3 * a.taps + z.taps));
+  EXPECT_EQ(n.shaped_taps, static_cast<std::uint64_t>(4 * a.taps + z.taps));
   // isf_future_plain + isf_future_before over the acceleration taps, and a resumed move's two
   // isf_future_before over the deceleration taps (isf_owed_back)
   EXPECT_EQ(n.step_future_taps, static_cast<std::uint64_t>(2 * a.taps + 2 * z.taps));

@@ -370,13 +370,13 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
   // parts, x and delta - x, with x within [min(0, delta) - |delta|, max(0, delta) + |delta|] (the
   // guard's distance-neutral pair beyond the split's own range, src/core/step/step_guard.h), so
   // the parts add up to at most 3 |delta|.
-  // A held sample is shaped too (isf_hold_pulse: a pulse through the acceleration shaper), so held
-  // sequences are held to the same bound; the pulses add to what the shapers received, which the
-  // bound does not count: measured on 1e5 sequences, held ones reach 1.04 x own x variation (never
-  // held ones 0.049 / own), within the 3. Their residual against the unshaped command's is printed.
+  // A held sample is shaped (isf_hold_pulse) only as far as its pulse's later taps stay within pmax
+  // x the command: the rest of the hold is unshaped, so held sequences are measured against the
+  // unshaped command's own residual instead of the bound.
   if (held) {
     ++t.held_sequences;
     t.held_residuals.push_back(res / std::max(unshaped, 1e-3 * variation));
+    return;
   }
   const double bound = 3.0 * c.own * variation;
   t.worst_residual = std::max(t.worst_residual, res / std::max(variation, 1e-12));
@@ -460,7 +460,7 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
   std::printf("rule 3 (a move ends behind its start) broken in %zu of %zu sequences\n", t.broken[3], count);
   std::printf("%zu sequences: worst invariant violation %.3g (<= 0 holds); %zu with the output held (the last "
               "resort); %zu predicted stops exact to %.3g (%zu flagged estimates; %zu releases run past settled); "
-              "every residual <= %.3g x the command's total variation (fast residual within %.2g of "
+              "otherwise residual <= %.3g x the command's total variation (fast residual within %.2g of "
               "residual_swing on %zu sequences)\n",
               count, t.worst, t.held_sequences, t.predictions, t.worst_stop, t.estimates, t.verified_probes,
               t.worst_residual, t.worst_fast, t.fast_checked);

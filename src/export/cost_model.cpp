@@ -171,10 +171,13 @@ LoopCounts loop_counts(const FilterDescription& d) {
       c.add_turns = c.guard_turns;
       c.add_blocks = a.visits;
       c.add_slots = a.slots + a.partial_blocks * block + block;
-      // A held sample, shaped (isf_hold_pulse, step_guard.h): two loops over the acceleration
-      // taps, and per tap one isf_fut_range_add of a single sample (one block visit, one slot and
+      // A held sample, shaped (isf_hold_pulse, step_guard.h): three loops over the acceleration
+      // taps; per tap one isf_fut_extreme of a single sample (the room under the ceiling: one block
+      // visit, one slot) and one isf_fut_range_add of it (one block visit, one slot and
       // isf_block_bounds' block). It can follow a change's guard and fut_add in the same step.
-      c.shaped_taps += 2 * ta;
+      c.shaped_taps += 3 * ta;
+      c.guard_blocks += ta;
+      c.guard_slots += ta;
       c.add_blocks += ta;
       c.add_slots += ta * (1 + block);
       // isf_predicted_stop's isf_guard (commit false): pass 0 alone.

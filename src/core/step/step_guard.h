@@ -356,13 +356,24 @@ static void isf_fut_add(isf_state *s, const isf_config *c, int64_t k) {
  * shaper's taps at delay 0), it puts out exactly that h now and h A_j / A0 at k + d_j: the pulse goes
  * through a zero-vibration shaper (seed Section II), so the hold leaves only the digitized shaper's
  * own residual, and the predicted stop reads the rest of it from the prefix sums like any change.
- * Those later taps must not break the bound themselves: they point where h points (the command's
- * side, or the stopped move's), so they are used only when every tap is >= 0 (ZV, ZVD, EI; a shaper
- * with a negative tap, or none at delay 0, keeps the unshaped hold). The cost is distance on the
- * command's side: the hold's h Ts becomes h Ts / A0 (ZV on an undamped mode: 2 h Ts; ZVD, EI: 4). */
-static bool isf_hold_pulse(isf_state *s, const isf_config *c, double h) {
+ * Those later taps point where h points (the command's side, or the stopped move's), so they cannot
+ * break the bound; they are used only when every tap is >= 0 (ZV, ZVD, EI; a shaper with a negative
+ * tap, or none at delay 0, keeps the unshaped hold). But they are forward motion the operator did
+ * not command (the held return comes back as a surge one tap later: up to 1.7 x the top speed with
+ * ZVD after a re-engage into a stop's return), so each later tap may lift the committed output at
+ * its sample only up to pmax x |command| (pmax: the ZO shaper's largest partial sum, 1.82 for ZV-ZO:
+ * as fast as a ZO-shaped step to the command itself goes; after a stop, 0: no motion past rest),
+ * and the pulse shrinks to the tightest tap; what it cannot shape stays the unshaped hold. Returns
+ * the part of h the pulse puts out now (A0 q). */
+static double isf_hold_pulse(isf_state *s, const isf_config *c, double command, double h) {
   isf_real a0 = 0.0;
   double q = 0.0;
+  double room = 0.0;
+  double ceiling = 0.0;
+  double v = 0.0;
+  double part = 0.0;
+  double whole = 0.0;
+  int64_t m = 0;
   int32_t j = 0;
   int32_t slot = 0;
   isf_real sg = 0.0;
@@ -377,24 +388,42 @@ static bool isf_hold_pulse(isf_state *s, const isf_config *c, double h) {
   }
   ok = ok && a0 > 0.0;
   if (ok) {
-    q = h / a0;
+    sg = isf_sign(h);
+    ceiling = s->decel.active.pmax * fabs(command);
+    whole = fabs(h) / a0;
+    q = whole;
+    for (j = 0; j < s->accel.active.taps; ++j) {
+      if (s->accel.active.delay[j] > 0 && s->accel.active.amp[j] > 0.0) {
+        m = s->k + ISF_L(s->accel.active.delay[j]);
+        v = isf_fut_extreme(s, c, m, m, sg);
+        room = ceiling - sg * (s->fut_level + v);
+        q = isf_min(q, isf_max(0.0, room) / s->accel.active.amp[j]);
+      }
+    }
+    q = sg * q;
+  }
+  if (q != 0.0) {
     slot = ISF_SLOT(c, s->k);
     s->accel.u[slot] = s->accel.u[slot] + q;
     s->accel.p[slot] = s->accel.p[slot] + q;
     for (j = 0; j < s->accel.active.taps; ++j) {
       if (s->accel.active.delay[j] > 0) {
-        isf_fut_range_add(s, c, s->k + ISF_L(s->accel.active.delay[j]), s->k + ISF_L(s->accel.active.delay[j]),
-                          q * s->accel.active.amp[j]);
+        m = s->k + ISF_L(s->accel.active.delay[j]);
+        isf_fut_range_add(s, c, m, m, q * s->accel.active.amp[j]);
       }
     }
-    sg = isf_sign(h);
     if (sg * s->lb_sign < 0.0) {
       /* The bound from the last scan holds for additions on its side only. */
       s->lb_sign = 0.0;
     }
     s->pulsed_until = s->k + ISF_L(s->accel.active.max_delay);
+    if (fabs(q) == whole) {
+      part = h;
+    } else {
+      part = a0 * q;
+    }
   }
-  return ok;
+  return part;
 }
 
 #endif /* ISF_STEP_GUARD_H */

@@ -179,7 +179,9 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
   double shrink = 0.0;
   double grow = 0.0;
   isf_real ideal = 0.0;
-  bool shaped_hold = false;
+  bool may_pulse = false;
+  isf_real held_y = 0.0;
+  double shaped = 0.0;
   isf_real yd = 0.0;
   isf_real y = 0.0;
   isf_real max_step = 0.0;
@@ -359,15 +361,12 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
       y = -s->last_sign * s->return_bound;
       status |= ISF_STATUS_DIRECTION_HELD;
     }
-    if (y != ideal && s->k <= s->held_until) {
-      /* The held sample, shaped (isf_hold_pulse): the pipelines then put out y. Only within the
-         reach of a change that had no split: a hold after it is rounding (levels a few ulps off
-         at rest, on every sample until the pipelines settle), which a pulse would only prolong. */
-      shaped_hold = isf_hold_pulse(s, c, y - ideal);
-      if (shaped_hold) {
-        ideal = y;
-      }
-    }
+    /* The held sample is shaped (isf_hold_pulse) after the drive limits, if they leave it as it
+       is. Only within the reach of a change that had no split: a hold after it is rounding (levels
+       a few ulps off at rest, on every sample until the pipelines settle), which a pulse would
+       only prolong. */
+    may_pulse = y != ideal && s->k <= s->held_until;
+    held_y = y;
   }
   /* Drive limits. */
   max_step = c->max_acceleration * c->ts;
@@ -390,6 +389,14 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
       } else {
         y = c->max_velocity;
       }
+    }
+  }
+  if (may_pulse && y == held_y) {
+    shaped = isf_hold_pulse(s, c, command, y - ideal);
+    if (shaped == y - ideal) {
+      ideal = y;
+    } else {
+      ideal = ideal + shaped;
     }
   }
   if (y != ideal) {
