@@ -70,6 +70,9 @@ int main(int argc, char** argv) {
                 "the rest reached %.3g\n",
                 d.dx_own, d.releases, d.stop_own);
     if (d.first_status_diff) std::printf("  first status difference at sample %zu\n", *d.first_status_diff);
+    if (d.first_rest_not_zero)
+      std::printf("  first rest sample not 0 at sample %zu (float %.3g, double %.3g)\n", *d.first_rest_not_zero,
+                  d.rest_float, d.rest_double);
     std::fflush(stdout);
   }
   return 0;

@@ -12,7 +12,11 @@
 static isf_real isf_fall_from(const isf_state *s, isf_real prev, isf_real command) {
   isf_real f = 0.0;
   int64_t window = 0;
+  int64_t held = 0;
   window = isf_reach(s);
+  /* The hold counts from the last switch's start too (a start restarted it before isf_step's
+     settling could end a switch; the guard's runs keep the bounds they were tested with). */
+  held = isf_min_i(s->steady, s->k - s->accel.switch_index);
   f = s->fall_from;
   if (prev * command < 0.0 || command * s->last_sign < 0.0) {
     f = fabs(command);
@@ -24,7 +28,7 @@ static isf_real isf_fall_from(const isf_state *s, isf_real prev, isf_real comman
     } else {
       f = fabs(command);
     }
-  } else if (fabs(command) < fabs(prev) && s->steady > window) {
+  } else if (fabs(command) < fabs(prev) && held > window) {
     f = fabs(prev);
   }
   return f;
@@ -80,10 +84,12 @@ static void isf_reset(isf_state *s, const isf_config *c) {
     }
   }
   s->accel.switching = false;
+  s->accel.switch_index = ISF_NEVER;
   s->accel.level = 0.0;
   s->accel.anchor_index = 0;
   s->accel.anchor_level = 0.0;
   s->decel.switching = false;
+  s->decel.switch_index = ISF_NEVER;
   s->decel.level = 0.0;
   s->decel.anchor_index = 0;
   s->decel.anchor_level = 0.0;
@@ -221,7 +227,6 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
       isf_start_switch(c, &s->decel, &s->pending_decel, s->k);
     }
     s->pending = false;
-    s->steady = 0;
   }
   s->busy = s->pending || s->accel.switching || s->decel.switching;
 
@@ -302,10 +307,19 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
     s->steady = 0;
   }
 
-  settled = s->steady > c->capacity && !s->accel.switching && !s->decel.switching;
+  settled = s->steady > c->capacity;
   if (settled) {
     /* Every U in reach of a tap equals the level: re-anchor both pipelines so the levels and prefix
-       sums cannot drift over long runs, and the output is exactly the command. */
+       sums cannot drift over long runs, and the output is exactly the command. A switch in flight
+       ends here: it started at most its longest delay <= capacity < steady samples ago, so after the
+       command's last change; its frozen value is then the level, what the active taps add
+       (U - u_at_switch) is 0, and its sum is the level's, the active shaper's alone (unity gain,
+       seed eq 1-4). Waiting for its end instead let retunes every few seconds keep a switch in flight
+       for good: the levels were never re-anchored and wandered (to -4 and +4 at command 0), and the
+       rest's output was their rounding (1e-15 in double, an ulp of 4 in float, issue 22). */
+    s->accel.switching = false;
+    s->decel.switching = false;
+    s->busy = s->pending;
     s->accel.level = command;
     s->decel.level = 0.0;
     s->accel.anchor_index = s->k + 1;
