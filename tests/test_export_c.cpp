@@ -278,6 +278,78 @@ TEST(ExportCHoist, RejectsOutOfRangeAndKeepsTheTuning) {
   EXPECT_NEAR(exp_hoist_frequency(&s), Mode::from_cable_length(12.0).frequency_hz(), 1e-15);
 }
 
+// Issue 22: retunes every 0.1..1.5 s keep a switch in flight or pending nearly all the time (a switch
+// lasts the longest delay of both tunings, up to 5.5 s here). A held command must settle all the same:
+// the switch in flight ends (its frozen value is the held level) and the pipelines re-anchor. Before,
+// they were re-anchored only with no switch in flight, so their levels wandered (to +-7 at command 0
+// on exp_hoist) and the rest's output was their rounding (1e-16..1e-15 on 84 % of the rest samples).
+// At every sample of a rest longer than the capacity: the output exactly 0, both levels within the
+// largest |command| given, and a retune is applied at once (nothing in flight to wait for).
+template <class State>
+void rests_through_retunes(const char* name, void (*init)(State*), double (*step)(State*, double),
+                           std::uint32_t (*retune)(State*, double), std::size_t capacity, const HoistRange& r, double ts,
+                           unsigned seed) {
+  auto s = std::make_unique<State>();
+  init(s.get());
+  const std::size_t n = 300000;
+  const std::vector<double> u = operator_input(n, ts, seed);
+  std::mt19937_64 rng(seed + 1u);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const auto gap = [&] { return static_cast<std::size_t>((0.1 + 1.4 * uni(rng)) / ts); };
+  std::size_t next_retune = gap(), zero_run = 0, rests = 0, not_zero = 0, outside = 0, retunes = 0, pending = 0,
+              at_rest = 0, at_rest_pending = 0;
+  double max_u = 0, max_level = 0, max_level_rest = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    // The command 0 for longer than every delay (settled), and one more sample: a retune pending when
+    // it settled starts (and ends) at the next sample.
+    const bool resting = zero_run > capacity + 2;
+    if (k == next_retune) {
+      next_retune += gap();
+      const std::uint32_t st = retune(s.get(), r.min + (r.max - r.min) * uni(rng));
+      ASSERT_NE(st, static_cast<std::uint32_t>(Status::kRetuneRejected)) << name << " sample " << k;
+      ++retunes;
+      pending += st == static_cast<std::uint32_t>(Status::kRetunePending);
+      at_rest += resting;
+      at_rest_pending += resting && st == static_cast<std::uint32_t>(Status::kRetunePending);
+    }
+    const double y = step(s.get(), u[k]);
+    if (std::isfinite(u[k]) && std::abs(u[k]) < 1e12) max_u = std::max(max_u, std::abs(u[k]));
+    const double level = std::max(std::abs(s->accel.level), std::abs(s->decel.level));
+    max_level = std::max(max_level, level);
+    zero_run = u[k] == 0.0 ? zero_run + 1 : 0;
+    if (zero_run > capacity + 1) {
+      ++rests;
+      not_zero += y != 0.0;
+      outside += level > max_u;
+      max_level_rest = std::max(max_level_rest, level);
+    }
+  }
+  std::printf("%s: %zu rest samples (%zu not 0, %zu with a level above max |u| %.3g: largest %.3g; %.3g moving), "
+              "%zu retunes (%zu pending; %zu at rest, %zu of them pending)\n",
+              name, rests, not_zero, outside, max_u, max_level_rest, max_level, retunes, pending, at_rest,
+              at_rest_pending);
+  EXPECT_GT(rests, 10000u) << name;
+  EXPECT_GT(pending, retunes / 3) << name;  // a switch was in flight for many retunes
+  EXPECT_GT(at_rest, 20u) << name;
+  EXPECT_EQ(not_zero, 0u) << name;
+  EXPECT_EQ(outside, 0u) << name;
+  EXPECT_EQ(at_rest_pending, 0u) << name;
+}
+
+TEST(ExportCHoist, RestsSettleThroughRetunesInFlight) {
+  rests_through_retunes<exp_hoist_state>("exp_hoist", exp_hoist_init, exp_hoist_step, exp_hoist_set_cable_length,
+                                         exp_hoist_CAPACITY, hoist(true, 2, 12), 0.004, 11u);
+  rests_through_retunes<exp_hoist_estop_state>("exp_hoist_estop", exp_hoist_estop_init, exp_hoist_estop_step,
+                                               exp_hoist_estop_set_frequency, exp_hoist_estop_CAPACITY,
+                                               hoist(false, 0.25, 0.7), 0.005, 12u);
+  rests_through_retunes<exp_hoist_single_state>("exp_hoist_single", exp_hoist_single_init, exp_hoist_single_step,
+                                                exp_hoist_single_set_cable_length, exp_hoist_single_CAPACITY,
+                                                hoist(true, 1.5, 8), 0.01, 13u);
+  rests_through_retunes<exp_hoist_paper_state>("exp_hoist_paper", exp_hoist_paper_init, exp_hoist_paper_step,
+                                               exp_hoist_paper_set_frequency, exp_hoist_paper_CAPACITY,
+                                               hoist(false, 0.3, 1.0), 0.002, 14u);
+}
+
 // What "times scale with 1 / f" is exact for: the designs whose impulse times are a fixed multiple of
 // the damped period and whose amplitudes depend on the damping only (ZV, ZVD, EI; the ZV-ZO fit of
 // seed Table I is in periods too). A design retuned by scaling equals the design made at the new

@@ -123,6 +123,71 @@ TEST_P(ExportFloat, FollowsTheDoubleFilterOnRandomManeuvers) {
   }
 }
 
+// Issue 22: the float export at rest through retunes every 0.1..1.5 s, which keep a switch in flight
+// or pending nearly all the time. A held command settles all the same (the switch in flight ends, the
+// pipelines re-anchor): at every sample of a rest longer than the capacity the float output and the
+// double filter's are exactly 0, and the float export's pipeline levels (double) are within the
+// largest |command| given. Before, the levels were re-anchored only with no switch in flight and
+// wandered (to +-4 at command 0): the double filter's rest was their rounding (1e-15) and the float's
+// an ulp of 4 (2.4e-7) once a level's float rounding no longer matched the other's (docs/deploy.md,
+// "Float"; 3647 of 3.2e6 rest samples of `float_drift 2e8 hoist-4ms` then).
+TEST(ExportFloatHoist, RestsAreExactlyZeroThroughRetunesInFlight) {
+  HoistRange h;
+  h.by_cable_length = true;
+  h.min = 2;
+  h.max = 12;
+  const double ts = 0.004;
+  const FilterConfig c = hoisting_config(config("zv", "zv-zo", false, ts), h);
+  OperatorFilter filter(c);
+  auto s = std::make_unique<flt_hoist_gcc_O2_state>();
+  flt_hoist_gcc_O2_init(s.get());
+  // (On the step before the fix, these seeds' run had 2505 float rest samples not 0 of 54337, 47490
+  // double ones, levels up to 4.2 at rest.)
+  inshape_float::Maneuvers m(ts, 26u);
+  std::mt19937_64 rng(1026u);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const auto gap = [&] { return static_cast<std::size_t>((0.1 + 1.4 * uni(rng)) / ts); };
+  const std::vector<double> grid = hoist_grid(h);
+  const std::size_t n = 300000, capacity = filter.capacity_samples();
+  std::size_t next_retune = gap(), zero_run = 0, rests = 0, float_not_zero = 0, double_not_zero = 0, outside = 0,
+              retunes = 0, pending = 0, differs = 0;
+  double max_u = 0, max_level = 0;
+  FilterOutput out;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k == next_retune) {
+      next_retune += gap();
+      const float value = static_cast<float>(h.min + (h.max - h.min) * uni(rng));
+      const double point = grid[hoist_grid_index(grid, static_cast<double>(value))];
+      const Status want = filter.retune(hoisting_prepare(filter, c, h.frequency_of(point)));
+      differs += flt_hoist_gcc_O2_set_cable_length(s.get(), value) != static_cast<std::uint32_t>(want);
+      ++retunes;
+      pending += want == Status::kRetunePending;
+    }
+    const float u = m.next();
+    filter.update(static_cast<double>(u), out);
+    const float y = flt_hoist_gcc_O2_step(s.get(), u);
+    if (std::isfinite(u) && std::abs(u) < 1e12f) max_u = std::max(max_u, static_cast<double>(std::abs(u)));
+    zero_run = u == 0.0f ? zero_run + 1 : 0;
+    if (zero_run > capacity + 1) {
+      ++rests;
+      float_not_zero += y != 0.0f;
+      double_not_zero += out.velocity != 0.0;
+      const double level = std::max(std::abs(s->accel.level), std::abs(s->decel.level));
+      outside += level > max_u;
+      max_level = std::max(max_level, level);
+    }
+  }
+  std::printf("flt_hoist_gcc_O2: %zu rest samples (float not 0 %zu, double not 0 %zu, a level above max |u| %.3g: "
+              "%zu, largest %.3g), %zu retunes (%zu pending)\n",
+              rests, float_not_zero, double_not_zero, max_u, outside, max_level, retunes, pending);
+  EXPECT_GT(rests, 10000u);
+  EXPECT_GT(pending, retunes / 2);  // a switch was in flight for most retunes
+  EXPECT_EQ(differs, 0u);
+  EXPECT_EQ(float_not_zero, 0u);
+  EXPECT_EQ(double_not_zero, 0u);
+  EXPECT_EQ(outside, 0u);
+}
+
 // --precision: double or float, and float only for the C export; each refusal names the option and
 // what is allowed, and writes nothing.
 TEST(ExportFloatCli, BadPrecisionIsRefusedNamingIt) {
