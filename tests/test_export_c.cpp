@@ -283,8 +283,10 @@ TEST(ExportCHoist, RejectsOutOfRangeAndKeepsTheTuning) {
 // the switch in flight ends (its frozen value is the held level) and the pipelines re-anchor. Before,
 // they were re-anchored only with no switch in flight, so their levels wandered (to +-7 at command 0
 // on exp_hoist) and the rest's output was their rounding (1e-16..1e-15 on 84 % of the rest samples).
-// At every sample of a rest longer than the capacity: the output exactly 0, both levels within the
-// largest |command| given, and a retune is applied at once (nothing in flight to wait for).
+// At every sample of a rest (the command 0 for longer than the capacity, and no sample held by the
+// guard within the capacity: a held sample's pulse goes through the acceleration shaper, isf_hold_pulse):
+// the output exactly 0, both levels within the largest |command| given, and a retune is applied at
+// once (nothing in flight to wait for).
 template <class State>
 void rests_through_retunes(const char* name, void (*init)(State*), double (*step)(State*, double),
                            std::uint32_t (*retune)(State*, double), std::size_t capacity, const HoistRange& r, double ts,
@@ -296,13 +298,15 @@ void rests_through_retunes(const char* name, void (*init)(State*), double (*step
   std::mt19937_64 rng(seed + 1u);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   const auto gap = [&] { return static_cast<std::size_t>((0.1 + 1.4 * uni(rng)) / ts); };
+  const std::uint32_t held_bit = static_cast<std::uint32_t>(Status::kDirectionHeld);
+  std::size_t last_held = 0;
   std::size_t next_retune = gap(), zero_run = 0, rests = 0, not_zero = 0, outside = 0, retunes = 0, pending = 0,
               at_rest = 0, at_rest_pending = 0;
   double max_u = 0, max_level = 0, max_level_rest = 0;
   for (std::size_t k = 0; k < n; ++k) {
     // The command 0 for longer than every delay (settled), and one more sample: a retune pending when
     // it settled starts (and ends) at the next sample.
-    const bool resting = zero_run > capacity + 2;
+    const bool resting = zero_run > capacity + 2 && k > last_held + capacity + 1;
     if (k == next_retune) {
       next_retune += gap();
       const std::uint32_t st = retune(s.get(), r.min + (r.max - r.min) * uni(rng));
@@ -317,7 +321,8 @@ void rests_through_retunes(const char* name, void (*init)(State*), double (*step
     const double level = std::max(std::abs(s->accel.level), std::abs(s->decel.level));
     max_level = std::max(max_level, level);
     zero_run = u[k] == 0.0 ? zero_run + 1 : 0;
-    if (zero_run > capacity + 1) {
+    if (s->status & held_bit) last_held = k;
+    if (zero_run > capacity + 1 && k > last_held + capacity) {
       ++rests;
       not_zero += y != 0.0;
       outside += level > max_u;

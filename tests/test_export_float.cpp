@@ -125,8 +125,9 @@ TEST_P(ExportFloat, FollowsTheDoubleFilterOnRandomManeuvers) {
 
 // Issue 22: the float export at rest through retunes every 0.1..1.5 s, which keep a switch in flight
 // or pending nearly all the time. A held command settles all the same (the switch in flight ends, the
-// pipelines re-anchor): at every sample of a rest longer than the capacity the float output and the
-// double filter's are exactly 0, and the float export's pipeline levels (double) are within the
+// pipelines re-anchor): at every sample of a rest (the command 0 for longer than the capacity, and no
+// sample held by the guard within the capacity: its pulse goes through the acceleration shaper) the
+// float output and the double filter's are exactly 0, and the float export's pipeline levels (double) are within the
 // largest |command| given. Before, the levels were re-anchored only with no switch in flight and
 // wandered (to +-4 at command 0): the double filter's rest was their rounding (1e-15) and the float's
 // an ulp of 4 (2.4e-7) once a level's float rounding no longer matched the other's (docs/deploy.md,
@@ -151,6 +152,7 @@ TEST(ExportFloatHoist, RestsAreExactlyZeroThroughRetunesInFlight) {
   const std::size_t n = 300000, capacity = filter.capacity_samples();
   std::size_t next_retune = gap(), zero_run = 0, rests = 0, float_not_zero = 0, double_not_zero = 0, outside = 0,
               retunes = 0, pending = 0, differs = 0;
+  std::size_t last_held = 0;  // by either filter
   double max_u = 0, max_level = 0;
   FilterOutput out;
   for (std::size_t k = 0; k < n; ++k) {
@@ -164,11 +166,13 @@ TEST(ExportFloatHoist, RestsAreExactlyZeroThroughRetunesInFlight) {
       pending += want == Status::kRetunePending;
     }
     const float u = m.next();
-    filter.update(static_cast<double>(u), out);
+    const Status ws = filter.update(static_cast<double>(u), out);
     const float y = flt_hoist_gcc_O2_step(s.get(), u);
+    if (has(ws, Status::kDirectionHeld) || (s->status & static_cast<std::uint32_t>(Status::kDirectionHeld)) != 0)
+      last_held = k;
     if (std::isfinite(u) && std::abs(u) < 1e12f) max_u = std::max(max_u, static_cast<double>(std::abs(u)));
     zero_run = u == 0.0f ? zero_run + 1 : 0;
-    if (zero_run > capacity + 1) {
+    if (zero_run > capacity + 1 && k > last_held + capacity) {
       ++rests;
       float_not_zero += y != 0.0f;
       double_not_zero += out.velocity != 0.0;

@@ -121,6 +121,7 @@ static void isf_reset(isf_state *s, const isf_config *c) {
   s->lb_sign = 0.0;
   s->last_clamp = ISF_NEVER;
   s->held_until = ISF_NEVER;
+  s->pulsed_until = ISF_NEVER;
   s->prediction_status = 0u;
   s->status = 0u;
   s->busy = s->pending;
@@ -184,6 +185,7 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
   double shrink = 0.0;
   double grow = 0.0;
   isf_real ideal = 0.0;
+  bool shaped_hold = false;
   isf_real yd = 0.0;
   isf_real y = 0.0;
   isf_real max_step = 0.0;
@@ -307,16 +309,17 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
     s->steady = 0;
   }
 
-  settled = s->steady > c->capacity;
+  settled = s->steady > c->capacity && s->k > s->pulsed_until;
   if (settled) {
-    /* Every U in reach of a tap equals the level: re-anchor both pipelines so the levels and prefix
-       sums cannot drift over long runs, and the output is exactly the command. A switch in flight
-       ends here: it started at most its longest delay <= capacity < steady samples ago, so after the
-       command's last change; its frozen value is then the level, what the active taps add
-       (U - u_at_switch) is 0, and its sum is the level's, the active shaper's alone (unity gain,
-       seed eq 1-4). Waiting for its end instead let retunes every few seconds keep a switch in flight
-       for good: the levels were never re-anchored and wandered (to -4 and +4 at command 0), and the
-       rest's output was their rounding (1e-15 in double, an ulp of 4 in float, issue 22). */
+    /* Every U in reach of a tap equals the level (no held sample's pulse, isf_hold_pulse, in reach
+       either): re-anchor both pipelines so the levels and prefix sums cannot drift over long runs,
+       and the output is exactly the command. A switch in flight ends here: it started at most its
+       longest delay <= capacity < steady samples ago, so after the command's last change; its frozen
+       value is then the level, what the active taps add (U - u_at_switch) is 0, and its sum is the
+       level's, the active shaper's alone (unity gain, seed eq 1-4). Waiting for its end instead let
+       retunes every few seconds keep a switch in flight for good: the levels were never re-anchored
+       and wandered (to -4 and +4 at command 0), and the rest's output was their rounding (1e-15 in
+       double, an ulp of 4 in float, issue 22). */
     s->accel.switching = false;
     s->decel.switching = false;
     s->busy = s->pending;
@@ -370,6 +373,15 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
     } else if (s->last_sign * y < -s->return_bound - tol) {
       y = -s->last_sign * s->return_bound;
       status |= ISF_STATUS_DIRECTION_HELD;
+    }
+    if (y != ideal && s->k <= s->held_until) {
+      /* The held sample, shaped (isf_hold_pulse): the pipelines then put out y. Only within the
+         reach of a change that had no split: a hold after it is rounding (levels a few ulps off
+         at rest, on every sample until the pipelines settle), which a pulse would only prolong. */
+      shaped_hold = isf_hold_pulse(s, c, y - ideal);
+      if (shaped_hold) {
+        ideal = y;
+      }
     }
   }
   /* Drive limits. */
