@@ -101,9 +101,12 @@ struct Drift {
   double max_x = 0;       // max |x_double|
   std::size_t status_differs = 0;  // samples whose status bits differ
   std::size_t rest_not_zero = 0;   // float output not exactly 0 at a settled rest
-  std::size_t at_rest = 0;         // samples at a settled rest: the command 0 for more than the capacity
-                                   // and the double output 0 (a clamped ramp or a hoisting switch may
-                                   // still be in flight)
+  std::size_t at_rest = 0;         // samples at a settled rest: the command 0 for more than the capacity,
+                                   // no sample held by either filter's guard within the capacity (a held
+                                   // sample's pulse goes through the acceleration shaper), and the double
+                                   // output 0 (a clamped ramp may still be in flight)
+  std::size_t rest_double_not_zero = 0;  // the same samples but for the last condition, where the double
+                                         // output is not 0 (a clamped ramp)
   std::size_t retunes = 0, rejected = 0, retune_differs = 0;
   std::size_t flagged = 0;         // samples with a status bit
   std::optional<std::size_t> first_status_diff;
@@ -134,6 +137,7 @@ inline Drift compare(const inshape::FilterConfig& config, const std::optional<in
   std::vector<double> grid;
   if (range) grid = hoist_grid(*range);
   std::size_t zero_run = 0;  // samples the command has been 0
+  std::size_t last_held = 0;  // the last sample either filter's guard held
   long double own = 0, own_c = 0;  // Neumaier sum of Ts y
   double release_stop = 0;
   bool released = false;
@@ -166,6 +170,7 @@ inline Drift compare(const inshape::FilterConfig& config, const std::optional<in
       if (!d.first_status_diff) d.first_status_diff = k;
     }
     if (s != Status::kOk) ++d.flagged;
+    if (has(s, Status::kDirectionHeld) || (gs & static_cast<std::uint32_t>(Status::kDirectionHeld)) != 0) last_held = k;
     d.dv = std::max(d.dv, std::abs(static_cast<double>(y) - out.velocity) / std::max(1.0, std::abs(out.velocity)));
     const double x = g.position(g.state.get());
     {
@@ -177,8 +182,9 @@ inline Drift compare(const inshape::FilterConfig& config, const std::optional<in
     d.dx = std::max(d.dx, std::abs(x - out.position));
     d.dx_end = x - out.position;
     d.max_x = std::max(d.max_x, std::abs(out.position));
-    // At rest (the command 0 for longer than every delay: both filters re-anchor, seed eq 1-4's shaped
-    // step complete) the output is 0 exactly; before, float and double may differ by rounding.
+    // At rest (the command 0 for longer than every delay and no held sample's pulse in reach: both
+    // filters re-anchor, seed eq 1-4's shaped step complete, a retune's switch in flight ended) the
+    // output is 0 exactly; before, float and double may differ by rounding.
     zero_run = u == 0.0f ? zero_run + 1 : 0;
     if (zero_run == 1 && !range) {
       // A release: where the float filter says it will come to rest (no retunes in between).
@@ -191,7 +197,9 @@ inline Drift compare(const inshape::FilterConfig& config, const std::optional<in
       ++d.releases;
       released = false;
     }
-    if (zero_run > filter.capacity_samples() + 1 && out.velocity == 0.0) {
+    const bool quiet = zero_run > filter.capacity_samples() + 1 && k > last_held + filter.capacity_samples();
+    if (quiet && out.velocity != 0.0) ++d.rest_double_not_zero;
+    if (quiet && out.velocity == 0.0) {
       ++d.at_rest;
       if (y != 0.0f) {
         if (!d.rest_not_zero) d.first_rest_not_zero = k, d.rest_float = y, d.rest_double = out.velocity;

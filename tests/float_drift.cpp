@@ -62,10 +62,10 @@ int main(int argc, char** argv) {
     const inshape_float::Drift d = inshape_float::compare(r.config, r.range, r.gen, n, 2026u, 100);
     std::printf("%s: %zu samples (%.3g h at Ts %g s): velocity %.3g (of max(1, |v|)), position max %.3g final %.3g "
                 "(|x| up to %.3g), predicted stop %.3g; status differs on %zu samples, %zu rest samples not 0 "
-                "(of %zu), retunes %zu (%zu rejected, %zu differ)\n",
+                "(of %zu; %zu more where the double output is not 0), retunes %zu (%zu rejected, %zu differ)\n",
                 r.name, d.samples, static_cast<double>(d.samples) * r.config.sample_period / 3600.0,
                 r.config.sample_period, d.dv, d.dx, d.dx_end, d.max_x, d.ds, d.status_differs, d.rest_not_zero,
-                d.at_rest, d.retunes, d.rejected, d.retune_differs);
+                d.at_rest, d.rest_double_not_zero, d.retunes, d.rejected, d.retune_differs);
     std::printf("  the float filter on its own: position against sum Ts y %.3g; predicted stop at %zu releases against "
                 "the rest reached %.3g\n",
                 d.dx_own, d.releases, d.stop_own);
