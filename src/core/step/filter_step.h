@@ -46,7 +46,6 @@
 #define ISF_SLOT(c, i) ((int32_t)((i) & (c)->ring_mask))
 /* A sample index long before any (2^40 samples: 35 years at 1 ms). */
 #define ISF_NEVER (-1099511627776)
-
 /* Rounding slacks, relative to a speed, sized for isf_real's rounding (these are double's, 2^-53;
  * a float export, 2^-24, defines wider ones before this file): the guard's own (isf_guard), the
  * output's sum against the guard's sum of the same taps (isf_step), the drive limits' (isf_step),
