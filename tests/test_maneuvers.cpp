@@ -564,3 +564,79 @@ TEST(Maneuvers, ATapResumedAfterTheReturnCarriedTheOutputBackEndsOnItsSide) {
                 r.v.worst, r.v.kind);
   }
 }
+
+// Campaign sequence 984314 of 1e6 (zv/si-zo, 8 m, 20 ms): a 0.28 s tap at 0.73 m/s, a 0.56 s zero
+// (the move resumes: rule 4), a 0.27 m/s re-engage for 80 ms and a creep at 0.027 m/s. The move owes
+// more acceleration lag than its two falls can return within their own size: the final stop, held
+// to its own size (0.027), ended 0.0216 m behind the start (0.03 x the top speed). Rule 3's need
+// (src/core/step/step_split.h, isf_stop_need: the move's commands and acceleration, exact) is
+// 0.0715, 2.66 x the fall: the stop takes it, the part above the fall as a distance-neutral pair.
+TEST(Maneuvers, AStopReturnsWhatRule3NeedsBeyondItsOwnSize) {
+  for (const double sign : {1.0, -1.0}) {
+    const RunResult r =
+        run_runs("zv/si-zo", 8.0, 0.02, {{-0.7249580054737399 * sign, 14}, {0.0, 28}, {-0.26850296499027404 * sign, 4},
+                                         {-0.026850296499027402 * sign, 61}});
+    EXPECT_LE(r.v.worst, 1e-9) << "rule " << r.v.kind << " at sample " << r.v.at << "; rest at " << r.final_position;
+    EXPECT_LT(sign * r.final_position, 0.0);
+    std::printf("tap, zero, re-engage, creep: rests at %.5f m (worst violation %.3g, rule %d; was +0.0216 behind)\n",
+                sign * r.final_position, r.v.worst, r.v.kind);
+  }
+}
+
+// The family of 984314, over every pair, cable length and sample period: a tap, a zero short
+// enough that the move resumes, a smaller re-engage, a creep, a stop. Its final falls are small
+// against the lag the tap left, so rule 3's need often exceeds them. Asserted: the invariant (all
+// three rules), and the predicted stop exact (where not flagged an estimate) when released at the
+// creep's last sample and at two random instants - the release's split is the stop's
+// (isf_fall_back, one function for both), the guard's floor the same.
+TEST(Maneuvers, TapReengageCreepSequencesKeepTheInvariantAndAnExactPredictedStop) {
+  inshape_test::Random r(984314);
+  std::size_t broken = 0, wrong = 0, probes = 0, estimates = 0;
+  double worst_stop = 0.0;
+  for (int i = 0; i < 1500; ++i) {
+    const Case& c = cases()[static_cast<std::size_t>(r.integer(0, static_cast<int>(cases().size()) - 1))];
+    const double ts = c.ts, s = r.integer(0, 1) ? 1.0 : -1.0;
+    auto samples = [&](double lo, double hi) { return std::max(1, static_cast<int>(std::lround(r.uniform(lo, hi) / ts))); };
+    const double tap = s * r.uniform(0.1, 0.8), again = tap * r.uniform(0.05, 1.0), creep = again * r.uniform(0.02, 0.5);
+    std::vector<double> u;
+    u.insert(u.end(), static_cast<std::size_t>(samples(0.02, 0.6)), tap);
+    u.insert(u.end(), static_cast<std::size_t>(samples(0.02, 2.0)), 0.0);
+    u.insert(u.end(), static_cast<std::size_t>(samples(0.02, 0.6)), again);
+    u.insert(u.end(), static_cast<std::size_t>(samples(0.02, 3.0)), creep);
+    const std::size_t last = u.size() - 1;
+    u.insert(u.end(), 2 * c.capacity + 4, 0.0);
+    const std::size_t release[3] = {last, static_cast<std::size_t>(r.integer(0, static_cast<int>(last))),
+                                    static_cast<std::size_t>(r.integer(0, static_cast<int>(last)))};
+    OperatorFilter f(c.config);
+    FilterOutput o;
+    std::vector<double> y, x;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      f.update(u[k], o), y.push_back(o.velocity), x.push_back(o.position);
+      if (k != release[0] && k != release[1] && k != release[2]) continue;
+      OperatorFilter g = f;
+      const double predicted = g.predicted_stop();
+      if (has(g.prediction_status(), Status::kPredictionEstimate)) {
+        ++estimates;
+        continue;
+      }
+      FilterOutput z;
+      std::size_t m = 0;
+      do g.update(0.0, z), ++m;  // (the copy's settled() is the original's until it updates)
+      while (m < 2 * c.capacity + 4 && !g.settled());
+      EXPECT_TRUE(g.settled()) << where(i, c) << ": released at " << k;
+      const double err = std::abs(z.position - predicted) / std::max(1.0, std::abs(predicted));
+      worst_stop = std::max(worst_stop, err);
+      ++probes;
+      if (!(err < 1e-9) && wrong++ < 4)
+        ADD_FAILURE() << where(i, c) << ": released at " << k << ", predicted " << predicted << ", stopped at " << z.position;
+    }
+    const maneuvers::Violation v = maneuvers::check(u, y, x, c.capacity, c.rho);
+    if (v.worst > 1e-9 && broken++ < 4)
+      ADD_FAILURE() << where(i, c) << ": rule " << v.kind << " broken by " << v.worst << " x the top speed at sample " << v.at;
+  }
+  EXPECT_EQ(broken, 0u);
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(probes, 1000u);
+  std::printf("tap / re-engage / creep: 1500 sequences, invariant broken in %zu; %zu predicted stops exact to %.3g (%zu "
+              "estimates)\n", broken, probes, worst_stop, estimates);
+}

@@ -154,136 +154,167 @@ TEST(OperatorInput, InchingReversalAndStopMidRamp) {
 TEST(OperatorInput, BalancedPolicyMatchesABruteForceImplementationOfItsSpecification) {
   const Mode m = Mode::from_cable_length(2.0);
   const double ts = 0.01;
-  const Shaper a = zv(m).digitized(ts, m), d = zv_zo(m).digitized(ts, m);
-  auto delays = [&](const Shaper& s) {
-    std::vector<long> out;
-    for (std::size_t i = 0; i < s.size(); ++i) out.push_back(std::lround(s[i].time / ts));
-    return out;
-  };
-  const std::vector<long> da = delays(a), dd = delays(d);
-  double ma = 0, md = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i].amplitude * double(da[i]);
-  for (std::size_t i = 0; i < d.size(); ++i) md += d[i].amplitude * double(dd[i]);
-  const long window = 25;  // 0.25 s
-  for (unsigned seed = 1; seed <= 4; ++seed) {
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> noise(0.0, 0.01);
-    std::uniform_real_distribution<double> level(-0.5, 0.5);
-    std::vector<double> u;
-    while (u.size() < 3000) {  // jogs, holds with jitter, reversals, chatter to 0 (short zeros)
-      if (rng() % 6 == 0) {  // a tap, a zero longer than the window, a larger tap: the move resumes
-        const double tap = level(rng);  // (rule 4) with the first stop's ZO part still in flight
-        u.insert(u.end(), 10 + rng() % 40, tap);
-        u.insert(u.end(), 30 + rng() % 100, 0.0);
-        u.insert(u.end(), 10 + rng() % 40, tap * (1.1 + 0.1 * double(rng() % 5)));
-        continue;
-      }
-      const double target = rng() % 3 == 0 ? 0.0 : level(rng);
-      const int n = target == 0.0 && rng() % 2 ? 1 + int(rng() % 40) : 5 + int(rng() % 150);
-      const bool jittery = rng() % 2;
-      for (int i = 0; i < n; ++i) u.push_back(target + (jittery ? noise(rng) : 0.0));
-    }
-    u.resize(u.size() + 400, 0.0);
-    const std::size_t n = u.size();
-    std::vector<double> A(n), D(n);
-    auto at = [](const std::vector<double>& v, long i) { return i < 0 ? 0.0 : v[std::size_t(i)]; };
-    auto y_of = [&](const Shaper& s, const std::vector<long>& del, const std::vector<double>& U, long k, long upto,
-                    double held) {
-      double y = 0;
-      for (std::size_t j = 0; j < s.size(); ++j) {
-        const long i = k - del[j];
-        y += s[j].amplitude * (i > upto ? held : at(U, i));
-      }
-      return y;
+  for (const Shaper& positive : {zv(m), zvd(m)}) {
+    const Shaper a = positive.digitized(ts, m), d = zv_zo(m).digitized(ts, m);
+    auto delays = [&](const Shaper& s) {
+      std::vector<long> out;
+      for (std::size_t i = 0; i < s.size(); ++i) out.push_back(std::lround(s[i].time / ts));
+      return out;
     };
-    // The policy's rules 1-4 (docs/operator-input.md); the maneuver guard that moves a split where
-    // the committed future would cross its bound is checked by tests/test_maneuvers.cpp.
-    FilterConfig unguarded = config(m, ts, ChangePolicy::kBalanced);
-    unguarded.guard = false;
-    OperatorFilter f(unguarded);
-    const std::size_t capacity = f.capacity_samples();
-    FilterOutput o;
-    double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0, zero_sign = 0.0;
-    long zero_since = 0, last_rise = -1000000, move_start = -1000000, resumed_at = -1000000;
-    const long reach_a = *std::max_element(da.begin(), da.end());
-    const double rho = 0.25;
-    for (long k = 0; k < long(n); ++k) {
-      const double c = u[std::size_t(k)];
-      double grow = 0, shrink = 0;
-      if (prev * c < 0) shrink = -prev, grow = c;
-      else if (std::abs(c) >= std::abs(prev)) grow = c - prev;
-      else shrink = c - prev;
-      const double A0 = at(A, k - 1), D0 = at(D, k - 1);
-      double dA = 0, dD = 0;
-      if (shrink != 0) {
-        const double s = prev > 0 ? 1 : -1;
-        // The move's own owed lag: the sum over the future of (level - output) of the acceleration
-        // pipeline with the level held, less the same sum for the history frozen at the move's start.
-        const double As = at(A, move_start);
-        double owed = 0;
-        for (long mm = k; mm < k + 200; ++mm)
-          owed += (A0 - y_of(a, da, A, mm, k - 1, A0)) - (As - y_of(a, da, A, mm, move_start, As));
-        // A resumed move (rule 4): the ZO future of its changes up to the last resume (an earlier
-        // stop's return still in flight) is the move's too.
-        if (resumed_at > move_start) {
-          const double Dr = at(D, resumed_at), Ds = at(D, move_start);
+    const std::vector<long> da = delays(a), dd = delays(d);
+    double ma = 0, md = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) ma += a[i].amplitude * double(da[i]);
+    for (std::size_t i = 0; i < d.size(); ++i) md += d[i].amplitude * double(dd[i]);
+    const long window = 25;  // 0.25 s
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      std::mt19937 rng(seed);
+      std::normal_distribution<double> noise(0.0, 0.01);
+      std::uniform_real_distribution<double> level(-0.5, 0.5);
+      std::vector<double> u;
+      while (u.size() < 3000) {  // jogs, holds with jitter, reversals, chatter to 0 (short zeros)
+        if (rng() % 6 == 1) {  // rule 3's family (campaign sequence 984314 of 1e6): a tap, a zero short
+          const double tap = level(rng);  // enough that the move resumes, a smaller re-engage, a creep,
+          u.insert(u.end(), 10 + rng() % 30, tap);  // a stop long enough to rest (the next move starts
+          u.insert(u.end(), 5 + rng() % 60, 0.0);   // from rest: rule 3's account)
+          const double again = tap * (0.1 + 0.1 * double(rng() % 9));
+          u.insert(u.end(), 2 + rng() % 10, again);
+          u.insert(u.end(), 20 + rng() % 150, again * (0.05 + 0.05 * double(rng() % 6)));
+          u.insert(u.end(), 300 + rng() % 100, 0.0);
+          continue;
+        }
+        if (rng() % 6 == 0) {  // a tap, a zero longer than the window, a larger tap: the move resumes
+          const double tap = level(rng);  // (rule 4) with the first stop's ZO part still in flight
+          u.insert(u.end(), 10 + rng() % 40, tap);
+          u.insert(u.end(), 30 + rng() % 100, 0.0);
+          u.insert(u.end(), 10 + rng() % 40, tap * (1.1 + 0.1 * double(rng() % 5)));
+          continue;
+        }
+        const double target = rng() % 3 == 0 ? 0.0 : level(rng);
+        const int n = target == 0.0 && rng() % 2 ? 1 + int(rng() % 40) : 5 + int(rng() % 150);
+        const bool jittery = rng() % 2;
+        for (int i = 0; i < n; ++i) u.push_back(target + (jittery ? noise(rng) : 0.0));
+      }
+      u.resize(u.size() + 400, 0.0);
+      const std::size_t n = u.size();
+      std::vector<double> A(n), D(n);
+      auto at = [](const std::vector<double>& v, long i) { return i < 0 ? 0.0 : v[std::size_t(i)]; };
+      auto y_of = [&](const Shaper& s, const std::vector<long>& del, const std::vector<double>& U, long k, long upto,
+                      double held) {
+        double y = 0;
+        for (std::size_t j = 0; j < s.size(); ++j) {
+          const long i = k - del[j];
+          y += s[j].amplitude * (i > upto ? held : at(U, i));
+        }
+        return y;
+      };
+      // The policy's rules 1-4 (docs/operator-input.md); the maneuver guard that moves a split where
+      // the committed future would cross its bound is checked by tests/test_maneuvers.cpp.
+      FilterConfig unguarded = config(m, ts, ChangePolicy::kBalanced);
+      unguarded.accel_shaper = positive;
+      unguarded.guard = false;
+      OperatorFilter f(unguarded);
+      const std::size_t capacity = f.capacity_samples();
+      FilterOutput o;
+      double prev = 0.0, worst = 0.0, peak = 0.0, excess = 0.0, zero_sign = 0.0, last_sign = 0.0;
+      long zero_since = 0, last_rise = -1000000, move_start = -1000000, resumed_at = -1000000;
+      long zeros = 1000000, rest_start = -1;  // rule 3: the samples at 0, where the move left rest (-1: none)
+      std::vector<double> Y(n, 0.0);
+      const long reach_a = *std::max_element(da.begin(), da.end());
+      const double rho = 0.25;
+      for (long k = 0; k < long(n); ++k) {
+        const double c = u[std::size_t(k)];
+        double grow = 0, shrink = 0;
+        if (prev * c < 0) shrink = -prev, grow = c;
+        else if (std::abs(c) >= std::abs(prev)) grow = c - prev;
+        else shrink = c - prev;
+        const double A0 = at(A, k - 1), D0 = at(D, k - 1);
+        double dA = 0, dD = 0;
+        if (shrink != 0) {
+          const double s = prev > 0 ? 1 : -1;
+          // The move's own owed lag: the sum over the future of (level - output) of the acceleration
+          // pipeline with the level held, less the same sum for the history frozen at the move's start.
+          const double As = at(A, move_start);
+          double owed = 0;
           for (long mm = k; mm < k + 400; ++mm)
-            owed += (Dr - y_of(d, dd, D, mm, resumed_at, Dr)) - (Ds - y_of(d, dd, D, mm, move_start, Ds));
-        }
-        double ob = s * owed / (ma - md);
-        // ... and no short of where it would have landed at the resume: the changes since then,
-        // this fall included, travel forward on their own (sum u - (ma - md) x their acceleration).
-        if (resumed_at > move_start && k - 1 - resumed_at < long(capacity)) {
-          double since = 0;
-          for (long i = resumed_at + 1; i <= k - 1; ++i) since += u[std::size_t(i)];
-          ob = std::max(ob, s * (A0 - at(A, resumed_at)) - s * since / (ma - md));
-        }
-        if (k - 1 - move_start <= std::min(window, reach_a)) ob = std::max(ob, s * (A0 - As));  // a tap: all of it
-        const double back = std::clamp(std::max(excess, ob), 0.0, std::abs(shrink));
-        excess = std::max(0.0, excess - back);
-        dA -= s * back;
-        dD += shrink + s * back;
-      }
-      // A move that reaches 0 resumes if the command comes back the same way within the window,
-      // ... or while its last rise is still in the acceleration shaper (chatter, tap trains).
-      bool resume = false;
-      if (prev * c < 0) {
-        excess = peak = zero_sign = 0;
-        move_start = k - 1;
-      } else if (c == 0) {
-        if (prev != 0) zero_since = k, zero_sign = prev > 0 ? 1 : -1;
-      } else if (prev == 0) {
-        resume = (c > 0 ? 1.0 : -1.0) == zero_sign && (k - zero_since <= window || k - last_rise <= reach_a);
-        if (!resume) excess = peak = 0, move_start = k - 1;
-        else resumed_at = k - 1;
-        zero_sign = 0;
-      }
-      if (grow != 0) {
-        last_rise = k;
-        const double s = c > 0 ? 1 : -1;
-        const double from = std::abs(c) - std::abs(grow);
-        const double above = std::max(0.0, std::abs(c) - std::max(from, peak));
-        const double below = std::abs(grow) - above;
-        double back = 0;
-        if (below > 0) {
-          if (!resume) {  // a resumed move's rise accelerates and counts in e
-            const double young = s * (at(D, k - 1 - window) - D0);
-            back = std::clamp(std::min({young, excess + peak - from, rho * peak}), 0.0, below);
+            owed += (A0 - y_of(a, da, A, mm, k - 1, A0)) - (As - y_of(a, da, A, mm, move_start, As));
+          // A resumed move (rule 4): the ZO future of its changes up to the last resume (an earlier
+          // stop's return still in flight) is the move's too.
+          if (resumed_at > move_start) {
+            const double Dr = at(D, resumed_at), Ds = at(D, move_start);
+            for (long mm = k; mm < k + 400; ++mm)
+              owed += (Dr - y_of(d, dd, D, mm, resumed_at, Dr)) - (Ds - y_of(d, dd, D, mm, move_start, Ds));
           }
-          excess += below - back;
+          double ob = s * owed / (ma - md);
+          // ... and no short of where it would have landed at the resume: the changes since then,
+          // this fall included, travel forward on their own (sum u - (ma - md) x their acceleration).
+          if (resumed_at > move_start && k - 1 - resumed_at < long(capacity)) {
+            double since = 0;
+            for (long i = resumed_at + 1; i <= k - 1; ++i) since += u[std::size_t(i)];
+            ob = std::max(ob, s * (A0 - at(A, resumed_at)) - s * since / (ma - md));
+          }
+          if (k - 1 - move_start <= std::min(window, reach_a)) ob = std::max(ob, s * (A0 - As));  // a tap: all of it
+          double back = std::clamp(std::max(excess, ob), 0.0, std::abs(shrink));
+          // Rule 3 (a move from rest never ends behind its start): a stop returns, beyond its own size
+          // if it must, as much as makes the move's distance -- its outputs so far plus the future
+          // ones with this release all through the ZO shaper, summed explicitly -- nonnegative along
+          // its sign; each unit sent back through the acceleration shaper adds (ma - md) to it.
+          if (c == 0 && rest_start >= 0) {
+            double moved = 0;
+            for (long i = rest_start; i < k; ++i) moved += Y[std::size_t(i)];
+            for (long mm = k; mm < k + 400; ++mm)
+              moved += y_of(a, da, A, mm, k - 1, A0) + y_of(d, dd, D, mm, k - 1, D0 + shrink);
+            back = std::max(back, -s * moved / (ma - md));
+          }
+          excess = std::max(0.0, excess - back);
+          dA -= s * back;
+          dD += shrink + s * back;
         }
-        dA += s * (std::abs(grow) - back);
-        dD += s * back;
+        // A move that reaches 0 resumes if the command comes back the same way within the window,
+        // ... or while its last rise is still in the acceleration shaper (chatter, tap trains).
+        bool resume = false;
+        if (c * last_sign < 0) rest_start = -1;  // a reversal (directly or through 0)
+        if (c != 0 && prev == 0 && zeros > long(capacity)) rest_start = k;
+        zeros = c == 0 ? zeros + 1 : 0;
+        if (c != 0) last_sign = c > 0 ? 1 : -1;
+        if (prev * c < 0) {
+          excess = peak = zero_sign = 0;
+          move_start = k - 1;
+        } else if (c == 0) {
+          if (prev != 0) zero_since = k, zero_sign = prev > 0 ? 1 : -1;
+        } else if (prev == 0) {
+          resume = (c > 0 ? 1.0 : -1.0) == zero_sign && (k - zero_since <= window || k - last_rise <= reach_a);
+          if (!resume) excess = peak = 0, move_start = k - 1;
+          else resumed_at = k - 1;
+          zero_sign = 0;
+        }
+        if (grow != 0) {
+          last_rise = k;
+          const double s = c > 0 ? 1 : -1;
+          const double from = std::abs(c) - std::abs(grow);
+          const double above = std::max(0.0, std::abs(c) - std::max(from, peak));
+          const double below = std::abs(grow) - above;
+          double back = 0;
+          if (below > 0) {
+            if (!resume) {  // a resumed move's rise accelerates and counts in e
+              const double young = s * (at(D, k - 1 - window) - D0);
+              back = std::clamp(std::min({young, excess + peak - from, rho * peak}), 0.0, below);
+            }
+            excess += below - back;
+          }
+          dA += s * (std::abs(grow) - back);
+          dD += s * back;
+        }
+        peak = std::max(peak, std::abs(c));
+        A[std::size_t(k)] = A0 + dA;
+        D[std::size_t(k)] = D0 + dD;
+        prev = c;
+        const double y = y_of(a, da, A, k, k, 0) + y_of(d, dd, D, k, k, 0);
+        Y[std::size_t(k)] = y;
+        f.update(c, o);
+        worst = std::max(worst, std::abs(o.velocity - y));
       }
-      peak = std::max(peak, std::abs(c));
-      A[std::size_t(k)] = A0 + dA;
-      D[std::size_t(k)] = D0 + dD;
-      prev = c;
-      const double y = y_of(a, da, A, k, k, 0) + y_of(d, dd, D, k, k, 0);
-      f.update(c, o);
-      worst = std::max(worst, std::abs(o.velocity - y));
+      EXPECT_LT(worst, 1e-9) << "seed " << seed;
     }
-    EXPECT_LT(worst, 1e-9) << "seed " << seed;
   }
 }
 

@@ -122,6 +122,9 @@ typedef struct isf_state {
   int64_t last_rise;    /* balanced: the sample before the move's last rise */
   int64_t resumed_at;   /* balanced: the sample before the move's last resume (rule 4) */
   double resume_sum;    /* balanced: the sum of the commands since then [samples x command] */
+  bool move_exact;      /* balanced: rule 3's account holds: the move left rest, no reversal or retune since */
+  double move_sum;      /* balanced: the sum of the commands since the move left rest [samples x command] */
+  double move_accel;    /* balanced: the changes the acceleration pipeline received since then */
   isf_real fall_from;   /* guard: |command| where the current run of falls started */
   int64_t reversed_at;  /* guard: the sample of the last reversal of the command */
   isf_real last_sign;   /* guard: the sign of the last nonzero command */

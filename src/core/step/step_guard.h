@@ -204,6 +204,8 @@ static isf_real isf_guard(isf_state *s, const isf_config *c, int64_t k, isf_real
   isf_real blo = 0.0;
   isf_real bhi = 0.0;
   isf_real cap = 0.0;
+  isf_real least = 0.0;
+  double need = 0.0;
   int64_t n = 0;
   int64_t nlo = 0;
   int64_t window = 0;
@@ -212,6 +214,7 @@ static isf_real isf_guard(isf_state *s, const isf_config *c, int64_t k, isf_real
   int32_t q = 0;
   bool feasible = true;
   bool more = false;
+  bool floored = false;
   delta = command - prev;
   out = x;
   s->guard_feasible = true;
@@ -228,6 +231,17 @@ static isf_real isf_guard(isf_state *s, const isf_config *c, int64_t k, isf_real
      command reversed), only the samples after that must be on the new side. */
   window = isf_reach(s);
   nlo = isf_max_i(0, s->reversed_at + window + 1 - k);
+  /* Rule 3's floor (step_split.h, isf_stop_need): a stop keeps at least the need in the acceleration
+     pipeline, i.e. sg x >= need - |delta| (x = delta + sg back). The guard may move the rest of the
+     split; where rules 1 and 2 leave no split above the floor, the output is held (which only moves
+     it towards sg), not the move behind its start. */
+  if (command == 0.0 && prev != 0.0) {
+    floored = isf_stop_counts(s, c);
+    if (floored) {
+      need = isf_stop_need(s, sg);
+      least = need - fabs(delta);
+    }
+  }
   if (delta != 0.0) {
     /* First the bound the last scan left: a change moves the future by at most its size times the
        largest partial sum against sg, and by at least its size times the smallest along it. */
@@ -260,6 +274,16 @@ static isf_real isf_guard(isf_state *s, const isf_config *c, int64_t k, isf_real
       bhi = isf_max(0.0, delta);
       lo = blo - fabs(delta);
       hi = bhi + fabs(delta);
+      /* A stop's rule-3 pair may go beyond |delta| (isf_fall_back): as far as its floor, no further. */
+      if (floored) {
+        if (sg > 0.0) {
+          hi = isf_max(hi, least);
+          lo = isf_max(lo, least);
+        } else {
+          lo = isf_min(lo, -least);
+          hi = isf_min(hi, -least);
+        }
+      }
       /* Pass 0 narrows [lo, hi]; pass 1 (committing) records the bound for the split chosen. On each
          interval of constant partial sums the bound binds where the committed future is lowest
          along sg, and every expression below is monotone in it: its extreme gives the interval's. */
@@ -312,6 +336,9 @@ static isf_real isf_guard(isf_state *s, const isf_config *c, int64_t k, isf_real
               out = x + sg * isf_min(0.0, s->excess - cap);
             }
             out = isf_clamp(out, blo, bhi);
+            if (floored && sg * out < least) {
+              out = sg * least;
+            }
           }
         }
       }

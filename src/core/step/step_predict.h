@@ -21,7 +21,6 @@ static double isf_predicted_stop(isf_state *s, const isf_config *c) {
   double to_accel = 0.0;
   double to_decel = 0.0;
   double back = 0.0;
-  double owed = 0.0;
   double ma = 0.0;
   double md = 0.0;
   double command = 0.0;
@@ -46,9 +45,8 @@ static double isf_predicted_stop(isf_state *s, const isf_config *c) {
     back = 0.0;
     sg = isf_sign(command);
     if (c->balanced && command != 0.0) {
-      /* The release's split as isf_split_balanced makes it (one function: the same owed lag). */
-      owed = isf_owed_back(s, c, sg);
-      back = isf_clamp(isf_max(s->excess, owed), 0.0, fabs(command));
+      /* The release's split as isf_split_balanced makes it (one function: isf_fall_back). */
+      back = isf_fall_back(s, c, sg, fabs(command), 0.0);
     }
     to_accel = -sg * back;
     to_decel = -command - to_accel;

@@ -96,6 +96,70 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
   return ob;
 }
 
+/* Rule 3 of the maneuver invariant (docs/operator-input.md, "The invariant"): a move - from rest to
+ * rest, no reversal - never ends behind its start. The pipelines are linear, so where a move ends is
+ * known exactly from two running sums, without its history. Pipeline p's output is
+ * sum_j A_j U_p[k - D_j] (filter_step.h); summed over every sample from the move's first on, with
+ * U_p constant in reach before it (the move left rest: a capacity at 0, longer than every delay),
+ * it is sum_k U_p[k] - M_p x (U_p's change over the move), M_p the shaper's moment in samples (seed
+ * eq 1-4: a change through a shaper is delayed by its moment). U_acc + U_dec = u at every sample
+ * and both changes add up to 0 once the command is back at 0, so at rest the move has travelled
+ *     Ts (sum u - (M_acc - M_dec) A),
+ * sum u the sum of its commands (move_sum) and A the changes the acceleration pipeline received
+ * during it (move_accel; the re-anchoring when settled moves level between the pipelines without a
+ * change and does not count). A stop that sends b (along the move's sign sg) of its release back
+ * through the acceleration shaper leaves A - sg b, so the move ends on its side if and only if
+ *     b >= sg A - sg sum u / (M_acc - M_dec)                                   (the stop's need).
+ * The need is bounded: no command of the move has the other sign, so sg sum u >= 0 and need <= sg A
+ * (returning all of the move's acceleration always meets it: the move then travels the unshaped
+ * command's distance, Ts sum u). The hold (isf_step's last resort) only moves the output towards
+ * sg (to 0 against a held command, to -rho V after a stop), so a shaped output that ends on the
+ * move's side ends an output that does. Exact (isf_stop_counts) while the move started from rest
+ * and neither reversed nor saw a retune (the moments change in a switch), with M_acc > M_dec (a ZO
+ * deceleration: M_dec = 0) and outside E-stop mode (its fall freezes the acceleration pipeline). */
+static bool isf_stop_counts(const isf_state *s, const isf_config *c) {
+  bool r = false;
+  bool next = false;
+  next = isf_switch_starts_next(s);
+  r = s->move_exact && c->balanced && !c->estop && !next && !s->accel.switching && !s->decel.switching &&
+      s->accel.active.moment > s->decel.active.moment;
+  return r;
+}
+
+static double isf_stop_need(const isf_state *s, double sg) {
+  double dm = 0.0;
+  double need = 0.0;
+  dm = s->accel.active.moment - s->decel.active.moment;
+  need = sg * s->move_accel - sg * s->move_sum / dm;
+  return need;
+}
+
+/* The part of a fall of size `fall` (along sg) to `command` that goes back through the acceleration
+ * shaper: the one split of a fall, used by the step (isf_split_balanced) and by the predicted stop
+ * for the release (isf_predicted_stop), so the two cannot disagree. As far as e, and at least as far
+ * as the lag the move still owes (isf_owed_back), within the fall's own size; a stop (command 0)
+ * also at least as far as rule 3 needs (isf_stop_need), beyond its own size if it must: the part
+ * above the fall is a distance-neutral pair through the two zero-vibration shapers (the ZO pipeline
+ * takes it forward, the acceleration one back), which moves the rest position forward by its size
+ * x (M_acc - M_dec). At most sg A (the need's bound): the pair never exceeds the move's own
+ * acceleration less the fall. The guard keeps the need (isf_guard's floor). */
+static double isf_fall_back(const isf_state *s, const isf_config *c, double sg, double fall, double command) {
+  double ob = 0.0;
+  double back = 0.0;
+  double need = 0.0;
+  bool counts = false;
+  ob = isf_owed_back(s, c, sg);
+  back = isf_clamp(isf_max(s->excess, ob), 0.0, fall);
+  if (command == 0.0) {
+    counts = isf_stop_counts(s, c);
+    if (counts) {
+      need = isf_stop_need(s, sg);
+      back = isf_max(back, need);
+    }
+  }
+  return back;
+}
+
 /* kBalanced (filter_config.hpp): the move's peak |u| P and the acceleration pipeline's excess e decide.
  *  - A rise above P is a new acceleration: accelerate (the seed's rule).
  *  - A rise below P undoes a dip: back through the deceleration shaper the dip went through if the
@@ -110,7 +174,6 @@ static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, d
                                double grow) {
   double sg = 0.0;
   double back = 0.0;
-  double ob = 0.0;
   double from = 0.0;
   double above = 0.0;
   double below = 0.0;
@@ -123,11 +186,20 @@ static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, d
   s->d_decel = 0.0;
   if (shrink != 0.0) {
     sg = isf_sign(prev);
-    ob = isf_owed_back(s, c, sg);
-    back = isf_clamp(isf_max(s->excess, ob), 0.0, fabs(shrink));
+    back = isf_fall_back(s, c, sg, fabs(shrink), command);
     s->excess = isf_max(0.0, s->excess - back);
     s->d_accel -= sg * back;
     s->d_decel += shrink + sg * back;
+  }
+  /* Rule 3's account (isf_stop_need): a reversal, directly or through 0, leaves it; a move that
+     leaves rest (more than a capacity at 0, the check's own rest) starts it. */
+  if (command * s->last_sign < 0.0) {
+    s->move_exact = false;
+  }
+  if (prev == 0.0 && command != 0.0 && s->k + 1 - s->zero_at > c->capacity) {
+    s->move_exact = true;
+    s->move_sum = 0.0;
+    s->move_accel = 0.0;
   }
   if (prev * command < 0.0) {
     s->excess = 0.0;

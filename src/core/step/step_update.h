@@ -103,6 +103,9 @@ static void isf_reset(isf_state *s, const isf_config *c) {
   s->last_rise = ISF_NEVER;
   s->resumed_at = ISF_NEVER;
   s->resume_sum = 0.0;
+  s->move_exact = false;
+  s->move_sum = 0.0;
+  s->move_accel = 0.0;
   s->fall_from = 0.0;
   s->last_sign = 0.0;
   s->zero_at = ISF_NEVER;
@@ -292,6 +295,13 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
       s->d_decel = x;
       s->d_accel = (command - prev) - x;
     }
+  }
+  /* Rule 3's account of the move (step_split.h, isf_stop_need): its commands and the changes its
+     acceleration pipeline received, exact while no retune is in flight. */
+  s->move_sum = s->move_sum + command;
+  s->move_accel = s->move_accel + s->d_accel;
+  if (s->busy) {
+    s->move_exact = false;
   }
   s->last_command = command;
   s->resume_sum = s->resume_sum + command;
