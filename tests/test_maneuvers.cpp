@@ -151,7 +151,7 @@ void dump(const Pair& p, double ts, std::size_t at, const std::vector<double>& u
 
 // The checks that fail the test, each reported (the first few, in sequence order) with its sequence.
 enum Check { kPrediction, kInvariant, kAtRest, kResidual, kSettled, kProbeSettled, kFastResidual, kChatter, kChecks };
-const char* const kCheckNames[] = {"predicted stop", "invariant (rules 1, 2)", "not at rest", "residual bound",
+const char* const kCheckNames[] = {"predicted stop", "invariant (rules 1-3)", "not at rest", "residual bound",
                                    "settled() claim", "probe settled", "fast residual", "chatter distance two ways"};
 constexpr std::size_t kShown = 8;
 
@@ -329,7 +329,7 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
   if (v.worst > 1e-9 && v.kind == 3 && std::getenv("INSHAPE_MANEUVERS_RULE3"))
     std::printf("rule 3: %s, %.3g x the top speed at sample %zu; %s\n", where(i, c).c_str(), v.worst, v.at, q.log.c_str());
   if (v.worst > 0.3 && !t.dumped && std::getenv("INSHAPE_MANEUVERS_DUMP")) t.dumped = true, dump(p, ts, v.at, q.u);
-  if (v.worst > 1e-9 && v.kind != 3) {
+  if (v.worst > 1e-9) {
     std::ostringstream s;
     s << where(i, c) << ": rule " << v.kind << " broken by " << v.worst << " x the top speed at sample " << v.at
       << " (u " << q.u[v.at] << ", y " << y[v.at] << "); " << q.log;
@@ -449,12 +449,11 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
                 percentile(t.held_residuals, 0.5), percentile(t.held_residuals, 0.95), t.held_residuals.back());
   }
   // Rules 1 and 2 hold on every sequence (the hold is their last resort). Rule 3 (no move ends
-  // behind its start) holds on every one of the 1e5, but is not guaranteed: a resumed move whose
-  // owed lag exceeds the falls left to return it (a 0.28 s tap at 0.73 m/s, a re-engage at 0.27
-  // and a creep) still breaks it about once in 1e6 (docs/operator-input.md); at most 1 in 1e5 is
-  // asserted (make soak's 1e7 may meet it).
+  // behind its start) holds by construction: a stop returns what the move's exact account needs
+  // (src/core/step/step_split.h, isf_stop_need; the guard keeps it as a floor, and the hold only
+  // moves the output towards the move's side).
   EXPECT_EQ(t.broken[1] + t.broken[2], 0u) << "rule 1: " << t.broken[1] << ", rule 2: " << t.broken[2];
-  EXPECT_LE(t.broken[3], count / 100000) << "rule 3: " << t.broken[3];
+  EXPECT_EQ(t.broken[3], 0u) << "rule 3: " << t.broken[3];
   std::printf("rule 3 (a move ends behind its start) broken in %zu of %zu sequences\n", t.broken[3], count);
   std::printf("%zu sequences: worst invariant violation %.3g (<= 0 holds); %zu with the output held (the last "
               "resort); %zu predicted stops exact to %.3g (%zu flagged estimates; %zu releases run past settled); "
