@@ -369,7 +369,9 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
   // digitized shapers' own per unit of what the shapers received. A change delta is split in two
   // parts, x and delta - x, with x within [min(0, delta) - |delta|, max(0, delta) + |delta|] (the
   // guard's distance-neutral pair beyond the split's own range, src/core/step/step_guard.h), so
-  // the parts add up to at most 3 |delta|.
+  // the parts add up to at most 3 |delta|. (A stop's rule-3 pair may go further, up to the move's
+  // own acceleration less the fall, src/core/step/step_split.h isf_fall_back; none of the 1e5 needs
+  // one.)
   if (held) {
     // The hold is unshaped: measure what it leaves against the unshaped command's own residual.
     ++t.held_sequences;
@@ -577,8 +579,8 @@ TEST(Maneuvers, AStopReturnsWhatRule3NeedsBeyondItsOwnSize) {
                                          {-0.026850296499027402 * sign, 61}});
     EXPECT_LE(r.v.worst, 1e-9) << "rule " << r.v.kind << " at sample " << r.v.at << "; rest at " << r.final_position;
     EXPECT_LT(sign * r.final_position, 0.0);
-    std::printf("tap, zero, re-engage, creep: rests at %.5f m (worst violation %.3g, rule %d; was +0.0216 behind)\n",
-                sign * r.final_position, r.v.worst, r.v.kind);
+    std::printf("tap, zero, re-engage, creep: rests %.5f m on its side of the start (worst violation %.3g, rule %d; "
+                "was 0.0216 m behind)\n", -sign * r.final_position, r.v.worst, r.v.kind);
   }
 }
 
@@ -592,7 +594,12 @@ TEST(Maneuvers, TapReengageCreepSequencesKeepTheInvariantAndAnExactPredictedStop
   inshape_test::Random r(984314);
   std::size_t broken = 0, wrong = 0, probes = 0, estimates = 0;
   double worst_stop = 0.0;
-  for (int i = 0; i < 1500; ++i) {
+#ifdef INSHAPE_UNDER_ASAN
+  const int count = 300;
+#else
+  const int count = 1500;
+#endif
+  for (int i = 0; i < count; ++i) {
     const Case& c = cases()[static_cast<std::size_t>(r.integer(0, static_cast<int>(cases().size()) - 1))];
     const double ts = c.ts, s = r.integer(0, 1) ? 1.0 : -1.0;
     auto samples = [&](double lo, double hi) { return std::max(1, static_cast<int>(std::lround(r.uniform(lo, hi) / ts))); };
@@ -635,7 +642,7 @@ TEST(Maneuvers, TapReengageCreepSequencesKeepTheInvariantAndAnExactPredictedStop
   }
   EXPECT_EQ(broken, 0u);
   EXPECT_EQ(wrong, 0u);
-  EXPECT_GT(probes, 1000u);
-  std::printf("tap / re-engage / creep: 1500 sequences, invariant broken in %zu; %zu predicted stops exact to %.3g (%zu "
-              "estimates)\n", broken, probes, worst_stop, estimates);
+  EXPECT_GT(probes, static_cast<std::size_t>(count));
+  std::printf("tap / re-engage / creep: %d sequences, invariant broken in %zu; %zu predicted stops exact to %.3g (%zu "
+              "estimates)\n", count, broken, probes, worst_stop, estimates);
 }
