@@ -113,8 +113,9 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
  * The need is bounded: no command of the move has the other sign, so sg sum u >= 0 and need <= sg A
  * (returning all of the move's acceleration always meets it: the move then travels the unshaped
  * command's distance, Ts sum u). The hold (isf_step's last resort) only moves the output towards
- * sg (to 0 against a held command, to -rho V after a stop), so a shaped output that ends on the
- * move's side ends an output that does. Exact (isf_stop_counts) while the move started from rest
+ * sg (to 0 against a held command, to -rho V after a stop; shaped, isf_hold_pulse, its pulse's
+ * later taps too: they are used only where every tap is >= 0, and the pulse changes no level), so
+ * where the hold-free output ends on the move's side, the output does. Exact (isf_stop_counts) while the move started from rest
  * and neither reversed nor saw a retune (the moments change in a switch), with M_acc > M_dec (a ZO
  * deceleration: M_dec = 0) and outside E-stop mode (its fall freezes the acceleration pipeline). */
 static bool isf_stop_counts(const isf_state *s, const isf_config *c) {
