@@ -268,7 +268,13 @@ inline std::optional<ChatterDistance> chatter_released(const Sequence& q, std::s
 //      re-engage within a capacity of a stop keeps the larger of the two, that stop's return may
 //      still be in flight --, a fall after a hold longer than the capacity starts one at the held
 //      |command|);
-//  (3) a move (rest to rest, no reversal) never ends behind its start.
+//  (3) a move (rest to rest, no reversal) never ends behind its start. Rest is the filter's own
+//      settled() at 0 (`settled`, after each sample; the campaign checks the claim: the output is
+//      the command and stays so): a capacity at 0 is not enough since the hold is shaped (a held
+//      sample's pulse, src/core/step/step_guard.h isf_hold_pulse, still moves the output up to the
+//      acceleration shaper's duration later). Before the first command the filter is at rest. A
+//      move is checked where the filter first settles at 0 after it (its position is final), or at
+//      the end of the run if it never does.
 // Returns the worst violation relative to the sequence's largest |command| (<= 0: holds).
 struct Violation {
   double worst = 0.0;
@@ -276,7 +282,7 @@ struct Violation {
   int kind = 0;
 };
 inline Violation check(const std::vector<double>& u, const std::vector<double>& y, const std::vector<double>& x,
-                       std::size_t capacity, double rho) {
+                       const std::vector<unsigned char>& settled, std::size_t capacity, double rho) {
   Violation out;
   double scale = 0.0;
   for (double c : u) scale = std::max(scale, std::abs(c));
@@ -286,8 +292,8 @@ inline Violation check(const std::vector<double>& u, const std::vector<double>& 
     if (v > out.worst) out.worst = v, out.at = k, out.kind = kind;
   };
   double prev = 0.0, side = 0.0, fall_from = 0.0, move_start = 0.0, last_sign = 0.0;
-  std::int64_t reversed = -(std::int64_t(1) << 40), zero_at = -(std::int64_t(1) << 40), steady = 0, rest = 0;
-  bool reversed_in_move = false;
+  std::int64_t reversed = -(std::int64_t(1) << 40), zero_at = -(std::int64_t(1) << 40), steady = 0;
+  bool reversed_in_move = false, resting = true, open = false;  // resting: at rest before sample k
   for (std::size_t k = 0; k < u.size(); ++k) {
     const double c = u[k];
     const double pos_before = k ? x[k - 1] : 0.0;
@@ -302,20 +308,23 @@ inline Violation check(const std::vector<double>& u, const std::vector<double>& 
     if (c != 0.0) last_sign = c > 0 ? 1.0 : -1.0;
     else if (prev != 0.0) zero_at = static_cast<std::int64_t>(k);
     if (c != 0.0) {
-      if (rest > static_cast<std::int64_t>(capacity)) move_start = pos_before, reversed_in_move = false;
-      rest = 0;
+      if (resting) move_start = pos_before, reversed_in_move = false;
+      open = true;
       side = c > 0 ? 1.0 : -1.0;
       if (static_cast<std::int64_t>(k) - reversed > static_cast<std::int64_t>(capacity)) note(-side * y[k], k, 1);
     } else {
-      ++rest;
       if (side != 0.0 && static_cast<std::int64_t>(k) - reversed > static_cast<std::int64_t>(capacity))
         note(-side * y[k] - rho * fall_from, k, 2);
-      // The move has ended (the output rested a capacity): it must not end behind its start.
-      if (rest == static_cast<std::int64_t>(capacity) + 1 && side != 0.0 && !reversed_in_move)
-        note(-side * (x[k] - move_start), k, 3);
+      // The move has ended (the filter settled at 0): it must not end behind its start.
+      if (open && settled[k]) {
+        if (!reversed_in_move) note(-side * (x[k] - move_start), k, 3);
+        open = false;
+      }
     }
+    resting = c == 0.0 && (settled[k] || (resting && side == 0.0));
     prev = c;
   }
+  if (open && !reversed_in_move) note(-side * (x.back() - move_start), u.size() - 1, 3);
   return out;
 }
 

@@ -317,7 +317,7 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
       ++t.predictions;
     }
   }
-  const maneuvers::Violation v = maneuvers::check(q.u, y, x, cap, c.rho);
+  const maneuvers::Violation v = maneuvers::check(q.u, y, x, b.settled, cap, c.rho);
   if (const char* e = std::getenv("INSHAPE_MANEUVERS_TRACE"); e && std::strtoull(e, nullptr, 10) == i) {
     // A debugging aid: the whole sequence (command, output, position) on stdout.
     std::printf("trace %s cap %zu rho %.6g worst %.6g at %zu kind %d\n", where(i, c).c_str(), cap, c.rho, v.worst,
@@ -513,12 +513,13 @@ RunResult run_runs(const char* pair, double length, double ts, std::initializer_
   EXPECT_NE(found, nullptr) << pair << " " << length << " m, Ts " << ts;
   if (!found) return {};
   std::vector<double> u, y, x;
+  std::vector<unsigned char> settled;
   for (const auto& [v, n] : runs) u.insert(u.end(), static_cast<std::size_t>(n), v);
   u.insert(u.end(), 2 * found->capacity + 4, 0.0);
   OperatorFilter f(found->config);
   FilterOutput o;
-  for (double c : u) f.update(c, o), y.push_back(o.velocity), x.push_back(o.position);
-  return {maneuvers::check(u, y, x, found->capacity, found->rho), x.back()};
+  for (double c : u) f.update(c, o), y.push_back(o.velocity), x.push_back(o.position), settled.push_back(f.settled());
+  return {maneuvers::check(u, y, x, settled, found->capacity, found->rho), x.back()};
 }
 
 }  // namespace
@@ -618,8 +619,9 @@ TEST(Maneuvers, TapReengageCreepSequencesKeepTheInvariantAndAnExactPredictedStop
     OperatorFilter f(c.config);
     FilterOutput o;
     std::vector<double> y, x;
+    std::vector<unsigned char> settled;
     for (std::size_t k = 0; k < u.size(); ++k) {
-      f.update(u[k], o), y.push_back(o.velocity), x.push_back(o.position);
+      f.update(u[k], o), y.push_back(o.velocity), x.push_back(o.position), settled.push_back(f.settled());
       if (k != release[0] && k != release[1] && k != release[2]) continue;
       OperatorFilter g = f;
       const double predicted = g.predicted_stop();
@@ -638,7 +640,7 @@ TEST(Maneuvers, TapReengageCreepSequencesKeepTheInvariantAndAnExactPredictedStop
       if (!(err < 1e-9) && wrong++ < 4)
         ADD_FAILURE() << where(i, c) << ": released at " << k << ", predicted " << predicted << ", stopped at " << z.position;
     }
-    const maneuvers::Violation v = maneuvers::check(u, y, x, c.capacity, c.rho);
+    const maneuvers::Violation v = maneuvers::check(u, y, x, settled, c.capacity, c.rho);
     if (v.worst > 1e-9 && broken++ < 4)
       ADD_FAILURE() << where(i, c) << ": rule " << v.kind << " broken by " << v.worst << " x the top speed at sample " << v.at;
   }

@@ -100,7 +100,8 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
  * rest, no reversal - never ends behind its start. The pipelines are linear, so where a move ends is
  * known exactly from two running sums, without its history. Pipeline p's output is
  * sum_j A_j U_p[k - D_j] (filter_step.h); summed over every sample from the move's first on, with
- * U_p constant in reach before it (the move left rest: a capacity at 0, longer than every delay),
+ * U_p constant in reach before it (the move left rest: the filter settled at 0, more than a
+ * capacity at 0 with no held sample's pulse in flight),
  * it is sum_k U_p[k] - M_p x (U_p's change over the move), M_p the shaper's moment in samples (seed
  * eq 1-4: a change through a shaper is delayed by its moment). U_acc + U_dec = u at every sample
  * and both changes add up to 0 once the command is back at 0, so at rest the move has travelled
@@ -193,11 +194,13 @@ static void isf_split_balanced(isf_state *s, const isf_config *c, double prev, d
     s->d_decel += shrink + sg * back;
   }
   /* Rule 3's account (isf_stop_need): a reversal, directly or through 0, leaves it; a move that
-     leaves rest (more than a capacity at 0, the check's own rest) starts it. */
+     leaves rest starts it. Rest is settled at 0 (or nothing commanded since the reset): the
+     pipelines then hold constant levels in reach. A capacity at 0 is not enough: a held sample's
+     pulse (isf_hold_pulse) may still be in flight, and its taps would move this move's output. */
   if (command * s->last_sign < 0.0) {
     s->move_exact = false;
   }
-  if (prev == 0.0 && command != 0.0 && s->k + 1 - s->zero_at > c->capacity) {
+  if (prev == 0.0 && command != 0.0 && (s->settled || s->last_sign == 0.0)) {
     s->move_exact = true;
     s->move_sum = 0.0;
     s->move_accel = 0.0;
