@@ -101,9 +101,9 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
  * known exactly from two running sums, without its history. Pipeline p's output is
  * sum_j A_j U_p[k - D_j] (filter_step.h); summed over every sample from the move's first on, with
  * U_p constant in reach before it (the move left rest: the filter settled at 0, more than a
- * capacity at 0 with no held sample's pulse in flight),
- * it is sum_k U_p[k] - M_p x (U_p's change over the move), M_p the shaper's moment in samples (seed
- * eq 1-4: a change through a shaper is delayed by its moment). U_acc + U_dec = u at every sample
+ * capacity at 0 with no held sample's pulse in flight), it is sum_k U_p[k] - M_p x (U_p's change
+ * over the move), M_p the shaper's moment in samples (seed eq 1-4: a change through a shaper is
+ * delayed by its moment). U_acc + U_dec = u at every sample
  * and both changes add up to 0 once the command is back at 0, so at rest the move has travelled
  *     Ts (sum u - (M_acc - M_dec) A),
  * sum u the sum of its commands (move_sum) and A the changes the acceleration pipeline received
@@ -116,9 +116,10 @@ static double isf_owed_back(const isf_state *s, const isf_config *c, double sg) 
  * command's distance, Ts sum u). The hold (isf_step's last resort) only moves the output towards
  * sg (to 0 against a held command, to -rho V after a stop; shaped, isf_hold_pulse, its pulse's
  * later taps too: they are used only where every tap is >= 0, and the pulse changes no level), so
- * where the hold-free output ends on the move's side, the output does. Exact (isf_stop_counts) while the move started from rest
- * and neither reversed nor saw a retune (the moments change in a switch), with M_acc > M_dec (a ZO
- * deceleration: M_dec = 0) and outside E-stop mode (its fall freezes the acceleration pipeline). */
+ * where the hold-free output ends on the move's side, the output does. Exact (isf_stop_counts)
+ * while the move started from rest and neither reversed nor saw a retune (the moments change in a
+ * switch), with M_acc > M_dec (a ZO deceleration: M_dec = 0) and outside E-stop mode (its fall
+ * freezes the acceleration pipeline); the drive limits' clamp changes the output outside it. */
 static bool isf_stop_counts(const isf_state *s, const isf_config *c) {
   bool r = false;
   bool next = false;
