@@ -151,7 +151,7 @@ void dump(const Pair& p, double ts, std::size_t at, const std::vector<double>& u
 
 // The checks that fail the test, each reported (the first few, in sequence order) with its sequence.
 enum Check { kPrediction, kInvariant, kAtRest, kResidual, kSettled, kProbeSettled, kFastResidual, kChatter, kChecks };
-const char* const kCheckNames[] = {"predicted stop", "invariant (rules 1, 2)", "not at rest", "residual bound",
+const char* const kCheckNames[] = {"predicted stop", "invariant (rules 1-3)", "not at rest", "residual bound",
                                    "settled() claim", "probe settled", "fast residual", "chatter distance two ways"};
 constexpr std::size_t kShown = 8;
 
@@ -317,7 +317,7 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
       ++t.predictions;
     }
   }
-  const maneuvers::Violation v = maneuvers::check(q.u, y, x, cap, c.rho);
+  const maneuvers::Violation v = maneuvers::check(q.u, y, x, b.settled, cap, c.rho);
   if (const char* e = std::getenv("INSHAPE_MANEUVERS_TRACE"); e && std::strtoull(e, nullptr, 10) == i) {
     // A debugging aid: the whole sequence (command, output, position) on stdout.
     std::printf("trace %s cap %zu rho %.6g worst %.6g at %zu kind %d\n", where(i, c).c_str(), cap, c.rho, v.worst,
@@ -329,7 +329,7 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
   if (v.worst > 1e-9 && v.kind == 3 && std::getenv("INSHAPE_MANEUVERS_RULE3"))
     std::printf("rule 3: %s, %.3g x the top speed at sample %zu; %s\n", where(i, c).c_str(), v.worst, v.at, q.log.c_str());
   if (v.worst > 0.3 && !t.dumped && std::getenv("INSHAPE_MANEUVERS_DUMP")) t.dumped = true, dump(p, ts, v.at, q.u);
-  if (v.worst > 1e-9 && v.kind != 3) {
+  if (v.worst > 1e-9) {
     std::ostringstream s;
     s << where(i, c) << ": rule " << v.kind << " broken by " << v.worst << " x the top speed at sample " << v.at
       << " (u " << q.u[v.at] << ", y " << y[v.at] << "); " << q.log;
@@ -369,7 +369,9 @@ void run_sequence(std::size_t i, Tally& t, Buffers& b) {
   // digitized shapers' own per unit of what the shapers received. A change delta is split in two
   // parts, x and delta - x, with x within [min(0, delta) - |delta|, max(0, delta) + |delta|] (the
   // guard's distance-neutral pair beyond the split's own range, src/core/step/step_guard.h), so
-  // the parts add up to at most 3 |delta|.
+  // the parts add up to at most 3 |delta|. (A stop's rule-3 pair may go further, up to the move's
+  // own acceleration less the fall, src/core/step/step_split.h isf_fall_back; none of the 1e5 needs
+  // one.)
   // A held sample is shaped (isf_hold_pulse) only as far as its pulse's later taps stay within pmax
   // x the command: the rest of the hold is unshaped, so held sequences are measured against the
   // unshaped command's own residual instead of the bound.
@@ -451,12 +453,11 @@ TEST(Maneuvers, TheInvariantHoldsOnRandomOperatorSequences) {
                 percentile(t.held_residuals, 0.5), percentile(t.held_residuals, 0.95), t.held_residuals.back());
   }
   // Rules 1 and 2 hold on every sequence (the hold is their last resort). Rule 3 (no move ends
-  // behind its start) holds on every one of the 1e5, but is not guaranteed: a resumed move whose
-  // owed lag exceeds the falls left to return it (a 0.28 s tap at 0.73 m/s, a re-engage at 0.27
-  // and a creep) still breaks it about once in 1e6 (docs/operator-input.md); at most 1 in 1e5 is
-  // asserted (make soak's 1e7 may meet it).
+  // behind its start) holds by construction: a stop returns what the move's exact account needs
+  // (src/core/step/step_split.h, isf_stop_need; the guard keeps it as a floor, and the hold only
+  // moves the output towards the move's side).
   EXPECT_EQ(t.broken[1] + t.broken[2], 0u) << "rule 1: " << t.broken[1] << ", rule 2: " << t.broken[2];
-  EXPECT_LE(t.broken[3], count / 100000) << "rule 3: " << t.broken[3];
+  EXPECT_EQ(t.broken[3], 0u) << "rule 3: " << t.broken[3];
   std::printf("rule 3 (a move ends behind its start) broken in %zu of %zu sequences\n", t.broken[3], count);
   std::printf("%zu sequences: worst invariant violation %.3g (<= 0 holds); %zu with the output held (the last "
               "resort); %zu predicted stops exact to %.3g (%zu flagged estimates; %zu releases run past settled); "
@@ -512,12 +513,13 @@ RunResult run_runs(const char* pair, double length, double ts, std::initializer_
   EXPECT_NE(found, nullptr) << pair << " " << length << " m, Ts " << ts;
   if (!found) return {};
   std::vector<double> u, y, x;
+  std::vector<unsigned char> settled;
   for (const auto& [v, n] : runs) u.insert(u.end(), static_cast<std::size_t>(n), v);
   u.insert(u.end(), 2 * found->capacity + 4, 0.0);
   OperatorFilter f(found->config);
   FilterOutput o;
-  for (double c : u) f.update(c, o), y.push_back(o.velocity), x.push_back(o.position);
-  return {maneuvers::check(u, y, x, found->capacity, found->rho), x.back()};
+  for (double c : u) f.update(c, o), y.push_back(o.velocity), x.push_back(o.position), settled.push_back(f.settled());
+  return {maneuvers::check(u, y, x, settled, found->capacity, found->rho), x.back()};
 }
 
 }  // namespace
@@ -565,4 +567,86 @@ TEST(Maneuvers, ATapResumedAfterTheReturnCarriedTheOutputBackEndsOnItsSide) {
     std::printf("tap, 2.6 s, 60 ms tap: rests at %.5f m (worst violation %.3g, rule %d)\n", r.final_position,
                 r.v.worst, r.v.kind);
   }
+}
+
+// Campaign sequence 984314 of 1e6 (zv/si-zo, 8 m, 20 ms): a 0.28 s tap at 0.73 m/s, a 0.56 s zero
+// (the move resumes: rule 4), a 0.27 m/s re-engage for 80 ms and a creep at 0.027 m/s. The move owes
+// more acceleration lag than its two falls can return within their own size: the final stop, held
+// to its own size (0.027), ended 0.0216 m behind the start (0.03 x the top speed). Rule 3's need
+// (src/core/step/step_split.h, isf_stop_need: the move's commands and acceleration, exact) is
+// 0.0715, 2.66 x the fall: the stop takes it, the part above the fall as a distance-neutral pair.
+TEST(Maneuvers, AStopReturnsWhatRule3NeedsBeyondItsOwnSize) {
+  for (const double sign : {1.0, -1.0}) {
+    const RunResult r =
+        run_runs("zv/si-zo", 8.0, 0.02, {{-0.7249580054737399 * sign, 14}, {0.0, 28}, {-0.26850296499027404 * sign, 4},
+                                         {-0.026850296499027402 * sign, 61}});
+    EXPECT_LE(r.v.worst, 1e-9) << "rule " << r.v.kind << " at sample " << r.v.at << "; rest at " << r.final_position;
+    EXPECT_LT(sign * r.final_position, 0.0);
+    std::printf("tap, zero, re-engage, creep: rests %.5f m on its side of the start (worst violation %.3g, rule %d; "
+                "was 0.0216 m behind)\n", -sign * r.final_position, r.v.worst, r.v.kind);
+  }
+}
+
+// The family of 984314, over every pair, cable length and sample period: a tap, a zero short
+// enough that the move resumes, a smaller re-engage, a creep, a stop. Its final falls are small
+// against the lag the tap left, so rule 3's need often exceeds them. Asserted: the invariant (all
+// three rules), and the predicted stop exact (where not flagged an estimate) when released at the
+// creep's last sample and at two random instants - the release's split is the stop's
+// (isf_fall_back, one function for both), the guard's floor the same.
+TEST(Maneuvers, TapReengageCreepSequencesKeepTheInvariantAndAnExactPredictedStop) {
+  inshape_test::Random r(984314);
+  std::size_t broken = 0, wrong = 0, probes = 0, estimates = 0;
+  double worst_stop = 0.0;
+#ifdef INSHAPE_UNDER_ASAN
+  const int count = 300;
+#else
+  const int count = 1500;
+#endif
+  for (int i = 0; i < count; ++i) {
+    const Case& c = cases()[static_cast<std::size_t>(r.integer(0, static_cast<int>(cases().size()) - 1))];
+    const double ts = c.ts, s = r.integer(0, 1) ? 1.0 : -1.0;
+    auto samples = [&](double lo, double hi) { return std::max(1, static_cast<int>(std::lround(r.uniform(lo, hi) / ts))); };
+    const double tap = s * r.uniform(0.1, 0.8), again = tap * r.uniform(0.05, 1.0), creep = again * r.uniform(0.02, 0.5);
+    std::vector<double> u;
+    u.insert(u.end(), static_cast<std::size_t>(samples(0.02, 0.6)), tap);
+    u.insert(u.end(), static_cast<std::size_t>(samples(0.02, 2.0)), 0.0);
+    u.insert(u.end(), static_cast<std::size_t>(samples(0.02, 0.6)), again);
+    u.insert(u.end(), static_cast<std::size_t>(samples(0.02, 3.0)), creep);
+    const std::size_t last = u.size() - 1;
+    u.insert(u.end(), 2 * c.capacity + 4, 0.0);
+    const std::size_t release[3] = {last, static_cast<std::size_t>(r.integer(0, static_cast<int>(last))),
+                                    static_cast<std::size_t>(r.integer(0, static_cast<int>(last)))};
+    OperatorFilter f(c.config);
+    FilterOutput o;
+    std::vector<double> y, x;
+    std::vector<unsigned char> settled;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      f.update(u[k], o), y.push_back(o.velocity), x.push_back(o.position), settled.push_back(f.settled());
+      if (k != release[0] && k != release[1] && k != release[2]) continue;
+      OperatorFilter g = f;
+      const double predicted = g.predicted_stop();
+      if (has(g.prediction_status(), Status::kPredictionEstimate)) {
+        ++estimates;
+        continue;
+      }
+      FilterOutput z;
+      std::size_t m = 0;
+      do g.update(0.0, z), ++m;  // (the copy's settled() is the original's until it updates)
+      while (m < 2 * c.capacity + 4 && !g.settled());
+      EXPECT_TRUE(g.settled()) << where(i, c) << ": released at " << k;
+      const double err = std::abs(z.position - predicted) / std::max(1.0, std::abs(predicted));
+      worst_stop = std::max(worst_stop, err);
+      ++probes;
+      if (!(err < 1e-9) && wrong++ < 4)
+        ADD_FAILURE() << where(i, c) << ": released at " << k << ", predicted " << predicted << ", stopped at " << z.position;
+    }
+    const maneuvers::Violation v = maneuvers::check(u, y, x, settled, c.capacity, c.rho);
+    if (v.worst > 1e-9 && broken++ < 4)
+      ADD_FAILURE() << where(i, c) << ": rule " << v.kind << " broken by " << v.worst << " x the top speed at sample " << v.at;
+  }
+  EXPECT_EQ(broken, 0u);
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(probes, static_cast<std::size_t>(count));
+  std::printf("tap / re-engage / creep: %d sequences, invariant broken in %zu; %zu predicted stops exact to %.3g (%zu "
+              "estimates)\n", count, broken, probes, worst_stop, estimates);
 }
