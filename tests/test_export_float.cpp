@@ -111,7 +111,9 @@ TEST_P(ExportFloat, FollowsTheDoubleFilterOnRandomManeuvers) {
   // On its own: the position is the sum of its own float outputs, and a release stops where it said.
   EXPECT_LT(d.dx_own, 1e-9) << c.name;
   EXPECT_LT(d.stop_own, 1e-6) << c.name;  // the release's float outputs round (2^-24 of the speed)
-  if (!c.range) EXPECT_GE(d.releases, 3u) << c.name;
+  if (!c.range) {
+    EXPECT_GE(d.releases, 3u) << c.name;
+  }
   EXPECT_EQ(d.rest_not_zero, 0u) << c.name << " first at sample " << d.first_rest_not_zero.value_or(0) << ": float "
                                  << d.rest_float << ", double " << d.rest_double;
   EXPECT_GT(d.flagged, 0u) << c.name;  // the invalid samples were exercised
