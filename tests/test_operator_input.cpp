@@ -464,6 +464,50 @@ TEST(OperatorInput, PredictedStopCountsPendingRetunes) {
   }
 }
 
+// Every sample of random moves with retunes at random intervals (most while a switch is in flight):
+// the predicted stop is where letting go ends, or it is flagged an estimate. A release at the
+// sample a switch ended was split with the switching view's owed lag and stopped 0.24 m from its
+// unflagged prediction (hoisting export, ZV / ZV-ZO 9 m, found by review).
+TEST(OperatorInput, PredictedStopIsExactOrFlaggedThroughRetunes) {
+  inshape_test::Random r(4049);
+  const Mode m0 = Mode::from_cable_length(9.0);
+  FilterConfig c = config(m0, 0.01, ChangePolicy::kBalanced);
+  c.max_shaper_duration_s = 12.0;
+  OperatorFilter f(c);
+  std::vector<OperatorFilter::Prepared> tunings;
+  for (double length : {4.0, 7.0, 9.3, 10.1, 12.46}) {
+    const Mode m = Mode::from_cable_length(length);
+    tunings.push_back(f.prepare(zv(m), zv_zo(m), m));
+  }
+  FilterOutput o;
+  double command = 0.0;
+  std::size_t next_change = 0, next_retune = 0, checked = 0, flagged = 0;
+  for (std::size_t k = 0; k < 3000; ++k) {
+    if (k == next_retune) {
+      f.retune(tunings[static_cast<std::size_t>(r.uniform(0.0, 4.999))]);
+      next_retune = k + 5 + static_cast<std::size_t>(r.uniform(0.0, 100.0));
+    }
+    if (k == next_change) {
+      command = r.uniform(0.0, 1.0) < 0.25 ? 0.0 : r.uniform(-1.0, 1.0);
+      next_change = k + 10 + static_cast<std::size_t>(r.uniform(0.0, 300.0));
+    }
+    const Status s = f.update(command, o);
+    if (has(s, Status::kPredictionEstimate)) {
+      ++flagged;
+      continue;
+    }
+    OperatorFilter released = f;
+    FilterOutput z;
+    released.update(0.0, z);
+    for (int i = 0; i < 20000 && !released.settled(); ++i) released.update(0.0, z);
+    ASSERT_TRUE(released.settled()) << k;
+    ASSERT_NEAR(o.predicted_stop, z.position, 1e-9 * std::max(1.0, std::abs(z.position))) << "released after sample " << k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000u);
+  std::printf("retunes at random: %zu releases exact, %zu flagged estimates\n", checked, flagged);
+}
+
 // Finding 40: a joystick chattering between 0 and its first step (the deadband edge). Each 0 ended
 // the move, so every rise accelerated anew and every fall went through the ZO shaper: the crane
 // travelled 5 % of the commanded distance and drove backwards in 37 % of the samples (at up to 94 %

@@ -27,6 +27,7 @@ static double isf_predicted_stop(isf_state *s, const isf_config *c) {
   double r = 0.0;
   bool next = false;
   command = s->last_command;
+  isf_end_switches(s);
   next = isf_switch_starts_next(s);
   if (next) {
     ma = s->pending_accel.moment;

@@ -181,6 +181,21 @@ static void isf_prediction_flag(isf_state *s, const isf_config *c, isf_real comm
   }
 }
 
+/* Switches in flight end once no tap can still see the frozen history: at the start of a step, and
+ * in the predicted stop, which must see the pipelines as the release's step will (a hoisting
+ * release at the sample a switch ended split its fall with the switching view's owed lag and
+ * stopped 0.24 m from its prediction, unflagged). */
+static void isf_end_switches(isf_state *s) {
+  if (s->accel.switching &&
+      s->k - s->accel.switch_index > ISF_L(isf_max_i(s->accel.retiring.max_delay, s->accel.active.max_delay))) {
+    s->accel.switching = false;
+  }
+  if (s->decel.switching &&
+      s->k - s->decel.switch_index > ISF_L(isf_max_i(s->decel.retiring.max_delay, s->decel.active.max_delay))) {
+    s->decel.switching = false;
+  }
+}
+
 /* One sample: returns the shaped velocity; s->status holds the status bits. */
 static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
   uint32_t status = 0u;
@@ -212,15 +227,7 @@ static isf_real isf_step(isf_state *s, const isf_config *c, isf_real command) {
     status |= ISF_STATUS_COMMAND_OUT_OF_RANGE;
     command = s->last_command;
   }
-  /* Switches in flight end once no tap can still see the frozen history. */
-  if (s->accel.switching &&
-      s->k - s->accel.switch_index > ISF_L(isf_max_i(s->accel.retiring.max_delay, s->accel.active.max_delay))) {
-    s->accel.switching = false;
-  }
-  if (s->decel.switching &&
-      s->k - s->decel.switch_index > ISF_L(isf_max_i(s->decel.retiring.max_delay, s->decel.active.max_delay))) {
-    s->decel.switching = false;
-  }
+  isf_end_switches(s);
   if (s->pending) {
     if (s->accel.switching || s->decel.switching) {
       status |= ISF_STATUS_RETUNE_PENDING;
