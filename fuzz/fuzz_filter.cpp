@@ -1,8 +1,8 @@
 // libFuzzer: the real-time operator filter on arbitrary command streams. The first byte picks the
 // policy, the mode (cable length) and how the rest is read: raw doubles (NaN, inf, denormals, 1e308:
 // the real-time contract) or signed bytes scaled to a joystick's range (jitter, chatter, jogs, reversals).
-// Checks: every output finite; after the stream and the shapers' length of zeros, the output is
-// exactly 0 and the position stands still; the predicted stop made before the rest equals the rest
+// Checks: every output finite; after the stream and the shapers' length of zeros (two after a hold of
+// the maneuver guard's last resort), the output is exactly 0 and the position stands still; the predicted stop made before the rest equals the rest
 // position whenever no clamping is involved.
 #include <cmath>
 #include <cstdint>
@@ -45,8 +45,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double predicted = f.predicted_stop();
   // An estimate (clamping, or the maneuver guard's hold in reach: docs/operator-input.md) is not exact.
   const bool estimate = has(f.prediction_status(), inshape::Status::kPredictionEstimate);
-  for (std::size_t k = 0; k < f.capacity_samples() + 3; ++k) f.update(0.0, o);
-  if (o.velocity != 0.0) __builtin_trap();
+  // At rest a capacity after the last change, or, where the maneuver guard's last resort held the
+  // output within its reach, once that hold's shaped pulse has left the acceleration shaper (at
+  // most a capacity more: src/core/step/step_guard.h, isf_hold_pulse).
+  for (std::size_t k = 0; k < 2 * f.capacity_samples() + 3 && !(k > f.capacity_samples() && f.settled()); ++k)
+    f.update(0.0, o);
+  if (o.velocity != 0.0 || !f.settled()) __builtin_trap();
   const double rest = o.position;
   f.update(0.0, o);
   if (o.position != rest) __builtin_trap();

@@ -100,7 +100,9 @@ class INSHAPE_API OperatorFilter {
   void reset() noexcept;  // back to rest at position 0 (a pending retune stays pending)
   // True when the last update's output is exactly its command and stays so while the command
   // holds: the command has not changed for longer than every tap's delay (which ends a retune's
-  // switch in flight: every tap then reads the held command). A caller shaping a finite trace
+  // switch in flight: every tap then reads the held command) and no held sample's shaped pulse (the
+  // maneuver guard's last resort) is still in the acceleration shaper's reach, which can add up to
+  // one more capacity after the last change. A caller shaping a finite trace
   // (inshape shape) runs on until this turns true, so its last row is the settled command, not a
   // sample of the shapers' tail.
   bool settled() const noexcept { return settled_; }
